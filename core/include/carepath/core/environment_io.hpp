@@ -1,0 +1,41 @@
+// Reader and writer of environment files (JSON, format "york-env/1", schema in docs/formats.md),
+// with the carepath extension of an explicit outcome triple per risk level.
+#pragma once
+
+#include <carepath/core/environment.hpp>
+#include <carepath/core/error.hpp>
+
+#include <filesystem>
+#include <iosfwd>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace carepath::core {
+
+inline constexpr std::string_view kEnvironmentFormat = "york-env/1";
+
+struct LoadedEnvironment {
+  Environment environment;
+  std::vector<std::string> warnings;  ///< e.g. a disconnected graph; one line each, naming the file.
+};
+
+/// Parses environment JSON text. `source_name` names the input in errors and warnings.
+/// Throws EnvironmentError naming the source, the JSON pointer and the problem.
+[[nodiscard]] LoadedEnvironment parse_environment(std::string_view json_text, const std::string& source_name);
+
+/// Reads an environment file. Throws EnvironmentError (also when the file cannot be opened).
+[[nodiscard]] LoadedEnvironment read_environment(const std::filesystem::path& path);
+
+/// Writes the environment as york-env/1 JSON (explicit triples only where the input had them).
+void write_environment(std::ostream& out, const Environment& environment);
+[[nodiscard]] std::string environment_to_json(const Environment& environment);
+
+/// Writes the file atomically (a temporary beside it, then rename). Throws EnvironmentError on failure.
+void save_environment(const std::filesystem::path& path, const Environment& environment);
+
+/// Replaces `path` with `content` atomically: written to a temporary in the same folder, then renamed.
+/// Throws std::runtime_error naming the file on failure.
+void write_file_atomically(const std::filesystem::path& path, std::string_view content);
+
+}  // namespace carepath::core

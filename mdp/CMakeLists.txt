@@ -1,0 +1,11 @@
+# carepath::mdp: a generic sparse MDP engine (model, builder, precomputation, solvers, explicit-file I/O).
+add_library(carepath_mdp STATIC
+  src/model.cpp)
+add_library(carepath::mdp ALIAS carepath_mdp)
+set_target_properties(carepath_mdp PROPERTIES EXPORT_NAME mdp OUTPUT_NAME carepath_mdp POSITION_INDEPENDENT_CODE ON)
+target_include_directories(carepath_mdp PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(carepath_mdp PUBLIC cxx_std_20)
+target_link_libraries(carepath_mdp
+  PRIVATE Eigen3::Eigen SuiteSparse::KLU SuiteSparse::UMFPACK ZLIB::ZLIB $<BUILD_INTERFACE:carepath_warnings>)

@@ -1,0 +1,127 @@
+// A Markov decision process in row-grouped CSR (Storm's SparseMatrix layout, 32-bit indices): a row group
+// per state, a row per choice. A DTMC is an MDP with one choice per state. Generic: no homes, no robots.
+#pragma once
+
+#include <carepath/mdp/bit_set.hpp>
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace carepath::mdp {
+
+using StateIndex = std::uint32_t;
+using ChoiceIndex = std::uint32_t;  ///< Global row index over all states' choices.
+
+/// Invalid model: the message names the state and choice (and, for files, file:line).
+class ModelError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// A named reward structure: one value per choice (state rewards are folded into every choice of the
+/// state, transition rewards into their choice's expectation — PRISM's expected-total-reward semantics).
+struct RewardStructure {
+  std::string name;
+  std::vector<double> choice_reward;
+};
+
+class Model {
+ public:
+  [[nodiscard]] std::size_t state_count() const noexcept { return group_start_.empty() ? 0 : group_start_.size() - 1; }
+  [[nodiscard]] std::size_t choice_count() const noexcept { return row_start_.empty() ? 0 : row_start_.size() - 1; }
+  [[nodiscard]] std::size_t transition_count() const noexcept { return columns_.size(); }
+  [[nodiscard]] bool is_dtmc() const noexcept { return choice_count() == state_count(); }
+  [[nodiscard]] StateIndex initial_state() const noexcept { return initial_; }
+
+  /// First choice of state s; the choices of s are group_start()[s] .. group_start()[s+1]-1.
+  [[nodiscard]] std::span<const std::uint32_t> group_start() const noexcept { return group_start_; }
+  /// First transition of choice c; its transitions are row_start()[c] .. row_start()[c+1]-1.
+  [[nodiscard]] std::span<const std::uint32_t> row_start() const noexcept { return row_start_; }
+  [[nodiscard]] std::span<const StateIndex> columns() const noexcept { return columns_; }
+  [[nodiscard]] std::span<const double> values() const noexcept { return values_; }
+
+  /// Predecessors of each state (backward graph, built once): pred_start()[t] .. pred_start()[t+1]-1
+  /// index into predecessors(), which holds source states (with repeats removed per target).
+  [[nodiscard]] std::span<const std::uint32_t> pred_start() const noexcept { return pred_start_; }
+  [[nodiscard]] std::span<const StateIndex> predecessors() const noexcept { return predecessors_; }
+  /// State owning a choice.
+  [[nodiscard]] StateIndex state_of_choice(ChoiceIndex c) const noexcept { return choice_state_[c]; }
+
+  [[nodiscard]] std::span<const std::string> label_names() const noexcept { return label_names_; }
+  /// The states carrying a label, or nullptr when no such label exists.
+  [[nodiscard]] const BitSet* label(std::string_view name) const noexcept;
+
+  [[nodiscard]] std::span<const RewardStructure> rewards() const noexcept { return rewards_; }
+  /// The named reward structure; an empty name means the first one. nullptr when missing.
+  [[nodiscard]] const RewardStructure* reward(std::string_view name) const noexcept;
+
+  /// Action names per choice (empty strings for unlabelled choices); empty span when the model has none.
+  [[nodiscard]] std::span<const std::string> action_names() const noexcept { return actions_; }
+
+  /// Adds or replaces a label after construction (for targets built from expressions).
+  void set_label(std::string name, BitSet states);
+  /// Adds a reward structure after construction; vector size must equal choice_count().
+  void add_reward(RewardStructure reward);
+
+ private:
+  friend class ModelBuilder;
+  std::vector<std::uint32_t> group_start_;
+  std::vector<std::uint32_t> row_start_;
+  std::vector<StateIndex> columns_;
+  std::vector<double> values_;
+  std::vector<StateIndex> choice_state_;
+  std::vector<std::uint32_t> pred_start_;
+  std::vector<StateIndex> predecessors_;
+  StateIndex initial_ = 0;
+  std::vector<std::string> label_names_;
+  std::vector<BitSet> labels_;
+  std::vector<RewardStructure> rewards_;
+  std::vector<std::string> actions_;
+};
+
+/// Builds a Model state by state: add_state(), then add_choice() and add_transition()s for it.
+/// Rejects, naming state and choice: a probability not finite or outside (0, 1], a choice not summing to
+/// 1 within 1e-12, a target out of range, a state without choices. clear() keeps capacity, so a builder
+/// reused for same-size models allocates nothing, and finish_into() reuses the destination's storage.
+class ModelBuilder {
+ public:
+  static constexpr double kSumTolerance = 1e-12;
+
+  void reserve(std::size_t states, std::size_t choices, std::size_t transitions);
+  void clear() noexcept;
+
+  StateIndex add_state();
+  /// Starts a new choice of the most recently added state.
+  ChoiceIndex add_choice(std::string_view action = {});
+  void add_transition(StateIndex target, double probability);
+  void set_initial_state(StateIndex s) noexcept { initial_ = s; }
+
+  [[nodiscard]] std::size_t state_count() const noexcept { return group_start_.size(); }
+  [[nodiscard]] std::size_t choice_count() const noexcept { return row_start_.size(); }
+
+  /// Validates and returns the model. Labels and rewards can be attached to the result afterwards.
+  [[nodiscard]] Model finish();
+  /// Validates and moves the arrays into `model` (its old storage is recycled into this builder).
+  void finish_into(Model& model);
+
+ private:
+  void close_choice();
+  [[noreturn]] void reject(StateIndex s, std::size_t local_choice, const std::string& what) const;
+  std::vector<std::uint32_t> group_start_;
+  std::vector<std::uint32_t> row_start_;
+  std::vector<StateIndex> columns_;
+  std::vector<double> values_;
+  std::vector<std::string> actions_;
+  bool any_action_ = false;
+  bool choice_open_ = false;
+  StateIndex initial_ = 0;
+  double open_sum_ = 0.0;
+};
+
+}  // namespace carepath::mdp

@@ -1,0 +1,199 @@
+// Model accessors and ModelBuilder: validation of every distribution, CSR assembly, the backward graph.
+#include <carepath/mdp/model.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+namespace carepath::mdp {
+
+const BitSet* Model::label(std::string_view name) const noexcept {
+  for (std::size_t i = 0; i < label_names_.size(); ++i) {
+    if (label_names_[i] == name) return &labels_[i];
+  }
+  return nullptr;
+}
+
+const RewardStructure* Model::reward(std::string_view name) const noexcept {
+  if (name.empty()) return rewards_.empty() ? nullptr : &rewards_.front();
+  for (const auto& r : rewards_) {
+    if (r.name == name) return &r;
+  }
+  return nullptr;
+}
+
+void Model::set_label(std::string name, BitSet states) {
+  if (states.size() != state_count()) throw ModelError("label '" + name + "' has the wrong number of states");
+  for (std::size_t i = 0; i < label_names_.size(); ++i) {
+    if (label_names_[i] == name) {
+      labels_[i] = std::move(states);
+      return;
+    }
+  }
+  label_names_.push_back(std::move(name));
+  labels_.push_back(std::move(states));
+}
+
+void Model::add_reward(RewardStructure reward) {
+  if (reward.choice_reward.size() != choice_count()) {
+    throw ModelError("reward structure '" + reward.name + "' has " + std::to_string(reward.choice_reward.size()) +
+                     " entries for " + std::to_string(choice_count()) + " choices");
+  }
+  for (auto& r : rewards_) {
+    if (r.name == reward.name) {
+      r = std::move(reward);
+      return;
+    }
+  }
+  rewards_.push_back(std::move(reward));
+}
+
+void ModelBuilder::reserve(std::size_t states, std::size_t choices, std::size_t transitions) {
+  group_start_.reserve(states);
+  row_start_.reserve(choices);
+  columns_.reserve(transitions);
+  values_.reserve(transitions);
+}
+
+void ModelBuilder::clear() noexcept {
+  group_start_.clear();
+  row_start_.clear();
+  columns_.clear();
+  values_.clear();
+  actions_.clear();
+  any_action_ = false;
+  choice_open_ = false;
+  initial_ = 0;
+  open_sum_ = 0.0;
+}
+
+void ModelBuilder::reject(StateIndex s, std::size_t local_choice, const std::string& what) const {
+  throw ModelError("state " + std::to_string(s) + ", choice " + std::to_string(local_choice) + ": " + what);
+}
+
+void ModelBuilder::close_choice() {
+  if (!choice_open_) return;
+  choice_open_ = false;
+  const auto s = static_cast<StateIndex>(group_start_.size() - 1);
+  const std::size_t local = row_start_.size() - 1 - group_start_.back();
+  if (row_start_.back() == columns_.size()) reject(s, local, "choice has no transitions");
+  if (std::abs(open_sum_ - 1.0) > kSumTolerance) {
+    char buffer[96];
+    std::snprintf(buffer, sizeof buffer, "probabilities sum to %.17g, not 1 (tolerance 1e-12)", open_sum_);
+    reject(s, local, buffer);
+  }
+}
+
+StateIndex ModelBuilder::add_state() {
+  close_choice();
+  open_sum_ = 0.0;
+  if (!group_start_.empty() && group_start_.back() == row_start_.size()) {
+    reject(static_cast<StateIndex>(group_start_.size() - 1), 0, "state has no choices");
+  }
+  group_start_.push_back(static_cast<std::uint32_t>(row_start_.size()));
+  return static_cast<StateIndex>(group_start_.size() - 1);
+}
+
+ChoiceIndex ModelBuilder::add_choice(std::string_view action) {
+  if (group_start_.empty()) throw ModelError("add_choice before any add_state");
+  close_choice();
+  open_sum_ = 0.0;
+  row_start_.push_back(static_cast<std::uint32_t>(columns_.size()));
+  choice_open_ = true;
+  if (!action.empty() && !any_action_) {
+    any_action_ = true;
+    actions_.resize(row_start_.size() - 1);
+  }
+  if (any_action_) actions_.emplace_back(action);
+  return static_cast<ChoiceIndex>(row_start_.size() - 1);
+}
+
+void ModelBuilder::add_transition(StateIndex target, double probability) {
+  if (!choice_open_) {
+    throw ModelError("add_transition before add_choice of state " + std::to_string(group_start_.size() - 1));
+  }
+  if (!std::isfinite(probability) || probability <= 0.0 || probability > 1.0) {
+    char buffer[96];
+    std::snprintf(buffer, sizeof buffer, "probability %.17g to state %u is outside (0, 1]", probability, target);
+    reject(static_cast<StateIndex>(group_start_.size() - 1), row_start_.size() - 1 - group_start_.back(), buffer);
+  }
+  columns_.push_back(target);
+  values_.push_back(probability);
+  open_sum_ += probability;
+}
+
+Model ModelBuilder::finish() {
+  Model model;
+  finish_into(model);
+  return model;
+}
+
+void ModelBuilder::finish_into(Model& m) {
+  if (group_start_.empty()) throw ModelError("the model has no states");
+  close_choice();
+  if (group_start_.back() == row_start_.size()) {
+    reject(static_cast<StateIndex>(group_start_.size() - 1), 0, "state has no choices");
+  }
+  const std::size_t states = group_start_.size();
+  if (initial_ >= states) throw ModelError("initial state " + std::to_string(initial_) + " is out of range");
+  for (std::size_t c = 0, s = 0; c < row_start_.size(); ++c) {
+    while (s + 1 < states && group_start_[s + 1] <= c) ++s;
+    const std::uint32_t end = c + 1 < row_start_.size() ? row_start_[c + 1] : static_cast<std::uint32_t>(columns_.size());
+    for (std::uint32_t t = row_start_[c]; t < end; ++t) {
+      if (columns_[t] >= states) {
+        reject(static_cast<StateIndex>(s), c - group_start_[s],
+               "target state " + std::to_string(columns_[t]) + " is out of range (" + std::to_string(states) + " states)");
+      }
+    }
+  }
+  // Move the arrays in; the model's old vectors come back to the builder to be reused.
+  std::swap(m.group_start_, group_start_);
+  std::swap(m.row_start_, row_start_);
+  std::swap(m.columns_, columns_);
+  std::swap(m.values_, values_);
+  std::swap(m.actions_, actions_);
+  m.group_start_.push_back(static_cast<std::uint32_t>(m.row_start_.size()));
+  m.row_start_.push_back(static_cast<std::uint32_t>(m.columns_.size()));
+  m.initial_ = initial_;
+  m.label_names_.clear();
+  m.labels_.clear();
+  m.rewards_.clear();
+
+  const std::size_t choices = m.row_start_.size() - 1;
+  m.choice_state_.resize(choices);
+  for (std::size_t s = 0; s < states; ++s) {
+    for (std::uint32_t c = m.group_start_[s]; c < m.group_start_[s + 1]; ++c) m.choice_state_[c] = static_cast<StateIndex>(s);
+  }
+  // Backward graph: count distinct predecessors per target, prefix-sum, fill in source order.
+  constexpr StateIndex kNone = std::numeric_limits<StateIndex>::max();
+  m.pred_start_.assign(states + 1, 0);
+  m.predecessors_.resize(m.columns_.size());  // upper bound; trimmed below without freeing
+  std::vector<StateIndex>& last = columns_;   // recycled builder storage as scratch
+  last.assign(states, kNone);
+  for (std::size_t s = 0; s < states; ++s) {
+    for (std::uint32_t t = m.row_start_[m.group_start_[s]]; t < m.row_start_[m.group_start_[s + 1]]; ++t) {
+      const StateIndex target = m.columns_[t];
+      if (last[target] != s) {
+        last[target] = static_cast<StateIndex>(s);
+        ++m.pred_start_[target + 1];
+      }
+    }
+  }
+  for (std::size_t i = 1; i <= states; ++i) m.pred_start_[i] += m.pred_start_[i - 1];
+  std::vector<std::uint32_t>& cursor = group_start_;
+  cursor.assign(m.pred_start_.begin(), m.pred_start_.end() - 1);
+  last.assign(states, kNone);
+  for (std::size_t s = 0; s < states; ++s) {
+    for (std::uint32_t t = m.row_start_[m.group_start_[s]]; t < m.row_start_[m.group_start_[s + 1]]; ++t) {
+      const StateIndex target = m.columns_[t];
+      if (last[target] != s) {
+        last[target] = static_cast<StateIndex>(s);
+        m.predecessors_[cursor[target]++] = static_cast<StateIndex>(s);
+      }
+    }
+  }
+  m.predecessors_.resize(m.pred_start_[states]);
+  clear();
+}
+
+}  // namespace carepath::mdp

@@ -1,0 +1,20 @@
+# carepath::planner: path finding, validation through carepath::mdp, human model, missions, and the CLI.
+configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/carepath/version.hpp @ONLY)
+
+add_library(carepath_planner STATIC
+  src/summary.cpp)
+add_library(carepath::planner ALIAS carepath_planner)
+set_target_properties(carepath_planner PROPERTIES EXPORT_NAME planner OUTPUT_NAME carepath_planner POSITION_INDEPENDENT_CODE ON)
+target_include_directories(carepath_planner PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(carepath_planner PUBLIC carepath::core carepath::mdp PRIVATE $<BUILD_INTERFACE:carepath_warnings>)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/generated/carepath/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/carepath)
+
+if(CAREPATH_BUILD_CLI)
+  add_executable(carepath_cli cli/main.cpp cli/commands_info.cpp)
+  set_target_properties(carepath_cli PROPERTIES OUTPUT_NAME carepath)
+  target_link_libraries(carepath_cli PRIVATE carepath::planner CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
+                                             $<BUILD_INTERFACE:carepath_warnings>)
+endif()

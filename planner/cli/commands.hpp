@@ -1,0 +1,19 @@
+// The carepath CLI's subcommands: each registers itself on the CLI11 app and runs over the libraries.
+// Errors reach main() as exceptions and are printed as one line on stderr.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+
+namespace carepath::cli {
+
+/// A registered subcommand and its action, run by main() when the subcommand was parsed.
+struct Command {
+  CLI::App* subcommand = nullptr;
+  std::function<int()> run;
+};
+
+Command register_info(CLI::App& app);
+
+}  // namespace carepath::cli

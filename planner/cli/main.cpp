@@ -1,0 +1,42 @@
+// carepath: the command-line tool, a thin layer over carepath::core, carepath::mdp and carepath::planner.
+// Exit codes: 0 success, 1 bad input or failed command (one line on stderr), 2 usage error.
+#include "commands.hpp"
+
+#include <carepath/core/error.hpp>
+#include <carepath/version.hpp>
+
+#include <fmt/core.h>
+
+#include <cstdio>
+#include <exception>
+#include <utility>
+#include <vector>
+
+int main(int argc, char** argv) {
+  CLI::App app{"carepath: plan and verify the paths of an assistive-care robot (native MDP verification)", "carepath"};
+  app.set_version_flag("--version", std::string("carepath ") + carepath::kVersion);
+  app.require_subcommand(0, 1);
+
+  const std::vector<carepath::cli::Command> commands{
+      carepath::cli::register_info(app),
+  };
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  if (app.get_subcommands().empty()) {
+    fmt::print("{}", app.help());
+    return 0;
+  }
+  try {
+    for (const auto& command : commands) {
+      if (command.subcommand->parsed()) return command.run();
+    }
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "carepath: error: {}\n", e.what());
+    return 1;
+  }
+  return 0;
+}

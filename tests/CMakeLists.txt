@@ -1,0 +1,23 @@
+# Test suite: unit tests mirroring the modules, CLI smoke tests, and the installed-package consumer test.
+include(GoogleTest)
+
+function(carepath_add_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE carepath::planner nlohmann_json::nlohmann_json GTest::gtest_main
+                                        $<BUILD_INTERFACE:carepath_warnings>)
+  target_compile_definitions(${name} PRIVATE CAREPATH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                             CAREPATH_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+carepath_add_test(test_core
+  core/test_environment.cpp
+  core/test_environment_io.cpp
+  core/test_heat_overlay.cpp)
+carepath_add_test(test_mdp
+  mdp/test_model_builder.cpp)
+carepath_add_test(test_planner
+  planner/test_summary.cpp)
+
+add_subdirectory(cli)
+add_subdirectory(consumer)

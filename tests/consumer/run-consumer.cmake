@@ -1,0 +1,27 @@
+# Installs the carepath build into WORK_DIR/prefix, builds the consumer project against it, runs it.
+file(REMOVE_RECURSE ${WORK_DIR})
+function(run)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE code OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT code EQUAL 0)
+    message(FATAL_ERROR "failed (${code}): ${ARGN}\n${out}\n${err}")
+  endif()
+  set(LAST_OUTPUT "${out}" PARENT_SCOPE)
+endfunction()
+if(NOT CONFIG)
+  set(CONFIG Release)
+endif()
+run(${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${WORK_DIR}/prefix --config ${CONFIG})
+run(${CMAKE_COMMAND} -S ${PROJECT_DIR} -B ${WORK_DIR}/build -DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix
+    -DCMAKE_BUILD_TYPE=${CONFIG} -DCMAKE_CXX_COMPILER=${CXX_COMPILER} "-DCMAKE_CXX_FLAGS=${CXX_FLAGS}"
+    "-DCMAKE_EXE_LINKER_FLAGS=${LINKER_FLAGS}")
+run(${CMAKE_COMMAND} --build ${WORK_DIR}/build --config ${CONFIG})
+run(${WORK_DIR}/build/consumer ${ENVIRONMENT})
+if(NOT LAST_OUTPUT MATCHES "nodes=30 moves=120 version=")
+  message(FATAL_ERROR "unexpected consumer output: ${LAST_OUTPUT}")
+endif()
+# The pkg-config file must exist and name the libraries.
+file(READ ${WORK_DIR}/prefix/lib/pkgconfig/carepath.pc pc)
+if(NOT pc MATCHES "-lcarepath_core")
+  message(FATAL_ERROR "carepath.pc does not link carepath_core:\n${pc}")
+endif()
+message(STATUS "consumer: ${LAST_OUTPUT}")

@@ -1,0 +1,272 @@
+// Environment files: the three examples load with the facts of ../shared/environments/README.md, writing
+// then reading gives an equal environment, and each kind of malformed file gets its own clear error.
+#include <carepath/core/environment_io.hpp>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+
+using namespace carepath::core;
+using nlohmann::json;
+
+namespace {
+
+std::string example(const std::string& name) { return std::string(CAREPATH_SOURCE_DIR) + "/examples/environments/" + name; }
+
+json minimal() {
+  return json::parse(R"({
+    "format": "york-env/1", "name": "mini", "directed": false,
+    "nodes": [{"id": 1}, {"id": 2}, {"id": 3}],
+    "edges": [{"from": 1, "to": 2, "distance": 1.0, "risk": "L"},
+              {"from": 2, "to": 3, "distance": 0.5, "risk": "H"}],
+    "risk_levels": {"in_use": {"levels": [{"name": "L", "success": 0.999}, {"name": "H", "success": 0.95}]}},
+    "safe_nodes": [3], "missions": []})");
+}
+
+// Expects parse_environment to fail with a message containing the file name, `pointer` and `problem`.
+void expect_error(const std::string& text, const std::string& pointer, const std::string& problem) {
+  try {
+    (void)parse_environment(text, "case.json");
+    FAIL() << "expected an error with " << pointer << ": " << problem;
+  } catch (const EnvironmentError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.rfind("case.json: ", 0), 0u) << what;
+    EXPECT_NE(what.find(pointer), std::string::npos) << what;
+    EXPECT_NE(what.find(problem), std::string::npos) << what;
+    EXPECT_EQ(what.find('\n'), std::string::npos) << "message must be one line: " << what;
+  }
+}
+void expect_error(const json& doc, const std::string& pointer, const std::string& problem) {
+  expect_error(doc.dump(), pointer, problem);
+}
+
+}  // namespace
+
+TEST(EnvironmentFile, BungalowHasTheDocumentedFacts) {
+  const auto loaded = read_environment(example("bungalow.json"));
+  const Environment& env = loaded.environment;
+  EXPECT_TRUE(loaded.warnings.empty());
+  EXPECT_EQ(env.node_count(), 30u);
+  EXPECT_EQ(env.edge_count(), 60u);
+  EXPECT_EQ(env.directed_edge_count(), 120u);
+  EXPECT_TRUE(env.has_positions());
+  EXPECT_EQ(std::vector<NodeId>(env.safe_nodes().begin(), env.safe_nodes().end()), (std::vector<NodeId>{13, 14, 20, 24}));
+  EXPECT_EQ(env.risk_levels().size(), 9u);
+  ASSERT_NE(env.find_mission("paper_evaluation"), nullptr);
+  EXPECT_EQ(env.find_mission("paper_evaluation")->end, std::optional<NodeId>(22));
+  EXPECT_EQ(env.find_mission("paper_figure3_example")->agent_start, std::optional<NodeId>(25));
+  const EdgeId e = env.find_edge(1, 2);  // {"from": 1, "to": 2, "distance": 0.7, "risk": "ML"}
+  ASSERT_NE(e, kNoEdge);
+  EXPECT_DOUBLE_EQ(env.edge(e).distance, 0.7);
+  EXPECT_EQ(env.risk_levels()[env.edge(e).risk].name, "ML");
+  EXPECT_DOUBLE_EQ(env.edge(e).outcome.success, 0.995);
+  EXPECT_EQ(env.edge(e).outcome.fail, 0.0);
+}
+
+TEST(EnvironmentFile, OtherExamplesHaveTheDocumentedCounts) {
+  const auto living = read_environment(example("living_area.json"));
+  EXPECT_EQ(living.environment.node_count(), 20u);
+  EXPECT_EQ(living.environment.edge_count(), 44u);
+  const auto cobot = read_environment(example("csi_cobot.json"));
+  EXPECT_EQ(cobot.environment.node_count(), 38u);
+  EXPECT_EQ(cobot.environment.edge_count(), 77u);
+}
+
+class RoundTrip : public ::testing::TestWithParam<const char*> {};
+TEST_P(RoundTrip, WritingThenReadingGivesAnEqualEnvironment) {
+  const auto original = read_environment(example(GetParam()));
+  const auto path = std::filesystem::temp_directory_path() / (std::string("carepath_roundtrip_") + GetParam());
+  save_environment(path, original.environment);
+  const auto again = read_environment(path);
+  std::filesystem::remove(path);
+  EXPECT_TRUE(again.environment == original.environment);
+  EXPECT_EQ(environment_to_json(again.environment), environment_to_json(original.environment));
+}
+INSTANTIATE_TEST_SUITE_P(Examples, RoundTrip, ::testing::Values("bungalow.json", "living_area.json", "csi_cobot.json"));
+
+TEST(EnvironmentFile, ExplicitTripleExtensionLoadsAndRoundTrips) {
+  json doc = minimal();
+  doc["risk_levels"]["in_use"]["levels"][1] = json{{"name", "H"}, {"success", 0.95}, {"retry", 0.03}, {"fail", 0.02}};
+  const auto loaded = parse_environment(doc.dump(), "ext.json");
+  const auto& level = loaded.environment.risk_levels()[*loaded.environment.find_risk_level("H")];
+  EXPECT_TRUE(level.explicit_triple);
+  EXPECT_DOUBLE_EQ(level.outcome.fail, 0.02);
+  const auto again = parse_environment(environment_to_json(loaded.environment), "ext2.json");
+  EXPECT_TRUE(again.environment == loaded.environment);
+}
+
+TEST(EnvironmentFile, DisconnectedGraphLoadsWithAWarning) {
+  json doc = minimal();
+  doc["nodes"].push_back(json{{"id", 4}});
+  const auto loaded = parse_environment(doc.dump(), "case.json");
+  ASSERT_EQ(loaded.warnings.size(), 1u);
+  EXPECT_NE(loaded.warnings[0].find("case.json"), std::string::npos);
+  EXPECT_NE(loaded.warnings[0].find("not connected (2 components)"), std::string::npos) << loaded.warnings[0];
+}
+
+TEST(EnvironmentFile, MissingFileIsNamed) {
+  try {
+    (void)read_environment("/nonexistent/home.json");
+    FAIL();
+  } catch (const EnvironmentError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/home.json: cannot open"), std::string::npos) << e.what();
+  }
+}
+
+TEST(MalformedEnvironment, InvalidJson) { expect_error(std::string("{\"format\": \"york-env/1\",\n \"nodes\": [}"), "", "invalid JSON at line 2"); }
+
+TEST(MalformedEnvironment, TopLevelNotAnObject) { expect_error(std::string("[1, 2]"), "", "expected an object"); }
+
+TEST(MalformedEnvironment, UnknownFormatVersion) {
+  json doc = minimal();
+  doc["format"] = "york-env/2";
+  expect_error(doc, "/format", "unknown format version 'york-env/2'");
+}
+
+TEST(MalformedEnvironment, MissingFormat) {
+  json doc = minimal();
+  doc.erase("format");
+  expect_error(doc, "case.json: missing required field 'format'", "");
+}
+
+TEST(MalformedEnvironment, MissingNodes) {
+  json doc = minimal();
+  doc.erase("nodes");
+  expect_error(doc, "missing required field 'nodes'", "");
+}
+
+TEST(MalformedEnvironment, EmptyNodes) {
+  json doc = minimal();
+  doc["nodes"] = json::array();
+  expect_error(doc, "/nodes", "no nodes defined");
+}
+
+TEST(MalformedEnvironment, MissingEdges) {
+  json doc = minimal();
+  doc.erase("edges");
+  expect_error(doc, "missing required field 'edges'", "");
+}
+
+TEST(MalformedEnvironment, EdgeToUnknownNode) {
+  json doc = minimal();
+  doc["edges"][1]["to"] = 9;
+  expect_error(doc, "/edges/1/to", "edge end 9 is not a node");
+}
+
+TEST(MalformedEnvironment, DuplicateEdge) {
+  json doc = minimal();
+  doc["edges"].push_back(json{{"from", 2}, {"to", 1}, {"distance", 1.0}, {"risk", "L"}});
+  expect_error(doc, "/edges/2", "duplicate edge 2-1");
+}
+
+TEST(MalformedEnvironment, SelfLoop) {
+  json doc = minimal();
+  doc["edges"][0]["to"] = 1;
+  expect_error(doc, "/edges/0", "self-loop at node 1");
+}
+
+TEST(MalformedEnvironment, ZeroDistance) {
+  json doc = minimal();
+  doc["edges"][0]["distance"] = 0.0;
+  expect_error(doc, "/edges/0/distance", "not a positive finite number");
+}
+
+TEST(MalformedEnvironment, NegativeDistance) {
+  json doc = minimal();
+  doc["edges"][0]["distance"] = -1.5;
+  expect_error(doc, "/edges/0/distance", "distance -1.5 is not a positive finite number");
+}
+
+TEST(MalformedEnvironment, NonFiniteDistance) {
+  std::string text = minimal().dump();
+  const auto at = text.find("1.0");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 3, "1e999");  // overflows to infinity: the JSON parser itself rejects it
+  expect_error(text, "invalid JSON at line 1", "number 1e999 is not a finite double");
+}
+
+TEST(MalformedEnvironment, DistanceNotANumber) {
+  json doc = minimal();
+  doc["edges"][0]["distance"] = "far";
+  expect_error(doc, "/edges/0/distance", "expected a number, found string");
+}
+
+TEST(MalformedEnvironment, UnknownRiskLevel) {
+  json doc = minimal();
+  doc["edges"][0]["risk"] = "XX";
+  expect_error(doc, "/edges/0/risk", "unknown risk level 'XX'");
+}
+
+TEST(MalformedEnvironment, ProbabilityAboveOne) {
+  json doc = minimal();
+  doc["risk_levels"]["in_use"]["levels"][0]["success"] = 1.2;
+  expect_error(doc, "/risk_levels/in_use/levels/0/success", "probability 1.2 is outside [0, 1]");
+}
+
+TEST(MalformedEnvironment, NegativeProbability) {
+  json doc = minimal();
+  doc["risk_levels"]["in_use"]["levels"][1] = json{{"name", "H"}, {"success", 0.95}, {"retry", 0.06}, {"fail", -0.01}};
+  expect_error(doc, "/risk_levels/in_use/levels/1/fail", "outside [0, 1]");
+}
+
+TEST(MalformedEnvironment, TripleNotSummingToOne) {
+  json doc = minimal();
+  doc["risk_levels"]["in_use"]["levels"][1] = json{{"name", "H"}, {"success", 0.95}, {"retry", 0.03}, {"fail", 0.03}};
+  expect_error(doc, "/risk_levels/in_use/levels/1", "sums to 1.01");
+}
+
+TEST(MalformedEnvironment, HalfATriple) {
+  json doc = minimal();
+  doc["risk_levels"]["in_use"]["levels"][1]["fail"] = 0.01;
+  expect_error(doc, "/risk_levels/in_use/levels/1", "give both 'retry' and 'fail'");
+}
+
+TEST(MalformedEnvironment, DuplicateRiskLevel) {
+  json doc = minimal();
+  doc["risk_levels"]["in_use"]["levels"][1]["name"] = "L";
+  expect_error(doc, "/risk_levels/in_use/levels/1", "duplicate risk level 'L'");
+}
+
+TEST(MalformedEnvironment, NonContiguousIds) {
+  json doc = minimal();
+  doc["nodes"][2]["id"] = 5;
+  expect_error(doc, "/nodes/2/id", "not contiguous");
+}
+
+TEST(MalformedEnvironment, NodeIdZero) {
+  json doc = minimal();
+  doc["nodes"][0]["id"] = 0;
+  expect_error(doc, "/nodes/0/id", "node id 0 is reserved");
+}
+
+TEST(MalformedEnvironment, DuplicateNodeId) {
+  json doc = minimal();
+  doc["nodes"][2]["id"] = 2;
+  expect_error(doc, "/nodes/2/id", "duplicate node id 2");
+}
+
+TEST(MalformedEnvironment, FractionalNodeId) {
+  json doc = minimal();
+  doc["edges"][0]["from"] = 1.5;
+  expect_error(doc, "/edges/0/from", "expected an integer node id, found a fractional number");
+}
+
+TEST(MalformedEnvironment, SafeNodeUnknown) {
+  json doc = minimal();
+  doc["safe_nodes"] = json::array({7});
+  expect_error(doc, "/safe_nodes/0", "safe node 7 is not a node");
+}
+
+TEST(MalformedEnvironment, MissionTaskUnknown) {
+  json doc = minimal();
+  doc["missions"] = json::array({json{{"name", "m"}, {"unordered_tasks", {1, 8}}, {"end", 3}}});
+  expect_error(doc, "/missions/0", "task 8 is not a node");
+}
+
+TEST(MalformedEnvironment, PositionWithoutY) {
+  json doc = minimal();
+  doc["nodes"][0]["x"] = 3.0;
+  expect_error(doc, "/nodes/0", "needs both 'x' and 'y'");
+}
