@@ -1,6 +1,11 @@
 # carepath::mdp: a generic sparse MDP engine (model, builder, precomputation, solvers, explicit-file I/O).
 add_library(carepath_mdp STATIC
-  src/model.cpp)
+  src/explicit_io.cpp
+  src/graph.cpp
+  src/linear.cpp
+  src/model.cpp
+  src/property.cpp
+  src/solver.cpp)
 add_library(carepath::mdp ALIAS carepath_mdp)
 set_target_properties(carepath_mdp PROPERTIES EXPORT_NAME mdp OUTPUT_NAME carepath_mdp POSITION_INDEPENDENT_CODE ON)
 target_include_directories(carepath_mdp PUBLIC

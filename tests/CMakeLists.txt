@@ -15,7 +15,8 @@ carepath_add_test(test_core
   core/test_environment_io.cpp
   core/test_heat_overlay.cpp)
 carepath_add_test(test_mdp
-  mdp/test_model_builder.cpp)
+  mdp/test_model_builder.cpp
+  mdp/test_york_corpus.cpp)
 carepath_add_test(test_planner
   planner/test_summary.cpp)
 

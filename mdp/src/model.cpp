@@ -22,6 +22,11 @@ const RewardStructure* Model::reward(std::string_view name) const noexcept {
   return nullptr;
 }
 
+void Model::set_initial_state(StateIndex s) {
+  if (s >= state_count()) throw ModelError("initial state " + std::to_string(s) + " is out of range");
+  initial_ = s;
+}
+
 void Model::set_label(std::string name, BitSet states) {
   if (states.size() != state_count()) throw ModelError("label '" + name + "' has the wrong number of states");
   for (std::size_t i = 0; i < label_names_.size(); ++i) {

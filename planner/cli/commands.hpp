@@ -15,5 +15,6 @@ struct Command {
 };
 
 Command register_info(CLI::App& app);
+Command register_check(CLI::App& app);
 
 }  // namespace carepath::cli

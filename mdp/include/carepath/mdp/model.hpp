@@ -64,6 +64,8 @@ class Model {
   /// Action names per choice (empty strings for unlabelled choices); empty span when the model has none.
   [[nodiscard]] std::span<const std::string> action_names() const noexcept { return actions_; }
 
+  /// Moves the initial state (e.g. to the state of a file's "init" label). Throws ModelError if out of range.
+  void set_initial_state(StateIndex s);
   /// Adds or replaces a label after construction (for targets built from expressions).
   void set_label(std::string name, BitSet states);
   /// Adds a reward structure after construction; vector size must equal choice_count().

@@ -1,0 +1,38 @@
+// Reading and writing explicit models: PRISM's -exportmodel files (.tra, .lab, .sta, .srew, .trew, each
+// optionally .gz) and Storm's DRN text format, for DTMCs and MDPs. Errors are "file:line: what is wrong".
+#pragma once
+
+#include <carepath/mdp/model.hpp>
+
+#include <filesystem>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+namespace carepath::mdp {
+
+struct PrismExplicitFiles {
+  std::filesystem::path tra;                     ///< required
+  std::filesystem::path lab;                     ///< optional (without it: only "init" = state 0)
+  std::vector<std::filesystem::path> srew;       ///< state rewards; "# Reward structure "name"" names each
+  std::vector<std::filesystem::path> trew;       ///< transition rewards
+};
+
+/// Reads PRISM explicit files. A reward file without a name header belongs to the unnamed structure;
+/// files naming the same structure are summed into one. Throws ModelError("file:line: ...").
+[[nodiscard]] Model read_prism_explicit(const PrismExplicitFiles& files);
+
+/// Writes the model back in PRISM's explicit format with 17 significant digits.
+void write_prism_tra(std::ostream& out, const Model& model);
+void write_prism_lab(std::ostream& out, const Model& model);
+/// Writes one reward structure as a .trew file (per-choice rewards; a DTMC's go on each transition of the
+/// state with the same value, which PRISM reads as the same expectation) and an all-zero .srew.
+void write_prism_trew(std::ostream& out, const Model& model, const RewardStructure& reward);
+void write_prism_srew(std::ostream& out, const Model& model, const RewardStructure& reward);
+
+/// Storm's DRN ("@type: DTMC" or "MDP", "@nr_states", "@model", "state s [rewards] labels", "action a
+/// [rewards]", "t : p"). Choice rewards come from "action" lines, state rewards are folded in.
+[[nodiscard]] Model read_drn(const std::filesystem::path& path);
+void write_drn(std::ostream& out, const Model& model);
+
+}  // namespace carepath::mdp

@@ -1,0 +1,33 @@
+// Graph precomputation for reachability (Baier & Katoen, Principles of Model Checking, §10.6; PRISM's
+// and Storm's Prob0A/Prob0E/Prob1E/Prob1A): the states whose optimal probability is exactly 0 or 1.
+#pragma once
+
+#include <carepath/mdp/bit_set.hpp>
+#include <carepath/mdp/model.hpp>
+
+#include <cstdint>
+#include <vector>
+
+namespace carepath::mdp {
+
+/// Scratch storage for the graph algorithms; reuse it to avoid allocation.
+struct GraphScratch {
+  std::vector<StateIndex> stack;
+  std::vector<std::uint32_t> counter;
+  BitSet marked;
+  BitSet other;
+};
+
+// In all four, `avoid` may be nullptr; paths may only pass through states outside avoid ∪ target.
+
+/// States with Pmax(!avoid U target) = 0 (no path reaches target).
+void prob0a(const Model& m, const BitSet* avoid, const BitSet& target, BitSet& out, GraphScratch& g);
+/// States with Pmin(!avoid U target) = 0 (some scheduler surely avoids target).
+void prob0e(const Model& m, const BitSet* avoid, const BitSet& target, BitSet& out, GraphScratch& g);
+/// States with Pmax(!avoid U target) = 1.
+void prob1e(const Model& m, const BitSet* avoid, const BitSet& target, BitSet& out, GraphScratch& g);
+/// States with Pmin(!avoid U target) = 1, given `prob0e_states` computed by prob0e for the same query.
+void prob1a(const Model& m, const BitSet* avoid, const BitSet& target, const BitSet& prob0e_states, BitSet& out,
+            GraphScratch& g);
+
+}  // namespace carepath::mdp

@@ -1,0 +1,113 @@
+// Reachability probabilities (Pmax/Pmin of F target and !avoid U target) and expected total rewards
+// (Rmax/Rmin of F target) on a Model, with PRISM's semantics (see docs/semantics.md).
+#pragma once
+
+#include <carepath/mdp/bit_set.hpp>
+#include <carepath/mdp/model.hpp>
+
+#include <atomic>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <string_view>
+#include <vector>
+
+namespace carepath::mdp {
+
+enum class Objective { kMaximize, kMinimize };
+
+/// How the strongly connected components of the undecided states are solved. Single-state SCCs are
+/// always solved in closed form (the self-loop divided out); the graph precomputation is always run.
+enum class Method {
+  kAuto,             ///< SCCs with one choice per state: sparse LU; MDP SCCs: policy iteration with LU
+                     ///< up to `exact_scc_limit` states, Gauss–Seidel (or interval, when sound) above.
+  kExact,            ///< Every SCC by LU (DTMC SCCs) or policy iteration with LU evaluation (MDP SCCs).
+  kValueIteration,   ///< Gauss–Seidel value iteration in every SCC of more than one state.
+  kIntervalIteration ///< Interval iteration in every SCC of more than one state (implies sound).
+};
+
+enum class SolveStatus {
+  kConverged,     ///< the stopping criterion was met (or the value is exact)
+  kIterationCap,  ///< max_iterations reached: the value is the last iterate
+  kCancelled      ///< the cancel flag was raised
+};
+
+/// Which algorithm produced the values; a solve reports each one it used.
+enum MethodUsed : std::uint32_t {
+  kUsedGraph = 1u << 0,           ///< values fixed by Prob0/Prob1 precomputation
+  kUsedClosedForm = 1u << 1,      ///< single-state SCCs, self-loop divided out
+  kUsedLinearSolve = 1u << 2,     ///< DTMC SCCs solved by LU
+  kUsedPolicyIteration = 1u << 3, ///< MDP SCCs solved by policy iteration with LU evaluation
+  kUsedGaussSeidel = 1u << 4,     ///< Gauss–Seidel value iteration (an estimate, not a bound)
+  kUsedIntervalIteration = 1u << 5///< interval iteration (sound bounds)
+};
+
+/// Plain options with in-code defaults. No global state.
+struct SolverOptions {
+  Method method = Method::kAuto;
+  double epsilon = 1e-6;          ///< stopping threshold of iterative methods
+  bool relative = true;           ///< epsilon relative to the value (PRISM's default) or absolute
+  std::uint64_t max_iterations = 1'000'000;  ///< per SCC, for iterative methods
+  bool sound = false;             ///< return guaranteed bounds [lower, upper] (interval iteration)
+  bool produce_policy = false;    ///< fill Result::policy
+  std::uint32_t exact_scc_limit = 5000;      ///< kAuto: largest MDP SCC given to policy iteration
+  const std::atomic<bool>* cancel = nullptr; ///< polled between sweeps
+};
+
+inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
+inline constexpr std::uint32_t kNoChoice = std::numeric_limits<std::uint32_t>::max();
+
+struct Result {
+  double value = 0.0;  ///< at the initial state
+  double lower = 0.0;  ///< sound lower bound at the initial state (== value when exact)
+  double upper = 0.0;  ///< sound upper bound (== value when exact); meaningful when `bounded`
+  bool exact = false;  ///< every value from graph analysis, closed form or LU (floating-point exact)
+  bool bounded = false;///< lower/upper are guaranteed bounds (exact or interval iteration)
+  SolveStatus status = SolveStatus::kConverged;
+  std::uint64_t iterations = 0;  ///< sweeps of iterative methods plus policy-iteration rounds
+  std::uint32_t methods = 0;     ///< bitwise OR of MethodUsed
+  std::vector<double> values;       ///< every state's value (the midpoint of the bounds when sound)
+  std::vector<double> lower_values; ///< every state's lower bound, filled when sound
+  std::vector<double> upper_values; ///< every state's upper bound, filled when sound
+  /// With produce_policy: an optimal choice per state (index within the state; 0 where every choice is
+  /// optimal, e.g. target states). For max, the policy also reaches the target with the optimal probability.
+  std::vector<std::uint32_t> policy;
+  double precompute_seconds = 0.0;
+  double solve_seconds = 0.0;
+};
+
+/// Human-readable name of a set of MethodUsed bits, e.g. "graph+closed-form+lu".
+[[nodiscard]] std::string method_names(std::uint32_t methods);
+[[nodiscard]] std::string_view status_name(SolveStatus status);
+
+/// A reusable solver: its workspace grows to the largest model seen and is then reused, so repeated
+/// solves of same-size models allocate nothing (beyond LU factorisations of SCCs that need them).
+/// One Solver per thread.
+class Solver {
+ public:
+  Solver();
+  ~Solver();
+  Solver(Solver&&) noexcept;
+  Solver& operator=(Solver&&) noexcept;
+
+  /// P{max,min} of (!avoid U target); avoid may be nullptr for F target. `result` is overwritten;
+  /// passing the same Result again reuses its vectors.
+  void reachability(const Model& model, const BitSet* avoid, const BitSet& target, Objective objective,
+                    const SolverOptions& options, Result& result);
+  /// R{max,min} of F target: expected total reward until the first target visit (infinite where the
+  /// target is missed with positive probability, as PRISM defines it).
+  void total_reward(const Model& model, const RewardStructure& reward, const BitSet& target, Objective objective,
+                    const SolverOptions& options, Result& result);
+
+  /// Convenience wrappers returning a fresh Result.
+  [[nodiscard]] Result reachability(const Model& model, const BitSet* avoid, const BitSet& target, Objective objective,
+                                    const SolverOptions& options = {});
+  [[nodiscard]] Result total_reward(const Model& model, const RewardStructure& reward, const BitSet& target,
+                                    Objective objective, const SolverOptions& options = {});
+
+ private:
+  struct Workspace;
+  std::unique_ptr<Workspace> ws_;
+};
+
+}  // namespace carepath::mdp

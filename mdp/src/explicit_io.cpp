@@ -1,0 +1,566 @@
+// PRISM explicit files (.tra/.lab/.srew/.trew, plain or gzip) and Storm DRN: readers with
+// "file:line: problem" errors, and writers with 17 significant digits.
+#include <carepath/mdp/explicit_io.hpp>
+
+#include "line_reader.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <cstdio>
+#include <map>
+#include <ostream>
+#include <sstream>
+
+namespace carepath::mdp {
+namespace {
+
+using detail::Fields;
+using detail::LineReader;
+using detail::parse_double;
+using detail::parse_uint;
+
+std::string fmt17(double x) {
+  char buffer[40];
+  std::snprintf(buffer, sizeof buffer, "%.17g", x);
+  return buffer;
+}
+
+bool is_comment(std::string_view line) { return !line.empty() && line.front() == '#'; }
+bool is_blank(std::string_view line) { return line.find_first_not_of(" \t") == std::string_view::npos; }
+
+// Reads the first non-comment line (the count line), remembering a "# Reward structure "name"" header.
+std::string_view header_line(LineReader& in, std::string* structure_name) {
+  std::string_view line;
+  while (in.next(line)) {
+    if (is_comment(line)) {
+      constexpr std::string_view kTag = "# Reward structure";
+      if (structure_name != nullptr && line.substr(0, kTag.size()) == kTag) {
+        const auto q1 = line.find('"');
+        const auto q2 = line.rfind('"');
+        *structure_name = (q1 != std::string_view::npos && q2 > q1) ? std::string(line.substr(q1 + 1, q2 - q1 - 1)) : "";
+      }
+      continue;
+    }
+    if (is_blank(line)) continue;
+    return line;
+  }
+  in.fail("missing the count line");
+}
+
+std::uint64_t field_uint(LineReader& in, Fields& f, const char* what) {
+  std::string_view s;
+  std::uint64_t v = 0;
+  if (!f.next(s)) in.fail(std::string("missing ") + what);
+  if (!parse_uint(s, v)) in.fail(std::string("expected a non-negative integer for ") + what + ", found '" + std::string(s) + "'");
+  return v;
+}
+
+double field_double(LineReader& in, Fields& f, const char* what) {
+  std::string_view s;
+  double v = 0;
+  if (!f.next(s)) in.fail(std::string("missing ") + what);
+  if (!parse_double(s, v)) in.fail(std::string("expected a number for ") + what + ", found '" + std::string(s) + "'");
+  return v;
+}
+
+void no_more(LineReader& in, Fields& f) {
+  std::string_view s;
+  if (f.next(s)) in.fail("unexpected extra field '" + std::string(s) + "'");
+}
+
+void check_state(LineReader& in, std::uint64_t s, std::uint64_t states, const char* what) {
+  if (s >= states) in.fail(std::string(what) + " " + std::to_string(s) + " is out of range (" + std::to_string(states) + " states)");
+}
+
+Model read_tra(const std::filesystem::path& path) {
+  LineReader in(path);
+  std::string_view line = header_line(in, nullptr);
+  Fields head(line);
+  const std::uint64_t states = field_uint(in, head, "the number of states");
+  const std::uint64_t second = field_uint(in, head, "the number of transitions");
+  std::string_view third_s;
+  const bool mdp = head.next(third_s);
+  std::uint64_t choices = states, transitions = second;
+  if (mdp) {
+    choices = second;
+    if (!parse_uint(third_s, transitions)) in.fail("expected the number of transitions, found '" + std::string(third_s) + "'");
+    no_more(in, head);
+  }
+  if (states == 0) in.fail("the model has no states");
+  if (states > 0xFFFFFFF0ull || transitions > 0xFFFFFFF0ull) in.fail("model too large for 32-bit indices");
+
+  ModelBuilder b;
+  b.reserve(states, choices, transitions);
+  std::uint64_t current_state = 0, current_choice = 0, seen = 0;
+  bool started = false;
+  std::size_t last_line = in.line_number();
+  auto attributed = [&](std::size_t at, auto&& call) {
+    try {
+      call();
+    } catch (const ModelError& e) {
+      throw ModelError(in.name() + ":" + std::to_string(at) + ": " + e.what());
+    }
+  };
+  while (in.next(line)) {
+    if (is_blank(line) || is_comment(line)) continue;
+    Fields f(line);
+    const std::uint64_t s = field_uint(in, f, "the source state");
+    const std::uint64_t k = mdp ? field_uint(in, f, "the choice index") : 0;
+    const std::uint64_t t = field_uint(in, f, "the target state");
+    const double p = field_double(in, f, "the probability");
+    std::string_view action;
+    f.next(action);
+    no_more(in, f);
+    check_state(in, s, states, "source state");
+    check_state(in, t, states, "target state");
+    if (!started || s != current_state) {
+      if (started && s < current_state) in.fail("lines are not sorted by source state (" + std::to_string(s) + " after " + std::to_string(current_state) + ")");
+      if ((!started && s != 0) || (started && s != current_state + 1)) {
+        in.fail("state " + std::to_string(started ? current_state + 1 : 0) + " has no transitions (every state needs a choice)");
+      }
+      if (k != 0) in.fail("the first choice of state " + std::to_string(s) + " must be 0, found " + std::to_string(k));
+      attributed(last_line, [&] {
+        b.add_state();
+        b.add_choice(action);
+      });
+      current_state = s;
+      current_choice = 0;
+      started = true;
+    } else if (k != current_choice) {
+      if (k != current_choice + 1) in.fail("choice " + std::to_string(k) + " of state " + std::to_string(s) + " follows choice " + std::to_string(current_choice));
+      attributed(last_line, [&] { b.add_choice(action); });
+      current_choice = k;
+    }
+    attributed(in.line_number(), [&] { b.add_transition(static_cast<StateIndex>(t), p); });
+    last_line = in.line_number();
+    ++seen;
+  }
+  if (seen != transitions) in.fail("the header announces " + std::to_string(transitions) + " transitions, the file has " + std::to_string(seen));
+  if (started && current_state + 1 != states) in.fail("state " + std::to_string(current_state + 1) + " has no transitions (every state needs a choice)");
+  Model m;
+  attributed(last_line, [&] { b.finish_into(m); });
+  if (mdp && m.choice_count() != choices) {
+    throw ModelError(in.name() + ": the header announces " + std::to_string(choices) + " choices, the file has " + std::to_string(m.choice_count()));
+  }
+  return m;
+}
+
+void read_lab(const std::filesystem::path& path, Model& m, StateIndex& initial) {
+  LineReader in(path);
+  std::string_view line = header_line(in, nullptr);
+  std::vector<std::string> names;
+  Fields head(line);
+  std::string_view token;
+  while (head.next(token)) {
+    const auto eq = token.find('=');
+    std::uint64_t index = 0;
+    if (eq == std::string_view::npos || !parse_uint(token.substr(0, eq), index) || token.size() < eq + 3 ||
+        token[eq + 1] != '"' || token.back() != '"') {
+      in.fail("expected label declarations i=\"name\", found '" + std::string(token) + "'");
+    }
+    if (index != names.size()) in.fail("label indices must count up from 0, found " + std::to_string(index));
+    names.emplace_back(token.substr(eq + 2, token.size() - eq - 3));
+  }
+  std::vector<BitSet> sets(names.size(), BitSet(m.state_count()));
+  while (in.next(line)) {
+    if (is_blank(line) || is_comment(line)) continue;
+    const auto colon = line.find(':');
+    std::uint64_t s = 0;
+    if (colon == std::string_view::npos || !parse_uint(line.substr(0, colon), s)) in.fail("expected 's: label indices'");
+    check_state(in, s, m.state_count(), "state");
+    Fields f(line.substr(colon + 1));
+    while (f.next(token)) {
+      std::uint64_t index = 0;
+      if (!parse_uint(token, index) || index >= names.size()) in.fail("unknown label index '" + std::string(token) + "'");
+      sets[index].set(s);
+    }
+  }
+  bool have_init = false;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (names[i] == "init") {
+      const std::size_t count = sets[i].count();
+      if (count != 1) throw ModelError(in.name() + ": the \"init\" label holds in " + std::to_string(count) + " states; exactly one is supported");
+      sets[i].for_each([&](std::size_t s) { initial = static_cast<StateIndex>(s); });
+      have_init = true;
+    }
+    m.set_label(names[i], std::move(sets[i]));
+  }
+  if (!have_init) throw ModelError(in.name() + ": no \"init\" label");
+}
+
+void read_srew(const std::filesystem::path& path, const Model& m, std::map<std::string, std::vector<double>>& rewards,
+               std::vector<std::string>& order) {
+  LineReader in(path);
+  std::string name;
+  Fields head(header_line(in, &name));
+  const std::uint64_t states = field_uint(in, head, "the number of states");
+  const std::uint64_t count = field_uint(in, head, "the number of entries");
+  no_more(in, head);
+  if (states != m.state_count()) in.fail("the header says " + std::to_string(states) + " states, the model has " + std::to_string(m.state_count()));
+  auto [it, inserted] = rewards.try_emplace(name, m.choice_count(), 0.0);
+  if (inserted) order.push_back(name);
+  std::vector<double>& r = it->second;
+  const auto gs = m.group_start();
+  std::string_view line;
+  std::uint64_t seen = 0;
+  while (in.next(line)) {
+    if (is_blank(line) || is_comment(line)) continue;
+    Fields f(line);
+    const std::uint64_t s = field_uint(in, f, "the state");
+    const double value = field_double(in, f, "the reward");
+    no_more(in, f);
+    check_state(in, s, states, "state");
+    if (!std::isfinite(value)) in.fail("reward is not finite");
+    for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) r[c] += value;  // collected on leaving s, by any choice
+    ++seen;
+  }
+  if (seen != count) in.fail("the header announces " + std::to_string(count) + " entries, the file has " + std::to_string(seen));
+}
+
+void read_trew(const std::filesystem::path& path, const Model& m, std::map<std::string, std::vector<double>>& rewards,
+               std::vector<std::string>& order) {
+  LineReader in(path);
+  std::string name;
+  std::string_view line = header_line(in, &name);
+  Fields head(line);
+  const std::uint64_t states = field_uint(in, head, "the number of states");
+  const std::uint64_t second = field_uint(in, head, "the number of entries");
+  std::string_view third_s;
+  const bool mdp = head.next(third_s);
+  std::uint64_t count = second;
+  if (mdp && !parse_uint(third_s, count)) in.fail("expected the number of entries, found '" + std::string(third_s) + "'");
+  if (states != m.state_count()) in.fail("the header says " + std::to_string(states) + " states, the model has " + std::to_string(m.state_count()));
+  if (mdp && second != m.choice_count()) in.fail("the header says " + std::to_string(second) + " choices, the model has " + std::to_string(m.choice_count()));
+  auto [it, inserted] = rewards.try_emplace(name, m.choice_count(), 0.0);
+  if (inserted) order.push_back(name);
+  std::vector<double>& r = it->second;
+  std::vector<double> per_choice_seen(mdp ? m.choice_count() : 0, std::numeric_limits<double>::quiet_NaN());
+  const auto gs = m.group_start();
+  const auto rs = m.row_start();
+  const auto cols = m.columns();
+  const auto vals = m.values();
+  std::uint64_t seen = 0;
+  while (in.next(line)) {
+    if (is_blank(line) || is_comment(line)) continue;
+    Fields f(line);
+    const std::uint64_t s = field_uint(in, f, "the state");
+    const std::uint64_t k = mdp ? field_uint(in, f, "the choice") : 0;
+    const std::uint64_t t = field_uint(in, f, "the target state");
+    const double value = field_double(in, f, "the reward");
+    no_more(in, f);
+    check_state(in, s, states, "state");
+    check_state(in, t, states, "target state");
+    if (!std::isfinite(value)) in.fail("reward is not finite");
+    if (mdp) {
+      if (k >= gs[s + 1] - gs[s]) in.fail("state " + std::to_string(s) + " has no choice " + std::to_string(k));
+      const std::uint32_t c = gs[s] + static_cast<std::uint32_t>(k);
+      // PRISM repeats a choice's reward on the line of every successor: read it once.
+      if (std::isnan(per_choice_seen[c])) {
+        per_choice_seen[c] = value;
+        r[c] += value;
+      } else if (per_choice_seen[c] != value) {
+        in.fail("choice " + std::to_string(k) + " of state " + std::to_string(s) + " has two different rewards");
+      }
+    } else {
+      const std::uint32_t c = gs[s];
+      const auto* begin = cols.data() + rs[c];
+      const auto* end = cols.data() + rs[c + 1];
+      const auto* at = std::find(begin, end, static_cast<StateIndex>(t));
+      if (at == end) in.fail("no transition " + std::to_string(s) + " -> " + std::to_string(t) + " in the model");
+      r[c] += vals[static_cast<std::size_t>(at - cols.data())] * value;  // expectation over the successors
+    }
+    ++seen;
+  }
+  if (seen != count) in.fail("the header announces " + std::to_string(count) + " entries, the file has " + std::to_string(seen));
+}
+
+}  // namespace
+
+Model read_prism_explicit(const PrismExplicitFiles& files) {
+  Model m = read_tra(files.tra);
+  StateIndex initial = 0;
+  if (!files.lab.empty()) {
+    read_lab(files.lab, m, initial);
+  } else {
+    BitSet init(m.state_count());
+    init.set(0);
+    m.set_label("init", std::move(init));
+  }
+  m.set_initial_state(initial);
+  std::map<std::string, std::vector<double>> rewards;
+  std::vector<std::string> order;
+  for (const auto& p : files.srew) read_srew(p, m, rewards, order);
+  for (const auto& p : files.trew) read_trew(p, m, rewards, order);
+  // The unnamed structure, if any, comes first (R=? with no name means the first structure).
+  std::stable_sort(order.begin(), order.end(), [](const std::string& a, const std::string& b) { return a.empty() && !b.empty(); });
+  for (const auto& name : order) m.add_reward(RewardStructure{name, std::move(rewards[name])});
+  return m;
+}
+
+void write_prism_tra(std::ostream& out, const Model& m) {
+  const auto gs = m.group_start();
+  const auto rs = m.row_start();
+  const bool dtmc = m.is_dtmc();
+  out << (dtmc ? "# Transitions (DTMC)\n" : "# Transitions (MDP)\n");
+  if (dtmc) out << m.state_count() << ' ' << m.transition_count() << '\n';
+  else out << m.state_count() << ' ' << m.choice_count() << ' ' << m.transition_count() << '\n';
+  for (std::size_t s = 0; s < m.state_count(); ++s) {
+    for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
+      for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) {
+        out << s << ' ';
+        if (!dtmc) out << (c - gs[s]) << ' ';
+        out << m.columns()[j] << ' ' << fmt17(m.values()[j]);
+        if (!m.action_names().empty() && !m.action_names()[c].empty()) out << ' ' << m.action_names()[c];
+        out << '\n';
+      }
+    }
+  }
+}
+
+void write_prism_lab(std::ostream& out, const Model& m) {
+  // "init" first, as PRISM writes it.
+  std::vector<std::string> names;
+  names.emplace_back("init");
+  for (const auto& n : m.label_names()) {
+    if (n != "init") names.push_back(n);
+  }
+  out << "# Labels\n";
+  for (std::size_t i = 0; i < names.size(); ++i) out << (i ? " " : "") << i << "=\"" << names[i] << '"';
+  out << '\n';
+  for (std::size_t s = 0; s < m.state_count(); ++s) {
+    std::string line;
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      const BitSet* set = m.label(names[i]);
+      const bool holds = names[i] == "init" ? s == m.initial_state() : set != nullptr && set->test(s);
+      if (holds) line += ' ' + std::to_string(i);
+    }
+    if (!line.empty()) out << s << ':' << line << '\n';
+  }
+}
+
+void write_prism_trew(std::ostream& out, const Model& m, const RewardStructure& reward) {
+  const auto gs = m.group_start();
+  const auto rs = m.row_start();
+  const bool dtmc = m.is_dtmc();
+  std::ostringstream body;
+  std::size_t count = 0;
+  for (std::size_t s = 0; s < m.state_count(); ++s) {
+    for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
+      if (reward.choice_reward[c] == 0.0) continue;
+      for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) {
+        body << s << ' ';
+        if (!dtmc) body << (c - gs[s]) << ' ';
+        body << m.columns()[j] << ' ' << fmt17(reward.choice_reward[c]) << '\n';
+        ++count;
+      }
+    }
+  }
+  out << "# Reward structure" << (reward.name.empty() ? "" : " \"" + reward.name + "\"") << "\n# Transition rewards\n";
+  if (dtmc) out << m.state_count() << ' ' << count << '\n';
+  else out << m.state_count() << ' ' << m.choice_count() << ' ' << count << '\n';
+  out << body.str();
+}
+
+void write_prism_srew(std::ostream& out, const Model& m, const RewardStructure& reward) {
+  out << "# Reward structure" << (reward.name.empty() ? "" : " \"" + reward.name + "\"") << "\n# State rewards\n";
+  out << m.state_count() << " 0\n";
+}
+
+// ---------------------------------------------------------------------------------------------
+// DRN
+
+namespace {
+// Parses "[a, b, c]" at the start of `rest`; returns the values and advances `rest` past it.
+bool parse_bracket(LineReader& in, std::string_view& rest, std::vector<double>& values) {
+  const auto start = rest.find_first_not_of(" \t");
+  if (start == std::string_view::npos || rest[start] != '[') return false;
+  const auto close = rest.find(']', start);
+  if (close == std::string_view::npos) in.fail("unclosed '['");
+  std::string_view inner = rest.substr(start + 1, close - start - 1);
+  values.clear();
+  while (!inner.empty()) {
+    const auto comma = inner.find(',');
+    std::string_view item = inner.substr(0, comma);
+    while (!item.empty() && (item.front() == ' ' || item.front() == '\t')) item.remove_prefix(1);
+    while (!item.empty() && (item.back() == ' ' || item.back() == '\t')) item.remove_suffix(1);
+    double v = 0;
+    if (!parse_double(item, v)) in.fail("expected a reward value, found '" + std::string(item) + "'");
+    values.push_back(v);
+    if (comma == std::string_view::npos) break;
+    inner.remove_prefix(comma + 1);
+  }
+  rest.remove_prefix(close + 1);
+  return true;
+}
+}  // namespace
+
+Model read_drn(const std::filesystem::path& path) {
+  LineReader in(path);
+  std::string_view line;
+  std::string type;
+  std::vector<std::string> reward_names;
+  std::uint64_t states = 0;
+  bool in_model = false;
+  std::string pending;  // section header waiting for its value line
+  while (!in_model && in.next(line)) {
+    if (line.substr(0, 2) == "//" || is_blank(line)) continue;
+    if (line.substr(0, 5) == "@type") {
+      const auto colon = line.find(':');
+      std::string_view v = colon == std::string_view::npos ? std::string_view{} : line.substr(colon + 1);
+      while (!v.empty() && v.front() == ' ') v.remove_prefix(1);
+      type = std::string(v);
+      if (type != "DTMC" && type != "MDP") in.fail("unsupported model type '" + type + "' (DTMC and MDP are)");
+    } else if (line == "@model") {
+      in_model = true;
+    } else if (line.front() == '@') {
+      pending = std::string(line);
+    } else if (pending == "@reward_models") {
+      Fields f(line);
+      std::string_view name;
+      while (f.next(name)) reward_names.emplace_back(name);
+      pending.clear();
+    } else if (pending == "@nr_states") {
+      if (!parse_uint(line, states)) in.fail("expected the number of states");
+      pending.clear();
+    } else {
+      pending.clear();
+    }
+  }
+  if (type.empty()) in.fail("missing '@type'");
+  if (!in_model) in.fail("missing '@model'");
+  if (states == 0) in.fail("missing or zero '@nr_states'");
+
+  ModelBuilder b;
+  std::vector<std::vector<double>> choice_rewards(reward_names.size());
+  std::vector<std::vector<double>> state_rewards(reward_names.size(), std::vector<double>(states, 0.0));
+  std::map<std::string, BitSet> labels;
+  std::vector<std::string> label_order;
+  StateIndex initial = 0;
+  bool have_init = false;
+  std::uint64_t current = 0;
+  bool any_state = false, choice_open = false;
+  std::vector<double> values;
+  auto attributed = [&](auto&& call) {
+    try {
+      call();
+    } catch (const ModelError& e) {
+      in.fail(e.what());
+    }
+  };
+  while (in.next(line)) {
+    if (line.substr(0, 2) == "//" || is_blank(line)) continue;
+    Fields f(line);
+    std::string_view word;
+    f.next(word);
+    if (word == "state") {
+      const std::uint64_t s = field_uint(in, f, "the state index");
+      if (s != (any_state ? current + 1 : 0)) in.fail("states must be listed in order 0, 1, ...; found " + std::to_string(s));
+      check_state(in, s, states, "state");
+      attributed([&] { b.add_state(); });
+      current = s;
+      any_state = true;
+      choice_open = false;
+      std::string_view rest = f.rest();
+      if (parse_bracket(in, rest, values)) {
+        if (values.size() != reward_names.size()) in.fail("expected " + std::to_string(reward_names.size()) + " state rewards");
+        for (std::size_t i = 0; i < values.size(); ++i) state_rewards[i][s] = values[i];
+      }
+      Fields lf(rest);
+      std::string_view label;
+      while (lf.next(label)) {
+        std::string name(label);
+        if (name.size() >= 2 && name.front() == '"' && name.back() == '"') name = name.substr(1, name.size() - 2);
+        if (name == "init") {
+          if (have_init) in.fail("a second initial state");
+          initial = static_cast<StateIndex>(s);
+          have_init = true;
+        }
+        auto [it, inserted] = labels.try_emplace(name, BitSet(states));
+        if (inserted) label_order.push_back(name);
+        it->second.set(s);
+      }
+    } else if (word == "action") {
+      if (!any_state) in.fail("'action' before any 'state'");
+      std::string_view action;
+      if (!f.next(action)) in.fail("missing the action name");
+      std::string_view rest = f.rest();
+      std::vector<double> rew;
+      if (parse_bracket(in, rest, rew) && rew.size() != reward_names.size()) {
+        in.fail("expected " + std::to_string(reward_names.size()) + " action rewards");
+      }
+      attributed([&] { b.add_choice(type == "MDP" ? action : std::string_view{}); });
+      for (std::size_t i = 0; i < reward_names.size(); ++i) choice_rewards[i].push_back(i < rew.size() ? rew[i] : 0.0);
+      choice_open = true;
+    } else {
+      // "t : p"
+      std::uint64_t t = 0;
+      if (!parse_uint(word, t)) in.fail("expected 'state', 'action' or 'target : probability', found '" + std::string(word) + "'");
+      std::string_view colon;
+      if (!f.next(colon) || colon != ":") in.fail("expected ':' after the target state");
+      const double p = field_double(in, f, "the probability");
+      no_more(in, f);
+      check_state(in, t, states, "target state");
+      if (!choice_open) {
+        if (type != "DTMC") in.fail("transition before any 'action' of the state");
+        attributed([&] { b.add_choice(); });
+        for (auto& cr : choice_rewards) cr.push_back(0.0);
+        choice_open = true;
+      }
+      attributed([&] { b.add_transition(static_cast<StateIndex>(t), p); });
+    }
+  }
+  if (!any_state || current + 1 != states) in.fail("the header announces " + std::to_string(states) + " states, the file lists " + std::to_string(any_state ? current + 1 : 0));
+  b.set_initial_state(initial);
+  Model m;
+  attributed([&] { b.finish_into(m); });
+  if (type == "DTMC" && !m.is_dtmc()) throw ModelError(in.name() + ": a DTMC state has more than one action");
+  for (const auto& name : label_order) m.set_label(name, std::move(labels[name]));
+  if (!have_init) {
+    BitSet init(m.state_count());
+    init.set(0);
+    m.set_label("init", std::move(init));
+  }
+  const auto gs = m.group_start();
+  for (std::size_t i = 0; i < reward_names.size(); ++i) {
+    for (std::size_t s = 0; s < m.state_count(); ++s) {
+      for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) choice_rewards[i][c] += state_rewards[i][s];
+    }
+    m.add_reward(RewardStructure{reward_names[i], std::move(choice_rewards[i])});
+  }
+  return m;
+}
+
+void write_drn(std::ostream& out, const Model& m) {
+  const bool dtmc = m.is_dtmc();
+  out << "// Exported by carepath\n@type: " << (dtmc ? "DTMC" : "MDP") << "\n@parameters\n\n@reward_models\n";
+  for (std::size_t i = 0; i < m.rewards().size(); ++i) {
+    out << (i ? " " : "") << (m.rewards()[i].name.empty() ? "unnamed" + std::to_string(i + 1) : m.rewards()[i].name);
+  }
+  out << "\n@nr_states\n" << m.state_count() << "\n@nr_choices\n" << m.choice_count() << "\n@model\n";
+  const auto gs = m.group_start();
+  const auto rs = m.row_start();
+  for (std::size_t s = 0; s < m.state_count(); ++s) {
+    out << "state " << s;
+    if (s == m.initial_state()) out << " init";
+    for (const auto& name : m.label_names()) {
+      if (name != "init" && m.label(name)->test(s)) out << ' ' << name;
+    }
+    out << '\n';
+    for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
+      out << "\taction ";
+      const bool named = !m.action_names().empty() && !m.action_names()[c].empty();
+      if (named && !dtmc) out << m.action_names()[c];
+      else out << (c - gs[s]);
+      if (!m.rewards().empty()) {
+        out << " [";
+        for (std::size_t i = 0; i < m.rewards().size(); ++i) out << (i ? ", " : "") << fmt17(m.rewards()[i].choice_reward[c]);
+        out << ']';
+      }
+      out << '\n';
+      for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) out << "\t\t" << m.columns()[j] << " : " << fmt17(m.values()[j]) << '\n';
+    }
+  }
+}
+
+}  // namespace carepath::mdp

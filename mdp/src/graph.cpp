@@ -1,0 +1,129 @@
+// Prob0A/Prob0E/Prob1E/Prob1A by backward search over the model's predecessor lists.
+#include <carepath/mdp/graph.hpp>
+
+namespace carepath::mdp {
+namespace {
+
+bool passable(const BitSet* avoid, const BitSet& target, StateIndex s) {
+  return !target.test(s) && (avoid == nullptr || !avoid->test(s));
+}
+
+// States that can reach `seed` (which must be a subset of the result) through passable states that
+// satisfy `extra` (a per-state predicate), using any choice (existential backward reachability).
+template <class Extra>
+void backward_reach(const Model& m, const BitSet* avoid, const BitSet& target, BitSet& reached, GraphScratch& g,
+                    Extra&& extra) {
+  g.stack.clear();
+  reached.for_each([&](std::size_t s) { g.stack.push_back(static_cast<StateIndex>(s)); });
+  const auto ps = m.pred_start();
+  const auto pred = m.predecessors();
+  while (!g.stack.empty()) {
+    const StateIndex t = g.stack.back();
+    g.stack.pop_back();
+    for (std::uint32_t i = ps[t]; i < ps[t + 1]; ++i) {
+      const StateIndex s = pred[i];
+      if (!reached.test(s) && passable(avoid, target, s) && extra(s)) {
+        reached.set(s);
+        g.stack.push_back(s);
+      }
+    }
+  }
+}
+
+}  // namespace
+
+void prob0a(const Model& m, const BitSet* avoid, const BitSet& target, BitSet& out, GraphScratch& g) {
+  out = target;
+  backward_reach(m, avoid, target, out, g, [](StateIndex) { return true; });
+  out.flip();
+}
+
+void prob0e(const Model& m, const BitSet* avoid, const BitSet& target, BitSet& out, GraphScratch& g) {
+  // Least fixpoint of Y = target ∪ {s passable : every choice of s has a successor in Y} (Pmin > 0).
+  const std::size_t n = m.state_count();
+  const auto gs = m.group_start();
+  const auto rs = m.row_start();
+  const auto cols = m.columns();
+  g.marked.assign(m.choice_count(), false);  // choice already known to hit Y
+  g.counter.assign(n, 0);                   // per state: choices known to hit Y
+  out = target;
+  g.stack.clear();
+  target.for_each([&](std::size_t s) { g.stack.push_back(static_cast<StateIndex>(s)); });
+  const auto ps = m.pred_start();
+  const auto pred = m.predecessors();
+  while (!g.stack.empty()) {
+    const StateIndex t = g.stack.back();
+    g.stack.pop_back();
+    for (std::uint32_t i = ps[t]; i < ps[t + 1]; ++i) {
+      const StateIndex s = pred[i];
+      if (out.test(s) || !passable(avoid, target, s)) continue;
+      for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
+        if (g.marked.test(c)) continue;
+        for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) {
+          if (cols[j] == t) {
+            g.marked.set(c);
+            ++g.counter[s];
+            break;
+          }
+        }
+      }
+      if (g.counter[s] == gs[s + 1] - gs[s]) {
+        out.set(s);
+        g.stack.push_back(s);
+      }
+    }
+  }
+  out.flip();
+}
+
+void prob1e(const Model& m, const BitSet* avoid, const BitSet& target, BitSet& out, GraphScratch& g) {
+  // Greatest fixpoint: U := states with Pmax > 0; repeat V := states that reach target using only
+  // choices that stay inside U; U := V; until stable.
+  const auto gs = m.group_start();
+  const auto rs = m.row_start();
+  const auto cols = m.columns();
+  BitSet& u = g.other;
+  u = target;
+  backward_reach(m, avoid, target, u, g, [](StateIndex) { return true; });
+  for (;;) {
+    out = target;
+    // s joins V if it has a choice with all successors in U and one in V: checked when a successor enters V.
+    g.stack.clear();
+    target.for_each([&](std::size_t s) { g.stack.push_back(static_cast<StateIndex>(s)); });
+    const auto ps = m.pred_start();
+    const auto pred = m.predecessors();
+    while (!g.stack.empty()) {
+      const StateIndex t = g.stack.back();
+      g.stack.pop_back();
+      for (std::uint32_t i = ps[t]; i < ps[t + 1]; ++i) {
+        const StateIndex s = pred[i];
+        if (out.test(s) || !u.test(s) || !passable(avoid, target, s)) continue;
+        bool joins = false;
+        for (std::uint32_t c = gs[s]; c < gs[s + 1] && !joins; ++c) {
+          bool all_in_u = true, hits_v = false;
+          for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) {
+            all_in_u = all_in_u && u.test(cols[j]);
+            hits_v = hits_v || out.test(cols[j]);
+          }
+          joins = all_in_u && hits_v;
+        }
+        if (joins) {
+          out.set(s);
+          g.stack.push_back(s);
+        }
+      }
+    }
+    if (out == u) return;
+    u = out;
+  }
+}
+
+void prob1a(const Model& m, const BitSet* avoid, const BitSet& target, const BitSet& prob0e_states, BitSet& out,
+            GraphScratch& g) {
+  // Pmin < 1 exactly where some scheduler reaches a Pmin = 0 state with positive probability.
+  out = prob0e_states;
+  backward_reach(m, avoid, target, out, g, [](StateIndex) { return true; });
+  out.flip();
+}
+
+}  // namespace carepath::mdp

@@ -1,0 +1,64 @@
+// Internal: solves the small linear systems (I - P) x = b of SCCs — dense LU (Eigen) for small ones,
+// sparse LU (SuiteSparse KLU) above. Not part of the public API.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+namespace carepath::mdp::detail {
+
+/// A square system given as triplets of the matrix A = I - P (row, column, value), assembled by the caller.
+struct LinearSystem {
+  std::uint32_t size = 0;
+  std::vector<std::uint32_t> rows, cols;
+  std::vector<double> values;
+  std::vector<double> rhs;  ///< b; overwritten by the solution
+  void clear(std::uint32_t n) {
+    size = n;
+    rows.clear();
+    cols.clear();
+    values.clear();
+    rhs.assign(n, 0.0);
+  }
+  void add(std::uint32_t r, std::uint32_t c, double v) {
+    rows.push_back(r);
+    cols.push_back(c);
+    values.push_back(v);
+  }
+};
+
+/// Solves in place (rhs becomes x). Returns false if the matrix is singular.
+bool solve_linear(LinearSystem& system);
+
+/// x = Q x + b for a transient (absorbing) chain: Q holds the transitions between distinct unknowns,
+/// exit[i] the probability mass leaving the system from i (self-loops dropped, so the diagonal of I - Q
+/// is exit[i] + sum_j Q_ij). Solved by GTH-style state elimination (Grassmann, Taksar & Heyman 1985),
+/// which only adds non-negative quantities and so keeps full relative accuracy even when exits are tiny;
+/// above kEliminationLimit unknowns, by KLU on I - Q.
+struct AbsorbingSystem {
+  std::uint32_t size = 0;
+  std::vector<std::uint32_t> from, to;
+  std::vector<double> probability;
+  std::vector<double> exit;
+  std::vector<double> rhs;  ///< b; overwritten by the solution
+  void clear(std::uint32_t n) {
+    size = n;
+    from.clear();
+    to.clear();
+    probability.clear();
+    exit.assign(n, 0.0);
+    rhs.assign(n, 0.0);
+  }
+  void add(std::uint32_t i, std::uint32_t j, double p) {
+    from.push_back(i);
+    to.push_back(j);
+    probability.push_back(p);
+  }
+};
+
+inline constexpr std::uint32_t kEliminationLimit = 400;
+
+/// Returns false if the system is singular (some unknown cannot leave) or not finite.
+bool solve_absorbing(AbsorbingSystem& system, LinearSystem& scratch, std::vector<double>& dense);
+
+}  // namespace carepath::mdp::detail

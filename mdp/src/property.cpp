@@ -1,0 +1,205 @@
+// A small recursive-descent parser for the supported PRISM property forms, and their evaluation.
+#include <carepath/mdp/property.hpp>
+
+#include <cctype>
+#include <stdexcept>
+
+namespace carepath::mdp {
+namespace {
+
+class Parser {
+ public:
+  explicit Parser(const std::string& text) : text_(text) {}
+
+  Property property() {
+    Property p;
+    p.text = text_;
+    skip();
+    if (accept("P")) {
+      p.kind = Property::Kind::kProbability;
+    } else if (accept("R")) {
+      p.kind = Property::Kind::kReward;
+      skip();
+      if (accept("{")) {
+        p.reward_name = quoted();
+        expect("}");
+      }
+    } else {
+      fail("expected 'P' or 'R'");
+    }
+    if (accept("max")) p.objective = Objective::kMaximize;
+    else if (accept("min")) p.objective = Objective::kMinimize;
+    expect("=");
+    expect("?");
+    expect("[");
+    skip();
+    if (peek_word("F")) {
+      accept("F");
+      p.target = disjunction();
+    } else {
+      StateFormula left = disjunction();
+      if (!peek_word("U")) fail("expected 'U' (only F and U path formulas are supported)");
+      accept("U");
+      if (p.kind == Property::Kind::kReward) fail("reward properties take F, not U");
+      p.left = std::move(left);
+      p.target = disjunction();
+    }
+    expect("]");
+    skip();
+    if (pos_ < text_.size() && text_[pos_] == ';') ++pos_;
+    skip();
+    if (pos_ != text_.size()) fail("unexpected text after the property");
+    return p;
+  }
+
+ private:
+  StateFormula disjunction() {
+    StateFormula f = conjunction();
+    while (accept("|")) f = binary(StateFormula::Kind::kOr, std::move(f), conjunction());
+    return f;
+  }
+  StateFormula conjunction() {
+    StateFormula f = unary();
+    while (accept("&")) f = binary(StateFormula::Kind::kAnd, std::move(f), unary());
+    return f;
+  }
+  StateFormula unary() {
+    skip();
+    if (accept("!")) {
+      StateFormula f;
+      f.kind = StateFormula::Kind::kNot;
+      f.operands.push_back(unary());
+      return f;
+    }
+    if (accept("(")) {
+      StateFormula f = disjunction();
+      expect(")");
+      return f;
+    }
+    if (peek_word("true")) {
+      accept("true");
+      return StateFormula{StateFormula::Kind::kTrue, {}, {}};
+    }
+    if (peek_word("false")) {
+      accept("false");
+      return StateFormula{StateFormula::Kind::kFalse, {}, {}};
+    }
+    StateFormula f;
+    f.kind = StateFormula::Kind::kLabel;
+    f.label = quoted();
+    return f;
+  }
+  static StateFormula binary(StateFormula::Kind kind, StateFormula a, StateFormula b) {
+    StateFormula f;
+    f.kind = kind;
+    f.operands.push_back(std::move(a));
+    f.operands.push_back(std::move(b));
+    return f;
+  }
+  std::string quoted() {
+    skip();
+    if (pos_ >= text_.size() || text_[pos_] != '"') fail("expected a quoted label such as \"goal\"");
+    const auto end = text_.find('"', pos_ + 1);
+    if (end == std::string::npos) fail("unterminated quoted label");
+    std::string s = text_.substr(pos_ + 1, end - pos_ - 1);
+    pos_ = end + 1;
+    return s;
+  }
+  void skip() {
+    while (pos_ < text_.size() && std::isspace(static_cast<unsigned char>(text_[pos_]))) ++pos_;
+  }
+  bool peek_word(const char* word) {
+    skip();
+    const std::string w(word);
+    if (text_.compare(pos_, w.size(), w) != 0) return false;
+    const std::size_t after = pos_ + w.size();
+    return after >= text_.size() || !(std::isalnum(static_cast<unsigned char>(text_[after])) || text_[after] == '_');
+  }
+  bool accept(const char* token) {
+    skip();
+    const std::string t(token);
+    if (text_.compare(pos_, t.size(), t) == 0) {
+      pos_ += t.size();
+      return true;
+    }
+    return false;
+  }
+  void expect(const char* token) {
+    if (!accept(token)) fail(std::string("expected '") + token + "'");
+  }
+  [[noreturn]] void fail(const std::string& what) const {
+    throw std::invalid_argument("property '" + text_ + "', at column " + std::to_string(pos_ + 1) + ": " + what);
+  }
+  const std::string& text_;
+  std::size_t pos_ = 0;
+};
+
+}  // namespace
+
+Property parse_property(const std::string& text) { return Parser(text).property(); }
+
+BitSet evaluate(const Model& model, const StateFormula& f) {
+  const std::size_t n = model.state_count();
+  switch (f.kind) {
+    case StateFormula::Kind::kTrue: return BitSet(n, true);
+    case StateFormula::Kind::kFalse: return BitSet(n, false);
+    case StateFormula::Kind::kLabel: {
+      if (f.label == "init") {
+        BitSet init(n);
+        init.set(model.initial_state());
+        return init;
+      }
+      const BitSet* set = model.label(f.label);
+      if (set == nullptr) {
+        std::string known;
+        for (const auto& name : model.label_names()) known += (known.empty() ? "" : ", ") + ("\"" + name + "\"");
+        throw ModelError("unknown label \"" + f.label + "\" (the model has " + (known.empty() ? "none" : known) + ")");
+      }
+      return *set;
+    }
+    case StateFormula::Kind::kNot: {
+      BitSet s = evaluate(model, f.operands[0]);
+      s.flip();
+      return s;
+    }
+    case StateFormula::Kind::kAnd: {
+      BitSet s = evaluate(model, f.operands[0]);
+      s &= evaluate(model, f.operands[1]);
+      return s;
+    }
+    case StateFormula::Kind::kOr: {
+      BitSet s = evaluate(model, f.operands[0]);
+      s |= evaluate(model, f.operands[1]);
+      return s;
+    }
+  }
+  return BitSet(n);
+}
+
+Result check(const Model& model, const Property& p, const SolverOptions& options, Solver& solver) {
+  Objective objective = Objective::kMaximize;
+  if (p.objective) {
+    objective = *p.objective;
+  } else if (!model.is_dtmc()) {
+    throw ModelError(std::string(p.kind == Property::Kind::kReward ? "R=?" : "P=?") +
+                     " needs a DTMC (one choice per state); this model is an MDP: use " +
+                     (p.kind == Property::Kind::kReward ? "Rmax or Rmin" : "Pmax or Pmin"));
+  }
+  const BitSet target = evaluate(model, p.target);
+  if (p.kind == Property::Kind::kReward) {
+    const RewardStructure* reward = model.reward(p.reward_name);
+    if (reward == nullptr) {
+      throw ModelError(p.reward_name.empty() ? std::string("the model has no reward structure")
+                                             : "no reward structure \"" + p.reward_name + "\"");
+    }
+    return solver.total_reward(model, *reward, target, objective, options);
+  }
+  if (p.left) {
+    BitSet avoid = evaluate(model, *p.left);
+    avoid.flip();  // φ U ψ: leave φ (and not ψ) = fail
+    return solver.reachability(model, &avoid, target, objective, options);
+  }
+  return solver.reachability(model, nullptr, target, objective, options);
+}
+
+}  // namespace carepath::mdp

@@ -1,0 +1,917 @@
+// Reachability and expected total reward on a Model: graph precomputation, SCC decomposition of the
+// undecided states in reverse topological order, and per SCC closed form / LU / policy iteration /
+// Gauss–Seidel / interval iteration, with end components collapsed where a fixpoint would not be unique.
+#include <carepath/mdp/graph.hpp>
+#include <carepath/mdp/solver.hpp>
+
+#include "linear.hpp"
+#include "tarjan.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <ranges>
+#include <cmath>
+#include <string>
+
+namespace carepath::mdp {
+
+std::string method_names(std::uint32_t methods) {
+  static constexpr std::pair<std::uint32_t, const char*> kNames[] = {
+      {kUsedGraph, "graph"},          {kUsedClosedForm, "closed-form"},          {kUsedLinearSolve, "lu"},
+      {kUsedPolicyIteration, "policy-iteration"}, {kUsedGaussSeidel, "gauss-seidel"}, {kUsedIntervalIteration, "interval-iteration"}};
+  std::string out;
+  for (const auto& [bit, name] : kNames) {
+    if ((methods & bit) != 0) {
+      if (!out.empty()) out += '+';
+      out += name;
+    }
+  }
+  return out.empty() ? "none" : out;
+}
+
+std::string_view status_name(SolveStatus status) {
+  switch (status) {
+    case SolveStatus::kConverged: return "converged";
+    case SolveStatus::kIterationCap: return "iteration-cap";
+    case SolveStatus::kCancelled: return "cancelled";
+  }
+  return "unknown";
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+
+// The equations of one SCC (or its quotient after collapsing end components): per local state its
+// candidate choices; per choice the constant part (reward plus mass to already solved states, as a
+// lower and an upper bound) and the transitions inside the SCC.
+struct LocalSystem {
+  std::uint32_t n = 0;
+  std::vector<std::uint32_t> state_choice_start;  // n + 1
+  std::vector<std::uint32_t> choice_global;       // model choice index
+  std::vector<std::uint32_t> choice_owner;        // local (or quotient) state owning the choice
+  std::vector<double> b_lo, b_hi;                 // constant part
+  std::vector<double> non_self;                   // probability mass not returning to the owner
+  std::vector<double> external;                   // probability mass leaving the SCC
+  std::vector<std::uint8_t> exits;                // some mass leaves the SCC
+  std::vector<std::uint32_t> trans_start;         // per choice
+  std::vector<std::uint32_t> trans_target;        // local state
+  std::vector<double> trans_p;
+
+  void clear() {
+    n = 0;
+    state_choice_start.assign(1, 0);
+    choice_global.clear();
+    choice_owner.clear();
+    b_lo.clear();
+    b_hi.clear();
+    non_self.clear();
+    external.clear();
+    exits.clear();
+    trans_start.assign(1, 0);
+    trans_target.clear();
+    trans_p.clear();
+  }
+  [[nodiscard]] std::uint32_t choices() const { return static_cast<std::uint32_t>(choice_global.size()); }
+};
+
+}  // namespace
+
+struct Solver::Workspace {
+  GraphScratch graph;
+  BitSet zero, one, maybe, infinite, in_scc, choice_ok;
+  std::vector<double> lo, hi;  // per state: value (lo) and upper bound (hi, sound mode only)
+  std::vector<std::uint32_t> chosen;  // per state: chosen global choice (policy), kNone if unset
+  std::vector<std::uint32_t> local;   // state -> local index within the current SCC
+  detail::TarjanScratch tarjan, local_tarjan;
+  std::vector<std::uint32_t> scc_order_start, scc_order_nodes;  // global SCC decomposition (copied)
+  LocalSystem sys, quotient;
+  std::vector<std::uint32_t> quotient_of;  // local state -> quotient state
+  std::vector<std::uint32_t> adj_start, adj_target;  // local adjacency for MEC search
+  std::vector<std::uint8_t> active;   // per local choice: candidate for an end component
+  std::vector<std::uint32_t> rev_start, rev_choice;  // reverse adjacency of a LocalSystem
+  std::vector<std::uint32_t> policy_local;  // per quotient state: chosen local choice
+  std::vector<double> xl, xu, xv;       // local values
+  std::vector<std::uint32_t> queue;
+  detail::LinearSystem linear;
+  detail::AbsorbingSystem absorbing;
+  std::vector<double> dense;
+
+  // Query state.
+  const Model* model = nullptr;
+  const std::vector<double>* reward = nullptr;  // per choice, or null for probabilities
+  Objective objective = Objective::kMaximize;
+  SolverOptions options;
+  bool sound = false;
+  Result* result = nullptr;
+
+  [[nodiscard]] bool maximize() const { return objective == Objective::kMaximize; }
+  [[nodiscard]] bool better(double candidate, double incumbent) const {
+    return maximize() ? candidate > incumbent : candidate < incumbent;
+  }
+  [[nodiscard]] double worst() const { return maximize() ? -kInfinity : kInfinity; }
+  [[nodiscard]] bool cancelled() const { return options.cancel != nullptr && options.cancel->load(std::memory_order_relaxed); }
+
+  void run(const BitSet* avoid, const BitSet& target);
+  void precompute_reachability(const BitSet* avoid, const BitSet& target);
+  void precompute_reward(const BitSet& target);
+  void graph_policy(const BitSet* avoid, const BitSet& target);
+  void solve_single(StateIndex s);
+  void build_local(const std::uint32_t* states, std::uint32_t count);
+  void solve_dtmc_scc(const std::uint32_t* states, std::uint32_t count);
+  void solve_mdp_scc(const std::uint32_t* states, std::uint32_t count, bool upstream_exact);
+  void collapse_end_components();
+  void build_reverse(const LocalSystem& q);
+  bool attractor_policy(const LocalSystem& q);
+  bool evaluate_policy(const LocalSystem& q, const std::vector<double>& b, std::vector<double>& x);
+  bool solve_fixed_choices(const LocalSystem& q, const std::vector<std::uint32_t>& choice_of, const std::vector<double>& b,
+                           std::vector<double>& x);
+  void policy_iteration(const LocalSystem& q);
+  void value_iteration(const LocalSystem& q);
+  void interval_iteration(const LocalSystem& q);
+  double choice_value(const LocalSystem& q, std::uint32_t c, const std::vector<double>& x, const std::vector<double>& b) const;
+  void greedy_policy(const LocalSystem& q, const std::vector<double>& x);
+  void write_back(const std::uint32_t* states, std::uint32_t count);
+  bool converged(const std::vector<double>& a, const std::vector<double>& b) const;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Precomputation
+
+void Solver::Workspace::precompute_reachability(const BitSet* avoid, const BitSet& target) {
+  const Model& m = *model;
+  if (maximize()) {
+    prob0a(m, avoid, target, zero, graph);
+    prob1e(m, avoid, target, one, graph);
+  } else {
+    prob0e(m, avoid, target, zero, graph);
+    prob1a(m, avoid, target, zero, one, graph);
+  }
+  const std::size_t n = m.state_count();
+  maybe.assign(n, true);
+  for (std::size_t s = 0; s < n; ++s) {
+    if (zero.test(s)) {
+      maybe.reset(s);
+      lo[s] = hi[s] = 0.0;
+    } else if (one.test(s)) {
+      maybe.reset(s);
+      lo[s] = hi[s] = 1.0;
+    }
+  }
+  choice_ok.assign(m.choice_count(), true);
+}
+
+void Solver::Workspace::precompute_reward(const BitSet& target) {
+  const Model& m = *model;
+  // Finite exactly where the target is reached almost surely: under every scheduler (max) or some (min).
+  if (maximize()) {
+    prob0e(m, nullptr, target, zero, graph);
+    prob1a(m, nullptr, target, zero, one, graph);
+  } else {
+    prob1e(m, nullptr, target, one, graph);
+  }
+  const std::size_t n = m.state_count();
+  infinite = one;
+  infinite.flip();
+  maybe.assign(n, false);
+  for (std::size_t s = 0; s < n; ++s) {
+    if (target.test(s)) {
+      lo[s] = hi[s] = 0.0;
+    } else if (infinite.test(s)) {
+      lo[s] = hi[s] = kInfinity;
+    } else {
+      maybe.set(s);
+    }
+  }
+  // A choice that can leave the almost-sure region has infinite value: never a candidate for min.
+  choice_ok.assign(m.choice_count(), true);
+  const auto gs = m.group_start();
+  const auto rs = m.row_start();
+  const auto cols = m.columns();
+  maybe.for_each([&](std::size_t s) {
+    for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
+      for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) {
+        if (infinite.test(cols[j])) {
+          choice_ok.reset(c);
+          break;
+        }
+      }
+    }
+  });
+}
+
+// Policies for the states fixed by graph analysis: for max, reach the target inside Prob1E; for min,
+// stay inside Prob0E. Elsewhere any choice is optimal.
+void Solver::Workspace::graph_policy(const BitSet* avoid, const BitSet& target) {
+  const Model& m = *model;
+  const auto gs = m.group_start();
+  const auto rs = m.row_start();
+  const auto cols = m.columns();
+  const std::size_t n = m.state_count();
+  auto passable = [&](std::size_t s) { return !target.test(s) && (avoid == nullptr || !avoid->test(s)); };
+  if (reward == nullptr && maximize()) {
+    // Attractor towards the target using choices that stay inside `one`.
+    queue.clear();
+    BitSet& reached = graph.marked;
+    reached = target;
+    target.for_each([&](std::size_t s) { queue.push_back(static_cast<std::uint32_t>(s)); });
+    const auto ps = m.pred_start();
+    const auto pred = m.predecessors();
+    for (std::size_t head = 0; head < queue.size(); ++head) {
+      const StateIndex t = queue[head];
+      for (std::uint32_t i = ps[t]; i < ps[t + 1]; ++i) {
+        const StateIndex s = pred[i];
+        if (reached.test(s) || !one.test(s) || !passable(s)) continue;
+        for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
+          bool inside = true, hits = false;
+          for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) {
+            inside = inside && one.test(cols[j]);
+            hits = hits || reached.test(cols[j]);
+          }
+          if (inside && hits) {
+            chosen[s] = c;
+            reached.set(s);
+            queue.push_back(s);
+            break;
+          }
+        }
+      }
+    }
+  } else if (reward == nullptr) {
+    for (std::size_t s = 0; s < n; ++s) {
+      if (!zero.test(s) || !passable(s)) continue;
+      for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
+        bool inside = true;
+        for (std::uint32_t j = rs[c]; j < rs[c + 1] && inside; ++j) inside = zero.test(cols[j]);
+        if (inside) {
+          chosen[s] = c;
+          break;
+        }
+      }
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Single-state SCCs: x = max/min over choices of (r + sum_{t != s} p x_t) / (sum_{t != s} p).
+
+void Solver::Workspace::solve_single(StateIndex s) {
+  const Model& m = *model;
+  const auto gs = m.group_start();
+  const auto rs = m.row_start();
+  const auto cols = m.columns();
+  const auto vals = m.values();
+  double best_lo = worst(), best_hi = worst();
+  std::uint32_t best_c = kNone;
+  for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
+    if (!choice_ok.test(c)) continue;
+    double other = 0.0;
+    double acc_lo = reward != nullptr ? (*reward)[c] : 0.0;
+    double acc_hi = acc_lo;
+    for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) {
+      const StateIndex t = cols[j];
+      if (t == s) continue;
+      other += vals[j];
+      acc_lo += vals[j] * lo[t];
+      acc_hi += vals[j] * hi[t];
+    }
+    double v_lo, v_hi;
+    if (other <= 0.0) {  // the choice only loops: never reaches the target
+      v_lo = v_hi = reward != nullptr ? kInfinity : 0.0;
+    } else {
+      v_lo = acc_lo / other;
+      v_hi = acc_hi / other;
+    }
+    if (best_c == kNone || better(v_lo, best_lo)) {
+      best_lo = v_lo;
+      best_c = c;
+    }
+    if (better(v_hi, best_hi)) best_hi = v_hi;
+  }
+  if (best_c == kNone) {  // cannot happen after precomputation; keep the value defined
+    best_lo = best_hi = reward != nullptr ? kInfinity : 0.0;
+    best_c = gs[s];
+  }
+  lo[s] = best_lo;
+  hi[s] = sound ? best_hi : best_lo;
+  chosen[s] = best_c;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Local systems of multi-state SCCs
+
+void Solver::Workspace::build_local(const std::uint32_t* states, std::uint32_t count) {
+  const Model& m = *model;
+  const auto gs = m.group_start();
+  const auto rs = m.row_start();
+  const auto cols = m.columns();
+  const auto vals = m.values();
+  for (std::uint32_t i = 0; i < count; ++i) local[states[i]] = i;
+  sys.clear();
+  sys.n = count;
+  for (std::uint32_t i = 0; i < count; ++i) {
+    const StateIndex s = states[i];
+    for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
+      if (!choice_ok.test(c)) continue;
+      double b_lo = reward != nullptr ? (*reward)[c] : 0.0;
+      double b_hi = b_lo, non_self = 0.0, external = 0.0;
+      bool exits = false;
+      for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) {
+        const StateIndex t = cols[j];
+        if (t != s) non_self += vals[j];
+        if (in_scc.test(t)) {
+          sys.trans_target.push_back(local[t]);
+          sys.trans_p.push_back(vals[j]);
+        } else {
+          exits = true;
+          external += vals[j];
+          b_lo += vals[j] * lo[t];
+          b_hi += vals[j] * hi[t];
+        }
+      }
+      sys.choice_global.push_back(c);
+      sys.choice_owner.push_back(i);
+      sys.b_lo.push_back(b_lo);
+      sys.b_hi.push_back(b_hi);
+      sys.non_self.push_back(non_self);
+      sys.external.push_back(external);
+      sys.exits.push_back(exits ? 1 : 0);
+      sys.trans_start.push_back(static_cast<std::uint32_t>(sys.trans_target.size()));
+    }
+    sys.state_choice_start.push_back(sys.choices());
+  }
+}
+
+void Solver::Workspace::write_back(const std::uint32_t* states, std::uint32_t count) {
+  for (std::uint32_t i = 0; i < count; ++i) {
+    lo[states[i]] = xl[quotient_of[i]];
+    hi[states[i]] = sound ? xu[quotient_of[i]] : xl[quotient_of[i]];
+  }
+}
+
+// Solves x = Q x + b for one fixed choice per local state (a DTMC SCC, or a policy's chain).
+bool Solver::Workspace::solve_fixed_choices(const LocalSystem& q, const std::vector<std::uint32_t>& choice_of,
+                                            const std::vector<double>& b, std::vector<double>& x) {
+  absorbing.clear(q.n);
+  for (std::uint32_t i = 0; i < q.n; ++i) {
+    const std::uint32_t c = choice_of[i];
+    for (std::uint32_t j = q.trans_start[c]; j < q.trans_start[c + 1]; ++j) {
+      if (q.trans_target[j] != i) absorbing.add(i, q.trans_target[j], q.trans_p[j]);
+    }
+    absorbing.exit[i] = q.external[c];
+    absorbing.rhs[i] = b[c];
+  }
+  if (!detail::solve_absorbing(absorbing, linear, dense)) return false;
+  x.assign(absorbing.rhs.begin(), absorbing.rhs.end());
+  return true;
+}
+
+void Solver::Workspace::solve_dtmc_scc(const std::uint32_t* states, std::uint32_t count) {
+  quotient_of.resize(count);
+  for (std::uint32_t i = 0; i < count; ++i) quotient_of[i] = i;
+  policy_local.resize(count);
+  for (std::uint32_t i = 0; i < count; ++i) policy_local[i] = sys.state_choice_start[i];
+  bool ok = solve_fixed_choices(sys, policy_local, sys.b_lo, xl);
+  if (ok && sound) ok = solve_fixed_choices(sys, policy_local, sys.b_hi, xu);
+  if (!ok) {  // numerically singular: fall back to iteration on the same equations
+    quotient = sys;
+    if (sound) interval_iteration(quotient);
+    else value_iteration(quotient);
+  } else {
+    if (!sound) xu = xl;
+    result->methods |= kUsedLinearSolve;
+  }
+  write_back(states, count);
+  for (std::uint32_t c = 0; c < sys.choices(); ++c) chosen[states[sys.choice_owner[c]]] = sys.choice_global[c];
+}
+
+// Maximal end components of `sys` restricted to candidate choices (no exit, no constant part), found by
+// repeated SCC refinement; each becomes one quotient state whose choices are its members' other choices.
+void Solver::Workspace::collapse_end_components() {
+  const std::uint32_t n = sys.n;
+  active.assign(sys.choices(), 0);
+  for (std::uint32_t c = 0; c < sys.choices(); ++c) active[c] = (!sys.exits[c] && sys.b_lo[c] == 0.0) ? 1 : 0;
+  std::vector<std::uint32_t>& comp = quotient_of;  // reused: SCC id per local state
+  comp.assign(n, 0);
+  for (;;) {
+    adj_start.assign(n + 1, 0);
+    adj_target.clear();
+    for (std::uint32_t i = 0; i < n; ++i) {
+      for (std::uint32_t c = sys.state_choice_start[i]; c < sys.state_choice_start[i + 1]; ++c) {
+        if (!active[c]) continue;
+        for (std::uint32_t j = sys.trans_start[c]; j < sys.trans_start[c + 1]; ++j) adj_target.push_back(sys.trans_target[j]);
+      }
+      adj_start[i + 1] = static_cast<std::uint32_t>(adj_target.size());
+    }
+    detail::tarjan(
+        n, adj_target.data(), [&](std::uint32_t v) { return std::pair{adj_start[v], adj_start[v + 1]}; },
+        [](std::uint32_t) { return true; }, std::views::iota(0u, n), local_tarjan);
+    for (std::uint32_t k = 0; k + 1 < local_tarjan.start.size(); ++k) {
+      for (std::uint32_t j = local_tarjan.start[k]; j < local_tarjan.start[k + 1]; ++j) comp[local_tarjan.nodes[j]] = k;
+    }
+    bool changed = false;
+    for (std::uint32_t c = 0; c < sys.choices(); ++c) {
+      if (!active[c]) continue;
+      const std::uint32_t own = comp[sys.choice_owner[c]];
+      for (std::uint32_t j = sys.trans_start[c]; j < sys.trans_start[c + 1]; ++j) {
+        if (comp[sys.trans_target[j]] != own) {
+          active[c] = 0;
+          changed = true;
+          break;
+        }
+      }
+    }
+    if (!changed) break;
+  }
+  // A component is an end component if each member keeps an active choice (singletons: a pure loop).
+  // Members of other components become quotient states of their own.
+  const std::uint32_t comps = static_cast<std::uint32_t>(local_tarjan.start.size() - 1);
+  std::vector<std::uint32_t>& qid = queue;  // per component: quotient id, or per state when not an EC
+  qid.assign(comps, kNone);
+  std::vector<std::uint32_t>& has_active = rev_choice;  // scratch: per state, 1 if it has an active choice
+  has_active.assign(n, 0);
+  for (std::uint32_t c = 0; c < sys.choices(); ++c) {
+    if (active[c]) has_active[sys.choice_owner[c]] = 1;
+  }
+  std::vector<std::uint8_t> is_ec(comps, 1);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    if (!has_active[i]) is_ec[comp[i]] = 0;
+  }
+  std::vector<std::uint32_t> state_q(n);
+  std::uint32_t q_count = 0;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const std::uint32_t k = comp[i];
+    if (is_ec[k]) {
+      if (qid[k] == kNone) qid[k] = q_count++;
+      state_q[i] = qid[k];
+    } else {
+      state_q[i] = q_count++;
+    }
+  }
+  // Quotient system: group choices by quotient state; drop choices that stay inside their own EC.
+  quotient.clear();
+  quotient.n = q_count;
+  std::vector<std::uint32_t> order(n);
+  for (std::uint32_t i = 0; i < n; ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return state_q[a] < state_q[b]; });
+  std::uint32_t pos = 0;
+  for (std::uint32_t q = 0; q < q_count; ++q) {
+    for (; pos < n && state_q[order[pos]] == q; ++pos) {
+      const std::uint32_t i = order[pos];
+      for (std::uint32_t c = sys.state_choice_start[i]; c < sys.state_choice_start[i + 1]; ++c) {
+        // Mass not returning to the quotient state: leaving the SCC, or to another quotient state.
+        bool stays = !sys.exits[c];
+        double internal_other = 0.0;
+        for (std::uint32_t j = sys.trans_start[c]; j < sys.trans_start[c + 1]; ++j) {
+          if (state_q[sys.trans_target[j]] != q) {
+            stays = false;
+            internal_other += sys.trans_p[j];
+          }
+        }
+        if (stays) continue;
+        const double non_self = sys.external[c] + internal_other;
+        for (std::uint32_t j = sys.trans_start[c]; j < sys.trans_start[c + 1]; ++j) {
+          quotient.trans_target.push_back(state_q[sys.trans_target[j]]);
+          quotient.trans_p.push_back(sys.trans_p[j]);
+        }
+        quotient.choice_global.push_back(sys.choice_global[c]);
+        quotient.choice_owner.push_back(q);
+        quotient.b_lo.push_back(sys.b_lo[c]);
+        quotient.b_hi.push_back(sys.b_hi[c]);
+        quotient.non_self.push_back(non_self);
+        quotient.external.push_back(sys.external[c]);
+        quotient.exits.push_back(sys.exits[c]);
+        quotient.trans_start.push_back(static_cast<std::uint32_t>(quotient.trans_target.size()));
+      }
+    }
+    quotient.state_choice_start.push_back(quotient.choices());
+  }
+  quotient_of.assign(state_q.begin(), state_q.end());
+}
+
+double Solver::Workspace::choice_value(const LocalSystem& q, std::uint32_t c, const std::vector<double>& x,
+                                       const std::vector<double>& b) const {
+  // Self-loop divided out: (b + sum_{t != owner} p x_t) / non_self.
+  const std::uint32_t owner = q.choice_owner[c];
+  if (q.non_self[c] <= 0.0) return reward != nullptr ? kInfinity : 0.0;
+  double acc = b[c];
+  for (std::uint32_t j = q.trans_start[c]; j < q.trans_start[c + 1]; ++j) {
+    if (q.trans_target[j] != owner) acc += q.trans_p[j] * x[q.trans_target[j]];
+  }
+  return acc / q.non_self[c];
+}
+
+bool Solver::Workspace::converged(const std::vector<double>& a, const std::vector<double>& b) const {
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const double diff = std::abs(a[i] - b[i]);
+    if (options.relative) {
+      if (diff > options.epsilon * std::abs(b[i])) return false;
+    } else if (diff > options.epsilon) {
+      return false;
+    }
+  }
+  return true;
+}
+
+void Solver::Workspace::build_reverse(const LocalSystem& q) {
+  rev_start.assign(q.n + 1, 0);
+  for (std::uint32_t t : q.trans_target) ++rev_start[t + 1];
+  for (std::uint32_t i = 1; i <= q.n; ++i) rev_start[i] += rev_start[i - 1];
+  rev_choice.resize(q.trans_target.size());
+  queue.assign(rev_start.begin(), rev_start.end() - 1);
+  for (std::uint32_t c = 0; c < q.choices(); ++c) {
+    for (std::uint32_t j = q.trans_start[c]; j < q.trans_start[c + 1]; ++j) rev_choice[queue[q.trans_target[j]]++] = c;
+  }
+}
+
+// A proper initial policy: exit where possible, else move towards a state that can exit.
+bool Solver::Workspace::attractor_policy(const LocalSystem& q) {
+  build_reverse(q);
+  policy_local.assign(q.n, kNone);
+  queue.clear();
+  for (std::uint32_t i = 0; i < q.n; ++i) {
+    double best = worst();
+    for (std::uint32_t c = q.state_choice_start[i]; c < q.state_choice_start[i + 1]; ++c) {
+      if (q.exits[c] && (policy_local[i] == kNone || better(q.b_lo[c], best))) {
+        policy_local[i] = c;
+        best = q.b_lo[c];
+      }
+    }
+    if (policy_local[i] != kNone) queue.push_back(i);
+  }
+  for (std::size_t head = 0; head < queue.size(); ++head) {
+    const std::uint32_t t = queue[head];
+    for (std::uint32_t r = rev_start[t]; r < rev_start[t + 1]; ++r) {
+      const std::uint32_t c = rev_choice[r];
+      const std::uint32_t s = q.choice_owner[c];
+      if (policy_local[s] == kNone) {
+        policy_local[s] = c;
+        queue.push_back(s);
+      }
+    }
+  }
+  for (std::uint32_t i = 0; i < q.n; ++i) {
+    if (policy_local[i] == kNone) {
+      policy_local[i] = q.state_choice_start[i];
+      return false;
+    }
+  }
+  return true;
+}
+
+bool Solver::Workspace::evaluate_policy(const LocalSystem& q, const std::vector<double>& b, std::vector<double>& x) {
+  return solve_fixed_choices(q, policy_local, b, x);
+}
+
+void Solver::Workspace::greedy_policy(const LocalSystem& q, const std::vector<double>& x) {
+  policy_local.resize(q.n);
+  for (std::uint32_t i = 0; i < q.n; ++i) {
+    double best = worst();
+    for (std::uint32_t c = q.state_choice_start[i]; c < q.state_choice_start[i + 1]; ++c) {
+      const double v = choice_value(q, c, x, q.b_lo);
+      if (c == q.state_choice_start[i] || better(v, best)) {
+        best = v;
+        policy_local[i] = c;
+      }
+    }
+  }
+}
+
+void Solver::Workspace::policy_iteration(const LocalSystem& q) {
+  result->methods |= kUsedPolicyIteration;
+  if (!attractor_policy(q) || !evaluate_policy(q, q.b_lo, xl)) {
+    // No proper policy found (numerically): iterate instead, and report that method.
+    if (sound) interval_iteration(q);
+    else value_iteration(q);
+    return;
+  }
+  for (std::uint64_t round = 0;; ++round) {
+    ++result->iterations;
+    bool switched = false;
+    for (std::uint32_t i = 0; i < q.n; ++i) {
+      const double current = xl[i];
+      const double tolerance = 1e-14 * std::max(1.0, std::abs(current));
+      double best = current;
+      std::uint32_t best_c = policy_local[i];
+      for (std::uint32_t c = q.state_choice_start[i]; c < q.state_choice_start[i + 1]; ++c) {
+        const double v = choice_value(q, c, xl, q.b_lo);
+        if (maximize() ? v > best + tolerance : v < best - tolerance) {
+          best = v;
+          best_c = c;
+        }
+      }
+      if (best_c != policy_local[i]) {
+        policy_local[i] = best_c;
+        switched = true;
+      }
+    }
+    if (!switched) break;
+    if (round + 1 >= options.max_iterations) {
+      result->status = SolveStatus::kIterationCap;
+      break;
+    }
+    if (!evaluate_policy(q, q.b_lo, xl)) {
+      if (sound) interval_iteration(q);
+      else value_iteration(q);
+      return;
+    }
+  }
+  xu = xl;
+}
+
+void Solver::Workspace::value_iteration(const LocalSystem& q) {
+  result->methods |= kUsedGaussSeidel;
+  xl.assign(q.n, 0.0);
+  xv.resize(q.n);
+  std::uint64_t sweeps = 0;
+  for (;;) {
+    if (cancelled()) {
+      result->status = SolveStatus::kCancelled;
+      break;
+    }
+    ++sweeps;
+    std::copy(xl.begin(), xl.end(), xv.begin());
+    for (std::uint32_t i = 0; i < q.n; ++i) {
+      double best = worst();
+      for (std::uint32_t c = q.state_choice_start[i]; c < q.state_choice_start[i + 1]; ++c) {
+        const double v = choice_value(q, c, xl, q.b_lo);
+        if (better(v, best)) best = v;
+      }
+      xl[i] = best;
+    }
+    if (converged(xv, xl)) break;
+    if (sweeps >= options.max_iterations) {
+      result->status = SolveStatus::kIterationCap;
+      break;
+    }
+  }
+  result->iterations += sweeps;
+  xu = xl;
+  greedy_policy(q, xl);
+}
+
+// Interval iteration (Haddad & Monmege 2018; Baier et al. CAV 2017): Gauss–Seidel from a lower and an
+// upper bound until they meet within epsilon. Probabilities start from [0, 1]; rewards from 0 and an
+// upper bound guessed and verified inductively (optimistic value iteration, Hartmanns & Kaminski 2020).
+void Solver::Workspace::interval_iteration(const LocalSystem& q) {
+  result->methods |= kUsedIntervalIteration;
+  xl.assign(q.n, 0.0);
+  xu.assign(q.n, reward != nullptr ? kInfinity : 1.0);
+  xv.resize(q.n);
+  std::uint64_t sweeps = 0;
+  auto sweep = [&](std::vector<double>& x, const std::vector<double>& b) {
+    for (std::uint32_t i = 0; i < q.n; ++i) {
+      double best = worst();
+      for (std::uint32_t c = q.state_choice_start[i]; c < q.state_choice_start[i + 1]; ++c) {
+        const double v = choice_value(q, c, x, b);
+        if (better(v, best)) best = v;
+      }
+      x[i] = best;
+    }
+  };
+  auto gap_ok = [&] {
+    for (std::uint32_t i = 0; i < q.n; ++i) {
+      const double gap = xu[i] - xl[i];
+      if (!(gap <= (options.relative ? options.epsilon * std::abs(xl[i]) : options.epsilon))) return false;
+    }
+    return true;
+  };
+  bool upper_known = reward == nullptr;
+  for (;;) {
+    if (cancelled()) {
+      result->status = SolveStatus::kCancelled;
+      break;
+    }
+    ++sweeps;
+    std::copy(xl.begin(), xl.end(), xv.begin());
+    sweep(xl, q.b_lo);
+    if (upper_known) {
+      sweep(xu, q.b_hi);
+      if (gap_ok()) break;
+    } else if (converged(xv, xl) || sweeps % 64 == 0) {
+      // Guess an upper bound a little above the lower iterate, from tight to loose, and keep the first
+      // that one Gauss–Seidel sweep does not raise (then it is above the unique fixpoint).
+      for (double delta = std::max(options.epsilon, 1e-14); delta <= 1e-2 && !upper_known; delta *= 10.0) {
+        for (std::uint32_t i = 0; i < q.n; ++i) xu[i] = xl[i] + std::max(delta * std::abs(xl[i]), delta);
+        std::copy(xu.begin(), xu.end(), xv.begin());
+        sweep(xv, q.b_hi);
+        bool inductive = true;
+        for (std::uint32_t i = 0; i < q.n && inductive; ++i) inductive = xv[i] <= xu[i];
+        if (inductive) {
+          upper_known = true;
+          xu.swap(xv);
+        }
+      }
+      if (!upper_known) xu.assign(q.n, kInfinity);
+      else if (gap_ok()) break;
+    }
+    if (sweeps >= options.max_iterations) {
+      result->status = SolveStatus::kIterationCap;
+      break;
+    }
+  }
+  result->iterations += sweeps;
+  greedy_policy(q, xl);
+}
+
+void Solver::Workspace::solve_mdp_scc(const std::uint32_t* states, std::uint32_t count, bool upstream_exact) {
+  const bool needs_collapse = (reward == nullptr && maximize()) || (reward != nullptr && !maximize());
+  if (needs_collapse) {
+    collapse_end_components();
+  } else {
+    quotient = sys;
+    quotient_of.resize(count);
+    for (std::uint32_t i = 0; i < count; ++i) quotient_of[i] = i;
+  }
+  Method method = options.method;
+  if (method == Method::kAuto) method = count <= options.exact_scc_limit ? Method::kExact : Method::kValueIteration;
+  if (sound && method == Method::kExact && !upstream_exact) method = Method::kIntervalIteration;
+  if (sound && method == Method::kValueIteration) method = Method::kIntervalIteration;
+  switch (method) {
+    case Method::kExact: policy_iteration(quotient); break;
+    case Method::kIntervalIteration: interval_iteration(quotient); break;
+    default: value_iteration(quotient); break;
+  }
+  write_back(states, count);
+  // Policy: the quotient choice's owner takes it; other members of a collapsed end component walk
+  // towards that owner inside the component.
+  for (std::uint32_t i = 0; i < count; ++i) chosen[states[i]] = kNone;
+  for (std::uint32_t q = 0; q < quotient.n; ++q) {
+    const std::uint32_t c = policy_local[q];
+    if (c == kNone || c >= quotient.choices()) continue;
+    chosen[model->state_of_choice(quotient.choice_global[c])] = quotient.choice_global[c];
+  }
+  if (needs_collapse && options.produce_policy) {
+    for (bool progress = true; progress;) {
+      progress = false;
+      for (std::uint32_t c = 0; c < sys.choices(); ++c) {
+        const std::uint32_t i = sys.choice_owner[c];
+        if (chosen[states[i]] != kNone || sys.exits[c]) continue;
+        bool inside = true, hits = false;
+        for (std::uint32_t j = sys.trans_start[c]; j < sys.trans_start[c + 1]; ++j) {
+          const std::uint32_t t = sys.trans_target[j];
+          inside = inside && quotient_of[t] == quotient_of[i];
+          hits = hits || chosen[states[t]] != kNone;
+        }
+        if (inside && hits) {
+          chosen[states[i]] = sys.choice_global[c];
+          progress = true;
+        }
+      }
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+
+void Solver::Workspace::run(const BitSet* avoid, const BitSet& target) {
+  const Model& m = *model;
+  const auto n = static_cast<std::uint32_t>(m.state_count());
+  Result& r = *result;
+  r.status = SolveStatus::kConverged;
+  r.iterations = 0;
+  r.methods = kUsedGraph;
+  sound = options.sound || options.method == Method::kIntervalIteration;
+  lo.assign(n, 0.0);
+  hi.assign(n, 0.0);
+  chosen.assign(n, kNone);
+  local.resize(n);
+  const auto t0 = Clock::now();
+  if (reward == nullptr) precompute_reachability(avoid, target);
+  else precompute_reward(target);
+  if (options.produce_policy) graph_policy(avoid, target);
+  const auto t1 = Clock::now();
+
+  // SCCs of the undecided states, over all their transitions, in reverse topological order.
+  const auto gs = m.group_start();
+  const auto rs = m.row_start();
+  struct Roots {
+    const BitSet* set;
+    std::uint32_t n;
+    struct Iter {
+      const BitSet* set;
+      std::uint32_t v, n;
+      std::uint32_t operator*() const { return v; }
+      Iter& operator++() {
+        do ++v; while (v < n && !set->test(v));
+        return *this;
+      }
+      bool operator!=(const Iter& o) const { return v != o.v; }
+    };
+    Iter begin() const {
+      Iter it{set, 0, n};
+      if (n > 0 && !set->test(0)) ++it;
+      return it;
+    }
+    Iter end() const { return Iter{set, n, n}; }
+  };
+  detail::tarjan(
+      n, m.columns().data(), [&](std::uint32_t v) { return std::pair{rs[gs[v]], rs[gs[v + 1]]}; },
+      [&](std::uint32_t v) { return maybe.test(v); }, Roots{&maybe, n}, tarjan);
+
+  in_scc.assign(n, false);
+  bool upstream_exact = true;
+  const std::size_t scc_count = tarjan.start.size() - 1;
+  for (std::size_t k = 0; k < scc_count; ++k) {
+    if (r.status == SolveStatus::kCancelled) break;
+    const std::uint32_t* states = tarjan.nodes.data() + tarjan.start[k];
+    const std::uint32_t count = tarjan.start[k + 1] - tarjan.start[k];
+    if (count == 1) {
+      solve_single(states[0]);
+      r.methods |= kUsedClosedForm;
+      continue;
+    }
+    for (std::uint32_t i = 0; i < count; ++i) in_scc.set(states[i]);
+    build_local(states, count);
+    bool dtmc = true;
+    for (std::uint32_t i = 0; i < count && dtmc; ++i) dtmc = sys.state_choice_start[i + 1] - sys.state_choice_start[i] == 1;
+    const std::uint32_t before = r.methods;
+    if (dtmc && (options.method == Method::kAuto || options.method == Method::kExact)) {
+      solve_dtmc_scc(states, count);
+    } else if (dtmc && options.method == Method::kValueIteration && !sound) {
+      quotient = sys;
+      quotient_of.resize(count);
+      for (std::uint32_t i = 0; i < count; ++i) quotient_of[i] = i;
+      value_iteration(quotient);
+      write_back(states, count);
+      for (std::uint32_t c = 0; c < sys.choices(); ++c) chosen[states[sys.choice_owner[c]]] = sys.choice_global[c];
+    } else {
+      solve_mdp_scc(states, count, upstream_exact);
+    }
+    if ((r.methods & ~before & (kUsedGaussSeidel | kUsedIntervalIteration)) != 0) upstream_exact = false;
+    for (std::uint32_t i = 0; i < count; ++i) in_scc.reset(states[i]);
+  }
+  const auto t2 = Clock::now();
+
+  // Results.
+  r.values.resize(n);
+  if (sound) {
+    r.lower_values.assign(lo.begin(), lo.end());
+    r.upper_values.assign(hi.begin(), hi.end());
+    // The midpoint of the bounds; the lower bound where no finite upper bound was established.
+    for (std::uint32_t s = 0; s < n; ++s) {
+      r.values[s] = lo[s] == hi[s] || !std::isfinite(hi[s]) ? lo[s] : 0.5 * (lo[s] + hi[s]);
+    }
+  } else {
+    r.lower_values.clear();
+    r.upper_values.clear();
+    std::copy(lo.begin(), lo.end(), r.values.begin());
+  }
+  const StateIndex init = m.initial_state();
+  r.value = r.values[init];
+  r.exact = (r.methods & (kUsedGaussSeidel | kUsedIntervalIteration)) == 0 && r.status == SolveStatus::kConverged;
+  r.bounded = r.exact || (sound && r.status == SolveStatus::kConverged);
+  if (sound && std::isfinite(r.lower_values.empty() ? 0.0 : lo[init]) && !std::isfinite(hi[init])) r.bounded = false;
+  r.lower = sound ? lo[init] : r.value;
+  r.upper = sound ? hi[init] : r.value;
+  if (options.produce_policy) {
+    r.policy.resize(n);
+    for (std::uint32_t s = 0; s < n; ++s) r.policy[s] = chosen[s] == kNone ? 0 : chosen[s] - gs[s];
+  } else {
+    r.policy.clear();
+  }
+  r.precompute_seconds = std::chrono::duration<double>(t1 - t0).count();
+  r.solve_seconds = std::chrono::duration<double>(t2 - t1).count();
+}
+
+Solver::Solver() : ws_(std::make_unique<Workspace>()) {}
+Solver::~Solver() = default;
+Solver::Solver(Solver&&) noexcept = default;
+Solver& Solver::operator=(Solver&&) noexcept = default;
+
+void Solver::reachability(const Model& model, const BitSet* avoid, const BitSet& target, Objective objective,
+                          const SolverOptions& options, Result& result) {
+  ws_->model = &model;
+  ws_->reward = nullptr;
+  ws_->objective = objective;
+  ws_->options = options;
+  ws_->result = &result;
+  ws_->run(avoid, target);
+}
+
+void Solver::total_reward(const Model& model, const RewardStructure& reward, const BitSet& target,
+                          Objective objective, const SolverOptions& options, Result& result) {
+  ws_->model = &model;
+  ws_->reward = &reward.choice_reward;
+  ws_->objective = objective;
+  ws_->options = options;
+  ws_->result = &result;
+  ws_->run(nullptr, target);
+}
+
+Result Solver::reachability(const Model& model, const BitSet* avoid, const BitSet& target, Objective objective,
+                            const SolverOptions& options) {
+  Result r;
+  reachability(model, avoid, target, objective, options, r);
+  return r;
+}
+
+Result Solver::total_reward(const Model& model, const RewardStructure& reward, const BitSet& target,
+                            Objective objective, const SolverOptions& options) {
+  Result r;
+  total_reward(model, reward, target, objective, options, r);
+  return r;
+}
+
+}  // namespace carepath::mdp

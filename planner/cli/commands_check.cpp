@@ -1,0 +1,126 @@
+// `carepath check`: model-check an explicit model (PRISM files or Storm DRN) with the native engine.
+#include "commands.hpp"
+
+#include <carepath/mdp/explicit_io.hpp>
+#include <carepath/mdp/property.hpp>
+
+#include <fmt/core.h>
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <memory>
+
+namespace carepath::cli {
+namespace {
+
+struct CheckOptions {
+  std::string tra, lab, drn;
+  std::vector<std::string> srew, trew;
+  std::vector<std::string> properties;
+  std::string method = "auto";
+  double epsilon = 1e-6;
+  bool absolute = false;
+  bool sound = false;
+  std::uint64_t max_iterations = 1'000'000;
+  bool json = false;
+};
+
+nlohmann::json number(double v) {
+  if (std::isinf(v)) return v > 0 ? "Infinity" : "-Infinity";
+  if (std::isnan(v)) return "NaN";
+  return v;
+}
+
+int run_check(const CheckOptions& o) {
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  mdp::Model model;
+  if (!o.drn.empty()) {
+    if (!o.tra.empty()) throw std::invalid_argument("give either --drn or --tra, not both");
+    model = mdp::read_drn(o.drn);
+  } else {
+    if (o.tra.empty()) throw std::invalid_argument("give the model: --tra FILE [--lab FILE] or --drn FILE");
+    mdp::PrismExplicitFiles files;
+    files.tra = o.tra;
+    files.lab = o.lab;
+    files.srew.assign(o.srew.begin(), o.srew.end());
+    files.trew.assign(o.trew.begin(), o.trew.end());
+    model = mdp::read_prism_explicit(files);
+  }
+  const double parse_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+
+  mdp::SolverOptions options;
+  static const std::map<std::string, mdp::Method> kMethods{{"auto", mdp::Method::kAuto},
+                                                           {"exact", mdp::Method::kExact},
+                                                           {"vi", mdp::Method::kValueIteration},
+                                                           {"gs", mdp::Method::kValueIteration},
+                                                           {"ii", mdp::Method::kIntervalIteration}};
+  options.method = kMethods.at(o.method);
+  options.epsilon = o.epsilon;
+  options.relative = !o.absolute;
+  options.sound = o.sound;
+  options.max_iterations = o.max_iterations;
+
+  mdp::Solver solver;
+  nlohmann::ordered_json results = nlohmann::ordered_json::array();
+  for (const auto& text : o.properties) {
+    const mdp::Property property = mdp::parse_property(text);
+    const mdp::Result r = mdp::check(model, property, options, solver);
+    if (o.json) {
+      nlohmann::ordered_json j;
+      j["property"] = text;
+      j["value"] = number(r.value);
+      j["lower"] = number(r.bounded ? r.lower : r.value);
+      j["upper"] = number(r.bounded ? r.upper : r.value);
+      j["exact"] = r.exact;
+      j["bounded"] = r.bounded;
+      j["status"] = std::string(mdp::status_name(r.status));
+      j["iterations"] = r.iterations;
+      j["method"] = mdp::method_names(r.methods);
+      j["states"] = model.state_count();
+      j["choices"] = model.choice_count();
+      j["transitions"] = model.transition_count();
+      j["times"] = {{"parse", parse_seconds}, {"precompute", r.precompute_seconds}, {"solve", r.solve_seconds}};
+      results.push_back(j);
+    } else {
+      std::string worth;
+      if (r.exact) worth = "exact";
+      else if (r.bounded) worth = fmt::format("bounds [{:.17g}, {:.17g}]", r.lower, r.upper);
+      else worth = fmt::format("estimate (epsilon {:g} {})", o.epsilon, o.absolute ? "absolute" : "relative");
+      fmt::print("{}\n  value {:.17g}  ({}; {}, {} iterations, {})\n  model: {} states, {} choices, {} transitions; "
+                 "parse {:.3f} s, precompute {:.6f} s, solve {:.6f} s\n",
+                 text, r.value, worth, mdp::status_name(r.status), r.iterations, mdp::method_names(r.methods),
+                 model.state_count(), model.choice_count(), model.transition_count(), parse_seconds,
+                 r.precompute_seconds, r.solve_seconds);
+    }
+  }
+  if (o.json) fmt::print("{}\n", results.size() == 1 ? results[0].dump(2) : results.dump(2));
+  return 0;
+}
+
+}  // namespace
+
+Command register_check(CLI::App& app) {
+  auto o = std::make_shared<CheckOptions>();
+  auto* sub = app.add_subcommand("check", "Model-check an explicit DTMC/MDP (PRISM .tra/.lab/.srew/.trew or Storm DRN)");
+  sub->add_option("--tra", o->tra, "PRISM transitions file (.tra, or .tra.gz)");
+  sub->add_option("--lab", o->lab, "PRISM labels file (.lab); its \"init\" label gives the initial state");
+  sub->add_option("--srew", o->srew, "PRISM state rewards (repeatable; the file's header names the structure)");
+  sub->add_option("--trew", o->trew, "PRISM transition rewards (repeatable)");
+  sub->add_option("--drn", o->drn, "Storm DRN file instead of the PRISM files");
+  sub->add_option("--prop,-p", o->properties,
+                  "Property, e.g. 'Pmax=? [F \"goal\"]', 'Pmin=? [!\"a\" U \"b\"]', 'R{\"time\"}min=? [F \"done\"]' (repeatable)")
+      ->required();
+  sub->add_option("--method", o->method, "auto | exact (LU, policy iteration) | vi (Gauss-Seidel) | ii (interval)")
+      ->check(CLI::IsMember({"auto", "exact", "vi", "gs", "ii"}));
+  sub->add_option("--epsilon", o->epsilon, "Stopping threshold of iterative methods")->check(CLI::PositiveNumber);
+  sub->add_flag("--absolute", o->absolute, "Epsilon is absolute (default: relative)");
+  sub->add_flag("--sound", o->sound, "Guaranteed bounds [lower, upper] (interval iteration where not exact)");
+  sub->add_option("--max-iterations", o->max_iterations, "Iteration cap per SCC");
+  sub->add_flag("--json", o->json, "Machine-readable output");
+  return {sub, [o] { return run_check(*o); }};
+}
+
+}  // namespace carepath::cli
