@@ -76,7 +76,8 @@ void prob0e(const Model& m, const BitSet* avoid, const BitSet& target, BitSet& o
   out.flip();
 }
 
-void prob1e(const Model& m, const BitSet* avoid, const BitSet& target, BitSet& out, GraphScratch& g) {
+void prob1e(const Model& m, const BitSet* avoid, const BitSet& target, BitSet& out, GraphScratch& g,
+            const BitSet* choices) {
   // Greatest fixpoint: U := states with Pmax > 0; repeat V := states that reach target using only
   // choices that stay inside U; U := V; until stable.
   const auto gs = m.group_start();
@@ -100,6 +101,7 @@ void prob1e(const Model& m, const BitSet* avoid, const BitSet& target, BitSet& o
         if (out.test(s) || !u.test(s) || !passable(avoid, target, s)) continue;
         bool joins = false;
         for (std::uint32_t c = gs[s]; c < gs[s + 1] && !joins; ++c) {
+          if (choices != nullptr && !choices->test(c)) continue;
           bool all_in_u = true, hits_v = false;
           for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) {
             all_in_u = all_in_u && u.test(cols[j]);

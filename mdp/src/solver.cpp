@@ -42,6 +42,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+constexpr double kUlp = std::numeric_limits<double>::epsilon();
 
 // The equations of one SCC (or its quotient after collapsing end components): per local state its
 // candidate choices; per choice the constant part (reward plus mass to already solved states, as a
@@ -174,21 +175,58 @@ void Solver::Workspace::precompute_reward(const BitSet& target) {
   const std::size_t n = m.state_count();
   infinite = one;
   infinite.flip();
+  // Value exactly 0: for min, the target is reached almost surely by zero-reward choices; for max, no
+  // positive reward can be collected before the target.
+  const auto gs = m.group_start();
+  const auto rs = m.row_start();
+  const auto cols = m.columns();
+  BitSet& zero_reward = in_scc;  // scratch until the SCC loop
+  if (maximize()) {
+    zero_reward.assign(n, false);
+    for (std::size_t s = 0; s < n; ++s) {
+      if (target.test(s)) continue;
+      for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
+        if ((*reward)[c] != 0.0) zero_reward.set(s);
+      }
+    }
+    graph.stack.clear();
+    zero_reward.for_each([&](std::size_t s) { graph.stack.push_back(static_cast<StateIndex>(s)); });
+    const auto ps = m.pred_start();
+    const auto pred = m.predecessors();
+    while (!graph.stack.empty()) {  // can reach a rewarded choice without passing the target
+      const StateIndex t = graph.stack.back();
+      graph.stack.pop_back();
+      for (std::uint32_t i = ps[t]; i < ps[t + 1]; ++i) {
+        if (!zero_reward.test(pred[i]) && !target.test(pred[i])) {
+          zero_reward.set(pred[i]);
+          graph.stack.push_back(pred[i]);
+        }
+      }
+    }
+    zero_reward.flip();
+  } else {
+    BitSet& free_choice = graph.other;
+    free_choice.assign(m.choice_count(), false);
+    for (std::size_t c = 0; c < m.choice_count(); ++c) {
+      if ((*reward)[c] == 0.0) free_choice.set(c);
+    }
+    BitSet mask = free_choice;  // prob1e uses graph.other itself
+    prob1e(m, nullptr, target, zero_reward, graph, &mask);
+  }
   maybe.assign(n, false);
   for (std::size_t s = 0; s < n; ++s) {
     if (target.test(s)) {
       lo[s] = hi[s] = 0.0;
     } else if (infinite.test(s)) {
       lo[s] = hi[s] = kInfinity;
+    } else if (zero_reward.test(s)) {
+      lo[s] = hi[s] = 0.0;
     } else {
       maybe.set(s);
     }
   }
   // A choice that can leave the almost-sure region has infinite value: never a candidate for min.
   choice_ok.assign(m.choice_count(), true);
-  const auto gs = m.group_start();
-  const auto rs = m.row_start();
-  const auto cols = m.columns();
   maybe.for_each([&](std::size_t s) {
     for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
       for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) {
@@ -693,11 +731,14 @@ void Solver::Workspace::interval_iteration(const LocalSystem& q) {
       // Guess an upper bound a little above the lower iterate, from tight to loose, and keep the first
       // that one Gauss–Seidel sweep does not raise (then it is above the unique fixpoint).
       for (double delta = std::max(options.epsilon, 1e-14); delta <= 1e-2 && !upper_known; delta *= 10.0) {
-        for (std::uint32_t i = 0; i < q.n; ++i) xu[i] = xl[i] + std::max(delta * std::abs(xl[i]), delta);
+        // u = l + delta (l + 1): for non-negative rewards one sweep from u raises no state when l is exact.
+        for (std::uint32_t i = 0; i < q.n; ++i) xu[i] = xl[i] + delta * (std::abs(xl[i]) + 1.0);
         std::copy(xu.begin(), xu.end(), xv.begin());
         sweep(xv, q.b_hi);
         bool inductive = true;
-        for (std::uint32_t i = 0; i < q.n && inductive; ++i) inductive = xv[i] <= xu[i];
+        // Zero-reward moves make the inequality tight (B(u) = u exactly in real arithmetic): allow the
+        // rounding of one sweep, 4 ulps.
+        for (std::uint32_t i = 0; i < q.n && inductive; ++i) inductive = xv[i] <= xu[i] + 4 * kUlp * std::abs(xu[i]);
         if (inductive) {
           upper_known = true;
           xu.swap(xv);

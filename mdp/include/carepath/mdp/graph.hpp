@@ -24,8 +24,9 @@ struct GraphScratch {
 void prob0a(const Model& m, const BitSet* avoid, const BitSet& target, BitSet& out, GraphScratch& g);
 /// States with Pmin(!avoid U target) = 0 (some scheduler surely avoids target).
 void prob0e(const Model& m, const BitSet* avoid, const BitSet& target, BitSet& out, GraphScratch& g);
-/// States with Pmax(!avoid U target) = 1.
-void prob1e(const Model& m, const BitSet* avoid, const BitSet& target, BitSet& out, GraphScratch& g);
+/// States with Pmax(!avoid U target) = 1. With `choices`, only the choices in that set may be used.
+void prob1e(const Model& m, const BitSet* avoid, const BitSet& target, BitSet& out, GraphScratch& g,
+            const BitSet* choices = nullptr);
 /// States with Pmin(!avoid U target) = 1, given `prob0e_states` computed by prob0e for the same query.
 void prob1a(const Model& m, const BitSet* avoid, const BitSet& target, const BitSet& prob0e_states, BitSet& out,
             GraphScratch& g);

@@ -1,0 +1,385 @@
+// Solver: closed forms, Haddad–Monmege, end components, rewards against hand-computed values, random
+// MDPs against brute force over all memoryless policies, sound bounds against exact values, policies.
+#include <carepath/mdp/graph.hpp>
+#include <carepath/mdp/solver.hpp>
+
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+using namespace carepath::mdp;
+
+namespace {
+
+// Haddad–Monmege: states 0..2N, start N; from N to N-1 with 0.7, else N+1; from any other inner state one
+// step outward with 1/2, else back to N; 0 is the target, 2N a trap. The value is 0.7 for every N.
+Model haddad_monmege(std::uint32_t n) {
+  ModelBuilder b;
+  for (std::uint32_t s = 0; s <= 2 * n; ++s) {
+    b.add_state();
+    b.add_choice();
+    if (s == 0 || s == 2 * n) {
+      b.add_transition(s, 1.0);
+    } else if (s == n) {
+      b.add_transition(n - 1, 0.7);
+      b.add_transition(n + 1, 0.3);
+    } else {
+      b.add_transition(s < n ? s - 1 : s + 1, 0.5);
+      b.add_transition(n, 0.5);
+    }
+  }
+  b.set_initial_state(n);
+  return b.finish();
+}
+
+BitSet single(std::size_t n, std::size_t s) {
+  BitSet b(n);
+  b.set(s);
+  return b;
+}
+
+struct RandomMdp {
+  Model model;
+  BitSet target;
+  std::vector<double> reward;
+};
+
+// Random MDPs with end components: each state gets 1-3 choices of 1-3 successors drawn near it (so
+// cycles and end components are common); a few states are absorbing.
+RandomMdp random_mdp(std::mt19937& rng, std::uint32_t states, std::uint32_t max_choices = 3) {
+  std::uniform_int_distribution<std::uint32_t> n_choices(1, max_choices), n_succ(1, 3);
+  std::uniform_real_distribution<double> weight(0.05, 1.0), coin(0.0, 1.0);
+  ModelBuilder b;
+  RandomMdp r;
+  for (std::uint32_t s = 0; s < states; ++s) {
+    b.add_state();
+    const bool absorbing = coin(rng) < 0.08;
+    const std::uint32_t k = absorbing ? 1 : n_choices(rng);
+    for (std::uint32_t c = 0; c < k; ++c) {
+      b.add_choice();
+      r.reward.push_back(std::floor(coin(rng) * 4.0));
+      if (absorbing) {
+        b.add_transition(s, 1.0);
+        continue;
+      }
+      std::vector<std::uint32_t> succ;
+      const std::uint32_t m = n_succ(rng);
+      for (std::uint32_t i = 0; i < m; ++i) {
+        const std::uint32_t span = std::min<std::uint32_t>(states, 6);
+        std::uniform_int_distribution<std::int64_t> off(-static_cast<std::int64_t>(span), span);
+        const auto t = static_cast<std::uint32_t>((static_cast<std::int64_t>(s) + off(rng) + 10 * states) % states);
+        if (std::find(succ.begin(), succ.end(), t) == succ.end()) succ.push_back(t);
+      }
+      std::vector<double> w;
+      double total = 0;
+      for (std::size_t i = 0; i < succ.size(); ++i) {
+        w.push_back(weight(rng));
+        total += w.back();
+      }
+      double used = 0;
+      for (std::size_t i = 0; i < succ.size(); ++i) {
+        const double p = i + 1 == succ.size() ? 1.0 - used : w[i] / total;
+        used += p;
+        if (p > 0) b.add_transition(succ[i], p);
+      }
+    }
+  }
+  b.set_initial_state(0);
+  r.model = b.finish();
+  r.target = BitSet(states);
+  for (std::uint32_t s = 0; s < states; ++s) {
+    if (coin(rng) < 0.1) r.target.set(s);
+  }
+  if (r.target.none()) r.target.set(states - 1);
+  return r;
+}
+
+// Reachability probabilities of the DTMC induced by a memoryless policy, by dense LU on the states that
+// reach the target (graph analysis done here, independently of the solver).
+std::vector<double> dtmc_reachability(const Model& m, const std::vector<std::uint32_t>& policy, const BitSet& target) {
+  const std::size_t n = m.state_count();
+  std::vector<std::vector<std::pair<std::uint32_t, double>>> succ(n);
+  for (std::size_t s = 0; s < n; ++s) {
+    const std::uint32_t c = m.group_start()[s] + policy[s];
+    for (std::uint32_t j = m.row_start()[c]; j < m.row_start()[c + 1]; ++j) succ[s].emplace_back(m.columns()[j], m.values()[j]);
+  }
+  std::vector<bool> reaches(n, false);
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (std::size_t s = 0; s < n; ++s) {
+      if (reaches[s]) continue;
+      bool r = target.test(s);
+      for (auto [t, p] : succ[s]) r = r || reaches[t];
+      if (r) reaches[s] = changed = true;
+    }
+  }
+  Eigen::MatrixXd a = Eigen::MatrixXd::Identity(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+  Eigen::VectorXd b = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n));
+  for (std::size_t s = 0; s < n; ++s) {
+    const auto i = static_cast<Eigen::Index>(s);
+    if (target.test(s)) {
+      b(i) = 1.0;
+    } else if (reaches[s]) {
+      for (auto [t, p] : succ[s]) a(i, static_cast<Eigen::Index>(t)) -= p;
+    }
+  }
+  const Eigen::VectorXd x = a.fullPivLu().solve(b);
+  return std::vector<double>(x.data(), x.data() + x.size());
+}
+
+}  // namespace
+
+TEST(Solver, SelfLoopIsDividedOutExactly) {
+  // s0 --0.9--> goal, 0.07 --> s0, 0.03 --> fail: value 0.9 / 0.93 exactly in one pass.
+  ModelBuilder b;
+  b.add_state();
+  b.add_choice();
+  b.add_transition(1, 0.9);
+  b.add_transition(0, 0.07);
+  b.add_transition(2, 0.03);
+  for (int s = 1; s <= 2; ++s) {
+    b.add_state();
+    b.add_choice();
+    b.add_transition(static_cast<StateIndex>(s), 1.0);
+  }
+  const Model m = b.finish();
+  Solver solver;
+  const Result r = solver.reachability(m, nullptr, single(3, 1), Objective::kMaximize);
+  EXPECT_DOUBLE_EQ(r.value, 0.9 / 0.93);
+  EXPECT_TRUE(r.exact);
+  EXPECT_EQ(r.iterations, 0u);
+  EXPECT_NE(r.methods & kUsedClosedForm, 0u);
+}
+
+class HaddadMonmege : public ::testing::TestWithParam<std::uint32_t> {};
+TEST_P(HaddadMonmege, SoundModeGivesPointSeven) {
+  const Model m = haddad_monmege(GetParam());
+  Solver solver;
+  SolverOptions options;
+  options.sound = true;
+  options.epsilon = 1e-6;
+  const Result r = solver.reachability(m, nullptr, single(m.state_count(), 0), Objective::kMaximize, options);
+  EXPECT_NEAR(r.value, 0.7, 1e-6);
+  EXPECT_TRUE(r.bounded);
+  EXPECT_LE(r.lower, 0.7 + 1e-12);
+  EXPECT_GE(r.upper, 0.7 - 1e-12);
+  EXPECT_LE(r.upper - r.lower, 1e-6);
+  EXPECT_NE(r.methods & kUsedLinearSolve, 0u) << method_names(r.methods);
+}
+INSTANTIATE_TEST_SUITE_P(N, HaddadMonmege, ::testing::Values(20u, 100u));
+
+TEST(HaddadMonmegeIteration, IntervalIterationAloneCannotFinishAndSaysSo) {
+  // Forced interval iteration with a small cap: both bounds move by about 2^-N a sweep.
+  const Model m = haddad_monmege(100);
+  Solver solver;
+  SolverOptions options;
+  options.method = Method::kIntervalIteration;
+  options.max_iterations = 2000;
+  const Result r = solver.reachability(m, nullptr, single(m.state_count(), 0), Objective::kMaximize, options);
+  EXPECT_EQ(r.status, SolveStatus::kIterationCap);
+  EXPECT_FALSE(r.bounded);
+  EXPECT_LE(r.lower_values[m.initial_state()], 0.7);
+  EXPECT_GE(r.upper_values[m.initial_state()], 0.7);
+}
+
+TEST(Solver, MaxWithEndComponentNeedsCollapsing) {
+  // s0 <-> s1 (an end component), s1 can exit to goal with 0.5 / fail with 0.5. Pmax = 0.5; the naive upper
+  // iteration would stay at 1 forever.
+  ModelBuilder b;
+  b.add_state();
+  b.add_choice("to1");
+  b.add_transition(1, 1.0);
+  b.add_state();
+  b.add_choice("to0");
+  b.add_transition(0, 1.0);
+  b.add_choice("exit");
+  b.add_transition(2, 0.5);
+  b.add_transition(3, 0.5);
+  for (int s = 2; s <= 3; ++s) {
+    b.add_state();
+    b.add_choice();
+    b.add_transition(static_cast<StateIndex>(s), 1.0);
+  }
+  const Model m = b.finish();
+  Solver solver;
+  for (Method method : {Method::kAuto, Method::kExact, Method::kIntervalIteration, Method::kValueIteration}) {
+    SolverOptions options;
+    options.method = method;
+    options.produce_policy = true;
+    const Result r = solver.reachability(m, nullptr, single(4, 2), Objective::kMaximize, options);
+    EXPECT_NEAR(r.value, 0.5, 1e-6) << method_names(r.methods);
+    EXPECT_EQ(r.status, SolveStatus::kConverged);
+    ASSERT_EQ(r.policy.size(), 4u);
+    EXPECT_EQ(r.policy[0], 0u);
+    EXPECT_EQ(r.policy[1], 1u);  // the exit; looping forever would give 0
+  }
+  const Result rmin = solver.reachability(m, nullptr, single(4, 2), Objective::kMinimize);
+  EXPECT_EQ(rmin.value, 0.0);  // min loops forever
+}
+
+TEST(Solver, UntilTreatsAvoidStatesAsFailures) {
+  // s0 -> a (0.4), b (0.6); a -> goal. Pmax(!a U goal) = 0 via a; with s0 -> goal directly 0.6.
+  ModelBuilder b;
+  b.add_state();
+  b.add_choice();
+  b.add_transition(1, 0.4);
+  b.add_transition(2, 0.6);
+  b.add_state();
+  b.add_choice();
+  b.add_transition(2, 1.0);
+  b.add_state();
+  b.add_choice();
+  b.add_transition(2, 1.0);
+  const Model m = b.finish();
+  Solver solver;
+  BitSet avoid = single(3, 1);
+  EXPECT_DOUBLE_EQ(solver.reachability(m, &avoid, single(3, 2), Objective::kMaximize).value, 0.6);
+  EXPECT_DOUBLE_EQ(solver.reachability(m, nullptr, single(3, 2), Objective::kMaximize).value, 1.0);
+}
+
+TEST(Solver, RewardsFollowPrismSemantics) {
+  // s0: "a" (reward 1) -> s1; "b" (reward 5) -> goal. s1 (reward 2) -> goal 0.5, s1 0.5.
+  // Rmin = min(1 + 2/0.5, 5) = 5; Rmax = max(5, 5) = 5 with a: 1 + 4 = 5. Use 3 for b: Rmin = 3, Rmax = 5.
+  ModelBuilder b;
+  b.add_state();
+  b.add_choice("a");
+  b.add_transition(1, 1.0);
+  b.add_choice("b");
+  b.add_transition(2, 1.0);
+  b.add_state();
+  b.add_choice();
+  b.add_transition(2, 0.5);
+  b.add_transition(1, 0.5);
+  b.add_state();
+  b.add_choice();
+  b.add_transition(2, 1.0);
+  const Model m = b.finish();
+  const RewardStructure reward{"r", {1.0, 3.0, 2.0, 0.0}};
+  Solver solver;
+  EXPECT_DOUBLE_EQ(solver.total_reward(m, reward, single(3, 2), Objective::kMinimize).value, 3.0);
+  EXPECT_DOUBLE_EQ(solver.total_reward(m, reward, single(3, 2), Objective::kMaximize).value, 5.0);
+  // Target unreachable with probability 1 from a state -> infinite.
+  const Result inf = solver.total_reward(m, reward, single(3, 1), Objective::kMaximize);
+  EXPECT_TRUE(std::isinf(inf.value));
+}
+
+TEST(Solver, RminCollapsesZeroRewardEndComponents) {
+  // s0 <-> s1 at zero reward; s1 -> goal at reward 4; s0 -> goal at reward 7. Rmin = 4 (wander for free),
+  // while the least fixpoint of plain value iteration would be 0.
+  ModelBuilder b;
+  b.add_state();
+  b.add_choice();
+  b.add_transition(1, 1.0);
+  b.add_choice();
+  b.add_transition(2, 1.0);
+  b.add_state();
+  b.add_choice();
+  b.add_transition(0, 1.0);
+  b.add_choice();
+  b.add_transition(2, 1.0);
+  b.add_state();
+  b.add_choice();
+  b.add_transition(2, 1.0);
+  const Model m = b.finish();
+  const RewardStructure reward{"r", {0.0, 7.0, 0.0, 4.0, 0.0}};
+  Solver solver;
+  for (Method method : {Method::kAuto, Method::kValueIteration, Method::kIntervalIteration}) {
+    SolverOptions options;
+    options.method = method;
+    EXPECT_NEAR(solver.total_reward(m, reward, single(3, 2), Objective::kMinimize, options).value, 4.0, 1e-6)
+        << static_cast<int>(method);
+  }
+}
+
+TEST(RandomMdps, ExactEqualsBruteForceOverMemorylessPolicies) {
+  std::mt19937 rng(20221);
+  Solver solver;
+  SolverOptions exact;
+  exact.method = Method::kExact;
+  exact.produce_policy = true;
+  for (int trial = 0; trial < 150; ++trial) {
+    const std::uint32_t n = 2 + static_cast<std::uint32_t>(trial % 6);
+    const RandomMdp r = random_mdp(rng, n, 2);
+    const Model& m = r.model;
+    // Enumerate all memoryless deterministic policies.
+    std::vector<std::uint32_t> policy(n, 0);
+    std::vector<double> best_max(n, 0.0), best_min(n, 1.0);
+    for (;;) {
+      const auto x = dtmc_reachability(m, policy, r.target);
+      for (std::uint32_t s = 0; s < n; ++s) {
+        best_max[s] = std::max(best_max[s], x[s]);
+        best_min[s] = std::min(best_min[s], x[s]);
+      }
+      std::uint32_t s = 0;
+      while (s < n) {
+        const std::uint32_t k = m.group_start()[s + 1] - m.group_start()[s];
+        if (++policy[s] < k) break;
+        policy[s] = 0;
+        ++s;
+      }
+      if (s == n) break;
+    }
+    const Result rmax = solver.reachability(m, nullptr, r.target, Objective::kMaximize, exact);
+    const Result rmin = solver.reachability(m, nullptr, r.target, Objective::kMinimize, exact);
+    for (std::uint32_t s = 0; s < n; ++s) {
+      EXPECT_NEAR(rmax.values[s], best_max[s], 1e-12) << "trial " << trial << " state " << s;
+      EXPECT_NEAR(rmin.values[s], best_min[s], 1e-12) << "trial " << trial << " state " << s;
+    }
+    // The returned policy achieves the optimum.
+    const auto achieved = dtmc_reachability(m, rmax.policy, r.target);
+    for (std::uint32_t s = 0; s < n; ++s) EXPECT_NEAR(achieved[s], best_max[s], 1e-12) << "trial " << trial;
+    const auto achieved_min = dtmc_reachability(m, rmin.policy, r.target);
+    for (std::uint32_t s = 0; s < n; ++s) EXPECT_NEAR(achieved_min[s], best_min[s], 1e-12) << "trial " << trial;
+  }
+}
+
+TEST(RandomMdps, SoundBoundsContainTheExactValue) {
+  std::mt19937 rng(7);
+  Solver solver;
+  SolverOptions exact;
+  exact.method = Method::kExact;
+  SolverOptions sound;
+  sound.method = Method::kIntervalIteration;
+  sound.epsilon = 1e-8;
+  for (int trial = 0; trial < 300; ++trial) {
+    const std::uint32_t n = 2 + static_cast<std::uint32_t>((trial * 37) % 299);
+    const RandomMdp r = random_mdp(rng, n);
+    const RewardStructure reward{"r", r.reward};
+    for (Objective objective : {Objective::kMaximize, Objective::kMinimize}) {
+      const Result e = solver.reachability(r.model, nullptr, r.target, objective, exact);
+      const Result b = solver.reachability(r.model, nullptr, r.target, objective, sound);
+      ASSERT_EQ(b.status, SolveStatus::kConverged) << trial;
+      for (std::uint32_t s = 0; s < n; ++s) {
+        ASSERT_LE(b.lower_values[s], e.values[s] + 1e-12) << "trial " << trial << " state " << s;
+        ASSERT_GE(b.upper_values[s], e.values[s] - 1e-12) << "trial " << trial << " state " << s;
+      }
+      const Result er = solver.total_reward(r.model, reward, r.target, objective, exact);
+      const Result br = solver.total_reward(r.model, reward, r.target, objective, sound);
+      ASSERT_EQ(br.status, SolveStatus::kConverged) << trial;
+      ASSERT_TRUE(br.bounded) << trial;
+      for (std::uint32_t s = 0; s < n; ++s) {
+        if (std::isinf(er.values[s])) {
+          ASSERT_TRUE(std::isinf(br.values[s])) << "trial " << trial;
+          continue;
+        }
+        const double slack = 1e-9 * std::max(1.0, std::abs(er.values[s]));
+        ASSERT_LE(br.lower_values[s], er.values[s] + slack) << "trial " << trial << " state " << s;
+        ASSERT_GE(br.upper_values[s], er.values[s] - slack) << "trial " << trial << " state " << s;
+      }
+    }
+  }
+}
+
+TEST(Solver, ReusedWorkspaceGivesIdenticalResults) {
+  std::mt19937 rng(3);
+  const RandomMdp r = random_mdp(rng, 50);
+  Solver solver;
+  Result first, again;
+  solver.reachability(r.model, nullptr, r.target, Objective::kMaximize, {}, first);
+  const RandomMdp other = random_mdp(rng, 120);
+  (void)solver.reachability(other.model, nullptr, other.target, Objective::kMinimize);
+  solver.reachability(r.model, nullptr, r.target, Objective::kMaximize, {}, again);
+  EXPECT_EQ(first.values, again.values);
+}
