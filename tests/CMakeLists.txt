@@ -3,7 +3,7 @@ include(GoogleTest)
 
 function(carepath_add_test name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE carepath::planner nlohmann_json::nlohmann_json Eigen3::Eigen GTest::gtest_main
+  target_link_libraries(${name} PRIVATE carepath::planner nlohmann_json::nlohmann_json Eigen3::Eigen ZLIB::ZLIB GTest::gtest_main
                                         $<BUILD_INTERFACE:carepath_warnings>)
   target_compile_definitions(${name} PRIVATE CAREPATH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              CAREPATH_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
@@ -17,7 +17,8 @@ carepath_add_test(test_core
 carepath_add_test(test_mdp
   mdp/test_model_builder.cpp
   mdp/test_york_corpus.cpp
-  mdp/test_solver.cpp)
+  mdp/test_solver.cpp
+  mdp/test_explicit_io.cpp)
 carepath_add_test(test_planner
   planner/test_summary.cpp)
 

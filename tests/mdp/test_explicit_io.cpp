@@ -1,0 +1,325 @@
+// Explicit files: PRISM .tra/.lab/.srew/.trew (plain and gzip) and Storm DRN round trips, and one test
+// per kind of malformed input, each naming file and line.
+#include <carepath/mdp/explicit_io.hpp>
+#include <carepath/mdp/property.hpp>
+
+#include <gtest/gtest.h>
+#include <zlib.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+using namespace carepath::mdp;
+namespace fs = std::filesystem;
+
+namespace {
+
+class TempDir {
+ public:
+  TempDir() {
+    path_ = fs::temp_directory_path() / ("carepath_io_" + std::to_string(::getpid()) + "_" + std::to_string(counter_++));
+    fs::create_directories(path_);
+  }
+  ~TempDir() { fs::remove_all(path_); }
+  fs::path write(const std::string& name, const std::string& content) const {
+    std::ofstream(path_ / name) << content;
+    return path_ / name;
+  }
+  fs::path write_gz(const std::string& name, const std::string& content) const {
+    const auto p = path_ / name;
+    gzFile f = gzopen(p.c_str(), "wb");
+    gzwrite(f, content.data(), static_cast<unsigned>(content.size()));
+    gzclose(f);
+    return p;
+  }
+  const fs::path& path() const { return path_; }
+
+ private:
+  static inline int counter_ = 0;
+  fs::path path_;
+};
+
+const std::string kTra = "# Transitions (MDP)\n3 4 5\n0 0 1 0.5 a\n0 0 2 0.5 a\n0 1 0 1 b\n1 0 1 1\n2 0 2 1\n";
+const std::string kLab = "# Labels\n0=\"init\" 1=\"deadlock\" 2=\"goal\"\n0: 0\n1: 1\n2: 1 2\n";
+const std::string kTrew = "# Reward structure \"cost\"\n# Transition rewards\n3 4 3\n0 0 1 2\n0 0 2 2\n0 1 0 1\n";
+const std::string kSrew = "# Reward structure \"cost\"\n# State rewards\n3 1\n1 0.25\n";
+
+std::string york(const std::string& ext) {
+  return std::string(CAREPATH_SOURCE_DIR) + "/tests/data/york/explicit/york_fixed_000_dist_s8_f24." + ext;
+}
+
+void expect_error(const std::function<void()>& f, const std::string& where, const std::string& what) {
+  try {
+    f();
+    FAIL() << "expected an error at " << where << ": " << what;
+  } catch (const ModelError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find(where), std::string::npos) << m;
+    EXPECT_NE(m.find(what), std::string::npos) << m;
+  }
+}
+
+Model read_tra_lab(const fs::path& tra, const fs::path& lab = {}) {
+  PrismExplicitFiles files;
+  files.tra = tra;
+  files.lab = lab;
+  return read_prism_explicit(files);
+}
+
+}  // namespace
+
+TEST(PrismExplicit, ReadsTransitionsLabelsAndRewards) {
+  TempDir dir;
+  PrismExplicitFiles files{dir.write("m.tra", kTra), dir.write("m.lab", kLab), {dir.write("m.srew", kSrew)},
+                           {dir.write("m.trew", kTrew)}};
+  const Model m = read_prism_explicit(files);
+  EXPECT_EQ(m.state_count(), 3u);
+  EXPECT_EQ(m.choice_count(), 4u);
+  EXPECT_EQ(m.transition_count(), 5u);
+  EXPECT_EQ(m.initial_state(), 0u);
+  ASSERT_NE(m.label("goal"), nullptr);
+  EXPECT_TRUE(m.label("goal")->test(2));
+  EXPECT_EQ(m.action_names()[1], "b");
+  ASSERT_EQ(m.rewards().size(), 1u);
+  const auto& r = m.reward("cost")->choice_reward;
+  EXPECT_EQ(r, (std::vector<double>{2.0, 1.0, 0.25, 0.0}));  // state reward of 1 folded into its choice
+}
+
+TEST(PrismExplicit, InitialStateComesFromTheInitLabel) {
+  TempDir dir;
+  const Model m = read_tra_lab(dir.write("m.tra", kTra), dir.write("m.lab", "0=\"init\" 1=\"goal\"\n1: 0\n2: 1\n"));
+  EXPECT_EQ(m.initial_state(), 1u);
+}
+
+TEST(PrismExplicit, ReadsGzipTransparently) {
+  TempDir dir;
+  const Model plain = read_tra_lab(dir.write("m.tra", kTra), dir.write("m.lab", kLab));
+  const Model gz = read_tra_lab(dir.write_gz("m.tra.gz", kTra), dir.write_gz("m.lab.gz", kLab));
+  EXPECT_EQ(std::vector<double>(gz.values().begin(), gz.values().end()),
+            std::vector<double>(plain.values().begin(), plain.values().end()));
+  EXPECT_EQ(gz.transition_count(), 5u);
+}
+
+TEST(PrismExplicit, DtmcFilesAndTransitionRewardsAsExpectations) {
+  TempDir dir;
+  const std::string tra = "# Transitions (DTMC)\n2 3\n0 0 0.25\n0 1 0.75\n1 1 1\n";
+  const std::string trew = "# Reward structure\n# Transition rewards\n2 2\n0 0 4\n0 1 8\n";
+  PrismExplicitFiles files{dir.write("d.tra", tra), dir.write("d.lab", "0=\"init\" 1=\"done\"\n0: 0\n1: 1\n"), {},
+                           {dir.write("d.trew", trew)}};
+  const Model m = read_prism_explicit(files);
+  EXPECT_TRUE(m.is_dtmc());
+  EXPECT_EQ(m.reward("")->name, "");
+  EXPECT_DOUBLE_EQ(m.reward("")->choice_reward[0], 0.25 * 4 + 0.75 * 8);
+  Solver solver;
+  // Expected total reward to "done": 7 per step, 1/0.75 steps.
+  const Result r = check(m, parse_property("R=? [ F \"done\" ]"), {}, solver);
+  EXPECT_DOUBLE_EQ(r.value, 7.0 / 0.75);
+}
+
+TEST(PrismExplicit, WriteThenReadGivesTheSameModel) {
+  PrismExplicitFiles files{york("tra"), york("lab"), {york("srew")}, {york("trew")}};
+  const Model m = read_prism_explicit(files);
+  TempDir dir;
+  std::ostringstream tra, lab, trew, srew;
+  write_prism_tra(tra, m);
+  write_prism_lab(lab, m);
+  write_prism_trew(trew, m, m.rewards()[0]);
+  write_prism_srew(srew, m, m.rewards()[0]);
+  PrismExplicitFiles again{dir.write("a.tra", tra.str()), dir.write("a.lab", lab.str()), {dir.write("a.srew", srew.str())},
+                           {dir.write("a.trew", trew.str())}};
+  const Model back = read_prism_explicit(again);
+  EXPECT_EQ(std::vector<double>(back.values().begin(), back.values().end()),
+            std::vector<double>(m.values().begin(), m.values().end()));
+  EXPECT_EQ(std::vector<StateIndex>(back.columns().begin(), back.columns().end()),
+            std::vector<StateIndex>(m.columns().begin(), m.columns().end()));
+  EXPECT_EQ(back.initial_state(), m.initial_state());
+  EXPECT_EQ(*back.label("goal"), *m.label("goal"));
+  EXPECT_EQ(back.rewards()[0].choice_reward, m.rewards()[0].choice_reward);
+  EXPECT_EQ(back.action_names()[1], m.action_names()[1]);
+}
+
+TEST(Drn, RoundTripKeepsTheModelAndItsValues) {
+  PrismExplicitFiles files{york("tra"), york("lab"), {york("srew")}, {york("trew")}};
+  const Model m = read_prism_explicit(files);
+  TempDir dir;
+  std::ostringstream out;
+  write_drn(out, m);
+  const Model back = read_drn(dir.write("m.drn", out.str()));
+  EXPECT_EQ(back.state_count(), m.state_count());
+  EXPECT_EQ(back.choice_count(), m.choice_count());
+  EXPECT_EQ(std::vector<double>(back.values().begin(), back.values().end()),
+            std::vector<double>(m.values().begin(), m.values().end()));
+  EXPECT_EQ(back.initial_state(), m.initial_state());
+  EXPECT_EQ(back.rewards()[0].choice_reward, m.rewards()[0].choice_reward);
+  Solver solver;
+  const Property pmax = parse_property("Pmax=? [ F \"goal\" ]");
+  EXPECT_EQ(check(back, pmax, {}, solver).value, check(m, pmax, {}, solver).value);
+}
+
+TEST(Drn, ReadsStormStyleDtmc) {
+  TempDir dir;
+  const std::string drn =
+      "// Exported by storm\n@type: DTMC\n@parameters\n\n@reward_models\nsteps\n@nr_states\n3\n@nr_choices\n3\n@model\n"
+      "state 0 [1] init\n\taction 0 [0]\n\t\t1 : 0.5\n\t\t2 : 0.5\nstate 1 [0] goal\n\taction 0 [0]\n\t\t1 : 1\n"
+      "state 2 [0]\n\taction 0 [0]\n\t\t0 : 1\n";
+  const Model m = read_drn(dir.write("s.drn", drn));
+  Solver solver;
+  EXPECT_DOUBLE_EQ(check(m, parse_property("P=? [ F \"goal\" ]"), {}, solver).value, 1.0);
+  EXPECT_DOUBLE_EQ(check(m, parse_property("R{\"steps\"}=? [ F \"goal\" ]"), {}, solver).value, 2.0);
+}
+
+// ---- malformed inputs: one test per kind -------------------------------------------------------
+
+TEST(MalformedTra, MissingFile) {
+  expect_error([] { (void)read_tra_lab("/nonexistent/m.tra"); }, "/nonexistent/m.tra", "cannot open");
+}
+TEST(MalformedTra, EmptyFile) {
+  TempDir dir;
+  const auto p = dir.write("e.tra", "# Transitions (MDP)\n");
+  expect_error([&] { (void)read_tra_lab(p); }, "e.tra:1:", "missing the count line");
+}
+TEST(MalformedTra, BadHeader) {
+  TempDir dir;
+  const auto p = dir.write("h.tra", "3 x 5\n");
+  expect_error([&] { (void)read_tra_lab(p); }, "h.tra:1:", "expected a non-negative integer");
+}
+TEST(MalformedTra, NotANumber) {
+  TempDir dir;
+  const auto p = dir.write("n.tra", "2 2 2\n0 0 1 half\n1 0 1 1\n");
+  expect_error([&] { (void)read_tra_lab(p); }, "n.tra:2:", "expected a number for the probability, found 'half'");
+}
+TEST(MalformedTra, TargetOutOfRange) {
+  TempDir dir;
+  const auto p = dir.write("t.tra", "2 2 2\n0 0 5 1\n1 0 1 1\n");
+  expect_error([&] { (void)read_tra_lab(p); }, "t.tra:2:", "target state 5 is out of range (2 states)");
+}
+TEST(MalformedTra, ProbabilityAboveOne) {
+  TempDir dir;
+  const auto p = dir.write("p.tra", "2 2 2\n0 0 1 1.5\n1 0 1 1\n");
+  expect_error([&] { (void)read_tra_lab(p); }, "p.tra:2:", "probability 1.5");
+}
+TEST(MalformedTra, ZeroProbability) {
+  TempDir dir;
+  const auto p = dir.write("z.tra", "2 2 3\n0 0 1 1\n0 0 0 0\n1 0 1 1\n");
+  expect_error([&] { (void)read_tra_lab(p); }, "z.tra:3:", "outside (0, 1]");
+}
+TEST(MalformedTra, DistributionNotSummingToOne) {
+  TempDir dir;
+  const auto p = dir.write("s.tra", "2 2 3\n0 0 1 0.5\n0 0 0 0.4\n1 0 1 1\n");
+  expect_error([&] { (void)read_tra_lab(p); }, "s.tra:3:", "state 0, choice 0: probabilities sum to 0.9");
+}
+TEST(MalformedTra, StateWithoutTransitions) {
+  TempDir dir;
+  const auto p = dir.write("g.tra", "3 2 2\n0 0 1 1\n2 0 2 1\n");
+  expect_error([&] { (void)read_tra_lab(p); }, "g.tra:3:", "state 1 has no transitions");
+}
+TEST(MalformedTra, UnsortedLines) {
+  TempDir dir;
+  const auto p = dir.write("u.tra", "2 2 2\n1 0 1 1\n0 0 1 1\n");
+  expect_error([&] { (void)read_tra_lab(p); }, "u.tra:2:", "state 0 has no transitions");
+}
+TEST(MalformedTra, ChoiceSkipped) {
+  TempDir dir;
+  const auto p = dir.write("c.tra", "2 3 3\n0 0 1 1\n0 2 1 1\n1 0 1 1\n");
+  expect_error([&] { (void)read_tra_lab(p); }, "c.tra:3:", "choice 2 of state 0 follows choice 0");
+}
+TEST(MalformedTra, WrongTransitionCount) {
+  TempDir dir;
+  const auto p = dir.write("w.tra", "2 2 5\n0 0 1 1\n1 0 1 1\n");
+  expect_error([&] { (void)read_tra_lab(p); }, "w.tra:3:", "announces 5 transitions, the file has 2");
+}
+TEST(MalformedTra, ExtraField) {
+  TempDir dir;
+  const auto p = dir.write("x.tra", "2 2 2\n0 0 1 1 act extra\n1 0 1 1\n");
+  expect_error([&] { (void)read_tra_lab(p); }, "x.tra:2:", "unexpected extra field 'extra'");
+}
+TEST(MalformedLab, BadDeclaration) {
+  TempDir dir;
+  const auto tra = dir.write("m.tra", kTra);
+  const auto lab = dir.write("m.lab", "0=init\n");
+  expect_error([&] { (void)read_tra_lab(tra, lab); }, "m.lab:1:", "expected label declarations");
+}
+TEST(MalformedLab, UnknownLabelIndex) {
+  TempDir dir;
+  const auto tra = dir.write("m.tra", kTra);
+  const auto lab = dir.write("m.lab", "0=\"init\"\n0: 0 3\n");
+  expect_error([&] { (void)read_tra_lab(tra, lab); }, "m.lab:2:", "unknown label index '3'");
+}
+TEST(MalformedLab, StateOutOfRange) {
+  TempDir dir;
+  const auto tra = dir.write("m.tra", kTra);
+  const auto lab = dir.write("m.lab", "0=\"init\"\n0: 0\n9: 0\n");
+  expect_error([&] { (void)read_tra_lab(tra, lab); }, "m.lab:3:", "state 9 is out of range");
+}
+TEST(MalformedLab, NoInitialState) {
+  TempDir dir;
+  const auto tra = dir.write("m.tra", kTra);
+  const auto lab = dir.write("m.lab", "0=\"goal\"\n2: 0\n");
+  expect_error([&] { (void)read_tra_lab(tra, lab); }, "m.lab", "no \"init\" label");
+}
+TEST(MalformedRewards, StateCountMismatch) {
+  TempDir dir;
+  PrismExplicitFiles files{dir.write("m.tra", kTra), dir.write("m.lab", kLab), {dir.write("m.srew", "4 0\n")}, {}};
+  expect_error([&] { (void)read_prism_explicit(files); }, "m.srew:1:", "the header says 4 states, the model has 3");
+}
+TEST(MalformedRewards, NoSuchChoice) {
+  TempDir dir;
+  PrismExplicitFiles files{dir.write("m.tra", kTra), dir.write("m.lab", kLab), {}, {dir.write("m.trew", "3 4 1\n1 3 1 2\n")}};
+  expect_error([&] { (void)read_prism_explicit(files); }, "m.trew:2:", "state 1 has no choice 3");
+}
+TEST(MalformedRewards, InconsistentChoiceReward) {
+  TempDir dir;
+  PrismExplicitFiles files{dir.write("m.tra", kTra), dir.write("m.lab", kLab), {},
+                           {dir.write("m.trew", "3 4 2\n0 0 1 2\n0 0 2 3\n")}};
+  expect_error([&] { (void)read_prism_explicit(files); }, "m.trew:3:", "two different rewards");
+}
+TEST(MalformedDrn, UnsupportedType) {
+  TempDir dir;
+  const auto p = dir.write("m.drn", "@type: CTMC\n@model\n");
+  expect_error([&] { (void)read_drn(p); }, "m.drn:1:", "unsupported model type 'CTMC'");
+}
+TEST(MalformedDrn, TransitionBeforeAction) {
+  TempDir dir;
+  const auto p = dir.write("m.drn", "@type: MDP\n@nr_states\n1\n@model\nstate 0\n\t\t0 : 1\n");
+  expect_error([&] { (void)read_drn(p); }, "m.drn:6:", "transition before any 'action'");
+}
+TEST(MalformedDrn, BadProbability) {
+  TempDir dir;
+  const auto p = dir.write("m.drn", "@type: DTMC\n@nr_states\n1\n@model\nstate 0\n\taction 0\n\t\t0 : 2\n");
+  expect_error([&] { (void)read_drn(p); }, "m.drn:7:", "probability 2");
+}
+TEST(MalformedDrn, StatesOutOfOrder) {
+  TempDir dir;
+  const auto p = dir.write("m.drn", "@type: DTMC\n@nr_states\n2\n@model\nstate 1\n");
+  expect_error([&] { (void)read_drn(p); }, "m.drn:5:", "states must be listed in order");
+}
+
+TEST(Property, ParsesTheSupportedForms) {
+  const Property a = parse_property("Pmax=? [ F \"goal\" ]");
+  EXPECT_EQ(a.kind, Property::Kind::kProbability);
+  EXPECT_EQ(a.objective, Objective::kMaximize);
+  EXPECT_FALSE(a.left.has_value());
+  const Property b = parse_property("Pmin=? [ !\"collision\" U (\"done\" & !\"deadlock\") ];");
+  EXPECT_EQ(b.objective, Objective::kMinimize);
+  ASSERT_TRUE(b.left.has_value());
+  EXPECT_EQ(b.left->kind, StateFormula::Kind::kNot);
+  EXPECT_EQ(b.target.kind, StateFormula::Kind::kAnd);
+  const Property c = parse_property("R{\"time\"}min=? [ F \"all_delivered\" ]");
+  EXPECT_EQ(c.kind, Property::Kind::kReward);
+  EXPECT_EQ(c.reward_name, "time");
+  EXPECT_FALSE(parse_property("P=? [ F true ]").objective.has_value());
+}
+
+TEST(Property, RejectsWhatItCannotCheck) {
+  EXPECT_THROW((void)parse_property("Pmax=? [ G \"safe\" ]"), std::invalid_argument);
+  EXPECT_THROW((void)parse_property("Pmax=? [ F goal ]"), std::invalid_argument);
+  EXPECT_THROW((void)parse_property("Pmax=? [ F \"goal\" ] extra"), std::invalid_argument);
+  EXPECT_THROW((void)parse_property("R{\"r\"}max=? [ \"a\" U \"b\" ]"), std::invalid_argument);
+  TempDir dir;
+  const Model m = read_tra_lab(dir.write("m.tra", kTra), dir.write("m.lab", kLab));
+  Solver solver;
+  expect_error([&] { (void)check(m, parse_property("P=? [ F \"goal\" ]"), {}, solver); }, "P=?", "needs a DTMC");
+  expect_error([&] { (void)check(m, parse_property("Pmax=? [ F \"nope\" ]"), {}, solver); }, "unknown label \"nope\"", "\"goal\"");
+  expect_error([&] { (void)check(m, parse_property("R{\"x\"}min=? [ F \"goal\" ]"), {}, solver); }, "no reward structure", "x");
+}
