@@ -298,6 +298,37 @@ Model read_prism_explicit(const PrismExplicitFiles& files) {
   return m;
 }
 
+PrismExplicitFiles find_prism_export(const std::filesystem::path& dir) {
+  namespace fs = std::filesystem;
+  if (!fs::is_directory(dir)) throw ModelError(dir.string() + ": not a folder");
+  auto strip_gz = [](std::string name) {
+    if (name.size() > 3 && name.compare(name.size() - 3, 3, ".gz") == 0) name.resize(name.size() - 3);
+    return name;
+  };
+  auto ends_with = [](const std::string& s, const std::string& suffix) {
+    return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+  };
+  std::vector<fs::path> entries;
+  for (const auto& e : fs::directory_iterator(dir)) entries.push_back(e.path());
+  std::sort(entries.begin(), entries.end());
+  PrismExplicitFiles files;
+  for (const auto& p : entries) {
+    const std::string name = strip_gz(p.filename().string());
+    if (ends_with(name, ".tra")) {
+      if (!files.tra.empty()) throw ModelError(dir.string() + ": more than one .tra file");
+      files.tra = p;
+    } else if (ends_with(name, ".lab")) {
+      files.lab = p;
+    } else if (ends_with(name, ".srew")) {
+      files.srew.push_back(p);
+    } else if (ends_with(name, ".trew")) {
+      files.trew.push_back(p);
+    }
+  }
+  if (files.tra.empty()) throw ModelError(dir.string() + ": no .tra or .tra.gz file in the folder");
+  return files;
+}
+
 void write_prism_tra(std::ostream& out, const Model& m) {
   const auto gs = m.group_start();
   const auto rs = m.row_start();

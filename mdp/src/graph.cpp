@@ -80,6 +80,16 @@ void prob1e(const Model& m, const BitSet* avoid, const BitSet& target, BitSet& o
             const BitSet* choices) {
   // Greatest fixpoint: U := states with Pmax > 0; repeat V := states that reach target using only
   // choices that stay inside U; U := V; until stable.
+  if (m.is_dtmc() && choices == nullptr) {
+    // One choice per state: probability 1 exactly where no probability-0 state can be reached (O(m), where the
+    // nested fixpoint below may need one round per layer of a long chain).
+    BitSet& zero = g.other;
+    prob0a(m, avoid, target, zero, g);
+    out = zero;
+    backward_reach(m, avoid, target, out, g, [](StateIndex) { return true; });
+    out.flip();
+    return;
+  }
   const auto gs = m.group_start();
   const auto rs = m.row_start();
   const auto cols = m.columns();

@@ -2,6 +2,7 @@
 #include <carepath/mdp/property.hpp>
 
 #include <cctype>
+#include <fstream>
 #include <stdexcept>
 
 namespace carepath::mdp {
@@ -137,6 +138,22 @@ class Parser {
 }  // namespace
 
 Property parse_property(const std::string& text) { return Parser(text).property(); }
+
+std::vector<std::string> read_properties_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ModelError(path + ": cannot open the file for reading");
+  std::vector<std::string> out;
+  std::string line;
+  while (std::getline(in, line)) {
+    const auto first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos) continue;
+    line = line.substr(first);
+    if (line.rfind("//", 0) == 0 || line.rfind("label", 0) == 0 || line.rfind("const", 0) == 0) continue;
+    while (!line.empty() && (line.back() == ';' || line.back() == ' ' || line.back() == '\r')) line.pop_back();
+    if (!line.empty()) out.push_back(line);
+  }
+  return out;
+}
 
 BitSet evaluate(const Model& model, const StateFormula& f) {
   const std::size_t n = model.state_count();

@@ -77,6 +77,16 @@ struct LocalSystem {
   [[nodiscard]] std::uint32_t choices() const { return static_cast<std::uint32_t>(choice_global.size()); }
 };
 
+// The iteration form of a LocalSystem: self-loops divided out once, so a choice's value is
+// b' + sum p' x_t over the other states (p' = p / non_self, b' = b / non_self).
+struct Normalized {
+  std::uint32_t n = 0;
+  std::vector<std::uint32_t> state_start;   // n + 1, into choices
+  std::vector<std::uint32_t> choice_start;  // choices + 1, into transitions
+  std::vector<std::uint32_t> target;
+  std::vector<double> p, b_lo, b_hi;
+};
+
 }  // namespace
 
 struct Solver::Workspace {
@@ -94,6 +104,7 @@ struct Solver::Workspace {
   std::vector<std::uint32_t> rev_start, rev_choice;  // reverse adjacency of a LocalSystem
   std::vector<std::uint32_t> policy_local;  // per quotient state: chosen local choice
   std::vector<double> xl, xu, xv;       // local values
+  Normalized norm;
   std::vector<std::uint32_t> queue;
   detail::LinearSystem linear;
   detail::AbsorbingSystem absorbing;
@@ -130,6 +141,12 @@ struct Solver::Workspace {
                            std::vector<double>& x);
   void policy_iteration(const LocalSystem& q);
   void value_iteration(const LocalSystem& q);
+  void normalize(const LocalSystem& q);
+  template <bool Maximize>
+  bool sweep(std::vector<double>& x, const std::vector<double>& b) const;
+  bool sweep_any(std::vector<double>& x, const std::vector<double>& b) const {
+    return maximize() ? sweep<true>(x, b) : sweep<false>(x, b);
+  }
   void interval_iteration(const LocalSystem& q);
   double choice_value(const LocalSystem& q, std::uint32_t c, const std::vector<double>& x, const std::vector<double>& b) const;
   void greedy_policy(const LocalSystem& q, const std::vector<double>& x);
@@ -658,10 +675,70 @@ void Solver::Workspace::policy_iteration(const LocalSystem& q) {
   xu = xl;
 }
 
+void Solver::Workspace::normalize(const LocalSystem& q) {
+  norm.n = q.n;
+  norm.state_start.resize(q.n + 1);
+  norm.choice_start.clear();
+  norm.target.clear();
+  norm.p.clear();
+  norm.b_lo.clear();
+  norm.b_hi.clear();
+  norm.choice_start.push_back(0);
+  // A choice that only loops has no value from iteration (0 for probabilities, infinite for rewards):
+  // kept as a choice with constant 0 or infinity and no transitions.
+  const double loop_value = reward != nullptr ? kInfinity : 0.0;
+  for (std::uint32_t i = 0; i < q.n; ++i) {
+    norm.state_start[i] = static_cast<std::uint32_t>(norm.b_lo.size());
+    for (std::uint32_t c = q.state_choice_start[i]; c < q.state_choice_start[i + 1]; ++c) {
+      const double ns = q.non_self[c];
+      if (ns <= 0.0) {
+        norm.b_lo.push_back(loop_value);
+        norm.b_hi.push_back(loop_value);
+      } else {
+        norm.b_lo.push_back(q.b_lo[c] / ns);
+        norm.b_hi.push_back(q.b_hi[c] / ns);
+        for (std::uint32_t j = q.trans_start[c]; j < q.trans_start[c + 1]; ++j) {
+          if (q.trans_target[j] == i) continue;
+          norm.target.push_back(q.trans_target[j]);
+          norm.p.push_back(q.trans_p[j] / ns);
+        }
+      }
+      norm.choice_start.push_back(static_cast<std::uint32_t>(norm.target.size()));
+    }
+  }
+  norm.state_start[q.n] = static_cast<std::uint32_t>(norm.b_lo.size());
+}
+
+// One Gauss–Seidel sweep in place; returns true when no state moved by more than epsilon.
+template <bool Maximize>
+bool Solver::Workspace::sweep(std::vector<double>& x, const std::vector<double>& b) const {
+  const std::uint32_t* ss = norm.state_start.data();
+  const std::uint32_t* cs = norm.choice_start.data();
+  const std::uint32_t* tg = norm.target.data();
+  const double* pp = norm.p.data();
+  const double* bb = b.data();
+  double* xx = x.data();
+  const double eps = options.epsilon;
+  const bool relative = options.relative;
+  bool done = true;
+  for (std::uint32_t i = 0; i < norm.n; ++i) {
+    double best = Maximize ? -kInfinity : kInfinity;
+    for (std::uint32_t c = ss[i]; c < ss[i + 1]; ++c) {
+      double v = bb[c];
+      for (std::uint32_t j = cs[c]; j < cs[c + 1]; ++j) v += pp[j] * xx[tg[j]];
+      best = Maximize ? (v > best ? v : best) : (v < best ? v : best);
+    }
+    const double diff = std::abs(best - xx[i]);
+    if (done && diff > (relative ? eps * std::abs(best) : eps) && !(diff == 0.0)) done = false;
+    xx[i] = best;
+  }
+  return done;
+}
+
 void Solver::Workspace::value_iteration(const LocalSystem& q) {
   result->methods |= kUsedGaussSeidel;
+  normalize(q);
   xl.assign(q.n, 0.0);
-  xv.resize(q.n);
   std::uint64_t sweeps = 0;
   for (;;) {
     if (cancelled()) {
@@ -669,22 +746,14 @@ void Solver::Workspace::value_iteration(const LocalSystem& q) {
       break;
     }
     ++sweeps;
-    std::copy(xl.begin(), xl.end(), xv.begin());
-    for (std::uint32_t i = 0; i < q.n; ++i) {
-      double best = worst();
-      for (std::uint32_t c = q.state_choice_start[i]; c < q.state_choice_start[i + 1]; ++c) {
-        const double v = choice_value(q, c, xl, q.b_lo);
-        if (better(v, best)) best = v;
-      }
-      xl[i] = best;
-    }
-    if (converged(xv, xl)) break;
+    if (sweep_any(xl, norm.b_lo)) break;
     if (sweeps >= options.max_iterations) {
       result->status = SolveStatus::kIterationCap;
       break;
     }
   }
   result->iterations += sweeps;
+  result->nonzero_sweeps += sweeps * norm.target.size();
   xu = xl;
   greedy_policy(q, xl);
 }
@@ -694,20 +763,12 @@ void Solver::Workspace::value_iteration(const LocalSystem& q) {
 // upper bound guessed and verified inductively (optimistic value iteration, Hartmanns & Kaminski 2020).
 void Solver::Workspace::interval_iteration(const LocalSystem& q) {
   result->methods |= kUsedIntervalIteration;
+  normalize(q);
   xl.assign(q.n, 0.0);
   xu.assign(q.n, reward != nullptr ? kInfinity : 1.0);
   xv.resize(q.n);
   std::uint64_t sweeps = 0;
-  auto sweep = [&](std::vector<double>& x, const std::vector<double>& b) {
-    for (std::uint32_t i = 0; i < q.n; ++i) {
-      double best = worst();
-      for (std::uint32_t c = q.state_choice_start[i]; c < q.state_choice_start[i + 1]; ++c) {
-        const double v = choice_value(q, c, x, b);
-        if (better(v, best)) best = v;
-      }
-      x[i] = best;
-    }
-  };
+  auto sweep = [&](std::vector<double>& x, const std::vector<double>& b) { return sweep_any(x, b); };
   auto gap_ok = [&] {
     for (std::uint32_t i = 0; i < q.n; ++i) {
       const double gap = xu[i] - xl[i];
@@ -722,19 +783,18 @@ void Solver::Workspace::interval_iteration(const LocalSystem& q) {
       break;
     }
     ++sweeps;
-    std::copy(xl.begin(), xl.end(), xv.begin());
-    sweep(xl, q.b_lo);
+    const bool lower_settled = sweep(xl, norm.b_lo);
     if (upper_known) {
-      sweep(xu, q.b_hi);
+      sweep(xu, norm.b_hi);
       if (gap_ok()) break;
-    } else if (converged(xv, xl) || sweeps % 64 == 0) {
+    } else if (lower_settled || sweeps % 64 == 0) {
       // Guess an upper bound a little above the lower iterate, from tight to loose, and keep the first
       // that one Gauss–Seidel sweep does not raise (then it is above the unique fixpoint).
       for (double delta = std::max(options.epsilon, 1e-14); delta <= 1e-2 && !upper_known; delta *= 10.0) {
         // u = l + delta (l + 1): for non-negative rewards one sweep from u raises no state when l is exact.
         for (std::uint32_t i = 0; i < q.n; ++i) xu[i] = xl[i] + delta * (std::abs(xl[i]) + 1.0);
         std::copy(xu.begin(), xu.end(), xv.begin());
-        sweep(xv, q.b_hi);
+        sweep(xv, norm.b_hi);
         bool inductive = true;
         // Zero-reward moves make the inequality tight (B(u) = u exactly in real arithmetic): allow the
         // rounding of one sweep, 4 ulps.
@@ -753,6 +813,7 @@ void Solver::Workspace::interval_iteration(const LocalSystem& q) {
     }
   }
   result->iterations += sweeps;
+  result->nonzero_sweeps += sweeps * norm.target.size() * (upper_known ? 2 : 1);
   greedy_policy(q, xl);
 }
 
@@ -761,7 +822,7 @@ void Solver::Workspace::solve_mdp_scc(const std::uint32_t* states, std::uint32_t
   if (needs_collapse) {
     collapse_end_components();
   } else {
-    quotient = sys;
+    std::swap(quotient, sys);  // no end components to collapse: solve the SCC's own equations (sys is not used again)
     quotient_of.resize(count);
     for (std::uint32_t i = 0; i < count; ++i) quotient_of[i] = i;
   }
@@ -812,6 +873,7 @@ void Solver::Workspace::run(const BitSet* avoid, const BitSet& target) {
   Result& r = *result;
   r.status = SolveStatus::kConverged;
   r.iterations = 0;
+  r.nonzero_sweeps = 0;
   r.methods = kUsedGraph;
   sound = options.sound || options.method == Method::kIntervalIteration;
   lo.assign(n, 0.0);
@@ -863,6 +925,8 @@ void Solver::Workspace::run(const BitSet* avoid, const BitSet& target) {
       r.methods |= kUsedClosedForm;
       continue;
     }
+    // Tarjan's order within the SCC (successors before the states that reach them) is what makes
+    // Gauss–Seidel converge fast here; index order tripled the sweeps on zeroconf.
     for (std::uint32_t i = 0; i < count; ++i) in_scc.set(states[i]);
     build_local(states, count);
     bool dtmc = true;
@@ -871,12 +935,12 @@ void Solver::Workspace::run(const BitSet* avoid, const BitSet& target) {
     if (dtmc && (options.method == Method::kAuto || options.method == Method::kExact)) {
       solve_dtmc_scc(states, count);
     } else if (dtmc && options.method == Method::kValueIteration && !sound) {
-      quotient = sys;
+      std::swap(quotient, sys);
       quotient_of.resize(count);
       for (std::uint32_t i = 0; i < count; ++i) quotient_of[i] = i;
       value_iteration(quotient);
       write_back(states, count);
-      for (std::uint32_t c = 0; c < sys.choices(); ++c) chosen[states[sys.choice_owner[c]]] = sys.choice_global[c];
+      for (std::uint32_t c = 0; c < quotient.choices(); ++c) chosen[states[quotient.choice_owner[c]]] = quotient.choice_global[c];
     } else {
       solve_mdp_scc(states, count, upstream_exact);
     }

@@ -16,7 +16,7 @@ namespace carepath::cli {
 namespace {
 
 struct CheckOptions {
-  std::string tra, lab, drn;
+  std::string tra, lab, drn, export_dir, props_file;
   std::vector<std::string> srew, trew;
   std::vector<std::string> properties;
   std::string method = "auto";
@@ -37,11 +37,14 @@ int run_check(const CheckOptions& o) {
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
   mdp::Model model;
+  const int sources = (o.drn.empty() ? 0 : 1) + (o.tra.empty() ? 0 : 1) + (o.export_dir.empty() ? 0 : 1);
+  if (sources > 1) throw std::invalid_argument("give one model: --tra FILE, --drn FILE or --export DIR");
   if (!o.drn.empty()) {
-    if (!o.tra.empty()) throw std::invalid_argument("give either --drn or --tra, not both");
     model = mdp::read_drn(o.drn);
+  } else if (!o.export_dir.empty()) {
+    model = mdp::read_prism_explicit(mdp::find_prism_export(o.export_dir));
   } else {
-    if (o.tra.empty()) throw std::invalid_argument("give the model: --tra FILE [--lab FILE] or --drn FILE");
+    if (o.tra.empty()) throw std::invalid_argument("give the model: --tra FILE [--lab FILE], --drn FILE or --export DIR");
     mdp::PrismExplicitFiles files;
     files.tra = o.tra;
     files.lab = o.lab;
@@ -63,9 +66,16 @@ int run_check(const CheckOptions& o) {
   options.sound = o.sound;
   options.max_iterations = o.max_iterations;
 
+  std::vector<std::string> properties = o.properties;
+  if (!o.props_file.empty()) {
+    const auto from_file = mdp::read_properties_file(o.props_file);
+    properties.insert(properties.end(), from_file.begin(), from_file.end());
+  }
+  if (properties.empty()) throw std::invalid_argument("give at least one property: --prop TEXT or --props FILE");
+
   mdp::Solver solver;
   nlohmann::ordered_json results = nlohmann::ordered_json::array();
-  for (const auto& text : o.properties) {
+  for (const auto& text : properties) {
     const mdp::Property property = mdp::parse_property(text);
     const mdp::Result r = mdp::check(model, property, options, solver);
     if (o.json) {
@@ -89,9 +99,9 @@ int run_check(const CheckOptions& o) {
       if (r.exact) worth = "exact";
       else if (r.bounded) worth = fmt::format("bounds [{:.17g}, {:.17g}]", r.lower, r.upper);
       else worth = fmt::format("estimate (epsilon {:g} {})", o.epsilon, o.absolute ? "absolute" : "relative");
-      fmt::print("{}\n  value {:.17g}  ({}; {}, {} iterations, {})\n  model: {} states, {} choices, {} transitions; "
+      fmt::print("{}\n  value {}  ({}; {}, {} iterations, {})\n  model: {} states, {} choices, {} transitions; "
                  "parse {:.3f} s, precompute {:.6f} s, solve {:.6f} s\n",
-                 text, r.value, worth, mdp::status_name(r.status), r.iterations, mdp::method_names(r.methods),
+                 text, std::isinf(r.value) ? std::string(r.value > 0 ? "Infinity" : "-Infinity") : fmt::format("{:.17g}", r.value), worth, mdp::status_name(r.status), r.iterations, mdp::method_names(r.methods),
                  model.state_count(), model.choice_count(), model.transition_count(), parse_seconds,
                  r.precompute_seconds, r.solve_seconds);
     }
@@ -112,7 +122,9 @@ Command register_check(CLI::App& app) {
   sub->add_option("--drn", o->drn, "Storm DRN file instead of the PRISM files");
   sub->add_option("--prop,-p", o->properties,
                   "Property, e.g. 'Pmax=? [F \"goal\"]', 'Pmin=? [!\"a\" U \"b\"]', 'R{\"time\"}min=? [F \"done\"]' (repeatable)")
-      ->required();
+  ;
+  sub->add_option("--props", o->props_file, "PRISM properties file (label definitions are skipped)");
+  sub->add_option("--export", o->export_dir, "Folder written by prism -exportmodel DIR/NAME.all (.tra/.lab/.srew/.trew, .gz too)");
   sub->add_option("--method", o->method, "auto | exact (LU, policy iteration) | vi (Gauss-Seidel) | ii (interval)")
       ->check(CLI::IsMember({"auto", "exact", "vi", "gs", "ii"}));
   sub->add_option("--epsilon", o->epsilon, "Stopping threshold of iterative methods")->check(CLI::PositiveNumber);

@@ -22,6 +22,10 @@ struct PrismExplicitFiles {
 /// files naming the same structure are summed into one. Throws ModelError("file:line: ...").
 [[nodiscard]] Model read_prism_explicit(const PrismExplicitFiles& files);
 
+/// The files of one `prism -exportmodel DIR/NAME.all` folder: the one NAME.tra[.gz] in `dir`, its .lab, and
+/// every .srew/.trew beside it (in name order). Throws ModelError naming the folder when there is no .tra.
+[[nodiscard]] PrismExplicitFiles find_prism_export(const std::filesystem::path& dir);
+
 /// Writes the model back in PRISM's explicit format with 17 significant digits.
 void write_prism_tra(std::ostream& out, const Model& model);
 void write_prism_lab(std::ostream& out, const Model& model);

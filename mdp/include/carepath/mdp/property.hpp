@@ -32,6 +32,10 @@ struct Property {
 /// Parses one property; throws std::invalid_argument naming the position and what was expected.
 [[nodiscard]] Property parse_property(const std::string& text);
 
+/// The properties of a PRISM properties file: one per statement, `label` definitions, comments and
+/// blank lines skipped. Throws ModelError if the file cannot be read.
+[[nodiscard]] std::vector<std::string> read_properties_file(const std::string& path);
+
 /// The states satisfying a formula; throws ModelError for an unknown label.
 [[nodiscard]] BitSet evaluate(const Model& model, const StateFormula& formula);
 

@@ -1,0 +1,97 @@
+// PRISM case studies as explicit files (tests/data/benchmarks, plus ../shared/reference/benchmarks when
+// present, up to a size that keeps the suite short): sound mode within 1e-6 relative of PRISM's
+// high-precision reference, with the bounds containing it; the default mode within 1e-4 relative.
+#include <carepath/mdp/explicit_io.hpp>
+#include <carepath/mdp/property.hpp>
+
+#include "../common/csv.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <set>
+
+using namespace carepath::mdp;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Case {
+  std::string name;
+  fs::path dir;
+  std::vector<carepath::test::CsvRow> rows;
+};
+
+std::vector<Case> cases() {
+  std::vector<Case> out;
+  std::set<std::string> seen;
+  // In-repo copies first; then the shared corpus, models up to kMaxStates only (the rest is for bench/).
+  constexpr std::size_t kMaxStates = 100'000;
+  for (const fs::path& root : {fs::path(CAREPATH_SOURCE_DIR) / "tests/data/benchmarks", fs::path(CAREPATH_SHARED_DIR) / "reference/benchmarks"}) {
+    if (!fs::exists(root / "results.csv")) continue;
+    const auto rows = carepath::test::read_csv((root / "results.csv").string());
+    for (const auto& row : rows) {
+      const std::string& name = row.at("benchmark");
+      if (seen.count(name) != 0 || std::stoul(row.at("states")) > kMaxStates || !fs::is_directory(root / name)) continue;
+      if (out.empty() || out.back().name != name) out.push_back(Case{name, root / name, {}});
+      out.back().rows.push_back(row);
+    }
+    for (const auto& c : out) seen.insert(c.name);
+  }
+  return out;
+}
+
+double reference(const carepath::test::CsvRow& row) { return carepath::test::parse_value(row.at("value_precise")); }
+
+}  // namespace
+
+TEST(BenchmarkCorpus, SoundModeBoundsContainThePrismReference) {
+  const auto all = cases();
+  ASSERT_GE(all.size(), 5u) << "the in-repo benchmark copies are missing";
+  if (!fs::exists(fs::path(CAREPATH_SHARED_DIR) / "reference/benchmarks")) {
+    std::cout << "note: " << CAREPATH_SHARED_DIR << "/reference/benchmarks not found; checking the in-repo copies only\n";
+  }
+  Solver solver;
+  SolverOptions sound;
+  sound.sound = true;
+  sound.epsilon = 1e-6;
+  for (const auto& c : all) {
+    const Model model = read_prism_explicit(find_prism_export(c.dir));
+    for (const auto& row : c.rows) {
+      SCOPED_TRACE(c.name + "  " + row.at("property"));
+      const double expected = reference(row);
+      const Result r = check(model, parse_property(row.at("property")), sound, solver);
+      ASSERT_EQ(r.status, SolveStatus::kConverged);
+      if (std::isinf(expected)) {
+        EXPECT_TRUE(std::isinf(r.value));
+        continue;
+      }
+      EXPECT_TRUE(r.bounded);
+      const double tolerance = 1e-6 * std::abs(expected) + 1e-15;
+      EXPECT_NEAR(r.value, expected, tolerance) << method_names(r.methods);
+      // The reference itself is only good to ~1e-12 relative where it comes from interval iteration.
+      const double slack = 1e-11 * std::abs(expected) + 1e-300;
+      EXPECT_LE(r.lower, expected + slack) << method_names(r.methods);
+      EXPECT_GE(r.upper, expected - slack) << method_names(r.methods);
+    }
+  }
+}
+
+TEST(BenchmarkCorpus, DefaultModeIsWithinItsEpsilon) {
+  Solver solver;
+  for (const auto& c : cases()) {
+    const Model model = read_prism_explicit(find_prism_export(c.dir));
+    for (const auto& row : c.rows) {
+      SCOPED_TRACE(c.name + "  " + row.at("property"));
+      const double expected = reference(row);
+      const Result r = check(model, parse_property(row.at("property")), {}, solver);
+      EXPECT_EQ(r.status, SolveStatus::kConverged);
+      if (std::isinf(expected)) {
+        EXPECT_TRUE(std::isinf(r.value));
+      } else {
+        EXPECT_NEAR(r.value, expected, 1e-4 * std::abs(expected) + 1e-15) << method_names(r.methods);
+      }
+    }
+  }
+}
