@@ -25,3 +25,6 @@ carepath_add_test(test_planner
 
 add_subdirectory(cli)
 add_subdirectory(consumer)
+
+# Counts global allocations, so it is a program of its own.
+carepath_add_test(test_mdp_allocation mdp/test_allocation.cpp)

@@ -880,11 +880,12 @@ void Solver::Workspace::run(const BitSet* avoid, const BitSet& target) {
   hi.assign(n, 0.0);
   chosen.assign(n, kNone);
   local.resize(n);
-  const auto t0 = Clock::now();
+  const bool timed = options.measure_time;
+  const auto t0 = timed ? Clock::now() : Clock::time_point{};
   if (reward == nullptr) precompute_reachability(avoid, target);
   else precompute_reward(target);
   if (options.produce_policy) graph_policy(avoid, target);
-  const auto t1 = Clock::now();
+  const auto t1 = timed ? Clock::now() : Clock::time_point{};
 
   // SCCs of the undecided states, over all their transitions, in reverse topological order.
   const auto gs = m.group_start();
@@ -947,7 +948,7 @@ void Solver::Workspace::run(const BitSet* avoid, const BitSet& target) {
     if ((r.methods & ~before & (kUsedGaussSeidel | kUsedIntervalIteration)) != 0) upstream_exact = false;
     for (std::uint32_t i = 0; i < count; ++i) in_scc.reset(states[i]);
   }
-  const auto t2 = Clock::now();
+  const auto t2 = timed ? Clock::now() : Clock::time_point{};
 
   // Results.
   r.values.resize(n);

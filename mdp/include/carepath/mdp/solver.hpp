@@ -52,6 +52,7 @@ struct SolverOptions {
   bool produce_policy = false;    ///< fill Result::policy
   std::uint32_t exact_scc_limit = 5000;      ///< kAuto: largest MDP SCC given to policy iteration
   const std::atomic<bool>* cancel = nullptr; ///< polled between sweeps
+  bool measure_time = true;       ///< fill Result::precompute_seconds / solve_seconds (two clock reads)
 };
 
 inline constexpr double kInfinity = std::numeric_limits<double>::infinity();

@@ -1,0 +1,204 @@
+// Benchmarks of the mdp engine: York-shaped validation (build + solve, and solve alone), the bungalow's
+// full MDP synthesis, and the PRISM benchmark corpus (see docs/benchmarks.md for the figures).
+#include "york_shape.hpp"
+
+#include <benchmark/benchmark.h>
+
+#include <carepath/core/environment_io.hpp>
+#include <carepath/mdp/explicit_io.hpp>
+#include <carepath/mdp/property.hpp>
+#include <carepath/mdp/solver.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+namespace {
+
+using namespace carepath;
+
+// ---- York-shaped fixed-policy validation ------------------------------------------------------
+
+void BM_ValidateYorkModel(benchmark::State& state) {
+  const auto moves = bench::york_moves(static_cast<std::size_t>(state.range(0)));
+  mdp::ModelBuilder builder;
+  mdp::Model model;
+  mdp::Solver solver;
+  mdp::Result result;
+  mdp::BitSet target;
+  const mdp::SolverOptions options;
+  for (auto _ : state) {
+    const mdp::StateIndex goal = bench::build_york_path(builder, model, moves);
+    target.assign(model.state_count(), false);
+    target.set(goal);
+    solver.reachability(model, nullptr, target, mdp::Objective::kMaximize, options, result);
+    benchmark::DoNotOptimize(result.value);
+  }
+  state.counters["states"] = static_cast<double>(model.state_count());
+  state.counters["value"] = result.value;
+}
+BENCHMARK(BM_ValidateYorkModel)->Arg(8)->Arg(27)->Arg(57);  // 11, 30 and 60 states
+
+void BM_ValidateYorkModelSolveOnly(benchmark::State& state) {
+  const auto moves = bench::york_moves(static_cast<std::size_t>(state.range(0)));
+  mdp::ModelBuilder builder;
+  mdp::Model model;
+  const mdp::StateIndex goal = bench::build_york_path(builder, model, moves);
+  mdp::BitSet target(model.state_count());
+  target.set(goal);
+  mdp::Solver solver;
+  mdp::Result result;
+  const mdp::SolverOptions options;
+  for (auto _ : state) {
+    solver.reachability(model, nullptr, target, mdp::Objective::kMaximize, options, result);
+    benchmark::DoNotOptimize(result.value);
+  }
+  state.counters["states"] = static_cast<double>(model.state_count());
+}
+BENCHMARK(BM_ValidateYorkModelSolveOnly)->Arg(8)->Arg(27)->Arg(57);
+
+// ---- The bungalow's full MDP: every directed move a choice -------------------------------------
+
+// State 0 is the failure state, node v is state v. The goal is made absorbing. With `split_failure`,
+// a third of each level's 1 - Ps becomes Pf (the york-env/1 files have Pf = 0, which graph analysis alone
+// answers with probability 1).
+mdp::Model bungalow_mdp(const core::Environment& env, core::NodeId goal, bool split_failure) {
+  mdp::ModelBuilder b;
+  b.add_state();
+  b.add_choice();
+  b.add_transition(0, 1.0);
+  for (core::NodeId u = 1; u <= env.node_count(); ++u) {
+    b.add_state();
+    if (u == goal) {
+      b.add_choice();
+      b.add_transition(u, 1.0);
+      continue;
+    }
+    for (const auto& e : env.out_edges(u)) {
+      double ps = e.outcome.success, pf = e.outcome.fail;
+      if (split_failure) pf = (1.0 - ps) / 3.0;
+      const double pr = 1.0 - ps - pf;
+      b.add_choice();
+      if (pf > 0) b.add_transition(0, pf);
+      b.add_transition(e.to, ps);
+      if (pr > 0) b.add_transition(u, pr);
+    }
+  }
+  b.set_initial_state(25);
+  return b.finish();
+}
+
+void BM_SynthesiseBungalow(benchmark::State& state) {
+  const auto env = core::read_environment(CAREPATH_SOURCE_DIR "/examples/environments/bungalow.json").environment;
+  const bool split = state.range(0) != 0;
+  const mdp::Model model = bungalow_mdp(env, 17, split);
+  mdp::BitSet target(model.state_count());
+  target.set(17);
+  mdp::Solver solver;
+  mdp::Result result;
+  mdp::SolverOptions options;
+  options.produce_policy = true;
+  for (auto _ : state) {
+    solver.reachability(model, nullptr, target, mdp::Objective::kMaximize, options, result);
+    benchmark::DoNotOptimize(result.policy.data());
+  }
+  state.counters["value"] = result.value;
+  state.counters["iterations"] = static_cast<double>(result.iterations);
+  state.SetLabel(split ? "Pf = (1-Ps)/3: policy iteration" : "york-env/1 triples (Pf = 0): graph analysis");
+}
+BENCHMARK(BM_SynthesiseBungalow)->Arg(0)->Arg(1);
+
+// ---- The PRISM benchmark corpus ------------------------------------------------------------------
+
+struct CorpusModel {
+  std::string name;
+  mdp::Model model;
+  std::vector<mdp::Property> properties;
+  double prism_default_s = 0, prism_ii_s = 0;  // sum over properties with a PRISM value
+  std::size_t prism_missing = 0;
+};
+
+void run_corpus(benchmark::State& state, const CorpusModel* c, bool sound) {
+  mdp::Solver solver;
+  mdp::SolverOptions options;
+  options.sound = sound;
+  std::uint64_t iterations = 0, nonzero_sweeps = 0;
+  double check_seconds = 0;
+  for (auto _ : state) {
+    iterations = nonzero_sweeps = 0;
+    check_seconds = 0;
+    for (const auto& p : c->properties) {
+      const mdp::Result r = mdp::check(c->model, p, options, solver);
+      iterations += r.iterations;
+      nonzero_sweeps += r.nonzero_sweeps;
+      check_seconds += r.precompute_seconds + r.solve_seconds;
+      benchmark::DoNotOptimize(r.value);
+    }
+  }
+  const double prism = sound ? c->prism_ii_s : c->prism_default_s;
+  state.counters["states"] = static_cast<double>(c->model.state_count());
+  state.counters["nonzeros"] = static_cast<double>(c->model.transition_count());
+  state.counters["iterations"] = static_cast<double>(iterations);
+  state.counters["check_s"] = check_seconds;
+  state.counters["prism_s"] = prism;
+  state.counters["speedup"] = check_seconds > 0 ? prism / check_seconds : 0;
+  state.counters["ns_per_nnz_sweep"] = nonzero_sweeps > 0 ? 0 : 0;
+  if (nonzero_sweeps > 0) {
+    // Upper estimate: all solve time charged to the sweeps.
+    state.counters["ns_per_nnz_sweep"] = check_seconds * 1e9 / static_cast<double>(nonzero_sweeps);
+  }
+  if (c->prism_missing > 0) state.SetLabel(std::to_string(c->prism_missing) + " properties without a PRISM value");
+}
+
+std::vector<std::unique_ptr<CorpusModel>>& corpus() {
+  static std::vector<std::unique_ptr<CorpusModel>> models;
+  return models;
+}
+
+void register_corpus() {
+  namespace fs = std::filesystem;
+  const char* env = std::getenv("CAREPATH_BENCHMARK_CORPUS");
+  const fs::path root = env != nullptr ? fs::path(env) : fs::path(CAREPATH_SOURCE_DIR) / "../shared/reference/benchmarks";
+  if (!fs::exists(root / "quiet_times.json")) {
+    std::cerr << "carepath-bench: benchmark corpus not found at " << root.string()
+              << " (set CAREPATH_BENCHMARK_CORPUS); BM_BenchmarkCorpus is skipped\n";
+    return;
+  }
+  std::ifstream in(root / "quiet_times.json");
+  const auto quiet = nlohmann::json::parse(in);
+  const char* filter = std::getenv("CAREPATH_CORPUS_MODELS");  // comma-separated subset, optional
+  for (const auto& [name, info] : quiet.at("benchmarks").items()) {
+    if (filter != nullptr && std::string(",") .append(filter).append(",").find("," + name + ",") == std::string::npos) continue;
+    auto c = std::make_unique<CorpusModel>();
+    c->name = name;
+    c->model = mdp::read_prism_explicit(mdp::find_prism_export(root / name));
+    for (const auto& text : mdp::read_properties_file((root / name / (name + ".props")).string())) {
+      c->properties.push_back(mdp::parse_property(text));
+    }
+    for (const auto& p : info.at("properties")) {
+      if (p.at("explicit_default_check_s").is_number() && p.at("explicit_ii_check_s").is_number()) {
+        c->prism_default_s += p.at("explicit_default_check_s").get<double>();
+        c->prism_ii_s += p.at("explicit_ii_check_s").get<double>();
+      } else {
+        ++c->prism_missing;
+      }
+    }
+    const CorpusModel* model = c.get();
+    corpus().push_back(std::move(c));
+    for (bool sound : {false, true}) {
+      benchmark::RegisterBenchmark(("BM_BenchmarkCorpus/" + name + (sound ? "/sound" : "/default")).c_str(),
+                                   [model, sound](benchmark::State& s) { run_corpus(s, model, sound); })
+          ->Unit(benchmark::kMillisecond)
+          ->MinTime(0.3);
+    }
+  }
+}
+
+}  // namespace
+
+namespace carepath::bench {
+void register_dynamic_benchmarks() { register_corpus(); }
+}  // namespace carepath::bench

@@ -1,0 +1,60 @@
+// Repeated build-and-solve of same-size York-shaped models allocates nothing after the first round:
+// global operator new is counted (this file is its own test program for that reason).
+#include "../../bench/york_shape.hpp"
+
+#include <carepath/mdp/solver.hpp>
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+namespace {
+std::atomic<std::size_t> g_allocations{0};
+}  // namespace
+
+void* operator new(std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) { return ::operator new(size); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+using namespace carepath;
+
+TEST(Allocation, RepeatedValidationOfSameSizeModelsAllocatesNothing) {
+  mdp::ModelBuilder builder;
+  mdp::Model model;
+  mdp::Solver solver;
+  mdp::Result result;
+  mdp::BitSet target;
+  mdp::SolverOptions options;
+  options.measure_time = false;
+  // Two different paths of the same length: the second round must reuse everything.
+  const auto moves_a = bench::york_moves(20);
+  auto moves_b = moves_a;
+  std::swap(moves_b.front(), moves_b.back());
+  auto round = [&](const std::vector<bench::MoveOutcome>& moves) {
+    const mdp::StateIndex goal = bench::build_york_path(builder, model, moves);
+    target.assign(model.state_count(), false);
+    target.set(goal);
+    solver.reachability(model, nullptr, target, mdp::Objective::kMaximize, options, result);
+    return result.value;
+  };
+  round(moves_a);
+  round(moves_b);  // warm-up: workspaces reach their size
+  const std::size_t before = g_allocations.load();
+  double sum = 0;
+  for (int i = 0; i < 100; ++i) sum += round(i % 2 == 0 ? moves_a : moves_b);
+  const std::size_t allocations = g_allocations.load() - before;
+  EXPECT_EQ(allocations, 0u);
+  // And the answers are right: the closed form prod Ps / (Ps + Pf).
+  double expected = 1.0;
+  for (const auto& m : moves_a) expected *= m.success / (m.success + m.fail);
+  EXPECT_NEAR(sum / 100.0, expected, 1e-12);
+}
