@@ -128,6 +128,9 @@ struct Solver::Workspace {
   void run(const BitSet* avoid, const BitSet& target);
   void precompute_reachability(const BitSet* avoid, const BitSet& target);
   void precompute_reward(const BitSet& target);
+  void compute_one(const BitSet* avoid, const BitSet& target);
+  void decompose();
+  bool one_computed = true;
   void graph_policy(const BitSet* avoid, const BitSet& target);
   void solve_single(StateIndex s);
   void build_local(const std::uint32_t* states, std::uint32_t count);
@@ -157,15 +160,20 @@ struct Solver::Workspace {
 // ---------------------------------------------------------------------------------------------
 // Precomputation
 
+void Solver::Workspace::compute_one(const BitSet* avoid, const BitSet& target) {
+  if (maximize()) prob1e(*model, avoid, target, one, graph);
+  else prob1a(*model, avoid, target, zero, one, graph);
+}
+
 void Solver::Workspace::precompute_reachability(const BitSet* avoid, const BitSet& target) {
   const Model& m = *model;
-  if (maximize()) {
-    prob0a(m, avoid, target, zero, graph);
-    prob1e(m, avoid, target, one, graph);
-  } else {
-    prob0e(m, avoid, target, zero, graph);
-    prob1a(m, avoid, target, zero, one, graph);
-  }
+  // Prob0 makes the solution unique and is always needed. Prob1 is put off (see run()): where every SCC
+  // of the rest is a single state, the closed form gives the probability-1 states exactly 1 anyway.
+  if (maximize()) prob0a(m, avoid, target, zero, graph);
+  else prob0e(m, avoid, target, zero, graph);
+  one_computed = options.produce_policy || sound;
+  if (one_computed) compute_one(avoid, target);
+  else one = target;
   const std::size_t n = m.state_count();
   maybe.assign(n, true);
   for (std::size_t s = 0; s < n; ++s) {
@@ -313,39 +321,41 @@ void Solver::Workspace::graph_policy(const BitSet* avoid, const BitSet& target) 
 
 void Solver::Workspace::solve_single(StateIndex s) {
   const Model& m = *model;
-  const auto gs = m.group_start();
-  const auto rs = m.row_start();
-  const auto cols = m.columns();
-  const auto vals = m.values();
+  const std::uint32_t* gs = m.group_start().data();
+  const std::uint32_t* rs = m.row_start().data();
+  const StateIndex* cols = m.columns().data();
+  const double* vals = m.values().data();
+  const double* rew = reward != nullptr ? reward->data() : nullptr;
+  const double* xlo = lo.data();
+  const double* xhi = hi.data();
+  const double loop_value = rew != nullptr ? kInfinity : 0.0;
+  const bool max = maximize();
   double best_lo = worst(), best_hi = worst();
   std::uint32_t best_c = kNone;
   for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
     if (!choice_ok.test(c)) continue;
     double other = 0.0;
-    double acc_lo = reward != nullptr ? (*reward)[c] : 0.0;
+    double acc_lo = rew != nullptr ? rew[c] : 0.0;
     double acc_hi = acc_lo;
     for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) {
       const StateIndex t = cols[j];
       if (t == s) continue;
       other += vals[j];
-      acc_lo += vals[j] * lo[t];
-      acc_hi += vals[j] * hi[t];
+      acc_lo += vals[j] * xlo[t];
+      if (sound) acc_hi += vals[j] * xhi[t];
     }
-    double v_lo, v_hi;
-    if (other <= 0.0) {  // the choice only loops: never reaches the target
-      v_lo = v_hi = reward != nullptr ? kInfinity : 0.0;
-    } else {
-      v_lo = acc_lo / other;
-      v_hi = acc_hi / other;
-    }
-    if (best_c == kNone || better(v_lo, best_lo)) {
+    const double v_lo = other > 0.0 ? acc_lo / other : loop_value;  // a choice that only loops never arrives
+    if (best_c == kNone || (max ? v_lo > best_lo : v_lo < best_lo)) {
       best_lo = v_lo;
       best_c = c;
     }
-    if (better(v_hi, best_hi)) best_hi = v_hi;
+    if (sound) {
+      const double v_hi = other > 0.0 ? acc_hi / other : loop_value;
+      if (max ? v_hi > best_hi : v_hi < best_hi) best_hi = v_hi;
+    }
   }
   if (best_c == kNone) {  // cannot happen after precomputation; keep the value defined
-    best_lo = best_hi = reward != nullptr ? kInfinity : 0.0;
+    best_lo = best_hi = loop_value;
     best_c = gs[s];
   }
   lo[s] = best_lo;
@@ -867,29 +877,12 @@ void Solver::Workspace::solve_mdp_scc(const std::uint32_t* states, std::uint32_t
 
 // ---------------------------------------------------------------------------------------------
 
-void Solver::Workspace::run(const BitSet* avoid, const BitSet& target) {
+// SCCs of the undecided states, over all their transitions, in reverse topological order.
+void Solver::Workspace::decompose() {
   const Model& m = *model;
   const auto n = static_cast<std::uint32_t>(m.state_count());
-  Result& r = *result;
-  r.status = SolveStatus::kConverged;
-  r.iterations = 0;
-  r.nonzero_sweeps = 0;
-  r.methods = kUsedGraph;
-  sound = options.sound || options.method == Method::kIntervalIteration;
-  lo.assign(n, 0.0);
-  hi.assign(n, 0.0);
-  chosen.assign(n, kNone);
-  local.resize(n);
-  const bool timed = options.measure_time;
-  const auto t0 = timed ? Clock::now() : Clock::time_point{};
-  if (reward == nullptr) precompute_reachability(avoid, target);
-  else precompute_reward(target);
-  if (options.produce_policy) graph_policy(avoid, target);
-  const auto t1 = timed ? Clock::now() : Clock::time_point{};
-
-  // SCCs of the undecided states, over all their transitions, in reverse topological order.
-  const auto gs = m.group_start();
-  const auto rs = m.row_start();
+  const std::uint32_t* gs = m.group_start().data();
+  const std::uint32_t* rs = m.row_start().data();
   struct Roots {
     const BitSet* set;
     std::uint32_t n;
@@ -911,16 +904,66 @@ void Solver::Workspace::run(const BitSet* avoid, const BitSet& target) {
     Iter end() const { return Iter{set, n, n}; }
   };
   detail::tarjan(
-      n, m.columns().data(), [&](std::uint32_t v) { return std::pair{rs[gs[v]], rs[gs[v + 1]]}; },
+      n, m.columns().data(), [rs, gs](std::uint32_t v) { return std::pair{rs[gs[v]], rs[gs[v + 1]]}; },
       [&](std::uint32_t v) { return maybe.test(v); }, Roots{&maybe, n}, tarjan);
+
+}
+
+void Solver::Workspace::run(const BitSet* avoid, const BitSet& target) {
+  const Model& m = *model;
+  const auto n = static_cast<std::uint32_t>(m.state_count());
+  Result& r = *result;
+  r.status = SolveStatus::kConverged;
+  r.iterations = 0;
+  r.nonzero_sweeps = 0;
+  r.methods = kUsedGraph;
+  sound = options.sound || options.method == Method::kIntervalIteration;
+  lo.assign(n, 0.0);
+  hi.assign(n, 0.0);
+  chosen.assign(n, kNone);
+  local.resize(n);
+  const bool timed = options.measure_time;
+  const auto t0 = timed ? Clock::now() : Clock::time_point{};
+  if (reward == nullptr) precompute_reachability(avoid, target);
+  else precompute_reward(target);
+  if (options.produce_policy) graph_policy(avoid, target);
+  const auto t1 = timed ? Clock::now() : Clock::time_point{};
+
+  const auto gs = m.group_start();
+  decompose();
+  if (!one_computed) {
+    bool trivial = true;
+    for (std::size_t k = 0; k + 1 < tarjan.start.size() && trivial; ++k) trivial = tarjan.start[k + 1] - tarjan.start[k] == 1;
+    if (!trivial) {  // cycles remain: decide the probability-1 states by graph analysis after all
+      // The SCC order stays valid for what is left; the loop below drops the decided states from each SCC.
+      compute_one(avoid, target);
+      maybe.for_each([&](std::size_t s) {
+        if (one.test(s)) {
+          maybe.reset(s);
+          lo[s] = hi[s] = 1.0;
+        }
+      });
+    }
+    one_computed = true;
+  }
 
   in_scc.assign(n, false);
   bool upstream_exact = true;
   const std::size_t scc_count = tarjan.start.size() - 1;
   for (std::size_t k = 0; k < scc_count; ++k) {
     if (r.status == SolveStatus::kCancelled) break;
-    const std::uint32_t* states = tarjan.nodes.data() + tarjan.start[k];
-    const std::uint32_t count = tarjan.start[k + 1] - tarjan.start[k];
+    std::uint32_t* states = tarjan.nodes.data() + tarjan.start[k];
+    std::uint32_t count = tarjan.start[k + 1] - tarjan.start[k];
+    if (count > 1) {  // drop states decided after the decomposition (probability 1), keeping the order
+      std::uint32_t kept = 0;
+      for (std::uint32_t i = 0; i < count; ++i) {
+        if (maybe.test(states[i])) states[kept++] = states[i];
+      }
+      count = kept;
+    } else if (!maybe.test(states[0])) {
+      count = 0;
+    }
+    if (count == 0) continue;
     if (count == 1) {
       solve_single(states[0]);
       r.methods |= kUsedClosedForm;

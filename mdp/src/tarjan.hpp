@@ -14,7 +14,7 @@ struct TarjanScratch {
   std::vector<std::uint32_t> stack;
   std::vector<std::uint8_t> on_stack;
   struct Frame {
-    std::uint32_t node, next;
+    std::uint32_t node, next, end;  // end kept here: recomputing it per resume is a chain of dependent loads
   };
   std::vector<Frame> frames;
   // Output: SCC k holds nodes[start[k] .. start[k+1]).
@@ -36,14 +36,17 @@ void tarjan(std::uint32_t n, const std::uint32_t* targets, Offsets&& offsets, In
   std::uint32_t counter = 0;
   for (std::uint32_t root : roots) {
     if (t.index[root] != TarjanScratch::kUnvisited || !in_domain(root)) continue;
-    t.frames.push_back({root, offsets(root).first});
+    {
+      const auto [first, last] = offsets(root);
+      t.frames.push_back({root, first, last});
+    }
     t.index[root] = t.low[root] = counter++;
     t.stack.push_back(root);
     t.on_stack[root] = 1;
     while (!t.frames.empty()) {
       auto& f = t.frames.back();
       const std::uint32_t v = f.node;
-      const std::uint32_t end = offsets(v).second;
+      const std::uint32_t end = f.end;
       bool descended = false;
       while (f.next < end) {
         const std::uint32_t w = targets[f.next++];
@@ -52,7 +55,8 @@ void tarjan(std::uint32_t n, const std::uint32_t* targets, Offsets&& offsets, In
           t.index[w] = t.low[w] = counter++;
           t.stack.push_back(w);
           t.on_stack[w] = 1;
-          t.frames.push_back({w, offsets(w).first});
+          const auto [first, last] = offsets(w);
+          t.frames.push_back({w, first, last});
           descended = true;
           break;
         }
