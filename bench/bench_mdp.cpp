@@ -117,8 +117,7 @@ struct CorpusModel {
   std::string name;
   mdp::Model model;
   std::vector<mdp::Property> properties;
-  double prism_default_s = 0, prism_ii_s = 0;  // sum over properties with a PRISM value
-  std::size_t prism_missing = 0;
+  std::vector<double> prism_default_s, prism_ii_s;  // per property; negative where PRISM gave no value
 };
 
 void run_corpus(benchmark::State& state, const CorpusModel* c, bool sound) {
@@ -126,31 +125,41 @@ void run_corpus(benchmark::State& state, const CorpusModel* c, bool sound) {
   mdp::SolverOptions options;
   options.sound = sound;
   std::uint64_t iterations = 0, nonzero_sweeps = 0;
-  double check_seconds = 0;
+  double check_seconds = 0, comparable_seconds = 0, prism = 0;
+  std::size_t missing = 0;
+  const auto& prism_times = sound ? c->prism_ii_s : c->prism_default_s;
   for (auto _ : state) {
     iterations = nonzero_sweeps = 0;
-    check_seconds = 0;
-    for (const auto& p : c->properties) {
-      const mdp::Result r = mdp::check(c->model, p, options, solver);
+    check_seconds = comparable_seconds = prism = 0;
+    missing = 0;
+    for (std::size_t i = 0; i < c->properties.size(); ++i) {
+      const mdp::Result r = mdp::check(c->model, c->properties[i], options, solver);
       iterations += r.iterations;
       nonzero_sweeps += r.nonzero_sweeps;
-      check_seconds += r.precompute_seconds + r.solve_seconds;
+      const double seconds = r.precompute_seconds + r.solve_seconds;
+      check_seconds += seconds;
+      // The ratio is taken over the properties PRISM answered in this mode only.
+      if (i < prism_times.size() && prism_times[i] >= 0) {
+        comparable_seconds += seconds;
+        prism += prism_times[i];
+      } else {
+        ++missing;
+      }
       benchmark::DoNotOptimize(r.value);
     }
   }
-  const double prism = sound ? c->prism_ii_s : c->prism_default_s;
   state.counters["states"] = static_cast<double>(c->model.state_count());
   state.counters["nonzeros"] = static_cast<double>(c->model.transition_count());
   state.counters["iterations"] = static_cast<double>(iterations);
   state.counters["check_s"] = check_seconds;
   state.counters["prism_s"] = prism;
-  state.counters["speedup"] = check_seconds > 0 ? prism / check_seconds : 0;
-  state.counters["ns_per_nnz_sweep"] = nonzero_sweeps > 0 ? 0 : 0;
+  state.counters["speedup"] = comparable_seconds > 0 ? prism / comparable_seconds : 0;
+  state.counters["ns_per_nnz_sweep"] = 0;
   if (nonzero_sweeps > 0) {
     // Upper estimate: all solve time charged to the sweeps.
     state.counters["ns_per_nnz_sweep"] = check_seconds * 1e9 / static_cast<double>(nonzero_sweeps);
   }
-  if (c->prism_missing > 0) state.SetLabel(std::to_string(c->prism_missing) + " properties without a PRISM value");
+  if (missing > 0) state.SetLabel(std::to_string(missing) + " of " + std::to_string(c->properties.size()) + " properties without a PRISM value (left out of the ratio)");
 }
 
 std::vector<std::unique_ptr<CorpusModel>>& corpus() {
@@ -178,13 +187,12 @@ void register_corpus() {
     for (const auto& text : mdp::read_properties_file((root / name / (name + ".props")).string())) {
       c->properties.push_back(mdp::parse_property(text));
     }
+    // quiet_times.json lists the properties in the .props order.
     for (const auto& p : info.at("properties")) {
-      if (p.at("explicit_default_check_s").is_number() && p.at("explicit_ii_check_s").is_number()) {
-        c->prism_default_s += p.at("explicit_default_check_s").get<double>();
-        c->prism_ii_s += p.at("explicit_ii_check_s").get<double>();
-      } else {
-        ++c->prism_missing;
-      }
+      const auto& d = p.at("explicit_default_check_s");
+      const auto& ii = p.at("explicit_ii_check_s");
+      c->prism_default_s.push_back(d.is_number() ? d.get<double>() : -1.0);
+      c->prism_ii_s.push_back(ii.is_number() ? ii.get<double>() : -1.0);
     }
     const CorpusModel* model = c.get();
     corpus().push_back(std::move(c));
