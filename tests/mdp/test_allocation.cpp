@@ -10,6 +10,10 @@
 #include <cstdlib>
 #include <new>
 
+// GCC 12 sees our replaced operator new inlined next to std::free and warns of a mismatch that is not
+// there (the replacements below pair malloc with free throughout).
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+
 namespace {
 std::atomic<std::size_t> g_allocations{0};
 }  // namespace
