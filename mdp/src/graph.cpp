@@ -8,11 +8,11 @@ bool passable(const BitSet* avoid, const BitSet& target, StateIndex s) {
   return !target.test(s) && (avoid == nullptr || !avoid->test(s));
 }
 
-// States that can reach `seed` (which must be a subset of the result) through passable states that
-// satisfy `extra` (a per-state predicate), using any choice (existential backward reachability).
-template <class Extra>
+// Backward worklist search from the states already in `reached`: a passable predecessor s of a newly
+// reached state t joins when joins(s, t) holds. With joins = true: existential backward reachability.
+template <class Joins>
 void backward_reach(const Model& m, const BitSet* avoid, const BitSet& target, BitSet& reached, GraphScratch& g,
-                    Extra&& extra) {
+                    Joins&& joins) {
   g.stack.clear();
   reached.for_each([&](std::size_t s) { g.stack.push_back(static_cast<StateIndex>(s)); });
   const auto ps = m.pred_start();
@@ -22,7 +22,7 @@ void backward_reach(const Model& m, const BitSet* avoid, const BitSet& target, B
     g.stack.pop_back();
     for (std::uint32_t i = ps[t]; i < ps[t + 1]; ++i) {
       const StateIndex s = pred[i];
-      if (!reached.test(s) && passable(avoid, target, s) && extra(s)) {
+      if (!reached.test(s) && passable(avoid, target, s) && joins(s, t)) {
         reached.set(s);
         g.stack.push_back(s);
       }
@@ -34,7 +34,7 @@ void backward_reach(const Model& m, const BitSet* avoid, const BitSet& target, B
 
 void prob0a(const Model& m, const BitSet* avoid, const BitSet& target, BitSet& out, GraphScratch& g) {
   out = target;
-  backward_reach(m, avoid, target, out, g, [](StateIndex) { return true; });
+  backward_reach(m, avoid, target, out, g, [](StateIndex, StateIndex) { return true; });
   out.flip();
 }
 
@@ -47,32 +47,19 @@ void prob0e(const Model& m, const BitSet* avoid, const BitSet& target, BitSet& o
   g.marked.assign(m.choice_count(), false);  // choice already known to hit Y
   g.counter.assign(n, 0);                   // per state: choices known to hit Y
   out = target;
-  g.stack.clear();
-  target.for_each([&](std::size_t s) { g.stack.push_back(static_cast<StateIndex>(s)); });
-  const auto ps = m.pred_start();
-  const auto pred = m.predecessors();
-  while (!g.stack.empty()) {
-    const StateIndex t = g.stack.back();
-    g.stack.pop_back();
-    for (std::uint32_t i = ps[t]; i < ps[t + 1]; ++i) {
-      const StateIndex s = pred[i];
-      if (out.test(s) || !passable(avoid, target, s)) continue;
-      for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
-        if (g.marked.test(c)) continue;
-        for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) {
-          if (cols[j] == t) {
-            g.marked.set(c);
-            ++g.counter[s];
-            break;
-          }
+  backward_reach(m, avoid, target, out, g, [&](StateIndex s, StateIndex t) {
+    for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
+      if (g.marked.test(c)) continue;
+      for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) {
+        if (cols[j] == t) {
+          g.marked.set(c);
+          ++g.counter[s];
+          break;
         }
       }
-      if (g.counter[s] == gs[s + 1] - gs[s]) {
-        out.set(s);
-        g.stack.push_back(s);
-      }
     }
-  }
+    return g.counter[s] == gs[s + 1] - gs[s];
+  });
   out.flip();
 }
 
@@ -86,7 +73,7 @@ void prob1e(const Model& m, const BitSet* avoid, const BitSet& target, BitSet& o
     BitSet& zero = g.other;
     prob0a(m, avoid, target, zero, g);
     out = zero;
-    backward_reach(m, avoid, target, out, g, [](StateIndex) { return true; });
+    backward_reach(m, avoid, target, out, g, [](StateIndex, StateIndex) { return true; });
     out.flip();
     return;
   }
@@ -95,36 +82,23 @@ void prob1e(const Model& m, const BitSet* avoid, const BitSet& target, BitSet& o
   const auto cols = m.columns();
   BitSet& u = g.other;
   u = target;
-  backward_reach(m, avoid, target, u, g, [](StateIndex) { return true; });
+  backward_reach(m, avoid, target, u, g, [](StateIndex, StateIndex) { return true; });
   for (;;) {
-    out = target;
     // s joins V if it has a choice with all successors in U and one in V: checked when a successor enters V.
-    g.stack.clear();
-    target.for_each([&](std::size_t s) { g.stack.push_back(static_cast<StateIndex>(s)); });
-    const auto ps = m.pred_start();
-    const auto pred = m.predecessors();
-    while (!g.stack.empty()) {
-      const StateIndex t = g.stack.back();
-      g.stack.pop_back();
-      for (std::uint32_t i = ps[t]; i < ps[t + 1]; ++i) {
-        const StateIndex s = pred[i];
-        if (out.test(s) || !u.test(s) || !passable(avoid, target, s)) continue;
-        bool joins = false;
-        for (std::uint32_t c = gs[s]; c < gs[s + 1] && !joins; ++c) {
-          if (choices != nullptr && !choices->test(c)) continue;
-          bool all_in_u = true, hits_v = false;
-          for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) {
-            all_in_u = all_in_u && u.test(cols[j]);
-            hits_v = hits_v || out.test(cols[j]);
-          }
-          joins = all_in_u && hits_v;
+    out = target;
+    backward_reach(m, avoid, target, out, g, [&](StateIndex s, StateIndex) {
+      if (!u.test(s)) return false;
+      for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
+        if (choices != nullptr && !choices->test(c)) continue;
+        bool all_in_u = true, hits_v = false;
+        for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) {
+          all_in_u = all_in_u && u.test(cols[j]);
+          hits_v = hits_v || out.test(cols[j]);
         }
-        if (joins) {
-          out.set(s);
-          g.stack.push_back(s);
-        }
+        if (all_in_u && hits_v) return true;
       }
-    }
+      return false;
+    });
     if (out == u) return;
     u = out;
   }
@@ -134,7 +108,7 @@ void prob1a(const Model& m, const BitSet* avoid, const BitSet& target, const Bit
             GraphScratch& g) {
   // Pmin < 1 exactly where some scheduler reaches a Pmin = 0 state with positive probability.
   out = prob0e_states;
-  backward_reach(m, avoid, target, out, g, [](StateIndex) { return true; });
+  backward_reach(m, avoid, target, out, g, [](StateIndex, StateIndex) { return true; });
   out.flip();
 }
 

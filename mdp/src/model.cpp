@@ -174,29 +174,24 @@ void ModelBuilder::finish_into(Model& m) {
   m.pred_start_.assign(states + 1, 0);
   m.predecessors_.resize(m.columns_.size());  // upper bound; trimmed below without freeing
   std::vector<StateIndex>& last = columns_;   // recycled builder storage as scratch
-  last.assign(states, kNone);
-  for (std::size_t s = 0; s < states; ++s) {
-    for (std::uint32_t t = m.row_start_[m.group_start_[s]]; t < m.row_start_[m.group_start_[s + 1]]; ++t) {
-      const StateIndex target = m.columns_[t];
-      if (last[target] != s) {
-        last[target] = static_cast<StateIndex>(s);
-        ++m.pred_start_[target + 1];
+  // Calls f(source, target) once per distinct (source, target) pair, in source order.
+  auto for_each_edge = [&](auto&& f) {
+    last.assign(states, kNone);
+    for (std::size_t s = 0; s < states; ++s) {
+      for (std::uint32_t t = m.row_start_[m.group_start_[s]]; t < m.row_start_[m.group_start_[s + 1]]; ++t) {
+        const StateIndex target = m.columns_[t];
+        if (last[target] != s) {
+          last[target] = static_cast<StateIndex>(s);
+          f(static_cast<StateIndex>(s), target);
+        }
       }
     }
-  }
+  };
+  for_each_edge([&](StateIndex, StateIndex target) { ++m.pred_start_[target + 1]; });
   for (std::size_t i = 1; i <= states; ++i) m.pred_start_[i] += m.pred_start_[i - 1];
   std::vector<std::uint32_t>& cursor = group_start_;
   cursor.assign(m.pred_start_.begin(), m.pred_start_.end() - 1);
-  last.assign(states, kNone);
-  for (std::size_t s = 0; s < states; ++s) {
-    for (std::uint32_t t = m.row_start_[m.group_start_[s]]; t < m.row_start_[m.group_start_[s + 1]]; ++t) {
-      const StateIndex target = m.columns_[t];
-      if (last[target] != s) {
-        last[target] = static_cast<StateIndex>(s);
-        m.predecessors_[cursor[target]++] = static_cast<StateIndex>(s);
-      }
-    }
-  }
+  for_each_edge([&](StateIndex source, StateIndex target) { m.predecessors_[cursor[target]++] = source; });
   m.predecessors_.resize(m.pred_start_[states]);
   clear();
 }
