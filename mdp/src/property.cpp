@@ -34,17 +34,20 @@ class Parser {
     expect("?");
     expect("[");
     skip();
-    if (peek_word("F")) {
+    if (peek_word("F") || (text_.compare(pos_, 2, "F<") == 0)) {
       accept("F");
+      p.step_bound = bound();
       p.target = disjunction();
     } else {
       StateFormula left = disjunction();
-      if (!peek_word("U")) fail("expected 'U' (only F and U path formulas are supported)");
+      if (!peek_word("U") && text_.compare(pos_, 2, "U<") != 0) fail("expected 'U' (only F and U path formulas are supported)");
       accept("U");
       if (p.kind == Property::Kind::kReward) fail("reward properties take F, not U");
+      p.step_bound = bound();
       p.left = std::move(left);
       p.target = disjunction();
     }
+    if (p.kind == Property::Kind::kReward && p.step_bound) fail("step-bounded reward properties are not supported");
     expect("]");
     skip();
     if (pos_ < text_.size() && text_[pos_] == ';') ++pos_;
@@ -96,6 +99,17 @@ class Parser {
     f.operands.push_back(std::move(a));
     f.operands.push_back(std::move(b));
     return f;
+  }
+  std::optional<std::uint64_t> bound() {
+    skip();
+    if (!accept("<=")) return std::nullopt;
+    skip();
+    std::size_t end = pos_;
+    while (end < text_.size() && std::isdigit(static_cast<unsigned char>(text_[end]))) ++end;
+    if (end == pos_) fail("expected a step count after '<='");
+    const std::uint64_t k = std::stoull(text_.substr(pos_, end - pos_));
+    pos_ = end;
+    return k;
   }
   std::string quoted() {
     skip();
@@ -211,12 +225,18 @@ Result check(const Model& model, const Property& p, const SolverOptions& options
     }
     return solver.total_reward(model, *reward, target, objective, options);
   }
+  BitSet avoid;
   if (p.left) {
-    BitSet avoid = evaluate(model, *p.left);
+    avoid = evaluate(model, *p.left);
     avoid.flip();  // φ U ψ: leave φ (and not ψ) = fail
-    return solver.reachability(model, &avoid, target, objective, options);
   }
-  return solver.reachability(model, nullptr, target, objective, options);
+  const BitSet* avoid_ptr = p.left ? &avoid : nullptr;
+  if (p.step_bound) {
+    Result r;
+    solver.bounded_reachability(model, avoid_ptr, target, *p.step_bound, objective, options, r);
+    return r;
+  }
+  return solver.reachability(model, avoid_ptr, target, objective, options);
 }
 
 }  // namespace carepath::mdp

@@ -18,7 +18,8 @@ namespace carepath::mdp {
 std::string method_names(std::uint32_t methods) {
   static constexpr std::pair<std::uint32_t, const char*> kNames[] = {
       {kUsedGraph, "graph"},          {kUsedClosedForm, "closed-form"},          {kUsedLinearSolve, "lu"},
-      {kUsedPolicyIteration, "policy-iteration"}, {kUsedGaussSeidel, "gauss-seidel"}, {kUsedIntervalIteration, "interval-iteration"}};
+      {kUsedPolicyIteration, "policy-iteration"}, {kUsedGaussSeidel, "gauss-seidel"}, {kUsedIntervalIteration, "interval-iteration"},
+      {kUsedStepBounded, "bounded-steps"}};
   std::string out;
   for (const auto& [bit, name] : kNames) {
     if ((methods & bit) != 0) {
@@ -1047,6 +1048,51 @@ void Solver::total_reward(const Model& model, const RewardStructure& reward, con
   ws_->options = options;
   ws_->result = &result;
   ws_->run(nullptr, target);
+}
+
+void Solver::bounded_reachability(const Model& model, const BitSet* avoid, const BitSet& target, std::uint64_t steps,
+                                  Objective objective, const SolverOptions& options, Result& result) {
+  const auto t0 = Clock::now();
+  const auto n = static_cast<std::uint32_t>(model.state_count());
+  const auto gs = model.group_start();
+  const auto rs = model.row_start();
+  const auto cols = model.columns();
+  const auto vals = model.values();
+  std::vector<double>& x = ws_->xl;
+  std::vector<double>& next = ws_->xv;
+  x.assign(n, 0.0);
+  target.for_each([&](std::size_t s) { x[s] = 1.0; });
+  next = x;
+  const bool max = objective == Objective::kMaximize;
+  result.status = SolveStatus::kConverged;
+  for (std::uint64_t k = 0; k < steps; ++k) {
+    if (options.cancel != nullptr && options.cancel->load(std::memory_order_relaxed)) {
+      result.status = SolveStatus::kCancelled;
+      break;
+    }
+    for (std::uint32_t s = 0; s < n; ++s) {
+      if (target.test(s) || (avoid != nullptr && avoid->test(s))) continue;  // 1 and 0 stay
+      double best = max ? -kInfinity : kInfinity;
+      for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
+        double v = 0.0;
+        for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) v += vals[j] * x[cols[j]];
+        best = max ? std::max(best, v) : std::min(best, v);
+      }
+      next[s] = best;
+    }
+    x.swap(next);
+  }
+  result.values.assign(x.begin(), x.end());
+  result.lower_values.clear();
+  result.upper_values.clear();
+  result.policy.clear();
+  result.value = result.lower = result.upper = x[model.initial_state()];
+  result.exact = result.bounded = result.status == SolveStatus::kConverged;
+  result.iterations = steps;
+  result.nonzero_sweeps = steps * model.transition_count();
+  result.methods = kUsedStepBounded;
+  result.precompute_seconds = 0.0;
+  result.solve_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
 Result Solver::reachability(const Model& model, const BitSet* avoid, const BitSet& target, Objective objective,

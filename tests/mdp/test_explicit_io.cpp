@@ -309,6 +309,8 @@ TEST(Property, ParsesTheSupportedForms) {
   EXPECT_EQ(c.kind, Property::Kind::kReward);
   EXPECT_EQ(c.reward_name, "time");
   EXPECT_FALSE(parse_property("P=? [ F true ]").objective.has_value());
+  EXPECT_EQ(parse_property("Pmax=? [ F<=12 \"goal\" ]").step_bound, std::optional<std::uint64_t>(12));
+  EXPECT_EQ(parse_property("Pmin=? [ \"a\" U<=3 \"b\" ]").step_bound, std::optional<std::uint64_t>(3));
 }
 
 TEST(Property, RejectsWhatItCannotCheck) {
@@ -316,6 +318,7 @@ TEST(Property, RejectsWhatItCannotCheck) {
   EXPECT_THROW((void)parse_property("Pmax=? [ F goal ]"), std::invalid_argument);
   EXPECT_THROW((void)parse_property("Pmax=? [ F \"goal\" ] extra"), std::invalid_argument);
   EXPECT_THROW((void)parse_property("R{\"r\"}max=? [ \"a\" U \"b\" ]"), std::invalid_argument);
+  EXPECT_THROW((void)parse_property("Pmax=? [ F<= \"goal\" ]"), std::invalid_argument);
   TempDir dir;
   const Model m = read_tra_lab(dir.write("m.tra", kTra), dir.write("m.lab", kLab));
   Solver solver;

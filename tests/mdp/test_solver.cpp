@@ -383,3 +383,36 @@ TEST(Solver, ReusedWorkspaceGivesIdenticalResults) {
   solver.reachability(r.model, nullptr, r.target, Objective::kMaximize, {}, again);
   EXPECT_EQ(first.values, again.values);
 }
+
+TEST(Solver, StepBoundedReachabilityMatchesTheGeometricClosedForm) {
+  // s0: "wait" reaches goal with 0.3, stays with 0.7; "risk" reaches goal with 0.5, else a trap.
+  // Pmax(F<=k): wait while steps remain, risk on the last: v_k = 0.3 + 0.7 v_{k-1}, v_1 = 0.5, so
+  // v_k = 1 - 0.5 * 0.7^(k-1). Pmin(F<=k) = min(1 - 0.7^k, 0.5).
+  ModelBuilder b;
+  b.add_state();
+  b.add_choice();
+  b.add_transition(1, 0.3);
+  b.add_transition(0, 0.7);
+  b.add_choice();
+  b.add_transition(1, 0.5);
+  b.add_transition(2, 0.5);
+  for (int s = 1; s <= 2; ++s) {
+    b.add_state();
+    b.add_choice();
+    b.add_transition(static_cast<StateIndex>(s), 1.0);
+  }
+  const Model m = b.finish();
+  Solver solver;
+  Result r;
+  for (std::uint64_t k : {0u, 1u, 2u, 5u, 20u}) {
+    solver.bounded_reachability(m, nullptr, single(3, 1), k, Objective::kMaximize, {}, r);
+    const double closed = k == 0 ? 0.0 : 1.0 - 0.5 * std::pow(0.7, static_cast<double>(k - 1));
+    EXPECT_NEAR(r.value, closed, 1e-14) << k;
+    EXPECT_EQ(r.iterations, k);
+    EXPECT_TRUE(r.exact);
+  }
+  for (std::uint64_t k : {1u, 2u, 7u}) {
+    solver.bounded_reachability(m, nullptr, single(3, 1), k, Objective::kMinimize, {}, r);
+    EXPECT_NEAR(r.value, std::min(1.0 - std::pow(0.7, static_cast<double>(k)), 0.5), 1e-14) << k;
+  }
+}

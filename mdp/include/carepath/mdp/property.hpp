@@ -1,5 +1,5 @@
 // The PRISM property forms carepath checks: P{max,min}=? [ F φ ], P{max,min}=? [ φ U ψ ], P=? on DTMCs,
-// and R{"name"}{max,min}=? [ F φ ], where φ, ψ are label expressions ("a", !, &, |, parentheses, true, false).
+// (each also step-bounded, F<=k / U<=k), and R{"name"}{max,min}=? [ F φ ], where φ, ψ are label expressions ("a", !, &, |, parentheses, true, false).
 #pragma once
 
 #include <carepath/mdp/bit_set.hpp>
@@ -25,6 +25,7 @@ struct Property {
   std::optional<Objective> objective;  ///< empty for P=? / R=? (DTMCs only)
   std::string reward_name;             ///< R{"name"}; empty means the first structure
   std::optional<StateFormula> left;    ///< φ of φ U ψ; empty for F ψ
+  std::optional<std::uint64_t> step_bound;  ///< k of F<=k / U<=k (probabilities only)
   StateFormula target;                 ///< ψ
   std::string text;                    ///< as given
 };

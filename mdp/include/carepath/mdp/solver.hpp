@@ -39,7 +39,8 @@ enum MethodUsed : std::uint32_t {
   kUsedLinearSolve = 1u << 2,     ///< DTMC SCCs solved by LU
   kUsedPolicyIteration = 1u << 3, ///< MDP SCCs solved by policy iteration with LU evaluation
   kUsedGaussSeidel = 1u << 4,     ///< Gauss–Seidel value iteration (an estimate, not a bound)
-  kUsedIntervalIteration = 1u << 5///< interval iteration (sound bounds)
+  kUsedIntervalIteration = 1u << 5,///< interval iteration (sound bounds)
+  kUsedStepBounded = 1u << 6       ///< k Jacobi steps of a step-bounded property (exact in floating point)
 };
 
 /// Plain options with in-code defaults. No global state.
@@ -100,6 +101,11 @@ class Solver {
   /// target is missed with positive probability, as PRISM defines it).
   void total_reward(const Model& model, const RewardStructure& reward, const BitSet& target, Objective objective,
                     const SolverOptions& options, Result& result);
+
+  /// P{max,min} of (!avoid U<=k target): reached within k steps (k Jacobi steps from the target's indicator;
+  /// PRISM's step-bounded semantics).
+  void bounded_reachability(const Model& model, const BitSet* avoid, const BitSet& target, std::uint64_t steps,
+                            Objective objective, const SolverOptions& options, Result& result);
 
   /// Convenience wrappers returning a fresh Result.
   [[nodiscard]] Result reachability(const Model& model, const BitSet* avoid, const BitSet& target, Objective objective,
