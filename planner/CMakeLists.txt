@@ -2,7 +2,9 @@
 configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/carepath/version.hpp @ONLY)
 
 add_library(carepath_planner STATIC
-  src/summary.cpp)
+  src/path_finding.cpp
+  src/summary.cpp
+  src/validation.cpp)
 add_library(carepath::planner ALIAS carepath_planner)
 set_target_properties(carepath_planner PROPERTIES EXPORT_NAME planner OUTPUT_NAME carepath_planner POSITION_INDEPENDENT_CODE ON)
 target_include_directories(carepath_planner PUBLIC

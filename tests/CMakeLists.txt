@@ -21,7 +21,9 @@ carepath_add_test(test_mdp
   mdp/test_explicit_io.cpp
   mdp/test_benchmark_corpus.cpp)
 carepath_add_test(test_planner
-  planner/test_summary.cpp)
+  planner/test_summary.cpp
+  planner/test_path_finding.cpp
+  planner/test_validation.cpp)
 
 add_subdirectory(cli)
 add_subdirectory(consumer)

@@ -1,0 +1,151 @@
+// Dijkstra by distance, the original code's probability search, and the paper profile's max-probability
+// Dijkstra. Heaps are std::push_heap/pop_heap over reused vectors.
+#include <carepath/planner/path_finding.hpp>
+
+#include <algorithm>
+#include <functional>
+#include <limits>
+
+namespace carepath::planner {
+
+namespace {
+constexpr core::NodeId kNoNode = 0;
+constexpr double kBlockedAsSuccess = 0.05;  // york2022: Graph.Dijkstra's stand-in for a blocked edge
+}  // namespace
+
+PathFinder::PathFinder(const core::Environment& environment)
+    : env_(&environment),
+      label_(environment.node_count() + 1),
+      tie_(environment.node_count() + 1),
+      previous_(environment.node_count() + 1),
+      done_(environment.node_count() + 1) {
+  heap_.reserve(environment.directed_edge_count() + 1);
+  heap2_.reserve(environment.directed_edge_count() + 1);
+}
+
+void PathFinder::reconstruct(core::NodeId from, core::NodeId to, const core::HeatOverlay* overlay, Path& out) const {
+  out.nodes.clear();
+  for (core::NodeId v = to; v != kNoNode; v = v == from ? kNoNode : previous_[v]) out.nodes.push_back(v);
+  std::reverse(out.nodes.begin(), out.nodes.end());
+  out.found = true;
+  out.length = 0.0;
+  out.success_product = 1.0;
+  out.reach_probability = 1.0;
+  for (std::size_t i = 0; i + 1 < out.nodes.size(); ++i) {
+    const core::EdgeId e = env_->find_edge(out.nodes[i], out.nodes[i + 1]);
+    const core::OutcomeTriple& t = overlay != nullptr ? overlay->outcome(e) : env_->edge(e).outcome;
+    out.length += env_->edge(e).distance;
+    out.success_product *= t.success;
+    out.reach_probability *= t.success > 0.0 ? t.success / (t.success + t.fail) : 0.0;
+  }
+}
+
+void PathFinder::shortest_distance(core::NodeId from, core::NodeId to, Path& out) {
+  out = Path{};
+  if (!env_->has_node(from) || !env_->has_node(to)) return;
+  std::fill(label_.begin(), label_.end(), std::numeric_limits<double>::infinity());
+  std::fill(previous_.begin(), previous_.end(), kNoNode);
+  label_[from] = 0.0;
+  heap_.clear();
+  heap_.emplace_back(0.0, from);
+  // Python's heapq on (distance, node) tuples: every pushed pair is distinct, so the pop order is that of
+  // the total order on pairs, whatever the heap's internals.
+  const auto greater = std::greater<std::pair<double, core::NodeId>>();
+  while (!heap_.empty()) {
+    std::pop_heap(heap_.begin(), heap_.end(), greater);
+    const auto [d, u] = heap_.back();
+    heap_.pop_back();
+    for (const auto& e : env_->out_edges(u)) {
+      const double candidate = d + e.distance;
+      if (candidate < label_[e.to]) {
+        label_[e.to] = candidate;
+        previous_[e.to] = u;
+        heap_.emplace_back(candidate, e.to);
+        std::push_heap(heap_.begin(), heap_.end(), greater);
+      }
+    }
+  }
+  if (label_[to] == std::numeric_limits<double>::infinity()) return;
+  reconstruct(from, to, nullptr, out);
+}
+
+void PathFinder::max_probability(core::NodeId from, core::NodeId to, const core::HeatOverlay* overlay, Profile profile,
+                                 Path& out) {
+  out = Path{};
+  if (!env_->has_node(from) || !env_->has_node(to)) return;
+  auto triple = [&](core::EdgeId e) -> const core::OutcomeTriple& {
+    return overlay != nullptr ? overlay->outcome(e) : env_->edge(e).outcome;
+  };
+  std::fill(previous_.begin(), previous_.end(), kNoNode);
+  if (profile == Profile::kYork2022) {
+    // Graph.Dijkstra(method="Probability"): labels 0 (start 1), the same min-heap as for distances keyed
+    // on probability, strict `>`; a label-correcting search that ends with the maximum product.
+    std::fill(label_.begin(), label_.end(), 0.0);
+    label_[from] = 1.0;
+    heap_.clear();
+    heap_.emplace_back(1.0, from);
+    const auto greater = std::greater<std::pair<double, core::NodeId>>();
+    while (!heap_.empty()) {
+      std::pop_heap(heap_.begin(), heap_.end(), greater);
+      const auto [p, u] = heap_.back();
+      heap_.pop_back();
+      const core::EdgeId first = env_->first_out_edge(u);
+      for (core::EdgeId e = first; e < first + env_->degree(u); ++e) {
+        const double success = triple(e).success;
+        const double candidate = p * (success == 0.0 ? kBlockedAsSuccess : success);
+        const core::NodeId v = env_->edge(e).to;
+        if (candidate > label_[v]) {
+          label_[v] = candidate;
+          previous_[v] = u;
+          heap_.emplace_back(candidate, v);
+          std::push_heap(heap_.begin(), heap_.end(), greater);
+        }
+      }
+    }
+    if (to != from && previous_[to] == kNoNode) return;
+    reconstruct(from, to, overlay, out);
+    return;
+  }
+  // paper: Dijkstra on (reach, success), both maximised lexicographically; factors are <= 1, so labels only
+  // shrink along a path and the first settlement of a node is final.
+  std::fill(label_.begin(), label_.end(), -1.0);
+  std::fill(tie_.begin(), tie_.end(), -1.0);
+  std::fill(done_.begin(), done_.end(), 0);
+  label_[from] = 1.0;
+  tie_[from] = 1.0;
+  heap2_.clear();
+  heap2_.push_back({1.0, 1.0, from});
+  auto lower = [](const Entry& a, const Entry& b) {  // max-heap; smaller node id first among equals
+    if (a.reach != b.reach) return a.reach < b.reach;
+    if (a.success != b.success) return a.success < b.success;
+    return a.node > b.node;
+  };
+  while (!heap2_.empty()) {
+    std::pop_heap(heap2_.begin(), heap2_.end(), lower);
+    const Entry top = heap2_.back();
+    heap2_.pop_back();
+    if (done_[top.node] != 0) continue;
+    done_[top.node] = 1;
+    if (top.node == to) break;
+    const core::EdgeId first = env_->first_out_edge(top.node);
+    for (core::EdgeId e = first; e < first + env_->degree(top.node); ++e) {
+      const core::OutcomeTriple& t = triple(e);
+      if (t.success <= 0.0) continue;  // blocked: never part of a path in this profile
+      const core::NodeId v = env_->edge(e).to;
+      if (done_[v] != 0) continue;
+      const double reach = top.reach * (t.success / (t.success + t.fail));
+      const double success = top.success * t.success;
+      if (reach > label_[v] || (reach == label_[v] && success > tie_[v])) {
+        label_[v] = reach;
+        tie_[v] = success;
+        previous_[v] = top.node;
+        heap2_.push_back({reach, success, v});
+        std::push_heap(heap2_.begin(), heap2_.end(), lower);
+      }
+    }
+  }
+  if (to != from && previous_[to] == kNoNode) return;
+  reconstruct(from, to, overlay, out);
+}
+
+}  // namespace carepath::planner
