@@ -21,9 +21,14 @@ namespace {
 using namespace carepath;
 
 // ---- York-shaped fixed-policy validation ------------------------------------------------------
+// Note: results are kept alive with DoNotOptimize(values.data()) + ClobberMemory(). Debian's libbenchmark
+// 1.7.1 DoNotOptimize(double&) ("+m,r") let GCC 12 store a register over the double (a pointer's bits
+// appeared as the value 4.6e-310).
 
+// range(0): moves; range(1): 1 keeps the final node's own move (York's Create_Model shape, a 2-state SCC).
 void BM_ValidateYorkModel(benchmark::State& state) {
   const auto moves = bench::york_moves(static_cast<std::size_t>(state.range(0)));
+  const bool final_moves_back = state.range(1) != 0;
   mdp::ModelBuilder builder;
   mdp::Model model;
   mdp::Solver solver;
@@ -31,22 +36,25 @@ void BM_ValidateYorkModel(benchmark::State& state) {
   mdp::BitSet target;
   const mdp::SolverOptions options;
   for (auto _ : state) {
-    const mdp::StateIndex goal = bench::build_york_path(builder, model, moves);
+    const mdp::StateIndex goal = bench::build_york_path(builder, model, moves, final_moves_back);
     target.assign(model.state_count(), false);
     target.set(goal);
     solver.reachability(model, nullptr, target, mdp::Objective::kMaximize, options, result);
-    benchmark::DoNotOptimize(result.value);
+    benchmark::DoNotOptimize(result.values.data());
+    benchmark::ClobberMemory();
   }
   state.counters["states"] = static_cast<double>(model.state_count());
   state.counters["value"] = result.value;
+  state.SetLabel(mdp::method_names(result.methods));
 }
-BENCHMARK(BM_ValidateYorkModel)->Arg(8)->Arg(27)->Arg(57);  // 11, 30 and 60 states
+// 12, 31 and 61 states; with and without the final node's own move.
+BENCHMARK(BM_ValidateYorkModel)->ArgsProduct({{8, 27, 57}, {0, 1}});
 
 void BM_ValidateYorkModelSolveOnly(benchmark::State& state) {
   const auto moves = bench::york_moves(static_cast<std::size_t>(state.range(0)));
   mdp::ModelBuilder builder;
   mdp::Model model;
-  const mdp::StateIndex goal = bench::build_york_path(builder, model, moves);
+  const mdp::StateIndex goal = bench::build_york_path(builder, model, moves, state.range(1) != 0);
   mdp::BitSet target(model.state_count());
   target.set(goal);
   mdp::Solver solver;
@@ -54,11 +62,13 @@ void BM_ValidateYorkModelSolveOnly(benchmark::State& state) {
   const mdp::SolverOptions options;
   for (auto _ : state) {
     solver.reachability(model, nullptr, target, mdp::Objective::kMaximize, options, result);
-    benchmark::DoNotOptimize(result.value);
+    benchmark::DoNotOptimize(result.values.data());
+    benchmark::ClobberMemory();
   }
   state.counters["states"] = static_cast<double>(model.state_count());
+  state.SetLabel(mdp::method_names(result.methods));
 }
-BENCHMARK(BM_ValidateYorkModelSolveOnly)->Arg(8)->Arg(27)->Arg(57);
+BENCHMARK(BM_ValidateYorkModelSolveOnly)->ArgsProduct({{8, 27, 57}, {0, 1}});
 
 // ---- The bungalow's full MDP: every directed move a choice -------------------------------------
 
@@ -145,7 +155,7 @@ void run_corpus(benchmark::State& state, const CorpusModel* c, bool sound) {
       } else {
         ++missing;
       }
-      benchmark::DoNotOptimize(r.value);
+      benchmark::DoNotOptimize(r.values.data());
     }
   }
   state.counters["states"] = static_cast<double>(c->model.state_count());

@@ -14,41 +14,44 @@ struct MoveOutcome {
   double success, retry, fail;
 };
 
-/// States: 0 = failure (s=0, !end), 1..k = path nodes (!end, the last is the final node), k+1 = end at
-/// failure, k+2 = end at final. Node i < k moves to i+1; the final node may take [end] (or move back,
-/// as the York models do for the node's fixed action). Returns the target (end & s=final).
-inline mdp::StateIndex build_york_path(mdp::ModelBuilder& b, mdp::Model& model, const std::vector<MoveOutcome>& moves) {
-  const auto k = static_cast<mdp::StateIndex>(moves.size() + 1);  // path nodes
-  const mdp::StateIndex end_fail = k + 1, end_final = k + 2;
+/// States in topological order: 0..k-1 the path nodes (k-1 is final), k the failure state (York's s=0),
+/// k+1 end at failure, k+2 end at final. Node i < k-1 moves to i+1 with success, stays, or fails; final
+/// takes [end]. With `final_moves_back`, final also keeps its own fixed move (back to k-2), as York's
+/// Create_Model writes it: a two-state SCC that Pmax never uses but the solver must analyse.
+/// Returns the target state (end & s=final).
+inline mdp::StateIndex build_york_path(mdp::ModelBuilder& b, mdp::Model& model, const std::vector<MoveOutcome>& moves,
+                                       bool final_moves_back = false) {
+  const auto k = static_cast<mdp::StateIndex>(moves.size() + 1);
+  const mdp::StateIndex fail = k, end_fail = k + 1, end_final = k + 2;
   b.clear();
   b.reserve(k + 3, k + 4, 3 * k + 6);
-  b.add_state();  // failure state: [end]
-  b.add_choice();
-  b.add_transition(end_fail, 1.0);
-  for (mdp::StateIndex i = 1; i <= k; ++i) {
+  for (mdp::StateIndex i = 0; i + 1 < k; ++i) {
+    const MoveOutcome& m = moves[i];
     b.add_state();
-    if (i == k) {  // final: [end] or its fixed move back
-      b.add_choice();
-      b.add_transition(end_final, 1.0);
-      const MoveOutcome& m = moves.back();
-      b.add_choice();
-      b.add_transition(0, m.fail);
-      b.add_transition(i - 1, m.success);
-      b.add_transition(i, m.retry);
-      continue;
-    }
-    const MoveOutcome& m = moves[i - 1];
     b.add_choice();
-    if (m.fail > 0.0) b.add_transition(0, m.fail);
     b.add_transition(i + 1, m.success);
     if (m.retry > 0.0) b.add_transition(i, m.retry);
+    if (m.fail > 0.0) b.add_transition(fail, m.fail);
   }
+  b.add_state();  // final
+  b.add_choice();
+  b.add_transition(end_final, 1.0);
+  if (final_moves_back && k >= 2) {
+    const MoveOutcome& m = moves.back();
+    b.add_choice();
+    b.add_transition(k - 2, m.success);
+    if (m.retry > 0.0) b.add_transition(k - 1, m.retry);
+    if (m.fail > 0.0) b.add_transition(fail, m.fail);
+  }
+  b.add_state();  // failure: [end]
+  b.add_choice();
+  b.add_transition(end_fail, 1.0);
   for (mdp::StateIndex s : {end_fail, end_final}) {
     b.add_state();
     b.add_choice();
     b.add_transition(s, 1.0);
   }
-  b.set_initial_state(1);
+  b.set_initial_state(0);
   b.finish_into(model);
   return end_final;
 }

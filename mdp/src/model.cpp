@@ -1,6 +1,7 @@
 // Model accessors and ModelBuilder: validation of every distribution, CSR assembly, the backward graph.
 #include <carepath/mdp/model.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -141,15 +142,13 @@ void ModelBuilder::finish_into(Model& m) {
   }
   const std::size_t states = group_start_.size();
   if (initial_ >= states) throw ModelError("initial state " + std::to_string(initial_) + " is out of range");
-  for (std::size_t c = 0, s = 0; c < row_start_.size(); ++c) {
-    while (s + 1 < states && group_start_[s + 1] <= c) ++s;
-    const std::uint32_t end = c + 1 < row_start_.size() ? row_start_[c + 1] : static_cast<std::uint32_t>(columns_.size());
-    for (std::uint32_t t = row_start_[c]; t < end; ++t) {
-      if (columns_[t] >= states) {
-        reject(static_cast<StateIndex>(s), c - group_start_[s],
-               "target state " + std::to_string(columns_[t]) + " is out of range (" + std::to_string(states) + " states)");
-      }
-    }
+  // Targets in range: one scan; the offending state and choice are looked up only on error.
+  for (std::size_t t = 0; t < columns_.size(); ++t) {
+    if (columns_[t] < states) continue;
+    const auto c = static_cast<std::uint32_t>(std::upper_bound(row_start_.begin(), row_start_.end(), static_cast<std::uint32_t>(t)) - row_start_.begin() - 1);
+    const auto st = static_cast<StateIndex>(std::upper_bound(group_start_.begin(), group_start_.end(), c) - group_start_.begin() - 1);
+    reject(st, c - group_start_[st],
+           "target state " + std::to_string(columns_[t]) + " is out of range (" + std::to_string(states) + " states)");
   }
   // Move the arrays in; the model's old vectors come back to the builder to be reused.
   std::swap(m.group_start_, group_start_);

@@ -131,6 +131,9 @@ struct Solver::Workspace {
   void precompute_reward(const BitSet& target);
   void compute_one(const BitSet* avoid, const BitSet& target);
   void decompose();
+  bool topological_pass(const BitSet* avoid, const BitSet& target);
+  void fill_result(std::chrono::steady_clock::time_point t0, std::chrono::steady_clock::time_point t1,
+                   std::chrono::steady_clock::time_point t2);
   bool one_computed = true;
   void graph_policy(const BitSet* avoid, const BitSet& target);
   void solve_single(StateIndex s);
@@ -910,6 +913,68 @@ void Solver::Workspace::decompose() {
 
 }
 
+// Models numbered in topological order — every successor of an undecided state, other than itself, has a
+// larger index — need neither graph analysis nor SCC search: one pass from the last state down with the
+// closed form is exact (a state whose choices only loop gets 0, or infinity for rewards, which is what
+// Prob0 and the almost-sure analysis would decide). carepath's own validation models are built this way.
+bool Solver::Workspace::topological_pass(const BitSet* avoid, const BitSet& target) {
+  const Model& m = *model;
+  const auto n = static_cast<std::uint32_t>(m.state_count());
+  const std::uint32_t* gs = m.group_start().data();
+  const std::uint32_t* rs = m.row_start().data();
+  const StateIndex* cols = m.columns().data();
+  auto fixed = [&](StateIndex s) { return target.test(s) || (avoid != nullptr && avoid->test(s)); };
+  for (StateIndex s = 0; s < n; ++s) {
+    if (fixed(s)) continue;
+    for (std::uint32_t j = rs[gs[s]]; j < rs[gs[s + 1]]; ++j) {
+      if (cols[j] < s && !fixed(cols[j])) return false;
+    }
+  }
+  // Decided states first (they may have any index), then the rest from the last down, each by the closed
+  // form of solve_single (inlined here without its choice filter, which this path never needs).
+  const double target_value = reward != nullptr ? 0.0 : 1.0;
+  const double loop_value = reward != nullptr ? kInfinity : 0.0;
+  const double* vals = m.values().data();
+  const double* rew = reward != nullptr ? reward->data() : nullptr;
+  double* x = lo.data();
+  double* y = hi.data();
+  std::uint32_t* pick = chosen.data();
+  const bool max = maximize();
+  target.for_each([&](std::size_t s) { x[s] = y[s] = target_value; });
+  for (StateIndex s = n; s-- > 0;) {
+    if (fixed(s)) {
+      if (!target.test(s)) x[s] = y[s] = 0.0;  // an avoid state
+      pick[s] = gs[s];
+      continue;
+    }
+    double best = max ? -kInfinity : kInfinity, best_hi = best;
+    std::uint32_t best_c = gs[s];
+    for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
+      double other = 0.0, acc = rew != nullptr ? rew[c] : 0.0, acc_hi = acc;
+      for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) {
+        const StateIndex t = cols[j];
+        if (t == s) continue;
+        other += vals[j];
+        acc += vals[j] * x[t];
+        if (sound) acc_hi += vals[j] * y[t];
+      }
+      const double v = other > 0.0 ? acc / other : loop_value;
+      if (max ? v > best : v < best) {
+        best = v;
+        best_c = c;
+      }
+      if (sound) {
+        const double v_hi = other > 0.0 ? acc_hi / other : loop_value;
+        if (max ? v_hi > best_hi : v_hi < best_hi) best_hi = v_hi;
+      }
+    }
+    x[s] = best;
+    y[s] = sound ? best_hi : best;
+    pick[s] = best_c;
+  }
+  return true;
+}
+
 void Solver::Workspace::run(const BitSet* avoid, const BitSet& target) {
   const Model& m = *model;
   const auto n = static_cast<std::uint32_t>(m.state_count());
@@ -925,6 +990,12 @@ void Solver::Workspace::run(const BitSet* avoid, const BitSet& target) {
   local.resize(n);
   const bool timed = options.measure_time;
   const auto t0 = timed ? Clock::now() : Clock::time_point{};
+  if (topological_pass(avoid, target)) {
+    r.methods = kUsedClosedForm;
+    const auto t = timed ? Clock::now() : Clock::time_point{};
+    fill_result(t0, t0, t);
+    return;
+  }
   if (reward == nullptr) precompute_reachability(avoid, target);
   else precompute_reward(target);
   if (options.produce_policy) graph_policy(avoid, target);
@@ -994,7 +1065,14 @@ void Solver::Workspace::run(const BitSet* avoid, const BitSet& target) {
   }
   const auto t2 = timed ? Clock::now() : Clock::time_point{};
 
-  // Results.
+  fill_result(t0, t1, t2);
+}
+
+void Solver::Workspace::fill_result(Clock::time_point t0, Clock::time_point t1, Clock::time_point t2) {
+  const Model& m = *model;
+  const auto n = static_cast<std::uint32_t>(m.state_count());
+  const auto gs = m.group_start();
+  Result& r = *result;
   r.values.resize(n);
   if (sound) {
     r.lower_values.assign(lo.begin(), lo.end());

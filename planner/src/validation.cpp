@@ -9,29 +9,31 @@ Validator::Validator() {
 }
 
 Validation Validator::validate(std::span<const Move> moves) {
-  const auto k = static_cast<mdp::StateIndex>(moves.size() + 1);  // path nodes
-  const mdp::StateIndex end_fail = k + 1, end_final = k + 2;
+  // Numbered in topological order (path nodes 0..k-1, then the failure state, then the two end states),
+  // so the engine solves it in one closed-form pass without graph analysis.
+  const auto k = static_cast<mdp::StateIndex>(moves.size() + 1);  // path nodes; k-1 is final
+  const mdp::StateIndex fail = k, end_fail = k + 1, end_final = k + 2;
   builder_.clear();
   builder_.reserve(k + 3, k + 3, 3 * k + 3);
   distance_.choice_reward.clear();
-  builder_.add_state();  // s = 0: only [end]
-  builder_.add_choice();
-  builder_.add_transition(end_fail, 1.0);
-  distance_.choice_reward.push_back(0.0);
   Validation v;
-  for (mdp::StateIndex i = 1; i < k; ++i) {
-    const Move& m = moves[i - 1];
+  for (mdp::StateIndex i = 0; i + 1 < k; ++i) {
+    const Move& m = moves[i];
     const core::OutcomeTriple& t = m.outcome;
     builder_.add_state();
     builder_.add_choice();
-    if (t.fail > 0.0) builder_.add_transition(0, t.fail);
     if (t.success > 0.0) builder_.add_transition(i + 1, t.success);
     if (t.retry > 0.0) builder_.add_transition(i, t.retry);
+    if (t.fail > 0.0) builder_.add_transition(fail, t.fail);
     distance_.choice_reward.push_back(m.distance);
   }
   builder_.add_state();  // final: [end]
   builder_.add_choice();
   builder_.add_transition(end_final, 1.0);
+  distance_.choice_reward.push_back(0.0);
+  builder_.add_state();  // s = 0 of the York model: [end]
+  builder_.add_choice();
+  builder_.add_transition(end_fail, 1.0);
   distance_.choice_reward.push_back(0.0);
   for (mdp::StateIndex s : {end_fail, end_final}) {
     builder_.add_state();
@@ -39,7 +41,7 @@ Validation Validator::validate(std::span<const Move> moves) {
     builder_.add_transition(s, 1.0);
     distance_.choice_reward.push_back(0.0);
   }
-  builder_.set_initial_state(1);
+  builder_.set_initial_state(0);
   builder_.finish_into(model_);
   goal_.assign(model_.state_count(), false);
   goal_.set(end_final);

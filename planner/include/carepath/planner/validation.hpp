@@ -32,10 +32,11 @@ class Validator {
  public:
   Validator();
 
-  /// The model of framework-spec §3.2 restricted to what the fixed policy reaches: state 0 the failure
-  /// state, 1..k the path's nodes (k = moves + 1; the last is `final`), then (end, fail) and
-  /// (end, final). Each node's fixed move: success to the next node, stay, fail to 0; `[end]` from 0 and
-  /// from final. (York's final node also keeps its own move, which neither Pmax nor Rmin ever takes.)
+  /// The model of framework-spec §3.2 restricted to what the fixed policy reaches, numbered in topological
+  /// order: 0..k-1 the path's nodes (k = moves + 1; k-1 is `final`), k the failure state (York's s=0), then
+  /// (end, fail) and (end, final). Each node's fixed move: success to the next node, stay, fail; `[end]` from
+  /// the failure state and from final. (York's final node also keeps its own move, which neither Pmax nor
+  /// Rmin ever takes.)
   Validation validate(std::span<const Move> moves);
 
   /// Validates a node path on the environment (through the overlay's triples when given). An edge that
