@@ -8,6 +8,8 @@
 #include <carepath/mdp/explicit_io.hpp>
 #include <carepath/mdp/property.hpp>
 #include <carepath/mdp/solver.hpp>
+#include <carepath/planner/path_finding.hpp>
+#include <carepath/planner/validation.hpp>
 
 #include <nlohmann/json.hpp>
 
@@ -69,6 +71,30 @@ void BM_ValidateYorkModelSolveOnly(benchmark::State& state) {
   state.SetLabel(mdp::method_names(result.methods));
 }
 BENCHMARK(BM_ValidateYorkModelSolveOnly)->ArgsProduct({{8, 27, 57}, {0, 1}});
+
+// The planner's validation of one bungalow path: both queries (Pmax and expected distance), heated map.
+void BM_ValidatePathBungalow(benchmark::State& state) {
+  const auto env = core::read_environment(CAREPATH_SOURCE_DIR "/examples/environments/bungalow.json").environment;
+  core::HeatOverlay overlay(env);
+  for (core::EdgeId e = 0; e < env.directed_edge_count(); e += 2) {  // give every other move a failure risk
+    const auto& t = env.edge(e).outcome;
+    overlay.set(e, core::OutcomeTriple{t.success * 0.95, t.retry + t.success * 0.05 * 2.0 / 3.0, t.success * 0.05 / 3.0});
+  }
+  planner::PathFinder finder(env);
+  planner::Path path;
+  finder.max_probability(25, 17, &overlay, planner::Profile::kPaper, path);
+  planner::Validator validator;
+  planner::Validation v;
+  for (auto _ : state) {
+    v = validator.validate(env, &overlay, path.nodes);
+    benchmark::DoNotOptimize(&v);
+    benchmark::ClobberMemory();
+  }
+  state.counters["moves"] = static_cast<double>(path.nodes.size() - 1);
+  state.counters["success"] = v.success_probability;
+  state.counters["expected_distance"] = v.expected_distance;
+}
+BENCHMARK(BM_ValidatePathBungalow);
 
 // ---- The bungalow's full MDP: every directed move a choice -------------------------------------
 
