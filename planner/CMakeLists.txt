@@ -2,6 +2,7 @@
 configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/carepath/version.hpp @ONLY)
 
 add_library(carepath_planner STATIC
+  src/heat_map.cpp
   src/path_finding.cpp
   src/summary.cpp
   src/validation.cpp)

@@ -18,7 +18,10 @@ class HeatOverlay {
 
   /// Overrides the triple of one directed edge. Returns false (and changes nothing) when the id is out
   /// of range or the triple is not a distribution (see is_valid_outcome).
-  bool set(EdgeId edge, const OutcomeTriple& outcome) noexcept;
+  bool set(EdgeId edge, const OutcomeTriple& outcome) noexcept { return set(edge, outcome, kOutcomeSumTolerance); }
+  /// The same with a looser sum check, for triples rounded as the original code rounds them (their sum
+  /// may be off by about 1e-5); each component must still lie in [0, 1].
+  bool set(EdgeId edge, const OutcomeTriple& outcome, double sum_tolerance) noexcept;
   /// Restores the base triples of every heated edge. Cost proportional to the number heated.
   void clear() noexcept;
 
