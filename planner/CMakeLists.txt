@@ -4,7 +4,9 @@ configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/carepath/ver
 add_library(carepath_planner STATIC
   src/heat_map.cpp
   src/path_finding.cpp
+  src/planner.cpp
   src/summary.cpp
+  src/synthesis.cpp
   src/validation.cpp)
 add_library(carepath::planner ALIAS carepath_planner)
 set_target_properties(carepath_planner PROPERTIES EXPORT_NAME planner OUTPUT_NAME carepath_planner POSITION_INDEPENDENT_CODE ON)

@@ -24,7 +24,8 @@ carepath_add_test(test_planner
   planner/test_summary.cpp
   planner/test_path_finding.cpp
   planner/test_validation.cpp
-  planner/test_heat_map.cpp)
+  planner/test_heat_map.cpp
+  planner/test_planner.cpp)
 
 add_subdirectory(cli)
 add_subdirectory(consumer)

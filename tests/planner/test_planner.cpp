@@ -1,0 +1,99 @@
+// Algorithm 1: the selection rules of both profiles, and optimal synthesis — over every start/goal pair of
+// the bungalow, on a map with failure risk, never worse than either Dijkstra path, and its own path
+// validates to the synthesised value.
+#include <carepath/core/environment_io.hpp>
+#include <carepath/planner/heat_map.hpp>
+#include <carepath/planner/planner.hpp>
+
+#include <gtest/gtest.h>
+
+using namespace carepath;
+using core::NodeId;
+
+namespace {
+core::Environment bungalow() {
+  return core::read_environment(std::string(CAREPATH_SOURCE_DIR) + "/examples/environments/bungalow.json").environment;
+}
+}  // namespace
+
+TEST(Algorithm1, York2022KeepsTheDistancePathOnTheBaseMap) {
+  const auto env = bungalow();
+  planner::Planner p(env, {planner::Profile::kYork2022});
+  const auto& plan = p.plan(25, 17, nullptr);
+  EXPECT_EQ(plan.distance.validation.success_probability, 1.0);
+  EXPECT_EQ(plan.probability.validation.success_probability, 1.0);
+  EXPECT_EQ(plan.selected, planner::Selection::kDistance);  // ties go to the distance path (>=)
+  EXPECT_EQ(plan.chosen().path.nodes, (std::vector<NodeId>{25, 10, 11, 14, 17}));
+}
+
+TEST(Algorithm1, PaperValidatesOnTheHeatedMapAndDropsABlockedPath) {
+  const auto env = bungalow();
+  planner::PathFinder finder(env);
+  planner::Path human;
+  finder.shortest_distance(15, 6, human);
+  core::HeatOverlay heat(env);
+  planner::apply_heat(env, human.nodes, 15, planner::heat_options(planner::Profile::kPaper), heat);
+  planner::Planner p(env, {planner::Profile::kPaper});
+  const auto& plan = p.plan(25, 17, &heat);
+  // The distance path crosses the human's next node 11, blocked both ways in this profile.
+  EXPECT_EQ(plan.distance.path.nodes, (std::vector<NodeId>{25, 10, 11, 14, 17}));
+  EXPECT_EQ(plan.distance.validation.success_probability, 0.0);
+  EXPECT_EQ(plan.selected, planner::Selection::kProbability);
+  EXPECT_GT(plan.chosen().validation.success_probability, 0.9);
+  for (NodeId v : plan.chosen().path.nodes) EXPECT_NE(v, 11u);
+}
+
+TEST(Algorithm1, York2022ValidatesOnTheBaseMapEvenWhenHeated) {
+  const auto env = bungalow();
+  planner::PathFinder finder(env);
+  planner::Path human;
+  finder.shortest_distance(15, 6, human);
+  core::HeatOverlay heat(env);
+  planner::apply_heat(env, human.nodes, 15, planner::heat_options(planner::Profile::kYork2022), heat);
+  planner::Planner p(env, {planner::Profile::kYork2022});
+  const auto& plan = p.plan(25, 17, &heat);
+  EXPECT_EQ(plan.probability.path.nodes, (std::vector<NodeId>{25, 24, 22, 21, 19, 18, 14, 17}));
+  EXPECT_EQ(plan.distance.validation.success_probability, 1.0);  // base map: the quirk of §3.4 (b)
+  EXPECT_EQ(plan.selected, planner::Selection::kDistance);
+}
+
+TEST(Synthesis, NeverWorseThanEitherDijkstraPathOnAnyPair) {
+  const auto env = bungalow();
+  // A map with failure risk everywhere: a third of each move's 1 - Ps fails; plus a human at 15.
+  core::HeatOverlay risky(env);
+  for (core::EdgeId e = 0; e < env.directed_edge_count(); ++e) {
+    const auto& t = env.edge(e).outcome;
+    const double fail = (1.0 - t.success) / 3.0;
+    risky.set(e, core::OutcomeTriple{t.success, 1.0 - t.success - fail, fail});
+  }
+  planner::Planner p(env, {planner::Profile::kPaper, true});
+  planner::Validator check;
+  std::size_t strictly_better = 0;
+  for (NodeId a = 1; a <= env.node_count(); ++a) {
+    for (NodeId b = 1; b <= env.node_count(); ++b) {
+      const auto& plan = p.plan(a, b, &risky);
+      ASSERT_TRUE(plan.optimal.has_value());
+      const double best = std::max(plan.distance.validation.success_probability, plan.probability.validation.success_probability);
+      EXPECT_GE(plan.optimal_value, best - 1e-12) << a << "->" << b;
+      ASSERT_TRUE(plan.optimal->path.found) << a << "->" << b;
+      EXPECT_EQ(plan.optimal->path.nodes.front(), a);
+      EXPECT_EQ(plan.optimal->path.nodes.back(), b);
+      // The policy's path achieves the optimum (memoryless, retries stay in place).
+      EXPECT_NEAR(check.validate(env, &risky, plan.optimal->path.nodes).success_probability, plan.optimal_value, 1e-12);
+      if (plan.optimal_value > best + 1e-12) ++strictly_better;
+    }
+  }
+  // The paper profile's probability path already maximises prod Ps/(Ps+Pf), which is what validation
+  // computes, so synthesis cannot beat it here.
+  EXPECT_EQ(strictly_better, 0u);
+}
+
+TEST(Synthesis, SelectOptimalChoosesTheThirdCandidate) {
+  const auto env = bungalow();
+  planner::Planner p(env, {planner::Profile::kPaper, true, true});
+  const auto& plan = p.plan(25, 17, nullptr);
+  EXPECT_EQ(plan.selected, planner::Selection::kOptimal);
+  EXPECT_EQ(plan.optimal_value, 1.0);
+  EXPECT_EQ(plan.chosen().path.nodes.front(), 25u);
+  EXPECT_EQ(plan.chosen().path.nodes.back(), 17u);
+}
