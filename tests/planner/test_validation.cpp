@@ -6,9 +6,9 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <cctype>
 #include <fstream>
 #include <random>
-#include <regex>
 #include <sstream>
 
 using namespace carepath;
@@ -52,6 +52,26 @@ TEST(Validation, BaseMapPathsAreCertainAndInvalidPathsAreWorthNothing) {
   EXPECT_TRUE(std::isinf(w.expected_distance));
 }
 
+namespace {
+// The text after `[s<u>_s<v>] ` up to the end of its line, in a York .prism model.
+std::string command_line(const std::string& prism, const std::string& label) {
+  const auto at = prism.find(label);
+  if (at == std::string::npos) return {};
+  return prism.substr(at + label.size(), prism.find('\n', at) - at - label.size());
+}
+// The probability written before ":(s'=<target>)" in a command's right-hand side.
+double branch(const std::string& rhs, const std::string& target) {
+  const auto at = rhs.find(":(s'=" + target + ")");
+  if (at == std::string::npos) return -1.0;
+  std::size_t start = at;
+  while (start > 0 && (std::isdigit(static_cast<unsigned char>(rhs[start - 1])) || rhs[start - 1] == '.' ||
+                       rhs[start - 1] == 'e' || rhs[start - 1] == '-')) {
+    --start;
+  }
+  return std::stod(rhs.substr(start, at - start));
+}
+}  // namespace
+
 TEST(Validation, AgreesWithPrismOnTheYorkCorpus) {
   const std::string york = std::string(CAREPATH_SOURCE_DIR) + "/tests/data/york";
   std::ifstream in(york + "/manifest.json");
@@ -69,13 +89,18 @@ TEST(Validation, AgreesWithPrismOnTheYorkCorpus) {
     std::vector<planner::Move> moves;
     for (std::size_t i = 0; i + 1 < path.size(); ++i) {
       const std::string u = std::to_string(path[i]), v = std::to_string(path[i + 1]);
-      const std::regex command("\\[s" + u + "_s" + v + "\\][^\\n]*-> *([0-9.e-]+):\\(s'=" + v + "\\) *\\+ *([0-9.e-]+):\\(s'=" + u +
-                               "\\) *\\+ *([0-9.e-]+):\\(s'=0\\)");
-      const std::regex reward("\\[s" + u + "_s" + v + "\\] true : ([0-9.e-]+);");
-      std::smatch c, r;
-      ASSERT_TRUE(std::regex_search(prism, c, command)) << m.at("file") << " s" << u << "_s" << v;
-      ASSERT_TRUE(std::regex_search(prism, r, reward)) << m.at("file");
-      moves.push_back({std::stod(r[1]), core::OutcomeTriple{std::stod(c[1]), std::stod(c[2]), std::stod(c[3])}});
+      const std::string label = "[s" + u + "_s" + v + "] ";
+      // The command (its guard mentions a_s<u>) and the reward line ("true : d;").
+      std::string command = command_line(prism, label + "(s=" + u + ")");
+      const std::string reward = command_line(prism, label + "true : ");
+      ASSERT_FALSE(command.empty()) << m.at("file") << " " << label;
+      ASSERT_FALSE(reward.empty()) << m.at("file") << " " << label;
+      command = command.substr(command.find("->"));
+      const double ps = branch(command, v), pr = branch(command, u), pf = branch(command, "0");
+      ASSERT_GE(ps, 0.0);
+      ASSERT_GE(pr, 0.0);
+      ASSERT_GE(pf, 0.0);
+      moves.push_back({std::stod(reward), core::OutcomeTriple{ps, pr, pf}});
     }
     const auto val = validator.validate(moves);
     EXPECT_NEAR(val.success_probability, m.at("exact_Pmax_reach_final_float").get<double>(), 1e-12) << m.at("file");
