@@ -18,6 +18,10 @@ build: configure
 
 demo: build
 	@build/bin/carepath info examples/environments/bungalow.json
+	@echo
+	@echo "== The paper's Figure 3 scenario: robot 25 -> 17, human 15 -> 6 (base map, then heated)"
+	@build/bin/carepath plan examples/environments/bungalow.json --from 25 --to 17 --optimal
+	@build/bin/carepath plan examples/environments/bungalow.json --from 25 --to 17 --human 15 --human-to 6 --optimal
 
 test: build
 	@ctest --preset $(PRESET) -j $(JOBS)

@@ -8,7 +8,9 @@
 #include <carepath/mdp/explicit_io.hpp>
 #include <carepath/mdp/property.hpp>
 #include <carepath/mdp/solver.hpp>
+#include <carepath/planner/heat_map.hpp>
 #include <carepath/planner/path_finding.hpp>
+#include <carepath/planner/planner.hpp>
 #include <carepath/planner/validation.hpp>
 
 #include <nlohmann/json.hpp>
@@ -95,6 +97,27 @@ void BM_ValidatePathBungalow(benchmark::State& state) {
   state.counters["expected_distance"] = v.expected_distance;
 }
 BENCHMARK(BM_ValidatePathBungalow);
+
+// Algorithm 1 for one start/goal pair: both Dijkstras and both validations (Figure 3's scenario: robot
+// 25 -> 17, human 15 -> 6, heated map). range(0): 0 paper, 1 york2022.
+void BM_PlanAndValidateBungalow(benchmark::State& state) {
+  const auto env = core::read_environment(CAREPATH_SOURCE_DIR "/examples/environments/bungalow.json").environment;
+  const auto profile = state.range(0) == 0 ? planner::Profile::kPaper : planner::Profile::kYork2022;
+  planner::PathFinder finder(env);
+  planner::Path human;
+  finder.shortest_distance(15, 6, human);
+  core::HeatOverlay heat(env);
+  planner::apply_heat(env, human.nodes, 15, planner::heat_options(profile), heat);
+  planner::Planner p(env, {profile});
+  for (auto _ : state) {
+    const auto& plan = p.plan(25, 17, &heat);
+    benchmark::DoNotOptimize(&plan);
+    benchmark::ClobberMemory();
+  }
+  state.SetLabel(std::string(planner::profile_name(profile)) + ", selected " +
+                 std::string(planner::selection_name(p.plan(25, 17, &heat).selected)));
+}
+BENCHMARK(BM_PlanAndValidateBungalow)->Arg(0)->Arg(1);
 
 // ---- The bungalow's full MDP: every directed move a choice -------------------------------------
 

@@ -16,5 +16,6 @@ struct Command {
 
 Command register_info(CLI::App& app);
 Command register_check(CLI::App& app);
+Command register_plan(CLI::App& app);
 
 }  // namespace carepath::cli

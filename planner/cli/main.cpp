@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   const std::vector<carepath::cli::Command> commands{
       carepath::cli::register_info(app),
       carepath::cli::register_check(app),
+      carepath::cli::register_plan(app),
   };
 
   try {

@@ -27,3 +27,19 @@ add_test(NAME cli_info_missing_file COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI} "-
 add_test(NAME cli_info_disconnected_warns COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
          "-DARGS=info;${CMAKE_CURRENT_SOURCE_DIR}/data/disconnected.json" -DEXIT=0
          "-DSTDERR_REGEX=warning: the graph is not connected" "-DSTDOUT_REGEX=connected:    no" -P ${EXPECT})
+
+add_test(NAME cli_plan_figure3 COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=plan;${EXAMPLES}/bungalow.json;--from;25;--to;17;--human;15;--human-to;6"
+         -DEXIT=0 "-DSTDOUT_REGEX=distance     25 10 11 14 17.*selected     probability" -P ${EXPECT})
+add_test(NAME cli_plan_json_york2022 COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=plan;${EXAMPLES}/bungalow.json;--from;25;--to;17;--profile;york2022;--json"
+         -DEXIT=0 "-DSTDOUT_REGEX=\"selected\": \"distance\"" -P ${EXPECT})
+add_test(NAME cli_plan_unknown_node COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=plan;${EXAMPLES}/bungalow.json;--from;25;--to;99" -DEXIT=1 -DONE_LINE_STDERR=ON
+         "-DSTDERR_REGEX=--to 99: no such node" -P ${EXPECT})
+add_test(NAME cli_check_york_exact COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=check;--tra;${PROJECT_SOURCE_DIR}/tests/data/york/explicit/york_fixed_000_dist_s8_f24.tra;--lab;${PROJECT_SOURCE_DIR}/tests/data/york/explicit/york_fixed_000_dist_s8_f24.lab;-p;Pmax=? [F \"goal\"];--json"
+         -DEXIT=0 "-DSTDOUT_REGEX=\"value\": 0.98182528026715" -P ${EXPECT})
+add_test(NAME cli_check_malformed_tra COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=check;--tra;${CMAKE_CURRENT_SOURCE_DIR}/data/bad.tra;-p;Pmax=? [F \"goal\"]" -DEXIT=1 -DONE_LINE_STDERR=ON
+         "-DSTDERR_REGEX=bad.tra:4: state 0, choice 0: probabilities sum to 0.9" -P ${EXPECT})
