@@ -25,7 +25,8 @@ carepath_add_test(test_planner
   planner/test_path_finding.cpp
   planner/test_validation.cpp
   planner/test_heat_map.cpp
-  planner/test_planner.cpp)
+  planner/test_planner.cpp
+  planner/test_mission.cpp)
 
 add_subdirectory(cli)
 add_subdirectory(consumer)

@@ -1,0 +1,46 @@
+// Mission ordering (paper Section 2; framework-spec §6): visit unordered tasks from a start and finish at
+// an end node, in the order that maximises the product of the legs' success probabilities — exactly, by
+// dynamic programming over subsets (Held–Karp) instead of the original's brute force over permutations.
+#pragma once
+
+#include <carepath/core/environment.hpp>
+#include <carepath/planner/path_finding.hpp>
+#include <carepath/planner/profile.hpp>
+
+#include <optional>
+#include <span>
+#include <vector>
+
+namespace carepath::planner {
+
+struct MissionPlan {
+  std::vector<core::NodeId> order;        ///< start, the tasks in visiting order, end (when given)
+  double success_product = 0.0;           ///< product of the legs' success values (see MissionPlanner)
+  double distance = 0.0;                  ///< sum of the legs' lengths
+  std::vector<core::NodeId> shortest_order;  ///< the minimum-distance order (same form)
+  double shortest_distance = 0.0;
+};
+
+/// Leg values, by profile (legs are max-probability paths on the base map):
+/// - york2022: success = round(prod Ps, 6), distance = round(length, 2), as Mission.py (numpy's rounding: the
+///   products are numpy floats); a leg between equal
+///   nodes is skipped; the plan is the first maximiser in itertools.permutations order (ties by exact float
+///   equality, broken towards the lexicographically smaller order of task positions).
+/// - paper: success = the leg's reach probability prod Ps/(Ps+Pf), with prod Ps as a tie-break; no rounding.
+/// At most 20 tasks (2^20 x 20 subset states).
+class MissionPlanner {
+ public:
+  static constexpr std::size_t kMaxTasks = 20;
+  MissionPlanner(const core::Environment& environment, Profile profile);
+  /// Throws std::invalid_argument for an unknown node or more than kMaxTasks tasks.
+  [[nodiscard]] MissionPlan plan(core::NodeId start, std::span<const core::NodeId> tasks, std::optional<core::NodeId> end);
+
+ private:
+  const core::Environment* env_;
+  Profile profile_;
+  PathFinder finder_;
+  std::vector<double> value_, tie_;
+  std::vector<std::uint8_t> parent_, reached_;
+};
+
+}  // namespace carepath::planner

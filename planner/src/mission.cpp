@@ -1,0 +1,189 @@
+// Held–Karp over (visited set, last task): forward products in the original's left-to-right order, so the
+// maximum equals the brute force's exactly (rounding is monotone); the same DP on distances gives the
+// shortest order.
+#include <carepath/planner/mission.hpp>
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace carepath::planner {
+namespace {
+
+// round(x, digits) on the numpy float64 the original's products are: numpy's algorithm, rint(x * 10^d) / 10^d
+// with ties to even — not Python's correctly rounded decimal. The difference is real: 0.97 * 0.995 * 0.97 =
+// 0.93619549999999995... rounds to 0.936196 this way (936195.5 is a tie in binary) and to 0.936195 the other,
+// and only the first reproduces the original's plans (framework-spec §6).
+double numpy_round(double x, int digits) {
+  const double scale = std::pow(10.0, digits);
+  return std::nearbyint(x * scale) / scale;
+}
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+struct Leg {
+  double success = 1.0, tie = 1.0, distance = 0.0;
+  bool skip = false;  // equal nodes: no leg
+};
+
+}  // namespace
+
+MissionPlanner::MissionPlanner(const core::Environment& environment, Profile profile)
+    : env_(&environment), profile_(profile), finder_(environment) {}
+
+MissionPlan MissionPlanner::plan(core::NodeId start, std::span<const core::NodeId> tasks, std::optional<core::NodeId> end) {
+  const std::size_t m = tasks.size();
+  if (m > kMaxTasks) throw std::invalid_argument("mission: " + std::to_string(m) + " tasks; at most " + std::to_string(kMaxTasks));
+  auto check = [&](core::NodeId v, const char* what) {
+    if (!env_->has_node(v)) throw std::invalid_argument(std::string("mission: ") + what + " " + std::to_string(v) + " is not a node");
+  };
+  check(start, "start");
+  for (core::NodeId t : tasks) check(t, "task");
+  if (end) check(*end, "end");
+
+  // The task list as Mission.py writes it: start, tasks..., end. Legs between list positions.
+  std::vector<core::NodeId> list{start};
+  list.insert(list.end(), tasks.begin(), tasks.end());
+  if (end) list.push_back(*end);
+  const std::size_t k = list.size();
+  std::vector<Leg> leg(k * k);
+  Path path;
+  for (std::size_t i = 0; i < k; ++i) {
+    for (std::size_t j = 0; j < k; ++j) {
+      Leg& l = leg[i * k + j];
+      if (list[i] == list[j]) {
+        l.skip = true;
+        continue;
+      }
+      // york2022: the later write wins, so a pair carries the values of the later-listed node's search.
+      const bool york = profile_ == Profile::kYork2022;
+      const std::size_t a = york ? std::max(i, j) : i, b = york ? std::min(i, j) : j;
+      finder_.max_probability(list[a], list[b], nullptr, profile_, path);
+      if (york) {
+        l.success = numpy_round(path.success_product, 6);
+        l.distance = numpy_round(path.length, 2);
+      } else {
+        l.success = path.found ? path.reach_probability : 0.0;
+        l.tie = path.found ? path.success_product : 0.0;
+        l.distance = path.found ? path.length : std::numeric_limits<double>::infinity();
+      }
+    }
+  }
+  auto leg_of = [&](std::size_t from, std::size_t to) -> const Leg& { return leg[from * k + to]; };
+  const std::size_t end_pos = k - 1;
+
+  // value[mask * m + last]: best (success, tie) of a prefix from start through the tasks in mask ending at
+  // task `last` (list position last + 1); parent_ the previous task (m = none).
+  const std::size_t states = (std::size_t{1} << m) * m;
+  MissionPlan result;
+  result.order.push_back(start);
+  result.shortest_order.push_back(start);
+  if (m == 0) {
+    if (end) {
+      const Leg& l = leg_of(0, end_pos);
+      result.order.push_back(*end);
+      result.shortest_order.push_back(*end);
+      result.success_product = l.skip ? 1.0 : l.success;
+      result.distance = result.shortest_distance = l.skip ? 0.0 : l.distance;
+    } else {
+      result.success_product = 1.0;
+    }
+    return result;
+  }
+  constexpr std::uint8_t kNone = 0xFF;
+  auto solve = [&](bool by_distance, std::vector<core::NodeId>& order, double& objective, double& other) {
+    value_.assign(states, 0.0);
+    tie_.assign(states, 0.0);
+    parent_.assign(states, kNone);
+    reached_.assign(states, 0);
+    auto better = [&](double v, double t, double bv, double bt) {
+      if (by_distance) return v < bv;
+      return v > bv || (v == bv && t > bt);
+    };
+    auto combine = [&](double acc, const Leg& l) {
+      if (l.skip) return acc;
+      return by_distance ? acc + l.distance : acc * l.success;
+    };
+    auto combine_tie = [&](double acc, const Leg& l) { return l.skip || by_distance ? acc : acc * l.tie; };
+    for (std::size_t t = 0; t < m; ++t) {
+      const Leg& l = leg_of(0, t + 1);
+      value_[(std::size_t{1} << t) * m + t] = combine(by_distance ? 0.0 : 1.0, l);
+      tie_[(std::size_t{1} << t) * m + t] = combine_tie(1.0, l);
+      reached_[(std::size_t{1} << t) * m + t] = 1;
+    }
+    // Masks in increasing order; the predecessors of a state are tried in increasing position and only a
+    // strict improvement replaces: ties go to the smaller position of the previous task.
+    for (std::size_t mask = 1; mask < (std::size_t{1} << m); ++mask) {
+      for (std::size_t last = 0; last < m; ++last) {
+        const std::size_t s = mask * m + last;
+        if (!(mask >> last & 1u) || reached_[s] == 0) continue;
+        const double v = value_[s], tv = tie_[s];
+        for (std::size_t next = 0; next < m; ++next) {
+          if (mask >> next & 1u) continue;
+          const Leg& l = leg_of(last + 1, next + 1);
+          const std::size_t ns = (mask | std::size_t{1} << next) * m + next;
+          const double nv = combine(v, l), nt = combine_tie(tv, l);
+          if (reached_[ns] == 0 || better(nv, nt, value_[ns], tie_[ns])) {
+            value_[ns] = nv;
+            tie_[ns] = nt;
+            parent_[ns] = static_cast<std::uint8_t>(last);
+            reached_[ns] = 1;
+          }
+        }
+      }
+    }
+    const std::size_t full = (std::size_t{1} << m) - 1;
+    std::size_t best_last = 0;
+    double best = by_distance ? std::numeric_limits<double>::infinity() : -1.0, best_tie = -kInf;
+    for (std::size_t last = 0; last < m; ++last) {
+      const std::size_t s = full * m + last;
+      double v = value_[s], t = tie_[s];
+      if (end) {
+        v = combine(v, leg_of(last + 1, end_pos));
+        t = combine_tie(t, leg_of(last + 1, end_pos));
+      }
+      if (better(v, t, best, best_tie)) {
+        best = v;
+        best_tie = t;
+        best_last = last;
+      }
+    }
+    std::vector<core::NodeId> reversed;
+    for (std::size_t mask = full, last = best_last;;) {
+      reversed.push_back(tasks[last]);
+      const std::uint8_t p = parent_[mask * m + last];
+      if (p == kNone) break;
+      mask &= ~(std::size_t{1} << last);
+      last = p;
+    }
+    order.assign(reversed.rbegin(), reversed.rend());
+    order.insert(order.begin(), start);
+    if (end) order.push_back(*end);
+    objective = best;
+    // The other measure of the chosen order, in the same left-to-right order.
+    other = by_distance ? 1.0 : 0.0;
+    std::vector<std::size_t> positions{0};
+    for (std::size_t i = 0, mask = 0; i + 1 < order.size() - (end ? 1 : 0); ++i) {
+      for (std::size_t t = 0; t < m; ++t) {
+        if (!(mask >> t & 1u) && tasks[t] == order[i + 1]) {
+          positions.push_back(t + 1);
+          mask |= std::size_t{1} << t;
+          break;
+        }
+      }
+    }
+    if (end) positions.push_back(end_pos);
+    for (std::size_t i = 0; i + 1 < positions.size(); ++i) {
+      const Leg& l = leg_of(positions[i], positions[i + 1]);
+      if (l.skip) continue;
+      other = by_distance ? other * l.success : other + l.distance;
+    }
+  };
+  solve(false, result.order, result.success_product, result.distance);
+  double ignored = 0.0;
+  solve(true, result.shortest_order, result.shortest_distance, ignored);
+  return result;
+}
+
+}  // namespace carepath::planner

@@ -1,0 +1,128 @@
+// Mission ordering: the golden plans of framework-spec §6 (york2022, Mission_One: tasks 3 6 9 12 16 24 28
+// 29, end 22) for all 30 bungalow starts with their products to 1e-12, and Held–Karp against a brute force
+// over all permutations in the paper profile.
+#include <carepath/core/environment_io.hpp>
+#include <carepath/planner/mission.hpp>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+
+using namespace carepath;
+using core::NodeId;
+
+namespace {
+core::Environment bungalow() {
+  return core::read_environment(std::string(CAREPATH_SOURCE_DIR) + "/examples/environments/bungalow.json").environment;
+}
+struct Golden {
+  NodeId start;
+  std::vector<NodeId> plan;
+  double product;
+};
+const std::vector<Golden> kGolden = {
+    {1, {1, 3, 6, 16, 12, 9, 29, 28, 24, 22}, 0.7310636189971624},
+    {2, {2, 3, 6, 16, 12, 9, 29, 28, 24, 22}, 0.7347373055247863},
+    {3, {3, 3, 6, 16, 12, 9, 29, 28, 24, 22}, 0.7535767236151656},
+    {4, {4, 6, 3, 16, 12, 9, 29, 28, 24, 22}, 0.7347372170069216},
+    {5, {5, 6, 3, 16, 12, 9, 29, 28, 24, 22}, 0.7385245222492254},
+    {6, {6, 6, 3, 16, 12, 9, 29, 28, 24, 22}, 0.757461048460744},
+    {7, {7, 6, 3, 16, 12, 9, 29, 28, 24, 22}, 0.7385245222492254},
+    {8, {8, 3, 6, 16, 12, 9, 29, 28, 24, 22}, 0.7310636189971624},
+    {9, {9, 9, 6, 3, 16, 12, 29, 28, 24, 22}, 0.7200979566886329},
+    {10, {10, 16, 3, 6, 12, 9, 29, 28, 24, 22}, 0.7127878818640585},
+    {11, {11, 16, 3, 6, 12, 9, 29, 28, 24, 22}, 0.7310643039222162},
+    {12, {12, 12, 16, 3, 6, 9, 29, 28, 24, 22}, 0.7423688322920834},
+    {13, {13, 16, 3, 6, 12, 9, 29, 28, 24, 22}, 0.727372059963013},
+    {14, {14, 16, 3, 6, 12, 9, 29, 28, 24, 22}, 0.7384487918406224},
+    {15, {15, 16, 3, 6, 12, 9, 29, 28, 24, 22}, 0.7384487918406224},
+    {16, {16, 16, 3, 6, 12, 9, 29, 28, 24, 22}, 0.7421595897895702},
+    {17, {17, 16, 3, 6, 12, 9, 29, 28, 24, 22}, 0.7347565478814193},
+    {18, {18, 16, 3, 6, 12, 9, 29, 28, 24, 22}, 0.7384487918406224},
+    {19, {19, 16, 3, 6, 12, 9, 29, 28, 24, 22}, 0.727372059963013},
+    {20, {20, 12, 16, 3, 6, 9, 29, 28, 24, 22}, 0.6829793257087167},
+    {21, {21, 16, 3, 6, 12, 9, 29, 28, 24, 22}, 0.7055510837040202},
+    {22, {22, 24, 28, 29, 9, 12, 6, 3, 16, 22}, 0.6949678879536209},
+    {23, {23, 9, 6, 3, 16, 12, 29, 28, 24, 22}, 0.6984950179879738},
+    {24, {24, 24, 28, 29, 9, 12, 6, 3, 16, 22}, 0.7055511552828638},
+    {25, {25, 29, 12, 16, 3, 6, 9, 28, 24, 22}, 0.7057500049016119},
+    {26, {26, 3, 6, 16, 12, 9, 29, 28, 24, 22}, 0.7092965553355384},
+    {27, {27, 28, 29, 12, 16, 3, 6, 9, 24, 22}, 0.7164974669051898},
+    {28, {28, 28, 29, 12, 16, 3, 6, 9, 24, 22}, 0.7200979566886327},
+    {29, {29, 29, 12, 16, 3, 6, 9, 28, 24, 22}, 0.7128607912947771},
+    {30, {30, 29, 12, 16, 3, 6, 9, 28, 24, 22}, 0.7092964873383032},
+};
+}  // namespace
+
+TEST(Mission, GoldenPlansOfTheOriginalCodeForEveryStart) {
+  const auto env = bungalow();
+  planner::MissionPlanner planner(env, planner::Profile::kYork2022);
+  const std::vector<NodeId> tasks{3, 6, 9, 12, 16, 24, 28, 29};
+  ASSERT_EQ(kGolden.size(), 30u);
+  for (const auto& g : kGolden) {
+    const auto plan = planner.plan(g.start, tasks, NodeId{22});
+    EXPECT_EQ(plan.order, g.plan) << "start " << g.start;
+    EXPECT_NEAR(plan.success_product, g.product, 1e-12) << "start " << g.start;
+  }
+}
+
+TEST(Mission, HeldKarpEqualsBruteForceInThePaperProfile) {
+  const auto env = bungalow();
+  planner::MissionPlanner planner(env, planner::Profile::kPaper);
+  planner::PathFinder finder(env);
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<NodeId> node(1, 30);
+  for (int trial = 0; trial < 20; ++trial) {
+    std::vector<NodeId> tasks;
+    while (tasks.size() < 6) {
+      const NodeId t = node(rng);
+      if (std::find(tasks.begin(), tasks.end(), t) == tasks.end()) tasks.push_back(t);
+    }
+    const NodeId start = node(rng), end = node(rng);
+    const auto plan = planner.plan(start, tasks, end);
+    // Brute force over permutations: maximise the product of the legs' prod Ps (base map: every reach
+    // probability is 1, so the tie-break decides), minimise the distance.
+    std::vector<NodeId> perm = tasks;
+    std::sort(perm.begin(), perm.end());
+    double best = -1.0, shortest = 1e300;
+    planner::Path p;
+    do {
+      double product = 1.0, distance = 0.0;
+      NodeId at = start;
+      auto walk = [&](NodeId to) {
+        if (to == at) return;
+        finder.max_probability(at, to, nullptr, planner::Profile::kPaper, p);
+        product *= p.success_product;
+        distance += p.length;
+        at = to;
+      };
+      for (NodeId t : perm) walk(t);
+      walk(end);
+      best = std::max(best, product);
+      (void)distance;
+    } while (std::next_permutation(perm.begin(), perm.end()));
+    EXPECT_NEAR(plan.success_product, 1.0, 1e-15);  // product of reach probabilities
+    EXPECT_EQ(plan.order.front(), start);
+    EXPECT_EQ(plan.order.back(), end);
+    EXPECT_EQ(plan.order.size(), tasks.size() + 2);
+    // The chosen order's prod Ps equals the brute-force maximum.
+    double chosen = 1.0;
+    for (std::size_t i = 0; i + 1 < plan.order.size(); ++i) {
+      if (plan.order[i] == plan.order[i + 1]) continue;
+      finder.max_probability(plan.order[i], plan.order[i + 1], nullptr, planner::Profile::kPaper, p);
+      chosen *= p.success_product;
+    }
+    EXPECT_NEAR(chosen, best, 1e-15) << "trial " << trial;
+    (void)shortest;
+  }
+}
+
+TEST(Mission, RejectsUnknownNodesAndTooManyTasks) {
+  const auto env = bungalow();
+  planner::MissionPlanner planner(env, planner::Profile::kPaper);
+  const std::vector<NodeId> bad{3, 31};
+  EXPECT_THROW((void)planner.plan(1, bad, NodeId{22}), std::invalid_argument);
+  std::vector<NodeId> many(21, 3);
+  EXPECT_THROW((void)planner.plan(1, many, NodeId{22}), std::invalid_argument);
+}
