@@ -9,6 +9,7 @@
 #include <carepath/mdp/property.hpp>
 #include <carepath/mdp/solver.hpp>
 #include <carepath/planner/heat_map.hpp>
+#include <carepath/planner/mission.hpp>
 #include <carepath/planner/path_finding.hpp>
 #include <carepath/planner/planner.hpp>
 #include <carepath/planner/validation.hpp>
@@ -118,6 +119,20 @@ void BM_PlanAndValidateBungalow(benchmark::State& state) {
                  std::string(planner::selection_name(p.plan(25, 17, &heat).selected)));
 }
 BENCHMARK(BM_PlanAndValidateBungalow)->Arg(0)->Arg(1);
+
+// Mission ordering with N unordered tasks (Held–Karp), bungalow, start 1, end 22, york2022 legs.
+void BM_MissionOrder(benchmark::State& state) {
+  const auto env = core::read_environment(CAREPATH_SOURCE_DIR "/examples/environments/bungalow.json").environment;
+  static constexpr core::NodeId kTasks[] = {3, 6, 9, 12, 16, 24, 28, 29, 2, 5, 8, 11, 14, 17, 20, 23, 26, 30, 4, 7};
+  const std::vector<core::NodeId> tasks(kTasks, kTasks + state.range(0));
+  planner::MissionPlanner planner(env, planner::Profile::kYork2022);
+  for (auto _ : state) {
+    auto plan = planner.plan(1, tasks, core::NodeId{22});
+    benchmark::DoNotOptimize(plan.order.data());
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_MissionOrder)->Arg(8)->Arg(15)->Unit(benchmark::kMicrosecond);
 
 // ---- The bungalow's full MDP: every directed move a choice -------------------------------------
 

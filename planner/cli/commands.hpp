@@ -17,5 +17,6 @@ struct Command {
 Command register_info(CLI::App& app);
 Command register_check(CLI::App& app);
 Command register_plan(CLI::App& app);
+Command register_mission(CLI::App& app);
 
 }  // namespace carepath::cli

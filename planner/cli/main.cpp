@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
       carepath::cli::register_info(app),
       carepath::cli::register_check(app),
       carepath::cli::register_plan(app),
+      carepath::cli::register_mission(app),
   };
 
   try {

@@ -43,3 +43,9 @@ add_test(NAME cli_check_york_exact COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
 add_test(NAME cli_check_malformed_tra COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
          "-DARGS=check;--tra;${CMAKE_CURRENT_SOURCE_DIR}/data/bad.tra;-p;Pmax=? [F \"goal\"]" -DEXIT=1 -DONE_LINE_STDERR=ON
          "-DSTDERR_REGEX=bad.tra:4: state 0, choice 0: probabilities sum to 0.9" -P ${EXPECT})
+add_test(NAME cli_mission_golden_start1 COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=mission;${EXAMPLES}/bungalow.json;--start;1;--mission;code_mission_one;--profile;york2022;--json"
+         -DEXIT=0 "-DSTDOUT_REGEX=\"plan\": \\[[^]]*1,[^]]*3,[^]]*6,[^]]*16,[^]]*12,[^]]*9,[^]]*29,[^]]*28,[^]]*24,[^]]*22[^]]*\\].*\"success_product\": 0.731063618997162" -P ${EXPECT})
+add_test(NAME cli_mission_unknown_task COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=mission;${EXAMPLES}/bungalow.json;--start;1;--tasks;3,40" -DEXIT=1 -DONE_LINE_STDERR=ON
+         "-DSTDERR_REGEX=task 40 is not a node" -P ${EXPECT})
