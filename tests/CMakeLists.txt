@@ -26,7 +26,8 @@ carepath_add_test(test_planner
   planner/test_validation.cpp
   planner/test_heat_map.cpp
   planner/test_planner.cpp
-  planner/test_mission.cpp)
+  planner/test_mission.cpp
+  planner/test_prism_export.cpp)
 
 add_subdirectory(cli)
 add_subdirectory(consumer)

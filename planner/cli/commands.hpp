@@ -18,5 +18,6 @@ Command register_info(CLI::App& app);
 Command register_check(CLI::App& app);
 Command register_plan(CLI::App& app);
 Command register_mission(CLI::App& app);
+Command register_export(CLI::App& app);
 
 }  // namespace carepath::cli

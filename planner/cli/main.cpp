@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
       carepath::cli::register_check(app),
       carepath::cli::register_plan(app),
       carepath::cli::register_mission(app),
+      carepath::cli::register_export(app),
   };
 
   try {

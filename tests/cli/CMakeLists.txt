@@ -49,3 +49,9 @@ add_test(NAME cli_mission_golden_start1 COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI
 add_test(NAME cli_mission_unknown_task COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
          "-DARGS=mission;${EXAMPLES}/bungalow.json;--start;1;--tasks;3,40" -DEXIT=1 -DONE_LINE_STDERR=ON
          "-DSTDERR_REGEX=task 40 is not a node" -P ${EXPECT})
+add_test(NAME cli_export_prism COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=export-prism;${EXAMPLES}/bungalow.json;--path;25,10,11,14,17"
+         -DEXIT=0 "-DSTDOUT_REGEX=const int a_s25 = 2;.*\\[s25_s10\\] \\(s=25\\) & \\(a_s25=2\\) & \\(!end\\) -> 0.97:\\(s'=10\\) \\+ 0.030000000000000027:\\(s'=25\\) \\+ 0:\\(s'=0\\)" -P ${EXPECT})
+add_test(NAME cli_export_prism_bad_path COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=export-prism;${EXAMPLES}/bungalow.json;--path;25,17" -DEXIT=1 -DONE_LINE_STDERR=ON
+         "-DSTDERR_REGEX=--path: no edge 25 -> 17" -P ${EXPECT})

@@ -1,0 +1,75 @@
+// `carepath export-prism ENV --path 25,10,11,14,17 -o model.prism`: the validation model as PRISM text.
+#include "commands.hpp"
+
+#include <carepath/core/environment_io.hpp>
+#include <carepath/planner/heat_map.hpp>
+#include <carepath/planner/path_finding.hpp>
+#include <carepath/planner/prism_export.hpp>
+
+#include <fmt/core.h>
+#include <fmt/ranges.h>
+
+#include <memory>
+#include <optional>
+#include <sstream>
+
+namespace carepath::cli {
+namespace {
+
+struct ExportOptions {
+  std::string environment, output;
+  std::vector<core::NodeId> path;
+  std::optional<core::NodeId> human, human_to;
+  std::string profile = "paper";
+};
+
+int run_export(const ExportOptions& o) {
+  const auto loaded = core::read_environment(o.environment);
+  for (const auto& w : loaded.warnings) fmt::print(stderr, "{}\n", w);
+  const core::Environment& env = loaded.environment;
+  if (o.path.empty()) throw std::invalid_argument("--path: give at least one node");
+  for (std::size_t i = 0; i < o.path.size(); ++i) {
+    if (!env.has_node(o.path[i])) throw std::invalid_argument(fmt::format("--path: {} is not a node of {}", o.path[i], o.environment));
+    if (i + 1 < o.path.size() && env.find_edge(o.path[i], o.path[i + 1]) == core::kNoEdge) {
+      throw std::invalid_argument(fmt::format("--path: no edge {} -> {} in {}", o.path[i], o.path[i + 1], o.environment));
+    }
+  }
+  core::HeatOverlay heat(env);
+  const core::HeatOverlay* map = nullptr;
+  std::string comment = fmt::format("policy path: {}", fmt::join(o.path, " -> "));
+  if (o.human) {
+    if (!env.has_node(*o.human) || (o.human_to && !env.has_node(*o.human_to))) throw std::invalid_argument("--human/--human-to: not a node");
+    planner::PathFinder finder(env);
+    planner::Path human;
+    if (o.human_to) finder.shortest_distance(*o.human, *o.human_to, human);
+    else human.nodes = {*o.human, *o.human};
+    planner::apply_heat(env, human.nodes, *o.human, planner::heat_options(*planner::parse_profile(o.profile)), heat);
+    map = &heat;
+    comment += fmt::format("; heat map of a human at {} predicted {}", *o.human, fmt::join(human.nodes, " "));
+  }
+  std::ostringstream text;
+  planner::write_prism_model(text, env, map, o.path.front(), o.path.back(), planner::policy_from_path(env, o.path), comment);
+  if (o.output.empty() || o.output == "-") {
+    fmt::print("{}", text.str());
+  } else {
+    core::write_file_atomically(o.output, text.str());
+    fmt::print(stderr, "wrote {} (check with: prism {} -pctl 'Pmax=? [F (end & s=final)]')\n", o.output, o.output);
+  }
+  return 0;
+}
+
+}  // namespace
+
+Command register_export(CLI::App& app) {
+  auto o = std::make_shared<ExportOptions>();
+  auto* sub = app.add_subcommand("export-prism", "Write a path's validation model as PRISM-language text (the original's shape)");
+  sub->add_option("environment", o->environment, "Environment JSON file")->required();
+  sub->add_option("--path", o->path, "The path, e.g. 25,10,11,14,17")->delimiter(',')->required();
+  sub->add_option("-o,--output", o->output, "Output file (written atomically; default or '-': stdout)");
+  sub->add_option("--human", o->human, "Human's node: export the heated map's triples");
+  sub->add_option("--human-to", o->human_to, "Human's goal");
+  sub->add_option("--profile", o->profile, "Heat-map rules: paper (default) or york2022")->check(CLI::IsMember({"paper", "york2022"}));
+  return {sub, [o] { return run_export(*o); }};
+}
+
+}  // namespace carepath::cli
