@@ -22,6 +22,9 @@ demo: build
 	@echo "== The paper's Figure 3 scenario: robot 25 -> 17, human 15 -> 6 (base map, then heated)"
 	@build/bin/carepath plan examples/environments/bungalow.json --from 25 --to 17 --optimal
 	@build/bin/carepath plan examples/environments/bungalow.json --from 25 --to 17 --human 15 --human-to 6 --optimal
+	@mkdir -p build/demo
+	@build/bin/carepath render examples/environments/bungalow.json --from 25 --to 17 -o build/demo/figure3_base.svg
+	@build/bin/carepath render examples/environments/bungalow.json --from 25 --to 17 --human 15 --human-to 6 -o build/demo/figure3_heated.svg
 
 test: build
 	@ctest --preset $(PRESET) -j $(JOBS)

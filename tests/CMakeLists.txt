@@ -27,7 +27,8 @@ carepath_add_test(test_planner
   planner/test_heat_map.cpp
   planner/test_planner.cpp
   planner/test_mission.cpp
-  planner/test_prism_export.cpp)
+  planner/test_prism_export.cpp
+  planner/test_render.cpp)
 
 add_subdirectory(cli)
 add_subdirectory(consumer)

@@ -19,5 +19,6 @@ Command register_check(CLI::App& app);
 Command register_plan(CLI::App& app);
 Command register_mission(CLI::App& app);
 Command register_export(CLI::App& app);
+Command register_render(CLI::App& app);
 
 }  // namespace carepath::cli

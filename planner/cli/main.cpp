@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
       carepath::cli::register_plan(app),
       carepath::cli::register_mission(app),
       carepath::cli::register_export(app),
+      carepath::cli::register_render(app),
   };
 
   try {

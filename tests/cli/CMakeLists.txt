@@ -55,3 +55,6 @@ add_test(NAME cli_export_prism COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
 add_test(NAME cli_export_prism_bad_path COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
          "-DARGS=export-prism;${EXAMPLES}/bungalow.json;--path;25,17" -DEXIT=1 -DONE_LINE_STDERR=ON
          "-DSTDERR_REGEX=--path: no edge 25 -> 17" -P ${EXPECT})
+add_test(NAME cli_render_figure3 COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=render;${EXAMPLES}/bungalow.json;--from;25;--to;17;--human;15;--human-to;6"
+         -DEXIT=0 "-DSTDOUT_REGEX=^<svg.*probability [(]selected[)].*</svg>" -P ${EXPECT})

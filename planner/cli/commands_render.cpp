@@ -1,0 +1,94 @@
+// `carepath render ENV -o map.svg [--path ...] [--from A --to B] [--human H --human-to T]`: a picture.
+#include "commands.hpp"
+
+#include <carepath/core/environment_io.hpp>
+#include <carepath/planner/heat_map.hpp>
+#include <carepath/planner/planner.hpp>
+#include <carepath/planner/render.hpp>
+
+#include <fmt/core.h>
+#include <fmt/ranges.h>
+
+#include <memory>
+#include <optional>
+
+namespace carepath::cli {
+namespace {
+
+struct RenderCliOptions {
+  std::string environment, output;
+  std::vector<core::NodeId> path;
+  std::optional<core::NodeId> from, to, human, human_to;
+  std::string profile = "paper";
+};
+
+int run_render(const RenderCliOptions& o) {
+  const auto loaded = core::read_environment(o.environment);
+  for (const auto& w : loaded.warnings) fmt::print(stderr, "{}\n", w);
+  const core::Environment& env = loaded.environment;
+  auto check = [&](std::optional<core::NodeId> v, const char* what) {
+    if (v && !env.has_node(*v)) throw std::invalid_argument(fmt::format("{} {}: no such node in {}", what, *v, o.environment));
+  };
+  check(o.from, "--from");
+  check(o.to, "--to");
+  check(o.human, "--human");
+  check(o.human_to, "--human-to");
+  for (core::NodeId v : o.path) check(v, "--path");
+  if (o.from.has_value() != o.to.has_value()) throw std::invalid_argument("--from and --to go together");
+  const auto profile = *planner::parse_profile(o.profile);
+
+  planner::RenderOptions r;
+  r.title = env.name();
+  core::HeatOverlay heat(env);
+  planner::PathFinder finder(env);
+  if (o.human) {
+    planner::Path human;
+    if (o.human_to) finder.shortest_distance(*o.human, *o.human_to, human);
+    else human.nodes = {*o.human, *o.human};
+    planner::apply_heat(env, human.nodes, *o.human, planner::heat_options(profile), heat);
+    r.heat = &heat;
+    r.human = o.human;
+    r.human_path = human.nodes;
+    r.title += fmt::format(" — human at {} heading for {}", *o.human, human.nodes.back());
+  }
+  if (!o.path.empty()) r.paths.push_back({o.path, fmt::format("path {}", fmt::join(o.path, " ")), "#1565c0"});
+  if (o.from) {
+    planner::Planner planner(env, {profile});
+    const auto& plan = planner.plan(*o.from, *o.to, r.heat);
+    auto label = [](const char* name, const planner::Candidate& c, bool selected) {
+      return fmt::format("{}{}: P = {:.4f}", name, selected ? " (selected)" : "", c.validation.success_probability);
+    };
+    if (plan.distance.path.found)
+      r.paths.push_back({plan.distance.path.nodes, label("distance", plan.distance, plan.selected == planner::Selection::kDistance), "#1565c0"});
+    if (plan.probability.path.found)
+      r.paths.push_back({plan.probability.path.nodes,
+                         label("probability", plan.probability, plan.selected == planner::Selection::kProbability), "#6a1b9a"});
+    r.title += fmt::format(" — robot {} -> {} ({} profile)", *o.from, *o.to, o.profile);
+  }
+  const std::string svg = planner::render_svg(env, r);
+  if (o.output.empty() || o.output == "-") {
+    fmt::print("{}", svg);
+  } else {
+    core::write_file_atomically(o.output, svg);
+    fmt::print(stderr, "wrote {}\n", o.output);
+  }
+  return 0;
+}
+
+}  // namespace
+
+Command register_render(CLI::App& app) {
+  auto o = std::make_shared<RenderCliOptions>();
+  auto* sub = app.add_subcommand("render", "Draw the home as SVG: risk levels, paths, the human, heated and blocked moves");
+  sub->add_option("environment", o->environment, "Environment JSON file")->required();
+  sub->add_option("-o,--output", o->output, "SVG file (written atomically; default or '-': stdout)");
+  sub->add_option("--path", o->path, "A path to draw, e.g. 25,10,11,14,17")->delimiter(',');
+  sub->add_option("--from", o->from, "Plan from this node (draws both of Algorithm 1's paths)");
+  sub->add_option("--to", o->to, "... to this node");
+  sub->add_option("--human", o->human, "Human's node (draws the heat map)");
+  sub->add_option("--human-to", o->human_to, "Human's goal");
+  sub->add_option("--profile", o->profile, "paper (default) or york2022")->check(CLI::IsMember({"paper", "york2022"}));
+  return {sub, [o] { return run_render(*o); }};
+}
+
+}  // namespace carepath::cli
