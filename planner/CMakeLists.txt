@@ -3,6 +3,7 @@ configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/carepath/ver
 
 add_library(carepath_planner STATIC
   src/heat_map.cpp
+  src/human.cpp
   src/mission.cpp
   src/path_finding.cpp
   src/planner.cpp

@@ -28,7 +28,8 @@ carepath_add_test(test_planner
   planner/test_planner.cpp
   planner/test_mission.cpp
   planner/test_prism_export.cpp
-  planner/test_render.cpp)
+  planner/test_render.cpp
+  planner/test_human.cpp)
 
 add_subdirectory(cli)
 add_subdirectory(consumer)

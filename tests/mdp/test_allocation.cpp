@@ -2,7 +2,10 @@
 // global operator new is counted (this file is its own test program for that reason).
 #include "../../bench/york_shape.hpp"
 
+#include <carepath/core/environment_io.hpp>
 #include <carepath/mdp/solver.hpp>
+#include <carepath/planner/heat_map.hpp>
+#include <carepath/planner/validation.hpp>
 
 #include <gtest/gtest.h>
 
@@ -61,4 +64,21 @@ TEST(Allocation, RepeatedValidationOfSameSizeModelsAllocatesNothing) {
   double expected = 1.0;
   for (const auto& m : moves_a) expected *= m.success / (m.success + m.fail);
   EXPECT_NEAR(sum / 100.0, expected, 1e-12);
+}
+
+TEST(Allocation, ValidatingPathsOnAHeatedMapAllocatesNothing) {
+  const auto env =
+      core::read_environment(std::string(CAREPATH_SOURCE_DIR) + "/examples/environments/bungalow.json").environment;
+  core::HeatOverlay heat(env);
+  const std::vector<core::NodeId> human{15, 11, 8, 4, 6};
+  planner::apply_heat(env, human, 15, planner::heat_options(planner::Profile::kPaper), heat);
+  planner::Validator validator;
+  const std::vector<core::NodeId> a{25, 24, 22, 21, 19, 18, 14, 17}, b{17, 14, 18, 19, 21, 22, 24, 25};
+  (void)validator.validate(env, &heat, a);
+  (void)validator.validate(env, &heat, b);
+  const std::size_t before = g_allocations.load();
+  double sum = 0.0;
+  for (int i = 0; i < 100; ++i) sum += validator.validate(env, &heat, i % 2 == 0 ? a : b).success_probability;
+  EXPECT_EQ(g_allocations.load() - before, 0u);
+  EXPECT_GT(sum, 0.0);
 }
