@@ -27,16 +27,20 @@ void PathFinder::reconstruct(core::NodeId from, core::NodeId to, const core::Hea
   out.nodes.clear();
   for (core::NodeId v = to; v != kNoNode; v = v == from ? kNoNode : previous_[v]) out.nodes.push_back(v);
   std::reverse(out.nodes.begin(), out.nodes.end());
-  out.found = true;
-  out.length = 0.0;
-  out.success_product = 1.0;
-  out.reach_probability = 1.0;
-  for (std::size_t i = 0; i + 1 < out.nodes.size(); ++i) {
-    const core::EdgeId e = env_->find_edge(out.nodes[i], out.nodes[i + 1]);
-    const core::OutcomeTriple& t = overlay != nullptr ? overlay->outcome(e) : env_->edge(e).outcome;
-    out.length += env_->edge(e).distance;
-    out.success_product *= t.success;
-    out.reach_probability *= t.success > 0.0 ? t.success / (t.success + t.fail) : 0.0;
+  measure_path(*env_, overlay, out);
+}
+
+void measure_path(const core::Environment& env, const core::HeatOverlay* overlay, Path& path) {
+  path.found = true;
+  path.length = 0.0;
+  path.success_product = 1.0;
+  path.reach_probability = 1.0;
+  for (std::size_t i = 0; i + 1 < path.nodes.size(); ++i) {
+    const core::EdgeId e = env.find_edge(path.nodes[i], path.nodes[i + 1]);
+    const core::OutcomeTriple& t = overlay != nullptr ? overlay->outcome(e) : env.edge(e).outcome;
+    path.length += env.edge(e).distance;
+    path.success_product *= t.success;
+    path.reach_probability *= t.success > 0.0 ? t.success / (t.success + t.fail) : 0.0;
   }
 }
 

@@ -1,8 +1,6 @@
 // Synthesiser: the full MDP of the home into the engine's arrays, Pmax with the optimal policy.
 #include <carepath/planner/synthesis.hpp>
 
-#include <cmath>
-
 namespace carepath::planner {
 
 Synthesiser::Synthesiser(const core::Environment& environment) : env_(&environment) {
@@ -28,11 +26,7 @@ Synthesis Synthesiser::synthesise(core::NodeId from, core::NodeId to, const core
     }
     const core::EdgeId first = env_->first_out_edge(u);
     for (core::EdgeId e = first; e < first + env_->degree(u); ++e) {
-      core::OutcomeTriple t = overlay != nullptr ? overlay->outcome(e) : env_->edge(e).outcome;
-      const double sum = t.success + t.retry + t.fail;  // rounded york2022 triples: normalise
-      if (std::abs(sum - 1.0) > mdp::ModelBuilder::kSumTolerance && sum > 0.0) {
-        t = core::OutcomeTriple{t.success / sum, t.retry / sum, t.fail / sum};
-      }
+      const core::OutcomeTriple t = core::normalised(overlay != nullptr ? overlay->outcome(e) : env_->edge(e).outcome);
       builder_.add_choice();
       if (t.fail > 0.0) builder_.add_transition(0, t.fail);
       if (t.success > 0.0) builder_.add_transition(env_->edge(e).to, t.success);
@@ -60,14 +54,7 @@ Synthesis Synthesiser::synthesise(core::NodeId from, core::NodeId to, const core
     u = env_->edge(e).to;
     out.path.nodes.push_back(u);
   }
-  out.path.found = true;
-  for (std::size_t i = 0; i + 1 < out.path.nodes.size(); ++i) {
-    const core::EdgeId e = env_->find_edge(out.path.nodes[i], out.path.nodes[i + 1]);
-    const core::OutcomeTriple& t = overlay != nullptr ? overlay->outcome(e) : env_->edge(e).outcome;
-    out.path.length += env_->edge(e).distance;
-    out.path.success_product *= t.success;
-    out.path.reach_probability *= t.success > 0.0 ? t.success / (t.success + t.fail) : 0.0;
-  }
+  measure_path(*env_, overlay, out.path);
   return out;
 }
 

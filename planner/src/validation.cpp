@@ -1,8 +1,6 @@
 // Validator: York-shaped fixed-policy model into the engine's arrays, two solves.
 #include <carepath/planner/validation.hpp>
 
-#include <cmath>
-
 namespace carepath::planner {
 
 Validator::Validator() {
@@ -21,13 +19,7 @@ Validation Validator::validate(std::span<const Move> moves) {
   Validation v;
   for (mdp::StateIndex i = 0; i + 1 < k; ++i) {
     const Move& m = moves[i];
-    core::OutcomeTriple t = m.outcome;
-    // york2022's rounded heat-map triples may miss 1 by ~1e-5; the original samples against their actual
-    // sum, which is what normalising does.
-    const double sum = t.success + t.retry + t.fail;
-    if (std::abs(sum - 1.0) > mdp::ModelBuilder::kSumTolerance && sum > 0.0) {
-      t = core::OutcomeTriple{t.success / sum, t.retry / sum, t.fail / sum};
-    }
+    const core::OutcomeTriple t = core::normalised(m.outcome);
     builder_.add_state();
     builder_.add_choice();
     if (t.success > 0.0) builder_.add_transition(i + 1, t.success);

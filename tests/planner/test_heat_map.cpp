@@ -4,15 +4,15 @@
 #include <carepath/planner/heat_map.hpp>
 #include <carepath/planner/path_finding.hpp>
 
+#include "../common/fixtures.hpp"
+
 #include <gtest/gtest.h>
 
 using namespace carepath;
 using core::NodeId;
 
 namespace {
-core::Environment bungalow() {
-  return core::read_environment(std::string(CAREPATH_SOURCE_DIR) + "/examples/environments/bungalow.json").environment;
-}
+core::Environment bungalow() { return carepath::test::example_environment(); }
 }  // namespace
 
 TEST(HeatMap, GoldenHeatedPathOfTheOriginalCode) {

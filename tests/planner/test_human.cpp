@@ -2,6 +2,8 @@
 #include <carepath/core/environment_io.hpp>
 #include <carepath/planner/human.hpp>
 
+#include "../common/fixtures.hpp"
+
 #include <gtest/gtest.h>
 
 #include <random>
@@ -10,9 +12,7 @@ using namespace carepath;
 using core::NodeId;
 
 namespace {
-core::Environment bungalow() {
-  return core::read_environment(std::string(CAREPATH_SOURCE_DIR) + "/examples/environments/bungalow.json").environment;
-}
+core::Environment bungalow() { return carepath::test::example_environment(); }
 }  // namespace
 
 TEST(Human, PredictionIsTheShortestPathOrAStay) {

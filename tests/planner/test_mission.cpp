@@ -4,6 +4,8 @@
 #include <carepath/core/environment_io.hpp>
 #include <carepath/planner/mission.hpp>
 
+#include "../common/fixtures.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -13,9 +15,7 @@ using namespace carepath;
 using core::NodeId;
 
 namespace {
-core::Environment bungalow() {
-  return core::read_environment(std::string(CAREPATH_SOURCE_DIR) + "/examples/environments/bungalow.json").environment;
-}
+core::Environment bungalow() { return carepath::test::example_environment(); }
 struct Golden {
   NodeId start;
   std::vector<NodeId> plan;

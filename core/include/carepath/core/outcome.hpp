@@ -30,4 +30,12 @@ inline constexpr double kOutcomeSumTolerance = 1e-12;
          std::abs(t.success + t.retry + t.fail - 1.0) <= kOutcomeSumTolerance;
 }
 
+/// The triple scaled to sum to 1 when it misses by more than 1e-12 (york2022's rounded heat-map triples miss
+/// by ~1e-5; the original samples against their actual sum, which is what scaling does). A zero triple stays.
+[[nodiscard]] inline OutcomeTriple normalised(const OutcomeTriple& t) noexcept {
+  const double sum = t.success + t.retry + t.fail;
+  if (std::abs(sum - 1.0) <= kOutcomeSumTolerance || !(sum > 0.0)) return t;
+  return OutcomeTriple{t.success / sum, t.retry / sum, t.fail / sum};
+}
+
 }  // namespace carepath::core

@@ -22,6 +22,10 @@ struct Path {
   double reach_probability = 1.0;    ///< prod Ps / (Ps + Pf): the chance of arriving when stays are retried
 };
 
+/// Sets path.found and recomputes length, success_product and reach_probability of path.nodes (edges taken
+/// in order from the start, triples through the overlay when given). Every consecutive pair must be an edge.
+void measure_path(const core::Environment& environment, const core::HeatOverlay* overlay, Path& path);
+
 /// Path searches over one environment. Holds its own workspace (labels, heap), sized once: reuse one
 /// PathFinder per thread and the searches allocate nothing but the result's node list growth.
 class PathFinder {
