@@ -8,6 +8,7 @@
 
 #include <fmt/core.h>
 #include <fmt/ranges.h>
+#include <nlohmann/json.hpp>
 
 #include <memory>
 #include <optional>
@@ -21,6 +22,7 @@ struct ExportOptions {
   std::vector<core::NodeId> path;
   std::optional<core::NodeId> human, human_to;
   std::string profile = "paper";
+  bool json = false;
 };
 
 int run_export(const ExportOptions& o) {
@@ -49,10 +51,18 @@ int run_export(const ExportOptions& o) {
   }
   std::ostringstream text;
   planner::write_prism_model(text, env, map, o.path.front(), o.path.back(), planner::policy_from_path(env, o.path), comment);
-  if (o.output.empty() || o.output == "-") {
+  const bool to_stdout = o.output.empty() || o.output == "-";
+  if (!to_stdout) core::write_file_atomically(o.output, text.str());
+  if (o.json) {
+    nlohmann::ordered_json out{{"environment", o.environment}, {"path", o.path}, {"start", o.path.front()},
+                               {"final", o.path.back()}, {"heated", o.human.has_value()},
+                               {"property", "Pmax=? [ F (end & s=final) ]"}};
+    if (to_stdout) out["model"] = text.str();
+    else out["file"] = o.output;
+    fmt::print("{}\n", out.dump(2));
+  } else if (to_stdout) {
     fmt::print("{}", text.str());
   } else {
-    core::write_file_atomically(o.output, text.str());
     fmt::print(stderr, "wrote {} (check with: prism {} -pctl 'Pmax=? [F (end & s=final)]')\n", o.output, o.output);
   }
   return 0;
@@ -69,6 +79,7 @@ Command register_export(CLI::App& app) {
   sub->add_option("--human", o->human, "Human's node: export the heated map's triples");
   sub->add_option("--human-to", o->human_to, "Human's goal");
   sub->add_option("--profile", o->profile, "Heat-map rules: paper (default) or york2022")->check(CLI::IsMember({"paper", "york2022"}));
+  sub->add_flag("--json", o->json, "Machine-readable summary (with the model text when writing to stdout)");
   return {sub, [o] { return run_export(*o); }};
 }
 

@@ -8,6 +8,7 @@
 
 #include <fmt/core.h>
 #include <fmt/ranges.h>
+#include <nlohmann/json.hpp>
 
 #include <memory>
 #include <optional>
@@ -20,6 +21,7 @@ struct RenderCliOptions {
   std::vector<core::NodeId> path;
   std::optional<core::NodeId> from, to, human, human_to;
   std::string profile = "paper";
+  bool json = false;
 };
 
 int run_render(const RenderCliOptions& o) {
@@ -66,10 +68,20 @@ int run_render(const RenderCliOptions& o) {
     r.title += fmt::format(" — robot {} -> {} ({} profile)", *o.from, *o.to, o.profile);
   }
   const std::string svg = planner::render_svg(env, r);
-  if (o.output.empty() || o.output == "-") {
+  const bool to_stdout = o.output.empty() || o.output == "-";
+  if (!to_stdout) core::write_file_atomically(o.output, svg);
+  if (o.json) {
+    nlohmann::ordered_json out{{"environment", o.environment}, {"title", r.title}, {"positions", env.has_positions() ? "file" : "layout"}};
+    nlohmann::ordered_json paths = nlohmann::ordered_json::array();
+    for (const auto& p : r.paths) paths.push_back({{"label", p.label}, {"nodes", p.nodes}, {"colour", p.colour}});
+    out["paths"] = paths;
+    out["heated_edges"] = r.heat != nullptr ? r.heat->heated_edges().size() : 0;
+    if (to_stdout) out["svg"] = svg;
+    else out["file"] = o.output;
+    fmt::print("{}\n", out.dump(2));
+  } else if (to_stdout) {
     fmt::print("{}", svg);
   } else {
-    core::write_file_atomically(o.output, svg);
     fmt::print(stderr, "wrote {}\n", o.output);
   }
   return 0;
@@ -88,6 +100,7 @@ Command register_render(CLI::App& app) {
   sub->add_option("--human", o->human, "Human's node (draws the heat map)");
   sub->add_option("--human-to", o->human_to, "Human's goal");
   sub->add_option("--profile", o->profile, "paper (default) or york2022")->check(CLI::IsMember({"paper", "york2022"}));
+  sub->add_flag("--json", o->json, "Machine-readable summary (with the SVG text when writing to stdout)");
   return {sub, [o] { return run_render(*o); }};
 }
 

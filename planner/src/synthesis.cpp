@@ -41,6 +41,10 @@ Synthesis Synthesiser::synthesise(core::NodeId from, core::NodeId to, const core
   out.success_probability = result_.value;
   out.exact = result_.exact;
   out.status = result_.status;
+  out.policy.assign(n + 1, 0);
+  for (core::NodeId u = 1; u <= n; ++u) {
+    if (u != to && env_->degree(u) > 0) out.policy[u] = env_->edge(env_->first_out_edge(u) + result_.policy[u]).to;
+  }
   if (out.success_probability <= 0.0) return out;
   // Follow the policy's moves; an optimal policy for Pmax never cycles on the way (each move's success
   // leads to a state of no smaller value), but guard against it anyway.

@@ -58,3 +58,7 @@ add_test(NAME cli_export_prism_bad_path COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI
 add_test(NAME cli_render_figure3 COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
          "-DARGS=render;${EXAMPLES}/bungalow.json;--from;25;--to;17;--human;15;--human-to;6"
          -DEXIT=0 "-DSTDOUT_REGEX=^<svg.*probability [(]selected[)].*</svg>" -P ${EXPECT})
+add_test(NAME cli_render_json COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=render;${EXAMPLES}/living_area.json;--path;1,2;--json" -DEXIT=0 "-DSTDOUT_REGEX=\"positions\": \"file\".*\"svg\": \"<svg" -P ${EXPECT})
+add_test(NAME cli_export_prism_json COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=export-prism;${EXAMPLES}/bungalow.json;--path;25,10;--json" -DEXIT=0 "-DSTDOUT_REGEX=\"final\": 10.*\"model\": " -P ${EXPECT})

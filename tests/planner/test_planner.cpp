@@ -88,6 +88,21 @@ TEST(Synthesis, NeverWorseThanEitherDijkstraPathOnAnyPair) {
   EXPECT_EQ(strictly_better, 0u);
 }
 
+TEST(Synthesis, ThePolicyInducesThePath) {
+  const auto env = bungalow();
+  planner::Synthesiser synth(env);
+  const auto s = synth.synthesise(25, 17, nullptr);
+  ASSERT_TRUE(s.path.found);
+  ASSERT_EQ(s.policy.size(), env.node_count() + 1);
+  EXPECT_EQ(s.policy[17], 0u);
+  for (std::size_t i = 0; i + 1 < s.path.nodes.size(); ++i) EXPECT_EQ(s.policy[s.path.nodes[i]], s.path.nodes[i + 1]);
+  for (NodeId u = 1; u <= env.node_count(); ++u) {
+    if (u != 17) {
+      EXPECT_NE(env.find_edge(u, s.policy[u]), core::kNoEdge) << u;
+    }
+  }
+}
+
 TEST(Synthesis, SelectOptimalChoosesTheThirdCandidate) {
   const auto env = bungalow();
   planner::Planner p(env, {planner::Profile::kPaper, true, true});
