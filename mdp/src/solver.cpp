@@ -97,7 +97,6 @@ struct Solver::Workspace {
   std::vector<std::uint32_t> chosen;  // per state: chosen global choice (policy), kNone if unset
   std::vector<std::uint32_t> local;   // state -> local index within the current SCC
   detail::TarjanScratch tarjan, local_tarjan;
-  std::vector<std::uint32_t> scc_order_start, scc_order_nodes;  // global SCC decomposition (copied)
   LocalSystem sys, quotient;
   std::vector<std::uint32_t> quotient_of;  // local state -> quotient state
   std::vector<std::uint32_t> adj_start, adj_target;  // local adjacency for MEC search
@@ -158,7 +157,6 @@ struct Solver::Workspace {
   double choice_value(const LocalSystem& q, std::uint32_t c, const std::vector<double>& x, const std::vector<double>& b) const;
   void greedy_policy(const LocalSystem& q, const std::vector<double>& x);
   void write_back(const std::uint32_t* states, std::uint32_t count);
-  bool converged(const std::vector<double>& a, const std::vector<double>& b) const;
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -569,18 +567,6 @@ double Solver::Workspace::choice_value(const LocalSystem& q, std::uint32_t c, co
     if (q.trans_target[j] != owner) acc += q.trans_p[j] * x[q.trans_target[j]];
   }
   return acc / q.non_self[c];
-}
-
-bool Solver::Workspace::converged(const std::vector<double>& a, const std::vector<double>& b) const {
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    const double diff = std::abs(a[i] - b[i]);
-    if (options.relative) {
-      if (diff > options.epsilon * std::abs(b[i])) return false;
-    } else if (diff > options.epsilon) {
-      return false;
-    }
-  }
-  return true;
 }
 
 void Solver::Workspace::build_reverse(const LocalSystem& q) {
