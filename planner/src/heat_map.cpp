@@ -14,11 +14,6 @@ HeatOptions heat_options(Profile profile) {
   return o;
 }
 
-namespace {
-// numpy.round(x, 5): rint(x * 1e5) / 1e5, ties to even under the default rounding mode.
-double round5(double x) { return std::nearbyint(x * 1e5) / 1e5; }
-}  // namespace
-
 void apply_heat(const core::Environment& env, std::span<const core::NodeId> predicted, core::NodeId human,
                 const HeatOptions& options, core::HeatOverlay& overlay) {
   overlay.clear();
@@ -49,9 +44,9 @@ void apply_heat(const core::Environment& env, std::span<const core::NodeId> pred
     const core::OutcomeTriple& base = edge.outcome;
     core::OutcomeTriple heated;
     if (options.numpy_rounding) {
-      heated.success = round5(scale * base.success);
-      const double lost = round5((1.0 - scale) * base.success);
-      const double third = round5(lost / 3.0);
+      heated.success = numpy_round(scale * base.success, 5);
+      const double lost = numpy_round((1.0 - scale) * base.success, 5);
+      const double third = numpy_round(lost / 3.0, 5);
       heated.retry = base.retry + 2.0 * third;
       heated.fail = base.fail + third;
     } else {

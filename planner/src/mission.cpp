@@ -11,14 +11,6 @@
 namespace carepath::planner {
 namespace {
 
-// round(x, digits) on the numpy float64 the original's products are: numpy's algorithm, rint(x * 10^d) / 10^d
-// with ties to even — not Python's correctly rounded decimal. The difference is real: 0.97 * 0.995 * 0.97 =
-// 0.93619549999999995... rounds to 0.936196 this way (936195.5 is a tie in binary) and to 0.936195 the other,
-// and only the first reproduces the original's plans (framework-spec §6).
-double numpy_round(double x, int digits) {
-  const double scale = std::pow(10.0, digits);
-  return std::nearbyint(x * scale) / scale;
-}
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 

@@ -30,8 +30,7 @@ const Plan& Planner::plan(core::NodeId from, core::NodeId to, const core::HeatOv
   const double v_prob = plan_.probability.validation.success_probability;
   bool keep_distance;
   if (york) {
-    auto round5 = [](double x) { return std::nearbyint(x * 1e5) / 1e5; };
-    keep_distance = plan_.distance.path.found && round5(v_dist) >= round5(v_prob);
+    keep_distance = plan_.distance.path.found && numpy_round(v_dist, 5) >= numpy_round(v_prob, 5);
   } else {
     keep_distance = plan_.distance.path.found && (v_dist > v_prob || !plan_.probability.path.found);
   }
