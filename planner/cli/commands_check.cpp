@@ -1,5 +1,6 @@
 // `carepath check`: model-check an explicit model (PRISM files or Storm DRN) with the native engine.
 #include "commands.hpp"
+#include "common.hpp"
 
 #include <carepath/mdp/explicit_io.hpp>
 #include <carepath/mdp/property.hpp>
@@ -26,12 +27,6 @@ struct CheckOptions {
   std::uint64_t max_iterations = 1'000'000;
   bool json = false;
 };
-
-nlohmann::json number(double v) {
-  if (std::isinf(v)) return v > 0 ? "Infinity" : "-Infinity";
-  if (std::isnan(v)) return "NaN";
-  return v;
-}
 
 int run_check(const CheckOptions& o) {
   using Clock = std::chrono::steady_clock;
@@ -81,9 +76,9 @@ int run_check(const CheckOptions& o) {
     if (o.json) {
       nlohmann::ordered_json j;
       j["property"] = text;
-      j["value"] = number(r.value);
-      j["lower"] = number(r.bounded ? r.lower : r.value);
-      j["upper"] = number(r.bounded ? r.upper : r.value);
+      j["value"] = json_number(r.value);
+      j["lower"] = json_number(r.bounded ? r.lower : r.value);
+      j["upper"] = json_number(r.bounded ? r.upper : r.value);
       j["exact"] = r.exact;
       j["bounded"] = r.bounded;
       j["status"] = std::string(mdp::status_name(r.status));

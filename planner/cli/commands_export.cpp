@@ -1,9 +1,9 @@
 // `carepath export-prism ENV --path 25,10,11,14,17 -o model.prism`: the validation model as PRISM text.
 #include "commands.hpp"
+#include "common.hpp"
 
 #include <carepath/core/environment_io.hpp>
 #include <carepath/planner/heat_map.hpp>
-#include <carepath/planner/path_finding.hpp>
 #include <carepath/planner/prism_export.hpp>
 
 #include <fmt/core.h>
@@ -30,8 +30,8 @@ int run_export(const ExportOptions& o) {
   for (const auto& w : loaded.warnings) fmt::print(stderr, "{}\n", w);
   const core::Environment& env = loaded.environment;
   if (o.path.empty()) throw std::invalid_argument("--path: give at least one node");
+  for (core::NodeId v : o.path) require_node(env, o.environment, "--path", v);
   for (std::size_t i = 0; i < o.path.size(); ++i) {
-    if (!env.has_node(o.path[i])) throw std::invalid_argument(fmt::format("--path: {} is not a node of {}", o.path[i], o.environment));
     if (i + 1 < o.path.size() && env.find_edge(o.path[i], o.path[i + 1]) == core::kNoEdge) {
       throw std::invalid_argument(fmt::format("--path: no edge {} -> {} in {}", o.path[i], o.path[i + 1], o.environment));
     }
@@ -40,12 +40,11 @@ int run_export(const ExportOptions& o) {
   const core::HeatOverlay* map = nullptr;
   std::string comment = fmt::format("policy path: {}", fmt::join(o.path, " -> "));
   if (o.human) {
-    if (!env.has_node(*o.human) || (o.human_to && !env.has_node(*o.human_to))) throw std::invalid_argument("--human/--human-to: not a node");
-    planner::PathFinder finder(env);
-    planner::Path human;
-    if (o.human_to) finder.shortest_distance(*o.human, *o.human_to, human);
-    else human.nodes = {*o.human, *o.human};
-    planner::apply_heat(env, human.nodes, *o.human, planner::heat_options(*planner::parse_profile(o.profile)), heat);
+    require_node(env, o.environment, "--human", o.human);
+    require_node(env, o.environment, "--human-to", o.human_to);
+    planner::HumanModel human_model(env);
+    const planner::Path& human =
+        planner::heat_from_human(env, human_model, *o.human, o.human_to, planner::heat_options(*planner::parse_profile(o.profile)), heat);
     map = &heat;
     comment += fmt::format("; heat map of a human at {} predicted {}", *o.human, fmt::join(human.nodes, " "));
   }

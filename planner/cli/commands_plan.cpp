@@ -1,5 +1,6 @@
 // `carepath plan ENV --from A --to B [--human H --human-to T]`: Algorithm 1 on one start/goal pair.
 #include "commands.hpp"
+#include "common.hpp"
 
 #include <carepath/core/environment_io.hpp>
 #include <carepath/planner/heat_map.hpp>
@@ -27,11 +28,6 @@ struct PlanOptions {
   bool json = false;
 };
 
-nlohmann::ordered_json number(double v) {
-  if (std::isinf(v)) return v > 0 ? "Infinity" : "-Infinity";
-  return v;
-}
-
 nlohmann::ordered_json candidate_json(const planner::Candidate& c) {
   return {{"found", c.path.found},
           {"nodes", c.path.nodes},
@@ -41,7 +37,7 @@ nlohmann::ordered_json candidate_json(const planner::Candidate& c) {
           {"lower", c.validation.success_probability},
           {"upper", c.validation.success_probability},
           {"exact", c.validation.exact},
-          {"expected_distance", number(c.validation.expected_distance)}};
+          {"expected_distance", json_number(c.validation.expected_distance)}};
 }
 
 std::string describe(const char* name, const planner::Candidate& c) {
@@ -56,10 +52,10 @@ int run_plan(const PlanOptions& o) {
   const auto loaded = core::read_environment(o.environment);
   for (const auto& w : loaded.warnings) fmt::print(stderr, "{}\n", w);
   const core::Environment& env = loaded.environment;
-  for (auto [what, id] : {std::pair{"--from", std::optional<core::NodeId>(o.from)}, std::pair{"--to", std::optional<core::NodeId>(o.to)},
-                          std::pair{"--human", o.human}, std::pair{"--human-to", o.human_to}}) {
-    if (id && !env.has_node(*id)) throw std::invalid_argument(fmt::format("{} {}: no such node in {} (nodes 1..{})", what, *id, o.environment, env.node_count()));
-  }
+  require_node(env, o.environment, "--from", o.from);
+  require_node(env, o.environment, "--to", o.to);
+  require_node(env, o.environment, "--human", o.human);
+  require_node(env, o.environment, "--human-to", o.human_to);
   if (o.human_to && !o.human) throw std::invalid_argument("--human-to needs --human");
   const auto profile = planner::parse_profile(o.profile);
   planner::PlannerOptions options;
@@ -67,16 +63,14 @@ int run_plan(const PlanOptions& o) {
   options.synthesise = o.optimal || o.select == "optimal";
   options.select_optimal = o.select == "optimal";
 
-  planner::PathFinder finder(env);
   core::HeatOverlay heat(env);
+  planner::HumanModel human_model(env);
   planner::Path human_path;
   const core::HeatOverlay* map = nullptr;
   if (o.human) {
-    if (o.human_to) finder.shortest_distance(*o.human, *o.human_to, human_path);
-    else human_path.nodes = {*o.human, *o.human};
     planner::HeatOptions h = planner::heat_options(*profile);
     h.touch_scale = o.touch_scale;
-    planner::apply_heat(env, human_path.nodes, *o.human, h, heat);
+    human_path = planner::heat_from_human(env, human_model, *o.human, o.human_to, h, heat);
     map = &heat;
   }
   planner::Planner planner(env, options);

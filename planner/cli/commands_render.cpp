@@ -1,5 +1,6 @@
 // `carepath render ENV -o map.svg [--path ...] [--from A --to B] [--human H --human-to T]`: a picture.
 #include "commands.hpp"
+#include "common.hpp"
 
 #include <carepath/core/environment_io.hpp>
 #include <carepath/planner/heat_map.hpp>
@@ -28,26 +29,20 @@ int run_render(const RenderCliOptions& o) {
   const auto loaded = core::read_environment(o.environment);
   for (const auto& w : loaded.warnings) fmt::print(stderr, "{}\n", w);
   const core::Environment& env = loaded.environment;
-  auto check = [&](std::optional<core::NodeId> v, const char* what) {
-    if (v && !env.has_node(*v)) throw std::invalid_argument(fmt::format("{} {}: no such node in {}", what, *v, o.environment));
-  };
-  check(o.from, "--from");
-  check(o.to, "--to");
-  check(o.human, "--human");
-  check(o.human_to, "--human-to");
-  for (core::NodeId v : o.path) check(v, "--path");
+  require_node(env, o.environment, "--from", o.from);
+  require_node(env, o.environment, "--to", o.to);
+  require_node(env, o.environment, "--human", o.human);
+  require_node(env, o.environment, "--human-to", o.human_to);
+  for (core::NodeId v : o.path) require_node(env, o.environment, "--path", v);
   if (o.from.has_value() != o.to.has_value()) throw std::invalid_argument("--from and --to go together");
   const auto profile = *planner::parse_profile(o.profile);
 
   planner::RenderOptions r;
   r.title = env.name();
   core::HeatOverlay heat(env);
-  planner::PathFinder finder(env);
+  planner::HumanModel human_model(env);
   if (o.human) {
-    planner::Path human;
-    if (o.human_to) finder.shortest_distance(*o.human, *o.human_to, human);
-    else human.nodes = {*o.human, *o.human};
-    planner::apply_heat(env, human.nodes, *o.human, planner::heat_options(profile), heat);
+    const planner::Path& human = planner::heat_from_human(env, human_model, *o.human, o.human_to, planner::heat_options(profile), heat);
     r.heat = &heat;
     r.human = o.human;
     r.human_path = human.nodes;

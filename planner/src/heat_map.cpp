@@ -60,4 +60,11 @@ void apply_heat(const core::Environment& env, std::span<const core::NodeId> pred
   }
 }
 
+const Path& heat_from_human(const core::Environment& env, HumanModel& human_model, core::NodeId human,
+                            std::optional<core::NodeId> task, const HeatOptions& options, core::HeatOverlay& overlay) {
+  const Path& predicted = human_model.predict(human, task);
+  apply_heat(env, predicted.nodes, human, options, overlay);
+  return predicted;
+}
+
 }  // namespace carepath::planner

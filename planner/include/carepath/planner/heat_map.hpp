@@ -4,8 +4,10 @@
 
 #include <carepath/core/environment.hpp>
 #include <carepath/core/heat_overlay.hpp>
+#include <carepath/planner/human.hpp>
 #include <carepath/planner/profile.hpp>
 
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -29,5 +31,10 @@ struct HeatOptions {
 /// `predicted` starts at the human's node; [h] or [h, h] for a human without a task.
 void apply_heat(const core::Environment& environment, std::span<const core::NodeId> predicted, core::NodeId human,
                 const HeatOptions& options, core::HeatOverlay& overlay);
+
+/// The human's predicted path (HumanModel::predict: shortest path to `task`, [h, h] without one) and the heat
+/// map it makes, in one call; returns the prediction (owned by `human_model`).
+const Path& heat_from_human(const core::Environment& environment, HumanModel& human_model, core::NodeId human,
+                            std::optional<core::NodeId> task, const HeatOptions& options, core::HeatOverlay& overlay);
 
 }  // namespace carepath::planner
