@@ -135,6 +135,7 @@ struct Solver::Workspace {
                    std::chrono::steady_clock::time_point t2);
   bool one_computed = true;
   void graph_policy(const BitSet* avoid, const BitSet& target);
+  template <bool FilterChoices = true>
   void solve_single(StateIndex s);
   void build_local(const std::uint32_t* states, std::uint32_t count);
   void solve_dtmc_scc(const std::uint32_t* states, std::uint32_t count);
@@ -321,7 +322,8 @@ void Solver::Workspace::graph_policy(const BitSet* avoid, const BitSet& target) 
 // ---------------------------------------------------------------------------------------------
 // Single-state SCCs: x = max/min over choices of (r + sum_{t != s} p x_t) / (sum_{t != s} p).
 
-void Solver::Workspace::solve_single(StateIndex s) {
+template <bool FilterChoices>
+inline void Solver::Workspace::solve_single(StateIndex s) {
   const Model& m = *model;
   const std::uint32_t* gs = m.group_start().data();
   const std::uint32_t* rs = m.row_start().data();
@@ -335,7 +337,7 @@ void Solver::Workspace::solve_single(StateIndex s) {
   double best_lo = worst(), best_hi = worst();
   std::uint32_t best_c = kNone;
   for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
-    if (!choice_ok.test(c)) continue;
+    if (FilterChoices && !choice_ok.test(c)) continue;
     double other = 0.0;
     double acc_lo = rew != nullptr ? rew[c] : 0.0;
     double acc_hi = acc_lo;
@@ -916,47 +918,17 @@ bool Solver::Workspace::topological_pass(const BitSet* avoid, const BitSet& targ
       if (cols[j] < s && !fixed(cols[j])) return false;
     }
   }
-  // Decided states first (they may have any index), then the rest from the last down, each by the closed
-  // form of solve_single (inlined here without its choice filter, which this path never needs).
+  // Decided states first (they may have any index), then the rest from the last down by the closed form;
+  // this path never excludes a choice, so the filter is compiled out.
   const double target_value = reward != nullptr ? 0.0 : 1.0;
-  const double loop_value = reward != nullptr ? kInfinity : 0.0;
-  const double* vals = m.values().data();
-  const double* rew = reward != nullptr ? reward->data() : nullptr;
-  double* x = lo.data();
-  double* y = hi.data();
-  std::uint32_t* pick = chosen.data();
-  const bool max = maximize();
-  target.for_each([&](std::size_t s) { x[s] = y[s] = target_value; });
+  target.for_each([&](std::size_t s) { lo[s] = hi[s] = target_value; });
   for (StateIndex s = n; s-- > 0;) {
     if (fixed(s)) {
-      if (!target.test(s)) x[s] = y[s] = 0.0;  // an avoid state
-      pick[s] = gs[s];
-      continue;
+      if (!target.test(s)) lo[s] = hi[s] = 0.0;  // an avoid state
+      chosen[s] = gs[s];
+    } else {
+      solve_single<false>(s);
     }
-    double best = max ? -kInfinity : kInfinity, best_hi = best;
-    std::uint32_t best_c = gs[s];
-    for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
-      double other = 0.0, acc = rew != nullptr ? rew[c] : 0.0, acc_hi = acc;
-      for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) {
-        const StateIndex t = cols[j];
-        if (t == s) continue;
-        other += vals[j];
-        acc += vals[j] * x[t];
-        if (sound) acc_hi += vals[j] * y[t];
-      }
-      const double v = other > 0.0 ? acc / other : loop_value;
-      if (max ? v > best : v < best) {
-        best = v;
-        best_c = c;
-      }
-      if (sound) {
-        const double v_hi = other > 0.0 ? acc_hi / other : loop_value;
-        if (max ? v_hi > best_hi : v_hi < best_hi) best_hi = v_hi;
-      }
-    }
-    x[s] = best;
-    y[s] = sound ? best_hi : best;
-    pick[s] = best_c;
   }
   return true;
 }
