@@ -37,7 +37,7 @@ void measure_path(const core::Environment& env, const core::HeatOverlay* overlay
   path.reach_probability = 1.0;
   for (std::size_t i = 0; i + 1 < path.nodes.size(); ++i) {
     const core::EdgeId e = env.find_edge(path.nodes[i], path.nodes[i + 1]);
-    const core::OutcomeTriple& t = overlay != nullptr ? overlay->outcome(e) : env.edge(e).outcome;
+    const core::OutcomeTriple& t = core::outcome_of(env, overlay, e);
     path.length += env.edge(e).distance;
     path.success_product *= t.success;
     path.reach_probability *= t.success > 0.0 ? t.success / (t.success + t.fail) : 0.0;
@@ -78,7 +78,7 @@ void PathFinder::max_probability(core::NodeId from, core::NodeId to, const core:
   out = Path{};
   if (!env_->has_node(from) || !env_->has_node(to)) return;
   auto triple = [&](core::EdgeId e) -> const core::OutcomeTriple& {
-    return overlay != nullptr ? overlay->outcome(e) : env_->edge(e).outcome;
+    return core::outcome_of(*env_, overlay, e);
   };
   std::fill(previous_.begin(), previous_.end(), kNoNode);
   if (profile == Profile::kYork2022) {

@@ -17,12 +17,7 @@ const Plan& Planner::plan(core::NodeId from, core::NodeId to, const core::HeatOv
   // york2022 validates on the base map whatever map the paths came from (framework-spec §3.4 b).
   const core::HeatOverlay* validation_map = york ? nullptr : heat;
   auto validate = [&](Candidate& c) {
-    if (!c.path.found) {
-      c.validation = Validation{};
-      c.validation.expected_distance = mdp::kInfinity;
-      return;
-    }
-    c.validation = validator_.validate(*env_, validation_map, c.path.nodes);
+    c.validation = c.path.found ? validator_.validate(*env_, validation_map, c.path.nodes) : Validation::unreachable();
   };
   validate(plan_.distance);
   validate(plan_.probability);

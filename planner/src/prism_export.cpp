@@ -83,7 +83,7 @@ void write_prism_model(std::ostream& out, const core::Environment& env, const co
     for (std::size_t k = 0; k < env.degree(u); ++k) {
       const core::EdgeId e = first + static_cast<core::EdgeId>(k);
       const core::NodeId v = env.edge(e).to;
-      const core::OutcomeTriple& t = overlay != nullptr ? overlay->outcome(e) : env.edge(e).outcome;
+      const core::OutcomeTriple& t = core::outcome_of(env, overlay, e);
       out << "\t[s" << u << "_s" << v << "] (s=" << u << ") & (a_s" << u << "=" << (k + 1) << ") & (!end) -> "
           << shortest(t.success) << ":(s'=" << v << ") + " << shortest(t.retry) << ":(s'=" << u << ") + "
           << shortest(t.fail) << ":(s'=0); \n";

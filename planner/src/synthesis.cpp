@@ -26,7 +26,7 @@ Synthesis Synthesiser::synthesise(core::NodeId from, core::NodeId to, const core
     }
     const core::EdgeId first = env_->first_out_edge(u);
     for (core::EdgeId e = first; e < first + env_->degree(u); ++e) {
-      const core::OutcomeTriple t = core::normalised(overlay != nullptr ? overlay->outcome(e) : env_->edge(e).outcome);
+      const core::OutcomeTriple t = core::normalised(core::outcome_of(*env_, overlay, e));
       builder_.add_choice();
       if (t.fail > 0.0) builder_.add_transition(0, t.fail);
       if (t.success > 0.0) builder_.add_transition(env_->edge(e).to, t.success);

@@ -65,13 +65,8 @@ Validation Validator::validate(const core::Environment& env, const core::HeatOve
   moves_.clear();
   for (std::size_t i = 0; i + 1 < path.size(); ++i) {
     const core::EdgeId e = env.find_edge(path[i], path[i + 1]);
-    if (e == core::kNoEdge) {
-      Validation invalid;
-      invalid.expected_distance = mdp::kInfinity;
-      invalid.exact = true;
-      return invalid;
-    }
-    moves_.push_back(Move{env.edge(e).distance, overlay != nullptr ? overlay->outcome(e) : env.edge(e).outcome});
+    if (e == core::kNoEdge) return Validation::unreachable();
+    moves_.push_back(Move{env.edge(e).distance, core::outcome_of(env, overlay, e)});
   }
   return validate(moves_);
 }

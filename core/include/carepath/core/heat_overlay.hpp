@@ -37,4 +37,10 @@ class HeatOverlay {
   std::vector<EdgeId> touched_;
 };
 
+/// The triple of a directed edge as the robot sees it: the overlay's when one is given, else the base map's.
+[[nodiscard]] inline const OutcomeTriple& outcome_of(const Environment& environment, const HeatOverlay* overlay,
+                                                     EdgeId edge) noexcept {
+  return overlay != nullptr ? overlay->outcome(edge) : environment.edge(edge).outcome;
+}
+
 }  // namespace carepath::core

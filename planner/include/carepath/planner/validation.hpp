@@ -24,6 +24,14 @@ struct Validation {
   mdp::SolveStatus status = mdp::SolveStatus::kConverged;
   bool exact = false;                ///< both values exact (closed form / elimination)
   std::uint32_t states = 0;          ///< states of the validation model
+
+  /// What a path that does not exist is worth: probability 0, infinite distance (exactly so).
+  [[nodiscard]] static Validation unreachable() noexcept {
+    Validation v;
+    v.expected_distance = mdp::kInfinity;
+    v.exact = true;
+    return v;
+  }
 };
 
 /// Builds and solves validation models. One per thread; after the first path of a given length it
