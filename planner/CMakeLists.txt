@@ -2,6 +2,8 @@
 configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/carepath/version.hpp @ONLY)
 
 add_library(carepath_planner STATIC
+  src/campaign.cpp
+  src/executive.cpp
   src/heat_map.cpp
   src/human.cpp
   src/mission.cpp
@@ -18,11 +20,11 @@ target_include_directories(carepath_planner PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(carepath_planner PUBLIC carepath::core carepath::mdp PRIVATE fmt::fmt $<BUILD_INTERFACE:carepath_warnings>)
+target_link_libraries(carepath_planner PUBLIC carepath::core carepath::mdp Random123::Random123 PRIVATE fmt::fmt nlohmann_json::nlohmann_json $<BUILD_INTERFACE:carepath_warnings>)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/generated/carepath/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/carepath)
 
 if(CAREPATH_BUILD_CLI)
-  add_executable(carepath_cli cli/main.cpp cli/common.cpp cli/commands_info.cpp cli/commands_check.cpp cli/commands_plan.cpp cli/commands_mission.cpp cli/commands_export.cpp cli/commands_render.cpp)
+  add_executable(carepath_cli cli/main.cpp cli/common.cpp cli/commands_info.cpp cli/commands_check.cpp cli/commands_plan.cpp cli/commands_mission.cpp cli/commands_export.cpp cli/commands_render.cpp cli/commands_simulate.cpp)
   set_target_properties(carepath_cli PROPERTIES OUTPUT_NAME carepath)
   target_link_libraries(carepath_cli PRIVATE carepath::planner CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
                                              $<BUILD_INTERFACE:carepath_warnings>)

@@ -20,5 +20,7 @@ Command register_plan(CLI::App& app);
 Command register_mission(CLI::App& app);
 Command register_export(CLI::App& app);
 Command register_render(CLI::App& app);
+Command register_simulate(CLI::App& app);
+Command register_merge(CLI::App& app);
 
 }  // namespace carepath::cli

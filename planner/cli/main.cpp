@@ -24,6 +24,8 @@ int main(int argc, char** argv) {
       carepath::cli::register_mission(app),
       carepath::cli::register_export(app),
       carepath::cli::register_render(app),
+      carepath::cli::register_simulate(app),
+      carepath::cli::register_merge(app),
   };
 
   try {

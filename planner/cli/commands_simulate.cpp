@@ -1,0 +1,375 @@
+// `carepath simulate ENV ...`: a campaign of episodes over uncertainty levels (the paper's Table 1), and
+// `carepath merge DIR...`: shards of one campaign combined into the result a single run gives.
+#include "commands.hpp"
+
+#include <carepath/core/environment_io.hpp>
+#include <carepath/planner/campaign.hpp>
+#include <carepath/planner/table1.hpp>
+
+#include <fmt/core.h>
+#include <fmt/ranges.h>
+
+#include <unistd.h>
+
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+
+namespace carepath::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+double parse_number(const std::string& text, const std::string& what) {
+  double v = 0.0;
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, v);
+  if (ec != std::errc{} || ptr != end || !std::isfinite(v)) {
+    throw std::invalid_argument(fmt::format("{}: '{}' is not a number", what, text));
+  }
+  return v;
+}
+
+/// "0,0.3,1" or "0:1:0.1" (both ends included); values rounded to 1e-9 so that 0.1 steps give 0.3, not
+/// 0.30000000000000004.
+std::vector<double> parse_levels(const std::string& text) {
+  auto clean = [](double v) { return std::round(v * 1e9) / 1e9; };
+  std::vector<double> out;
+  if (text.find(':') != std::string::npos) {
+    std::vector<std::string> parts;
+    std::stringstream in(text);
+    for (std::string p; std::getline(in, p, ':');) parts.push_back(p);
+    if (parts.size() != 3) throw std::invalid_argument(fmt::format("--uncertainty '{}': a range is FROM:TO:STEP", text));
+    const double from = parse_number(parts[0], "--uncertainty"), to = parse_number(parts[1], "--uncertainty"),
+                 step = parse_number(parts[2], "--uncertainty");
+    if (!(step > 0.0)) throw std::invalid_argument(fmt::format("--uncertainty '{}': STEP must be positive", text));
+    if (to < from) throw std::invalid_argument(fmt::format("--uncertainty '{}': TO is below FROM", text));
+    const auto count = static_cast<std::size_t>(std::floor((to - from) / step + 1e-9)) + 1;
+    if (count > 10000) throw std::invalid_argument(fmt::format("--uncertainty '{}': more than 10000 levels", text));
+    for (std::size_t i = 0; i < count; ++i) out.push_back(clean(from + static_cast<double>(i) * step));
+  } else {
+    std::stringstream in(text);
+    for (std::string p; std::getline(in, p, ',');) out.push_back(clean(parse_number(p, "--uncertainty")));
+  }
+  if (out.empty()) throw std::invalid_argument("--uncertainty: no level given");
+  for (double u : out) {
+    if (u < 0.0 || u > 1.0) throw std::invalid_argument(fmt::format("--uncertainty: {} is outside [0, 1]", u));
+  }
+  return out;
+}
+
+planner::Shard parse_shard(const std::string& text) {
+  const auto slash = text.find('/');
+  unsigned k = 0, n = 0;
+  bool ok = slash != std::string::npos;
+  if (ok) {
+    const auto r1 = std::from_chars(text.data(), text.data() + slash, k);
+    const auto r2 = std::from_chars(text.data() + slash + 1, text.data() + text.size(), n);
+    ok = r1.ec == std::errc{} && r1.ptr == text.data() + slash && r2.ec == std::errc{} &&
+         r2.ptr == text.data() + text.size() && n >= 1 && k >= 1 && k <= n;
+  }
+  if (!ok) throw std::invalid_argument(fmt::format("--shard '{}': expected K/N with 1 <= K <= N", text));
+  return planner::Shard{k - 1, n};
+}
+
+planner::MissionSpec choose_mission(const core::Environment& env, const std::string& file, const std::string& name,
+                                    planner::Profile profile) {
+  const core::Mission* m = nullptr;
+  if (!name.empty()) {
+    m = env.find_mission(name);
+    if (m == nullptr) {
+      std::vector<std::string> names;
+      for (const auto& x : env.missions()) names.push_back(x.name);
+      throw std::invalid_argument(fmt::format("{}: no mission '{}' (missions: {})", file, name, fmt::join(names, ", ")));
+    }
+  } else {
+    // The profile's own mission when the file has it (the bungalow's), else the first with tasks and an end.
+    m = env.find_mission(profile == planner::Profile::kYork2022 ? "code_mission_one" : "paper_evaluation");
+    for (const auto& candidate : env.missions()) {
+      if (m != nullptr) break;
+      if (!candidate.unordered_tasks.empty() && candidate.end) m = &candidate;
+    }
+    if (m == nullptr) throw std::invalid_argument(fmt::format("{}: no mission with tasks and an end; give --mission", file));
+  }
+  if (m->unordered_tasks.empty() || !m->end) {
+    throw std::invalid_argument(fmt::format("{}: mission '{}' needs unordered tasks and an end node", file, m->name));
+  }
+  return planner::MissionSpec{m->name, m->unordered_tasks, *m->end};
+}
+
+void print_table(const planner::CampaignResult& r) {
+  const auto& o = r.executive;
+  fmt::print("{} · mission '{}' ({} tasks, end {}) · profile {} · validation {} · seed {} · {} episodes per level{}\n",
+             r.environment, r.mission.name, r.mission.tasks.size(), r.mission.end, planner::profile_name(o.profile),
+             o.validate ? "on" : "off", r.seed, r.episodes,
+             r.shard_count > 1 ? fmt::format(" · shards {} of {}", r.shards.size(), r.shard_count) : std::string());
+  fmt::print("{:>5} {:>8} {:>7} {:>6} {:>11} {:>9} {:>8} {:>4} {:>6} {:>11} | {:>8} {:>8} {:>5} {:>6} {:>7}\n", "unc.",
+             "success%", "success", "failed", "catas+stuck", "redirect", "redir%", "max", "steps", "validations",
+             "paper%", "paper", "max", "z", "redir%");
+  for (const auto& l : r.levels) {
+    const auto paper = planner::table1_row(planner::kPaperTable1, l.uncertainty);
+    const auto original = planner::table1_row(planner::kOriginalRuns, l.uncertainty);
+    std::string right;
+    if (paper && original) {
+      const double n = planner::kOriginalEpisodesPerLevel;
+      const double z = planner::two_proportion_z(static_cast<double>(l.success), static_cast<double>(l.episodes),
+                                                 original->success, n);
+      right = fmt::format("{:>8.2f} {:>8} {:>5} {:>+6.2f}{} {:>6.2f}", paper->success_percent, original->success,
+                          original->max_redirects, z, std::abs(z) < planner::kZ99 ? ' ' : '*', paper->redirect_percent);
+    }
+    fmt::print("{:>5.2f} {:>8.2f} {:>7} {:>6} {:>11} {:>9} {:>8.2f} {:>4} {:>6.1f} {:>11} | {}\n", l.uncertainty,
+               l.success_percent(), l.success, l.failed(),
+               fmt::format("{}+{}", l.catastrophic, l.stuck + l.returns + l.step_limit), l.episodes_with_redirect,
+               l.redirect_percent(), l.max_redirects, l.mean_steps(), l.validations, right);
+  }
+  fmt::print(
+      "(paper: Table 1 as printed; 'paper' count and max: the original runs' Results.txt; z: two-proportion test of our "
+      "success rate against them, * = differs at the 99% level)\n");
+  const double episodes = static_cast<double>(r.total_episodes());
+  if (r.wall_seconds > 0.0 && episodes > 0) {
+    fmt::print("{:.0f} episodes, {} steps, {} validations in {:.2f} s on {} threads: {:.0f} episodes/s, {:.0f} steps/s, "
+               "{:.0f} validations/s\n",
+               episodes, r.total_steps(), r.total_validations(), r.wall_seconds, r.threads, episodes / r.wall_seconds,
+               static_cast<double>(r.total_steps()) / r.wall_seconds,
+               static_cast<double>(r.total_validations()) / r.wall_seconds);
+  }
+}
+
+void write_outputs(const planner::CampaignResult& r, const std::string& dir) {
+  fs::create_directories(dir);
+  core::write_file_atomically(fs::path(dir) / "results.json", planner::campaign_to_json(r));
+  core::write_file_atomically(fs::path(dir) / "results.csv", planner::campaign_to_csv(r));
+  core::write_file_atomically(fs::path(dir) / "success.svg", planner::campaign_to_svg(r));
+}
+
+std::string trace_to_csv(const std::vector<planner::TraceStep>& trace) {
+  std::string out =
+      "step,robot_from,robot_target,next_node,success,retry,fail,path_success,selected,action,robot_to,"
+      "consecutive_holds,human_from,human_move,human_to,human_task,waypoint\n";
+  for (const auto& t : trace) {
+    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", t.step, t.robot_from, t.robot_target,
+                       t.next_node, t.move.success, t.move.retry, t.move.fail, t.path_success,
+                       planner::selection_name(t.selected), planner::robot_action_name(t.action), t.robot_to,
+                       t.consecutive_holds, t.human_from, planner::human_move_name(t.human_move), t.human_to,
+                       t.human_task ? fmt::format("{}", *t.human_task) : std::string(), t.waypoint);
+  }
+  return out;
+}
+
+void narrate(const planner::EpisodeResult& e, const std::vector<planner::TraceStep>& trace,
+             const std::vector<core::NodeId>& plan, double uncertainty, std::uint64_t episode) {
+  fmt::print("episode {} at uncertainty {}: robot starts at {}, human at {}; plan {}\n", episode, uncertainty,
+             e.robot_start, e.human_start, fmt::join(plan, " "));
+  for (const auto& t : trace) {
+    std::string robot;
+    const std::string triple = fmt::format("(S {:.4g}, R {:.4g}, F {:.4g})", t.move.success, t.move.retry, t.move.fail);
+    switch (t.action) {
+      case planner::RobotAction::kMove:
+      case planner::RobotAction::kArrive:
+        robot = t.robot_from == t.robot_to && t.robot_from == t.robot_target
+                    ? fmt::format("robot is at waypoint {}", t.robot_target)
+                    : fmt::format("robot {} -> {} {}", t.robot_from, t.robot_to, triple);
+        if (t.robot_to == t.robot_target) robot += fmt::format(", reached waypoint {}", t.robot_target);
+        break;
+      case planner::RobotAction::kStay:
+        robot = fmt::format("robot tried {} -> {} {}, stayed", t.robot_from, t.next_node, triple);
+        break;
+      case planner::RobotAction::kFail:
+        robot = fmt::format("robot tried {} -> {} {}: catastrophic failure", t.robot_from, t.next_node, triple);
+        break;
+      case planner::RobotAction::kHold:
+        robot = fmt::format("robot holds at {} (next {} -> {} {} is below the threshold; {} in a row)", t.robot_from,
+                            t.robot_from, t.next_node, triple, t.consecutive_holds);
+        break;
+      case planner::RobotAction::kRedirect:
+        robot = fmt::format("robot holds at {} ({} in a row) and asks the human to go to {}", t.robot_from,
+                            t.consecutive_holds, t.human_task ? *t.human_task : 0);
+        break;
+    }
+    const std::string human = t.human_from == t.human_to
+                                  ? fmt::format("human stays at {} ({})", t.human_from, planner::human_move_name(t.human_move))
+                                  : fmt::format("human {} -> {} ({})", t.human_from, t.human_to,
+                                                planner::human_move_name(t.human_move));
+    fmt::print("  step {:>3}: {}; {}\n", t.step, human, robot);
+  }
+  fmt::print("  => {} after {} steps, {} holds, {} redirects, {} validations\n", planner::episode_outcome_name(e.outcome),
+             e.steps, e.holds, e.redirects, e.validations);
+}
+
+class ProgressBar {
+ public:
+  explicit ProgressBar(bool enabled) : enabled_(enabled), start_(std::chrono::steady_clock::now()) {}
+  void operator()(std::uint64_t done, std::uint64_t total) {
+    if (!enabled_ || total == 0) return;
+    const double f = static_cast<double>(done) / static_cast<double>(total);
+    const int filled = static_cast<int>(f * 30);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    fmt::print(stderr, "\r[{:<30}] {:5.1f}%  {}/{} episodes  {:.1f} s", std::string(static_cast<std::size_t>(filled), '#'),
+               100.0 * f, done, total, seconds);
+    if (done == total) fmt::print(stderr, "\n");
+    std::fflush(stderr);
+  }
+
+ private:
+  bool enabled_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+struct SimulateOptions {
+  std::string environment;
+  std::string mission;
+  std::string uncertainty = "0:1:0.1";
+  std::uint64_t episodes = 25000;
+  std::string profile = "paper";
+  std::string validate;  // on | off | "" (the profile's)
+  unsigned threads = 0;
+  std::uint64_t seed = 2022;
+  std::string shard;
+  std::string out;
+  bool json = false;
+  std::optional<std::uint64_t> trace;
+  std::optional<double> touch_scale;
+  std::optional<double> threshold;
+  std::optional<std::uint32_t> hold_limit;
+  std::string redirect_targets;
+  bool quiet = false;
+};
+
+int run_simulate(const SimulateOptions& o) {
+  const auto loaded = core::read_environment(o.environment);
+  for (const auto& w : loaded.warnings) fmt::print(stderr, "{}\n", w);
+  const core::Environment& env = loaded.environment;
+  const planner::Profile profile = *planner::parse_profile(o.profile);
+  planner::CampaignOptions c;
+  c.uncertainties = parse_levels(o.uncertainty);
+  c.episodes = o.episodes;
+  c.seed = o.seed;
+  c.threads = o.threads;
+  if (!o.shard.empty()) c.shard = parse_shard(o.shard);
+  c.executive = planner::executive_options(profile);
+  if (!o.validate.empty()) c.executive.validate = o.validate == "on";
+  if (o.touch_scale) c.executive.heat.touch_scale = *o.touch_scale;
+  if (o.threshold) c.executive.move_threshold = *o.threshold;
+  if (o.hold_limit) c.executive.hold_limit = *o.hold_limit;
+  if (!o.redirect_targets.empty()) c.executive.redirect_targets = *planner::parse_redirect_targets(o.redirect_targets);
+  const planner::MissionSpec mission = choose_mission(env, o.environment, o.mission, profile);
+
+  if (o.trace) {
+    planner::Executive executive(env, mission.tasks, mission.end, c.executive);
+    for (double u : c.uncertainties) {
+      std::vector<planner::TraceStep> trace;
+      const auto e = planner::replay_episode(env, mission, c.executive, c.seed, u, *o.trace, &trace);
+      if (!o.json) narrate(e, trace, executive.mission_plan(e.robot_start).order, u, *o.trace);
+      if (!o.out.empty()) {
+        fs::create_directories(o.out);
+        core::write_file_atomically(fs::path(o.out) / fmt::format("trace_u{}_e{}.csv", u, *o.trace), trace_to_csv(trace));
+      }
+    }
+    if (o.episodes == 0) return 0;
+    if (!o.json) fmt::print("\n");
+  }
+  if (o.episodes == 0) throw std::invalid_argument("--episodes must be at least 1 (or 0 with --trace)");
+
+  ProgressBar bar(!o.quiet && isatty(fileno(stderr)) != 0);
+  c.progress = [&bar](std::uint64_t done, std::uint64_t total) { bar(done, total); };
+  const planner::CampaignResult r = planner::run_campaign(env, mission, c);
+  if (!o.out.empty()) write_outputs(r, o.out);
+  if (o.json) {
+    fmt::print("{}", planner::campaign_to_json(r));
+  } else {
+    print_table(r);
+    if (!o.out.empty()) fmt::print("wrote {}/results.json, results.csv, success.svg\n", o.out);
+  }
+  return 0;
+}
+
+struct MergeOptions {
+  std::vector<std::string> inputs;
+  std::string out;
+  bool json = false;
+};
+
+std::string read_text(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw std::invalid_argument(fmt::format("{}: cannot read", file.string()));
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return buffer.str();
+}
+
+int run_merge(const MergeOptions& o) {
+  std::vector<planner::CampaignResult> parts;
+  std::vector<std::string> sources;
+  for (const auto& input : o.inputs) {
+    const fs::path file = fs::is_directory(input) ? fs::path(input) / "results.json" : fs::path(input);
+    if (!fs::exists(file)) throw std::invalid_argument(fmt::format("{}: no such file (expected a result of carepath simulate --out)", file.string()));
+    sources.push_back(file.string());
+    parts.push_back(planner::campaign_from_json(read_text(file), file.string()));
+  }
+  const planner::CampaignResult r = planner::merge_campaigns(parts, sources);
+  if (!r.complete()) {
+    std::vector<std::uint32_t> missing;
+    for (std::uint32_t s = 0; s < r.shard_count; ++s) {
+      if (std::find(r.shards.begin(), r.shards.end(), s) == r.shards.end()) missing.push_back(s + 1);
+    }
+    fmt::print(stderr, "carepath merge: warning: shards {} of {} are missing; the result is partial\n",
+               fmt::join(missing, ","), r.shard_count);
+  }
+  if (!o.out.empty()) write_outputs(r, o.out);
+  if (o.json) {
+    fmt::print("{}", planner::campaign_to_json(r));
+  } else {
+    print_table(r);
+  }
+  return 0;
+}
+
+}  // namespace
+
+Command register_simulate(CLI::App& app) {
+  auto o = std::make_shared<SimulateOptions>();
+  auto* sub = app.add_subcommand("simulate", "Run the paper's evaluation: episodes of a mission over uncertainty levels");
+  sub->add_option("environment", o->environment, "Environment JSON file")->required();
+  sub->add_option("--mission", o->mission,
+                  "Mission of the environment (default: paper_evaluation for paper, code_mission_one for york2022)");
+  sub->add_option("--uncertainty", o->uncertainty, "Levels: a list 0,0.3,1 or a range FROM:TO:STEP (default 0:1:0.1)");
+  sub->add_option("--episodes", o->episodes, "Episodes per level (default 25000)");
+  sub->add_option("--profile", o->profile, "paper (default) or york2022")->check(CLI::IsMember({"paper", "york2022"}));
+  sub->add_option("--validate", o->validate, "Algorithm 1's validation at every step: on | off (default: paper on, york2022 off)")
+      ->check(CLI::IsMember({"on", "off"}));
+  sub->add_option("--threads", o->threads, "Worker threads (default: all cores)");
+  sub->add_option("--seed", o->seed, "Seed of the episodes' streams (default 2022)");
+  sub->add_option("--shard", o->shard, "Run slice K of N of every level's episodes (K/N, 1-based)");
+  sub->add_option("--out", o->out, "Write results.json, results.csv and success.svg (and traces) into this directory");
+  sub->add_flag("--json", o->json, "Print the result as JSON");
+  sub->add_option("--trace", o->trace, "Narrate episode K of each level (and write its step CSV with --out); with "
+                                       "--episodes 0 only that");
+  sub->add_option("--touch-scale", o->touch_scale, "Heat factor of edges touching the human's path (default 0.90)")
+      ->check(CLI::Range(0.0, 1.0));
+  sub->add_option("--threshold", o->threshold, "Move threshold: hold below this success probability (default 0.9)")
+      ->check(CLI::Range(0.0, 1.0));
+  sub->add_option("--hold-limit", o->hold_limit, "Consecutive holds that fail an episode (default 10)")
+      ->check(CLI::Range(1u, 1000000u));
+  sub->add_option("--redirect-targets", o->redirect_targets,
+                  "safe-nodes (paper) | safe-list-per-run (york2022) | safe-list-exhausted | safe-list-per-episode")
+      ->check(CLI::IsMember({"safe-nodes", "safe-list-per-run", "safe-list-exhausted", "safe-list-per-episode"}));
+  sub->add_flag("--quiet", o->quiet, "No progress bar");
+  return {sub, [o] { return run_simulate(*o); }};
+}
+
+Command register_merge(CLI::App& app) {
+  auto o = std::make_shared<MergeOptions>();
+  auto* sub = app.add_subcommand("merge", "Combine shards of one campaign (directories or results.json files)");
+  sub->add_option("inputs", o->inputs, "Shard outputs of carepath simulate --out")->required();
+  sub->add_option("--out", o->out, "Write the merged results.json, results.csv and success.svg here");
+  sub->add_flag("--json", o->json, "Print the merged result as JSON");
+  return {sub, [o] { return run_merge(*o); }};
+}
+
+}  // namespace carepath::cli

@@ -1,0 +1,115 @@
+// Simulation campaigns: the paper's evaluation (Section 3, Table 1) — episodes of one mission over a list
+// of uncertainty levels, multi-threaded, with each episode's stream derived from (seed, level, episode) alone
+// so that results are bit-identical for any thread count and any sharding; shards merge into the whole.
+#pragma once
+
+#include <carepath/core/environment.hpp>
+#include <carepath/planner/executive.hpp>
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace carepath::planner {
+
+/// The mission a campaign runs: unordered tasks and the end node.
+struct MissionSpec {
+  std::string name;
+  std::vector<core::NodeId> tasks;
+  core::NodeId end = 0;
+};
+
+/// Slice `index` (0-based) of `count`: level by level, episodes [E*index/count, E*(index+1)/count).
+struct Shard {
+  std::uint32_t index = 0;
+  std::uint32_t count = 1;
+};
+
+struct CampaignOptions {
+  std::vector<double> uncertainties{0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0};
+  std::uint64_t episodes = 25000;  ///< per level, before sharding
+  std::uint64_t seed = 2022;
+  unsigned threads = 0;            ///< 0: all hardware threads
+  Shard shard;
+  ExecutiveOptions executive;
+  /// Called on the calling thread about five times a second while the campaign runs (episodes done, total).
+  std::function<void(std::uint64_t, std::uint64_t)> progress;
+};
+
+/// Per-level counts (integers: sums and maxima over episodes, so independent of threads and order) and time.
+struct LevelResult {
+  double uncertainty = 0.0;
+  std::uint64_t episodes = 0;
+  std::uint64_t success = 0;
+  std::uint64_t catastrophic = 0, stuck = 0, returns = 0, step_limit = 0;  ///< causes of failure
+  std::uint64_t episodes_with_redirect = 0;  ///< Table 1's "Total Redirects"
+  std::uint64_t redirects = 0;               ///< redirect requests in all episodes
+  std::uint64_t max_redirects = 0;           ///< Table 1's "Max Redirect Requests"
+  std::uint64_t steps = 0, holds = 0, validations = 0, distance_chosen = 0;
+  /// Episodes and successes by number of redirects (index = redirects in the episode).
+  std::vector<std::uint64_t> episodes_by_redirects, success_by_redirects;
+  /// kSafeListPerRun: episodes 0..k-1 began with entries left in the run's safe list (played in order).
+  std::uint64_t safe_list_episodes = 0;
+  double seconds = 0.0;  ///< thread time spent on this level (not reproducible; not compared by merge)
+
+  [[nodiscard]] std::uint64_t failed() const noexcept { return episodes - success; }
+  [[nodiscard]] double success_percent() const noexcept { return percent(success); }
+  [[nodiscard]] double redirect_percent() const noexcept { return percent(episodes_with_redirect); }
+  [[nodiscard]] double mean_steps() const noexcept {
+    return episodes == 0 ? 0.0 : static_cast<double>(steps) / static_cast<double>(episodes);
+  }
+  /// Adds another slice of the same level (counts summed, maxima taken).
+  void add(const LevelResult& other);
+
+ private:
+  [[nodiscard]] double percent(std::uint64_t k) const noexcept {
+    return episodes == 0 ? 0.0 : 100.0 * static_cast<double>(k) / static_cast<double>(episodes);
+  }
+};
+
+struct CampaignResult {
+  std::string environment;     ///< the environment's name
+  MissionSpec mission;
+  ExecutiveOptions executive;
+  std::uint64_t seed = 0;
+  std::uint64_t episodes = 0;  ///< per level, before sharding
+  std::uint32_t shard_count = 1;
+  std::vector<std::uint32_t> shards;  ///< the shard indices this result holds (ascending)
+  std::vector<LevelResult> levels;
+  unsigned threads = 0;
+  double wall_seconds = 0.0;   ///< for merged results: the sum over the parts
+
+  [[nodiscard]] bool complete() const noexcept { return shards.size() == shard_count; }
+  [[nodiscard]] std::uint64_t total_episodes() const noexcept;
+  [[nodiscard]] std::uint64_t total_steps() const noexcept;
+  [[nodiscard]] std::uint64_t total_validations() const noexcept;
+};
+
+/// The episodes of `shard` at every level. Throws std::invalid_argument for bad options (no level, a level
+/// outside [0, 1], a bad shard, unknown mission nodes).
+[[nodiscard]] CampaignResult run_campaign(const core::Environment& environment, const MissionSpec& mission,
+                                          const CampaignOptions& options);
+
+/// Episode `episode` of level `uncertainty` exactly as the campaign with `seed` runs it, with its trace.
+EpisodeResult replay_episode(const core::Environment& environment, const MissionSpec& mission,
+                             const ExecutiveOptions& options, std::uint64_t seed, double uncertainty,
+                             std::uint64_t episode, std::vector<TraceStep>* trace);
+
+/// Combines shards of one campaign (same environment, mission, options, seed, episodes, shard count, levels;
+/// no shard twice) into the result one run of those shards gives. Throws std::invalid_argument naming
+/// `sources[i]` and the field that differs.
+[[nodiscard]] CampaignResult merge_campaigns(const std::vector<CampaignResult>& parts,
+                                             const std::vector<std::string>& sources);
+
+/// JSON ("carepath-campaign/1"): configuration, shards, and `levels` with every count; see docs/formats.md.
+[[nodiscard]] std::string campaign_to_json(const CampaignResult& result);
+/// Reads campaign_to_json's output; throws std::invalid_argument "source: field: what is wrong".
+[[nodiscard]] CampaignResult campaign_from_json(std::string_view text, std::string_view source);
+/// One row per level with Table 1's columns and the causes of failure.
+[[nodiscard]] std::string campaign_to_csv(const CampaignResult& result);
+/// Success % and redirect % against uncertainty, beside the paper's Table 1 (SVG).
+[[nodiscard]] std::string campaign_to_svg(const CampaignResult& result);
+
+}  // namespace carepath::planner

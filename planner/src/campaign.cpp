@@ -1,0 +1,576 @@
+// run_campaign (threads over chunks of episodes), merge_campaigns, and the JSON / CSV / SVG forms of a result.
+#include <carepath/planner/campaign.hpp>
+#include <carepath/planner/table1.hpp>
+
+#include <fmt/core.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <future>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+
+namespace carepath::planner {
+
+void LevelResult::add(const LevelResult& o) {
+  episodes += o.episodes;
+  success += o.success;
+  catastrophic += o.catastrophic;
+  stuck += o.stuck;
+  returns += o.returns;
+  step_limit += o.step_limit;
+  episodes_with_redirect += o.episodes_with_redirect;
+  redirects += o.redirects;
+  max_redirects = std::max(max_redirects, o.max_redirects);
+  steps += o.steps;
+  holds += o.holds;
+  validations += o.validations;
+  distance_chosen += o.distance_chosen;
+  auto add_vector = [](std::vector<std::uint64_t>& into, const std::vector<std::uint64_t>& from) {
+    if (into.size() < from.size()) into.resize(from.size(), 0);
+    for (std::size_t i = 0; i < from.size(); ++i) into[i] += from[i];
+  };
+  add_vector(episodes_by_redirects, o.episodes_by_redirects);
+  add_vector(success_by_redirects, o.success_by_redirects);
+  seconds += o.seconds;
+  safe_list_episodes = std::max(safe_list_episodes, o.safe_list_episodes);
+}
+
+namespace {
+
+void record(LevelResult& level, const EpisodeResult& e) {
+  ++level.episodes;
+  switch (e.outcome) {
+    case EpisodeOutcome::kSuccess: ++level.success; break;
+    case EpisodeOutcome::kCatastrophic: ++level.catastrophic; break;
+    case EpisodeOutcome::kStuck: ++level.stuck; break;
+    case EpisodeOutcome::kReturns: ++level.returns; break;
+    case EpisodeOutcome::kStepLimit: ++level.step_limit; break;
+  }
+  if (e.redirects > 0) ++level.episodes_with_redirect;
+  level.redirects += e.redirects;
+  level.max_redirects = std::max<std::uint64_t>(level.max_redirects, e.redirects);
+  level.steps += e.steps;
+  level.holds += e.holds;
+  level.validations += e.validations;
+  level.distance_chosen += e.distance_chosen;
+  if (level.episodes_by_redirects.size() <= e.redirects) {
+    level.episodes_by_redirects.resize(e.redirects + 1, 0);
+    level.success_by_redirects.resize(e.redirects + 1, 0);
+  }
+  ++level.episodes_by_redirects[e.redirects];
+  if (e.success()) ++level.success_by_redirects[e.redirects];
+}
+
+std::pair<std::uint64_t, std::uint64_t> shard_range(std::uint64_t episodes, const Shard& shard) {
+  return {episodes * shard.index / shard.count, episodes * (shard.index + 1) / shard.count};
+}
+
+void check_options(const core::Environment& env, const MissionSpec& mission, const CampaignOptions& o) {
+  if (o.uncertainties.empty()) throw std::invalid_argument("no uncertainty level given");
+  for (double u : o.uncertainties) {
+    if (!(u >= 0.0 && u <= 1.0)) throw std::invalid_argument(fmt::format("uncertainty {} is outside [0, 1]", u));
+  }
+  if (o.shard.count == 0 || o.shard.index >= o.shard.count) {
+    throw std::invalid_argument(fmt::format("shard {}/{} does not exist", o.shard.index + 1, o.shard.count));
+  }
+  for (core::NodeId t : mission.tasks) {
+    if (!env.has_node(t)) throw std::invalid_argument(fmt::format("mission '{}': task {} is not a node", mission.name, t));
+  }
+  if (!env.has_node(mission.end)) {
+    throw std::invalid_argument(fmt::format("mission '{}': end {} is not a node", mission.name, mission.end));
+  }
+}
+
+}  // namespace
+
+std::uint64_t CampaignResult::total_episodes() const noexcept {
+  std::uint64_t n = 0;
+  for (const auto& l : levels) n += l.episodes;
+  return n;
+}
+std::uint64_t CampaignResult::total_steps() const noexcept {
+  std::uint64_t n = 0;
+  for (const auto& l : levels) n += l.steps;
+  return n;
+}
+std::uint64_t CampaignResult::total_validations() const noexcept {
+  std::uint64_t n = 0;
+  for (const auto& l : levels) n += l.validations;
+  return n;
+}
+
+EpisodeResult replay_episode(const core::Environment& env, const MissionSpec& mission, const ExecutiveOptions& options,
+                             std::uint64_t seed, double uncertainty, std::uint64_t episode,
+                             std::vector<TraceStep>* trace) {
+  Executive executive(env, mission.tasks, mission.end, options);
+  if (options.redirect_targets == RedirectTargets::kSafeListPerRun) {
+    // The run's shared safe list as the earlier episodes left it (they matter only until it is empty).
+    executive.reset_safe_list();
+    for (std::uint64_t e = 0; e < episode && !executive.safe_list_empty(); ++e) {
+      PhiloxStream stream(seed, uncertainty, e);
+      (void)executive.run(uncertainty, stream);
+    }
+  }
+  PhiloxStream stream(seed, uncertainty, episode);
+  return executive.run(uncertainty, stream, trace);
+}
+
+namespace {
+
+/// Runs work(thread, item) for items 0..count-1 on `threads` threads (the calling thread reporting progress
+/// while `progress` is set); rethrows the first exception.
+void parallel_items(unsigned threads, std::uint64_t count, const std::function<void(unsigned, std::uint64_t)>& work,
+                    const std::function<void()>& progress) {
+  std::atomic<std::uint64_t> next{0};
+  auto loop = [&](unsigned t) {
+    for (std::uint64_t i = next.fetch_add(1, std::memory_order_relaxed); i < count;
+         i = next.fetch_add(1, std::memory_order_relaxed)) {
+      work(t, i);
+    }
+  };
+  std::vector<std::future<void>> running;
+  for (unsigned t = 1; t < threads; ++t) running.push_back(std::async(std::launch::async, loop, t));
+  if (progress) {
+    auto own = std::async(std::launch::async, loop, 0u);
+    while (own.wait_for(std::chrono::milliseconds(200)) != std::future_status::ready) progress();
+    running.push_back(std::move(own));
+  } else {
+    loop(0);
+  }
+  std::exception_ptr error;
+  for (auto& f : running) {
+    try {
+      f.get();
+    } catch (...) {
+      if (!error) error = std::current_exception();
+    }
+  }
+  if (error) std::rethrow_exception(error);
+}
+
+}  // namespace
+
+CampaignResult run_campaign(const core::Environment& env, const MissionSpec& mission, const CampaignOptions& o) {
+  check_options(env, mission, o);
+  const auto start = std::chrono::steady_clock::now();
+  const auto [first, last] = shard_range(o.episodes, o.shard);
+  const std::size_t level_count = o.uncertainties.size();
+  const std::uint64_t total = (last - first) * level_count;
+  const bool per_run_list = o.executive.redirect_targets == RedirectTargets::kSafeListPerRun;
+
+  unsigned threads = o.threads != 0 ? o.threads : std::max(1u, std::thread::hardware_concurrency());
+  threads = std::max(1u, std::min(threads, 256u));
+  // Executives are built here, so that bad input throws on the calling thread.
+  std::vector<Executive> executives;
+  executives.reserve(threads);
+  for (unsigned t = 0; t < threads; ++t) executives.emplace_back(env, mission.tasks, mission.end, o.executive);
+
+  std::vector<std::vector<LevelResult>> partial(threads, std::vector<LevelResult>(level_count));
+  std::atomic<std::uint64_t> done{0};
+  const std::function<void()> progress =
+      o.progress ? std::function<void()>([&] { o.progress(done.load(std::memory_order_relaxed), total); })
+                 : std::function<void()>();
+  auto run_range = [&](unsigned t, std::size_t level, std::uint64_t begin, std::uint64_t end, bool until_list_empty) {
+    Executive& executive = executives[t];
+    const double u = o.uncertainties[level];
+    const auto t0 = std::chrono::steady_clock::now();
+    std::uint64_t e = begin;
+    for (; e < end && !(until_list_empty && executive.safe_list_empty()); ++e) {
+      PhiloxStream stream(o.seed, u, e);
+      const EpisodeResult r = executive.run(u, stream);
+      if (e >= first && e < last) {
+        record(partial[t][level], r);
+        done.fetch_add(1, std::memory_order_relaxed);
+      }
+    }
+    partial[t][level].seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return e;
+  };
+
+  // Phase 1 (kSafeListPerRun only): each level's episodes in order from 0 while its run's safe list has
+  // entries — the only episodes that depend on earlier ones. Every shard replays this prefix.
+  std::vector<std::uint64_t> independent_from(level_count, 0);
+  if (per_run_list) {
+    parallel_items(threads, level_count, [&](unsigned t, std::uint64_t level) {
+      executives[t].reset_safe_list();
+      independent_from[level] = run_range(t, static_cast<std::size_t>(level), 0, last, true);
+      executives[t].exhaust_safe_list();
+    }, progress);
+  }
+
+  // Phase 2: the shard's remaining episodes of every level, in chunks over the threads.
+  struct Chunk {
+    std::size_t level;
+    std::uint64_t begin, end;
+  };
+  constexpr std::uint64_t kChunk = 64;
+  std::vector<Chunk> chunks;
+  for (std::size_t l = 0; l < level_count; ++l) {
+    for (std::uint64_t b = std::max(first, independent_from[l]); b < last; b += kChunk) {
+      chunks.push_back(Chunk{l, b, std::min(last, b + kChunk)});
+    }
+  }
+  parallel_items(threads, chunks.size(), [&](unsigned t, std::uint64_t i) {
+    const Chunk& c = chunks[static_cast<std::size_t>(i)];
+    run_range(t, c.level, c.begin, c.end, false);
+  }, progress);
+  if (o.progress) o.progress(total, total);
+
+  CampaignResult r;
+  r.environment = env.name();
+  r.mission = mission;
+  r.executive = o.executive;
+  r.seed = o.seed;
+  r.episodes = o.episodes;
+  r.shard_count = o.shard.count;
+  r.shards = {o.shard.index};
+  r.threads = threads;
+  r.levels.resize(level_count);
+  for (std::size_t l = 0; l < level_count; ++l) {
+    r.levels[l].uncertainty = o.uncertainties[l];
+    for (unsigned t = 0; t < threads; ++t) r.levels[l].add(partial[t][l]);
+    r.levels[l].safe_list_episodes = independent_from[l];
+  }
+  r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return r;
+}
+
+// ---------------------------------------------------------------------------------------------- JSON
+
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+Json options_to_json(const ExecutiveOptions& o) {
+  return Json{{"profile", profile_name(o.profile)},
+              {"validate", o.validate},
+              {"move_threshold", o.move_threshold},
+              {"hold_limit", o.hold_limit},
+              {"redirect_after_holds", o.redirect_after_holds},
+              {"heat_path_scale", o.heat.path_scale},
+              {"heat_touch_scale", o.heat.touch_scale},
+              {"heat_numpy_rounding", o.heat.numpy_rounding},
+              {"heat_symmetric_next_block", o.heat.symmetric_next_block},
+              {"redirect_targets", redirect_targets_name(o.redirect_targets)},
+              {"plan_before_human_moves", o.plan_before_human_moves},
+              {"task_done_on_any_arrival", o.task_done_on_any_arrival},
+              {"consecutive_return_limit", o.consecutive_return_limit},
+              {"round_draw", o.round_draw},
+              {"max_steps", o.max_steps}};
+}
+
+Json configuration_to_json(const CampaignResult& r) {
+  return Json{{"environment", r.environment},
+              {"mission", Json{{"name", r.mission.name}, {"tasks", r.mission.tasks}, {"end", r.mission.end}}},
+              {"options", options_to_json(r.executive)},
+              {"seed", r.seed},
+              {"episodes_per_level", r.episodes},
+              {"shard_count", r.shard_count}};
+}
+
+Json level_to_json(const LevelResult& l) {
+  return Json{{"uncertainty", l.uncertainty},
+              {"episodes", l.episodes},
+              {"success", l.success},
+              {"failed", l.failed()},
+              {"success_percent", l.success_percent()},
+              {"catastrophic", l.catastrophic},
+              {"stuck", l.stuck},
+              {"returns", l.returns},
+              {"step_limit", l.step_limit},
+              {"episodes_with_redirect", l.episodes_with_redirect},
+              {"redirect_percent", l.redirect_percent()},
+              {"max_redirects", l.max_redirects},
+              {"redirects", l.redirects},
+              {"steps", l.steps},
+              {"mean_steps", l.mean_steps()},
+              {"holds", l.holds},
+              {"validations", l.validations},
+              {"distance_chosen", l.distance_chosen},
+              {"episodes_by_redirects", l.episodes_by_redirects},
+              {"success_by_redirects", l.success_by_redirects},
+              {"safe_list_episodes", l.safe_list_episodes},
+              {"seconds", l.seconds}};
+}
+
+/// Field access with errors that say where: "source: levels[3].success: missing".
+class Reader {
+ public:
+  explicit Reader(std::string_view source) : source_(source) {}
+  [[noreturn]] void fail(const std::string& where, std::string_view what) const {
+    throw std::invalid_argument(fmt::format("{}: {}: {}", source_, where, what));
+  }
+  const Json& field(const Json& object, const std::string& where, const char* key) const {
+    if (!object.is_object()) fail(where, "not an object");
+    const auto it = object.find(key);
+    if (it == object.end()) fail(where.empty() ? key : where + "." + key, "missing");
+    return *it;
+  }
+  template <typename T>
+  T get(const Json& object, const std::string& where, const char* key) const {
+    const Json& v = field(object, where, key);
+    const std::string at = where.empty() ? key : where + "." + key;
+    if constexpr (std::is_same_v<T, bool>) {
+      if (!v.is_boolean()) fail(at, "not true/false");
+    } else if constexpr (std::is_same_v<T, std::string>) {
+      if (!v.is_string()) fail(at, "not a string");
+    } else if constexpr (std::is_floating_point_v<T>) {
+      if (!v.is_number()) fail(at, "not a number");
+    } else {
+      if (!v.is_number_unsigned()) fail(at, "not a non-negative integer");
+      if (v.get<std::uint64_t>() > std::numeric_limits<T>::max()) fail(at, "too large");
+    }
+    return v.get<T>();
+  }
+  std::vector<std::uint64_t> counts(const Json& object, const std::string& where, const char* key) const {
+    const Json& v = field(object, where, key);
+    if (!v.is_array()) fail(where + "." + key, "not a list");
+    std::vector<std::uint64_t> out;
+    for (const auto& x : v) {
+      if (!x.is_number_unsigned()) fail(where + "." + key, "not a list of non-negative integers");
+      out.push_back(x.get<std::uint64_t>());
+    }
+    return out;
+  }
+
+ private:
+  std::string_view source_;
+};
+
+ExecutiveOptions options_from_json(const Reader& in, const Json& j, const std::string& at) {
+  ExecutiveOptions o;
+  const auto profile = parse_profile(in.get<std::string>(j, at, "profile"));
+  if (!profile) in.fail(at + ".profile", "not paper or york2022");
+  o.profile = *profile;
+  o.validate = in.get<bool>(j, at, "validate");
+  o.move_threshold = in.get<double>(j, at, "move_threshold");
+  o.hold_limit = in.get<std::uint32_t>(j, at, "hold_limit");
+  o.redirect_after_holds = in.get<std::uint32_t>(j, at, "redirect_after_holds");
+  o.heat.path_scale = in.get<double>(j, at, "heat_path_scale");
+  o.heat.touch_scale = in.get<double>(j, at, "heat_touch_scale");
+  o.heat.numpy_rounding = in.get<bool>(j, at, "heat_numpy_rounding");
+  o.heat.symmetric_next_block = in.get<bool>(j, at, "heat_symmetric_next_block");
+  const auto targets = parse_redirect_targets(in.get<std::string>(j, at, "redirect_targets"));
+  if (!targets) in.fail(at + ".redirect_targets", "unknown rule");
+  o.redirect_targets = *targets;
+  o.plan_before_human_moves = in.get<bool>(j, at, "plan_before_human_moves");
+  o.task_done_on_any_arrival = in.get<bool>(j, at, "task_done_on_any_arrival");
+  o.consecutive_return_limit = in.get<std::uint32_t>(j, at, "consecutive_return_limit");
+  o.round_draw = in.get<bool>(j, at, "round_draw");
+  o.max_steps = in.get<std::uint32_t>(j, at, "max_steps");
+  return o;
+}
+
+}  // namespace
+
+std::string campaign_to_json(const CampaignResult& r) {
+  Json levels = Json::array();
+  for (const auto& l : r.levels) levels.push_back(level_to_json(l));
+  Json out{{"format", "carepath-campaign/1"},
+           {"configuration", configuration_to_json(r)},
+           {"shards", r.shards},
+           {"complete", r.complete()},
+           {"threads", r.threads},
+           {"wall_seconds", r.wall_seconds},
+           {"episodes", r.total_episodes()},
+           {"steps", r.total_steps()},
+           {"validations", r.total_validations()},
+           {"levels", std::move(levels)}};
+  return out.dump(2) + "\n";
+}
+
+CampaignResult campaign_from_json(std::string_view text, std::string_view source) {
+  const Reader in(source);
+  Json j;
+  try {
+    j = Json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw std::invalid_argument(fmt::format("{}: not JSON: {}", source, e.what()));
+  }
+  if (in.get<std::string>(j, "", "format") != "carepath-campaign/1") in.fail("format", "not carepath-campaign/1");
+  CampaignResult r;
+  const Json& c = in.field(j, "", "configuration");
+  r.environment = in.get<std::string>(c, "configuration", "environment");
+  const Json& m = in.field(c, "configuration", "mission");
+  r.mission.name = in.get<std::string>(m, "configuration.mission", "name");
+  for (auto t : in.counts(m, "configuration.mission", "tasks")) r.mission.tasks.push_back(static_cast<core::NodeId>(t));
+  r.mission.end = in.get<core::NodeId>(m, "configuration.mission", "end");
+  r.executive = options_from_json(in, in.field(c, "configuration", "options"), "configuration.options");
+  r.seed = in.get<std::uint64_t>(c, "configuration", "seed");
+  r.episodes = in.get<std::uint64_t>(c, "configuration", "episodes_per_level");
+  r.shard_count = in.get<std::uint32_t>(c, "configuration", "shard_count");
+  if (r.shard_count == 0) in.fail("configuration.shard_count", "must be at least 1");
+  for (auto s : in.counts(j, "", "shards")) {
+    if (s >= r.shard_count) in.fail("shards", fmt::format("shard index {} is not below shard_count {}", s, r.shard_count));
+    r.shards.push_back(static_cast<std::uint32_t>(s));
+  }
+  r.threads = in.get<unsigned>(j, "", "threads");
+  r.wall_seconds = in.get<double>(j, "", "wall_seconds");
+  const Json& levels = in.field(j, "", "levels");
+  if (!levels.is_array() || levels.empty()) in.fail("levels", "not a non-empty list");
+  for (std::size_t i = 0; i < levels.size(); ++i) {
+    const std::string at = fmt::format("levels[{}]", i);
+    const Json& lj = levels[i];
+    LevelResult l;
+    l.uncertainty = in.get<double>(lj, at, "uncertainty");
+    l.episodes = in.get<std::uint64_t>(lj, at, "episodes");
+    l.success = in.get<std::uint64_t>(lj, at, "success");
+    l.catastrophic = in.get<std::uint64_t>(lj, at, "catastrophic");
+    l.stuck = in.get<std::uint64_t>(lj, at, "stuck");
+    l.returns = in.get<std::uint64_t>(lj, at, "returns");
+    l.step_limit = in.get<std::uint64_t>(lj, at, "step_limit");
+    l.episodes_with_redirect = in.get<std::uint64_t>(lj, at, "episodes_with_redirect");
+    l.redirects = in.get<std::uint64_t>(lj, at, "redirects");
+    l.max_redirects = in.get<std::uint64_t>(lj, at, "max_redirects");
+    l.steps = in.get<std::uint64_t>(lj, at, "steps");
+    l.holds = in.get<std::uint64_t>(lj, at, "holds");
+    l.validations = in.get<std::uint64_t>(lj, at, "validations");
+    l.distance_chosen = in.get<std::uint64_t>(lj, at, "distance_chosen");
+    l.episodes_by_redirects = in.counts(lj, at, "episodes_by_redirects");
+    l.success_by_redirects = in.counts(lj, at, "success_by_redirects");
+    l.seconds = in.get<double>(lj, at, "seconds");
+    l.safe_list_episodes = in.get<std::uint64_t>(lj, at, "safe_list_episodes");
+    if (l.success + l.catastrophic + l.stuck + l.returns + l.step_limit != l.episodes) {
+      in.fail(at, "success and the causes of failure do not add up to episodes");
+    }
+    if (in.get<std::uint64_t>(lj, at, "failed") != l.failed()) in.fail(at + ".failed", "is not episodes - success");
+    if (l.episodes_by_redirects.size() != l.success_by_redirects.size()) {
+      in.fail(at, "episodes_by_redirects and success_by_redirects differ in length");
+    }
+    r.levels.push_back(std::move(l));
+  }
+  return r;
+}
+
+CampaignResult merge_campaigns(const std::vector<CampaignResult>& parts, const std::vector<std::string>& sources) {
+  if (parts.empty()) throw std::invalid_argument("nothing to merge");
+  auto name = [&](std::size_t i) { return i < sources.size() ? sources[i] : fmt::format("part {}", i + 1); };
+  CampaignResult merged = parts[0];
+  const std::string configuration = configuration_to_json(parts[0]).dump();
+  for (std::size_t i = 1; i < parts.size(); ++i) {
+    const CampaignResult& p = parts[i];
+    if (configuration_to_json(p).dump() != configuration) {
+      const Json a = configuration_to_json(parts[0]), b = configuration_to_json(p);
+      std::string field = "configuration";
+      for (auto it = a.begin(); it != a.end(); ++it) {
+        if (!b.contains(it.key()) || b[it.key()] != it.value()) {
+          field = "configuration." + it.key();
+          break;
+        }
+      }
+      throw std::invalid_argument(
+          fmt::format("{}: {} differs from {}'s: not shards of one campaign", name(i), field, name(0)));
+    }
+    if (p.levels.size() != merged.levels.size()) {
+      throw std::invalid_argument(fmt::format("{}: {} levels, {} has {}", name(i), p.levels.size(), name(0),
+                                              merged.levels.size()));
+    }
+    for (std::size_t l = 0; l < p.levels.size(); ++l) {
+      if (p.levels[l].uncertainty != merged.levels[l].uncertainty) {
+        throw std::invalid_argument(fmt::format("{}: levels[{}].uncertainty is {}, {}'s is {}", name(i), l,
+                                                p.levels[l].uncertainty, name(0), merged.levels[l].uncertainty));
+      }
+      merged.levels[l].add(p.levels[l]);
+    }
+    for (std::uint32_t s : p.shards) {
+      if (std::find(merged.shards.begin(), merged.shards.end(), s) != merged.shards.end()) {
+        throw std::invalid_argument(fmt::format("{}: shard {}/{} is already in the merge", name(i), s + 1, p.shard_count));
+      }
+      merged.shards.push_back(s);
+    }
+    merged.threads = std::max(merged.threads, p.threads);
+    merged.wall_seconds += p.wall_seconds;
+  }
+  std::sort(merged.shards.begin(), merged.shards.end());
+  return merged;
+}
+
+// ---------------------------------------------------------------------------------------------- CSV, SVG
+
+std::string campaign_to_csv(const CampaignResult& r) {
+  std::string out =
+      "uncertainty,episodes,success,failed,success_percent,catastrophic,stuck,returns,step_limit,"
+      "episodes_with_redirect,redirect_percent,max_redirects,redirects,mean_steps,holds,validations,seconds\n";
+  for (const auto& l : r.levels) {
+    out += fmt::format("{},{},{},{},{:.4f},{},{},{},{},{},{:.4f},{},{},{:.4f},{},{},{:.6f}\n", l.uncertainty, l.episodes,
+                       l.success, l.failed(), l.success_percent(), l.catastrophic, l.stuck, l.returns, l.step_limit,
+                       l.episodes_with_redirect, l.redirect_percent(), l.max_redirects, l.redirects, l.mean_steps(),
+                       l.holds, l.validations, l.seconds);
+  }
+  return out;
+}
+
+std::string campaign_to_svg(const CampaignResult& r) {
+  constexpr double kWidth = 720, kHeight = 440, kLeft = 70, kRight = 190, kTop = 40, kBottom = 60;
+  const double plot_w = kWidth - kLeft - kRight, plot_h = kHeight - kTop - kBottom;
+  auto x_of = [&](double u) { return kLeft + u * plot_w; };
+  auto y_of = [&](double pct) { return kTop + (1.0 - pct / 100.0) * plot_h; };
+  std::string s = fmt::format(
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{0}\" height=\"{1}\" viewBox=\"0 0 {0} {1}\" "
+      "font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n",
+      kWidth, kHeight);
+  s += fmt::format("<text x=\"{}\" y=\"22\" font-size=\"14\">{} — profile {}, validation {}, {} episodes per level</text>\n",
+                   kLeft, r.environment, profile_name(r.executive.profile), r.executive.validate ? "on" : "off",
+                   r.levels.empty() ? 0 : r.levels.front().episodes);
+  for (int pct = 0; pct <= 100; pct += 10) {
+    const double y = y_of(pct);
+    s += fmt::format("<line x1=\"{}\" y1=\"{:.1f}\" x2=\"{}\" y2=\"{:.1f}\" stroke=\"#ddd\"/>\n", kLeft, y, kLeft + plot_w, y);
+    s += fmt::format("<text x=\"{}\" y=\"{:.1f}\" text-anchor=\"end\">{}%</text>\n", kLeft - 6, y + 4, pct);
+  }
+  for (int tenth = 0; tenth <= 10; ++tenth) {
+    const double x = x_of(tenth / 10.0);
+    s += fmt::format("<line x1=\"{:.1f}\" y1=\"{}\" x2=\"{:.1f}\" y2=\"{}\" stroke=\"#ddd\"/>\n", x, kTop, x, kTop + plot_h);
+    s += fmt::format("<text x=\"{:.1f}\" y=\"{}\" text-anchor=\"middle\">{:.1f}</text>\n", x, kTop + plot_h + 18, tenth / 10.0);
+  }
+  s += fmt::format("<text x=\"{:.1f}\" y=\"{}\" text-anchor=\"middle\">human uncertainty</text>\n", kLeft + plot_w / 2,
+                   kHeight - 16);
+  s += fmt::format("<rect x=\"{}\" y=\"{}\" width=\"{:.1f}\" height=\"{:.1f}\" fill=\"none\" stroke=\"#333\"/>\n", kLeft,
+                   kTop, plot_w, plot_h);
+  auto polyline = [&](const std::vector<std::pair<double, double>>& pts, const char* colour, bool dashed) {
+    std::string points;
+    for (const auto& [u, pct] : pts) points += fmt::format("{:.1f},{:.1f} ", x_of(u), y_of(pct));
+    std::string out = fmt::format("<polyline points=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"2\"{}/>\n", points,
+                                  colour, dashed ? " stroke-dasharray=\"6 4\"" : "");
+    for (const auto& [u, pct] : pts) {
+      out += fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"3\" fill=\"{}\"/>\n", x_of(u), y_of(pct), colour);
+    }
+    return out;
+  };
+  std::vector<std::pair<double, double>> ours_success, ours_redirect, paper_success, paper_redirect;
+  for (const auto& l : r.levels) {
+    ours_success.emplace_back(l.uncertainty, l.success_percent());
+    ours_redirect.emplace_back(l.uncertainty, l.redirect_percent());
+  }
+  for (const auto& row : kPaperTable1) {
+    paper_success.emplace_back(row.uncertainty, row.success_percent);
+    paper_redirect.emplace_back(row.uncertainty, row.redirect_percent);
+  }
+  std::sort(ours_success.begin(), ours_success.end());
+  std::sort(ours_redirect.begin(), ours_redirect.end());
+  s += polyline(paper_success, "#1f77b4", true);
+  s += polyline(paper_redirect, "#d62728", true);
+  s += polyline(ours_success, "#1f77b4", false);
+  s += polyline(ours_redirect, "#d62728", false);
+  const double lx = kLeft + plot_w + 16;
+  const std::array<std::tuple<const char*, const char*, bool>, 4> legend{{{"success % (carepath)", "#1f77b4", false},
+                                                                          {"success % (paper)", "#1f77b4", true},
+                                                                          {"redirect % (carepath)", "#d62728", false},
+                                                                          {"redirect % (paper)", "#d62728", true}}};
+  for (std::size_t i = 0; i < legend.size(); ++i) {
+    const auto& [label, colour, dashed] = legend[i];
+    const double y = kTop + 10 + 22.0 * static_cast<double>(i);
+    s += fmt::format("<line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"{}\" stroke-width=\"2\"{}/>\n", lx,
+                     y, lx + 24, y, colour, dashed ? " stroke-dasharray=\"6 4\"" : "");
+    s += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\">{}</text>\n", lx + 30, y + 4, label);
+  }
+  s += "</svg>\n";
+  return s;
+}
+
+}  // namespace carepath::planner
