@@ -238,6 +238,7 @@ struct SimulateOptions {
   std::optional<double> threshold;
   std::optional<std::uint32_t> hold_limit;
   std::string redirect_targets;
+  std::vector<std::string> settings;
   bool quiet = false;
 };
 
@@ -258,6 +259,11 @@ int run_simulate(const SimulateOptions& o) {
   if (o.threshold) c.executive.move_threshold = *o.threshold;
   if (o.hold_limit) c.executive.hold_limit = *o.hold_limit;
   if (!o.redirect_targets.empty()) c.executive.redirect_targets = *planner::parse_redirect_targets(o.redirect_targets);
+  for (const auto& setting : o.settings) {
+    const auto eq = setting.find('=');
+    if (eq == std::string::npos) throw std::invalid_argument(fmt::format("--set '{}': expected NAME=VALUE", setting));
+    c.executive = planner::with_option(c.executive, setting.substr(0, eq), setting.substr(eq + 1));
+  }
   const planner::MissionSpec mission = choose_mission(env, o.environment, o.mission, profile);
 
   if (o.trace) {
@@ -357,8 +363,12 @@ Command register_simulate(CLI::App& app) {
   sub->add_option("--hold-limit", o->hold_limit, "Consecutive holds that fail an episode (default 10)")
       ->check(CLI::Range(1u, 1000000u));
   sub->add_option("--redirect-targets", o->redirect_targets,
-                  "safe-nodes (paper) | safe-list-per-run (york2022) | safe-list-exhausted | safe-list-per-episode")
-      ->check(CLI::IsMember({"safe-nodes", "safe-list-per-run", "safe-list-exhausted", "safe-list-per-episode"}));
+                  "safe-nodes (paper) | table1-as-run (york2022) | safe-list-per-run (the committed code) | "
+                  "safe-nodes-not-in-plan (before 2022-05-17) | safe-list-exhausted | safe-list-per-episode")
+      ->check(CLI::IsMember({"safe-nodes", "table1-as-run", "safe-list-per-run", "safe-nodes-not-in-plan",
+                             "safe-list-exhausted", "safe-list-per-episode"}));
+  sub->add_option("--set", o->settings, "Set any behaviour option by its JSON name, e.g. plan_before_human_moves=true "
+                                        "(repeatable; applied last)");
   sub->add_flag("--quiet", o->quiet, "No progress bar");
   return {sub, [o] { return run_simulate(*o); }};
 }

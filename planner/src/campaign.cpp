@@ -3,6 +3,7 @@
 #include <carepath/planner/table1.hpp>
 
 #include <fmt/core.h>
+#include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -109,7 +110,7 @@ EpisodeResult replay_episode(const core::Environment& env, const MissionSpec& mi
                              std::uint64_t seed, double uncertainty, std::uint64_t episode,
                              std::vector<TraceStep>* trace) {
   Executive executive(env, mission.tasks, mission.end, options);
-  if (options.redirect_targets == RedirectTargets::kSafeListPerRun) {
+  if (redirect_targets_at(options.redirect_targets, uncertainty) == RedirectTargets::kSafeListPerRun) {
     // The run's shared safe list as the earlier episodes left it (they matter only until it is empty).
     executive.reset_safe_list();
     for (std::uint64_t e = 0; e < episode && !executive.safe_list_empty(); ++e) {
@@ -162,7 +163,6 @@ CampaignResult run_campaign(const core::Environment& env, const MissionSpec& mis
   const auto [first, last] = shard_range(o.episodes, o.shard);
   const std::size_t level_count = o.uncertainties.size();
   const std::uint64_t total = (last - first) * level_count;
-  const bool per_run_list = o.executive.redirect_targets == RedirectTargets::kSafeListPerRun;
 
   unsigned threads = o.threads != 0 ? o.threads : std::max(1u, std::thread::hardware_concurrency());
   threads = std::max(1u, std::min(threads, 256u));
@@ -196,10 +196,17 @@ CampaignResult run_campaign(const core::Environment& env, const MissionSpec& mis
   // Phase 1 (kSafeListPerRun only): each level's episodes in order from 0 while its run's safe list has
   // entries — the only episodes that depend on earlier ones. Every shard replays this prefix.
   std::vector<std::uint64_t> independent_from(level_count, 0);
-  if (per_run_list) {
-    parallel_items(threads, level_count, [&](unsigned t, std::uint64_t level) {
+  std::vector<std::size_t> per_run_levels;
+  for (std::size_t l = 0; l < level_count; ++l) {
+    if (redirect_targets_at(o.executive.redirect_targets, o.uncertainties[l]) == RedirectTargets::kSafeListPerRun) {
+      per_run_levels.push_back(l);
+    }
+  }
+  if (!per_run_levels.empty()) {
+    parallel_items(threads, per_run_levels.size(), [&](unsigned t, std::uint64_t i) {
+      const std::size_t level = per_run_levels[static_cast<std::size_t>(i)];
       executives[t].reset_safe_list();
-      independent_from[level] = run_range(t, static_cast<std::size_t>(level), 0, last, true);
+      independent_from[level] = run_range(t, level, 0, last, true);
       executives[t].exhaust_safe_list();
     }, progress);
   }
@@ -368,6 +375,34 @@ ExecutiveOptions options_from_json(const Reader& in, const Json& j, const std::s
 }
 
 }  // namespace
+
+ExecutiveOptions with_option(const ExecutiveOptions& options, std::string_view name, std::string_view value) {
+  Json j = options_to_json(options);
+  const std::string key(name);
+  if (!j.contains(key)) {
+    std::vector<std::string> names;
+    for (auto it = j.begin(); it != j.end(); ++it) names.push_back(it.key());
+    throw std::invalid_argument(fmt::format("--set {}: no such option (options: {})", key, fmt::join(names, ", ")));
+  }
+  Json v;
+  if (j[key].is_string()) {
+    v = std::string(value);
+  } else {
+    try {
+      v = Json::parse(value);
+    } catch (const nlohmann::json::parse_error&) {
+      throw std::invalid_argument(fmt::format("--set {}={}: not a value (true/false or a number)", key, value));
+    }
+  }
+  const bool kind_ok = j[key].is_boolean()          ? v.is_boolean()
+                       : j[key].is_number_unsigned() ? v.is_number_unsigned()
+                       : j[key].is_number()          ? v.is_number()
+                                                     : v.is_string();
+  if (!kind_ok) throw std::invalid_argument(fmt::format("--set {}={}: expected a value like {}", key, value, j[key].dump()));
+  j[key] = v;
+  const Reader in("--set");
+  return options_from_json(in, j, "options");
+}
 
 std::string campaign_to_json(const CampaignResult& r) {
   Json levels = Json::array();

@@ -3,6 +3,8 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
+
 #include <stdexcept>
 
 namespace carepath::planner {
@@ -13,16 +15,24 @@ std::string_view redirect_targets_name(RedirectTargets r) noexcept {
     case RedirectTargets::kSafeListPerRun: return "safe-list-per-run";
     case RedirectTargets::kSafeListExhausted: return "safe-list-exhausted";
     case RedirectTargets::kSafeListPerEpisode: return "safe-list-per-episode";
+    case RedirectTargets::kSafeNodesNotInPlan: return "safe-nodes-not-in-plan";
+    case RedirectTargets::kTable1AsRun: return "table1-as-run";
   }
   return "?";
 }
 
 std::optional<RedirectTargets> parse_redirect_targets(std::string_view name) noexcept {
   for (auto r : {RedirectTargets::kSafeNodes, RedirectTargets::kSafeListPerRun, RedirectTargets::kSafeListExhausted,
-                 RedirectTargets::kSafeListPerEpisode}) {
+                 RedirectTargets::kSafeListPerEpisode, RedirectTargets::kSafeNodesNotInPlan,
+                 RedirectTargets::kTable1AsRun}) {
     if (redirect_targets_name(r) == name) return r;
   }
   return std::nullopt;
+}
+
+RedirectTargets redirect_targets_at(RedirectTargets rule, double uncertainty) noexcept {
+  if (rule != RedirectTargets::kTable1AsRun) return rule;
+  return uncertainty == 0.0 ? RedirectTargets::kSafeNodesNotInPlan : RedirectTargets::kSafeListPerRun;
 }
 
 std::string_view episode_outcome_name(EpisodeOutcome o) noexcept {
@@ -54,7 +64,7 @@ ExecutiveOptions executive_options(Profile profile) {
   o.heat = heat_options(profile);
   if (profile == Profile::kYork2022) {
     o.validate = false;
-    o.redirect_targets = RedirectTargets::kSafeListPerRun;
+    o.redirect_targets = RedirectTargets::kTable1AsRun;
     o.plan_before_human_moves = true;
     o.task_done_on_any_arrival = false;
     o.round_draw = true;
@@ -94,11 +104,10 @@ void Executive::reset_safe_list() noexcept {
   for (core::NodeId v : env_->safe_nodes()) safe_left_[v] = 1;
 }
 void Executive::exhaust_safe_list() noexcept { std::fill(safe_left_.begin(), safe_left_.end(), std::uint8_t{0}); }
-bool Executive::safe_list_empty() const noexcept {
-  for (core::NodeId v : env_->safe_nodes()) {
-    if (safe_left_[v] != 0) return false;
-  }
-  return true;
+std::size_t Executive::safe_list_size() const noexcept {
+  std::size_t n = 0;
+  for (core::NodeId v : env_->safe_nodes()) n += safe_left_[v];
+  return n;
 }
 
 const MissionPlan& Executive::mission_plan(core::NodeId start) {
@@ -107,13 +116,14 @@ const MissionPlan& Executive::mission_plan(core::NodeId start) {
   return *slot;
 }
 
-core::NodeId Executive::redirect_target(std::span<const core::NodeId> remaining, std::span<const core::NodeId> robot_path,
-                                        core::NodeId human, UniformSource& random) {
+core::NodeId Executive::redirect_target(std::span<const core::NodeId> plan, std::size_t waypoint,
+                                        std::span<const core::NodeId> robot_path, core::NodeId human,
+                                        UniformSource& random) {
   std::fill(forbidden_.begin(), forbidden_.end(), std::uint8_t{0});
-  for (core::NodeId v : remaining) forbidden_[v] = 1;
+  for (core::NodeId v : plan.subspan(waypoint)) forbidden_[v] = 1;
   for (core::NodeId v : robot_path) forbidden_[v] = 1;
   candidates_.clear();
-  switch (options_.redirect_targets) {
+  switch (rule_) {
     case RedirectTargets::kSafeNodes:
       // A redirect that leaves the human where it stands moves nobody.
       forbidden_[human] = 1;
@@ -128,7 +138,13 @@ core::NodeId Executive::redirect_target(std::span<const core::NodeId> remaining,
         if (safe_left_[v] != 0) candidates_.push_back(v);
       }
       break;
-    case RedirectTargets::kSafeListExhausted: break;
+    case RedirectTargets::kSafeListExhausted:
+    case RedirectTargets::kTable1AsRun: break;
+    case RedirectTargets::kSafeNodesNotInPlan:
+      for (core::NodeId v : env_->safe_nodes()) {
+        if (std::find(plan.begin(), plan.end(), v) == plan.end()) candidates_.push_back(v);
+      }
+      break;
   }
   if (candidates_.empty()) {
     for (core::NodeId v = 1; v <= env_->node_count(); ++v) {
@@ -156,7 +172,8 @@ EpisodeResult Executive::run(core::NodeId robot_start, core::NodeId human_start,
                                             robot_start, human_start));
   }
   const std::vector<core::NodeId>& plan = mission_plan(robot_start).order;
-  if (options_.redirect_targets == RedirectTargets::kSafeListPerEpisode) reset_safe_list();
+  rule_ = redirect_targets_at(options_.redirect_targets, uncertainty);
+  if (rule_ == RedirectTargets::kSafeListPerEpisode) reset_safe_list();
   if (trace != nullptr) trace->clear();
 
   std::size_t waypoint = 1;  // plan[0] is the start
@@ -258,8 +275,7 @@ EpisodeResult Executive::run(core::NodeId robot_start, core::NodeId human_start,
       // Redirect an idle human after enough consecutive holds (not twice in a row).
       bool redirected = false;
       if (consecutive_holds >= options_.redirect_after_holds && !human_task && !previous_was_redirect) {
-        const std::span<const core::NodeId> remaining(plan.data() + waypoint, plan.size() - waypoint);
-        const core::NodeId goal = redirect_target(remaining, path->nodes, human, random);
+        const core::NodeId goal = redirect_target(plan, waypoint, path->nodes, human, random);
         if (goal != 0) {
           human_task = goal;
           ++result.redirects;

@@ -103,6 +103,11 @@ EpisodeResult replay_episode(const core::Environment& environment, const Mission
 [[nodiscard]] CampaignResult merge_campaigns(const std::vector<CampaignResult>& parts,
                                              const std::vector<std::string>& sources);
 
+/// `options` with one field set by its name in the JSON form ("plan_before_human_moves", "heat_touch_scale",
+/// ...; see docs/cli.md) to `value` (true/false, a number, or a rule name). Throws std::invalid_argument for an
+/// unknown name or a value of the wrong kind.
+[[nodiscard]] ExecutiveOptions with_option(const ExecutiveOptions& options, std::string_view name, std::string_view value);
+
 /// JSON ("carepath-campaign/1"): configuration, shards, and `levels` with every count; see docs/formats.md.
 [[nodiscard]] std::string campaign_to_json(const CampaignResult& result);
 /// Reads campaign_to_json's output; throws std::invalid_argument "source: field: what is wrong".

@@ -35,7 +35,18 @@ enum class RedirectTargets {
   kSafeListExhausted,
   /// Every episode starts with the full list and consumes it for the rest of the episode only.
   kSafeListPerEpisode,
+  /// york2022 before 2022-05-17 (commit d83ace8): a uniform choice among the safe nodes that are nowhere in
+  /// the robot's mission plan (start and visited waypoints included); the list never changes. (The original
+  /// redraws for ever when every safe node is in the plan; here the fallback of kSafeNodes applies.)
+  kSafeNodesNotInPlan,
+  /// york2022's default, Table 1 as it was run: kSafeNodesNotInPlan at uncertainty 0 and kSafeListPerRun at
+  /// every other level. The runs spanned 2022-05-16..19 and the rule changed on 05-17; only this mix matches all
+  /// eleven rows at the 99% level (docs/reproduction.md has the evidence: each rule alone misses rows).
+  kTable1AsRun,
 };
+
+/// The rule an uncertainty level actually uses (kTable1AsRun resolved; any other rule unchanged).
+[[nodiscard]] RedirectTargets redirect_targets_at(RedirectTargets rule, double uncertainty) noexcept;
 [[nodiscard]] std::string_view redirect_targets_name(RedirectTargets r) noexcept;
 [[nodiscard]] std::optional<RedirectTargets> parse_redirect_targets(std::string_view name) noexcept;
 
@@ -127,7 +138,8 @@ class Executive {
   /// The safe list of kSafeListPerRun, carried from one run() to the next: full again, empty, or asked after.
   void reset_safe_list() noexcept;
   void exhaust_safe_list() noexcept;
-  [[nodiscard]] bool safe_list_empty() const noexcept;
+  [[nodiscard]] bool safe_list_empty() const noexcept { return safe_list_size() == 0; }
+  [[nodiscard]] std::size_t safe_list_size() const noexcept;
 
   /// The mission plan from a start node (cached): start, tasks in order, end.
   const MissionPlan& mission_plan(core::NodeId start);
@@ -136,8 +148,8 @@ class Executive {
   [[nodiscard]] const core::Environment& environment() const noexcept { return *env_; }
 
  private:
-  core::NodeId redirect_target(std::span<const core::NodeId> remaining, std::span<const core::NodeId> robot_path,
-                               core::NodeId human, UniformSource& random);
+  core::NodeId redirect_target(std::span<const core::NodeId> plan, std::size_t waypoint,
+                               std::span<const core::NodeId> robot_path, core::NodeId human, UniformSource& random);
 
   const core::Environment* env_;
   std::vector<core::NodeId> tasks_;
@@ -153,6 +165,7 @@ class Executive {
   std::vector<std::uint8_t> forbidden_;            // by node, scratch
   std::vector<std::uint8_t> safe_left_;            // by node: still in the episode's safe list
   std::vector<core::NodeId> candidates_;           // scratch
+  RedirectTargets rule_ = RedirectTargets::kSafeNodes;  // options_.redirect_targets at this run's level
 };
 
 }  // namespace carepath::planner
