@@ -29,7 +29,9 @@ carepath_add_test(test_planner
   planner/test_mission.cpp
   planner/test_prism_export.cpp
   planner/test_render.cpp
-  planner/test_human.cpp)
+  planner/test_human.cpp
+  planner/test_executive.cpp
+  planner/test_campaign.cpp)
 
 add_subdirectory(cli)
 add_subdirectory(consumer)

@@ -62,3 +62,35 @@ add_test(NAME cli_render_json COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
          "-DARGS=render;${EXAMPLES}/living_area.json;--path;1,2;--json" -DEXIT=0 "-DSTDOUT_REGEX=\"positions\": \"file\".*\"svg\": \"<svg" -P ${EXPECT})
 add_test(NAME cli_export_prism_json COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
          "-DARGS=export-prism;${EXAMPLES}/bungalow.json;--path;25,10;--json" -DEXIT=0 "-DSTDOUT_REGEX=\"final\": 10.*\"model\": " -P ${EXPECT})
+
+# carepath simulate / merge (issue 5).
+add_test(NAME cli_simulate_json COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=simulate;${EXAMPLES}/bungalow.json;--uncertainty;0:1:0.5;--episodes;50;--json;--quiet"
+         -DEXIT=0 "-DSTDOUT_REGEX=\"levels\".*\"uncertainty\": 0.5.*\"uncertainty\": 1.0.*\"max_redirects\"" -P ${EXPECT})
+add_test(NAME cli_simulate_table COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=simulate;${EXAMPLES}/bungalow.json;--profile;york2022;--uncertainty;0.3;--episodes;40;--threads;2"
+         -DEXIT=0 "-DSTDOUT_REGEX=mission 'code_mission_one'.*validation off.* 0.30 .*98.63" -P ${EXPECT})
+add_test(NAME cli_simulate_trace COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=simulate;${EXAMPLES}/bungalow.json;--uncertainty;0.3;--episodes;0;--trace;5"
+         -DEXIT=0 "-DSTDOUT_REGEX=episode 5 at uncertainty 0.3: robot starts at [0-9]+.*step   1: .*=> (success|stuck|catastrophic)"
+         -P ${EXPECT})
+add_test(NAME cli_simulate_bad_level COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=simulate;${EXAMPLES}/bungalow.json;--uncertainty;0,1.5" -DEXIT=1 -DONE_LINE_STDERR=ON
+         "-DSTDERR_REGEX=--uncertainty: 1.5 is outside \\[0, 1\\]" -P ${EXPECT})
+add_test(NAME cli_simulate_bad_range COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=simulate;${EXAMPLES}/bungalow.json;--uncertainty;0:1" -DEXIT=1 -DONE_LINE_STDERR=ON
+         "-DSTDERR_REGEX=a range is FROM:TO:STEP" -P ${EXPECT})
+add_test(NAME cli_simulate_bad_shard COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=simulate;${EXAMPLES}/bungalow.json;--shard;3/2" -DEXIT=1 -DONE_LINE_STDERR=ON
+         "-DSTDERR_REGEX=--shard '3/2': expected K/N with 1 <= K <= N" -P ${EXPECT})
+add_test(NAME cli_simulate_unknown_mission COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=simulate;${EXAMPLES}/bungalow.json;--mission;tidy_up" -DEXIT=1 -DONE_LINE_STDERR=ON
+         "-DSTDERR_REGEX=bungalow.json: no mission 'tidy_up' \\(missions: paper_evaluation" -P ${EXPECT})
+add_test(NAME cli_simulate_bad_set COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=simulate;${EXAMPLES}/bungalow.json;--set;round_draw=maybe" -DEXIT=1 -DONE_LINE_STDERR=ON
+         "-DSTDERR_REGEX=--set round_draw=maybe: not a value" -P ${EXPECT})
+add_test(NAME cli_merge_missing COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=merge;/nonexistent/shard1" -DEXIT=1 -DONE_LINE_STDERR=ON
+         "-DSTDERR_REGEX=/nonexistent/shard1: no such file \\(expected a result of carepath simulate --out\\)" -P ${EXPECT})
+add_test(NAME cli_merge_equals_single_run COMMAND ${CMAKE_COMMAND} -DCLI=${CLI} -DENV=${EXAMPLES}/bungalow.json
+         -DWORK=${CMAKE_CURRENT_BINARY_DIR}/merge_check -P ${CMAKE_CURRENT_SOURCE_DIR}/merge_check.cmake)

@@ -1,0 +1,237 @@
+// Campaigns: results independent of threads and shards, shards merge into the single run, replayed episodes
+// equal the campaign's, JSON round trips and errors; and york2022 against the original runs' Table 1 counts.
+#include "../common/fixtures.hpp"
+
+#include <carepath/planner/campaign.hpp>
+#include <carepath/planner/table1.hpp>
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+namespace carepath::planner {
+namespace {
+
+MissionSpec mission_one(const core::Environment& env) {
+  const auto* m = env.find_mission("code_mission_one");
+  return MissionSpec{m->name, m->unordered_tasks, *m->end};
+}
+
+/// Everything of a level except the time spent.
+void expect_same_counts(const CampaignResult& a, const CampaignResult& b) {
+  ASSERT_EQ(a.levels.size(), b.levels.size());
+  for (std::size_t i = 0; i < a.levels.size(); ++i) {
+    const auto &x = a.levels[i], &y = b.levels[i];
+    SCOPED_TRACE(::testing::Message() << "level " << x.uncertainty);
+    EXPECT_EQ(x.uncertainty, y.uncertainty);
+    EXPECT_EQ(x.episodes, y.episodes);
+    EXPECT_EQ(x.success, y.success);
+    EXPECT_EQ(x.catastrophic, y.catastrophic);
+    EXPECT_EQ(x.stuck, y.stuck);
+    EXPECT_EQ(x.episodes_with_redirect, y.episodes_with_redirect);
+    EXPECT_EQ(x.redirects, y.redirects);
+    EXPECT_EQ(x.max_redirects, y.max_redirects);
+    EXPECT_EQ(x.steps, y.steps);
+    EXPECT_EQ(x.holds, y.holds);
+    EXPECT_EQ(x.validations, y.validations);
+    EXPECT_EQ(x.episodes_by_redirects, y.episodes_by_redirects);
+    EXPECT_EQ(x.success_by_redirects, y.success_by_redirects);
+    EXPECT_EQ(x.safe_list_episodes, y.safe_list_episodes);
+  }
+}
+
+CampaignOptions small(Profile profile, std::uint64_t episodes) {
+  CampaignOptions o;
+  o.uncertainties = {0.0, 0.5, 1.0};
+  o.episodes = episodes;
+  o.seed = 99;
+  o.executive = executive_options(profile);
+  return o;
+}
+
+TEST(Campaign, ResultsDoNotDependOnTheNumberOfThreads) {
+  const auto env = test::example_environment();
+  for (auto profile : {Profile::kPaper, Profile::kYork2022}) {
+    auto o = small(profile, 700);
+    o.threads = 1;
+    const auto one = run_campaign(env, mission_one(env), o);
+    o.threads = 3;
+    const auto three = run_campaign(env, mission_one(env), o);
+    expect_same_counts(one, three);
+    EXPECT_EQ(one.levels[1].episodes, 700u);
+  }
+}
+
+TEST(Campaign, ShardsMergeIntoTheSingleRun) {
+  const auto env = test::example_environment();
+  // york2022's u = 0.5 and 1.0 levels share one safe list per run: the shards replay its prefix.
+  for (auto profile : {Profile::kPaper, Profile::kYork2022}) {
+    auto o = small(profile, 1500);
+    const auto whole = run_campaign(env, mission_one(env), o);
+    std::vector<CampaignResult> parts;
+    for (std::uint32_t k : {2u, 0u, 1u}) {
+      o.shard = Shard{k, 3};
+      o.threads = k + 1;
+      parts.push_back(run_campaign(env, mission_one(env), o));
+      EXPECT_FALSE(parts.back().complete());
+    }
+    const auto merged = merge_campaigns(parts, {"a", "b", "c"});
+    EXPECT_TRUE(merged.complete());
+    EXPECT_EQ(merged.shards, (std::vector<std::uint32_t>{0, 1, 2}));
+    expect_same_counts(whole, merged);
+    if (profile == Profile::kYork2022) {
+      EXPECT_GT(whole.levels[1].safe_list_episodes, 0u);  // the prefix is real
+    }
+  }
+}
+
+TEST(Campaign, MergeRejectsPartsOfDifferentCampaignsAndDuplicates) {
+  const auto env = test::example_environment();
+  auto o = small(Profile::kYork2022, 40);
+  o.shard = Shard{0, 2};
+  const auto a = run_campaign(env, mission_one(env), o);
+  try {
+    (void)merge_campaigns({a, a}, {"x/results.json", "y/results.json"});
+    FAIL() << "duplicate shard accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("y/results.json: shard 1/2 is already in the merge"), std::string::npos)
+        << e.what();
+  }
+  o.shard = Shard{1, 2};
+  o.seed = 100;
+  const auto b = run_campaign(env, mission_one(env), o);
+  try {
+    (void)merge_campaigns({a, b}, {"x", "y"});
+    FAIL() << "different seeds accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("y: configuration.seed differs"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Campaign, ReplayedEpisodesAreTheCampaignsEpisodes) {
+  const auto env = test::example_environment();
+  const auto mission = mission_one(env);
+  for (auto profile : {Profile::kPaper, Profile::kYork2022}) {
+    auto o = small(profile, 60);
+    o.uncertainties = {0.0, 0.6};
+    const auto r = run_campaign(env, mission, o);
+    for (std::size_t l = 0; l < o.uncertainties.size(); ++l) {
+      std::uint64_t success = 0, redirects = 0, steps = 0;
+      for (std::uint64_t e = 0; e < o.episodes; ++e) {
+        const auto ep = replay_episode(env, mission, o.executive, o.seed, o.uncertainties[l], e, nullptr);
+        success += ep.success();
+        redirects += ep.redirects;
+        steps += ep.steps;
+      }
+      EXPECT_EQ(success, r.levels[l].success);
+      EXPECT_EQ(redirects, r.levels[l].redirects);
+      EXPECT_EQ(steps, r.levels[l].steps);
+    }
+  }
+}
+
+TEST(Campaign, JsonRoundTripsAndNamesWhatIsWrong) {
+  const auto env = test::example_environment();
+  const auto r = run_campaign(env, mission_one(env), small(Profile::kYork2022, 50));
+  const std::string json = campaign_to_json(r);
+  const auto back = campaign_from_json(json, "r.json");
+  expect_same_counts(r, back);
+  EXPECT_EQ(back.seed, r.seed);
+  EXPECT_EQ(back.mission.tasks, r.mission.tasks);
+  EXPECT_EQ(back.executive.redirect_targets, r.executive.redirect_targets);
+  EXPECT_EQ(back.executive.heat.touch_scale, r.executive.heat.touch_scale);
+  EXPECT_EQ(campaign_to_json(back).size(), json.size());
+
+  auto expect_error = [](const std::string& text, const std::string& message) {
+    try {
+      (void)campaign_from_json(text, "r.json");
+      FAIL() << "accepted: " << message;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+    }
+  };
+  expect_error("{", "r.json: not JSON");
+  expect_error(R"({"format": "other"})", "r.json: format: not carepath-campaign/1");
+  std::string broken = json;
+  broken.replace(broken.find("\"success\": "), 11, "\"succes\": ");
+  expect_error(broken, "r.json: levels[0].success: missing");
+  std::string wrong = json;
+  const auto at = wrong.find("\"stuck\": ") + 9;
+  wrong.replace(at, 1, "9");
+  expect_error(wrong, "do not add up to episodes");
+}
+
+TEST(Campaign, CsvAndSvgHaveARowAndAPointPerLevel) {
+  const auto env = test::example_environment();
+  const auto r = run_campaign(env, mission_one(env), small(Profile::kPaper, 20));
+  const std::string csv = campaign_to_csv(r);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 4);
+  EXPECT_EQ(csv.rfind("uncertainty,episodes,success,failed,success_percent", 0), 0u);
+  const std::string svg = campaign_to_svg(r);
+  EXPECT_NE(svg.find("<svg"), std::string::npos);
+  EXPECT_EQ(std::count(svg.begin(), svg.end(), '\n') > 20, true);
+  EXPECT_NE(svg.find("success % (paper)"), std::string::npos);
+}
+
+TEST(Campaign, RejectsBadOptions) {
+  const auto env = test::example_environment();
+  auto o = small(Profile::kPaper, 10);
+  o.uncertainties = {1.5};
+  EXPECT_THROW((void)run_campaign(env, mission_one(env), o), std::invalid_argument);
+  o.uncertainties = {};
+  EXPECT_THROW((void)run_campaign(env, mission_one(env), o), std::invalid_argument);
+  o.uncertainties = {0.5};
+  o.shard = Shard{3, 3};
+  EXPECT_THROW((void)run_campaign(env, mission_one(env), o), std::invalid_argument);
+  MissionSpec bad{"bad", {3, 99}, 22};
+  o.shard = Shard{};
+  EXPECT_THROW((void)run_campaign(env, bad, o), std::invalid_argument);
+}
+
+TEST(Campaign, WithOptionSetsFieldsByTheirJsonNames) {
+  const auto o = executive_options(Profile::kPaper);
+  EXPECT_TRUE(with_option(o, "plan_before_human_moves", "true").plan_before_human_moves);
+  EXPECT_DOUBLE_EQ(with_option(o, "heat_touch_scale", "0.95").heat.touch_scale, 0.95);
+  EXPECT_EQ(with_option(o, "redirect_targets", "safe-list-per-run").redirect_targets, RedirectTargets::kSafeListPerRun);
+  EXPECT_EQ(with_option(o, "hold_limit", "12").hold_limit, 12u);
+  EXPECT_THROW((void)with_option(o, "nonsense", "1"), std::invalid_argument);
+  EXPECT_THROW((void)with_option(o, "round_draw", "3"), std::invalid_argument);
+  EXPECT_THROW((void)with_option(o, "hold_limit", "-1"), std::invalid_argument);
+  EXPECT_THROW((void)with_option(o, "redirect_targets", "nowhere"), std::invalid_argument);
+}
+
+TEST(Campaign, TwoProportionTestClosedForm) {
+  // 50/100 vs 60/100: pooled 0.55, se = sqrt(0.55 * 0.45 * 0.02) = 0.0703562; z = -0.1 / se = -1.42134.
+  EXPECT_NEAR(two_proportion_z(50, 100, 60, 100), -1.4213381, 1e-6);
+  EXPECT_EQ(two_proportion_z(100, 100, 50, 50), 0.0);
+  // The corrected table sums to 25 000 episodes per level.
+  for (const auto& row : kOriginalRuns) EXPECT_EQ(row.success + row.failed, kOriginalEpisodesPerLevel) << row.uncertainty;
+}
+
+// york2022 against the original runs (framework-spec §8-§10): at 4 000 episodes per level, the success rate
+// at three levels is indistinguishable at the 99% level from the original's 25 000-episode counts, and every
+// failure is a 10-hold failure. (docs/reproduction.md has all eleven levels at 25 000.)
+TEST(Campaign, York2022ReproducesTable1SuccessRates) {
+  const auto env = test::example_environment();
+  CampaignOptions o;
+  o.uncertainties = {0.0, 0.5, 1.0};
+  o.episodes = 4000;
+  o.seed = 2022;
+  o.executive = executive_options(Profile::kYork2022);
+  const auto r = run_campaign(env, mission_one(env), o);
+  for (const auto& l : r.levels) {
+    const auto original = table1_row(kOriginalRuns, l.uncertainty);
+    ASSERT_TRUE(original.has_value());
+    const double z = two_proportion_z(static_cast<double>(l.success), static_cast<double>(l.episodes),
+                                      original->success, kOriginalEpisodesPerLevel);
+    EXPECT_LT(std::abs(z), kZ99) << "uncertainty " << l.uncertainty << ": " << l.success << "/" << l.episodes;
+    EXPECT_EQ(l.catastrophic, 0u);
+    const double zr = two_proportion_z(static_cast<double>(l.episodes_with_redirect), static_cast<double>(l.episodes),
+                                       original->episodes_with_redirect, kOriginalEpisodesPerLevel);
+    EXPECT_LT(std::abs(zr), kZ99) << "redirects at " << l.uncertainty;
+  }
+  EXPECT_EQ(r.levels[2].max_redirects, 1u);
+}
+
+}  // namespace
+}  // namespace carepath::planner
