@@ -25,6 +25,21 @@ demo: build
 	@mkdir -p build/demo
 	@build/bin/carepath render examples/environments/bungalow.json --from 25 --to 17 -o build/demo/figure3_base.svg
 	@build/bin/carepath render examples/environments/bungalow.json --from 25 --to 17 --human 15 --human-to 6 -o build/demo/figure3_heated.svg
+	@echo
+	@echo "== The evaluation's mission (Section 3): tasks 3 6 9 12 16 24 29 and end 22, ordered from start node 5"
+	@build/bin/carepath mission examples/environments/bungalow.json --start 5 --mission paper_evaluation
+	@echo
+	@echo "== One episode, narrated (profile paper, validation on at every step, uncertainty 0.3)"
+	@build/bin/carepath simulate examples/environments/bungalow.json --uncertainty 0.3 --episodes 0 --trace 5
+	@echo
+	@echo "== Table 1 again: york2022 (the original code's behaviour, validation off as in its evaluation), 2000 episodes per level"
+	@build/bin/carepath simulate examples/environments/bungalow.json --profile york2022 --episodes 2000 --out build/demo/table1_york2022
+	@echo
+	@echo "== The same campaign as the paper meant it: profile paper, Algorithm 1's validation at every step, 2000 episodes per level"
+	@build/bin/carepath simulate examples/environments/bungalow.json --episodes 2000 --out build/demo/table1_paper
+	@echo
+	@echo "Pictures: build/demo/figure3_base.svg, figure3_heated.svg, table1_york2022/success.svg, table1_paper/success.svg"
+	@echo "The full campaign (11 x 25000 episodes): build/bin/carepath simulate examples/environments/bungalow.json --out DIR"
 
 test: build
 	@ctest --preset $(PRESET) -j $(JOBS)

@@ -163,7 +163,7 @@ std::string trace_to_csv(const std::vector<planner::TraceStep>& trace) {
 }
 
 void narrate(const planner::EpisodeResult& e, const std::vector<planner::TraceStep>& trace,
-             const std::vector<core::NodeId>& plan, double uncertainty, std::uint64_t episode) {
+             const std::vector<core::NodeId>& plan, double uncertainty, std::uint64_t episode, bool validated) {
   fmt::print("episode {} at uncertainty {}: robot starts at {}, human at {}; plan {}\n", episode, uncertainty,
              e.robot_start, e.human_start, fmt::join(plan, " "));
   for (const auto& t : trace) {
@@ -196,6 +196,10 @@ void narrate(const planner::EpisodeResult& e, const std::vector<planner::TraceSt
                                   ? fmt::format("human stays at {} ({})", t.human_from, planner::human_move_name(t.human_move))
                                   : fmt::format("human {} -> {} ({})", t.human_from, t.human_to,
                                                 planner::human_move_name(t.human_move));
+    if (validated && t.robot_from != t.robot_target) {
+      robot += fmt::format(" [{} path to {}, Pmax {:.4f}]", planner::selection_name(t.selected), t.robot_target,
+                           t.path_success);
+    }
     fmt::print("  step {:>3}: {}; {}\n", t.step, human, robot);
   }
   fmt::print("  => {} after {} steps, {} holds, {} redirects, {} validations\n", planner::episode_outcome_name(e.outcome),
@@ -271,7 +275,7 @@ int run_simulate(const SimulateOptions& o) {
     for (double u : c.uncertainties) {
       std::vector<planner::TraceStep> trace;
       const auto e = planner::replay_episode(env, mission, c.executive, c.seed, u, *o.trace, &trace);
-      if (!o.json) narrate(e, trace, executive.mission_plan(e.robot_start).order, u, *o.trace);
+      if (!o.json) narrate(e, trace, executive.mission_plan(e.robot_start).order, u, *o.trace, c.executive.validate);
       if (!o.out.empty()) {
         fs::create_directories(o.out);
         core::write_file_atomically(fs::path(o.out) / fmt::format("trace_u{}_e{}.csv", u, *o.trace), trace_to_csv(trace));
