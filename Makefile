@@ -34,6 +34,9 @@ demo: build
 	@echo
 	@echo "== Table 1 again: york2022 (the original code's behaviour, validation off as in its evaluation), 2000 episodes per level"
 	@build/bin/carepath simulate examples/environments/bungalow.json --profile york2022 --episodes 2000 --out build/demo/table1_york2022
+	@echo "(At 2000 episodes the committed code's shared safe list still has entries for most episodes of some levels;"
+	@echo " the original's 25 000-episode runs spent only their first few thousand so. The full campaign agrees at every"
+	@echo " level: docs/reproduction.md.)"
 	@echo
 	@echo "== The same campaign as the paper meant it: profile paper, Algorithm 1's validation at every step, 2000 episodes per level"
 	@build/bin/carepath simulate examples/environments/bungalow.json --episodes 2000 --out build/demo/table1_paper
