@@ -38,3 +38,4 @@ add_subdirectory(consumer)
 
 # Counts global allocations, so it is a program of its own.
 carepath_add_test(test_mdp_allocation mdp/test_allocation.cpp)
+carepath_add_test(test_planner_allocation planner/test_allocation.cpp)

@@ -7,8 +7,8 @@ namespace carepath::planner {
 
 const Path& HumanModel::predict(core::NodeId at, std::optional<core::NodeId> task) {
   if (!task || *task == at) {
-    prediction_ = Path{};
-    prediction_.nodes.assign({at, at});
+    prediction_.reset();
+    prediction_.nodes.assign(2, at);
     prediction_.found = true;
     return prediction_;
   }

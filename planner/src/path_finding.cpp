@@ -45,7 +45,7 @@ void measure_path(const core::Environment& env, const core::HeatOverlay* overlay
 }
 
 void PathFinder::shortest_distance(core::NodeId from, core::NodeId to, Path& out) {
-  out = Path{};
+  out.reset();
   if (!env_->has_node(from) || !env_->has_node(to)) return;
   std::fill(label_.begin(), label_.end(), std::numeric_limits<double>::infinity());
   std::fill(previous_.begin(), previous_.end(), kNoNode);
@@ -75,7 +75,7 @@ void PathFinder::shortest_distance(core::NodeId from, core::NodeId to, Path& out
 
 void PathFinder::max_probability(core::NodeId from, core::NodeId to, const core::HeatOverlay* overlay, Profile profile,
                                  Path& out) {
-  out = Path{};
+  out.reset();
   if (!env_->has_node(from) || !env_->has_node(to)) return;
   auto triple = [&](core::EdgeId e) -> const core::OutcomeTriple& {
     return core::outcome_of(*env_, overlay, e);

@@ -9,28 +9,7 @@
 
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
-// GCC 12 sees our replaced operator new inlined next to std::free and warns of a mismatch that is not
-// there (the replacements below pair malloc with free throughout).
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-
-namespace {
-std::atomic<std::size_t> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return ::operator new(size); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#include "../common/count_allocations.hpp"
 
 using namespace carepath;
 
@@ -55,10 +34,10 @@ TEST(Allocation, RepeatedValidationOfSameSizeModelsAllocatesNothing) {
   };
   round(moves_a);
   round(moves_b);  // warm-up: workspaces reach their size
-  const std::size_t before = g_allocations.load();
+  const std::size_t before = test::allocations();
   double sum = 0;
   for (int i = 0; i < 100; ++i) sum += round(i % 2 == 0 ? moves_a : moves_b);
-  const std::size_t allocations = g_allocations.load() - before;
+  const std::size_t allocations = test::allocations() - before;
   EXPECT_EQ(allocations, 0u);
   // And the answers are right: the closed form prod Ps / (Ps + Pf).
   double expected = 1.0;
@@ -76,9 +55,9 @@ TEST(Allocation, ValidatingPathsOnAHeatedMapAllocatesNothing) {
   const std::vector<core::NodeId> a{25, 24, 22, 21, 19, 18, 14, 17}, b{17, 14, 18, 19, 21, 22, 24, 25};
   (void)validator.validate(env, &heat, a);
   (void)validator.validate(env, &heat, b);
-  const std::size_t before = g_allocations.load();
+  const std::size_t before = test::allocations();
   double sum = 0.0;
   for (int i = 0; i < 100; ++i) sum += validator.validate(env, &heat, i % 2 == 0 ? a : b).success_probability;
-  EXPECT_EQ(g_allocations.load() - before, 0u);
+  EXPECT_EQ(test::allocations() - before, 0u);
   EXPECT_GT(sum, 0.0);
 }

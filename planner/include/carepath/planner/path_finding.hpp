@@ -20,6 +20,15 @@ struct Path {
   double length = 0.0;               ///< sum of distances, accumulated start to goal
   double success_product = 1.0;      ///< prod Ps over the edges (the original code's "probability")
   double reach_probability = 1.0;    ///< prod Ps / (Ps + Pf): the chance of arriving when stays are retried
+
+  /// Back to a default Path, keeping the node list's capacity (no allocation on reuse).
+  void reset() noexcept {
+    nodes.clear();
+    found = false;
+    length = 0.0;
+    success_product = 1.0;
+    reach_probability = 1.0;
+  }
 };
 
 /// Sets path.found and recomputes length, success_product and reach_probability of path.nodes (edges taken
