@@ -123,7 +123,8 @@ struct TraceStep {
 class Executive {
  public:
   /// `tasks` are the unordered task nodes, `end` the final node (framework-spec §6: one phase, start fixed).
-  /// Throws std::invalid_argument for an unknown node or a graph without safe-node fallback possible.
+  /// Throws std::invalid_argument for a task or end that is not a node, more than MissionPlanner::kMaxTasks
+  /// tasks, a threshold outside [0, 1] or a hold limit of 0.
   Executive(const core::Environment& environment, std::vector<core::NodeId> tasks, core::NodeId end,
             ExecutiveOptions options = {});
 
