@@ -15,8 +15,9 @@ void backward_reach(const Model& m, const BitSet* avoid, const BitSet& target, B
                     Joins&& joins) {
   g.stack.clear();
   reached.for_each([&](std::size_t s) { g.stack.push_back(static_cast<StateIndex>(s)); });
-  const auto ps = m.pred_start();
-  const auto pred = m.predecessors();
+  const BackwardGraph& b = backward_graph(m, g);
+  const std::uint32_t* ps = b.start.data();
+  const StateIndex* pred = b.sources.data();
   while (!g.stack.empty()) {
     const StateIndex t = g.stack.back();
     g.stack.pop_back();
@@ -31,6 +32,15 @@ void backward_reach(const Model& m, const BitSet* avoid, const BitSet& target, B
 }
 
 }  // namespace
+
+const BackwardGraph& backward_graph(const Model& m, GraphScratch& g) {
+  if (m.has_backward_graph() || m.state_count() == 0) return m.backward_graph();
+  if (g.backward_of != &m) {
+    g.backward.build(m);
+    g.backward_of = &m;
+  }
+  return g.backward;
+}
 
 void prob0a(const Model& m, const BitSet* avoid, const BitSet& target, BitSet& out, GraphScratch& g) {
   out = target;

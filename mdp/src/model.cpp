@@ -77,55 +77,61 @@ void ModelBuilder::reject(StateIndex s, std::size_t local_choice, const std::str
   throw ModelError("state " + std::to_string(s) + ", choice " + std::to_string(local_choice) + ": " + what);
 }
 
-void ModelBuilder::close_choice() {
-  if (!choice_open_) return;
-  choice_open_ = false;
+void ModelBuilder::reject_choice() const {
   const auto s = static_cast<StateIndex>(group_start_.size() - 1);
   const std::size_t local = row_start_.size() - 1 - group_start_.back();
   if (row_start_.back() == columns_.size()) reject(s, local, "choice has no transitions");
-  if (std::abs(open_sum_ - 1.0) > kSumTolerance) {
-    char buffer[96];
-    std::snprintf(buffer, sizeof buffer, "probabilities sum to %.17g, not 1 (tolerance 1e-12)", open_sum_);
-    reject(s, local, buffer);
-  }
+  char buffer[96];
+  std::snprintf(buffer, sizeof buffer, "probabilities sum to %.17g, not 1 (tolerance 1e-12)", open_sum_);
+  reject(s, local, buffer);
 }
 
-StateIndex ModelBuilder::add_state() {
-  close_choice();
-  open_sum_ = 0.0;
-  if (!group_start_.empty() && group_start_.back() == row_start_.size()) {
-    reject(static_cast<StateIndex>(group_start_.size() - 1), 0, "state has no choices");
-  }
-  group_start_.push_back(static_cast<std::uint32_t>(row_start_.size()));
-  return static_cast<StateIndex>(group_start_.size() - 1);
-}
-
-ChoiceIndex ModelBuilder::add_choice(std::string_view action) {
-  if (group_start_.empty()) throw ModelError("add_choice before any add_state");
-  close_choice();
-  open_sum_ = 0.0;
-  row_start_.push_back(static_cast<std::uint32_t>(columns_.size()));
-  choice_open_ = true;
-  if (!action.empty() && !any_action_) {
-    any_action_ = true;
-    actions_.resize(row_start_.size() - 1);
-  }
-  if (any_action_) actions_.emplace_back(action);
-  return static_cast<ChoiceIndex>(row_start_.size() - 1);
-}
-
-void ModelBuilder::add_transition(StateIndex target, double probability) {
+void ModelBuilder::reject_transition(StateIndex target, double probability) const {
   if (!choice_open_) {
     throw ModelError("add_transition before add_choice of state " + std::to_string(group_start_.size() - 1));
   }
-  if (!std::isfinite(probability) || probability <= 0.0 || probability > 1.0) {
-    char buffer[96];
-    std::snprintf(buffer, sizeof buffer, "probability %.17g to state %u is outside (0, 1]", probability, target);
-    reject(static_cast<StateIndex>(group_start_.size() - 1), row_start_.size() - 1 - group_start_.back(), buffer);
+  char buffer[96];
+  std::snprintf(buffer, sizeof buffer, "probability %.17g to state %u is outside (0, 1]", probability, target);
+  reject(static_cast<StateIndex>(group_start_.size() - 1), row_start_.size() - 1 - group_start_.back(), buffer);
+}
+
+void ModelBuilder::record_action(std::string_view action) {
+  if (!any_action_) {
+    any_action_ = true;
+    actions_.resize(row_start_.size() - 1);
   }
-  columns_.push_back(target);
-  values_.push_back(probability);
-  open_sum_ += probability;
+  actions_.emplace_back(action);
+}
+
+void BackwardGraph::build(const Model& m) {
+  // Count distinct predecessors per target, prefix-sum, fill in source order (so each list ascends).
+  constexpr StateIndex kNone = std::numeric_limits<StateIndex>::max();
+  const std::size_t states = m.state_count();
+  const auto gs = m.group_start();
+  const auto rs = m.row_start();
+  const auto cols = m.columns();
+  start.assign(states + 1, 0);
+  sources.resize(cols.size());  // upper bound; trimmed below without freeing
+  std::vector<StateIndex>& last = scratch_last;
+  last.resize(states);
+  auto for_each_edge = [&](auto&& f) {
+    std::fill(last.begin(), last.end(), kNone);
+    for (std::size_t s = 0; s < states; ++s) {
+      for (std::uint32_t t = rs[gs[s]]; t < rs[gs[s + 1]]; ++t) {
+        const StateIndex target = cols[t];
+        if (last[target] != s) {
+          last[target] = static_cast<StateIndex>(s);
+          f(static_cast<StateIndex>(s), target);
+        }
+      }
+    }
+  };
+  for_each_edge([&](StateIndex, StateIndex target) { ++start[target + 1]; });
+  for (std::size_t i = 1; i <= states; ++i) start[i] += start[i - 1];
+  std::vector<std::uint32_t>& cursor = scratch_cursor;
+  cursor.assign(start.begin(), start.end() - 1);
+  for_each_edge([&](StateIndex source, StateIndex target) { sources[cursor[target]++] = source; });
+  sources.resize(start[states]);
 }
 
 Model ModelBuilder::finish() {
@@ -168,30 +174,12 @@ void ModelBuilder::finish_into(Model& m) {
   for (std::size_t s = 0; s < states; ++s) {
     for (std::uint32_t c = m.group_start_[s]; c < m.group_start_[s + 1]; ++c) m.choice_state_[c] = static_cast<StateIndex>(s);
   }
-  // Backward graph: count distinct predecessors per target, prefix-sum, fill in source order.
-  constexpr StateIndex kNone = std::numeric_limits<StateIndex>::max();
-  m.pred_start_.assign(states + 1, 0);
-  m.predecessors_.resize(m.columns_.size());  // upper bound; trimmed below without freeing
-  std::vector<StateIndex>& last = columns_;   // recycled builder storage as scratch
-  // Calls f(source, target) once per distinct (source, target) pair, in source order.
-  auto for_each_edge = [&](auto&& f) {
-    last.assign(states, kNone);
-    for (std::size_t s = 0; s < states; ++s) {
-      for (std::uint32_t t = m.row_start_[m.group_start_[s]]; t < m.row_start_[m.group_start_[s + 1]]; ++t) {
-        const StateIndex target = m.columns_[t];
-        if (last[target] != s) {
-          last[target] = static_cast<StateIndex>(s);
-          f(static_cast<StateIndex>(s), target);
-        }
-      }
-    }
-  };
-  for_each_edge([&](StateIndex, StateIndex target) { ++m.pred_start_[target + 1]; });
-  for (std::size_t i = 1; i <= states; ++i) m.pred_start_[i] += m.pred_start_[i - 1];
-  std::vector<std::uint32_t>& cursor = group_start_;
-  cursor.assign(m.pred_start_.begin(), m.pred_start_.end() - 1);
-  for_each_edge([&](StateIndex source, StateIndex target) { m.predecessors_[cursor[target]++] = source; });
-  m.predecessors_.resize(m.pred_start_[states]);
+  if (backward_graph_) {
+    m.backward_.build(m);
+  } else {
+    m.backward_.start.clear();
+    m.backward_.sources.clear();
+  }
   clear();
 }
 

@@ -130,7 +130,9 @@ struct Solver::Workspace {
   void precompute_reward(const BitSet& target);
   void compute_one(const BitSet* avoid, const BitSet& target);
   void decompose();
+  template <bool HasReward>
   bool topological_pass(const BitSet* avoid, const BitSet& target);
+  void fill_exact_result(std::chrono::steady_clock::time_point t0);
   void fill_result(std::chrono::steady_clock::time_point t0, std::chrono::steady_clock::time_point t1,
                    std::chrono::steady_clock::time_point t2);
   bool one_computed = true;
@@ -219,8 +221,9 @@ void Solver::Workspace::precompute_reward(const BitSet& target) {
     }
     graph.stack.clear();
     zero_reward.for_each([&](std::size_t s) { graph.stack.push_back(static_cast<StateIndex>(s)); });
-    const auto ps = m.pred_start();
-    const auto pred = m.predecessors();
+    const BackwardGraph& backward = backward_graph(m, graph);
+    const std::uint32_t* ps = backward.start.data();
+    const StateIndex* pred = backward.sources.data();
     while (!graph.stack.empty()) {  // can reach a rewarded choice without passing the target
       const StateIndex t = graph.stack.back();
       graph.stack.pop_back();
@@ -282,8 +285,9 @@ void Solver::Workspace::graph_policy(const BitSet* avoid, const BitSet& target) 
     BitSet& reached = graph.marked;
     reached = target;
     target.for_each([&](std::size_t s) { queue.push_back(static_cast<std::uint32_t>(s)); });
-    const auto ps = m.pred_start();
-    const auto pred = m.predecessors();
+    const BackwardGraph& backward = backward_graph(m, graph);
+    const std::uint32_t* ps = backward.start.data();
+    const StateIndex* pred = backward.sources.data();
     for (std::size_t head = 0; head < queue.size(); ++head) {
       const StateIndex t = queue[head];
       for (std::uint32_t i = ps[t]; i < ps[t + 1]; ++i) {
@@ -905,32 +909,92 @@ void Solver::Workspace::decompose() {
 // larger index — need neither graph analysis nor SCC search: one pass from the last state down with the
 // closed form is exact (a state whose choices only loop gets 0, or infinity for rewards, which is what
 // Prob0 and the almost-sure analysis would decide). carepath's own validation models are built this way.
+// The order is checked while solving: a successor below its state that is not decided ends the pass
+// (false), and run() starts over on the general path. Writes lo (and chosen with a policy) only.
+template <bool HasReward>
 bool Solver::Workspace::topological_pass(const BitSet* avoid, const BitSet& target) {
   const Model& m = *model;
   const auto n = static_cast<std::uint32_t>(m.state_count());
   const std::uint32_t* gs = m.group_start().data();
   const std::uint32_t* rs = m.row_start().data();
   const StateIndex* cols = m.columns().data();
-  auto fixed = [&](StateIndex s) { return target.test(s) || (avoid != nullptr && avoid->test(s)); };
-  for (StateIndex s = 0; s < n; ++s) {
-    if (fixed(s)) continue;
-    for (std::uint32_t j = rs[gs[s]]; j < rs[gs[s + 1]]; ++j) {
-      if (cols[j] < s && !fixed(cols[j])) return false;
-    }
-  }
-  // Decided states first (they may have any index), then the rest from the last down by the closed form;
-  // this path never excludes a choice, so the filter is compiled out.
-  const double target_value = reward != nullptr ? 0.0 : 1.0;
-  target.for_each([&](std::size_t s) { lo[s] = hi[s] = target_value; });
+  const double* vals = m.values().data();
+  const double* rew = HasReward ? reward->data() : nullptr;
+  constexpr double kLoopValue = HasReward ? kInfinity : 0.0;
+  constexpr double kTargetValue = HasReward ? 0.0 : 1.0;
+  const bool max = maximize();
+  const bool policy = options.produce_policy;
+  lo.resize(n);
+  if (policy) chosen.resize(n);
+  double* x = lo.data();
   for (StateIndex s = n; s-- > 0;) {
-    if (fixed(s)) {
-      if (!target.test(s)) lo[s] = hi[s] = 0.0;  // an avoid state
-      chosen[s] = gs[s];
-    } else {
-      solve_single<false>(s);
+    if (target.test(s)) {
+      x[s] = kTargetValue;
+      if (policy) chosen[s] = gs[s];
+      continue;
     }
+    if (avoid != nullptr && avoid->test(s)) {
+      x[s] = 0.0;
+      if (policy) chosen[s] = gs[s];
+      continue;
+    }
+    double best = 0.0;
+    std::uint32_t best_c = kNone;
+    for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
+      double other = 0.0;
+      double acc = HasReward ? rew[c] : 0.0;
+      for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) {
+        const StateIndex t = cols[j];
+        if (t > s) {
+          other += vals[j];
+          acc += vals[j] * x[t];
+        } else if (t != s) {
+          // A decided state below s (its value is known without solving); anything else breaks the order.
+          if (target.test(t)) {
+            acc += vals[j] * kTargetValue;
+          } else if (avoid == nullptr || !avoid->test(t)) {
+            return false;
+          }
+          other += vals[j];
+        }
+      }
+      const double v = other > 0.0 ? acc / other : kLoopValue;  // a choice that only loops never arrives
+      if (best_c == kNone || (max ? v > best : v < best)) {
+        best = v;
+        best_c = c;
+      }
+    }
+    x[s] = best;
+    if (policy) chosen[s] = best_c;
   }
   return true;
+}
+
+// The result of a topological pass: exact values, lower = upper.
+void Solver::Workspace::fill_exact_result(Clock::time_point t0) {
+  const Model& m = *model;
+  Result& r = *result;
+  r.values.swap(lo);  // lo's old storage comes back as the next solve's workspace
+  r.value = r.values[m.initial_state()];
+  r.lower = r.upper = r.value;
+  r.exact = r.bounded = true;
+  if (sound) {
+    r.lower_values.assign(r.values.begin(), r.values.end());
+    r.upper_values.assign(r.values.begin(), r.values.end());
+  } else {
+    r.lower_values.clear();
+    r.upper_values.clear();
+  }
+  if (options.produce_policy) {
+    const auto gs = m.group_start();
+    const auto n = static_cast<std::uint32_t>(m.state_count());
+    r.policy.resize(n);
+    for (std::uint32_t s = 0; s < n; ++s) r.policy[s] = chosen[s] - gs[s];
+  } else {
+    r.policy.clear();
+  }
+  r.precompute_seconds = 0.0;
+  r.solve_seconds = options.measure_time ? std::chrono::duration<double>(Clock::now() - t0).count() : 0.0;
 }
 
 void Solver::Workspace::run(const BitSet* avoid, const BitSet& target) {
@@ -942,18 +1006,18 @@ void Solver::Workspace::run(const BitSet* avoid, const BitSet& target) {
   r.nonzero_sweeps = 0;
   r.methods = kUsedGraph;
   sound = options.sound || options.method == Method::kIntervalIteration;
+  graph.forget();  // predecessor lists built for an earlier model are not this one's
+  const bool timed = options.measure_time;
+  const auto t0 = timed ? Clock::now() : Clock::time_point{};
+  if (reward == nullptr ? topological_pass<false>(avoid, target) : topological_pass<true>(avoid, target)) {
+    r.methods = kUsedClosedForm;
+    fill_exact_result(t0);
+    return;
+  }
   lo.assign(n, 0.0);
   hi.assign(n, 0.0);
   chosen.assign(n, kNone);
   local.resize(n);
-  const bool timed = options.measure_time;
-  const auto t0 = timed ? Clock::now() : Clock::time_point{};
-  if (topological_pass(avoid, target)) {
-    r.methods = kUsedClosedForm;
-    const auto t = timed ? Clock::now() : Clock::time_point{};
-    fill_result(t0, t0, t);
-    return;
-  }
   if (reward == nullptr) precompute_reachability(avoid, target);
   else precompute_reward(target);
   if (options.produce_policy) graph_policy(avoid, target);

@@ -5,6 +5,7 @@ namespace carepath::planner {
 
 Validator::Validator() {
   options_.measure_time = false;
+  builder_.set_backward_graph(false);  // the topological pass never needs it; the solver builds it if it must
   distance_.name = "distance";
 }
 

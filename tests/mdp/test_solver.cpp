@@ -384,6 +384,87 @@ TEST(Solver, ReusedWorkspaceGivesIdenticalResults) {
   EXPECT_EQ(first.values, again.values);
 }
 
+// The topological pass accepts successors below a state when they are decided (target or avoid), and still
+// answers exactly in closed form: 1 -> {0 (target): 0.3, 2: 0.7}, 2 -> {0: 0.5, 3: 0.2, 4 (avoid): 0.3}.
+TEST(Solver, TopologicalPassAcceptsDecidedStatesBelow) {
+  ModelBuilder b;
+  b.add_state();  // 0: target
+  b.add_choice();
+  b.add_transition(0, 1.0);
+  b.add_state();  // 1
+  b.add_choice();
+  b.add_transition(0, 0.3);
+  b.add_transition(2, 0.7);
+  b.add_state();  // 2
+  b.add_choice();
+  b.add_transition(0, 0.5);
+  b.add_transition(3, 0.2);
+  b.add_transition(4, 0.3);
+  b.add_state();  // 3: a trap
+  b.add_choice();
+  b.add_transition(3, 1.0);
+  b.add_state();  // 4: avoid
+  b.add_choice();
+  b.add_transition(1, 1.0);
+  b.set_initial_state(1);
+  const Model m = b.finish();
+  BitSet target(5), avoid(5);
+  target.set(0);
+  avoid.set(4);
+  Solver solver;
+  SolverOptions o;
+  o.produce_policy = true;
+  const Result r = solver.reachability(m, &avoid, target, Objective::kMaximize, o);
+  EXPECT_EQ(r.methods, kUsedClosedForm);
+  EXPECT_TRUE(r.exact);
+  EXPECT_DOUBLE_EQ(r.value, 0.3 + 0.7 * 0.5);
+  EXPECT_EQ(r.values[3], 0.0);
+  EXPECT_EQ(r.values[4], 0.0);
+  // Without the avoid set, 4 -> 1 goes back up: not topological, so the general path answers (and agrees
+  // with the closed form of the cycle: x1 = 0.3 + 0.7 (0.5 + 0.3 x1)).
+  const Result g = solver.reachability(m, nullptr, target, Objective::kMaximize, o);
+  EXPECT_NE(g.methods, kUsedClosedForm);
+  EXPECT_NEAR(g.value, (0.3 + 0.35) / (1.0 - 0.21), 1e-15);
+}
+
+// The same model rebuilt without predecessor lists, into one Model object reused in place: the solver builds
+// the lists it needs in its workspace, for the model it is given, so every result equals the default build's.
+TEST(Solver, ModelsWithoutBackwardGraphGiveTheSameResults) {
+  std::mt19937 rng(17);
+  ModelBuilder builder;
+  builder.set_backward_graph(false);
+  Model reused;
+  Solver with, without;
+  for (int i = 0; i < 40; ++i) {
+    const RandomMdp r = random_mdp(rng, 5 + static_cast<std::uint32_t>(i) * 7);
+    const Model& m = r.model;
+    builder.clear();
+    for (std::uint32_t st = 0; st < m.state_count(); ++st) {
+      builder.add_state();
+      for (std::uint32_t c = m.group_start()[st]; c < m.group_start()[st + 1]; ++c) {
+        builder.add_choice();
+        for (std::uint32_t j = m.row_start()[c]; j < m.row_start()[c + 1]; ++j) {
+          builder.add_transition(m.columns()[j], m.values()[j]);
+        }
+      }
+    }
+    builder.set_initial_state(m.initial_state());
+    builder.finish_into(reused);
+    ASSERT_FALSE(reused.has_backward_graph());
+    ASSERT_TRUE(m.has_backward_graph());
+    const RewardStructure reward{"r", r.reward};
+    for (auto objective : {Objective::kMaximize, Objective::kMinimize}) {
+      Result a, b;
+      with.reachability(m, nullptr, r.target, objective, {}, a);
+      without.reachability(reused, nullptr, r.target, objective, {}, b);
+      EXPECT_EQ(a.values, b.values) << "model " << i;
+      with.total_reward(m, reward, r.target, objective, {}, a);
+      without.total_reward(reused, reward, r.target, objective, {}, b);
+      EXPECT_EQ(a.values, b.values) << "model " << i << " rewards";
+    }
+  }
+}
+
 TEST(Solver, StepBoundedReachabilityMatchesTheGeometricClosedForm) {
   // s0: "wait" reaches goal with 0.3, stays with 0.7; "risk" reaches goal with 0.5, else a trap.
   // Pmax(F<=k): wait while steps remain, risk on the last: v_k = 0.3 + 0.7 v_{k-1}, v_1 = 0.5, so

@@ -10,13 +10,21 @@
 
 namespace carepath::mdp {
 
-/// Scratch storage for the graph algorithms; reuse it to avoid allocation.
+/// Scratch storage for the graph algorithms; reuse it to avoid allocation. For a model built without
+/// predecessor lists (ModelBuilder::set_backward_graph(false)) it holds the lists it built, for that model
+/// object until forget(): call forget() when such a model has been rebuilt in place.
 struct GraphScratch {
   std::vector<StateIndex> stack;
   std::vector<std::uint32_t> counter;
   BitSet marked;
   BitSet other;
+  BackwardGraph backward;
+  const Model* backward_of = nullptr;
+  void forget() noexcept { backward_of = nullptr; }
 };
+
+/// The predecessor lists of `m`: its own, or built into `g` once (see GraphScratch).
+const BackwardGraph& backward_graph(const Model& m, GraphScratch& g);
 
 // In all four, `avoid` may be nullptr; paths may only pass through states outside avoid ∪ target.
 

@@ -4,6 +4,7 @@
 
 #include <carepath/mdp/bit_set.hpp>
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -31,6 +32,17 @@ struct RewardStructure {
   std::vector<double> choice_reward;
 };
 
+/// Predecessor lists (the backward graph): start[t] .. start[t+1]-1 index into sources, the distinct
+/// states with a transition into t, ascending.
+struct BackwardGraph {
+  std::vector<std::uint32_t> start;
+  std::vector<StateIndex> sources;
+  std::vector<std::uint32_t> scratch_last, scratch_cursor;  ///< reused by build(); no meaning outside it
+  /// (Re)builds the lists of `m`, reusing this object's storage (no allocation for same-size models).
+  void build(const class Model& m);
+  [[nodiscard]] bool empty() const noexcept { return start.empty(); }
+};
+
 class Model {
  public:
   [[nodiscard]] std::size_t state_count() const noexcept { return group_start_.empty() ? 0 : group_start_.size() - 1; }
@@ -46,10 +58,13 @@ class Model {
   [[nodiscard]] std::span<const StateIndex> columns() const noexcept { return columns_; }
   [[nodiscard]] std::span<const double> values() const noexcept { return values_; }
 
-  /// Predecessors of each state (backward graph, built once): pred_start()[t] .. pred_start()[t+1]-1
-  /// index into predecessors(), which holds source states (with repeats removed per target).
-  [[nodiscard]] std::span<const std::uint32_t> pred_start() const noexcept { return pred_start_; }
-  [[nodiscard]] std::span<const StateIndex> predecessors() const noexcept { return predecessors_; }
+  /// Predecessors of each state (backward graph, built by finish unless the builder was told not to):
+  /// pred_start()[t] .. pred_start()[t+1]-1 index into predecessors(), which holds source states (with
+  /// repeats removed per target). Empty spans when the model has none (see has_backward_graph()).
+  [[nodiscard]] std::span<const std::uint32_t> pred_start() const noexcept { return backward_.start; }
+  [[nodiscard]] std::span<const StateIndex> predecessors() const noexcept { return backward_.sources; }
+  [[nodiscard]] bool has_backward_graph() const noexcept { return !backward_.empty(); }
+  [[nodiscard]] const BackwardGraph& backward_graph() const noexcept { return backward_; }
   /// State owning a choice.
   [[nodiscard]] StateIndex state_of_choice(ChoiceIndex c) const noexcept { return choice_state_[c]; }
 
@@ -78,8 +93,7 @@ class Model {
   std::vector<StateIndex> columns_;
   std::vector<double> values_;
   std::vector<StateIndex> choice_state_;
-  std::vector<std::uint32_t> pred_start_;
-  std::vector<StateIndex> predecessors_;
+  BackwardGraph backward_;
   StateIndex initial_ = 0;
   std::vector<std::string> label_names_;
   std::vector<BitSet> labels_;
@@ -98,11 +112,36 @@ class ModelBuilder {
   void reserve(std::size_t states, std::size_t choices, std::size_t transitions);
   void clear() noexcept;
 
-  StateIndex add_state();
+  StateIndex add_state() {
+    close_choice();
+    if (!group_start_.empty() && group_start_.back() == row_start_.size()) [[unlikely]] {
+      reject(static_cast<StateIndex>(group_start_.size() - 1), 0, "state has no choices");
+    }
+    group_start_.push_back(static_cast<std::uint32_t>(row_start_.size()));
+    return static_cast<StateIndex>(group_start_.size() - 1);
+  }
   /// Starts a new choice of the most recently added state.
-  ChoiceIndex add_choice(std::string_view action = {});
-  void add_transition(StateIndex target, double probability);
+  ChoiceIndex add_choice(std::string_view action = {}) {
+    if (group_start_.empty()) [[unlikely]] throw ModelError("add_choice before any add_state");
+    close_choice();
+    open_sum_ = 0.0;
+    row_start_.push_back(static_cast<std::uint32_t>(columns_.size()));
+    choice_open_ = true;
+    if (!action.empty() || any_action_) [[unlikely]] record_action(action);
+    return static_cast<ChoiceIndex>(row_start_.size() - 1);
+  }
+  void add_transition(StateIndex target, double probability) {
+    // !(p > 0 && p <= 1) also catches NaN; infinities fail p <= 1 or p > 0.
+    if (!choice_open_ || !(probability > 0.0 && probability <= 1.0)) [[unlikely]] reject_transition(target, probability);
+    columns_.push_back(target);
+    values_.push_back(probability);
+    open_sum_ += probability;
+  }
   void set_initial_state(StateIndex s) noexcept { initial_ = s; }
+  /// Whether finish/finish_into build the predecessor lists (default true). Off saves their cost for models
+  /// the solver answers by its topological pass (carepath's validation models); a solver that needs them
+  /// builds them in its own workspace.
+  void set_backward_graph(bool build) noexcept { backward_graph_ = build; }
 
   [[nodiscard]] std::size_t state_count() const noexcept { return group_start_.size(); }
   [[nodiscard]] std::size_t choice_count() const noexcept { return row_start_.size(); }
@@ -113,7 +152,16 @@ class ModelBuilder {
   void finish_into(Model& model);
 
  private:
-  void close_choice();
+  void close_choice() {
+    if (!choice_open_) return;
+    choice_open_ = false;
+    if (row_start_.back() == columns_.size() || !(std::abs(open_sum_ - 1.0) <= kSumTolerance)) [[unlikely]] {
+      reject_choice();
+    }
+  }
+  [[noreturn]] void reject_choice() const;
+  [[noreturn]] void reject_transition(StateIndex target, double probability) const;
+  void record_action(std::string_view action);
   [[noreturn]] void reject(StateIndex s, std::size_t local_choice, const std::string& what) const;
   std::vector<std::uint32_t> group_start_;
   std::vector<std::uint32_t> row_start_;
@@ -122,6 +170,7 @@ class ModelBuilder {
   std::vector<std::string> actions_;
   bool any_action_ = false;
   bool choice_open_ = false;
+  bool backward_graph_ = true;
   StateIndex initial_ = 0;
   double open_sum_ = 0.0;
 };
