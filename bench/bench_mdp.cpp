@@ -35,6 +35,7 @@ void BM_ValidateYorkModel(benchmark::State& state) {
   const auto moves = bench::york_moves(static_cast<std::size_t>(state.range(0)));
   const bool final_moves_back = state.range(1) != 0;
   mdp::ModelBuilder builder;
+  builder.set_backward_graph(false);  // as planner::Validator builds its models
   mdp::Model model;
   mdp::Solver solver;
   mdp::Result result;

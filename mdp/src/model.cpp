@@ -70,19 +70,18 @@ void ModelBuilder::clear() noexcept {
   any_action_ = false;
   choice_open_ = false;
   initial_ = 0;
-  open_sum_ = 0.0;
 }
 
 void ModelBuilder::reject(StateIndex s, std::size_t local_choice, const std::string& what) const {
   throw ModelError("state " + std::to_string(s) + ", choice " + std::to_string(local_choice) + ": " + what);
 }
 
-void ModelBuilder::reject_choice() const {
+void ModelBuilder::reject_choice(double sum) const {
   const auto s = static_cast<StateIndex>(group_start_.size() - 1);
   const std::size_t local = row_start_.size() - 1 - group_start_.back();
   if (row_start_.back() == columns_.size()) reject(s, local, "choice has no transitions");
   char buffer[96];
-  std::snprintf(buffer, sizeof buffer, "probabilities sum to %.17g, not 1 (tolerance 1e-12)", open_sum_);
+  std::snprintf(buffer, sizeof buffer, "probabilities sum to %.17g, not 1 (tolerance 1e-12)", sum);
   reject(s, local, buffer);
 }
 

@@ -124,7 +124,6 @@ class ModelBuilder {
   ChoiceIndex add_choice(std::string_view action = {}) {
     if (group_start_.empty()) [[unlikely]] throw ModelError("add_choice before any add_state");
     close_choice();
-    open_sum_ = 0.0;
     row_start_.push_back(static_cast<std::uint32_t>(columns_.size()));
     choice_open_ = true;
     if (!action.empty() || any_action_) [[unlikely]] record_action(action);
@@ -135,7 +134,6 @@ class ModelBuilder {
     if (!choice_open_ || !(probability > 0.0 && probability <= 1.0)) [[unlikely]] reject_transition(target, probability);
     columns_.push_back(target);
     values_.push_back(probability);
-    open_sum_ += probability;
   }
   void set_initial_state(StateIndex s) noexcept { initial_ = s; }
   /// Whether finish/finish_into build the predecessor lists (default true). Off saves their cost for models
@@ -155,11 +153,14 @@ class ModelBuilder {
   void close_choice() {
     if (!choice_open_) return;
     choice_open_ = false;
-    if (row_start_.back() == columns_.size() || !(std::abs(open_sum_ - 1.0) <= kSumTolerance)) [[unlikely]] {
-      reject_choice();
-    }
+    // The sum is taken here, per choice, not kept running across calls: a running sum in memory would chain
+    // every add_transition of the model into one long dependency.
+    const std::size_t first = row_start_.back();
+    double sum = 0.0;
+    for (std::size_t j = first; j < values_.size(); ++j) sum += values_[j];
+    if (first == columns_.size() || !(std::abs(sum - 1.0) <= kSumTolerance)) [[unlikely]] reject_choice(sum);
   }
-  [[noreturn]] void reject_choice() const;
+  [[noreturn]] void reject_choice(double sum) const;
   [[noreturn]] void reject_transition(StateIndex target, double probability) const;
   void record_action(std::string_view action);
   [[noreturn]] void reject(StateIndex s, std::size_t local_choice, const std::string& what) const;
@@ -172,7 +173,6 @@ class ModelBuilder {
   bool choice_open_ = false;
   bool backward_graph_ = true;
   StateIndex initial_ = 0;
-  double open_sum_ = 0.0;
 };
 
 }  // namespace carepath::mdp
