@@ -927,14 +927,15 @@ bool Solver::Workspace::topological_pass(const BitSet* avoid, const BitSet& targ
   lo.resize(n);
   if (policy) chosen.resize(n);
   double* x = lo.data();
+  double previous = 0.0;  // x[s + 1]
   for (StateIndex s = n; s-- > 0;) {
     if (target.test(s)) {
-      x[s] = kTargetValue;
+      x[s] = previous = kTargetValue;
       if (policy) chosen[s] = gs[s];
       continue;
     }
     if (avoid != nullptr && avoid->test(s)) {
-      x[s] = 0.0;
+      x[s] = previous = 0.0;
       if (policy) chosen[s] = gs[s];
       continue;
     }
@@ -947,7 +948,9 @@ bool Solver::Workspace::topological_pass(const BitSet* avoid, const BitSet& targ
         const StateIndex t = cols[j];
         if (t > s) {
           other += vals[j];
-          acc += vals[j] * x[t];
+          // The state just solved is still in a register: reading it from there keeps the store-to-load
+          // round trip out of the chain of values (a path's states each lead to the next).
+          acc += vals[j] * (t == s + 1 ? previous : x[t]);
         } else if (t != s) {
           // A decided state below s (its value is known without solving); anything else breaks the order.
           if (target.test(t)) {
@@ -964,7 +967,7 @@ bool Solver::Workspace::topological_pass(const BitSet* avoid, const BitSet& targ
         best_c = c;
       }
     }
-    x[s] = best;
+    x[s] = previous = best;
     if (policy) chosen[s] = best_c;
   }
   return true;
