@@ -290,13 +290,17 @@ LoadedEnvironment parse_environment(std::string_view json_text, const std::strin
   return loaded;
 }
 
-LoadedEnvironment read_environment(const std::filesystem::path& path) {
+std::string read_file(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw EnvironmentError(path.string(), "", "cannot open the file for reading");
   std::ostringstream text;
   text << in.rdbuf();
   if (in.bad()) throw EnvironmentError(path.string(), "", "read error");
-  return parse_environment(text.str(), path.string());
+  return text.str();
+}
+
+LoadedEnvironment read_environment(const std::filesystem::path& path) {
+  return parse_environment(read_file(path), path.string());
 }
 
 namespace {

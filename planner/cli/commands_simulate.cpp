@@ -16,7 +16,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
@@ -305,14 +304,6 @@ struct MergeOptions {
   bool json = false;
 };
 
-std::string read_text(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw std::invalid_argument(fmt::format("{}: cannot read", file.string()));
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return buffer.str();
-}
-
 int run_merge(const MergeOptions& o) {
   std::vector<planner::CampaignResult> parts;
   std::vector<std::string> sources;
@@ -320,7 +311,7 @@ int run_merge(const MergeOptions& o) {
     const fs::path file = fs::is_directory(input) ? fs::path(input) / "results.json" : fs::path(input);
     if (!fs::exists(file)) throw std::invalid_argument(fmt::format("{}: no such file (expected a result of carepath simulate --out)", file.string()));
     sources.push_back(file.string());
-    parts.push_back(planner::campaign_from_json(read_text(file), file.string()));
+    parts.push_back(planner::campaign_from_json(core::read_file(file), file.string()));
   }
   const planner::CampaignResult r = planner::merge_campaigns(parts, sources);
   if (!r.complete()) {

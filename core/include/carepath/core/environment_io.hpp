@@ -38,4 +38,8 @@ void save_environment(const std::filesystem::path& path, const Environment& envi
 /// Throws std::runtime_error naming the file on failure.
 void write_file_atomically(const std::filesystem::path& path, std::string_view content);
 
+/// The whole content of a file. Throws EnvironmentError ("PATH: cannot open the file for reading", or a read
+/// error) naming the file.
+[[nodiscard]] std::string read_file(const std::filesystem::path& path);
+
 }  // namespace carepath::core
