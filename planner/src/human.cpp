@@ -6,6 +6,9 @@
 namespace carepath::planner {
 
 const Path& HumanModel::predict(core::NodeId at, std::optional<core::NodeId> task) {
+  if (at == predicted_at_ && task == predicted_task_) return prediction_;
+  predicted_at_ = at;
+  predicted_task_ = task;
   if (!task || *task == at) {
     prediction_.reset();
     prediction_.nodes.assign(2, at);

@@ -28,7 +28,9 @@ class HumanModel {
  public:
   explicit HumanModel(const core::Environment& environment) : env_(&environment), finder_(environment) {}
 
-  /// The predicted path from `at` to `task` (shortest distance); [at, at] without a task.
+  /// The predicted path from `at` to `task` (shortest distance); [at, at] without a task. The last answer is
+  /// kept: asking again for the same (at, task) — the heat map and the step of one simulation step do —
+  /// costs no search.
   const Path& predict(core::NodeId at, std::optional<core::NodeId> task);
 
   /// One step from `at` (Coop_Task.py): `wander` < uncertainty (the original's r > 1 - u, the same
@@ -40,6 +42,8 @@ class HumanModel {
   const core::Environment* env_;
   PathFinder finder_;
   Path prediction_;
+  core::NodeId predicted_at_ = 0;  // 0: nothing predicted yet
+  std::optional<core::NodeId> predicted_task_;
 };
 
 }  // namespace carepath::planner
