@@ -44,7 +44,10 @@ bool solve_klu(LinearSystem& s) {
   }
   klu_common common;
   klu_defaults(&common);
-  klu_symbolic* symbolic = klu_analyze(static_cast<int>(n), ap.data(), ai.data(), &common);
+  // No block triangular form: the systems come from one SCC each (or a policy's chain inside one), so the
+  // permutation finds little, and its maximum transversal was a third of the time on consensus_coin4_K2.
+  common.btf = 0;
+  klu_symbolic* symbolic = klu_analyze_given(static_cast<int>(n), ap.data(), ai.data(), nullptr, nullptr, &common);
   if (symbolic == nullptr) return false;
   klu_numeric* numeric = klu_factor(ap.data(), ai.data(), ax.data(), symbolic, &common);
   bool ok = numeric != nullptr && common.status == KLU_OK;
