@@ -281,12 +281,20 @@ Json configuration_to_json(const CampaignResult& r) {
               {"shard_count", r.shard_count}};
 }
 
+/// The 95% Wilson interval of a level's success rate, in percent: an estimate from its episodes.
+Json success_ci95(const LevelResult& l) {
+  const auto [low, high] =
+      wilson_interval(static_cast<double>(l.success), static_cast<double>(l.episodes));
+  return Json::array({100.0 * low, 100.0 * high});
+}
+
 Json level_to_json(const LevelResult& l) {
   return Json{{"uncertainty", l.uncertainty},
               {"episodes", l.episodes},
               {"success", l.success},
               {"failed", l.failed()},
               {"success_percent", l.success_percent()},
+              {"success_percent_ci95", success_ci95(l)},
               {"catastrophic", l.catastrophic},
               {"stuck", l.stuck},
               {"returns", l.returns},
@@ -530,11 +538,14 @@ CampaignResult merge_campaigns(const std::vector<CampaignResult>& parts, const s
 
 std::string campaign_to_csv(const CampaignResult& r) {
   std::string out =
-      "uncertainty,episodes,success,failed,success_percent,catastrophic,stuck,returns,step_limit,"
+      "uncertainty,episodes,success,failed,success_percent,success_ci95_low,success_ci95_high,catastrophic,stuck,returns,"
+      "step_limit,"
       "episodes_with_redirect,redirect_percent,max_redirects,redirects,mean_steps,holds,validations,seconds\n";
   for (const auto& l : r.levels) {
-    out += fmt::format("{},{},{},{},{:.4f},{},{},{},{},{},{:.4f},{},{},{:.4f},{},{},{:.6f}\n", l.uncertainty, l.episodes,
-                       l.success, l.failed(), l.success_percent(), l.catastrophic, l.stuck, l.returns, l.step_limit,
+    const auto [low, high] = wilson_interval(static_cast<double>(l.success), static_cast<double>(l.episodes));
+    out += fmt::format("{},{},{},{},{:.4f},{:.4f},{:.4f},{},{},{},{},{},{:.4f},{},{},{:.4f},{},{},{:.6f}\n", l.uncertainty,
+                       l.episodes, l.success, l.failed(), l.success_percent(), 100.0 * low, 100.0 * high, l.catastrophic,
+                       l.stuck, l.returns, l.step_limit,
                        l.episodes_with_redirect, l.redirect_percent(), l.max_redirects, l.redirects, l.mean_steps(),
                        l.holds, l.validations, l.seconds);
   }

@@ -204,6 +204,13 @@ TEST(Campaign, TwoProportionTestClosedForm) {
   // 50/100 vs 60/100: pooled 0.55, se = sqrt(0.55 * 0.45 * 0.02) = 0.0703562; z = -0.1 / se = -1.42134.
   EXPECT_NEAR(two_proportion_z(50, 100, 60, 100), -1.4213381, 1e-6);
   EXPECT_EQ(two_proportion_z(100, 100, 50, 50), 0.0);
+  // Wilson 95% interval of 50/100: 0.5 -/+ 1.96 sqrt(0.0025 + 0.96^2 / 40000) / 1.0384 = [0.40383, 0.59617].
+  const auto [low, high] = wilson_interval(50, 100);
+  EXPECT_NEAR(low, 0.403831, 1e-6);
+  EXPECT_NEAR(high, 0.596169, 1e-6);
+  const auto [zero_low, zero_high] = wilson_interval(0, 10);
+  EXPECT_EQ(zero_low, 0.0);
+  EXPECT_NEAR(zero_high, 0.277533, 1e-6);  // z^2 / (n + z^2) = 3.8415 / 13.8415
   // The corrected table sums to 25 000 episodes per level.
   for (const auto& row : kOriginalRuns) EXPECT_EQ(row.success + row.failed, kOriginalEpisodesPerLevel) << row.uncertainty;
 }

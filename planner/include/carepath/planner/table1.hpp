@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdint>
 #include <optional>
+#include <utility>
+#include <algorithm>
 
 namespace carepath::planner {
 
@@ -68,5 +70,16 @@ inline constexpr std::uint32_t kOriginalEpisodesPerLevel = 25000;
   return se > 0.0 ? (p1 - p2) / se : 0.0;
 }
 inline constexpr double kZ99 = 2.5758293035489004;  ///< two-sided 99% critical value of the normal
+inline constexpr double kZ95 = 1.959963984540054;   ///< two-sided 95% critical value of the normal
+
+/// Wilson score interval [low, high] of a proportion k/n at critical value z (a sampling estimate's bounds,
+/// not sound bounds): what a success rate from n episodes is worth. [0, 1] for n = 0.
+[[nodiscard]] inline std::pair<double, double> wilson_interval(double k, double n, double z = kZ95) noexcept {
+  if (!(n > 0.0)) return {0.0, 1.0};
+  const double p = k / n, z2 = z * z;
+  const double centre = (p + z2 / (2.0 * n)) / (1.0 + z2 / n);
+  const double half = z * std::sqrt(p * (1.0 - p) / n + z2 / (4.0 * n * n)) / (1.0 + z2 / n);
+  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
 
 }  // namespace carepath::planner
