@@ -183,8 +183,11 @@ void narrate(const planner::EpisodeResult& e, const std::vector<planner::TraceSt
         robot = fmt::format("robot tried {} -> {} {}: catastrophic failure", t.robot_from, t.next_node, triple);
         break;
       case planner::RobotAction::kHold:
-        robot = fmt::format("robot holds at {} (next {} -> {} {} is below the threshold; {} in a row)", t.robot_from,
-                            t.robot_from, t.next_node, triple, t.consecutive_holds);
+        robot = t.next_node == t.robot_from
+                    ? fmt::format("robot holds at {} (no path to {}; {} in a row)", t.robot_from, t.robot_target,
+                                  t.consecutive_holds)
+                    : fmt::format("robot holds at {} (next {} -> {} {} is below the threshold; {} in a row)",
+                                  t.robot_from, t.robot_from, t.next_node, triple, t.consecutive_holds);
         break;
       case planner::RobotAction::kRedirect:
         robot = fmt::format("robot holds at {} ({} in a row) and asks the human to go to {}", t.robot_from,

@@ -268,7 +268,7 @@ EpisodeResult Executive::run(core::NodeId robot_start, core::NodeId human_start,
     bool done = result.outcome != EpisodeOutcome::kSuccess;
     if (!done && robot == target) {
       ++waypoint;
-      if (t.action == RobotAction::kMove && robot == next && next == target) t.action = RobotAction::kArrive;
+      if (t.action == RobotAction::kMove) t.action = RobotAction::kArrive;
       if (waypoint == plan.size()) done = true;
     }
     if (!done) {
