@@ -208,6 +208,12 @@ BitSet evaluate(const Model& model, const StateFormula& f) {
 }
 
 Result check(const Model& model, const Property& p, const SolverOptions& options, Solver& solver) {
+  Result r;
+  check(model, p, options, solver, r);
+  return r;
+}
+
+void check(const Model& model, const Property& p, const SolverOptions& options, Solver& solver, Result& result) {
   Objective objective = Objective::kMaximize;
   if (p.objective) {
     objective = *p.objective;
@@ -223,7 +229,8 @@ Result check(const Model& model, const Property& p, const SolverOptions& options
       throw ModelError(p.reward_name.empty() ? std::string("the model has no reward structure")
                                              : "no reward structure \"" + p.reward_name + "\"");
     }
-    return solver.total_reward(model, *reward, target, objective, options);
+    solver.total_reward(model, *reward, target, objective, options, result);
+    return;
   }
   BitSet avoid;
   if (p.left) {
@@ -232,11 +239,10 @@ Result check(const Model& model, const Property& p, const SolverOptions& options
   }
   const BitSet* avoid_ptr = p.left ? &avoid : nullptr;
   if (p.step_bound) {
-    Result r;
-    solver.bounded_reachability(model, avoid_ptr, target, *p.step_bound, objective, options, r);
-    return r;
+    solver.bounded_reachability(model, avoid_ptr, target, *p.step_bound, objective, options, result);
+    return;
   }
-  return solver.reachability(model, avoid_ptr, target, objective, options);
+  solver.reachability(model, avoid_ptr, target, objective, options, result);
 }
 
 }  // namespace carepath::mdp

@@ -977,7 +977,13 @@ bool Solver::Workspace::topological_pass(const BitSet* avoid, const BitSet& targ
 void Solver::Workspace::fill_exact_result(Clock::time_point t0) {
   const Model& m = *model;
   Result& r = *result;
-  r.values.swap(lo);  // lo's old storage comes back as the next solve's workspace
+  // Hand lo's vector over by swap when the result's own can take the next solve's values (its storage then
+  // comes back as workspace); into a fresh result, copy — a swap would leave the workspace empty.
+  if (r.values.capacity() >= lo.size()) {
+    r.values.swap(lo);
+  } else {
+    r.values.assign(lo.begin(), lo.end());
+  }
   r.value = r.values[m.initial_state()];
   r.lower = r.upper = r.value;
   r.exact = r.bounded = true;

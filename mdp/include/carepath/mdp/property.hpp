@@ -43,5 +43,7 @@ struct Property {
 /// Checks the property on the model: picks reachability or reward, builds target and avoid sets.
 /// Throws ModelError when the property does not fit the model (P=? on an MDP, unknown reward structure).
 [[nodiscard]] Result check(const Model& model, const Property& property, const SolverOptions& options, Solver& solver);
+/// The same into `result`, whose vectors are reused (no allocation when it held a result for this model).
+void check(const Model& model, const Property& property, const SolverOptions& options, Solver& solver, Result& result);
 
 }  // namespace carepath::mdp
