@@ -137,7 +137,6 @@ struct Solver::Workspace {
                    std::chrono::steady_clock::time_point t2);
   bool one_computed = true;
   void graph_policy(const BitSet* avoid, const BitSet& target);
-  template <bool FilterChoices = true>
   void solve_single(StateIndex s);
   void build_local(const std::uint32_t* states, std::uint32_t count);
   void solve_dtmc_scc(const std::uint32_t* states, std::uint32_t count);
@@ -326,7 +325,6 @@ void Solver::Workspace::graph_policy(const BitSet* avoid, const BitSet& target) 
 // ---------------------------------------------------------------------------------------------
 // Single-state SCCs: x = max/min over choices of (r + sum_{t != s} p x_t) / (sum_{t != s} p).
 
-template <bool FilterChoices>
 inline void Solver::Workspace::solve_single(StateIndex s) {
   const Model& m = *model;
   const std::uint32_t* gs = m.group_start().data();
@@ -341,7 +339,7 @@ inline void Solver::Workspace::solve_single(StateIndex s) {
   double best_lo = worst(), best_hi = worst();
   std::uint32_t best_c = kNone;
   for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
-    if (FilterChoices && !choice_ok.test(c)) continue;
+    if (!choice_ok.test(c)) continue;
     double other = 0.0;
     double acc_lo = rew != nullptr ? rew[c] : 0.0;
     double acc_hi = acc_lo;

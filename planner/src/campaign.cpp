@@ -12,7 +12,6 @@
 #include <cmath>
 #include <exception>
 #include <future>
-#include <mutex>
 #include <stdexcept>
 #include <thread>
 
@@ -72,19 +71,14 @@ std::pair<std::uint64_t, std::uint64_t> shard_range(std::uint64_t episodes, cons
   return {episodes * shard.index / shard.count, episodes * (shard.index + 1) / shard.count};
 }
 
-void check_options(const core::Environment& env, const MissionSpec& mission, const CampaignOptions& o) {
+// Mission nodes are checked by the Executive constructor (run_campaign builds its executives first).
+void check_options(const CampaignOptions& o) {
   if (o.uncertainties.empty()) throw std::invalid_argument("no uncertainty level given");
   for (double u : o.uncertainties) {
     if (!(u >= 0.0 && u <= 1.0)) throw std::invalid_argument(fmt::format("uncertainty {} is outside [0, 1]", u));
   }
   if (o.shard.count == 0 || o.shard.index >= o.shard.count) {
     throw std::invalid_argument(fmt::format("shard {}/{} does not exist", o.shard.index + 1, o.shard.count));
-  }
-  for (core::NodeId t : mission.tasks) {
-    if (!env.has_node(t)) throw std::invalid_argument(fmt::format("mission '{}': task {} is not a node", mission.name, t));
-  }
-  if (!env.has_node(mission.end)) {
-    throw std::invalid_argument(fmt::format("mission '{}': end {} is not a node", mission.name, mission.end));
   }
 }
 
@@ -158,7 +152,7 @@ void parallel_items(unsigned threads, std::uint64_t count, const std::function<v
 }  // namespace
 
 CampaignResult run_campaign(const core::Environment& env, const MissionSpec& mission, const CampaignOptions& o) {
-  check_options(env, mission, o);
+  check_options(o);
   const auto start = std::chrono::steady_clock::now();
   const auto [first, last] = shard_range(o.episodes, o.shard);
   const std::size_t level_count = o.uncertainties.size();
