@@ -18,6 +18,7 @@ carepath_add_test(test_mdp
   mdp/test_model_builder.cpp
   mdp/test_york_corpus.cpp
   mdp/test_solver.cpp
+  mdp/test_graph.cpp
   mdp/test_explicit_io.cpp
   mdp/test_benchmark_corpus.cpp)
 carepath_add_test(test_planner

@@ -1,6 +1,8 @@
 // Prob0A/Prob0E/Prob1E/Prob1A by backward search over the model's predecessor lists.
 #include <carepath/mdp/graph.hpp>
 
+#include <limits>
+
 namespace carepath::mdp {
 namespace {
 
@@ -87,30 +89,150 @@ void prob1e(const Model& m, const BitSet* avoid, const BitSet& target, BitSet& o
     out.flip();
     return;
   }
+  // U := states with Pmax > 0; repeat: V := the states of U that reach the target by usable choices (all
+  // successors in U); U := V; until stable. Kept decrementally: V is a forest of discovery paths towards
+  // the target (each state records the choice and successor it joined by). When states leave, the choices
+  // into them become unusable, the states that had joined by such a choice are orphaned with everything
+  // discovered through them, and only the orphans search for a new way in. A round then costs what it
+  // changes, not O(transitions of U) again (zeroconf's 30 rounds were 90% of its Prob1E).
   const auto gs = m.group_start();
   const auto rs = m.row_start();
   const auto cols = m.columns();
+  const std::size_t n = m.state_count();
+  if (g.choice_pred_of != &m) {
+    g.choice_pred_start.assign(n + 1, 0);
+    for (const StateIndex t : cols) ++g.choice_pred_start[t + 1];
+    for (std::size_t t = 1; t <= n; ++t) g.choice_pred_start[t] += g.choice_pred_start[t - 1];
+    g.choice_pred.resize(cols.size());
+    g.counter.assign(g.choice_pred_start.begin(), g.choice_pred_start.end() - 1);  // fill cursors
+    for (std::uint32_t c = 0; c + 1 < rs.size(); ++c) {
+      for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) g.choice_pred[g.counter[cols[j]]++] = c;
+    }
+    g.choice_pred_of = &m;
+  }
+  const std::uint32_t* cps = g.choice_pred_start.data();
+  const ChoiceIndex* cpred = g.choice_pred.data();
   BitSet& u = g.other;
   u = target;
   backward_reach(m, avoid, target, u, g, [](StateIndex, StateIndex) { return true; });
-  for (;;) {
-    // s joins V if it has a choice with all successors in U and one in V: checked when a successor enters V.
-    out = target;
-    backward_reach(m, avoid, target, out, g, [&](StateIndex s, StateIndex) {
-      if (!u.test(s)) return false;
-      for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
-        if (choices != nullptr && !choices->test(c)) continue;
-        bool all_in_u = true, hits_v = false;
-        for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) {
-          all_in_u = all_in_u && u.test(cols[j]);
-          hits_v = hits_v || out.test(cols[j]);
-        }
-        if (all_in_u && hits_v) return true;
+  BitSet& usable = g.usable;
+  usable.assign(m.choice_count(), false);
+  // status: kOut (not in U), kIn (in V, attached), kOrphan (in U, not attached yet)
+  constexpr std::uint8_t kOut = 0, kIn = 1, kOrphan = 2;
+  constexpr std::uint32_t kNil = std::numeric_limits<std::uint32_t>::max();
+  auto& status = g.status;
+  auto& parent = g.parent;
+  auto& via = g.via;
+  auto& head = g.child_head;
+  auto& links = g.child_links;
+  auto& orphans = g.orphans;
+  status.assign(n, kOut);
+  parent.resize(n);
+  via.resize(n);
+  head.assign(n, kNil);
+  links.clear();
+  orphans.clear();
+  u.for_each([&](std::size_t s) {
+    if (target.test(s)) {
+      status[s] = kIn;
+      via[s] = kNil;
+      return;
+    }
+    status[s] = kOrphan;
+    orphans.push_back(static_cast<StateIndex>(s));
+    for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
+      if (choices != nullptr && !choices->test(c)) continue;
+      bool all_in_u = true;
+      for (std::uint32_t j = rs[c]; j < rs[c + 1] && all_in_u; ++j) all_in_u = u.test(cols[j]);
+      if (all_in_u) usable.set(c);
+    }
+  });
+  auto& stack = g.stack;
+  auto attach = [&](StateIndex s, ChoiceIndex c, StateIndex t) {
+    status[s] = kIn;
+    parent[s] = t;
+    via[s] = c;
+    links.push_back({s, head[t]});
+    head[t] = static_cast<std::uint32_t>(links.size() - 1);
+    stack.push_back(s);
+  };
+  // Backward search from the attached states on the stack into orphans, through usable choices.
+  auto grow = [&] {
+    while (!stack.empty()) {
+      const StateIndex t = stack.back();
+      stack.pop_back();
+      for (std::uint32_t i = cps[t]; i < cps[t + 1]; ++i) {
+        const ChoiceIndex c = cpred[i];
+        const StateIndex s = m.state_of_choice(c);
+        if (status[s] == kOrphan && usable.test(c)) attach(s, c, t);
       }
-      return false;
-    });
-    if (out == u) return;
-    u = out;
+    }
+  };
+  // Orphans s and every state discovered through it (children whose parent is still that state).
+  auto& work = g.work;
+  auto orphan = [&](StateIndex s) {
+    status[s] = kOrphan;
+    orphans.push_back(s);
+    work.clear();
+    work.push_back(s);
+    while (!work.empty()) {
+      const StateIndex x = work.back();
+      work.pop_back();
+      for (std::uint32_t l = head[x]; l != kNil; l = links[l].next) {
+        const StateIndex child = links[l].child;
+        if (status[child] == kIn && parent[child] == x) {
+          status[child] = kOrphan;
+          orphans.push_back(child);
+          work.push_back(child);
+        }
+      }
+      head[x] = kNil;  // all its children are orphans now
+    }
+  };
+  stack.clear();
+  target.for_each([&](std::size_t s) { stack.push_back(static_cast<StateIndex>(s)); });
+  grow();
+  auto& leaving = g.leaving;
+  for (;;) {
+    // Orphans that found no way in leave U.
+    leaving.clear();
+    for (const StateIndex s : orphans) {
+      if (status[s] == kOrphan) {
+        status[s] = kOut;
+        leaving.push_back(s);
+      }
+    }
+    orphans.clear();
+    if (leaving.empty()) break;
+    for (const StateIndex r : leaving) {
+      for (std::uint32_t c = gs[r]; c < gs[r + 1]; ++c) usable.reset(c);
+      for (std::uint32_t i = cps[r]; i < cps[r + 1]; ++i) {
+        const ChoiceIndex c = cpred[i];
+        if (!usable.test(c)) continue;
+        usable.reset(c);
+        const StateIndex s = m.state_of_choice(c);
+        if (status[s] == kIn && via[s] == c) orphan(s);
+      }
+    }
+    // Orphans with a usable choice into an attached state rejoin, and the search grows from them.
+    stack.clear();
+    for (const StateIndex s : orphans) {
+      if (status[s] != kOrphan) continue;
+      for (std::uint32_t c = gs[s]; c < gs[s + 1] && status[s] == kOrphan; ++c) {
+        if (!usable.test(c)) continue;
+        for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) {
+          if (status[cols[j]] == kIn) {
+            attach(s, c, cols[j]);
+            break;
+          }
+        }
+      }
+    }
+    grow();
+  }
+  out.assign(n, false);
+  for (std::size_t s = 0; s < n; ++s) {
+    if (status[s] == kIn) out.set(s);
   }
 }
 
