@@ -8,13 +8,17 @@
 
 namespace carepath::mdp::detail {
 
+// One word per node, as in Pearce's space-efficient variant (Inf. Process. Lett. 116, 2016): unvisited,
+// done (assigned to an SCC, or outside the domain), or — while the node is on the stack — its low-link.
+// A node's own DFS index lives in its frame. One random read per edge instead of three (index, low,
+// on-stack), which is what the decomposition of large models waits on.
 struct TarjanScratch {
   static constexpr std::uint32_t kUnvisited = std::numeric_limits<std::uint32_t>::max();
-  std::vector<std::uint32_t> index, low;
+  static constexpr std::uint32_t kDone = kUnvisited - 1;
+  std::vector<std::uint32_t> rindex;
   std::vector<std::uint32_t> stack;
-  std::vector<std::uint8_t> on_stack;
   struct Frame {
-    std::uint32_t node, next, end;  // end kept here: recomputing it per resume is a chain of dependent loads
+    std::uint32_t node, next, end, index;  // end kept here: recomputing it per resume is a chain of dependent loads
   };
   std::vector<Frame> frames;
   // Output: SCC k holds nodes[start[k] .. start[k+1]).
@@ -26,23 +30,24 @@ struct TarjanScratch {
 template <class Offsets, class InDomain, class Roots>
 void tarjan(std::uint32_t n, const std::uint32_t* targets, Offsets&& offsets, InDomain&& in_domain, Roots&& roots,
             TarjanScratch& t) {
-  t.index.assign(n, TarjanScratch::kUnvisited);
-  t.low.resize(n);
-  t.on_stack.assign(n, 0);
+  constexpr std::uint32_t kUnvisited = TarjanScratch::kUnvisited;
+  constexpr std::uint32_t kDone = TarjanScratch::kDone;
+  t.rindex.resize(n);
+  std::uint32_t* rindex = t.rindex.data();
+  for (std::uint32_t v = 0; v < n; ++v) rindex[v] = in_domain(v) ? kUnvisited : kDone;
   t.stack.clear();
   t.frames.clear();
   t.start.clear();
   t.nodes.clear();
   std::uint32_t counter = 0;
   for (std::uint32_t root : roots) {
-    if (t.index[root] != TarjanScratch::kUnvisited || !in_domain(root)) continue;
+    if (rindex[root] != kUnvisited) continue;
     {
       const auto [first, last] = offsets(root);
-      t.frames.push_back({root, first, last});
+      t.frames.push_back({root, first, last, counter});
     }
-    t.index[root] = t.low[root] = counter++;
+    rindex[root] = counter++;
     t.stack.push_back(root);
-    t.on_stack[root] = 1;
     while (!t.frames.empty()) {
       auto& f = t.frames.back();
       const std::uint32_t v = f.node;
@@ -50,33 +55,34 @@ void tarjan(std::uint32_t n, const std::uint32_t* targets, Offsets&& offsets, In
       bool descended = false;
       while (f.next < end) {
         const std::uint32_t w = targets[f.next++];
-        if (!in_domain(w)) continue;
-        if (t.index[w] == TarjanScratch::kUnvisited) {
-          t.index[w] = t.low[w] = counter++;
+        const std::uint32_t rw = rindex[w];
+        if (rw == kUnvisited) {
+          rindex[w] = counter;
           t.stack.push_back(w);
-          t.on_stack[w] = 1;
           const auto [first, last] = offsets(w);
-          t.frames.push_back({w, first, last});
+          t.frames.push_back({w, first, last, counter});
+          ++counter;
           descended = true;
           break;
         }
-        if (t.on_stack[w] && t.index[w] < t.low[v]) t.low[v] = t.index[w];
+        if (rw < rindex[v]) rindex[v] = rw;  // on the stack (kDone is larger than any index)
       }
       if (descended) continue;
-      if (t.low[v] == t.index[v]) {
+      const std::uint32_t low = rindex[v];
+      if (low == f.index) {
         t.start.push_back(static_cast<std::uint32_t>(t.nodes.size()));
         std::uint32_t w;
         do {
           w = t.stack.back();
           t.stack.pop_back();
-          t.on_stack[w] = 0;
+          rindex[w] = kDone;
           t.nodes.push_back(w);
         } while (w != v);
       }
       t.frames.pop_back();
       if (!t.frames.empty()) {
         const std::uint32_t parent = t.frames.back().node;
-        if (t.low[v] < t.low[parent]) t.low[parent] = t.low[v];
+        if (low < rindex[parent]) rindex[parent] = low;
       }
     }
   }
