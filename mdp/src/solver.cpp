@@ -81,6 +81,9 @@ struct LocalSystem {
 // The iteration form of a LocalSystem: self-loops divided out once, so a choice's value is
 // b' + sum p' x_t over the other states (p' = p / non_self, b' = b / non_self).
 struct Normalized {
+  // The sweep prefetches the iterate of the transition this far ahead (its reads of x are a gather the
+  // hardware cannot predict; 15-25% off zeroconf's sweeps); `target` is padded with as many zeros.
+  static constexpr std::uint32_t kPrefetchDistance = 64;
   std::uint32_t n = 0;
   std::vector<std::uint32_t> state_start;   // n + 1, into choices
   std::vector<std::uint32_t> choice_start;  // choices + 1, into transitions
@@ -374,44 +377,76 @@ inline void Solver::Workspace::solve_single(StateIndex s) {
 
 void Solver::Workspace::build_local(const std::uint32_t* states, std::uint32_t count) {
   const Model& m = *model;
-  const auto gs = m.group_start();
-  const auto rs = m.row_start();
-  const auto cols = m.columns();
-  const auto vals = m.values();
-  for (std::uint32_t i = 0; i < count; ++i) local[states[i]] = i;
-  sys.clear();
-  sys.n = count;
+  const std::uint32_t* gs = m.group_start().data();
+  const std::uint32_t* rs = m.row_start().data();
+  const StateIndex* cols = m.columns().data();
+  const double* vals = m.values().data();
+  const double* rew = reward != nullptr ? reward->data() : nullptr;
+  // Sized first, then filled by index: growing eleven vectors by push_back copied and faulted in each
+  // about twice over on large SCCs (half of build_local's time on zeroconf).
+  std::uint32_t choices = 0, transitions = 0;
   for (std::uint32_t i = 0; i < count; ++i) {
     const StateIndex s = states[i];
+    local[s] = i;
     for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
       if (!choice_ok.test(c)) continue;
-      double b_lo = reward != nullptr ? (*reward)[c] : 0.0;
+      ++choices;
+      transitions += rs[c + 1] - rs[c];
+    }
+  }
+  sys.n = count;
+  sys.state_choice_start.resize(count + 1);
+  sys.choice_global.resize(choices);
+  sys.choice_owner.resize(choices);
+  sys.b_lo.resize(choices);
+  sys.b_hi.resize(choices);
+  sys.non_self.resize(choices);
+  sys.external.resize(choices);
+  sys.exits.resize(choices);
+  sys.trans_start.resize(choices + 1);
+  sys.trans_target.resize(transitions);  // upper bound: transitions leaving the SCC are not kept
+  sys.trans_p.resize(transitions);
+  std::uint32_t* trans_target = sys.trans_target.data();
+  double* trans_p = sys.trans_p.data();
+  const double* xlo = lo.data();
+  const double* xhi = hi.data();
+  std::uint32_t k = 0, kept = 0;
+  sys.trans_start[0] = 0;
+  for (std::uint32_t i = 0; i < count; ++i) {
+    const StateIndex s = states[i];
+    sys.state_choice_start[i] = k;
+    for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
+      if (!choice_ok.test(c)) continue;
+      double b_lo = rew != nullptr ? rew[c] : 0.0;
       double b_hi = b_lo, non_self = 0.0, external = 0.0;
       bool exits = false;
       for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) {
         const StateIndex t = cols[j];
         if (t != s) non_self += vals[j];
         if (in_scc.test(t)) {
-          sys.trans_target.push_back(local[t]);
-          sys.trans_p.push_back(vals[j]);
+          trans_target[kept] = local[t];
+          trans_p[kept] = vals[j];
+          ++kept;
         } else {
           exits = true;
           external += vals[j];
-          b_lo += vals[j] * lo[t];
-          b_hi += vals[j] * hi[t];
+          b_lo += vals[j] * xlo[t];
+          if (sound) b_hi += vals[j] * xhi[t];
         }
       }
-      sys.choice_global.push_back(c);
-      sys.choice_owner.push_back(i);
-      sys.b_lo.push_back(b_lo);
-      sys.b_hi.push_back(b_hi);
-      sys.non_self.push_back(non_self);
-      sys.external.push_back(external);
-      sys.exits.push_back(exits ? 1 : 0);
-      sys.trans_start.push_back(static_cast<std::uint32_t>(sys.trans_target.size()));
+      sys.choice_global[k] = c;
+      sys.choice_owner[k] = i;
+      sys.b_lo[k] = b_lo;
+      sys.b_hi[k] = sound ? b_hi : b_lo;
+      sys.non_self[k] = non_self;
+      sys.external[k] = external;
+      sys.exits[k] = exits ? 1 : 0;
+      sys.trans_start[++k] = kept;
     }
-    sys.state_choice_start.push_back(sys.choices());
   }
+  sys.state_choice_start[count] = k;
+  sys.trans_target.resize(kept);
+  sys.trans_p.resize(kept);
 }
 
 void Solver::Workspace::write_back(const std::uint32_t* states, std::uint32_t count) {
@@ -680,37 +715,39 @@ void Solver::Workspace::policy_iteration(const LocalSystem& q) {
 }
 
 void Solver::Workspace::normalize(const LocalSystem& q) {
-  norm.n = q.n;
-  norm.state_start.resize(q.n + 1);
-  norm.choice_start.clear();
-  norm.target.clear();
-  norm.p.clear();
-  norm.b_lo.clear();
-  norm.b_hi.clear();
-  norm.choice_start.push_back(0);
   // A choice that only loops has no value from iteration (0 for probabilities, infinite for rewards):
-  // kept as a choice with constant 0 or infinity and no transitions.
+  // kept as a choice with constant 0 or infinity and no transitions. Sized first, filled by index.
   const double loop_value = reward != nullptr ? kInfinity : 0.0;
-  for (std::uint32_t i = 0; i < q.n; ++i) {
-    norm.state_start[i] = static_cast<std::uint32_t>(norm.b_lo.size());
-    for (std::uint32_t c = q.state_choice_start[i]; c < q.state_choice_start[i + 1]; ++c) {
-      const double ns = q.non_self[c];
-      if (ns <= 0.0) {
-        norm.b_lo.push_back(loop_value);
-        norm.b_hi.push_back(loop_value);
-      } else {
-        norm.b_lo.push_back(q.b_lo[c] / ns);
-        norm.b_hi.push_back(q.b_hi[c] / ns);
-        for (std::uint32_t j = q.trans_start[c]; j < q.trans_start[c + 1]; ++j) {
-          if (q.trans_target[j] == i) continue;
-          norm.target.push_back(q.trans_target[j]);
-          norm.p.push_back(q.trans_p[j] / ns);
-        }
+  const std::uint32_t choices = q.choices();
+  norm.n = q.n;
+  norm.state_start.assign(q.state_choice_start.begin(), q.state_choice_start.end());
+  norm.choice_start.resize(choices + 1);
+  norm.b_lo.resize(choices);
+  norm.b_hi.resize(choices);
+  norm.target.resize(q.trans_target.size());  // upper bound: self-loops are dropped
+  norm.p.resize(q.trans_target.size());
+  std::uint32_t kept = 0;
+  norm.choice_start[0] = 0;
+  for (std::uint32_t c = 0; c < choices; ++c) {
+    const std::uint32_t owner = q.choice_owner[c];
+    const double ns = q.non_self[c];
+    if (ns <= 0.0) {
+      norm.b_lo[c] = norm.b_hi[c] = loop_value;
+    } else {
+      norm.b_lo[c] = q.b_lo[c] / ns;
+      norm.b_hi[c] = q.b_hi[c] / ns;
+      for (std::uint32_t j = q.trans_start[c]; j < q.trans_start[c + 1]; ++j) {
+        if (q.trans_target[j] == owner) continue;
+        norm.target[kept] = q.trans_target[j];
+        norm.p[kept] = q.trans_p[j] / ns;
+        ++kept;
       }
-      norm.choice_start.push_back(static_cast<std::uint32_t>(norm.target.size()));
     }
+    norm.choice_start[c + 1] = kept;
   }
-  norm.state_start[q.n] = static_cast<std::uint32_t>(norm.b_lo.size());
+  norm.target.resize(kept);
+  norm.target.resize(kept + Normalized::kPrefetchDistance, 0);  // see Normalized
+  norm.p.resize(kept);
 }
 
 // One Gauss–Seidel sweep in place; returns true when no state moved by more than epsilon.
@@ -725,11 +762,15 @@ bool Solver::Workspace::sweep(std::vector<double>& x, const std::vector<double>&
   const double eps = options.epsilon;
   const bool relative = options.relative;
   bool done = true;
-  for (std::uint32_t i = 0; i < norm.n; ++i) {
+  const std::uint32_t n = norm.n;
+  for (std::uint32_t i = 0; i < n; ++i) {
     double best = Maximize ? -kInfinity : kInfinity;
     for (std::uint32_t c = ss[i]; c < ss[i + 1]; ++c) {
       double v = bb[c];
-      for (std::uint32_t j = cs[c]; j < cs[c + 1]; ++j) v += pp[j] * xx[tg[j]];
+      for (std::uint32_t j = cs[c]; j < cs[c + 1]; ++j) {
+        __builtin_prefetch(xx + tg[j + Normalized::kPrefetchDistance]);
+        v += pp[j] * xx[tg[j]];
+      }
       best = Maximize ? (v > best ? v : best) : (v < best ? v : best);
     }
     const double diff = std::abs(best - xx[i]);
@@ -757,7 +798,7 @@ void Solver::Workspace::value_iteration(const LocalSystem& q) {
     }
   }
   result->iterations += sweeps;
-  result->nonzero_sweeps += sweeps * norm.target.size();
+  result->nonzero_sweeps += sweeps * norm.p.size();
   xu = xl;
   greedy_policy(q, xl);
 }
@@ -817,7 +858,7 @@ void Solver::Workspace::interval_iteration(const LocalSystem& q) {
     }
   }
   result->iterations += sweeps;
-  result->nonzero_sweeps += sweeps * norm.target.size() * (upper_known ? 2 : 1);
+  result->nonzero_sweeps += sweeps * norm.p.size() * (upper_known ? 2 : 1);
   greedy_policy(q, xl);
 }
 
