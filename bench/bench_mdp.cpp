@@ -206,6 +206,7 @@ void run_corpus(benchmark::State& state, const CorpusModel* c, bool sound) {
   // One result per property, reused across iterations like the solver's workspace (a real check writes
   // into fresh vectors once; the timed region would otherwise be charged their page faults every time).
   std::vector<mdp::Result> results(c->properties.size());
+  std::vector<double> property_seconds(c->properties.size());
   for (auto _ : state) {
     iterations = nonzero_sweeps = 0;
     check_seconds = comparable_seconds = prism = 0;
@@ -216,6 +217,7 @@ void run_corpus(benchmark::State& state, const CorpusModel* c, bool sound) {
       iterations += r.iterations;
       nonzero_sweeps += r.nonzero_sweeps;
       const double seconds = r.precompute_seconds + r.solve_seconds;
+      property_seconds[i] = seconds;
       check_seconds += seconds;
       // The ratio is taken over the properties PRISM answered in this mode only.
       if (i < prism_times.size() && prism_times[i] >= 0) {
@@ -233,6 +235,12 @@ void run_corpus(benchmark::State& state, const CorpusModel* c, bool sound) {
   state.counters["check_s"] = check_seconds;
   state.counters["prism_s"] = prism;
   state.counters["speedup"] = comparable_seconds > 0 ? prism / comparable_seconds : 0;
+  for (std::size_t i = 0; i < property_seconds.size(); ++i) {
+    std::string name = "p";
+    name += std::to_string(i);
+    name += "_s";
+    state.counters[name] = property_seconds[i];  // the last iteration's time per property
+  }
   state.counters["ns_per_nnz_sweep"] = 0;
   if (nonzero_sweeps > 0) {
     // Upper estimate: all solve time charged to the sweeps.

@@ -51,27 +51,33 @@ void prob0a(const Model& m, const BitSet* avoid, const BitSet& target, BitSet& o
 }
 
 void prob0e(const Model& m, const BitSet* avoid, const BitSet& target, BitSet& out, GraphScratch& g) {
-  // Least fixpoint of Y = target ∪ {s passable : every choice of s has a successor in Y} (Pmin > 0).
+  // Least fixpoint of Y = target ∪ {s passable : every choice of s has a successor in Y} (Pmin > 0),
+  // by a backward search over choice-level predecessors: O(transitions).
   const std::size_t n = m.state_count();
   const auto gs = m.group_start();
-  const auto rs = m.row_start();
-  const auto cols = m.columns();
+  const BackwardGraph& b = backward_graph(m, g);
+  const std::uint32_t* cps = b.choice_start.data();
+  const ChoiceIndex* cpred = b.choice_sources.data();
   g.marked.assign(m.choice_count(), false);  // choice already known to hit Y
   g.counter.assign(n, 0);                   // per state: choices known to hit Y
   out = target;
-  backward_reach(m, avoid, target, out, g, [&](StateIndex s, StateIndex t) {
-    for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
+  g.stack.clear();
+  target.for_each([&](std::size_t s) { g.stack.push_back(static_cast<StateIndex>(s)); });
+  while (!g.stack.empty()) {
+    const StateIndex t = g.stack.back();
+    g.stack.pop_back();
+    for (std::uint32_t i = cps[t]; i < cps[t + 1]; ++i) {
+      const ChoiceIndex c = cpred[i];
       if (g.marked.test(c)) continue;
-      for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) {
-        if (cols[j] == t) {
-          g.marked.set(c);
-          ++g.counter[s];
-          break;
-        }
+      g.marked.set(c);
+      const StateIndex s = m.state_of_choice(c);
+      if (out.test(s) || !passable(avoid, target, s)) continue;
+      if (++g.counter[s] == gs[s + 1] - gs[s]) {
+        out.set(s);
+        g.stack.push_back(s);
       }
     }
-    return g.counter[s] == gs[s + 1] - gs[s];
-  });
+  }
   out.flip();
 }
 
@@ -99,19 +105,9 @@ void prob1e(const Model& m, const BitSet* avoid, const BitSet& target, BitSet& o
   const auto rs = m.row_start();
   const auto cols = m.columns();
   const std::size_t n = m.state_count();
-  if (g.choice_pred_of != &m) {
-    g.choice_pred_start.assign(n + 1, 0);
-    for (const StateIndex t : cols) ++g.choice_pred_start[t + 1];
-    for (std::size_t t = 1; t <= n; ++t) g.choice_pred_start[t] += g.choice_pred_start[t - 1];
-    g.choice_pred.resize(cols.size());
-    g.counter.assign(g.choice_pred_start.begin(), g.choice_pred_start.end() - 1);  // fill cursors
-    for (std::uint32_t c = 0; c + 1 < rs.size(); ++c) {
-      for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) g.choice_pred[g.counter[cols[j]]++] = c;
-    }
-    g.choice_pred_of = &m;
-  }
-  const std::uint32_t* cps = g.choice_pred_start.data();
-  const ChoiceIndex* cpred = g.choice_pred.data();
+  const BackwardGraph& backward = backward_graph(m, g);
+  const std::uint32_t* cps = backward.choice_start.data();
+  const ChoiceIndex* cpred = backward.choice_sources.data();
   BitSet& u = g.other;
   u = target;
   backward_reach(m, avoid, target, u, g, [](StateIndex, StateIndex) { return true; });

@@ -131,6 +131,27 @@ void BackwardGraph::build(const Model& m) {
   cursor.assign(start.begin(), start.end() - 1);
   for_each_edge([&](StateIndex source, StateIndex target) { sources[cursor[target]++] = source; });
   sources.resize(start[states]);
+  // Choice level: the same with choices as sources (a choice with two transitions into t counts once).
+  const std::size_t choices = m.choice_count();
+  choice_start.assign(states + 1, 0);
+  choice_sources.resize(cols.size());
+  auto for_each_choice_edge = [&](auto&& f) {
+    std::fill(last.begin(), last.end(), kNone);
+    for (std::uint32_t c = 0; c < choices; ++c) {
+      for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) {
+        const StateIndex target = cols[j];
+        if (last[target] != c) {
+          last[target] = c;
+          f(c, target);
+        }
+      }
+    }
+  };
+  for_each_choice_edge([&](std::uint32_t, StateIndex target) { ++choice_start[target + 1]; });
+  for (std::size_t i = 1; i <= states; ++i) choice_start[i] += choice_start[i - 1];
+  cursor.assign(choice_start.begin(), choice_start.end() - 1);
+  for_each_choice_edge([&](std::uint32_t c, StateIndex target) { choice_sources[cursor[target]++] = c; });
+  choice_sources.resize(choice_start[states]);
 }
 
 Model ModelBuilder::finish() {
@@ -178,6 +199,8 @@ void ModelBuilder::finish_into(Model& m) {
   } else {
     m.backward_.start.clear();
     m.backward_.sources.clear();
+    m.backward_.choice_start.clear();
+    m.backward_.choice_sources.clear();
   }
   clear();
 }

@@ -174,11 +174,12 @@ void Solver::Workspace::compute_one(const BitSet* avoid, const BitSet& target) {
 
 void Solver::Workspace::precompute_reachability(const BitSet* avoid, const BitSet& target) {
   const Model& m = *model;
-  // Prob0 makes the solution unique and is always needed. Prob1 is put off (see run()): where every SCC
-  // of the rest is a single state, the closed form gives the probability-1 states exactly 1 anyway.
+  // Prob0 makes the solution unique and is always needed. Prob1E (max) is put off (see run()): where every
+  // SCC of the rest is a single state, the closed form gives the probability-1 states exactly 1 anyway.
+  // Prob1A (min) is one backward search, cheaper than the SCC search it can make unnecessary.
   if (maximize()) prob0a(m, avoid, target, zero, graph);
   else prob0e(m, avoid, target, zero, graph);
-  one_computed = options.produce_policy || sound;
+  one_computed = options.produce_policy || sound || !maximize();
   if (one_computed) compute_one(avoid, target);
   else one = target;
   const std::size_t n = m.state_count();
@@ -1072,7 +1073,12 @@ void Solver::Workspace::run(const BitSet* avoid, const BitSet& target) {
   const auto t1 = timed ? Clock::now() : Clock::time_point{};
 
   const auto gs = m.group_start();
-  decompose();
+  if (maybe.none()) {  // graph analysis decided every state
+    tarjan.start.assign(1, 0);
+    tarjan.nodes.clear();
+  } else {
+    decompose();
+  }
   if (!one_computed) {
     bool trivial = true;
     for (std::size_t k = 0; k + 1 < tarjan.start.size() && trivial; ++k) trivial = tarjan.start[k + 1] - tarjan.start[k] == 1;

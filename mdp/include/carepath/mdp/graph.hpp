@@ -20,11 +20,6 @@ struct GraphScratch {
   BitSet other;
   BackwardGraph backward;
   const Model* backward_of = nullptr;
-  /// Choice-level predecessor lists, built by prob1e for its model: choice_pred[choice_pred_start[t] ..
-  /// choice_pred_start[t+1]) are the choices with a transition into t.
-  std::vector<std::uint32_t> choice_pred_start;
-  std::vector<ChoiceIndex> choice_pred;
-  const Model* choice_pred_of = nullptr;
   // prob1e's decremental search: per choice whether all successors are still candidates; per state its
   // status, the successor and choice it joined by, and its children (links, lazily deleted).
   BitSet usable;
@@ -37,10 +32,7 @@ struct GraphScratch {
   std::vector<ChoiceIndex> via;
   std::vector<std::uint32_t> child_head;
   std::vector<ChildLink> child_links;
-  void forget() noexcept {
-    backward_of = nullptr;
-    choice_pred_of = nullptr;
-  }
+  void forget() noexcept { backward_of = nullptr; }
 };
 
 /// The predecessor lists of `m`: its own, or built into `g` once (see GraphScratch).

@@ -33,10 +33,13 @@ struct RewardStructure {
 };
 
 /// Predecessor lists (the backward graph): start[t] .. start[t+1]-1 index into sources, the distinct
-/// states with a transition into t, ascending.
+/// states with a transition into t, ascending; choice_start[t] .. choice_start[t+1]-1 index into
+/// choice_sources, the choices with a transition into t, ascending (what Prob0E and Prob1E follow).
 struct BackwardGraph {
   std::vector<std::uint32_t> start;
   std::vector<StateIndex> sources;
+  std::vector<std::uint32_t> choice_start;
+  std::vector<std::uint32_t> choice_sources;
   std::vector<std::uint32_t> scratch_last, scratch_cursor;  ///< reused by build(); no meaning outside it
   /// (Re)builds the lists of `m`, reusing this object's storage (no allocation for same-size models).
   void build(const class Model& m);
@@ -63,6 +66,10 @@ class Model {
   /// repeats removed per target). Empty spans when the model has none (see has_backward_graph()).
   [[nodiscard]] std::span<const std::uint32_t> pred_start() const noexcept { return backward_.start; }
   [[nodiscard]] std::span<const StateIndex> predecessors() const noexcept { return backward_.sources; }
+  /// Choice-level predecessors: choice_pred_start()[t] .. choice_pred_start()[t+1]-1 index into
+  /// predecessor_choices(), the choices with a transition into t (once per choice, ascending).
+  [[nodiscard]] std::span<const std::uint32_t> choice_pred_start() const noexcept { return backward_.choice_start; }
+  [[nodiscard]] std::span<const ChoiceIndex> predecessor_choices() const noexcept { return backward_.choice_sources; }
   [[nodiscard]] bool has_backward_graph() const noexcept { return !backward_.empty(); }
   [[nodiscard]] const BackwardGraph& backward_graph() const noexcept { return backward_; }
   /// State owning a choice.
