@@ -108,11 +108,40 @@ void prob1e(const Model& m, const BitSet* avoid, const BitSet& target, BitSet& o
   const BackwardGraph& backward = backward_graph(m, g);
   const std::uint32_t* cps = backward.choice_start.data();
   const ChoiceIndex* cpred = backward.choice_sources.data();
+  // U: the states that reach the target by allowed choices.
   BitSet& u = g.other;
   u = target;
-  backward_reach(m, avoid, target, u, g, [](StateIndex, StateIndex) { return true; });
+  g.stack.clear();
+  target.for_each([&](std::size_t s) { g.stack.push_back(static_cast<StateIndex>(s)); });
+  while (!g.stack.empty()) {
+    const StateIndex t = g.stack.back();
+    g.stack.pop_back();
+    for (std::uint32_t i = cps[t]; i < cps[t + 1]; ++i) {
+      const ChoiceIndex c = cpred[i];
+      const StateIndex s = m.state_of_choice(c);
+      if (u.test(s) || !passable(avoid, target, s) || (choices != nullptr && !choices->test(c))) continue;
+      u.set(s);
+      g.stack.push_back(s);
+    }
+  }
+  // Usable choices: allowed, with every successor in U. When all choices of U are, U is the answer: each
+  // of its states reaches the target, and every step of the way is a usable choice.
   BitSet& usable = g.usable;
   usable.assign(m.choice_count(), false);
+  bool all_usable = true;
+  u.for_each([&](std::size_t s) {
+    if (target.test(s)) return;
+    for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
+      bool ok = choices == nullptr || choices->test(c);
+      for (std::uint32_t j = rs[c]; j < rs[c + 1] && ok; ++j) ok = u.test(cols[j]);
+      if (ok) usable.set(c);
+      else all_usable = false;
+    }
+  });
+  if (all_usable) {
+    out = u;
+    return;
+  }
   // status: kOut (not in U), kIn (in V, attached), kOrphan (in U, not attached yet)
   constexpr std::uint8_t kOut = 0, kIn = 1, kOrphan = 2;
   constexpr std::uint32_t kNil = std::numeric_limits<std::uint32_t>::max();
@@ -136,12 +165,6 @@ void prob1e(const Model& m, const BitSet* avoid, const BitSet& target, BitSet& o
     }
     status[s] = kOrphan;
     orphans.push_back(static_cast<StateIndex>(s));
-    for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
-      if (choices != nullptr && !choices->test(c)) continue;
-      bool all_in_u = true;
-      for (std::uint32_t j = rs[c]; j < rs[c + 1] && all_in_u; ++j) all_in_u = u.test(cols[j]);
-      if (all_in_u) usable.set(c);
-    }
   });
   auto& stack = g.stack;
   auto attach = [&](StateIndex s, ChoiceIndex c, StateIndex t) {
