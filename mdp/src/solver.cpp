@@ -1001,7 +1001,9 @@ bool Solver::Workspace::topological_pass(const BitSet* avoid, const BitSet& targ
           other += vals[j];
         }
       }
-      const double v = other > 0.0 ? acc / other : kLoopValue;  // a choice that only loops never arrives
+      // Multiplying by the reciprocal keeps the division off the chain of values (1/other does not wait for
+      // the next state; a division on the chain doubled its latency). Within an ulp of acc / other.
+      const double v = other > 0.0 ? acc * (1.0 / other) : kLoopValue;  // a choice that only loops never arrives
       if (best_c == kNone || (max ? v > best : v < best)) {
         best = v;
         best_c = c;
