@@ -984,13 +984,13 @@ bool Solver::Workspace::topological_pass(const BitSet* avoid, const BitSet& targ
     for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
       double other = 0.0;
       double acc = HasReward ? rew[c] : 0.0;
+      double next = 0.0;  // probability of moving to s + 1
       for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) {
         const StateIndex t = cols[j];
         if (t > s) {
           other += vals[j];
-          // The state just solved is still in a register: reading it from there keeps the store-to-load
-          // round trip out of the chain of values (a path's states each lead to the next).
-          acc += vals[j] * (t == s + 1 ? previous : x[t]);
+          if (t == s + 1) next += vals[j];
+          else acc += vals[j] * x[t];
         } else if (t != s) {
           // A decided state below s (its value is known without solving); anything else breaks the order.
           if (target.test(t)) {
@@ -1001,9 +1001,15 @@ bool Solver::Workspace::topological_pass(const BitSet* avoid, const BitSet& targ
           other += vals[j];
         }
       }
-      // Multiplying by the reciprocal keeps the division off the chain of values (1/other does not wait for
-      // the next state; a division on the chain doubled its latency). Within an ulp of acc / other.
-      const double v = other > 0.0 ? acc * (1.0 / other) : kLoopValue;  // a choice that only loops never arrives
+      // x[s] = (next x[s+1] + acc) / other as (next / other) x[s+1] + acc / other: the divisions do not
+      // wait for x[s+1] (the state just solved, still in a register), so one multiply and one add are all
+      // that lie on the chain a path's states form. Correctly rounded quotients keep certainties exact:
+      // where next == other (no failure outcome) the factor is exactly 1.
+      double v = kLoopValue;  // a choice that only loops never arrives
+      if (other > 0.0) {
+        v = acc / other;
+        if (next != 0.0) v += (next / other) * previous;
+      }
       if (best_c == kNone || (max ? v > best : v < best)) {
         best = v;
         best_c = c;
