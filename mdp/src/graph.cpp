@@ -33,13 +33,53 @@ void backward_reach(const Model& m, const BitSet* avoid, const BitSet& target, B
   }
 }
 
+// Prob1E's nested fixpoint as plain rounds: each round one backward search that checks a predecessor's
+// choices when a successor joins. Cheap to set up, so the better choice for small models.
+void prob1e_rounds(const Model& m, const BitSet* avoid, const BitSet& target, BitSet& out, GraphScratch& g,
+                   const BitSet* choices) {
+  const auto gs = m.group_start();
+  const auto rs = m.row_start();
+  const auto cols = m.columns();
+  BitSet& u = g.other;
+  u = target;
+  backward_reach(m, avoid, target, u, g, [](StateIndex, StateIndex) { return true; });
+  for (;;) {
+    // s joins V if it has a choice with all successors in U and one in V: checked when a successor enters V.
+    out = target;
+    backward_reach(m, avoid, target, out, g, [&](StateIndex s, StateIndex) {
+      if (!u.test(s)) return false;
+      for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
+        if (choices != nullptr && !choices->test(c)) continue;
+        bool all_in_u = true, hits_v = false;
+        for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) {
+          all_in_u = all_in_u && u.test(cols[j]);
+          hits_v = hits_v || out.test(cols[j]);
+        }
+        if (all_in_u && hits_v) return true;
+      }
+      return false;
+    });
+    if (out == u) return;
+    u = out;
+  }
+}
+
 }  // namespace
 
 const BackwardGraph& backward_graph(const Model& m, GraphScratch& g) {
   if (m.has_backward_graph() || m.state_count() == 0) return m.backward_graph();
   if (g.backward_of != &m) {
-    g.backward.build(m);
+    g.backward.build(m, false);
     g.backward_of = &m;
+  }
+  return g.backward;
+}
+
+const BackwardGraph& backward_choice_graph(const Model& m, GraphScratch& g) {
+  if (m.has_backward_graph() || m.state_count() == 0) return m.backward_graph();
+  if (g.backward_choices_of != &m) {
+    g.backward.build_choices(m);
+    g.backward_choices_of = &m;
   }
   return g.backward;
 }
@@ -55,7 +95,7 @@ void prob0e(const Model& m, const BitSet* avoid, const BitSet& target, BitSet& o
   // by a backward search over choice-level predecessors: O(transitions).
   const std::size_t n = m.state_count();
   const auto gs = m.group_start();
-  const BackwardGraph& b = backward_graph(m, g);
+  const BackwardGraph& b = backward_choice_graph(m, g);
   const std::uint32_t* cps = b.choice_start.data();
   const ChoiceIndex* cpred = b.choice_sources.data();
   g.marked.assign(m.choice_count(), false);  // choice already known to hit Y
@@ -95,6 +135,10 @@ void prob1e(const Model& m, const BitSet* avoid, const BitSet& target, BitSet& o
     out.flip();
     return;
   }
+  if (m.state_count() < g.decremental_prob1e_from) {
+    prob1e_rounds(m, avoid, target, out, g, choices);
+    return;
+  }
   // U := states with Pmax > 0; repeat: V := the states of U that reach the target by usable choices (all
   // successors in U); U := V; until stable. Kept decrementally: V is a forest of discovery paths towards
   // the target (each state records the choice and successor it joined by). When states leave, the choices
@@ -105,7 +149,7 @@ void prob1e(const Model& m, const BitSet* avoid, const BitSet& target, BitSet& o
   const auto rs = m.row_start();
   const auto cols = m.columns();
   const std::size_t n = m.state_count();
-  const BackwardGraph& backward = backward_graph(m, g);
+  const BackwardGraph& backward = backward_choice_graph(m, g);
   const std::uint32_t* cps = backward.choice_start.data();
   const ChoiceIndex* cpred = backward.choice_sources.data();
   // U: the states that reach the target by allowed choices.

@@ -102,7 +102,7 @@ void ModelBuilder::record_action(std::string_view action) {
   actions_.emplace_back(action);
 }
 
-void BackwardGraph::build(const Model& m) {
+void BackwardGraph::build(const Model& m, bool choices) {
   // Count distinct predecessors per target, prefix-sum, fill in source order (so each list ascends).
   constexpr StateIndex kNone = std::numeric_limits<StateIndex>::max();
   const std::size_t states = m.state_count();
@@ -131,7 +131,18 @@ void BackwardGraph::build(const Model& m) {
   cursor.assign(start.begin(), start.end() - 1);
   for_each_edge([&](StateIndex source, StateIndex target) { sources[cursor[target]++] = source; });
   sources.resize(start[states]);
-  // Choice level: the same with choices as sources (a choice with two transitions into t counts once).
+  if (choices) build_choices(m);
+}
+
+void BackwardGraph::build_choices(const Model& m) {
+  // The same with choices as sources (a choice with two transitions into t counts once).
+  constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+  const std::size_t states = m.state_count();
+  const auto rs = m.row_start();
+  const auto cols = m.columns();
+  std::vector<std::uint32_t>& last = scratch_last;
+  last.resize(states);
+  std::vector<std::uint32_t>& cursor = scratch_cursor;
   const std::size_t choices = m.choice_count();
   choice_start.assign(states + 1, 0);
   choice_sources.resize(cols.size());

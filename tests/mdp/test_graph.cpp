@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <random>
+#include <string>
 #include <vector>
 
 using namespace carepath::mdp;
@@ -130,9 +132,13 @@ void expect_same(const BitSet& got, const std::vector<bool>& want, const char* w
 
 }  // namespace
 
-TEST(GraphAnalysis, AgreesWithTheFixpointDefinitionsOnRandomMdps) {
+class GraphAnalysis : public ::testing::TestWithParam<std::size_t> {};
+
+// Parameter: the size from which prob1e uses its decremental search (0: always; huge: never).
+TEST_P(GraphAnalysis, AgreesWithTheFixpointDefinitionsOnRandomMdps) {
   std::mt19937 rng(20261215);
   GraphScratch scratch;  // reused across models of different sizes, as the solver does
+  scratch.decremental_prob1e_from = GetParam();
   for (int round = 0; round < 300; ++round) {
     const auto n = std::uniform_int_distribution<std::uint32_t>(2, 250)(rng);
     const Model m = random_model(rng, n);
@@ -173,3 +179,6 @@ TEST(GraphAnalysis, AgreesWithTheFixpointDefinitionsOnRandomMdps) {
     expect_same(out, flip(y), "prob1a", round);
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Prob1E, GraphAnalysis, ::testing::Values(std::size_t{0}, std::numeric_limits<std::size_t>::max()),
+                         [](const auto& param_info) { return param_info.param == 0 ? std::string("decremental") : std::string("rounds"); });

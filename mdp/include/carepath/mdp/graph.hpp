@@ -19,7 +19,11 @@ struct GraphScratch {
   BitSet marked;
   BitSet other;
   BackwardGraph backward;
-  const Model* backward_of = nullptr;
+  const Model* backward_of = nullptr;          // state-level lists in `backward` are this model's
+  const Model* backward_choices_of = nullptr;  // choice-level lists in `backward` are this model's
+  /// prob1e uses its decremental search from this many states on; smaller models take plain rounds, which
+  /// cost less to set up (the decremental search made a 61-state model's solve 25% slower).
+  std::size_t decremental_prob1e_from = 2048;
   // prob1e's decremental search: per choice whether all successors are still candidates; per state its
   // status, the successor and choice it joined by, and its children (links, lazily deleted).
   BitSet usable;
@@ -32,11 +36,14 @@ struct GraphScratch {
   std::vector<ChoiceIndex> via;
   std::vector<std::uint32_t> child_head;
   std::vector<ChildLink> child_links;
-  void forget() noexcept { backward_of = nullptr; }
+  void forget() noexcept { backward_of = backward_choices_of = nullptr; }
 };
 
-/// The predecessor lists of `m`: its own, or built into `g` once (see GraphScratch).
+/// The predecessor lists of `m`: its own, or built into `g` once (see GraphScratch). The first gives the
+/// state-level lists only (the choice-level ones are there when the model has its own).
 const BackwardGraph& backward_graph(const Model& m, GraphScratch& g);
+/// The same with the choice-level lists.
+const BackwardGraph& backward_choice_graph(const Model& m, GraphScratch& g);
 
 // In all four, `avoid` may be nullptr; paths may only pass through states outside avoid ∪ target.
 

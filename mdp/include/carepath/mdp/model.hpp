@@ -41,8 +41,11 @@ struct BackwardGraph {
   std::vector<std::uint32_t> choice_start;
   std::vector<std::uint32_t> choice_sources;
   std::vector<std::uint32_t> scratch_last, scratch_cursor;  ///< reused by build(); no meaning outside it
-  /// (Re)builds the lists of `m`, reusing this object's storage (no allocation for same-size models).
-  void build(const class Model& m);
+  /// (Re)builds the state-level lists of `m`, and with `choices` the choice-level ones, reusing this
+  /// object's storage (no allocation for same-size models).
+  void build(const class Model& m, bool choices = true);
+  /// (Re)builds the choice-level lists only.
+  void build_choices(const class Model& m);
   [[nodiscard]] bool empty() const noexcept { return start.empty(); }
 };
 
