@@ -195,58 +195,72 @@ struct CorpusModel {
   std::vector<double> prism_default_s, prism_ii_s;  // per property; negative where PRISM gave no value
 };
 
+// One pass over the model's properties: check time (precompute + solve) per property, and the sweeps.
+struct CorpusPass {
+  std::uint64_t iterations = 0, nonzero_sweeps = 0;
+  double check_seconds = 0, comparable_seconds = 0, prism = 0, sweep_seconds = 0;
+  std::size_t missing = 0;
+  std::vector<double> property_seconds;
+};
+
+void corpus_pass(const CorpusModel& c, const mdp::SolverOptions& options, mdp::Solver& solver,
+                 std::vector<mdp::Result>& results, const std::vector<double>& prism_times, CorpusPass& pass) {
+  pass = CorpusPass{};
+  pass.property_seconds.resize(c.properties.size());
+  for (std::size_t i = 0; i < c.properties.size(); ++i) {
+    mdp::Result& r = results[i];
+    mdp::check(c.model, c.properties[i], options, solver, r);
+    pass.iterations += r.iterations;
+    pass.nonzero_sweeps += r.nonzero_sweeps;
+    pass.sweep_seconds += r.sweep_seconds;
+    const double seconds = r.precompute_seconds + r.solve_seconds;
+    pass.property_seconds[i] = seconds;
+    pass.check_seconds += seconds;
+    // The ratio is taken over the properties PRISM answered in this mode only.
+    if (i < prism_times.size() && prism_times[i] >= 0) {
+      pass.comparable_seconds += seconds;
+      pass.prism += prism_times[i];
+    } else {
+      ++pass.missing;
+    }
+    benchmark::DoNotOptimize(r.values.data());
+  }
+}
+
+// check_s / speedup: a warm pass (the solver's workspace and the results already sized by an untimed first
+// pass, as for a solver kept by its user); cold_check_s / cold_speedup: that first pass, in a fresh solver
+// (what one `carepath check` run pays, page faults of its first use of memory included).
 void run_corpus(benchmark::State& state, const CorpusModel* c, bool sound) {
   mdp::Solver solver;
   mdp::SolverOptions options;
   options.sound = sound;
-  std::uint64_t iterations = 0, nonzero_sweeps = 0;
-  double check_seconds = 0, comparable_seconds = 0, prism = 0;
-  std::size_t missing = 0;
   const auto& prism_times = sound ? c->prism_ii_s : c->prism_default_s;
-  // One result per property, reused across iterations like the solver's workspace (a real check writes
-  // into fresh vectors once; the timed region would otherwise be charged their page faults every time).
   std::vector<mdp::Result> results(c->properties.size());
-  std::vector<double> property_seconds(c->properties.size());
-  for (auto _ : state) {
-    iterations = nonzero_sweeps = 0;
-    check_seconds = comparable_seconds = prism = 0;
-    missing = 0;
-    for (std::size_t i = 0; i < c->properties.size(); ++i) {
-      mdp::Result& r = results[i];
-      mdp::check(c->model, c->properties[i], options, solver, r);
-      iterations += r.iterations;
-      nonzero_sweeps += r.nonzero_sweeps;
-      const double seconds = r.precompute_seconds + r.solve_seconds;
-      property_seconds[i] = seconds;
-      check_seconds += seconds;
-      // The ratio is taken over the properties PRISM answered in this mode only.
-      if (i < prism_times.size() && prism_times[i] >= 0) {
-        comparable_seconds += seconds;
-        prism += prism_times[i];
-      } else {
-        ++missing;
-      }
-      benchmark::DoNotOptimize(r.values.data());
-    }
-  }
+  CorpusPass cold, warm;
+  corpus_pass(*c, options, solver, results, prism_times, cold);
+  for (auto _ : state) corpus_pass(*c, options, solver, results, prism_times, warm);
   state.counters["states"] = static_cast<double>(c->model.state_count());
   state.counters["nonzeros"] = static_cast<double>(c->model.transition_count());
-  state.counters["iterations"] = static_cast<double>(iterations);
-  state.counters["check_s"] = check_seconds;
-  state.counters["prism_s"] = prism;
-  state.counters["speedup"] = comparable_seconds > 0 ? prism / comparable_seconds : 0;
-  for (std::size_t i = 0; i < property_seconds.size(); ++i) {
+  state.counters["iterations"] = static_cast<double>(warm.iterations);
+  state.counters["check_s"] = warm.check_seconds;
+  state.counters["cold_check_s"] = cold.check_seconds;
+  state.counters["prism_s"] = warm.prism;
+  state.counters["speedup"] = warm.comparable_seconds > 0 ? warm.prism / warm.comparable_seconds : 0;
+  state.counters["cold_speedup"] = cold.comparable_seconds > 0 ? cold.prism / cold.comparable_seconds : 0;
+  for (std::size_t i = 0; i < warm.property_seconds.size(); ++i) {
     std::string name = "p";
     name += std::to_string(i);
     name += "_s";
-    state.counters[name] = property_seconds[i];  // the last iteration's time per property
+    state.counters[name] = warm.property_seconds[i];  // the last iteration's time per property
   }
-  state.counters["ns_per_nnz_sweep"] = 0;
-  if (nonzero_sweeps > 0) {
-    // Upper estimate: all solve time charged to the sweeps.
-    state.counters["ns_per_nnz_sweep"] = check_seconds * 1e9 / static_cast<double>(nonzero_sweeps);
+  state.counters["sweep_s"] = warm.sweep_seconds;
+  // Measured: the time inside the sweep loops over the transitions they visited.
+  state.counters["ns_per_nnz_sweep"] =
+      warm.nonzero_sweeps > 0 ? warm.sweep_seconds * 1e9 / static_cast<double>(warm.nonzero_sweeps) : 0;
+  if (warm.missing > 0) {
+    state.SetLabel(std::to_string(warm.missing) + " of " + std::to_string(c->properties.size()) +
+                   " properties without a PRISM value (left out of the ratio)");
   }
-  if (missing > 0) state.SetLabel(std::to_string(missing) + " of " + std::to_string(c->properties.size()) + " properties without a PRISM value (left out of the ratio)");
 }
 
 std::vector<std::unique_ptr<CorpusModel>>& corpus() {

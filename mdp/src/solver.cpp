@@ -78,6 +78,12 @@ struct LocalSystem {
   [[nodiscard]] std::uint32_t choices() const { return static_cast<std::uint32_t>(choice_global.size()); }
 };
 
+// Size of an SCC's equations: candidate choices and transitions; whether each state has one candidate.
+struct LocalShape {
+  std::uint32_t choices = 0, transitions = 0;
+  bool dtmc = true;
+};
+
 // The iteration form of a LocalSystem: self-loops divided out once, so a choice's value is
 // b' + sum p' x_t over the other states (p' = p / non_self, b' = b / non_self).
 struct Normalized {
@@ -89,6 +95,7 @@ struct Normalized {
   std::vector<std::uint32_t> choice_start;  // choices + 1, into transitions
   std::vector<std::uint32_t> target;
   std::vector<double> p, b_lo, b_hi;
+  std::vector<std::uint32_t> choice_global;  // model choice per choice (build_normalized only)
 };
 
 }  // namespace
@@ -102,6 +109,8 @@ struct Solver::Workspace {
   detail::TarjanScratch tarjan, local_tarjan;
   LocalSystem sys, quotient;
   std::vector<std::uint32_t> quotient_of;  // local state -> quotient state
+  std::vector<std::uint32_t> state_q, order, order_start;  // collapse_end_components: grouping by quotient state
+  std::vector<std::uint8_t> is_ec;
   std::vector<std::uint32_t> adj_start, adj_target;  // local adjacency for MEC search
   std::vector<std::uint8_t> active;   // per local choice: candidate for an end component
   std::vector<std::uint32_t> rev_start, rev_choice;  // reverse adjacency of a LocalSystem
@@ -141,7 +150,7 @@ struct Solver::Workspace {
   bool one_computed = true;
   void graph_policy(const BitSet* avoid, const BitSet& target);
   void solve_single(StateIndex s);
-  void build_local(const std::uint32_t* states, std::uint32_t count);
+  void build_local(const std::uint32_t* states, std::uint32_t count, const LocalShape& shape);
   void solve_dtmc_scc(const std::uint32_t* states, std::uint32_t count);
   void solve_mdp_scc(const std::uint32_t* states, std::uint32_t count, bool upstream_exact);
   void collapse_end_components();
@@ -151,16 +160,27 @@ struct Solver::Workspace {
   bool solve_fixed_choices(const LocalSystem& q, const std::vector<std::uint32_t>& choice_of, const std::vector<double>& b,
                            std::vector<double>& x);
   void policy_iteration(const LocalSystem& q);
-  void value_iteration(const LocalSystem& q);
+  void value_iteration(const LocalSystem& q) {
+    normalize(q);
+    iterate_values();
+  }
   void normalize(const LocalSystem& q);
+  LocalShape scan_local(const std::uint32_t* states, std::uint32_t count);
+  bool iterates_in_place(std::uint32_t count, bool dtmc, bool upstream_exact) const;
+  void build_normalized(const std::uint32_t* states, std::uint32_t count, const LocalShape& shape);
+  void iterate_values();
+  void iterate_intervals();
   template <bool Maximize>
   bool sweep(std::vector<double>& x, const std::vector<double>& b) const;
   bool sweep_any(std::vector<double>& x, const std::vector<double>& b) const {
     return maximize() ? sweep<true>(x, b) : sweep<false>(x, b);
   }
-  void interval_iteration(const LocalSystem& q);
+  void interval_iteration(const LocalSystem& q) {
+    normalize(q);
+    iterate_intervals();
+  }
   double choice_value(const LocalSystem& q, std::uint32_t c, const std::vector<double>& x, const std::vector<double>& b) const;
-  void greedy_policy(const LocalSystem& q, const std::vector<double>& x);
+  void greedy_policy(const std::vector<double>& x);
   void write_back(const std::uint32_t* states, std::uint32_t count);
 };
 
@@ -376,25 +396,37 @@ inline void Solver::Workspace::solve_single(StateIndex s) {
 // ---------------------------------------------------------------------------------------------
 // Local systems of multi-state SCCs
 
-void Solver::Workspace::build_local(const std::uint32_t* states, std::uint32_t count) {
+// Numbers the SCC's states locally and counts their candidate choices and transitions, so that the
+// systems below are sized first and filled by index (growing them by push_back copied and faulted in each
+// array about twice over on large SCCs).
+LocalShape Solver::Workspace::scan_local(const std::uint32_t* states, std::uint32_t count) {
+  const Model& m = *model;
+  const std::uint32_t* gs = m.group_start().data();
+  const std::uint32_t* rs = m.row_start().data();
+  LocalShape shape;
+  for (std::uint32_t i = 0; i < count; ++i) {
+    const StateIndex s = states[i];
+    local[s] = i;
+    std::uint32_t ok = 0;
+    for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
+      if (!choice_ok.test(c)) continue;
+      ++ok;
+      shape.transitions += rs[c + 1] - rs[c];
+    }
+    shape.choices += ok;
+    shape.dtmc = shape.dtmc && ok == 1;
+  }
+  return shape;
+}
+
+void Solver::Workspace::build_local(const std::uint32_t* states, std::uint32_t count, const LocalShape& shape) {
   const Model& m = *model;
   const std::uint32_t* gs = m.group_start().data();
   const std::uint32_t* rs = m.row_start().data();
   const StateIndex* cols = m.columns().data();
   const double* vals = m.values().data();
   const double* rew = reward != nullptr ? reward->data() : nullptr;
-  // Sized first, then filled by index: growing eleven vectors by push_back copied and faulted in each
-  // about twice over on large SCCs (half of build_local's time on zeroconf).
-  std::uint32_t choices = 0, transitions = 0;
-  for (std::uint32_t i = 0; i < count; ++i) {
-    const StateIndex s = states[i];
-    local[s] = i;
-    for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
-      if (!choice_ok.test(c)) continue;
-      ++choices;
-      transitions += rs[c + 1] - rs[c];
-    }
-  }
+  const std::uint32_t choices = shape.choices, transitions = shape.transitions;
   sys.n = count;
   sys.state_choice_start.resize(count + 1);
   sys.choice_global.resize(choices);
@@ -541,11 +573,11 @@ void Solver::Workspace::collapse_end_components() {
   for (std::uint32_t c = 0; c < sys.choices(); ++c) {
     if (active[c]) has_active[sys.choice_owner[c]] = 1;
   }
-  std::vector<std::uint8_t> is_ec(comps, 1);
+  is_ec.assign(comps, 1);
   for (std::uint32_t i = 0; i < n; ++i) {
     if (!has_active[i]) is_ec[comp[i]] = 0;
   }
-  std::vector<std::uint32_t> state_q(n);
+  state_q.resize(n);
   std::uint32_t q_count = 0;
   for (std::uint32_t i = 0; i < n; ++i) {
     const std::uint32_t k = comp[i];
@@ -556,15 +588,34 @@ void Solver::Workspace::collapse_end_components() {
       state_q[i] = q_count++;
     }
   }
-  // Quotient system: group choices by quotient state; drop choices that stay inside their own EC.
-  quotient.clear();
+  // Local states grouped by quotient state, in local order within each (a counting sort).
+  order_start.assign(q_count + 1, 0);
+  for (std::uint32_t i = 0; i < n; ++i) ++order_start[state_q[i] + 1];
+  for (std::uint32_t q = 0; q < q_count; ++q) order_start[q + 1] += order_start[q];
+  order.resize(n);
+  adj_start.assign(order_start.begin(), order_start.end() - 1);  // reused as fill cursors
+  for (std::uint32_t i = 0; i < n; ++i) order[adj_start[state_q[i]]++] = i;
+  // Quotient system: group choices by quotient state; drop choices that stay inside their own EC. Sized
+  // for every choice and transition of sys (an upper bound), filled by index, trimmed at the end.
   quotient.n = q_count;
-  std::vector<std::uint32_t> order(n);
-  for (std::uint32_t i = 0; i < n; ++i) order[i] = i;
-  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return state_q[a] < state_q[b]; });
-  std::uint32_t pos = 0;
+  const std::uint32_t max_choices = sys.choices();
+  const std::size_t max_transitions = sys.trans_target.size();
+  quotient.state_choice_start.resize(q_count + 1);
+  quotient.choice_global.resize(max_choices);
+  quotient.choice_owner.resize(max_choices);
+  quotient.b_lo.resize(max_choices);
+  quotient.b_hi.resize(max_choices);
+  quotient.non_self.resize(max_choices);
+  quotient.external.resize(max_choices);
+  quotient.exits.resize(max_choices);
+  quotient.trans_start.resize(max_choices + 1);
+  quotient.trans_target.resize(max_transitions);
+  quotient.trans_p.resize(max_transitions);
+  std::uint32_t k = 0, kept = 0;
+  quotient.trans_start[0] = 0;
   for (std::uint32_t q = 0; q < q_count; ++q) {
-    for (; pos < n && state_q[order[pos]] == q; ++pos) {
+    quotient.state_choice_start[q] = k;
+    for (std::uint32_t pos = order_start[q]; pos < order_start[q + 1]; ++pos) {
       const std::uint32_t i = order[pos];
       for (std::uint32_t c = sys.state_choice_start[i]; c < sys.state_choice_start[i + 1]; ++c) {
         // Mass not returning to the quotient state: leaving the SCC, or to another quotient state.
@@ -577,23 +628,33 @@ void Solver::Workspace::collapse_end_components() {
           }
         }
         if (stays) continue;
-        const double non_self = sys.external[c] + internal_other;
         for (std::uint32_t j = sys.trans_start[c]; j < sys.trans_start[c + 1]; ++j) {
-          quotient.trans_target.push_back(state_q[sys.trans_target[j]]);
-          quotient.trans_p.push_back(sys.trans_p[j]);
+          quotient.trans_target[kept] = state_q[sys.trans_target[j]];
+          quotient.trans_p[kept] = sys.trans_p[j];
+          ++kept;
         }
-        quotient.choice_global.push_back(sys.choice_global[c]);
-        quotient.choice_owner.push_back(q);
-        quotient.b_lo.push_back(sys.b_lo[c]);
-        quotient.b_hi.push_back(sys.b_hi[c]);
-        quotient.non_self.push_back(non_self);
-        quotient.external.push_back(sys.external[c]);
-        quotient.exits.push_back(sys.exits[c]);
-        quotient.trans_start.push_back(static_cast<std::uint32_t>(quotient.trans_target.size()));
+        quotient.choice_global[k] = sys.choice_global[c];
+        quotient.choice_owner[k] = q;
+        quotient.b_lo[k] = sys.b_lo[c];
+        quotient.b_hi[k] = sys.b_hi[c];
+        quotient.non_self[k] = sys.external[c] + internal_other;
+        quotient.external[k] = sys.external[c];
+        quotient.exits[k] = sys.exits[c];
+        quotient.trans_start[++k] = kept;
       }
     }
-    quotient.state_choice_start.push_back(quotient.choices());
   }
+  quotient.state_choice_start[q_count] = k;
+  quotient.choice_global.resize(k);
+  quotient.choice_owner.resize(k);
+  quotient.b_lo.resize(k);
+  quotient.b_hi.resize(k);
+  quotient.non_self.resize(k);
+  quotient.external.resize(k);
+  quotient.exits.resize(k);
+  quotient.trans_start.resize(k + 1);
+  quotient.trans_target.resize(kept);
+  quotient.trans_p.resize(kept);
   quotient_of.assign(state_q.begin(), state_q.end());
 }
 
@@ -659,13 +720,16 @@ bool Solver::Workspace::evaluate_policy(const LocalSystem& q, const std::vector<
   return solve_fixed_choices(q, policy_local, b, x);
 }
 
-void Solver::Workspace::greedy_policy(const LocalSystem& q, const std::vector<double>& x) {
-  policy_local.resize(q.n);
-  for (std::uint32_t i = 0; i < q.n; ++i) {
+// A choice per local state that is best for x, by the normalized equations (self-loops divided out);
+// policy_local then holds indices of norm's choices, which are the system's choices in the same order.
+void Solver::Workspace::greedy_policy(const std::vector<double>& x) {
+  policy_local.resize(norm.n);
+  for (std::uint32_t i = 0; i < norm.n; ++i) {
     double best = worst();
-    for (std::uint32_t c = q.state_choice_start[i]; c < q.state_choice_start[i + 1]; ++c) {
-      const double v = choice_value(q, c, x, q.b_lo);
-      if (c == q.state_choice_start[i] || better(v, best)) {
+    for (std::uint32_t c = norm.state_start[i]; c < norm.state_start[i + 1]; ++c) {
+      double v = norm.b_lo[c];
+      for (std::uint32_t j = norm.choice_start[c]; j < norm.choice_start[c + 1]; ++j) v += norm.p[j] * x[norm.target[j]];
+      if (c == norm.state_start[i] || better(v, best)) {
         best = v;
         policy_local[i] = c;
       }
@@ -724,7 +788,7 @@ void Solver::Workspace::normalize(const LocalSystem& q) {
   norm.state_start.assign(q.state_choice_start.begin(), q.state_choice_start.end());
   norm.choice_start.resize(choices + 1);
   norm.b_lo.resize(choices);
-  norm.b_hi.resize(choices);
+  norm.b_hi.resize(sound ? choices : 0);  // the upper bounds' constants: interval iteration only
   norm.target.resize(q.trans_target.size());  // upper bound: self-loops are dropped
   norm.p.resize(q.trans_target.size());
   std::uint32_t kept = 0;
@@ -733,10 +797,11 @@ void Solver::Workspace::normalize(const LocalSystem& q) {
     const std::uint32_t owner = q.choice_owner[c];
     const double ns = q.non_self[c];
     if (ns <= 0.0) {
-      norm.b_lo[c] = norm.b_hi[c] = loop_value;
+      norm.b_lo[c] = loop_value;
+      if (sound) norm.b_hi[c] = loop_value;
     } else {
       norm.b_lo[c] = q.b_lo[c] / ns;
-      norm.b_hi[c] = q.b_hi[c] / ns;
+      if (sound) norm.b_hi[c] = q.b_hi[c] / ns;
       for (std::uint32_t j = q.trans_start[c]; j < q.trans_start[c + 1]; ++j) {
         if (q.trans_target[j] == owner) continue;
         norm.target[kept] = q.trans_target[j];
@@ -749,6 +814,87 @@ void Solver::Workspace::normalize(const LocalSystem& q) {
   norm.target.resize(kept);
   norm.target.resize(kept + Normalized::kPrefetchDistance, 0);  // see Normalized
   norm.p.resize(kept);
+}
+
+// Whether the SCC is solved by iteration on its own equations — no end components to collapse, no LU,
+// no policy iteration — in which case its normalized system is built straight from the model
+// (build_normalized), skipping the LocalSystem: half the memory written on large SCCs. Mirrors the
+// choices of run() and solve_mdp_scc().
+bool Solver::Workspace::iterates_in_place(std::uint32_t count, bool dtmc, bool upstream_exact) const {
+  if (dtmc) {
+    if (options.method == Method::kAuto || options.method == Method::kExact) return false;  // LU
+    if (options.method == Method::kValueIteration && !sound) return true;
+  }
+  const bool needs_collapse = (reward == nullptr && maximize()) || (reward != nullptr && !maximize());
+  if (needs_collapse) return false;
+  Method method = options.method;
+  if (method == Method::kAuto) method = count <= options.exact_scc_limit ? Method::kExact : Method::kValueIteration;
+  if (sound && method == Method::kExact && !upstream_exact) method = Method::kIntervalIteration;
+  return method != Method::kExact;
+}
+
+// The normalized equations of the SCC, from the model: per candidate choice b' = (reward + mass to solved
+// states x their values) / non_self and p' = p / non_self for the transitions to other states of the SCC.
+void Solver::Workspace::build_normalized(const std::uint32_t* states, std::uint32_t count, const LocalShape& shape) {
+  const Model& m = *model;
+  const std::uint32_t* gs = m.group_start().data();
+  const std::uint32_t* rs = m.row_start().data();
+  const StateIndex* cols = m.columns().data();
+  const double* vals = m.values().data();
+  const double* rew = reward != nullptr ? reward->data() : nullptr;
+  const double loop_value = reward != nullptr ? kInfinity : 0.0;
+  const double* xlo = lo.data();
+  const double* xhi = hi.data();
+  norm.n = count;
+  norm.state_start.resize(count + 1);
+  norm.choice_start.resize(shape.choices + 1);
+  norm.choice_global.resize(shape.choices);
+  norm.b_lo.resize(shape.choices);
+  norm.b_hi.resize(sound ? shape.choices : 0);
+  norm.target.resize(shape.transitions + Normalized::kPrefetchDistance);
+  norm.p.resize(shape.transitions);
+  std::uint32_t* target = norm.target.data();
+  double* p = norm.p.data();
+  std::uint32_t k = 0, kept = 0;
+  norm.choice_start[0] = 0;
+  for (std::uint32_t i = 0; i < count; ++i) {
+    const StateIndex s = states[i];
+    norm.state_start[i] = k;
+    for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
+      if (!choice_ok.test(c)) continue;
+      double b_lo = rew != nullptr ? rew[c] : 0.0;
+      double b_hi = b_lo, non_self = 0.0;
+      const std::uint32_t first = kept;
+      for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) {
+        const StateIndex t = cols[j];
+        if (t == s) continue;
+        non_self += vals[j];
+        if (in_scc.test(t)) {
+          target[kept] = local[t];
+          p[kept] = vals[j];
+          ++kept;
+        } else {
+          b_lo += vals[j] * xlo[t];
+          if (sound) b_hi += vals[j] * xhi[t];
+        }
+      }
+      norm.choice_global[k] = c;
+      if (non_self <= 0.0) {  // only loops: no value from iteration
+        kept = first;
+        norm.b_lo[k] = loop_value;
+        if (sound) norm.b_hi[k] = loop_value;
+      } else {
+        norm.b_lo[k] = b_lo / non_self;
+        if (sound) norm.b_hi[k] = b_hi / non_self;
+        for (std::uint32_t j = first; j < kept; ++j) p[j] /= non_self;
+      }
+      norm.choice_start[++k] = kept;
+    }
+  }
+  norm.state_start[count] = k;
+  norm.p.resize(kept);
+  std::fill(norm.target.begin() + kept, norm.target.begin() + kept + Normalized::kPrefetchDistance, 0u);
+  norm.target.resize(kept + Normalized::kPrefetchDistance);
 }
 
 // One Gauss–Seidel sweep in place; returns true when no state moved by more than epsilon.
@@ -781,11 +927,11 @@ bool Solver::Workspace::sweep(std::vector<double>& x, const std::vector<double>&
   return done;
 }
 
-void Solver::Workspace::value_iteration(const LocalSystem& q) {
+void Solver::Workspace::iterate_values() {
   result->methods |= kUsedGaussSeidel;
-  normalize(q);
-  xl.assign(q.n, 0.0);
+  xl.assign(norm.n, 0.0);
   std::uint64_t sweeps = 0;
+  const auto t0 = options.measure_time ? Clock::now() : Clock::time_point{};
   for (;;) {
     if (cancelled()) {
       result->status = SolveStatus::kCancelled;
@@ -800,29 +946,31 @@ void Solver::Workspace::value_iteration(const LocalSystem& q) {
   }
   result->iterations += sweeps;
   result->nonzero_sweeps += sweeps * norm.p.size();
+  if (options.measure_time) result->sweep_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
   xu = xl;
-  greedy_policy(q, xl);
+  greedy_policy(xl);
 }
 
 // Interval iteration (Haddad & Monmege 2018; Baier et al. CAV 2017): Gauss–Seidel from a lower and an
 // upper bound until they meet within epsilon. Probabilities start from [0, 1]; rewards from 0 and an
 // upper bound guessed and verified inductively (optimistic value iteration, Hartmanns & Kaminski 2020).
-void Solver::Workspace::interval_iteration(const LocalSystem& q) {
+void Solver::Workspace::iterate_intervals() {
   result->methods |= kUsedIntervalIteration;
-  normalize(q);
-  xl.assign(q.n, 0.0);
-  xu.assign(q.n, reward != nullptr ? kInfinity : 1.0);
-  xv.resize(q.n);
+  const std::uint32_t n = norm.n;
+  xl.assign(n, 0.0);
+  xu.assign(n, reward != nullptr ? kInfinity : 1.0);
+  xv.resize(n);
   std::uint64_t sweeps = 0;
   auto sweep = [&](std::vector<double>& x, const std::vector<double>& b) { return sweep_any(x, b); };
   auto gap_ok = [&] {
-    for (std::uint32_t i = 0; i < q.n; ++i) {
+    for (std::uint32_t i = 0; i < n; ++i) {
       const double gap = xu[i] - xl[i];
       if (!(gap <= (options.relative ? options.epsilon * std::abs(xl[i]) : options.epsilon))) return false;
     }
     return true;
   };
   bool upper_known = reward == nullptr;
+  const auto t0 = options.measure_time ? Clock::now() : Clock::time_point{};
   for (;;) {
     if (cancelled()) {
       result->status = SolveStatus::kCancelled;
@@ -838,19 +986,19 @@ void Solver::Workspace::interval_iteration(const LocalSystem& q) {
       // that one Gauss–Seidel sweep does not raise (then it is above the unique fixpoint).
       for (double delta = std::max(options.epsilon, 1e-14); delta <= 1e-2 && !upper_known; delta *= 10.0) {
         // u = l + delta (l + 1): for non-negative rewards one sweep from u raises no state when l is exact.
-        for (std::uint32_t i = 0; i < q.n; ++i) xu[i] = xl[i] + delta * (std::abs(xl[i]) + 1.0);
+        for (std::uint32_t i = 0; i < n; ++i) xu[i] = xl[i] + delta * (std::abs(xl[i]) + 1.0);
         std::copy(xu.begin(), xu.end(), xv.begin());
         sweep(xv, norm.b_hi);
         bool inductive = true;
         // Zero-reward moves make the inequality tight (B(u) = u exactly in real arithmetic): allow the
         // rounding of one sweep, 4 ulps.
-        for (std::uint32_t i = 0; i < q.n && inductive; ++i) inductive = xv[i] <= xu[i] + 4 * kUlp * std::abs(xu[i]);
+        for (std::uint32_t i = 0; i < n && inductive; ++i) inductive = xv[i] <= xu[i] + 4 * kUlp * std::abs(xu[i]);
         if (inductive) {
           upper_known = true;
           xu.swap(xv);
         }
       }
-      if (!upper_known) xu.assign(q.n, kInfinity);
+      if (!upper_known) xu.assign(n, kInfinity);
       else if (gap_ok()) break;
     }
     if (sweeps >= options.max_iterations) {
@@ -860,7 +1008,8 @@ void Solver::Workspace::interval_iteration(const LocalSystem& q) {
   }
   result->iterations += sweeps;
   result->nonzero_sweeps += sweeps * norm.p.size() * (upper_known ? 2 : 1);
-  greedy_policy(q, xl);
+  if (options.measure_time) result->sweep_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+  greedy_policy(xl);
 }
 
 void Solver::Workspace::solve_mdp_scc(const std::uint32_t* states, std::uint32_t count, bool upstream_exact) {
@@ -1061,6 +1210,7 @@ void Solver::Workspace::run(const BitSet* avoid, const BitSet& target) {
   r.status = SolveStatus::kConverged;
   r.iterations = 0;
   r.nonzero_sweeps = 0;
+  r.sweep_seconds = 0.0;
   r.methods = kUsedGraph;
   sound = options.sound || options.method == Method::kIntervalIteration;
   graph.forget();  // predecessor lists built for an earlier model are not this one's
@@ -1128,21 +1278,25 @@ void Solver::Workspace::run(const BitSet* avoid, const BitSet& target) {
     // Tarjan's order within the SCC (successors before the states that reach them) is what makes
     // Gauss–Seidel converge fast here; index order tripled the sweeps on zeroconf.
     for (std::uint32_t i = 0; i < count; ++i) in_scc.set(states[i]);
-    build_local(states, count);
-    bool dtmc = true;
-    for (std::uint32_t i = 0; i < count && dtmc; ++i) dtmc = sys.state_choice_start[i + 1] - sys.state_choice_start[i] == 1;
+    const LocalShape shape = scan_local(states, count);
+    const bool dtmc = shape.dtmc;
     const std::uint32_t before = r.methods;
-    if (dtmc && (options.method == Method::kAuto || options.method == Method::kExact)) {
-      solve_dtmc_scc(states, count);
-    } else if (dtmc && options.method == Method::kValueIteration && !sound) {
-      std::swap(quotient, sys);
-      quotient_of.resize(count);
-      for (std::uint32_t i = 0; i < count; ++i) quotient_of[i] = i;
-      value_iteration(quotient);
-      write_back(states, count);
-      for (std::uint32_t c = 0; c < quotient.choices(); ++c) chosen[states[quotient.choice_owner[c]]] = quotient.choice_global[c];
+    if (iterates_in_place(count, dtmc, upstream_exact)) {
+      build_normalized(states, count, shape);
+      if (sound) iterate_intervals();
+      else iterate_values();
+      for (std::uint32_t i = 0; i < count; ++i) {
+        lo[states[i]] = xl[i];
+        hi[states[i]] = sound ? xu[i] : xl[i];
+        chosen[states[i]] = norm.choice_global[policy_local[i]];
+      }
     } else {
-      solve_mdp_scc(states, count, upstream_exact);
+      build_local(states, count, shape);
+      if (dtmc && (options.method == Method::kAuto || options.method == Method::kExact)) {
+        solve_dtmc_scc(states, count);
+      } else {
+        solve_mdp_scc(states, count, upstream_exact);
+      }
     }
     if ((r.methods & ~before & (kUsedGaussSeidel | kUsedIntervalIteration)) != 0) upstream_exact = false;
     for (std::uint32_t i = 0; i < count; ++i) in_scc.reset(states[i]);
@@ -1255,6 +1409,7 @@ void Solver::bounded_reachability(const Model& model, const BitSet* avoid, const
   result.methods = kUsedStepBounded;
   result.precompute_seconds = 0.0;
   result.solve_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  result.sweep_seconds = result.solve_seconds;
 }
 
 Result Solver::reachability(const Model& model, const BitSet* avoid, const BitSet& target, Objective objective,

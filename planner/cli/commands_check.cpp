@@ -87,7 +87,7 @@ int run_check(const CheckOptions& o) {
       j["states"] = model.state_count();
       j["choices"] = model.choice_count();
       j["transitions"] = model.transition_count();
-      j["times"] = {{"parse", parse_seconds}, {"precompute", r.precompute_seconds}, {"solve", r.solve_seconds}};
+      j["times"] = {{"parse", parse_seconds}, {"precompute", r.precompute_seconds}, {"solve", r.solve_seconds}, {"sweeps", r.sweep_seconds}};
       results.push_back(j);
     } else {
       std::string worth;

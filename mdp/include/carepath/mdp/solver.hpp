@@ -53,7 +53,7 @@ struct SolverOptions {
   bool produce_policy = false;    ///< fill Result::policy
   std::uint32_t exact_scc_limit = 5000;      ///< kAuto: largest MDP SCC given to policy iteration
   const std::atomic<bool>* cancel = nullptr; ///< polled between sweeps
-  bool measure_time = true;       ///< fill Result::precompute_seconds / solve_seconds (two clock reads)
+  bool measure_time = true;       ///< fill Result::precompute_seconds / solve_seconds / sweep_seconds (a few clock reads)
 };
 
 inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
@@ -77,6 +77,7 @@ struct Result {
   std::vector<std::uint32_t> policy;
   double precompute_seconds = 0.0;
   double solve_seconds = 0.0;
+  double sweep_seconds = 0.0;  ///< the part of solve_seconds spent in iterative sweeps (nonzero_sweeps of them)
 };
 
 /// Human-readable name of a set of MethodUsed bits, e.g. "graph+closed-form+lu".
