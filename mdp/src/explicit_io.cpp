@@ -342,7 +342,7 @@ void write_prism_tra(std::ostream& out, const Model& m) {
         out << s << ' ';
         if (!dtmc) out << (c - gs[s]) << ' ';
         out << m.columns()[j] << ' ' << fmt17(m.values()[j]);
-        if (!m.action_names().empty() && !m.action_names()[c].empty()) out << ' ' << m.action_names()[c];
+        if (!m.action_name(c).empty()) out << ' ' << m.action_name(c);
         out << '\n';
       }
     }
@@ -580,8 +580,8 @@ void write_drn(std::ostream& out, const Model& m) {
     out << '\n';
     for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
       out << "\taction ";
-      const bool named = !m.action_names().empty() && !m.action_names()[c].empty();
-      if (named && !dtmc) out << m.action_names()[c];
+      const bool named = !m.action_name(c).empty();
+      if (named && !dtmc) out << m.action_name(c);
       else out << (c - gs[s]);
       if (!m.rewards().empty()) {
         out << " [";

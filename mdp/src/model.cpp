@@ -66,7 +66,9 @@ void ModelBuilder::clear() noexcept {
   row_start_.clear();
   columns_.clear();
   values_.clear();
-  actions_.clear();
+  action_ids_.clear();
+  action_table_.clear();
+  action_index_.clear();
   any_action_ = false;
   choice_open_ = false;
   initial_ = 0;
@@ -97,9 +99,15 @@ void ModelBuilder::reject_transition(StateIndex target, double probability) cons
 void ModelBuilder::record_action(std::string_view action) {
   if (!any_action_) {
     any_action_ = true;
-    actions_.resize(row_start_.size() - 1);
+    action_table_.assign(1, std::string{});
+    action_index_.clear();
+    action_index_.emplace(std::string{}, 0);
+    action_ids_.assign(row_start_.size() - 1, 0);  // the choices before the first named one
   }
-  actions_.emplace_back(action);
+  // One name per distinct action (a string per choice cost zeroconf's parse 1.5 million strings).
+  auto [it, inserted] = action_index_.try_emplace(std::string{action}, static_cast<std::uint32_t>(action_table_.size()));
+  if (inserted) action_table_.emplace_back(action);
+  action_ids_.push_back(it->second);
 }
 
 void BackwardGraph::build(const Model& m, bool choices) {
@@ -192,7 +200,8 @@ void ModelBuilder::finish_into(Model& m) {
   std::swap(m.row_start_, row_start_);
   std::swap(m.columns_, columns_);
   std::swap(m.values_, values_);
-  std::swap(m.actions_, actions_);
+  std::swap(m.action_ids_, action_ids_);
+  std::swap(m.action_table_, action_table_);
   m.group_start_.push_back(static_cast<std::uint32_t>(m.row_start_.size()));
   m.row_start_.push_back(static_cast<std::uint32_t>(m.columns_.size()));
   m.initial_ = initial_;

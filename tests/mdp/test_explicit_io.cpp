@@ -80,7 +80,7 @@ TEST(PrismExplicit, ReadsTransitionsLabelsAndRewards) {
   EXPECT_EQ(m.initial_state(), 0u);
   ASSERT_NE(m.label("goal"), nullptr);
   EXPECT_TRUE(m.label("goal")->test(2));
-  EXPECT_EQ(m.action_names()[1], "b");
+  EXPECT_EQ(m.action_name(1), "b");
   ASSERT_EQ(m.rewards().size(), 1u);
   const auto& r = m.reward("cost")->choice_reward;
   EXPECT_EQ(r, (std::vector<double>{2.0, 1.0, 0.25, 0.0}));  // state reward of 1 folded into its choice
@@ -136,7 +136,7 @@ TEST(PrismExplicit, WriteThenReadGivesTheSameModel) {
   EXPECT_EQ(back.initial_state(), m.initial_state());
   EXPECT_EQ(*back.label("goal"), *m.label("goal"));
   EXPECT_EQ(back.rewards()[0].choice_reward, m.rewards()[0].choice_reward);
-  EXPECT_EQ(back.action_names()[1], m.action_names()[1]);
+  EXPECT_EQ(back.action_name(1), m.action_name(1));
 }
 
 TEST(Drn, RoundTripKeepsTheModelAndItsValues) {

@@ -31,7 +31,7 @@ TEST(ModelBuilder, BuildsRowGroupedCsrAndBackwardGraph) {
   b.add_choice();
   b.add_transition(2, 1.0);
   b.add_state();
-  b.add_choice();
+  b.add_choice("a");
   b.add_transition(2, 1.0);
   const Model m = b.finish();
   EXPECT_EQ(m.state_count(), 3u);
@@ -40,9 +40,12 @@ TEST(ModelBuilder, BuildsRowGroupedCsrAndBackwardGraph) {
   EXPECT_FALSE(m.is_dtmc());
   EXPECT_EQ(std::vector<std::uint32_t>(m.group_start().begin(), m.group_start().end()), (std::vector<std::uint32_t>{0, 2, 3, 4}));
   EXPECT_EQ(std::vector<std::uint32_t>(m.row_start().begin(), m.row_start().end()), (std::vector<std::uint32_t>{0, 2, 3, 4, 5}));
-  ASSERT_EQ(m.action_names().size(), 4u);
-  EXPECT_EQ(m.action_names()[1], "b");
-  EXPECT_EQ(m.action_names()[2], "");
+  ASSERT_TRUE(m.has_action_names());
+  EXPECT_EQ(m.action_ids().size(), 4u);
+  EXPECT_EQ(m.action_name(1), "b");
+  EXPECT_EQ(m.action_name(2), "");
+  EXPECT_EQ(m.action_name(3), "a");
+  EXPECT_EQ(m.action_table().size(), 3u);  // "", "a", "b": each name stored once
   // Predecessors of state 2: states 0, 1, 2 (each once).
   std::vector<StateIndex> pred2(m.predecessors().begin() + m.pred_start()[2], m.predecessors().begin() + m.pred_start()[3]);
   EXPECT_EQ(pred2, (std::vector<StateIndex>{0, 1, 2}));

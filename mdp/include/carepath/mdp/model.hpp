@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <unordered_map>
 #include <vector>
 
 namespace carepath::mdp {
@@ -86,8 +87,16 @@ class Model {
   /// The named reward structure; an empty name means the first one. nullptr when missing.
   [[nodiscard]] const RewardStructure* reward(std::string_view name) const noexcept;
 
-  /// Action names per choice (empty strings for unlabelled choices); empty span when the model has none.
-  [[nodiscard]] std::span<const std::string> action_names() const noexcept { return actions_; }
+  /// Whether any choice has an action name.
+  [[nodiscard]] bool has_action_names() const noexcept { return !action_ids_.empty(); }
+  /// The action name of choice c ("" when unlabelled or when the model has none).
+  [[nodiscard]] std::string_view action_name(ChoiceIndex c) const noexcept {
+    return action_ids_.empty() ? std::string_view{} : std::string_view{action_table_[action_ids_[c]]};
+  }
+  /// Action names are stored once each: action_ids()[c] indexes action_table(), whose entry 0 is "".
+  /// Both empty when the model has no action names.
+  [[nodiscard]] std::span<const std::string> action_table() const noexcept { return action_table_; }
+  [[nodiscard]] std::span<const std::uint32_t> action_ids() const noexcept { return action_ids_; }
 
   /// Moves the initial state (e.g. to the state of a file's "init" label). Throws ModelError if out of range.
   void set_initial_state(StateIndex s);
@@ -108,7 +117,8 @@ class Model {
   std::vector<std::string> label_names_;
   std::vector<BitSet> labels_;
   std::vector<RewardStructure> rewards_;
-  std::vector<std::string> actions_;
+  std::vector<std::uint32_t> action_ids_;
+  std::vector<std::string> action_table_;
 };
 
 /// Builds a Model state by state: add_state(), then add_choice() and add_transition()s for it.
@@ -178,7 +188,9 @@ class ModelBuilder {
   std::vector<std::uint32_t> row_start_;
   std::vector<StateIndex> columns_;
   std::vector<double> values_;
-  std::vector<std::string> actions_;
+  std::vector<std::uint32_t> action_ids_;  // per choice, once any choice is named
+  std::vector<std::string> action_table_;  // distinct names; [0] = ""
+  std::unordered_map<std::string, std::uint32_t> action_index_;
   bool any_action_ = false;
   bool choice_open_ = false;
   bool backward_graph_ = true;
