@@ -1256,8 +1256,32 @@ void Solver::Workspace::run(const BitSet* avoid, const BitSet& target) {
   in_scc.assign(n, false);
   bool upstream_exact = true;
   const std::size_t scc_count = tarjan.start.size() - 1;
+  // SCCs come in Tarjan's order, which jumps around the model's arrays: most are single states solved in a
+  // few nanoseconds once their data is in cache, so their loads (choice range, transition range, targets and
+  // probabilities, reward, the targets' values) are prefetched in stages a few SCCs ahead, each stage
+  // reading what the previous one brought in.
+  const std::uint32_t* p_gs = gs.data();
+  const std::uint32_t* p_rs = m.row_start().data();
+  const StateIndex* p_cols = m.columns().data();
+  const double* p_vals = m.values().data();
+  const double* p_rew = reward != nullptr ? reward->data() : nullptr;
+  const std::uint32_t* p_nodes = tarjan.nodes.data();
+  const std::uint32_t* p_start = tarjan.start.data();
+  auto first_state = [&](std::size_t scc) { return p_nodes[p_start[scc]]; };
+  constexpr std::size_t kStage = 4;  // SCCs between prefetch stages
   for (std::size_t k = 0; k < scc_count; ++k) {
     if (r.status == SolveStatus::kCancelled) break;
+    if (k + 3 * kStage < scc_count) __builtin_prefetch(p_gs + first_state(k + 3 * kStage));
+    if (k + 2 * kStage < scc_count) {
+      const std::uint32_t c = p_gs[first_state(k + 2 * kStage)];
+      __builtin_prefetch(p_rs + c);
+      if (p_rew != nullptr) __builtin_prefetch(p_rew + c);
+    }
+    if (k + kStage < scc_count) {
+      const std::uint32_t j = p_rs[p_gs[first_state(k + kStage)]];
+      __builtin_prefetch(p_cols + j);
+      __builtin_prefetch(p_vals + j);
+    }
     std::uint32_t* states = tarjan.nodes.data() + tarjan.start[k];
     std::uint32_t count = tarjan.start[k + 1] - tarjan.start[k];
     if (count > 1) {  // drop states decided after the decomposition (probability 1), keeping the order
