@@ -33,6 +33,29 @@ void backward_reach(const Model& m, const BitSet* avoid, const BitSet& target, B
   }
 }
 
+// The same over choice-level predecessor lists: a passable state s owning a choice c into a newly reached
+// state joins when joins(c, s) holds.
+template <class Joins>
+void backward_reach_choices(const Model& m, const BitSet* avoid, const BitSet& target, const BackwardGraph& b,
+                            BitSet& reached, GraphScratch& g, Joins&& joins) {
+  g.stack.clear();
+  reached.for_each([&](std::size_t s) { g.stack.push_back(static_cast<StateIndex>(s)); });
+  const std::uint32_t* cps = b.choice_start.data();
+  const ChoiceIndex* cpred = b.choice_sources.data();
+  while (!g.stack.empty()) {
+    const StateIndex t = g.stack.back();
+    g.stack.pop_back();
+    for (std::uint32_t i = cps[t]; i < cps[t + 1]; ++i) {
+      const ChoiceIndex c = cpred[i];
+      const StateIndex s = m.state_of_choice(c);
+      if (!reached.test(s) && passable(avoid, target, s) && joins(c, s)) {
+        reached.set(s);
+        g.stack.push_back(s);
+      }
+    }
+  }
+}
+
 // Prob1E's nested fixpoint as plain rounds: each round one backward search that checks a predecessor's
 // choices when a successor joins. Cheap to set up, so the better choice for small models.
 void prob1e_rounds(const Model& m, const BitSet* avoid, const BitSet& target, BitSet& out, GraphScratch& g,
@@ -91,33 +114,17 @@ void prob0a(const Model& m, const BitSet* avoid, const BitSet& target, BitSet& o
 }
 
 void prob0e(const Model& m, const BitSet* avoid, const BitSet& target, BitSet& out, GraphScratch& g) {
-  // Least fixpoint of Y = target ∪ {s passable : every choice of s has a successor in Y} (Pmin > 0),
-  // by a backward search over choice-level predecessors: O(transitions).
-  const std::size_t n = m.state_count();
+  // Least fixpoint of Y = target ∪ {s passable : every choice of s has a successor in Y} (Pmin > 0):
+  // each choice is counted once, when its first successor joins Y. O(transitions).
   const auto gs = m.group_start();
-  const BackwardGraph& b = backward_choice_graph(m, g);
-  const std::uint32_t* cps = b.choice_start.data();
-  const ChoiceIndex* cpred = b.choice_sources.data();
   g.marked.assign(m.choice_count(), false);  // choice already known to hit Y
-  g.counter.assign(n, 0);                   // per state: choices known to hit Y
+  g.counter.assign(m.state_count(), 0);     // per state: choices known to hit Y
   out = target;
-  g.stack.clear();
-  target.for_each([&](std::size_t s) { g.stack.push_back(static_cast<StateIndex>(s)); });
-  while (!g.stack.empty()) {
-    const StateIndex t = g.stack.back();
-    g.stack.pop_back();
-    for (std::uint32_t i = cps[t]; i < cps[t + 1]; ++i) {
-      const ChoiceIndex c = cpred[i];
-      if (g.marked.test(c)) continue;
-      g.marked.set(c);
-      const StateIndex s = m.state_of_choice(c);
-      if (out.test(s) || !passable(avoid, target, s)) continue;
-      if (++g.counter[s] == gs[s + 1] - gs[s]) {
-        out.set(s);
-        g.stack.push_back(s);
-      }
-    }
-  }
+  backward_reach_choices(m, avoid, target, backward_choice_graph(m, g), out, g, [&](ChoiceIndex c, StateIndex s) {
+    if (g.marked.test(c)) return false;
+    g.marked.set(c);
+    return ++g.counter[s] == gs[s + 1] - gs[s];
+  });
   out.flip();
 }
 
@@ -155,19 +162,8 @@ void prob1e(const Model& m, const BitSet* avoid, const BitSet& target, BitSet& o
   // U: the states that reach the target by allowed choices.
   BitSet& u = g.other;
   u = target;
-  g.stack.clear();
-  target.for_each([&](std::size_t s) { g.stack.push_back(static_cast<StateIndex>(s)); });
-  while (!g.stack.empty()) {
-    const StateIndex t = g.stack.back();
-    g.stack.pop_back();
-    for (std::uint32_t i = cps[t]; i < cps[t + 1]; ++i) {
-      const ChoiceIndex c = cpred[i];
-      const StateIndex s = m.state_of_choice(c);
-      if (u.test(s) || !passable(avoid, target, s) || (choices != nullptr && !choices->test(c))) continue;
-      u.set(s);
-      g.stack.push_back(s);
-    }
-  }
+  backward_reach_choices(m, avoid, target, backward, u, g,
+                         [&](ChoiceIndex c, StateIndex) { return choices == nullptr || choices->test(c); });
   // Usable choices: allowed, with every successor in U. When all choices of U are, U is the answer: each
   // of its states reaches the target, and every step of the way is a usable choice.
   BitSet& usable = g.usable;

@@ -61,21 +61,26 @@ struct LocalSystem {
   std::vector<std::uint32_t> trans_target;        // local state
   std::vector<double> trans_p;
 
-  void clear() {
-    n = 0;
-    state_choice_start.assign(1, 0);
-    choice_global.clear();
-    choice_owner.clear();
-    b_lo.clear();
-    b_hi.clear();
-    non_self.clear();
-    external.clear();
-    exits.clear();
-    trans_start.assign(1, 0);
-    trans_target.clear();
-    trans_p.clear();
-  }
   [[nodiscard]] std::uint32_t choices() const { return static_cast<std::uint32_t>(choice_global.size()); }
+  // Sizes every array for n states and at most `choice_count` choices and `transition_count` transitions,
+  // to be filled by index; trim() cuts them to what was filled.
+  void resize(std::uint32_t states, std::uint32_t choice_count, std::size_t transition_count) {
+    n = states;
+    state_choice_start.resize(states + 1);
+    choice_global.resize(choice_count);
+    choice_owner.resize(choice_count);
+    b_lo.resize(choice_count);
+    b_hi.resize(choice_count);
+    non_self.resize(choice_count);
+    external.resize(choice_count);
+    exits.resize(choice_count);
+    trans_start.resize(choice_count + 1);
+    trans_target.resize(transition_count);
+    trans_p.resize(transition_count);
+  }
+  void trim(std::uint32_t choice_count, std::size_t transition_count) {
+    resize(n, choice_count, transition_count);
+  }
 };
 
 // Size of an SCC's equations: candidate choices and transitions; whether each state has one candidate.
@@ -426,19 +431,7 @@ void Solver::Workspace::build_local(const std::uint32_t* states, std::uint32_t c
   const StateIndex* cols = m.columns().data();
   const double* vals = m.values().data();
   const double* rew = reward != nullptr ? reward->data() : nullptr;
-  const std::uint32_t choices = shape.choices, transitions = shape.transitions;
-  sys.n = count;
-  sys.state_choice_start.resize(count + 1);
-  sys.choice_global.resize(choices);
-  sys.choice_owner.resize(choices);
-  sys.b_lo.resize(choices);
-  sys.b_hi.resize(choices);
-  sys.non_self.resize(choices);
-  sys.external.resize(choices);
-  sys.exits.resize(choices);
-  sys.trans_start.resize(choices + 1);
-  sys.trans_target.resize(transitions);  // upper bound: transitions leaving the SCC are not kept
-  sys.trans_p.resize(transitions);
+  sys.resize(count, shape.choices, shape.transitions);  // transitions: an upper bound (those leaving the SCC are not kept)
   std::uint32_t* trans_target = sys.trans_target.data();
   double* trans_p = sys.trans_p.data();
   const double* xlo = lo.data();
@@ -478,8 +471,7 @@ void Solver::Workspace::build_local(const std::uint32_t* states, std::uint32_t c
     }
   }
   sys.state_choice_start[count] = k;
-  sys.trans_target.resize(kept);
-  sys.trans_p.resize(kept);
+  sys.trim(k, kept);
 }
 
 void Solver::Workspace::write_back(const std::uint32_t* states, std::uint32_t count) {
@@ -597,20 +589,7 @@ void Solver::Workspace::collapse_end_components() {
   for (std::uint32_t i = 0; i < n; ++i) order[adj_start[state_q[i]]++] = i;
   // Quotient system: group choices by quotient state; drop choices that stay inside their own EC. Sized
   // for every choice and transition of sys (an upper bound), filled by index, trimmed at the end.
-  quotient.n = q_count;
-  const std::uint32_t max_choices = sys.choices();
-  const std::size_t max_transitions = sys.trans_target.size();
-  quotient.state_choice_start.resize(q_count + 1);
-  quotient.choice_global.resize(max_choices);
-  quotient.choice_owner.resize(max_choices);
-  quotient.b_lo.resize(max_choices);
-  quotient.b_hi.resize(max_choices);
-  quotient.non_self.resize(max_choices);
-  quotient.external.resize(max_choices);
-  quotient.exits.resize(max_choices);
-  quotient.trans_start.resize(max_choices + 1);
-  quotient.trans_target.resize(max_transitions);
-  quotient.trans_p.resize(max_transitions);
+  quotient.resize(q_count, sys.choices(), sys.trans_target.size());
   std::uint32_t k = 0, kept = 0;
   quotient.trans_start[0] = 0;
   for (std::uint32_t q = 0; q < q_count; ++q) {
@@ -645,16 +624,7 @@ void Solver::Workspace::collapse_end_components() {
     }
   }
   quotient.state_choice_start[q_count] = k;
-  quotient.choice_global.resize(k);
-  quotient.choice_owner.resize(k);
-  quotient.b_lo.resize(k);
-  quotient.b_hi.resize(k);
-  quotient.non_self.resize(k);
-  quotient.external.resize(k);
-  quotient.exits.resize(k);
-  quotient.trans_start.resize(k + 1);
-  quotient.trans_target.resize(kept);
-  quotient.trans_p.resize(kept);
+  quotient.trim(k, kept);
   quotient_of.assign(state_q.begin(), state_q.end());
 }
 
