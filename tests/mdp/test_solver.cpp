@@ -335,6 +335,54 @@ TEST(RandomMdps, ExactEqualsBruteForceOverMemorylessPolicies) {
   }
 }
 
+// The iterative methods' values and policies against the same brute force: Gauss–Seidel and interval
+// iteration (Pmin's SCCs are iterated on equations built straight from the model, Pmax's after collapsing
+// end components; the policy is read greedily from the iterate).
+TEST(RandomMdps, IterativeMethodsReachTheOptimumAndTheirPoliciesAchieveIt) {
+  std::mt19937 rng(20261215);
+  Solver solver;
+  for (Method method : {Method::kValueIteration, Method::kIntervalIteration}) {
+    SolverOptions options;
+    options.method = method;
+    options.epsilon = 1e-10;
+    options.produce_policy = true;
+    for (int trial = 0; trial < 150; ++trial) {
+      const std::uint32_t n = 2 + static_cast<std::uint32_t>(trial % 6);
+      const RandomMdp r = random_mdp(rng, n, 2);
+      const Model& m = r.model;
+      std::vector<std::uint32_t> policy(n, 0);
+      std::vector<double> best_max(n, 0.0), best_min(n, 1.0);
+      for (;;) {
+        const auto x = dtmc_reachability(m, policy, r.target);
+        for (std::uint32_t s = 0; s < n; ++s) {
+          best_max[s] = std::max(best_max[s], x[s]);
+          best_min[s] = std::min(best_min[s], x[s]);
+        }
+        std::uint32_t s = 0;
+        while (s < n) {
+          const std::uint32_t k = m.group_start()[s + 1] - m.group_start()[s];
+          if (++policy[s] < k) break;
+          policy[s] = 0;
+          ++s;
+        }
+        if (s == n) break;
+      }
+      const Result rmax = solver.reachability(m, nullptr, r.target, Objective::kMaximize, options);
+      const Result rmin = solver.reachability(m, nullptr, r.target, Objective::kMinimize, options);
+      ASSERT_EQ(rmax.status, SolveStatus::kConverged) << trial;
+      ASSERT_EQ(rmin.status, SolveStatus::kConverged) << trial;
+      const auto achieved_max = dtmc_reachability(m, rmax.policy, r.target);
+      const auto achieved_min = dtmc_reachability(m, rmin.policy, r.target);
+      for (std::uint32_t s = 0; s < n; ++s) {
+        EXPECT_NEAR(rmax.values[s], best_max[s], 1e-8) << "trial " << trial << " state " << s;
+        EXPECT_NEAR(rmin.values[s], best_min[s], 1e-8) << "trial " << trial << " state " << s;
+        EXPECT_NEAR(achieved_max[s], best_max[s], 1e-8) << "trial " << trial << " state " << s;
+        EXPECT_NEAR(achieved_min[s], best_min[s], 1e-8) << "trial " << trial << " state " << s;
+      }
+    }
+  }
+}
+
 TEST(RandomMdps, SoundBoundsContainTheExactValue) {
   std::mt19937 rng(7);
   Solver solver;
