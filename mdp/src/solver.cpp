@@ -116,6 +116,7 @@ struct Solver::Workspace {
   std::vector<std::uint32_t> quotient_of;  // local state -> quotient state
   std::vector<std::uint32_t> state_q, order, order_start;  // collapse_end_components: grouping by quotient state
   std::vector<std::uint8_t> is_ec;
+  bool collapsed = false;  // collapse_end_components built a quotient (else it took sys over)
   std::vector<std::uint32_t> adj_start, adj_target;  // local adjacency for MEC search
   std::vector<std::uint8_t> active;   // per local choice: candidate for an end component
   std::vector<std::uint32_t> rev_start, rev_choice;  // reverse adjacency of a LocalSystem
@@ -510,8 +511,7 @@ void Solver::Workspace::solve_dtmc_scc(const std::uint32_t* states, std::uint32_
     if (sound) interval_iteration(quotient);
     else value_iteration(quotient);
   } else {
-    if (!sound) xu = xl;
-    result->methods |= kUsedLinearSolve;
+    result->methods |= kUsedLinearSolve;  // outside sound mode the upper values (xu) are never read
   }
   write_back(states, count);
   for (std::uint32_t c = 0; c < sys.choices(); ++c) chosen[states[sys.choice_owner[c]]] = sys.choice_global[c];
@@ -568,6 +568,23 @@ void Solver::Workspace::collapse_end_components() {
   is_ec.assign(comps, 1);
   for (std::uint32_t i = 0; i < n; ++i) {
     if (!has_active[i]) is_ec[comp[i]] = 0;
+  }
+  // No end component, and no choice that only loops (the quotient would drop it): the quotient is sys
+  // itself, so take it over instead of copying it (half the memory written on large SCCs).
+  bool any_ec = false;
+  for (std::uint32_t k = 0; k < comps && !any_ec; ++k) any_ec = is_ec[k] != 0;
+  bool any_loop_only = false;
+  for (std::uint32_t c = 0; c < sys.choices() && !any_ec && !any_loop_only; ++c) {
+    if (sys.exits[c]) continue;
+    bool loops = true;
+    for (std::uint32_t j = sys.trans_start[c]; j < sys.trans_start[c + 1] && loops; ++j) loops = sys.trans_target[j] == sys.choice_owner[c];
+    any_loop_only = loops;
+  }
+  collapsed = any_ec || any_loop_only;
+  if (!collapsed) {
+    for (std::uint32_t i = 0; i < n; ++i) quotient_of[i] = i;
+    std::swap(quotient, sys);  // sys is not read again for this SCC
+    return;
   }
   state_q.resize(n);
   std::uint32_t q_count = 0;
@@ -746,7 +763,7 @@ void Solver::Workspace::policy_iteration(const LocalSystem& q) {
       return;
     }
   }
-  xu = xl;
+  if (sound) xu = xl;  // exact: the bounds meet (outside sound mode xu is never read)
 }
 
 void Solver::Workspace::normalize(const LocalSystem& q) {
@@ -917,7 +934,7 @@ void Solver::Workspace::iterate_values() {
   result->iterations += sweeps;
   result->nonzero_sweeps += sweeps * norm.p.size();
   if (options.measure_time) result->sweep_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
-  xu = xl;
+  if (sound) xu = xl;  // (value iteration runs outside sound mode, where xu is never read)
   greedy_policy(xl);
 }
 
@@ -1009,7 +1026,7 @@ void Solver::Workspace::solve_mdp_scc(const std::uint32_t* states, std::uint32_t
     if (c == kNone || c >= quotient.choices()) continue;
     chosen[model->state_of_choice(quotient.choice_global[c])] = quotient.choice_global[c];
   }
-  if (needs_collapse && options.produce_policy) {
+  if (needs_collapse && collapsed && options.produce_policy) {
     for (bool progress = true; progress;) {
       progress = false;
       for (std::uint32_t c = 0; c < sys.choices(); ++c) {
