@@ -174,6 +174,7 @@ struct Solver::Workspace {
   LocalShape scan_local(const std::uint32_t* states, std::uint32_t count);
   bool iterates_in_place(std::uint32_t count, bool dtmc, bool upstream_exact) const;
   void build_normalized(const std::uint32_t* states, std::uint32_t count, const LocalShape& shape);
+  void order_from_exits(std::uint32_t* states, std::uint32_t count);
   void iterate_values();
   void iterate_intervals();
   template <bool Maximize>
@@ -820,6 +821,52 @@ bool Solver::Workspace::iterates_in_place(std::uint32_t count, bool dtmc, bool u
   return method != Method::kExact;
 }
 
+// Pmin's Gauss–Seidel order: the states with mass to solved states of positive value first, then the rest
+// by backward breadth-first search from them, so each sweep carries the exits' values furthest. Tarjan's
+// order needed 116 sweeps on zeroconf_N1000_K6's Pmin SCC, this one 73 (for Pmax it is the other way round:
+// 27 against 40, so maximizing keeps Tarjan's order). Renumbers `local` to match.
+void Solver::Workspace::order_from_exits(std::uint32_t* states, std::uint32_t count) {
+  const Model& m = *model;
+  const std::uint32_t* gs = m.group_start().data();
+  const std::uint32_t* rs = m.row_start().data();
+  const StateIndex* cols = m.columns().data();
+  const BackwardGraph& backward = backward_graph(m, graph);
+  const std::uint32_t* ps = backward.start.data();
+  const StateIndex* pred = backward.sources.data();
+  std::vector<std::uint32_t>& ordered = queue;
+  ordered.clear();
+  BitSet& seen = graph.marked;
+  seen.assign(m.state_count(), false);
+  for (std::uint32_t i = 0; i < count; ++i) {
+    const StateIndex s = states[i];
+    bool exits = false;
+    for (std::uint32_t c = gs[s]; c < gs[s + 1] && !exits; ++c) {
+      if (!choice_ok.test(c)) continue;
+      for (std::uint32_t j = rs[c]; j < rs[c + 1] && !exits; ++j) exits = !in_scc.test(cols[j]) && lo[cols[j]] > 0.0;
+    }
+    if (exits) {
+      seen.set(s);
+      ordered.push_back(s);
+    }
+  }
+  if (ordered.empty()) return;  // nothing to spread (every value is 0): keep Tarjan's ordered
+  for (std::size_t head = 0; head < ordered.size(); ++head) {
+    const StateIndex t = ordered[head];
+    for (std::uint32_t i = ps[t]; i < ps[t + 1]; ++i) {
+      const StateIndex s = pred[i];
+      if (in_scc.test(s) && !seen.test(s)) {
+        seen.set(s);
+        ordered.push_back(s);
+      }
+    }
+  }
+  for (std::uint32_t i = 0; i < count; ++i) {  // an SCC's states all reach an exit; kept for safety
+    if (!seen.test(states[i])) ordered.push_back(states[i]);
+  }
+  std::copy(ordered.begin(), ordered.end(), states);
+  for (std::uint32_t i = 0; i < count; ++i) local[states[i]] = i;
+}
+
 // The normalized equations of the SCC, from the model: per candidate choice b' = (reward + mass to solved
 // states x their values) / non_self and p' = p / non_self for the transitions to other states of the SCC.
 void Solver::Workspace::build_normalized(const std::uint32_t* states, std::uint32_t count, const LocalShape& shape) {
@@ -1293,6 +1340,7 @@ void Solver::Workspace::run(const BitSet* avoid, const BitSet& target) {
     const bool dtmc = shape.dtmc;
     const std::uint32_t before = r.methods;
     if (iterates_in_place(count, dtmc, upstream_exact)) {
+      if (reward == nullptr && !maximize()) order_from_exits(states, count);
       build_normalized(states, count, shape);
       if (sound) iterate_intervals();
       else iterate_values();
