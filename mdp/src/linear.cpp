@@ -47,8 +47,15 @@ bool solve_klu(LinearSystem& s) {
   // No block triangular form: the systems come from one SCC each (or a policy's chain inside one), so the
   // permutation finds little, and its maximum transversal was a third of the time on consensus_coin4_K2.
   common.btf = 0;
-  klu_symbolic* symbolic = klu_analyze_given(static_cast<int>(n), ap.data(), ai.data(), nullptr, nullptr, &common);
+  const bool reuse = s.row_order.size() == n && s.column_order.size() == n;
+  klu_symbolic* symbolic = reuse ? klu_analyze_given(static_cast<int>(n), ap.data(), ai.data(), s.row_order.data(),
+                                                     s.column_order.data(), &common)
+                                 : klu_analyze(static_cast<int>(n), ap.data(), ai.data(), &common);
   if (symbolic == nullptr) return false;
+  if (!reuse) {
+    s.row_order.assign(symbolic->P, symbolic->P + n);
+    s.column_order.assign(symbolic->Q, symbolic->Q + n);
+  }
   klu_numeric* numeric = klu_factor(ap.data(), ai.data(), ax.data(), symbolic, &common);
   bool ok = numeric != nullptr && common.status == KLU_OK;
   if (ok) ok = klu_solve(symbolic, numeric, static_cast<int>(n), 1, s.rhs.data(), &common) != 0;

@@ -13,6 +13,14 @@ struct LinearSystem {
   std::vector<std::uint32_t> rows, cols;
   std::vector<double> values;
   std::vector<double> rhs;  ///< b; overwritten by the solution
+  /// KLU's fill-reducing ordering (AMD), computed by the first sparse solve after forget_ordering() and
+  /// reused while the size stays the same: policy iteration solves one system per round whose pattern
+  /// changes only where the policy does, so one ordering serves them all.
+  std::vector<int> row_order, column_order;
+  void forget_ordering() noexcept {
+    row_order.clear();
+    column_order.clear();
+  }
   void clear(std::uint32_t n) {
     size = n;
     rows.clear();

@@ -501,6 +501,7 @@ bool Solver::Workspace::solve_fixed_choices(const LocalSystem& q, const std::vec
 }
 
 void Solver::Workspace::solve_dtmc_scc(const std::uint32_t* states, std::uint32_t count) {
+  linear.forget_ordering();
   quotient_of.resize(count);
   for (std::uint32_t i = 0; i < count; ++i) quotient_of[i] = i;
   policy_local.resize(count);
@@ -727,6 +728,7 @@ void Solver::Workspace::greedy_policy(const std::vector<double>& x) {
 
 void Solver::Workspace::policy_iteration(const LocalSystem& q) {
   result->methods |= kUsedPolicyIteration;
+  linear.forget_ordering();  // a new system: its rounds share one fill-reducing ordering
   if (!attractor_policy(q) || !evaluate_policy(q, q.b_lo, xl)) {
     // No proper policy found (numerically): iterate instead, and report that method.
     if (sound) interval_iteration(q);
