@@ -818,9 +818,7 @@ bool Solver::Workspace::iterates_in_place(std::uint32_t count, bool dtmc, bool u
   const bool needs_collapse = (reward == nullptr && maximize()) || (reward != nullptr && !maximize());
   if (needs_collapse) return false;
   Method method = options.method;
-  if (method == Method::kAuto) {
-    method = count <= (sound ? options.sound_exact_scc_limit : options.exact_scc_limit) ? Method::kExact : Method::kValueIteration;
-  }
+  if (method == Method::kAuto) method = count <= options.exact_scc_limit ? Method::kExact : Method::kValueIteration;
   if (sound && method == Method::kExact && !upstream_exact) method = Method::kIntervalIteration;
   return method != Method::kExact;
 }
@@ -1060,9 +1058,7 @@ void Solver::Workspace::solve_mdp_scc(const std::uint32_t* states, std::uint32_t
     for (std::uint32_t i = 0; i < count; ++i) quotient_of[i] = i;
   }
   Method method = options.method;
-  if (method == Method::kAuto) {
-    method = count <= (sound ? options.sound_exact_scc_limit : options.exact_scc_limit) ? Method::kExact : Method::kValueIteration;
-  }
+  if (method == Method::kAuto) method = count <= options.exact_scc_limit ? Method::kExact : Method::kValueIteration;
   if (sound && method == Method::kExact && !upstream_exact) method = Method::kIntervalIteration;
   if (sound && method == Method::kValueIteration) method = Method::kIntervalIteration;
   switch (method) {

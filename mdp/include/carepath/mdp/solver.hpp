@@ -20,8 +20,7 @@ enum class Objective { kMaximize, kMinimize };
 /// always solved in closed form (the self-loop divided out); the graph precomputation is always run.
 enum class Method {
   kAuto,             ///< SCCs with one choice per state: sparse LU; MDP SCCs: policy iteration with LU
-                     ///< up to `exact_scc_limit` states (`sound_exact_scc_limit` when sound), Gauss–Seidel
-                     ///< (or interval iteration, when sound) above.
+                     ///< up to `exact_scc_limit` states, Gauss–Seidel (or interval, when sound) above.
   kExact,            ///< Every SCC by LU (DTMC SCCs) or policy iteration with LU evaluation (MDP SCCs).
   kValueIteration,   ///< Gauss–Seidel value iteration in every SCC of more than one state.
   kIntervalIteration ///< Interval iteration in every SCC of more than one state (implies sound).
@@ -52,11 +51,12 @@ struct SolverOptions {
   std::uint64_t max_iterations = 1'000'000;  ///< per SCC, for iterative methods
   bool sound = false;             ///< return guaranteed bounds [lower, upper] (interval iteration)
   bool produce_policy = false;    ///< fill Result::policy
-  std::uint32_t exact_scc_limit = 5000;      ///< kAuto: largest MDP SCC given to policy iteration
-  /// The same in sound mode, where the alternative is interval iteration: it can need thousands of sweeps
-  /// where policy iteration needs tens of exact evaluations (leader_async6 Rmin: 0.63 s against 0.15 s;
-  /// above ~20000 states the factorisations cost more: zeroconf_N1000_K2's 37879-state SCC).
-  std::uint32_t sound_exact_scc_limit = 20000;
+  /// kAuto: largest MDP SCC given to policy iteration (exact evaluations by LU), above which Gauss–Seidel or,
+  /// when sound, interval iteration runs. Up to here policy iteration's tens of rounds beat thousands of
+  /// interval sweeps (leader_async6 Rmin sound: 0.15 s against 0.63 s) and match Gauss–Seidel's speed with
+  /// exact values (leader_async5/6, wlan4 default: 10-25% faster than with 5000); beyond ~20000 states the
+  /// factorisations cost more (zeroconf_N1000_K2's 37879-state SCC).
+  std::uint32_t exact_scc_limit = 20000;
   const std::atomic<bool>* cancel = nullptr; ///< polled between sweeps
   bool measure_time = true;       ///< fill Result::precompute_seconds / solve_seconds / sweep_seconds (a few clock reads)
 };
