@@ -129,6 +129,28 @@ std::vector<double> dtmc_reachability(const Model& m, const std::vector<std::uin
   return std::vector<double>(x.data(), x.data() + x.size());
 }
 
+// Pmax and Pmin per state by enumerating every memoryless deterministic policy (small models only).
+std::pair<std::vector<double>, std::vector<double>> brute_force_optimum(const Model& m, const BitSet& target) {
+  const auto n = static_cast<std::uint32_t>(m.state_count());
+  std::vector<std::uint32_t> policy(n, 0);
+  std::vector<double> best_max(n, 0.0), best_min(n, 1.0);
+  for (;;) {
+    const auto x = dtmc_reachability(m, policy, target);
+    for (std::uint32_t s = 0; s < n; ++s) {
+      best_max[s] = std::max(best_max[s], x[s]);
+      best_min[s] = std::min(best_min[s], x[s]);
+    }
+    std::uint32_t s = 0;
+    while (s < n) {
+      const std::uint32_t k = m.group_start()[s + 1] - m.group_start()[s];
+      if (++policy[s] < k) break;
+      policy[s] = 0;
+      ++s;
+    }
+    if (s == n) return {best_max, best_min};
+  }
+}
+
 }  // namespace
 
 TEST(Solver, SelfLoopIsDividedOutExactly) {
@@ -303,24 +325,7 @@ TEST(RandomMdps, ExactEqualsBruteForceOverMemorylessPolicies) {
     const std::uint32_t n = 2 + static_cast<std::uint32_t>(trial % 6);
     const RandomMdp r = random_mdp(rng, n, 2);
     const Model& m = r.model;
-    // Enumerate all memoryless deterministic policies.
-    std::vector<std::uint32_t> policy(n, 0);
-    std::vector<double> best_max(n, 0.0), best_min(n, 1.0);
-    for (;;) {
-      const auto x = dtmc_reachability(m, policy, r.target);
-      for (std::uint32_t s = 0; s < n; ++s) {
-        best_max[s] = std::max(best_max[s], x[s]);
-        best_min[s] = std::min(best_min[s], x[s]);
-      }
-      std::uint32_t s = 0;
-      while (s < n) {
-        const std::uint32_t k = m.group_start()[s + 1] - m.group_start()[s];
-        if (++policy[s] < k) break;
-        policy[s] = 0;
-        ++s;
-      }
-      if (s == n) break;
-    }
+    const auto [best_max, best_min] = brute_force_optimum(m, r.target);
     const Result rmax = solver.reachability(m, nullptr, r.target, Objective::kMaximize, exact);
     const Result rmin = solver.reachability(m, nullptr, r.target, Objective::kMinimize, exact);
     for (std::uint32_t s = 0; s < n; ++s) {
@@ -350,23 +355,7 @@ TEST(RandomMdps, IterativeMethodsReachTheOptimumAndTheirPoliciesAchieveIt) {
       const std::uint32_t n = 2 + static_cast<std::uint32_t>(trial % 6);
       const RandomMdp r = random_mdp(rng, n, 2);
       const Model& m = r.model;
-      std::vector<std::uint32_t> policy(n, 0);
-      std::vector<double> best_max(n, 0.0), best_min(n, 1.0);
-      for (;;) {
-        const auto x = dtmc_reachability(m, policy, r.target);
-        for (std::uint32_t s = 0; s < n; ++s) {
-          best_max[s] = std::max(best_max[s], x[s]);
-          best_min[s] = std::min(best_min[s], x[s]);
-        }
-        std::uint32_t s = 0;
-        while (s < n) {
-          const std::uint32_t k = m.group_start()[s + 1] - m.group_start()[s];
-          if (++policy[s] < k) break;
-          policy[s] = 0;
-          ++s;
-        }
-        if (s == n) break;
-      }
+      const auto [best_max, best_min] = brute_force_optimum(m, r.target);
       const Result rmax = solver.reachability(m, nullptr, r.target, Objective::kMaximize, options);
       const Result rmin = solver.reachability(m, nullptr, r.target, Objective::kMinimize, options);
       ASSERT_EQ(rmax.status, SolveStatus::kConverged) << trial;
