@@ -173,6 +173,9 @@ struct Solver::Workspace {
   void normalize(const LocalSystem& q);
   LocalShape scan_local(const std::uint32_t* states, std::uint32_t count);
   bool iterates_in_place(std::uint32_t count, bool dtmc, bool upstream_exact) const;
+  // Whether the fixpoint needs end components collapsed to be unique (Pmax: all; Rmin: zero-reward ones).
+  [[nodiscard]] bool needs_collapse() const { return reward == nullptr ? maximize() : !maximize(); }
+  [[nodiscard]] Method mdp_scc_method(std::uint32_t count, bool upstream_exact) const;
   void build_normalized(const std::uint32_t* states, std::uint32_t count, const LocalShape& shape);
   void order_from_exits(std::uint32_t* states, std::uint32_t count);
   void iterate_values();
@@ -815,12 +818,17 @@ bool Solver::Workspace::iterates_in_place(std::uint32_t count, bool dtmc, bool u
     if (options.method == Method::kAuto || options.method == Method::kExact) return false;  // LU
     if (options.method == Method::kValueIteration && !sound) return true;
   }
-  const bool needs_collapse = (reward == nullptr && maximize()) || (reward != nullptr && !maximize());
-  if (needs_collapse) return false;
+  return !needs_collapse() && mdp_scc_method(count, upstream_exact) != Method::kExact;
+}
+
+// The method for an MDP SCC (or a DTMC SCC not given to LU): options.method, with kAuto resolved by size,
+// and in sound mode interval iteration wherever the result could not be exact.
+Method Solver::Workspace::mdp_scc_method(std::uint32_t count, bool upstream_exact) const {
   Method method = options.method;
   if (method == Method::kAuto) method = count <= options.exact_scc_limit ? Method::kExact : Method::kValueIteration;
   if (sound && method == Method::kExact && !upstream_exact) method = Method::kIntervalIteration;
-  return method != Method::kExact;
+  if (sound && method == Method::kValueIteration) method = Method::kIntervalIteration;
+  return method;
 }
 
 // Pmin's Gauss–Seidel order: the states with mass to solved states of positive value first, then the rest
@@ -983,8 +991,7 @@ void Solver::Workspace::iterate_values() {
   result->iterations += sweeps;
   result->nonzero_sweeps += sweeps * norm.p.size();
   if (options.measure_time) result->sweep_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
-  if (sound) xu = xl;  // (value iteration runs outside sound mode, where xu is never read)
-  greedy_policy(xl);
+  greedy_policy(xl);  // (value iteration runs outside sound mode only, where xu is never read)
 }
 
 // Interval iteration (Haddad & Monmege 2018; Baier et al. CAV 2017): Gauss–Seidel from a lower and an
@@ -1049,19 +1056,15 @@ void Solver::Workspace::iterate_intervals() {
 }
 
 void Solver::Workspace::solve_mdp_scc(const std::uint32_t* states, std::uint32_t count, bool upstream_exact) {
-  const bool needs_collapse = (reward == nullptr && maximize()) || (reward != nullptr && !maximize());
-  if (needs_collapse) {
+  const bool collapse = needs_collapse();
+  if (collapse) {
     collapse_end_components();
   } else {
     std::swap(quotient, sys);  // no end components to collapse: solve the SCC's own equations (sys is not used again)
     quotient_of.resize(count);
     for (std::uint32_t i = 0; i < count; ++i) quotient_of[i] = i;
   }
-  Method method = options.method;
-  if (method == Method::kAuto) method = count <= options.exact_scc_limit ? Method::kExact : Method::kValueIteration;
-  if (sound && method == Method::kExact && !upstream_exact) method = Method::kIntervalIteration;
-  if (sound && method == Method::kValueIteration) method = Method::kIntervalIteration;
-  switch (method) {
+  switch (mdp_scc_method(count, upstream_exact)) {
     case Method::kExact: policy_iteration(quotient); break;
     case Method::kIntervalIteration: interval_iteration(quotient); break;
     default: value_iteration(quotient); break;
@@ -1075,7 +1078,7 @@ void Solver::Workspace::solve_mdp_scc(const std::uint32_t* states, std::uint32_t
     if (c == kNone || c >= quotient.choices()) continue;
     chosen[model->state_of_choice(quotient.choice_global[c])] = quotient.choice_global[c];
   }
-  if (needs_collapse && collapsed && options.produce_policy) {
+  if (collapse && collapsed && options.produce_policy) {
     for (bool progress = true; progress;) {
       progress = false;
       for (std::uint32_t c = 0; c < sys.choices(); ++c) {
