@@ -23,34 +23,45 @@ inline mdp::StateIndex build_york_path(mdp::ModelBuilder& b, mdp::Model& model, 
                                        bool final_moves_back = false) {
   const auto k = static_cast<mdp::StateIndex>(moves.size() + 1);
   const mdp::StateIndex fail = k, end_fail = k + 1, end_final = k + 2;
-  b.clear();
-  b.reserve(k + 3, k + 4, 3 * k + 6);
+  const bool back = final_moves_back && k >= 2;
+  auto outcomes = [](const MoveOutcome& m) { return 1u + (m.retry > 0.0 ? 1u : 0u) + (m.fail > 0.0 ? 1u : 0u); };
+  std::size_t transitions = 4;  // final's [end], failure's [end], the two end loops
+  for (const MoveOutcome& m : moves) transitions += outcomes(m);
+  if (back) transitions += outcomes(moves.back());
+  // Written by index (ModelBuilder::fill), choices and transitions in state order.
+  const mdp::ModelBuilder::Arrays a = b.fill(k + 3, k + 3 + (back ? 1 : 0), transitions);
+  std::uint32_t c = 0, j = 0;
+  auto add_move = [&](mdp::StateIndex next, mdp::StateIndex self, const MoveOutcome& m) {
+    a.row_start[c++] = j;
+    a.columns[j] = next;
+    a.values[j++] = m.success;
+    if (m.retry > 0.0) {
+      a.columns[j] = self;
+      a.values[j++] = m.retry;
+    }
+    if (m.fail > 0.0) {
+      a.columns[j] = fail;
+      a.values[j++] = m.fail;
+    }
+  };
+  auto add_certain = [&](mdp::StateIndex next) {
+    a.row_start[c++] = j;
+    a.columns[j] = next;
+    a.values[j++] = 1.0;
+  };
   for (mdp::StateIndex i = 0; i + 1 < k; ++i) {
-    const MoveOutcome& m = moves[i];
-    b.add_state();
-    b.add_choice();
-    b.add_transition(i + 1, m.success);
-    if (m.retry > 0.0) b.add_transition(i, m.retry);
-    if (m.fail > 0.0) b.add_transition(fail, m.fail);
+    a.group_start[i] = c;
+    add_move(i + 1, i, moves[i]);
   }
-  b.add_state();  // final
-  b.add_choice();
-  b.add_transition(end_final, 1.0);
-  if (final_moves_back && k >= 2) {
-    const MoveOutcome& m = moves.back();
-    b.add_choice();
-    b.add_transition(k - 2, m.success);
-    if (m.retry > 0.0) b.add_transition(k - 1, m.retry);
-    if (m.fail > 0.0) b.add_transition(fail, m.fail);
-  }
-  b.add_state();  // failure: [end]
-  b.add_choice();
-  b.add_transition(end_fail, 1.0);
-  for (mdp::StateIndex s : {end_fail, end_final}) {
-    b.add_state();
-    b.add_choice();
-    b.add_transition(s, 1.0);
-  }
+  a.group_start[k - 1] = c;  // final
+  add_certain(end_final);
+  if (back) add_move(k - 2, k - 1, moves.back());
+  a.group_start[fail] = c;  // failure: [end]
+  add_certain(end_fail);
+  a.group_start[end_fail] = c;
+  add_certain(end_fail);
+  a.group_start[end_final] = c;
+  add_certain(end_final);
   b.set_initial_state(0);
   b.finish_into(model);
   return end_final;

@@ -71,7 +71,104 @@ void ModelBuilder::clear() noexcept {
   action_index_.clear();
   any_action_ = false;
   choice_open_ = false;
+  filled_ = false;
   initial_ = 0;
+}
+
+ModelBuilder::Arrays ModelBuilder::fill(std::size_t states, std::size_t choices, std::size_t transitions) {
+  clear();
+  filled_ = true;
+  // One more each for the closing entries finish_into appends (no reallocation there).
+  group_start_.reserve(states + 1);
+  row_start_.reserve(choices + 1);
+  group_start_.resize(states);
+  row_start_.resize(choices);
+  columns_.resize(transitions);
+  values_.resize(transitions);
+  return Arrays{group_start_, row_start_, columns_, values_};
+}
+
+bool ModelBuilder::filled_arrays_valid() const noexcept {
+  // Branch-free accumulation of every condition check_filled names; the offsets first, since the sums
+  // read through them.
+  const std::size_t states = group_start_.size() - 1;  // the closing entries are appended
+  const std::size_t choices = row_start_.size() - 1;
+  const std::uint32_t* gs = group_start_.data();
+  const std::uint32_t* rs = row_start_.data();
+  const StateIndex* cols = columns_.data();
+  const double* vals = values_.data();
+  bool bad = gs[0] != 0 || rs[0] != 0;  // (the closing entries are the counts themselves)
+  for (std::size_t s = 0; s < states; ++s) bad |= gs[s + 1] <= gs[s];
+  for (std::size_t c = 0; c < choices; ++c) bad |= rs[c + 1] <= rs[c];
+  if (bad) return false;
+  const auto state_count = static_cast<StateIndex>(states);
+  // One pass over the choices: each one's sum, and the smallest and largest probability and the largest
+  // target seen (min/max without branches; a NaN slips through them but not through its choice's sum).
+  double smallest = 1.0, largest = 0.0;
+  StateIndex last_target = 0;
+  for (std::size_t c = 0; c < choices; ++c) {
+    double sum = 0.0;
+    for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) {
+      const double p = vals[j];
+      sum += p;
+      smallest = p < smallest ? p : smallest;
+      largest = p > largest ? p : largest;
+      last_target = cols[j] > last_target ? cols[j] : last_target;
+    }
+    bad |= !(std::abs(sum - 1.0) <= kSumTolerance);
+  }
+  bad |= !(smallest > 0.0) || !(largest <= 1.0) || last_target >= state_count;
+  return !bad;
+}
+
+void ModelBuilder::check_filled() const {
+  if (filled_arrays_valid()) return;
+  // Something is wrong: find the first entry at fault, in state order, and name it.
+  const std::size_t states = group_start_.size() - 1;
+  const std::size_t choices = row_start_.size() - 1;
+  const std::size_t transitions = columns_.size();
+  if (group_start_[0] != 0) throw ModelError("group_start[0] is " + std::to_string(group_start_[0]) + ", not 0");
+  if (row_start_[0] != 0) throw ModelError("row_start[0] is " + std::to_string(row_start_[0]) + ", not 0");
+  for (std::size_t s = 0; s < states; ++s) {
+    const std::uint32_t c_begin = group_start_[s], c_end = group_start_[s + 1];
+    if (c_end <= c_begin || c_end > choices) {
+      if (c_end == c_begin) reject(static_cast<StateIndex>(s), 0, "state has no choices");
+      throw ModelError("state " + std::to_string(s) + ": choices [" + std::to_string(c_begin) + ", " +
+                       std::to_string(c_end) + ") are not an ascending range within " + std::to_string(choices) +
+                       " choices");
+    }
+    for (std::uint32_t c = c_begin; c < c_end; ++c) {
+      const std::uint32_t j_begin = row_start_[c], j_end = row_start_[c + 1];
+      if (j_end <= j_begin || j_end > transitions) [[unlikely]] {
+        if (j_end == j_begin) reject(static_cast<StateIndex>(s), c - c_begin, "choice has no transitions");
+        reject(static_cast<StateIndex>(s), c - c_begin,
+               "transitions [" + std::to_string(j_begin) + ", " + std::to_string(j_end) +
+                   ") are not an ascending range within " + std::to_string(transitions) + " transitions");
+      }
+      double sum = 0.0;
+      for (std::uint32_t j = j_begin; j < j_end; ++j) {
+        const double p = values_[j];
+        if (!(p > 0.0 && p <= 1.0)) [[unlikely]] {
+          char buffer[96];
+          std::snprintf(buffer, sizeof buffer, "probability %.17g to state %u is outside (0, 1]", p, columns_[j]);
+          reject(static_cast<StateIndex>(s), c - c_begin, buffer);
+        }
+        if (columns_[j] >= states) [[unlikely]] {
+          reject(static_cast<StateIndex>(s), c - c_begin,
+                 "target state " + std::to_string(columns_[j]) + " is out of range (" + std::to_string(states) +
+                     " states)");
+        }
+        sum += p;
+      }
+      if (!(std::abs(sum - 1.0) <= kSumTolerance)) [[unlikely]] {
+        char buffer[96];
+        std::snprintf(buffer, sizeof buffer, "probabilities sum to %.17g, not 1 (tolerance 1e-12)", sum);
+        reject(static_cast<StateIndex>(s), c - c_begin, buffer);
+      }
+    }
+  }
+  // (Unreachable: the search above looks at every entry the fast pass does.)
+  throw ModelError("the filled arrays are inconsistent");
 }
 
 void ModelBuilder::reject(StateIndex s, std::size_t local_choice, const std::string& what) const {
@@ -182,18 +279,37 @@ Model ModelBuilder::finish() {
 void ModelBuilder::finish_into(Model& m) {
   if (group_start_.empty()) throw ModelError("the model has no states");
   close_choice();
-  if (group_start_.back() == row_start_.size()) {
-    reject(static_cast<StateIndex>(group_start_.size() - 1), 0, "state has no choices");
-  }
   const std::size_t states = group_start_.size();
-  if (initial_ >= states) throw ModelError("initial state " + std::to_string(initial_) + " is out of range");
-  // Targets in range: one scan; the offending state and choice are looked up only on error.
-  for (std::size_t t = 0; t < columns_.size(); ++t) {
-    if (columns_[t] < states) continue;
-    const auto c = static_cast<std::uint32_t>(std::upper_bound(row_start_.begin(), row_start_.end(), static_cast<std::uint32_t>(t)) - row_start_.begin() - 1);
-    const auto st = static_cast<StateIndex>(std::upper_bound(group_start_.begin(), group_start_.end(), c) - group_start_.begin() - 1);
-    reject(st, c - group_start_[st],
-           "target state " + std::to_string(columns_[t]) + " is out of range (" + std::to_string(states) + " states)");
+  if (filled_) {
+    // Close the offsets first (within the capacity fill reserved), so that the checks see whole ranges.
+    group_start_.push_back(static_cast<std::uint32_t>(row_start_.size()));
+    row_start_.push_back(static_cast<std::uint32_t>(columns_.size()));
+    try {
+      check_filled();
+    } catch (...) {
+      group_start_.pop_back();  // the builder stays as the caller left it
+      row_start_.pop_back();
+      throw;
+    }
+  } else {
+    if (group_start_.back() == row_start_.size()) {
+      reject(static_cast<StateIndex>(group_start_.size() - 1), 0, "state has no choices");
+    }
+    // Targets in range: one scan; the offending state and choice are looked up only on error.
+    for (std::size_t t = 0; t < columns_.size(); ++t) {
+      if (columns_[t] < states) continue;
+      const auto c = static_cast<std::uint32_t>(std::upper_bound(row_start_.begin(), row_start_.end(), static_cast<std::uint32_t>(t)) - row_start_.begin() - 1);
+      const auto st = static_cast<StateIndex>(std::upper_bound(group_start_.begin(), group_start_.end(), c) - group_start_.begin() - 1);
+      reject(st, c - group_start_[st],
+             "target state " + std::to_string(columns_[t]) + " is out of range (" + std::to_string(states) + " states)");
+    }
+    group_start_.push_back(static_cast<std::uint32_t>(row_start_.size()));
+    row_start_.push_back(static_cast<std::uint32_t>(columns_.size()));
+  }
+  if (initial_ >= states) {
+    group_start_.pop_back();
+    row_start_.pop_back();
+    throw ModelError("initial state " + std::to_string(initial_) + " is out of range");
   }
   // Move the arrays in; the model's old vectors come back to the builder to be reused.
   std::swap(m.group_start_, group_start_);
@@ -202,8 +318,6 @@ void ModelBuilder::finish_into(Model& m) {
   std::swap(m.values_, values_);
   std::swap(m.action_ids_, action_ids_);
   std::swap(m.action_table_, action_table_);
-  m.group_start_.push_back(static_cast<std::uint32_t>(m.row_start_.size()));
-  m.row_start_.push_back(static_cast<std::uint32_t>(m.columns_.size()));
   m.initial_ = initial_;
   m.label_names_.clear();
   m.labels_.clear();

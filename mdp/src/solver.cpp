@@ -148,8 +148,17 @@ struct Solver::Workspace {
   void precompute_reward(const BitSet& target);
   void compute_one(const BitSet* avoid, const BitSet& target);
   void decompose();
-  template <bool HasReward>
+  template <bool HasReward, bool Policy, bool Maximize>
   bool topological_pass(const BitSet* avoid, const BitSet& target);
+  bool ordered_pass(const BitSet* avoid, const BitSet& target) {  // topological_pass for this query
+    const bool policy = options.produce_policy;
+    if (reward == nullptr) {
+      if (policy) return maximize() ? topological_pass<false, true, true>(avoid, target) : topological_pass<false, true, false>(avoid, target);
+      return maximize() ? topological_pass<false, false, true>(avoid, target) : topological_pass<false, false, false>(avoid, target);
+    }
+    if (policy) return maximize() ? topological_pass<true, true, true>(avoid, target) : topological_pass<true, true, false>(avoid, target);
+    return maximize() ? topological_pass<true, false, true>(avoid, target) : topological_pass<true, false, false>(avoid, target);
+  }
   void fill_exact_result(std::chrono::steady_clock::time_point t0);
   void fill_result(std::chrono::steady_clock::time_point t0, std::chrono::steady_clock::time_point t1,
                    std::chrono::steady_clock::time_point t2);
@@ -1139,7 +1148,7 @@ void Solver::Workspace::decompose() {
 // Prob0 and the almost-sure analysis would decide). carepath's own validation models are built this way.
 // The order is checked while solving: a successor below its state that is not decided ends the pass
 // (false), and run() starts over on the general path. Writes lo (and chosen with a policy) only.
-template <bool HasReward>
+template <bool HasReward, bool Policy, bool Maximize>
 bool Solver::Workspace::topological_pass(const BitSet* avoid, const BitSet& target) {
   const Model& m = *model;
   const auto n = static_cast<std::uint32_t>(m.state_count());
@@ -1148,63 +1157,73 @@ bool Solver::Workspace::topological_pass(const BitSet* avoid, const BitSet& targ
   const StateIndex* cols = m.columns().data();
   const double* vals = m.values().data();
   const double* rew = HasReward ? reward->data() : nullptr;
+  const std::uint64_t* target_words = target.word_data();
+  const std::uint64_t* avoid_words = avoid != nullptr ? avoid->word_data() : nullptr;
+  auto in = [](const std::uint64_t* words, StateIndex s) { return ((words[s >> 6] >> (s & 63)) & 1u) != 0; };
   constexpr double kLoopValue = HasReward ? kInfinity : 0.0;
   constexpr double kTargetValue = HasReward ? 0.0 : 1.0;
-  const bool max = maximize();
-  const bool policy = options.produce_policy;
   lo.resize(n);
-  if (policy) chosen.resize(n);
+  if (Policy) chosen.resize(n);
   double* x = lo.data();
+  std::uint32_t* choice_of = Policy ? chosen.data() : nullptr;
   double previous = 0.0;  // x[s + 1]
-  for (StateIndex s = n; s-- > 0;) {
-    if (target.test(s)) {
-      x[s] = previous = kTargetValue;
-      if (policy) chosen[s] = gs[s];
-      continue;
+  // The value of choice c of state s, its transitions from j to j_end; false where the order breaks.
+  // x[s] = (next x[s+1] + acc) / other is computed as (next / other) x[s+1] + acc / other: the divisions
+  // do not wait for x[s+1] (the state just solved, still in a register), so one multiply and one add are
+  // all that lie on the chain a path's states form. Correctly rounded quotients keep certainties exact:
+  // where next == other (no failure outcome) the factor is exactly 1.
+  auto choice_value = [&](StateIndex s, std::uint32_t c, std::uint32_t j, std::uint32_t j_end, double& value) {
+    double other = 0.0;
+    double acc = HasReward ? rew[c] : 0.0;
+    double next = 0.0;  // probability of moving to s + 1
+    for (; j < j_end; ++j) {
+      const StateIndex t = cols[j];
+      const double p = vals[j];
+      if (t > s) {
+        other += p;
+        if (t == s + 1) next += p;
+        else acc += p * x[t];
+      } else if (t != s) {
+        // A decided state below s (its value is known without solving); anything else breaks the order.
+        if (in(target_words, t)) {
+          acc += p * kTargetValue;
+        } else if (avoid_words == nullptr || !in(avoid_words, t)) {
+          return false;
+        }
+        other += p;
+      }
     }
-    if (avoid != nullptr && avoid->test(s)) {
-      x[s] = previous = 0.0;
-      if (policy) chosen[s] = gs[s];
+    value = kLoopValue;  // a choice that only loops never arrives
+    if (other > 0.0) {
+      value = acc / other;
+      if (next != 0.0) value += (next / other) * previous;
+    }
+    return true;
+  };
+  // Descending, state s's choices end where state s + 1's begin: each offset is read once.
+  std::uint32_t c_end = gs[n];
+  for (StateIndex s = n; s-- > 0;) {
+    const std::uint32_t c_begin = gs[s];
+    const std::uint32_t state_c_end = c_end;
+    c_end = c_begin;
+    if (in(target_words, s) || (avoid_words != nullptr && in(avoid_words, s))) {
+      x[s] = previous = in(target_words, s) ? kTargetValue : 0.0;
+      if (Policy) choice_of[s] = c_begin;
       continue;
     }
     double best = 0.0;
-    std::uint32_t best_c = kNone;
-    for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
-      double other = 0.0;
-      double acc = HasReward ? rew[c] : 0.0;
-      double next = 0.0;  // probability of moving to s + 1
-      for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) {
-        const StateIndex t = cols[j];
-        if (t > s) {
-          other += vals[j];
-          if (t == s + 1) next += vals[j];
-          else acc += vals[j] * x[t];
-        } else if (t != s) {
-          // A decided state below s (its value is known without solving); anything else breaks the order.
-          if (target.test(t)) {
-            acc += vals[j] * kTargetValue;
-          } else if (avoid == nullptr || !avoid->test(t)) {
-            return false;
-          }
-          other += vals[j];
-        }
-      }
-      // x[s] = (next x[s+1] + acc) / other as (next / other) x[s+1] + acc / other: the divisions do not
-      // wait for x[s+1] (the state just solved, still in a register), so one multiply and one add are all
-      // that lie on the chain a path's states form. Correctly rounded quotients keep certainties exact:
-      // where next == other (no failure outcome) the factor is exactly 1.
-      double v = kLoopValue;  // a choice that only loops never arrives
-      if (other > 0.0) {
-        v = acc / other;
-        if (next != 0.0) v += (next / other) * previous;
-      }
-      if (best_c == kNone || (max ? v > best : v < best)) {
+    if (!choice_value(s, c_begin, rs[c_begin], rs[c_begin + 1], best)) return false;
+    std::uint32_t best_c = c_begin;
+    for (std::uint32_t c = c_begin + 1; c < state_c_end; ++c) {  // further choices: the first best is kept
+      double v = 0.0;
+      if (!choice_value(s, c, rs[c], rs[c + 1], v)) return false;
+      if (Maximize ? v > best : v < best) {
         best = v;
         best_c = c;
       }
     }
     x[s] = previous = best;
-    if (policy) chosen[s] = best_c;
+    if (Policy) choice_of[s] = best_c;
   }
   return true;
 }
@@ -1255,7 +1274,7 @@ void Solver::Workspace::run(const BitSet* avoid, const BitSet& target) {
   graph.forget();  // predecessor lists built for an earlier model are not this one's
   const bool timed = options.measure_time;
   const auto t0 = timed ? Clock::now() : Clock::time_point{};
-  if (reward == nullptr ? topological_pass<false>(avoid, target) : topological_pass<true>(avoid, target)) {
+  if (ordered_pass(avoid, target)) {
     r.methods = kUsedClosedForm;
     fill_exact_result(t0);
     return;

@@ -14,33 +14,37 @@ Validation Validator::validate(std::span<const Move> moves) {
   // so the engine solves it in one closed-form pass without graph analysis.
   const auto k = static_cast<mdp::StateIndex>(moves.size() + 1);  // path nodes; k-1 is final
   const mdp::StateIndex fail = k, end_fail = k + 1, end_final = k + 2;
-  builder_.clear();
-  builder_.reserve(k + 3, k + 3, 3 * k + 3);
-  distance_.choice_reward.clear();
+  auto outcomes = [](const core::OutcomeTriple& t) {
+    return (t.success > 0.0 ? 1u : 0u) + (t.retry > 0.0 ? 1u : 0u) + (t.fail > 0.0 ? 1u : 0u);
+  };
+  std::size_t transitions = 4;  // final's [end], the failure state's [end], the two end loops
+  for (const Move& m : moves) transitions += outcomes(core::normalised(m.outcome));
+  // Written by index (ModelBuilder::fill): one choice per state, in state order.
+  const mdp::ModelBuilder::Arrays a = builder_.fill(k + 3, k + 3, transitions);
+  distance_.choice_reward.resize(k + 3);
   Validation v;
+  std::uint32_t j = 0;
+  auto add = [&](mdp::StateIndex to, double p) {
+    a.columns[j] = to;
+    a.values[j++] = p;
+  };
   for (mdp::StateIndex i = 0; i + 1 < k; ++i) {
     const Move& m = moves[i];
     const core::OutcomeTriple t = core::normalised(m.outcome);
-    builder_.add_state();
-    builder_.add_choice();
-    if (t.success > 0.0) builder_.add_transition(i + 1, t.success);
-    if (t.retry > 0.0) builder_.add_transition(i, t.retry);
-    if (t.fail > 0.0) builder_.add_transition(fail, t.fail);
-    distance_.choice_reward.push_back(m.distance);
+    a.group_start[i] = i;
+    a.row_start[i] = j;
+    if (t.success > 0.0) add(i + 1, t.success);
+    if (t.retry > 0.0) add(i, t.retry);
+    if (t.fail > 0.0) add(fail, t.fail);
+    distance_.choice_reward[i] = m.distance;
   }
-  builder_.add_state();  // final: [end]
-  builder_.add_choice();
-  builder_.add_transition(end_final, 1.0);
-  distance_.choice_reward.push_back(0.0);
-  builder_.add_state();  // s = 0 of the York model: [end]
-  builder_.add_choice();
-  builder_.add_transition(end_fail, 1.0);
-  distance_.choice_reward.push_back(0.0);
-  for (mdp::StateIndex s : {end_fail, end_final}) {
-    builder_.add_state();
-    builder_.add_choice();
-    builder_.add_transition(s, 1.0);
-    distance_.choice_reward.push_back(0.0);
+  // final: [end]; s = 0 of the York model: [end]; the two end states loop.
+  const mdp::StateIndex last_step[] = {end_final, end_fail, end_fail, end_final};
+  for (mdp::StateIndex s = k - 1; s < k + 3; ++s) {
+    a.group_start[s] = s;
+    a.row_start[s] = j;
+    add(last_step[s - (k - 1)], 1.0);
+    distance_.choice_reward[s] = 0.0;
   }
   builder_.set_initial_state(0);
   builder_.finish_into(model_);

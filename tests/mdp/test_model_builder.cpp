@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 
@@ -121,5 +122,73 @@ TEST(ModelBuilder, ReuseKeepsResultsIdentical) {
     EXPECT_EQ(m.transition_count(), 3u);
     EXPECT_DOUBLE_EQ(m.values()[0], 0.25);
     EXPECT_TRUE(m.is_dtmc());
+  }
+}
+
+namespace {
+// The model of BuildsRowGroupedCsrAndBackwardGraph without action names, written by index.
+ModelBuilder::Arrays fill_three_states(ModelBuilder& b) {
+  const ModelBuilder::Arrays a = b.fill(3, 4, 5);
+  const std::uint32_t gs[] = {0, 2, 3}, rs[] = {0, 2, 3, 4};
+  const StateIndex cols[] = {1, 2, 0, 2, 2};
+  const double vals[] = {0.5, 0.5, 1.0, 1.0, 1.0};
+  std::copy(std::begin(gs), std::end(gs), a.group_start.begin());
+  std::copy(std::begin(rs), std::end(rs), a.row_start.begin());
+  std::copy(std::begin(cols), std::end(cols), a.columns.begin());
+  std::copy(std::begin(vals), std::end(vals), a.values.begin());
+  return a;
+}
+}  // namespace
+
+TEST(ModelBuilderFill, GivesTheModelTheCallsBuild) {
+  ModelBuilder b;
+  fill_three_states(b);
+  const Model m = b.finish();
+  EXPECT_EQ(m.state_count(), 3u);
+  EXPECT_EQ(m.choice_count(), 4u);
+  EXPECT_EQ(m.transition_count(), 5u);
+  EXPECT_EQ(std::vector<std::uint32_t>(m.group_start().begin(), m.group_start().end()), (std::vector<std::uint32_t>{0, 2, 3, 4}));
+  EXPECT_EQ(std::vector<std::uint32_t>(m.row_start().begin(), m.row_start().end()), (std::vector<std::uint32_t>{0, 2, 3, 4, 5}));
+  EXPECT_EQ(m.state_of_choice(2), 1u);
+  std::vector<StateIndex> pred2(m.predecessors().begin() + m.pred_start()[2], m.predecessors().begin() + m.pred_start()[3]);
+  EXPECT_EQ(pred2, (std::vector<StateIndex>{0, 1, 2}));
+  // Reused, after an incremental model and after a rejected fill, the builder gives the same model again.
+  b.add_state();
+  b.add_choice();
+  b.add_transition(0, 1.0);
+  Model other = b.finish();
+  EXPECT_EQ(other.state_count(), 1u);
+  fill_three_states(b);
+  (void)b.fill(1, 1, 1);  // a zero probability: rejected
+  EXPECT_THROW(b.finish_into(other), ModelError);
+  fill_three_states(b);
+  b.finish_into(other);
+  EXPECT_EQ(std::vector<double>(other.values().begin(), other.values().end()), (std::vector<double>{0.5, 0.5, 1.0, 1.0, 1.0}));
+}
+
+TEST(ModelBuilderFill, RejectsEachMalformedEntryNamingStateAndChoice) {
+  struct Case {
+    const char* what;
+    std::function<void(const ModelBuilder::Arrays&)> spoil;
+    const char* message;
+  };
+  const Case cases[] = {
+      {"probability above 1", [](const auto& a) { a.values[2] = 1.5; }, "state 0, choice 1: probability 1.5 to state 0 is outside (0, 1]"},
+      {"probability NaN", [](const auto& a) { a.values[3] = std::nan(""); }, "state 1, choice 0: probability nan to state 2 is outside"},
+      {"sum below 1", [](const auto& a) { a.values[1] = 0.25; }, "state 0, choice 0: probabilities sum to 0.75, not 1"},
+      {"target out of range", [](const auto& a) { a.columns[4] = 3; }, "state 2, choice 0: target state 3 is out of range (3 states)"},
+      {"state without choices", [](const auto& a) { a.group_start[1] = 0; }, "state 0, choice 0: state has no choices"},
+      {"choice without transitions", [](const auto& a) { a.row_start[1] = 0; }, "state 0, choice 0: choice has no transitions"},
+      {"descending choices", [](const auto& a) { a.group_start[2] = 1; }, "state 1: choices [2, 1) are not an ascending range"},
+      {"descending transitions", [](const auto& a) { a.row_start[2] = 1; }, "state 0, choice 1: transitions [2, 1) are not an ascending range"},
+      {"offsets not from 0", [](const auto& a) { a.group_start[0] = 1; }, "group_start[0] is 1, not 0"},
+      {"transitions not from 0", [](const auto& a) { a.row_start[0] = 1; }, "row_start[0] is 1, not 0"},
+      {"choices past the end", [](const auto& a) { a.group_start[2] = 5; }, "state 1: choices [2, 5) are not an ascending range within 4 choices"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.what);
+    ModelBuilder b;
+    c.spoil(fill_three_states(b));
+    expect_model_error([&] { (void)b.finish(); }, c.message);
   }
 }

@@ -156,6 +156,22 @@ class ModelBuilder {
     values_.push_back(probability);
   }
   void set_initial_state(StateIndex s) noexcept { initial_ = s; }
+
+  /// The model's arrays, written by index: `group_start[s]` is the first choice of state s, `row_start[c]`
+  /// the first transition of choice c (no closing entries: finish adds them), `columns[j]`/`values[j]`
+  /// the target and probability of transition j.
+  struct Arrays {
+    std::span<std::uint32_t> group_start;
+    std::span<std::uint32_t> row_start;
+    std::span<StateIndex> columns;
+    std::span<double> values;
+  };
+  /// Clears the builder and sizes its arrays for exactly this many states, choices and transitions, to be
+  /// filled by index instead of by the calls above (no per-call checks: the fastest way in). finish() and
+  /// finish_into() then check every entry in one pass, with the calls' rejections (state and choice
+  /// named), and that the offsets start at 0 and ascend. Entries left unwritten are 0.
+  [[nodiscard]] Arrays fill(std::size_t states, std::size_t choices, std::size_t transitions);
+
   /// Whether finish/finish_into build the predecessor lists (default true). Off saves their cost for models
   /// the solver answers by its topological pass (carepath's validation models); a solver that needs them
   /// builds them in its own workspace.
@@ -184,6 +200,8 @@ class ModelBuilder {
   [[noreturn]] void reject_transition(StateIndex target, double probability) const;
   void record_action(std::string_view action);
   [[noreturn]] void reject(StateIndex s, std::size_t local_choice, const std::string& what) const;
+  void check_filled() const;  // the whole-array validation of fill()'s models (sentinels appended)
+  [[nodiscard]] bool filled_arrays_valid() const noexcept;  // its fast pass: no fault anywhere
   std::vector<std::uint32_t> group_start_;
   std::vector<std::uint32_t> row_start_;
   std::vector<StateIndex> columns_;
@@ -194,6 +212,7 @@ class ModelBuilder {
   bool any_action_ = false;
   bool choice_open_ = false;
   bool backward_graph_ = true;
+  bool filled_ = false;  // fill() was used: finish validates the arrays as a whole
   StateIndex initial_ = 0;
 };
 
