@@ -1200,6 +1200,25 @@ bool Solver::Workspace::topological_pass(const BitSet* avoid, const BitSet& targ
     }
     return true;
   };
+  if (m.is_dtmc()) {
+    // One choice per state (choice s of state s): descending, state s's transitions end where state
+    // s + 1's begin, so each offset is read once and no choice bookkeeping is needed.
+    std::uint32_t j_end = rs[n];
+    for (StateIndex s = n; s-- > 0;) {
+      const std::uint32_t j_begin = rs[s];
+      const std::uint32_t state_j_end = j_end;
+      j_end = j_begin;
+      if (in(target_words, s) || (avoid_words != nullptr && in(avoid_words, s))) {
+        x[s] = previous = in(target_words, s) ? kTargetValue : 0.0;
+      } else {
+        double v = 0.0;
+        if (!choice_value(s, s, j_begin, state_j_end, v)) return false;
+        x[s] = previous = v;
+      }
+      if (Policy) choice_of[s] = s;
+    }
+    return true;
+  }
   // Descending, state s's choices end where state s + 1's begin: each offset is read once.
   std::uint32_t c_end = gs[n];
   for (StateIndex s = n; s-- > 0;) {
