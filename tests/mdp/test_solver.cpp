@@ -464,6 +464,60 @@ TEST(Solver, TopologicalPassAcceptsDecidedStatesBelow) {
   EXPECT_NEAR(g.value, (0.3 + 0.35) / (1.0 - 0.21), 1e-15);
 }
 
+// The topological pass over an MDP (several choices per state): 0 -a-> {1: 0.5, 2: 0.5}, 0 -b-> 1,
+// 0 -c-> as a; 1 -> {3 (target): 0.9, 4 (trap): 0.1}; 2 -> 3. Closed forms: x1 = 0.9, x2 = 1, so a and c
+// give 0.95, b 0.9; ties keep the first choice. Rewards a 1, b 2, c 1, at 1: 3, at 2: 1, to reach {3, 4}:
+// a and c 1 + 0.5 * 3 + 0.5 * 1 = 3, b 2 + 3 = 5.
+TEST(Solver, TopologicalPassOverChoicesKeepsTheFirstBest) {
+  ModelBuilder b;
+  b.add_state();
+  for (int k = 0; k < 3; ++k) {
+    b.add_choice();
+    if (k == 1) {
+      b.add_transition(1, 1.0);
+    } else {
+      b.add_transition(1, 0.5);
+      b.add_transition(2, 0.5);
+    }
+  }
+  b.add_state();
+  b.add_choice();
+  b.add_transition(3, 0.9);
+  b.add_transition(4, 0.1);
+  b.add_state();
+  b.add_choice();
+  b.add_transition(3, 1.0);
+  for (StateIndex s : {3u, 4u}) {
+    b.add_state();
+    b.add_choice();
+    b.add_transition(s, 1.0);
+  }
+  Model m = b.finish();
+  m.add_reward(RewardStructure{"cost", {1.0, 2.0, 1.0, 3.0, 1.0, 0.0, 0.0}});
+  BitSet target(5), ends(5);
+  target.set(3);
+  ends.set(3);
+  ends.set(4);
+  Solver solver;
+  SolverOptions o;
+  o.produce_policy = true;
+  const Result max = solver.reachability(m, nullptr, target, Objective::kMaximize, o);
+  EXPECT_EQ(max.methods, kUsedClosedForm);
+  EXPECT_DOUBLE_EQ(max.value, 0.95);
+  EXPECT_EQ(max.policy[0], 0u);  // a, not the equal c
+  const Result min = solver.reachability(m, nullptr, target, Objective::kMinimize, o);
+  EXPECT_EQ(min.methods, kUsedClosedForm);
+  EXPECT_DOUBLE_EQ(min.value, 0.9);
+  EXPECT_EQ(min.policy[0], 1u);
+  const Result rmin = solver.total_reward(m, *m.reward("cost"), ends, Objective::kMinimize, o);
+  EXPECT_EQ(rmin.methods, kUsedClosedForm);
+  EXPECT_DOUBLE_EQ(rmin.value, 3.0);
+  EXPECT_EQ(rmin.policy[0], 0u);
+  const Result rmax = solver.total_reward(m, *m.reward("cost"), ends, Objective::kMaximize, o);
+  EXPECT_DOUBLE_EQ(rmax.value, 5.0);
+  EXPECT_EQ(rmax.policy[0], 1u);
+}
+
 // The same model rebuilt without predecessor lists, into one Model object reused in place: the solver builds
 // the lists it needs in its workspace, for the model it is given, so every result equals the default build's.
 TEST(Solver, ModelsWithoutBackwardGraphGiveTheSameResults) {
