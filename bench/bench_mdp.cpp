@@ -76,6 +76,35 @@ void BM_ValidateYorkModelSolveOnly(benchmark::State& state) {
 }
 BENCHMARK(BM_ValidateYorkModelSolveOnly)->ArgsProduct({{8, 27, 57}, {0, 1}});
 
+// The engine's general path on a small model: the expected number of steps to [end] (Rmin, a reward of 1
+// per move) on the model with the final node's own move, which goes back up the path beside [end]: the
+// topological pass cannot take it, so the reward precomputation, the SCC search and the per-SCC solves
+// (closed forms, and the two-state SCC of the final node and its predecessor) run.
+void BM_YorkModelGeneralPath(benchmark::State& state) {
+  const auto moves = bench::york_moves(static_cast<std::size_t>(state.range(0)));
+  mdp::ModelBuilder builder;
+  mdp::Model model;
+  (void)bench::build_york_path(builder, model, moves, true);
+  const auto n = static_cast<mdp::StateIndex>(model.state_count());
+  mdp::RewardStructure steps{"steps", std::vector<double>(model.choice_count(), 1.0)};
+  steps.choice_reward[model.group_start()[n - 1]] = steps.choice_reward[model.group_start()[n - 2]] = 0.0;
+  mdp::BitSet ends(n);
+  ends.set(n - 1);  // end at final, end at failure
+  ends.set(n - 2);
+  mdp::Solver solver;
+  mdp::Result result;
+  const mdp::SolverOptions options;
+  for (auto _ : state) {
+    solver.total_reward(model, steps, ends, mdp::Objective::kMinimize, options, result);
+    benchmark::DoNotOptimize(result.values.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["states"] = static_cast<double>(n);
+  state.counters["value"] = result.value;
+  state.SetLabel(mdp::method_names(result.methods));
+}
+BENCHMARK(BM_YorkModelGeneralPath)->Arg(8)->Arg(27)->Arg(57);
+
 // The planner's validation of one bungalow path: both queries (Pmax and expected distance), heated map.
 void BM_ValidatePathBungalow(benchmark::State& state) {
   const auto env = core::read_environment(CAREPATH_SOURCE_DIR "/examples/environments/bungalow.json").environment;

@@ -1250,7 +1250,11 @@ bool Solver::Workspace::topological_pass(const BitSet* avoid, const BitSet& targ
     double best = 0.0;
     if (!choice_value(s, c_begin, rs[c_begin], rs[c_begin + 1], best)) return false;
     std::uint32_t best_c = c_begin;
-    for (std::uint32_t c = c_begin + 1; c < state_c_end; ++c) {  // further choices: the first best is kept
+    // Further choices; the first best is kept. A probability at its bound (1 maximizing, 0 minimizing)
+    // cannot be beaten, so the remaining choices are not read — nor need they be in order: York's final
+    // node, whose own move leads back up the path beside its [end], is solved here for Pmax.
+    for (std::uint32_t c = c_begin + 1; c < state_c_end; ++c) {
+      if (!HasReward && best == (Maximize ? 1.0 : 0.0)) break;
       double v = 0.0;
       if (!choice_value(s, c, rs[c], rs[c + 1], v)) return false;
       if (Maximize ? v > best : v < best) {
