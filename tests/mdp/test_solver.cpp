@@ -518,6 +518,44 @@ TEST(Solver, TopologicalPassOverChoicesKeepsTheFirstBest) {
   EXPECT_EQ(rmax.policy[0], 1u);
 }
 
+// A probability at its bound ends the topological pass's look at a state's choices, so a later choice may
+// go back up the order (York's final node: [end] beside its own move back). 0 -> {1: 0.5, 3 (trap): 0.5};
+// 1 -a-> 2 (target), 1 -b-> 0. Pmax: x1 = 1 by a, x0 = 0.5, in closed form. Pmin must weigh b (going
+// back): the general path answers, and the loop 0 -> 1 -> 0 escapes to the trap, so Pmin = 0.
+TEST(Solver, TopologicalPassStopsAtAProbabilityOfOne) {
+  ModelBuilder b;
+  b.add_state();
+  b.add_choice();
+  b.add_transition(1, 0.5);
+  b.add_transition(3, 0.5);
+  b.add_state();
+  b.add_choice();
+  b.add_transition(2, 1.0);
+  b.add_choice();
+  b.add_transition(0, 1.0);
+  for (StateIndex s : {2u, 3u}) {
+    b.add_state();
+    b.add_choice();
+    b.add_transition(s, 1.0);
+  }
+  const Model m = b.finish();
+  BitSet target(4);
+  target.set(2);
+  Solver solver;
+  SolverOptions o;
+  o.produce_policy = true;
+  const Result max = solver.reachability(m, nullptr, target, Objective::kMaximize, o);
+  EXPECT_EQ(max.methods, kUsedClosedForm);
+  EXPECT_EQ(max.values[1], 1.0);
+  EXPECT_EQ(max.value, 0.5);
+  EXPECT_EQ(max.policy[1], 0u);
+  const Result min = solver.reachability(m, nullptr, target, Objective::kMinimize, o);
+  EXPECT_NE(min.methods, kUsedClosedForm);
+  EXPECT_EQ(min.value, 0.0);
+  EXPECT_EQ(min.values[1], 0.0);
+  EXPECT_EQ(min.policy[1], 1u);
+}
+
 // The same model rebuilt without predecessor lists, into one Model object reused in place: the solver builds
 // the lists it needs in its workspace, for the model it is given, so every result equals the default build's.
 TEST(Solver, ModelsWithoutBackwardGraphGiveTheSameResults) {
