@@ -842,10 +842,11 @@ Method Solver::Workspace::mdp_scc_method(std::uint32_t count, bool upstream_exac
   return method;
 }
 
-// Pmin's Gauss–Seidel order: the states with mass to solved states of positive value first, then the rest
-// by backward breadth-first search from them, so each sweep carries the exits' values furthest. Tarjan's
-// order needed 116 sweeps on zeroconf_N1000_K6's Pmin SCC, this one 73 (for Pmax it is the other way round:
-// 27 against 40, so maximizing keeps Tarjan's order). Renumbers `local` to match.
+// The Gauss–Seidel order of minimizing queries: the states with mass to solved states of positive value
+// (or, for rewards, a rewarded choice) first, then the rest by backward breadth-first search from them, so
+// each sweep carries the exits' values furthest. Tarjan's order needed 116 sweeps on zeroconf_N1000_K6's
+// Pmin SCC, this one 73, and Rmin's 83 against 65 (for Pmax it is the other way round: 27 against 40, and
+// Rmax 35 against 62, so maximizing keeps Tarjan's order). Renumbers `local` to match.
 void Solver::Workspace::order_from_exits(std::uint32_t* states, std::uint32_t count) {
   const Model& m = *model;
   const std::uint32_t* gs = m.group_start().data();
@@ -863,6 +864,7 @@ void Solver::Workspace::order_from_exits(std::uint32_t* states, std::uint32_t co
     bool exits = false;
     for (std::uint32_t c = gs[s]; c < gs[s + 1] && !exits; ++c) {
       if (!choice_ok.test(c)) continue;
+      exits = reward != nullptr && (*reward)[c] != 0.0;  // for rewards, where value is collected
       for (std::uint32_t j = rs[c]; j < rs[c + 1] && !exits; ++j) exits = !in_scc.test(cols[j]) && lo[cols[j]] > 0.0;
     }
     if (exits) {
@@ -1404,7 +1406,7 @@ void Solver::Workspace::run(const BitSet* avoid, const BitSet& target) {
     const bool dtmc = shape.dtmc;
     const std::uint32_t before = r.methods;
     if (iterates_in_place(count, dtmc, upstream_exact)) {
-      if (reward == nullptr && !maximize()) order_from_exits(states, count);
+      if (!maximize()) order_from_exits(states, count);
       build_normalized(states, count, shape);
       if (sound) iterate_intervals();
       else iterate_values();
@@ -1414,8 +1416,11 @@ void Solver::Workspace::run(const BitSet* avoid, const BitSet& target) {
         chosen[states[i]] = norm.choice_global[policy_local[i]];
       }
     } else {
+      const bool lu = dtmc && (options.method == Method::kAuto || options.method == Method::kExact);
+      // Minimizing SCCs that will be iterated (after collapsing, for Rmin) get the exits-first order too.
+      if (!maximize() && !lu && mdp_scc_method(count, upstream_exact) != Method::kExact) order_from_exits(states, count);
       build_local(states, count, shape);
-      if (dtmc && (options.method == Method::kAuto || options.method == Method::kExact)) {
+      if (lu) {
         solve_dtmc_scc(states, count);
       } else {
         solve_mdp_scc(states, count, upstream_exact);
