@@ -1125,6 +1125,9 @@ void Solver::Workspace::solve_mdp_scc(const std::uint32_t* states, std::uint32_t
       }
     }
   }
+  // Where the quotient took sys over, hand it back: each keeps the capacity it grew to, so the next solves
+  // allocate nothing (swapping only one way made the second solve of a model grow sys again).
+  if (!collapse || !collapsed) std::swap(quotient, sys);
 }
 
 // ---------------------------------------------------------------------------------------------
