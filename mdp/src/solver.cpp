@@ -975,8 +975,10 @@ bool Solver::Workspace::sweep(std::vector<double>& x, const std::vector<double>&
   const auto choices = static_cast<std::uint32_t>(norm.owner.size());
   if (choices == 0) return true;
   auto close = [&](std::uint32_t i, double best) {
-    const double diff = std::abs(best - xx[i]);
-    if (done && diff > (relative ? eps * std::abs(best) : eps) && !(diff == 0.0)) done = false;
+    if (done) {  // once a state has moved, the sweep's answer is known: no more reads of the old value
+      const double diff = std::abs(best - xx[i]);
+      if (diff > (relative ? eps * std::abs(best) : eps) && !(diff == 0.0)) done = false;
+    }
     xx[i] = best;
   };
   std::uint32_t current = owner[0];
