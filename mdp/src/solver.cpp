@@ -1224,6 +1224,12 @@ bool Solver::Workspace::topological_pass(const BitSet* avoid, const BitSet& targ
     }
     return true;
   };
+  // A target or avoid state: its value is known, nothing to read.
+  auto settle_decided = [&](StateIndex s) {
+    if (!in(target_words, s) && (avoid_words == nullptr || !in(avoid_words, s))) return false;
+    x[s] = previous = in(target_words, s) ? kTargetValue : 0.0;
+    return true;
+  };
   if (m.is_dtmc()) {
     // One choice per state (choice s of state s): descending, state s's transitions end where state
     // s + 1's begin, so each offset is read once and no choice bookkeeping is needed.
@@ -1232,9 +1238,7 @@ bool Solver::Workspace::topological_pass(const BitSet* avoid, const BitSet& targ
       const std::uint32_t j_begin = rs[s];
       const std::uint32_t state_j_end = j_end;
       j_end = j_begin;
-      if (in(target_words, s) || (avoid_words != nullptr && in(avoid_words, s))) {
-        x[s] = previous = in(target_words, s) ? kTargetValue : 0.0;
-      } else {
+      if (!settle_decided(s)) {
         double v = 0.0;
         if (!choice_value(s, s, j_begin, state_j_end, v)) return false;
         x[s] = previous = v;
@@ -1249,8 +1253,7 @@ bool Solver::Workspace::topological_pass(const BitSet* avoid, const BitSet& targ
     const std::uint32_t c_begin = gs[s];
     const std::uint32_t state_c_end = c_end;
     c_end = c_begin;
-    if (in(target_words, s) || (avoid_words != nullptr && in(avoid_words, s))) {
-      x[s] = previous = in(target_words, s) ? kTargetValue : 0.0;
+    if (settle_decided(s)) {
       if (Policy) choice_of[s] = c_begin;
       continue;
     }
