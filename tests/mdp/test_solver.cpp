@@ -340,6 +340,50 @@ TEST(RandomMdps, ExactEqualsBruteForceOverMemorylessPolicies) {
   }
 }
 
+// Policy iteration that switches one state per round: a chain 0..9 where each state may take its exit
+// (target with q_i = 0.5 - 0.01 i, else a trap) or move on (to i + 1 with 0.98, back to 0 with 0.02), and
+// only the last exit (0.99) is worth the walk. From the exits-only start, plain rounds would switch the
+// states from the end one at a time; after three rounds the solver sweeps ahead. The values must still be
+// the exact optimum (against all 512 policies) and the policy must achieve it.
+TEST(Solver, PolicyIterationSweepingAheadStaysExact) {
+  constexpr StateIndex kChain = 10, kTarget = kChain, kTrap = kChain + 1;
+  ModelBuilder b;
+  for (StateIndex i = 0; i < kChain; ++i) {
+    b.add_state();
+    b.add_choice();  // exit
+    const double q = i + 1 == kChain ? 0.99 : 0.5 - 0.01 * i;
+    b.add_transition(kTarget, q);
+    b.add_transition(kTrap, 1.0 - q);
+    if (i + 1 < kChain) {
+      b.add_choice();  // move on
+      b.add_transition(i + 1, 0.98);
+      b.add_transition(0, 0.02);
+    }
+  }
+  for (StateIndex s : {kTarget, kTrap}) {
+    b.add_state();
+    b.add_choice();
+    b.add_transition(s, 1.0);
+  }
+  const Model m = b.finish();
+  BitSet target(m.state_count());
+  target.set(kTarget);
+  const auto [best_max, best_min] = brute_force_optimum(m, target);
+  Solver solver;
+  SolverOptions o;
+  o.produce_policy = true;
+  const Result r = solver.reachability(m, nullptr, target, Objective::kMaximize, o);
+  EXPECT_NE(r.methods & kUsedPolicyIteration, 0u);
+  EXPECT_EQ(r.methods & (kUsedGaussSeidel | kUsedIntervalIteration), 0u);
+  EXPECT_TRUE(r.exact);
+  for (StateIndex s = 0; s < kChain; ++s) EXPECT_NEAR(r.values[s], best_max[s], 1e-12) << "state " << s;
+  const auto achieved = dtmc_reachability(m, r.policy, target);
+  for (StateIndex s = 0; s < kChain; ++s) EXPECT_NEAR(achieved[s], best_max[s], 1e-12) << "state " << s;
+  EXPECT_EQ(r.policy[0], 1u);  // moving on from the start pays
+  const Result rmin = solver.reachability(m, nullptr, target, Objective::kMinimize, o);
+  for (StateIndex s = 0; s < kChain; ++s) EXPECT_NEAR(rmin.values[s], best_min[s], 1e-12) << "state " << s;
+}
+
 // The iterative methods' values and policies against the same brute force: Gauss–Seidel and interval
 // iteration (Pmin's SCCs are iterated on equations built straight from the model, Pmax's after collapsing
 // end components; the policy is read greedily from the iterate).
