@@ -123,6 +123,7 @@ struct Solver::Workspace {
   std::vector<std::uint32_t> rev_start, rev_choice;  // reverse adjacency of a LocalSystem
   std::vector<std::uint32_t> policy_local;  // per quotient state: chosen local choice
   std::vector<std::uint32_t> policy_before;  // sweep_ahead: the policy to return to
+  std::vector<std::uint32_t> policy_chunk;   // sweep_ahead: the improved policy after the last chunk
   std::vector<double> xl, xu, xv;       // local values
   Normalized norm;
   std::vector<std::uint32_t> queue;
@@ -177,7 +178,7 @@ struct Solver::Workspace {
   bool solve_fixed_choices(const LocalSystem& q, const std::vector<std::uint32_t>& choice_of, const std::vector<double>& b,
                            std::vector<double>& x);
   void policy_iteration(const LocalSystem& q);
-  static constexpr std::uint64_t kRoundsBeforeSweeps = 3, kSweepsAhead = 1000;
+  static constexpr std::uint64_t kRoundsBeforeSweeps = 8, kSweepsAhead = 1000, kSweepChunk = 16;
   bool sweep_ahead(const LocalSystem& q);
   void value_iteration(const LocalSystem& q) {
     normalize(q);
@@ -742,44 +743,57 @@ void Solver::Workspace::greedy_policy(const std::vector<double>& x) {
   }
 }
 
-// When policy iteration is still switching after a few rounds, Gauss–Seidel sweeps from the current
+// When policy iteration is still switching after eight rounds, Gauss–Seidel sweeps from the current
 // policy's exact values (a bound on the optimum from the safe side: below for max, above for min) move
-// them most of the way at a fraction of a factorization each, and the greedy policy of the result skips
-// the rounds in between (consensus_coin4_K2: 110 and 250 rounds, each an LU factorization, before).
-// The values still come from the exact evaluation of the policy that no longer switches. A policy from
-// the sweeps whose system is singular (one that can cycle forever) is dropped for the one before.
+// them towards the optimum at a fraction of a factorization each, and the improvement step on the result
+// skips the rounds in between (consensus_coin4_K2: up to 110 and 250 rounds in all, each an LU
+// factorization, before). SCCs that settle within eight rounds (wlan's) never pay for sweeps that would
+// not save a round. The values still come from the exact evaluation of the policy that no longer
+// switches; a policy from the sweeps whose system is singular (one that can cycle forever) is dropped
+// for the one before.
 bool Solver::Workspace::sweep_ahead(const LocalSystem& q) {
   normalize(q);
   policy_before.assign(policy_local.begin(), policy_local.end());
   xv.assign(xl.begin(), xl.end());  // the current policy's exact values, to return to
+  // The improvement step on the swept values: a state keeps its choice unless another beats it clearly
+  // (as in the rounds, so that ties do not cost a factorization).
+  auto improve = [&] {
+    for (std::uint32_t i = 0; i < norm.n; ++i) {
+      auto value = [&](std::uint32_t c) {
+        double v = norm.b_lo[c];
+        for (std::uint32_t j = norm.choice_start[c]; j < norm.choice_start[c + 1]; ++j) v += norm.p[j] * xl[norm.target[j]];
+        return v;
+      };
+      std::uint32_t best_c = policy_before[i];
+      double best = value(best_c);
+      const double tolerance = 1e-14 * std::max(1.0, std::abs(best));
+      for (std::uint32_t c = norm.state_start[i]; c < norm.state_start[i + 1]; ++c) {
+        const double v = value(c);
+        if (maximize() ? v > best + tolerance : v < best - tolerance) {
+          best = v;
+          best_c = c;
+        }
+      }
+      policy_local[i] = best_c;
+    }
+  };
+  // Sweep in chunks until the improved policy stops changing from one chunk to the next (long before
+  // the values converge, where the rounds would have gone on), the values converge, or the cap.
   std::uint64_t sweeps = 0;
-  while (sweeps < kSweepsAhead) {
-    ++sweeps;
-    if (sweep_any(xl, norm.b_lo)) break;
+  bool converged = false;
+  policy_chunk.assign(policy_before.begin(), policy_before.end());
+  while (!converged && sweeps < kSweepsAhead) {
+    for (std::uint64_t k = 0; k < kSweepChunk && !converged; ++k) {
+      ++sweeps;
+      converged = sweep_any(xl, norm.b_lo);
+    }
+    improve();
+    if (policy_local == policy_chunk) break;
+    policy_chunk.assign(policy_local.begin(), policy_local.end());
   }
   result->iterations += sweeps;
   result->nonzero_sweeps += sweeps * norm.p.size();
-  // The improvement step on the swept values: a state keeps its choice unless another beats it clearly
-  // (as in the rounds, so that ties do not cost a factorization).
-  bool switched = false;
-  for (std::uint32_t i = 0; i < norm.n; ++i) {
-    auto value = [&](std::uint32_t c) {
-      double v = norm.b_lo[c];
-      for (std::uint32_t j = norm.choice_start[c]; j < norm.choice_start[c + 1]; ++j) v += norm.p[j] * xl[norm.target[j]];
-      return v;
-    };
-    double best = value(policy_local[i]);
-    const double tolerance = 1e-14 * std::max(1.0, std::abs(best));
-    for (std::uint32_t c = norm.state_start[i]; c < norm.state_start[i + 1]; ++c) {
-      const double v = value(c);
-      if (maximize() ? v > best + tolerance : v < best - tolerance) {
-        best = v;
-        policy_local[i] = c;
-        switched = true;
-      }
-    }
-  }
-  if (switched && evaluate_policy(q, q.b_lo, xl)) return true;
+  if (policy_local != policy_before && evaluate_policy(q, q.b_lo, xl)) return true;
   policy_local.swap(policy_before);  // nothing gained (or a singular system): as a round ago
   xl.swap(xv);
   return false;

@@ -340,13 +340,13 @@ TEST(RandomMdps, ExactEqualsBruteForceOverMemorylessPolicies) {
   }
 }
 
-// Policy iteration that switches one state per round: a chain 0..9 where each state may take its exit
+// Policy iteration that switches one state per round: a chain 0..12 where each state may take its exit
 // (target with q_i = 0.5 - 0.01 i, else a trap) or move on (to i + 1 with 0.98, back to 0 with 0.02), and
 // only the last exit (0.99) is worth the walk. From the exits-only start, plain rounds would switch the
-// states from the end one at a time; after three rounds the solver sweeps ahead. The values must still be
-// the exact optimum (against all 512 policies) and the policy must achieve it.
+// states from the end one at a time; after eight rounds the solver sweeps ahead. The values must still be
+// the exact optimum (against all 4096 policies) and the policy must achieve it.
 TEST(Solver, PolicyIterationSweepingAheadStaysExact) {
-  constexpr StateIndex kChain = 10, kTarget = kChain, kTrap = kChain + 1;
+  constexpr StateIndex kChain = 13, kTarget = kChain, kTrap = kChain + 1;
   ModelBuilder b;
   for (StateIndex i = 0; i < kChain; ++i) {
     b.add_state();
