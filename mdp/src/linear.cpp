@@ -14,7 +14,6 @@ constexpr std::uint32_t kDenseLimit = 96;
 // Small systems are solved in extended precision (x87 long double: 64-bit mantissa): the York models'
 // retry loops make expected rewards of ~1e3 whose double-precision LU error alone would exceed 1e-12.
 bool solve_dense(LinearSystem& s) {
-  s.factor_flops = 2.0 / 3.0 * static_cast<double>(s.size) * s.size * s.size;
   using Matrix = Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic>;
   using Vector = Eigen::Matrix<long double, Eigen::Dynamic, 1>;
   const auto n = static_cast<Eigen::Index>(s.size);
@@ -59,7 +58,6 @@ bool solve_klu(LinearSystem& s) {
   }
   klu_numeric* numeric = klu_factor(ap.data(), ai.data(), ax.data(), symbolic, &common);
   bool ok = numeric != nullptr && common.status == KLU_OK;
-  if (ok && klu_flops(symbolic, numeric, &common) != 0) s.factor_flops = common.flops;
   if (ok) ok = klu_solve(symbolic, numeric, static_cast<int>(n), 1, s.rhs.data(), &common) != 0;
   if (numeric != nullptr) klu_free_numeric(&numeric, &common);
   klu_free_symbolic(&symbolic, &common);
@@ -93,7 +91,6 @@ bool solve_absorbing(AbsorbingSystem& s, LinearSystem& scratch, std::vector<doub
     s.rhs.assign(scratch.rhs.begin(), scratch.rhs.end());
     return true;
   }
-  scratch.factor_flops = 2.0 / 3.0 * static_cast<double>(n) * n * n;  // what the elimination below costs
   // Dense Q (row-major), exits e, right-hand side b. Eliminate the last unknown first.
   q.assign(std::size_t{n} * n, 0.0);
   for (std::size_t k = 0; k < s.probability.size(); ++k) q[std::size_t{s.from[k]} * n + s.to[k]] += s.probability[k];

@@ -17,9 +17,6 @@ struct LinearSystem {
   /// reused while the size stays the same: policy iteration solves one system per round whose pattern
   /// changes only where the policy does, so one ordering serves them all.
   std::vector<int> row_order, column_order;
-  /// Floating-point operations of the last solve's factorization (KLU's count, or 2n³/3 dense): what
-  /// one more solve of a system like it costs, for callers weighing it against iterating instead.
-  double factor_flops = 0.0;
   void forget_ordering() noexcept {
     row_order.clear();
     column_order.clear();
