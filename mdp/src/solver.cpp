@@ -1223,7 +1223,8 @@ void Solver::Workspace::decompose() {
   };
   detail::tarjan(
       n, m.columns().data(), [rs, gs](std::uint32_t v) { return std::pair{rs[gs[v]], rs[gs[v + 1]]}; },
-      [&](std::uint32_t v) { return maybe.test(v); }, Roots{&maybe, n}, tarjan);
+      [&](std::uint32_t v) { return maybe.test(v); }, Roots{&maybe, n}, tarjan,
+      [gs](std::uint32_t w) { __builtin_prefetch(gs + w); });
 
 }
 

@@ -26,10 +26,12 @@ struct TarjanScratch {
 };
 
 /// nodes 0..n-1; edges of v: targets[offsets(v).first .. offsets(v).second); only nodes with in_domain
-/// true are visited and followed. `roots` lists the nodes to start from (in order).
-template <class Offsets, class InDomain, class Roots>
+/// true are visited and followed. `roots` lists the nodes to start from (in order). `prefetch(w)` is
+/// called for the next edge's target while the current one is handled, to start loading what
+/// offsets(w) reads (on large models each newly discovered node is a chain of cache misses).
+template <class Offsets, class InDomain, class Roots, class Prefetch>
 void tarjan(std::uint32_t n, const std::uint32_t* targets, Offsets&& offsets, InDomain&& in_domain, Roots&& roots,
-            TarjanScratch& t) {
+            TarjanScratch& t, Prefetch&& prefetch) {
   constexpr std::uint32_t kUnvisited = TarjanScratch::kUnvisited;
   constexpr std::uint32_t kDone = TarjanScratch::kDone;
   t.rindex.resize(n);
@@ -55,6 +57,11 @@ void tarjan(std::uint32_t n, const std::uint32_t* targets, Offsets&& offsets, In
       bool descended = false;
       while (f.next < end) {
         const std::uint32_t w = targets[f.next++];
+        if (f.next < end) {
+          const std::uint32_t ahead = targets[f.next];
+          __builtin_prefetch(rindex + ahead);
+          prefetch(ahead);
+        }
         const std::uint32_t rw = rindex[w];
         if (rw == kUnvisited) {
           rindex[w] = counter;
@@ -87,6 +94,12 @@ void tarjan(std::uint32_t n, const std::uint32_t* targets, Offsets&& offsets, In
     }
   }
   t.start.push_back(static_cast<std::uint32_t>(t.nodes.size()));
+}
+
+template <class Offsets, class InDomain, class Roots>
+void tarjan(std::uint32_t n, const std::uint32_t* targets, Offsets&& offsets, InDomain&& in_domain, Roots&& roots,
+            TarjanScratch& t) {
+  tarjan(n, targets, offsets, in_domain, roots, t, [](std::uint32_t) {});
 }
 
 }  // namespace carepath::mdp::detail
