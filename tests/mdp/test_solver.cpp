@@ -151,6 +151,20 @@ std::pair<std::vector<double>, std::vector<double>> brute_force_optimum(const Mo
   }
 }
 
+// A model from nested lists: per state, per choice, its (target, probability) transitions.
+using Transitions = std::vector<std::pair<StateIndex, double>>;
+Model model_of(const std::vector<std::vector<Transitions>>& states) {
+  ModelBuilder b;
+  for (const auto& choices : states) {
+    b.add_state();
+    for (const auto& transitions : choices) {
+      b.add_choice();
+      for (const auto& [target, p] : transitions) b.add_transition(target, p);
+    }
+  }
+  return b.finish();
+}
+
 }  // namespace
 
 TEST(Solver, SelfLoopIsDividedOutExactly) {
@@ -513,30 +527,11 @@ TEST(Solver, TopologicalPassAcceptsDecidedStatesBelow) {
 // give 0.95, b 0.9; ties keep the first choice. Rewards a 1, b 2, c 1, at 1: 3, at 2: 1, to reach {3, 4}:
 // a and c 1 + 0.5 * 3 + 0.5 * 1 = 3, b 2 + 3 = 5.
 TEST(Solver, TopologicalPassOverChoicesKeepsTheFirstBest) {
-  ModelBuilder b;
-  b.add_state();
-  for (int k = 0; k < 3; ++k) {
-    b.add_choice();
-    if (k == 1) {
-      b.add_transition(1, 1.0);
-    } else {
-      b.add_transition(1, 0.5);
-      b.add_transition(2, 0.5);
-    }
-  }
-  b.add_state();
-  b.add_choice();
-  b.add_transition(3, 0.9);
-  b.add_transition(4, 0.1);
-  b.add_state();
-  b.add_choice();
-  b.add_transition(3, 1.0);
-  for (StateIndex s : {3u, 4u}) {
-    b.add_state();
-    b.add_choice();
-    b.add_transition(s, 1.0);
-  }
-  Model m = b.finish();
+  Model m = model_of({{{{1, 0.5}, {2, 0.5}}, {{1, 1.0}}, {{1, 0.5}, {2, 0.5}}},
+                      {{{3, 0.9}, {4, 0.1}}},
+                      {{{3, 1.0}}},
+                      {{{3, 1.0}}},
+                      {{{4, 1.0}}}});
   m.add_reward(RewardStructure{"cost", {1.0, 2.0, 1.0, 3.0, 1.0, 0.0, 0.0}});
   BitSet target(5), ends(5);
   target.set(3);
@@ -567,22 +562,7 @@ TEST(Solver, TopologicalPassOverChoicesKeepsTheFirstBest) {
 // 1 -a-> 2 (target), 1 -b-> 0. Pmax: x1 = 1 by a, x0 = 0.5, in closed form. Pmin must weigh b (going
 // back): the general path answers, and the loop 0 -> 1 -> 0 escapes to the trap, so Pmin = 0.
 TEST(Solver, TopologicalPassStopsAtAProbabilityOfOne) {
-  ModelBuilder b;
-  b.add_state();
-  b.add_choice();
-  b.add_transition(1, 0.5);
-  b.add_transition(3, 0.5);
-  b.add_state();
-  b.add_choice();
-  b.add_transition(2, 1.0);
-  b.add_choice();
-  b.add_transition(0, 1.0);
-  for (StateIndex s : {2u, 3u}) {
-    b.add_state();
-    b.add_choice();
-    b.add_transition(s, 1.0);
-  }
-  const Model m = b.finish();
+  const Model m = model_of({{{{1, 0.5}, {3, 0.5}}}, {{{2, 1.0}}, {{0, 1.0}}}, {{{2, 1.0}}}, {{{3, 1.0}}}});
   BitSet target(4);
   target.set(2);
   Solver solver;
