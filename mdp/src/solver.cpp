@@ -186,6 +186,7 @@ struct Solver::Workspace {
   }
   void normalize(const LocalSystem& q);
   LocalShape scan_local(const std::uint32_t* states, std::uint32_t count);
+  void prefetch_ahead(const std::uint32_t* states, std::uint32_t count, std::uint32_t i) const;
   bool iterates_in_place(std::uint32_t count, bool dtmc, bool upstream_exact) const;
   // Whether the fixpoint needs end components collapsed to be unique (Pmax: all; Rmin: zero-reward ones).
   [[nodiscard]] bool needs_collapse() const { return reward == nullptr ? maximize() : !maximize(); }
@@ -420,6 +421,22 @@ inline void Solver::Workspace::solve_single(StateIndex s) {
 // ---------------------------------------------------------------------------------------------
 // Local systems of multi-state SCCs
 
+// Loops over an SCC's states (in Tarjan's order, which jumps around the model's arrays) call this at
+// position i: it prefetches in three stages, each reading what the one before brought in — the choice
+// offset of the state 12 on, the transition offset of the state 8 on, the targets and probabilities of
+// the state 4 on (leader_async6's 57 policy-iteration SCCs waited on these loads).
+void Solver::Workspace::prefetch_ahead(const std::uint32_t* states, std::uint32_t count, std::uint32_t i) const {
+  const std::uint32_t* gs = model->group_start().data();
+  const std::uint32_t* rs = model->row_start().data();
+  if (i + 12 < count) __builtin_prefetch(gs + states[i + 12]);
+  if (i + 8 < count) __builtin_prefetch(rs + gs[states[i + 8]]);
+  if (i + 4 < count) {
+    const std::uint32_t j = rs[gs[states[i + 4]]];
+    __builtin_prefetch(model->columns().data() + j);
+    __builtin_prefetch(model->values().data() + j);
+  }
+}
+
 // Numbers the SCC's states locally and counts their candidate choices and transitions, so that the
 // systems below are sized first and filled by index (growing them by push_back copied and faulted in each
 // array about twice over on large SCCs).
@@ -429,6 +446,7 @@ LocalShape Solver::Workspace::scan_local(const std::uint32_t* states, std::uint3
   const std::uint32_t* rs = m.row_start().data();
   LocalShape shape;
   for (std::uint32_t i = 0; i < count; ++i) {
+    prefetch_ahead(states, count, i);
     const StateIndex s = states[i];
     local[s] = i;
     std::uint32_t ok = 0;
@@ -458,6 +476,7 @@ void Solver::Workspace::build_local(const std::uint32_t* states, std::uint32_t c
   std::uint32_t k = 0, kept = 0;
   sys.trans_start[0] = 0;
   for (std::uint32_t i = 0; i < count; ++i) {
+    prefetch_ahead(states, count, i);
     const StateIndex s = states[i];
     sys.state_choice_start[i] = k;
     for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
@@ -977,6 +996,7 @@ void Solver::Workspace::build_normalized(const std::uint32_t* states, std::uint3
   std::uint32_t k = 0, kept = 0;
   norm.choice_start[0] = 0;
   for (std::uint32_t i = 0; i < count; ++i) {
+    prefetch_ahead(states, count, i);
     const StateIndex s = states[i];
     norm.state_start[i] = k;
     for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
