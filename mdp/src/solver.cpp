@@ -187,6 +187,20 @@ struct Solver::Workspace {
   void normalize(const LocalSystem& q);
   LocalShape scan_local(const std::uint32_t* states, std::uint32_t count);
   void prefetch_ahead(const std::uint32_t* states, std::uint32_t count, std::uint32_t i) const;
+  // The loop the systems of an SCC are built by: its states in order (prefetching ahead), on_state(i, s),
+  // then on_choice(i, s, c) for each candidate choice (choice_ok) of the state.
+  template <class OnState, class OnChoice>
+  void for_each_candidate(const std::uint32_t* states, std::uint32_t count, OnState&& on_state, OnChoice&& on_choice) {
+    const std::uint32_t* gs = model->group_start().data();
+    for (std::uint32_t i = 0; i < count; ++i) {
+      prefetch_ahead(states, count, i);
+      const StateIndex s = states[i];
+      on_state(i, s);
+      for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
+        if (choice_ok.test(c)) on_choice(i, s, c);
+      }
+    }
+  }
   bool iterates_in_place(std::uint32_t count, bool dtmc, bool upstream_exact) const;
   // Whether the fixpoint needs end components collapsed to be unique (Pmax: all; Rmin: zero-reward ones).
   [[nodiscard]] bool needs_collapse() const { return reward == nullptr ? maximize() : !maximize(); }
@@ -441,29 +455,27 @@ void Solver::Workspace::prefetch_ahead(const std::uint32_t* states, std::uint32_
 // systems below are sized first and filled by index (growing them by push_back copied and faulted in each
 // array about twice over on large SCCs).
 LocalShape Solver::Workspace::scan_local(const std::uint32_t* states, std::uint32_t count) {
-  const Model& m = *model;
-  const std::uint32_t* gs = m.group_start().data();
-  const std::uint32_t* rs = m.row_start().data();
+  const std::uint32_t* rs = model->row_start().data();
   LocalShape shape;
-  for (std::uint32_t i = 0; i < count; ++i) {
-    prefetch_ahead(states, count, i);
-    const StateIndex s = states[i];
-    local[s] = i;
-    std::uint32_t ok = 0;
-    for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
-      if (!choice_ok.test(c)) continue;
-      ++ok;
-      shape.transitions += rs[c + 1] - rs[c];
-    }
-    shape.choices += ok;
-    shape.dtmc = shape.dtmc && ok == 1;
-  }
+  std::uint32_t ok = 1;  // candidate choices of the state before
+  for_each_candidate(
+      states, count,
+      [&](std::uint32_t i, StateIndex s) {
+        local[s] = i;
+        shape.dtmc = shape.dtmc && ok == 1;
+        ok = 0;
+      },
+      [&](std::uint32_t, StateIndex, std::uint32_t c) {
+        ++ok;
+        ++shape.choices;
+        shape.transitions += rs[c + 1] - rs[c];
+      });
+  shape.dtmc = shape.dtmc && ok == 1;
   return shape;
 }
 
 void Solver::Workspace::build_local(const std::uint32_t* states, std::uint32_t count, const LocalShape& shape) {
   const Model& m = *model;
-  const std::uint32_t* gs = m.group_start().data();
   const std::uint32_t* rs = m.row_start().data();
   const StateIndex* cols = m.columns().data();
   const double* vals = m.values().data();
@@ -475,39 +487,35 @@ void Solver::Workspace::build_local(const std::uint32_t* states, std::uint32_t c
   const double* xhi = hi.data();
   std::uint32_t k = 0, kept = 0;
   sys.trans_start[0] = 0;
-  for (std::uint32_t i = 0; i < count; ++i) {
-    prefetch_ahead(states, count, i);
-    const StateIndex s = states[i];
-    sys.state_choice_start[i] = k;
-    for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
-      if (!choice_ok.test(c)) continue;
-      double b_lo = rew != nullptr ? rew[c] : 0.0;
-      double b_hi = b_lo, non_self = 0.0, external = 0.0;
-      bool exits = false;
-      for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) {
-        const StateIndex t = cols[j];
-        if (t != s) non_self += vals[j];
-        if (in_scc.test(t)) {
-          trans_target[kept] = local[t];
-          trans_p[kept] = vals[j];
-          ++kept;
-        } else {
-          exits = true;
-          external += vals[j];
-          b_lo += vals[j] * xlo[t];
-          if (sound) b_hi += vals[j] * xhi[t];
+  for_each_candidate(
+      states, count, [&](std::uint32_t i, StateIndex) { sys.state_choice_start[i] = k; },
+      [&](std::uint32_t i, StateIndex s, std::uint32_t c) {
+        double b_lo = rew != nullptr ? rew[c] : 0.0;
+        double b_hi = b_lo, non_self = 0.0, external = 0.0;
+        bool exits = false;
+        for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) {
+          const StateIndex t = cols[j];
+          if (t != s) non_self += vals[j];
+          if (in_scc.test(t)) {
+            trans_target[kept] = local[t];
+            trans_p[kept] = vals[j];
+            ++kept;
+          } else {
+            exits = true;
+            external += vals[j];
+            b_lo += vals[j] * xlo[t];
+            if (sound) b_hi += vals[j] * xhi[t];
+          }
         }
-      }
-      sys.choice_global[k] = c;
-      sys.choice_owner[k] = i;
-      sys.b_lo[k] = b_lo;
-      sys.b_hi[k] = sound ? b_hi : b_lo;
-      sys.non_self[k] = non_self;
-      sys.external[k] = external;
-      sys.exits[k] = exits ? 1 : 0;
-      sys.trans_start[++k] = kept;
-    }
-  }
+        sys.choice_global[k] = c;
+        sys.choice_owner[k] = i;
+        sys.b_lo[k] = b_lo;
+        sys.b_hi[k] = sound ? b_hi : b_lo;
+        sys.non_self[k] = non_self;
+        sys.external[k] = external;
+        sys.exits[k] = exits ? 1 : 0;
+        sys.trans_start[++k] = kept;
+      });
   sys.state_choice_start[count] = k;
   sys.trim(k, kept);
 }
@@ -974,7 +982,6 @@ void Solver::Workspace::order_from_exits(std::uint32_t* states, std::uint32_t co
 // states x their values) / non_self and p' = p / non_self for the transitions to other states of the SCC.
 void Solver::Workspace::build_normalized(const std::uint32_t* states, std::uint32_t count, const LocalShape& shape) {
   const Model& m = *model;
-  const std::uint32_t* gs = m.group_start().data();
   const std::uint32_t* rs = m.row_start().data();
   const StateIndex* cols = m.columns().data();
   const double* vals = m.values().data();
@@ -995,42 +1002,38 @@ void Solver::Workspace::build_normalized(const std::uint32_t* states, std::uint3
   double* p = norm.p.data();
   std::uint32_t k = 0, kept = 0;
   norm.choice_start[0] = 0;
-  for (std::uint32_t i = 0; i < count; ++i) {
-    prefetch_ahead(states, count, i);
-    const StateIndex s = states[i];
-    norm.state_start[i] = k;
-    for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
-      if (!choice_ok.test(c)) continue;
-      double b_lo = rew != nullptr ? rew[c] : 0.0;
-      double b_hi = b_lo, non_self = 0.0;
-      const std::uint32_t first = kept;
-      for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) {
-        const StateIndex t = cols[j];
-        if (t == s) continue;
-        non_self += vals[j];
-        if (in_scc.test(t)) {
-          target[kept] = local[t];
-          p[kept] = vals[j];
-          ++kept;
-        } else {
-          b_lo += vals[j] * xlo[t];
-          if (sound) b_hi += vals[j] * xhi[t];
+  for_each_candidate(
+      states, count, [&](std::uint32_t i, StateIndex) { norm.state_start[i] = k; },
+      [&](std::uint32_t i, StateIndex s, std::uint32_t c) {
+        double b_lo = rew != nullptr ? rew[c] : 0.0;
+        double b_hi = b_lo, non_self = 0.0;
+        const std::uint32_t first = kept;
+        for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) {
+          const StateIndex t = cols[j];
+          if (t == s) continue;
+          non_self += vals[j];
+          if (in_scc.test(t)) {
+            target[kept] = local[t];
+            p[kept] = vals[j];
+            ++kept;
+          } else {
+            b_lo += vals[j] * xlo[t];
+            if (sound) b_hi += vals[j] * xhi[t];
+          }
         }
-      }
-      norm.choice_global[k] = c;
-      norm.owner[k] = i;
-      if (non_self <= 0.0) {  // only loops: no value from iteration
-        kept = first;
-        norm.b_lo[k] = loop_value;
-        if (sound) norm.b_hi[k] = loop_value;
-      } else {
-        norm.b_lo[k] = b_lo / non_self;
-        if (sound) norm.b_hi[k] = b_hi / non_self;
-        for (std::uint32_t j = first; j < kept; ++j) p[j] /= non_self;
-      }
-      norm.choice_start[++k] = kept;
-    }
-  }
+        norm.choice_global[k] = c;
+        norm.owner[k] = i;
+        if (non_self <= 0.0) {  // only loops: no value from iteration
+          kept = first;
+          norm.b_lo[k] = loop_value;
+          if (sound) norm.b_hi[k] = loop_value;
+        } else {
+          norm.b_lo[k] = b_lo / non_self;
+          if (sound) norm.b_hi[k] = b_hi / non_self;
+          for (std::uint32_t j = first; j < kept; ++j) p[j] /= non_self;
+        }
+        norm.choice_start[++k] = kept;
+      });
   norm.state_start[count] = k;
   norm.owner.resize(k);
   norm.p.resize(kept);
