@@ -102,6 +102,13 @@ struct Normalized {
   std::vector<std::uint32_t> target;
   std::vector<double> p, b_lo, b_hi;
   std::vector<std::uint32_t> choice_global;  // model choice per choice (build_normalized only)
+
+  // Choice c's value for the iterate x: b' + sum p' x_t.
+  [[nodiscard]] double choice_value(std::uint32_t c, const std::vector<double>& x) const {
+    double v = b_lo[c];
+    for (std::uint32_t j = choice_start[c]; j < choice_start[c + 1]; ++j) v += p[j] * x[target[j]];
+    return v;
+  }
 };
 
 }  // namespace
@@ -760,8 +767,7 @@ void Solver::Workspace::greedy_policy(const std::vector<double>& x) {
   for (std::uint32_t i = 0; i < norm.n; ++i) {
     double best = worst();
     for (std::uint32_t c = norm.state_start[i]; c < norm.state_start[i + 1]; ++c) {
-      double v = norm.b_lo[c];
-      for (std::uint32_t j = norm.choice_start[c]; j < norm.choice_start[c + 1]; ++j) v += norm.p[j] * x[norm.target[j]];
+      const double v = norm.choice_value(c, x);
       if (c == norm.state_start[i] || better(v, best)) {
         best = v;
         policy_local[i] = c;
@@ -786,16 +792,11 @@ bool Solver::Workspace::sweep_ahead(const LocalSystem& q) {
   // (as in the rounds, so that ties do not cost a factorization).
   auto improve = [&] {
     for (std::uint32_t i = 0; i < norm.n; ++i) {
-      auto value = [&](std::uint32_t c) {
-        double v = norm.b_lo[c];
-        for (std::uint32_t j = norm.choice_start[c]; j < norm.choice_start[c + 1]; ++j) v += norm.p[j] * xl[norm.target[j]];
-        return v;
-      };
       std::uint32_t best_c = policy_before[i];
-      double best = value(best_c);
+      double best = norm.choice_value(best_c, xl);
       const double tolerance = 1e-14 * std::max(1.0, std::abs(best));
       for (std::uint32_t c = norm.state_start[i]; c < norm.state_start[i + 1]; ++c) {
-        const double v = value(c);
+        const double v = norm.choice_value(c, xl);
         if (maximize() ? v > best + tolerance : v < best - tolerance) {
           best = v;
           best_c = c;
