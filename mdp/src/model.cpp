@@ -8,6 +8,20 @@
 
 namespace carepath::mdp {
 
+namespace {
+// The builder's two distribution faults, worded once for the calls and for fill()'s whole-array check.
+std::string probability_fault(double probability, StateIndex target) {
+  char buffer[96];
+  std::snprintf(buffer, sizeof buffer, "probability %.17g to state %u is outside (0, 1]", probability, target);
+  return buffer;
+}
+std::string sum_fault(double sum) {
+  char buffer[96];
+  std::snprintf(buffer, sizeof buffer, "probabilities sum to %.17g, not 1 (tolerance 1e-12)", sum);
+  return buffer;
+}
+}  // namespace
+
 const BitSet* Model::label(std::string_view name) const noexcept {
   for (std::size_t i = 0; i < label_names_.size(); ++i) {
     if (label_names_[i] == name) return &labels_[i];
@@ -149,9 +163,7 @@ void ModelBuilder::check_filled() const {
       for (std::uint32_t j = j_begin; j < j_end; ++j) {
         const double p = values_[j];
         if (!(p > 0.0 && p <= 1.0)) [[unlikely]] {
-          char buffer[96];
-          std::snprintf(buffer, sizeof buffer, "probability %.17g to state %u is outside (0, 1]", p, columns_[j]);
-          reject(static_cast<StateIndex>(s), c - c_begin, buffer);
+          reject(static_cast<StateIndex>(s), c - c_begin, probability_fault(p, columns_[j]));
         }
         if (columns_[j] >= states) [[unlikely]] {
           reject(static_cast<StateIndex>(s), c - c_begin,
@@ -161,9 +173,7 @@ void ModelBuilder::check_filled() const {
         sum += p;
       }
       if (!(std::abs(sum - 1.0) <= kSumTolerance)) [[unlikely]] {
-        char buffer[96];
-        std::snprintf(buffer, sizeof buffer, "probabilities sum to %.17g, not 1 (tolerance 1e-12)", sum);
-        reject(static_cast<StateIndex>(s), c - c_begin, buffer);
+        reject(static_cast<StateIndex>(s), c - c_begin, sum_fault(sum));
       }
     }
   }
@@ -179,18 +189,15 @@ void ModelBuilder::reject_choice(double sum) const {
   const auto s = static_cast<StateIndex>(group_start_.size() - 1);
   const std::size_t local = row_start_.size() - 1 - group_start_.back();
   if (row_start_.back() == columns_.size()) reject(s, local, "choice has no transitions");
-  char buffer[96];
-  std::snprintf(buffer, sizeof buffer, "probabilities sum to %.17g, not 1 (tolerance 1e-12)", sum);
-  reject(s, local, buffer);
+  reject(s, local, sum_fault(sum));
 }
 
 void ModelBuilder::reject_transition(StateIndex target, double probability) const {
   if (!choice_open_) {
     throw ModelError("add_transition before add_choice of state " + std::to_string(group_start_.size() - 1));
   }
-  char buffer[96];
-  std::snprintf(buffer, sizeof buffer, "probability %.17g to state %u is outside (0, 1]", probability, target);
-  reject(static_cast<StateIndex>(group_start_.size() - 1), row_start_.size() - 1 - group_start_.back(), buffer);
+  reject(static_cast<StateIndex>(group_start_.size() - 1), row_start_.size() - 1 - group_start_.back(),
+         probability_fault(probability, target));
 }
 
 void ModelBuilder::record_action(std::string_view action) {
