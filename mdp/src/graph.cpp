@@ -36,18 +36,19 @@ void backward_reach(const Model& m, const BitSet* avoid, const BitSet& target, B
 // The same over choice-level predecessor lists: a passable state s owning a choice c into a newly reached
 // state joins when joins(c, s) holds.
 template <class Joins>
-void backward_reach_choices(const Model& m, const BitSet* avoid, const BitSet& target, const BackwardGraph& b,
+void backward_reach_choices(const BitSet* avoid, const BitSet& target, const BackwardGraph& b,
                             BitSet& reached, GraphScratch& g, Joins&& joins) {
   g.stack.clear();
   reached.for_each([&](std::size_t s) { g.stack.push_back(static_cast<StateIndex>(s)); });
   const std::uint32_t* cps = b.choice_start.data();
   const ChoiceIndex* cpred = b.choice_sources.data();
+  const StateIndex* cpred_state = b.choice_source_states.data();
   while (!g.stack.empty()) {
     const StateIndex t = g.stack.back();
     g.stack.pop_back();
     for (std::uint32_t i = cps[t]; i < cps[t + 1]; ++i) {
       const ChoiceIndex c = cpred[i];
-      const StateIndex s = m.state_of_choice(c);
+      const StateIndex s = cpred_state[i];
       if (!reached.test(s) && passable(avoid, target, s) && joins(c, s)) {
         reached.set(s);
         g.stack.push_back(s);
@@ -116,14 +117,17 @@ void prob0a(const Model& m, const BitSet* avoid, const BitSet& target, BitSet& o
 void prob0e(const Model& m, const BitSet* avoid, const BitSet& target, BitSet& out, GraphScratch& g) {
   // Least fixpoint of Y = target ∪ {s passable : every choice of s has a successor in Y} (Pmin > 0):
   // each choice is counted once, when its first successor joins Y. O(transitions).
-  const auto gs = m.group_start();
+  const std::uint32_t* gs = m.group_start().data();
+  const std::size_t n = m.state_count();
   g.marked.assign(m.choice_count(), false);  // choice already known to hit Y
-  g.counter.assign(m.state_count(), 0);     // per state: choices known to hit Y
+  g.counter.resize(n);                       // per state: choices not yet known to hit Y
+  std::uint32_t* missing = g.counter.data();
+  for (std::size_t s = 0; s < n; ++s) missing[s] = gs[s + 1] - gs[s];
   out = target;
-  backward_reach_choices(m, avoid, target, backward_choice_graph(m, g), out, g, [&](ChoiceIndex c, StateIndex s) {
+  backward_reach_choices(avoid, target, backward_choice_graph(m, g), out, g, [&](ChoiceIndex c, StateIndex s) {
     if (g.marked.test(c)) return false;
     g.marked.set(c);
-    return ++g.counter[s] == gs[s + 1] - gs[s];
+    return --missing[s] == 0;
   });
   out.flip();
 }
@@ -159,10 +163,11 @@ void prob1e(const Model& m, const BitSet* avoid, const BitSet& target, BitSet& o
   const BackwardGraph& backward = backward_choice_graph(m, g);
   const std::uint32_t* cps = backward.choice_start.data();
   const ChoiceIndex* cpred = backward.choice_sources.data();
+  const StateIndex* cpred_state = backward.choice_source_states.data();
   // U: the states that reach the target by allowed choices.
   BitSet& u = g.other;
   u = target;
-  backward_reach_choices(m, avoid, target, backward, u, g,
+  backward_reach_choices(avoid, target, backward, u, g,
                          [&](ChoiceIndex c, StateIndex) { return choices == nullptr || choices->test(c); });
   // Usable choices: allowed, with every successor in U. When all choices of U are, U is the answer: each
   // of its states reaches the target, and every step of the way is a usable choice.
@@ -222,7 +227,7 @@ void prob1e(const Model& m, const BitSet* avoid, const BitSet& target, BitSet& o
       stack.pop_back();
       for (std::uint32_t i = cps[t]; i < cps[t + 1]; ++i) {
         const ChoiceIndex c = cpred[i];
-        const StateIndex s = m.state_of_choice(c);
+        const StateIndex s = cpred_state[i];
         if (status[s] == kOrphan && usable.test(c)) attach(s, c, t);
       }
     }
@@ -269,7 +274,7 @@ void prob1e(const Model& m, const BitSet* avoid, const BitSet& target, BitSet& o
         const ChoiceIndex c = cpred[i];
         if (!usable.test(c)) continue;
         usable.reset(c);
-        const StateIndex s = m.state_of_choice(c);
+        const StateIndex s = cpred_state[i];
         if (status[s] == kIn && via[s] == c) orphan(s);
       }
     }

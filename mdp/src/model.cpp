@@ -258,6 +258,7 @@ void BackwardGraph::build_choices(const Model& m) {
   const std::size_t choices = m.choice_count();
   choice_start.assign(states + 1, 0);
   choice_sources.resize(cols.size());
+  choice_source_states.resize(cols.size());
   auto for_each_choice_edge = [&](auto&& f) {
     std::fill(last.begin(), last.end(), kNone);
     for (std::uint32_t c = 0; c < choices; ++c) {
@@ -273,8 +274,13 @@ void BackwardGraph::build_choices(const Model& m) {
   for_each_choice_edge([&](std::uint32_t, StateIndex target) { ++choice_start[target + 1]; });
   for (std::size_t i = 1; i <= states; ++i) choice_start[i] += choice_start[i - 1];
   cursor.assign(choice_start.begin(), choice_start.end() - 1);
-  for_each_choice_edge([&](std::uint32_t c, StateIndex target) { choice_sources[cursor[target]++] = c; });
+  for_each_choice_edge([&](std::uint32_t c, StateIndex target) {
+    const std::uint32_t at = cursor[target]++;
+    choice_sources[at] = c;
+    choice_source_states[at] = m.state_of_choice(c);
+  });
   choice_sources.resize(choice_start[states]);
+  choice_source_states.resize(choice_start[states]);
 }
 
 Model ModelBuilder::finish() {
@@ -342,6 +348,7 @@ void ModelBuilder::finish_into(Model& m) {
     m.backward_.sources.clear();
     m.backward_.choice_start.clear();
     m.backward_.choice_sources.clear();
+    m.backward_.choice_source_states.clear();
   }
   clear();
 }

@@ -35,12 +35,14 @@ struct RewardStructure {
 
 /// Predecessor lists (the backward graph): start[t] .. start[t+1]-1 index into sources, the distinct
 /// states with a transition into t, ascending; choice_start[t] .. choice_start[t+1]-1 index into
-/// choice_sources, the choices with a transition into t, ascending (what Prob0E and Prob1E follow).
+/// choice_sources, the choices with a transition into t, ascending (what Prob0E and Prob1E follow), and
+/// choice_source_states beside it, the state owning each (so a search need not look it up per edge).
 struct BackwardGraph {
   std::vector<std::uint32_t> start;
   std::vector<StateIndex> sources;
   std::vector<std::uint32_t> choice_start;
   std::vector<std::uint32_t> choice_sources;
+  std::vector<StateIndex> choice_source_states;
   std::vector<std::uint32_t> scratch_last, scratch_cursor;  ///< reused by build(); no meaning outside it
   /// (Re)builds the state-level lists of `m`, and with `choices` the choice-level ones, reusing this
   /// object's storage (no allocation for same-size models).
