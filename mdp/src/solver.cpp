@@ -11,6 +11,7 @@
 #include <chrono>
 #include <ranges>
 #include <cmath>
+#include <numeric>
 #include <string>
 
 namespace carepath::mdp {
@@ -120,6 +121,7 @@ struct Solver::Workspace {
   std::vector<std::uint32_t> chosen;  // per state: chosen global choice (policy), kNone if unset
   std::vector<std::uint32_t> local;   // state -> local index within the current SCC
   detail::TarjanScratch tarjan, local_tarjan;
+  std::vector<std::uint32_t> state_row_start;  // n + 1: state v's transitions, for the SCC search
   LocalSystem sys, quotient;
   std::vector<std::uint32_t> quotient_of;  // local state -> quotient state
   std::vector<std::uint32_t> state_q, order, order_start;  // collapse_end_components: grouping by quotient state
@@ -289,7 +291,11 @@ void Solver::Workspace::precompute_reward(const BitSet& target) {
       }
     }
     graph.stack.clear();
-    zero_reward.for_each([&](std::size_t s) { graph.stack.push_back(static_cast<StateIndex>(s)); });
+    // Where every state but the targets has a rewarded choice (leader_async's step counts), there is
+    // nothing to spread: the search would only visit every transition to confirm it.
+    if (zero_reward.count() + target.count() < n) {
+      zero_reward.for_each([&](std::size_t s) { graph.stack.push_back(static_cast<StateIndex>(s)); });
+    }
     const BackwardGraph& backward = backward_graph(m, graph);
     const std::uint32_t* ps = backward.start.data();
     const StateIndex* pred = backward.sources.data();
@@ -327,6 +333,7 @@ void Solver::Workspace::precompute_reward(const BitSet& target) {
   }
   // A choice that can leave the almost-sure region has infinite value: never a candidate for min.
   choice_ok.assign(m.choice_count(), true);
+  if (infinite.none()) return;
   maybe.for_each([&](std::size_t s) {
     for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
       for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) {
@@ -575,10 +582,17 @@ void Solver::Workspace::solve_dtmc_scc(const std::uint32_t* states, std::uint32_
 void Solver::Workspace::collapse_end_components() {
   const std::uint32_t n = sys.n;
   active.assign(sys.choices(), 0);
-  for (std::uint32_t c = 0; c < sys.choices(); ++c) active[c] = (!sys.exits[c] && sys.b_lo[c] == 0.0) ? 1 : 0;
+  bool any_active = false;
+  for (std::uint32_t c = 0; c < sys.choices(); ++c) {
+    active[c] = (!sys.exits[c] && sys.b_lo[c] == 0.0) ? 1 : 0;
+    any_active = any_active || active[c] != 0;
+  }
   std::vector<std::uint32_t>& comp = quotient_of;  // reused: SCC id per local state
   comp.assign(n, 0);
-  for (;;) {
+  // Without a candidate choice (every choice rewarded, as leader_async's step counts) each state is its own
+  // component and none is an end component: no search needed.
+  if (!any_active) std::iota(comp.begin(), comp.end(), 0u);
+  for (; any_active;) {
     adj_start.assign(n + 1, 0);
     adj_target.clear();
     for (std::uint32_t i = 0; i < n; ++i) {
@@ -606,11 +620,13 @@ void Solver::Workspace::collapse_end_components() {
         }
       }
     }
-    if (!changed) break;
+    // All singletons: the next round could only find them again (the usual outcome inside an SCC whose
+    // zero-reward choices form no cycle, every one of leader_async6's 57 for Rmin).
+    if (!changed || local_tarjan.start.size() - 1 == n) break;
   }
   // A component is an end component if each member keeps an active choice (singletons: a pure loop).
   // Members of other components become quotient states of their own.
-  const std::uint32_t comps = static_cast<std::uint32_t>(local_tarjan.start.size() - 1);
+  const std::uint32_t comps = any_active ? static_cast<std::uint32_t>(local_tarjan.start.size() - 1) : n;
   std::vector<std::uint32_t>& qid = queue;  // per component: quotient id, or per state when not an EC
   qid.assign(comps, kNone);
   std::vector<std::uint32_t>& has_active = rev_choice;  // scratch: per state, 1 if it has an active choice
@@ -1245,10 +1261,15 @@ void Solver::Workspace::decompose() {
     }
     Iter end() const { return Iter{set, n, n}; }
   };
+  // A state's transitions straight from one array: the search's step into a newly found state is then one
+  // load it can prefetch, not the two dependent ones through the choice offsets.
+  state_row_start.resize(std::size_t{n} + 1);
+  std::uint32_t* srs = state_row_start.data();
+  for (std::uint32_t v = 0; v <= n; ++v) srs[v] = rs[gs[v]];
   detail::tarjan(
-      n, m.columns().data(), [rs, gs](std::uint32_t v) { return std::pair{rs[gs[v]], rs[gs[v + 1]]}; },
+      n, m.columns().data(), [srs](std::uint32_t v) { return std::pair{srs[v], srs[v + 1]}; },
       [&](std::uint32_t v) { return maybe.test(v); }, Roots{&maybe, n}, tarjan,
-      [gs](std::uint32_t w) { __builtin_prefetch(gs + w); });
+      [srs](std::uint32_t w) { __builtin_prefetch(srs + w); });
 
 }
 
