@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <numeric>
+#include <ranges>
 
 namespace carepath::mdp::detail {
 namespace {
@@ -123,6 +124,78 @@ bool solve_absorbing(AbsorbingSystem& s, LinearSystem& scratch, std::vector<doub
     b[k] = acc / d[k];
     if (!std::isfinite(b[k])) return false;
   }
+  return true;
+}
+
+bool solve_absorbing_by_blocks(AbsorbingSystem& s, LinearSystem& scratch, std::vector<double>& dense,
+                               BlockScratch& w) {
+  // Systems the elimination takes whole keep it: its order is what gets the York models' expected rewards
+  // (~2400) within 1e-12 of PRISM's rationals, a few units in the last place that block order can miss.
+  const std::uint32_t n = s.size;
+  if (n <= kEliminationLimit) return solve_absorbing(s, scratch, dense);
+  // Q by source (a counting sort), then its SCCs.
+  const std::size_t m = s.from.size();
+  w.start.assign(std::size_t{n} + 1, 0);
+  for (const std::uint32_t i : s.from) ++w.start[i + 1];
+  std::partial_sum(w.start.begin(), w.start.end(), w.start.begin());
+  w.cursor.assign(w.start.begin(), w.start.end() - 1);
+  w.target.resize(m);
+  w.probability.resize(m);
+  for (std::size_t k = 0; k < m; ++k) {
+    const std::uint32_t at = w.cursor[s.from[k]]++;
+    w.target[at] = s.to[k];
+    w.probability[at] = s.probability[k];
+  }
+  const std::uint32_t* start = w.start.data();
+  tarjan(
+      n, w.target.data(), [start](std::uint32_t v) { return std::pair{start[v], start[v + 1]}; },
+      [](std::uint32_t) { return true; }, std::views::iota(0u, n), w.tarjan);
+  const std::size_t blocks = w.tarjan.start.size() - 1;
+  if (blocks == 1) return solve_absorbing(s, scratch, dense);
+  // Blocks come successors first, so every transition out of a block leads to solved unknowns, whose
+  // solution has replaced their right-hand side.
+  double* x = s.rhs.data();
+  const std::uint32_t* target = w.target.data();
+  const double* probability = w.probability.data();
+  w.local.resize(n);
+  for (std::size_t k = 0; k < blocks; ++k) {
+    const std::uint32_t* nodes = w.tarjan.nodes.data() + w.tarjan.start[k];
+    const std::uint32_t size = w.tarjan.start[k + 1] - w.tarjan.start[k];
+    if (size == 1) {
+      const std::uint32_t i = nodes[0];
+      double outflow = s.exit[i], acc = x[i];
+      for (std::uint32_t j = start[i]; j < start[i + 1]; ++j) {
+        outflow += probability[j];
+        acc += probability[j] * x[target[j]];
+      }
+      if (!(outflow > 0.0)) return false;
+      x[i] = acc / outflow;
+      if (!std::isfinite(x[i])) return false;
+      continue;
+    }
+    for (std::uint32_t l = 0; l < size; ++l) w.local[nodes[l]] = l;
+    AbsorbingSystem& b = w.block;
+    b.clear(size);
+    for (std::uint32_t l = 0; l < size; ++l) {
+      const std::uint32_t i = nodes[l];
+      double exit = s.exit[i], acc = x[i];
+      for (std::uint32_t j = start[i]; j < start[i + 1]; ++j) {
+        const std::uint32_t t = target[j];
+        if (w.local[t] < size && nodes[w.local[t]] == t) {  // inside the block (local may be stale elsewhere)
+          b.add(l, w.local[t], probability[j]);
+        } else {
+          exit += probability[j];
+          acc += probability[j] * x[t];
+        }
+      }
+      b.exit[l] = exit;
+      b.rhs[l] = acc;
+    }
+    scratch.forget_ordering();  // the ordering kept for policy iteration's rounds belongs to whole systems
+    if (!solve_absorbing(b, scratch, dense)) return false;
+    for (std::uint32_t l = 0; l < size; ++l) x[nodes[l]] = b.rhs[l];
+  }
+  scratch.forget_ordering();
   return true;
 }
 

@@ -2,6 +2,8 @@
 // sparse LU (SuiteSparse KLU) above. Not part of the public API.
 #pragma once
 
+#include "tarjan.hpp"
+
 #include <cstdint>
 #include <vector>
 
@@ -68,5 +70,25 @@ inline constexpr std::uint32_t kEliminationLimit = 400;
 
 /// Returns false if the system is singular (some unknown cannot leave) or not finite.
 bool solve_absorbing(AbsorbingSystem& system, LinearSystem& scratch, std::vector<double>& dense);
+
+/// What solve_absorbing_by_blocks reuses between calls (nothing is allocated for same-size systems).
+struct BlockScratch {
+  std::vector<std::uint32_t> start, cursor;  ///< n + 1: the transitions grouped by source
+  std::vector<std::uint32_t> target;
+  std::vector<double> probability;
+  std::vector<std::uint32_t> local;  ///< per unknown: its index inside its block, once that block is reached
+  TarjanScratch tarjan;
+  AbsorbingSystem block;
+};
+
+/// The same system solved block by block: the strongly connected blocks of Q in reverse topological order
+/// (each after the blocks it reaches), an unknown alone in its block in closed form — x_i = (b_i + sum_j
+/// Q_ij x_j) / (exit_i + sum_j Q_ij), the same non-negative sums the elimination forms — and a larger block
+/// by solve_absorbing with the mass into solved blocks as its exit. A policy's chain inside an MDP's SCC is
+/// mostly acyclic (leader_async6: 14,299 of 14,357 unknowns alone), where one sparse LU of the whole would
+/// spend most of its time ordering. Same answer as solve_absorbing, up to rounding; systems of up to
+/// kEliminationLimit unknowns go to solve_absorbing whole.
+bool solve_absorbing_by_blocks(AbsorbingSystem& system, LinearSystem& scratch, std::vector<double>& dense,
+                               BlockScratch& blocks);
 
 }  // namespace carepath::mdp::detail

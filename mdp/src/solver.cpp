@@ -139,6 +139,7 @@ struct Solver::Workspace {
   detail::LinearSystem linear;
   detail::AbsorbingSystem absorbing;
   std::vector<double> dense;
+  detail::BlockScratch blocks;
 
   // Query state.
   const Model* model = nullptr;
@@ -184,8 +185,9 @@ struct Solver::Workspace {
   void build_reverse(const LocalSystem& q);
   bool attractor_policy(const LocalSystem& q);
   bool evaluate_policy(const LocalSystem& q, const std::vector<double>& b, std::vector<double>& x);
+  // by_blocks: the chain may fall apart into strongly connected blocks (a policy's, inside an MDP's SCC).
   bool solve_fixed_choices(const LocalSystem& q, const std::vector<std::uint32_t>& choice_of, const std::vector<double>& b,
-                           std::vector<double>& x);
+                           std::vector<double>& x, bool by_blocks);
   void policy_iteration(const LocalSystem& q);
   static constexpr std::uint64_t kRoundsBeforeSweeps = 8, kSweepsAhead = 1000, kSweepChunk = 16;
   bool sweep_ahead(const LocalSystem& q);
@@ -543,7 +545,7 @@ void Solver::Workspace::write_back(const std::uint32_t* states, std::uint32_t co
 
 // Solves x = Q x + b for one fixed choice per local state (a DTMC SCC, or a policy's chain).
 bool Solver::Workspace::solve_fixed_choices(const LocalSystem& q, const std::vector<std::uint32_t>& choice_of,
-                                            const std::vector<double>& b, std::vector<double>& x) {
+                                            const std::vector<double>& b, std::vector<double>& x, bool by_blocks) {
   absorbing.clear(q.n);
   for (std::uint32_t i = 0; i < q.n; ++i) {
     const std::uint32_t c = choice_of[i];
@@ -553,7 +555,10 @@ bool Solver::Workspace::solve_fixed_choices(const LocalSystem& q, const std::vec
     absorbing.exit[i] = q.external[c];
     absorbing.rhs[i] = b[c];
   }
-  if (!detail::solve_absorbing(absorbing, linear, dense)) return false;
+  if (by_blocks ? !detail::solve_absorbing_by_blocks(absorbing, linear, dense, blocks)
+                : !detail::solve_absorbing(absorbing, linear, dense)) {
+    return false;
+  }
   x.assign(absorbing.rhs.begin(), absorbing.rhs.end());
   return true;
 }
@@ -564,8 +569,9 @@ void Solver::Workspace::solve_dtmc_scc(const std::uint32_t* states, std::uint32_
   for (std::uint32_t i = 0; i < count; ++i) quotient_of[i] = i;
   policy_local.resize(count);
   for (std::uint32_t i = 0; i < count; ++i) policy_local[i] = sys.state_choice_start[i];
-  bool ok = solve_fixed_choices(sys, policy_local, sys.b_lo, xl);
-  if (ok && sound) ok = solve_fixed_choices(sys, policy_local, sys.b_hi, xu);
+  // A DTMC's SCC is one block already.
+  bool ok = solve_fixed_choices(sys, policy_local, sys.b_lo, xl, false);
+  if (ok && sound) ok = solve_fixed_choices(sys, policy_local, sys.b_hi, xu, false);
   if (!ok) {  // numerically singular: fall back to iteration on the same equations
     quotient = sys;
     if (sound) interval_iteration(quotient);
@@ -773,7 +779,7 @@ bool Solver::Workspace::attractor_policy(const LocalSystem& q) {
 }
 
 bool Solver::Workspace::evaluate_policy(const LocalSystem& q, const std::vector<double>& b, std::vector<double>& x) {
-  return solve_fixed_choices(q, policy_local, b, x);
+  return solve_fixed_choices(q, policy_local, b, x, true);
 }
 
 // A choice per local state that is best for x, by the normalized equations (self-loops divided out);

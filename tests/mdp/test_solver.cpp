@@ -398,6 +398,62 @@ TEST(Solver, PolicyIterationSweepingAheadStaysExact) {
   for (StateIndex s = 0; s < kChain; ++s) EXPECT_NEAR(rmin.values[s], best_min[s], 1e-12) << "state " << s;
 }
 
+// Policy iteration on one SCC of 1,101 states whose optimal policy's chain falls apart into blocks: a ring
+// of 500 states (larger than the elimination takes whole), 50 alone, and 250 pairs — evaluated block by
+// block. Closed forms (every step costs 1, "reset" back to state 0 never pays): around the ring, state i
+// reaches its exit after (500 - i) + (1 - q) V_0 + q V_after steps, so V_0 = 500 / q + V_after; a state
+// alone adds 1; a pair (even e -> odd o; o on with q, else back to e) adds 2 / q.
+TEST(Solver, PolicyIterationEvaluatesAChainBlockByBlock) {
+  constexpr StateIndex kRing = 500, kAlone = 50, kPairs = 250;
+  constexpr StateIndex kStates = kRing + kAlone + 2 * kPairs, kGoal = kStates;
+  constexpr double q = 0.25;
+  ModelBuilder b;
+  std::vector<double> reward;
+  auto choice = [&](std::initializer_list<std::pair<StateIndex, double>> transitions) {
+    b.add_choice();
+    for (const auto& [t, p] : transitions) b.add_transition(t, p);
+    reward.push_back(1.0);
+  };
+  for (StateIndex i = 0; i < kStates; ++i) {
+    b.add_state();
+    const StateIndex next = i + 1;  // kGoal after the last
+    if (i + 1 < kRing) choice({{next, 1.0}});
+    else if (i + 1 == kRing) choice({{next, q}, {0, 1.0 - q}});
+    else if (i < kRing + kAlone || (i - kRing - kAlone) % 2 == 0) choice({{next, 1.0}});
+    else choice({{next, q}, {i - 1, 1.0 - q}});
+    if (i != 0) choice({{0, 1.0}});  // reset: makes the whole an SCC
+  }
+  b.add_state();
+  choice({{kGoal, 1.0}});
+  reward.back() = 0.0;
+  Model m = b.finish();
+  m.add_reward(RewardStructure{"steps", reward});
+  std::vector<double> expected(kStates + 1, 0.0);
+  for (StateIndex p = kPairs; p-- > 0;) {
+    const StateIndex e = kRing + kAlone + 2 * p;
+    const double after = expected[e + 2];
+    expected[e] = after + 2.0 / q;
+    expected[e + 1] = after + (2.0 - q) / q;
+  }
+  for (StateIndex i = kRing + kAlone; i-- > kRing;) expected[i] = expected[i + 1] + 1.0;
+  expected[0] = kRing / q + expected[kRing];
+  for (StateIndex i = 1; i < kRing; ++i) expected[i] = (kRing - i) + (1.0 - q) * expected[0] + q * expected[kRing];
+  BitSet goal(m.state_count());
+  goal.set(kGoal);
+  Solver solver;
+  SolverOptions o;
+  o.produce_policy = true;
+  const Result r = solver.total_reward(m, *m.reward("steps"), goal, Objective::kMinimize, o);
+  EXPECT_NE(r.methods & kUsedPolicyIteration, 0u);
+  EXPECT_TRUE(r.exact);
+  for (StateIndex s = 0; s <= kStates; ++s) {
+    ASSERT_NEAR(r.values[s], expected[s], 1e-12 * expected[s]) << "state " << s;
+    if (s < kStates) {
+      EXPECT_EQ(r.policy[s], 0u) << "state " << s;  // never reset
+    }
+  }
+}
+
 // The iterative methods' values and policies against the same brute force: Gauss–Seidel and interval
 // iteration (Pmin's SCCs are iterated on equations built straight from the model, Pmax's after collapsing
 // end components; the policy is read greedily from the iterate).
