@@ -75,9 +75,10 @@ bool solve_linear(LinearSystem& system) {
   return true;
 }
 
-bool solve_absorbing(AbsorbingSystem& s, LinearSystem& scratch, std::vector<double>& q) {
+bool solve_absorbing(AbsorbingSystem& s, LinearSystem& scratch, std::vector<double>& q,
+                     std::uint32_t elimination_limit) {
   const std::uint32_t n = s.size;
-  if (n > kEliminationLimit) {
+  if (n > elimination_limit) {
     scratch.clear(n);
     std::vector<double> diagonal(s.exit);
     for (std::size_t k = 0; k < s.probability.size(); ++k) {
@@ -129,10 +130,11 @@ bool solve_absorbing(AbsorbingSystem& s, LinearSystem& scratch, std::vector<doub
 
 bool solve_absorbing_by_blocks(AbsorbingSystem& s, LinearSystem& scratch, std::vector<double>& dense,
                                BlockScratch& w) {
-  // Systems the elimination takes whole keep it: its order is what gets the York models' expected rewards
-  // (~2400) within 1e-12 of PRISM's rationals, a few units in the last place that block order can miss.
+  // Small systems are eliminated whole: the search would cost more than it saves, and the elimination's
+  // order is what gets the York models' expected rewards (~2400) within 1e-12 of PRISM's rationals — a few
+  // units in the last place that block order can miss.
   const std::uint32_t n = s.size;
-  if (n <= kEliminationLimit) return solve_absorbing(s, scratch, dense);
+  if (n <= kBlockEliminationLimit) return solve_absorbing(s, scratch, dense);
   // Q by source (a counting sort), then its SCCs.
   const std::size_t m = s.from.size();
   w.start.assign(std::size_t{n} + 1, 0);
@@ -151,7 +153,7 @@ bool solve_absorbing_by_blocks(AbsorbingSystem& s, LinearSystem& scratch, std::v
       n, w.target.data(), [start](std::uint32_t v) { return std::pair{start[v], start[v + 1]}; },
       [](std::uint32_t) { return true; }, std::views::iota(0u, n), w.tarjan);
   const std::size_t blocks = w.tarjan.start.size() - 1;
-  if (blocks == 1) return solve_absorbing(s, scratch, dense);
+  if (blocks == 1) return solve_absorbing(s, scratch, dense, kBlockEliminationLimit);
   // Blocks come successors first, so every transition out of a block leads to solved unknowns, whose
   // solution has replaced their right-hand side.
   double* x = s.rhs.data();
@@ -192,7 +194,7 @@ bool solve_absorbing_by_blocks(AbsorbingSystem& s, LinearSystem& scratch, std::v
       b.rhs[l] = acc;
     }
     scratch.forget_ordering();  // the ordering kept for policy iteration's rounds belongs to whole systems
-    if (!solve_absorbing(b, scratch, dense)) return false;
+    if (!solve_absorbing(b, scratch, dense, kBlockEliminationLimit)) return false;
     for (std::uint32_t l = 0; l < size; ++l) x[nodes[l]] = b.rhs[l];
   }
   scratch.forget_ordering();

@@ -9,6 +9,12 @@
 
 namespace carepath::mdp::detail {
 
+inline constexpr std::uint32_t kEliminationLimit = 400;
+/// The same limit for the blocks of solve_absorbing_by_blocks, which hands larger blocks to KLU: the dense
+/// elimination's n^2 matrix and column scans were half of consensus_coin4_K2's Pmax with blocks of
+/// 240-514 at 400 (0.050 s; 0.025 s at 96, 0.030 s at 128, 0.046 s at 64: small KLU calls cost more).
+inline constexpr std::uint32_t kBlockEliminationLimit = 96;
+
 /// A square system given as triplets of the matrix A = I - P (row, column, value), assembled by the caller.
 struct LinearSystem {
   std::uint32_t size = 0;
@@ -44,7 +50,7 @@ bool solve_linear(LinearSystem& system);
 /// exit[i] the probability mass leaving the system from i (self-loops dropped, so the diagonal of I - Q
 /// is exit[i] + sum_j Q_ij). Solved by GTH-style state elimination (Grassmann, Taksar & Heyman 1985),
 /// which only adds non-negative quantities and so keeps full relative accuracy even when exits are tiny;
-/// above kEliminationLimit unknowns, by KLU on I - Q.
+/// above elimination_limit unknowns (kEliminationLimit unless told), by KLU on I - Q.
 struct AbsorbingSystem {
   std::uint32_t size = 0;
   std::vector<std::uint32_t> from, to;
@@ -66,10 +72,9 @@ struct AbsorbingSystem {
   }
 };
 
-inline constexpr std::uint32_t kEliminationLimit = 400;
-
 /// Returns false if the system is singular (some unknown cannot leave) or not finite.
-bool solve_absorbing(AbsorbingSystem& system, LinearSystem& scratch, std::vector<double>& dense);
+bool solve_absorbing(AbsorbingSystem& system, LinearSystem& scratch, std::vector<double>& dense,
+                     std::uint32_t elimination_limit = kEliminationLimit);
 
 /// What solve_absorbing_by_blocks reuses between calls (nothing is allocated for same-size systems).
 struct BlockScratch {
@@ -87,7 +92,7 @@ struct BlockScratch {
 /// by solve_absorbing with the mass into solved blocks as its exit. A policy's chain inside an MDP's SCC is
 /// mostly acyclic (leader_async6: 14,299 of 14,357 unknowns alone), where one sparse LU of the whole would
 /// spend most of its time ordering. Same answer as solve_absorbing, up to rounding; systems of up to
-/// kEliminationLimit unknowns go to solve_absorbing whole.
+/// kBlockEliminationLimit unknowns go to solve_absorbing whole.
 bool solve_absorbing_by_blocks(AbsorbingSystem& system, LinearSystem& scratch, std::vector<double>& dense,
                                BlockScratch& blocks);
 
