@@ -92,6 +92,11 @@ struct LocalShape {
 
 // The iteration form of a LocalSystem: self-loops divided out once, so a choice's value is
 // b' + sum p' x_t over the other states (p' = p / non_self, b' = b / non_self).
+// A state's lower and upper bound, iterated together: one gather brings both.
+struct Bounds {
+  double lo, hi;
+};
+
 struct Normalized {
   // The sweep prefetches the iterate of the transition this far ahead (its reads of x are a gather the
   // hardware cannot predict; 15-25% off zeroconf's sweeps); `target` is padded with as many zeros.
@@ -134,6 +139,7 @@ struct Solver::Workspace {
   std::vector<std::uint32_t> policy_before;  // sweep_ahead: the policy to return to
   std::vector<std::uint32_t> policy_chunk;   // sweep_ahead: the improved policy after the last chunk
   std::vector<double> xl, xu, xv;       // local values
+  std::vector<Bounds> xb;               // interval iteration: both bounds of a state side by side
   Normalized norm;
   std::vector<std::uint32_t> queue;
   detail::LinearSystem linear;
@@ -222,6 +228,8 @@ struct Solver::Workspace {
   void iterate_intervals();
   template <bool Maximize>
   bool sweep(std::vector<double>& x, const std::vector<double>& b) const;
+  template <bool Maximize>
+  bool sweep_bounds(std::vector<Bounds>& x) const;
   bool sweep_any(std::vector<double>& x, const std::vector<double>& b) const {
     return maximize() ? sweep<true>(x, b) : sweep<false>(x, b);
   }
@@ -1108,6 +1116,55 @@ bool Solver::Workspace::sweep(std::vector<double>& x, const std::vector<double>&
   return done;
 }
 
+// One Gauss–Seidel pass that updates both bounds, each exactly as its own sweep would (the lower iterate's
+// updates never read the upper's, nor the other way round), over the choices' transitions once: the
+// structure is streamed once for two iterates, and a state's two bounds share the cache line the gather
+// brings in. True when every state's gap is within ε (what interval iteration stops on).
+template <bool Maximize>
+bool Solver::Workspace::sweep_bounds(std::vector<Bounds>& x) const {
+  const std::uint32_t* owner = norm.owner.data();
+  const std::uint32_t* cs = norm.choice_start.data();
+  const std::uint32_t* tg = norm.target.data();
+  const double* pp = norm.p.data();
+  const double* lo_constant = norm.b_lo.data();
+  const double* hi_constant = norm.b_hi.data();
+  Bounds* xx = x.data();
+  const double eps = options.epsilon;
+  const bool relative = options.relative;
+  constexpr double kWorst = Maximize ? -kInfinity : kInfinity;
+  bool close_enough = true;
+  const auto choices = static_cast<std::uint32_t>(norm.owner.size());
+  if (choices == 0) return true;
+  auto close = [&](std::uint32_t i, double lower, double upper) {
+    if (close_enough) {  // once a gap is too wide, the answer is known
+      const double gap = upper - lower;
+      close_enough = gap <= (relative ? eps * std::abs(lower) : eps);
+    }
+    xx[i] = Bounds{lower, upper};
+  };
+  std::uint32_t current = owner[0];
+  double best_lo = kWorst, best_hi = kWorst;
+  for (std::uint32_t c = 0; c < choices; ++c) {
+    const std::uint32_t o = owner[c];
+    if (o != current) {
+      close(current, best_lo, best_hi);
+      best_lo = best_hi = kWorst;
+      current = o;
+    }
+    double lower = lo_constant[c], upper = hi_constant[c];
+    for (std::uint32_t j = cs[c]; j < cs[c + 1]; ++j) {
+      __builtin_prefetch(xx + tg[j + Normalized::kPrefetchDistance]);
+      const Bounds& t = xx[tg[j]];
+      lower += pp[j] * t.lo;
+      upper += pp[j] * t.hi;
+    }
+    best_lo = Maximize ? (lower > best_lo ? lower : best_lo) : (lower < best_lo ? lower : best_lo);
+    best_hi = Maximize ? (upper > best_hi ? upper : best_hi) : (upper < best_hi ? upper : best_hi);
+  }
+  close(current, best_lo, best_hi);
+  return close_enough;
+}
+
 void Solver::Workspace::iterate_values() {
   result->methods |= kUsedGaussSeidel;
   xl.assign(norm.n, 0.0);
@@ -1150,18 +1207,42 @@ void Solver::Workspace::iterate_intervals() {
     return true;
   };
   bool upper_known = reward == nullptr;
+  std::uint64_t single_sweeps = 0;  // of one iterate: the lower bound's before an upper one is known, and the guesses'
   const auto t0 = options.measure_time ? Clock::now() : Clock::time_point{};
-  for (;;) {
+  bool stop = false;
+  while (!stop) {
     if (cancelled()) {
       result->status = SolveStatus::kCancelled;
       break;
     }
-    ++sweeps;
-    const bool lower_settled = sweep(xl, norm.b_lo);
     if (upper_known) {
-      sweep(xu, norm.b_hi);
-      if (gap_ok()) break;
-    } else if (lower_settled || sweeps % 64 == 0) {
+      // Both bounds in one pass from here on.
+      xb.resize(n);
+      for (std::uint32_t i = 0; i < n; ++i) xb[i] = Bounds{xl[i], xu[i]};
+      const std::uint64_t first = sweeps;
+      for (;;) {
+        if (cancelled()) {
+          result->status = SolveStatus::kCancelled;
+          break;
+        }
+        ++sweeps;
+        if (maximize() ? sweep_bounds<true>(xb) : sweep_bounds<false>(xb)) break;
+        if (sweeps >= options.max_iterations) {
+          result->status = SolveStatus::kIterationCap;
+          break;
+        }
+      }
+      for (std::uint32_t i = 0; i < n; ++i) {
+        xl[i] = xb[i].lo;
+        xu[i] = xb[i].hi;
+      }
+      result->nonzero_sweeps += 2 * (sweeps - first) * norm.p.size();
+      break;
+    }
+    ++sweeps;
+    ++single_sweeps;
+    const bool lower_settled = sweep(xl, norm.b_lo);
+    if (lower_settled || sweeps % 64 == 0) {
       // Guess an upper bound a little above the lower iterate, from tight to loose, and keep the first
       // that one Gauss–Seidel sweep does not raise (then it is above the unique fixpoint).
       for (double delta = std::max(options.epsilon, 1e-14); delta <= 1e-2 && !upper_known; delta *= 10.0) {
@@ -1169,6 +1250,7 @@ void Solver::Workspace::iterate_intervals() {
         for (std::uint32_t i = 0; i < n; ++i) xu[i] = xl[i] + delta * (std::abs(xl[i]) + 1.0);
         std::copy(xu.begin(), xu.end(), xv.begin());
         sweep(xv, norm.b_hi);
+        ++single_sweeps;
         bool inductive = true;
         // Zero-reward moves make the inequality tight (B(u) = u exactly in real arithmetic): allow the
         // rounding of one sweep, 4 ulps.
@@ -1179,15 +1261,15 @@ void Solver::Workspace::iterate_intervals() {
         }
       }
       if (!upper_known) xu.assign(n, kInfinity);
-      else if (gap_ok()) break;
+      else stop = gap_ok();
     }
-    if (sweeps >= options.max_iterations) {
+    if (!stop && sweeps >= options.max_iterations) {
       result->status = SolveStatus::kIterationCap;
       break;
     }
   }
   result->iterations += sweeps;
-  result->nonzero_sweeps += sweeps * norm.p.size() * (upper_known ? 2 : 1);
+  result->nonzero_sweeps += single_sweeps * norm.p.size();
   if (options.measure_time) result->sweep_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
   greedy_policy(xl);
 }
