@@ -13,6 +13,7 @@
 #include <cmath>
 #include <numeric>
 #include <string>
+#include <type_traits>
 
 namespace carepath::mdp {
 
@@ -1072,12 +1073,46 @@ void Solver::Workspace::build_normalized(const std::uint32_t* states, std::uint3
   norm.target.resize(kept + Normalized::kPrefetchDistance);
 }
 
+// The loop both Gauss–Seidel passes share: the choices in order, the best value of the current state's
+// choices kept while they run, close(state, best) once its last has run. Value is a double (one iterate)
+// or Bounds (both, compared component by component); value_of(c) is choice c's value on the iterate.
+// Always inlined: left to the compiler, the default sweep took 21% more instructions (zeroconf_N1000_K2).
+template <bool Maximize, class Value, class ValueOf, class Close>
+[[gnu::always_inline]] inline void for_each_state_best(const Normalized& norm, ValueOf&& value_of, Close&& close) {
+  constexpr double kWorst = Maximize ? -kInfinity : kInfinity;
+  auto keep_better = [](double v, double best) { return Maximize ? (v > best ? v : best) : (v < best ? v : best); };
+  const std::uint32_t* owner = norm.owner.data();
+  const auto choices = static_cast<std::uint32_t>(norm.owner.size());
+  if (choices == 0) return;
+  std::uint32_t current = owner[0];
+  Value best{};
+  auto reset = [&] {
+    if constexpr (std::is_same_v<Value, Bounds>) best = Bounds{kWorst, kWorst};
+    else best = kWorst;
+  };
+  reset();
+  for (std::uint32_t c = 0; c < choices; ++c) {
+    const std::uint32_t o = owner[c];
+    if (o != current) {
+      close(current, best);
+      reset();
+      current = o;
+    }
+    const Value v = value_of(c);
+    if constexpr (std::is_same_v<Value, Bounds>) {
+      best = Bounds{keep_better(v.lo, best.lo), keep_better(v.hi, best.hi)};
+    } else {
+      best = keep_better(v, best);
+    }
+  }
+  close(current, best);
+}
+
 // One Gauss–Seidel sweep in place; returns true when no state moved by more than epsilon. It runs over
 // the choices in one loop, closing a state when the owner changes (10-20% faster than a loop over states
 // with one over their choices inside, on zeroconf's 1-4 choices per state). Every state has a choice.
 template <bool Maximize>
 bool Solver::Workspace::sweep(std::vector<double>& x, const std::vector<double>& b) const {
-  const std::uint32_t* owner = norm.owner.data();
   const std::uint32_t* cs = norm.choice_start.data();
   const std::uint32_t* tg = norm.target.data();
   const double* pp = norm.p.data();
@@ -1085,34 +1120,24 @@ bool Solver::Workspace::sweep(std::vector<double>& x, const std::vector<double>&
   double* xx = x.data();
   const double eps = options.epsilon;
   const bool relative = options.relative;
-  constexpr double kWorst = Maximize ? -kInfinity : kInfinity;
   bool done = true;
-  const auto choices = static_cast<std::uint32_t>(norm.owner.size());
-  if (choices == 0) return true;
-  auto close = [&](std::uint32_t i, double best) {
-    if (done) {  // once a state has moved, the sweep's answer is known: no more reads of the old value
-      const double diff = std::abs(best - xx[i]);
-      if (diff > (relative ? eps * std::abs(best) : eps) && !(diff == 0.0)) done = false;
-    }
-    xx[i] = best;
-  };
-  std::uint32_t current = owner[0];
-  double best = kWorst;
-  for (std::uint32_t c = 0; c < choices; ++c) {
-    const std::uint32_t o = owner[c];
-    if (o != current) {
-      close(current, best);
-      best = kWorst;
-      current = o;
-    }
-    double v = bb[c];
-    for (std::uint32_t j = cs[c]; j < cs[c + 1]; ++j) {
-      __builtin_prefetch(xx + tg[j + Normalized::kPrefetchDistance]);
-      v += pp[j] * xx[tg[j]];
-    }
-    best = Maximize ? (v > best ? v : best) : (v < best ? v : best);
-  }
-  close(current, best);
+  for_each_state_best<Maximize, double>(
+      norm,
+      [&](std::uint32_t c) {
+        double v = bb[c];
+        for (std::uint32_t j = cs[c]; j < cs[c + 1]; ++j) {
+          __builtin_prefetch(xx + tg[j + Normalized::kPrefetchDistance]);
+          v += pp[j] * xx[tg[j]];
+        }
+        return v;
+      },
+      [&](std::uint32_t i, double best) {
+        if (done) {  // once a state has moved, the sweep's answer is known: no more reads of the old value
+          const double diff = std::abs(best - xx[i]);
+          if (diff > (relative ? eps * std::abs(best) : eps) && !(diff == 0.0)) done = false;
+        }
+        xx[i] = best;
+      });
   return done;
 }
 
@@ -1122,7 +1147,6 @@ bool Solver::Workspace::sweep(std::vector<double>& x, const std::vector<double>&
 // brings in. True when every state's gap is within ε (what interval iteration stops on).
 template <bool Maximize>
 bool Solver::Workspace::sweep_bounds(std::vector<Bounds>& x) const {
-  const std::uint32_t* owner = norm.owner.data();
   const std::uint32_t* cs = norm.choice_start.data();
   const std::uint32_t* tg = norm.target.data();
   const double* pp = norm.p.data();
@@ -1131,37 +1155,26 @@ bool Solver::Workspace::sweep_bounds(std::vector<Bounds>& x) const {
   Bounds* xx = x.data();
   const double eps = options.epsilon;
   const bool relative = options.relative;
-  constexpr double kWorst = Maximize ? -kInfinity : kInfinity;
   bool close_enough = true;
-  const auto choices = static_cast<std::uint32_t>(norm.owner.size());
-  if (choices == 0) return true;
-  auto close = [&](std::uint32_t i, double lower, double upper) {
-    if (close_enough) {  // once a gap is too wide, the answer is known
-      const double gap = upper - lower;
-      close_enough = gap <= (relative ? eps * std::abs(lower) : eps);
-    }
-    xx[i] = Bounds{lower, upper};
-  };
-  std::uint32_t current = owner[0];
-  double best_lo = kWorst, best_hi = kWorst;
-  for (std::uint32_t c = 0; c < choices; ++c) {
-    const std::uint32_t o = owner[c];
-    if (o != current) {
-      close(current, best_lo, best_hi);
-      best_lo = best_hi = kWorst;
-      current = o;
-    }
-    double lower = lo_constant[c], upper = hi_constant[c];
-    for (std::uint32_t j = cs[c]; j < cs[c + 1]; ++j) {
-      __builtin_prefetch(xx + tg[j + Normalized::kPrefetchDistance]);
-      const Bounds& t = xx[tg[j]];
-      lower += pp[j] * t.lo;
-      upper += pp[j] * t.hi;
-    }
-    best_lo = Maximize ? (lower > best_lo ? lower : best_lo) : (lower < best_lo ? lower : best_lo);
-    best_hi = Maximize ? (upper > best_hi ? upper : best_hi) : (upper < best_hi ? upper : best_hi);
-  }
-  close(current, best_lo, best_hi);
+  for_each_state_best<Maximize, Bounds>(
+      norm,
+      [&](std::uint32_t c) {
+        double lower = lo_constant[c], upper = hi_constant[c];
+        for (std::uint32_t j = cs[c]; j < cs[c + 1]; ++j) {
+          __builtin_prefetch(xx + tg[j + Normalized::kPrefetchDistance]);
+          const Bounds& t = xx[tg[j]];
+          lower += pp[j] * t.lo;
+          upper += pp[j] * t.hi;
+        }
+        return Bounds{lower, upper};
+      },
+      [&](std::uint32_t i, Bounds best) {
+        if (close_enough) {  // once a gap is too wide, the answer is known
+          const double gap = best.hi - best.lo;
+          close_enough = gap <= (relative ? eps * std::abs(best.lo) : eps);
+        }
+        xx[i] = best;
+      });
   return close_enough;
 }
 
