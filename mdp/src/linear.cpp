@@ -1,4 +1,5 @@
-// Dense LU (Eigen PartialPivLU) up to kDenseLimit unknowns, KLU (SuiteSparse) above.
+// Dense LU (Eigen, extended precision) up to kDenseLimit unknowns, KLU (SuiteSparse) above; GTH elimination
+// for absorbing chains, and their block-by-block solve.
 #include "linear.hpp"
 
 #include <Eigen/Dense>

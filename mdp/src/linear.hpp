@@ -1,5 +1,5 @@
-// Internal: solves the small linear systems (I - P) x = b of SCCs — dense LU (Eigen) for small ones,
-// sparse LU (SuiteSparse KLU) above. Not part of the public API.
+// Internal: solves the linear systems (I - P) x = b of SCCs and policies — GTH elimination or dense LU
+// (Eigen) for small ones, sparse LU (SuiteSparse KLU) above, block by block for a policy's chain. Not public.
 #pragma once
 
 #include "tarjan.hpp"
