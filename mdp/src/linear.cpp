@@ -32,7 +32,7 @@ bool solve_dense(LinearSystem& s) {
 
 bool solve_klu(LinearSystem& s) {
   const std::uint32_t n = s.size;
-  // Triplets -> CSC with duplicates summed.
+  // Triplets -> CSC, duplicates summed below.
   std::vector<int> ap(n + 1, 0);
   for (auto c : s.cols) ++ap[c + 1];
   std::partial_sum(ap.begin(), ap.end(), ap.begin());
@@ -44,6 +44,28 @@ bool solve_klu(LinearSystem& s) {
     ai[static_cast<std::size_t>(at)] = static_cast<int>(s.rows[i]);
     ax[static_cast<std::size_t>(at)] = s.values[i];
   }
+  // KLU rejects a row index twice in a column (KLU_INVALID, which read as "singular"): sum them. They arise
+  // where two transitions of a choice lead into one collapsed end component, or a caller's triplets repeat.
+  std::vector<int>& where = cursor;  // per row: its entry in the current column, or below the column's start
+  std::fill(where.begin(), where.end(), -1);
+  int kept = 0;
+  for (std::uint32_t j = 0; j < n; ++j) {
+    const int column_start = kept;
+    const int p_end = ap[j + 1];
+    for (int p = ap[j]; p < p_end; ++p) {
+      const auto row = static_cast<std::size_t>(ai[static_cast<std::size_t>(p)]);
+      if (where[row] >= column_start) {
+        ax[static_cast<std::size_t>(where[row])] += ax[static_cast<std::size_t>(p)];
+      } else {
+        where[row] = kept;
+        ai[static_cast<std::size_t>(kept)] = static_cast<int>(row);
+        ax[static_cast<std::size_t>(kept)] = ax[static_cast<std::size_t>(p)];
+        ++kept;
+      }
+    }
+    ap[j] = column_start;
+  }
+  ap[n] = kept;
   klu_common common;
   klu_defaults(&common);
   // No block triangular form: the systems come from one SCC each (or a policy's chain inside one), so the
