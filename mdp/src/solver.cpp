@@ -203,7 +203,8 @@ struct Solver::Workspace {
     iterate_values();
   }
   void normalize(const LocalSystem& q);
-  LocalShape scan_local(const std::uint32_t* states, std::uint32_t count);
+  // ec_candidates: also gather the choices collapsing would consider, for may_have_end_component().
+  LocalShape scan_local(const std::uint32_t* states, std::uint32_t count, bool ec_candidates);
   void prefetch_ahead(const std::uint32_t* states, std::uint32_t count, std::uint32_t i) const;
   // The loop the systems of an SCC are built by: its states in order (prefetching ahead), on_state(i, s),
   // then on_choice(i, s, c) for each candidate choice (choice_ok) of the state.
@@ -220,6 +221,8 @@ struct Solver::Workspace {
     }
   }
   bool iterates_in_place(std::uint32_t count, bool dtmc, bool upstream_exact) const;
+  bool may_have_end_component(std::uint32_t count);
+  bool candidate_loops_only = false;  // scan_local with ec_candidates: some candidate choice only loops
   // Whether the fixpoint needs end components collapsed to be unique (Pmax: all; Rmin: zero-reward ones).
   [[nodiscard]] bool needs_collapse() const { return reward == nullptr ? maximize() : !maximize(); }
   [[nodiscard]] Method mdp_scc_method(std::uint32_t count, bool upstream_exact) const;
@@ -479,23 +482,45 @@ void Solver::Workspace::prefetch_ahead(const std::uint32_t* states, std::uint32_
 // Numbers the SCC's states locally and counts their candidate choices and transitions, so that the
 // systems below are sized first and filled by index (growing them by push_back copied and faulted in each
 // array about twice over on large SCCs).
-LocalShape Solver::Workspace::scan_local(const std::uint32_t* states, std::uint32_t count) {
+LocalShape Solver::Workspace::scan_local(const std::uint32_t* states, std::uint32_t count, bool ec_candidates) {
   const std::uint32_t* rs = model->row_start().data();
+  const StateIndex* cols = model->columns().data();
+  const double* rew = reward != nullptr ? reward->data() : nullptr;
   LocalShape shape;
   std::uint32_t ok = 1;  // candidate choices of the state before
+  if (ec_candidates) {
+    adj_start.resize(std::size_t{count} + 1);
+    adj_target.clear();
+    candidate_loops_only = false;
+  }
   for_each_candidate(
       states, count,
       [&](std::uint32_t i, StateIndex s) {
         local[s] = i;
         shape.dtmc = shape.dtmc && ok == 1;
         ok = 0;
+        if (ec_candidates) adj_start[i] = static_cast<std::uint32_t>(adj_target.size());
       },
-      [&](std::uint32_t, StateIndex, std::uint32_t c) {
+      [&](std::uint32_t, StateIndex s, std::uint32_t c) {
         ++ok;
         ++shape.choices;
         shape.transitions += rs[c + 1] - rs[c];
+        // The choices collapsing would consider: never leaving the SCC and, for Rmin, collecting nothing.
+        // Their targets go in as model states (not all have a local index yet); see may_have_end_component.
+        if (!ec_candidates || (rew != nullptr && rew[c] != 0.0)) return;
+        bool inside = true, loops = true;
+        for (std::uint32_t j = rs[c]; j < rs[c + 1] && inside; ++j) {
+          inside = in_scc.test(cols[j]);
+          loops = loops && cols[j] == s;
+        }
+        if (!inside) return;
+        candidate_loops_only = candidate_loops_only || loops;
+        for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) {
+          if (cols[j] != s) adj_target.push_back(cols[j]);
+        }
       });
   shape.dtmc = shape.dtmc && ok == 1;
+  if (ec_candidates) adj_start[count] = static_cast<std::uint32_t>(adj_target.size());
   return shape;
 }
 
@@ -950,6 +975,22 @@ bool Solver::Workspace::iterates_in_place(std::uint32_t count, bool dtmc, bool u
     if (options.method == Method::kValueIteration && !sound) return true;
   }
   return !needs_collapse() && mdp_scc_method(count, upstream_exact) != Method::kExact;
+}
+
+// Whether the SCC may hold an end component of the choices collapsing would consider (candidates that
+// never leave it and, for Rmin, collect no reward): a cycle of such choices, or one that only loops. Read
+// from the model by scan_local(..., true), so that an SCC with none — zeroconf's Pmax and Rmin SCCs of
+// 450,000 and 520,000 states — is iterated on equations built straight from the model, without the
+// LocalSystem the collapse works on (60 MB there).
+bool Solver::Workspace::may_have_end_component(std::uint32_t count) {
+  if (candidate_loops_only) return true;
+  if (adj_target.empty()) return false;
+  for (std::uint32_t& t : adj_target) t = local[t];
+  const std::uint32_t* start = adj_start.data();
+  detail::tarjan(
+      count, adj_target.data(), [start](std::uint32_t v) { return std::pair{start[v], start[v + 1]}; },
+      [](std::uint32_t) { return true; }, std::views::iota(0u, count), local_tarjan);
+  return local_tarjan.start.size() - 1 != count;  // some cycle: look closer (collapse_end_components)
 }
 
 // The method for an MDP SCC (or a DTMC SCC not given to LU): options.method, with kAuto resolved by size,
@@ -1618,10 +1659,16 @@ void Solver::Workspace::run(const BitSet* avoid, const BitSet& target) {
     // Tarjan's order within the SCC (successors before the states that reach them) is what makes
     // Gauss–Seidel converge fast here; index order tripled the sweeps on zeroconf.
     for (std::uint32_t i = 0; i < count; ++i) in_scc.set(states[i]);
-    const LocalShape shape = scan_local(states, count);
+    // An SCC to be iterated whose fixpoint may need collapsing: look for end components on the way.
+    const bool ec_check = needs_collapse() && mdp_scc_method(count, upstream_exact) != Method::kExact;
+    const LocalShape shape = scan_local(states, count, ec_check);
     const bool dtmc = shape.dtmc;
     const std::uint32_t before = r.methods;
-    if (iterates_in_place(count, dtmc, upstream_exact)) {
+    bool in_place = iterates_in_place(count, dtmc, upstream_exact);
+    if (!in_place && ec_check && !(dtmc && (options.method == Method::kAuto || options.method == Method::kExact))) {
+      in_place = !may_have_end_component(count);  // nothing to collapse after all
+    }
+    if (in_place) {
       if (!maximize()) order_from_exits(states, count);
       build_normalized(states, count, shape);
       if (sound) iterate_intervals();
