@@ -105,7 +105,6 @@ struct Normalized {
   std::uint32_t n = 0;
   std::vector<std::uint32_t> state_start;   // n + 1, into choices
   std::vector<std::uint32_t> choice_start;  // choices + 1, into transitions
-  std::vector<std::uint32_t> owner;         // per choice: its state (the sweep runs over choices)
   std::vector<std::uint32_t> target;
   std::vector<double> p, b_lo, b_hi;
   std::vector<std::uint32_t> choice_global;  // model choice per choice (build_normalized only)
@@ -934,7 +933,6 @@ void Solver::Workspace::normalize(const LocalSystem& q) {
   const std::uint32_t choices = q.choices();
   norm.n = q.n;
   norm.state_start.assign(q.state_choice_start.begin(), q.state_choice_start.end());
-  norm.owner.assign(q.choice_owner.begin(), q.choice_owner.begin() + choices);
   norm.choice_start.resize(choices + 1);
   norm.b_lo.resize(choices);
   norm.b_hi.resize(sound ? choices : 0);  // the upper bounds' constants: interval iteration only
@@ -1066,7 +1064,6 @@ void Solver::Workspace::build_normalized(const std::uint32_t* states, std::uint3
   norm.state_start.resize(count + 1);
   norm.choice_start.resize(shape.choices + 1);
   norm.choice_global.resize(shape.choices);
-  norm.owner.resize(shape.choices);
   norm.b_lo.resize(shape.choices);
   norm.b_hi.resize(sound ? shape.choices : 0);
   norm.target.resize(shape.transitions + Normalized::kPrefetchDistance);
@@ -1077,7 +1074,7 @@ void Solver::Workspace::build_normalized(const std::uint32_t* states, std::uint3
   norm.choice_start[0] = 0;
   for_each_candidate(
       states, count, [&](std::uint32_t i, StateIndex) { norm.state_start[i] = k; },
-      [&](std::uint32_t i, StateIndex s, std::uint32_t c) {
+      [&](std::uint32_t, StateIndex s, std::uint32_t c) {
         double b_lo = rew != nullptr ? rew[c] : 0.0;
         double b_hi = b_lo, non_self = 0.0;
         const std::uint32_t first = kept;
@@ -1095,7 +1092,6 @@ void Solver::Workspace::build_normalized(const std::uint32_t* states, std::uint3
           }
         }
         norm.choice_global[k] = c;
-        norm.owner[k] = i;
         if (non_self <= 0.0) {  // only loops: no value from iteration
           kept = first;
           norm.b_lo[k] = loop_value;
@@ -1108,7 +1104,6 @@ void Solver::Workspace::build_normalized(const std::uint32_t* states, std::uint3
         norm.choice_start[++k] = kept;
       });
   norm.state_start[count] = k;
-  norm.owner.resize(k);
   norm.p.resize(kept);
   std::fill(norm.target.begin() + kept, norm.target.begin() + kept + Normalized::kPrefetchDistance, 0u);
   norm.target.resize(kept + Normalized::kPrefetchDistance);
@@ -1122,10 +1117,16 @@ template <bool Maximize, class Value, class ValueOf, class Close>
 [[gnu::always_inline]] inline void for_each_state_best(const Normalized& norm, ValueOf&& value_of, Close&& close) {
   constexpr double kWorst = Maximize ? -kInfinity : kInfinity;
   auto keep_better = [](double v, double best) { return Maximize ? (v > best ? v : best) : (v < best ? v : best); };
-  const std::uint32_t* owner = norm.owner.data();
-  const auto choices = static_cast<std::uint32_t>(norm.owner.size());
+  // A state's choices end where the next state's begin: the boundary is kept in a register and read
+  // from state_start once per state (a per-choice owner array was 4 more bytes a choice to stream).
+  // States without choices are skipped, never closed.
+  const std::uint32_t* state_start = norm.state_start.data();
+  const std::uint32_t states = norm.n;
+  const std::uint32_t choices = states == 0 ? 0 : state_start[states];
   if (choices == 0) return;
-  std::uint32_t current = owner[0];
+  std::uint32_t current = 0;
+  while (state_start[current + 1] == 0) ++current;
+  std::uint32_t state_end = state_start[current + 1];
   Value best{};
   auto reset = [&] {
     if constexpr (std::is_same_v<Value, Bounds>) best = Bounds{kWorst, kWorst};
@@ -1133,11 +1134,11 @@ template <bool Maximize, class Value, class ValueOf, class Close>
   };
   reset();
   for (std::uint32_t c = 0; c < choices; ++c) {
-    const std::uint32_t o = owner[c];
-    if (o != current) {
+    if (c == state_end) {
       close(current, best);
       reset();
-      current = o;
+      do state_end = state_start[++current + 1];
+      while (state_end == c);
     }
     const Value v = value_of(c);
     if constexpr (std::is_same_v<Value, Bounds>) {
@@ -1150,7 +1151,7 @@ template <bool Maximize, class Value, class ValueOf, class Close>
 }
 
 // One Gauss–Seidel sweep in place; returns true when no state moved by more than epsilon. It runs over
-// the choices in one loop, closing a state when the owner changes (10-20% faster than a loop over states
+// the choices in one loop, closing a state where its choices end (10-20% faster than a loop over states
 // with one over their choices inside, on zeroconf's 1-4 choices per state). Every state has a choice.
 template <bool Maximize>
 bool Solver::Workspace::sweep(std::vector<double>& x, const std::vector<double>& b) const {
