@@ -966,7 +966,8 @@ void Solver::Workspace::normalize(const LocalSystem& q) {
 // Whether the SCC is solved by iteration on its own equations — no end components to collapse, no LU,
 // no policy iteration — in which case its normalized system is built straight from the model
 // (build_normalized), skipping the LocalSystem: half the memory written on large SCCs. Mirrors the
-// choices of run() and solve_mdp_scc().
+// choices of run() and solve_mdp_scc(); run() also iterates in place an SCC that needs collapsing in
+// principle but holds no end component (may_have_end_component).
 bool Solver::Workspace::iterates_in_place(std::uint32_t count, bool dtmc, bool upstream_exact) const {
   if (dtmc) {
     if (options.method == Method::kAuto || options.method == Method::kExact) return false;  // LU
@@ -1664,11 +1665,10 @@ void Solver::Workspace::run(const BitSet* avoid, const BitSet& target) {
     const bool ec_check = needs_collapse() && mdp_scc_method(count, upstream_exact) != Method::kExact;
     const LocalShape shape = scan_local(states, count, ec_check);
     const bool dtmc = shape.dtmc;
+    const bool lu = dtmc && (options.method == Method::kAuto || options.method == Method::kExact);
     const std::uint32_t before = r.methods;
-    bool in_place = iterates_in_place(count, dtmc, upstream_exact);
-    if (!in_place && ec_check && !(dtmc && (options.method == Method::kAuto || options.method == Method::kExact))) {
-      in_place = !may_have_end_component(count);  // nothing to collapse after all
-    }
+    // In place also where the check finds nothing to collapse after all.
+    const bool in_place = iterates_in_place(count, dtmc, upstream_exact) || (ec_check && !lu && !may_have_end_component(count));
     if (in_place) {
       if (!maximize()) order_from_exits(states, count);
       build_normalized(states, count, shape);
@@ -1680,7 +1680,6 @@ void Solver::Workspace::run(const BitSet* avoid, const BitSet& target) {
         chosen[states[i]] = norm.choice_global[policy_local[i]];
       }
     } else {
-      const bool lu = dtmc && (options.method == Method::kAuto || options.method == Method::kExact);
       // Minimizing SCCs that will be iterated (after collapsing, for Rmin) get the exits-first order too.
       if (!maximize() && !lu && mdp_scc_method(count, upstream_exact) != Method::kExact) order_from_exits(states, count);
       build_local(states, count, shape);
