@@ -1110,53 +1110,49 @@ void Solver::Workspace::build_normalized(const std::uint32_t* states, std::uint3
   norm.target.resize(kept + Normalized::kPrefetchDistance);
 }
 
-// The loop both Gauss–Seidel passes share: the choices in order, the best value of the current state's
-// choices kept while they run, close(state, best) once its last has run. Value is a double (one iterate)
-// or Bounds (both, compared component by component); value_of(c) is choice c's value on the iterate.
+// The loop both Gauss–Seidel passes share: for each state, the best value of its choices, then
+// close(state, best). Value is a double (one iterate) or Bounds (both, compared component by component);
+// value_of(c, j, end) is choice c's value on the iterate from its transitions [j, end), leaving j at end
+// (a choice's transitions follow the previous choice's, so the index runs on and each choice reads one
+// offset). States without choices are skipped, never closed.
+// The sweep is bound by instruction throughput (about 6 a cycle on zeroconf_N1000_K6, whose iterate and
+// structure stream from L2 and L3 with the prefetch ahead), so its instruction count is its speed. This
+// shape — 64-bit indices (a 32-bit index that may wrap costs an address computation per transition), the
+// transition index carried on, a loop over states with one over their choices inside — takes 38% fewer
+// instructions per sweep than a loop over choices with 32-bit [choice_start[c], choice_start[c + 1])
+// ranges and the state boundary tested per choice, and sweeps zeroconf 20-25% faster.
 // Always inlined: left to the compiler, the default sweep took 21% more instructions (zeroconf_N1000_K2).
 template <bool Maximize, class Value, class ValueOf, class Close>
 [[gnu::always_inline]] inline void for_each_state_best(const Normalized& norm, ValueOf&& value_of, Close&& close) {
   constexpr double kWorst = Maximize ? -kInfinity : kInfinity;
-  auto keep_better = [](double v, double best) { return Maximize ? (v > best ? v : best) : (v < best ? v : best); };
-  // A state's choices end where the next state's begin: the boundary is kept in a register and read
-  // from state_start once per state (a per-choice owner array was 4 more bytes a choice to stream).
-  // States without choices are skipped, never closed.
+  // best op v, written so that the compiler keeps best in its register (maxsd/minsd v into it, no copy).
+  auto keep_better = [](double v, double best) { return Maximize ? (best > v ? best : v) : (best < v ? best : v); };
   const std::uint32_t* state_start = norm.state_start.data();
-  const std::uint32_t states = norm.n;
-  const std::uint32_t choices = states == 0 ? 0 : state_start[states];
-  if (choices == 0) return;
-  std::uint32_t current = 0;
-  while (state_start[current + 1] == 0) ++current;
-  std::uint32_t state_end = state_start[current + 1];
-  Value best{};
-  auto reset = [&] {
+  const std::uint32_t* choice_start = norm.choice_start.data();
+  const std::size_t states = norm.n;
+  std::size_t c = 0;  // the next choice (state_start[0] == 0)
+  std::size_t j = 0;  // the next transition (choice_start[0] == 0)
+  for (std::size_t i = 0; i < states; ++i) {
+    const std::size_t state_end = state_start[i + 1];
+    if (c == state_end) continue;
+    Value best{};
     if constexpr (std::is_same_v<Value, Bounds>) best = Bounds{kWorst, kWorst};
     else best = kWorst;
-  };
-  reset();
-  for (std::uint32_t c = 0; c < choices; ++c) {
-    if (c == state_end) {
-      close(current, best);
-      reset();
-      do state_end = state_start[++current + 1];
-      while (state_end == c);
-    }
-    const Value v = value_of(c);
-    if constexpr (std::is_same_v<Value, Bounds>) {
-      best = Bounds{keep_better(v.lo, best.lo), keep_better(v.hi, best.hi)};
-    } else {
-      best = keep_better(v, best);
-    }
+    do {
+      const Value v = value_of(c, j, std::size_t{choice_start[c + 1]});
+      if constexpr (std::is_same_v<Value, Bounds>) {
+        best = Bounds{keep_better(v.lo, best.lo), keep_better(v.hi, best.hi)};
+      } else {
+        best = keep_better(v, best);
+      }
+    } while (++c < state_end);
+    close(i, best);
   }
-  close(current, best);
 }
 
-// One Gauss–Seidel sweep in place; returns true when no state moved by more than epsilon. It runs over
-// the choices in one loop, closing a state where its choices end (10-20% faster than a loop over states
-// with one over their choices inside, on zeroconf's 1-4 choices per state). Every state has a choice.
+// One Gauss–Seidel sweep in place; returns true when no state moved by more than epsilon.
 template <bool Maximize>
 bool Solver::Workspace::sweep(std::vector<double>& x, const std::vector<double>& b) const {
-  const std::uint32_t* cs = norm.choice_start.data();
   const std::uint32_t* tg = norm.target.data();
   const double* pp = norm.p.data();
   const double* bb = b.data();
@@ -1166,15 +1162,15 @@ bool Solver::Workspace::sweep(std::vector<double>& x, const std::vector<double>&
   bool done = true;
   for_each_state_best<Maximize, double>(
       norm,
-      [&](std::uint32_t c) {
+      [&](std::size_t c, std::size_t& j, std::size_t end) {
         double v = bb[c];
-        for (std::uint32_t j = cs[c]; j < cs[c + 1]; ++j) {
+        for (; j < end; ++j) {
           __builtin_prefetch(xx + tg[j + Normalized::kPrefetchDistance]);
           v += pp[j] * xx[tg[j]];
         }
         return v;
       },
-      [&](std::uint32_t i, double best) {
+      [&](std::size_t i, double best) {
         if (done) {  // once a state has moved, the sweep's answer is known: no more reads of the old value
           const double diff = std::abs(best - xx[i]);
           if (diff > (relative ? eps * std::abs(best) : eps) && !(diff == 0.0)) done = false;
@@ -1190,7 +1186,6 @@ bool Solver::Workspace::sweep(std::vector<double>& x, const std::vector<double>&
 // brings in. True when every state's gap is within ε (what interval iteration stops on).
 template <bool Maximize>
 bool Solver::Workspace::sweep_bounds(std::vector<Bounds>& x) const {
-  const std::uint32_t* cs = norm.choice_start.data();
   const std::uint32_t* tg = norm.target.data();
   const double* pp = norm.p.data();
   const double* lo_constant = norm.b_lo.data();
@@ -1201,9 +1196,9 @@ bool Solver::Workspace::sweep_bounds(std::vector<Bounds>& x) const {
   bool close_enough = true;
   for_each_state_best<Maximize, Bounds>(
       norm,
-      [&](std::uint32_t c) {
+      [&](std::size_t c, std::size_t& j, std::size_t end) {
         double lower = lo_constant[c], upper = hi_constant[c];
-        for (std::uint32_t j = cs[c]; j < cs[c + 1]; ++j) {
+        for (; j < end; ++j) {
           __builtin_prefetch(xx + tg[j + Normalized::kPrefetchDistance]);
           const Bounds& t = xx[tg[j]];
           lower += pp[j] * t.lo;
@@ -1211,7 +1206,7 @@ bool Solver::Workspace::sweep_bounds(std::vector<Bounds>& x) const {
         }
         return Bounds{lower, upper};
       },
-      [&](std::uint32_t i, Bounds best) {
+      [&](std::size_t i, Bounds best) {
         if (close_enough) {  // once a gap is too wide, the answer is known
           const double gap = best.hi - best.lo;
           close_enough = gap <= (relative ? eps * std::abs(best.lo) : eps);
