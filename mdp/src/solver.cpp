@@ -100,8 +100,11 @@ struct Bounds {
 
 struct Normalized {
   // The sweep prefetches the iterate of the transition this far ahead (its reads of x are a gather the
-  // hardware cannot predict; 15-25% off zeroconf's sweeps); `target` is padded with as many zeros.
-  static constexpr std::uint32_t kPrefetchDistance = 64;
+  // hardware cannot predict; 15-25% off zeroconf's sweeps); `target` is padded with as many zeros. 96
+  // since the sweep's loops were tightened (fewer instructions a transition, so further to look ahead):
+  // zeroconf_N1000_K6's four systems 1.46-1.65 -> 1.44-1.46 ns per nonzero on a standalone copy of the
+  // sweep, where 192 was level with 96 and 128 and 256 fell between 64 and 96.
+  static constexpr std::uint32_t kPrefetchDistance = 96;
   std::uint32_t n = 0;
   std::vector<std::uint32_t> state_start;   // n + 1, into choices
   std::vector<std::uint32_t> choice_start;  // choices + 1, into transitions
