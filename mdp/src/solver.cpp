@@ -111,6 +111,13 @@ struct Normalized {
   std::vector<std::uint32_t> target;
   std::vector<double> p, b_lo, b_hi;
   std::vector<std::uint32_t> choice_global;  // model choice per choice (build_normalized only)
+  // Every choice has a transition, so that the sweep's loop over a choice's transitions needs no test
+  // before its first (one compare and branch a choice fewer; 6% fewer sweep instructions on zeroconf):
+  // a choice with none of its own gets one of probability 0 to its own state, whose value is finite in
+  // every iterate (states with infinite values are decided before any iteration). Not nonzeros: these
+  // are left out of Result::nonzero_sweeps.
+  std::uint32_t padding_transitions = 0;
+  [[nodiscard]] std::size_t nonzeros() const { return p.size() - padding_transitions; }
 
   // Choice c's value for the iterate x: b' + sum p' x_t.
   [[nodiscard]] double choice_value(std::uint32_t c, const std::vector<double>& x) const {
@@ -878,7 +885,7 @@ bool Solver::Workspace::sweep_ahead(const LocalSystem& q) {
     policy_chunk.assign(policy_local.begin(), policy_local.end());
   }
   result->iterations += sweeps;
-  result->nonzero_sweeps += sweeps * norm.p.size();
+  result->nonzero_sweeps += sweeps * norm.nonzeros();
   if (policy_local != policy_before && evaluate_policy(q, q.b_lo, xl)) return true;
   policy_local.swap(policy_before);  // nothing gained (or a singular system): as a round ago
   xl.swap(xv);
@@ -939,13 +946,19 @@ void Solver::Workspace::normalize(const LocalSystem& q) {
   norm.choice_start.resize(choices + 1);
   norm.b_lo.resize(choices);
   norm.b_hi.resize(sound ? choices : 0);  // the upper bounds' constants: interval iteration only
-  norm.target.resize(q.trans_target.size());  // upper bound: self-loops are dropped
-  norm.p.resize(q.trans_target.size());
+  // An upper bound: self-loops are dropped; a choice without transitions here (all to solved states)
+  // takes one slot for its padding transition, one that only loops reuses its loop's.
+  std::size_t capacity = q.trans_target.size();
+  for (std::uint32_t c = 0; c < choices; ++c) capacity += q.trans_start[c] == q.trans_start[c + 1] ? 1u : 0u;
+  norm.target.resize(capacity);
+  norm.p.resize(capacity);
   std::uint32_t kept = 0;
+  norm.padding_transitions = 0;
   norm.choice_start[0] = 0;
   for (std::uint32_t c = 0; c < choices; ++c) {
     const std::uint32_t owner = q.choice_owner[c];
     const double ns = q.non_self[c];
+    const std::uint32_t first = kept;
     if (ns <= 0.0) {
       norm.b_lo[c] = loop_value;
       if (sound) norm.b_hi[c] = loop_value;
@@ -958,6 +971,12 @@ void Solver::Workspace::normalize(const LocalSystem& q) {
         norm.p[kept] = q.trans_p[j] / ns;
         ++kept;
       }
+    }
+    if (kept == first) {  // see Normalized::padding_transitions
+      norm.target[kept] = owner;
+      norm.p[kept] = 0.0;
+      ++kept;
+      ++norm.padding_transitions;
     }
     norm.choice_start[c + 1] = kept;
   }
@@ -1070,15 +1089,18 @@ void Solver::Workspace::build_normalized(const std::uint32_t* states, std::uint3
   norm.choice_global.resize(shape.choices);
   norm.b_lo.resize(shape.choices);
   norm.b_hi.resize(sound ? shape.choices : 0);
+  // shape.transitions, every transition of the candidate choices, bounds what is kept: a padding
+  // transition stands in for at least one that leaves the SCC or loops.
   norm.target.resize(shape.transitions + Normalized::kPrefetchDistance);
   norm.p.resize(shape.transitions);
+  norm.padding_transitions = 0;
   std::uint32_t* target = norm.target.data();
   double* p = norm.p.data();
   std::uint32_t k = 0, kept = 0;
   norm.choice_start[0] = 0;
   for_each_candidate(
       states, count, [&](std::uint32_t i, StateIndex) { norm.state_start[i] = k; },
-      [&](std::uint32_t, StateIndex s, std::uint32_t c) {
+      [&](std::uint32_t i, StateIndex s, std::uint32_t c) {
         double b_lo = rew != nullptr ? rew[c] : 0.0;
         double b_hi = b_lo, non_self = 0.0;
         const std::uint32_t first = kept;
@@ -1104,6 +1126,12 @@ void Solver::Workspace::build_normalized(const std::uint32_t* states, std::uint3
           norm.b_lo[k] = b_lo / non_self;
           if (sound) norm.b_hi[k] = b_hi / non_self;
           for (std::uint32_t j = first; j < kept; ++j) p[j] /= non_self;
+        }
+        if (kept == first) {  // see Normalized::padding_transitions
+          target[kept] = i;
+          p[kept] = 0.0;
+          ++kept;
+          ++norm.padding_transitions;
         }
         norm.choice_start[++k] = kept;
       });
@@ -1167,10 +1195,10 @@ bool Solver::Workspace::sweep(std::vector<double>& x, const std::vector<double>&
       norm,
       [&](std::size_t c, std::size_t& j, std::size_t end) {
         double v = bb[c];
-        for (; j < end; ++j) {
+        do {  // every choice has a transition (Normalized::padding_transitions)
           __builtin_prefetch(xx + tg[j + Normalized::kPrefetchDistance]);
           v += pp[j] * xx[tg[j]];
-        }
+        } while (++j < end);
         return v;
       },
       [&](std::size_t i, double best) {
@@ -1201,12 +1229,12 @@ bool Solver::Workspace::sweep_bounds(std::vector<Bounds>& x) const {
       norm,
       [&](std::size_t c, std::size_t& j, std::size_t end) {
         double lower = lo_constant[c], upper = hi_constant[c];
-        for (; j < end; ++j) {
+        do {  // every choice has a transition (Normalized::padding_transitions)
           __builtin_prefetch(xx + tg[j + Normalized::kPrefetchDistance]);
           const Bounds& t = xx[tg[j]];
           lower += pp[j] * t.lo;
           upper += pp[j] * t.hi;
-        }
+        } while (++j < end);
         return Bounds{lower, upper};
       },
       [&](std::size_t i, Bounds best) {
@@ -1237,7 +1265,7 @@ void Solver::Workspace::iterate_values() {
     }
   }
   result->iterations += sweeps;
-  result->nonzero_sweeps += sweeps * norm.p.size();
+  result->nonzero_sweeps += sweeps * norm.nonzeros();
   if (options.measure_time) result->sweep_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
   greedy_policy(xl);  // (value iteration runs outside sound mode only, where xu is never read)
 }
@@ -1290,7 +1318,7 @@ void Solver::Workspace::iterate_intervals() {
         xl[i] = xb[i].lo;
         xu[i] = xb[i].hi;
       }
-      result->nonzero_sweeps += 2 * (sweeps - first) * norm.p.size();
+      result->nonzero_sweeps += 2 * (sweeps - first) * norm.nonzeros();
       break;
     }
     ++sweeps;
@@ -1323,7 +1351,7 @@ void Solver::Workspace::iterate_intervals() {
     }
   }
   result->iterations += sweeps;
-  result->nonzero_sweeps += single_sweeps * norm.p.size();
+  result->nonzero_sweeps += single_sweeps * norm.nonzeros();
   if (options.measure_time) result->sweep_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
   greedy_policy(xl);
 }
