@@ -636,6 +636,62 @@ TEST(Solver, TopologicalPassStopsAtAProbabilityOfOne) {
   EXPECT_EQ(min.policy[1], 1u);
 }
 
+// Choices with no transition inside the SCC they are iterated in — all to solved states, or only a
+// self-loop — get a padding transition of probability 0 in the iteration's equations (every choice then
+// has one); it must change no value and not count as a nonzero. The SCC {0, 1}, target 2, trap 3:
+// 0 -> {1: 0.5, 3: 0.5} or {2: 0.3, 3: 0.7}; 1 -> {0: 0.6, 2: 0.4} or a self-loop. Pmax by hand:
+// x0 = max(0.5 x1, 0.3), x1 = max(0.6 x0 + 0.4, loop) give x0 = 0.3 (0.5 x 0.58 = 0.29 below it),
+// x1 = 0.58; the self-loop is an end component, collapsed before iterating. Rewards, iterated on
+// equations built straight from the model (no end component): every choice earns its reward; 0 -> {1:
+// 0.5, 2: 0.5} (1) or {2} (3.5); 1 -> {0} (1) or {2} (5). Rmin: x0 = min(1 + 0.5 x1, 3.5), x1 = min(1 + x0,
+// 5) give x0 = 3, x1 = 4; Rmax: x0 = 3.5, x1 = 5. Two true nonzeros in each system (0 -> 1, 1 -> 0).
+TEST(Solver, ChoicesWithoutTransitionsInTheirSccAreIteratedExactly) {
+  const Model prob = model_of({{{{1, 0.5}, {3, 0.5}}, {{2, 0.3}, {3, 0.7}}},
+                               {{{0, 0.6}, {2, 0.4}}, {{1, 1.0}}},
+                               {{{2, 1.0}}},
+                               {{{3, 1.0}}}});
+  BitSet target(4);
+  target.set(2);
+  Solver solver;
+  for (Method method : {Method::kValueIteration, Method::kIntervalIteration}) {
+    SolverOptions o;
+    o.method = method;
+    o.epsilon = 1e-13;
+    o.relative = false;
+    const Result max = solver.reachability(prob, nullptr, target, Objective::kMaximize, o);
+    ASSERT_EQ(max.status, SolveStatus::kConverged);
+    EXPECT_NEAR(max.values[0], 0.3, 1e-12);
+    EXPECT_NEAR(max.values[1], 0.58, 1e-12);
+    EXPECT_LE(max.lower, 0.3 + 1e-15);
+    EXPECT_GE(max.upper, 0.3 - 1e-15);
+    if (method == Method::kValueIteration) {
+      EXPECT_EQ(max.nonzero_sweeps, 2 * max.iterations);
+    }
+  }
+  const Model rewarded = model_of({{{{1, 0.5}, {2, 0.5}}, {{2, 1.0}}}, {{{0, 1.0}}, {{2, 1.0}}}, {{{2, 1.0}}}});
+  const RewardStructure reward{"r", {1.0, 3.5, 1.0, 5.0, 0.0}};
+  BitSet goal(3);
+  goal.set(2);
+  for (Method method : {Method::kValueIteration, Method::kIntervalIteration}) {
+    SolverOptions o;
+    o.method = method;
+    o.epsilon = 1e-13;
+    o.relative = false;
+    const Result rmin = solver.total_reward(rewarded, reward, goal, Objective::kMinimize, o);
+    const Result rmax = solver.total_reward(rewarded, reward, goal, Objective::kMaximize, o);
+    ASSERT_EQ(rmin.status, SolveStatus::kConverged);
+    ASSERT_EQ(rmax.status, SolveStatus::kConverged);
+    EXPECT_NEAR(rmin.values[0], 3.0, 1e-11);
+    EXPECT_NEAR(rmin.values[1], 4.0, 1e-11);
+    EXPECT_NEAR(rmax.values[0], 3.5, 1e-11);
+    EXPECT_NEAR(rmax.values[1], 5.0, 1e-11);
+    if (method == Method::kValueIteration) {
+      EXPECT_EQ(rmin.nonzero_sweeps, 2 * rmin.iterations);
+      EXPECT_EQ(rmax.nonzero_sweeps, 2 * rmax.iterations);
+    }
+  }
+}
+
 // The same model rebuilt without predecessor lists, into one Model object reused in place: the solver builds
 // the lists it needs in its workspace, for the model it is given, so every result equals the default build's.
 TEST(Solver, ModelsWithoutBackwardGraphGiveTheSameResults) {
