@@ -653,11 +653,16 @@ TEST(Solver, ChoicesWithoutTransitionsInTheirSccAreIteratedExactly) {
   BitSet target(4);
   target.set(2);
   Solver solver;
-  for (Method method : {Method::kValueIteration, Method::kIntervalIteration}) {
+  // Iterated to an absolute 1e-13 by the given method.
+  auto iterated = [](Method method) {
     SolverOptions o;
     o.method = method;
     o.epsilon = 1e-13;
     o.relative = false;
+    return o;
+  };
+  for (Method method : {Method::kValueIteration, Method::kIntervalIteration}) {
+    const SolverOptions o = iterated(method);
     const Result max = solver.reachability(prob, nullptr, target, Objective::kMaximize, o);
     ASSERT_EQ(max.status, SolveStatus::kConverged);
     EXPECT_NEAR(max.values[0], 0.3, 1e-12);
@@ -673,10 +678,7 @@ TEST(Solver, ChoicesWithoutTransitionsInTheirSccAreIteratedExactly) {
   BitSet goal(3);
   goal.set(2);
   for (Method method : {Method::kValueIteration, Method::kIntervalIteration}) {
-    SolverOptions o;
-    o.method = method;
-    o.epsilon = 1e-13;
-    o.relative = false;
+    const SolverOptions o = iterated(method);
     const Result rmin = solver.total_reward(rewarded, reward, goal, Objective::kMinimize, o);
     const Result rmax = solver.total_reward(rewarded, reward, goal, Objective::kMaximize, o);
     ASSERT_EQ(rmin.status, SolveStatus::kConverged);
