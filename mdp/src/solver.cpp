@@ -112,7 +112,7 @@ struct Normalized {
   std::vector<double> p, b_lo, b_hi;
   std::vector<std::uint32_t> choice_global;  // model choice per choice (build_normalized only)
   // Every choice has a transition, so that the sweep's loop over a choice's transitions needs no test
-  // before its first (one compare and branch a choice fewer; 6% fewer sweep instructions on zeroconf):
+  // before its first (one compare and branch a choice fewer; 6-9% fewer sweep instructions on zeroconf):
   // a choice with none of its own gets one of probability 0 to its own state, whose value is finite in
   // every iterate (states with infinite values are decided before any iteration). Not nonzeros: these
   // are left out of Result::nonzero_sweeps.
@@ -1149,7 +1149,7 @@ void Solver::Workspace::build_normalized(const std::uint32_t* states, std::uint3
 // The sweep is bound by instruction throughput (about 6 a cycle on zeroconf_N1000_K6, whose iterate and
 // structure stream from L2 and L3 with the prefetch ahead), so its instruction count is its speed. This
 // shape — 64-bit indices (a 32-bit index that may wrap costs an address computation per transition), the
-// transition index carried on, a loop over states with one over their choices inside — takes 38% fewer
+// transition index carried on, a loop over states with one over their choices inside — takes 36-38% fewer
 // instructions per sweep than a loop over choices with 32-bit [choice_start[c], choice_start[c + 1])
 // ranges and the state boundary tested per choice, and sweeps zeroconf 20-25% faster.
 // Always inlined: left to the compiler, the default sweep took 21% more instructions (zeroconf_N1000_K2).
