@@ -73,7 +73,7 @@ struct Result {
   SolveStatus status = SolveStatus::kConverged;
   std::uint64_t iterations = 0;  ///< sweeps of iterative methods plus policy-iteration rounds
   std::uint32_t methods = 0;     ///< bitwise OR of MethodUsed
-  std::uint64_t nonzero_sweeps = 0;  ///< transition updates by iterative sweeps, one per transition and iterate (a pass updating both bounds counts twice); for ns/nonzero/sweep
+  std::uint64_t nonzero_sweeps = 0;  ///< transition updates by iterative sweeps, one per transition of the SCC's equations and iterate (a pass updating both bounds counts twice; the equations' zero-probability padding is not counted); for ns/nonzero/sweep
   std::vector<double> values;       ///< every state's value (the midpoint of the bounds when sound)
   std::vector<double> lower_values; ///< every state's lower bound, filled when sound
   std::vector<double> upper_values; ///< every state's upper bound, filled when sound
