@@ -118,6 +118,14 @@ struct Normalized {
   // are left out of Result::nonzero_sweeps.
   std::uint32_t padding_transitions = 0;
   [[nodiscard]] std::size_t nonzeros() const { return p.size() - padding_transitions; }
+  // Both builders, after a choice's transitions [first, kept): its padding transition where it has none.
+  void pad_if_empty(std::uint32_t first, std::uint32_t& kept, std::uint32_t state) {
+    if (kept != first) return;
+    target[kept] = state;
+    p[kept] = 0.0;
+    ++kept;
+    ++padding_transitions;
+  }
 
   // Choice c's value for the iterate x: b' + sum p' x_t.
   [[nodiscard]] double choice_value(std::uint32_t c, const std::vector<double>& x) const {
@@ -978,12 +986,7 @@ void Solver::Workspace::normalize(const LocalSystem& q) {
         ++kept;
       }
     }
-    if (kept == first) {  // see Normalized::padding_transitions
-      norm.target[kept] = owner;
-      norm.p[kept] = 0.0;
-      ++kept;
-      ++norm.padding_transitions;
-    }
+    norm.pad_if_empty(first, kept, owner);
     norm.choice_start[c + 1] = kept;
   }
   norm.target.resize(kept);
@@ -1133,12 +1136,7 @@ void Solver::Workspace::build_normalized(const std::uint32_t* states, std::uint3
           if (sound) norm.b_hi[k] = b_hi / non_self;
           for (std::uint32_t j = first; j < kept; ++j) p[j] /= non_self;
         }
-        if (kept == first) {  // see Normalized::padding_transitions
-          target[kept] = i;
-          p[kept] = 0.0;
-          ++kept;
-          ++norm.padding_transitions;
-        }
+        norm.pad_if_empty(first, kept, i);
         norm.choice_start[++k] = kept;
       });
   norm.state_start[count] = k;
