@@ -12,6 +12,9 @@ target_include_directories(carepath_mdp PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(carepath_mdp PUBLIC cxx_std_20)
+# Every function starts on a cache line, so that a change elsewhere in the library cannot move a hot loop
+# across a line or fetch-block boundary: the validation solve measured 17–33% slower when one did.
+target_compile_options(carepath_mdp PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-falign-functions=64>)
 target_link_libraries(carepath_mdp
   PRIVATE Eigen3::Eigen SuiteSparse::KLU SuiteSparse::UMFPACK ZLIB::ZLIB $<BUILD_INTERFACE:carepath_warnings>)
 
