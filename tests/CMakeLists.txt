@@ -21,6 +21,7 @@ carepath_add_test(test_mdp
   mdp/test_graph.cpp
   mdp/test_explicit_io.cpp
   mdp/test_linear.cpp
+  mdp/test_tarjan.cpp
   mdp/test_benchmark_corpus.cpp)
 carepath_add_test(test_planner
   planner/test_summary.cpp

@@ -1035,9 +1035,9 @@ Method Solver::Workspace::mdp_scc_method(std::uint32_t count, bool upstream_exac
 
 // The Gauss–Seidel order of minimizing queries: the states with mass to solved states of positive value
 // (or, for rewards, a rewarded choice) first, then the rest by backward breadth-first search from them, so
-// each sweep carries the exits' values furthest. Tarjan's order needed 116 sweeps on zeroconf_N1000_K6's
-// Pmin SCC, this one 73, and Rmin's 83 against 65 (for Pmax it is the other way round: 27 against 40, and
-// Rmax 35 against 62, so maximizing keeps Tarjan's order). Renumbers `local` to match.
+// each sweep carries the exits' values furthest. On zeroconf_N1000_K6 (default mode) Tarjan's finishing
+// order needs 76 sweeps for Pmin, this one 73, and Rmin 58 against 53; for Pmax it is the other way round (15
+// against 46, Rmax 14 against 57), so maximizing keeps Tarjan's order. Renumbers `local` to match.
 void Solver::Workspace::order_from_exits(std::uint32_t* states, std::uint32_t count) {
   const Model& m = *model;
   const std::uint32_t* gs = m.group_start().data();
@@ -1688,8 +1688,10 @@ void Solver::Workspace::run(const BitSet* avoid, const BitSet& target) {
       r.methods |= kUsedClosedForm;
       continue;
     }
-    // Tarjan's order within the SCC (successors before the states that reach them) is what makes
-    // Gauss–Seidel converge fast here; index order tripled the sweeps on zeroconf.
+    // Tarjan's order within the SCC — the order the states' searches ended in, so successors come first
+    // except along the search's back edges — is what makes Gauss–Seidel converge fast here: index order
+    // tripled the sweeps on zeroconf, and the search stack's order took 215 sweeps for zeroconf_N1000_K6's
+    // four properties where this one takes 155.
     for (std::uint32_t i = 0; i < count; ++i) in_scc.set(states[i]);
     // An SCC to be iterated whose fixpoint may need collapsing: look for end components on the way.
     const bool ec_check = needs_collapse() && mdp_scc_method(count, upstream_exact) != Method::kExact;

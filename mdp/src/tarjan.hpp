@@ -21,7 +21,11 @@ struct TarjanScratch {
     std::uint32_t node, next, end, index;  // end kept here: recomputing it per resume is a chain of dependent loads
   };
   std::vector<Frame> frames;
-  // Output: SCC k holds nodes[start[k] .. start[k+1]).
+  std::vector<std::uint32_t> finished;  // nodes whose search has ended and whose SCC is still open, in that order
+  // Output: SCC k holds nodes[start[k] .. start[k+1]), in the order their searches ended (its root last):
+  // every successor within the SCC comes before a node except along the search's back edges — the order
+  // Gauss–Seidel converges fastest in (the stack's order, its reverse discovery order, needed 215 sweeps for
+  // zeroconf_N1000_K6's four properties, this one 155).
   std::vector<std::uint32_t> start, nodes;
 };
 
@@ -40,7 +44,11 @@ void tarjan(std::uint32_t n, const std::uint32_t* targets, Offsets&& offsets, In
   t.stack.clear();
   t.frames.clear();
   t.start.clear();
-  t.nodes.clear();
+  t.finished.resize(n);
+  t.nodes.resize(n);
+  std::uint32_t* finished = t.finished.data();
+  std::uint32_t* nodes = t.nodes.data();
+  std::uint32_t finished_count = 0, emitted = 0;
   std::uint32_t counter = 0;
   for (std::uint32_t root : roots) {
     if (rindex[root] != kUnvisited) continue;
@@ -76,15 +84,20 @@ void tarjan(std::uint32_t n, const std::uint32_t* targets, Offsets&& offsets, In
       }
       if (descended) continue;
       const std::uint32_t low = rindex[v];
+      finished[finished_count++] = v;
       if (low == f.index) {
-        t.start.push_back(static_cast<std::uint32_t>(t.nodes.size()));
+        // The SCC is the stack down to v. The same nodes end `finished`: every node whose search ended
+        // since v was found is v's descendant, in this SCC or in one already emitted.
+        t.start.push_back(emitted);
+        const std::uint32_t scc_end = finished_count;
         std::uint32_t w;
         do {
           w = t.stack.back();
           t.stack.pop_back();
           rindex[w] = kDone;
-          t.nodes.push_back(w);
+          --finished_count;
         } while (w != v);
+        for (std::uint32_t i = finished_count; i < scc_end; ++i) nodes[emitted++] = finished[i];
       }
       t.frames.pop_back();
       if (!t.frames.empty()) {
@@ -93,7 +106,8 @@ void tarjan(std::uint32_t n, const std::uint32_t* targets, Offsets&& offsets, In
       }
     }
   }
-  t.start.push_back(static_cast<std::uint32_t>(t.nodes.size()));
+  t.start.push_back(emitted);
+  t.nodes.resize(emitted);
 }
 
 template <class Offsets, class InDomain, class Roots>
