@@ -23,9 +23,9 @@ struct TarjanScratch {
   std::vector<Frame> frames;
   std::vector<std::uint32_t> finished;  // nodes whose search has ended and whose SCC is still open, in that order
   // Output: SCC k holds nodes[start[k] .. start[k+1]), in the order their searches ended (its root last):
-  // every successor within the SCC comes before a node except along the search's back edges — the order
-  // Gauss–Seidel converges fastest in (the stack's order, its reverse discovery order, needed 215 sweeps for
-  // zeroconf_N1000_K6's four properties, this one 155).
+  // every successor within the SCC comes before a node except along the search's back edges. Gauss–Seidel
+  // needs fewer sweeps in it than in the stack's order, the reverse of the order the nodes were found in
+  // (zeroconf_N1000_K6's four properties: 155 against 215).
   std::vector<std::uint32_t> start, nodes;
 };
 
