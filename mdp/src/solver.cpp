@@ -1150,9 +1150,10 @@ void Solver::Workspace::build_normalized(const std::uint32_t* states, std::uint3
 // value_of(c, j, end) is choice c's value on the iterate from its transitions [j, end), leaving j at end
 // (a choice's transitions follow the previous choice's, so the index runs on and each choice reads one
 // offset). States without choices are skipped, never closed.
-// The sweep is bound by instruction throughput (about 6 a cycle on zeroconf_N1000_K6, whose iterate and
-// structure stream from L2 and L3 with the prefetch ahead), so its instruction count is its speed. This
-// shape — 64-bit indices (a 32-bit index that may wrap costs an address computation per transition), the
+// The sweep is mostly bound by instruction throughput (about 6 a cycle on zeroconf_N1000_K6, whose iterate
+// and structure stream from L2 and L3 with the prefetch ahead). Where a system's order puts a state right
+// after one it reads (Tarjan's finishing order: 31% of the maximizing systems' transitions), waiting for
+// that state's store costs about 16% more (docs/benchmarks.md). This shape — 64-bit indices (a 32-bit index that may wrap costs an address computation per transition), the
 // transition index carried on, a loop over states with one over their choices inside — takes 36-38% fewer
 // instructions per sweep than a loop over choices with 32-bit [choice_start[c], choice_start[c + 1])
 // ranges and the state boundary tested per choice, and sweeps zeroconf 20-25% faster.
