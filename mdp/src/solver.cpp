@@ -890,10 +890,12 @@ bool Solver::Workspace::sweep_ahead(const LocalSystem& q) {
   bool converged = false;
   policy_chunk.assign(policy_before.begin(), policy_before.end());
   while (!converged && sweeps < kSweepsAhead) {
+    const auto t0 = options.measure_time ? Clock::now() : Clock::time_point{};
     for (std::uint64_t k = 0; k < kSweepChunk && !converged; ++k) {
       ++sweeps;
       converged = sweep_any(xl, norm.b_lo);
     }
+    if (options.measure_time) result->sweep_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
     improve();
     if (policy_local == policy_chunk) break;
     policy_chunk.assign(policy_local.begin(), policy_local.end());

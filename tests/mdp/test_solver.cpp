@@ -394,6 +394,10 @@ TEST(Solver, PolicyIterationSweepingAheadStaysExact) {
   const auto achieved = dtmc_reachability(m, r.policy, target);
   for (StateIndex s = 0; s < kChain; ++s) EXPECT_NEAR(achieved[s], best_max[s], 1e-12) << "state " << s;
   EXPECT_EQ(r.policy[0], 1u);  // moving on from the start pays
+  // The sweeps ahead count as sweeps, and their time as sweep time (ns per nonzero per sweep needs both).
+  EXPECT_GT(r.nonzero_sweeps, 0u);
+  EXPECT_GT(r.sweep_seconds, 0.0);
+  EXPECT_LE(r.sweep_seconds, r.solve_seconds);
   const Result rmin = solver.reachability(m, nullptr, target, Objective::kMinimize, o);
   for (StateIndex s = 0; s < kChain; ++s) EXPECT_NEAR(rmin.values[s], best_min[s], 1e-12) << "state " << s;
 }
