@@ -1,5 +1,6 @@
 // Benchmarks of the mdp engine: York-shaped validation (build + solve, and solve alone), the bungalow's
 // full MDP synthesis, and the PRISM benchmark corpus (see docs/benchmarks.md for the figures).
+#include "machine_probe.hpp"
 #include "york_shape.hpp"
 
 #include <benchmark/benchmark.h>
@@ -267,7 +268,13 @@ void run_corpus(benchmark::State& state, const CorpusModel* c, bool sound) {
   std::vector<mdp::Result> results(c->properties.size());
   CorpusPass cold, warm;
   corpus_pass(*c, options, solver, results, prism_times, cold);
+  // The core's speed just before and after the timed passes (about 10 ms each): this VM's vCPUs each
+  // lose up to half their speed to the host's load for minutes at a time, and every figure moves with it.
+  constexpr std::int64_t kProbeAdds = 30'000'000;
+  const double clock_before = bench::dependent_adds_per_ns(kProbeAdds);
   for (auto _ : state) corpus_pass(*c, options, solver, results, prism_times, warm);
+  state.counters["clock_before"] = clock_before;
+  state.counters["clock_after"] = bench::dependent_adds_per_ns(kProbeAdds);
   state.counters["states"] = static_cast<double>(c->model.state_count());
   state.counters["nonzeros"] = static_cast<double>(c->model.transition_count());
   state.counters["iterations"] = static_cast<double>(warm.iterations);
