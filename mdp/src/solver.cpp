@@ -41,11 +41,28 @@ std::string_view status_name(SolveStatus status) {
   return "unknown";
 }
 
+// x86-64 with GCC or Clang: the sweeps are also compiled for FMA and picked at run time (cpu_has_fma).
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define CAREPATH_FMA_CLONES 1
+#else
+#define CAREPATH_FMA_CLONES 0
+#endif
+
 namespace {
 
 using Clock = std::chrono::steady_clock;
 constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
 constexpr double kUlp = std::numeric_limits<double>::epsilon();
+
+// Whether the CPU has fused multiply-add (then the sweeps' FMA build runs; see multiply_add).
+bool cpu_has_fma() {
+#if CAREPATH_FMA_CLONES
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("fma") != 0;
+#else
+  return false;
+#endif
+}
 
 // The equations of one SCC (or its quotient after collapsing end components): per local state its
 // candidate choices; per choice the constant part (reward plus mass to already solved states, as a
@@ -125,6 +142,23 @@ struct Normalized {
     p[kept] = 0.0;
     ++kept;
     ++padding_transitions;
+  }
+
+  // In Gauss–Seidel order state i often reads state i - 1, written just before it. With that product summed
+  // last in its choice, only the choice's last step waits on the write: 3-4% off the sweeps of consensus_coin4_K2's
+  // systems and zeroconf's maximizing ones, beside FMA's 5-10%. Changes only the order of each choice's sum.
+  void previous_state_last() {
+    for (std::uint32_t i = 1; i < n; ++i) {
+      for (std::uint32_t c = state_start[i]; c < state_start[i + 1]; ++c) {
+        const std::uint32_t last = choice_start[c + 1] - 1;
+        for (std::uint32_t j = choice_start[c]; j < last; ++j) {
+          if (target[j] != i - 1) continue;
+          std::swap(target[j], target[last]);
+          std::swap(p[j], p[last]);
+          break;
+        }
+      }
+    }
   }
 
   // Choice c's value for the iterate x: b' + sum p' x_t.
@@ -257,6 +291,9 @@ struct Solver::Workspace {
   bool sweep(std::vector<double>& x, const std::vector<double>& b) const;
   template <bool Maximize>
   bool sweep_bounds(std::vector<Bounds>& x) const;
+  const bool cpu_fma = cpu_has_fma();  // read once per solver
+  // The sweeps use fused multiply-adds (SolverOptions::fused_multiply_add, where the CPU has them).
+  [[nodiscard]] bool fused() const { return options.fused_multiply_add && cpu_fma; }
   bool sweep_any(std::vector<double>& x, const std::vector<double>& b) const {
     return maximize() ? sweep<true>(x, b) : sweep<false>(x, b);
   }
@@ -994,6 +1031,7 @@ void Solver::Workspace::normalize(const LocalSystem& q) {
   norm.target.resize(kept);
   norm.target.resize(kept + Normalized::kPrefetchDistance, 0);  // see Normalized
   norm.p.resize(kept);
+  norm.previous_state_last();
 }
 
 // Whether the SCC is solved by iteration on its own equations — no end components to collapse, no LU,
@@ -1145,6 +1183,7 @@ void Solver::Workspace::build_normalized(const std::uint32_t* states, std::uint3
   norm.p.resize(kept);
   std::fill(norm.target.begin() + kept, norm.target.begin() + kept + Normalized::kPrefetchDistance, 0u);
   norm.target.resize(kept + Normalized::kPrefetchDistance);
+  norm.previous_state_last();
 }
 
 // The loop both Gauss–Seidel passes share: for each state, the best value of its choices, then
@@ -1188,15 +1227,32 @@ template <bool Maximize, class Value, class ValueOf, class Close>
   }
 }
 
+namespace {
+
+// p x + v: fused (rounded once) where the sweep is compiled for FMA. In Gauss–Seidel order a state often
+// reads the one updated just before it (31% of zeroconf_N1000_K6's maximizing systems' transitions, 18-25%
+// of consensus_coin4_K2's); the wait on that write runs through this step, one instruction shorter fused.
+template <bool Fused>
+[[gnu::always_inline]] inline double multiply_add(double p, double x, double v) {
+  if constexpr (Fused) return __builtin_fma(p, x, v);
+  else return v + p * x;
+}
+
+// The sweeps' stopping test: SolverOptions::epsilon (at least 0, so that a sweep that changes nothing always
+// stops the iteration), relative or absolute.
+struct Closeness {
+  Closeness(double eps, bool rel) : epsilon(eps > 0.0 ? eps : 0.0), relative(rel) {}
+  double epsilon;
+  bool relative;
+};
+
 // One Gauss–Seidel sweep in place; returns true when no state moved by more than epsilon.
-template <bool Maximize>
-bool Solver::Workspace::sweep(std::vector<double>& x, const std::vector<double>& b) const {
+template <bool Maximize, bool Fused>
+[[gnu::always_inline]] inline bool sweep_values(const Normalized& norm, double* xx, const double* bb, Closeness close) {
   const std::uint32_t* tg = norm.target.data();
   const double* pp = norm.p.data();
-  const double* bb = b.data();
-  double* xx = x.data();
-  const double eps = options.epsilon;
-  const bool relative = options.relative;
+  const double eps = close.epsilon;
+  const bool relative = close.relative;
   bool done = true;
   for_each_state_best<Maximize, double>(
       norm,
@@ -1204,14 +1260,14 @@ bool Solver::Workspace::sweep(std::vector<double>& x, const std::vector<double>&
         double v = bb[c];
         do {  // every choice has a transition (Normalized::padding_transitions)
           __builtin_prefetch(xx + tg[j + Normalized::kPrefetchDistance]);
-          v += pp[j] * xx[tg[j]];
+          v = multiply_add<Fused>(pp[j], xx[tg[j]], v);
         } while (++j < end);
         return v;
       },
       [&](std::size_t i, double best) {
         if (done) {  // once a state has moved, the sweep's answer is known: no more reads of the old value
           const double diff = std::abs(best - xx[i]);
-          if (diff > (relative ? eps * std::abs(best) : eps) && !(diff == 0.0)) done = false;
+          if (diff > (relative ? eps * std::abs(best) : eps)) done = false;
         }
         xx[i] = best;
       });
@@ -1222,15 +1278,14 @@ bool Solver::Workspace::sweep(std::vector<double>& x, const std::vector<double>&
 // updates never read the upper's, nor the other way round), over the choices' transitions once: the
 // structure is streamed once for two iterates, and a state's two bounds share the cache line the gather
 // brings in. True when every state's gap is within ε (what interval iteration stops on).
-template <bool Maximize>
-bool Solver::Workspace::sweep_bounds(std::vector<Bounds>& x) const {
+template <bool Maximize, bool Fused>
+[[gnu::always_inline]] inline bool sweep_both_bounds(const Normalized& norm, Bounds* xx, Closeness close) {
   const std::uint32_t* tg = norm.target.data();
   const double* pp = norm.p.data();
   const double* lo_constant = norm.b_lo.data();
   const double* hi_constant = norm.b_hi.data();
-  Bounds* xx = x.data();
-  const double eps = options.epsilon;
-  const bool relative = options.relative;
+  const double eps = close.epsilon;
+  const bool relative = close.relative;
   bool close_enough = true;
   for_each_state_best<Maximize, Bounds>(
       norm,
@@ -1239,8 +1294,8 @@ bool Solver::Workspace::sweep_bounds(std::vector<Bounds>& x) const {
         do {  // every choice has a transition (Normalized::padding_transitions)
           __builtin_prefetch(xx + tg[j + Normalized::kPrefetchDistance]);
           const Bounds& t = xx[tg[j]];
-          lower += pp[j] * t.lo;
-          upper += pp[j] * t.hi;
+          lower = multiply_add<Fused>(pp[j], t.lo, lower);
+          upper = multiply_add<Fused>(pp[j], t.hi, upper);
         } while (++j < end);
         return Bounds{lower, upper};
       },
@@ -1252,6 +1307,47 @@ bool Solver::Workspace::sweep_bounds(std::vector<Bounds>& x) const {
         xx[i] = best;
       });
   return close_enough;
+}
+
+// The sweeps as compiled: for the machine's baseline, and (x86-64) with FMA, chosen when the CPU has it
+// and SolverOptions::fused_multiply_add allows it.
+template <bool Maximize>
+bool sweep_values_plain(const Normalized& norm, double* x, const double* b, Closeness close) {
+  return sweep_values<Maximize, false>(norm, x, b, close);
+}
+template <bool Maximize>
+bool sweep_both_bounds_plain(const Normalized& norm, Bounds* x, Closeness close) {
+  return sweep_both_bounds<Maximize, false>(norm, x, close);
+}
+#if CAREPATH_FMA_CLONES
+template <bool Maximize>
+[[gnu::target("fma")]] bool sweep_values_fused(const Normalized& norm, double* x, const double* b, Closeness close) {
+  return sweep_values<Maximize, true>(norm, x, b, close);
+}
+template <bool Maximize>
+[[gnu::target("fma")]] bool sweep_both_bounds_fused(const Normalized& norm, Bounds* x, Closeness close) {
+  return sweep_both_bounds<Maximize, true>(norm, x, close);
+}
+#endif
+
+}  // namespace
+
+template <bool Maximize>
+bool Solver::Workspace::sweep(std::vector<double>& x, const std::vector<double>& b) const {
+  const Closeness close{options.epsilon, options.relative};
+#if CAREPATH_FMA_CLONES
+  if (fused()) return sweep_values_fused<Maximize>(norm, x.data(), b.data(), close);
+#endif
+  return sweep_values_plain<Maximize>(norm, x.data(), b.data(), close);
+}
+
+template <bool Maximize>
+bool Solver::Workspace::sweep_bounds(std::vector<Bounds>& x) const {
+  const Closeness close{options.epsilon, options.relative};
+#if CAREPATH_FMA_CLONES
+  if (fused()) return sweep_both_bounds_fused<Maximize>(norm, x.data(), close);
+#endif
+  return sweep_both_bounds_plain<Maximize>(norm, x.data(), close);
 }
 
 void Solver::Workspace::iterate_values() {

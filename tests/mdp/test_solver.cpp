@@ -461,14 +461,18 @@ TEST(Solver, PolicyIterationEvaluatesAChainBlockByBlock) {
 // The iterative methods' values and policies against the same brute force: Gauss–Seidel and interval
 // iteration (Pmin's SCCs are iterated on equations built straight from the model, Pmax's after collapsing
 // end components; the policy is read greedily from the iterate).
+// Both builds of the sweeps run: with fused multiply-adds (where the CPU has them) and without.
 TEST(RandomMdps, IterativeMethodsReachTheOptimumAndTheirPoliciesAchieveIt) {
-  std::mt19937 rng(20261215);
   Solver solver;
-  for (Method method : {Method::kValueIteration, Method::kIntervalIteration}) {
+  for (const auto& [method, fused] : {std::pair{Method::kValueIteration, true}, std::pair{Method::kValueIteration, false},
+                                      std::pair{Method::kIntervalIteration, true},
+                                      std::pair{Method::kIntervalIteration, false}}) {
+    std::mt19937 rng(20261215);
     SolverOptions options;
     options.method = method;
     options.epsilon = 1e-10;
     options.produce_policy = true;
+    options.fused_multiply_add = fused;
     for (int trial = 0; trial < 150; ++trial) {
       const std::uint32_t n = 2 + static_cast<std::uint32_t>(trial % 6);
       const RandomMdp r = random_mdp(rng, n, 2);
@@ -487,6 +491,32 @@ TEST(RandomMdps, IterativeMethodsReachTheOptimumAndTheirPoliciesAchieveIt) {
         EXPECT_NEAR(achieved_min[s], best_min[s], 1e-8) << "trial " << trial << " state " << s;
       }
     }
+  }
+}
+
+// A negative epsilon counts as 0: Gauss–Seidel stops at the first sweep that changes nothing. The chain
+// 0 -> 1 (0.5) | target (0.25) | trap; 1 -> 0 (0.5) | target (0.5): x0 = 0.5 x1 + 0.25, x1 = 0.5 x0 + 0.5
+// give x0 = 2/3, x1 = 5/6.
+TEST(Solver, NegativeEpsilonIteratesToAFixpoint) {
+  const Model m = model_of({{{{1, 0.5}, {2, 0.25}, {3, 0.25}}},
+                            {{{0, 0.5}, {2, 0.5}}},
+                            {{{2, 1.0}}},
+                            {{{3, 1.0}}}});
+  BitSet target(4);
+  target.set(2);
+  Solver solver;
+  SolverOptions o;
+  o.method = Method::kValueIteration;
+  o.epsilon = -1.0;
+  o.max_iterations = 10'000;
+  for (bool relative : {true, false}) {
+    o.relative = relative;
+    const Result r = solver.reachability(m, nullptr, target, Objective::kMaximize, o);
+    ASSERT_EQ(r.status, SolveStatus::kConverged);
+    EXPECT_NE(r.methods & kUsedGaussSeidel, 0u);
+    EXPECT_LT(r.iterations, 200u);
+    EXPECT_NEAR(r.values[0], 2.0 / 3.0, 1e-15);
+    EXPECT_NEAR(r.values[1], 5.0 / 6.0, 1e-15);
   }
 }
 
