@@ -1194,7 +1194,8 @@ void Solver::Workspace::build_normalized(const std::uint32_t* states, std::uint3
 // The sweep is mostly bound by instruction throughput (about 6 a cycle on zeroconf_N1000_K6, whose iterate
 // and structure stream from L2 and L3 with the prefetch ahead). Where a system's order puts a state right
 // after one it reads (Tarjan's finishing order: 31% of the maximizing systems' transitions), waiting for
-// that state's store costs about 16% more (docs/benchmarks.md). This shape — 64-bit indices (a 32-bit index that may wrap costs an address computation per transition), the
+// that state's store costs about 16% more (docs/benchmarks.md); fused multiply-adds and that product summed
+// last in its choice (multiply_add, Normalized::previous_state_last) shorten the wait. This shape — 64-bit indices (a 32-bit index that may wrap costs an address computation per transition), the
 // transition index carried on, a loop over states with one over their choices inside — takes 36-38% fewer
 // instructions per sweep than a loop over choices with 32-bit [choice_start[c], choice_start[c + 1])
 // ranges and the state boundary tested per choice, and sweeps zeroconf 20-25% faster.

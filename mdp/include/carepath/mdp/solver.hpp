@@ -59,9 +59,9 @@ struct SolverOptions {
   std::uint32_t exact_scc_limit = 20000;
   const std::atomic<bool>* cancel = nullptr; ///< polled between sweeps
   bool measure_time = true;       ///< fill Result::precompute_seconds / solve_seconds / sweep_seconds (a few clock reads)
-  /// Iterative sweeps use fused multiply-adds where the CPU has them (x86-64 with FMA): 8-12% faster on
-  /// systems whose Gauss–Seidel order waits on the state just updated. Iterates then differ in the last bits
-  /// from a machine without FMA; false gives the same iterates everywhere.
+  /// Iterative sweeps use fused multiply-adds where the CPU has them (x86-64 with FMA): 7-9% faster per
+  /// nonzero where Gauss–Seidel's order makes a state wait on the one just updated (docs/benchmarks.md).
+  /// Iterates then differ in the last bits from a machine without FMA; false gives the same iterates everywhere.
   bool fused_multiply_add = true;
 };
 
