@@ -145,8 +145,8 @@ struct Normalized {
   }
 
   // In Gauss–Seidel order state i often reads state i - 1, written just before it. With that product summed
-  // last in its choice, only the choice's last step waits on the write: 3-4% off the sweeps of consensus_coin4_K2's
-  // systems and zeroconf's maximizing ones, beside FMA's 5-10%. Changes only the order of each choice's sum.
+  // last in its choice, only the choice's last step waits on the write. Alone level with the stored order;
+  // with fused multiply-adds 2-7% faster than FMA alone (docs/benchmarks.md). Changes only each sum's order.
   void previous_state_last() {
     for (std::uint32_t i = 1; i < n; ++i) {
       for (std::uint32_t c = state_start[i]; c < state_start[i + 1]; ++c) {
