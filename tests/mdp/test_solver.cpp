@@ -461,34 +461,34 @@ TEST(Solver, PolicyIterationEvaluatesAChainBlockByBlock) {
 // The iterative methods' values and policies against the same brute force: Gauss–Seidel and interval
 // iteration (Pmin's SCCs are iterated on equations built straight from the model, Pmax's after collapsing
 // end components; the policy is read greedily from the iterate).
-// Both builds of the sweeps run: with fused multiply-adds (where the CPU has them) and without.
+// Both builds of the sweeps run on every model: with fused multiply-adds (where the CPU has them) and without.
 TEST(RandomMdps, IterativeMethodsReachTheOptimumAndTheirPoliciesAchieveIt) {
+  std::mt19937 rng(20261215);
   Solver solver;
-  for (const auto& [method, fused] : {std::pair{Method::kValueIteration, true}, std::pair{Method::kValueIteration, false},
-                                      std::pair{Method::kIntervalIteration, true},
-                                      std::pair{Method::kIntervalIteration, false}}) {
-    std::mt19937 rng(20261215);
-    SolverOptions options;
-    options.method = method;
-    options.epsilon = 1e-10;
-    options.produce_policy = true;
-    options.fused_multiply_add = fused;
+  for (Method method : {Method::kValueIteration, Method::kIntervalIteration}) {
     for (int trial = 0; trial < 150; ++trial) {
       const std::uint32_t n = 2 + static_cast<std::uint32_t>(trial % 6);
       const RandomMdp r = random_mdp(rng, n, 2);
       const Model& m = r.model;
       const auto [best_max, best_min] = brute_force_optimum(m, r.target);
-      const Result rmax = solver.reachability(m, nullptr, r.target, Objective::kMaximize, options);
-      const Result rmin = solver.reachability(m, nullptr, r.target, Objective::kMinimize, options);
-      ASSERT_EQ(rmax.status, SolveStatus::kConverged) << trial;
-      ASSERT_EQ(rmin.status, SolveStatus::kConverged) << trial;
-      const auto achieved_max = dtmc_reachability(m, rmax.policy, r.target);
-      const auto achieved_min = dtmc_reachability(m, rmin.policy, r.target);
-      for (std::uint32_t s = 0; s < n; ++s) {
-        EXPECT_NEAR(rmax.values[s], best_max[s], 1e-8) << "trial " << trial << " state " << s;
-        EXPECT_NEAR(rmin.values[s], best_min[s], 1e-8) << "trial " << trial << " state " << s;
-        EXPECT_NEAR(achieved_max[s], best_max[s], 1e-8) << "trial " << trial << " state " << s;
-        EXPECT_NEAR(achieved_min[s], best_min[s], 1e-8) << "trial " << trial << " state " << s;
+      for (bool fused : {true, false}) {
+        SolverOptions options;
+        options.method = method;
+        options.epsilon = 1e-10;
+        options.produce_policy = true;
+        options.fused_multiply_add = fused;
+        const Result rmax = solver.reachability(m, nullptr, r.target, Objective::kMaximize, options);
+        const Result rmin = solver.reachability(m, nullptr, r.target, Objective::kMinimize, options);
+        ASSERT_EQ(rmax.status, SolveStatus::kConverged) << trial;
+        ASSERT_EQ(rmin.status, SolveStatus::kConverged) << trial;
+        const auto achieved_max = dtmc_reachability(m, rmax.policy, r.target);
+        const auto achieved_min = dtmc_reachability(m, rmin.policy, r.target);
+        for (std::uint32_t s = 0; s < n; ++s) {
+          EXPECT_NEAR(rmax.values[s], best_max[s], 1e-8) << "trial " << trial << " state " << s << " fused " << fused;
+          EXPECT_NEAR(rmin.values[s], best_min[s], 1e-8) << "trial " << trial << " state " << s << " fused " << fused;
+          EXPECT_NEAR(achieved_max[s], best_max[s], 1e-8) << "trial " << trial << " state " << s << " fused " << fused;
+          EXPECT_NEAR(achieved_min[s], best_min[s], 1e-8) << "trial " << trial << " state " << s << " fused " << fused;
+        }
       }
     }
   }
