@@ -1202,7 +1202,6 @@ void Solver::Workspace::build_normalized(const std::uint32_t* states, std::uint3
 // Always inlined: left to the compiler, the default sweep took 21% more instructions (zeroconf_N1000_K2).
 template <bool Maximize, class Value, class ValueOf, class Close>
 [[gnu::always_inline]] inline void for_each_state_best(const Normalized& norm, ValueOf&& value_of, Close&& close) {
-  constexpr double kWorst = Maximize ? -kInfinity : kInfinity;
   // best op v, written so that the compiler keeps best in its register (maxsd/minsd v into it, no copy).
   auto keep_better = [](double v, double best) { return Maximize ? (best > v ? best : v) : (best < v ? best : v); };
   const std::uint32_t* state_start = norm.state_start.data();
@@ -1213,17 +1212,18 @@ template <bool Maximize, class Value, class ValueOf, class Close>
   for (std::size_t i = 0; i < states; ++i) {
     const std::size_t state_end = state_start[i + 1];
     if (c == state_end) continue;
-    Value best{};
-    if constexpr (std::is_same_v<Value, Bounds>) best = Bounds{kWorst, kWorst};
-    else best = kWorst;
-    do {
+    // The first choice's value is the best so far: the same as keep_better(v, -inf or +inf), which is v for
+    // every v, without the load of that bound and one compare a state. 7-10% off the sweeps of zeroconf's and
+    // consensus's systems, with the same iterates bit for bit (docs/benchmarks.md).
+    Value best = value_of(c, j, std::size_t{choice_start[c + 1]});
+    while (++c < state_end) {
       const Value v = value_of(c, j, std::size_t{choice_start[c + 1]});
       if constexpr (std::is_same_v<Value, Bounds>) {
         best = Bounds{keep_better(v.lo, best.lo), keep_better(v.hi, best.hi)};
       } else {
         best = keep_better(v, best);
       }
-    } while (++c < state_end);
+    }
     close(i, best);
   }
 }
