@@ -24,6 +24,7 @@ struct CheckOptions {
   double epsilon = 1e-6;
   bool absolute = false;
   bool sound = false;
+  bool no_fma = false;
   std::uint64_t max_iterations = 1'000'000;
   bool json = false;
 };
@@ -60,6 +61,7 @@ int run_check(const CheckOptions& o) {
   options.relative = !o.absolute;
   options.sound = o.sound;
   options.max_iterations = o.max_iterations;
+  options.fused_multiply_add = !o.no_fma;
 
   std::vector<std::string> properties = o.properties;
   if (!o.props_file.empty()) {
@@ -126,6 +128,8 @@ Command register_check(CLI::App& app) {
   sub->add_flag("--absolute", o->absolute, "Epsilon is absolute (default: relative)");
   sub->add_flag("--sound", o->sound, "Guaranteed bounds [lower, upper] (interval iteration where not exact)");
   sub->add_option("--max-iterations", o->max_iterations, "Iteration cap per SCC");
+  sub->add_flag("--no-fma", o->no_fma,
+                "Sweeps without fused multiply-adds: the same iterates on every machine (default: FMA where the CPU has it)");
   sub->add_flag("--json", o->json, "Machine-readable output");
   return {sub, [o] { return run_check(*o); }};
 }

@@ -40,6 +40,11 @@ add_test(NAME cli_plan_unknown_node COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
 add_test(NAME cli_check_york_exact COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
          "-DARGS=check;--tra;${PROJECT_SOURCE_DIR}/tests/data/york/explicit/york_fixed_000_dist_s8_f24.tra;--lab;${PROJECT_SOURCE_DIR}/tests/data/york/explicit/york_fixed_000_dist_s8_f24.lab;-p;Pmax=? [F \"goal\"];--json"
          -DEXIT=0 "-DSTDOUT_REGEX=\"value\": 0.98182528026715" -P ${EXPECT})
+# Gauss–Seidel without fused multiply-adds on a York model that iterates: PRISM's -exact value
+# 376507015625000000/379725214634944101 = 0.99152492674725859... within the absolute epsilon 1e-12.
+add_test(NAME cli_check_york_vi_no_fma COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=check;--tra;${PROJECT_SOURCE_DIR}/tests/data/york/explicit/york_free_000_s22_f12.tra;--lab;${PROJECT_SOURCE_DIR}/tests/data/york/explicit/york_free_000_s22_f12.lab;-p;Pmax=? [F \"goal\"];--method;vi;--epsilon;1e-12;--absolute;--no-fma;--json"
+         -DEXIT=0 "-DSTDOUT_REGEX=\"value\": 0.99152492674[67].*\"iterations\": [1-9].*gauss-seidel" -P ${EXPECT})
 add_test(NAME cli_check_malformed_tra COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
          "-DARGS=check;--tra;${CMAKE_CURRENT_SOURCE_DIR}/data/bad.tra;-p;Pmax=? [F \"goal\"]" -DEXIT=1 -DONE_LINE_STDERR=ON
          "-DSTDERR_REGEX=bad.tra:4: state 0, choice 0: probabilities sum to 0.9" -P ${EXPECT})
