@@ -54,6 +54,18 @@ using Clock = std::chrono::steady_clock;
 constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
 constexpr double kUlp = std::numeric_limits<double>::epsilon();
 
+// The sweeps' stopping test: SolverOptions::epsilon (at least 0, so that a sweep that changes nothing always
+// stops the iteration), relative or absolute.
+struct Closeness {
+  Closeness(double eps, bool rel) : epsilon(eps > 0.0 ? eps : 0.0), relative(rel) {}
+  // Interval iteration's test: the bounds [lo, hi] are within epsilon (false for a NaN gap).
+  [[nodiscard]] bool gap_within(double lo, double hi) const {
+    return hi - lo <= (relative ? epsilon * std::abs(lo) : epsilon);
+  }
+  double epsilon;
+  bool relative;
+};
+
 // Whether the CPU has fused multiply-add (then the sweeps' FMA build runs; see multiply_add).
 bool cpu_has_fma() {
 #if CAREPATH_FMA_CLONES
@@ -294,6 +306,7 @@ struct Solver::Workspace {
   const bool cpu_fma = cpu_has_fma();  // read once per solver
   // The sweeps use fused multiply-adds (SolverOptions::fused_multiply_add, where the CPU has them).
   [[nodiscard]] bool fused() const { return options.fused_multiply_add && cpu_fma; }
+  [[nodiscard]] Closeness closeness() const { return {options.epsilon, options.relative}; }
   bool sweep_any(std::vector<double>& x, const std::vector<double>& b) const {
     return maximize() ? sweep<true>(x, b) : sweep<false>(x, b);
   }
@@ -1239,13 +1252,6 @@ template <bool Fused>
   else return v + p * x;
 }
 
-// The sweeps' stopping test: SolverOptions::epsilon (at least 0, so that a sweep that changes nothing always
-// stops the iteration), relative or absolute.
-struct Closeness {
-  Closeness(double eps, bool rel) : epsilon(eps > 0.0 ? eps : 0.0), relative(rel) {}
-  double epsilon;
-  bool relative;
-};
 
 // One Gauss–Seidel sweep in place; returns true when no state moved by more than epsilon.
 template <bool Maximize, bool Fused>
@@ -1285,8 +1291,6 @@ template <bool Maximize, bool Fused>
   const double* pp = norm.p.data();
   const double* lo_constant = norm.b_lo.data();
   const double* hi_constant = norm.b_hi.data();
-  const double eps = close.epsilon;
-  const bool relative = close.relative;
   bool close_enough = true;
   for_each_state_best<Maximize, Bounds>(
       norm,
@@ -1301,10 +1305,7 @@ template <bool Maximize, bool Fused>
         return Bounds{lower, upper};
       },
       [&](std::size_t i, Bounds best) {
-        if (close_enough) {  // once a gap is too wide, the answer is known
-          const double gap = best.hi - best.lo;
-          close_enough = gap <= (relative ? eps * std::abs(best.lo) : eps);
-        }
+        if (close_enough) close_enough = close.gap_within(best.lo, best.hi);  // once a gap is too wide, the answer is known
         xx[i] = best;
       });
   return close_enough;
@@ -1335,7 +1336,7 @@ template <bool Maximize>
 
 template <bool Maximize>
 bool Solver::Workspace::sweep(std::vector<double>& x, const std::vector<double>& b) const {
-  const Closeness close{options.epsilon, options.relative};
+  const Closeness close = closeness();
 #if CAREPATH_FMA_CLONES
   if (fused()) return sweep_values_fused<Maximize>(norm, x.data(), b.data(), close);
 #endif
@@ -1344,7 +1345,7 @@ bool Solver::Workspace::sweep(std::vector<double>& x, const std::vector<double>&
 
 template <bool Maximize>
 bool Solver::Workspace::sweep_bounds(std::vector<Bounds>& x) const {
-  const Closeness close{options.epsilon, options.relative};
+  const Closeness close = closeness();
 #if CAREPATH_FMA_CLONES
   if (fused()) return sweep_both_bounds_fused<Maximize>(norm, x.data(), close);
 #endif
@@ -1385,10 +1386,10 @@ void Solver::Workspace::iterate_intervals() {
   xv.resize(n);
   std::uint64_t sweeps = 0;
   auto sweep = [&](std::vector<double>& x, const std::vector<double>& b) { return sweep_any(x, b); };
+  const Closeness close = closeness();
   auto gap_ok = [&] {
     for (std::uint32_t i = 0; i < n; ++i) {
-      const double gap = xu[i] - xl[i];
-      if (!(gap <= (options.relative ? options.epsilon * std::abs(xl[i]) : options.epsilon))) return false;
+      if (!close.gap_within(xl[i], xu[i])) return false;
     }
     return true;
   };
