@@ -3,3 +3,13 @@ add_executable(carepath_bench $<TARGET_OBJECTS:carepath_huge_pages> bench_main.c
 set_target_properties(carepath_bench PROPERTIES OUTPUT_NAME carepath-bench)
 target_link_libraries(carepath_bench PRIVATE carepath::planner benchmark::benchmark nlohmann_json::nlohmann_json $<BUILD_INTERFACE:carepath_warnings>)
 target_compile_definitions(carepath_bench PRIVATE CAREPATH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# carepath-bench-report: the corpus table and its targets from carepath-bench's JSON (docs/benchmarks.md).
+add_library(carepath_bench_report STATIC corpus_report.cpp)
+target_include_directories(carepath_bench_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(carepath_bench_report PRIVATE fmt::fmt nlohmann_json::nlohmann_json $<BUILD_INTERFACE:carepath_warnings>)
+if(TARGET CLI11::CLI11)
+  add_executable(carepath_bench_report_cli corpus_report_main.cpp)
+  set_target_properties(carepath_bench_report_cli PROPERTIES OUTPUT_NAME carepath-bench-report)
+  target_link_libraries(carepath_bench_report_cli PRIVATE carepath_bench_report CLI11::CLI11 $<BUILD_INTERFACE:carepath_warnings>)
+endif()

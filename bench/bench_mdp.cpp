@@ -211,7 +211,7 @@ void BM_SynthesiseBungalow(benchmark::State& state) {
     benchmark::DoNotOptimize(result.policy.data());
   }
   state.counters["value"] = result.value;
-  state.counters["iterations"] = static_cast<double>(result.iterations);
+  state.counters["solver_iterations"] = static_cast<double>(result.iterations);
   state.SetLabel(split ? "Pf = (1-Ps)/3: policy iteration" : "york-env/1 triples (Pf = 0): graph analysis");
 }
 BENCHMARK(BM_SynthesiseBungalow)->Arg(0)->Arg(1);
@@ -277,7 +277,7 @@ void run_corpus(benchmark::State& state, const CorpusModel* c, bool sound) {
   state.counters["clock_after"] = bench::dependent_adds_per_ns(kProbeAdds);
   state.counters["states"] = static_cast<double>(c->model.state_count());
   state.counters["nonzeros"] = static_cast<double>(c->model.transition_count());
-  state.counters["iterations"] = static_cast<double>(warm.iterations);
+  state.counters["sweeps"] = static_cast<double>(warm.iterations);
   state.counters["check_s"] = warm.check_seconds;
   state.counters["cold_check_s"] = cold.check_seconds;
   state.counters["prism_s"] = warm.prism;

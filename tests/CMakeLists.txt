@@ -42,3 +42,23 @@ add_subdirectory(consumer)
 # Counts global allocations, so it is a program of its own.
 carepath_add_test(test_mdp_allocation mdp/test_allocation.cpp)
 carepath_add_test(test_planner_allocation planner/test_allocation.cpp)
+
+# carepath-bench-report's summary (built with the benchmarks).
+if(TARGET carepath_bench_report)
+  carepath_add_test(test_bench bench/test_corpus_report.cpp)
+  target_link_libraries(test_bench PRIVATE carepath_bench_report)
+endif()
+if(TARGET carepath_bench_report_cli)
+  set(REPORT $<TARGET_FILE:carepath_bench_report_cli>)
+  set(EXPECT ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.cmake)
+  set(BENCH_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data/bench)
+  add_test(NAME bench_report_targets_met COMMAND ${CMAKE_COMMAND} -DCOMMAND=${REPORT}
+           "-DARGS=--check;${BENCH_DATA}/corpus_runs.json" -DEXIT=0 "-DSTDOUT_REGEX=\n0 missed, 0 without" -P ${EXPECT})
+  add_test(NAME bench_report_target_missed COMMAND ${CMAKE_COMMAND} -DCOMMAND=${REPORT}
+           "-DARGS=--check;--sweep-target;1.25;${BENCH_DATA}/corpus_runs.json" -DEXIT=1
+           "-DSTDOUT_REGEX=big/default: 1.30 ns per nonzero per sweep \\(highest 1.60\\), target 1.25: MISSED" -P ${EXPECT})
+  add_test(NAME bench_report_bad_field COMMAND ${CMAKE_COMMAND} -DCOMMAND=${REPORT}
+           "-DARGS=${BENCH_DATA}/corpus_missing_field.json" -DEXIT=2 -DONE_LINE_STDERR=ON
+           "-DSTDERR_REGEX=corpus_missing_field.json: benchmarks\\[0\\] \\(big/default\\): field 'ns_per_nnz_sweep' is missing"
+           -P ${EXPECT})
+endif()
