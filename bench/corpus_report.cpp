@@ -77,7 +77,11 @@ std::vector<CorpusRepetition> read_corpus_repetitions(const std::string& path) {
     if (name == row.end() || !name->is_string()) throw std::runtime_error(where + ": field 'name' is missing");
     const std::string full = name->get<std::string>();
     if (full.rfind(kFamily, 0) != 0) continue;
-    if (row.value("run_type", std::string("iteration")) != "iteration") continue;  // medians etc.: recomputed here
+    const auto run_type = row.find("run_type");  // "aggregate" rows (medians etc.) are recomputed here
+    if (run_type != row.end()) {
+      if (!run_type->is_string()) throw std::runtime_error(where + ": field 'run_type' is not a string");
+      if (run_type->get<std::string>() != "iteration") continue;
+    }
     // BM_BenchmarkCorpus/<model>/<mode>[/min_time:...][/repeats:...]
     const std::size_t model_start = std::string(kFamily).size();
     const std::size_t model_end = full.find('/', model_start);
