@@ -124,6 +124,8 @@ TEST(CorpusReport, BadInputNamesTheFileAndTheField) {
   EXPECT_EQ(error_of("corpus_bad_mode.json"), kData +
                                                   "corpus_bad_mode.json: benchmarks[0]: name 'BM_BenchmarkCorpus/big/quick': "
                                                   "mode 'quick' is neither default nor sound");
+  EXPECT_EQ(error_of("corpus_bad_run_type.json"),
+            kData + "corpus_bad_run_type.json: benchmarks[0]: field 'run_type' is not a string");
   EXPECT_NE(error_of("corpus_truncated.json").find("corpus_truncated.json: not JSON (byte"), std::string::npos);
   EXPECT_EQ(error_of("no_such_file.json"), kData + "no_such_file.json: cannot be read");
 }
