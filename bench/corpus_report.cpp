@@ -88,7 +88,6 @@ std::vector<CorpusRepetition> read_corpus_repetitions(const std::string& path) {
     if (model_end == std::string::npos) throw std::runtime_error(where + ": name '" + full + "' has no mode");
     const std::size_t mode_end = full.find('/', model_end + 1);
     CorpusRepetition r;
-    r.source = path;
     r.model = full.substr(model_start, model_end - model_start);
     r.mode = full.substr(model_end + 1, mode_end == std::string::npos ? std::string::npos : mode_end - model_end - 1);
     if (r.mode != "default" && r.mode != "sound") {

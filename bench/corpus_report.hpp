@@ -10,7 +10,6 @@ namespace carepath::bench {
 
 // One timed repetition of BM_BenchmarkCorpus/<model>/<mode> (a row with "run_type": "iteration").
 struct CorpusRepetition {
-  std::string source;  // the file it was read from
   std::string model;
   std::string mode;  // "default" or "sound"
   double states = 0;
