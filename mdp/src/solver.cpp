@@ -1252,7 +1252,6 @@ template <bool Fused>
   else return v + p * x;
 }
 
-
 // One Gauss–Seidel sweep in place; returns true when no state moved by more than epsilon.
 template <bool Maximize, bool Fused>
 [[gnu::always_inline]] inline bool sweep_values(const Normalized& norm, double* xx, const double* bb, Closeness close) {
