@@ -2,6 +2,7 @@
 #include <carepath/mdp/property.hpp>
 
 #include <cctype>
+#include <charconv>
 #include <fstream>
 #include <stdexcept>
 
@@ -107,7 +108,9 @@ class Parser {
     std::size_t end = pos_;
     while (end < text_.size() && std::isdigit(static_cast<unsigned char>(text_[end]))) ++end;
     if (end == pos_) fail("expected a step count after '<='");
-    const std::uint64_t k = std::stoull(text_.substr(pos_, end - pos_));
+    std::uint64_t k = 0;
+    const auto [ptr, ec] = std::from_chars(text_.data() + pos_, text_.data() + end, k);
+    if (ec != std::errc() || ptr != text_.data() + end) fail("the step count after '<=' is too large (at most 2^64 - 1)");
     pos_ = end;
     return k;
   }

@@ -8,6 +8,7 @@
 #include "tarjan.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <ranges>
 #include <cmath>
@@ -1904,11 +1905,16 @@ void Solver::bounded_reachability(const Model& model, const BitSet* avoid, const
   next = x;
   const bool max = objective == Objective::kMaximize;
   result.status = SolveStatus::kConverged;
-  for (std::uint64_t k = 0; k < steps; ++k) {
+  // A step that leaves the iterate unchanged bit for bit is a fixpoint of the (deterministic) step, so
+  // every later step would too: stop there. The value is the same as after all `steps`, and a huge bound
+  // (F<=10^18) finishes once the iterate settles instead of running for ever.
+  std::uint64_t done = 0;
+  while (done < steps) {
     if (options.cancel != nullptr && options.cancel->load(std::memory_order_relaxed)) {
       result.status = SolveStatus::kCancelled;
       break;
     }
+    bool changed = false;
     for (std::uint32_t s = 0; s < n; ++s) {
       if (target.test(s) || (avoid != nullptr && avoid->test(s))) continue;  // 1 and 0 stay
       double best = max ? -kInfinity : kInfinity;
@@ -1917,9 +1923,12 @@ void Solver::bounded_reachability(const Model& model, const BitSet* avoid, const
         for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) v += vals[j] * x[cols[j]];
         best = max ? std::max(best, v) : std::min(best, v);
       }
+      changed = changed || std::bit_cast<std::uint64_t>(best) != std::bit_cast<std::uint64_t>(x[s]);
       next[s] = best;
     }
     x.swap(next);
+    ++done;
+    if (!changed) break;
   }
   result.values.assign(x.begin(), x.end());
   result.lower_values.clear();
@@ -1927,8 +1936,8 @@ void Solver::bounded_reachability(const Model& model, const BitSet* avoid, const
   result.policy.clear();
   result.value = result.lower = result.upper = x[model.initial_state()];
   result.exact = result.bounded = result.status == SolveStatus::kConverged;
-  result.iterations = steps;
-  result.nonzero_sweeps = steps * model.transition_count();
+  result.iterations = done;
+  result.nonzero_sweeps = done * model.transition_count();
   result.methods = kUsedStepBounded;
   result.precompute_seconds = 0.0;
   result.solve_seconds = std::chrono::duration<double>(Clock::now() - t0).count();

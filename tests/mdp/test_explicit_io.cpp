@@ -319,6 +319,14 @@ TEST(Property, RejectsWhatItCannotCheck) {
   EXPECT_THROW((void)parse_property("Pmax=? [ F \"goal\" ] extra"), std::invalid_argument);
   EXPECT_THROW((void)parse_property("R{\"r\"}max=? [ \"a\" U \"b\" ]"), std::invalid_argument);
   EXPECT_THROW((void)parse_property("Pmax=? [ F<= \"goal\" ]"), std::invalid_argument);
+  // A step count past 2^64 - 1 is a parse error naming it (it used to escape as std::out_of_range).
+  try {
+    (void)parse_property("Pmax=? [ F<=18446744073709551616 \"goal\" ]");
+    ADD_FAILURE() << "a step count of 2^64 was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("column 13: the step count after '<=' is too large"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(parse_property("Pmax=? [ F<=18446744073709551615 \"goal\" ]").step_bound, 18446744073709551615u);
   TempDir dir;
   const Model m = read_tra_lab(dir.write("m.tra", kTra), dir.write("m.lab", kLab));
   Solver solver;

@@ -798,3 +798,35 @@ TEST(Solver, StepBoundedReachabilityMatchesTheGeometricClosedForm) {
     EXPECT_NEAR(r.value, std::min(1.0 - std::pow(0.7, static_cast<double>(k)), 0.5), 1e-14) << k;
   }
 }
+
+TEST(Solver, StepBoundedReachabilityStopsAtAFixpointOfTheStep) {
+  // s0 reaches the goal with 0.5 and stays with 0.5: P(F<=k) = 1 - 0.5^k, which is 1.0 in floating point
+  // from k = 54 on. A bound of 10^18 must give 1 after the iterate settles, not run 10^18 steps; a bound
+  // below that point runs every step. A goal out of reach settles after one step at 0.
+  ModelBuilder b;
+  b.add_state();
+  b.add_choice();
+  b.add_transition(1, 0.5);
+  b.add_transition(0, 0.5);
+  b.add_state();
+  b.add_choice();
+  b.add_transition(1, 1.0);
+  b.add_state();
+  b.add_choice();
+  b.add_transition(2, 1.0);
+  const Model m = b.finish();
+  Solver solver;
+  Result r;
+  solver.bounded_reachability(m, nullptr, single(3, 1), 1'000'000'000'000'000'000u, Objective::kMaximize, {}, r);
+  EXPECT_EQ(r.value, 1.0);
+  EXPECT_EQ(r.status, SolveStatus::kConverged);
+  EXPECT_GE(r.iterations, 53u);
+  EXPECT_LE(r.iterations, 60u);
+  EXPECT_EQ(r.nonzero_sweeps, r.iterations * m.transition_count());
+  solver.bounded_reachability(m, nullptr, single(3, 1), 30, Objective::kMaximize, {}, r);
+  EXPECT_EQ(r.iterations, 30u);
+  EXPECT_NEAR(r.value, 1.0 - std::pow(0.5, 30.0), 1e-15);
+  solver.bounded_reachability(m, nullptr, single(3, 2), 1'000'000'000'000'000'000u, Objective::kMaximize, {}, r);
+  EXPECT_EQ(r.value, 0.0);
+  EXPECT_EQ(r.iterations, 1u);
+}
