@@ -1,6 +1,7 @@
 // A small recursive-descent parser for the supported PRISM property forms, and their evaluation.
 #include <carepath/mdp/property.hpp>
 
+#include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <fstream>
@@ -8,6 +9,13 @@
 
 namespace carepath::mdp {
 namespace {
+
+// The shortest decimal that reads back to x ("-0.5", "1e-07").
+std::string shortest_decimal(double x) {
+  char buffer[32];
+  const auto r = std::to_chars(buffer, buffer + sizeof buffer, x);
+  return std::string(buffer, r.ptr);
+}
 
 class Parser {
  public:
@@ -231,6 +239,19 @@ void check(const Model& model, const Property& p, const SolverOptions& options, 
     if (reward == nullptr) {
       throw ModelError(p.reward_name.empty() ? std::string("the model has no reward structure")
                                              : "no reward structure \"" + p.reward_name + "\"");
+    }
+    // Expected total reward is defined here (as in PRISM and Storm) for rewards >= 0. With a negative one
+    // a loop can pile up -infinity while the target is still reached with probability 1, and the engine's
+    // precomputation and bounds would give a finite number for it: refuse rather than answer wrongly.
+    const auto& values = reward->choice_reward;
+    const auto negative = std::ranges::find_if(values, [](double r) { return r < 0.0; });
+    if (negative != values.end()) {
+      const auto choice = static_cast<std::uint32_t>(negative - values.begin());
+      const auto gs = model.group_start();
+      const auto state = static_cast<std::uint32_t>(std::upper_bound(gs.begin(), gs.end(), choice) - gs.begin() - 1);
+      throw ModelError("reward structure " + (reward->name.empty() ? std::string("(unnamed)") : "\"" + reward->name + "\"") +
+                       " has a negative reward, " + shortest_decimal(*negative) + " on choice " + std::to_string(choice - gs[state]) +
+                       " of state " + std::to_string(state) + ": expected total rewards need rewards >= 0");
     }
     solver.total_reward(model, *reward, target, objective, options, result);
     return;

@@ -334,3 +334,22 @@ TEST(Property, RejectsWhatItCannotCheck) {
   expect_error([&] { (void)check(m, parse_property("Pmax=? [ F \"nope\" ]"), {}, solver); }, "unknown label \"nope\"", "\"goal\"");
   expect_error([&] { (void)check(m, parse_property("R{\"x\"}min=? [ F \"goal\" ]"), {}, solver); }, "no reward structure", "x");
 }
+
+TEST(Property, RefusesNegativeRewards) {
+  // s0 may loop on itself with reward -1 (choice 0) or move to the goal (choice 1). Looping k times and
+  // leaving reaches the goal with probability 1 and reward -k, so Rmin is -infinity: no finite answer is
+  // right. The engine used to answer 0, "exact".
+  TempDir dir;
+  const fs::path tra = dir.write("n.tra", "2 3 3\n0 0 0 1\n0 1 1 1\n1 0 1 1\n");
+  const fs::path lab = dir.write("n.lab", "0=\"init\" 1=\"goal\"\n0: 0\n1: 1\n");
+  PrismExplicitFiles files;
+  files.tra = tra;
+  files.lab = lab;
+  files.trew.push_back(dir.write("n.trew", "# Reward structure \"cost\"\n2 3 1\n0 0 0 -1\n"));
+  const Model m = read_prism_explicit(files);
+  Solver solver;
+  for (const char* p : {"R{\"cost\"}min=? [ F \"goal\" ]", "R{\"cost\"}max=? [ F \"goal\" ]"}) {
+    expect_error([&] { (void)check(m, parse_property(p), {}, solver); }, "reward structure \"cost\"",
+                 "negative reward, -1 on choice 0 of state 0");
+  }
+}

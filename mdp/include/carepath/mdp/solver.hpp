@@ -108,7 +108,8 @@ class Solver {
   void reachability(const Model& model, const BitSet* avoid, const BitSet& target, Objective objective,
                     const SolverOptions& options, Result& result);
   /// R{max,min} of F target: expected total reward until the first target visit (infinite where the
-  /// target is missed with positive probability, as PRISM defines it).
+  /// target is missed with positive probability, as PRISM defines it). Rewards must be >= 0 (check() refuses
+  /// a structure with a negative one; here, on the hot path, it is the caller's precondition).
   void total_reward(const Model& model, const RewardStructure& reward, const BitSet& target, Objective objective,
                     const SolverOptions& options, Result& result);
 
