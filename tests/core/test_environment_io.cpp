@@ -179,6 +179,15 @@ TEST(MalformedEnvironment, NegativeDistance) {
   expect_error(doc, "/edges/0/distance", "distance -1.5 is not a positive finite number");
 }
 
+TEST(MalformedEnvironment, DistanceTooLargeForPathLengths) {
+  // 1e308 is finite, but two such edges in a row sum to infinity: refused at the edge, not "no path" later.
+  json doc = minimal();
+  doc["edges"][0]["distance"] = 1e308;
+  expect_error(doc, "/edges/0/distance", "is not a positive finite number of at most 1e12");
+  doc["edges"][0]["distance"] = 1e12;  // the largest accepted
+  EXPECT_NO_THROW((void)parse_environment(doc.dump(), "env.json"));
+}
+
 TEST(MalformedEnvironment, NonFiniteDistance) {
   std::string text = minimal().dump();
   const auto at = text.find("1.0");

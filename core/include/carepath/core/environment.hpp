@@ -22,6 +22,10 @@ using RiskLevelId = std::uint32_t;  ///< Index into risk_levels().
 
 inline constexpr NodeId kFailureNode = 0;
 inline constexpr EdgeId kNoEdge = std::numeric_limits<EdgeId>::max();
+/// The largest edge distance accepted (a million km in metres). Path lengths and expected distances are
+/// sums of distances and must stay finite: edges of 1e308 each made a path's length overflow to infinity
+/// and the shortest path read "no path".
+inline constexpr double kMaxEdgeDistance = 1e12;
 
 struct Position {
   double x = 0.0;
