@@ -13,7 +13,8 @@ endfunction()
 carepath_add_test(test_core
   core/test_environment.cpp
   core/test_environment_io.cpp
-  core/test_heat_overlay.cpp)
+  core/test_heat_overlay.cpp
+  core/test_mutated_environment.cpp)
 carepath_add_test(test_mdp
   mdp/test_model_builder.cpp
   mdp/test_york_corpus.cpp
@@ -22,7 +23,8 @@ carepath_add_test(test_mdp
   mdp/test_explicit_io.cpp
   mdp/test_linear.cpp
   mdp/test_tarjan.cpp
-  mdp/test_benchmark_corpus.cpp)
+  mdp/test_benchmark_corpus.cpp
+  mdp/test_mutated_input.cpp)
 carepath_add_test(test_planner
   planner/test_summary.cpp
   planner/test_path_finding.cpp

@@ -17,6 +17,26 @@ std::string shortest_decimal(double x) {
   return std::string(buffer, r.ptr);
 }
 
+// The text with control bytes spelled out (\n, \x00), so that a message quoting it is one line and is
+// not cut short at a NUL.
+std::string printable(const std::string& text) {
+  std::string out;
+  for (const char ch : text) {
+    const auto byte = static_cast<unsigned char>(ch);
+    if (ch == '\n') {
+      out.append("\\n");
+    } else if (byte < 0x20 || byte == 0x7f) {
+      constexpr char kHex[] = "0123456789abcdef";
+      out.append("\\x");
+      out.push_back(kHex[byte >> 4]);
+      out.push_back(kHex[byte & 15]);
+    } else {
+      out.push_back(ch);
+    }
+  }
+  return out;
+}
+
 class Parser {
  public:
   explicit Parser(const std::string& text) : text_(text) {}
@@ -154,7 +174,7 @@ class Parser {
     if (!accept(token)) fail(std::string("expected '") + token + "'");
   }
   [[noreturn]] void fail(const std::string& what) const {
-    throw std::invalid_argument("property '" + text_ + "', at column " + std::to_string(pos_ + 1) + ": " + what);
+    throw std::invalid_argument("property '" + printable(text_) + "', at column " + std::to_string(pos_ + 1) + ": " + what);
   }
   const std::string& text_;
   std::size_t pos_ = 0;

@@ -327,6 +327,14 @@ TEST(Property, RejectsWhatItCannotCheck) {
     EXPECT_NE(std::string(e.what()).find("column 13: the step count after '<=' is too large"), std::string::npos) << e.what();
   }
   EXPECT_EQ(parse_property("Pmax=? [ F<=18446744073709551615 \"goal\" ]").step_bound, 18446744073709551615u);
+  // Control bytes in the text are spelled out in the message, which a NUL used to cut short.
+  try {
+    constexpr char kText[] = "Pmax=? [ F \"goal\"\n\0 ]";
+    (void)parse_property(std::string(kText, sizeof kText - 1));
+    ADD_FAILURE() << "text after the property was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("'Pmax=? [ F \"goal\"\\n\\x00 ]', at column 19"), std::string::npos) << e.what();
+  }
   TempDir dir;
   const Model m = read_tra_lab(dir.write("m.tra", kTra), dir.write("m.lab", kLab));
   Solver solver;

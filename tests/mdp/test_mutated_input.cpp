@@ -1,0 +1,228 @@
+// Mutated input: valid PRISM explicit files, DRN files and properties, corrupted at random (fixed seeds),
+// must load or be refused with ModelError / std::invalid_argument — never another exception, a crash
+// (the ASan build runs this too) or a value that is not a probability.
+#include <carepath/mdp/explicit_io.hpp>
+#include <carepath/mdp/property.hpp>
+#include <carepath/mdp/solver.hpp>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace carepath::mdp;
+
+const fs::path kYorkExplicit = fs::path(CAREPATH_SOURCE_DIR) / "tests/data/york/explicit";
+const fs::path kBenchmarks = fs::path(CAREPATH_SOURCE_DIR) / "tests/data/benchmarks";
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void spit(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
+
+// "m2.srew": a reward file's name in the round's folder (appended: GCC 12 warns falsely of overlapping
+// copies in chained operator+ here).
+std::string fmt_name(std::size_t k, const char* extension) {
+  std::string name = "m";
+  name.append(std::to_string(k));
+  name.append(extension);
+  return name;
+}
+
+// Fragments that explicit files and properties are made of, and ones that break them at the edges:
+// numbers past 32 and 64 bits, non-finite spellings, the DRN keywords, separators.
+constexpr std::array<const char*, 30> kFragments = {
+    "0", "1", "-1", "2", "1e308", "nan", "inf", "-0", "0.5", " ", "\n", "\t", "4294967295", "4294967296",
+    "99999999999999999999", "#", "\"", "@model", "@type: MDP", "@nr_states", "state", "action", ":", "init",
+    "0=", "a", "\r", "1.5", "e", "."};
+
+// One to four edits: delete a run, insert a fragment, overwrite a byte, truncate, duplicate a piece
+// elsewhere, change a digit.
+std::string mutate(std::string s, std::mt19937_64& rng) {
+  const int edits = 1 + static_cast<int>(rng() % 4);
+  for (int k = 0; k < edits; ++k) {
+    const std::size_t pos = rng() % (s.size() + 1);
+    switch (rng() % 6) {
+      case 0:
+        if (pos < s.size()) s.erase(pos, 1 + rng() % 8);
+        break;
+      case 1:
+        s.insert(pos, kFragments[rng() % kFragments.size()]);
+        break;
+      case 2:
+        if (pos < s.size()) s[pos] = static_cast<char>(rng() % 256);
+        break;
+      case 3:
+        s.resize(pos);
+        break;
+      case 4: {
+        const std::size_t from = rng() % (s.size() + 1);
+        if (from >= s.size()) break;
+        // Built by appending (GCC 12 warns falsely of overlapping copies for an insert of s's own piece).
+        std::string out(s, 0, pos);
+        out.append(s, from, rng() % 40);
+        out.append(s, pos);
+        s = std::move(out);
+        break;
+      }
+      default:
+        if (pos < s.size() && s[pos] >= '0' && s[pos] <= '9') s[pos] = static_cast<char>('0' + rng() % 10);
+        break;
+    }
+  }
+  return s;
+}
+
+struct TempDir {
+  fs::path path = fs::temp_directory_path() / ("carepath_mutated_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
+                                               "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  TempDir() { fs::create_directories(path); }
+  ~TempDir() { fs::remove_all(path); }
+};
+
+// Whatever loads must check without surprises: probabilities in [0, 1] with lower <= upper, rewards
+// >= 0 or Infinity, and only the errors check() documents.
+void check_what_loaded(const Model& m, Solver& solver, const std::string& context) {
+  const char* properties[] = {"Pmax=? [ F \"goal\" ]", "Pmin=? [ F \"goal\" ]", "Pmax=? [ !\"goal\" U \"init\" ]",
+                              "Rmin=? [ F \"goal\" ]", "Rmax=? [ F \"goal\" ]", "Pmax=? [ F<=5 \"goal\" ]"};
+  for (const char* text : properties) {
+    for (const bool sound : {false, true}) {
+      SolverOptions options;
+      options.sound = sound;
+      options.max_iterations = 5000;
+      Result r;
+      try {
+        check(m, parse_property(text), options, solver, r);
+      } catch (const ModelError&) {
+        continue;  // e.g. no "goal" label, no reward structure, a negative reward
+      }
+      const bool reward = text[0] == 'R';
+      EXPECT_FALSE(std::isnan(r.value)) << context << " " << text;
+      EXPECT_LE(r.lower, r.upper) << context << " " << text;
+      if (reward) {
+        EXPECT_GE(r.lower, 0.0) << context << " " << text;
+      } else {
+        EXPECT_GE(r.lower, 0.0) << context << " " << text;
+        EXPECT_LE(r.upper, 1.0 + 1e-9) << context << " " << text;
+      }
+    }
+  }
+}
+
+TEST(MutatedInput, PrismExplicitFilesLoadOrAreRefusedWithModelError) {
+  // Ten small York models (.tra, .lab, .srew, .trew) and two small PRISM case studies; each round corrupts
+  // one of a model's files.
+  std::vector<fs::path> york;
+  for (const auto& e : fs::directory_iterator(kYorkExplicit)) {
+    if (e.path().extension() == ".tra") york.push_back(e.path());
+  }
+  std::sort(york.begin(), york.end());
+  ASSERT_GE(york.size(), 10u) << kYorkExplicit;
+  std::vector<PrismExplicitFiles> sources;
+  for (std::size_t i = 0; i < 10; ++i) {
+    const fs::path& tra = york[i];
+    sources.push_back({tra, fs::path(tra).replace_extension(".lab"), {fs::path(tra).replace_extension(".srew")},
+                       {fs::path(tra).replace_extension(".trew")}});
+  }
+  for (const char* name : {"leader_sync3_2", "csma2_2"}) sources.push_back(find_prism_export(kBenchmarks / name));
+  TempDir dir;
+  std::mt19937_64 rng(20261217);
+  Solver solver;
+  int loaded = 0, refused = 0;
+  for (int round = 0; round < 1500; ++round) {
+    const PrismExplicitFiles& source = sources[rng() % sources.size()];
+    std::vector<fs::path> from = {source.tra, source.lab}, to = {dir.path / "m.tra", dir.path / "m.lab"};
+    PrismExplicitFiles files{to[0], to[1], {}, {}};
+    for (const fs::path& f : source.srew) {
+      from.push_back(f);
+      to.push_back(dir.path / fmt_name(to.size(), ".srew"));
+      files.srew.push_back(to.back());
+    }
+    for (const fs::path& f : source.trew) {
+      from.push_back(f);
+      to.push_back(dir.path / fmt_name(to.size(), ".trew"));
+      files.trew.push_back(to.back());
+    }
+    const std::size_t corrupt = rng() % from.size();
+    for (std::size_t k = 0; k < from.size(); ++k) {
+      ASSERT_TRUE(fs::exists(from[k])) << from[k];
+      spit(to[k], k == corrupt ? mutate(slurp(from[k]), rng) : slurp(from[k]));
+    }
+    try {
+      const Model m = read_prism_explicit(files);
+      ++loaded;
+      check_what_loaded(m, solver, source.tra.filename().string() + " round " + std::to_string(round));
+    } catch (const ModelError& e) {
+      ++refused;
+      // Every refusal names a file of the round (and, past opening it, a line).
+      EXPECT_NE(std::string(e.what()).find(dir.path.string()), std::string::npos) << e.what();
+    }
+  }
+  // The mutations must exercise both outcomes, or the test proves nothing.
+  EXPECT_GT(loaded, 100);
+  EXPECT_GT(refused, 500);
+}
+
+TEST(MutatedInput, DrnFilesLoadOrAreRefusedWithModelError) {
+  // DRN texts written by the engine from the small case studies (an MDP and DTMCs), then corrupted.
+  std::vector<std::string> drns;
+  for (const char* name : {"leader_sync3_2", "consensus_coin2_K4", "brp_N16_MAX2"}) {
+    std::ostringstream out;
+    write_drn(out, read_prism_explicit(find_prism_export(kBenchmarks / name)));
+    drns.push_back(out.str());
+  }
+  TempDir dir;
+  const fs::path file = dir.path / "m.drn";
+  std::mt19937_64 rng(17122026);
+  Solver solver;
+  int loaded = 0, refused = 0;
+  for (int round = 0; round < 600; ++round) {
+    spit(file, mutate(drns[rng() % drns.size()], rng));
+    try {
+      const Model m = read_drn(file);
+      ++loaded;
+      check_what_loaded(m, solver, "drn round " + std::to_string(round));
+    } catch (const ModelError& e) {
+      ++refused;
+      EXPECT_NE(std::string(e.what()).find(file.string()), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_GT(loaded, 30);
+  EXPECT_GT(refused, 200);
+}
+
+TEST(MutatedInput, PropertiesParseOrAreRefusedWithInvalidArgument) {
+  const char* seeds[] = {"Pmax=? [F \"goal\"]", "Pmin=? [ !\"a\" U \"b\" ]", "P=? [F<=10 \"x\"]",
+                         "R{\"time\"}min=? [F \"end\" & \"s\"]", "Rmax=? [ F !(\"a\" | \"b\") ]", "R=? [F true]",
+                         "Pmin=? [F<=0 false]", "Pmax=? [ \"a\" U<=3 (\"b\" | !\"c\") ]"};
+  std::mt19937_64 rng(2022);
+  int parsed = 0, refused = 0;
+  for (int round = 0; round < 100000; ++round) {
+    const std::string text = mutate(seeds[rng() % std::size(seeds)], rng);
+    try {
+      (void)parse_property(text);
+      ++parsed;
+    } catch (const std::invalid_argument& e) {
+      ++refused;
+      EXPECT_NE(std::string(e.what()).find("at column"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_GT(parsed, 1000);
+  EXPECT_GT(refused, 10000);
+}
+
+}  // namespace
