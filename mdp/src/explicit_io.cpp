@@ -20,6 +20,9 @@ using detail::LineReader;
 using detail::parse_double;
 using detail::parse_uint;
 
+// The most entries a header's count reserves up front (of states, choices or transitions each).
+constexpr std::uint64_t kReserveCap = std::uint64_t{1} << 22;
+
 std::string fmt17(double x) {
   char buffer[40];
   std::snprintf(buffer, sizeof buffer, "%.17g", x);
@@ -91,7 +94,10 @@ Model read_tra(const std::filesystem::path& path) {
   if (states > 0xFFFFFFF0ull || transitions > 0xFFFFFFF0ull) in.fail("model too large for 32-bit indices");
 
   ModelBuilder b;
-  b.reserve(states, choices, transitions);
+  // The header's counts size the arrays only up to kReserveCap: a header of 4e9 states on a two-line file
+  // must not allocate 80 GB (it threw std::bad_alloc, without the file's name). Past the cap, the arrays
+  // grow as lines are read; the largest corpus models (2.9 million transitions) stay under it.
+  b.reserve(std::min(states, kReserveCap), std::min(choices, kReserveCap), std::min(transitions, kReserveCap));
   std::uint64_t current_state = 0, current_choice = 0, seen = 0;
   bool started = false;
   std::size_t last_line = in.line_number();
@@ -461,11 +467,14 @@ Model read_drn(const std::filesystem::path& path) {
   if (type.empty()) in.fail("missing '@type'");
   if (!in_model) in.fail("missing '@model'");
   if (states == 0) in.fail("missing or zero '@nr_states'");
+  if (states > 0xFFFFFFF0ull) in.fail("model too large for 32-bit indices");
 
+  // Sized by the states the file lists, not by its header (see read_tra): rewards grow a state at a time
+  // and each label keeps its states until the model is built.
   ModelBuilder b;
   std::vector<std::vector<double>> choice_rewards(reward_names.size());
-  std::vector<std::vector<double>> state_rewards(reward_names.size(), std::vector<double>(states, 0.0));
-  std::map<std::string, BitSet> labels;
+  std::vector<std::vector<double>> state_rewards(reward_names.size());
+  std::map<std::string, std::vector<StateIndex>> labels;
   std::vector<std::string> label_order;
   StateIndex initial = 0;
   bool have_init = false;
@@ -489,6 +498,7 @@ Model read_drn(const std::filesystem::path& path) {
       if (s != (any_state ? current + 1 : 0)) in.fail("states must be listed in order 0, 1, ...; found " + std::to_string(s));
       check_state(in, s, states, "state");
       attributed([&] { b.add_state(); });
+      for (auto& r : state_rewards) r.push_back(0.0);  // index s: states come in order
       current = s;
       any_state = true;
       choice_open = false;
@@ -507,9 +517,9 @@ Model read_drn(const std::filesystem::path& path) {
           initial = static_cast<StateIndex>(s);
           have_init = true;
         }
-        auto [it, inserted] = labels.try_emplace(name, BitSet(states));
+        auto [it, inserted] = labels.try_emplace(name);
         if (inserted) label_order.push_back(name);
-        it->second.set(s);
+        it->second.push_back(static_cast<StateIndex>(s));
       }
     } else if (word == "action") {
       if (!any_state) in.fail("'action' before any 'state'");
@@ -546,7 +556,11 @@ Model read_drn(const std::filesystem::path& path) {
   Model m;
   attributed([&] { b.finish_into(m); });
   if (type == "DTMC" && !m.is_dtmc()) throw ModelError(in.name() + ": a DTMC state has more than one action");
-  for (const auto& name : label_order) m.set_label(name, std::move(labels[name]));
+  for (const auto& name : label_order) {
+    BitSet holds(m.state_count());
+    for (const StateIndex s : labels[name]) holds.set(s);
+    m.set_label(name, std::move(holds));
+  }
   if (!have_init) {
     BitSet init(m.state_count());
     init.set(0);

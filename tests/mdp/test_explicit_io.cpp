@@ -229,6 +229,14 @@ TEST(MalformedTra, WrongTransitionCount) {
   const auto p = dir.write("w.tra", "2 2 5\n0 0 1 1\n1 0 1 1\n");
   expect_error([&] { (void)read_tra_lab(p); }, "w.tra:3:", "announces 5 transitions, the file has 2");
 }
+TEST(MalformedTra, HeaderFarLargerThanTheFile) {
+  // The header's counts must not size the arrays: 4e9 states, choices and transitions would be 80 GB, and
+  // the reader threw std::bad_alloc without naming the file. Now the file's own lines decide.
+  TempDir dir;
+  expect_error([&] { (void)read_tra_lab(dir.write("m.tra", "4000000000 4000000000 4000000000\n0 0 1 1\n")); },
+               "m.tra:", "announces 4000000000 transitions, the file has 1");
+}
+
 TEST(MalformedTra, ExtraField) {
   TempDir dir;
   const auto p = dir.write("x.tra", "2 2 2\n0 0 1 1 act extra\n1 0 1 1\n");
@@ -289,6 +297,17 @@ TEST(MalformedDrn, BadProbability) {
   const auto p = dir.write("m.drn", "@type: DTMC\n@nr_states\n1\n@model\nstate 0\n\taction 0\n\t\t0 : 2\n");
   expect_error([&] { (void)read_drn(p); }, "m.drn:7:", "probability 2");
 }
+TEST(MalformedDrn, HeaderFarLargerThanTheFile) {
+  // 4e9 states with a reward model: the state rewards alone were 32 GB (std::bad_alloc, no file name).
+  TempDir dir;
+  const std::string drn =
+      "@type: DTMC\n@reward_models\nsteps\n@nr_states\n4000000000\n@model\n"
+      "state 0 [1] init\n\taction 0 [0]\n\t\t0 : 1\n";
+  expect_error([&] { (void)read_drn(dir.write("m.drn", drn)); }, "m.drn:", "announces 4000000000 states, the file lists 1");
+  expect_error([&] { (void)read_drn(dir.write("n.drn", "@type: DTMC\n@nr_states\n4294967295\n@model\n")); }, "n.drn:",
+               "too large for 32-bit indices");
+}
+
 TEST(MalformedDrn, StatesOutOfOrder) {
   TempDir dir;
   const auto p = dir.write("m.drn", "@type: DTMC\n@nr_states\n2\n@model\nstate 1\n");
