@@ -167,7 +167,7 @@ EnvironmentBuilder& EnvironmentBuilder::add_edge(NodeId from, NodeId to, double 
   require_node(from, "edge start");
   require_node(to, "edge end");
   if (from == to) throw problem("self-loop at node " + std::to_string(from));
-  if (!std::isfinite(distance) || distance <= 0.0 || distance > kMaxEdgeDistance) {
+  if (!is_valid_distance(distance)) {
     throw problem("distance " + std::to_string(distance) + " of edge " + std::to_string(from) + "-" +
                   std::to_string(to) + " is not a positive finite number of at most 1e12");
   }

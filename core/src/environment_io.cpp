@@ -247,7 +247,7 @@ LoadedEnvironment parse_environment(std::string_view json_text, const std::strin
     const NodeId from = r.node_id_at(r.member(edge, p, "from"), p + "/from");
     const NodeId to = r.node_id_at(r.member(edge, p, "to"), p + "/to");
     const double distance = r.number_at(r.member(edge, p, "distance"), p + "/distance");
-    if (!std::isfinite(distance) || distance <= 0.0 || distance > kMaxEdgeDistance) {
+    if (!is_valid_distance(distance)) {
       r.fail(p + "/distance", "distance " + Reader::format(distance) + " is not a positive finite number of at most 1e12");
     }
     const std::string risk = r.string_at(r.member(edge, p, "risk"), p + "/risk");

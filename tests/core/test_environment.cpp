@@ -5,6 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
+
 using namespace carepath::core;
 
 namespace {
@@ -112,6 +115,21 @@ TEST(EnvironmentBuilder, RejectsEdgeBeforeItsNodes) {
   } catch (const EnvironmentError& e) {
     EXPECT_NE(std::string(e.what()).find("edge end 2 is not a node"), std::string::npos) << e.what();
   }
+}
+
+TEST(EnvironmentBuilder, RejectsDistancesOutsideTheValidRange) {
+  // NaN, infinity, 0, negatives and anything past kMaxEdgeDistance (where path lengths could overflow).
+  for (const double d : {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(), 0.0, -1.0,
+                         std::nextafter(kMaxEdgeDistance, 2 * kMaxEdgeDistance), 1e308}) {
+    EnvironmentBuilder b;
+    b.add_risk_level_from_success("L", 0.99);
+    b.add_node(1).add_node(2);
+    EXPECT_THROW(b.add_edge(1, 2, d, "L"), EnvironmentError) << d;
+  }
+  EnvironmentBuilder b;
+  b.add_risk_level_from_success("L", 0.99);
+  b.add_node(1).add_node(2);
+  EXPECT_NO_THROW(b.add_edge(1, 2, kMaxEdgeDistance, "L"));
 }
 
 TEST(EnvironmentBuilder, RejectsNonContiguousIdsAtBuild) {

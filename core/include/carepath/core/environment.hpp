@@ -26,6 +26,8 @@ inline constexpr EdgeId kNoEdge = std::numeric_limits<EdgeId>::max();
 /// sums of distances and must stay finite: edges of 1e308 each made a path's length overflow to infinity
 /// and the shortest path read "no path".
 inline constexpr double kMaxEdgeDistance = 1e12;
+/// A distance an edge may have: positive, finite and at most kMaxEdgeDistance (NaN fails every compare).
+[[nodiscard]] constexpr bool is_valid_distance(double d) noexcept { return d > 0.0 && d <= kMaxEdgeDistance; }
 
 struct Position {
   double x = 0.0;
