@@ -803,18 +803,7 @@ TEST(Solver, StepBoundedReachabilityStopsAtAFixpointOfTheStep) {
   // s0 reaches the goal with 0.5 and stays with 0.5: P(F<=k) = 1 - 0.5^k, which is 1.0 in floating point
   // from k = 54 on. A bound of 10^18 must give 1 after the iterate settles, not run 10^18 steps; a bound
   // below that point runs every step. A goal out of reach settles after one step at 0.
-  ModelBuilder b;
-  b.add_state();
-  b.add_choice();
-  b.add_transition(1, 0.5);
-  b.add_transition(0, 0.5);
-  b.add_state();
-  b.add_choice();
-  b.add_transition(1, 1.0);
-  b.add_state();
-  b.add_choice();
-  b.add_transition(2, 1.0);
-  const Model m = b.finish();
+  const Model m = model_of({{{{1, 0.5}, {0, 0.5}}}, {{{1, 1.0}}}, {{{2, 1.0}}}});
   Solver solver;
   Result r;
   solver.bounded_reachability(m, nullptr, single(3, 1), 1'000'000'000'000'000'000u, Objective::kMaximize, {}, r);
