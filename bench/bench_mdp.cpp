@@ -320,7 +320,9 @@ void register_corpus() {
     if (filter != nullptr && std::string(",") .append(filter).append(",").find("," + name + ",") == std::string::npos) continue;
     auto c = std::make_unique<CorpusModel>();
     c->name = name;
-    c->model = mdp::read_prism_explicit(mdp::find_prism_export(root / name));
+    mdp::PrismExplicitFiles files = mdp::find_prism_export(root / name);
+    files.sta.clear();  // the properties use labels only; csma3_4's valuations alone would be 128 MB
+    c->model = mdp::read_prism_explicit(files);
     for (const auto& text : mdp::read_properties_file((root / name / (name + ".props")).string())) {
       c->properties.push_back(mdp::parse_property(text));
     }

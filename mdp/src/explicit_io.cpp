@@ -1,10 +1,12 @@
-// PRISM explicit files (.tra/.lab/.srew/.trew, plain or gzip) and Storm DRN: readers with
+// PRISM explicit files (.tra/.lab/.sta/.srew/.trew, plain or gzip) and Storm DRN: readers with
 // "file:line: problem" errors, and writers with 17 significant digits.
 #include <carepath/mdp/explicit_io.hpp>
 
 #include "line_reader.hpp"
 
 #include <algorithm>
+#include <cctype>
+#include <charconv>
 #include <cmath>
 #include <limits>
 #include <cstdio>
@@ -281,6 +283,83 @@ void read_trew(const std::filesystem::path& path, const Model& m, std::map<std::
   if (seen != count) in.fail("the header announces " + std::to_string(count) + " entries, the file has " + std::to_string(seen));
 }
 
+// A .sta file: "(v1,v2,...)", then "s:(value,value,...)" for every state in order, each value an integer
+// or true/false (a variable keeps its kind across states).
+void read_sta(const std::filesystem::path& path, Model& m) {
+  LineReader in(path);
+  const std::string_view head = header_line(in, nullptr);
+  auto inside_parentheses = [&](std::string_view text, const char* what) {
+    const auto open = text.find_first_not_of(" \t");
+    const auto close = text.find_last_not_of(" \t");
+    if (open == std::string_view::npos || text[open] != '(' || text[close] != ')') {
+      in.fail(std::string("expected ") + what + " in parentheses, found '" + std::string(text) + "'");
+    }
+    return text.substr(open + 1, close - open - 1);
+  };
+  auto split = [](std::string_view text) {
+    std::vector<std::string_view> parts;
+    for (std::size_t from = 0;;) {
+      const auto comma = text.find(',', from);
+      std::string_view part = text.substr(from, comma == std::string_view::npos ? std::string_view::npos : comma - from);
+      const auto first = part.find_first_not_of(" \t");
+      part = first == std::string_view::npos ? std::string_view{} : part.substr(first, part.find_last_not_of(" \t") - first + 1);
+      parts.push_back(part);
+      if (comma == std::string_view::npos) return parts;
+      from = comma + 1;
+    }
+  };
+  StateValuations v;
+  for (const std::string_view name : split(inside_parentheses(head, "the variable names"))) {
+    const bool identifier = !name.empty() && (std::isalpha(static_cast<unsigned char>(name[0])) || name[0] == '_') &&
+                            std::all_of(name.begin(), name.end(), [](char ch) { return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_'; });
+    if (!identifier) in.fail("'" + std::string(name) + "' is not a variable name");
+    if (v.variable_index(name) != StateValuations::kNoVariable) in.fail("variable '" + std::string(name) + "' is named twice");
+    v.variables.emplace_back(name);
+  }
+  const std::size_t width = v.variables.size();
+  enum class Kind : std::uint8_t { kUnknown, kInteger, kBoolean };
+  std::vector<Kind> kinds(width, Kind::kUnknown);
+  v.values.reserve(width * m.state_count());
+  std::uint64_t expected = 0;
+  std::string_view line;
+  while (in.next(line)) {
+    if (is_blank(line) || is_comment(line)) continue;
+    const auto colon = line.find(':');
+    std::uint64_t s = 0;
+    if (colon == std::string_view::npos || !parse_uint(line.substr(0, colon), s)) in.fail("expected 's:(values)'");
+    if (s != expected) in.fail("states must be listed in order 0, 1, ...; expected " + std::to_string(expected) + ", found " + std::to_string(s));
+    check_state(in, s, m.state_count(), "state");
+    const std::vector<std::string_view> values = split(inside_parentheses(line.substr(colon + 1), "the state's values"));
+    if (values.size() != width) in.fail("expected " + std::to_string(width) + " values, found " + std::to_string(values.size()));
+    for (std::size_t i = 0; i < width; ++i) {
+      const std::string_view text = values[i];
+      std::int64_t value = 0;
+      Kind kind = Kind::kBoolean;
+      if (text == "true" || text == "false") {
+        value = text == "true" ? 1 : 0;
+      } else {
+        kind = Kind::kInteger;
+        const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+        if (ec != std::errc() || end != text.data() + text.size()) {
+          in.fail("expected an integer, true or false for variable '" + v.variables[i] + "', found '" + std::string(text) + "'");
+        }
+      }
+      if (kinds[i] != Kind::kUnknown && kinds[i] != kind) {
+        in.fail("variable '" + v.variables[i] + "' is " + (kinds[i] == Kind::kBoolean ? "boolean" : "an integer") +
+                " in the states before, found '" + std::string(text) + "'");
+      }
+      kinds[i] = kind;
+      v.values.push_back(value);
+    }
+    ++expected;
+  }
+  if (expected != m.state_count()) {
+    throw ModelError(in.name() + ": lists " + std::to_string(expected) + " states, the model has " + std::to_string(m.state_count()));
+  }
+  for (const Kind kind : kinds) v.is_boolean.push_back(kind == Kind::kBoolean ? 1 : 0);
+  m.set_state_valuations(std::move(v));
+}
+
 }  // namespace
 
 Model read_prism_explicit(const PrismExplicitFiles& files) {
@@ -294,6 +373,7 @@ Model read_prism_explicit(const PrismExplicitFiles& files) {
     m.set_label("init", std::move(init));
   }
   m.set_initial_state(initial);
+  if (!files.sta.empty()) read_sta(files.sta, m);
   std::map<std::string, std::vector<double>> rewards;
   std::vector<std::string> order;
   for (const auto& p : files.srew) read_srew(p, m, rewards, order);
@@ -325,6 +405,8 @@ PrismExplicitFiles find_prism_export(const std::filesystem::path& dir) {
       files.tra = p;
     } else if (ends_with(name, ".lab")) {
       files.lab = p;
+    } else if (ends_with(name, ".sta")) {
+      files.sta = p;
     } else if (ends_with(name, ".srew")) {
       files.srew.push_back(p);
     } else if (ends_with(name, ".trew")) {
@@ -373,6 +455,24 @@ void write_prism_lab(std::ostream& out, const Model& m) {
       if (holds) line += ' ' + std::to_string(i);
     }
     if (!line.empty()) out << s << ':' << line << '\n';
+  }
+}
+
+void write_prism_sta(std::ostream& out, const Model& m) {
+  const StateValuations* v = m.state_valuations();
+  if (v == nullptr) throw ModelError("the model has no state valuations to write");
+  out << "# States\n(";
+  for (std::size_t i = 0; i < v->variables.size(); ++i) out << (i ? "," : "") << v->variables[i];
+  out << ")\n";
+  for (std::size_t s = 0; s < m.state_count(); ++s) {
+    out << s << ":(";
+    for (std::size_t i = 0; i < v->variables.size(); ++i) {
+      const std::int64_t value = v->value(s, i);
+      if (i != 0) out << ',';
+      if (v->is_boolean[i] != 0) out << (value != 0 ? "true" : "false");
+      else out << value;
+    }
+    out << ")\n";
   }
 }
 

@@ -42,6 +42,22 @@ void Model::set_initial_state(StateIndex s) {
   initial_ = s;
 }
 
+std::size_t StateValuations::variable_index(std::string_view name) const noexcept {
+  for (std::size_t v = 0; v < variables.size(); ++v) {
+    if (variables[v] == name) return v;
+  }
+  return kNoVariable;
+}
+
+void Model::set_state_valuations(StateValuations valuations) {
+  const std::size_t width = valuations.variables.size();
+  if (valuations.is_boolean.size() != width || valuations.values.size() != width * state_count()) {
+    throw ModelError("state valuations: " + std::to_string(valuations.values.size()) + " values of " + std::to_string(width) +
+                     " variables for " + std::to_string(state_count()) + " states");
+  }
+  valuations_ = std::move(valuations);
+}
+
 void Model::set_label(std::string name, BitSet states) {
   if (states.size() != state_count()) throw ModelError("label '" + name + "' has the wrong number of states");
   for (std::size_t i = 0; i < label_names_.size(); ++i) {
@@ -335,6 +351,9 @@ void ModelBuilder::finish_into(Model& m) {
   m.label_names_.clear();
   m.labels_.clear();
   m.rewards_.clear();
+  m.valuations_.variables.clear();
+  m.valuations_.is_boolean.clear();
+  m.valuations_.values.clear();
 
   const std::size_t choices = m.row_start_.size() - 1;
   m.choice_state_.resize(choices);

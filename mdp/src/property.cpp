@@ -39,7 +39,14 @@ std::string printable(const std::string& text) {
 
 class Parser {
  public:
-  explicit Parser(const std::string& text) : text_(text) {}
+  Parser(const std::string& text, const PropertyConstants& constants) : text_(text), constants_(constants) {}
+
+  StateFormula formula_alone() {
+    StateFormula f = disjunction();
+    skip();
+    if (pos_ != text_.size()) fail("unexpected text after the formula");
+    return f;
+  }
 
   Property property() {
     Property p;
@@ -109,18 +116,76 @@ class Parser {
       expect(")");
       return f;
     }
-    if (peek_word("true")) {
-      accept("true");
-      return StateFormula{StateFormula::Kind::kTrue, {}, {}};
-    }
-    if (peek_word("false")) {
-      accept("false");
-      return StateFormula{StateFormula::Kind::kFalse, {}, {}};
-    }
     StateFormula f;
-    f.kind = StateFormula::Kind::kLabel;
-    f.label = quoted();
+    if (pos_ < text_.size() && text_[pos_] == '"') {
+      f.kind = StateFormula::Kind::kLabel;
+      f.label = quoted();
+      return f;
+    }
+    // An operand: true, false, an integer or a name; a comparison when an operator follows.
+    const std::size_t at = pos_;
+    const Operand left = operand();
+    skip();
+    const std::optional<StateFormula::Comparison> comparison = comparison_operator();
+    if (!comparison) {
+      if (left.kind == Operand::Kind::kBoolean) {
+        f.kind = left.value != 0 ? StateFormula::Kind::kTrue : StateFormula::Kind::kFalse;
+      } else if (left.kind == Operand::Kind::kName) {
+        f.kind = StateFormula::Kind::kVariable;
+        f.label = left.name;
+      } else {
+        pos_ = at;
+        fail("expected a formula, found a number without a comparison");
+      }
+      return f;
+    }
+    f.kind = StateFormula::Kind::kCompare;
+    f.comparison = *comparison;
+    f.sides.push_back(left);
+    skip();
+    f.sides.push_back(operand());
     return f;
+  }
+  Operand operand() {
+    skip();
+    Operand o;
+    std::size_t end = pos_;
+    if (end < text_.size() && (text_[end] == '-' || std::isdigit(static_cast<unsigned char>(text_[end])))) {
+      if (text_[end] == '-') ++end;
+      const std::size_t digits = end;
+      while (end < text_.size() && std::isdigit(static_cast<unsigned char>(text_[end]))) ++end;
+      if (end == digits) fail("expected a number after '-'");
+      const auto [ptr, ec] = std::from_chars(text_.data() + pos_, text_.data() + end, o.value);
+      if (ec != std::errc() || ptr != text_.data() + end) fail("the number does not fit in 64 bits");
+      pos_ = end;
+      return o;
+    }
+    if (end < text_.size() && (std::isalpha(static_cast<unsigned char>(text_[end])) || text_[end] == '_')) {
+      while (end < text_.size() && (std::isalnum(static_cast<unsigned char>(text_[end])) || text_[end] == '_')) ++end;
+      const std::string name = text_.substr(pos_, end - pos_);
+      pos_ = end;
+      if (name == "true" || name == "false") {
+        o.kind = Operand::Kind::kBoolean;
+        o.value = name == "true" ? 1 : 0;
+      } else if (const auto c = constants_.find(name); c != constants_.end()) {
+        o.value = c->second;
+      } else {
+        o.kind = Operand::Kind::kName;
+        o.name = name;
+      }
+      return o;
+    }
+    fail("expected a label such as \"goal\", a variable, a comparison such as s=3, true or false");
+  }
+  std::optional<StateFormula::Comparison> comparison_operator() {
+    using C = StateFormula::Comparison;
+    if (accept("!=")) return C::kNotEqual;
+    if (accept("<=")) return C::kLessEqual;
+    if (accept(">=")) return C::kGreaterEqual;
+    if (accept("=")) return C::kEqual;
+    if (accept("<")) return C::kLess;
+    if (accept(">")) return C::kGreater;
+    return std::nullopt;
   }
   static StateFormula binary(StateFormula::Kind kind, StateFormula a, StateFormula b) {
     StateFormula f;
@@ -177,12 +242,19 @@ class Parser {
     throw std::invalid_argument("property '" + printable(text_) + "', at column " + std::to_string(pos_ + 1) + ": " + what);
   }
   const std::string& text_;
+  const PropertyConstants& constants_;
   std::size_t pos_ = 0;
 };
 
 }  // namespace
 
-Property parse_property(const std::string& text) { return Parser(text).property(); }
+Property parse_property(const std::string& text, const PropertyConstants& constants) {
+  return Parser(text, constants).property();
+}
+
+StateFormula parse_state_formula(const std::string& text, const PropertyConstants& constants) {
+  return Parser(text, constants).formula_alone();
+}
 
 std::vector<std::string> read_properties_file(const std::string& path) {
   std::ifstream in(path);
@@ -200,9 +272,90 @@ std::vector<std::string> read_properties_file(const std::string& path) {
   return out;
 }
 
+namespace {
+
+// The variable a name stands for, or a ModelError saying what is missing.
+std::size_t variable_of(const Model& model, const std::string& name) {
+  const StateValuations* v = model.state_valuations();
+  const std::size_t index = v == nullptr ? StateValuations::kNoVariable : v->variable_index(name);
+  if (index == StateValuations::kNoVariable && model.label(name) != nullptr) {
+    throw ModelError("'" + name + "' is a label of the model: write it quoted, \"" + name + "\"");
+  }
+  if (v == nullptr) {
+    throw ModelError("'" + name + "' is not a constant, and the model has no state valuations to read it as a variable " +
+                     "(give its .sta file)");
+  }
+  if (index == StateValuations::kNoVariable) {
+    std::string known;
+    for (const auto& variable : v->variables) known += (known.empty() ? "" : ", ") + variable;
+    throw ModelError("unknown variable or constant '" + name + "' (the model's variables: " + known + ")");
+  }
+  return index;
+}
+
+BitSet compare(const Model& model, const StateFormula& f) {
+  using C = StateFormula::Comparison;
+  struct Side {
+    std::size_t variable = StateValuations::kNoVariable;  // or a fixed value
+    std::int64_t value = 0;
+    bool boolean = false;
+  };
+  auto side_of = [&](const Operand& o) {
+    Side side;
+    if (o.kind == Operand::Kind::kName) {
+      side.variable = variable_of(model, o.name);
+      side.boolean = model.state_valuations()->is_boolean[side.variable] != 0;
+    } else {
+      side.value = o.value;
+      side.boolean = o.kind == Operand::Kind::kBoolean;
+    }
+    return side;
+  };
+  auto spelled = [](const Operand& o) { return o.kind == Operand::Kind::kName ? o.name : o.kind == Operand::Kind::kBoolean ? (o.value ? "true" : "false") : std::to_string(o.value); };
+  const Side left = side_of(f.sides[0]);
+  const Side right = side_of(f.sides[1]);
+  if (left.boolean != right.boolean) {
+    throw ModelError("cannot compare " + spelled(f.sides[0]) + " (" + (left.boolean ? "boolean" : "integer") + ") with " +
+                     spelled(f.sides[1]) + " (" + (right.boolean ? "boolean" : "integer") + ")");
+  }
+  if (left.boolean && f.comparison != C::kEqual && f.comparison != C::kNotEqual) {
+    throw ModelError("booleans compare with = and != only (" + spelled(f.sides[0]) + ", " + spelled(f.sides[1]) + ")");
+  }
+  const StateValuations* v = model.state_valuations();
+  BitSet holds(model.state_count());
+  for (std::size_t s = 0; s < model.state_count(); ++s) {
+    const std::int64_t a = left.variable == StateValuations::kNoVariable ? left.value : v->value(s, left.variable);
+    const std::int64_t b = right.variable == StateValuations::kNoVariable ? right.value : v->value(s, right.variable);
+    bool yes = false;
+    switch (f.comparison) {
+      case C::kEqual: yes = a == b; break;
+      case C::kNotEqual: yes = a != b; break;
+      case C::kLess: yes = a < b; break;
+      case C::kLessEqual: yes = a <= b; break;
+      case C::kGreater: yes = a > b; break;
+      case C::kGreaterEqual: yes = a >= b; break;
+    }
+    if (yes) holds.set(s);
+  }
+  return holds;
+}
+
+}  // namespace
+
 BitSet evaluate(const Model& model, const StateFormula& f) {
   const std::size_t n = model.state_count();
   switch (f.kind) {
+    case StateFormula::Kind::kVariable: {
+      const std::size_t index = variable_of(model, f.label);
+      const StateValuations* v = model.state_valuations();
+      if (v->is_boolean[index] == 0) throw ModelError("variable '" + f.label + "' is an integer: compare it, e.g. " + f.label + "=1");
+      BitSet holds(n);
+      for (std::size_t s = 0; s < n; ++s) {
+        if (v->value(s, index) != 0) holds.set(s);
+      }
+      return holds;
+    }
+    case StateFormula::Kind::kCompare: return compare(model, f);
     case StateFormula::Kind::kTrue: return BitSet(n, true);
     case StateFormula::Kind::kFalse: return BitSet(n, false);
     case StateFormula::Kind::kLabel: {

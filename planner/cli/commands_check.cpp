@@ -8,6 +8,9 @@
 #include <fmt/core.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <cctype>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -17,8 +20,9 @@ namespace carepath::cli {
 namespace {
 
 struct CheckOptions {
-  std::string tra, lab, drn, export_dir, props_file;
+  std::string tra, lab, sta, drn, export_dir, props_file;
   std::vector<std::string> srew, trew;
+  std::vector<std::string> constants;  // NAME=VALUE
   std::vector<std::string> properties;
   std::string method = "auto";
   double epsilon = 1e-6;
@@ -35,6 +39,22 @@ int run_check(const CheckOptions& o) {
   mdp::Model model;
   const int sources = (o.drn.empty() ? 0 : 1) + (o.tra.empty() ? 0 : 1) + (o.export_dir.empty() ? 0 : 1);
   if (sources > 1) throw std::invalid_argument("give one model: --tra FILE, --drn FILE or --export DIR");
+  if (!o.sta.empty() && o.tra.empty()) throw std::invalid_argument("--sta goes with --tra (--export reads the folder's .sta itself)");
+  mdp::PropertyConstants constants;
+  for (const std::string& definition : o.constants) {
+    const auto eq = definition.find('=');
+    const std::string name = definition.substr(0, eq);
+    std::int64_t value = 0;
+    const char* first = definition.data() + (eq == std::string::npos ? definition.size() : eq + 1);
+    const char* last = definition.data() + definition.size();
+    const auto [end, ec] = std::from_chars(first, last, value);
+    const bool identifier = !name.empty() && (std::isalpha(static_cast<unsigned char>(name[0])) || name[0] == '_') &&
+                            std::all_of(name.begin(), name.end(), [](char ch) { return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_'; });
+    if (eq == std::string::npos || !identifier || first == last || ec != std::errc() || end != last) {
+      throw std::invalid_argument("--const '" + definition + "': expected NAME=INTEGER, e.g. final=8");
+    }
+    if (!constants.emplace(name, value).second) throw std::invalid_argument("--const: '" + name + "' is given twice");
+  }
   if (!o.drn.empty()) {
     model = mdp::read_drn(o.drn);
   } else if (!o.export_dir.empty()) {
@@ -44,6 +64,7 @@ int run_check(const CheckOptions& o) {
     mdp::PrismExplicitFiles files;
     files.tra = o.tra;
     files.lab = o.lab;
+    files.sta = o.sta;
     files.srew.assign(o.srew.begin(), o.srew.end());
     files.trew.assign(o.trew.begin(), o.trew.end());
     model = mdp::read_prism_explicit(files);
@@ -73,7 +94,7 @@ int run_check(const CheckOptions& o) {
   mdp::Solver solver;
   nlohmann::ordered_json results = nlohmann::ordered_json::array();
   for (const auto& text : properties) {
-    const mdp::Property property = mdp::parse_property(text);
+    const mdp::Property property = mdp::parse_property(text, constants);
     const mdp::Result r = mdp::check(model, property, options, solver);
     if (o.json) {
       nlohmann::ordered_json j;
@@ -114,6 +135,8 @@ Command register_check(CLI::App& app) {
   auto* sub = app.add_subcommand("check", "Model-check an explicit DTMC/MDP (PRISM .tra/.lab/.srew/.trew or Storm DRN)");
   sub->add_option("--tra", o->tra, "PRISM transitions file (.tra, or .tra.gz)");
   sub->add_option("--lab", o->lab, "PRISM labels file (.lab); its \"init\" label gives the initial state");
+  sub->add_option("--sta", o->sta, "PRISM states file (.sta): the variables' values, for properties such as F (end & s=3)");
+  sub->add_option("--const", o->constants, "An integer constant of the properties, NAME=VALUE, e.g. final=8 (repeatable)");
   sub->add_option("--srew", o->srew, "PRISM state rewards (repeatable; the file's header names the structure)");
   sub->add_option("--trew", o->trew, "PRISM transition rewards (repeatable)");
   sub->add_option("--drn", o->drn, "Storm DRN file instead of the PRISM files");
@@ -121,7 +144,7 @@ Command register_check(CLI::App& app) {
                   "Property, e.g. 'Pmax=? [F \"goal\"]', 'Pmin=? [!\"a\" U \"b\"]', 'R{\"time\"}min=? [F \"done\"]' (repeatable)")
   ;
   sub->add_option("--props", o->props_file, "PRISM properties file (label definitions are skipped)");
-  sub->add_option("--export", o->export_dir, "Folder written by prism -exportmodel DIR/NAME.all (.tra/.lab/.srew/.trew, .gz too)");
+  sub->add_option("--export", o->export_dir, "Folder written by prism -exportmodel DIR/NAME.all (.tra/.lab/.sta/.srew/.trew, .gz too)");
   sub->add_option("--method", o->method, "auto | exact (LU, policy iteration) | vi (Gauss-Seidel) | ii (interval)")
       ->check(CLI::IsMember({"auto", "exact", "vi", "gs", "ii"}));
   sub->add_option("--epsilon", o->epsilon, "Stopping threshold of iterative methods")->check(CLI::PositiveNumber);

@@ -45,6 +45,14 @@ add_test(NAME cli_check_york_exact COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
 add_test(NAME cli_check_york_vi_no_fma COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
          "-DARGS=check;--tra;${PROJECT_SOURCE_DIR}/tests/data/york/explicit/york_free_000_s22_f12.tra;--lab;${PROJECT_SOURCE_DIR}/tests/data/york/explicit/york_free_000_s22_f12.lab;-p;Pmax=? [F \"goal\"];--method;vi;--epsilon;1e-12;--absolute;--no-fma;--json"
          -DEXIT=0 "-DSTDOUT_REGEX=\"value\": 0.99152492674[67].*\"iterations\": [1-9].*gauss-seidel" -P ${EXPECT})
+# The paper's property as PRISM wrote it, on the explicit files with their .sta and `final` as a constant:
+# PRISM -exact 98023046875/99837566668 = 0.9818252802671563 (the same model as cli_check_york_exact).
+add_test(NAME cli_check_york_sta_const COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=check;--tra;${PROJECT_SOURCE_DIR}/tests/data/york/explicit/york_fixed_000_dist_s8_f24.tra;--lab;${PROJECT_SOURCE_DIR}/tests/data/york/explicit/york_fixed_000_dist_s8_f24.lab;--sta;${PROJECT_SOURCE_DIR}/tests/data/york/explicit/york_fixed_000_dist_s8_f24.sta;--const;final=24;-p;Pmax=? [ F (end & s=final) ];--json"
+         -DEXIT=0 "-DSTDOUT_REGEX=\"value\": 0.98182528026715" -P ${EXPECT})
+add_test(NAME cli_check_bad_const COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=check;--tra;${PROJECT_SOURCE_DIR}/tests/data/york/explicit/york_fixed_000_dist_s8_f24.tra;--const;final;-p;Pmax=? [F \"goal\"]"
+         -DEXIT=1 -DONE_LINE_STDERR=ON "-DSTDERR_REGEX=--const 'final': expected NAME=INTEGER" -P ${EXPECT})
 add_test(NAME cli_check_malformed_tra COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
          "-DARGS=check;--tra;${CMAKE_CURRENT_SOURCE_DIR}/data/bad.tra;-p;Pmax=? [F \"goal\"]" -DEXIT=1 -DONE_LINE_STDERR=ON
          "-DSTDERR_REGEX=bad.tra:4: state 0, choice 0: probabilities sum to 0.9" -P ${EXPECT})

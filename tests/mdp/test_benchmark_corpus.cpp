@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <set>
 
 using namespace carepath::mdp;
@@ -94,4 +95,32 @@ TEST(BenchmarkCorpus, DefaultModeIsWithinItsEpsilon) {
       }
     }
   }
+}
+
+TEST(BenchmarkCorpus, LabelDefinitionsOverTheStaFileMatchPrismsLabels) {
+  // Each case study's .props defines its labels over the model's variables (`label "bm_used" = l=4&ip=1;`,
+  // `!(coin1=coin2)`, `!recv`). Evaluated on the .sta file's valuations, each must hold in exactly the
+  // states of PRISM's own .lab file.
+  std::size_t checked = 0;
+  for (const auto& c : cases()) {
+    const Model model = read_prism_explicit(find_prism_export(c.dir));
+    ASSERT_NE(model.state_valuations(), nullptr) << c.name << ": no .sta file";
+    std::ifstream props(c.dir / (c.name + ".props"));
+    std::string line;
+    while (std::getline(props, line)) {
+      if (line.rfind("label \"", 0) != 0) continue;
+      const auto name_end = line.find('"', 7);
+      const auto eq = line.find('=', name_end);
+      const auto semicolon = line.rfind(';');
+      ASSERT_TRUE(name_end != std::string::npos && eq != std::string::npos && semicolon != std::string::npos) << line;
+      const std::string name = line.substr(7, name_end - 7);
+      const BitSet* expected = model.label(name);
+      ASSERT_NE(expected, nullptr) << c.name << ": PRISM's .lab has no label " << name;
+      const BitSet ours = evaluate(model, parse_state_formula(line.substr(eq + 1, semicolon - eq - 1)));
+      EXPECT_TRUE(ours == *expected) << c.name << " " << line << ": " << ours.count() << " states against PRISM's "
+                                     << expected->count();
+      ++checked;
+    }
+  }
+  EXPECT_GE(checked, 10u);
 }

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 using namespace carepath::mdp;
 namespace fs = std::filesystem;
@@ -44,6 +45,7 @@ const std::string kTra = "# Transitions (MDP)\n3 4 5\n0 0 1 0.5 a\n0 0 2 0.5 a\n
 const std::string kLab = "# Labels\n0=\"init\" 1=\"deadlock\" 2=\"goal\"\n0: 0\n1: 1\n2: 1 2\n";
 const std::string kTrew = "# Reward structure \"cost\"\n# Transition rewards\n3 4 3\n0 0 1 2\n0 0 2 2\n0 1 0 1\n";
 const std::string kSrew = "# Reward structure \"cost\"\n# State rewards\n3 1\n1 0.25\n";
+const std::string kSta = "# States\n(done,x,y)\n0:(false,0,0)\n1:(false,-2,-2)\n2:(true,5,7)\n";
 
 std::string york(const std::string& ext) {
   return std::string(CAREPATH_SOURCE_DIR) + "/tests/data/york/explicit/york_fixed_000_dist_s8_f24." + ext;
@@ -60,11 +62,19 @@ void expect_error(const std::function<void()>& f, const std::string& where, cons
   }
 }
 
-Model read_tra_lab(const fs::path& tra, const fs::path& lab = {}) {
+Model read_tra_lab(const fs::path& tra, const fs::path& lab = {}, const fs::path& sta = {}) {
   PrismExplicitFiles files;
   files.tra = tra;
   files.lab = lab;
+  files.sta = sta;
   return read_prism_explicit(files);
+}
+
+// The states of a formula on the three-state model with kSta's valuations, as a list.
+std::vector<std::size_t> states_of(const Model& m, const std::string& formula, const PropertyConstants& constants = {}) {
+  std::vector<std::size_t> out;
+  evaluate(m, parse_state_formula(formula, constants)).for_each([&](std::size_t s) { out.push_back(s); });
+  return out;
 }
 
 }  // namespace
@@ -314,6 +324,77 @@ TEST(MalformedDrn, StatesOutOfOrder) {
   expect_error([&] { (void)read_drn(p); }, "m.drn:5:", "states must be listed in order");
 }
 
+TEST(PrismExplicit, ReadsStateValuationsAndWritesThemBack) {
+  TempDir dir;
+  const Model m = read_tra_lab(dir.write("m.tra", kTra), dir.write("m.lab", kLab), dir.write("m.sta", kSta));
+  const StateValuations* v = m.state_valuations();
+  ASSERT_NE(v, nullptr);
+  EXPECT_EQ(v->variables, (std::vector<std::string>{"done", "x", "y"}));
+  EXPECT_EQ(v->is_boolean, (std::vector<std::uint8_t>{1, 0, 0}));
+  EXPECT_EQ(v->values, (std::vector<std::int64_t>{0, 0, 0, 0, -2, -2, 1, 5, 7}));
+  std::ostringstream sta;
+  write_prism_sta(sta, m);
+  EXPECT_EQ(sta.str(), kSta);
+  EXPECT_EQ(read_tra_lab(dir.write("a.tra", kTra), dir.write("a.lab", kLab), dir.write("a.sta", sta.str())).state_valuations()->values, v->values);
+  // Without a .sta file there are none, and writing them is an error; an export folder's .sta is found.
+  EXPECT_EQ(read_tra_lab(dir.write("b.tra", kTra)).state_valuations(), nullptr);
+  EXPECT_THROW(write_prism_sta(sta, read_tra_lab(dir.write("b.tra", kTra))), ModelError);
+  const PrismExplicitFiles found = find_prism_export(fs::path(CAREPATH_SOURCE_DIR) / "tests/data/benchmarks/csma2_2");
+  EXPECT_EQ(found.sta.filename(), "csma2_2.sta");
+}
+
+TEST(MalformedSta, EachKindOfErrorNamesTheLine) {
+  TempDir dir;
+  const fs::path tra = dir.write("m.tra", kTra);
+  const fs::path lab = dir.write("m.lab", kLab);
+  auto sta_error = [&](const std::string& sta, const std::string& where, const std::string& what) {
+    expect_error([&] { (void)read_tra_lab(tra, lab, dir.write("m.sta", sta)); }, where, what);
+  };
+  sta_error("done,x\n0:(false,0)\n", "m.sta:1:", "expected the variable names in parentheses");
+  sta_error("(done,2x)\n", "m.sta:1:", "'2x' is not a variable name");
+  sta_error("(x,x)\n", "m.sta:1:", "variable 'x' is named twice");
+  sta_error("(x)\n0:(0)\n2:(1)\n", "m.sta:3:", "expected 1, found 2");
+  sta_error("(x,y)\n0:(0)\n", "m.sta:2:", "expected 2 values, found 1");
+  sta_error("(x)\n0:(0.5)\n", "m.sta:2:", "expected an integer, true or false for variable 'x', found '0.5'");
+  sta_error("(x)\n0:(0)\n1:(true)\n", "m.sta:3:", "variable 'x' is an integer in the states before, found 'true'");
+  sta_error("(x)\n0:(0)\n1:(1)\n", "m.sta", "lists 2 states, the model has 3");
+  sta_error("(x)\n0:(0)\n1:(1)\n2:(2)\n3:(3)\n", "m.sta:5:", "state 3");
+  sta_error("(x)\n0 (0)\n", "m.sta:2:", "expected 's:(values)'");
+}
+
+TEST(Property, ComparesVariablesConstantsAndIntegers) {
+  TempDir dir;
+  const Model m = read_tra_lab(dir.write("m.tra", kTra), dir.write("m.lab", kLab), dir.write("m.sta", kSta));
+  using States = std::vector<std::size_t>;
+  EXPECT_EQ(states_of(m, "x=5"), States({2}));
+  EXPECT_EQ(states_of(m, "x<0"), States({1}));
+  EXPECT_EQ(states_of(m, "x>=-2"), States({0, 1, 2}));
+  EXPECT_EQ(states_of(m, "x != 0"), States({1, 2}));
+  EXPECT_EQ(states_of(m, "x<=0 & x>-2"), States({0}));
+  EXPECT_EQ(states_of(m, "done"), States({2}));
+  EXPECT_EQ(states_of(m, "!done & x<=0"), States({0, 1}));
+  EXPECT_EQ(states_of(m, "done=true"), States({2}));
+  EXPECT_EQ(states_of(m, "done!=false | \"deadlock\""), States({1, 2}));
+  EXPECT_EQ(states_of(m, "x=y"), States({0, 1}));            // two variables
+  EXPECT_EQ(states_of(m, "x=k", {{"k", -2}}), States({1}));  // a constant
+  EXPECT_EQ(states_of(m, "5=x"), States({2}));
+  // In a property, checked: Pmax reaches x=5 by choice a with 0.5; Pmin loops on b for ever.
+  Solver solver;
+  EXPECT_DOUBLE_EQ(check(m, parse_property("Pmax=? [ F x=final ]", {{"final", 5}}), {}, solver).value, 0.5);
+  EXPECT_DOUBLE_EQ(check(m, parse_property("Pmin=? [ F (done & y=7) ]"), {}, solver).value, 0.0);
+  // What does not fit: named in the message.
+  expect_error([&] { (void)states_of(m, "done<1"); }, "cannot compare done (boolean)", "with 1 (integer)");
+  expect_error([&] { (void)states_of(m, "done<true"); }, "booleans compare with = and != only", "done");
+  expect_error([&] { (void)states_of(m, "x"); }, "variable 'x' is an integer", "x=1");
+  expect_error([&] { (void)states_of(m, "z=1"); }, "unknown variable or constant 'z'", "done, x, y");
+  const Model without = read_tra_lab(dir.write("n.tra", kTra), dir.write("n.lab", kLab));
+  expect_error([&] { (void)states_of(without, "x=1"); }, "'x' is not a constant", "give its .sta file");
+  EXPECT_THROW((void)parse_state_formula("3"), std::invalid_argument);
+  EXPECT_THROW((void)parse_state_formula("x=99999999999999999999"), std::invalid_argument);
+  EXPECT_THROW((void)parse_state_formula("x=-"), std::invalid_argument);
+  EXPECT_THROW((void)parse_state_formula("x=1 y"), std::invalid_argument);
+}
+
 TEST(Property, ParsesTheSupportedForms) {
   const Property a = parse_property("Pmax=? [ F \"goal\" ]");
   EXPECT_EQ(a.kind, Property::Kind::kProbability);
@@ -334,7 +415,6 @@ TEST(Property, ParsesTheSupportedForms) {
 
 TEST(Property, RejectsWhatItCannotCheck) {
   EXPECT_THROW((void)parse_property("Pmax=? [ G \"safe\" ]"), std::invalid_argument);
-  EXPECT_THROW((void)parse_property("Pmax=? [ F goal ]"), std::invalid_argument);
   EXPECT_THROW((void)parse_property("Pmax=? [ F \"goal\" ] extra"), std::invalid_argument);
   EXPECT_THROW((void)parse_property("R{\"r\"}max=? [ \"a\" U \"b\" ]"), std::invalid_argument);
   EXPECT_THROW((void)parse_property("Pmax=? [ F<= \"goal\" ]"), std::invalid_argument);
@@ -359,6 +439,9 @@ TEST(Property, RejectsWhatItCannotCheck) {
   Solver solver;
   expect_error([&] { (void)check(m, parse_property("P=? [ F \"goal\" ]"), {}, solver); }, "P=?", "needs a DTMC");
   expect_error([&] { (void)check(m, parse_property("Pmax=? [ F \"nope\" ]"), {}, solver); }, "unknown label \"nope\"", "\"goal\"");
+  // An unquoted name is a variable (or a constant); a label's name unquoted says how to write it.
+  expect_error([&] { (void)check(m, parse_property("Pmax=? [ F goal ]"), {}, solver); }, "'goal' is a label of the model",
+               "write it quoted, \"goal\"");
   expect_error([&] { (void)check(m, parse_property("R{\"x\"}min=? [ F \"goal\" ]"), {}, solver); }, "no reward structure", "x");
 }
 

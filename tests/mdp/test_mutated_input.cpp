@@ -98,7 +98,8 @@ struct TempDir {
 // >= 0 or Infinity, and only the errors check() documents.
 void check_what_loaded(const Model& m, Solver& solver, const std::string& context) {
   const char* properties[] = {"Pmax=? [ F \"goal\" ]", "Pmin=? [ F \"goal\" ]", "Pmax=? [ !\"goal\" U \"init\" ]",
-                              "Rmin=? [ F \"goal\" ]", "Rmax=? [ F \"goal\" ]", "Pmax=? [ F<=5 \"goal\" ]"};
+                              "Rmin=? [ F \"goal\" ]", "Rmax=? [ F \"goal\" ]", "Pmax=? [ F<=5 \"goal\" ]",
+                              "Pmax=? [ F (end & s>3) ]"};
   for (const char* text : properties) {
     for (const bool sound : {false, true}) {
       SolverOptions options;
@@ -124,8 +125,8 @@ void check_what_loaded(const Model& m, Solver& solver, const std::string& contex
 }
 
 TEST(MutatedInput, PrismExplicitFilesLoadOrAreRefusedWithModelError) {
-  // Ten small York models (.tra, .lab, .srew, .trew) and two small PRISM case studies; each round corrupts
-  // one of a model's files.
+  // Ten small York models (.tra, .lab, .srew, .trew, .sta) and two small PRISM case studies; each round
+  // corrupts one of a model's files.
   std::vector<fs::path> york;
   for (const auto& e : fs::directory_iterator(kYorkExplicit)) {
     if (e.path().extension() == ".tra") york.push_back(e.path());
@@ -136,7 +137,7 @@ TEST(MutatedInput, PrismExplicitFilesLoadOrAreRefusedWithModelError) {
   for (std::size_t i = 0; i < 10; ++i) {
     const fs::path& tra = york[i];
     sources.push_back({tra, fs::path(tra).replace_extension(".lab"), {fs::path(tra).replace_extension(".srew")},
-                       {fs::path(tra).replace_extension(".trew")}});
+                       {fs::path(tra).replace_extension(".trew")}, fs::path(tra).replace_extension(".sta")});
   }
   for (const char* name : {"leader_sync3_2", "csma2_2"}) sources.push_back(find_prism_export(kBenchmarks / name));
   TempDir dir;
@@ -156,6 +157,11 @@ TEST(MutatedInput, PrismExplicitFilesLoadOrAreRefusedWithModelError) {
       from.push_back(f);
       to.push_back(dir.path / fmt_name(to.size(), ".trew"));
       files.trew.push_back(to.back());
+    }
+    if (!source.sta.empty()) {
+      from.push_back(source.sta);
+      to.push_back(dir.path / "m.sta");
+      files.sta = to.back();
     }
     const std::size_t corrupt = rng() % from.size();
     for (std::size_t k = 0; k < from.size(); ++k) {
@@ -208,13 +214,14 @@ TEST(MutatedInput, DrnFilesLoadOrAreRefusedWithModelError) {
 TEST(MutatedInput, PropertiesParseOrAreRefusedWithInvalidArgument) {
   const char* seeds[] = {"Pmax=? [F \"goal\"]", "Pmin=? [ !\"a\" U \"b\" ]", "P=? [F<=10 \"x\"]",
                          "R{\"time\"}min=? [F \"end\" & \"s\"]", "Rmax=? [ F !(\"a\" | \"b\") ]", "R=? [F true]",
-                         "Pmin=? [F<=0 false]", "Pmax=? [ \"a\" U<=3 (\"b\" | !\"c\") ]"};
+                         "Pmin=? [F<=0 false]", "Pmax=? [ \"a\" U<=3 (\"b\" | !\"c\") ]",
+                         "Pmax=? [ F (end & s=final) ]", "P=? [ F !(coin1=coin2) & x<=-3 | y!=k ]"};
   std::mt19937_64 rng(2022);
   int parsed = 0, refused = 0;
   for (int round = 0; round < 100000; ++round) {
     const std::string text = mutate(seeds[rng() % std::size(seeds)], rng);
     try {
-      (void)parse_property(text);
+      (void)parse_property(text, {{"final", 8}});
       ++parsed;
     } catch (const std::invalid_argument& e) {
       ++refused;

@@ -101,6 +101,39 @@ INSTANTIATE_TEST_SUITE_P(
                       Configuration{"interval_1e12", with(Method::kIntervalIteration, true, 1e-12), 1e-11}),
     [](const auto& param_info) { return std::string(param_info.param.name); });
 
+TEST(YorkCorpusStates, PrismsOwnPropertyTextWithTheStaFile) {
+  // With the .sta file, the properties of results.csv are read as PRISM wrote them — `F (end & s=final)`,
+  // `F end` — with `final` given as a constant (the csv's column), and must give PRISM's exact values.
+  const auto rows = carepath::test::read_csv(kYork + "/results.csv");
+  ASSERT_EQ(rows.size(), 230u);
+  std::string current;
+  Model model;
+  Solver solver;
+  std::size_t checked = 0;
+  for (const auto& row : rows) {
+    if (row.at("model_file") != current) {
+      current = row.at("model_file");
+      const std::string stem = kYork + "/explicit/" + current.substr(0, current.size() - std::string(".prism").size());
+      PrismExplicitFiles files{stem + ".tra", stem + ".lab", {stem + ".srew"}, {stem + ".trew"}, stem + ".sta"};
+      model = read_prism_explicit(files);
+      ASSERT_NE(model.state_valuations(), nullptr) << current;
+    }
+    const PropertyConstants constants{{"final", std::stoll(row.at("final"))}};
+    const std::string& text = row.at("property");
+    SCOPED_TRACE(current + "  " + text);
+    const double expected = carepath::test::parse_value(row.at("value_precise"));
+    const Result r = check(model, parse_property(text, constants), {}, solver);
+    if (std::isinf(expected)) {
+      EXPECT_TRUE(std::isinf(r.value)) << r.value;
+    } else {
+      EXPECT_NEAR(r.value, expected, 1e-12);
+      EXPECT_TRUE(r.exact);
+    }
+    ++checked;
+  }
+  EXPECT_EQ(checked, 230u);
+}
+
 TEST(YorkCorpusModes, ValueIterationIsAnEstimateWithinItsEpsilon) {
   // Gauss–Seidel at relative 1e-10 is not exact; check it lands within a relative 1e-8 and says so.
   const Model model = load("york_free_000_s22_f12.prism");

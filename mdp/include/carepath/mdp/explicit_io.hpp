@@ -16,19 +16,24 @@ struct PrismExplicitFiles {
   std::filesystem::path lab;                     ///< optional (without it: only "init" = state 0)
   std::vector<std::filesystem::path> srew;       ///< state rewards; "# Reward structure "name"" names each
   std::vector<std::filesystem::path> trew;       ///< transition rewards
+  /// Optional: the variables' values per state (Model::state_valuations). Last, so that aggregate
+  /// initialisers written before it existed keep their meaning.
+  std::filesystem::path sta{};
 };
 
 /// Reads PRISM explicit files. A reward file without a name header belongs to the unnamed structure;
 /// files naming the same structure are summed into one. Throws ModelError("file:line: ...").
 [[nodiscard]] Model read_prism_explicit(const PrismExplicitFiles& files);
 
-/// The files of one `prism -exportmodel DIR/NAME.all` folder: the one NAME.tra[.gz] in `dir`, its .lab, and
+/// The files of one `prism -exportmodel DIR/NAME.all` folder: the one NAME.tra[.gz] in `dir`, its .lab and .sta, and
 /// every .srew/.trew beside it (in name order). Throws ModelError naming the folder when there is no .tra.
 [[nodiscard]] PrismExplicitFiles find_prism_export(const std::filesystem::path& dir);
 
 /// Writes the model back in PRISM's explicit format with 17 significant digits.
 void write_prism_tra(std::ostream& out, const Model& model);
 void write_prism_lab(std::ostream& out, const Model& model);
+/// Writes the state valuations as a .sta file; throws ModelError when the model has none.
+void write_prism_sta(std::ostream& out, const Model& model);
 /// Writes one reward structure as a .trew file (per-choice rewards; a DTMC's go on each transition of the
 /// state with the same value, which PRISM reads as the same expectation) and an all-zero .srew.
 void write_prism_trew(std::ostream& out, const Model& model, const RewardStructure& reward);

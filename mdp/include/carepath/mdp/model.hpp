@@ -33,6 +33,20 @@ struct RewardStructure {
   std::vector<double> choice_reward;
 };
 
+/// The values of the model's variables in each state, as PRISM's .sta file gives them (for properties
+/// such as `F (end & s=3)`). Integers as they are; booleans as 0 (false) and 1 (true).
+struct StateValuations {
+  std::vector<std::string> variables;
+  std::vector<std::uint8_t> is_boolean;  ///< per variable
+  std::vector<std::int64_t> values;      ///< state by state: values[s * variables.size() + v]
+  static constexpr std::size_t kNoVariable = static_cast<std::size_t>(-1);
+  /// The index of a variable, or kNoVariable.
+  [[nodiscard]] std::size_t variable_index(std::string_view name) const noexcept;
+  [[nodiscard]] std::int64_t value(std::size_t state, std::size_t variable) const noexcept {
+    return values[state * variables.size() + variable];
+  }
+};
+
 /// Predecessor lists (the backward graph): start[t] .. start[t+1]-1 index into sources, the distinct
 /// states with a transition into t, ascending; choice_start[t] .. choice_start[t+1]-1 index into
 /// choice_sources, the choices with a transition into t, ascending (what Prob0E and Prob1E follow), and
@@ -107,6 +121,13 @@ class Model {
   /// Adds a reward structure after construction; vector size must equal choice_count().
   void add_reward(RewardStructure reward);
 
+  /// The state valuations, or nullptr when the model has none (no .sta file was read).
+  [[nodiscard]] const StateValuations* state_valuations() const noexcept {
+    return valuations_.variables.empty() ? nullptr : &valuations_;
+  }
+  /// Sets them; throws ModelError unless there is a value of each variable for each state.
+  void set_state_valuations(StateValuations valuations);
+
  private:
   friend class ModelBuilder;
   std::vector<std::uint32_t> group_start_;
@@ -121,6 +142,7 @@ class Model {
   std::vector<RewardStructure> rewards_;
   std::vector<std::uint32_t> action_ids_;
   std::vector<std::string> action_table_;
+  StateValuations valuations_;
 };
 
 /// Builds a Model state by state: add_state(), then add_choice() and add_transition()s for it.

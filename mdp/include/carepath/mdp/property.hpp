@@ -1,11 +1,16 @@
 // The PRISM property forms carepath checks: P{max,min}=? [ F φ ], P{max,min}=? [ φ U ψ ], P=? on DTMCs,
-// (each also step-bounded, F<=k / U<=k), and R{"name"}{max,min}=? [ F φ ], where φ, ψ are label expressions ("a", !, &, |, parentheses, true, false).
+// (each also step-bounded, F<=k / U<=k), and R{"name"}{max,min}=? [ F φ ], where φ, ψ are state formulas
+// as in PRISM: labels ("a"), boolean variables (end), comparisons of variables, integers and constants
+// (s=final, x<=3, coin1=coin2), !, &, |, parentheses, true, false. Variables need the model's .sta file.
 #pragma once
 
 #include <carepath/mdp/bit_set.hpp>
 #include <carepath/mdp/model.hpp>
 #include <carepath/mdp/solver.hpp>
 
+#include <cstdint>
+#include <functional>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -13,11 +18,25 @@
 
 namespace carepath::mdp {
 
-/// A label expression over the model's labels.
+/// Integer constants of a property (PRISM's `const int final = 8;`, `carepath check --const final=8`).
+using PropertyConstants = std::map<std::string, std::int64_t, std::less<>>;
+
+/// One side of a comparison: an integer, true/false, or a name (a variable of the model's state
+/// valuations; names given as constants are replaced by their values when parsed).
+struct Operand {
+  enum class Kind { kInteger, kBoolean, kName } kind = Kind::kInteger;
+  std::int64_t value = 0;  ///< kInteger; kBoolean as 0 / 1
+  std::string name;        ///< kName
+};
+
+/// A state formula: labels, boolean variables, comparisons, and their boolean combinations.
 struct StateFormula {
-  enum class Kind { kTrue, kFalse, kLabel, kNot, kAnd, kOr } kind = Kind::kTrue;
-  std::string label;
-  std::vector<StateFormula> operands;
+  enum class Kind { kTrue, kFalse, kLabel, kNot, kAnd, kOr, kVariable, kCompare } kind = Kind::kTrue;
+  enum class Comparison { kEqual, kNotEqual, kLess, kLessEqual, kGreater, kGreaterEqual };
+  std::string label;                   ///< kLabel: the label; kVariable: the boolean variable
+  std::vector<StateFormula> operands;  ///< kNot: one; kAnd, kOr: two
+  Comparison comparison = Comparison::kEqual;  ///< kCompare
+  std::vector<Operand> sides;                  ///< kCompare: left and right
 };
 
 struct Property {
@@ -30,14 +49,18 @@ struct Property {
   std::string text;                    ///< as given
 };
 
-/// Parses one property; throws std::invalid_argument naming the position and what was expected.
-[[nodiscard]] Property parse_property(const std::string& text);
+/// Parses one property; throws std::invalid_argument naming the position and what was expected. Names in
+/// `constants` stand for their values wherever they appear in a comparison.
+[[nodiscard]] Property parse_property(const std::string& text, const PropertyConstants& constants = {});
+/// Parses a state formula alone (e.g. the right side of a properties file's `label "a" = ...;`).
+[[nodiscard]] StateFormula parse_state_formula(const std::string& text, const PropertyConstants& constants = {});
 
 /// The properties of a PRISM properties file: one per statement, `label` definitions, comments and
 /// blank lines skipped. Throws ModelError if the file cannot be read.
 [[nodiscard]] std::vector<std::string> read_properties_file(const std::string& path);
 
-/// The states satisfying a formula; throws ModelError for an unknown label.
+/// The states satisfying a formula; throws ModelError for an unknown label or variable, a variable without
+/// state valuations, or a comparison of a boolean with an integer.
 [[nodiscard]] BitSet evaluate(const Model& model, const StateFormula& formula);
 
 /// Checks the property on the model: picks reachability or reward, builds target and avoid sets.
