@@ -5,6 +5,7 @@
 #include <cctype>
 #include <charconv>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 namespace carepath::mdp {
@@ -256,20 +257,80 @@ StateFormula parse_state_formula(const std::string& text, const PropertyConstant
   return Parser(text, constants).formula_alone();
 }
 
-std::vector<std::string> read_properties_file(const std::string& path) {
+PropertiesFile read_properties(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw ModelError(path + ": cannot open the file for reading");
-  std::vector<std::string> out;
+  PropertiesFile file;
   std::string line;
+  std::size_t number = 0;
+  auto fail = [&](const std::string& what) { throw ModelError(path + ":" + std::to_string(number) + ": " + what); };
+  auto trim = [](std::string s) {
+    const auto first = s.find_first_not_of(" \t\r");
+    if (first == std::string::npos) return std::string();
+    return s.substr(first, s.find_last_not_of(" \t\r") - first + 1);
+  };
+  auto is_name = [](const std::string& s) {
+    return !s.empty() && (std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_') &&
+           std::all_of(s.begin(), s.end(), [](char ch) { return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_'; });
+  };
   while (std::getline(in, line)) {
-    const auto first = line.find_first_not_of(" \t\r");
-    if (first == std::string::npos) continue;
-    line = line.substr(first);
-    if (line.rfind("//", 0) == 0 || line.rfind("label", 0) == 0 || line.rfind("const", 0) == 0) continue;
-    while (!line.empty() && (line.back() == ';' || line.back() == ' ' || line.back() == '\r')) line.pop_back();
-    if (!line.empty()) out.push_back(line);
+    ++number;
+    line = trim(line);
+    if (line.empty() || line.rfind("//", 0) == 0) continue;
+    while (!line.empty() && line.back() == ';') line = trim(line.substr(0, line.size() - 1));
+    if (line.rfind("label", 0) == 0 && line.size() > 5 && (line[5] == ' ' || line[5] == '"')) {
+      // label "name" = formula
+      const auto open = line.find('"');
+      const auto close = open == std::string::npos ? open : line.find('"', open + 1);
+      const auto eq = close == std::string::npos ? close : line.find('=', close);
+      if (eq == std::string::npos || trim(line.substr(5, open - 5)).size() != 0 || trim(line.substr(close + 1, eq - close - 1)).size() != 0) {
+        fail("expected label \"name\" = formula");
+      }
+      file.labels.emplace_back(line.substr(open + 1, close - open - 1), trim(line.substr(eq + 1)));
+    } else if (line.rfind("const", 0) == 0 && line.size() > 5 && line[5] == ' ') {
+      // const int name [= value]
+      std::istringstream words(line.substr(6));
+      std::string type, rest;
+      words >> type;
+      std::getline(words, rest);
+      if (type != "int") fail("only integer constants are supported ('const int name = value'), found 'const " + type + "'");
+      const auto eq = rest.find('=');
+      const std::string name = trim(rest.substr(0, eq));
+      if (!is_name(name)) fail("expected a constant's name after 'const int', found '" + name + "'");
+      if (file.constants.count(name) != 0 || std::find(file.undefined_constants.begin(), file.undefined_constants.end(), name) != file.undefined_constants.end()) {
+        fail("constant '" + name + "' is declared twice");
+      }
+      if (eq == std::string::npos) {
+        file.undefined_constants.push_back(name);
+      } else {
+        const std::string text = trim(rest.substr(eq + 1));
+        std::int64_t value = 0;
+        const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+        if (text.empty() || ec != std::errc() || end != text.data() + text.size()) {
+          fail("the value of constant '" + name + "' must be an integer, found '" + text + "'");
+        }
+        file.constants.emplace(name, value);
+      }
+    } else {
+      file.properties.push_back(line);
+    }
   }
-  return out;
+  return file;
+}
+
+std::vector<std::string> read_properties_file(const std::string& path) { return read_properties(path).properties; }
+
+void define_labels(Model& model, const PropertiesFile& file, const PropertyConstants& constants) {
+  for (const auto& [name, formula] : file.labels) {
+    if (name == "init" || name == "deadlock") throw ModelError("label \"" + name + "\" is built in and cannot be defined");
+    try {
+      model.set_label(name, evaluate(model, parse_state_formula(formula, constants)));
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("label \"" + name + "\": " + e.what());
+    } catch (const ModelError& e) {
+      throw ModelError("label \"" + name + "\": " + e.what());
+    }
+  }
 }
 
 namespace {

@@ -86,8 +86,17 @@ int run_check(const CheckOptions& o) {
 
   std::vector<std::string> properties = o.properties;
   if (!o.props_file.empty()) {
-    const auto from_file = mdp::read_properties_file(o.props_file);
-    properties.insert(properties.end(), from_file.begin(), from_file.end());
+    const mdp::PropertiesFile file = mdp::read_properties(o.props_file);
+    for (const auto& [name, value] : file.constants) {
+      if (!constants.emplace(name, value).second) {
+        throw std::invalid_argument("--const " + name + ": " + o.props_file + " defines it already (= " + std::to_string(value) + ")");
+      }
+    }
+    for (const auto& name : file.undefined_constants) {
+      if (constants.count(name) == 0) throw std::invalid_argument(o.props_file + ": constant '" + name + "' has no value; give --const " + name + "=VALUE");
+    }
+    mdp::define_labels(model, file, constants);
+    properties.insert(properties.end(), file.properties.begin(), file.properties.end());
   }
   if (properties.empty()) throw std::invalid_argument("give at least one property: --prop TEXT or --props FILE");
 
@@ -143,7 +152,7 @@ Command register_check(CLI::App& app) {
   sub->add_option("--prop,-p", o->properties,
                   "Property, e.g. 'Pmax=? [F \"goal\"]', 'Pmin=? [!\"a\" U \"b\"]', 'R{\"time\"}min=? [F \"done\"]' (repeatable)")
   ;
-  sub->add_option("--props", o->props_file, "PRISM properties file (label definitions are skipped)");
+  sub->add_option("--props", o->props_file, "PRISM properties file: its properties, labels and integer constants");
   sub->add_option("--export", o->export_dir, "Folder written by prism -exportmodel DIR/NAME.all (.tra/.lab/.sta/.srew/.trew, .gz too)");
   sub->add_option("--method", o->method, "auto | exact (LU, policy iteration) | vi (Gauss-Seidel) | ii (interval)")
       ->check(CLI::IsMember({"auto", "exact", "vi", "gs", "ii"}));

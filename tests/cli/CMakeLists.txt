@@ -50,6 +50,9 @@ add_test(NAME cli_check_york_vi_no_fma COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
 add_test(NAME cli_check_york_sta_const COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
          "-DARGS=check;--tra;${PROJECT_SOURCE_DIR}/tests/data/york/explicit/york_fixed_000_dist_s8_f24.tra;--lab;${PROJECT_SOURCE_DIR}/tests/data/york/explicit/york_fixed_000_dist_s8_f24.lab;--sta;${PROJECT_SOURCE_DIR}/tests/data/york/explicit/york_fixed_000_dist_s8_f24.sta;--const;final=24;-p;Pmax=? [ F (end & s=final) ];--json"
          -DEXIT=0 "-DSTDOUT_REGEX=\"value\": 0.98182528026715" -P ${EXPECT})
+add_test(NAME cli_check_props_constant_and_label COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=check;--tra;${PROJECT_SOURCE_DIR}/tests/data/york/explicit/york_fixed_000_dist_s8_f24.tra;--lab;${PROJECT_SOURCE_DIR}/tests/data/york/explicit/york_fixed_000_dist_s8_f24.lab;--sta;${PROJECT_SOURCE_DIR}/tests/data/york/explicit/york_fixed_000_dist_s8_f24.sta;--props;${CMAKE_CURRENT_SOURCE_DIR}/data/york_fixed_000.props;--json"
+         -DEXIT=0 "-DSTDOUT_REGEX=\"value\": 0.98182528026715" -P ${EXPECT})
 add_test(NAME cli_check_bad_const COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
          "-DARGS=check;--tra;${PROJECT_SOURCE_DIR}/tests/data/york/explicit/york_fixed_000_dist_s8_f24.tra;--const;final;-p;Pmax=? [F \"goal\"]"
          -DEXIT=1 -DONE_LINE_STDERR=ON "-DSTDERR_REGEX=--const 'final': expected NAME=INTEGER" -P ${EXPECT})

@@ -395,6 +395,55 @@ TEST(Property, ComparesVariablesConstantsAndIntegers) {
   EXPECT_THROW((void)parse_state_formula("x=1 y"), std::invalid_argument);
 }
 
+TEST(PropertiesFile, ReadsPropertiesLabelsAndConstants) {
+  TempDir dir;
+  const PropertiesFile file = read_properties(dir.write("a.props",
+                                                         "// York, as PRISM would take it\n"
+                                                         "const int final = 24;\n"
+                                                         "const int start;\n"
+                                                         "label \"arrived\" = end & s=final;\n"
+                                                         "\n"
+                                                         "Pmax=? [ F \"arrived\" ];\n"
+                                                         "R{\"distance\"}min=? [ F end ];\n")
+                                                   .string());
+  EXPECT_EQ(file.properties, (std::vector<std::string>{"Pmax=? [ F \"arrived\" ]", "R{\"distance\"}min=? [ F end ]"}));
+  ASSERT_EQ(file.labels.size(), 1u);
+  EXPECT_EQ(file.labels[0].first, "arrived");
+  EXPECT_EQ(file.labels[0].second, "end & s=final");
+  EXPECT_EQ(file.constants, (PropertyConstants{{"final", 24}}));
+  EXPECT_EQ(file.undefined_constants, (std::vector<std::string>{"start"}));
+  // The label, defined on the York model's .sta, is PRISM's own "goal" (end & s=final), and checks to
+  // PRISM -exact's 98023046875/99837566668.
+  Model m = read_tra_lab(york("tra"), york("lab"), york("sta"));
+  define_labels(m, file, file.constants);
+  ASSERT_NE(m.label("arrived"), nullptr);
+  EXPECT_TRUE(*m.label("arrived") == *m.label("goal"));
+  Solver solver;
+  EXPECT_NEAR(check(m, parse_property(file.properties[0]), {}, solver).value, 98023046875.0 / 99837566668.0, 1e-12);
+}
+
+TEST(PropertiesFile, EachKindOfErrorNamesTheLine) {
+  TempDir dir;
+  auto props_error = [&](const std::string& text, const std::string& where, const std::string& what) {
+    expect_error([&] { (void)read_properties(dir.write("b.props", text).string()); }, where, what);
+  };
+  props_error("Pmax=? [ F \"a\" ];\nconst double p = 0.5;\n", "b.props:2:", "only integer constants are supported");
+  props_error("const int 2x = 1;\n", "b.props:1:", "expected a constant's name");
+  props_error("const int k = 1;\nconst int k;\n", "b.props:2:", "constant 'k' is declared twice");
+  props_error("const int k = one;\n", "b.props:1:", "must be an integer, found 'one'");
+  props_error("label goal = x=1;\n", "b.props:1:", "expected label \"name\" = formula");
+  props_error("label \"goal\" x=1;\n", "b.props:1:", "expected label \"name\" = formula");
+  expect_error([&] { (void)read_properties((dir.path() / "none.props").string()); }, "none.props", "cannot open");
+  // Labels that cannot be defined say which.
+  Model m = read_tra_lab(york("tra"), york("lab"), york("sta"));
+  PropertiesFile init;
+  init.labels = {{"init", "s=8"}};
+  expect_error([&] { define_labels(m, init, {}); }, "label \"init\"", "built in");
+  PropertiesFile unknown;
+  unknown.labels = {{"far", "s=final"}};
+  expect_error([&] { define_labels(m, unknown, {}); }, "label \"far\"", "unknown variable or constant 'final'");
+}
+
 TEST(Property, ParsesTheSupportedForms) {
   const Property a = parse_property("Pmax=? [ F \"goal\" ]");
   EXPECT_EQ(a.kind, Property::Kind::kProbability);

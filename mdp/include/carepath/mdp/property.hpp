@@ -55,9 +55,25 @@ struct Property {
 /// Parses a state formula alone (e.g. the right side of a properties file's `label "a" = ...;`).
 [[nodiscard]] StateFormula parse_state_formula(const std::string& text, const PropertyConstants& constants = {});
 
-/// The properties of a PRISM properties file: one per statement, `label` definitions, comments and
-/// blank lines skipped. Throws ModelError if the file cannot be read.
+/// A PRISM properties file, a statement per line: properties, `label "name" = formula;` definitions and
+/// integer constants (`const int final = 24;`, or `const int final;` to be given by the caller).
+struct PropertiesFile {
+  std::vector<std::string> properties;
+  std::vector<std::pair<std::string, std::string>> labels;  ///< name, formula text, in file order
+  PropertyConstants constants;                              ///< those the file gives a value
+  std::vector<std::string> undefined_constants;             ///< `const int name;`
+};
+
+/// Reads a properties file; `//` comments and blank lines are skipped. Throws ModelError("file:line: ...")
+/// for a file that cannot be read, a malformed label or constant, or a constant that is not an integer.
+[[nodiscard]] PropertiesFile read_properties(const std::string& path);
+/// The properties of a properties file alone (read_properties(path).properties).
 [[nodiscard]] std::vector<std::string> read_properties_file(const std::string& path);
+
+/// Adds a properties file's labels to the model (replacing any of the same name, e.g. from its .lab):
+/// each formula is evaluated with `constants`. Throws what parse_state_formula and evaluate throw, with
+/// the label's name.
+void define_labels(Model& model, const PropertiesFile& file, const PropertyConstants& constants);
 
 /// The states satisfying a formula; throws ModelError for an unknown label or variable, a variable without
 /// state valuations, or a comparison of a boolean with an integer.
