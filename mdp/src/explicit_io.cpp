@@ -310,9 +310,7 @@ void read_sta(const std::filesystem::path& path, Model& m) {
   };
   StateValuations v;
   for (const std::string_view name : split(inside_parentheses(head, "the variable names"))) {
-    const bool identifier = !name.empty() && (std::isalpha(static_cast<unsigned char>(name[0])) || name[0] == '_') &&
-                            std::all_of(name.begin(), name.end(), [](char ch) { return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_'; });
-    if (!identifier) in.fail("'" + std::string(name) + "' is not a variable name");
+    if (!detail::is_identifier(name)) in.fail("'" + std::string(name) + "' is not a variable name");
     if (v.variable_index(name) != StateValuations::kNoVariable) in.fail("variable '" + std::string(name) + "' is named twice");
     v.variables.emplace_back(name);
   }
@@ -339,8 +337,7 @@ void read_sta(const std::filesystem::path& path, Model& m) {
         value = text == "true" ? 1 : 0;
       } else {
         kind = Kind::kInteger;
-        const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-        if (ec != std::errc() || end != text.data() + text.size()) {
+        if (!detail::parse_int(text, value)) {
           in.fail("expected an integer, true or false for variable '" + v.variables[i] + "', found '" + std::string(text) + "'");
         }
       }

@@ -92,4 +92,20 @@ inline bool parse_double(std::string_view s, double& out) {
   return ec == std::errc() && p == s.data() + s.size();
 }
 
+/// A whole signed 64-bit integer ("-3"): false when empty, out of range or followed by anything.
+inline bool parse_int(std::string_view s, std::int64_t& out) {
+  auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
+  return !s.empty() && ec == std::errc() && p == s.data() + s.size();
+}
+
+/// A PRISM identifier: a letter or '_', then letters, digits and '_' (variable, constant names).
+inline bool is_identifier(std::string_view s) {
+  auto letter = [](char ch) { return (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || ch == '_'; };
+  if (s.empty() || !letter(s[0])) return false;
+  for (const char ch : s) {
+    if (!letter(ch) && !(ch >= '0' && ch <= '9')) return false;
+  }
+  return true;
+}
+
 }  // namespace carepath::mdp::detail

@@ -1,6 +1,8 @@
 // A small recursive-descent parser for the supported PRISM property forms, and their evaluation.
 #include <carepath/mdp/property.hpp>
 
+#include "line_reader.hpp"
+
 #include <algorithm>
 #include <cctype>
 #include <charconv>
@@ -156,8 +158,7 @@ class Parser {
       const std::size_t digits = end;
       while (end < text_.size() && std::isdigit(static_cast<unsigned char>(text_[end]))) ++end;
       if (end == digits) fail("expected a number after '-'");
-      const auto [ptr, ec] = std::from_chars(text_.data() + pos_, text_.data() + end, o.value);
-      if (ec != std::errc() || ptr != text_.data() + end) fail("the number does not fit in 64 bits");
+      if (!detail::parse_int(std::string_view(text_).substr(pos_, end - pos_), o.value)) fail("the number does not fit in 64 bits");
       pos_ = end;
       return o;
     }
@@ -203,8 +204,7 @@ class Parser {
     while (end < text_.size() && std::isdigit(static_cast<unsigned char>(text_[end]))) ++end;
     if (end == pos_) fail("expected a step count after '<='");
     std::uint64_t k = 0;
-    const auto [ptr, ec] = std::from_chars(text_.data() + pos_, text_.data() + end, k);
-    if (ec != std::errc() || ptr != text_.data() + end) fail("the step count after '<=' is too large (at most 2^64 - 1)");
+    if (!detail::parse_uint(std::string_view(text_).substr(pos_, end - pos_), k)) fail("the step count after '<=' is too large (at most 2^64 - 1)");
     pos_ = end;
     return k;
   }
@@ -257,6 +257,15 @@ StateFormula parse_state_formula(const std::string& text, const PropertyConstant
   return Parser(text, constants).formula_alone();
 }
 
+std::pair<std::string, std::int64_t> parse_constant(std::string_view definition) {
+  const auto eq = definition.find('=');
+  std::int64_t value = 0;
+  if (eq == std::string_view::npos || !detail::is_identifier(definition.substr(0, eq)) || !detail::parse_int(definition.substr(eq + 1), value)) {
+    throw std::invalid_argument("'" + std::string(definition) + "': expected NAME=INTEGER, e.g. final=8");
+  }
+  return {std::string(definition.substr(0, eq)), value};
+}
+
 PropertiesFile read_properties(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw ModelError(path + ": cannot open the file for reading");
@@ -268,10 +277,6 @@ PropertiesFile read_properties(const std::string& path) {
     const auto first = s.find_first_not_of(" \t\r");
     if (first == std::string::npos) return std::string();
     return s.substr(first, s.find_last_not_of(" \t\r") - first + 1);
-  };
-  auto is_name = [](const std::string& s) {
-    return !s.empty() && (std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_') &&
-           std::all_of(s.begin(), s.end(), [](char ch) { return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_'; });
   };
   while (std::getline(in, line)) {
     ++number;
@@ -296,7 +301,7 @@ PropertiesFile read_properties(const std::string& path) {
       if (type != "int") fail("only integer constants are supported ('const int name = value'), found 'const " + type + "'");
       const auto eq = rest.find('=');
       const std::string name = trim(rest.substr(0, eq));
-      if (!is_name(name)) fail("expected a constant's name after 'const int', found '" + name + "'");
+      if (!detail::is_identifier(name)) fail("expected a constant's name after 'const int', found '" + name + "'");
       if (file.constants.count(name) != 0 || std::find(file.undefined_constants.begin(), file.undefined_constants.end(), name) != file.undefined_constants.end()) {
         fail("constant '" + name + "' is declared twice");
       }
@@ -305,8 +310,7 @@ PropertiesFile read_properties(const std::string& path) {
       } else {
         const std::string text = trim(rest.substr(eq + 1));
         std::int64_t value = 0;
-        const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-        if (text.empty() || ec != std::errc() || end != text.data() + text.size()) {
+        if (!detail::parse_int(text, value)) {
           fail("the value of constant '" + name + "' must be an integer, found '" + text + "'");
         }
         file.constants.emplace(name, value);

@@ -8,9 +8,6 @@
 #include <fmt/core.h>
 #include <nlohmann/json.hpp>
 
-#include <algorithm>
-#include <cctype>
-#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -42,18 +39,13 @@ int run_check(const CheckOptions& o) {
   if (!o.sta.empty() && o.tra.empty()) throw std::invalid_argument("--sta goes with --tra (--export reads the folder's .sta itself)");
   mdp::PropertyConstants constants;
   for (const std::string& definition : o.constants) {
-    const auto eq = definition.find('=');
-    const std::string name = definition.substr(0, eq);
-    std::int64_t value = 0;
-    const char* first = definition.data() + (eq == std::string::npos ? definition.size() : eq + 1);
-    const char* last = definition.data() + definition.size();
-    const auto [end, ec] = std::from_chars(first, last, value);
-    const bool identifier = !name.empty() && (std::isalpha(static_cast<unsigned char>(name[0])) || name[0] == '_') &&
-                            std::all_of(name.begin(), name.end(), [](char ch) { return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_'; });
-    if (eq == std::string::npos || !identifier || first == last || ec != std::errc() || end != last) {
-      throw std::invalid_argument("--const '" + definition + "': expected NAME=INTEGER, e.g. final=8");
+    std::pair<std::string, std::int64_t> constant;
+    try {
+      constant = mdp::parse_constant(definition);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string("--const ") + e.what());
     }
-    if (!constants.emplace(name, value).second) throw std::invalid_argument("--const: '" + name + "' is given twice");
+    if (!constants.insert(constant).second) throw std::invalid_argument("--const: '" + constant.first + "' is given twice");
   }
   if (!o.drn.empty()) {
     model = mdp::read_drn(o.drn);

@@ -27,13 +27,15 @@ std::string explicit_property(std::string p) {
   return p;
 }
 
-Model load(const std::string& model_file) {
+// The explicit files of a model of results.csv; with_states adds its .sta (the variables end and s).
+Model load(const std::string& model_file, bool with_states = false) {
   const std::string stem = kYork + "/explicit/" + model_file.substr(0, model_file.size() - std::string(".prism").size());
   PrismExplicitFiles files;
   files.tra = stem + ".tra";
   files.lab = stem + ".lab";
   files.srew = {stem + ".srew"};
   files.trew = {stem + ".trew"};
+  if (with_states) files.sta = stem + ".sta";
   return read_prism_explicit(files);
 }
 
@@ -113,9 +115,7 @@ TEST(YorkCorpusStates, PrismsOwnPropertyTextWithTheStaFile) {
   for (const auto& row : rows) {
     if (row.at("model_file") != current) {
       current = row.at("model_file");
-      const std::string stem = kYork + "/explicit/" + current.substr(0, current.size() - std::string(".prism").size());
-      PrismExplicitFiles files{stem + ".tra", stem + ".lab", {stem + ".srew"}, {stem + ".trew"}, stem + ".sta"};
-      model = read_prism_explicit(files);
+      model = load(current, true);
       ASSERT_NE(model.state_valuations(), nullptr) << current;
     }
     const PropertyConstants constants{{"final", std::stoll(row.at("final"))}};

@@ -14,6 +14,8 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 namespace carepath::mdp {
@@ -48,6 +50,10 @@ struct Property {
   StateFormula target;                 ///< ψ
   std::string text;                    ///< as given
 };
+
+/// One constant given as "NAME=VALUE" (carepath check --const final=24); throws std::invalid_argument
+/// unless NAME is an identifier and VALUE a 64-bit integer.
+[[nodiscard]] std::pair<std::string, std::int64_t> parse_constant(std::string_view definition);
 
 /// Parses one property; throws std::invalid_argument naming the position and what was expected. Names in
 /// `constants` stand for their values wherever they appear in a comparison.
