@@ -1,6 +1,6 @@
 // Every York-shaped model (tests/data/york, values from real PRISM -exact): Pmax, Pmin, Rmin and Rmax
 // within 1e-12 absolute of PRISM's exact rationals, under each exact solver configuration; sound mode's
-// bounds contain the exact value.
+// bounds contain the exact value; and once more with the properties as PRISM wrote them, over the .sta files.
 #include <carepath/mdp/explicit_io.hpp>
 #include <carepath/mdp/property.hpp>
 
@@ -45,6 +45,9 @@ struct Configuration {
   /// Exact methods must meet 1e-12 absolute; iterative ones their epsilon, plus floating-point rounding
   /// accumulated over thousands of sweeps of slowly contracting retry loops (relative ~1e-13 here).
   double relative_slack = 0.0;
+  /// Read the properties as PRISM wrote them (`F (end & s=final)`, `F end`) with the models' .sta files and
+  /// `final` (results.csv's column) as a constant, instead of through the labels "goal" and "end".
+  bool prism_text = false;
 };
 
 SolverOptions with(Method method, bool sound = false, double epsilon = 1e-6) {
@@ -69,14 +72,15 @@ TEST_P(YorkCorpus, AgreesWithPrismExactValues) {
   for (const auto& row : rows) {
     if (row.at("model_file") != current) {
       current = row.at("model_file");
-      model = load(current);
+      model = load(current, GetParam().prism_text);
       EXPECT_EQ(model.state_count(), std::stoul(row.at("states"))) << current;
       EXPECT_EQ(model.choice_count(), std::stoul(row.at("choices"))) << current;
       EXPECT_EQ(model.transition_count(), std::stoul(row.at("transitions"))) << current;
     }
-    const std::string text = explicit_property(row.at("property"));
+    const std::string text = GetParam().prism_text ? row.at("property") : explicit_property(row.at("property"));
+    const PropertyConstants constants{{"final", std::stoll(row.at("final"))}};
     const double expected = carepath::test::parse_value(row.at("value_precise"));
-    const Result r = check(model, parse_property(text), GetParam().options, solver);
+    const Result r = check(model, parse_property(text, constants), GetParam().options, solver);
     SCOPED_TRACE(current + "  " + text);
     EXPECT_EQ(r.status, SolveStatus::kConverged);
     if (std::isinf(expected)) {
@@ -100,39 +104,9 @@ INSTANTIATE_TEST_SUITE_P(
     Solvers, YorkCorpus,
     ::testing::Values(Configuration{"auto", with(Method::kAuto)}, Configuration{"exact", with(Method::kExact)},
                       Configuration{"auto_sound", with(Method::kAuto, true)},
-                      Configuration{"interval_1e12", with(Method::kIntervalIteration, true, 1e-12), 1e-11}),
+                      Configuration{"interval_1e12", with(Method::kIntervalIteration, true, 1e-12), 1e-11},
+                      Configuration{"auto_prism_text", with(Method::kAuto), 0.0, true}),
     [](const auto& param_info) { return std::string(param_info.param.name); });
-
-TEST(YorkCorpusStates, PrismsOwnPropertyTextWithTheStaFile) {
-  // With the .sta file, the properties of results.csv are read as PRISM wrote them — `F (end & s=final)`,
-  // `F end` — with `final` given as a constant (the csv's column), and must give PRISM's exact values.
-  const auto rows = carepath::test::read_csv(kYork + "/results.csv");
-  ASSERT_EQ(rows.size(), 230u);
-  std::string current;
-  Model model;
-  Solver solver;
-  std::size_t checked = 0;
-  for (const auto& row : rows) {
-    if (row.at("model_file") != current) {
-      current = row.at("model_file");
-      model = load(current, true);
-      ASSERT_NE(model.state_valuations(), nullptr) << current;
-    }
-    const PropertyConstants constants{{"final", std::stoll(row.at("final"))}};
-    const std::string& text = row.at("property");
-    SCOPED_TRACE(current + "  " + text);
-    const double expected = carepath::test::parse_value(row.at("value_precise"));
-    const Result r = check(model, parse_property(text, constants), {}, solver);
-    if (std::isinf(expected)) {
-      EXPECT_TRUE(std::isinf(r.value)) << r.value;
-    } else {
-      EXPECT_NEAR(r.value, expected, 1e-12);
-      EXPECT_TRUE(r.exact);
-    }
-    ++checked;
-  }
-  EXPECT_EQ(checked, 230u);
-}
 
 TEST(YorkCorpusModes, ValueIterationIsAnEstimateWithinItsEpsilon) {
   // Gauss–Seidel at relative 1e-10 is not exact; check it lands within a relative 1e-8 and says so.
