@@ -5,8 +5,6 @@
 #include "line_reader.hpp"
 
 #include <algorithm>
-#include <cctype>
-#include <charconv>
 #include <cmath>
 #include <limits>
 #include <cstdio>
@@ -24,6 +22,8 @@ using detail::parse_uint;
 
 // The most entries a header's count reserves up front (of states, choices or transitions each).
 constexpr std::uint64_t kReserveCap = std::uint64_t{1} << 22;
+// The most states or transitions a model may have: its indices are 32-bit.
+constexpr std::uint64_t kMaxEntries = 0xFFFFFFF0ull;
 
 std::string fmt17(double x) {
   char buffer[40];
@@ -93,7 +93,7 @@ Model read_tra(const std::filesystem::path& path) {
     no_more(in, head);
   }
   if (states == 0) in.fail("the model has no states");
-  if (states > 0xFFFFFFF0ull || transitions > 0xFFFFFFF0ull) in.fail("model too large for 32-bit indices");
+  if (states > kMaxEntries || transitions > kMaxEntries) in.fail("model too large for 32-bit indices");
 
   ModelBuilder b;
   // The header's counts size the arrays only up to kReserveCap: a header of 4e9 states on a two-line file
@@ -296,20 +296,23 @@ void read_sta(const std::filesystem::path& path, Model& m) {
     }
     return text.substr(open + 1, close - open - 1);
   };
-  auto split = [](std::string_view text) {
-    std::vector<std::string_view> parts;
+  // The comma-separated, trimmed parts of text into `parts` (reused line after line: no allocation per state).
+  auto split = [](std::string_view text, std::vector<std::string_view>& parts) {
+    parts.clear();
     for (std::size_t from = 0;;) {
       const auto comma = text.find(',', from);
       std::string_view part = text.substr(from, comma == std::string_view::npos ? std::string_view::npos : comma - from);
       const auto first = part.find_first_not_of(" \t");
       part = first == std::string_view::npos ? std::string_view{} : part.substr(first, part.find_last_not_of(" \t") - first + 1);
       parts.push_back(part);
-      if (comma == std::string_view::npos) return parts;
+      if (comma == std::string_view::npos) return;
       from = comma + 1;
     }
   };
   StateValuations v;
-  for (const std::string_view name : split(inside_parentheses(head, "the variable names"))) {
+  std::vector<std::string_view> parts;
+  split(inside_parentheses(head, "the variable names"), parts);
+  for (const std::string_view name : parts) {
     if (!detail::is_identifier(name)) in.fail("'" + std::string(name) + "' is not a variable name");
     if (v.variable_index(name) != StateValuations::kNoVariable) in.fail("variable '" + std::string(name) + "' is named twice");
     v.variables.emplace_back(name);
@@ -327,7 +330,8 @@ void read_sta(const std::filesystem::path& path, Model& m) {
     if (colon == std::string_view::npos || !parse_uint(line.substr(0, colon), s)) in.fail("expected 's:(values)'");
     if (s != expected) in.fail("states must be listed in order 0, 1, ...; expected " + std::to_string(expected) + ", found " + std::to_string(s));
     check_state(in, s, m.state_count(), "state");
-    const std::vector<std::string_view> values = split(inside_parentheses(line.substr(colon + 1), "the state's values"));
+    split(inside_parentheses(line.substr(colon + 1), "the state's values"), parts);
+    const std::vector<std::string_view>& values = parts;
     if (values.size() != width) in.fail("expected " + std::to_string(width) + " values, found " + std::to_string(values.size()));
     for (std::size_t i = 0; i < width; ++i) {
       const std::string_view text = values[i];
@@ -564,7 +568,7 @@ Model read_drn(const std::filesystem::path& path) {
   if (type.empty()) in.fail("missing '@type'");
   if (!in_model) in.fail("missing '@model'");
   if (states == 0) in.fail("missing or zero '@nr_states'");
-  if (states > 0xFFFFFFF0ull) in.fail("model too large for 32-bit indices");
+  if (states > kMaxEntries) in.fail("model too large for 32-bit indices");
 
   // Sized by the states the file lists, not by its header (see read_tra): rewards grow a state at a time
   // and each label keeps its states until the model is built.
