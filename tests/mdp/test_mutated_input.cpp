@@ -5,6 +5,8 @@
 #include <carepath/mdp/property.hpp>
 #include <carepath/mdp/solver.hpp>
 
+#include "../common/temp_dir.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -87,12 +89,7 @@ std::string mutate(std::string s, std::mt19937_64& rng) {
   return s;
 }
 
-struct TempDir {
-  fs::path path = fs::temp_directory_path() / ("carepath_mutated_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
-                                               "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
-  TempDir() { fs::create_directories(path); }
-  ~TempDir() { fs::remove_all(path); }
-};
+using carepath::test::TempDir;
 
 // Whatever loads must check without surprises: probabilities in [0, 1] with lower <= upper, rewards
 // >= 0 or Infinity, and only the errors check() documents.
@@ -146,21 +143,21 @@ TEST(MutatedInput, PrismExplicitFilesLoadOrAreRefusedWithModelError) {
   int loaded = 0, refused = 0;
   for (int round = 0; round < 1500; ++round) {
     const PrismExplicitFiles& source = sources[rng() % sources.size()];
-    std::vector<fs::path> from = {source.tra, source.lab}, to = {dir.path / "m.tra", dir.path / "m.lab"};
+    std::vector<fs::path> from = {source.tra, source.lab}, to = {dir.path() / "m.tra", dir.path() / "m.lab"};
     PrismExplicitFiles files{to[0], to[1], {}, {}};
     for (const fs::path& f : source.srew) {
       from.push_back(f);
-      to.push_back(dir.path / fmt_name(to.size(), ".srew"));
+      to.push_back(dir.path() / fmt_name(to.size(), ".srew"));
       files.srew.push_back(to.back());
     }
     for (const fs::path& f : source.trew) {
       from.push_back(f);
-      to.push_back(dir.path / fmt_name(to.size(), ".trew"));
+      to.push_back(dir.path() / fmt_name(to.size(), ".trew"));
       files.trew.push_back(to.back());
     }
     if (!source.sta.empty()) {
       from.push_back(source.sta);
-      to.push_back(dir.path / "m.sta");
+      to.push_back(dir.path() / "m.sta");
       files.sta = to.back();
     }
     const std::size_t corrupt = rng() % from.size();
@@ -175,7 +172,7 @@ TEST(MutatedInput, PrismExplicitFilesLoadOrAreRefusedWithModelError) {
     } catch (const ModelError& e) {
       ++refused;
       // Every refusal names a file of the round (and, past opening it, a line).
-      EXPECT_NE(std::string(e.what()).find(dir.path.string()), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(dir.path().string()), std::string::npos) << e.what();
     }
   }
   // The mutations must exercise both outcomes, or the test proves nothing.
@@ -192,7 +189,7 @@ TEST(MutatedInput, DrnFilesLoadOrAreRefusedWithModelError) {
     drns.push_back(out.str());
   }
   TempDir dir;
-  const fs::path file = dir.path / "m.drn";
+  const fs::path file = dir.path() / "m.drn";
   std::mt19937_64 rng(17122026);
   Solver solver;
   int loaded = 0, refused = 0;
