@@ -419,19 +419,26 @@ PrismExplicitFiles find_prism_export(const std::filesystem::path& dir) {
 }
 
 void write_prism_tra(std::ostream& out, const Model& m) {
+  // PRISM's layout per type: "S T" and "s t p [a]" for DTMCs (a CTMC's p is its rate), "S C T" and
+  // "s k t p [a]" for MDPs, "S C T" and "s k t [a]" for LTSs (no probabilities).
   const auto gs = m.group_start();
   const auto rs = m.row_start();
-  const bool dtmc = m.is_dtmc();
-  out << (dtmc ? "# Transitions (DTMC)\n" : "# Transitions (MDP)\n");
-  if (dtmc) out << m.state_count() << ' ' << m.transition_count() << '\n';
+  const ModelType type = m.type();
+  const bool chain = type == ModelType::kDtmc || type == ModelType::kCtmc;
+  const auto rates = m.rates();
+  const bool with_transition_actions = !m.transition_action_ids().empty();
+  out << "# Transitions (" << (type == ModelType::kDtmc ? "DTMC" : type == ModelType::kCtmc ? "CTMC" : type == ModelType::kLts ? "LTS" : "MDP") << ")\n";
+  if (chain) out << m.state_count() << ' ' << m.transition_count() << '\n';
   else out << m.state_count() << ' ' << m.choice_count() << ' ' << m.transition_count() << '\n';
   for (std::size_t s = 0; s < m.state_count(); ++s) {
     for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
       for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) {
         out << s << ' ';
-        if (!dtmc) out << (c - gs[s]) << ' ';
-        out << m.columns()[j] << ' ' << fmt17(m.values()[j]);
-        if (!m.action_name(c).empty()) out << ' ' << m.action_name(c);
+        if (!chain) out << (c - gs[s]) << ' ';
+        out << m.columns()[j];
+        if (type != ModelType::kLts) out << ' ' << fmt17(type == ModelType::kCtmc && !rates.empty() ? rates[j] : m.values()[j]);
+        const std::string_view action = with_transition_actions ? m.transition_action_name(j) : m.action_name(c);
+        if (!action.empty()) out << ' ' << action;
         out << '\n';
       }
     }
@@ -478,31 +485,50 @@ void write_prism_sta(std::ostream& out, const Model& m) {
 }
 
 void write_prism_trew(std::ostream& out, const Model& m, const RewardStructure& reward) {
+  // A declared structure (PRISM-language models) writes its transition rewards as PRISM does: a choice's
+  // reward on each of its transitions for MDPs, each transition's own for DTMCs/CTMCs. Otherwise the
+  // solver's per-choice values are written, which PRISM reads back as the same expectations.
   const auto gs = m.group_start();
   const auto rs = m.row_start();
-  const bool dtmc = m.is_dtmc();
+  const ModelType type = m.type();
+  const bool chain = type == ModelType::kDtmc || type == ModelType::kCtmc;
+  const bool declared = !reward.transition_reward.empty();
   std::ostringstream body;
   std::size_t count = 0;
   for (std::size_t s = 0; s < m.state_count(); ++s) {
     for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
-      if (reward.choice_reward[c] == 0.0) continue;
+      if (!chain || !declared) {
+        const double r = declared ? reward.transition_reward[c] : reward.choice_reward[c];
+        if (r == 0.0) continue;
+        for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) {
+          body << s << ' ';
+          if (!chain) body << (c - gs[s]) << ' ';
+          body << m.columns()[j] << ' ' << fmt17(r) << '\n';
+          ++count;
+        }
+        continue;
+      }
       for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) {
-        body << s << ' ';
-        if (!dtmc) body << (c - gs[s]) << ' ';
-        body << m.columns()[j] << ' ' << fmt17(reward.choice_reward[c]) << '\n';
+        if (reward.transition_reward[j] == 0.0) continue;
+        body << s << ' ' << m.columns()[j] << ' ' << fmt17(reward.transition_reward[j]) << '\n';
         ++count;
       }
     }
   }
   out << "# Reward structure" << (reward.name.empty() ? "" : " \"" + reward.name + "\"") << "\n# Transition rewards\n";
-  if (dtmc) out << m.state_count() << ' ' << count << '\n';
+  if (chain) out << m.state_count() << ' ' << count << '\n';
   else out << m.state_count() << ' ' << m.choice_count() << ' ' << count << '\n';
   out << body.str();
 }
 
 void write_prism_srew(std::ostream& out, const Model& m, const RewardStructure& reward) {
   out << "# Reward structure" << (reward.name.empty() ? "" : " \"" + reward.name + "\"") << "\n# State rewards\n";
-  out << m.state_count() << " 0\n";
+  std::size_t count = 0;
+  for (const double r : reward.state_reward) count += r != 0.0 ? 1 : 0;
+  out << m.state_count() << ' ' << count << '\n';
+  for (std::size_t s = 0; s < reward.state_reward.size(); ++s) {
+    if (reward.state_reward[s] != 0.0) out << s << ' ' << fmt17(reward.state_reward[s]) << '\n';
+  }
 }
 
 // ---------------------------------------------------------------------------------------------

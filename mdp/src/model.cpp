@@ -15,12 +15,47 @@ std::string probability_fault(double probability, StateIndex target) {
   std::snprintf(buffer, sizeof buffer, "probability %.17g to state %u is outside (0, 1]", probability, target);
   return buffer;
 }
-std::string sum_fault(double sum) {
-  char buffer[96];
-  std::snprintf(buffer, sizeof buffer, "probabilities sum to %.17g, not 1 (tolerance 1e-12)", sum);
+std::string sum_fault(double sum, double tolerance) {
+  char buffer[112];
+  std::snprintf(buffer, sizeof buffer, "probabilities sum to %.17g, not 1 (tolerance %g)", sum, tolerance);
   return buffer;
 }
 }  // namespace
+
+std::string_view model_type_name(ModelType type) noexcept {
+  switch (type) {
+    case ModelType::kDtmc: return "dtmc";
+    case ModelType::kCtmc: return "ctmc";
+    case ModelType::kMdp: return "mdp";
+    case ModelType::kLts: return "lts";
+  }
+  return "mdp";
+}
+
+void Model::set_rates(std::vector<double> rates, std::vector<double> exit_rates) {
+  if (rates.size() != transition_count() || exit_rates.size() != state_count()) {
+    throw ModelError("CTMC rates: " + std::to_string(rates.size()) + " rates for " + std::to_string(transition_count()) +
+                     " transitions, " + std::to_string(exit_rates.size()) + " exit rates for " + std::to_string(state_count()) + " states");
+  }
+  rates_ = std::move(rates);
+  exit_rates_ = std::move(exit_rates);
+  set_type(ModelType::kCtmc);
+}
+
+void Model::set_transition_actions(std::vector<std::string> table, std::vector<std::uint32_t> ids) {
+  if (ids.size() != transition_count()) {
+    throw ModelError("transition actions: " + std::to_string(ids.size()) + " for " + std::to_string(transition_count()) + " transitions");
+  }
+  if (table.empty() || !table.front().empty()) throw ModelError("transition actions: entry 0 of the action table must be \"\"");
+  for (const std::uint32_t id : ids) {
+    if (id >= table.size()) throw ModelError("transition actions: id " + std::to_string(id) + " outside the table of " + std::to_string(table.size()));
+  }
+  if (!action_ids_.empty() && table.size() < action_table_.size()) {
+    throw ModelError("transition actions: the table must extend the choices' action table");
+  }
+  action_table_ = std::move(table);
+  transition_action_ids_ = std::move(ids);
+}
 
 const BitSet* Model::label(std::string_view name) const noexcept {
   for (std::size_t i = 0; i < label_names_.size(); ++i) {
@@ -84,6 +119,12 @@ void Model::add_reward(RewardStructure reward) {
   rewards_.push_back(std::move(reward));
 }
 
+void ModelBuilder::set_choice_actions(std::vector<std::string> table, std::vector<std::uint32_t> ids) {
+  action_table_ = std::move(table);
+  action_ids_ = std::move(ids);
+  any_action_ = true;
+}
+
 void ModelBuilder::reserve(std::size_t states, std::size_t choices, std::size_t transitions) {
   group_start_.reserve(states);
   row_start_.reserve(choices);
@@ -145,7 +186,7 @@ bool ModelBuilder::filled_arrays_valid() const noexcept {
       largest = p > largest ? p : largest;
       last_target = cols[j] > last_target ? cols[j] : last_target;
     }
-    bad |= !(std::abs(sum - 1.0) <= kSumTolerance);
+    bad |= !(std::abs(sum - 1.0) <= sum_tolerance_);
   }
   bad |= !(smallest > 0.0) || !(largest <= 1.0) || last_target >= state_count;
   return !bad;
@@ -188,8 +229,8 @@ void ModelBuilder::check_filled() const {
         }
         sum += p;
       }
-      if (!(std::abs(sum - 1.0) <= kSumTolerance)) [[unlikely]] {
-        reject(static_cast<StateIndex>(s), c - c_begin, sum_fault(sum));
+      if (!(std::abs(sum - 1.0) <= sum_tolerance_)) [[unlikely]] {
+        reject(static_cast<StateIndex>(s), c - c_begin, sum_fault(sum, sum_tolerance_));
       }
     }
   }
@@ -205,7 +246,7 @@ void ModelBuilder::reject_choice(double sum) const {
   const auto s = static_cast<StateIndex>(group_start_.size() - 1);
   const std::size_t local = row_start_.size() - 1 - group_start_.back();
   if (row_start_.back() == columns_.size()) reject(s, local, "choice has no transitions");
-  reject(s, local, sum_fault(sum));
+  reject(s, local, sum_fault(sum, sum_tolerance_));
 }
 
 void ModelBuilder::reject_transition(StateIndex target, double probability) const {
@@ -315,6 +356,15 @@ void ModelBuilder::finish_into(Model& m) {
     row_start_.push_back(static_cast<std::uint32_t>(columns_.size()));
     try {
       check_filled();
+      if (any_action_) {
+        if (action_ids_.size() != row_start_.size() - 1 || action_table_.empty() || !action_table_.front().empty()) {
+          throw ModelError("choice actions: " + std::to_string(action_ids_.size()) + " ids for " + std::to_string(row_start_.size() - 1) +
+                           " choices (and entry 0 of the table must be \"\")");
+        }
+        for (const std::uint32_t id : action_ids_) {
+          if (id >= action_table_.size()) throw ModelError("choice actions: id " + std::to_string(id) + " outside the table");
+        }
+      }
     } catch (...) {
       group_start_.pop_back();  // the builder stays as the caller left it
       row_start_.pop_back();
@@ -348,6 +398,10 @@ void ModelBuilder::finish_into(Model& m) {
   std::swap(m.action_ids_, action_ids_);
   std::swap(m.action_table_, action_table_);
   m.initial_ = initial_;
+  m.transition_action_ids_.clear();
+  m.rates_.clear();
+  m.exit_rates_.clear();
+  m.has_type_ = false;
   m.label_names_.clear();
   m.labels_.clear();
   m.rewards_.clear();

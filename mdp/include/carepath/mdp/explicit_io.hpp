@@ -29,13 +29,16 @@ struct PrismExplicitFiles {
 /// every .srew/.trew beside it (in name order). Throws ModelError naming the folder when there is no .tra.
 [[nodiscard]] PrismExplicitFiles find_prism_export(const std::filesystem::path& dir);
 
-/// Writes the model back in PRISM's explicit format with 17 significant digits.
+/// Writes the model back in PRISM's explicit format with 17 significant digits, in the layout of its type
+/// (DTMC, CTMC with its rates, MDP, LTS) and with per-transition actions where the model has them.
 void write_prism_tra(std::ostream& out, const Model& model);
 void write_prism_lab(std::ostream& out, const Model& model);
 /// Writes the state valuations as a .sta file; throws ModelError when the model has none.
 void write_prism_sta(std::ostream& out, const Model& model);
-/// Writes one reward structure as a .trew file (per-choice rewards; a DTMC's go on each transition of the
-/// state with the same value, which PRISM reads as the same expectation) and an all-zero .srew.
+/// Writes one reward structure as .trew and .srew files. A structure with its declared parts
+/// (RewardStructure::state_reward / transition_reward, as PRISM-language models have) is written as PRISM
+/// writes it; otherwise the per-choice rewards go to the .trew (a DTMC's on each transition of the state
+/// with the same value, which PRISM reads as the same expectation) and the .srew is all zero.
 void write_prism_trew(std::ostream& out, const Model& model, const RewardStructure& reward);
 void write_prism_srew(std::ostream& out, const Model& model, const RewardStructure& reward);
 

@@ -20,6 +20,12 @@ namespace carepath::mdp {
 using StateIndex = std::uint32_t;
 using ChoiceIndex = std::uint32_t;  ///< Global row index over all states' choices.
 
+/// The kinds of model PRISM's explicit engine builds. A CTMC is stored as its embedded DTMC (values() are
+/// rate / exit rate, what untimed properties use, as in PRISM) with its rates beside it (Model::rates()); an
+/// LTS as an MDP whose choices each have one transition of probability 1.
+enum class ModelType : std::uint8_t { kDtmc, kCtmc, kMdp, kLts };
+[[nodiscard]] std::string_view model_type_name(ModelType type) noexcept;  ///< "dtmc", "ctmc", "mdp", "lts"
+
 /// Invalid model: the message names the state and choice (and, for files, file:line).
 class ModelError : public std::runtime_error {
  public:
@@ -27,10 +33,16 @@ class ModelError : public std::runtime_error {
 };
 
 /// A named reward structure: one value per choice (state rewards are folded into every choice of the
-/// state, transition rewards into their choice's expectation — PRISM's expected-total-reward semantics).
+/// state, transition rewards into their choice's expectation — PRISM's expected-total-reward semantics;
+/// for a CTMC, the embedded DTMC's: state rewards divided by the exit rate, as PRISM does).
 struct RewardStructure {
   std::string name;
   std::vector<double> choice_reward;
+  /// The structure as declared, where known (PRISM-language models; empty otherwise), for exporting what
+  /// PRISM exports: one state reward per state, and the transition rewards of PRISM's .trew file — one per
+  /// choice of an MDP, one per transition of a DTMC or CTMC.
+  std::vector<double> state_reward{};
+  std::vector<double> transition_reward{};
 };
 
 /// The values of the model's variables in each state, as PRISM's .sta file gives them (for properties
@@ -72,6 +84,15 @@ class Model {
   [[nodiscard]] std::size_t choice_count() const noexcept { return row_start_.empty() ? 0 : row_start_.size() - 1; }
   [[nodiscard]] std::size_t transition_count() const noexcept { return columns_.size(); }
   [[nodiscard]] bool is_dtmc() const noexcept { return choice_count() == state_count(); }
+  /// The model's type as set by whoever built it (set_type); unset, a DTMC when every state has one choice,
+  /// else an MDP.
+  [[nodiscard]] ModelType type() const noexcept {
+    return has_type_ ? type_ : (is_dtmc() ? ModelType::kDtmc : ModelType::kMdp);
+  }
+  void set_type(ModelType type) noexcept {
+    type_ = type;
+    has_type_ = true;
+  }
   [[nodiscard]] StateIndex initial_state() const noexcept { return initial_; }
 
   /// First choice of state s; the choices of s are group_start()[s] .. group_start()[s+1]-1.
@@ -114,6 +135,24 @@ class Model {
   [[nodiscard]] std::span<const std::string> action_table() const noexcept { return action_table_; }
   [[nodiscard]] std::span<const std::uint32_t> action_ids() const noexcept { return action_ids_; }
 
+  /// A CTMC's rates, one per transition beside values() (which hold the embedded DTMC's probabilities), and
+  /// each state's exit rate (the sum of its rates). Empty spans for other models.
+  [[nodiscard]] std::span<const double> rates() const noexcept { return rates_; }
+  [[nodiscard]] std::span<const double> exit_rates() const noexcept { return exit_rates_; }
+  /// Makes the model a CTMC with these rates (one per transition) and exit rates (one per state). Throws
+  /// ModelError on a size mismatch.
+  void set_rates(std::vector<double> rates, std::vector<double> exit_rates);
+
+  /// Action names per transition, for DTMCs and CTMCs whose transitions carry them (PRISM keeps a DTMC's
+  /// transitions apart by action): indices into action_table(); empty when the model has none.
+  [[nodiscard]] std::span<const std::uint32_t> transition_action_ids() const noexcept { return transition_action_ids_; }
+  [[nodiscard]] std::string_view transition_action_name(std::uint32_t transition) const noexcept {
+    return transition_action_ids_.empty() ? std::string_view{} : std::string_view{action_table_[transition_action_ids_[transition]]};
+  }
+  /// Sets the action table (entry 0 must be "") and the per-transition actions. Throws ModelError on a size
+  /// mismatch or an id outside the table.
+  void set_transition_actions(std::vector<std::string> table, std::vector<std::uint32_t> ids);
+
   /// Moves the initial state (e.g. to the state of a file's "init" label). Throws ModelError if out of range.
   void set_initial_state(StateIndex s);
   /// Adds or replaces a label after construction (for targets built from expressions).
@@ -142,7 +181,12 @@ class Model {
   std::vector<RewardStructure> rewards_;
   std::vector<std::uint32_t> action_ids_;
   std::vector<std::string> action_table_;
+  std::vector<std::uint32_t> transition_action_ids_;
+  std::vector<double> rates_;
+  std::vector<double> exit_rates_;
   StateValuations valuations_;
+  ModelType type_ = ModelType::kMdp;
+  bool has_type_ = false;
 };
 
 /// Builds a Model state by state: add_state(), then add_choice() and add_transition()s for it.
@@ -196,6 +240,15 @@ class ModelBuilder {
   /// named), and that the offsets start at 0 and ascend. Entries left unwritten are 0.
   [[nodiscard]] Arrays fill(std::size_t states, std::size_t choices, std::size_t transitions);
 
+  /// The tolerance of the sum check (default kSumTolerance). PRISM checks each command's sum to 1e-12
+  /// relative, so a product of k synchronising commands may be off by k times that: the PRISM-language
+  /// front end loosens it. Kept by clear() and fill().
+  void set_sum_tolerance(double tolerance) noexcept { sum_tolerance_ = tolerance; }
+
+  /// For fill()'s models: the action names, `table` (entry 0 must be "", the unlabelled action) and one id
+  /// per choice into it; call it after fill(), which clears them. Checked at finish.
+  void set_choice_actions(std::vector<std::string> table, std::vector<std::uint32_t> ids);
+
   /// Whether finish/finish_into build the predecessor lists (default true). Off saves their cost for models
   /// the solver answers by its topological pass (carepath's validation models); a solver that needs them
   /// builds them in its own workspace.
@@ -218,7 +271,7 @@ class ModelBuilder {
     const std::size_t first = row_start_.back();
     double sum = 0.0;
     for (std::size_t j = first; j < values_.size(); ++j) sum += values_[j];
-    if (first == columns_.size() || !(std::abs(sum - 1.0) <= kSumTolerance)) [[unlikely]] reject_choice(sum);
+    if (first == columns_.size() || !(std::abs(sum - 1.0) <= sum_tolerance_)) [[unlikely]] reject_choice(sum);
   }
   [[noreturn]] void reject_choice(double sum) const;
   [[noreturn]] void reject_transition(StateIndex target, double probability) const;
@@ -237,6 +290,7 @@ class ModelBuilder {
   bool choice_open_ = false;
   bool backward_graph_ = true;
   bool filled_ = false;  // fill() was used: finish validates the arrays as a whole
+  double sum_tolerance_ = kSumTolerance;
   StateIndex initial_ = 0;
 };
 

@@ -1,0 +1,49 @@
+// Internal: PRISM expressions after parsing: type checking (PRISM's rules: int / int is a double, ints
+// promote to doubles, booleans never mix with numbers), evaluation with PRISM's semantics (32-bit integers
+// whose overflow is an error, Java's rounding and min/max), constant folding and printing.
+#pragma once
+
+#include "ast.hpp"
+
+#include <functional>
+#include <span>
+#include <string>
+
+namespace carepath::mdp::prism::detail {
+
+/// A fault while evaluating (integer overflow, mod by a non-positive number, ...): where, and what.
+struct EvaluationError {
+  Position position;
+  std::string problem;
+};
+
+/// The types of names an expression may refer to, for type checking.
+struct TypeContext {
+  std::function<ValueType(std::int32_t)> variable_type;
+  std::function<ValueType(std::int32_t)> constant_type;
+};
+
+/// Fills every node's type, or throws LanguageError(file, position, problem) for a type error.
+void type_check(Expression& e, const TypeContext& context, const std::string& file);
+
+/// Evaluates with PRISM's semantics. `constants` holds a value per constant index; `state` a value per
+/// variable (booleans 0/1), or is empty when the expression may not read variables. Labels are refused.
+/// Returns false and fills `error` on a fault.
+bool evaluate(const Expression& e, std::span<const Value> constants, std::span<const std::int32_t> state, Value& out,
+              EvaluationError& error);
+
+/// The value converted to `type` as PRISM casts (int -> double; nothing else converts).
+[[nodiscard]] Value cast_to(const Value& v, ValueType type);
+
+/// Replaces constants by their values and folds every part that reads no variable (errors in a part that
+/// is evaluated are reported as evaluate() does); simplifies true & x, false | x, ? : on a literal.
+bool fold(Expression& e, std::span<const Value> constants, EvaluationError& error);
+
+/// Calls f on every node (pre-order).
+void visit(const Expression& e, const std::function<void(const Expression&)>& f);
+void visit_mutable(Expression& e, const std::function<void(Expression&)>& f);
+
+/// Whether the expression reads any variable.
+[[nodiscard]] bool reads_variables(const Expression& e);
+
+}  // namespace carepath::mdp::prism::detail

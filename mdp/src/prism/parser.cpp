@@ -1,0 +1,794 @@
+// Recursive descent over PRISM's grammar (PrismParser.jj): the model file's items, commands and updates,
+// reward structures, system ... endsystem, and expressions with PRISM's precedence, lowest first:
+// ? : (right), => (right), <=>, |, &, !, = !=, < <= > >=, + -, * /, ^ (right), unary -.
+#include "parser.hpp"
+
+#include <cerrno>
+#include <charconv>
+#include <cstdlib>
+#include <limits>
+
+namespace carepath::mdp::prism::detail {
+namespace {
+
+bool is_model_type_word(std::string_view w) {
+  return w == "smg" || w == "csg" || w == "tsg" || w == "lts" || w == "ctmdp" || w == "idtmc" || w == "imdp" ||
+         w == "ipomdp" || w == "stpg";
+}
+
+}  // namespace
+
+Parser::Parser(std::string_view source, std::string file)
+    : source_(source), file_(std::move(file)), lexemes_(tokenize(source, file_)) {}
+
+const Lexeme& Parser::peek(std::size_t ahead) const noexcept {
+  const std::size_t i = next_ + ahead;
+  return i < lexemes_.size() ? lexemes_[i] : lexemes_.back();
+}
+
+const Lexeme& Parser::take() {
+  const Lexeme& l = lexemes_[next_];
+  if (next_ + 1 < lexemes_.size()) ++next_;
+  return l;
+}
+
+bool Parser::accept(Token token) {
+  if (!next_is(token)) return false;
+  take();
+  return true;
+}
+
+bool Parser::accept(Keyword keyword) {
+  if (!next_is(keyword)) return false;
+  take();
+  return true;
+}
+
+namespace {
+std::string describe(const Lexeme& l) {
+  switch (l.token) {
+    case Token::kEnd: return "the end of the file";
+    case Token::kInteger:
+    case Token::kReal: return "'" + std::string(l.text) + "'";
+    case Token::kIdentifier: return "'" + std::string(l.text) + "'";
+    case Token::kPrimed: return "'" + std::string(l.text) + "''";
+    case Token::kKeyword: return "the keyword '" + std::string(l.text) + "'";
+    default: return spelling(l.token);
+  }
+}
+}  // namespace
+
+const Lexeme& Parser::expect(Token token, std::string_view context) {
+  if (!next_is(token)) fail_here("expected " + spelling(token) + " " + std::string(context) + ", found " + describe(peek()));
+  return take();
+}
+
+void Parser::expect(Keyword keyword, std::string_view context) {
+  if (!next_is(keyword)) {
+    fail_here("expected " + spelling(Token::kKeyword, keyword) + " " + std::string(context) + ", found " + describe(peek()));
+  }
+  take();
+}
+
+std::string Parser::expect_identifier(std::string_view context) {
+  if (!next_is(Token::kIdentifier)) {
+    if (next_is(Token::kKeyword)) {
+      fail_here("expected a name " + std::string(context) + ", found the keyword '" + std::string(peek().text) +
+                "' (a reserved word of PRISM's language)");
+    }
+    fail_here("expected a name " + std::string(context) + ", found " + describe(peek()));
+  }
+  return std::string(take().text);
+}
+
+void Parser::fail_here(const std::string& problem) const {
+  throw LanguageError(file_, peek().line, peek().column, problem);
+}
+
+void Parser::fail_at(Position at, const std::string& problem) const {
+  throw LanguageError(file_, at.line, at.column, problem);
+}
+
+void Parser::enter(Position at) {
+  if (++depth_ > kMaxDepth) {
+    fail_at(at, "expression nested more than " + std::to_string(kMaxDepth) + " levels deep");
+  }
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// Expressions
+
+Expression Parser::parse_single_expression() {
+  Expression e = parse_expression(false);
+  if (!next_is(Token::kEnd)) fail_here("unexpected " + describe(peek()) + " after the expression");
+  return e;
+}
+
+Expression Parser::parse_expression(bool labels_allowed) {
+  const bool saved = labels_allowed_;
+  labels_allowed_ = labels_allowed;
+  Expression e = parse_ite();
+  labels_allowed_ = saved;
+  return e;
+}
+
+Expression Parser::parse_ite() {
+  const Position at = position_of(peek());
+  enter(at);
+  Expression condition = parse_implies();
+  if (accept(Token::kQuestion)) {
+    Expression then = parse_implies();
+    expect(Token::kColon, "in '? :'");
+    Expression otherwise = parse_ite();
+    Expression e;
+    e.kind = ExprKind::kIte;
+    e.position = at;
+    e.operands.push_back(std::move(condition));
+    e.operands.push_back(std::move(then));
+    e.operands.push_back(std::move(otherwise));
+    leave();
+    return e;
+  }
+  leave();
+  return condition;
+}
+
+namespace {
+Expression binary(Operator op, Expression a, Expression b, Position at) {
+  Expression e;
+  e.kind = ExprKind::kBinary;
+  e.op = op;
+  e.position = at;
+  e.operands.push_back(std::move(a));
+  e.operands.push_back(std::move(b));
+  return e;
+}
+}  // namespace
+
+Expression Parser::parse_implies() {
+  const Position at = position_of(peek());
+  Expression left = parse_iff();
+  if (next_is(Token::kImplies)) {
+    take();
+    enter(at);
+    Expression right = parse_implies();
+    leave();
+    return binary(Operator::kImplies, std::move(left), std::move(right), at);
+  }
+  return left;
+}
+
+Expression Parser::parse_iff() {
+  const Position at = position_of(peek());
+  Expression left = parse_or();
+  while (accept(Token::kIff)) left = binary(Operator::kIff, std::move(left), parse_or(), at);
+  return left;
+}
+
+Expression Parser::parse_or() {
+  const Position at = position_of(peek());
+  Expression first = parse_and();
+  if (!next_is(Token::kOr)) return first;
+  Expression e;
+  e.kind = ExprKind::kOr;
+  e.position = at;
+  e.operands.push_back(std::move(first));
+  while (accept(Token::kOr)) e.operands.push_back(parse_and());
+  return e;
+}
+
+Expression Parser::parse_and() {
+  const Position at = position_of(peek());
+  Expression first = parse_not();
+  if (!next_is(Token::kAnd)) return first;
+  Expression e;
+  e.kind = ExprKind::kAnd;
+  e.position = at;
+  e.operands.push_back(std::move(first));
+  while (accept(Token::kAnd)) e.operands.push_back(parse_not());
+  return e;
+}
+
+Expression Parser::parse_not() {
+  if (next_is(Token::kNot)) {
+    const Position at = position_of(take());
+    enter(at);
+    Expression e;
+    e.kind = ExprKind::kUnary;
+    e.op = Operator::kNot;
+    e.position = at;
+    e.operands.push_back(parse_not());
+    leave();
+    return e;
+  }
+  return parse_equality();
+}
+
+Expression Parser::parse_equality() {
+  const Position at = position_of(peek());
+  Expression left = parse_relation();
+  for (;;) {
+    if (accept(Token::kEq)) {
+      left = binary(Operator::kEq, std::move(left), parse_relation(), at);
+    } else if (accept(Token::kNe)) {
+      left = binary(Operator::kNe, std::move(left), parse_relation(), at);
+    } else {
+      return left;
+    }
+  }
+}
+
+Expression Parser::parse_relation() {
+  const Position at = position_of(peek());
+  Expression left = parse_sum();
+  for (;;) {
+    Operator op;
+    if (next_is(Token::kLt)) op = Operator::kLt;
+    else if (next_is(Token::kLe)) op = Operator::kLe;
+    else if (next_is(Token::kGt)) op = Operator::kGt;
+    else if (next_is(Token::kGe)) op = Operator::kGe;
+    else return left;
+    take();
+    left = binary(op, std::move(left), parse_sum(), at);
+  }
+}
+
+Expression Parser::parse_sum() {
+  const Position at = position_of(peek());
+  Expression left = parse_product();
+  for (;;) {
+    if (accept(Token::kPlus)) {
+      left = binary(Operator::kAdd, std::move(left), parse_product(), at);
+    } else if (accept(Token::kMinus)) {
+      left = binary(Operator::kSub, std::move(left), parse_product(), at);
+    } else {
+      return left;
+    }
+  }
+}
+
+Expression Parser::parse_product() {
+  const Position at = position_of(peek());
+  Expression left = parse_power();
+  for (;;) {
+    if (accept(Token::kTimes)) {
+      left = binary(Operator::kMul, std::move(left), parse_power(), at);
+    } else if (accept(Token::kDivide)) {
+      left = binary(Operator::kDiv, std::move(left), parse_power(), at);
+    } else {
+      return left;
+    }
+  }
+}
+
+Expression Parser::parse_power() {
+  const Position at = position_of(peek());
+  Expression base = parse_unary_minus();
+  if (accept(Token::kPower)) {
+    enter(at);
+    Expression exponent = parse_power();
+    leave();
+    return binary(Operator::kPow, std::move(base), std::move(exponent), at);
+  }
+  return base;
+}
+
+Expression Parser::parse_unary_minus() {
+  if (next_is(Token::kMinus)) {
+    const Position at = position_of(take());
+    enter(at);
+    Expression e;
+    e.kind = ExprKind::kUnary;
+    e.op = Operator::kNegate;
+    e.position = at;
+    e.operands.push_back(parse_unary_minus());
+    leave();
+    return e;
+  }
+  return parse_basic();
+}
+
+Expression Parser::parse_function(std::string name, Position at) {
+  Expression e;
+  e.kind = ExprKind::kFunction;
+  e.name = std::move(name);
+  e.position = at;
+  if (e.name == "min") e.function = Function::kMin;
+  else if (e.name == "max") e.function = Function::kMax;
+  else if (e.name == "floor") e.function = Function::kFloor;
+  else if (e.name == "ceil") e.function = Function::kCeil;
+  else if (e.name == "round") e.function = Function::kRound;
+  else if (e.name == "pow") e.function = Function::kPow;
+  else if (e.name == "mod") e.function = Function::kMod;
+  else if (e.name == "log") e.function = Function::kLog;
+  else fail_at(at, "unknown function '" + e.name + "' (PRISM has min, max, floor, ceil, round, pow, mod, log)");
+  e.operands.push_back(parse_expression(labels_allowed_));
+  while (accept(Token::kComma)) e.operands.push_back(parse_expression(labels_allowed_));
+  expect(Token::kRParen, "closing the arguments of " + e.name);
+  const std::size_t n = e.operands.size();
+  const bool unary = e.function == Function::kFloor || e.function == Function::kCeil || e.function == Function::kRound;
+  const bool binary_only = e.function == Function::kPow || e.function == Function::kMod || e.function == Function::kLog;
+  if ((unary && n != 1) || (binary_only && n != 2) || ((e.function == Function::kMin || e.function == Function::kMax) && n < 2)) {
+    fail_at(at, "function " + e.name + " takes " + (unary ? "one argument" : binary_only ? "two arguments" : "two or more arguments") +
+                    ", not " + std::to_string(n));
+  }
+  return e;
+}
+
+Expression Parser::parse_basic() {
+  const Lexeme& l = peek();
+  const Position at = position_of(l);
+  switch (l.token) {
+    case Token::kInteger: {
+      take();
+      std::int64_t v = 0;
+      const auto [ptr, ec] = std::from_chars(l.text.data(), l.text.data() + l.text.size(), v);
+      if (ec != std::errc{} || ptr != l.text.data() + l.text.size() || v > std::numeric_limits<std::int32_t>::max()) {
+        fail_at(at, "integer " + std::string(l.text) + " is too large (PRISM's integers are 32-bit)");
+      }
+      return Expression::literal(Value::of_int(v), at);
+    }
+    case Token::kReal: {
+      take();
+      const std::string text(l.text);
+      errno = 0;
+      char* end = nullptr;
+      const double v = std::strtod(text.c_str(), &end);
+      if (end != text.c_str() + text.size()) fail_at(at, "invalid number '" + text + "'");
+      return Expression::literal(Value::of_double(v), at);
+    }
+    case Token::kIdentifier: {
+      take();
+      std::string name(l.text);
+      if (accept(Token::kLParen)) return parse_function(std::move(name), at);
+      Expression e;
+      e.kind = ExprKind::kIdentifier;
+      e.name = std::move(name);
+      e.position = at;
+      return e;
+    }
+    case Token::kPrimed:
+      fail_at(at, "a primed variable (" + std::string(l.text) + "') may appear only on the left of an update, as in (" +
+                      std::string(l.text) + "'=...)");
+    case Token::kLParen: {
+      take();
+      Expression e = parse_expression(labels_allowed_);
+      expect(Token::kRParen, "closing '('");
+      return e;
+    }
+    case Token::kQuote: {
+      if (!labels_allowed_) fail_at(at, "a label (\"name\") may be used only in properties and label definitions of properties files");
+      take();
+      Expression e;
+      e.kind = ExprKind::kLabel;
+      e.position = at;
+      if (next_is(Token::kIdentifier) || next_is(Token::kKeyword)) e.name = std::string(take().text);
+      else fail_here("expected a label name after '\"'");
+      expect(Token::kQuote, "closing the label name");
+      return e;
+    }
+    case Token::kKeyword:
+      switch (l.keyword) {
+        case Keyword::kTrue: take(); return Expression::literal(Value::of_bool(true), at);
+        case Keyword::kFalse: take(); return Expression::literal(Value::of_bool(false), at);
+        case Keyword::kMin:
+        case Keyword::kMax: {
+          take();
+          std::string name(l.text);
+          expect(Token::kLParen, "after " + name);
+          return parse_function(std::move(name), at);
+        }
+        case Keyword::kFunc: {
+          take();
+          expect(Token::kLParen, "after func");
+          std::string name;
+          if (next_is(Keyword::kMin) || next_is(Keyword::kMax) || next_is(Token::kIdentifier)) name = std::string(take().text);
+          else fail_here("expected a function name in func(...)");
+          expect(Token::kComma, "after the function name in func(...)");
+          return parse_function(std::move(name), at);
+        }
+        default: break;
+      }
+      break;
+    default: break;
+  }
+  if (hook_ != nullptr) {
+    Expression e;
+    if (hook_(*this, e, hook_context_)) return e;
+  }
+  fail_here("expected an expression, found " + describe(l));
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// The model file
+
+void Parser::parse_constant(ModelFile& file, ValueType type, Position at) {
+  ConstantDecl c;
+  c.type = type;
+  c.position = position_of(peek());
+  c.name = expect_identifier("for the constant");
+  if (accept(Token::kEq)) c.value = parse_expression(false);
+  expect(Token::kSemicolon, "after the constant's definition");
+  (void)at;
+  file.constants.push_back(std::move(c));
+}
+
+VariableDecl Parser::parse_declaration() {
+  VariableDecl d;
+  d.position = position_of(peek());
+  d.name = expect_identifier("for the variable");
+  expect(Token::kColon, "after the variable's name");
+  if (accept(Token::kLBracket)) {
+    d.kind = VariableDecl::Kind::kRange;
+    d.low = parse_expression(false);
+    expect(Token::kDots, "in the variable's range [low..high]");
+    d.high = parse_expression(false);
+    expect(Token::kRBracket, "closing the variable's range");
+  } else if (accept(Keyword::kBool)) {
+    d.kind = VariableDecl::Kind::kBool;
+  } else if (accept(Keyword::kInt)) {
+    d.kind = VariableDecl::Kind::kUnboundedInt;
+  } else if (accept(Keyword::kClock)) {
+    d.kind = VariableDecl::Kind::kClock;
+  } else {
+    fail_here("expected a type for variable " + d.name + ": [low..high], bool or int; found " + describe(peek()));
+  }
+  if (accept(Keyword::kInit)) d.init = parse_expression(false);
+  expect(Token::kSemicolon, "after the declaration of " + d.name);
+  return d;
+}
+
+Update Parser::parse_update(std::optional<Expression> probability, Position at) {
+  Update u;
+  u.probability = std::move(probability);
+  u.position = at;
+  if (accept(Keyword::kTrue)) return u;
+  for (;;) {
+    const Position element_at = position_of(peek());
+    expect(Token::kLParen, "starting an update (x'=...)");
+    if (!next_is(Token::kPrimed)) {
+      if (next_is(Token::kIdentifier)) fail_here("expected a primed variable, as in (" + std::string(peek().text) + "'=...)");
+      fail_here("expected a primed variable (x') in the update, found " + describe(peek()));
+    }
+    Assignment a;
+    a.variable = std::string(take().text);
+    a.position = element_at;
+    expect(Token::kEq, "after " + a.variable + "'");
+    a.value = parse_expression(false);
+    expect(Token::kRParen, "closing the update of " + a.variable);
+    u.assignments.push_back(std::move(a));
+    if (!accept(Token::kAnd)) break;
+  }
+  return u;
+}
+
+Command Parser::parse_command() {
+  Command c;
+  const Lexeme& open = expect(Token::kLBracket, "starting a command");
+  c.position = position_of(open);
+  const char* text_begin = open.text.data();
+  if (next_is(Token::kIdentifier)) c.action = std::string(take().text);
+  else if (next_is(Token::kKeyword)) fail_here("the keyword '" + std::string(peek().text) + "' cannot be an action name");
+  expect(Token::kRBracket, "closing the command's action");
+  c.guard = parse_expression(false);
+  expect(Token::kArrow, "after the command's guard");
+  // A single update (x'=...)&... or "true" has probability 1; otherwise p1 : u1 + p2 : u2 + ...
+  auto starts_update = [&] {
+    return (next_is(Token::kLParen) && peek(1).token == Token::kPrimed) || next_is(Keyword::kTrue);
+  };
+  if (starts_update()) {
+    const Position at = position_of(peek());
+    c.updates.push_back(parse_update(std::nullopt, at));
+  } else {
+    for (;;) {
+      const Position at = position_of(peek());
+      Expression p = parse_expression(false);
+      expect(Token::kColon, "after the update's probability");
+      c.updates.push_back(parse_update(std::move(p), at));
+      if (!accept(Token::kPlus)) break;
+    }
+  }
+  const Lexeme& close = expect(Token::kSemicolon, "ending the command");
+  c.text = std::string(text_begin, static_cast<std::size_t>(close.text.data() + 1 - text_begin));
+  return c;
+}
+
+Module Parser::parse_module(Position at) {
+  Module m;
+  m.position = at;
+  m.name = expect_identifier("for the module");
+  if (accept(Token::kEq)) {
+    m.base_position = position_of(peek());
+    m.base = expect_identifier("of the module to rename");
+    expect(Token::kLBracket, "starting the renaming list");
+    for (;;) {
+      const Position rename_at = position_of(peek());
+      auto name = [&](std::string_view what) {
+        if (next_is(Keyword::kMin) || next_is(Keyword::kMax)) return std::string(take().text);
+        return expect_identifier(what);
+      };
+      std::string from = name("to rename");
+      expect(Token::kEq, "in the renaming " + from + "=...");
+      std::string to = name("for the new name");
+      m.renames.emplace_back(std::move(from), std::move(to));
+      m.rename_positions.push_back(rename_at);
+      if (!accept(Token::kComma)) break;
+    }
+    expect(Token::kRBracket, "closing the renaming list");
+    expect(Keyword::kEndModule, "after the renaming");
+    return m;
+  }
+  while (next_is(Token::kIdentifier)) m.variables.push_back(parse_declaration());
+  if (accept(Keyword::kInvariant)) {
+    m.has_invariant = true;
+    (void)parse_expression(false);
+    expect(Keyword::kEndInvariant, "after the invariant");
+  }
+  while (next_is(Token::kLBracket)) m.commands.push_back(parse_command());
+  if (!next_is(Keyword::kEndModule)) {
+    if (next_is(Token::kIdentifier) && peek(1).token == Token::kColon) {
+      fail_here("variable declarations must come before the module's commands");
+    }
+    fail_here("expected a command ([action] guard -> updates;) or 'endmodule' in module " + m.name + ", found " + describe(peek()));
+  }
+  take();
+  return m;
+}
+
+RewardStructDecl Parser::parse_rewards(Position at) {
+  RewardStructDecl r;
+  r.position = at;
+  if (next_is(Token::kQuote)) {
+    take();
+    if (next_is(Token::kIdentifier) || next_is(Token::kKeyword)) r.name = std::string(take().text);
+    else fail_here("expected the reward structure's name");
+    expect(Token::kQuote, "closing the reward structure's name");
+  }
+  while (!next_is(Keyword::kEndRewards)) {
+    if (next_is(Token::kEnd)) fail_here("missing 'endrewards'");
+    RewardItem item;
+    item.position = position_of(peek());
+    if (accept(Token::kLBracket)) {
+      item.transition = true;
+      if (next_is(Token::kIdentifier)) item.action = std::string(take().text);
+      expect(Token::kRBracket, "closing the reward's action");
+    }
+    item.guard = parse_expression(false);
+    expect(Token::kColon, "between the reward's guard and value");
+    item.value = parse_expression(false);
+    expect(Token::kSemicolon, "after the reward item");
+    r.items.push_back(std::move(item));
+  }
+  take();
+  return r;
+}
+
+SystemExpr Parser::parse_system_full_parallel() {
+  const Position at = position_of(peek());
+  SystemExpr first = parse_system_interleaved();
+  if (!(next_is(Token::kOr) && peek(1).token == Token::kOr)) return first;
+  SystemExpr e;
+  e.kind = SystemExpr::Kind::kFullParallel;
+  e.position = at;
+  e.operands.push_back(std::move(first));
+  while (next_is(Token::kOr) && peek(1).token == Token::kOr) {
+    take();
+    take();
+    e.operands.push_back(parse_system_parallel());
+  }
+  return e;
+}
+
+SystemExpr Parser::parse_system_interleaved() {
+  const Position at = position_of(peek());
+  SystemExpr first = parse_system_parallel();
+  auto three = [&] { return next_is(Token::kOr) && peek(1).token == Token::kOr && peek(2).token == Token::kOr; };
+  if (!three()) return first;
+  SystemExpr e;
+  e.kind = SystemExpr::Kind::kInterleaved;
+  e.position = at;
+  e.operands.push_back(std::move(first));
+  while (three()) {
+    take();
+    take();
+    take();
+    e.operands.push_back(parse_system_full_parallel());
+  }
+  return e;
+}
+
+SystemExpr Parser::parse_system_parallel() {
+  const Position at = position_of(peek());
+  SystemExpr left = parse_system_hide_rename();
+  if (!(next_is(Token::kOr) && peek(1).token == Token::kLBracket)) return left;
+  take();
+  take();
+  SystemExpr e;
+  e.kind = SystemExpr::Kind::kParallel;
+  e.position = at;
+  e.actions.push_back(expect_identifier("in |[...]|"));
+  while (accept(Token::kComma)) e.actions.push_back(expect_identifier("in |[...]|"));
+  expect(Token::kRBracket, "closing |[...");
+  expect(Token::kOr, "closing |[...]|");
+  e.operands.push_back(std::move(left));
+  e.operands.push_back(parse_system_hide_rename());
+  return e;
+}
+
+SystemExpr Parser::parse_system_hide_rename() {
+  const Position at = position_of(peek());
+  SystemExpr e = parse_system_atomic();
+  for (;;) {
+    if (next_is(Token::kDivide)) {
+      take();
+      expect(Token::kLBrace, "after '/' (hiding: /{a,b})");
+      SystemExpr hide;
+      hide.kind = SystemExpr::Kind::kHide;
+      hide.position = at;
+      hide.actions.push_back(expect_identifier("to hide"));
+      while (accept(Token::kComma)) hide.actions.push_back(expect_identifier("to hide"));
+      expect(Token::kRBrace, "closing the hidden actions");
+      hide.operands.push_back(std::move(e));
+      e = std::move(hide);
+    } else if (next_is(Token::kLBrace)) {
+      take();
+      SystemExpr rename;
+      rename.kind = SystemExpr::Kind::kRename;
+      rename.position = at;
+      for (;;) {
+        std::string from = expect_identifier("to rename");
+        expect(Token::kRename, "in the renaming a<-b");
+        std::string to = expect_identifier("for the new action name");
+        rename.renames.emplace_back(std::move(from), std::move(to));
+        if (!accept(Token::kComma)) break;
+      }
+      expect(Token::kRBrace, "closing the renaming");
+      rename.operands.push_back(std::move(e));
+      e = std::move(rename);
+    } else {
+      return e;
+    }
+  }
+}
+
+SystemExpr Parser::parse_system_atomic() {
+  SystemExpr e;
+  e.position = position_of(peek());
+  if (accept(Token::kLParen)) {
+    enter(e.position);
+    e = parse_system_full_parallel();
+    leave();
+    expect(Token::kRParen, "closing '(' in the system");
+    return e;
+  }
+  if (accept(Token::kQuote)) {
+    e.kind = SystemExpr::Kind::kReference;
+    e.name = expect_identifier("of the system referred to");
+    expect(Token::kQuote, "closing the system's name");
+    return e;
+  }
+  e.kind = SystemExpr::Kind::kModule;
+  e.name = expect_identifier("of a module in the system");
+  return e;
+}
+
+ModelFile Parser::parse_model_file() {
+  ModelFile file;
+  file.name = file_;
+  while (!next_is(Token::kEnd)) {
+    const Lexeme& l = peek();
+    const Position at = position_of(l);
+    if (l.token == Token::kKeyword) {
+      ModelKeyword type = ModelKeyword::kMdp;
+      bool is_type = true;
+      switch (l.keyword) {
+        case Keyword::kDtmc:
+        case Keyword::kProbabilistic: type = ModelKeyword::kDtmc; break;
+        case Keyword::kMdp:
+        case Keyword::kNondeterministic: type = ModelKeyword::kMdp; break;
+        case Keyword::kCtmc:
+        case Keyword::kStochastic: type = ModelKeyword::kCtmc; break;
+        case Keyword::kPta: type = ModelKeyword::kPta; break;
+        case Keyword::kPomdp: type = ModelKeyword::kPomdp; break;
+        case Keyword::kPopta: type = ModelKeyword::kPopta; break;
+        default: is_type = false; break;
+      }
+      if (is_type) {
+        take();
+        if (file.keyword) fail_at(at, "there are two model type declarations");
+        file.keyword = type;
+        file.keyword_position = at;
+        continue;
+      }
+      switch (l.keyword) {
+        case Keyword::kConst: {
+          take();
+          ValueType constant_type = ValueType::kInt;
+          if (accept(Keyword::kInt)) constant_type = ValueType::kInt;
+          else if (accept(Keyword::kDouble)) constant_type = ValueType::kDouble;
+          else if (accept(Keyword::kBool)) constant_type = ValueType::kBool;
+          parse_constant(file, constant_type, at);
+          continue;
+        }
+        case Keyword::kRate:
+        case Keyword::kProb:
+          take();
+          parse_constant(file, ValueType::kDouble, at);
+          continue;
+        case Keyword::kFormula: {
+          take();
+          NamedExpression f;
+          f.position = position_of(peek());
+          f.name = expect_identifier("for the formula");
+          expect(Token::kEq, "after the formula's name");
+          f.expression = parse_expression(false);
+          expect(Token::kSemicolon, "after the formula");
+          file.formulas.push_back(std::move(f));
+          continue;
+        }
+        case Keyword::kLabel: {
+          take();
+          NamedExpression lab;
+          lab.position = position_of(peek());
+          if (!accept(Token::kQuote)) {
+            if (next_is(Token::kIdentifier)) fail_here("label names must be in double quotes: label \"" + std::string(peek().text) + "\" = ...;");
+            fail_here("expected a label name in double quotes");
+          }
+          if (next_is(Token::kIdentifier) || next_is(Token::kKeyword)) lab.name = std::string(take().text);
+          else fail_here("expected the label's name");
+          expect(Token::kQuote, "closing the label's name");
+          expect(Token::kEq, "after the label's name");
+          lab.expression = parse_expression(false);
+          expect(Token::kSemicolon, "after the label");
+          file.labels.push_back(std::move(lab));
+          continue;
+        }
+        case Keyword::kGlobal:
+          take();
+          file.globals.push_back(parse_declaration());
+          continue;
+        case Keyword::kModule:
+          take();
+          file.modules.push_back(parse_module(at));
+          continue;
+        case Keyword::kRewards:
+          take();
+          file.rewards.push_back(parse_rewards(at));
+          continue;
+        case Keyword::kInit:
+          take();
+          if (file.init) fail_at(at, "there are two init ... endinit blocks");
+          file.init = parse_expression(false);
+          file.init_position = at;
+          expect(Keyword::kEndInit, "after the initial states' expression");
+          continue;
+        case Keyword::kObservables:
+        case Keyword::kObservable:
+          file.has_observables = true;
+          file.observables_position = at;
+          // Skip to the end of the construct: the model type check refuses the model with a clear message.
+          take();
+          while (!next_is(Token::kEnd) && !next_is(Keyword::kEndObservables) && !next_is(Token::kSemicolon)) take();
+          take();
+          continue;
+        case Keyword::kSystem: {
+          take();
+          if (file.system) fail_at(at, "there are two system ... endsystem blocks (named systems are not supported)");
+          if (next_is(Token::kQuote)) fail_here("named systems (system \"name\" ... endsystem) are not supported");
+          file.system = parse_system_full_parallel();
+          file.system_position = at;
+          expect(Keyword::kEndSystem, "after the system's expression");
+          continue;
+        }
+        default: break;
+      }
+    }
+    if (l.token == Token::kIdentifier && is_model_type_word(l.text)) {
+      fail_at(at, "model type '" + std::string(l.text) + "' is not supported (carepath reads dtmc, mdp and ctmc models)");
+    }
+    fail_here("expected a model type, const, formula, label, global, module, rewards, init or system; found " + describe(l));
+  }
+  return file;
+}
+
+}  // namespace carepath::mdp::prism::detail

@@ -1,0 +1,91 @@
+// Internal: a recursive-descent parser for PRISM's modelling language and its expressions (the grammar of
+// PRISM's PrismParser.jj, precedence and associativity included). Property syntax builds on it.
+#pragma once
+
+#include "ast.hpp"
+#include "lexer.hpp"
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace carepath::mdp::prism::detail {
+
+class Parser {
+ public:
+  /// Nesting of expressions (parentheses, !, unary minus, ? :) beyond which parsing stops with an error
+  /// instead of exhausting the stack.
+  static constexpr int kMaxDepth = 300;
+
+  Parser(std::string_view source, std::string file);
+
+  [[nodiscard]] ModelFile parse_model_file();
+  /// One expression that must use the whole text.
+  [[nodiscard]] Expression parse_single_expression();
+
+  // For the property parser: an expression at PRISM's top (? :) level, with labels ("a") allowed.
+  [[nodiscard]] Expression parse_expression(bool labels_allowed);
+
+  [[nodiscard]] const Lexeme& peek(std::size_t ahead = 0) const noexcept;
+  const Lexeme& take();
+  [[nodiscard]] bool next_is(Token token) const noexcept { return peek().token == token; }
+  [[nodiscard]] bool next_is(Keyword keyword) const noexcept { return peek().token == Token::kKeyword && peek().keyword == keyword; }
+  bool accept(Token token);
+  bool accept(Keyword keyword);
+  const Lexeme& expect(Token token, std::string_view context);
+  void expect(Keyword keyword, std::string_view context);
+  std::string expect_identifier(std::string_view context);
+  [[noreturn]] void fail_here(const std::string& problem) const;
+  [[noreturn]] void fail_at(Position at, const std::string& problem) const;
+  [[nodiscard]] const std::string& file() const noexcept { return file_; }
+  [[nodiscard]] static Position position_of(const Lexeme& l) noexcept { return {l.line, l.column}; }
+
+  /// Hooks for the property language: called at the bottom level of an expression when the next token starts
+  /// no model-language expression (P, R, S, ...). Default: none.
+  using BasicHook = bool (*)(Parser& parser, Expression& out, void* context);
+  void set_basic_hook(BasicHook hook, void* context) noexcept {
+    hook_ = hook;
+    hook_context_ = context;
+  }
+
+ private:
+  Expression parse_ite();
+  Expression parse_implies();
+  Expression parse_iff();
+  Expression parse_or();
+  Expression parse_and();
+  Expression parse_not();
+  Expression parse_equality();
+  Expression parse_relation();
+  Expression parse_sum();
+  Expression parse_product();
+  Expression parse_power();
+  Expression parse_unary_minus();
+  Expression parse_basic();
+  Expression parse_function(std::string name, Position at);
+  void enter(Position at);
+  void leave() noexcept { --depth_; }
+
+  void parse_constant(ModelFile& file, ValueType type, Position at);
+  VariableDecl parse_declaration();
+  Module parse_module(Position at);
+  Command parse_command();
+  Update parse_update(std::optional<Expression> probability, Position at);
+  RewardStructDecl parse_rewards(Position at);
+  SystemExpr parse_system_full_parallel();
+  SystemExpr parse_system_interleaved();
+  SystemExpr parse_system_parallel();
+  SystemExpr parse_system_hide_rename();
+  SystemExpr parse_system_atomic();
+
+  std::string_view source_;
+  std::string file_;
+  std::vector<Lexeme> lexemes_;
+  std::size_t next_ = 0;
+  int depth_ = 0;
+  bool labels_allowed_ = false;
+  BasicHook hook_ = nullptr;
+  void* hook_context_ = nullptr;
+};
+
+}  // namespace carepath::mdp::prism::detail
