@@ -6,6 +6,7 @@ add_library(carepath_mdp STATIC
   src/model.cpp
   src/property.cpp
   src/solver.cpp
+  src/prism/compiled_model.cpp
   src/prism/expression.cpp
   src/prism/explorer.cpp
   src/prism/lexer.cpp
@@ -13,12 +14,15 @@ add_library(carepath_mdp STATIC
   src/prism/parser.cpp
   src/prism/prism_language.cpp
   src/prism/program.cpp
-  src/prism/state_function.cpp)
+  src/prism/state_function.cpp
+  src/prism/state_store.cpp
+  src/prism/successors.cpp)
 add_library(carepath::mdp ALIAS carepath_mdp)
 # GCC 12 warns -Wrestrict on `"literal" + std::string(...)` after inlining (a false positive, GCC bug 105329);
 # the front end builds its messages that way throughout.
-set_source_files_properties(src/prism/expression.cpp src/prism/explorer.cpp src/prism/lexer.cpp src/prism/model_definition.cpp
-                            src/prism/parser.cpp src/prism/prism_language.cpp src/prism/program.cpp src/prism/state_function.cpp
+set_source_files_properties(src/prism/compiled_model.cpp src/prism/expression.cpp src/prism/explorer.cpp src/prism/lexer.cpp
+                            src/prism/model_definition.cpp src/prism/parser.cpp src/prism/prism_language.cpp src/prism/program.cpp
+                            src/prism/state_function.cpp src/prism/state_store.cpp src/prism/successors.cpp
                             PROPERTIES COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>")
 set_target_properties(carepath_mdp PROPERTIES EXPORT_NAME mdp OUTPUT_NAME carepath_mdp POSITION_INDEPENDENT_CODE ON)
 target_include_directories(carepath_mdp PUBLIC
@@ -29,6 +33,7 @@ target_compile_features(carepath_mdp PUBLIC cxx_std_20)
 # across a line or fetch-block boundary: the validation solve measured 17–33% slower when one did.
 target_compile_options(carepath_mdp PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-falign-functions=64>)
 target_link_libraries(carepath_mdp
+  PUBLIC Threads::Threads
   PRIVATE Eigen3::Eigen SuiteSparse::KLU SuiteSparse::UMFPACK ZLIB::ZLIB $<BUILD_INTERFACE:carepath_warnings>)
 
 # For executables only: large blocks marked for transparent huge pages (see src/huge_pages.cpp). Not part

@@ -2,6 +2,7 @@
 // floating-point mode: addExact-style 32-bit integers, Math.round, Math.min/max on doubles), folding, printing.
 #include "expression.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -155,6 +156,30 @@ void visit(const Expression& e, const std::function<void(const Expression&)>& f)
 void visit_mutable(Expression& e, const std::function<void(Expression&)>& f) {
   f(e);
   for (auto& o : e.operands) visit_mutable(o, f);
+}
+
+std::vector<std::int32_t> variables_read(const Expression& e) {
+  std::vector<std::int32_t> out;
+  visit(e, [&](const Expression& x) {
+    if (x.kind == ExprKind::kVariable && std::find(out.begin(), out.end(), x.variable) == out.end()) out.push_back(x.variable);
+  });
+  return out;
+}
+
+bool tabulate(const Expression& e, std::int32_t variable, std::int64_t low, std::int64_t high, std::size_t variables, std::vector<Slot>& out) {
+  std::vector<std::int32_t> state(variables, 0);
+  out.clear();
+  for (std::int64_t v = low; v <= high; ++v) {
+    state[static_cast<std::size_t>(variable)] = static_cast<std::int32_t>(v);
+    Value value;
+    EvaluationError error;
+    if (!evaluate(e, {}, state, value, error)) return false;
+    Slot s{0};
+    if (e.type == ValueType::kDouble) s.d = value.to_double();
+    else s.i = value.integer;
+    out.push_back(s);
+  }
+  return true;
 }
 
 bool reads_variables(const Expression& e) {

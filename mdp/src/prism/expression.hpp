@@ -4,6 +4,7 @@
 #pragma once
 
 #include "ast.hpp"
+#include "program.hpp"
 
 #include <functional>
 #include <span>
@@ -45,5 +46,10 @@ void visit_mutable(Expression& e, const std::function<void(Expression&)>& f);
 
 /// Whether the expression reads any variable.
 [[nodiscard]] bool reads_variables(const Expression& e);
+/// The variables an expression reads, each once, in order of first appearance.
+[[nodiscard]] std::vector<std::int32_t> variables_read(const Expression& e);
+/// The value of `e` (which reads only `variable`) at each value low..high of it, as slots of e's type
+/// (doubles in d, ints and booleans in i); false if one of them faults. `variables` sizes the state.
+bool tabulate(const Expression& e, std::int32_t variable, std::int64_t low, std::int64_t high, std::size_t variables, std::vector<Slot>& out);
 
 }  // namespace carepath::mdp::prism::detail

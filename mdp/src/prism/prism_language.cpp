@@ -236,6 +236,23 @@ const std::string& ModelSource::name() const noexcept { return definition_->name
 const std::vector<UndefinedConstant>& ModelSource::undefined_constants() const noexcept { return definition_->undefined; }
 const std::vector<std::string>& ModelSource::warnings() const noexcept { return definition_->warnings; }
 
+StateSpace::StateSpace(std::vector<Field> fields, std::uint32_t words, std::vector<std::uint64_t> packed)
+    : fields_(std::move(fields)), words_(words), packed_(std::move(packed)) {}
+
+StateValuations state_valuations(const BuiltModel& built) {
+  StateValuations v;
+  const std::size_t n = built.states.size(), vars = built.states.variables();
+  for (const auto& info : built.variables) {
+    v.variables.push_back(info.name);
+    v.is_boolean.push_back(info.type == ValueType::kBool ? 1 : 0);
+  }
+  v.values.resize(n * vars);
+  for (std::size_t s = 0; s < n; ++s) {
+    for (std::size_t i = 0; i < vars; ++i) v.values[s * vars + i] = built.states.value(s, i);
+  }
+  return v;
+}
+
 BuiltModel build(const ModelSource& source, const ConstantValues& constants, const BuildOptions& options) {
   return detail::build_model(source.definition(), constants, options);
 }
@@ -250,7 +267,25 @@ void export_explicit(const BuiltModel& built, const std::string& base,
   };
   emit(base + ".tra", [&](std::ostream& o) { write_prism_tra(o, m); });
   emit(base + ".lab", [&](std::ostream& o) { write_prism_lab(o, m); });
-  if (m.state_valuations() != nullptr) emit(base + ".sta", [&](std::ostream& o) { write_prism_sta(o, m); });
+  emit(base + ".sta", [&](std::ostream& o) {
+    // PRISM's .sta: "(v1,...,vn)", then "i:(x1,...,xn)" with booleans as true/false.
+    o << "# States\n(";
+    for (std::size_t i = 0; i < built.variables.size(); ++i) o << (i ? "," : "") << built.variables[i].name;
+    o << ")\n";
+    std::string line;
+    for (std::size_t s = 0; s < built.states.size(); ++s) {
+      line = std::to_string(s);
+      line += ":(";
+      for (std::size_t i = 0; i < built.variables.size(); ++i) {
+        if (i != 0) line += ',';
+        const std::int32_t v = built.states.value(s, i);
+        if (built.variables[i].type == ValueType::kBool) line += v != 0 ? "true" : "false";
+        else line += std::to_string(v);
+      }
+      line += ")\n";
+      o << line;
+    }
+  });
   const auto rewards = m.rewards();
   for (std::size_t r = 0; r < rewards.size(); ++r) {
     const std::string stem = rewards.size() == 1 ? base : base + std::to_string(r + 1);

@@ -2,6 +2,8 @@
 // compile time), short-circuit & | => and ? :, and a fused "variable compared with a constant" instruction.
 #include "program.hpp"
 
+#include "expression.hpp"
+
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -43,14 +45,16 @@ bool is_comparison(Operator op) {
 
 }  // namespace
 
-Program::Program(const Expression& e) : type_(e.type) {
+Program::Program(const Expression& e, std::span<const VariableRange> ranges) : ranges_(ranges), type_(e.type) {
   if (e.is_literal()) {
     constant_ = true;
     if (e.type == ValueType::kDouble) constant_value_.d = e.value.real;
     else constant_value_.i = e.value.integer;
+    ranges_ = {};
     return;
   }
   emit(e, e.type);
+  ranges_ = {};
 }
 
 void Program::DepthTracker::add(int n) noexcept {
@@ -65,6 +69,25 @@ void Program::emit(const Expression& e, ValueType as) {
 
 void Program::emit_value(const Expression& e) {
   DepthTracker& depth = depth_;
+  // A subexpression of one small-range variable (other than the variable itself): its values, tabulated.
+  if (!ranges_.empty() && e.kind != ExprKind::kLiteral && e.kind != ExprKind::kVariable) {
+    const auto read = variables_read(e);
+    if (read.size() == 1) {
+      const VariableRange& r = ranges_[static_cast<std::size_t>(read.front())];
+      std::vector<Slot> values;
+      if (r.high - r.low + 1 <= kMaxTable && tabulate(e, read.front(), r.low, r.high, ranges_.size(), values)) {
+        Slot at{0};
+        at.i = static_cast<std::int64_t>(tables_.size());
+        Slot low{0};
+        low.i = r.low;
+        tables_.push_back(low);
+        tables_.insert(tables_.end(), values.begin(), values.end());
+        push(Opcode::kTable, static_cast<std::uint32_t>(read.front()), at);
+        depth.add(1);
+        return;
+      }
+    }
+  }
   switch (e.kind) {
     case ExprKind::kLiteral: {
       Slot s{0};
@@ -250,6 +273,11 @@ bool Program::run(const std::int32_t* state, Slot& out) const noexcept {
     switch (in.op) {
       case Opcode::kPushInt:
       case Opcode::kPushDouble: stack[top++] = in.imm; break;
+      case Opcode::kTable: {
+        const Slot* table = tables_.data() + in.imm.i;
+        stack[top++] = table[1 + (state[in.a] - table[0].i)];
+        break;
+      }
       case Opcode::kLoad: stack[top++].i = state[in.a]; break;
       case Opcode::kToDouble: stack[top - 1].d = static_cast<double>(stack[top - 1].i); break;
       case Opcode::kPop: --top; break;

@@ -6,6 +6,7 @@
 #include "ast.hpp"
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 namespace carepath::mdp::prism::detail {
@@ -13,6 +14,10 @@ namespace carepath::mdp::prism::detail {
 union Slot {
   std::int64_t i;
   double d;
+};
+
+struct VariableRange {
+  std::int64_t low = 0, high = 0;
 };
 
 enum class Opcode : std::uint8_t {
@@ -26,6 +31,7 @@ enum class Opcode : std::uint8_t {
   kJump, kJumpIfFalse, kJumpIfFalseKeep, kJumpIfTrueKeep,
   kMinI, kMaxI, kMinD, kMaxD,
   kFloor, kCeil, kRound, kPowI, kPowD, kModI, kLogD,
+  kTable,  // the value of a subexpression that reads only variable a, looked up: tables_[imm.i] holds its low
 };
 
 struct Instruction {
@@ -36,8 +42,12 @@ struct Instruction {
 
 class Program {
  public:
-  /// Compiles a folded, type-checked expression (no constants, labels or identifiers left in it).
-  explicit Program(const Expression& e);
+  /// A subexpression reading one variable of at most this many values is compiled to a table lookup.
+  static constexpr std::int64_t kMaxTable = 4096;
+
+  /// Compiles a folded, type-checked expression (no constants, labels or identifiers left in it). With the
+  /// variables' ranges, subexpressions that read one variable become table lookups.
+  explicit Program(const Expression& e, std::span<const VariableRange> ranges = {});
   Program() = default;
 
   [[nodiscard]] ValueType type() const noexcept { return type_; }
@@ -87,6 +97,8 @@ class Program {
   void push(Opcode op, std::uint32_t a = 0, Slot imm = Slot{0}) { code_.push_back(Instruction{op, a, imm}); }
 
   std::vector<Instruction> code_;
+  std::vector<Slot> tables_;
+  std::span<const VariableRange> ranges_;  // only while compiling
   ValueType type_ = ValueType::kInt;
   bool constant_ = false;
   Slot constant_value_{0};

@@ -5,35 +5,9 @@
 
 #include "expression.hpp"
 
-#include <set>
 
 namespace carepath::mdp::prism::detail {
 namespace {
-
-std::set<std::int32_t> variables_read(const Expression& e) {
-  std::set<std::int32_t> out;
-  visit(e, [&](const Expression& x) {
-    if (x.kind == ExprKind::kVariable) out.insert(x.variable);
-  });
-  return out;
-}
-
-// The expression's value at each value of `variable` (the only one it reads); false if one of them faults.
-bool tabulate(const Expression& e, std::int32_t variable, const VariableRange& range, std::size_t variables, std::vector<Slot>& out) {
-  std::vector<std::int32_t> state(variables, 0);
-  out.clear();
-  for (std::int64_t v = range.low; v <= range.high; ++v) {
-    state[static_cast<std::size_t>(variable)] = static_cast<std::int32_t>(v);
-    Value value;
-    EvaluationError error;
-    if (!evaluate(e, {}, state, value, error)) return false;
-    Slot s{0};
-    if (e.type == ValueType::kDouble) s.d = value.to_double();
-    else s.i = value.integer;
-    out.push_back(s);
-  }
-  return true;
-}
 
 bool small(const VariableRange& r) { return r.high - r.low + 1 <= StateFunction::kMaxTable; }
 
@@ -49,45 +23,58 @@ StateFunction::StateFunction(Expression folded, std::span<const VariableRange> r
   }
   const auto read = variables_read(e);
   if (read.size() == 1) {
-    const std::int32_t v = *read.begin();
-    if (small(ranges[static_cast<std::size_t>(v)]) && tabulate(e, v, ranges[static_cast<std::size_t>(v)], ranges.size(), table_)) {
+    const std::int32_t v = read.front();
+    const VariableRange& r = ranges[static_cast<std::size_t>(v)];
+    if (small(r) && tabulate(e, v, r.low, r.high, ranges.size(), table_)) {
       form_ = Form::kTable;
       variable_ = static_cast<std::uint32_t>(v);
       low_ = ranges[static_cast<std::size_t>(v)].low;
       return;
     }
   }
-  if (e.kind == ExprKind::kAnd) {
-    bool any_test = false;
-    for (const Expression& c : e.operands) {
-      const auto r = variables_read(c);
-      Conjunct conjunct;
-      std::vector<Slot> values;
-      if (r.size() == 1 && small(ranges[static_cast<std::size_t>(*r.begin())]) &&
-          tabulate(c, *r.begin(), ranges[static_cast<std::size_t>(*r.begin())], ranges.size(), values)) {
-        conjunct.variable = static_cast<std::uint32_t>(*r.begin());
-        conjunct.low = ranges[conjunct.variable].low;
-        conjunct.bits = static_cast<std::uint32_t>(bits_.size());
-        bits_.resize(bits_.size() + (values.size() + 63) / 64, 0);
-        for (std::size_t i = 0; i < values.size(); ++i) {
-          if (values[i].i != 0) bits_[conjunct.bits + (i >> 6)] |= std::uint64_t{1} << (i & 63);
-        }
-        any_test = true;
-      } else {
-        conjunct.program = static_cast<std::int32_t>(programs_.size());
-        programs_.emplace_back(c);
+  // A conjunction, or a disjunction of conjunctions: each conjunct a bit test where it reads one small
+  // variable (and tabulates without a fault), else a program.
+  auto add_conjunct = [&](const Expression& c) {
+    const auto r = variables_read(c);
+    Conjunct conjunct;
+    std::vector<Slot> values;
+    if (r.size() == 1 && small(ranges[static_cast<std::size_t>(r.front())]) &&
+        tabulate(c, r.front(), ranges[static_cast<std::size_t>(r.front())].low, ranges[static_cast<std::size_t>(r.front())].high, ranges.size(), values)) {
+      conjunct.variable = static_cast<std::uint32_t>(r.front());
+      conjunct.low = ranges[conjunct.variable].low;
+      conjunct.bits = static_cast<std::uint32_t>(bits_.size());
+      bits_.resize(bits_.size() + (values.size() + 63) / 64, 0);
+      for (std::size_t i = 0; i < values.size(); ++i) {
+        if (values[i].i != 0) bits_[conjunct.bits + (i >> 6)] |= std::uint64_t{1} << (i & 63);
       }
-      conjuncts_.push_back(conjunct);
+    } else {
+      conjunct.program = static_cast<std::int32_t>(programs_.size());
+      programs_.emplace_back(c, ranges);
     }
-    if (any_test) {
-      form_ = Form::kConjunction;
-      return;
+    conjuncts_.push_back(conjunct);
+  };
+  auto add_clause = [&](const Expression& c) {
+    clause_start_.push_back(static_cast<std::uint32_t>(conjuncts_.size()));
+    if (c.kind == ExprKind::kAnd) {
+      for (const Expression& o : c.operands) add_conjunct(o);
+    } else {
+      add_conjunct(c);
     }
-    conjuncts_.clear();
-    programs_.clear();
+  };
+  if (e.kind == ExprKind::kAnd) {
+    add_clause(e);
+    clause_start_.clear();
+    form_ = Form::kConjunction;
+    return;
+  }
+  if (e.kind == ExprKind::kOr) {
+    for (const Expression& o : e.operands) add_clause(o);
+    clause_start_.push_back(static_cast<std::uint32_t>(conjuncts_.size()));
+    form_ = Form::kDisjunction;
+    return;
   }
   form_ = Form::kProgram;
-  program_ = Program(e);
+  program_ = Program(e, ranges);
 }
 
 }  // namespace carepath::mdp::prism::detail

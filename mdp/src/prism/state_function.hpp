@@ -12,14 +12,10 @@
 
 namespace carepath::mdp::prism::detail {
 
-struct VariableRange {
-  std::int64_t low = 0, high = 0;
-};
-
 class StateFunction {
  public:
   /// A table is built for an expression (or a conjunct) reading one variable of at most this many values.
-  static constexpr std::int64_t kMaxTable = 4096;
+  static constexpr std::int64_t kMaxTable = Program::kMaxTable;
 
   StateFunction() = default;
   /// `folded` must be type-checked and folded (no constants left). `ranges` gives each variable's range.
@@ -35,7 +31,8 @@ class StateFunction {
     switch (form_) {
       case Form::kConstant: out = constant_.i != 0; return true;
       case Form::kTable: out = table_[static_cast<std::size_t>(state[variable_] - low_)].i != 0; return true;
-      case Form::kConjunction: return conjunction(state, out);
+      case Form::kConjunction: return clause(0, conjuncts_.size(), state, out);
+      case Form::kDisjunction: return disjunction(state, out);
       case Form::kProgram: break;
     }
     Slot s;
@@ -57,7 +54,7 @@ class StateFunction {
   }
 
  private:
-  enum class Form : std::uint8_t { kConstant, kTable, kConjunction, kProgram };
+  enum class Form : std::uint8_t { kConstant, kTable, kConjunction, kDisjunction, kProgram };
   struct Conjunct {
     std::int32_t program = -1;  ///< index into programs_, or -1 for a bit test
     std::uint32_t variable = 0;
@@ -69,9 +66,10 @@ class StateFunction {
     switch (form_) {
       case Form::kConstant: out = constant_; return true;
       case Form::kTable: out = table_[static_cast<std::size_t>(state[variable_] - low_)]; return true;
-      case Form::kConjunction: {
+      case Form::kConjunction:
+      case Form::kDisjunction: {
         bool b = false;
-        if (!conjunction(state, b)) return false;
+        if (!boolean(state, b)) return false;
         out.i = b ? 1 : 0;
         return true;
       }
@@ -79,8 +77,10 @@ class StateFunction {
     }
     return program_.run(state, out);
   }
-  bool conjunction(const std::int32_t* state, bool& out) const noexcept {
-    for (const Conjunct& c : conjuncts_) {
+  // Conjuncts [begin, end): a bit test or a program each, in order, stopping at the first false one.
+  bool clause(std::size_t begin, std::size_t end, const std::int32_t* state, bool& out) const noexcept {
+    for (std::size_t k = begin; k < end; ++k) {
+      const Conjunct& c = conjuncts_[k];
       bool holds = false;
       if (c.program < 0) {
         const auto v = static_cast<std::uint64_t>(state[c.variable] - c.low);
@@ -98,6 +98,19 @@ class StateFunction {
     out = true;
     return true;
   }
+  // Clauses (runs of conjuncts, clause_start_), in order, stopping at the first true one.
+  bool disjunction(const std::int32_t* state, bool& out) const noexcept {
+    for (std::size_t k = 0; k + 1 < clause_start_.size(); ++k) {
+      bool holds = false;
+      if (!clause(clause_start_[k], clause_start_[k + 1], state, holds)) return false;
+      if (holds) {
+        out = true;
+        return true;
+      }
+    }
+    out = false;
+    return true;
+  }
 
   Expression expression_;
   Form form_ = Form::kConstant;
@@ -106,6 +119,7 @@ class StateFunction {
   std::int64_t low_ = 0;
   std::vector<Slot> table_;
   std::vector<Conjunct> conjuncts_;
+  std::vector<std::uint32_t> clause_start_;  // kDisjunction: the clauses' first conjuncts, and the end
   std::vector<std::uint64_t> bits_;
   std::vector<Program> programs_;
   Program program_;

@@ -106,8 +106,12 @@ struct BuildOptions {
   /// The most reachable states explored before the build stops with a clear error (a state-space
   /// explosion must not end in an out-of-memory kill). carepath check --max-states sets it.
   std::uint64_t max_states = 50'000'000;
-  /// Fill Model::state_valuations (the variables' values per state: .sta export, properties over variables).
-  bool state_valuations = true;
+  /// Also fill Model::state_valuations (one 64-bit value per variable and state; BuiltModel::states holds
+  /// the same values packed, which is what the front end itself reads).
+  bool state_valuations = false;
+  /// Threads computing successors and labels: 0 for the machine's cores, 1 for none beside the caller. The
+  /// model built is the same for every count.
+  unsigned threads = 0;
 };
 
 struct VariableInfo {
@@ -115,6 +119,34 @@ struct VariableInfo {
   ValueType type = ValueType::kInt;  ///< kInt or kBool
   std::int64_t low = 0, high = 1;    ///< the range (0..1 for booleans)
   std::string module;                ///< empty for a global variable
+};
+
+/// The variables' values of every state, bit-packed (a word or two per state), in the model's state order.
+class StateSpace {
+ public:
+  struct Field {
+    std::uint32_t word = 0, shift = 0;
+    std::uint64_t mask = 0;
+    std::int64_t low = 0;
+  };
+  StateSpace() = default;
+  StateSpace(std::vector<Field> fields, std::uint32_t words, std::vector<std::uint64_t> packed);
+
+  [[nodiscard]] std::size_t size() const noexcept { return words_ == 0 ? 0 : packed_.size() / words_; }
+  [[nodiscard]] std::size_t variables() const noexcept { return fields_.size(); }
+  [[nodiscard]] std::int32_t value(std::size_t state, std::size_t variable) const noexcept {
+    const Field& f = fields_[variable];
+    return static_cast<std::int32_t>(static_cast<std::int64_t>((packed_[state * words_ + f.word] >> f.shift) & f.mask) + f.low);
+  }
+  /// A state's values (booleans as 0 and 1) into out[0 .. variables()).
+  void values(std::size_t state, std::int32_t* out) const noexcept {
+    for (std::size_t v = 0; v < fields_.size(); ++v) out[v] = value(state, v);
+  }
+
+ private:
+  std::vector<Field> fields_;
+  std::uint32_t words_ = 0;
+  std::vector<std::uint64_t> packed_;
 };
 
 struct BuildStatistics {
@@ -133,6 +165,7 @@ struct BuiltModel {
   Model model;
   ModelType type = ModelType::kMdp;
   std::vector<VariableInfo> variables;  ///< PRISM's order: globals, then each module's
+  StateSpace states;                    ///< each state's variable values
   ConstantValues constants;             ///< every constant of the model file, with its value
   BuildStatistics statistics;
 };
@@ -141,6 +174,9 @@ struct BuiltModel {
 /// names are ignored, so one map can serve a model and its properties). Throws LanguageError for a fault
 /// found while exploring (naming the command and the state's variable values), ModelError otherwise.
 [[nodiscard]] BuiltModel build(const ModelSource& source, const ConstantValues& constants, const BuildOptions& options = {});
+
+/// The state valuations of a built model (for Model::set_state_valuations and the generic .sta writer).
+[[nodiscard]] StateValuations state_valuations(const BuiltModel& built);
 
 /// Writes what `prism -exportmodel DIR/BASE.all` writes: BASE.tra, .lab, .sta and, per reward structure,
 /// .srew and .trew (BASE.srew/.trew for one structure, BASE1.srew, BASE2.srew, ... for several, as PRISM
