@@ -421,15 +421,21 @@ BitSet evaluate(const Model& model, const StateFormula& f) {
       return holds;
     }
     case StateFormula::Kind::kCompare: return compare(model, f);
+    case StateFormula::Kind::kStates:
+      if (f.states == nullptr || f.states->size() != n) {
+        throw ModelError("a state set of " + std::to_string(f.states == nullptr ? 0 : f.states->size()) + " states used on a model of " +
+                         std::to_string(n) + " states");
+      }
+      return *f.states;
     case StateFormula::Kind::kTrue: return BitSet(n, true);
     case StateFormula::Kind::kFalse: return BitSet(n, false);
     case StateFormula::Kind::kLabel: {
-      if (f.label == "init") {
+      const BitSet* set = model.label(f.label);
+      if (set == nullptr && f.label == "init") {
         BitSet init(n);
         init.set(model.initial_state());
         return init;
       }
-      const BitSet* set = model.label(f.label);
       if (set == nullptr) {
         std::string known;
         for (const auto& name : model.label_names()) known += (known.empty() ? "" : ", ") + ("\"" + name + "\"");
@@ -464,16 +470,28 @@ Result check(const Model& model, const Property& p, const SolverOptions& options
 
 void check(const Model& model, const Property& p, const SolverOptions& options, Solver& solver, Result& result) {
   Objective objective = Objective::kMaximize;
+  const ModelType type = model.type();
   if (p.objective) {
     objective = *p.objective;
-  } else if (!model.is_dtmc()) {
-    throw ModelError(std::string(p.kind == Property::Kind::kReward ? "R=?" : "P=?") +
-                     " needs a DTMC (one choice per state); this model is an MDP: use " +
-                     (p.kind == Property::Kind::kReward ? "Rmax or Rmin" : "Pmax or Pmin"));
+  } else if (type == ModelType::kMdp || type == ModelType::kLts) {
+    throw ModelError(std::string(p.kind == Property::Kind::kReward ? "R=?" : "P=?") + " needs a DTMC or CTMC; this model is " +
+                     (type == ModelType::kLts ? "an LTS" : "an MDP") + ": use " + (p.kind == Property::Kind::kReward ? "Rmax or Rmin" : "Pmax or Pmin"));
+  }
+  if (type == ModelType::kCtmc && p.step_bound) {
+    // F<=t on a CTMC bounds time, not steps: that needs uniformisation of the rates (Model::rates()).
+    throw ModelError("time-bounded properties of CTMCs (F<=t, U<=t) are not supported yet; unbounded ones use the embedded DTMC");
   }
   const BitSet target = evaluate(model, p.target);
   if (p.kind == Property::Kind::kReward) {
-    const RewardStructure* reward = model.reward(p.reward_name);
+    const RewardStructure* reward = nullptr;
+    if (p.reward_index) {
+      if (*p.reward_index >= model.rewards().size()) {
+        throw ModelError("no reward structure " + std::to_string(*p.reward_index + 1) + " (the model has " + std::to_string(model.rewards().size()) + ")");
+      }
+      reward = &model.rewards()[*p.reward_index];
+    } else {
+      reward = model.reward(p.reward_name);
+    }
     if (reward == nullptr) {
       throw ModelError(p.reward_name.empty() ? std::string("the model has no reward structure")
                                              : "no reward structure \"" + p.reward_name + "\"");

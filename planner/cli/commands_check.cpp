@@ -1,6 +1,8 @@
-// `carepath check`: model-check an explicit model (PRISM files or Storm DRN) with the native engine.
+// `carepath check`: model-check a PRISM-language model (read natively) or an explicit one (PRISM's exported
+// files or Storm DRN) with the native engine.
 #include "commands.hpp"
 #include "common.hpp"
+#include "prism_runner.hpp"
 
 #include <carepath/mdp/explicit_io.hpp>
 #include <carepath/mdp/property.hpp>
@@ -8,8 +10,10 @@
 #include <fmt/core.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <map>
 #include <memory>
 
@@ -17,9 +21,10 @@ namespace carepath::cli {
 namespace {
 
 struct CheckOptions {
-  std::string tra, lab, sta, drn, export_dir, props_file;
+  std::string model, model_props;  // positional: a PRISM-language model and its properties file
+  std::string tra, lab, sta, drn, export_dir, explicit_dir, props_file;
   std::vector<std::string> srew, trew;
-  std::vector<std::string> constants;  // NAME=VALUE
+  std::vector<std::string> constants;  // NAME=VALUE[,NAME=VALUE...] (ranges for PRISM-language models)
   std::vector<std::string> properties;
   std::string method = "auto";
   double epsilon = 1e-6;
@@ -27,42 +32,12 @@ struct CheckOptions {
   bool sound = false;
   bool no_fma = false;
   std::uint64_t max_iterations = 1'000'000;
+  std::uint64_t max_states = mdp::prism::BuildOptions{}.max_states;
+  unsigned threads = 0;
   bool json = false;
 };
 
-int run_check(const CheckOptions& o) {
-  using Clock = std::chrono::steady_clock;
-  const auto t0 = Clock::now();
-  mdp::Model model;
-  const int sources = (o.drn.empty() ? 0 : 1) + (o.tra.empty() ? 0 : 1) + (o.export_dir.empty() ? 0 : 1);
-  if (sources > 1) throw std::invalid_argument("give one model: --tra FILE, --drn FILE or --export DIR");
-  if (!o.sta.empty() && o.tra.empty()) throw std::invalid_argument("--sta goes with --tra (--export reads the folder's .sta itself)");
-  mdp::PropertyConstants constants;
-  for (const std::string& definition : o.constants) {
-    std::pair<std::string, std::int64_t> constant;
-    try {
-      constant = mdp::parse_constant(definition);
-    } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(std::string("--const ") + e.what());
-    }
-    if (!constants.insert(constant).second) throw std::invalid_argument("--const: '" + constant.first + "' is given twice");
-  }
-  if (!o.drn.empty()) {
-    model = mdp::read_drn(o.drn);
-  } else if (!o.export_dir.empty()) {
-    model = mdp::read_prism_explicit(mdp::find_prism_export(o.export_dir));
-  } else {
-    if (o.tra.empty()) throw std::invalid_argument("give the model: --tra FILE [--lab FILE], --drn FILE or --export DIR");
-    mdp::PrismExplicitFiles files;
-    files.tra = o.tra;
-    files.lab = o.lab;
-    files.sta = o.sta;
-    files.srew.assign(o.srew.begin(), o.srew.end());
-    files.trew.assign(o.trew.begin(), o.trew.end());
-    model = mdp::read_prism_explicit(files);
-  }
-  const double parse_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-
+mdp::SolverOptions solver_options(const CheckOptions& o) {
   mdp::SolverOptions options;
   static const std::map<std::string, mdp::Method> kMethods{{"auto", mdp::Method::kAuto},
                                                            {"exact", mdp::Method::kExact},
@@ -75,6 +50,181 @@ int run_check(const CheckOptions& o) {
   options.sound = o.sound;
   options.max_iterations = o.max_iterations;
   options.fused_multiply_add = !o.no_fma;
+  return options;
+}
+
+std::string worth_of(const mdp::Result& r, const CheckOptions& o) {
+  if (r.exact) return "exact";
+  if (r.bounded) return fmt::format("bounds [{:.17g}, {:.17g}]", r.lower, r.upper);
+  return fmt::format("estimate (epsilon {:g} {})", o.epsilon, o.absolute ? "absolute" : "relative");
+}
+
+std::string value_text(double v) { return std::isinf(v) ? std::string(v > 0 ? "Infinity" : "-Infinity") : fmt::format("{:.17g}", v); }
+
+void add_result(nlohmann::ordered_json& j, const mdp::Result& r) {
+  j["value"] = json_number(r.value);
+  j["lower"] = json_number(r.bounded ? r.lower : r.value);
+  j["upper"] = json_number(r.bounded ? r.upper : r.value);
+  j["exact"] = r.exact;
+  j["bounded"] = r.bounded;
+  j["status"] = std::string(mdp::status_name(r.status));
+  j["iterations"] = r.iterations;
+  j["method"] = mdp::method_names(r.methods);
+}
+
+nlohmann::ordered_json constants_json(const mdp::prism::ConstantValues& constants) {
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+  for (const auto& [name, v] : constants) {
+    if (v.type == mdp::prism::ValueType::kBool) j[name] = v.integer != 0;
+    else if (v.type == mdp::prism::ValueType::kInt) j[name] = v.integer;
+    else j[name] = json_number(v.real);
+  }
+  return j;
+}
+
+// A PRISM-language model: built once per setting of its constants, each property checked per setting of
+// the properties' constants; one result row each, as text or JSON.
+int run_check_prism(const CheckOptions& o) {
+  if (!o.tra.empty() || !o.drn.empty() || !o.explicit_dir.empty() || !o.lab.empty() || !o.sta.empty() || !o.srew.empty() || !o.trew.empty()) {
+    throw std::invalid_argument("give either a PRISM-language model or explicit files (--tra, --drn, --explicit), not both");
+  }
+  if (!o.model_props.empty() && !o.props_file.empty()) throw std::invalid_argument("give the properties file once (positional or --props)");
+  PrismRequest request;
+  request.model_path = o.model;
+  request.properties_path = o.model_props.empty() ? o.props_file : o.model_props;
+  request.properties = o.properties;
+  for (const auto& text : o.constants) {
+    try {
+      for (auto& s : mdp::prism::parse_constant_settings(text)) request.constants.push_back(std::move(s));
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string("--const ") + e.what());
+    }
+  }
+  request.build.max_states = o.max_states;
+  request.build.threads = o.threads;
+  request.solver = solver_options(o);
+  const PrismSources sources = read_prism_sources(request);
+  for (const auto& w : sources.model.warnings()) fmt::print(stderr, "warning: {}\n", w);
+  if (sources.selected.empty() && o.export_dir.empty()) {
+    throw std::invalid_argument("give at least one property (a properties file, --props FILE or -p TEXT) or --export DIR");
+  }
+  const auto settings = model_settings(sources, request);
+  if (!o.export_dir.empty() && settings.size() > 1) {
+    throw std::invalid_argument("--export writes one model: give each of the model's constants one value (not a range)");
+  }
+  mdp::Solver solver;
+  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+  int failures = 0;
+  for (const auto& setting : settings) {
+    mdp::prism::BuiltModel built = mdp::prism::build(sources.model, setting, request.build);
+    const auto& st = built.statistics;
+    const std::string model_constants = describe_constants(setting);
+    if (!o.export_dir.empty()) {
+      // The properties file's labels go into the .lab too, as PRISM's -exportmodel ...:proplabels does.
+      if (sources.properties) sources.properties->define_labels(built, property_settings(sources, request).front());
+      const auto files = export_model(built, o.export_dir, std::filesystem::path(o.model).stem().string());
+      if (!o.json) fmt::print("exported {} files to {}\n", files.size(), o.export_dir);
+    }
+    if (!o.json) {
+      fmt::print("{}: {}{}, {} states ({} initial), {} transitions, {} choices, {} deadlocks fixed; built in {:.3f} s\n", o.model,
+                 mdp::model_type_name(built.type), model_constants.empty() ? "" : " (" + model_constants + ")", st.states, st.initial_states,
+                 st.transitions, st.choices, st.deadlocks, st.build_seconds);
+    }
+    const nlohmann::ordered_json model_json = {{"type", std::string(mdp::model_type_name(built.type))},
+                                               {"states", st.states},
+                                               {"transitions", st.transitions},
+                                               {"choices", st.choices},
+                                               {"initial_states", st.initial_states},
+                                               {"deadlocks", st.deadlocks}};
+    for (const PrismCheck& c : check_all(sources, request, built, solver)) {
+      std::string shown = c.text;
+      const std::string pc = describe_constants(c.property_constants);
+      if (!pc.empty()) shown += "  (" + pc + ")";
+      nlohmann::ordered_json j;
+      j["property"] = c.text;
+      j["model_constants"] = constants_json(setting);
+      j["property_constants"] = constants_json(c.property_constants);
+      if (!c.result) {
+        ++failures;
+        j["error"] = c.error;
+        if (o.json) rows.push_back(j);
+        else fmt::print("{}\n  error: {}\n", shown, c.error);
+        continue;
+      }
+      const mdp::Result& r = *c.result;
+      if (o.json) {
+        add_result(j, r);
+        j["model"] = model_json;
+        j["times"] = {{"parse", sources.parse_seconds},
+                      {"build", st.build_seconds},
+                      {"precompute", r.precompute_seconds},
+                      {"solve", r.solve_seconds},
+                      {"sweeps", r.sweep_seconds}};
+        rows.push_back(j);
+      } else {
+        fmt::print("{}\n  value {}  ({}; {}, {} iterations, {})\n  parse {:.3f} s, build {:.3f} s, precompute {:.6f} s, solve {:.6f} s\n", shown,
+                   value_text(r.value), worth_of(r, o), mdp::status_name(r.status), r.iterations, mdp::method_names(r.methods),
+                   sources.parse_seconds, st.build_seconds, r.precompute_seconds, r.solve_seconds);
+      }
+    }
+    if (o.json && sources.selected.empty()) {
+      nlohmann::ordered_json j;
+      j["model_constants"] = constants_json(setting);
+      j["model"] = model_json;
+      j["times"] = {{"parse", sources.parse_seconds}, {"build", st.build_seconds}};
+      rows.push_back(j);
+    }
+  }
+  if (o.json) fmt::print("{}\n", rows.size() == 1 ? rows[0].dump(2) : rows.dump(2));
+  return failures == 0 ? 0 : 1;
+}
+
+// An explicit model: PRISM's exported files, a folder of them, or Storm DRN.
+int run_check(const CheckOptions& o) {
+  if (!o.model.empty()) return run_check_prism(o);
+  if (!o.model_props.empty()) throw std::invalid_argument("a properties file given without a PRISM-language model");
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  mdp::Model model;
+  // --export DIR without a PRISM-language model is the folder of an export to read (its older name).
+  if (!o.explicit_dir.empty() && !o.export_dir.empty()) throw std::invalid_argument("give the folder to read once (--explicit DIR)");
+  const std::string explicit_dir = !o.explicit_dir.empty() ? o.explicit_dir : o.export_dir;
+  const int sources = (o.drn.empty() ? 0 : 1) + (o.tra.empty() ? 0 : 1) + (explicit_dir.empty() ? 0 : 1);
+  if (sources > 1) throw std::invalid_argument("give one model: MODEL.prism, --tra FILE, --drn FILE or --explicit DIR");
+  if (!o.sta.empty() && o.tra.empty()) throw std::invalid_argument("--sta goes with --tra (--explicit reads the folder's .sta itself)");
+  mdp::PropertyConstants constants;
+  for (const std::string& list : o.constants) {
+    // NAME=VALUE, several separated by commas; integers only for explicit models.
+    std::size_t start = 0;
+    while (start <= list.size()) {
+      const std::size_t comma = std::min(list.find(',', start), list.size());
+      const std::string definition = list.substr(start, comma - start);
+      start = comma + 1;
+      std::pair<std::string, std::int64_t> constant;
+      try {
+        constant = mdp::parse_constant(definition);
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(std::string("--const ") + e.what());
+      }
+      if (!constants.insert(constant).second) throw std::invalid_argument("--const: '" + constant.first + "' is given twice");
+    }
+  }
+  if (!o.drn.empty()) {
+    model = mdp::read_drn(o.drn);
+  } else if (!explicit_dir.empty()) {
+    model = mdp::read_prism_explicit(mdp::find_prism_export(explicit_dir));
+  } else {
+    if (o.tra.empty()) throw std::invalid_argument("give the model: MODEL.prism [PROPS], --tra FILE [--lab FILE], --drn FILE or --explicit DIR");
+    mdp::PrismExplicitFiles files;
+    files.tra = o.tra;
+    files.lab = o.lab;
+    files.sta = o.sta;
+    files.srew.assign(o.srew.begin(), o.srew.end());
+    files.trew.assign(o.trew.begin(), o.trew.end());
+    model = mdp::read_prism_explicit(files);
+  }
+  const double parse_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  const mdp::SolverOptions options = solver_options(o);
 
   std::vector<std::string> properties = o.properties;
   if (!o.props_file.empty()) {
@@ -100,29 +250,17 @@ int run_check(const CheckOptions& o) {
     if (o.json) {
       nlohmann::ordered_json j;
       j["property"] = text;
-      j["value"] = json_number(r.value);
-      j["lower"] = json_number(r.bounded ? r.lower : r.value);
-      j["upper"] = json_number(r.bounded ? r.upper : r.value);
-      j["exact"] = r.exact;
-      j["bounded"] = r.bounded;
-      j["status"] = std::string(mdp::status_name(r.status));
-      j["iterations"] = r.iterations;
-      j["method"] = mdp::method_names(r.methods);
+      add_result(j, r);
       j["states"] = model.state_count();
       j["choices"] = model.choice_count();
       j["transitions"] = model.transition_count();
       j["times"] = {{"parse", parse_seconds}, {"precompute", r.precompute_seconds}, {"solve", r.solve_seconds}, {"sweeps", r.sweep_seconds}};
       results.push_back(j);
     } else {
-      std::string worth;
-      if (r.exact) worth = "exact";
-      else if (r.bounded) worth = fmt::format("bounds [{:.17g}, {:.17g}]", r.lower, r.upper);
-      else worth = fmt::format("estimate (epsilon {:g} {})", o.epsilon, o.absolute ? "absolute" : "relative");
       fmt::print("{}\n  value {}  ({}; {}, {} iterations, {})\n  model: {} states, {} choices, {} transitions; "
                  "parse {:.3f} s, precompute {:.6f} s, solve {:.6f} s\n",
-                 text, std::isinf(r.value) ? std::string(r.value > 0 ? "Infinity" : "-Infinity") : fmt::format("{:.17g}", r.value), worth, mdp::status_name(r.status), r.iterations, mdp::method_names(r.methods),
-                 model.state_count(), model.choice_count(), model.transition_count(), parse_seconds,
-                 r.precompute_seconds, r.solve_seconds);
+                 text, value_text(r.value), worth_of(r, o), mdp::status_name(r.status), r.iterations, mdp::method_names(r.methods),
+                 model.state_count(), model.choice_count(), model.transition_count(), parse_seconds, r.precompute_seconds, r.solve_seconds);
     }
   }
   if (o.json) fmt::print("{}\n", results.size() == 1 ? results[0].dump(2) : results.dump(2));
@@ -133,19 +271,31 @@ int run_check(const CheckOptions& o) {
 
 Command register_check(CLI::App& app) {
   auto o = std::make_shared<CheckOptions>();
-  auto* sub = app.add_subcommand("check", "Model-check an explicit DTMC/MDP (PRISM .tra/.lab/.srew/.trew or Storm DRN)");
+  auto* sub = app.add_subcommand("check",
+                                 "Model-check a PRISM-language model (MODEL.prism|.pm|.nm|.sm [PROPS]) or an explicit one "
+                                 "(PRISM .tra/.lab/.sta/.srew/.trew, or Storm DRN)");
+  sub->add_option("model", o->model, "PRISM-language model file (dtmc, mdp, ctmc), read natively");
+  sub->add_option("properties", o->model_props, "PRISM properties file for the model");
   sub->add_option("--tra", o->tra, "PRISM transitions file (.tra, or .tra.gz)");
   sub->add_option("--lab", o->lab, "PRISM labels file (.lab); its \"init\" label gives the initial state");
   sub->add_option("--sta", o->sta, "PRISM states file (.sta): the variables' values, for properties such as F (end & s=3)");
-  sub->add_option("--const", o->constants, "An integer constant of the properties, NAME=VALUE, e.g. final=8 (repeatable)");
+  sub->add_option("--const", o->constants,
+                  "Constants, NAME=VALUE[,NAME=VALUE...]; for PRISM-language models also ranges NAME=LOW:HIGH or LOW:STEP:HIGH "
+                  "(one result per combination) (repeatable)");
   sub->add_option("--srew", o->srew, "PRISM state rewards (repeatable; the file's header names the structure)");
   sub->add_option("--trew", o->trew, "PRISM transition rewards (repeatable)");
   sub->add_option("--drn", o->drn, "Storm DRN file instead of the PRISM files");
   sub->add_option("--prop,-p", o->properties,
                   "Property, e.g. 'Pmax=? [F \"goal\"]', 'Pmin=? [!\"a\" U \"b\"]', 'R{\"time\"}min=? [F \"done\"]' (repeatable)")
   ;
-  sub->add_option("--props", o->props_file, "PRISM properties file: its properties, labels and integer constants");
-  sub->add_option("--export", o->export_dir, "Folder written by prism -exportmodel DIR/NAME.all (.tra/.lab/.sta/.srew/.trew, .gz too)");
+  sub->add_option("--props", o->props_file, "PRISM properties file: its properties, labels and constants");
+  sub->add_option("--explicit", o->explicit_dir, "Folder written by prism -exportmodel DIR/NAME.all (.tra/.lab/.sta/.srew/.trew, .gz too)");
+  sub->add_option("--export", o->export_dir,
+                  "With a PRISM-language model: write its explicit files (as prism -exportmodel DIR/MODEL.all) into this folder. "
+                  "Without one: the same as --explicit (an export to read)");
+  sub->add_option("--max-states", o->max_states, "PRISM-language models: the most reachable states to explore before stopping with an error")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--threads", o->threads, "PRISM-language models: threads building the model (0: one per core)");
   sub->add_option("--method", o->method, "auto | exact (LU, policy iteration) | vi (Gauss-Seidel) | ii (interval)")
       ->check(CLI::IsMember({"auto", "exact", "vi", "gs", "ii"}));
   sub->add_option("--epsilon", o->epsilon, "Stopping threshold of iterative methods")->check(CLI::PositiveNumber);

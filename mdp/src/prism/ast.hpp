@@ -5,6 +5,7 @@
 #include <carepath/mdp/prism_language.hpp>
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <utility>
@@ -44,6 +45,7 @@ struct Expression {
   std::int32_t variable = -1;        ///< kVariable: the variable; kConstant: the constant
   std::vector<Expression> operands;
   Position position;
+  std::uint32_t depth = 1;  ///< of the tree below (set by the parser, which refuses trees too deep)
 
   [[nodiscard]] static Expression literal(Value v, Position at) {
     Expression e;
@@ -100,7 +102,7 @@ struct Command {
   Expression guard;
   std::vector<Update> updates;
   Position position;
-  std::string text;    ///< the command as written, for messages
+  std::string_view text;  ///< the command as written, for messages (into ModelFile::source)
 };
 
 struct Module {
@@ -145,6 +147,7 @@ enum class ModelKeyword : std::uint8_t { kDtmc, kCtmc, kMdp, kPta, kPomdp, kPopt
 
 struct ModelFile {
   std::string name;  ///< the file, for messages
+  std::shared_ptr<const std::string> source;  ///< the text (commands' texts are views into it)
   std::optional<ModelKeyword> keyword;
   Position keyword_position;
   std::vector<ConstantDecl> constants;

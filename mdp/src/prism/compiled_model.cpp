@@ -170,8 +170,7 @@ void build_dispatch(CompiledModel& model, CompiledModule& m) {
       e.position = model.commands[c].guard.expression().position;
       e.operands = std::move(operands);
     }
-    model.residuals.push_back(model.compile(e, "the guard of command " + std::to_string(model.commands[c].number) + " of module " +
-                                                   model.definition->modules[model.commands[c].module].name));
+    model.residuals.push_back(model.compile(e, "a guard"));
     const auto index = static_cast<std::int32_t>(model.residuals.size() - 1);
     residual_index.push_back({{c, left}, index});
     return index;
@@ -237,10 +236,12 @@ void StateCodec::encode(const std::int32_t* values, std::uint64_t* words) const 
   }
 }
 
-StateFunction CompiledModel::compile(const Expression& e, const std::string& what) const {
-  Expression folded = e;
+StateFunction CompiledModel::compile(const Expression& e, std::string_view what, std::string_view owner) const {
+  Expression folded;
   EvaluationError error;
-  if (!fold(folded, constants, error)) fail(error.position, error.problem + " (in " + what + ")");
+  if (!folded_copy(e, constants, folded, error)) {
+    fail(error.position, error.problem + " (in " + std::string(what) + (owner.empty() ? "" : " " + std::string(owner)) + ")");
+  }
   std::vector<VariableRange> ranges(codec.variables());
   for (std::size_t v = 0; v < codec.variables(); ++v) ranges[v] = VariableRange{codec.layout(v).low, codec.layout(v).high};
   return StateFunction(std::move(folded), ranges);
@@ -262,7 +263,7 @@ std::string CompiledModel::describe_state(const std::int32_t* values) const {
 void CompiledModel::fail_in_state(const CompiledCommand& c, const std::int32_t* values, const std::string& problem) const {
   const auto& cd = *c.source;
   fail(cd.position, problem + ", in state " + describe_state(values) + ", command " + std::to_string(c.number) + " of module " +
-                        definition->modules[c.module].name + ": " + cd.text);
+                        definition->modules[c.module].name + ": " + std::string(cd.text));
 }
 
 void CompiledModel::function_fault(const StateFunction& f, const std::string& context, const CompiledCommand* command,
@@ -273,6 +274,11 @@ void CompiledModel::function_fault(const StateFunction& f, const std::string& co
   if (error.problem.empty()) error.problem = "evaluation failed";
   if (command != nullptr) fail_in_state(*command, values, context + ": " + error.problem);
   fail(error.position, context + ": " + error.problem + ", in state " + describe_state(values));
+}
+
+void index_guards(CompiledModel& model) {
+  for (auto& m : model.modules) build_dispatch(model, m);
+  model.guards_indexed = true;
 }
 
 CompiledModel compile_model(const ModelDefinition& d, std::vector<Value> constants) {
@@ -287,25 +293,25 @@ CompiledModel compile_model(const ModelDefinition& d, std::vector<Value> constan
     const auto& module = d.modules[m];
     for (std::size_t ci = 0; ci < module.commands.size(); ++ci) {
       const auto& cd = module.commands[ci];
-      const std::string what = "command " + std::to_string(ci + 1) + " of module " + module.name;
+      const std::string_view what = module.name;  // "... of module M" (the message names the command by its position)
       CompiledCommand c;
       c.module = static_cast<std::uint32_t>(m);
       c.action = cd.action;
       c.source = &cd;
       c.number = static_cast<std::uint32_t>(ci + 1);
-      c.guard = model.compile(cd.guard, "the guard of " + what);
+      c.guard = model.compile(cd.guard, "a guard of module", what);
       if (c.guard.is_false()) continue;  // never enabled (PRISM warns likewise); it still counts for the alphabet
       for (const auto& u : cd.updates) {
         CompiledUpdate cu;
         cu.source = &u;
         if (u.probability) {
           cu.has_probability = true;
-          cu.probability = model.compile(*u.probability, "a probability of " + what);
+          cu.probability = model.compile(*u.probability, "a probability of module", what);
         }
         for (std::size_t k = 0; k < u.assignments.size(); ++k) {
           const auto& a = u.assignments[k];
           const auto variable = static_cast<std::uint32_t>(a.variable_index);
-          StateFunction value = model.compile(a.value, "an update of " + what);
+          StateFunction value = model.compile(a.value, "an update of module", what);
           if (!value.is_constant()) {
             cu.dynamic.push_back(CompiledAssignment{variable, std::move(value)});
             continue;
@@ -336,7 +342,6 @@ CompiledModel compile_model(const ModelDefinition& d, std::vector<Value> constan
   }
   // (Static outcomes point into their command's `updates`: moving a command moves that vector's buffer,
   // not its elements, so the pointers stay valid.)
-  for (auto& m : model.modules) build_dispatch(model, m);
   model.modules_with_action.assign(d.actions.size() + 1, {});
   for (std::size_t m = 0; m < d.modules.size(); ++m) {
     for (const std::uint32_t a : d.modules[m].alphabet) model.modules_with_action[a].push_back(static_cast<std::uint32_t>(m));

@@ -137,11 +137,13 @@ struct CompiledModel {
   std::vector<CompiledModule> modules;
   std::vector<StateFunction> residuals;                    ///< the undecided parts of guards (CompiledModule::entries)
   std::vector<std::vector<std::uint32_t>> modules_with_action;  ///< per action: the modules whose alphabet has it
+  bool guards_indexed = false;
 
   [[nodiscard]] bool is_chain() const noexcept { return type == ModelType::kDtmc || type == ModelType::kCtmc; }
   /// Folds an expression with the constants and prepares it for states. Throws LanguageError for a fault
-  /// in its constant parts.
-  [[nodiscard]] StateFunction compile(const Expression& e, const std::string& what) const;
+  /// in its constant parts, saying where it is: `what` and, if not empty, `owner` ("the guard of",
+  /// "command 3 of module M").
+  [[nodiscard]] StateFunction compile(const Expression& e, std::string_view what, std::string_view owner = {}) const;
 
   [[noreturn]] void fail(Position at, const std::string& problem) const;
   [[nodiscard]] std::string describe_state(const std::int32_t* values) const;
@@ -151,7 +153,11 @@ struct CompiledModel {
                                    const std::int32_t* values) const;
 };
 
-/// Compiles `model` with `constants` (a value per constant of the model, file order).
+/// Compiles `model` with `constants` (a value per constant of the model, file order). Guards are not
+/// indexed yet (index_guards).
 [[nodiscard]] CompiledModel compile_model(const ModelDefinition& model, std::vector<Value> constants);
+/// Builds each module's guard index (CompiledModule::v1 ...): worth it once a model proves large, which is
+/// when the builder calls it.
+void index_guards(CompiledModel& model);
 
 }  // namespace carepath::mdp::prism::detail

@@ -30,6 +30,9 @@ constexpr double kBuilderSumTolerance = 1e-9;
 // States per exploration batch, and the fewest worth splitting between threads.
 constexpr std::uint32_t kBatch = 8192;
 constexpr std::uint32_t kParallelBatch = 1024;
+// States explored before the guards are indexed (for a model of a few states, the index costs more than
+// the guards it saves).
+constexpr std::uint32_t kIndexAfter = 2048;
 
 unsigned thread_count(const BuildOptions& options) {
   if (options.threads != 0) return options.threads;
@@ -198,7 +201,8 @@ void Builder::explore() {
   std::vector<SuccessorBuffer> buffers(threads_);
   for (unsigned t = 0; t < threads_; ++t) generators.emplace_back(model_, store_);
   for (std::uint32_t s = 0; s < store_.size();) {
-    const auto end = static_cast<std::uint32_t>(std::min<std::uint64_t>(store_.size(), std::uint64_t{s} + kBatch));
+    if (!model_.guards_indexed && store_.size() > kIndexAfter) index_guards(model_);
+    const auto end = static_cast<std::uint32_t>(std::min<std::uint64_t>(store_.size(), std::uint64_t{s} + (model_.guards_indexed ? kBatch : kIndexAfter)));
     const unsigned parts = end - s >= kParallelBatch ? threads_ : 1;
     for (unsigned p = 0; p < parts; ++p) buffers[p].clear();
     parallel_slices(parts, s, end, 1, [&](unsigned part, std::uint64_t b, std::uint64_t e) {
@@ -295,7 +299,7 @@ void Builder::write_labels_and_rewards(BuiltModel& out) const {
     if (deadlock_[i] != 0) deadlock.set(rank_[i]);
   }
   std::vector<StateFunction> labels;
-  for (const auto& l : d_.labels) labels.push_back(model_.compile(l.expression, "label \"" + l.name + "\""));
+  for (const auto& l : d_.labels) labels.push_back(model_.compile(l.expression, "label", l.name));
   std::vector<BitSet> label_sets(labels.size(), BitSet(n));
 
   struct Plan {  // a reward structure's items, compiled
@@ -309,8 +313,8 @@ void Builder::write_labels_and_rewards(BuiltModel& out) const {
     const auto& def = d_.rewards[r];
     const std::string what = "reward structure " + (def.name.empty() ? std::to_string(r + 1) : "\"" + def.name + "\"");
     for (const auto& item : def.items) {
-      plans[r].guards.push_back(model_.compile(item.guard, "a guard of " + what));
-      plans[r].values.push_back(model_.compile(item.value, "a reward of " + what));
+      plans[r].guards.push_back(model_.compile(item.guard, "a guard of", what));
+      plans[r].values.push_back(model_.compile(item.value, "a reward of", what));
       plans[r].transition.push_back(item.transition ? 1 : 0);
       plans[r].action.push_back(item.action);
       plans[r].has_transition = plans[r].has_transition || item.transition;

@@ -559,4 +559,78 @@ bool fold(Expression& e, std::span<const Value> constants, EvaluationError& erro
   return true;
 }
 
+bool folded_copy(const Expression& e, std::span<const Value> constants, Expression& out, EvaluationError& error) {
+  switch (e.kind) {
+    case ExprKind::kLiteral:
+    case ExprKind::kVariable:
+    case ExprKind::kLabel:
+    case ExprKind::kIdentifier:
+      out = e;
+      return true;
+    case ExprKind::kConstant: {
+      Value v;
+      Evaluator ev{constants, {}, error};
+      if (!ev.run(e, v)) return false;
+      out = Expression::literal(v, e.position);
+      return true;
+    }
+    case ExprKind::kAnd:
+    case ExprKind::kOr: {
+      const bool is_and = e.kind == ExprKind::kAnd;
+      Expression result;
+      result.kind = e.kind;
+      result.type = e.type;
+      result.position = e.position;
+      result.depth = e.depth;
+      for (const auto& o : e.operands) {
+        Expression f;
+        if (!folded_copy(o, constants, f, error)) return false;
+        if (f.is_literal()) {
+          if ((f.value.integer != 0) != is_and) {  // false in a conjunction, true in a disjunction: decides it
+            out = Expression::literal(Value::of_bool(!is_and), e.position);
+            return true;
+          }
+          continue;
+        }
+        result.operands.push_back(std::move(f));
+      }
+      if (result.operands.empty()) {
+        out = Expression::literal(Value::of_bool(is_and), e.position);
+      } else if (result.operands.size() == 1) {
+        out = std::move(result.operands.front());
+      } else {
+        out = std::move(result);
+      }
+      return true;
+    }
+    case ExprKind::kIte: {
+      Expression condition;
+      if (!folded_copy(e.operands[0], constants, condition, error)) return false;
+      if (condition.is_literal()) return folded_copy(e.operands[condition.value.integer != 0 ? 1 : 2], constants, out, error);
+      break;
+    }
+    default: break;
+  }
+  // The rest: fold the operands, then the node (as fold() does).
+  Expression result;
+  result.kind = e.kind;
+  result.op = e.op;
+  result.function = e.function;
+  result.type = e.type;
+  result.value = e.value;
+  result.name = e.name;
+  result.variable = e.variable;
+  result.position = e.position;
+  result.depth = e.depth;
+  result.operands.reserve(e.operands.size());
+  for (const auto& o : e.operands) {
+    Expression f;
+    if (!folded_copy(o, constants, f, error)) return false;
+    result.operands.push_back(std::move(f));
+  }
+  if (!fold(result, constants, error)) return false;
+  out = std::move(result);
+  return true;
+}
+
 }  // namespace carepath::mdp::prism::detail

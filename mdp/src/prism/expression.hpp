@@ -40,6 +40,10 @@ bool evaluate(const Expression& e, std::span<const Value> constants, std::span<c
 /// is evaluated are reported as evaluate() does); simplifies true & x, false | x, ? : on a literal.
 bool fold(Expression& e, std::span<const Value> constants, EvaluationError& error);
 
+/// fold() of a copy, made without copying what folding throws away (the rest of a conjunction once one
+/// operand is false, the branch a constant condition does not take).
+bool folded_copy(const Expression& e, std::span<const Value> constants, Expression& out, EvaluationError& error);
+
 /// Calls f on every node (pre-order).
 void visit(const Expression& e, const std::function<void(const Expression&)>& f);
 void visit_mutable(Expression& e, const std::function<void(Expression&)>& f);

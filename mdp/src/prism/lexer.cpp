@@ -4,7 +4,6 @@
 #include <carepath/mdp/prism_language.hpp>
 
 #include <array>
-#include <cctype>
 #include <utility>
 
 namespace carepath::mdp::prism::detail {
@@ -84,16 +83,39 @@ constexpr std::array kKeywords{
     KeywordEntry{"W", Keyword::kW},
 };
 
+// Keywords start with a letter and are 1 to 16 characters long: a table per first letter keeps the scan to
+// the few candidates (identifiers are most of a model's tokens).
+struct KeywordIndex {
+  std::array<std::uint8_t, 128> first{};
+  std::array<std::uint8_t, 128> count{};
+  std::array<KeywordEntry, kKeywords.size()> sorted{};
+  constexpr KeywordIndex() {
+    std::size_t n = 0;
+    for (int c = 0; c < 128; ++c) {
+      first[static_cast<std::size_t>(c)] = static_cast<std::uint8_t>(n);
+      for (const auto& k : kKeywords) {
+        if (static_cast<unsigned char>(k.text[0]) == c) sorted[n++] = k;
+      }
+      count[static_cast<std::size_t>(c)] = static_cast<std::uint8_t>(n - first[static_cast<std::size_t>(c)]);
+    }
+  }
+};
+constexpr KeywordIndex kKeywordIndex{};
+
 Keyword keyword_of(std::string_view word) {
-  for (const auto& k : kKeywords) {
-    if (k.text == word) return k.keyword;
+  const auto c = static_cast<unsigned char>(word[0]);
+  if (c >= 128 || word.size() > 16) return Keyword::kNone;
+  const std::size_t begin = kKeywordIndex.first[c], end = begin + kKeywordIndex.count[c];
+  for (std::size_t i = begin; i < end; ++i) {
+    if (kKeywordIndex.sorted[i].text == word) return kKeywordIndex.sorted[i].keyword;
   }
   return Keyword::kNone;
 }
 
-bool is_identifier_start(char c) { return c == '_' || std::isalpha(static_cast<unsigned char>(c)) != 0; }
-bool is_identifier_char(char c) { return c == '_' || std::isalnum(static_cast<unsigned char>(c)) != 0; }
+bool is_letter(char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z'); }
 bool is_digit(char c) { return c >= '0' && c <= '9'; }
+bool is_identifier_start(char c) { return c == '_' || is_letter(c); }
+bool is_identifier_char(char c) { return c == '_' || is_letter(c) || is_digit(c); }
 
 }  // namespace
 
@@ -150,39 +172,44 @@ std::string spelling(Token token, Keyword keyword) {
 
 std::vector<Lexeme> tokenize(std::string_view source, const std::string& file) {
   std::vector<Lexeme> out;
-  out.reserve(source.size() / 3 + 1);
+  out.reserve(source.size() / 4 + 1);
   std::size_t i = 0;
-  std::uint32_t line = 1, column = 1;
+  // Lines are counted where they end (white space and comments only); a token's column is its distance from
+  // the line's start.
+  std::uint32_t line = 1;
+  std::size_t line_start = 0;
+  std::uint32_t column = 1;
   auto advance = [&](std::size_t n) {
-    for (std::size_t k = 0; k < n; ++k, ++i) {
-      if (source[i] == '\n') {
-        ++line;
-        column = 1;
-      } else {
-        ++column;
-      }
-    }
+    i += n;
+    column = static_cast<std::uint32_t>(i - line_start + 1);
   };
   auto push = [&](Token token, std::size_t length, Keyword keyword = Keyword::kNone) {
-    out.push_back(Lexeme{token, keyword, line, column, source.substr(i, length)});
-    advance(length);
+    out.push_back(Lexeme{token, keyword, line, static_cast<std::uint32_t>(i - line_start + 1), source.substr(i, length)});
+    i += length;
   };
   while (i < source.size()) {
     const char c = source[i];
-    if (c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v') {
-      advance(1);
+    if (c == '\n') {
+      ++i;
+      ++line;
+      line_start = i;
+      continue;
+    }
+    if (c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v') {
+      ++i;
       continue;
     }
     if (c == '/' && i + 1 < source.size() && source[i + 1] == '/') {
-      while (i < source.size() && source[i] != '\n') advance(1);
+      const std::size_t end = source.find('\n', i);
+      i = end == std::string_view::npos ? source.size() : end;
       continue;
     }
     if (is_identifier_start(c)) {
       std::size_t n = 1;
       while (i + n < source.size() && is_identifier_char(source[i + n])) ++n;
       if (i + n < source.size() && source[i + n] == '\'') {
-        out.push_back(Lexeme{Token::kPrimed, Keyword::kNone, line, column, source.substr(i, n)});
-        advance(n + 1);
+        push(Token::kPrimed, n);
+        ++i;  // the prime
         continue;
       }
       const Keyword k = keyword_of(source.substr(i, n));
@@ -251,6 +278,7 @@ std::vector<Lexeme> tokenize(std::string_view source, const std::string& file) {
       case '?': push(Token::kQuestion, 1); continue;
       case '"': push(Token::kQuote, 1); continue;
       case '#':
+        advance(0);
         throw LanguageError(file, line, column, "PRISM preprocessor blocks (#...#) are not supported: run PRISM's prismpp first");
       default: break;
     }
@@ -259,8 +287,10 @@ std::vector<Lexeme> tokenize(std::string_view source, const std::string& file) {
       const auto u = static_cast<unsigned char>(c);
       return std::string{hex[u >> 4], hex[u & 15]};
     }();
+    advance(0);
     throw LanguageError(file, line, column, "unexpected character '" + shown + "'");
   }
+  advance(0);
   out.push_back(Lexeme{Token::kEnd, Keyword::kNone, line, column, {}});
   return out;
 }

@@ -261,7 +261,26 @@ void system_actions(const SystemExpr& s, std::vector<std::string>& actions) {
 
 }  // namespace
 
+void ModelDefinition::index_constants() {
+  constant_index.clear();
+  for (std::size_t i = 0; i < constants.size(); ++i) constant_index.emplace(constants[i].name, static_cast<std::int32_t>(i));
+}
+
+void ModelDefinition::index_variables() {
+  variable_index.clear();
+  for (std::size_t i = 0; i < variables.size(); ++i) variable_index.emplace(variables[i].name, static_cast<std::int32_t>(i));
+}
+
+void ModelDefinition::index_actions() {
+  action_index.clear();
+  for (std::size_t i = 0; i < actions.size(); ++i) action_index.emplace(actions[i], static_cast<std::uint32_t>(i + 1));
+}
+
 std::int32_t ModelDefinition::find_constant(std::string_view n) const noexcept {
+  if (!constant_index.empty()) {
+    const auto it = constant_index.find(n);
+    return it == constant_index.end() ? -1 : it->second;
+  }
   for (std::size_t i = 0; i < constants.size(); ++i) {
     if (constants[i].name == n) return static_cast<std::int32_t>(i);
   }
@@ -269,6 +288,10 @@ std::int32_t ModelDefinition::find_constant(std::string_view n) const noexcept {
 }
 
 std::int32_t ModelDefinition::find_variable(std::string_view n) const noexcept {
+  if (!variable_index.empty()) {
+    const auto it = variable_index.find(n);
+    return it == variable_index.end() ? -1 : it->second;
+  }
   for (std::size_t i = 0; i < variables.size(); ++i) {
     if (variables[i].name == n) return static_cast<std::int32_t>(i);
   }
@@ -283,6 +306,10 @@ const NamedExpression* ModelDefinition::find_formula(std::string_view n) const n
 }
 
 std::uint32_t ModelDefinition::find_action(std::string_view n) const noexcept {
+  if (!action_index.empty()) {
+    const auto it = action_index.find(n);
+    return it == action_index.end() ? 0 : it->second;
+  }
   for (std::size_t i = 0; i < actions.size(); ++i) {
     if (actions[i] == n) return static_cast<std::uint32_t>(i + 1);
   }
@@ -313,6 +340,7 @@ ModelDefinition check_model(ModelFile f) {
   const std::string file = f.name;
   ModelDefinition d;
   d.name = file;
+  d.source = f.source;
 
   // Model types and constructs carepath does not build.
   if (f.keyword && !kind_of_model_keyword(*f.keyword).empty()) {
@@ -369,6 +397,7 @@ ModelDefinition check_model(ModelFile f) {
     d.constants.push_back(ModelDefinition::Constant{c.name, c.type, std::nullopt, c.position});
     if (!c.value) d.undefined.push_back(UndefinedConstant{c.name, c.type});
   }
+  d.index_constants();
   {
     Names names{&d, nullptr, false, ""};
     for (std::size_t i = 0; i < f.constants.size(); ++i) {
@@ -407,6 +436,7 @@ ModelDefinition check_model(ModelFile f) {
   for (std::size_t m = 0; m < f.modules.size(); ++m) {
     for (const auto& v : f.modules[m].variables) add_variable(v, static_cast<std::int32_t>(m));
   }
+  d.index_variables();
   {
     Names names{&d, nullptr, false, ""};
     for (auto& v : d.variables) {
@@ -449,6 +479,7 @@ ModelDefinition check_model(ModelFile f) {
     system_actions(*f.system, d.actions);
     d.system = std::move(f.system);
   }
+  d.index_actions();
 
   // Modules: commands resolved and checked.
   Names names{&d, nullptr, true, ""};

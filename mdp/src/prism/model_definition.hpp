@@ -7,12 +7,15 @@
 
 #include <optional>
 #include <string>
+#include <string_view>
+#include <unordered_map>
 #include <vector>
 
 namespace carepath::mdp::prism::detail {
 
 struct ModelDefinition {
   std::string name;  ///< the file, for messages
+  std::shared_ptr<const std::string> source;  ///< the model's text
   ModelType type = ModelType::kMdp;
 
   struct Constant {
@@ -39,7 +42,7 @@ struct ModelDefinition {
     Expression guard;
     std::vector<Update> updates;  ///< assignments resolved (variable_index)
     Position position;
-    std::string text;
+    std::string_view text;  ///< into `source`
   };
   struct ModuleDef {
     std::string name;
@@ -70,6 +73,13 @@ struct ModelDefinition {
   std::optional<Expression> init;  ///< init ... endinit, resolved
   std::optional<SystemExpr> system;
   std::vector<std::string> warnings;
+
+  /// Name lookups, filled by check_model once each list is complete (linear scans before).
+  std::unordered_map<std::string_view, std::int32_t> constant_index, variable_index;
+  std::unordered_map<std::string_view, std::uint32_t> action_index;
+  void index_constants();
+  void index_variables();
+  void index_actions();
 
   [[nodiscard]] std::int32_t find_constant(std::string_view n) const noexcept;
   [[nodiscard]] std::int32_t find_variable(std::string_view n) const noexcept;

@@ -3,6 +3,7 @@
 // ? : (right), => (right), <=>, |, &, !, = !=, < <= > >=, + -, * /, ^ (right), unary -.
 #include "parser.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cstdlib>
@@ -115,17 +116,19 @@ Expression Parser::parse_expression(bool labels_allowed) {
 Expression Parser::parse_ite() {
   const Position at = position_of(peek());
   enter(at);
-  Expression condition = parse_implies();
+  Expression condition = parse_binary(kImpliesLevel);
   if (accept(Token::kQuestion)) {
-    Expression then = parse_implies();
+    Expression then = parse_binary(kImpliesLevel);
     expect(Token::kColon, "in '? :'");
     Expression otherwise = parse_ite();
     Expression e;
     e.kind = ExprKind::kIte;
     e.position = at;
+    e.operands.reserve(3);
     e.operands.push_back(std::move(condition));
     e.operands.push_back(std::move(then));
     e.operands.push_back(std::move(otherwise));
+    set_depth(e);
     leave();
     return e;
   }
@@ -134,146 +137,98 @@ Expression Parser::parse_ite() {
 }
 
 namespace {
-Expression binary(Operator op, Expression a, Expression b, Position at) {
-  Expression e;
-  e.kind = ExprKind::kBinary;
-  e.op = op;
-  e.position = at;
-  e.operands.push_back(std::move(a));
-  e.operands.push_back(std::move(b));
-  return e;
+
+// PRISM's binary operators by level, lowest first (PrismParser.jj: ExpressionImplies ... ExpressionPower);
+// ! sits between & and =, unary minus above ^.
+struct BinaryOperator {
+  int level = -1;
+  ExprKind kind = ExprKind::kBinary;
+  Operator op = Operator::kAdd;
+  bool right_associative = false;
+};
+
+BinaryOperator binary_operator(Token t) {
+  switch (t) {
+    case Token::kImplies: return {0, ExprKind::kBinary, Operator::kImplies, true};
+    case Token::kIff: return {1, ExprKind::kBinary, Operator::kIff, false};
+    case Token::kOr: return {2, ExprKind::kOr, Operator::kAdd, false};
+    case Token::kAnd: return {3, ExprKind::kAnd, Operator::kAdd, false};
+    case Token::kEq: return {5, ExprKind::kBinary, Operator::kEq, false};
+    case Token::kNe: return {5, ExprKind::kBinary, Operator::kNe, false};
+    case Token::kLt: return {6, ExprKind::kBinary, Operator::kLt, false};
+    case Token::kLe: return {6, ExprKind::kBinary, Operator::kLe, false};
+    case Token::kGt: return {6, ExprKind::kBinary, Operator::kGt, false};
+    case Token::kGe: return {6, ExprKind::kBinary, Operator::kGe, false};
+    case Token::kPlus: return {7, ExprKind::kBinary, Operator::kAdd, false};
+    case Token::kMinus: return {7, ExprKind::kBinary, Operator::kSub, false};
+    case Token::kTimes: return {8, ExprKind::kBinary, Operator::kMul, false};
+    case Token::kDivide: return {8, ExprKind::kBinary, Operator::kDiv, false};
+    case Token::kPower: return {9, ExprKind::kBinary, Operator::kPow, true};
+    default: return {};
+  }
 }
+
+constexpr int kNotLevel = 4;      // the operand of ! starts at = (so !a=b is !(a=b), as in PRISM)
+constexpr int kNegateLevel = 10;  // the operand of unary minus is a basic expression (so -a^b is (-a)^b)
+
 }  // namespace
 
-Expression Parser::parse_implies() {
+void Parser::set_depth(Expression& e) {
+  std::uint32_t d = 0;
+  for (const auto& o : e.operands) d = std::max(d, o.depth);
+  e.depth = d + 1;
+  if (e.depth > kMaxDepth) fail_at(e.position, "expression nested more than " + std::to_string(kMaxDepth) + " levels deep");
+}
+
+// Precedence climbing over the binary operators of level `min_level` and above: an operand, then operators
+// as long as they bind at least as tightly; & and | chains become one n-ary node.
+Expression Parser::parse_binary(int min_level) {
   const Position at = position_of(peek());
-  Expression left = parse_iff();
-  if (next_is(Token::kImplies)) {
+  Expression left = parse_prefix(min_level);
+  for (;;) {
+    const BinaryOperator op = binary_operator(peek().token);
+    if (op.level < min_level) return left;
     take();
-    enter(at);
-    Expression right = parse_implies();
-    leave();
-    return binary(Operator::kImplies, std::move(left), std::move(right), at);
+    Expression right = parse_binary(op.right_associative ? op.level : op.level + 1);
+    if (op.kind == ExprKind::kAnd || op.kind == ExprKind::kOr) {
+      if (left.kind != op.kind) {
+        Expression e;
+        e.kind = op.kind;
+        e.position = at;
+        e.operands.reserve(4);
+        e.operands.push_back(std::move(left));
+        left = std::move(e);
+      }
+      left.operands.push_back(std::move(right));
+      set_depth(left);
+      continue;
+    }
+    Expression e;
+    e.kind = ExprKind::kBinary;
+    e.op = op.op;
+    e.position = at;
+    e.operands.reserve(2);
+    e.operands.push_back(std::move(left));
+    e.operands.push_back(std::move(right));
+    set_depth(e);
+    left = std::move(e);
   }
-  return left;
 }
 
-Expression Parser::parse_iff() {
-  const Position at = position_of(peek());
-  Expression left = parse_or();
-  while (accept(Token::kIff)) left = binary(Operator::kIff, std::move(left), parse_or(), at);
-  return left;
-}
-
-Expression Parser::parse_or() {
-  const Position at = position_of(peek());
-  Expression first = parse_and();
-  if (!next_is(Token::kOr)) return first;
-  Expression e;
-  e.kind = ExprKind::kOr;
-  e.position = at;
-  e.operands.push_back(std::move(first));
-  while (accept(Token::kOr)) e.operands.push_back(parse_and());
-  return e;
-}
-
-Expression Parser::parse_and() {
-  const Position at = position_of(peek());
-  Expression first = parse_not();
-  if (!next_is(Token::kAnd)) return first;
-  Expression e;
-  e.kind = ExprKind::kAnd;
-  e.position = at;
-  e.operands.push_back(std::move(first));
-  while (accept(Token::kAnd)) e.operands.push_back(parse_not());
-  return e;
-}
-
-Expression Parser::parse_not() {
-  if (next_is(Token::kNot)) {
+// An operand at `level`: ! (below =) and unary minus (above ^) are prefixes; otherwise a basic expression.
+Expression Parser::parse_prefix(int level) {
+  if (at_not() && level <= kNotLevel) {
     const Position at = position_of(take());
     enter(at);
     Expression e;
     e.kind = ExprKind::kUnary;
     e.op = Operator::kNot;
     e.position = at;
-    e.operands.push_back(parse_not());
+    e.operands.push_back(parse_binary(kNotLevel));
+    set_depth(e);
     leave();
     return e;
   }
-  return parse_equality();
-}
-
-Expression Parser::parse_equality() {
-  const Position at = position_of(peek());
-  Expression left = parse_relation();
-  for (;;) {
-    if (accept(Token::kEq)) {
-      left = binary(Operator::kEq, std::move(left), parse_relation(), at);
-    } else if (accept(Token::kNe)) {
-      left = binary(Operator::kNe, std::move(left), parse_relation(), at);
-    } else {
-      return left;
-    }
-  }
-}
-
-Expression Parser::parse_relation() {
-  const Position at = position_of(peek());
-  Expression left = parse_sum();
-  for (;;) {
-    Operator op;
-    if (next_is(Token::kLt)) op = Operator::kLt;
-    else if (next_is(Token::kLe)) op = Operator::kLe;
-    else if (next_is(Token::kGt)) op = Operator::kGt;
-    else if (next_is(Token::kGe)) op = Operator::kGe;
-    else return left;
-    take();
-    left = binary(op, std::move(left), parse_sum(), at);
-  }
-}
-
-Expression Parser::parse_sum() {
-  const Position at = position_of(peek());
-  Expression left = parse_product();
-  for (;;) {
-    if (accept(Token::kPlus)) {
-      left = binary(Operator::kAdd, std::move(left), parse_product(), at);
-    } else if (accept(Token::kMinus)) {
-      left = binary(Operator::kSub, std::move(left), parse_product(), at);
-    } else {
-      return left;
-    }
-  }
-}
-
-Expression Parser::parse_product() {
-  const Position at = position_of(peek());
-  Expression left = parse_power();
-  for (;;) {
-    if (accept(Token::kTimes)) {
-      left = binary(Operator::kMul, std::move(left), parse_power(), at);
-    } else if (accept(Token::kDivide)) {
-      left = binary(Operator::kDiv, std::move(left), parse_power(), at);
-    } else {
-      return left;
-    }
-  }
-}
-
-Expression Parser::parse_power() {
-  const Position at = position_of(peek());
-  Expression base = parse_unary_minus();
-  if (accept(Token::kPower)) {
-    enter(at);
-    Expression exponent = parse_power();
-    leave();
-    return binary(Operator::kPow, std::move(base), std::move(exponent), at);
-  }
-  return base;
-}
-
-Expression Parser::parse_unary_minus() {
   if (next_is(Token::kMinus)) {
     const Position at = position_of(take());
     enter(at);
@@ -281,10 +236,12 @@ Expression Parser::parse_unary_minus() {
     e.kind = ExprKind::kUnary;
     e.op = Operator::kNegate;
     e.position = at;
-    e.operands.push_back(parse_unary_minus());
+    e.operands.push_back(parse_prefix(kNegateLevel));
+    set_depth(e);
     leave();
     return e;
   }
+  if (at_not()) fail_here("'!' cannot follow a comparison or arithmetic operator without parentheses");
   return parse_basic();
 }
 
@@ -304,7 +261,7 @@ Expression Parser::parse_function(std::string name, Position at) {
   else fail_at(at, "unknown function '" + e.name + "' (PRISM has min, max, floor, ceil, round, pow, mod, log)");
   e.operands.push_back(parse_expression(labels_allowed_));
   while (accept(Token::kComma)) e.operands.push_back(parse_expression(labels_allowed_));
-  expect(Token::kRParen, "closing the arguments of " + e.name);
+  expect(Token::kRParen, "closing the function's arguments");
   const std::size_t n = e.operands.size();
   const bool unary = e.function == Function::kFloor || e.function == Function::kCeil || e.function == Function::kRound;
   const bool binary_only = e.function == Function::kPow || e.function == Function::kMod || e.function == Function::kLog;
@@ -312,6 +269,7 @@ Expression Parser::parse_function(std::string name, Position at) {
     fail_at(at, "function " + e.name + " takes " + (unary ? "one argument" : binary_only ? "two arguments" : "two or more arguments") +
                     ", not " + std::to_string(n));
   }
+  set_depth(e);
   return e;
 }
 
@@ -330,11 +288,13 @@ Expression Parser::parse_basic() {
     }
     case Token::kReal: {
       take();
-      const std::string text(l.text);
-      errno = 0;
-      char* end = nullptr;
-      const double v = std::strtod(text.c_str(), &end);
-      if (end != text.c_str() + text.size()) fail_at(at, "invalid number '" + text + "'");
+      double v = 0.0;
+      const auto [ptr, ec] = std::from_chars(l.text.data(), l.text.data() + l.text.size(), v);
+      if (ptr != l.text.data() + l.text.size()) fail_at(at, "invalid number '" + std::string(l.text) + "'");
+      if (ec == std::errc::result_out_of_range) {
+        // Java's parseDouble gives infinity or zero there; so does strtod.
+        v = std::strtod(std::string(l.text).c_str(), nullptr);
+      }
       return Expression::literal(Value::of_double(v), at);
     }
     case Token::kIdentifier: {
@@ -352,7 +312,9 @@ Expression Parser::parse_basic() {
                       std::string(l.text) + "'=...)");
     case Token::kLParen: {
       take();
+      enter(at);
       Expression e = parse_expression(labels_allowed_);
+      leave();
       expect(Token::kRParen, "closing '('");
       return e;
     }
@@ -375,7 +337,7 @@ Expression Parser::parse_basic() {
         case Keyword::kMax: {
           take();
           std::string name(l.text);
-          expect(Token::kLParen, "after " + name);
+          expect(Token::kLParen, "after min/max");
           return parse_function(std::move(name), at);
         }
         case Keyword::kFunc: {
@@ -434,7 +396,7 @@ VariableDecl Parser::parse_declaration() {
     fail_here("expected a type for variable " + d.name + ": [low..high], bool or int; found " + describe(peek()));
   }
   if (accept(Keyword::kInit)) d.init = parse_expression(false);
-  expect(Token::kSemicolon, "after the declaration of " + d.name);
+  expect(Token::kSemicolon, "after the variable's declaration");
   return d;
 }
 
@@ -453,9 +415,9 @@ Update Parser::parse_update(std::optional<Expression> probability, Position at) 
     Assignment a;
     a.variable = std::string(take().text);
     a.position = element_at;
-    expect(Token::kEq, "after " + a.variable + "'");
+    expect(Token::kEq, "after the primed variable");
     a.value = parse_expression(false);
-    expect(Token::kRParen, "closing the update of " + a.variable);
+    expect(Token::kRParen, "closing the update (x'=...)");
     u.assignments.push_back(std::move(a));
     if (!accept(Token::kAnd)) break;
   }
@@ -489,7 +451,7 @@ Command Parser::parse_command() {
     }
   }
   const Lexeme& close = expect(Token::kSemicolon, "ending the command");
-  c.text = std::string(text_begin, static_cast<std::size_t>(close.text.data() + 1 - text_begin));
+  c.text = std::string_view(text_begin, static_cast<std::size_t>(close.text.data() + 1 - text_begin));
   return c;
 }
 
@@ -508,7 +470,7 @@ Module Parser::parse_module(Position at) {
         return expect_identifier(what);
       };
       std::string from = name("to rename");
-      expect(Token::kEq, "in the renaming " + from + "=...");
+      expect(Token::kEq, "in the renaming (old=new)");
       std::string to = name("for the new name");
       m.renames.emplace_back(std::move(from), std::move(to));
       m.rename_positions.push_back(rename_at);

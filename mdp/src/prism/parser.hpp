@@ -13,9 +13,10 @@ namespace carepath::mdp::prism::detail {
 
 class Parser {
  public:
-  /// Nesting of expressions (parentheses, !, unary minus, ? :) beyond which parsing stops with an error
-  /// instead of exhausting the stack.
-  static constexpr int kMaxDepth = 300;
+  /// Nesting of expressions beyond which parsing stops with an error instead of exhausting the stack (here
+  /// or in the passes over the tree): parentheses, !, unary minus and ? : while parsing, and the depth of
+  /// the tree built (a chain of 5000 subtractions is 5000 deep).
+  static constexpr int kMaxDepth = 2000;
 
   Parser(std::string_view source, std::string file);
 
@@ -49,19 +50,13 @@ class Parser {
   }
 
  private:
+  static constexpr int kImpliesLevel = 0;
   Expression parse_ite();
-  Expression parse_implies();
-  Expression parse_iff();
-  Expression parse_or();
-  Expression parse_and();
-  Expression parse_not();
-  Expression parse_equality();
-  Expression parse_relation();
-  Expression parse_sum();
-  Expression parse_product();
-  Expression parse_power();
-  Expression parse_unary_minus();
+  Expression parse_binary(int min_level);
+  Expression parse_prefix(int level);
   Expression parse_basic();
+  [[nodiscard]] bool at_not() const noexcept { return next_is(Token::kNot); }
+  void set_depth(Expression& e);
   Expression parse_function(std::string name, Position at);
   void enter(Position at);
   void leave() noexcept { --depth_; }

@@ -213,8 +213,10 @@ std::vector<ConstantValues> expand_constant_settings(const std::vector<ConstantS
 }
 
 ModelSource ModelSource::parse(std::string_view text, std::string name) {
-  detail::Parser parser(text, name);
+  auto text_copy = std::make_shared<const std::string>(text);
+  detail::Parser parser(*text_copy, name);
   detail::ModelFile file = parser.parse_model_file();
+  file.source = std::move(text_copy);
   ModelSource source;
   source.definition_ = std::make_shared<const detail::ModelDefinition>(detail::check_model(std::move(file)));
   return source;

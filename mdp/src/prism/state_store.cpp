@@ -15,7 +15,7 @@ StateStore::StateStore(std::uint32_t words, std::uint64_t max_states, std::strin
 
 void StateStore::grow() {
   // Four times larger each time: rehashing (random writes into a new table) costs a third of what doubling does.
-  const std::size_t size = table_.empty() ? (std::size_t{1} << 14) : table_.size() * 4;
+  const std::size_t size = table_.empty() ? 256 : table_.size() * 4;
   std::vector<Entry> old = std::move(table_);
   table_.assign(size, Entry{});
   mask_ = size - 1;

@@ -97,6 +97,7 @@ class ModelSource {
   /// Notes PRISM would print as warnings (a guard never satisfied, ...), in file order.
   [[nodiscard]] const std::vector<std::string>& warnings() const noexcept;
   [[nodiscard]] const detail::ModelDefinition& definition() const noexcept { return *definition_; }
+  [[nodiscard]] const std::shared_ptr<const detail::ModelDefinition>& shared_definition() const noexcept { return definition_; }
 
  private:
   std::shared_ptr<const detail::ModelDefinition> definition_;

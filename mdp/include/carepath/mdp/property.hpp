@@ -31,20 +31,23 @@ struct Operand {
   std::string name;        ///< kName
 };
 
-/// A state formula: labels, boolean variables, comparisons, and their boolean combinations.
+/// A state formula: labels, boolean variables, comparisons, and their boolean combinations; or a set of
+/// states computed beforehand (kStates: what the PRISM-language front end gives for a full PRISM expression).
 struct StateFormula {
-  enum class Kind { kTrue, kFalse, kLabel, kNot, kAnd, kOr, kVariable, kCompare } kind = Kind::kTrue;
+  enum class Kind { kTrue, kFalse, kLabel, kNot, kAnd, kOr, kVariable, kCompare, kStates } kind = Kind::kTrue;
   enum class Comparison { kEqual, kNotEqual, kLess, kLessEqual, kGreater, kGreaterEqual };
   std::string label;                   ///< kLabel: the label; kVariable: the boolean variable
   std::vector<StateFormula> operands;  ///< kNot: one; kAnd, kOr: two
   Comparison comparison = Comparison::kEqual;  ///< kCompare
   std::vector<Operand> sides;                  ///< kCompare: left and right
+  std::shared_ptr<const BitSet> states{};      ///< kStates: one bit per state of the model it was computed on
 };
 
 struct Property {
   enum class Kind { kProbability, kReward } kind = Kind::kProbability;
   std::optional<Objective> objective;  ///< empty for P=? / R=? (DTMCs only)
   std::string reward_name;             ///< R{"name"}; empty means the first structure
+  std::optional<std::size_t> reward_index;  ///< R{k}: the k-th structure (0-based here), instead of a name
   std::optional<StateFormula> left;    ///< φ of φ U ψ; empty for F ψ
   std::optional<std::uint64_t> step_bound;  ///< k of F<=k / U<=k (probabilities only)
   StateFormula target;                 ///< ψ
