@@ -14,7 +14,7 @@ foreach(module core mdp planner)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${module}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endforeach()
 if(CAREPATH_BUILD_CLI)
-  install(TARGETS carepath_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(TARGETS carepath_cli carepath_prism RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 
 install(EXPORT carepathTargets NAMESPACE carepath:: DESTINATION ${CAREPATH_CMAKE_DIR})

@@ -22,5 +22,6 @@ Command register_export(CLI::App& app);
 Command register_render(CLI::App& app);
 Command register_simulate(CLI::App& app);
 Command register_merge(CLI::App& app);
+Command register_prism(CLI::App& app);
 
 }  // namespace carepath::cli

@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
       carepath::cli::register_render(app),
       carepath::cli::register_simulate(app),
       carepath::cli::register_merge(app),
+      carepath::cli::register_prism(app),
   };
 
   try {

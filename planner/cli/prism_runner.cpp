@@ -33,7 +33,7 @@ PrismSources read_prism_sources(const PrismRequest& request) {
   if (!request.properties_path.empty()) {
     sources.properties = mdp::prism::PropertySource::read(request.properties_path, sources.model);
   } else if (!request.properties.empty()) {
-    sources.properties = mdp::prism::PropertySource::parse("", sources.model, "-p");
+    sources.properties = mdp::prism::PropertySource::parse("", sources.model, request.inline_source_name);
   }
   for (const auto& text : request.properties) sources.properties->add(text);
   if (sources.properties) {

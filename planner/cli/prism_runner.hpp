@@ -19,6 +19,7 @@ struct PrismRequest {
   std::string model_path;
   std::string properties_path;                   ///< optional
   std::vector<std::string> properties;           ///< given one by one (-p, -pctl), after the file's
+  std::string inline_source_name = "-p";         ///< how errors name the one-by-one properties
   std::vector<std::string> selection;            ///< property names or 1-based numbers (-prop); empty: all
   std::vector<mdp::prism::ConstantSetting> constants;
   mdp::prism::BuildOptions build;
