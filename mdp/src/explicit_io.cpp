@@ -5,6 +5,7 @@
 #include "line_reader.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <limits>
 #include <cstdio>
@@ -25,10 +26,43 @@ constexpr std::uint64_t kReserveCap = std::uint64_t{1} << 22;
 // The most states or transitions a model may have: its indices are 32-bit.
 constexpr std::uint64_t kMaxEntries = 0xFFFFFFF0ull;
 
+// A double as PRISM's exports write it: the shortest digits that read back to x, laid out as %g would
+// (0.98, 8.000000000000001e-05, 100000), so exported files match PRISM's byte for byte.
 std::string fmt17(double x) {
-  char buffer[40];
-  std::snprintf(buffer, sizeof buffer, "%.17g", x);
-  return buffer;
+  char digits[40];
+  const auto [end, ec] = std::to_chars(digits, digits + sizeof digits, x, std::chars_format::scientific);
+  if (ec != std::errc{} || !std::isfinite(x)) {
+    char buffer[40];
+    std::snprintf(buffer, sizeof buffer, "%.17g", x);
+    return buffer;
+  }
+  // digits is "[-]d[.ddd]e[+-]XX": the significant digits and the decimal exponent.
+  const std::string_view text(digits, static_cast<std::size_t>(end - digits));
+  const std::size_t e = text.find('e');
+  int exponent = 0;
+  const char* exponent_start = text.data() + e + 1;
+  if (*exponent_start == '+') ++exponent_start;  // from_chars takes no '+'
+  (void)std::from_chars(exponent_start, end, exponent);
+  if (exponent < -4 || exponent >= 17) return std::string(text);
+  const bool negative = text.front() == '-';
+  std::string significant;
+  for (char c : text.substr(negative ? 1 : 0, e - (negative ? 1 : 0))) {
+    if (c != '.') significant += c;
+  }
+  std::string out = negative ? "-" : "";
+  if (exponent < 0) {
+    out += "0.";
+    out.append(static_cast<std::size_t>(-exponent - 1), '0');
+    out += significant;
+  } else if (significant.size() <= static_cast<std::size_t>(exponent) + 1) {
+    out += significant;
+    out.append(static_cast<std::size_t>(exponent) + 1 - significant.size(), '0');
+  } else {
+    out += significant.substr(0, static_cast<std::size_t>(exponent) + 1);
+    out += '.';
+    out += significant.substr(static_cast<std::size_t>(exponent) + 1);
+  }
+  return out;
 }
 
 bool is_comment(std::string_view line) { return !line.empty() && line.front() == '#'; }

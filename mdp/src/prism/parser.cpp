@@ -536,7 +536,7 @@ SystemExpr Parser::parse_system_full_parallel() {
   while (next_is(Token::kOr) && peek(1).token == Token::kOr) {
     take();
     take();
-    e.operands.push_back(parse_system_parallel());
+    e.operands.push_back(parse_system_interleaved());
   }
   return e;
 }
@@ -554,7 +554,7 @@ SystemExpr Parser::parse_system_interleaved() {
     take();
     take();
     take();
-    e.operands.push_back(parse_system_full_parallel());
+    e.operands.push_back(parse_system_parallel());
   }
   return e;
 }
@@ -562,19 +562,21 @@ SystemExpr Parser::parse_system_interleaved() {
 SystemExpr Parser::parse_system_parallel() {
   const Position at = position_of(peek());
   SystemExpr left = parse_system_hide_rename();
-  if (!(next_is(Token::kOr) && peek(1).token == Token::kLBracket)) return left;
-  take();
-  take();
-  SystemExpr e;
-  e.kind = SystemExpr::Kind::kParallel;
-  e.position = at;
-  e.actions.push_back(expect_identifier("in |[...]|"));
-  while (accept(Token::kComma)) e.actions.push_back(expect_identifier("in |[...]|"));
-  expect(Token::kRBracket, "closing |[...");
-  expect(Token::kOr, "closing |[...]|");
-  e.operands.push_back(std::move(left));
-  e.operands.push_back(parse_system_hide_rename());
-  return e;
+  while (next_is(Token::kOr) && peek(1).token == Token::kLBracket) {  // left-associative: (a |[x]| b) |[y]| c
+    take();
+    take();
+    SystemExpr e;
+    e.kind = SystemExpr::Kind::kParallel;
+    e.position = at;
+    e.actions.push_back(expect_identifier("in |[...]|"));
+    while (accept(Token::kComma)) e.actions.push_back(expect_identifier("in |[...]|"));
+    expect(Token::kRBracket, "closing |[...");
+    expect(Token::kOr, "closing |[...]|");
+    e.operands.push_back(std::move(left));
+    e.operands.push_back(parse_system_hide_rename());
+    left = std::move(e);
+  }
+  return left;
 }
 
 SystemExpr Parser::parse_system_hide_rename() {

@@ -27,20 +27,21 @@ struct SystemChoice {
 // The choices of a system expression from its operands': a module's enabled commands; hiding makes actions
 // unlabelled, renaming renames them; a parallel operator interleaves what it does not synchronise and
 // multiplies what it does (|| on the actions both alphabets have, |[a,...]| on those listed, ||| on none).
-void compose(const SystemExpr& s, const ModelDefinition& d, const std::vector<std::vector<std::uint32_t>>& enabled_by_module,
-             std::vector<SystemChoice>& out, std::vector<std::uint32_t>& alphabet) {
+void compose(const SystemExpr& s, const ModelDefinition& d, std::span<const CompiledCommand> commands,
+             const std::vector<std::vector<std::uint32_t>>& enabled_by_module, std::vector<SystemChoice>& out,
+             std::vector<std::uint32_t>& alphabet) {
   switch (s.kind) {
     case SystemExpr::Kind::kModule: {
       std::uint32_t m = 0;
       while (d.modules[m].name != s.name) ++m;
       alphabet = d.modules[m].alphabet;
-      for (const std::uint32_t c : enabled_by_module[m]) out.push_back(SystemChoice{0, {c}});
+      for (const std::uint32_t c : enabled_by_module[m]) out.push_back(SystemChoice{commands[c].action, {c}});
       return;
     }
     case SystemExpr::Kind::kHide:
     case SystemExpr::Kind::kRename: {
       std::vector<SystemChoice> inner;
-      compose(s.operands[0], d, enabled_by_module, inner, alphabet);
+      compose(s.operands[0], d, commands, enabled_by_module, inner, alphabet);
       auto map = [&](std::uint32_t a) -> std::uint32_t {
         if (a == 0) return 0;
         const std::string& name = d.actions[a - 1];
@@ -65,11 +66,11 @@ void compose(const SystemExpr& s, const ModelDefinition& d, const std::vector<st
   }
   std::vector<SystemChoice> left;
   std::vector<std::uint32_t> left_alphabet;
-  compose(s.operands[0], d, enabled_by_module, left, left_alphabet);
+  compose(s.operands[0], d, commands, enabled_by_module, left, left_alphabet);
   for (std::size_t i = 1; i < s.operands.size(); ++i) {
     std::vector<SystemChoice> right;
     std::vector<std::uint32_t> right_alphabet;
-    compose(s.operands[i], d, enabled_by_module, right, right_alphabet);
+    compose(s.operands[i], d, commands, enabled_by_module, right, right_alphabet);
     std::vector<std::uint32_t> sync;
     if (s.kind == SystemExpr::Kind::kFullParallel) {
       std::set_intersection(left_alphabet.begin(), left_alphabet.end(), right_alphabet.begin(), right_alphabet.end(), std::back_inserter(sync));
@@ -318,7 +319,9 @@ void SuccessorGenerator::system_combinations() {
   for (auto& list : enabled_by_module) std::sort(list.begin(), list.end());
   std::vector<SystemChoice> choices;
   std::vector<std::uint32_t> alphabet;
-  compose(*d.system, d, enabled_by_module, choices, alphabet);
+  compose(*d.system, d, model_.commands, enabled_by_module, choices, alphabet);
+  // Unlabelled choices first, then by action, as the default composition orders them.
+  std::stable_sort(choices.begin(), choices.end(), [](const SystemChoice& x, const SystemChoice& y) { return x.action < y.action; });
   for (auto& ch : choices) {
     // The commands in module order, so that probabilities multiply as in the default composition.
     std::sort(ch.commands.begin(), ch.commands.end(),

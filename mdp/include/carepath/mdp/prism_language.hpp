@@ -173,7 +173,9 @@ struct BuiltModel {
 
 /// Builds the reachable state space of `source` with its undefined constants set by `constants` (extra
 /// names are ignored, so one map can serve a model and its properties). Throws LanguageError for a fault
-/// found while exploring (naming the command and the state's variable values), ModelError otherwise.
+/// found while exploring (naming the command and the state's variable values), ModelError otherwise (too
+/// many states), and std::invalid_argument when `constants` lacks an undefined constant or gives it a value
+/// of the wrong type.
 [[nodiscard]] BuiltModel build(const ModelSource& source, const ConstantValues& constants, const BuildOptions& options = {});
 
 /// The state valuations of a built model (for Model::set_state_valuations and the generic .sta writer).
