@@ -110,3 +110,47 @@ add_test(NAME cli_merge_missing COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
          "-DSTDERR_REGEX=/nonexistent/shard1: no such file \\(expected a result of carepath simulate --out\\)" -P ${EXPECT})
 add_test(NAME cli_merge_equals_single_run COMMAND ${CMAKE_COMMAND} -DCLI=${CLI} -DENV=${EXAMPLES}/bungalow.json
          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/merge_check -P ${CMAKE_CURRENT_SOURCE_DIR}/merge_check.cmake)
+
+# PRISM-language models read natively. York model 000: PRISM -exact 98023046875/99837566668 = 0.9818252802671563,
+# Rmin 70161827500/24959391667 = 2.81103916457885.
+set(YORK_MODELS ${PROJECT_SOURCE_DIR}/tests/data/york/models)
+set(BENCH_SOURCES ${PROJECT_SOURCE_DIR}/tests/data/benchmarks)
+set(PRISM_CLI $<TARGET_FILE:carepath_prism>)
+add_test(NAME cli_check_prism_language COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=check;${YORK_MODELS}/york_fixed_000_dist_s8_f24.prism;${PROJECT_SOURCE_DIR}/tests/data/york/york.props"
+         -DEXIT=0 "-DSTDOUT_REGEX=mdp, 9 states \\(1 initial\\), 22 transitions, 10 choices, 2 deadlocks fixed.*Pmax=\\? \\[ F \\(end & s=final\\) \\]\n  value 0.98182528026715.*R\\{\"distance\"\\}min=\\? \\[ F end \\]\n  value 2.811039164578" -P ${EXPECT})
+add_test(NAME cli_check_prism_json_counts COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=check;${YORK_MODELS}/york_fixed_000_dist_s8_f24.prism;-p;Pmax=? [F (end & s=final)];--json"
+         -DEXIT=0 "-DSTDOUT_REGEX=\"value\": 0.98182528026715.*\"states\": 9,.*\"transitions\": 22,.*\"choices\": 10,.*\"initial_states\": 1,.*\"deadlocks\": 2.*\"build\": [0-9]" -P ${EXPECT})
+# An experiment: MAX=1:2 gives one block per value; PRISM builds 677 states for N=16, MAX=2 and
+# P=? [ F "bm_1" ] = 0.0004233334437734179 (results.csv, PRISM -exact).
+add_test(NAME cli_check_prism_const_range COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=check;${BENCH_SOURCES}/brp_N16_MAX2/brp_N16_MAX2.pm;${BENCH_SOURCES}/brp_N16_MAX2/brp_N16_MAX2.props;--const;N=16,MAX=1:2"
+         -DEXIT=0 "-DSTDOUT_REGEX=dtmc \\(MAX=1, N=16\\).*dtmc \\(MAX=2, N=16\\), 677 states.*P=\\? \\[ F \"bm_1\" \\]\n  value 0.00042333344377341" -P ${EXPECT})
+add_test(NAME cli_check_prism_missing_const COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=check;${BENCH_SOURCES}/brp_N16_MAX2/brp_N16_MAX2.pm;-p;P=? [F s=5]" -DEXIT=1 -DONE_LINE_STDERR=ON
+         "-DSTDERR_REGEX=constant N \\(int\\).*has no value: give it with --const N=VALUE" -P ${EXPECT})
+add_test(NAME cli_check_prism_range_error COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=check;${CMAKE_CURRENT_SOURCE_DIR}/data/out_of_range.pm;-p;P=? [F x=2]" -DEXIT=1 -DONE_LINE_STDERR=ON
+         "-DSTDERR_REGEX=out_of_range.pm:3:3: the update x'=x\\+1 gives 3, outside the range \\[0..2\\] of x, in state \\(x=2\\), command 1 of module m" -P ${EXPECT})
+add_test(NAME cli_check_prism_state_limit COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=check;${BENCH_SOURCES}/csma2_2/csma2_2.nm;--max-states;100;-p;Pmax=? [F s1=4]" -DEXIT=1 -DONE_LINE_STDERR=ON
+         "-DSTDERR_REGEX=csma2_2.nm: the model has more than 100 reachable states" -P ${EXPECT})
+add_test(NAME cli_check_prism_export COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/prism_export
+         -DMODEL=${BENCH_SOURCES}/csma2_2/csma2_2.nm -DEXPECTED=${BENCH_SOURCES}/csma2_2 -P ${CMAKE_CURRENT_SOURCE_DIR}/prism_export.cmake)
+
+# PRISM's own command line, as the seed's Prism.py calls it: the token after "Result:" and the two files.
+add_test(NAME cli_prism_seed_invocation COMMAND ${CMAKE_COMMAND} -DCOMMAND=${PRISM_CLI} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/prism_seed
+         -DMODEL=${YORK_MODELS}/york_fixed_000_dist_s8_f24.prism -P ${CMAKE_CURRENT_SOURCE_DIR}/prism_seed.cmake)
+add_test(NAME cli_prism_subcommand_props COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=prism;${YORK_MODELS}/york_fixed_000_dist_s8_f24.prism;${PROJECT_SOURCE_DIR}/tests/data/york/york.props;-prop;3;-explicit;-gs"
+         -DEXIT=0 "-DSTDOUT_REGEX=Note: switch -explicit accepted and ignored.*Result: 2.81103916457885[0-9]* \\(exact\\)" -P ${EXPECT})
+add_test(NAME cli_prism_const_experiment COMMAND ${CMAKE_COMMAND} -DCOMMAND=${PRISM_CLI}
+         "-DARGS=${BENCH_SOURCES}/brp_N16_MAX2/brp_N16_MAX2.pm;-pctl;P=? [ F s=5 ];-const;N=16,MAX=2"
+         -DEXIT=0 "-DSTDOUT_REGEX=Model constants: MAX=2, N=16.*States:      677 \\(1 initial\\).*Result: 4.23333443773417[0-9]*E-4 \\(exact\\)" -P ${EXPECT})
+add_test(NAME cli_prism_error COMMAND ${CMAKE_COMMAND} -DCOMMAND=${PRISM_CLI}
+         "-DARGS=${CMAKE_CURRENT_SOURCE_DIR}/data/out_of_range.pm;-pctl;P=? [ F x=2 ]"
+         -DEXIT=1 "-DSTDOUT_REGEX=\nError: .*out_of_range.pm:3:3: the update x'=x\\+1 gives 3" -P ${EXPECT})
+add_test(NAME cli_prism_unknown_switch COMMAND ${CMAKE_COMMAND} -DCOMMAND=${PRISM_CLI}
+         "-DARGS=${YORK_MODELS}/york_fixed_000_dist_s8_f24.prism;-frobnicate"
+         -DEXIT=1 "-DSTDOUT_REGEX=Error: .*frobnicate" -P ${EXPECT})

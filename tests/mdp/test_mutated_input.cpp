@@ -2,6 +2,8 @@
 // must load or be refused with ModelError / std::invalid_argument — never another exception, a crash
 // (the ASan build runs this too) or a value that is not a probability.
 #include <carepath/mdp/explicit_io.hpp>
+#include <carepath/mdp/prism_language.hpp>
+#include <carepath/mdp/prism_properties.hpp>
 #include <carepath/mdp/property.hpp>
 #include <carepath/mdp/solver.hpp>
 
@@ -14,7 +16,10 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <cstdlib>
 #include <random>
+#include <regex>
+#include <span>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -54,7 +59,7 @@ constexpr std::array<const char*, 30> kFragments = {
 
 // One to four edits: delete a run, insert a fragment, overwrite a byte, truncate, duplicate a piece
 // elsewhere, change a digit.
-std::string mutate(std::string s, std::mt19937_64& rng) {
+std::string mutate(std::string s, std::mt19937_64& rng, std::span<const char* const> fragments = kFragments) {
   const int edits = 1 + static_cast<int>(rng() % 4);
   for (int k = 0; k < edits; ++k) {
     const std::size_t pos = rng() % (s.size() + 1);
@@ -63,7 +68,7 @@ std::string mutate(std::string s, std::mt19937_64& rng) {
         if (pos < s.size()) s.erase(pos, 1 + rng() % 8);
         break;
       case 1:
-        s.insert(pos, kFragments[rng() % kFragments.size()]);
+        s.insert(pos, fragments[rng() % fragments.size()]);
         break;
       case 2:
         if (pos < s.size()) s[pos] = static_cast<char>(rng() % 256);
@@ -230,3 +235,67 @@ TEST(MutatedInput, PropertiesParseOrAreRefusedWithInvalidArgument) {
 }
 
 }  // namespace
+
+// PRISM-language text: the York models and the in-repo case-study sources, mutated with the language's own
+// tokens as well as bytes. Each mutant builds (then its properties check or are refused with a reason) or
+// fails with "file:line:column: problem"; a state limit, a constant left without a value and a model whose
+// states cannot be numbered in 32 bits fail with the file's name. Never a crash, a hang or another exception.
+constexpr std::array<const char*, 40> kPrismFragments = {
+    "0", "1", "-1", "2147483647", "2147483648", "1e308", "0.5", " ", "\n", "(", ")", "[", "]", "..", ";", ":",
+    "'", "->", "+", "&", "|", "!", "=", "<=", "?", "/", "*", "x", "module", "endmodule", "const int", "formula",
+    "label \"", "rewards", "init", "endinit", "system", "||", "max(", "pow("};
+
+TEST(MutatedInput, PrismLanguageBuildsOrFailsWithFileLineAndColumn) {
+  std::vector<std::pair<fs::path, std::string>> sources;  // model, its constants
+  for (const auto& e : fs::directory_iterator(fs::path(CAREPATH_SOURCE_DIR) / "tests/data/york/models")) sources.emplace_back(e.path(), "");
+  std::sort(sources.begin(), sources.end());
+  sources.resize(12);
+  sources.emplace_back(kBenchmarks / "leader_sync3_2/leader_sync3_2.pm", "");
+  sources.emplace_back(kBenchmarks / "csma2_2/csma2_2.nm", "");
+  sources.emplace_back(kBenchmarks / "brp_N16_MAX2/brp_N16_MAX2.pm", "N=16,MAX=2");
+  sources.emplace_back(kBenchmarks / "consensus_coin2_K4/consensus_coin2_K4.nm", "K=4");
+  const std::regex placed(R"(^m\.prism:[0-9]+:[0-9]+: .+)");
+  const std::regex named(R"(^(constant .+ of )?m\.prism[: ].+)");
+  std::mt19937_64 rng(std::getenv("CAREPATH_MUTATION_SEED") ? std::stoull(std::getenv("CAREPATH_MUTATION_SEED")) : 20261218);
+  std::size_t built = 0, refused = 0;
+  Solver solver;
+  for (int round = 0; round < 4000; ++round) {
+    const auto& [path, constants] = sources[static_cast<std::size_t>(round) % sources.size()];
+    const std::string text = mutate(slurp(path), rng, kPrismFragments);
+    const std::string context = path.filename().string() + " round " + std::to_string(round);
+    try {
+      const auto source = prism::ModelSource::parse(text, "m.prism");
+      auto settings = prism::expand_constant_settings(prism::parse_constant_settings(constants), source.undefined_constants(), true);
+      prism::BuildOptions options;
+      options.threads = 1;
+      options.max_states = 200'000;
+      const auto model = prism::build(source, settings.front(), options);
+      ++built;
+      EXPECT_EQ(model.model.state_count(), model.statistics.states) << context;
+      const bool chain = source.type() != ModelType::kMdp;
+      const auto props = prism::PropertySource::parse(chain ? "P=? [ F \"deadlock\" ]; P=? [ !\"deadlock\" U<=4 \"init\" ];"
+                                                            : "Pmax=? [ F \"deadlock\" ]; Pmin=? [ !\"deadlock\" U<=4 \"init\" ];",
+                                                      source, "m.props");
+      for (std::size_t i = 0; i < props.size(); ++i) {
+        SolverOptions o;
+        o.max_iterations = 5000;
+        const Result r = check(model.model, props.instantiate(i, model, settings.front()), o, solver);
+        EXPECT_GE(r.lower, 0.0) << context;
+        EXPECT_LE(r.upper, 1.0 + 1e-9) << context;
+      }
+    } catch (const prism::LanguageError& e) {
+      ++refused;
+      EXPECT_TRUE(std::regex_match(std::string(e.what()), placed)) << context << ": " << e.what();
+      EXPECT_GT(e.line(), 0u) << context << ": " << e.what();
+    } catch (const ModelError& e) {  // the state limit, 32-bit numbering
+      ++refused;
+      EXPECT_TRUE(std::regex_match(std::string(e.what()), named)) << context << ": " << e.what();
+    } catch (const std::invalid_argument& e) {  // a constant left without a value (or never declared)
+      ++refused;
+      EXPECT_TRUE(std::regex_match(std::string(e.what()), named) || std::string(e.what()).find("constant") != std::string::npos)
+          << context << ": " << e.what();
+    }
+  }
+  EXPECT_GT(built, 50u);
+  EXPECT_GT(refused, 300u);
+}

@@ -260,10 +260,28 @@ std::string CompiledModel::describe_state(const std::int32_t* values) const {
   return s + ")";
 }
 
+// A command's text on one line: each run of blanks and line breaks (and any comment) as one space.
+static std::string one_line(std::string_view text) {
+  std::string out;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (text[i] == '/' && i + 1 < text.size() && text[i + 1] == '/') {
+      while (i < text.size() && text[i] != '\n') ++i;
+    }
+    const bool blank = i >= text.size() || text[i] == ' ' || text[i] == '\t' || text[i] == '\n' || text[i] == '\r';
+    if (blank) {
+      if (!out.empty() && out.back() != ' ') out += ' ';
+    } else {
+      out += text[i];
+    }
+  }
+  while (!out.empty() && out.back() == ' ') out.pop_back();
+  return out;
+}
+
 void CompiledModel::fail_in_state(const CompiledCommand& c, const std::int32_t* values, const std::string& problem) const {
   const auto& cd = *c.source;
   fail(cd.position, problem + ", in state " + describe_state(values) + ", command " + std::to_string(c.number) + " of module " +
-                        definition->modules[c.module].name + ": " + std::string(cd.text));
+                        definition->modules[c.module].name + ": " + one_line(cd.text));
 }
 
 void CompiledModel::function_fault(const StateFunction& f, const std::string& context, const CompiledCommand* command,
