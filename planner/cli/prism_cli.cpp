@@ -192,7 +192,7 @@ void export_strategy(const std::string& file, const mdp::Model& model, const mdp
     const std::uint32_t local = result.policy.empty() ? 0 : result.policy[s];
     const std::uint32_t c = gs[s] + (gs[s] + local < gs[s + 1] ? local : 0);
     for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) {
-      body << s << ' ' << model.columns()[j] << ' ' << fmt::format("{:.17g}", model.values()[j]);
+      body << s << ' ' << model.columns()[j] << ' ' << fmt::format("{}", model.values()[j]);  // shortest digits, as PRISM
       const std::string_view action = model.transition_action_ids().empty() ? model.action_name(c) : model.transition_action_name(j);
       if (!action.empty()) body << ' ' << action;
       body << '\n';

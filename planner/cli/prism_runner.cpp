@@ -35,7 +35,7 @@ PrismSources read_prism_sources(const PrismRequest& request) {
   } else if (!request.properties.empty()) {
     sources.properties = mdp::prism::PropertySource::parse("", sources.model, request.inline_source_name);
   }
-  for (const auto& text : request.properties) sources.properties->add(text);
+  for (const auto& text : request.properties) sources.properties->add(text, request.inline_source_name);
   if (sources.properties) {
     if (request.selection.empty()) {
       for (std::size_t i = 0; i < sources.properties->size(); ++i) sources.selected.push_back(i);

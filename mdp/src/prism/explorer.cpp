@@ -28,7 +28,7 @@ constexpr std::uint64_t kMaxInitCandidates = std::uint64_t{1} << 26;
 // of them can drift by about k times that.
 constexpr double kBuilderSumTolerance = 1e-9;
 // States per exploration batch, and the fewest worth splitting between threads.
-constexpr std::uint32_t kBatch = 8192;
+constexpr std::uint32_t kBatch = 65536;
 constexpr std::uint32_t kParallelBatch = 1024;
 // States explored before the guards are indexed (for a model of a few states, the index costs more than
 // the guards it saves).

@@ -112,10 +112,23 @@ Keyword keyword_of(std::string_view word) {
   return Keyword::kNone;
 }
 
-bool is_letter(char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z'); }
-bool is_digit(char c) { return c >= '0' && c <= '9'; }
-bool is_identifier_start(char c) { return c == '_' || is_letter(c); }
-bool is_identifier_char(char c) { return c == '_' || is_letter(c) || is_digit(c); }
+// Character classes, one table lookup each (a model's text is mostly names, numbers and blanks).
+enum CharClass : std::uint8_t { kOther = 0, kLetter = 1, kDigit = 2, kBlank = 4 };
+struct CharClasses {
+  std::array<std::uint8_t, 256> of{};
+  constexpr CharClasses() {
+    for (int c = 'a'; c <= 'z'; ++c) of[static_cast<std::size_t>(c)] = kLetter;
+    for (int c = 'A'; c <= 'Z'; ++c) of[static_cast<std::size_t>(c)] = kLetter;
+    of['_'] = kLetter;
+    for (int c = '0'; c <= '9'; ++c) of[static_cast<std::size_t>(c)] = kDigit;
+    for (char c : {' ', '\t', '\r', '\f', '\v'}) of[static_cast<unsigned char>(c)] = kBlank;
+  }
+};
+constexpr CharClasses kClasses{};
+inline std::uint8_t class_of(char c) { return kClasses.of[static_cast<unsigned char>(c)]; }
+bool is_digit(char c) { return class_of(c) == kDigit; }
+bool is_identifier_start(char c) { return class_of(c) == kLetter; }
+bool is_identifier_char(char c) { return (class_of(c) & (kLetter | kDigit)) != 0; }
 
 }  // namespace
 
@@ -184,7 +197,7 @@ std::vector<Lexeme> tokenize(std::string_view source, const std::string& file) {
     column = static_cast<std::uint32_t>(i - line_start + 1);
   };
   auto push = [&](Token token, std::size_t length, Keyword keyword = Keyword::kNone) {
-    out.push_back(Lexeme{token, keyword, line, static_cast<std::uint32_t>(i - line_start + 1), source.substr(i, length)});
+    out.push_back(Lexeme{token, keyword, line, static_cast<std::uint32_t>(i - line_start + 1), std::string_view(source.data() + i, length)});
     i += length;
   };
   while (i < source.size()) {
@@ -195,8 +208,9 @@ std::vector<Lexeme> tokenize(std::string_view source, const std::string& file) {
       line_start = i;
       continue;
     }
-    if (c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v') {
+    if (class_of(c) == kBlank) {
       ++i;
+      while (i < source.size() && class_of(source[i]) == kBlank) ++i;
       continue;
     }
     if (c == '/' && i + 1 < source.size() && source[i + 1] == '/') {
@@ -205,14 +219,16 @@ std::vector<Lexeme> tokenize(std::string_view source, const std::string& file) {
       continue;
     }
     if (is_identifier_start(c)) {
+      const char* const p = source.data() + i;
+      const std::size_t left = source.size() - i;
       std::size_t n = 1;
-      while (i + n < source.size() && is_identifier_char(source[i + n])) ++n;
+      while (n < left && is_identifier_char(p[n])) ++n;
       if (i + n < source.size() && source[i + n] == '\'') {
         push(Token::kPrimed, n);
         ++i;  // the prime
         continue;
       }
-      const Keyword k = keyword_of(source.substr(i, n));
+      const Keyword k = keyword_of(std::string_view(p, n));
       push(k == Keyword::kNone ? Token::kIdentifier : Token::kKeyword, n, k);
       continue;
     }

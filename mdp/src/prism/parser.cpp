@@ -22,16 +22,6 @@ bool is_model_type_word(std::string_view w) {
 Parser::Parser(std::string_view source, std::string file)
     : source_(source), file_(std::move(file)), lexemes_(tokenize(source, file_)) {}
 
-const Lexeme& Parser::peek(std::size_t ahead) const noexcept {
-  const std::size_t i = next_ + ahead;
-  return i < lexemes_.size() ? lexemes_[i] : lexemes_.back();
-}
-
-const Lexeme& Parser::take() {
-  const Lexeme& l = lexemes_[next_];
-  if (next_ + 1 < lexemes_.size()) ++next_;
-  return l;
-}
 
 bool Parser::accept(Token token) {
   if (!next_is(token)) return false;

@@ -27,8 +27,15 @@ class Parser {
   // For the property parser: an expression at PRISM's top (? :) level, with labels ("a") allowed.
   [[nodiscard]] Expression parse_expression(bool labels_allowed);
 
-  [[nodiscard]] const Lexeme& peek(std::size_t ahead = 0) const noexcept;
-  const Lexeme& take();
+  [[nodiscard]] const Lexeme& peek(std::size_t ahead = 0) const noexcept {
+    const std::size_t i = next_ + ahead;
+    return i < lexemes_.size() ? lexemes_[i] : lexemes_.back();
+  }
+  const Lexeme& take() noexcept {
+    const Lexeme& l = lexemes_[next_];
+    if (next_ + 1 < lexemes_.size()) ++next_;
+    return l;
+  }
   [[nodiscard]] bool next_is(Token token) const noexcept { return peek().token == token; }
   [[nodiscard]] bool next_is(Keyword keyword) const noexcept { return peek().token == Token::kKeyword && peek().keyword == keyword; }
   bool accept(Token token);

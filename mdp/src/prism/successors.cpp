@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <iterator>
 
 namespace carepath::mdp::prism::detail {
@@ -151,6 +152,53 @@ bool SuccessorGenerator::pending_less(const SuccessorBuffer& out, std::uint32_t 
     if (x[w] != y[w]) return x[w] < y[w];
   }
   return false;
+}
+
+// Below this many outcomes a linear scan merges them faster than a hash index.
+constexpr std::size_t kLinearMerge = 24;
+
+std::uint64_t SuccessorGenerator::hash_words(const std::uint64_t* words, std::uint32_t action) const noexcept {
+  std::uint64_t h = 0x9E3779B97F4A7C15ull ^ action;
+  for (std::uint32_t w = 0; w < words_; ++w) {
+    h ^= words[w];
+    h *= 0xBF58476D1CE4E5B9ull;
+    h ^= h >> 31;
+  }
+  return h;
+}
+
+void SuccessorGenerator::reset_merge_index(std::size_t expected) {
+  merge_indexed_ = expected > kLinearMerge;
+  if (!merge_indexed_) return;
+  std::size_t size = 64;
+  while (size < 2 * expected) size *= 2;
+  merge_slots_.assign(size, 0u);
+  merge_mask_ = size - 1;
+}
+
+std::size_t SuccessorGenerator::find_merge(const SuccessorBuffer& out, std::size_t first, const std::uint64_t* words, std::uint32_t action,
+                                           bool check_action) const noexcept {
+  if (!merge_indexed_) {
+    for (std::size_t j = first; j < out.target.size(); ++j) {
+      if ((!check_action || out.transition_action[j] == action) && pending_equals(out, out.target[j], words)) return j;
+    }
+    return SIZE_MAX;
+  }
+  for (std::size_t slot = hash_words(words, check_action ? action : 0) & merge_mask_;; slot = (slot + 1) & merge_mask_) {
+    const std::uint32_t entry = merge_slots_[slot];
+    if (entry == 0) return SIZE_MAX;
+    const std::size_t j = first + entry - 1;
+    if ((!check_action || out.transition_action[j] == action) && pending_equals(out, out.target[j], words)) return j;
+  }
+}
+
+void SuccessorGenerator::add_merge(const SuccessorBuffer& out, std::size_t first, std::size_t index) {
+  if (!merge_indexed_) return;
+  const std::uint64_t* words = out.pending.data() + static_cast<std::size_t>(out.target[index]) * words_;
+  const bool chain = model_.is_chain();
+  std::size_t slot = hash_words(words, chain ? out.transition_action[index] : 0) & merge_mask_;
+  while (merge_slots_[slot] != 0) slot = (slot + 1) & merge_mask_;
+  merge_slots_[slot] = static_cast<std::uint32_t>(index - first + 1);
 }
 
 void SuccessorGenerator::collect_enabled() {
@@ -346,6 +394,7 @@ void SuccessorGenerator::expand(const Combination& combination, SuccessorBuffer&
     total *= counts_[i];
   }
   digits_.assign(combination.count, 0);
+  if (model_.type == ModelType::kMdp) reset_merge_index(total);
   const std::uint64_t* current = states_.state(current_);
   std::uint64_t* words = words_scratch_.data();
   const bool chain = model_.is_chain();
@@ -375,17 +424,15 @@ void SuccessorGenerator::expand(const Combination& combination, SuccessorBuffer&
       continue;
     }
     if (mdp) {  // Distribution.add: probabilities to one target sum, in outcome order (not for an LTS)
-      bool merged = false;
-      for (std::size_t j = choice_first; j < out.target.size() && !merged; ++j) {
-        if (pending_equals(out, out.target[j], words)) {
-          out.value[j] += p;
-          merged = true;
-        }
+      const std::size_t j = find_merge(out, choice_first, words, 0, false);
+      if (j != SIZE_MAX) {
+        out.value[j] += p;
+        continue;
       }
-      if (merged) continue;
     }
     out.target.push_back(push_pending(words, out));
     out.value.push_back(p);
+    if (mdp) add_merge(out, choice_first, out.target.size() - 1);
   }
   choice_sums_.push_back(sum);
 }
@@ -463,20 +510,18 @@ void SuccessorGenerator::generate(std::uint32_t state, SuccessorBuffer& out) {
         for (auto& t : raw_) t.value *= factor;
       }
       // DTMCSimple.addToProbability: one transition per (target, action), probabilities summed in order.
+      reset_merge_index(raw_.size());
       for (const RawTransition& t : raw_) {
         if (t.value == 0.0) continue;
-        bool merged = false;
         const std::uint64_t* words = out.pending.data() + static_cast<std::size_t>(t.target) * words_;
-        for (std::size_t j = first; j < out.target.size() && !merged; ++j) {
-          if (out.transition_action[j] == t.action && pending_equals(out, out.target[j], words)) {
-            out.value[j] += t.value;
-            merged = true;
-          }
-        }
-        if (!merged) {
+        const std::size_t j = find_merge(out, first, words, t.action, true);
+        if (j != SIZE_MAX) {
+          out.value[j] += t.value;
+        } else {
           out.target.push_back(t.target);
           out.value.push_back(t.value);
           out.transition_action.push_back(t.action);
+          add_merge(out, first, out.target.size() - 1);
         }
       }
     }

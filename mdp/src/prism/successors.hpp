@@ -14,7 +14,8 @@
 namespace carepath::mdp::prism::detail {
 
 /// What a generator produced for a run of states, in order.
-struct SuccessorBuffer {
+// Cache-line aligned: one per thread, side by side in a vector, each written at every transition.
+struct alignas(64) SuccessorBuffer {
   std::vector<std::uint32_t> choice_count;      ///< per state
   std::vector<std::uint8_t> deadlock;           ///< per state: its self-loop was added
   std::vector<std::uint32_t> transition_count;  ///< per choice
@@ -30,7 +31,7 @@ struct SuccessorBuffer {
   [[nodiscard]] std::size_t pending_count(std::uint32_t words) const noexcept { return pending_words / words; }
 };
 
-class SuccessorGenerator {
+class alignas(64) SuccessorGenerator {
  public:
   SuccessorGenerator(const CompiledModel& model, const StateStore& states);
 
@@ -62,6 +63,15 @@ class SuccessorGenerator {
   std::uint32_t push_pending(const std::uint64_t* words, SuccessorBuffer& out) const;
   [[nodiscard]] bool pending_equals(const SuccessorBuffer& out, std::uint32_t pending, const std::uint64_t* words) const noexcept;
   [[nodiscard]] bool pending_less(const SuccessorBuffer& out, std::uint32_t a, std::uint32_t b) const noexcept;
+  // Merging outcomes to the same target: a linear scan of the transitions so far while they are few, a hash
+  // index over them (reset per merge run) once there are more (a synchronised DTMC step can have thousands).
+  void reset_merge_index(std::size_t expected);
+  /// The transition in [first, out.target.size()) to `words` with `action`, or SIZE_MAX; `add` inserts
+  /// out.target.size() - 1 as the entry for `words` when none exists (after the caller pushed it).
+  [[nodiscard]] std::size_t find_merge(const SuccessorBuffer& out, std::size_t first, const std::uint64_t* words, std::uint32_t action,
+                                       bool check_action) const noexcept;
+  void add_merge(const SuccessorBuffer& out, std::size_t first, std::size_t index);
+  [[nodiscard]] std::uint64_t hash_words(const std::uint64_t* words, std::uint32_t action) const noexcept;
 
   const CompiledModel& model_;
   const StateStore& states_;
@@ -82,6 +92,9 @@ class SuccessorGenerator {
   std::vector<double> choice_sums_;
   std::vector<RawTransition> raw_;
   std::vector<std::uint32_t> state_choices_;  // first transition of each choice of the state so far, then its end
+  std::vector<std::uint32_t> merge_slots_;    // open addressing: 1 + (transition - first), 0 empty
+  std::size_t merge_mask_ = 0;
+  bool merge_indexed_ = false;
 };
 
 }  // namespace carepath::mdp::prism::detail
