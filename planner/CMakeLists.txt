@@ -33,4 +33,7 @@ if(CAREPATH_BUILD_CLI)
   set_target_properties(carepath_prism PROPERTIES OUTPUT_NAME carepath-prism)
   target_include_directories(carepath_prism PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
   target_link_libraries(carepath_prism PRIVATE carepath::mdp carepath::core fmt::fmt $<BUILD_INTERFACE:carepath_warnings>)
+  # A script may start it once per model (the seed framework does): libstdc++ linked in, so that starting
+  # resolves a few hundred symbols fewer.
+  target_link_options(carepath_prism PRIVATE -static-libstdc++ -static-libgcc -no-pie)
 endif()
