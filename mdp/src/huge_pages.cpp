@@ -37,6 +37,11 @@ void advise_huge(void* p, std::size_t size) noexcept {
   if (last > first) (void)madvise(reinterpret_cast<void*>(first), last - first, MADV_HUGEPAGE);
 }
 
+// The end of the main heap advised so far: set past the first kSmallHeap at start (a small run's few
+// pages are cheaper as 4 KiB ones: a huge page is zeroed, and perhaps compacted for, whole). A thread's own
+// arena is not followed.
+std::atomic<std::uintptr_t> advised_end{0};
+
 bool enabled() noexcept {
   static const bool on = [] {
     const char* setting = std::getenv("CAREPATH_HUGE_PAGES");
@@ -45,14 +50,12 @@ bool enabled() noexcept {
       (void)mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's largest
       (void)mallopt(M_TRIM_THRESHOLD, 1 << 30);
       (void)mallopt(M_TOP_PAD, 64 << 20);
+      advised_end.store(reinterpret_cast<std::uintptr_t>(sbrk(0)) + kSmallHeap, std::memory_order_relaxed);
     }
     return yes;
   }();
   return on;
 }
-
-// The end of the main heap last advised; a thread's own arena is not followed.
-std::atomic<std::uintptr_t> advised_end{0};
 
 void* allocate(std::size_t size) {
   const bool huge = enabled();
@@ -60,15 +63,13 @@ void* allocate(std::size_t size) {
   if (p == nullptr) throw std::bad_alloc();
   if (!huge) return p;
   if (size >= kThreshold) advise_huge(p, size);
-  // A new stretch of the heap: advised before anything touches it (sbrk(0) reads a cached value).
-  // Only past the first 8 MiB of heap: a small run's few pages are cheaper as 4 KiB ones (a huge page is
-  // zeroed, and perhaps compacted for, whole).
-  static const auto heap_start = reinterpret_cast<std::uintptr_t>(sbrk(0));
-  const auto end = reinterpret_cast<std::uintptr_t>(sbrk(0));
+  // Past the advised part of the heap (or outside it): advise the heap's new stretch before it is touched
+  // (sbrk(0) reads a cached value).
   std::uintptr_t seen = advised_end.load(std::memory_order_relaxed);
-  if (end > heap_start + kSmallHeap && end > seen && advised_end.compare_exchange_strong(seen, end, std::memory_order_relaxed)) {
-    const std::uintptr_t from = std::max(seen, heap_start + kSmallHeap);
-    advise_huge(reinterpret_cast<void*>(from), end - from);
+  if (reinterpret_cast<std::uintptr_t>(p) + size <= seen) return p;
+  const auto end = reinterpret_cast<std::uintptr_t>(sbrk(0));
+  if (end > seen && advised_end.compare_exchange_strong(seen, end, std::memory_order_relaxed)) {
+    advise_huge(reinterpret_cast<void*>(seen), end - seen);
   }
   return p;
 }

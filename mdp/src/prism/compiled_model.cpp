@@ -237,13 +237,12 @@ void StateCodec::encode(const std::int32_t* values, std::uint64_t* words) const 
 }
 
 StateFunction CompiledModel::compile(const Expression& e, std::string_view what, std::string_view owner) const {
+  if (e.is_literal()) return StateFunction(e, ranges);  // nothing to fold (reward values, `true` guards)
   Expression folded;
   EvaluationError error;
   if (!folded_copy(e, constants, folded, error)) {
     fail(error.position, error.problem + " (in " + std::string(what) + (owner.empty() ? "" : " " + std::string(owner)) + ")");
   }
-  std::vector<VariableRange> ranges(codec.variables());
-  for (std::size_t v = 0; v < codec.variables(); ++v) ranges[v] = VariableRange{codec.layout(v).low, codec.layout(v).high};
   return StateFunction(std::move(folded), ranges);
 }
 
@@ -304,6 +303,7 @@ CompiledModel compile_model(const ModelDefinition& d, std::vector<Value> constan
   model.definition = &d;
   model.type = d.type;
   model.codec = StateCodec(layout_of(d, constants));
+  for (std::size_t v = 0; v < model.codec.variables(); ++v) model.ranges.push_back(VariableRange{model.codec.layout(v).low, model.codec.layout(v).high});
   model.constants = std::move(constants);
   const StateCodec& codec = model.codec;
   model.modules.resize(d.modules.size());

@@ -133,6 +133,7 @@ struct CompiledModel {
   std::vector<Value> constants;
   ModelType type = ModelType::kMdp;
   StateCodec codec;
+  std::vector<VariableRange> ranges;  ///< each variable's [low, high], for compiling expressions
   std::vector<CompiledCommand> commands;
   std::vector<CompiledModule> modules;
   std::vector<StateFunction> residuals;                    ///< the undecided parts of guards (CompiledModule::entries)

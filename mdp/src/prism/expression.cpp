@@ -503,10 +503,21 @@ bool evaluate(const Expression& e, std::span<const Value> constants, std::span<c
   return ev.run(e, out);
 }
 
+namespace {
+bool fold_node(Expression& e, std::span<const Value> constants, EvaluationError& error);
+}  // namespace
+
 bool fold(Expression& e, std::span<const Value> constants, EvaluationError& error) {
   for (auto& o : e.operands) {
     if (!fold(o, constants, error)) return false;
   }
+  return fold_node(e, constants, error);
+}
+
+namespace {
+
+// Folds the node itself, its operands being folded already.
+bool fold_node(Expression& e, std::span<const Value> constants, EvaluationError& error) {
   if (e.kind == ExprKind::kConstant) {
     Value v;
     Evaluator ev{constants, {}, error};
@@ -558,6 +569,8 @@ bool fold(Expression& e, std::span<const Value> constants, EvaluationError& erro
   e = Expression::literal(cast_to(v, type), at);
   return true;
 }
+
+}  // namespace
 
 bool folded_copy(const Expression& e, std::span<const Value> constants, Expression& out, EvaluationError& error) {
   switch (e.kind) {
@@ -628,7 +641,7 @@ bool folded_copy(const Expression& e, std::span<const Value> constants, Expressi
     if (!folded_copy(o, constants, f, error)) return false;
     result.operands.push_back(std::move(f));
   }
-  if (!fold(result, constants, error)) return false;
+  if (!fold_node(result, constants, error)) return false;  // its operands are folded already
   out = std::move(result);
   return true;
 }
