@@ -32,8 +32,8 @@ if(CAREPATH_BUILD_CLI)
   add_executable(carepath_prism $<TARGET_OBJECTS:carepath_huge_pages> cli/prism_main.cpp cli/prism_cli.cpp cli/prism_runner.cpp)
   set_target_properties(carepath_prism PROPERTIES OUTPUT_NAME carepath-prism)
   target_include_directories(carepath_prism PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-  target_link_libraries(carepath_prism PRIVATE carepath::mdp carepath::core fmt::fmt $<BUILD_INTERFACE:carepath_warnings>)
+  target_link_libraries(carepath_prism PRIVATE carepath::mdp carepath::core fmt::fmt-header-only $<BUILD_INTERFACE:carepath_warnings>)
   # A script may start it once per model (the seed framework does): libstdc++ linked in, so that starting
-  # resolves a few hundred symbols fewer.
+  # resolves a few hundred symbols fewer (fmt header-only for the same reason).
   target_link_options(carepath_prism PRIVATE -static-libstdc++ -static-libgcc -no-pie)
 endif()

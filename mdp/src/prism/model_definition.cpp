@@ -211,10 +211,12 @@ TypeContext types_of(const ModelDefinition& d, const std::vector<ExtraConstant>*
   return t;
 }
 
-void expect_type(const std::string& file, const Expression& e, ValueType wanted, const std::string& what) {
+// `what` names the expression in the message; it is only built when the type is wrong.
+template <typename What>
+void expect_type(const std::string& file, const Expression& e, ValueType wanted, const What& what) {
   const bool ok = wanted == ValueType::kDouble ? (e.type == ValueType::kDouble || e.type == ValueType::kInt) : e.type == wanted;
   if (!ok) {
-    fail(file, e.position, what + " must be " + (wanted == ValueType::kBool ? "a boolean" : wanted == ValueType::kInt ? "an integer" : "a number") +
+    fail(file, e.position, std::string(what()) + " must be " + (wanted == ValueType::kBool ? "a boolean" : wanted == ValueType::kInt ? "an integer" : "a number") +
                                ", but \"" + to_string(e) + "\" is " + (e.type == ValueType::kBool ? "a boolean" : e.type == ValueType::kInt ? "an integer" : "a double"));
   }
 }
@@ -425,7 +427,7 @@ ModelDefinition check_model(ModelFile f) {
   for (auto& c : d.constants) {
     if (!c.value) continue;
     type_check(*c.value, types, file);
-    expect_type(file, *c.value, c.type, "constant " + c.name + " (declared " + std::string(type_name(c.type)) + ")");
+    expect_type(file, *c.value, c.type, [&] { return "constant " + c.name + " (declared " + std::string(type_name(c.type)) + ")"; });
   }
 
   // Variables: globals, then each module's.
@@ -445,18 +447,18 @@ ModelDefinition check_model(ModelFile f) {
       if (v.low) {
         resolve_names(*v.low, names, file);
         type_check(*v.low, types, file);
-        expect_type(file, *v.low, ValueType::kInt, "the lower bound of " + v.name);
+        expect_type(file, *v.low, ValueType::kInt, [&] { return "the lower bound of " + v.name; });
       }
       if (v.high) {
         resolve_names(*v.high, names, file);
         type_check(*v.high, types, file);
-        expect_type(file, *v.high, ValueType::kInt, "the upper bound of " + v.name);
+        expect_type(file, *v.high, ValueType::kInt, [&] { return "the upper bound of " + v.name; });
       }
       if (v.init) {
         names.what = "the initial value of " + v.name;
         resolve_names(*v.init, names, file);
         type_check(*v.init, types, file);
-        expect_type(file, *v.init, v.kind == VariableDecl::Kind::kBool ? ValueType::kBool : ValueType::kInt, "the initial value of " + v.name);
+        expect_type(file, *v.init, v.kind == VariableDecl::Kind::kBool ? ValueType::kBool : ValueType::kInt, [&] { return "the initial value of " + v.name; });
         if (f.init) fail(file, v.init->position, "initial values of variables cannot be combined with an init ... endinit block");
       }
     }
@@ -497,16 +499,16 @@ ModelDefinition check_model(ModelFile f) {
       cd.text = c.text;
       resolve_names(c.guard, names, file);
       type_check(c.guard, types, file);
-      expect_type(file, c.guard, ValueType::kBool, "the guard of a command");
+      expect_type(file, c.guard, ValueType::kBool, [&] { return "the guard of a command"; });
       cd.guard = std::move(c.guard);
       for (auto& u : c.updates) {
         if (u.probability) {
           any_probability = true;
           resolve_names(*u.probability, names, file);
           type_check(*u.probability, types, file);
-          expect_type(file, *u.probability, ValueType::kDouble, "a probability or rate");
+          expect_type(file, *u.probability, ValueType::kDouble, [&] { return "a probability or rate"; });
         }
-        std::set<std::int32_t> assigned;
+        std::vector<std::int32_t> assigned;  // an update assigns a few variables
         for (auto& a : u.assignments) {
           a.variable_index = d.find_variable(a.variable);
           if (a.variable_index < 0) fail(file, a.position, "update of " + a.variable + "', which is not a variable");
@@ -518,10 +520,13 @@ ModelDefinition check_model(ModelFile f) {
           if (var.module < 0 && !c.action.empty()) {
             fail(file, a.position, "a synchronising command ([" + c.action + "]) cannot update global variable " + a.variable);
           }
-          if (!assigned.insert(a.variable_index).second) fail(file, a.position, "variable " + a.variable + " is updated twice in one update");
+          if (std::find(assigned.begin(), assigned.end(), a.variable_index) != assigned.end()) {
+            fail(file, a.position, "variable " + a.variable + " is updated twice in one update");
+          }
+          assigned.push_back(a.variable_index);
           resolve_names(a.value, names, file);
           type_check(a.value, types, file);
-          expect_type(file, a.value, var.kind == VariableDecl::Kind::kBool ? ValueType::kBool : ValueType::kInt, "the new value of " + a.variable);
+          expect_type(file, a.value, var.kind == VariableDecl::Kind::kBool ? ValueType::kBool : ValueType::kInt, [&] { return "the new value of " + a.variable; });
         }
       }
       cd.updates = std::move(c.updates);
@@ -546,7 +551,7 @@ ModelDefinition check_model(ModelFile f) {
   for (auto& l : f.labels) {
     resolve_names(l.expression, names, file);
     type_check(l.expression, types, file);
-    expect_type(file, l.expression, ValueType::kBool, "label \"" + l.name + "\"");
+    expect_type(file, l.expression, ValueType::kBool, [&] { return "label \"" + l.name + "\""; });
     d.labels.push_back(std::move(l));
   }
   for (auto& r : f.rewards) {
@@ -568,10 +573,10 @@ ModelDefinition check_model(ModelFile f) {
       }
       resolve_names(item.guard, names, file);
       type_check(item.guard, types, file);
-      expect_type(file, item.guard, ValueType::kBool, "the guard of a reward item");
+      expect_type(file, item.guard, ValueType::kBool, [&] { return "the guard of a reward item"; });
       resolve_names(item.value, names, file);
       type_check(item.value, types, file);
-      expect_type(file, item.value, ValueType::kDouble, "a reward");
+      expect_type(file, item.value, ValueType::kDouble, [&] { return "a reward"; });
       id.guard = std::move(item.guard);
       id.value = std::move(item.value);
       rd.items.push_back(std::move(id));
@@ -581,7 +586,7 @@ ModelDefinition check_model(ModelFile f) {
   if (f.init) {
     resolve_names(*f.init, names, file);
     type_check(*f.init, types, file);
-    expect_type(file, *f.init, ValueType::kBool, "the init ... endinit expression");
+    expect_type(file, *f.init, ValueType::kBool, [&] { return "the init ... endinit expression"; });
     d.init = std::move(f.init);
   }
   // Formulas kept for properties, resolved and type-checked like the rest (as PRISM checks every formula).
