@@ -18,7 +18,6 @@
 #include <fstream>
 #include <cstdlib>
 #include <random>
-#include <regex>
 #include <span>
 #include <sstream>
 #include <string>
@@ -254,8 +253,20 @@ TEST(MutatedInput, PrismLanguageBuildsOrFailsWithFileLineAndColumn) {
   sources.emplace_back(kBenchmarks / "csma2_2/csma2_2.nm", "");
   sources.emplace_back(kBenchmarks / "brp_N16_MAX2/brp_N16_MAX2.pm", "N=16,MAX=2");
   sources.emplace_back(kBenchmarks / "consensus_coin2_K4/consensus_coin2_K4.nm", "K=4");
-  const std::regex placed(R"(^m\.prism:[0-9]+:[0-9]+: .+)");
-  const std::regex named(R"(^(constant .+ of )?m\.prism[: ].+)");
+  // "m.prism:LINE:COLUMN: problem" (no std::regex: GCC 12 warns falsely inside it in the sanitizer build).
+  auto placed = [](const std::string& what) {
+    std::size_t i = std::string("m.prism:").size();
+    if (what.rfind("m.prism:", 0) != 0) return false;
+    for (int field = 0; field < 2; ++field) {
+      const std::size_t digits = i;
+      while (i < what.size() && what[i] >= '0' && what[i] <= '9') ++i;
+      if (i == digits || i >= what.size() || what[i] != ':') return false;
+      ++i;
+    }
+    return what.size() > i + 1 && what[i] == ' ';
+  };
+  // The file named: "m.prism: ..." or "constant N (int) of m.prism has no value ...".
+  auto named = [](const std::string& what) { return what.rfind("m.prism", 0) == 0 || what.find(" of m.prism ") != std::string::npos; };
   std::mt19937_64 rng(std::getenv("CAREPATH_MUTATION_SEED") ? std::stoull(std::getenv("CAREPATH_MUTATION_SEED")) : 20261218);
   std::size_t built = 0, refused = 0;
   Solver solver;
@@ -285,14 +296,14 @@ TEST(MutatedInput, PrismLanguageBuildsOrFailsWithFileLineAndColumn) {
       }
     } catch (const prism::LanguageError& e) {
       ++refused;
-      EXPECT_TRUE(std::regex_match(std::string(e.what()), placed)) << context << ": " << e.what();
+      EXPECT_TRUE(placed(e.what())) << context << ": " << e.what();
       EXPECT_GT(e.line(), 0u) << context << ": " << e.what();
     } catch (const ModelError& e) {  // the state limit, 32-bit numbering
       ++refused;
-      EXPECT_TRUE(std::regex_match(std::string(e.what()), named)) << context << ": " << e.what();
+      EXPECT_TRUE(named(e.what())) << context << ": " << e.what();
     } catch (const std::invalid_argument& e) {  // a constant left without a value (or never declared)
       ++refused;
-      EXPECT_TRUE(std::regex_match(std::string(e.what()), named) || std::string(e.what()).find("constant") != std::string::npos)
+      EXPECT_TRUE(named(e.what()) || std::string(e.what()).find("constant") != std::string::npos)
           << context << ": " << e.what();
     }
   }
