@@ -235,7 +235,35 @@ void Builder::write_model(BuiltModel& out) const {
   auto action_string = [&](std::uint32_t id) -> std::string_view { return id == 0 ? std::string_view("null") : std::string_view(table[id]); };
 
   std::uint32_t c_out = 0, j_out = 0;
+  // States come in PRISM's order, so the discovery-order arrays are read at random: each is fetched a few
+  // states ahead (the state's first choice, then its choices' first transitions, then their targets).
+  constexpr std::uint32_t kAhead = 24;
+  auto prefetch_state = [&](std::uint32_t s, int stage) {
+    if (s >= n) return;
+    const std::uint32_t old = order_[s];
+    if (stage == 0) {
+      __builtin_prefetch(&state_first_choice_[old]);
+      return;
+    }
+    const std::uint32_t c = state_first_choice_[old];
+    if (stage == 1) {
+      __builtin_prefetch(&choice_first_transition_[c]);
+      __builtin_prefetch(&choice_action_[c]);
+      return;
+    }
+    const std::uint32_t j = choice_first_transition_[c];
+    if (stage == 2) {
+      __builtin_prefetch(&target_[j]);
+      __builtin_prefetch(&value_[j]);
+      return;
+    }
+    __builtin_prefetch(&rank_[target_[j]]);
+  };
   for (std::uint32_t s = 0; s < n; ++s) {
+    prefetch_state(s + kAhead, 0);
+    prefetch_state(s + kAhead * 3 / 4, 1);
+    prefetch_state(s + kAhead / 2, 2);
+    prefetch_state(s + kAhead / 4, 3);
     const std::uint32_t old = order_[s];
     a.group_start[s] = c_out;
     const std::uint32_t c_begin = state_first_choice_[old];
