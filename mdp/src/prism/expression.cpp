@@ -166,7 +166,53 @@ std::vector<std::int32_t> variables_read(const Expression& e) {
   return out;
 }
 
+namespace {
+
+// The common guard parts, tabulated without the interpreter: `x OP c` or `c OP x` for an integer literal c,
+// `b` and `!b` for the variable itself. Gives false when e has another shape.
+bool tabulate_simple(const Expression& e, std::int32_t variable, std::int64_t low, std::int64_t high, std::vector<Slot>& out) {
+  auto is_var = [&](const Expression& x) { return x.kind == ExprKind::kVariable && x.variable == variable; };
+  auto fill = [&](auto&& holds) {
+    out.clear();
+    out.reserve(static_cast<std::size_t>(high - low + 1));
+    for (std::int64_t v = low; v <= high; ++v) out.push_back(Slot{holds(v) ? 1 : 0});
+    return true;
+  };
+  if (e.type != ValueType::kBool) return false;
+  if (is_var(e)) return fill([](std::int64_t v) { return v != 0; });
+  if (e.kind == ExprKind::kUnary && e.op == Operator::kNot && is_var(e.operands[0])) return fill([](std::int64_t v) { return v == 0; });
+  if (e.kind != ExprKind::kBinary || e.operands.size() != 2) return false;
+  const Expression& a = e.operands[0];
+  const Expression& b = e.operands[1];
+  const bool var_left = is_var(a) && b.is_literal() && b.value.type == ValueType::kInt;
+  const bool var_right = is_var(b) && a.is_literal() && a.value.type == ValueType::kInt;
+  if (!var_left && !var_right) return false;
+  const std::int64_t c = var_left ? b.value.integer : a.value.integer;
+  Operator op = e.op;
+  if (var_right) {  // c OP x is x OP' c
+    switch (op) {
+      case Operator::kLt: op = Operator::kGt; break;
+      case Operator::kLe: op = Operator::kGe; break;
+      case Operator::kGt: op = Operator::kLt; break;
+      case Operator::kGe: op = Operator::kLe; break;
+      default: break;
+    }
+  }
+  switch (op) {
+    case Operator::kEq: return fill([c](std::int64_t v) { return v == c; });
+    case Operator::kNe: return fill([c](std::int64_t v) { return v != c; });
+    case Operator::kLt: return fill([c](std::int64_t v) { return v < c; });
+    case Operator::kLe: return fill([c](std::int64_t v) { return v <= c; });
+    case Operator::kGt: return fill([c](std::int64_t v) { return v > c; });
+    case Operator::kGe: return fill([c](std::int64_t v) { return v >= c; });
+    default: return false;
+  }
+}
+
+}  // namespace
+
 bool tabulate(const Expression& e, std::int32_t variable, std::int64_t low, std::int64_t high, std::size_t variables, std::vector<Slot>& out) {
+  if (tabulate_simple(e, variable, low, high, out)) return true;
   std::vector<std::int32_t> state(variables, 0);
   out.clear();
   for (std::int64_t v = low; v <= high; ++v) {
