@@ -360,6 +360,12 @@ CompiledModel compile_model(const ModelDefinition& d, std::vector<Value> constan
   }
   // (Static outcomes point into their command's `updates`: moving a command moves that vector's buffer,
   // not its elements, so the pointers stay valid.)
+  model.summary.reserve(model.commands.size());
+  for (const CompiledCommand& c : model.commands) {
+    model.summary.push_back(CompiledModel::CommandSummary{c.action, c.module, c.is_static ? c.static_outcomes.data() : nullptr,
+                                                          static_cast<std::uint32_t>(c.static_outcomes.size()), c.is_static,
+                                                          !c.static_fault.empty()});
+  }
   model.modules_with_action.assign(d.actions.size() + 1, {});
   for (std::size_t m = 0; m < d.modules.size(); ++m) {
     for (const std::uint32_t a : d.modules[m].alphabet) model.modules_with_action[a].push_back(static_cast<std::uint32_t>(m));

@@ -129,12 +129,27 @@ struct CompiledModule {
 };
 
 struct CompiledModel {
+  // Moved, never copied: `summary` points into `commands`' outcomes.
+  CompiledModel() = default;
+  CompiledModel(const CompiledModel&) = delete;
+  CompiledModel& operator=(const CompiledModel&) = delete;
+  CompiledModel(CompiledModel&&) noexcept = default;
+  CompiledModel& operator=(CompiledModel&&) noexcept = default;
   const ModelDefinition* definition = nullptr;
   std::vector<Value> constants;
   ModelType type = ModelType::kMdp;
   StateCodec codec;
   std::vector<VariableRange> ranges;  ///< each variable's [low, high], for compiling expressions
   std::vector<CompiledCommand> commands;
+  /// What the exploration loop reads of each command, side by side (a CompiledCommand is hundreds of bytes):
+  /// its action and module, and for a static command its outcomes (static_faulty: its check failed).
+  struct CommandSummary {
+    std::uint32_t action = 0, module = 0;
+    const Outcome* static_outcomes = nullptr;  ///< null unless is_static
+    std::uint32_t static_count = 0;
+    bool is_static = false, static_faulty = false;
+  };
+  std::vector<CommandSummary> summary;
   std::vector<CompiledModule> modules;
   std::vector<StateFunction> residuals;                    ///< the undecided parts of guards (CompiledModule::entries)
   std::vector<std::vector<std::uint32_t>> modules_with_action;  ///< per action: the modules whose alphabet has it

@@ -210,7 +210,7 @@ void SuccessorGenerator::collect_enabled() {
         const CompiledCommand& command = model_.commands[c];
         bool enabled = false;
         if (!command.guard.boolean(state, enabled)) model_.function_fault(command.guard, "the guard", &command, state);
-        if (enabled) enabled_.push_back(Enabled{command.action, command.module, c});
+        if (enabled) enabled_.push_back(Enabled{model_.summary[c].action, model_.summary[c].module, c});
       }
       continue;
     }
@@ -224,7 +224,7 @@ void SuccessorGenerator::collect_enabled() {
         if (!residual.boolean(state, enabled)) model_.function_fault(residual, "the guard", &model_.commands[entry.command], state);
         if (!enabled) continue;
       }
-      const CompiledCommand& command = model_.commands[entry.command];
+      const CompiledModel::CommandSummary& command = model_.summary[entry.command];
       enabled_.push_back(Enabled{command.action, command.module, entry.command});
     }
   }
@@ -243,12 +243,12 @@ void SuccessorGenerator::collect_enabled() {
 }
 
 void SuccessorGenerator::evaluate_outcomes(std::uint32_t c) {
-  const CompiledCommand& command = model_.commands[c];
   const std::int32_t* state = values_.data();
-  if (command.is_static) {
-    if (!command.static_fault.empty()) model_.fail_in_state(command, state, command.static_fault);
+  if (model_.summary[c].is_static) {
+    if (model_.summary[c].static_faulty) model_.fail_in_state(model_.commands[c], state, model_.commands[c].static_fault);
     return;
   }
+  const CompiledCommand& command = model_.commands[c];
   if (stamp_[c] == stamp_value_) return;
   stamp_[c] = stamp_value_;
   outcome_start_[c] = static_cast<std::uint32_t>(outcomes_.size());
@@ -373,7 +373,7 @@ void SuccessorGenerator::system_combinations() {
   for (auto& ch : choices) {
     // The commands in module order, so that probabilities multiply as in the default composition.
     std::sort(ch.commands.begin(), ch.commands.end(),
-              [&](std::uint32_t x, std::uint32_t y) { return model_.commands[x].module < model_.commands[y].module; });
+              [&](std::uint32_t x, std::uint32_t y) { return model_.summary[x].module < model_.summary[y].module; });
     combinations_.push_back(Combination{ch.action, static_cast<std::uint32_t>(parts_.size()), static_cast<std::uint32_t>(ch.commands.size())});
     parts_.insert(parts_.end(), ch.commands.begin(), ch.commands.end());
   }
@@ -388,9 +388,9 @@ void SuccessorGenerator::expand(const Combination& combination, SuccessorBuffer&
   std::uint64_t total = 1;
   for (std::uint32_t i = 0; i < combination.count; ++i) {
     const std::uint32_t c = parts_[combination.first + i];
-    const CompiledCommand& command = model_.commands[c];
-    bases_[i] = command.is_static ? command.static_outcomes.data() : outcomes_.data() + outcome_start_[c];
-    counts_[i] = command.is_static ? static_cast<std::uint32_t>(command.static_outcomes.size()) : outcome_count_[c];
+    const CompiledModel::CommandSummary& command = model_.summary[c];
+    bases_[i] = command.is_static ? command.static_outcomes : outcomes_.data() + outcome_start_[c];
+    counts_[i] = command.is_static ? command.static_count : outcome_count_[c];
     total *= counts_[i];
   }
   digits_.assign(combination.count, 0);
