@@ -106,7 +106,8 @@ class ModelSource {
 struct BuildOptions {
   /// The most reachable states explored before the build stops with a clear error (a state-space
   /// explosion must not end in an out-of-memory kill). carepath check --max-states sets it.
-  std::uint64_t max_states = 50'000'000;
+  /// 20 million: some 3-7 GB at the case studies' 150-360 bytes per state (peak, while building).
+  std::uint64_t max_states = 20'000'000;
   /// Also fill Model::state_valuations (one 64-bit value per variable and state; BuiltModel::states holds
   /// the same values packed, which is what the front end itself reads).
   bool state_valuations = false;
