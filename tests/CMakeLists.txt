@@ -41,6 +41,13 @@ carepath_add_test(test_planner
   planner/test_campaign.cpp)
 
 add_subdirectory(cli)
+# carepath-prism's command line, in process.
+if(CAREPATH_BUILD_CLI)
+  carepath_add_test(test_prism_cli cli/test_prism_cli.cpp ${PROJECT_SOURCE_DIR}/planner/cli/prism_cli.cpp
+                    ${PROJECT_SOURCE_DIR}/planner/cli/prism_runner.cpp)
+  target_include_directories(test_prism_cli PRIVATE ${PROJECT_SOURCE_DIR}/planner/cli ${PROJECT_BINARY_DIR}/planner/generated)
+  target_link_libraries(test_prism_cli PRIVATE fmt::fmt)
+endif()
 add_subdirectory(consumer)
 
 # Counts global allocations, so it is a program of its own.
