@@ -158,6 +158,24 @@ void visit_mutable(Expression& e, const std::function<void(Expression&)>& f) {
   for (auto& o : e.operands) visit_mutable(o, f);
 }
 
+namespace {
+void single_variable_into(const Expression& e, std::int32_t& found) {
+  if (found == -2) return;
+  if (e.kind == ExprKind::kVariable) {
+    if (found == -1) found = e.variable;
+    else if (found != e.variable) found = -2;
+    return;
+  }
+  for (const auto& o : e.operands) single_variable_into(o, found);
+}
+}  // namespace
+
+std::int32_t single_variable(const Expression& e) {
+  std::int32_t found = -1;
+  single_variable_into(e, found);
+  return found;
+}
+
 std::vector<std::int32_t> variables_read(const Expression& e) {
   std::vector<std::int32_t> out;
   visit(e, [&](const Expression& x) {

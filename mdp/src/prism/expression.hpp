@@ -52,6 +52,8 @@ void visit_mutable(Expression& e, const std::function<void(Expression&)>& f);
 [[nodiscard]] bool reads_variables(const Expression& e);
 /// The variables an expression reads, each once, in order of first appearance.
 [[nodiscard]] std::vector<std::int32_t> variables_read(const Expression& e);
+/// The one variable e reads: its index; -1 when it reads none, -2 when it reads several (no allocation).
+[[nodiscard]] std::int32_t single_variable(const Expression& e);
 /// The value of `e` (which reads only `variable`) at each value low..high of it, as slots of e's type
 /// (doubles in d, ints and booleans in i); false if one of them faults. `variables` sizes the state.
 bool tabulate(const Expression& e, std::int32_t variable, std::int64_t low, std::int64_t high, std::size_t variables, std::vector<Slot>& out);

@@ -71,18 +71,17 @@ void Program::emit_value(const Expression& e) {
   DepthTracker& depth = depth_;
   // A subexpression of one small-range variable (other than the variable itself): its values, tabulated.
   if (!ranges_.empty() && e.kind != ExprKind::kLiteral && e.kind != ExprKind::kVariable) {
-    const auto read = variables_read(e);
-    if (read.size() == 1) {
-      const VariableRange& r = ranges_[static_cast<std::size_t>(read.front())];
+    if (const std::int32_t v = single_variable(e); v >= 0) {
+      const VariableRange& r = ranges_[static_cast<std::size_t>(v)];
       std::vector<Slot> values;
-      if (r.high - r.low + 1 <= kMaxTable && tabulate(e, read.front(), r.low, r.high, ranges_.size(), values)) {
+      if (r.high - r.low + 1 <= kMaxTable && tabulate(e, v, r.low, r.high, ranges_.size(), values)) {
         Slot at{0};
         at.i = static_cast<std::int64_t>(tables_.size());
         Slot low{0};
         low.i = r.low;
         tables_.push_back(low);
         tables_.insert(tables_.end(), values.begin(), values.end());
-        push(Opcode::kTable, static_cast<std::uint32_t>(read.front()), at);
+        push(Opcode::kTable, static_cast<std::uint32_t>(v), at);
         depth.add(1);
         return;
       }

@@ -21,9 +21,7 @@ StateFunction::StateFunction(Expression folded, std::span<const VariableRange> r
     else constant_.i = e.value.integer;
     return;
   }
-  const auto read = variables_read(e);
-  if (read.size() == 1) {
-    const std::int32_t v = read.front();
+  if (const std::int32_t v = single_variable(e); v >= 0) {
     const VariableRange& r = ranges[static_cast<std::size_t>(v)];
     if (small(r) && tabulate(e, v, r.low, r.high, ranges.size(), table_)) {
       form_ = Form::kTable;
@@ -35,12 +33,12 @@ StateFunction::StateFunction(Expression folded, std::span<const VariableRange> r
   // A conjunction, or a disjunction of conjunctions: each conjunct a bit test where it reads one small
   // variable (and tabulates without a fault), else a program.
   auto add_conjunct = [&](const Expression& c) {
-    const auto r = variables_read(c);
+    const std::int32_t v = single_variable(c);
     Conjunct conjunct;
     std::vector<Slot> values;
-    if (r.size() == 1 && small(ranges[static_cast<std::size_t>(r.front())]) &&
-        tabulate(c, r.front(), ranges[static_cast<std::size_t>(r.front())].low, ranges[static_cast<std::size_t>(r.front())].high, ranges.size(), values)) {
-      conjunct.variable = static_cast<std::uint32_t>(r.front());
+    if (v >= 0 && small(ranges[static_cast<std::size_t>(v)]) &&
+        tabulate(c, v, ranges[static_cast<std::size_t>(v)].low, ranges[static_cast<std::size_t>(v)].high, ranges.size(), values)) {
+      conjunct.variable = static_cast<std::uint32_t>(v);
       conjunct.low = ranges[conjunct.variable].low;
       conjunct.bits = static_cast<std::uint32_t>(bits_.size());
       bits_.resize(bits_.size() + (values.size() + 63) / 64, 0);
