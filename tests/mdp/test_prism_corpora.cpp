@@ -160,7 +160,9 @@ void expect_export_equal(const prism::BuiltModel& built, const Benchmark& b) {
   prism::export_explicit(built, b.name, [&](const std::string& file, const std::string& text) { ours[file] = text; });
   std::map<std::string, std::string> prism_rewards;  // "srew: # Reward structure ..." -> PRISM's text
   for (const auto& entry : fs::directory_iterator(b.dir)) {
-    const std::string ext = entry.path().extension().string();
+    fs::path plain = entry.path();
+    if (plain.extension() == ".gz") plain.replace_extension();  // PRISM's larger exports are compressed
+    const std::string ext = plain.extension().string();
     if (ext != ".srew" && ext != ".trew") continue;
     const std::string text = slurp(entry.path());
     prism_rewards[ext + text.substr(0, text.find('\n'))] = text;
