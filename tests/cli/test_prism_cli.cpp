@@ -40,13 +40,6 @@ std::vector<std::string> results(const std::string& log) {
   return out;
 }
 
-std::string squeezed(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    if (c != ' ') out += c;
-  }
-  return out;
-}
 
 }  // namespace
 
@@ -67,7 +60,7 @@ TEST(PrismCommandLine, EveryYorkModelPrintsPrismsExactValues) {
       ASSERT_EQ(printed[model].size(), props.size()) << model << "\n" << log;
     }
     std::size_t k = 0;
-    while (k < props.size() && props[k] != squeezed(row.at("property"))) ++k;
+    while (k < props.size() && props[k] != carepath::test::without_blanks(row.at("property"))) ++k;
     ASSERT_LT(k, props.size()) << row.at("property");
     const std::string& token = printed[model][k];
     const double expected = carepath::test::parse_value(row.at("value_precise"));

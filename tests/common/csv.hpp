@@ -57,6 +57,16 @@ inline std::vector<CsvRow> read_csv(const std::string& path) {
   return rows;
 }
 
+/// A property as results.csv spells it and as a properties file does compare equal once blanks are dropped
+/// ("Pmax=? [ F (end & s=final) ]" and "Pmax=? [F (end & s=final)]").
+inline std::string without_blanks(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (c != ' ') out += c;
+  }
+  return out;
+}
+
 inline double parse_value(const std::string& s) {
   if (s == "Infinity") return std::numeric_limits<double>::infinity();
   return std::stod(s);

@@ -53,15 +53,6 @@ prism::BuildOptions one_thread() {
   return o;
 }
 
-// Properties as results.csv and york.props spell them compare equal once blanks are dropped.
-std::string squeezed(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    if (c != ' ') out += c;
-  }
-  return out;
-}
-
 }  // namespace
 
 // ---- York: the seed framework's Model_N.prism shape ----------------------------------------------------
@@ -87,7 +78,7 @@ TEST(PrismYorkCorpus, EveryModelThroughTheFrontEndMatchesPrismExact) {
     for (const auto* row : model_rows) {
       const std::ptrdiff_t k = [&] {
         for (std::size_t i = 0; i < props.size(); ++i) {
-          if (squeezed(props.text(i)) == squeezed(row->at("property"))) return static_cast<std::ptrdiff_t>(i);
+          if (carepath::test::without_blanks(props.text(i)) == carepath::test::without_blanks(row->at("property"))) return static_cast<std::ptrdiff_t>(i);
         }
         return std::ptrdiff_t{-1};
       }();
@@ -210,7 +201,7 @@ TEST(PrismBenchmarkSources, CountsExportsAndValuesMatchPrismsExplicitExport) {
     for (const auto& text : b.properties) {
       std::ptrdiff_t k = -1;
       for (std::size_t i = 0; i < props.size(); ++i) {
-        if (squeezed(props.text(i)) == squeezed(text)) k = static_cast<std::ptrdiff_t>(i);
+        if (carepath::test::without_blanks(props.text(i)) == carepath::test::without_blanks(text)) k = static_cast<std::ptrdiff_t>(i);
       }
       ASSERT_GE(k, 0) << text;
       const Result ours = check(built.model, props.instantiate(static_cast<std::size_t>(k), built, {}), {}, solver);
