@@ -488,26 +488,7 @@ std::vector<Value> constant_values(const ModelDefinition& model, const ConstantV
   std::vector<Value> values(model.constants.size());
   for (const std::uint32_t i : model.evaluation_order) {
     const auto& c = model.constants[i];
-    Value v;
-    if (c.value) {
-      EvaluationError error;
-      if (!evaluate(*c.value, values, {}, v, error)) {
-        throw LanguageError(model.name, error.position.line, error.position.column, error.problem + " (in the definition of constant " + c.name + ")");
-      }
-    } else {
-      const auto it = given.find(c.name);
-      if (it == given.end()) {
-        throw std::invalid_argument("constant " + c.name + " (" + std::string(type_name(c.type)) + ") of " + model.name +
-                                    " has no value: give it with --const " + c.name + "=VALUE");
-      }
-      v = it->second;
-      const bool ok = v.type == c.type || (c.type == ValueType::kDouble && v.type == ValueType::kInt);
-      if (!ok) {
-        throw std::invalid_argument("constant " + c.name + " of " + model.name + " is declared " + std::string(type_name(c.type)) + ", but is given " +
-                                    v.to_string() + " (" + std::string(type_name(v.type)) + ")");
-      }
-    }
-    values[i] = cast_to(v, c.type);
+    values[i] = constant_value(model.name, c.name, c.type, c.value ? &*c.value : nullptr, values, given);
   }
   return values;
 }

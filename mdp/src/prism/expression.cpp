@@ -636,6 +636,29 @@ bool fold_node(Expression& e, std::span<const Value> constants, EvaluationError&
 
 }  // namespace
 
+Value constant_value(const std::string& file, const std::string& name, ValueType type, const Expression* definition,
+                     std::span<const Value> constants, const ConstantValues& given) {
+  Value v;
+  if (definition != nullptr) {
+    EvaluationError error;
+    if (!evaluate(*definition, constants, {}, v, error)) {
+      throw LanguageError(file, error.position.line, error.position.column, error.problem + " (in the definition of constant " + name + ")");
+    }
+    return cast_to(v, type);
+  }
+  const auto it = given.find(name);
+  if (it == given.end()) {
+    throw std::invalid_argument("constant " + name + " (" + std::string(type_name(type)) + ") of " + file +
+                                " has no value: give it with --const " + name + "=VALUE");
+  }
+  v = it->second;
+  if (!(v.type == type || (type == ValueType::kDouble && v.type == ValueType::kInt))) {
+    throw std::invalid_argument("constant " + name + " of " + file + " is declared " + std::string(type_name(type)) + ", but is given " +
+                                v.to_string() + " (" + std::string(type_name(v.type)) + ")");
+  }
+  return cast_to(v, type);
+}
+
 bool folded_copy(const Expression& e, std::span<const Value> constants, Expression& out, EvaluationError& error) {
   switch (e.kind) {
     case ExprKind::kLiteral:

@@ -36,6 +36,13 @@ bool evaluate(const Expression& e, std::span<const Value> constants, std::span<c
 /// The value converted to `type` as PRISM casts (int -> double; nothing else converts).
 [[nodiscard]] Value cast_to(const Value& v, ValueType type);
 
+/// One constant's value: its definition evaluated over the constants before it (`constants`), or, declared
+/// without one, the caller's value by name (an int may stand for a double), cast to the declared type.
+/// Throws LanguageError for a fault in the definition, std::invalid_argument for a missing or mistyped
+/// given value; `file` names the model or properties file in the message.
+[[nodiscard]] Value constant_value(const std::string& file, const std::string& name, ValueType type, const Expression* definition,
+                                   std::span<const Value> constants, const ConstantValues& given);
+
 /// Replaces constants by their values and folds every part that reads no variable (errors in a part that
 /// is evaluated are reported as evaluate() does); simplifies true & x, false | x, ? : on a literal.
 bool fold(Expression& e, std::span<const Value> constants, EvaluationError& error);

@@ -349,25 +349,8 @@ std::vector<Value> all_constants(const PropertyFile& f, const BuiltModel& built,
   values.resize(base + f.constant_types.size());
   for (const std::uint32_t i : f.constant_order) {
     const auto& decl = f.constant_types[i];
-    Value v;
-    if (f.constant_values[i]) {
-      EvaluationError error;
-      if (!evaluate(*f.constant_values[i], values, {}, v, error)) {
-        throw LanguageError(f.name, error.position.line, error.position.column, error.problem + " (in the definition of constant " + decl.name + ")");
-      }
-    } else {
-      const auto it = given.find(decl.name);
-      if (it == given.end()) {
-        throw std::invalid_argument("constant " + decl.name + " (" + std::string(type_name(decl.type)) + ") of " + f.name +
-                                    " has no value: give it with --const " + decl.name + "=VALUE");
-      }
-      v = it->second;
-      if (!(v.type == decl.type || (decl.type == ValueType::kDouble && v.type == ValueType::kInt))) {
-        throw std::invalid_argument("constant " + decl.name + " of " + f.name + " is declared " + std::string(type_name(decl.type)) +
-                                    ", but is given " + v.to_string());
-      }
-    }
-    values[base + i] = cast_to(v, decl.type);
+    const Expression* definition = f.constant_values[i] ? &*f.constant_values[i] : nullptr;
+    values[base + i] = constant_value(f.name, decl.name, decl.type, definition, values, given);
   }
   return values;
 }
