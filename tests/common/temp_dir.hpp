@@ -40,4 +40,16 @@ class TempDir {
   std::filesystem::path path_;
 };
 
+/// A file's whole text ("" if it cannot be opened); a gzip-compressed file is read through zlib.
+inline std::string read_text(const std::filesystem::path& p) {
+  gzFile f = gzopen(p.c_str(), "rb");
+  if (f == nullptr) return {};
+  std::string text;
+  char buffer[1 << 16];
+  int n = 0;
+  while ((n = gzread(f, buffer, sizeof buffer)) > 0) text.append(buffer, static_cast<std::size_t>(n));
+  gzclose(f);
+  return text;
+}
+
 }  // namespace carepath::test

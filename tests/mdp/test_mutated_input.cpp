@@ -31,13 +31,6 @@ using namespace carepath::mdp;
 const fs::path kYorkExplicit = fs::path(CAREPATH_SOURCE_DIR) / "tests/data/york/explicit";
 const fs::path kBenchmarks = fs::path(CAREPATH_SOURCE_DIR) / "tests/data/benchmarks";
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 void spit(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
 
 // "m2.srew": a reward file's name in the round's folder (appended: GCC 12 warns falsely of overlapping
@@ -167,7 +160,7 @@ TEST(MutatedInput, PrismExplicitFilesLoadOrAreRefusedWithModelError) {
     const std::size_t corrupt = rng() % from.size();
     for (std::size_t k = 0; k < from.size(); ++k) {
       ASSERT_TRUE(fs::exists(from[k])) << from[k];
-      spit(to[k], k == corrupt ? mutate(slurp(from[k]), rng) : slurp(from[k]));
+      spit(to[k], k == corrupt ? mutate(carepath::test::read_text(from[k]), rng) : carepath::test::read_text(from[k]));
     }
     try {
       const Model m = read_prism_explicit(files);
@@ -272,7 +265,7 @@ TEST(MutatedInput, PrismLanguageBuildsOrFailsWithFileLineAndColumn) {
   Solver solver;
   for (int round = 0; round < 4000; ++round) {
     const auto& [path, constants] = sources[static_cast<std::size_t>(round) % sources.size()];
-    const std::string text = mutate(slurp(path), rng, kPrismFragments);
+    const std::string text = mutate(carepath::test::read_text(path), rng, kPrismFragments);
     const std::string context = path.filename().string() + " round " + std::to_string(round);
     try {
       const auto source = prism::ModelSource::parse(text, "m.prism");

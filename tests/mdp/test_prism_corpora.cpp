@@ -7,10 +7,10 @@
 #include <carepath/mdp/property.hpp>
 
 #include "../common/csv.hpp"
+#include "../common/temp_dir.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
-#include <zlib.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -27,18 +27,6 @@ namespace {
 
 const fs::path kSource = CAREPATH_SOURCE_DIR;
 const fs::path kShared = CAREPATH_SHARED_DIR;
-
-// A file's text; gzip-compressed files (PRISM's larger exports in ../shared) are read through zlib.
-std::string slurp(const fs::path& p) {
-  gzFile f = gzopen(p.c_str(), "rb");
-  if (f == nullptr) return {};
-  std::string text;
-  char buffer[1 << 16];
-  int n = 0;
-  while ((n = gzread(f, buffer, sizeof buffer)) > 0) text.append(buffer, static_cast<std::size_t>(n));
-  gzclose(f);
-  return text;
-}
 
 prism::ConstantValues constants_of(const prism::ModelSource& source, const std::string& text) {
   const auto settings = prism::parse_constant_settings(text);
@@ -155,7 +143,7 @@ void expect_export_equal(const prism::BuiltModel& built, const Benchmark& b) {
     if (plain.extension() == ".gz") plain.replace_extension();  // PRISM's larger exports are compressed
     const std::string ext = plain.extension().string();
     if (ext != ".srew" && ext != ".trew") continue;
-    const std::string text = slurp(entry.path());
+    const std::string text = carepath::test::read_text(entry.path());
     prism_rewards[ext + text.substr(0, text.find('\n'))] = text;
   }
   std::size_t reward_files = 0;
@@ -170,7 +158,7 @@ void expect_export_equal(const prism::BuiltModel& built, const Benchmark& b) {
       fs::path theirs = b.dir / file;
       if (!fs::exists(theirs)) theirs += ".gz";
       ASSERT_TRUE(fs::exists(theirs)) << b.name << ": no PRISM file " << file;
-      EXPECT_TRUE(slurp(theirs) == text) << b.name << ": " << file << " differs from PRISM's";
+      EXPECT_TRUE(carepath::test::read_text(theirs) == text) << b.name << ": " << file << " differs from PRISM's";
     }
   }
   EXPECT_EQ(reward_files, prism_rewards.size()) << b.name;
@@ -242,7 +230,7 @@ TEST(PrismRegressionSuite, EveryConfigurationPrismBuiltHasPrismsSizes) {
   if (!fs::exists(kPrismSizes) || !fs::exists(kPrismTests)) {
     GTEST_SKIP() << kPrismSizes.string() << " or " << kPrismTests.string() << " not found (../shared is not here)";
   }
-  const auto sizes = nlohmann::json::parse(slurp(kPrismSizes));
+  const auto sizes = nlohmann::json::parse(carepath::test::read_text(kPrismSizes));
   std::size_t compared = 0, refused = 0;
   for (const auto& entry : sizes.at("models")) {
     const std::string file = entry.at("model");
@@ -287,7 +275,7 @@ TEST(PrismRegressionSuite, EveryModelFileBuildsOrIsRefusedWithAReason) {
   // The constants PRISM's test runner used, by model (the first configuration).
   std::map<std::string, std::string> constants;
   if (fs::exists(kPrismSizes)) {
-    const auto sizes = nlohmann::json::parse(slurp(kPrismSizes));
+    const auto sizes = nlohmann::json::parse(carepath::test::read_text(kPrismSizes));
     for (const auto& entry : sizes.at("models")) {
       constants.emplace(entry.at("model").get<std::string>(), entry.at("constants").get<std::string>());
     }
