@@ -15,3 +15,11 @@ if(TARGET CLI11::CLI11)
   set_target_properties(carepath_bench_report_cli PROPERTIES OUTPUT_NAME carepath-bench-report)
   target_link_libraries(carepath_bench_report_cli PRIVATE carepath_bench_report CLI11::CLI11 $<BUILD_INTERFACE:carepath_warnings>)
 endif()
+
+# carepath-solver-gate: fingerprints of the solver's answers on the corpora, for checking that moved code
+# answers bit for bit as before (docs/benchmarks.md, "Gates").
+if(TARGET CLI11::CLI11)
+  add_executable(carepath_solver_gate solver_gate.cpp)
+  set_target_properties(carepath_solver_gate PROPERTIES OUTPUT_NAME carepath-solver-gate)
+  target_link_libraries(carepath_solver_gate PRIVATE carepath::mdp CLI11::CLI11 $<BUILD_INTERFACE:carepath_warnings>)
+endif()
