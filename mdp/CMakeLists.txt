@@ -5,7 +5,18 @@ add_library(carepath_mdp STATIC
   src/linear.cpp
   src/model.cpp
   src/property.cpp
-  src/solver.cpp
+  src/solver/bounded.cpp
+  src/solver/end_components.cpp
+  src/solver/iteration.cpp
+  src/solver/local_systems.cpp
+  src/solver/normalize.cpp
+  src/solver/policy_iteration.cpp
+  src/solver/precomputation.cpp
+  src/solver/scc_driver.cpp
+  src/solver/scc_plan.cpp
+  src/solver/solver.cpp
+  src/solver/sweeps.cpp
+  src/solver/topological_pass.cpp
   src/prism/compiled_model.cpp
   src/prism/expression.cpp
   src/prism/explorer.cpp

@@ -1,0 +1,116 @@
+// Value iteration (Gauss–Seidel, an estimate) and interval iteration (sound bounds) of an SCC's normalized
+// equations, with the stopping test, the iteration cap and cancellation.
+#include "workspace.hpp"
+
+namespace carepath::mdp {
+
+void Solver::Workspace::iterate_values() {
+  result->methods |= kUsedGaussSeidel;
+  xl.assign(norm.n, 0.0);
+  std::uint64_t sweeps = 0;
+  const auto t0 = options.measure_time ? Clock::now() : Clock::time_point{};
+  for (;;) {
+    if (cancelled()) {
+      result->status = SolveStatus::kCancelled;
+      break;
+    }
+    ++sweeps;
+    if (sweep_any(xl, norm.b_lo)) break;
+    if (sweeps >= options.max_iterations) {
+      result->status = SolveStatus::kIterationCap;
+      break;
+    }
+  }
+  result->iterations += sweeps;
+  result->nonzero_sweeps += sweeps * norm.nonzeros();
+  if (options.measure_time) result->sweep_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+  greedy_policy(xl);  // (value iteration runs outside sound mode only, where xu is never read)
+}
+
+// Interval iteration (Haddad & Monmege 2018; Baier et al. CAV 2017): Gauss–Seidel from a lower and an
+// upper bound until they meet within epsilon. Probabilities start from [0, 1]; rewards from 0 and an
+// upper bound guessed and verified inductively (optimistic value iteration, Hartmanns & Kaminski 2020).
+void Solver::Workspace::iterate_intervals() {
+  result->methods |= kUsedIntervalIteration;
+  const std::uint32_t n = norm.n;
+  xl.assign(n, 0.0);
+  xu.assign(n, reward != nullptr ? kInfinity : 1.0);
+  xv.resize(n);
+  std::uint64_t sweeps = 0;
+  auto sweep = [&](std::vector<double>& x, const std::vector<double>& b) { return sweep_any(x, b); };
+  const Closeness close = closeness();
+  auto gap_ok = [&] {
+    for (std::uint32_t i = 0; i < n; ++i) {
+      if (!close.gap_within(xl[i], xu[i])) return false;
+    }
+    return true;
+  };
+  bool upper_known = reward == nullptr;
+  std::uint64_t single_sweeps = 0;  // of one iterate: the lower bound's before an upper one is known, and the guesses'
+  const auto t0 = options.measure_time ? Clock::now() : Clock::time_point{};
+  bool stop = false;
+  while (!stop) {
+    if (cancelled()) {
+      result->status = SolveStatus::kCancelled;
+      break;
+    }
+    if (upper_known) {
+      // Both bounds in one pass from here on.
+      xb.resize(n);
+      for (std::uint32_t i = 0; i < n; ++i) xb[i] = Bounds{xl[i], xu[i]};
+      const std::uint64_t first = sweeps;
+      for (;;) {
+        if (cancelled()) {
+          result->status = SolveStatus::kCancelled;
+          break;
+        }
+        ++sweeps;
+        if (maximize() ? sweep_bounds<true>(xb) : sweep_bounds<false>(xb)) break;
+        if (sweeps >= options.max_iterations) {
+          result->status = SolveStatus::kIterationCap;
+          break;
+        }
+      }
+      for (std::uint32_t i = 0; i < n; ++i) {
+        xl[i] = xb[i].lo;
+        xu[i] = xb[i].hi;
+      }
+      result->nonzero_sweeps += 2 * (sweeps - first) * norm.nonzeros();
+      break;
+    }
+    ++sweeps;
+    ++single_sweeps;
+    const bool lower_settled = sweep(xl, norm.b_lo);
+    if (lower_settled || sweeps % 64 == 0) {
+      // Guess an upper bound a little above the lower iterate, from tight to loose, and keep the first
+      // that one Gauss–Seidel sweep does not raise (then it is above the unique fixpoint).
+      for (double delta = std::max(options.epsilon, 1e-14); delta <= 1e-2 && !upper_known; delta *= 10.0) {
+        // u = l + delta (l + 1): for non-negative rewards one sweep from u raises no state when l is exact.
+        for (std::uint32_t i = 0; i < n; ++i) xu[i] = xl[i] + delta * (std::abs(xl[i]) + 1.0);
+        std::copy(xu.begin(), xu.end(), xv.begin());
+        sweep(xv, norm.b_hi);
+        ++single_sweeps;
+        bool inductive = true;
+        // Zero-reward moves make the inequality tight (B(u) = u exactly in real arithmetic): allow the
+        // rounding of one sweep, 4 ulps.
+        for (std::uint32_t i = 0; i < n && inductive; ++i) inductive = xv[i] <= xu[i] + 4 * kUlp * std::abs(xu[i]);
+        if (inductive) {
+          upper_known = true;
+          xu.swap(xv);
+        }
+      }
+      if (!upper_known) xu.assign(n, kInfinity);
+      else stop = gap_ok();
+    }
+    if (!stop && sweeps >= options.max_iterations) {
+      result->status = SolveStatus::kIterationCap;
+      break;
+    }
+  }
+  result->iterations += sweeps;
+  result->nonzero_sweeps += single_sweeps * norm.nonzeros();
+  if (options.measure_time) result->sweep_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+  greedy_policy(xl);
+}
+
+}  // namespace carepath::mdp

@@ -1,0 +1,186 @@
+// The equations of one SCC built from the model: its shape (scan_local), the LocalSystem (build_local), the
+// normalized system in place (build_normalized), and the values written back to the model's states.
+#include "workspace.hpp"
+
+namespace carepath::mdp {
+
+// Loops over an SCC's states (in Tarjan's order, which jumps around the model's arrays) call this at
+// position i: it prefetches in three stages, each reading what the one before brought in — the choice
+// offset of the state 12 on, the transition offset of the state 8 on, the targets and probabilities of
+// the state 4 on (leader_async6's 57 policy-iteration SCCs waited on these loads).
+void Solver::Workspace::prefetch_ahead(const std::uint32_t* states, std::uint32_t count, std::uint32_t i) const {
+  const std::uint32_t* gs = model->group_start().data();
+  const std::uint32_t* rs = model->row_start().data();
+  if (i + 12 < count) __builtin_prefetch(gs + states[i + 12]);
+  if (i + 8 < count) __builtin_prefetch(rs + gs[states[i + 8]]);
+  if (i + 4 < count) {
+    const std::uint32_t j = rs[gs[states[i + 4]]];
+    __builtin_prefetch(model->columns().data() + j);
+    __builtin_prefetch(model->values().data() + j);
+  }
+}
+
+// Numbers the SCC's states locally and counts their candidate choices and transitions, so that the
+// systems below are sized first and filled by index (growing them by push_back copied and faulted in each
+// array about twice over on large SCCs).
+LocalShape Solver::Workspace::scan_local(const std::uint32_t* states, std::uint32_t count, bool ec_candidates) {
+  const std::uint32_t* rs = model->row_start().data();
+  const StateIndex* cols = model->columns().data();
+  const double* rew = reward != nullptr ? reward->data() : nullptr;
+  LocalShape shape;
+  std::uint32_t ok = 1;  // candidate choices of the state before
+  if (ec_candidates) {
+    adj_start.resize(std::size_t{count} + 1);
+    adj_target.clear();
+    candidate_loops_only = false;
+  }
+  for_each_candidate(
+      states, count,
+      [&](std::uint32_t i, StateIndex s) {
+        local[s] = i;
+        shape.dtmc = shape.dtmc && ok == 1;
+        ok = 0;
+        if (ec_candidates) adj_start[i] = static_cast<std::uint32_t>(adj_target.size());
+      },
+      [&](std::uint32_t, StateIndex s, std::uint32_t c) {
+        ++ok;
+        ++shape.choices;
+        shape.transitions += rs[c + 1] - rs[c];
+        // The choices collapsing would consider: never leaving the SCC and, for Rmin, collecting nothing.
+        // Their targets go in as model states (not all have a local index yet); see may_have_end_component.
+        if (!ec_candidates || (rew != nullptr && rew[c] != 0.0)) return;
+        bool inside = true, loops = true;
+        for (std::uint32_t j = rs[c]; j < rs[c + 1] && inside; ++j) {
+          inside = in_scc.test(cols[j]);
+          loops = loops && cols[j] == s;
+        }
+        if (!inside) return;
+        candidate_loops_only = candidate_loops_only || loops;
+        for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) {
+          if (cols[j] != s) adj_target.push_back(cols[j]);
+        }
+      });
+  shape.dtmc = shape.dtmc && ok == 1;
+  if (ec_candidates) adj_start[count] = static_cast<std::uint32_t>(adj_target.size());
+  return shape;
+}
+
+void Solver::Workspace::build_local(const std::uint32_t* states, std::uint32_t count, const LocalShape& shape) {
+  const Model& m = *model;
+  const std::uint32_t* rs = m.row_start().data();
+  const StateIndex* cols = m.columns().data();
+  const double* vals = m.values().data();
+  const double* rew = reward != nullptr ? reward->data() : nullptr;
+  sys.resize(count, shape.choices, shape.transitions);  // transitions: an upper bound (those leaving the SCC are not kept)
+  std::uint32_t* trans_target = sys.trans_target.data();
+  double* trans_p = sys.trans_p.data();
+  const double* xlo = lo.data();
+  const double* xhi = hi.data();
+  std::uint32_t k = 0, kept = 0;
+  sys.trans_start[0] = 0;
+  for_each_candidate(
+      states, count, [&](std::uint32_t i, StateIndex) { sys.state_choice_start[i] = k; },
+      [&](std::uint32_t i, StateIndex s, std::uint32_t c) {
+        double b_lo = rew != nullptr ? rew[c] : 0.0;
+        double b_hi = b_lo, non_self = 0.0, external = 0.0;
+        bool exits = false;
+        for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) {
+          const StateIndex t = cols[j];
+          if (t != s) non_self += vals[j];
+          if (in_scc.test(t)) {
+            trans_target[kept] = local[t];
+            trans_p[kept] = vals[j];
+            ++kept;
+          } else {
+            exits = true;
+            external += vals[j];
+            b_lo += vals[j] * xlo[t];
+            if (sound) b_hi += vals[j] * xhi[t];
+          }
+        }
+        sys.choice_global[k] = c;
+        sys.choice_owner[k] = i;
+        sys.b_lo[k] = b_lo;
+        sys.b_hi[k] = sound ? b_hi : b_lo;
+        sys.non_self[k] = non_self;
+        sys.external[k] = external;
+        sys.exits[k] = exits ? 1 : 0;
+        sys.trans_start[++k] = kept;
+      });
+  sys.state_choice_start[count] = k;
+  sys.trim(k, kept);
+}
+
+// The normalized equations of the SCC, from the model: per candidate choice b' = (reward + mass to solved
+// states x their values) / non_self and p' = p / non_self for the transitions to other states of the SCC.
+void Solver::Workspace::build_normalized(const std::uint32_t* states, std::uint32_t count, const LocalShape& shape) {
+  const Model& m = *model;
+  const std::uint32_t* rs = m.row_start().data();
+  const StateIndex* cols = m.columns().data();
+  const double* vals = m.values().data();
+  const double* rew = reward != nullptr ? reward->data() : nullptr;
+  const double loop_value = reward != nullptr ? kInfinity : 0.0;
+  const double* xlo = lo.data();
+  const double* xhi = hi.data();
+  norm.n = count;
+  norm.state_start.resize(count + 1);
+  norm.choice_start.resize(shape.choices + 1);
+  norm.choice_global.resize(shape.choices);
+  norm.b_lo.resize(shape.choices);
+  norm.b_hi.resize(sound ? shape.choices : 0);
+  // shape.transitions, every transition of the candidate choices, bounds what is kept: a padding
+  // transition stands in for at least one that leaves the SCC or loops.
+  norm.target.resize(shape.transitions + Normalized::kPrefetchDistance);
+  norm.p.resize(shape.transitions);
+  norm.padding_transitions = 0;
+  std::uint32_t* target = norm.target.data();
+  double* p = norm.p.data();
+  std::uint32_t k = 0, kept = 0;
+  norm.choice_start[0] = 0;
+  for_each_candidate(
+      states, count, [&](std::uint32_t i, StateIndex) { norm.state_start[i] = k; },
+      [&](std::uint32_t i, StateIndex s, std::uint32_t c) {
+        double b_lo = rew != nullptr ? rew[c] : 0.0;
+        double b_hi = b_lo, non_self = 0.0;
+        const std::uint32_t first = kept;
+        for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) {
+          const StateIndex t = cols[j];
+          if (t == s) continue;
+          non_self += vals[j];
+          if (in_scc.test(t)) {
+            target[kept] = local[t];
+            p[kept] = vals[j];
+            ++kept;
+          } else {
+            b_lo += vals[j] * xlo[t];
+            if (sound) b_hi += vals[j] * xhi[t];
+          }
+        }
+        norm.choice_global[k] = c;
+        if (non_self <= 0.0) {  // only loops: no value from iteration
+          kept = first;
+          norm.b_lo[k] = loop_value;
+          if (sound) norm.b_hi[k] = loop_value;
+        } else {
+          norm.b_lo[k] = b_lo / non_self;
+          if (sound) norm.b_hi[k] = b_hi / non_self;
+          for (std::uint32_t j = first; j < kept; ++j) p[j] /= non_self;
+        }
+        norm.pad_if_empty(first, kept, i);
+        norm.choice_start[++k] = kept;
+      });
+  norm.state_start[count] = k;
+  norm.p.resize(kept);
+  std::fill(norm.target.begin() + kept, norm.target.begin() + kept + Normalized::kPrefetchDistance, 0u);
+  norm.target.resize(kept + Normalized::kPrefetchDistance);
+  norm.previous_state_last();
+}
+
+void Solver::Workspace::write_back(const std::uint32_t* states, std::uint32_t count) {
+  for (std::uint32_t i = 0; i < count; ++i) {
+    lo[states[i]] = xl[quotient_of[i]];
+    hi[states[i]] = sound ? xu[quotient_of[i]] : xl[quotient_of[i]];
+  }
+}
+
+}  // namespace carepath::mdp

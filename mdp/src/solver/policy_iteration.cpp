@@ -1,0 +1,222 @@
+// Direct solves of an SCC: a DTMC SCC by LU, an MDP SCC by policy iteration with exact (LU) evaluations of
+// each policy and Gauss–Seidel sweeps ahead when the policy keeps switching.
+#include "workspace.hpp"
+
+namespace carepath::mdp {
+
+// Solves x = Q x + b for one fixed choice per local state (a DTMC SCC, or a policy's chain).
+bool Solver::Workspace::solve_fixed_choices(const LocalSystem& q, const std::vector<std::uint32_t>& choice_of,
+                                            const std::vector<double>& b, std::vector<double>& x, bool by_blocks) {
+  absorbing.clear(q.n);
+  for (std::uint32_t i = 0; i < q.n; ++i) {
+    const std::uint32_t c = choice_of[i];
+    for (std::uint32_t j = q.trans_start[c]; j < q.trans_start[c + 1]; ++j) {
+      if (q.trans_target[j] != i) absorbing.add(i, q.trans_target[j], q.trans_p[j]);
+    }
+    absorbing.exit[i] = q.external[c];
+    absorbing.rhs[i] = b[c];
+  }
+  if (by_blocks ? !detail::solve_absorbing_by_blocks(absorbing, linear, dense, blocks)
+                : !detail::solve_absorbing(absorbing, linear, dense)) {
+    return false;
+  }
+  x.assign(absorbing.rhs.begin(), absorbing.rhs.end());
+  return true;
+}
+
+void Solver::Workspace::solve_dtmc_scc(const std::uint32_t* states, std::uint32_t count) {
+  linear.forget_ordering();
+  quotient_of.resize(count);
+  for (std::uint32_t i = 0; i < count; ++i) quotient_of[i] = i;
+  policy_local.resize(count);
+  for (std::uint32_t i = 0; i < count; ++i) policy_local[i] = sys.state_choice_start[i];
+  // A DTMC's SCC is one block already.
+  bool ok = solve_fixed_choices(sys, policy_local, sys.b_lo, xl, false);
+  if (ok && sound) ok = solve_fixed_choices(sys, policy_local, sys.b_hi, xu, false);
+  if (!ok) {  // numerically singular: fall back to iteration on the same equations
+    quotient = sys;
+    if (sound) interval_iteration(quotient);
+    else value_iteration(quotient);
+  } else {
+    result->methods |= kUsedLinearSolve;  // outside sound mode the upper values (xu) are never read
+  }
+  write_back(states, count);
+  for (std::uint32_t c = 0; c < sys.choices(); ++c) chosen[states[sys.choice_owner[c]]] = sys.choice_global[c];
+}
+
+double Solver::Workspace::choice_value(const LocalSystem& q, std::uint32_t c, const std::vector<double>& x,
+                                       const std::vector<double>& b) const {
+  // Self-loop divided out: (b + sum_{t != owner} p x_t) / non_self.
+  const std::uint32_t owner = q.choice_owner[c];
+  if (q.non_self[c] <= 0.0) return reward != nullptr ? kInfinity : 0.0;
+  double acc = b[c];
+  for (std::uint32_t j = q.trans_start[c]; j < q.trans_start[c + 1]; ++j) {
+    if (q.trans_target[j] != owner) acc += q.trans_p[j] * x[q.trans_target[j]];
+  }
+  return acc / q.non_self[c];
+}
+
+void Solver::Workspace::build_reverse(const LocalSystem& q) {
+  rev_start.assign(q.n + 1, 0);
+  for (std::uint32_t t : q.trans_target) ++rev_start[t + 1];
+  for (std::uint32_t i = 1; i <= q.n; ++i) rev_start[i] += rev_start[i - 1];
+  rev_choice.resize(q.trans_target.size());
+  queue.assign(rev_start.begin(), rev_start.end() - 1);
+  for (std::uint32_t c = 0; c < q.choices(); ++c) {
+    for (std::uint32_t j = q.trans_start[c]; j < q.trans_start[c + 1]; ++j) rev_choice[queue[q.trans_target[j]]++] = c;
+  }
+}
+
+// A proper initial policy: exit where possible, else move towards a state that can exit.
+bool Solver::Workspace::attractor_policy(const LocalSystem& q) {
+  build_reverse(q);
+  policy_local.assign(q.n, kNone);
+  queue.clear();
+  for (std::uint32_t i = 0; i < q.n; ++i) {
+    double best = worst();
+    for (std::uint32_t c = q.state_choice_start[i]; c < q.state_choice_start[i + 1]; ++c) {
+      if (q.exits[c] && (policy_local[i] == kNone || better(q.b_lo[c], best))) {
+        policy_local[i] = c;
+        best = q.b_lo[c];
+      }
+    }
+    if (policy_local[i] != kNone) queue.push_back(i);
+  }
+  for (std::size_t head = 0; head < queue.size(); ++head) {
+    const std::uint32_t t = queue[head];
+    for (std::uint32_t r = rev_start[t]; r < rev_start[t + 1]; ++r) {
+      const std::uint32_t c = rev_choice[r];
+      const std::uint32_t s = q.choice_owner[c];
+      if (policy_local[s] == kNone) {
+        policy_local[s] = c;
+        queue.push_back(s);
+      }
+    }
+  }
+  for (std::uint32_t i = 0; i < q.n; ++i) {
+    if (policy_local[i] == kNone) {
+      policy_local[i] = q.state_choice_start[i];
+      return false;
+    }
+  }
+  return true;
+}
+
+bool Solver::Workspace::evaluate_policy(const LocalSystem& q, const std::vector<double>& b, std::vector<double>& x) {
+  return solve_fixed_choices(q, policy_local, b, x, true);
+}
+
+// A choice per local state that is best for x, by the normalized equations (self-loops divided out);
+// policy_local then holds indices of norm's choices, which are the system's choices in the same order.
+void Solver::Workspace::greedy_policy(const std::vector<double>& x) {
+  policy_local.resize(norm.n);
+  for (std::uint32_t i = 0; i < norm.n; ++i) {
+    double best = worst();
+    for (std::uint32_t c = norm.state_start[i]; c < norm.state_start[i + 1]; ++c) {
+      const double v = norm.choice_value(c, x);
+      if (c == norm.state_start[i] || better(v, best)) {
+        best = v;
+        policy_local[i] = c;
+      }
+    }
+  }
+}
+
+// When policy iteration is still switching after eight rounds, Gauss–Seidel sweeps from the current
+// policy's exact values (a bound on the optimum from the safe side: below for max, above for min) move
+// them towards the optimum at a fraction of a factorization each, and the improvement step on the result
+// skips the rounds in between (consensus_coin4_K2: up to 110 and 250 rounds in all, each an LU
+// factorization, before). SCCs that settle within eight rounds (wlan's) never pay for sweeps that would
+// not save a round. The values still come from the exact evaluation of the policy that no longer
+// switches; a policy from the sweeps whose system is singular (one that can cycle forever) is dropped
+// for the one before.
+bool Solver::Workspace::sweep_ahead(const LocalSystem& q) {
+  normalize(q);
+  policy_before.assign(policy_local.begin(), policy_local.end());
+  xv.assign(xl.begin(), xl.end());  // the current policy's exact values, to return to
+  // The improvement step on the swept values: a state keeps its choice unless another beats it clearly
+  // (as in the rounds, so that ties do not cost a factorization).
+  auto improve = [&] {
+    for (std::uint32_t i = 0; i < norm.n; ++i) {
+      std::uint32_t best_c = policy_before[i];
+      double best = norm.choice_value(best_c, xl);
+      const double tolerance = 1e-14 * std::max(1.0, std::abs(best));
+      for (std::uint32_t c = norm.state_start[i]; c < norm.state_start[i + 1]; ++c) {
+        const double v = norm.choice_value(c, xl);
+        if (maximize() ? v > best + tolerance : v < best - tolerance) {
+          best = v;
+          best_c = c;
+        }
+      }
+      policy_local[i] = best_c;
+    }
+  };
+  // Sweep in chunks until the improved policy stops changing from one chunk to the next (long before
+  // the values converge, where the rounds would have gone on), the values converge, or the cap.
+  std::uint64_t sweeps = 0;
+  bool converged = false;
+  policy_chunk.assign(policy_before.begin(), policy_before.end());
+  while (!converged && sweeps < kSweepsAhead) {
+    const auto t0 = options.measure_time ? Clock::now() : Clock::time_point{};
+    for (std::uint64_t k = 0; k < kSweepChunk && !converged; ++k) {
+      ++sweeps;
+      converged = sweep_any(xl, norm.b_lo);
+    }
+    if (options.measure_time) result->sweep_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+    improve();
+    if (policy_local == policy_chunk) break;
+    policy_chunk.assign(policy_local.begin(), policy_local.end());
+  }
+  result->iterations += sweeps;
+  result->nonzero_sweeps += sweeps * norm.nonzeros();
+  if (policy_local != policy_before && evaluate_policy(q, q.b_lo, xl)) return true;
+  policy_local.swap(policy_before);  // nothing gained (or a singular system): as a round ago
+  xl.swap(xv);
+  return false;
+}
+
+void Solver::Workspace::policy_iteration(const LocalSystem& q) {
+  result->methods |= kUsedPolicyIteration;
+  linear.forget_ordering();  // a new system: its rounds share one fill-reducing ordering
+  if (!attractor_policy(q) || !evaluate_policy(q, q.b_lo, xl)) {
+    // No proper policy found (numerically): iterate instead, and report that method.
+    if (sound) interval_iteration(q);
+    else value_iteration(q);
+    return;
+  }
+  for (std::uint64_t round = 0;; ++round) {
+    ++result->iterations;
+    if (round == kRoundsBeforeSweeps && sweep_ahead(q)) continue;
+    bool switched = false;
+    for (std::uint32_t i = 0; i < q.n; ++i) {
+      const double current = xl[i];
+      const double tolerance = 1e-14 * std::max(1.0, std::abs(current));
+      double best = current;
+      std::uint32_t best_c = policy_local[i];
+      for (std::uint32_t c = q.state_choice_start[i]; c < q.state_choice_start[i + 1]; ++c) {
+        const double v = choice_value(q, c, xl, q.b_lo);
+        if (maximize() ? v > best + tolerance : v < best - tolerance) {
+          best = v;
+          best_c = c;
+        }
+      }
+      if (best_c != policy_local[i]) {
+        policy_local[i] = best_c;
+        switched = true;
+      }
+    }
+    if (!switched) break;
+    if (round + 1 >= options.max_iterations) {
+      result->status = SolveStatus::kIterationCap;
+      break;
+    }
+    if (!evaluate_policy(q, q.b_lo, xl)) {
+      if (sound) interval_iteration(q);
+      else value_iteration(q);
+      return;
+    }
+  }
+  if (sound) xu = xl;  // exact: the bounds meet (outside sound mode xu is never read)
+}
+
+}  // namespace carepath::mdp

@@ -1,0 +1,171 @@
+// Graph precomputation of a query: the states decided by Prob0/Prob1 (probabilities) or the almost-sure and
+// zero-reward analyses (rewards), the candidate choices, and the policy on the decided states.
+#include "workspace.hpp"
+
+namespace carepath::mdp {
+
+void Solver::Workspace::compute_one(const BitSet* avoid, const BitSet& target) {
+  if (maximize()) prob1e(*model, avoid, target, one, graph);
+  else prob1a(*model, avoid, target, zero, one, graph);
+}
+
+void Solver::Workspace::precompute_reachability(const BitSet* avoid, const BitSet& target) {
+  const Model& m = *model;
+  // Prob0 makes the solution unique and is always needed. Prob1E (max) is put off (see run()): where every
+  // SCC of the rest is a single state, the closed form gives the probability-1 states exactly 1 anyway.
+  // Prob1A (min) is one backward search, cheaper than the SCC search it can make unnecessary.
+  if (maximize()) prob0a(m, avoid, target, zero, graph);
+  else prob0e(m, avoid, target, zero, graph);
+  one_computed = options.produce_policy || sound || !maximize();
+  if (one_computed) compute_one(avoid, target);
+  else one = target;
+  const std::size_t n = m.state_count();
+  maybe.assign(n, true);
+  for (std::size_t s = 0; s < n; ++s) {
+    if (zero.test(s)) {
+      maybe.reset(s);
+      lo[s] = hi[s] = 0.0;
+    } else if (one.test(s)) {
+      maybe.reset(s);
+      lo[s] = hi[s] = 1.0;
+    }
+  }
+  choice_ok.assign(m.choice_count(), true);
+}
+
+void Solver::Workspace::precompute_reward(const BitSet& target) {
+  const Model& m = *model;
+  // Finite exactly where the target is reached almost surely: under every scheduler (max) or some (min).
+  if (maximize()) {
+    prob0e(m, nullptr, target, zero, graph);
+    prob1a(m, nullptr, target, zero, one, graph);
+  } else {
+    prob1e(m, nullptr, target, one, graph);
+  }
+  const std::size_t n = m.state_count();
+  infinite = one;
+  infinite.flip();
+  // Value exactly 0: for min, the target is reached almost surely by zero-reward choices; for max, no
+  // positive reward can be collected before the target.
+  const auto gs = m.group_start();
+  const auto rs = m.row_start();
+  const auto cols = m.columns();
+  BitSet& zero_reward = in_scc;  // scratch until the SCC loop
+  if (maximize()) {
+    zero_reward.assign(n, false);
+    for (std::size_t s = 0; s < n; ++s) {
+      if (target.test(s)) continue;
+      for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
+        if ((*reward)[c] != 0.0) zero_reward.set(s);
+      }
+    }
+    graph.stack.clear();
+    // Where every state but the targets has a rewarded choice (leader_async's step counts), there is
+    // nothing to spread: the search would only visit every transition to confirm it.
+    if (zero_reward.count() + target.count() < n) {
+      zero_reward.for_each([&](std::size_t s) { graph.stack.push_back(static_cast<StateIndex>(s)); });
+    }
+    const BackwardGraph& backward = backward_graph(m, graph);
+    const std::uint32_t* ps = backward.start.data();
+    const StateIndex* pred = backward.sources.data();
+    while (!graph.stack.empty()) {  // can reach a rewarded choice without passing the target
+      const StateIndex t = graph.stack.back();
+      graph.stack.pop_back();
+      for (std::uint32_t i = ps[t]; i < ps[t + 1]; ++i) {
+        if (!zero_reward.test(pred[i]) && !target.test(pred[i])) {
+          zero_reward.set(pred[i]);
+          graph.stack.push_back(pred[i]);
+        }
+      }
+    }
+    zero_reward.flip();
+  } else {
+    BitSet& free_choice = graph.other;
+    free_choice.assign(m.choice_count(), false);
+    for (std::size_t c = 0; c < m.choice_count(); ++c) {
+      if ((*reward)[c] == 0.0) free_choice.set(c);
+    }
+    BitSet mask = free_choice;  // prob1e uses graph.other itself
+    prob1e(m, nullptr, target, zero_reward, graph, &mask);
+  }
+  maybe.assign(n, false);
+  for (std::size_t s = 0; s < n; ++s) {
+    if (target.test(s)) {
+      lo[s] = hi[s] = 0.0;
+    } else if (infinite.test(s)) {
+      lo[s] = hi[s] = kInfinity;
+    } else if (zero_reward.test(s)) {
+      lo[s] = hi[s] = 0.0;
+    } else {
+      maybe.set(s);
+    }
+  }
+  // A choice that can leave the almost-sure region has infinite value: never a candidate for min.
+  choice_ok.assign(m.choice_count(), true);
+  if (infinite.none()) return;
+  maybe.for_each([&](std::size_t s) {
+    for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
+      for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) {
+        if (infinite.test(cols[j])) {
+          choice_ok.reset(c);
+          break;
+        }
+      }
+    }
+  });
+}
+
+// Policies for the states fixed by graph analysis: for max, reach the target inside Prob1E; for min,
+// stay inside Prob0E. Elsewhere any choice is optimal.
+void Solver::Workspace::graph_policy(const BitSet* avoid, const BitSet& target) {
+  const Model& m = *model;
+  const auto gs = m.group_start();
+  const auto rs = m.row_start();
+  const auto cols = m.columns();
+  const std::size_t n = m.state_count();
+  auto passable = [&](std::size_t s) { return !target.test(s) && (avoid == nullptr || !avoid->test(s)); };
+  if (reward == nullptr && maximize()) {
+    // Attractor towards the target using choices that stay inside `one`.
+    queue.clear();
+    BitSet& reached = graph.marked;
+    reached = target;
+    target.for_each([&](std::size_t s) { queue.push_back(static_cast<std::uint32_t>(s)); });
+    const BackwardGraph& backward = backward_graph(m, graph);
+    const std::uint32_t* ps = backward.start.data();
+    const StateIndex* pred = backward.sources.data();
+    for (std::size_t head = 0; head < queue.size(); ++head) {
+      const StateIndex t = queue[head];
+      for (std::uint32_t i = ps[t]; i < ps[t + 1]; ++i) {
+        const StateIndex s = pred[i];
+        if (reached.test(s) || !one.test(s) || !passable(s)) continue;
+        for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
+          bool inside = true, hits = false;
+          for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) {
+            inside = inside && one.test(cols[j]);
+            hits = hits || reached.test(cols[j]);
+          }
+          if (inside && hits) {
+            chosen[s] = c;
+            reached.set(s);
+            queue.push_back(s);
+            break;
+          }
+        }
+      }
+    }
+  } else if (reward == nullptr) {
+    for (std::size_t s = 0; s < n; ++s) {
+      if (!zero.test(s) || !passable(s)) continue;
+      for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
+        bool inside = true;
+        for (std::uint32_t j = rs[c]; j < rs[c + 1] && inside; ++j) inside = zero.test(cols[j]);
+        if (inside) {
+          chosen[s] = c;
+          break;
+        }
+      }
+    }
+  }
+}
+
+}  // namespace carepath::mdp

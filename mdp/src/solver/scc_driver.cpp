@@ -1,0 +1,276 @@
+// The SCC driver: the undecided states decomposed into SCCs (reverse topological order), each solved in turn
+// — a single state in closed form, a larger one by the method its plan gives.
+#include "workspace.hpp"
+
+#include <ranges>
+
+namespace carepath::mdp {
+
+// Single-state SCCs: x = max/min over choices of (r + sum_{t != s} p x_t) / (sum_{t != s} p).
+inline void Solver::Workspace::solve_single(StateIndex s) {
+  const Model& m = *model;
+  const std::uint32_t* gs = m.group_start().data();
+  const std::uint32_t* rs = m.row_start().data();
+  const StateIndex* cols = m.columns().data();
+  const double* vals = m.values().data();
+  const double* rew = reward != nullptr ? reward->data() : nullptr;
+  const double* xlo = lo.data();
+  const double* xhi = hi.data();
+  const double loop_value = rew != nullptr ? kInfinity : 0.0;
+  const bool max = maximize();
+  double best_lo = worst(), best_hi = worst();
+  std::uint32_t best_c = kNone;
+  for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
+    if (!choice_ok.test(c)) continue;
+    double other = 0.0;
+    double acc_lo = rew != nullptr ? rew[c] : 0.0;
+    double acc_hi = acc_lo;
+    for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) {
+      const StateIndex t = cols[j];
+      if (t == s) continue;
+      other += vals[j];
+      acc_lo += vals[j] * xlo[t];
+      if (sound) acc_hi += vals[j] * xhi[t];
+    }
+    const double v_lo = other > 0.0 ? acc_lo / other : loop_value;  // a choice that only loops never arrives
+    if (best_c == kNone || (max ? v_lo > best_lo : v_lo < best_lo)) {
+      best_lo = v_lo;
+      best_c = c;
+    }
+    if (sound) {
+      const double v_hi = other > 0.0 ? acc_hi / other : loop_value;
+      if (max ? v_hi > best_hi : v_hi < best_hi) best_hi = v_hi;
+    }
+  }
+  if (best_c == kNone) {  // cannot happen after precomputation; keep the value defined
+    best_lo = best_hi = loop_value;
+    best_c = gs[s];
+  }
+  lo[s] = best_lo;
+  hi[s] = sound ? best_hi : best_lo;
+  chosen[s] = best_c;
+}
+
+void Solver::Workspace::solve_mdp_scc(const std::uint32_t* states, std::uint32_t count, bool upstream_exact) {
+  const bool collapse = needs_collapse();
+  if (collapse) {
+    collapse_end_components();
+  } else {
+    std::swap(quotient, sys);  // no end components to collapse: solve the SCC's own equations (sys is not used again)
+    quotient_of.resize(count);
+    for (std::uint32_t i = 0; i < count; ++i) quotient_of[i] = i;
+  }
+  switch (mdp_scc_method(count, upstream_exact)) {
+    case Method::kExact: policy_iteration(quotient); break;
+    case Method::kIntervalIteration: interval_iteration(quotient); break;
+    default: value_iteration(quotient); break;
+  }
+  write_back(states, count);
+  // Policy: the quotient choice's owner takes it; other members of a collapsed end component walk
+  // towards that owner inside the component.
+  for (std::uint32_t i = 0; i < count; ++i) chosen[states[i]] = kNone;
+  for (std::uint32_t q = 0; q < quotient.n; ++q) {
+    const std::uint32_t c = policy_local[q];
+    if (c == kNone || c >= quotient.choices()) continue;
+    chosen[model->state_of_choice(quotient.choice_global[c])] = quotient.choice_global[c];
+  }
+  if (collapse && collapsed && options.produce_policy) {
+    for (bool progress = true; progress;) {
+      progress = false;
+      for (std::uint32_t c = 0; c < sys.choices(); ++c) {
+        const std::uint32_t i = sys.choice_owner[c];
+        if (chosen[states[i]] != kNone || sys.exits[c]) continue;
+        bool inside = true, hits = false;
+        for (std::uint32_t j = sys.trans_start[c]; j < sys.trans_start[c + 1]; ++j) {
+          const std::uint32_t t = sys.trans_target[j];
+          inside = inside && quotient_of[t] == quotient_of[i];
+          hits = hits || chosen[states[t]] != kNone;
+        }
+        if (inside && hits) {
+          chosen[states[i]] = sys.choice_global[c];
+          progress = true;
+        }
+      }
+    }
+  }
+  // Where the quotient took sys over, hand it back: each keeps the capacity it grew to, so the next solves
+  // allocate nothing (swapping only one way made the second solve of a model grow sys again).
+  if (!collapse || !collapsed) std::swap(quotient, sys);
+}
+
+// SCCs of the undecided states, over all their transitions, in reverse topological order.
+void Solver::Workspace::decompose() {
+  const Model& m = *model;
+  const auto n = static_cast<std::uint32_t>(m.state_count());
+  const std::uint32_t* gs = m.group_start().data();
+  const std::uint32_t* rs = m.row_start().data();
+  struct Roots {
+    const BitSet* set;
+    std::uint32_t n;
+    struct Iter {
+      const BitSet* set;
+      std::uint32_t v, n;
+      std::uint32_t operator*() const { return v; }
+      Iter& operator++() {
+        do ++v; while (v < n && !set->test(v));
+        return *this;
+      }
+      bool operator!=(const Iter& o) const { return v != o.v; }
+    };
+    Iter begin() const {
+      Iter it{set, 0, n};
+      if (n > 0 && !set->test(0)) ++it;
+      return it;
+    }
+    Iter end() const { return Iter{set, n, n}; }
+  };
+  // A state's transitions straight from one array: the search's step into a newly found state is then one
+  // load it can prefetch, not the two dependent ones through the choice offsets.
+  state_row_start.resize(std::size_t{n} + 1);
+  std::uint32_t* srs = state_row_start.data();
+  for (std::uint32_t v = 0; v <= n; ++v) srs[v] = rs[gs[v]];
+  detail::tarjan(
+      n, m.columns().data(), [srs](std::uint32_t v) { return std::pair{srs[v], srs[v + 1]}; },
+      [&](std::uint32_t v) { return maybe.test(v); }, Roots{&maybe, n}, tarjan,
+      [srs](std::uint32_t w) { __builtin_prefetch(srs + w); });
+
+}
+
+void Solver::Workspace::run(const BitSet* avoid, const BitSet& target) {
+  const Model& m = *model;
+  const auto n = static_cast<std::uint32_t>(m.state_count());
+  Result& r = *result;
+  r.status = SolveStatus::kConverged;
+  r.iterations = 0;
+  r.nonzero_sweeps = 0;
+  r.sweep_seconds = 0.0;
+  r.methods = kUsedGraph;
+  sound = options.sound || options.method == Method::kIntervalIteration;
+  graph.forget();  // predecessor lists built for an earlier model are not this one's
+  const bool timed = options.measure_time;
+  const auto t0 = timed ? Clock::now() : Clock::time_point{};
+  if (ordered_pass(avoid, target)) {
+    r.methods = kUsedClosedForm;
+    fill_exact_result(t0);
+    return;
+  }
+  lo.assign(n, 0.0);
+  hi.assign(n, 0.0);
+  chosen.assign(n, kNone);
+  local.resize(n);
+  if (reward == nullptr) precompute_reachability(avoid, target);
+  else precompute_reward(target);
+  if (options.produce_policy) graph_policy(avoid, target);
+  const auto t1 = timed ? Clock::now() : Clock::time_point{};
+
+  const auto gs = m.group_start();
+  if (maybe.none()) {  // graph analysis decided every state
+    tarjan.start.assign(1, 0);
+    tarjan.nodes.clear();
+  } else {
+    decompose();
+  }
+  if (!one_computed) {
+    bool trivial = true;
+    for (std::size_t k = 0; k + 1 < tarjan.start.size() && trivial; ++k) trivial = tarjan.start[k + 1] - tarjan.start[k] == 1;
+    if (!trivial) {  // cycles remain: decide the probability-1 states by graph analysis after all
+      // The SCC order stays valid for what is left; the loop below drops the decided states from each SCC.
+      compute_one(avoid, target);
+      maybe.for_each([&](std::size_t s) {
+        if (one.test(s)) {
+          maybe.reset(s);
+          lo[s] = hi[s] = 1.0;
+        }
+      });
+    }
+    one_computed = true;
+  }
+
+  in_scc.assign(n, false);
+  bool upstream_exact = true;
+  const std::size_t scc_count = tarjan.start.size() - 1;
+  // SCCs come in Tarjan's order, which jumps around the model's arrays: most are single states solved in a
+  // few nanoseconds once their data is in cache, so their loads (choice range, transition range, targets and
+  // probabilities, reward, the targets' values) are prefetched in stages a few SCCs ahead, each stage
+  // reading what the previous one brought in.
+  const std::uint32_t* p_gs = gs.data();
+  const std::uint32_t* p_rs = m.row_start().data();
+  const StateIndex* p_cols = m.columns().data();
+  const double* p_vals = m.values().data();
+  const double* p_rew = reward != nullptr ? reward->data() : nullptr;
+  const std::uint32_t* p_nodes = tarjan.nodes.data();
+  const std::uint32_t* p_start = tarjan.start.data();
+  auto first_state = [&](std::size_t scc) { return p_nodes[p_start[scc]]; };
+  constexpr std::size_t kStage = 4;  // SCCs between prefetch stages
+  for (std::size_t k = 0; k < scc_count; ++k) {
+    if (r.status == SolveStatus::kCancelled) break;
+    if (k + 3 * kStage < scc_count) __builtin_prefetch(p_gs + first_state(k + 3 * kStage));
+    if (k + 2 * kStage < scc_count) {
+      const std::uint32_t c = p_gs[first_state(k + 2 * kStage)];
+      __builtin_prefetch(p_rs + c);
+      if (p_rew != nullptr) __builtin_prefetch(p_rew + c);
+    }
+    if (k + kStage < scc_count) {
+      const std::uint32_t j = p_rs[p_gs[first_state(k + kStage)]];
+      __builtin_prefetch(p_cols + j);
+      __builtin_prefetch(p_vals + j);
+    }
+    std::uint32_t* states = tarjan.nodes.data() + tarjan.start[k];
+    std::uint32_t count = tarjan.start[k + 1] - tarjan.start[k];
+    if (count > 1) {  // drop states decided after the decomposition (probability 1), keeping the order
+      std::uint32_t kept = 0;
+      for (std::uint32_t i = 0; i < count; ++i) {
+        if (maybe.test(states[i])) states[kept++] = states[i];
+      }
+      count = kept;
+    } else if (!maybe.test(states[0])) {
+      count = 0;
+    }
+    if (count == 0) continue;
+    if (count == 1) {
+      solve_single(states[0]);
+      r.methods |= kUsedClosedForm;
+      continue;
+    }
+    // Tarjan's order within the SCC — the order the states' searches ended in, so successors come first
+    // except along the search's back edges — is what makes Gauss–Seidel converge fast here: index order
+    // tripled the sweeps on zeroconf, and the search stack's order took 215 sweeps for zeroconf_N1000_K6's
+    // four properties where this one takes 155.
+    for (std::uint32_t i = 0; i < count; ++i) in_scc.set(states[i]);
+    // An SCC to be iterated whose fixpoint may need collapsing: look for end components on the way.
+    const bool ec_check = needs_collapse() && mdp_scc_method(count, upstream_exact) != Method::kExact;
+    const LocalShape shape = scan_local(states, count, ec_check);
+    const bool dtmc = shape.dtmc;
+    const bool lu = dtmc && (options.method == Method::kAuto || options.method == Method::kExact);
+    const std::uint32_t before = r.methods;
+    // In place also where the check finds nothing to collapse after all.
+    const bool in_place = iterates_in_place(count, dtmc, upstream_exact) || (ec_check && !lu && !may_have_end_component(count));
+    if (in_place) {
+      if (!maximize()) order_from_exits(states, count);
+      build_normalized(states, count, shape);
+      if (sound) iterate_intervals();
+      else iterate_values();
+      for (std::uint32_t i = 0; i < count; ++i) {
+        lo[states[i]] = xl[i];
+        hi[states[i]] = sound ? xu[i] : xl[i];
+        chosen[states[i]] = norm.choice_global[policy_local[i]];
+      }
+    } else {
+      // Minimizing SCCs that will be iterated (after collapsing, for Rmin) get the exits-first order too.
+      if (!maximize() && !lu && mdp_scc_method(count, upstream_exact) != Method::kExact) order_from_exits(states, count);
+      build_local(states, count, shape);
+      if (lu) {
+        solve_dtmc_scc(states, count);
+      } else {
+        solve_mdp_scc(states, count, upstream_exact);
+      }
+    }
+    if ((r.methods & ~before & (kUsedGaussSeidel | kUsedIntervalIteration)) != 0) upstream_exact = false;
+    for (std::uint32_t i = 0; i < count; ++i) in_scc.reset(states[i]);
+  }
+  const auto t2 = timed ? Clock::now() : Clock::time_point{};
+
+  fill_result(t0, t1, t2);
+}
+
+}  // namespace carepath::mdp

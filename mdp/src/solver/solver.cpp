@@ -1,0 +1,141 @@
+// The solver's entry points (Solver::reachability, total_reward and the wrappers) and the filling of their
+// Result: values, bounds, policy and times, from the workspace the stages left.
+#include "workspace.hpp"
+
+#include <string>
+
+namespace carepath::mdp {
+
+std::string method_names(std::uint32_t methods) {
+  static constexpr std::pair<std::uint32_t, const char*> kNames[] = {
+      {kUsedGraph, "graph"},          {kUsedClosedForm, "closed-form"},          {kUsedLinearSolve, "lu"},
+      {kUsedPolicyIteration, "policy-iteration"}, {kUsedGaussSeidel, "gauss-seidel"}, {kUsedIntervalIteration, "interval-iteration"},
+      {kUsedStepBounded, "bounded-steps"}};
+  std::string out;
+  for (const auto& [bit, name] : kNames) {
+    if ((methods & bit) != 0) {
+      if (!out.empty()) out += '+';
+      out += name;
+    }
+  }
+  return out.empty() ? "none" : out;
+}
+
+std::string_view status_name(SolveStatus status) {
+  switch (status) {
+    case SolveStatus::kConverged: return "converged";
+    case SolveStatus::kIterationCap: return "iteration-cap";
+    case SolveStatus::kCancelled: return "cancelled";
+  }
+  return "unknown";
+}
+
+
+// The result of a topological pass: exact values, lower = upper.
+void Solver::Workspace::fill_exact_result(Clock::time_point t0) {
+  const Model& m = *model;
+  Result& r = *result;
+  // Hand lo's vector over by swap when the result's own can take the next solve's values (its storage then
+  // comes back as workspace); into a fresh result, copy — a swap would leave the workspace empty.
+  if (r.values.capacity() >= lo.size()) {
+    r.values.swap(lo);
+  } else {
+    r.values.assign(lo.begin(), lo.end());
+  }
+  r.value = r.values[m.initial_state()];
+  r.lower = r.upper = r.value;
+  r.exact = r.bounded = true;
+  if (sound) {
+    r.lower_values.assign(r.values.begin(), r.values.end());
+    r.upper_values.assign(r.values.begin(), r.values.end());
+  } else {
+    r.lower_values.clear();
+    r.upper_values.clear();
+  }
+  if (options.produce_policy) {
+    const auto gs = m.group_start();
+    const auto n = static_cast<std::uint32_t>(m.state_count());
+    r.policy.resize(n);
+    for (std::uint32_t s = 0; s < n; ++s) r.policy[s] = chosen[s] - gs[s];
+  } else {
+    r.policy.clear();
+  }
+  r.precompute_seconds = 0.0;
+  r.solve_seconds = options.measure_time ? std::chrono::duration<double>(Clock::now() - t0).count() : 0.0;
+}
+
+void Solver::Workspace::fill_result(Clock::time_point t0, Clock::time_point t1, Clock::time_point t2) {
+  const Model& m = *model;
+  const auto n = static_cast<std::uint32_t>(m.state_count());
+  const auto gs = m.group_start();
+  Result& r = *result;
+  r.values.resize(n);
+  if (sound) {
+    r.lower_values.assign(lo.begin(), lo.end());
+    r.upper_values.assign(hi.begin(), hi.end());
+    // The midpoint of the bounds; the lower bound where no finite upper bound was established.
+    for (std::uint32_t s = 0; s < n; ++s) {
+      r.values[s] = lo[s] == hi[s] || !std::isfinite(hi[s]) ? lo[s] : 0.5 * (lo[s] + hi[s]);
+    }
+  } else {
+    r.lower_values.clear();
+    r.upper_values.clear();
+    std::copy(lo.begin(), lo.end(), r.values.begin());
+  }
+  const StateIndex init = m.initial_state();
+  r.value = r.values[init];
+  r.exact = (r.methods & (kUsedGaussSeidel | kUsedIntervalIteration)) == 0 && r.status == SolveStatus::kConverged;
+  r.bounded = r.exact || (sound && r.status == SolveStatus::kConverged);
+  if (sound && std::isfinite(r.lower_values.empty() ? 0.0 : lo[init]) && !std::isfinite(hi[init])) r.bounded = false;
+  r.lower = sound ? lo[init] : r.value;
+  r.upper = sound ? hi[init] : r.value;
+  if (options.produce_policy) {
+    r.policy.resize(n);
+    for (std::uint32_t s = 0; s < n; ++s) r.policy[s] = chosen[s] == kNone ? 0 : chosen[s] - gs[s];
+  } else {
+    r.policy.clear();
+  }
+  r.precompute_seconds = std::chrono::duration<double>(t1 - t0).count();
+  r.solve_seconds = std::chrono::duration<double>(t2 - t1).count();
+}
+
+Solver::Solver() : ws_(std::make_unique<Workspace>()) {}
+Solver::~Solver() = default;
+Solver::Solver(Solver&&) noexcept = default;
+Solver& Solver::operator=(Solver&&) noexcept = default;
+
+void Solver::reachability(const Model& model, const BitSet* avoid, const BitSet& target, Objective objective,
+                          const SolverOptions& options, Result& result) {
+  ws_->model = &model;
+  ws_->reward = nullptr;
+  ws_->objective = objective;
+  ws_->options = options;
+  ws_->result = &result;
+  ws_->run(avoid, target);
+}
+
+void Solver::total_reward(const Model& model, const RewardStructure& reward, const BitSet& target,
+                          Objective objective, const SolverOptions& options, Result& result) {
+  ws_->model = &model;
+  ws_->reward = &reward.choice_reward;
+  ws_->objective = objective;
+  ws_->options = options;
+  ws_->result = &result;
+  ws_->run(nullptr, target);
+}
+
+Result Solver::reachability(const Model& model, const BitSet* avoid, const BitSet& target, Objective objective,
+                            const SolverOptions& options) {
+  Result r;
+  reachability(model, avoid, target, objective, options, r);
+  return r;
+}
+
+Result Solver::total_reward(const Model& model, const RewardStructure& reward, const BitSet& target,
+                            Objective objective, const SolverOptions& options) {
+  Result r;
+  total_reward(model, reward, target, objective, options, r);
+  return r;
+}
+
+}  // namespace carepath::mdp

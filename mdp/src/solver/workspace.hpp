@@ -1,0 +1,298 @@
+// Internal: the solver's workspace (the query being solved and every stage's scratch) and the equations the
+// stages hand each other (LocalSystem, Normalized). Not public; included by the files of mdp/src/solver/.
+#pragma once
+
+#include <carepath/mdp/graph.hpp>
+#include <carepath/mdp/solver.hpp>
+
+#include "../linear.hpp"
+#include "../tarjan.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+// x86-64 with GCC or Clang: the sweeps are also compiled for FMA and picked at run time (cpu_has_fma).
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define CAREPATH_FMA_CLONES 1
+#else
+#define CAREPATH_FMA_CLONES 0
+#endif
+
+
+namespace carepath::mdp {
+
+namespace detail {
+
+using Clock = std::chrono::steady_clock;
+constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+constexpr double kUlp = std::numeric_limits<double>::epsilon();
+
+// The sweeps' stopping test: SolverOptions::epsilon (at least 0, so that a sweep that changes nothing always
+// stops the iteration), relative or absolute.
+struct Closeness {
+  Closeness(double eps, bool rel) : epsilon(eps > 0.0 ? eps : 0.0), relative(rel) {}
+  // Interval iteration's test: the bounds [lo, hi] are within epsilon (false for a NaN gap).
+  [[nodiscard]] bool gap_within(double lo, double hi) const {
+    return hi - lo <= (relative ? epsilon * std::abs(lo) : epsilon);
+  }
+  double epsilon;
+  bool relative;
+};
+
+// Whether the CPU has fused multiply-add (then the sweeps' FMA build runs; see multiply_add).
+inline bool cpu_has_fma() {
+#if CAREPATH_FMA_CLONES
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("fma") != 0;
+#else
+  return false;
+#endif
+}
+
+// The equations of one SCC (or its quotient after collapsing end components): per local state its
+// candidate choices; per choice the constant part (reward plus mass to already solved states, as a
+// lower and an upper bound) and the transitions inside the SCC.
+struct LocalSystem {
+  std::uint32_t n = 0;
+  std::vector<std::uint32_t> state_choice_start;  // n + 1
+  std::vector<std::uint32_t> choice_global;       // model choice index
+  std::vector<std::uint32_t> choice_owner;        // local (or quotient) state owning the choice
+  std::vector<double> b_lo, b_hi;                 // constant part
+  std::vector<double> non_self;                   // probability mass not returning to the owner
+  std::vector<double> external;                   // probability mass leaving the SCC
+  std::vector<std::uint8_t> exits;                // some mass leaves the SCC
+  std::vector<std::uint32_t> trans_start;         // per choice
+  std::vector<std::uint32_t> trans_target;        // local state
+  std::vector<double> trans_p;
+
+  [[nodiscard]] std::uint32_t choices() const { return static_cast<std::uint32_t>(choice_global.size()); }
+  // Sizes every array for n states and at most `choice_count` choices and `transition_count` transitions,
+  // to be filled by index; trim() cuts them to what was filled.
+  void resize(std::uint32_t states, std::uint32_t choice_count, std::size_t transition_count) {
+    n = states;
+    state_choice_start.resize(states + 1);
+    choice_global.resize(choice_count);
+    choice_owner.resize(choice_count);
+    b_lo.resize(choice_count);
+    b_hi.resize(choice_count);
+    non_self.resize(choice_count);
+    external.resize(choice_count);
+    exits.resize(choice_count);
+    trans_start.resize(choice_count + 1);
+    trans_target.resize(transition_count);
+    trans_p.resize(transition_count);
+  }
+  void trim(std::uint32_t choice_count, std::size_t transition_count) {
+    resize(n, choice_count, transition_count);
+  }
+};
+
+// Size of an SCC's equations: candidate choices and transitions; whether each state has one candidate.
+struct LocalShape {
+  std::uint32_t choices = 0, transitions = 0;
+  bool dtmc = true;
+};
+
+// The iteration form of a LocalSystem: self-loops divided out once, so a choice's value is
+// b' + sum p' x_t over the other states (p' = p / non_self, b' = b / non_self).
+// A state's lower and upper bound, iterated together: one gather brings both.
+struct Bounds {
+  double lo, hi;
+};
+
+struct Normalized {
+  // The sweep prefetches the iterate of the transition this far ahead (its reads of x are a gather the
+  // hardware cannot predict; 15-25% off zeroconf's sweeps); `target` is padded with as many zeros. 96
+  // since the sweep's loops were tightened (fewer instructions a transition, so further to look ahead):
+  // zeroconf_N1000_K6's four systems 1.46-1.65 -> 1.44-1.46 ns per nonzero on a standalone copy of the
+  // sweep, where 192 was level with 96 and 128 and 256 fell between 64 and 96.
+  static constexpr std::uint32_t kPrefetchDistance = 96;
+  std::uint32_t n = 0;
+  std::vector<std::uint32_t> state_start;   // n + 1, into choices
+  std::vector<std::uint32_t> choice_start;  // choices + 1, into transitions
+  std::vector<std::uint32_t> target;
+  std::vector<double> p, b_lo, b_hi;
+  std::vector<std::uint32_t> choice_global;  // model choice per choice (build_normalized only)
+  // Every choice has a transition, so that the sweep's loop over a choice's transitions needs no test
+  // before its first (one compare and branch a choice fewer; 6-9% fewer sweep instructions on zeroconf):
+  // a choice with none of its own gets one of probability 0 to its own state, whose value is finite in
+  // every iterate (states with infinite values are decided before any iteration). Not nonzeros: these
+  // are left out of Result::nonzero_sweeps.
+  std::uint32_t padding_transitions = 0;
+  [[nodiscard]] std::size_t nonzeros() const { return p.size() - padding_transitions; }
+  // Both builders, after a choice's transitions [first, kept): its padding transition where it has none.
+  void pad_if_empty(std::uint32_t first, std::uint32_t& kept, std::uint32_t state) {
+    if (kept != first) return;
+    target[kept] = state;
+    p[kept] = 0.0;
+    ++kept;
+    ++padding_transitions;
+  }
+
+  // In Gauss–Seidel order state i often reads state i - 1, written just before it. With that product summed
+  // last in its choice, only the choice's last step waits on the write. Alone level with the stored order;
+  // with fused multiply-adds 2-7% faster than FMA alone (docs/benchmarks.md). Changes only each sum's order.
+  void previous_state_last() {
+    for (std::uint32_t i = 1; i < n; ++i) {
+      for (std::uint32_t c = state_start[i]; c < state_start[i + 1]; ++c) {
+        const std::uint32_t last = choice_start[c + 1] - 1;
+        for (std::uint32_t j = choice_start[c]; j < last; ++j) {
+          if (target[j] != i - 1) continue;
+          std::swap(target[j], target[last]);
+          std::swap(p[j], p[last]);
+          break;
+        }
+      }
+    }
+  }
+
+  // Choice c's value for the iterate x: b' + sum p' x_t.
+  [[nodiscard]] double choice_value(std::uint32_t c, const std::vector<double>& x) const {
+    double v = b_lo[c];
+    for (std::uint32_t j = choice_start[c]; j < choice_start[c + 1]; ++j) v += p[j] * x[target[j]];
+    return v;
+  }
+};
+
+
+}  // namespace detail
+
+using detail::Bounds;
+using detail::Clock;
+using detail::Closeness;
+using detail::cpu_has_fma;
+using detail::kNone;
+using detail::kUlp;
+using detail::LocalShape;
+using detail::LocalSystem;
+using detail::Normalized;
+
+struct Solver::Workspace {
+  GraphScratch graph;
+  BitSet zero, one, maybe, infinite, in_scc, choice_ok;
+  std::vector<double> lo, hi;  // per state: value (lo) and upper bound (hi, sound mode only)
+  std::vector<std::uint32_t> chosen;  // per state: chosen global choice (policy), kNone if unset
+  std::vector<std::uint32_t> local;   // state -> local index within the current SCC
+  detail::TarjanScratch tarjan, local_tarjan;
+  std::vector<std::uint32_t> state_row_start;  // n + 1: state v's transitions, for the SCC search
+  LocalSystem sys, quotient;
+  std::vector<std::uint32_t> quotient_of;  // local state -> quotient state
+  std::vector<std::uint32_t> state_q, order, order_start;  // collapse_end_components: grouping by quotient state
+  std::vector<std::uint8_t> is_ec;
+  bool collapsed = false;  // collapse_end_components built a quotient (else it took sys over)
+  std::vector<std::uint32_t> adj_start, adj_target;  // local adjacency for MEC search
+  std::vector<std::uint8_t> active;   // per local choice: candidate for an end component
+  std::vector<std::uint32_t> rev_start, rev_choice;  // reverse adjacency of a LocalSystem
+  std::vector<std::uint32_t> policy_local;  // per quotient state: chosen local choice
+  std::vector<std::uint32_t> policy_before;  // sweep_ahead: the policy to return to
+  std::vector<std::uint32_t> policy_chunk;   // sweep_ahead: the improved policy after the last chunk
+  std::vector<double> xl, xu, xv;       // local values
+  std::vector<Bounds> xb;               // interval iteration: both bounds of a state side by side
+  Normalized norm;
+  std::vector<std::uint32_t> queue;
+  detail::LinearSystem linear;
+  detail::AbsorbingSystem absorbing;
+  std::vector<double> dense;
+  detail::BlockScratch blocks;
+
+  // Query state.
+  const Model* model = nullptr;
+  const std::vector<double>* reward = nullptr;  // per choice, or null for probabilities
+  Objective objective = Objective::kMaximize;
+  SolverOptions options;
+  bool sound = false;
+  Result* result = nullptr;
+
+  [[nodiscard]] bool maximize() const { return objective == Objective::kMaximize; }
+  [[nodiscard]] bool better(double candidate, double incumbent) const {
+    return maximize() ? candidate > incumbent : candidate < incumbent;
+  }
+  [[nodiscard]] double worst() const { return maximize() ? -kInfinity : kInfinity; }
+  [[nodiscard]] bool cancelled() const { return options.cancel != nullptr && options.cancel->load(std::memory_order_relaxed); }
+
+  void run(const BitSet* avoid, const BitSet& target);
+  void precompute_reachability(const BitSet* avoid, const BitSet& target);
+  void precompute_reward(const BitSet& target);
+  void compute_one(const BitSet* avoid, const BitSet& target);
+  void decompose();
+  // HasAvoid: an avoid set is given (probabilities only); without one, its tests are compiled out (the
+  // validation path, `F target`: 12% fewer instructions per solve of the 61-state York model, callgrind).
+  template <bool HasReward, bool Policy, bool Maximize, bool HasAvoid = false>
+  bool topological_pass(const BitSet* avoid, const BitSet& target);
+  bool ordered_pass(const BitSet* avoid, const BitSet& target);  // topological_pass for this query
+  void fill_exact_result(std::chrono::steady_clock::time_point t0);
+  void fill_result(std::chrono::steady_clock::time_point t0, std::chrono::steady_clock::time_point t1,
+                   std::chrono::steady_clock::time_point t2);
+  bool one_computed = true;
+  void graph_policy(const BitSet* avoid, const BitSet& target);
+  void solve_single(StateIndex s);
+  void build_local(const std::uint32_t* states, std::uint32_t count, const LocalShape& shape);
+  void solve_dtmc_scc(const std::uint32_t* states, std::uint32_t count);
+  void solve_mdp_scc(const std::uint32_t* states, std::uint32_t count, bool upstream_exact);
+  void collapse_end_components();
+  void build_reverse(const LocalSystem& q);
+  bool attractor_policy(const LocalSystem& q);
+  bool evaluate_policy(const LocalSystem& q, const std::vector<double>& b, std::vector<double>& x);
+  // by_blocks: the chain may fall apart into strongly connected blocks (a policy's, inside an MDP's SCC).
+  bool solve_fixed_choices(const LocalSystem& q, const std::vector<std::uint32_t>& choice_of, const std::vector<double>& b,
+                           std::vector<double>& x, bool by_blocks);
+  void policy_iteration(const LocalSystem& q);
+  static constexpr std::uint64_t kRoundsBeforeSweeps = 8, kSweepsAhead = 1000, kSweepChunk = 16;
+  bool sweep_ahead(const LocalSystem& q);
+  void value_iteration(const LocalSystem& q) {
+    normalize(q);
+    iterate_values();
+  }
+  void normalize(const LocalSystem& q);
+  // ec_candidates: also gather the choices collapsing would consider, for may_have_end_component().
+  LocalShape scan_local(const std::uint32_t* states, std::uint32_t count, bool ec_candidates);
+  void prefetch_ahead(const std::uint32_t* states, std::uint32_t count, std::uint32_t i) const;
+  // The loop the systems of an SCC are built by: its states in order (prefetching ahead), on_state(i, s),
+  // then on_choice(i, s, c) for each candidate choice (choice_ok) of the state.
+  template <class OnState, class OnChoice>
+  void for_each_candidate(const std::uint32_t* states, std::uint32_t count, OnState&& on_state, OnChoice&& on_choice) {
+    const std::uint32_t* gs = model->group_start().data();
+    for (std::uint32_t i = 0; i < count; ++i) {
+      prefetch_ahead(states, count, i);
+      const StateIndex s = states[i];
+      on_state(i, s);
+      for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
+        if (choice_ok.test(c)) on_choice(i, s, c);
+      }
+    }
+  }
+  bool iterates_in_place(std::uint32_t count, bool dtmc, bool upstream_exact) const;
+  bool may_have_end_component(std::uint32_t count);
+  bool candidate_loops_only = false;  // scan_local with ec_candidates: some candidate choice only loops
+  // Whether the fixpoint needs end components collapsed to be unique (Pmax: all; Rmin: zero-reward ones).
+  [[nodiscard]] bool needs_collapse() const { return reward == nullptr ? maximize() : !maximize(); }
+  [[nodiscard]] Method mdp_scc_method(std::uint32_t count, bool upstream_exact) const;
+  void build_normalized(const std::uint32_t* states, std::uint32_t count, const LocalShape& shape);
+  void order_from_exits(std::uint32_t* states, std::uint32_t count);
+  void iterate_values();
+  void iterate_intervals();
+  template <bool Maximize>
+  bool sweep(std::vector<double>& x, const std::vector<double>& b) const;
+  template <bool Maximize>
+  bool sweep_bounds(std::vector<Bounds>& x) const;
+  const bool cpu_fma = cpu_has_fma();  // read once per solver
+  // The sweeps use fused multiply-adds (SolverOptions::fused_multiply_add, where the CPU has them).
+  [[nodiscard]] bool fused() const { return options.fused_multiply_add && cpu_fma; }
+  [[nodiscard]] Closeness closeness() const { return {options.epsilon, options.relative}; }
+  bool sweep_any(std::vector<double>& x, const std::vector<double>& b) const {
+    return maximize() ? sweep<true>(x, b) : sweep<false>(x, b);
+  }
+  void interval_iteration(const LocalSystem& q) {
+    normalize(q);
+    iterate_intervals();
+  }
+  double choice_value(const LocalSystem& q, std::uint32_t c, const std::vector<double>& x, const std::vector<double>& b) const;
+  void greedy_policy(const std::vector<double>& x);
+  void write_back(const std::uint32_t* states, std::uint32_t count);
+};
+
+}  // namespace carepath::mdp
