@@ -5,25 +5,25 @@
 namespace carepath::mdp {
 
 void Solver::Workspace::iterate_values() {
-  result->methods |= kUsedGaussSeidel;
+  query.result->methods |= kUsedGaussSeidel;
   xl.assign(norm.n, 0.0);
   std::uint64_t sweeps = 0;
-  const auto t0 = options.measure_time ? Clock::now() : Clock::time_point{};
+  const auto t0 = query.options.measure_time ? Clock::now() : Clock::time_point{};
   for (;;) {
-    if (cancelled()) {
-      result->status = SolveStatus::kCancelled;
+    if (query.cancelled()) {
+      query.result->status = SolveStatus::kCancelled;
       break;
     }
     ++sweeps;
     if (sweep_any(xl, norm.b_lo)) break;
-    if (sweeps >= options.max_iterations) {
-      result->status = SolveStatus::kIterationCap;
+    if (sweeps >= query.options.max_iterations) {
+      query.result->status = SolveStatus::kIterationCap;
       break;
     }
   }
-  result->iterations += sweeps;
-  result->nonzero_sweeps += sweeps * norm.nonzeros();
-  if (options.measure_time) result->sweep_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+  query.result->iterations += sweeps;
+  query.result->nonzero_sweeps += sweeps * norm.nonzeros();
+  if (query.options.measure_time) query.result->sweep_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
   greedy_policy(xl);  // (value iteration runs outside sound mode only, where xu is never read)
 }
 
@@ -31,27 +31,27 @@ void Solver::Workspace::iterate_values() {
 // upper bound until they meet within epsilon. Probabilities start from [0, 1]; rewards from 0 and an
 // upper bound guessed and verified inductively (optimistic value iteration, Hartmanns & Kaminski 2020).
 void Solver::Workspace::iterate_intervals() {
-  result->methods |= kUsedIntervalIteration;
+  query.result->methods |= kUsedIntervalIteration;
   const std::uint32_t n = norm.n;
   xl.assign(n, 0.0);
-  xu.assign(n, reward != nullptr ? kInfinity : 1.0);
+  xu.assign(n, query.has_reward() ? kInfinity : 1.0);
   xv.resize(n);
   std::uint64_t sweeps = 0;
   auto sweep = [&](std::vector<double>& x, const std::vector<double>& b) { return sweep_any(x, b); };
-  const Closeness close = closeness();
+  const Closeness close = query.closeness();
   auto gap_ok = [&] {
     for (std::uint32_t i = 0; i < n; ++i) {
       if (!close.gap_within(xl[i], xu[i])) return false;
     }
     return true;
   };
-  bool upper_known = reward == nullptr;
+  bool upper_known = !query.has_reward();
   std::uint64_t single_sweeps = 0;  // of one iterate: the lower bound's before an upper one is known, and the guesses'
-  const auto t0 = options.measure_time ? Clock::now() : Clock::time_point{};
+  const auto t0 = query.options.measure_time ? Clock::now() : Clock::time_point{};
   bool stop = false;
   while (!stop) {
-    if (cancelled()) {
-      result->status = SolveStatus::kCancelled;
+    if (query.cancelled()) {
+      query.result->status = SolveStatus::kCancelled;
       break;
     }
     if (upper_known) {
@@ -60,14 +60,14 @@ void Solver::Workspace::iterate_intervals() {
       for (std::uint32_t i = 0; i < n; ++i) xb[i] = Bounds{xl[i], xu[i]};
       const std::uint64_t first = sweeps;
       for (;;) {
-        if (cancelled()) {
-          result->status = SolveStatus::kCancelled;
+        if (query.cancelled()) {
+          query.result->status = SolveStatus::kCancelled;
           break;
         }
         ++sweeps;
-        if (maximize() ? sweep_bounds<true>(xb) : sweep_bounds<false>(xb)) break;
-        if (sweeps >= options.max_iterations) {
-          result->status = SolveStatus::kIterationCap;
+        if (query.maximize() ? sweep_bounds<true>(xb) : sweep_bounds<false>(xb)) break;
+        if (sweeps >= query.options.max_iterations) {
+          query.result->status = SolveStatus::kIterationCap;
           break;
         }
       }
@@ -75,7 +75,7 @@ void Solver::Workspace::iterate_intervals() {
         xl[i] = xb[i].lo;
         xu[i] = xb[i].hi;
       }
-      result->nonzero_sweeps += 2 * (sweeps - first) * norm.nonzeros();
+      query.result->nonzero_sweeps += 2 * (sweeps - first) * norm.nonzeros();
       break;
     }
     ++sweeps;
@@ -84,7 +84,7 @@ void Solver::Workspace::iterate_intervals() {
     if (lower_settled || sweeps % 64 == 0) {
       // Guess an upper bound a little above the lower iterate, from tight to loose, and keep the first
       // that one Gauss–Seidel sweep does not raise (then it is above the unique fixpoint).
-      for (double delta = std::max(options.epsilon, 1e-14); delta <= 1e-2 && !upper_known; delta *= 10.0) {
+      for (double delta = std::max(query.options.epsilon, 1e-14); delta <= 1e-2 && !upper_known; delta *= 10.0) {
         // u = l + delta (l + 1): for non-negative rewards one sweep from u raises no state when l is exact.
         for (std::uint32_t i = 0; i < n; ++i) xu[i] = xl[i] + delta * (std::abs(xl[i]) + 1.0);
         std::copy(xu.begin(), xu.end(), xv.begin());
@@ -102,14 +102,14 @@ void Solver::Workspace::iterate_intervals() {
       if (!upper_known) xu.assign(n, kInfinity);
       else stop = gap_ok();
     }
-    if (!stop && sweeps >= options.max_iterations) {
-      result->status = SolveStatus::kIterationCap;
+    if (!stop && sweeps >= query.options.max_iterations) {
+      query.result->status = SolveStatus::kIterationCap;
       break;
     }
   }
-  result->iterations += sweeps;
-  result->nonzero_sweeps += single_sweeps * norm.nonzeros();
-  if (options.measure_time) result->sweep_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+  query.result->iterations += sweeps;
+  query.result->nonzero_sweeps += single_sweeps * norm.nonzeros();
+  if (query.options.measure_time) query.result->sweep_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
   greedy_policy(xl);
 }
 

@@ -9,14 +9,14 @@ namespace carepath::mdp {
 // offset of the state 12 on, the transition offset of the state 8 on, the targets and probabilities of
 // the state 4 on (leader_async6's 57 policy-iteration SCCs waited on these loads).
 void Solver::Workspace::prefetch_ahead(const std::uint32_t* states, std::uint32_t count, std::uint32_t i) const {
-  const std::uint32_t* gs = model->group_start().data();
-  const std::uint32_t* rs = model->row_start().data();
+  const std::uint32_t* gs = query.model->group_start().data();
+  const std::uint32_t* rs = query.model->row_start().data();
   if (i + 12 < count) __builtin_prefetch(gs + states[i + 12]);
   if (i + 8 < count) __builtin_prefetch(rs + gs[states[i + 8]]);
   if (i + 4 < count) {
     const std::uint32_t j = rs[gs[states[i + 4]]];
-    __builtin_prefetch(model->columns().data() + j);
-    __builtin_prefetch(model->values().data() + j);
+    __builtin_prefetch(query.model->columns().data() + j);
+    __builtin_prefetch(query.model->values().data() + j);
   }
 }
 
@@ -24,9 +24,9 @@ void Solver::Workspace::prefetch_ahead(const std::uint32_t* states, std::uint32_
 // systems below are sized first and filled by index (growing them by push_back copied and faulted in each
 // array about twice over on large SCCs).
 LocalShape Solver::Workspace::scan_local(const std::uint32_t* states, std::uint32_t count, bool ec_candidates) {
-  const std::uint32_t* rs = model->row_start().data();
-  const StateIndex* cols = model->columns().data();
-  const double* rew = reward != nullptr ? reward->data() : nullptr;
+  const std::uint32_t* rs = query.model->row_start().data();
+  const StateIndex* cols = query.model->columns().data();
+  const double* rew = query.has_reward() ? query.reward->data() : nullptr;
   LocalShape shape;
   std::uint32_t ok = 1;  // candidate choices of the state before
   if (ec_candidates) {
@@ -66,11 +66,11 @@ LocalShape Solver::Workspace::scan_local(const std::uint32_t* states, std::uint3
 }
 
 void Solver::Workspace::build_local(const std::uint32_t* states, std::uint32_t count, const LocalShape& shape) {
-  const Model& m = *model;
+  const Model& m = *query.model;
   const std::uint32_t* rs = m.row_start().data();
   const StateIndex* cols = m.columns().data();
   const double* vals = m.values().data();
-  const double* rew = reward != nullptr ? reward->data() : nullptr;
+  const double* rew = query.has_reward() ? query.reward->data() : nullptr;
   sys.resize(count, shape.choices, shape.transitions);  // transitions: an upper bound (those leaving the SCC are not kept)
   std::uint32_t* trans_target = sys.trans_target.data();
   double* trans_p = sys.trans_p.data();
@@ -95,13 +95,13 @@ void Solver::Workspace::build_local(const std::uint32_t* states, std::uint32_t c
             exits = true;
             external += vals[j];
             b_lo += vals[j] * xlo[t];
-            if (sound) b_hi += vals[j] * xhi[t];
+            if (query.sound) b_hi += vals[j] * xhi[t];
           }
         }
         sys.choice_global[k] = c;
         sys.choice_owner[k] = i;
         sys.b_lo[k] = b_lo;
-        sys.b_hi[k] = sound ? b_hi : b_lo;
+        sys.b_hi[k] = query.sound ? b_hi : b_lo;
         sys.non_self[k] = non_self;
         sys.external[k] = external;
         sys.exits[k] = exits ? 1 : 0;
@@ -114,12 +114,12 @@ void Solver::Workspace::build_local(const std::uint32_t* states, std::uint32_t c
 // The normalized equations of the SCC, from the model: per candidate choice b' = (reward + mass to solved
 // states x their values) / non_self and p' = p / non_self for the transitions to other states of the SCC.
 void Solver::Workspace::build_normalized(const std::uint32_t* states, std::uint32_t count, const LocalShape& shape) {
-  const Model& m = *model;
+  const Model& m = *query.model;
   const std::uint32_t* rs = m.row_start().data();
   const StateIndex* cols = m.columns().data();
   const double* vals = m.values().data();
-  const double* rew = reward != nullptr ? reward->data() : nullptr;
-  const double loop_value = reward != nullptr ? kInfinity : 0.0;
+  const double* rew = query.has_reward() ? query.reward->data() : nullptr;
+  const double loop_value = query.loop_value();
   const double* xlo = lo.data();
   const double* xhi = hi.data();
   norm.n = count;
@@ -127,7 +127,7 @@ void Solver::Workspace::build_normalized(const std::uint32_t* states, std::uint3
   norm.choice_start.resize(shape.choices + 1);
   norm.choice_global.resize(shape.choices);
   norm.b_lo.resize(shape.choices);
-  norm.b_hi.resize(sound ? shape.choices : 0);
+  norm.b_hi.resize(query.sound ? shape.choices : 0);
   // shape.transitions, every transition of the candidate choices, bounds what is kept: a padding
   // transition stands in for at least one that leaves the SCC or loops.
   norm.target.resize(shape.transitions + Normalized::kPrefetchDistance);
@@ -153,17 +153,17 @@ void Solver::Workspace::build_normalized(const std::uint32_t* states, std::uint3
             ++kept;
           } else {
             b_lo += vals[j] * xlo[t];
-            if (sound) b_hi += vals[j] * xhi[t];
+            if (query.sound) b_hi += vals[j] * xhi[t];
           }
         }
         norm.choice_global[k] = c;
         if (non_self <= 0.0) {  // only loops: no value from iteration
           kept = first;
           norm.b_lo[k] = loop_value;
-          if (sound) norm.b_hi[k] = loop_value;
+          if (query.sound) norm.b_hi[k] = loop_value;
         } else {
           norm.b_lo[k] = b_lo / non_self;
-          if (sound) norm.b_hi[k] = b_hi / non_self;
+          if (query.sound) norm.b_hi[k] = b_hi / non_self;
           for (std::uint32_t j = first; j < kept; ++j) p[j] /= non_self;
         }
         norm.pad_if_empty(first, kept, i);
@@ -179,7 +179,7 @@ void Solver::Workspace::build_normalized(const std::uint32_t* states, std::uint3
 void Solver::Workspace::write_back(const std::uint32_t* states, std::uint32_t count) {
   for (std::uint32_t i = 0; i < count; ++i) {
     lo[states[i]] = xl[quotient_of[i]];
-    hi[states[i]] = sound ? xu[quotient_of[i]] : xl[quotient_of[i]];
+    hi[states[i]] = query.sound ? xu[quotient_of[i]] : xl[quotient_of[i]];
   }
 }
 

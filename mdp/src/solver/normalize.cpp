@@ -7,13 +7,13 @@ namespace carepath::mdp {
 void Solver::Workspace::normalize(const LocalSystem& q) {
   // A choice that only loops has no value from iteration (0 for probabilities, infinite for rewards):
   // kept as a choice with constant 0 or infinity and no transitions. Sized first, filled by index.
-  const double loop_value = reward != nullptr ? kInfinity : 0.0;
+  const double loop_value = query.loop_value();
   const std::uint32_t choices = q.choices();
   norm.n = q.n;
   norm.state_start.assign(q.state_choice_start.begin(), q.state_choice_start.end());
   norm.choice_start.resize(choices + 1);
   norm.b_lo.resize(choices);
-  norm.b_hi.resize(sound ? choices : 0);  // the upper bounds' constants: interval iteration only
+  norm.b_hi.resize(query.sound ? choices : 0);  // the upper bounds' constants: interval iteration only
   // An upper bound: self-loops are dropped; a choice without transitions here (all to solved states)
   // takes one slot for its padding transition, one that only loops reuses its loop's.
   std::size_t capacity = q.trans_target.size();
@@ -29,10 +29,10 @@ void Solver::Workspace::normalize(const LocalSystem& q) {
     const std::uint32_t first = kept;
     if (ns <= 0.0) {
       norm.b_lo[c] = loop_value;
-      if (sound) norm.b_hi[c] = loop_value;
+      if (query.sound) norm.b_hi[c] = loop_value;
     } else {
       norm.b_lo[c] = q.b_lo[c] / ns;
-      if (sound) norm.b_hi[c] = q.b_hi[c] / ns;
+      if (query.sound) norm.b_hi[c] = q.b_hi[c] / ns;
       for (std::uint32_t j = q.trans_start[c]; j < q.trans_start[c + 1]; ++j) {
         if (q.trans_target[j] == owner) continue;
         norm.target[kept] = q.trans_target[j];
@@ -55,7 +55,7 @@ void Solver::Workspace::normalize(const LocalSystem& q) {
 // order needs 76 sweeps for Pmin, this one 73, and Rmin 58 against 53; for Pmax it is the other way round (15
 // against 46, Rmax 14 against 57), so maximizing keeps Tarjan's order. Renumbers `local` to match.
 void Solver::Workspace::order_from_exits(std::uint32_t* states, std::uint32_t count) {
-  const Model& m = *model;
+  const Model& m = *query.model;
   const std::uint32_t* gs = m.group_start().data();
   const std::uint32_t* rs = m.row_start().data();
   const StateIndex* cols = m.columns().data();
@@ -71,7 +71,7 @@ void Solver::Workspace::order_from_exits(std::uint32_t* states, std::uint32_t co
     bool exits = false;
     for (std::uint32_t c = gs[s]; c < gs[s + 1] && !exits; ++c) {
       if (!choice_ok.test(c)) continue;
-      exits = reward != nullptr && (*reward)[c] != 0.0;  // for rewards, where value is collected
+      exits = query.has_reward() && (*query.reward)[c] != 0.0;  // for rewards, where value is collected
       for (std::uint32_t j = rs[c]; j < rs[c + 1] && !exits; ++j) exits = !in_scc.test(cols[j]) && lo[cols[j]] > 0.0;
     }
     if (exits) {

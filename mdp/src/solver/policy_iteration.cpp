@@ -32,13 +32,13 @@ void Solver::Workspace::solve_dtmc_scc(const std::uint32_t* states, std::uint32_
   for (std::uint32_t i = 0; i < count; ++i) policy_local[i] = sys.state_choice_start[i];
   // A DTMC's SCC is one block already.
   bool ok = solve_fixed_choices(sys, policy_local, sys.b_lo, xl, false);
-  if (ok && sound) ok = solve_fixed_choices(sys, policy_local, sys.b_hi, xu, false);
+  if (ok && query.sound) ok = solve_fixed_choices(sys, policy_local, sys.b_hi, xu, false);
   if (!ok) {  // numerically singular: fall back to iteration on the same equations
     quotient = sys;
-    if (sound) interval_iteration(quotient);
+    if (query.sound) interval_iteration(quotient);
     else value_iteration(quotient);
   } else {
-    result->methods |= kUsedLinearSolve;  // outside sound mode the upper values (xu) are never read
+    query.result->methods |= kUsedLinearSolve;  // outside sound mode the upper values (xu) are never read
   }
   write_back(states, count);
   for (std::uint32_t c = 0; c < sys.choices(); ++c) chosen[states[sys.choice_owner[c]]] = sys.choice_global[c];
@@ -48,7 +48,7 @@ double Solver::Workspace::choice_value(const LocalSystem& q, std::uint32_t c, co
                                        const std::vector<double>& b) const {
   // Self-loop divided out: (b + sum_{t != owner} p x_t) / non_self.
   const std::uint32_t owner = q.choice_owner[c];
-  if (q.non_self[c] <= 0.0) return reward != nullptr ? kInfinity : 0.0;
+  if (q.non_self[c] <= 0.0) return query.loop_value();
   double acc = b[c];
   for (std::uint32_t j = q.trans_start[c]; j < q.trans_start[c + 1]; ++j) {
     if (q.trans_target[j] != owner) acc += q.trans_p[j] * x[q.trans_target[j]];
@@ -73,9 +73,9 @@ bool Solver::Workspace::attractor_policy(const LocalSystem& q) {
   policy_local.assign(q.n, kNone);
   queue.clear();
   for (std::uint32_t i = 0; i < q.n; ++i) {
-    double best = worst();
+    double best = query.worst();
     for (std::uint32_t c = q.state_choice_start[i]; c < q.state_choice_start[i + 1]; ++c) {
-      if (q.exits[c] && (policy_local[i] == kNone || better(q.b_lo[c], best))) {
+      if (q.exits[c] && (policy_local[i] == kNone || query.better(q.b_lo[c], best))) {
         policy_local[i] = c;
         best = q.b_lo[c];
       }
@@ -111,10 +111,10 @@ bool Solver::Workspace::evaluate_policy(const LocalSystem& q, const std::vector<
 void Solver::Workspace::greedy_policy(const std::vector<double>& x) {
   policy_local.resize(norm.n);
   for (std::uint32_t i = 0; i < norm.n; ++i) {
-    double best = worst();
+    double best = query.worst();
     for (std::uint32_t c = norm.state_start[i]; c < norm.state_start[i + 1]; ++c) {
       const double v = norm.choice_value(c, x);
-      if (c == norm.state_start[i] || better(v, best)) {
+      if (c == norm.state_start[i] || query.better(v, best)) {
         best = v;
         policy_local[i] = c;
       }
@@ -143,7 +143,7 @@ bool Solver::Workspace::sweep_ahead(const LocalSystem& q) {
       const double tolerance = 1e-14 * std::max(1.0, std::abs(best));
       for (std::uint32_t c = norm.state_start[i]; c < norm.state_start[i + 1]; ++c) {
         const double v = norm.choice_value(c, xl);
-        if (maximize() ? v > best + tolerance : v < best - tolerance) {
+        if (query.maximize() ? v > best + tolerance : v < best - tolerance) {
           best = v;
           best_c = c;
         }
@@ -157,18 +157,18 @@ bool Solver::Workspace::sweep_ahead(const LocalSystem& q) {
   bool converged = false;
   policy_chunk.assign(policy_before.begin(), policy_before.end());
   while (!converged && sweeps < kSweepsAhead) {
-    const auto t0 = options.measure_time ? Clock::now() : Clock::time_point{};
+    const auto t0 = query.options.measure_time ? Clock::now() : Clock::time_point{};
     for (std::uint64_t k = 0; k < kSweepChunk && !converged; ++k) {
       ++sweeps;
       converged = sweep_any(xl, norm.b_lo);
     }
-    if (options.measure_time) result->sweep_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+    if (query.options.measure_time) query.result->sweep_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
     improve();
     if (policy_local == policy_chunk) break;
     policy_chunk.assign(policy_local.begin(), policy_local.end());
   }
-  result->iterations += sweeps;
-  result->nonzero_sweeps += sweeps * norm.nonzeros();
+  query.result->iterations += sweeps;
+  query.result->nonzero_sweeps += sweeps * norm.nonzeros();
   if (policy_local != policy_before && evaluate_policy(q, q.b_lo, xl)) return true;
   policy_local.swap(policy_before);  // nothing gained (or a singular system): as a round ago
   xl.swap(xv);
@@ -176,16 +176,16 @@ bool Solver::Workspace::sweep_ahead(const LocalSystem& q) {
 }
 
 void Solver::Workspace::policy_iteration(const LocalSystem& q) {
-  result->methods |= kUsedPolicyIteration;
+  query.result->methods |= kUsedPolicyIteration;
   linear.forget_ordering();  // a new system: its rounds share one fill-reducing ordering
   if (!attractor_policy(q) || !evaluate_policy(q, q.b_lo, xl)) {
     // No proper policy found (numerically): iterate instead, and report that method.
-    if (sound) interval_iteration(q);
+    if (query.sound) interval_iteration(q);
     else value_iteration(q);
     return;
   }
   for (std::uint64_t round = 0;; ++round) {
-    ++result->iterations;
+    ++query.result->iterations;
     if (round == kRoundsBeforeSweeps && sweep_ahead(q)) continue;
     bool switched = false;
     for (std::uint32_t i = 0; i < q.n; ++i) {
@@ -195,7 +195,7 @@ void Solver::Workspace::policy_iteration(const LocalSystem& q) {
       std::uint32_t best_c = policy_local[i];
       for (std::uint32_t c = q.state_choice_start[i]; c < q.state_choice_start[i + 1]; ++c) {
         const double v = choice_value(q, c, xl, q.b_lo);
-        if (maximize() ? v > best + tolerance : v < best - tolerance) {
+        if (query.maximize() ? v > best + tolerance : v < best - tolerance) {
           best = v;
           best_c = c;
         }
@@ -206,17 +206,17 @@ void Solver::Workspace::policy_iteration(const LocalSystem& q) {
       }
     }
     if (!switched) break;
-    if (round + 1 >= options.max_iterations) {
-      result->status = SolveStatus::kIterationCap;
+    if (round + 1 >= query.options.max_iterations) {
+      query.result->status = SolveStatus::kIterationCap;
       break;
     }
     if (!evaluate_policy(q, q.b_lo, xl)) {
-      if (sound) interval_iteration(q);
+      if (query.sound) interval_iteration(q);
       else value_iteration(q);
       return;
     }
   }
-  if (sound) xu = xl;  // exact: the bounds meet (outside sound mode xu is never read)
+  if (query.sound) xu = xl;  // exact: the bounds meet (outside sound mode xu is never read)
 }
 
 }  // namespace carepath::mdp

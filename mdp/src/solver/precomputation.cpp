@@ -5,18 +5,18 @@
 namespace carepath::mdp {
 
 void Solver::Workspace::compute_one(const BitSet* avoid, const BitSet& target) {
-  if (maximize()) prob1e(*model, avoid, target, one, graph);
-  else prob1a(*model, avoid, target, zero, one, graph);
+  if (query.maximize()) prob1e(*query.model, avoid, target, one, graph);
+  else prob1a(*query.model, avoid, target, zero, one, graph);
 }
 
 void Solver::Workspace::precompute_reachability(const BitSet* avoid, const BitSet& target) {
-  const Model& m = *model;
+  const Model& m = *query.model;
   // Prob0 makes the solution unique and is always needed. Prob1E (max) is put off (see run()): where every
   // SCC of the rest is a single state, the closed form gives the probability-1 states exactly 1 anyway.
   // Prob1A (min) is one backward search, cheaper than the SCC search it can make unnecessary.
-  if (maximize()) prob0a(m, avoid, target, zero, graph);
+  if (query.maximize()) prob0a(m, avoid, target, zero, graph);
   else prob0e(m, avoid, target, zero, graph);
-  one_computed = options.produce_policy || sound || !maximize();
+  one_computed = query.options.produce_policy || query.sound || !query.maximize();
   if (one_computed) compute_one(avoid, target);
   else one = target;
   const std::size_t n = m.state_count();
@@ -34,9 +34,9 @@ void Solver::Workspace::precompute_reachability(const BitSet* avoid, const BitSe
 }
 
 void Solver::Workspace::precompute_reward(const BitSet& target) {
-  const Model& m = *model;
+  const Model& m = *query.model;
   // Finite exactly where the target is reached almost surely: under every scheduler (max) or some (min).
-  if (maximize()) {
+  if (query.maximize()) {
     prob0e(m, nullptr, target, zero, graph);
     prob1a(m, nullptr, target, zero, one, graph);
   } else {
@@ -51,12 +51,12 @@ void Solver::Workspace::precompute_reward(const BitSet& target) {
   const auto rs = m.row_start();
   const auto cols = m.columns();
   BitSet& zero_reward = in_scc;  // scratch until the SCC loop
-  if (maximize()) {
+  if (query.maximize()) {
     zero_reward.assign(n, false);
     for (std::size_t s = 0; s < n; ++s) {
       if (target.test(s)) continue;
       for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
-        if ((*reward)[c] != 0.0) zero_reward.set(s);
+        if ((*query.reward)[c] != 0.0) zero_reward.set(s);
       }
     }
     graph.stack.clear();
@@ -83,7 +83,7 @@ void Solver::Workspace::precompute_reward(const BitSet& target) {
     BitSet& free_choice = graph.other;
     free_choice.assign(m.choice_count(), false);
     for (std::size_t c = 0; c < m.choice_count(); ++c) {
-      if ((*reward)[c] == 0.0) free_choice.set(c);
+      if ((*query.reward)[c] == 0.0) free_choice.set(c);
     }
     BitSet mask = free_choice;  // prob1e uses graph.other itself
     prob1e(m, nullptr, target, zero_reward, graph, &mask);
@@ -118,13 +118,13 @@ void Solver::Workspace::precompute_reward(const BitSet& target) {
 // Policies for the states fixed by graph analysis: for max, reach the target inside Prob1E; for min,
 // stay inside Prob0E. Elsewhere any choice is optimal.
 void Solver::Workspace::graph_policy(const BitSet* avoid, const BitSet& target) {
-  const Model& m = *model;
+  const Model& m = *query.model;
   const auto gs = m.group_start();
   const auto rs = m.row_start();
   const auto cols = m.columns();
   const std::size_t n = m.state_count();
   auto passable = [&](std::size_t s) { return !target.test(s) && (avoid == nullptr || !avoid->test(s)); };
-  if (reward == nullptr && maximize()) {
+  if (!query.has_reward() && query.maximize()) {
     // Attractor towards the target using choices that stay inside `one`.
     queue.clear();
     BitSet& reached = graph.marked;
@@ -153,7 +153,7 @@ void Solver::Workspace::graph_policy(const BitSet* avoid, const BitSet& target) 
         }
       }
     }
-  } else if (reward == nullptr) {
+  } else if (!query.has_reward()) {
     for (std::size_t s = 0; s < n; ++s) {
       if (!zero.test(s) || !passable(s)) continue;
       for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {

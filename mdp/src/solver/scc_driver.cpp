@@ -8,17 +8,17 @@ namespace carepath::mdp {
 
 // Single-state SCCs: x = max/min over choices of (r + sum_{t != s} p x_t) / (sum_{t != s} p).
 inline void Solver::Workspace::solve_single(StateIndex s) {
-  const Model& m = *model;
+  const Model& m = *query.model;
   const std::uint32_t* gs = m.group_start().data();
   const std::uint32_t* rs = m.row_start().data();
   const StateIndex* cols = m.columns().data();
   const double* vals = m.values().data();
-  const double* rew = reward != nullptr ? reward->data() : nullptr;
+  const double* rew = query.has_reward() ? query.reward->data() : nullptr;
   const double* xlo = lo.data();
   const double* xhi = hi.data();
   const double loop_value = rew != nullptr ? kInfinity : 0.0;
-  const bool max = maximize();
-  double best_lo = worst(), best_hi = worst();
+  const bool max = query.maximize();
+  double best_lo = query.worst(), best_hi = query.worst();
   std::uint32_t best_c = kNone;
   for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
     if (!choice_ok.test(c)) continue;
@@ -30,14 +30,14 @@ inline void Solver::Workspace::solve_single(StateIndex s) {
       if (t == s) continue;
       other += vals[j];
       acc_lo += vals[j] * xlo[t];
-      if (sound) acc_hi += vals[j] * xhi[t];
+      if (query.sound) acc_hi += vals[j] * xhi[t];
     }
     const double v_lo = other > 0.0 ? acc_lo / other : loop_value;  // a choice that only loops never arrives
     if (best_c == kNone || (max ? v_lo > best_lo : v_lo < best_lo)) {
       best_lo = v_lo;
       best_c = c;
     }
-    if (sound) {
+    if (query.sound) {
       const double v_hi = other > 0.0 ? acc_hi / other : loop_value;
       if (max ? v_hi > best_hi : v_hi < best_hi) best_hi = v_hi;
     }
@@ -47,12 +47,12 @@ inline void Solver::Workspace::solve_single(StateIndex s) {
     best_c = gs[s];
   }
   lo[s] = best_lo;
-  hi[s] = sound ? best_hi : best_lo;
+  hi[s] = query.sound ? best_hi : best_lo;
   chosen[s] = best_c;
 }
 
 void Solver::Workspace::solve_mdp_scc(const std::uint32_t* states, std::uint32_t count, bool upstream_exact) {
-  const bool collapse = needs_collapse();
+  const bool collapse = query.needs_collapse();
   if (collapse) {
     collapse_end_components();
   } else {
@@ -72,9 +72,9 @@ void Solver::Workspace::solve_mdp_scc(const std::uint32_t* states, std::uint32_t
   for (std::uint32_t q = 0; q < quotient.n; ++q) {
     const std::uint32_t c = policy_local[q];
     if (c == kNone || c >= quotient.choices()) continue;
-    chosen[model->state_of_choice(quotient.choice_global[c])] = quotient.choice_global[c];
+    chosen[query.model->state_of_choice(quotient.choice_global[c])] = quotient.choice_global[c];
   }
-  if (collapse && collapsed && options.produce_policy) {
+  if (collapse && collapsed && query.options.produce_policy) {
     for (bool progress = true; progress;) {
       progress = false;
       for (std::uint32_t c = 0; c < sys.choices(); ++c) {
@@ -100,7 +100,7 @@ void Solver::Workspace::solve_mdp_scc(const std::uint32_t* states, std::uint32_t
 
 // SCCs of the undecided states, over all their transitions, in reverse topological order.
 void Solver::Workspace::decompose() {
-  const Model& m = *model;
+  const Model& m = *query.model;
   const auto n = static_cast<std::uint32_t>(m.state_count());
   const std::uint32_t* gs = m.group_start().data();
   const std::uint32_t* rs = m.row_start().data();
@@ -137,17 +137,16 @@ void Solver::Workspace::decompose() {
 }
 
 void Solver::Workspace::run(const BitSet* avoid, const BitSet& target) {
-  const Model& m = *model;
+  const Model& m = *query.model;
   const auto n = static_cast<std::uint32_t>(m.state_count());
-  Result& r = *result;
+  Result& r = *query.result;
   r.status = SolveStatus::kConverged;
   r.iterations = 0;
   r.nonzero_sweeps = 0;
   r.sweep_seconds = 0.0;
   r.methods = kUsedGraph;
-  sound = options.sound || options.method == Method::kIntervalIteration;
   graph.forget();  // predecessor lists built for an earlier model are not this one's
-  const bool timed = options.measure_time;
+  const bool timed = query.options.measure_time;
   const auto t0 = timed ? Clock::now() : Clock::time_point{};
   if (ordered_pass(avoid, target)) {
     r.methods = kUsedClosedForm;
@@ -158,9 +157,9 @@ void Solver::Workspace::run(const BitSet* avoid, const BitSet& target) {
   hi.assign(n, 0.0);
   chosen.assign(n, kNone);
   local.resize(n);
-  if (reward == nullptr) precompute_reachability(avoid, target);
+  if (!query.has_reward()) precompute_reachability(avoid, target);
   else precompute_reward(target);
-  if (options.produce_policy) graph_policy(avoid, target);
+  if (query.options.produce_policy) graph_policy(avoid, target);
   const auto t1 = timed ? Clock::now() : Clock::time_point{};
 
   const auto gs = m.group_start();
@@ -197,7 +196,7 @@ void Solver::Workspace::run(const BitSet* avoid, const BitSet& target) {
   const std::uint32_t* p_rs = m.row_start().data();
   const StateIndex* p_cols = m.columns().data();
   const double* p_vals = m.values().data();
-  const double* p_rew = reward != nullptr ? reward->data() : nullptr;
+  const double* p_rew = query.has_reward() ? query.reward->data() : nullptr;
   const std::uint32_t* p_nodes = tarjan.nodes.data();
   const std::uint32_t* p_start = tarjan.start.data();
   auto first_state = [&](std::size_t scc) { return p_nodes[p_start[scc]]; };
@@ -238,26 +237,26 @@ void Solver::Workspace::run(const BitSet* avoid, const BitSet& target) {
     // four properties where this one takes 155.
     for (std::uint32_t i = 0; i < count; ++i) in_scc.set(states[i]);
     // An SCC to be iterated whose fixpoint may need collapsing: look for end components on the way.
-    const bool ec_check = needs_collapse() && mdp_scc_method(count, upstream_exact) != Method::kExact;
+    const bool ec_check = query.needs_collapse() && mdp_scc_method(count, upstream_exact) != Method::kExact;
     const LocalShape shape = scan_local(states, count, ec_check);
     const bool dtmc = shape.dtmc;
-    const bool lu = dtmc && (options.method == Method::kAuto || options.method == Method::kExact);
+    const bool lu = dtmc && (query.options.method == Method::kAuto || query.options.method == Method::kExact);
     const std::uint32_t before = r.methods;
     // In place also where the check finds nothing to collapse after all.
     const bool in_place = iterates_in_place(count, dtmc, upstream_exact) || (ec_check && !lu && !may_have_end_component(count));
     if (in_place) {
-      if (!maximize()) order_from_exits(states, count);
+      if (!query.maximize()) order_from_exits(states, count);
       build_normalized(states, count, shape);
-      if (sound) iterate_intervals();
+      if (query.sound) iterate_intervals();
       else iterate_values();
       for (std::uint32_t i = 0; i < count; ++i) {
         lo[states[i]] = xl[i];
-        hi[states[i]] = sound ? xu[i] : xl[i];
+        hi[states[i]] = query.sound ? xu[i] : xl[i];
         chosen[states[i]] = norm.choice_global[policy_local[i]];
       }
     } else {
       // Minimizing SCCs that will be iterated (after collapsing, for Rmin) get the exits-first order too.
-      if (!maximize() && !lu && mdp_scc_method(count, upstream_exact) != Method::kExact) order_from_exits(states, count);
+      if (!query.maximize() && !lu && mdp_scc_method(count, upstream_exact) != Method::kExact) order_from_exits(states, count);
       build_local(states, count, shape);
       if (lu) {
         solve_dtmc_scc(states, count);

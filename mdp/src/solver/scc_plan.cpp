@@ -11,19 +11,19 @@ namespace carepath::mdp {
 // principle but holds no end component (may_have_end_component).
 bool Solver::Workspace::iterates_in_place(std::uint32_t count, bool dtmc, bool upstream_exact) const {
   if (dtmc) {
-    if (options.method == Method::kAuto || options.method == Method::kExact) return false;  // LU
-    if (options.method == Method::kValueIteration && !sound) return true;
+    if (query.options.method == Method::kAuto || query.options.method == Method::kExact) return false;  // LU
+    if (query.options.method == Method::kValueIteration && !query.sound) return true;
   }
-  return !needs_collapse() && mdp_scc_method(count, upstream_exact) != Method::kExact;
+  return !query.needs_collapse() && mdp_scc_method(count, upstream_exact) != Method::kExact;
 }
 
 // The method for an MDP SCC (or a DTMC SCC not given to LU): options.method, with kAuto resolved by size,
 // and in sound mode interval iteration wherever the result could not be exact.
 Method Solver::Workspace::mdp_scc_method(std::uint32_t count, bool upstream_exact) const {
-  Method method = options.method;
-  if (method == Method::kAuto) method = count <= options.exact_scc_limit ? Method::kExact : Method::kValueIteration;
-  if (sound && method == Method::kExact && !upstream_exact) method = Method::kIntervalIteration;
-  if (sound && method == Method::kValueIteration) method = Method::kIntervalIteration;
+  Method method = query.options.method;
+  if (method == Method::kAuto) method = count <= query.options.exact_scc_limit ? Method::kExact : Method::kValueIteration;
+  if (query.sound && method == Method::kExact && !upstream_exact) method = Method::kIntervalIteration;
+  if (query.sound && method == Method::kValueIteration) method = Method::kIntervalIteration;
   return method;
 }
 

@@ -33,8 +33,8 @@ std::string_view status_name(SolveStatus status) {
 
 // The result of a topological pass: exact values, lower = upper.
 void Solver::Workspace::fill_exact_result(Clock::time_point t0) {
-  const Model& m = *model;
-  Result& r = *result;
+  const Model& m = *query.model;
+  Result& r = *query.result;
   // Hand lo's vector over by swap when the result's own can take the next solve's values (its storage then
   // comes back as workspace); into a fresh result, copy — a swap would leave the workspace empty.
   if (r.values.capacity() >= lo.size()) {
@@ -45,14 +45,14 @@ void Solver::Workspace::fill_exact_result(Clock::time_point t0) {
   r.value = r.values[m.initial_state()];
   r.lower = r.upper = r.value;
   r.exact = r.bounded = true;
-  if (sound) {
+  if (query.sound) {
     r.lower_values.assign(r.values.begin(), r.values.end());
     r.upper_values.assign(r.values.begin(), r.values.end());
   } else {
     r.lower_values.clear();
     r.upper_values.clear();
   }
-  if (options.produce_policy) {
+  if (query.options.produce_policy) {
     const auto gs = m.group_start();
     const auto n = static_cast<std::uint32_t>(m.state_count());
     r.policy.resize(n);
@@ -61,16 +61,16 @@ void Solver::Workspace::fill_exact_result(Clock::time_point t0) {
     r.policy.clear();
   }
   r.precompute_seconds = 0.0;
-  r.solve_seconds = options.measure_time ? std::chrono::duration<double>(Clock::now() - t0).count() : 0.0;
+  r.solve_seconds = query.options.measure_time ? std::chrono::duration<double>(Clock::now() - t0).count() : 0.0;
 }
 
 void Solver::Workspace::fill_result(Clock::time_point t0, Clock::time_point t1, Clock::time_point t2) {
-  const Model& m = *model;
+  const Model& m = *query.model;
   const auto n = static_cast<std::uint32_t>(m.state_count());
   const auto gs = m.group_start();
-  Result& r = *result;
+  Result& r = *query.result;
   r.values.resize(n);
-  if (sound) {
+  if (query.sound) {
     r.lower_values.assign(lo.begin(), lo.end());
     r.upper_values.assign(hi.begin(), hi.end());
     // The midpoint of the bounds; the lower bound where no finite upper bound was established.
@@ -85,11 +85,11 @@ void Solver::Workspace::fill_result(Clock::time_point t0, Clock::time_point t1, 
   const StateIndex init = m.initial_state();
   r.value = r.values[init];
   r.exact = (r.methods & (kUsedGaussSeidel | kUsedIntervalIteration)) == 0 && r.status == SolveStatus::kConverged;
-  r.bounded = r.exact || (sound && r.status == SolveStatus::kConverged);
-  if (sound && std::isfinite(r.lower_values.empty() ? 0.0 : lo[init]) && !std::isfinite(hi[init])) r.bounded = false;
-  r.lower = sound ? lo[init] : r.value;
-  r.upper = sound ? hi[init] : r.value;
-  if (options.produce_policy) {
+  r.bounded = r.exact || (query.sound && r.status == SolveStatus::kConverged);
+  if (query.sound && std::isfinite(r.lower_values.empty() ? 0.0 : lo[init]) && !std::isfinite(hi[init])) r.bounded = false;
+  r.lower = query.sound ? lo[init] : r.value;
+  r.upper = query.sound ? hi[init] : r.value;
+  if (query.options.produce_policy) {
     r.policy.resize(n);
     for (std::uint32_t s = 0; s < n; ++s) r.policy[s] = chosen[s] == kNone ? 0 : chosen[s] - gs[s];
   } else {
@@ -106,21 +106,13 @@ Solver& Solver::operator=(Solver&&) noexcept = default;
 
 void Solver::reachability(const Model& model, const BitSet* avoid, const BitSet& target, Objective objective,
                           const SolverOptions& options, Result& result) {
-  ws_->model = &model;
-  ws_->reward = nullptr;
-  ws_->objective = objective;
-  ws_->options = options;
-  ws_->result = &result;
+  ws_->start(model, nullptr, objective, options, result);
   ws_->run(avoid, target);
 }
 
 void Solver::total_reward(const Model& model, const RewardStructure& reward, const BitSet& target,
                           Objective objective, const SolverOptions& options, Result& result) {
-  ws_->model = &model;
-  ws_->reward = &reward.choice_reward;
-  ws_->objective = objective;
-  ws_->options = options;
-  ws_->result = &result;
+  ws_->start(model, &reward.choice_reward, objective, options, result);
   ws_->run(nullptr, target);
 }
 

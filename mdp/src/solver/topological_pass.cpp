@@ -12,13 +12,13 @@ namespace carepath::mdp {
 // (false), and run() starts over on the general path. Writes lo (and chosen with a policy) only.
 template <bool HasReward, bool Policy, bool Maximize, bool HasAvoid>
 bool Solver::Workspace::topological_pass(const BitSet* avoid, const BitSet& target) {
-  const Model& m = *model;
+  const Model& m = *query.model;
   const auto n = static_cast<std::uint32_t>(m.state_count());
   const std::uint32_t* gs = m.group_start().data();
   const std::uint32_t* rs = m.row_start().data();
   const StateIndex* cols = m.columns().data();
   const double* vals = m.values().data();
-  const double* rew = HasReward ? reward->data() : nullptr;
+  const double* rew = HasReward ? query.reward->data() : nullptr;
   const std::uint64_t* target_words = target.word_data();
   const std::uint64_t* avoid_words = HasAvoid ? avoid->word_data() : nullptr;
   auto in = [](const std::uint64_t* words, StateIndex s) { return ((words[s >> 6] >> (s & 63)) & 1u) != 0; };
@@ -118,17 +118,17 @@ bool Solver::Workspace::topological_pass(const BitSet* avoid, const BitSet& targ
 
 // topological_pass for this query.
 bool Solver::Workspace::ordered_pass(const BitSet* avoid, const BitSet& target) {
-  const bool policy = options.produce_policy;
-  if (reward == nullptr && avoid != nullptr) {
-    if (policy) return maximize() ? topological_pass<false, true, true, true>(avoid, target) : topological_pass<false, true, false, true>(avoid, target);
-    return maximize() ? topological_pass<false, false, true, true>(avoid, target) : topological_pass<false, false, false, true>(avoid, target);
+  const bool policy = query.options.produce_policy;
+  if (!query.has_reward() && avoid != nullptr) {
+    if (policy) return query.maximize() ? topological_pass<false, true, true, true>(avoid, target) : topological_pass<false, true, false, true>(avoid, target);
+    return query.maximize() ? topological_pass<false, false, true, true>(avoid, target) : topological_pass<false, false, false, true>(avoid, target);
   }
-  if (reward == nullptr) {
-    if (policy) return maximize() ? topological_pass<false, true, true>(avoid, target) : topological_pass<false, true, false>(avoid, target);
-    return maximize() ? topological_pass<false, false, true>(avoid, target) : topological_pass<false, false, false>(avoid, target);
+  if (!query.has_reward()) {
+    if (policy) return query.maximize() ? topological_pass<false, true, true>(avoid, target) : topological_pass<false, true, false>(avoid, target);
+    return query.maximize() ? topological_pass<false, false, true>(avoid, target) : topological_pass<false, false, false>(avoid, target);
   }
-  if (policy) return maximize() ? topological_pass<true, true, true>(avoid, target) : topological_pass<true, true, false>(avoid, target);
-  return maximize() ? topological_pass<true, false, true>(avoid, target) : topological_pass<true, false, false>(avoid, target);
+  if (policy) return query.maximize() ? topological_pass<true, true, true>(avoid, target) : topological_pass<true, true, false>(avoid, target);
+  return query.maximize() ? topological_pass<true, false, true>(avoid, target) : topological_pass<true, false, false>(avoid, target);
 }
 
 }  // namespace carepath::mdp

@@ -12,6 +12,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <atomic>
 #include <limits>
 #include <vector>
 
@@ -159,6 +160,34 @@ struct Normalized {
 };
 
 
+// The query being solved — model, rewards, objective, options, where the result goes — which every stage
+// reads and none keeps. Set by the entry points (Solver::reachability, total_reward) before any stage runs.
+struct Query {
+  const Model* model = nullptr;
+  const std::vector<double>* reward = nullptr;  // per choice; null for probabilities
+  Objective objective = Objective::kMaximize;
+  SolverOptions options;
+  bool sound = false;  // bounds wanted: options.sound, or interval iteration asked for
+  bool fma = false;    // the sweeps use fused multiply-adds (options.fused_multiply_add, and the CPU has them)
+  Result* result = nullptr;
+
+  [[nodiscard]] bool has_reward() const { return reward != nullptr; }
+  [[nodiscard]] bool maximize() const { return objective == Objective::kMaximize; }
+  [[nodiscard]] bool better(double candidate, double incumbent) const {
+    return maximize() ? candidate > incumbent : candidate < incumbent;
+  }
+  [[nodiscard]] double worst() const { return maximize() ? -kInfinity : kInfinity; }
+  [[nodiscard]] bool cancelled() const {
+    return options.cancel != nullptr && options.cancel->load(std::memory_order_relaxed);
+  }
+  // Whether the fixpoint needs end components collapsed to be unique (Pmax: all; Rmin: zero-reward ones).
+  [[nodiscard]] bool needs_collapse() const { return has_reward() ? !maximize() : maximize(); }
+  [[nodiscard]] bool fused() const { return fma; }
+  [[nodiscard]] Closeness closeness() const { return {options.epsilon, options.relative}; }
+  // The value of a choice that only loops, which never arrives: probability 0, reward infinite.
+  [[nodiscard]] double loop_value() const { return has_reward() ? kInfinity : 0.0; }
+};
+
 }  // namespace detail
 
 using detail::Bounds;
@@ -170,6 +199,7 @@ using detail::kUlp;
 using detail::LocalShape;
 using detail::LocalSystem;
 using detail::Normalized;
+using detail::Query;
 
 struct Solver::Workspace {
   GraphScratch graph;
@@ -199,20 +229,20 @@ struct Solver::Workspace {
   std::vector<double> dense;
   detail::BlockScratch blocks;
 
-  // Query state.
-  const Model* model = nullptr;
-  const std::vector<double>* reward = nullptr;  // per choice, or null for probabilities
-  Objective objective = Objective::kMaximize;
-  SolverOptions options;
-  bool sound = false;
-  Result* result = nullptr;
+  Query query;  // the query being solved (start() sets it)
+  const bool cpu_fma = cpu_has_fma();  // read once per solver
 
-  [[nodiscard]] bool maximize() const { return objective == Objective::kMaximize; }
-  [[nodiscard]] bool better(double candidate, double incumbent) const {
-    return maximize() ? candidate > incumbent : candidate < incumbent;
+  // Sets the query for the stages to read: the entry points call it first.
+  void start(const Model& model, const std::vector<double>* reward, Objective objective, const SolverOptions& options,
+             Result& result) {
+    query.model = &model;
+    query.reward = reward;
+    query.objective = objective;
+    query.options = options;
+    query.sound = options.sound || options.method == Method::kIntervalIteration;
+    query.fma = options.fused_multiply_add && cpu_fma;
+    query.result = &result;
   }
-  [[nodiscard]] double worst() const { return maximize() ? -kInfinity : kInfinity; }
-  [[nodiscard]] bool cancelled() const { return options.cancel != nullptr && options.cancel->load(std::memory_order_relaxed); }
 
   void run(const BitSet* avoid, const BitSet& target);
   void precompute_reachability(const BitSet* avoid, const BitSet& target);
@@ -255,7 +285,7 @@ struct Solver::Workspace {
   // then on_choice(i, s, c) for each candidate choice (choice_ok) of the state.
   template <class OnState, class OnChoice>
   void for_each_candidate(const std::uint32_t* states, std::uint32_t count, OnState&& on_state, OnChoice&& on_choice) {
-    const std::uint32_t* gs = model->group_start().data();
+    const std::uint32_t* gs = query.model->group_start().data();
     for (std::uint32_t i = 0; i < count; ++i) {
       prefetch_ahead(states, count, i);
       const StateIndex s = states[i];
@@ -268,8 +298,6 @@ struct Solver::Workspace {
   bool iterates_in_place(std::uint32_t count, bool dtmc, bool upstream_exact) const;
   bool may_have_end_component(std::uint32_t count);
   bool candidate_loops_only = false;  // scan_local with ec_candidates: some candidate choice only loops
-  // Whether the fixpoint needs end components collapsed to be unique (Pmax: all; Rmin: zero-reward ones).
-  [[nodiscard]] bool needs_collapse() const { return reward == nullptr ? maximize() : !maximize(); }
   [[nodiscard]] Method mdp_scc_method(std::uint32_t count, bool upstream_exact) const;
   void build_normalized(const std::uint32_t* states, std::uint32_t count, const LocalShape& shape);
   void order_from_exits(std::uint32_t* states, std::uint32_t count);
@@ -279,12 +307,8 @@ struct Solver::Workspace {
   bool sweep(std::vector<double>& x, const std::vector<double>& b) const;
   template <bool Maximize>
   bool sweep_bounds(std::vector<Bounds>& x) const;
-  const bool cpu_fma = cpu_has_fma();  // read once per solver
-  // The sweeps use fused multiply-adds (SolverOptions::fused_multiply_add, where the CPU has them).
-  [[nodiscard]] bool fused() const { return options.fused_multiply_add && cpu_fma; }
-  [[nodiscard]] Closeness closeness() const { return {options.epsilon, options.relative}; }
   bool sweep_any(std::vector<double>& x, const std::vector<double>& b) const {
-    return maximize() ? sweep<true>(x, b) : sweep<false>(x, b);
+    return query.maximize() ? sweep<true>(x, b) : sweep<false>(x, b);
   }
   void interval_iteration(const LocalSystem& q) {
     normalize(q);
