@@ -24,7 +24,7 @@ bool Solver::Workspace::solve_fixed_choices(const LocalSystem& q, const std::vec
   return true;
 }
 
-void Solver::Workspace::solve_dtmc_scc(const std::uint32_t* states, std::uint32_t count) {
+void Solver::Workspace::solve_dtmc_scc(const std::uint32_t* states, std::uint32_t count, const SccPlan& plan) {
   linear.forget_ordering();
   quotient_of.resize(count);
   for (std::uint32_t i = 0; i < count; ++i) quotient_of[i] = i;
@@ -35,8 +35,7 @@ void Solver::Workspace::solve_dtmc_scc(const std::uint32_t* states, std::uint32_
   if (ok && query.sound) ok = solve_fixed_choices(sys, policy_local, sys.b_hi, xu, false);
   if (!ok) {  // numerically singular: fall back to iteration on the same equations
     quotient = sys;
-    if (query.sound) interval_iteration(quotient);
-    else value_iteration(quotient);
+    iterate(plan.fallback, quotient);
   } else {
     query.result->methods |= kUsedLinearSolve;  // outside sound mode the upper values (xu) are never read
   }
@@ -175,13 +174,12 @@ bool Solver::Workspace::sweep_ahead(const LocalSystem& q) {
   return false;
 }
 
-void Solver::Workspace::policy_iteration(const LocalSystem& q) {
+void Solver::Workspace::policy_iteration(const LocalSystem& q, SccMethod fallback) {
   query.result->methods |= kUsedPolicyIteration;
   linear.forget_ordering();  // a new system: its rounds share one fill-reducing ordering
   if (!attractor_policy(q) || !evaluate_policy(q, q.b_lo, xl)) {
     // No proper policy found (numerically): iterate instead, and report that method.
-    if (query.sound) interval_iteration(q);
-    else value_iteration(q);
+    iterate(fallback, q);
     return;
   }
   for (std::uint64_t round = 0;; ++round) {
@@ -211,8 +209,7 @@ void Solver::Workspace::policy_iteration(const LocalSystem& q) {
       break;
     }
     if (!evaluate_policy(q, q.b_lo, xl)) {
-      if (query.sound) interval_iteration(q);
-      else value_iteration(q);
+      iterate(fallback, q);
       return;
     }
   }

@@ -51,8 +51,8 @@ inline void Solver::Workspace::solve_single(StateIndex s) {
   chosen[s] = best_c;
 }
 
-void Solver::Workspace::solve_mdp_scc(const std::uint32_t* states, std::uint32_t count, bool upstream_exact) {
-  const bool collapse = query.needs_collapse();
+void Solver::Workspace::solve_mdp_scc(const std::uint32_t* states, std::uint32_t count, const SccPlan& plan) {
+  const bool collapse = plan.collapse;
   if (collapse) {
     collapse_end_components();
   } else {
@@ -60,11 +60,8 @@ void Solver::Workspace::solve_mdp_scc(const std::uint32_t* states, std::uint32_t
     quotient_of.resize(count);
     for (std::uint32_t i = 0; i < count; ++i) quotient_of[i] = i;
   }
-  switch (mdp_scc_method(count, upstream_exact)) {
-    case Method::kExact: policy_iteration(quotient); break;
-    case Method::kIntervalIteration: interval_iteration(quotient); break;
-    default: value_iteration(quotient); break;
-  }
+  if (plan.method == SccMethod::kPolicyIteration) policy_iteration(quotient, plan.fallback);
+  else iterate(plan.method, quotient);
   write_back(states, count);
   // Policy: the quotient choice's owner takes it; other members of a collapsed end component walk
   // towards that owner inside the component.
@@ -236,18 +233,12 @@ void Solver::Workspace::run(const BitSet* avoid, const BitSet& target) {
     // tripled the sweeps on zeroconf, and the search stack's order took 215 sweeps for zeroconf_N1000_K6's
     // four properties where this one takes 155.
     for (std::uint32_t i = 0; i < count; ++i) in_scc.set(states[i]);
-    // An SCC to be iterated whose fixpoint may need collapsing: look for end components on the way.
-    const bool ec_check = query.needs_collapse() && mdp_scc_method(count, upstream_exact) != Method::kExact;
-    const LocalShape shape = scan_local(states, count, ec_check);
-    const bool dtmc = shape.dtmc;
-    const bool lu = dtmc && (query.options.method == Method::kAuto || query.options.method == Method::kExact);
     const std::uint32_t before = r.methods;
-    // In place also where the check finds nothing to collapse after all.
-    const bool in_place = iterates_in_place(count, dtmc, upstream_exact) || (ec_check && !lu && !may_have_end_component(count));
-    if (in_place) {
-      if (!query.maximize()) order_from_exits(states, count);
-      build_normalized(states, count, shape);
-      if (query.sound) iterate_intervals();
+    const SccPlan plan = plan_scc(states, count, upstream_exact);
+    if (plan.exits_first) order_from_exits(states, count);
+    if (plan.in_place) {
+      build_normalized(states, count, plan.shape);
+      if (plan.method == SccMethod::kIntervalIteration) iterate_intervals();
       else iterate_values();
       for (std::uint32_t i = 0; i < count; ++i) {
         lo[states[i]] = xl[i];
@@ -255,13 +246,11 @@ void Solver::Workspace::run(const BitSet* avoid, const BitSet& target) {
         chosen[states[i]] = norm.choice_global[policy_local[i]];
       }
     } else {
-      // Minimizing SCCs that will be iterated (after collapsing, for Rmin) get the exits-first order too.
-      if (!query.maximize() && !lu && mdp_scc_method(count, upstream_exact) != Method::kExact) order_from_exits(states, count);
-      build_local(states, count, shape);
-      if (lu) {
-        solve_dtmc_scc(states, count);
+      build_local(states, count, plan.shape);
+      if (plan.method == SccMethod::kLinear) {
+        solve_dtmc_scc(states, count, plan);
       } else {
-        solve_mdp_scc(states, count, upstream_exact);
+        solve_mdp_scc(states, count, plan);
       }
     }
     if ((r.methods & ~before & (kUsedGaussSeidel | kUsedIntervalIteration)) != 0) upstream_exact = false;

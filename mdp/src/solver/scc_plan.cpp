@@ -1,30 +1,58 @@
-// The plan of an SCC: which method solves it and whether its equations are built in place (normalized,
-// straight from the model) or as a LocalSystem first.
+// The plan of an SCC — the one place where its method, the form its equations are built in, whether its end
+// components are collapsed, its Gauss–Seidel order and its fallback are decided (SccPlan).
 #include "workspace.hpp"
 
 namespace carepath::mdp {
 
-// Whether the SCC is solved by iteration on its own equations — no end components to collapse, no LU,
-// no policy iteration — in which case its normalized system is built straight from the model
-// (build_normalized), skipping the LocalSystem: half the memory written on large SCCs. Mirrors the
-// choices of run() and solve_mdp_scc(); run() also iterates in place an SCC that needs collapsing in
-// principle but holds no end component (may_have_end_component).
-bool Solver::Workspace::iterates_in_place(std::uint32_t count, bool dtmc, bool upstream_exact) const {
-  if (dtmc) {
-    if (query.options.method == Method::kAuto || query.options.method == Method::kExact) return false;  // LU
-    if (query.options.method == Method::kValueIteration && !query.sound) return true;
-  }
-  return !query.needs_collapse() && mdp_scc_method(count, upstream_exact) != Method::kExact;
-}
+namespace {
 
-// The method for an MDP SCC (or a DTMC SCC not given to LU): options.method, with kAuto resolved by size,
-// and in sound mode interval iteration wherever the result could not be exact.
-Method Solver::Workspace::mdp_scc_method(std::uint32_t count, bool upstream_exact) const {
+// SolverOptions::method for an SCC of `count` states that is not given to LU whole: kAuto resolved by size
+// (exact_scc_limit), and in sound mode interval iteration wherever the result could not be exact.
+Method resolved_method(const Query& query, std::uint32_t count, bool upstream_exact) {
   Method method = query.options.method;
   if (method == Method::kAuto) method = count <= query.options.exact_scc_limit ? Method::kExact : Method::kValueIteration;
   if (query.sound && method == Method::kExact && !upstream_exact) method = Method::kIntervalIteration;
   if (query.sound && method == Method::kValueIteration) method = Method::kIntervalIteration;
   return method;
+}
+
+}  // namespace
+
+// In order: an SCC whose states each have one candidate choice goes to LU under kAuto and kExact. Otherwise
+// the resolved method decides: kExact is policy iteration, on the LocalSystem (after collapsing end
+// components where the fixpoint needs it). An SCC to be iterated is iterated in place — its normalized
+// equations built straight from the model, without the LocalSystem: half the memory written on large SCCs —
+// unless the fixpoint needs end components collapsed and the model shows it may hold one
+// (may_have_end_component: a cycle of candidate choices, or one that only loops). A DTMC SCC under
+// kValueIteration is iterated in place (its only end component would be the whole SCC, decided by Prob0).
+// Minimizing SCCs that will be iterated get the exits-first Gauss–Seidel order.
+SccPlan Solver::Workspace::plan_scc(const std::uint32_t* states, std::uint32_t count, bool upstream_exact) {
+  const Method method = resolved_method(query, count, upstream_exact);
+  const bool iterated = method != Method::kExact;
+  const SccMethod iteration = query.sound ? SccMethod::kIntervalIteration : SccMethod::kGaussSeidel;
+  SccPlan plan;
+  plan.fallback = iteration;
+  // An SCC to be iterated whose fixpoint may need collapsing: look for end components on the way.
+  const bool look_for_end_components = query.needs_collapse() && iterated;
+  plan.shape = scan_local(states, count, look_for_end_components);
+  const bool lu = plan.shape.dtmc && (query.options.method == Method::kAuto || query.options.method == Method::kExact);
+  if (lu) {
+    plan.method = SccMethod::kLinear;
+    return plan;
+  }
+  const bool dtmc_value_iteration = plan.shape.dtmc && query.options.method == Method::kValueIteration && !query.sound;
+  plan.in_place = dtmc_value_iteration || (!query.needs_collapse() && iterated) ||
+                  (look_for_end_components && !may_have_end_component(count));
+  plan.collapse = !plan.in_place && query.needs_collapse();
+  if (plan.in_place) {
+    plan.method = iteration;
+  } else if (method == Method::kExact) {
+    plan.method = SccMethod::kPolicyIteration;
+  } else {
+    plan.method = method == Method::kIntervalIteration ? SccMethod::kIntervalIteration : SccMethod::kGaussSeidel;
+  }
+  plan.exits_first = !query.maximize() && (plan.in_place || iterated);
+  return plan;
 }
 
 }  // namespace carepath::mdp

@@ -160,6 +160,23 @@ struct Normalized {
 };
 
 
+// How one SCC of more than one state is solved (Solver::Workspace::plan_scc decides it, in one place).
+enum class SccMethod {
+  kLinear,             // one choice per state: the chain's equations by LU (GTH elimination or KLU)
+  kPolicyIteration,    // policy iteration with exact (LU) evaluations
+  kGaussSeidel,        // Gauss–Seidel value iteration: an estimate
+  kIntervalIteration   // interval iteration: sound bounds
+};
+
+struct SccPlan {
+  LocalShape shape;                            // its candidate choices and transitions
+  SccMethod method = SccMethod::kGaussSeidel;
+  SccMethod fallback = SccMethod::kGaussSeidel;  // where a direct method fails numerically (singular system)
+  bool in_place = false;     // normalized equations straight from the model (build_normalized), no LocalSystem
+  bool collapse = false;     // end components collapsed into a quotient first (LocalSystem only)
+  bool exits_first = false;  // Gauss–Seidel order from the exits (order_from_exits) before building
+};
+
 // The query being solved — model, rewards, objective, options, where the result goes — which every stage
 // reads and none keeps. Set by the entry points (Solver::reachability, total_reward) before any stage runs.
 struct Query {
@@ -200,6 +217,8 @@ using detail::LocalShape;
 using detail::LocalSystem;
 using detail::Normalized;
 using detail::Query;
+using detail::SccMethod;
+using detail::SccPlan;
 
 struct Solver::Workspace {
   GraphScratch graph;
@@ -261,8 +280,10 @@ struct Solver::Workspace {
   void graph_policy(const BitSet* avoid, const BitSet& target);
   void solve_single(StateIndex s);
   void build_local(const std::uint32_t* states, std::uint32_t count, const LocalShape& shape);
-  void solve_dtmc_scc(const std::uint32_t* states, std::uint32_t count);
-  void solve_mdp_scc(const std::uint32_t* states, std::uint32_t count, bool upstream_exact);
+  // The plan of the SCC (scc_plan.cpp): scans its states (scan_local) to decide.
+  SccPlan plan_scc(const std::uint32_t* states, std::uint32_t count, bool upstream_exact);
+  void solve_dtmc_scc(const std::uint32_t* states, std::uint32_t count, const SccPlan& plan);
+  void solve_mdp_scc(const std::uint32_t* states, std::uint32_t count, const SccPlan& plan);
   void collapse_end_components();
   void build_reverse(const LocalSystem& q);
   bool attractor_policy(const LocalSystem& q);
@@ -270,12 +291,14 @@ struct Solver::Workspace {
   // by_blocks: the chain may fall apart into strongly connected blocks (a policy's, inside an MDP's SCC).
   bool solve_fixed_choices(const LocalSystem& q, const std::vector<std::uint32_t>& choice_of, const std::vector<double>& b,
                            std::vector<double>& x, bool by_blocks);
-  void policy_iteration(const LocalSystem& q);
+  void policy_iteration(const LocalSystem& q, SccMethod fallback);
   static constexpr std::uint64_t kRoundsBeforeSweeps = 8, kSweepsAhead = 1000, kSweepChunk = 16;
   bool sweep_ahead(const LocalSystem& q);
-  void value_iteration(const LocalSystem& q) {
+  // Gauss–Seidel or interval iteration (method) on q's normalized equations.
+  void iterate(SccMethod method, const LocalSystem& q) {
     normalize(q);
-    iterate_values();
+    if (method == SccMethod::kIntervalIteration) iterate_intervals();
+    else iterate_values();
   }
   void normalize(const LocalSystem& q);
   // ec_candidates: also gather the choices collapsing would consider, for may_have_end_component().
@@ -295,10 +318,8 @@ struct Solver::Workspace {
       }
     }
   }
-  bool iterates_in_place(std::uint32_t count, bool dtmc, bool upstream_exact) const;
   bool may_have_end_component(std::uint32_t count);
   bool candidate_loops_only = false;  // scan_local with ec_candidates: some candidate choice only loops
-  [[nodiscard]] Method mdp_scc_method(std::uint32_t count, bool upstream_exact) const;
   void build_normalized(const std::uint32_t* states, std::uint32_t count, const LocalShape& shape);
   void order_from_exits(std::uint32_t* states, std::uint32_t count);
   void iterate_values();
@@ -309,10 +330,6 @@ struct Solver::Workspace {
   bool sweep_bounds(std::vector<Bounds>& x) const;
   bool sweep_any(std::vector<double>& x, const std::vector<double>& b) const {
     return query.maximize() ? sweep<true>(x, b) : sweep<false>(x, b);
-  }
-  void interval_iteration(const LocalSystem& q) {
-    normalize(q);
-    iterate_intervals();
   }
   double choice_value(const LocalSystem& q, std::uint32_t c, const std::vector<double>& x, const std::vector<double>& b) const;
   void greedy_policy(const std::vector<double>& x);
