@@ -14,8 +14,8 @@ void Solver::bounded_reachability(const Model& model, const BitSet* avoid, const
   const auto rs = model.row_start();
   const auto cols = model.columns();
   const auto vals = model.values();
-  std::vector<double>& x = ws_->xl;
-  std::vector<double>& next = ws_->xv;
+  std::vector<double>& x = ws_->bounded.x;
+  std::vector<double>& next = ws_->bounded.next;
   x.assign(n, 0.0);
   target.for_each([&](std::size_t s) { x[s] = 1.0; });
   next = x;

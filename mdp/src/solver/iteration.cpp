@@ -6,7 +6,7 @@ namespace carepath::mdp {
 
 void Solver::Workspace::iterate_values() {
   query.result->methods |= kUsedGaussSeidel;
-  xl.assign(norm.n, 0.0);
+  sol.xl.assign(eq.norm.n, 0.0);
   std::uint64_t sweeps = 0;
   const auto t0 = query.options.measure_time ? Clock::now() : Clock::time_point{};
   for (;;) {
@@ -15,16 +15,16 @@ void Solver::Workspace::iterate_values() {
       break;
     }
     ++sweeps;
-    if (sweep_any(xl, norm.b_lo)) break;
+    if (sweep_any(sol.xl, eq.norm.b_lo)) break;
     if (sweeps >= query.options.max_iterations) {
       query.result->status = SolveStatus::kIterationCap;
       break;
     }
   }
   query.result->iterations += sweeps;
-  query.result->nonzero_sweeps += sweeps * norm.nonzeros();
+  query.result->nonzero_sweeps += sweeps * eq.norm.nonzeros();
   if (query.options.measure_time) query.result->sweep_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
-  greedy_policy(xl);  // (value iteration runs outside sound mode only, where xu is never read)
+  greedy_policy(sol.xl);  // (value iteration runs outside sound mode only, where xu is never read)
 }
 
 // Interval iteration (Haddad & Monmege 2018; Baier et al. CAV 2017): Gauss–Seidel from a lower and an
@@ -32,16 +32,16 @@ void Solver::Workspace::iterate_values() {
 // upper bound guessed and verified inductively (optimistic value iteration, Hartmanns & Kaminski 2020).
 void Solver::Workspace::iterate_intervals() {
   query.result->methods |= kUsedIntervalIteration;
-  const std::uint32_t n = norm.n;
-  xl.assign(n, 0.0);
-  xu.assign(n, query.has_reward() ? kInfinity : 1.0);
-  xv.resize(n);
+  const std::uint32_t n = eq.norm.n;
+  sol.xl.assign(n, 0.0);
+  sol.xu.assign(n, query.has_reward() ? kInfinity : 1.0);
+  it.guess.resize(n);
   std::uint64_t sweeps = 0;
   auto sweep = [&](std::vector<double>& x, const std::vector<double>& b) { return sweep_any(x, b); };
   const Closeness close = query.closeness();
   auto gap_ok = [&] {
     for (std::uint32_t i = 0; i < n; ++i) {
-      if (!close.gap_within(xl[i], xu[i])) return false;
+      if (!close.gap_within(sol.xl[i], sol.xu[i])) return false;
     }
     return true;
   };
@@ -56,8 +56,8 @@ void Solver::Workspace::iterate_intervals() {
     }
     if (upper_known) {
       // Both bounds in one pass from here on.
-      xb.resize(n);
-      for (std::uint32_t i = 0; i < n; ++i) xb[i] = Bounds{xl[i], xu[i]};
+      it.bounds.resize(n);
+      for (std::uint32_t i = 0; i < n; ++i) it.bounds[i] = Bounds{sol.xl[i], sol.xu[i]};
       const std::uint64_t first = sweeps;
       for (;;) {
         if (query.cancelled()) {
@@ -65,41 +65,41 @@ void Solver::Workspace::iterate_intervals() {
           break;
         }
         ++sweeps;
-        if (query.maximize() ? sweep_bounds<true>(xb) : sweep_bounds<false>(xb)) break;
+        if (query.maximize() ? sweep_bounds<true>(it.bounds) : sweep_bounds<false>(it.bounds)) break;
         if (sweeps >= query.options.max_iterations) {
           query.result->status = SolveStatus::kIterationCap;
           break;
         }
       }
       for (std::uint32_t i = 0; i < n; ++i) {
-        xl[i] = xb[i].lo;
-        xu[i] = xb[i].hi;
+        sol.xl[i] = it.bounds[i].lo;
+        sol.xu[i] = it.bounds[i].hi;
       }
-      query.result->nonzero_sweeps += 2 * (sweeps - first) * norm.nonzeros();
+      query.result->nonzero_sweeps += 2 * (sweeps - first) * eq.norm.nonzeros();
       break;
     }
     ++sweeps;
     ++single_sweeps;
-    const bool lower_settled = sweep(xl, norm.b_lo);
+    const bool lower_settled = sweep(sol.xl, eq.norm.b_lo);
     if (lower_settled || sweeps % 64 == 0) {
       // Guess an upper bound a little above the lower iterate, from tight to loose, and keep the first
       // that one Gauss–Seidel sweep does not raise (then it is above the unique fixpoint).
       for (double delta = std::max(query.options.epsilon, 1e-14); delta <= 1e-2 && !upper_known; delta *= 10.0) {
         // u = l + delta (l + 1): for non-negative rewards one sweep from u raises no state when l is exact.
-        for (std::uint32_t i = 0; i < n; ++i) xu[i] = xl[i] + delta * (std::abs(xl[i]) + 1.0);
-        std::copy(xu.begin(), xu.end(), xv.begin());
-        sweep(xv, norm.b_hi);
+        for (std::uint32_t i = 0; i < n; ++i) sol.xu[i] = sol.xl[i] + delta * (std::abs(sol.xl[i]) + 1.0);
+        std::copy(sol.xu.begin(), sol.xu.end(), it.guess.begin());
+        sweep(it.guess, eq.norm.b_hi);
         ++single_sweeps;
         bool inductive = true;
         // Zero-reward moves make the inequality tight (B(u) = u exactly in real arithmetic): allow the
         // rounding of one sweep, 4 ulps.
-        for (std::uint32_t i = 0; i < n && inductive; ++i) inductive = xv[i] <= xu[i] + 4 * kUlp * std::abs(xu[i]);
+        for (std::uint32_t i = 0; i < n && inductive; ++i) inductive = it.guess[i] <= sol.xu[i] + 4 * kUlp * std::abs(sol.xu[i]);
         if (inductive) {
           upper_known = true;
-          xu.swap(xv);
+          sol.xu.swap(it.guess);
         }
       }
-      if (!upper_known) xu.assign(n, kInfinity);
+      if (!upper_known) sol.xu.assign(n, kInfinity);
       else stop = gap_ok();
     }
     if (!stop && sweeps >= query.options.max_iterations) {
@@ -108,9 +108,9 @@ void Solver::Workspace::iterate_intervals() {
     }
   }
   query.result->iterations += sweeps;
-  query.result->nonzero_sweeps += single_sweeps * norm.nonzeros();
+  query.result->nonzero_sweeps += single_sweeps * eq.norm.nonzeros();
   if (query.options.measure_time) query.result->sweep_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
-  greedy_policy(xl);
+  greedy_policy(sol.xl);
 }
 
 }  // namespace carepath::mdp

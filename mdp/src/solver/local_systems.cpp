@@ -30,17 +30,17 @@ LocalShape Solver::Workspace::scan_local(const std::uint32_t* states, std::uint3
   LocalShape shape;
   std::uint32_t ok = 1;  // candidate choices of the state before
   if (ec_candidates) {
-    adj_start.resize(std::size_t{count} + 1);
-    adj_target.clear();
-    candidate_loops_only = false;
+    eq.candidate_start.resize(std::size_t{count} + 1);
+    eq.candidate_target.clear();
+    eq.candidate_loops_only = false;
   }
   for_each_candidate(
       states, count,
       [&](std::uint32_t i, StateIndex s) {
-        local[s] = i;
+        scc.local[s] = i;
         shape.dtmc = shape.dtmc && ok == 1;
         ok = 0;
-        if (ec_candidates) adj_start[i] = static_cast<std::uint32_t>(adj_target.size());
+        if (ec_candidates) eq.candidate_start[i] = static_cast<std::uint32_t>(eq.candidate_target.size());
       },
       [&](std::uint32_t, StateIndex s, std::uint32_t c) {
         ++ok;
@@ -51,17 +51,17 @@ LocalShape Solver::Workspace::scan_local(const std::uint32_t* states, std::uint3
         if (!ec_candidates || (rew != nullptr && rew[c] != 0.0)) return;
         bool inside = true, loops = true;
         for (std::uint32_t j = rs[c]; j < rs[c + 1] && inside; ++j) {
-          inside = in_scc.test(cols[j]);
+          inside = scc.in_scc.test(cols[j]);
           loops = loops && cols[j] == s;
         }
         if (!inside) return;
-        candidate_loops_only = candidate_loops_only || loops;
+        eq.candidate_loops_only = eq.candidate_loops_only || loops;
         for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) {
-          if (cols[j] != s) adj_target.push_back(cols[j]);
+          if (cols[j] != s) eq.candidate_target.push_back(cols[j]);
         }
       });
   shape.dtmc = shape.dtmc && ok == 1;
-  if (ec_candidates) adj_start[count] = static_cast<std::uint32_t>(adj_target.size());
+  if (ec_candidates) eq.candidate_start[count] = static_cast<std::uint32_t>(eq.candidate_target.size());
   return shape;
 }
 
@@ -71,15 +71,15 @@ void Solver::Workspace::build_local(const std::uint32_t* states, std::uint32_t c
   const StateIndex* cols = m.columns().data();
   const double* vals = m.values().data();
   const double* rew = query.has_reward() ? query.reward->data() : nullptr;
-  sys.resize(count, shape.choices, shape.transitions);  // transitions: an upper bound (those leaving the SCC are not kept)
-  std::uint32_t* trans_target = sys.trans_target.data();
-  double* trans_p = sys.trans_p.data();
+  eq.sys.resize(count, shape.choices, shape.transitions);  // transitions: an upper bound (those leaving the SCC are not kept)
+  std::uint32_t* trans_target = eq.sys.trans_target.data();
+  double* trans_p = eq.sys.trans_p.data();
   const double* xlo = lo.data();
   const double* xhi = hi.data();
   std::uint32_t k = 0, kept = 0;
-  sys.trans_start[0] = 0;
+  eq.sys.trans_start[0] = 0;
   for_each_candidate(
-      states, count, [&](std::uint32_t i, StateIndex) { sys.state_choice_start[i] = k; },
+      states, count, [&](std::uint32_t i, StateIndex) { eq.sys.state_choice_start[i] = k; },
       [&](std::uint32_t i, StateIndex s, std::uint32_t c) {
         double b_lo = rew != nullptr ? rew[c] : 0.0;
         double b_hi = b_lo, non_self = 0.0, external = 0.0;
@@ -87,8 +87,8 @@ void Solver::Workspace::build_local(const std::uint32_t* states, std::uint32_t c
         for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) {
           const StateIndex t = cols[j];
           if (t != s) non_self += vals[j];
-          if (in_scc.test(t)) {
-            trans_target[kept] = local[t];
+          if (scc.in_scc.test(t)) {
+            trans_target[kept] = scc.local[t];
             trans_p[kept] = vals[j];
             ++kept;
           } else {
@@ -98,17 +98,17 @@ void Solver::Workspace::build_local(const std::uint32_t* states, std::uint32_t c
             if (query.sound) b_hi += vals[j] * xhi[t];
           }
         }
-        sys.choice_global[k] = c;
-        sys.choice_owner[k] = i;
-        sys.b_lo[k] = b_lo;
-        sys.b_hi[k] = query.sound ? b_hi : b_lo;
-        sys.non_self[k] = non_self;
-        sys.external[k] = external;
-        sys.exits[k] = exits ? 1 : 0;
-        sys.trans_start[++k] = kept;
+        eq.sys.choice_global[k] = c;
+        eq.sys.choice_owner[k] = i;
+        eq.sys.b_lo[k] = b_lo;
+        eq.sys.b_hi[k] = query.sound ? b_hi : b_lo;
+        eq.sys.non_self[k] = non_self;
+        eq.sys.external[k] = external;
+        eq.sys.exits[k] = exits ? 1 : 0;
+        eq.sys.trans_start[++k] = kept;
       });
-  sys.state_choice_start[count] = k;
-  sys.trim(k, kept);
+  eq.sys.state_choice_start[count] = k;
+  eq.sys.trim(k, kept);
 }
 
 // The normalized equations of the SCC, from the model: per candidate choice b' = (reward + mass to solved
@@ -122,23 +122,23 @@ void Solver::Workspace::build_normalized(const std::uint32_t* states, std::uint3
   const double loop_value = query.loop_value();
   const double* xlo = lo.data();
   const double* xhi = hi.data();
-  norm.n = count;
-  norm.state_start.resize(count + 1);
-  norm.choice_start.resize(shape.choices + 1);
-  norm.choice_global.resize(shape.choices);
-  norm.b_lo.resize(shape.choices);
-  norm.b_hi.resize(query.sound ? shape.choices : 0);
+  eq.norm.n = count;
+  eq.norm.state_start.resize(count + 1);
+  eq.norm.choice_start.resize(shape.choices + 1);
+  eq.norm.choice_global.resize(shape.choices);
+  eq.norm.b_lo.resize(shape.choices);
+  eq.norm.b_hi.resize(query.sound ? shape.choices : 0);
   // shape.transitions, every transition of the candidate choices, bounds what is kept: a padding
   // transition stands in for at least one that leaves the SCC or loops.
-  norm.target.resize(shape.transitions + Normalized::kPrefetchDistance);
-  norm.p.resize(shape.transitions);
-  norm.padding_transitions = 0;
-  std::uint32_t* target = norm.target.data();
-  double* p = norm.p.data();
+  eq.norm.target.resize(shape.transitions + Normalized::kPrefetchDistance);
+  eq.norm.p.resize(shape.transitions);
+  eq.norm.padding_transitions = 0;
+  std::uint32_t* target = eq.norm.target.data();
+  double* p = eq.norm.p.data();
   std::uint32_t k = 0, kept = 0;
-  norm.choice_start[0] = 0;
+  eq.norm.choice_start[0] = 0;
   for_each_candidate(
-      states, count, [&](std::uint32_t i, StateIndex) { norm.state_start[i] = k; },
+      states, count, [&](std::uint32_t i, StateIndex) { eq.norm.state_start[i] = k; },
       [&](std::uint32_t i, StateIndex s, std::uint32_t c) {
         double b_lo = rew != nullptr ? rew[c] : 0.0;
         double b_hi = b_lo, non_self = 0.0;
@@ -147,8 +147,8 @@ void Solver::Workspace::build_normalized(const std::uint32_t* states, std::uint3
           const StateIndex t = cols[j];
           if (t == s) continue;
           non_self += vals[j];
-          if (in_scc.test(t)) {
-            target[kept] = local[t];
+          if (scc.in_scc.test(t)) {
+            target[kept] = scc.local[t];
             p[kept] = vals[j];
             ++kept;
           } else {
@@ -156,30 +156,30 @@ void Solver::Workspace::build_normalized(const std::uint32_t* states, std::uint3
             if (query.sound) b_hi += vals[j] * xhi[t];
           }
         }
-        norm.choice_global[k] = c;
+        eq.norm.choice_global[k] = c;
         if (non_self <= 0.0) {  // only loops: no value from iteration
           kept = first;
-          norm.b_lo[k] = loop_value;
-          if (query.sound) norm.b_hi[k] = loop_value;
+          eq.norm.b_lo[k] = loop_value;
+          if (query.sound) eq.norm.b_hi[k] = loop_value;
         } else {
-          norm.b_lo[k] = b_lo / non_self;
-          if (query.sound) norm.b_hi[k] = b_hi / non_self;
+          eq.norm.b_lo[k] = b_lo / non_self;
+          if (query.sound) eq.norm.b_hi[k] = b_hi / non_self;
           for (std::uint32_t j = first; j < kept; ++j) p[j] /= non_self;
         }
-        norm.pad_if_empty(first, kept, i);
-        norm.choice_start[++k] = kept;
+        eq.norm.pad_if_empty(first, kept, i);
+        eq.norm.choice_start[++k] = kept;
       });
-  norm.state_start[count] = k;
-  norm.p.resize(kept);
-  std::fill(norm.target.begin() + kept, norm.target.begin() + kept + Normalized::kPrefetchDistance, 0u);
-  norm.target.resize(kept + Normalized::kPrefetchDistance);
-  norm.previous_state_last();
+  eq.norm.state_start[count] = k;
+  eq.norm.p.resize(kept);
+  std::fill(eq.norm.target.begin() + kept, eq.norm.target.begin() + kept + Normalized::kPrefetchDistance, 0u);
+  eq.norm.target.resize(kept + Normalized::kPrefetchDistance);
+  eq.norm.previous_state_last();
 }
 
 void Solver::Workspace::write_back(const std::uint32_t* states, std::uint32_t count) {
   for (std::uint32_t i = 0; i < count; ++i) {
-    lo[states[i]] = xl[quotient_of[i]];
-    hi[states[i]] = query.sound ? xu[quotient_of[i]] : xl[quotient_of[i]];
+    lo[states[i]] = sol.xl[eq.quotient_of[i]];
+    hi[states[i]] = query.sound ? sol.xu[eq.quotient_of[i]] : sol.xl[eq.quotient_of[i]];
   }
 }
 

@@ -9,44 +9,44 @@ void Solver::Workspace::normalize(const LocalSystem& q) {
   // kept as a choice with constant 0 or infinity and no transitions. Sized first, filled by index.
   const double loop_value = query.loop_value();
   const std::uint32_t choices = q.choices();
-  norm.n = q.n;
-  norm.state_start.assign(q.state_choice_start.begin(), q.state_choice_start.end());
-  norm.choice_start.resize(choices + 1);
-  norm.b_lo.resize(choices);
-  norm.b_hi.resize(query.sound ? choices : 0);  // the upper bounds' constants: interval iteration only
+  eq.norm.n = q.n;
+  eq.norm.state_start.assign(q.state_choice_start.begin(), q.state_choice_start.end());
+  eq.norm.choice_start.resize(choices + 1);
+  eq.norm.b_lo.resize(choices);
+  eq.norm.b_hi.resize(query.sound ? choices : 0);  // the upper bounds' constants: interval iteration only
   // An upper bound: self-loops are dropped; a choice without transitions here (all to solved states)
   // takes one slot for its padding transition, one that only loops reuses its loop's.
   std::size_t capacity = q.trans_target.size();
   for (std::uint32_t c = 0; c < choices; ++c) capacity += q.trans_start[c] == q.trans_start[c + 1] ? 1u : 0u;
-  norm.target.resize(capacity);
-  norm.p.resize(capacity);
+  eq.norm.target.resize(capacity);
+  eq.norm.p.resize(capacity);
   std::uint32_t kept = 0;
-  norm.padding_transitions = 0;
-  norm.choice_start[0] = 0;
+  eq.norm.padding_transitions = 0;
+  eq.norm.choice_start[0] = 0;
   for (std::uint32_t c = 0; c < choices; ++c) {
     const std::uint32_t owner = q.choice_owner[c];
     const double ns = q.non_self[c];
     const std::uint32_t first = kept;
     if (ns <= 0.0) {
-      norm.b_lo[c] = loop_value;
-      if (query.sound) norm.b_hi[c] = loop_value;
+      eq.norm.b_lo[c] = loop_value;
+      if (query.sound) eq.norm.b_hi[c] = loop_value;
     } else {
-      norm.b_lo[c] = q.b_lo[c] / ns;
-      if (query.sound) norm.b_hi[c] = q.b_hi[c] / ns;
+      eq.norm.b_lo[c] = q.b_lo[c] / ns;
+      if (query.sound) eq.norm.b_hi[c] = q.b_hi[c] / ns;
       for (std::uint32_t j = q.trans_start[c]; j < q.trans_start[c + 1]; ++j) {
         if (q.trans_target[j] == owner) continue;
-        norm.target[kept] = q.trans_target[j];
-        norm.p[kept] = q.trans_p[j] / ns;
+        eq.norm.target[kept] = q.trans_target[j];
+        eq.norm.p[kept] = q.trans_p[j] / ns;
         ++kept;
       }
     }
-    norm.pad_if_empty(first, kept, owner);
-    norm.choice_start[c + 1] = kept;
+    eq.norm.pad_if_empty(first, kept, owner);
+    eq.norm.choice_start[c + 1] = kept;
   }
-  norm.target.resize(kept);
-  norm.target.resize(kept + Normalized::kPrefetchDistance, 0);  // see Normalized
-  norm.p.resize(kept);
-  norm.previous_state_last();
+  eq.norm.target.resize(kept);
+  eq.norm.target.resize(kept + Normalized::kPrefetchDistance, 0);  // see Normalized
+  eq.norm.p.resize(kept);
+  eq.norm.previous_state_last();
 }
 
 // The Gauss–Seidel order of minimizing queries: the states with mass to solved states of positive value
@@ -59,20 +59,20 @@ void Solver::Workspace::order_from_exits(std::uint32_t* states, std::uint32_t co
   const std::uint32_t* gs = m.group_start().data();
   const std::uint32_t* rs = m.row_start().data();
   const StateIndex* cols = m.columns().data();
-  const BackwardGraph& backward = backward_graph(m, graph);
+  const BackwardGraph& backward = backward_graph(m, pre.graph);
   const std::uint32_t* ps = backward.start.data();
   const StateIndex* pred = backward.sources.data();
-  std::vector<std::uint32_t>& ordered = queue;
+  std::vector<std::uint32_t>& ordered = exits_first.ordered;
   ordered.clear();
-  BitSet& seen = graph.marked;
+  BitSet& seen = exits_first.seen;
   seen.assign(m.state_count(), false);
   for (std::uint32_t i = 0; i < count; ++i) {
     const StateIndex s = states[i];
     bool exits = false;
     for (std::uint32_t c = gs[s]; c < gs[s + 1] && !exits; ++c) {
-      if (!choice_ok.test(c)) continue;
+      if (!pre.choice_ok.test(c)) continue;
       exits = query.has_reward() && (*query.reward)[c] != 0.0;  // for rewards, where value is collected
-      for (std::uint32_t j = rs[c]; j < rs[c + 1] && !exits; ++j) exits = !in_scc.test(cols[j]) && lo[cols[j]] > 0.0;
+      for (std::uint32_t j = rs[c]; j < rs[c + 1] && !exits; ++j) exits = !scc.in_scc.test(cols[j]) && lo[cols[j]] > 0.0;
     }
     if (exits) {
       seen.set(s);
@@ -84,7 +84,7 @@ void Solver::Workspace::order_from_exits(std::uint32_t* states, std::uint32_t co
     const StateIndex t = ordered[head];
     for (std::uint32_t i = ps[t]; i < ps[t + 1]; ++i) {
       const StateIndex s = pred[i];
-      if (in_scc.test(s) && !seen.test(s)) {
+      if (scc.in_scc.test(s) && !seen.test(s)) {
         seen.set(s);
         ordered.push_back(s);
       }
@@ -94,7 +94,7 @@ void Solver::Workspace::order_from_exits(std::uint32_t* states, std::uint32_t co
     if (!seen.test(states[i])) ordered.push_back(states[i]);
   }
   std::copy(ordered.begin(), ordered.end(), states);
-  for (std::uint32_t i = 0; i < count; ++i) local[states[i]] = i;
+  for (std::uint32_t i = 0; i < count; ++i) scc.local[states[i]] = i;
 }
 
 }  // namespace carepath::mdp

@@ -7,40 +7,40 @@ namespace carepath::mdp {
 // Solves x = Q x + b for one fixed choice per local state (a DTMC SCC, or a policy's chain).
 bool Solver::Workspace::solve_fixed_choices(const LocalSystem& q, const std::vector<std::uint32_t>& choice_of,
                                             const std::vector<double>& b, std::vector<double>& x, bool by_blocks) {
-  absorbing.clear(q.n);
+  pi.absorbing.clear(q.n);
   for (std::uint32_t i = 0; i < q.n; ++i) {
     const std::uint32_t c = choice_of[i];
     for (std::uint32_t j = q.trans_start[c]; j < q.trans_start[c + 1]; ++j) {
-      if (q.trans_target[j] != i) absorbing.add(i, q.trans_target[j], q.trans_p[j]);
+      if (q.trans_target[j] != i) pi.absorbing.add(i, q.trans_target[j], q.trans_p[j]);
     }
-    absorbing.exit[i] = q.external[c];
-    absorbing.rhs[i] = b[c];
+    pi.absorbing.exit[i] = q.external[c];
+    pi.absorbing.rhs[i] = b[c];
   }
-  if (by_blocks ? !detail::solve_absorbing_by_blocks(absorbing, linear, dense, blocks)
-                : !detail::solve_absorbing(absorbing, linear, dense)) {
+  if (by_blocks ? !detail::solve_absorbing_by_blocks(pi.absorbing, pi.linear, pi.dense, pi.blocks)
+                : !detail::solve_absorbing(pi.absorbing, pi.linear, pi.dense)) {
     return false;
   }
-  x.assign(absorbing.rhs.begin(), absorbing.rhs.end());
+  x.assign(pi.absorbing.rhs.begin(), pi.absorbing.rhs.end());
   return true;
 }
 
 void Solver::Workspace::solve_dtmc_scc(const std::uint32_t* states, std::uint32_t count, const SccPlan& plan) {
-  linear.forget_ordering();
-  quotient_of.resize(count);
-  for (std::uint32_t i = 0; i < count; ++i) quotient_of[i] = i;
-  policy_local.resize(count);
-  for (std::uint32_t i = 0; i < count; ++i) policy_local[i] = sys.state_choice_start[i];
+  pi.linear.forget_ordering();
+  eq.quotient_of.resize(count);
+  for (std::uint32_t i = 0; i < count; ++i) eq.quotient_of[i] = i;
+  sol.policy.resize(count);
+  for (std::uint32_t i = 0; i < count; ++i) sol.policy[i] = eq.sys.state_choice_start[i];
   // A DTMC's SCC is one block already.
-  bool ok = solve_fixed_choices(sys, policy_local, sys.b_lo, xl, false);
-  if (ok && query.sound) ok = solve_fixed_choices(sys, policy_local, sys.b_hi, xu, false);
+  bool ok = solve_fixed_choices(eq.sys, sol.policy, eq.sys.b_lo, sol.xl, false);
+  if (ok && query.sound) ok = solve_fixed_choices(eq.sys, sol.policy, eq.sys.b_hi, sol.xu, false);
   if (!ok) {  // numerically singular: fall back to iteration on the same equations
-    quotient = sys;
-    iterate(plan.fallback, quotient);
+    eq.quotient = eq.sys;
+    iterate(plan.fallback, eq.quotient);
   } else {
     query.result->methods |= kUsedLinearSolve;  // outside sound mode the upper values (xu) are never read
   }
   write_back(states, count);
-  for (std::uint32_t c = 0; c < sys.choices(); ++c) chosen[states[sys.choice_owner[c]]] = sys.choice_global[c];
+  for (std::uint32_t c = 0; c < eq.sys.choices(); ++c) chosen[states[eq.sys.choice_owner[c]]] = eq.sys.choice_global[c];
 }
 
 double Solver::Workspace::choice_value(const LocalSystem& q, std::uint32_t c, const std::vector<double>& x,
@@ -56,45 +56,45 @@ double Solver::Workspace::choice_value(const LocalSystem& q, std::uint32_t c, co
 }
 
 void Solver::Workspace::build_reverse(const LocalSystem& q) {
-  rev_start.assign(q.n + 1, 0);
-  for (std::uint32_t t : q.trans_target) ++rev_start[t + 1];
-  for (std::uint32_t i = 1; i <= q.n; ++i) rev_start[i] += rev_start[i - 1];
-  rev_choice.resize(q.trans_target.size());
-  queue.assign(rev_start.begin(), rev_start.end() - 1);
+  pi.rev_start.assign(q.n + 1, 0);
+  for (std::uint32_t t : q.trans_target) ++pi.rev_start[t + 1];
+  for (std::uint32_t i = 1; i <= q.n; ++i) pi.rev_start[i] += pi.rev_start[i - 1];
+  pi.rev_choice.resize(q.trans_target.size());
+  pi.reverse_cursor.assign(pi.rev_start.begin(), pi.rev_start.end() - 1);
   for (std::uint32_t c = 0; c < q.choices(); ++c) {
-    for (std::uint32_t j = q.trans_start[c]; j < q.trans_start[c + 1]; ++j) rev_choice[queue[q.trans_target[j]]++] = c;
+    for (std::uint32_t j = q.trans_start[c]; j < q.trans_start[c + 1]; ++j) pi.rev_choice[pi.reverse_cursor[q.trans_target[j]]++] = c;
   }
 }
 
 // A proper initial policy: exit where possible, else move towards a state that can exit.
 bool Solver::Workspace::attractor_policy(const LocalSystem& q) {
   build_reverse(q);
-  policy_local.assign(q.n, kNone);
-  queue.clear();
+  sol.policy.assign(q.n, kNone);
+  pi.frontier.clear();
   for (std::uint32_t i = 0; i < q.n; ++i) {
     double best = query.worst();
     for (std::uint32_t c = q.state_choice_start[i]; c < q.state_choice_start[i + 1]; ++c) {
-      if (q.exits[c] && (policy_local[i] == kNone || query.better(q.b_lo[c], best))) {
-        policy_local[i] = c;
+      if (q.exits[c] && (sol.policy[i] == kNone || query.better(q.b_lo[c], best))) {
+        sol.policy[i] = c;
         best = q.b_lo[c];
       }
     }
-    if (policy_local[i] != kNone) queue.push_back(i);
+    if (sol.policy[i] != kNone) pi.frontier.push_back(i);
   }
-  for (std::size_t head = 0; head < queue.size(); ++head) {
-    const std::uint32_t t = queue[head];
-    for (std::uint32_t r = rev_start[t]; r < rev_start[t + 1]; ++r) {
-      const std::uint32_t c = rev_choice[r];
+  for (std::size_t head = 0; head < pi.frontier.size(); ++head) {
+    const std::uint32_t t = pi.frontier[head];
+    for (std::uint32_t r = pi.rev_start[t]; r < pi.rev_start[t + 1]; ++r) {
+      const std::uint32_t c = pi.rev_choice[r];
       const std::uint32_t s = q.choice_owner[c];
-      if (policy_local[s] == kNone) {
-        policy_local[s] = c;
-        queue.push_back(s);
+      if (sol.policy[s] == kNone) {
+        sol.policy[s] = c;
+        pi.frontier.push_back(s);
       }
     }
   }
   for (std::uint32_t i = 0; i < q.n; ++i) {
-    if (policy_local[i] == kNone) {
-      policy_local[i] = q.state_choice_start[i];
+    if (sol.policy[i] == kNone) {
+      sol.policy[i] = q.state_choice_start[i];
       return false;
     }
   }
@@ -102,20 +102,20 @@ bool Solver::Workspace::attractor_policy(const LocalSystem& q) {
 }
 
 bool Solver::Workspace::evaluate_policy(const LocalSystem& q, const std::vector<double>& b, std::vector<double>& x) {
-  return solve_fixed_choices(q, policy_local, b, x, true);
+  return solve_fixed_choices(q, sol.policy, b, x, true);
 }
 
 // A choice per local state that is best for x, by the normalized equations (self-loops divided out);
 // policy_local then holds indices of norm's choices, which are the system's choices in the same order.
 void Solver::Workspace::greedy_policy(const std::vector<double>& x) {
-  policy_local.resize(norm.n);
-  for (std::uint32_t i = 0; i < norm.n; ++i) {
+  sol.policy.resize(eq.norm.n);
+  for (std::uint32_t i = 0; i < eq.norm.n; ++i) {
     double best = query.worst();
-    for (std::uint32_t c = norm.state_start[i]; c < norm.state_start[i + 1]; ++c) {
-      const double v = norm.choice_value(c, x);
-      if (c == norm.state_start[i] || query.better(v, best)) {
+    for (std::uint32_t c = eq.norm.state_start[i]; c < eq.norm.state_start[i + 1]; ++c) {
+      const double v = eq.norm.choice_value(c, x);
+      if (c == eq.norm.state_start[i] || query.better(v, best)) {
         best = v;
-        policy_local[i] = c;
+        sol.policy[i] = c;
       }
     }
   }
@@ -131,53 +131,53 @@ void Solver::Workspace::greedy_policy(const std::vector<double>& x) {
 // for the one before.
 bool Solver::Workspace::sweep_ahead(const LocalSystem& q) {
   normalize(q);
-  policy_before.assign(policy_local.begin(), policy_local.end());
-  xv.assign(xl.begin(), xl.end());  // the current policy's exact values, to return to
+  pi.policy_before.assign(sol.policy.begin(), sol.policy.end());
+  pi.values_before.assign(sol.xl.begin(), sol.xl.end());  // the current policy's exact values, to return to
   // The improvement step on the swept values: a state keeps its choice unless another beats it clearly
   // (as in the rounds, so that ties do not cost a factorization).
   auto improve = [&] {
-    for (std::uint32_t i = 0; i < norm.n; ++i) {
-      std::uint32_t best_c = policy_before[i];
-      double best = norm.choice_value(best_c, xl);
+    for (std::uint32_t i = 0; i < eq.norm.n; ++i) {
+      std::uint32_t best_c = pi.policy_before[i];
+      double best = eq.norm.choice_value(best_c, sol.xl);
       const double tolerance = 1e-14 * std::max(1.0, std::abs(best));
-      for (std::uint32_t c = norm.state_start[i]; c < norm.state_start[i + 1]; ++c) {
-        const double v = norm.choice_value(c, xl);
+      for (std::uint32_t c = eq.norm.state_start[i]; c < eq.norm.state_start[i + 1]; ++c) {
+        const double v = eq.norm.choice_value(c, sol.xl);
         if (query.maximize() ? v > best + tolerance : v < best - tolerance) {
           best = v;
           best_c = c;
         }
       }
-      policy_local[i] = best_c;
+      sol.policy[i] = best_c;
     }
   };
   // Sweep in chunks until the improved policy stops changing from one chunk to the next (long before
   // the values converge, where the rounds would have gone on), the values converge, or the cap.
   std::uint64_t sweeps = 0;
   bool converged = false;
-  policy_chunk.assign(policy_before.begin(), policy_before.end());
+  pi.policy_chunk.assign(pi.policy_before.begin(), pi.policy_before.end());
   while (!converged && sweeps < kSweepsAhead) {
     const auto t0 = query.options.measure_time ? Clock::now() : Clock::time_point{};
     for (std::uint64_t k = 0; k < kSweepChunk && !converged; ++k) {
       ++sweeps;
-      converged = sweep_any(xl, norm.b_lo);
+      converged = sweep_any(sol.xl, eq.norm.b_lo);
     }
     if (query.options.measure_time) query.result->sweep_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
     improve();
-    if (policy_local == policy_chunk) break;
-    policy_chunk.assign(policy_local.begin(), policy_local.end());
+    if (sol.policy == pi.policy_chunk) break;
+    pi.policy_chunk.assign(sol.policy.begin(), sol.policy.end());
   }
   query.result->iterations += sweeps;
-  query.result->nonzero_sweeps += sweeps * norm.nonzeros();
-  if (policy_local != policy_before && evaluate_policy(q, q.b_lo, xl)) return true;
-  policy_local.swap(policy_before);  // nothing gained (or a singular system): as a round ago
-  xl.swap(xv);
+  query.result->nonzero_sweeps += sweeps * eq.norm.nonzeros();
+  if (sol.policy != pi.policy_before && evaluate_policy(q, q.b_lo, sol.xl)) return true;
+  sol.policy.swap(pi.policy_before);  // nothing gained (or a singular system): as a round ago
+  sol.xl.swap(pi.values_before);
   return false;
 }
 
 void Solver::Workspace::policy_iteration(const LocalSystem& q, SccMethod fallback) {
   query.result->methods |= kUsedPolicyIteration;
-  linear.forget_ordering();  // a new system: its rounds share one fill-reducing ordering
-  if (!attractor_policy(q) || !evaluate_policy(q, q.b_lo, xl)) {
+  pi.linear.forget_ordering();  // a new system: its rounds share one fill-reducing ordering
+  if (!attractor_policy(q) || !evaluate_policy(q, q.b_lo, sol.xl)) {
     // No proper policy found (numerically): iterate instead, and report that method.
     iterate(fallback, q);
     return;
@@ -187,19 +187,19 @@ void Solver::Workspace::policy_iteration(const LocalSystem& q, SccMethod fallbac
     if (round == kRoundsBeforeSweeps && sweep_ahead(q)) continue;
     bool switched = false;
     for (std::uint32_t i = 0; i < q.n; ++i) {
-      const double current = xl[i];
+      const double current = sol.xl[i];
       const double tolerance = 1e-14 * std::max(1.0, std::abs(current));
       double best = current;
-      std::uint32_t best_c = policy_local[i];
+      std::uint32_t best_c = sol.policy[i];
       for (std::uint32_t c = q.state_choice_start[i]; c < q.state_choice_start[i + 1]; ++c) {
-        const double v = choice_value(q, c, xl, q.b_lo);
+        const double v = choice_value(q, c, sol.xl, q.b_lo);
         if (query.maximize() ? v > best + tolerance : v < best - tolerance) {
           best = v;
           best_c = c;
         }
       }
-      if (best_c != policy_local[i]) {
-        policy_local[i] = best_c;
+      if (best_c != sol.policy[i]) {
+        sol.policy[i] = best_c;
         switched = true;
       }
     }
@@ -208,12 +208,12 @@ void Solver::Workspace::policy_iteration(const LocalSystem& q, SccMethod fallbac
       query.result->status = SolveStatus::kIterationCap;
       break;
     }
-    if (!evaluate_policy(q, q.b_lo, xl)) {
+    if (!evaluate_policy(q, q.b_lo, sol.xl)) {
       iterate(fallback, q);
       return;
     }
   }
-  if (query.sound) xu = xl;  // exact: the bounds meet (outside sound mode xu is never read)
+  if (query.sound) sol.xu = sol.xl;  // exact: the bounds meet (outside sound mode xu is never read)
 }
 
 }  // namespace carepath::mdp

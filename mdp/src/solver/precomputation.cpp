@@ -5,8 +5,8 @@
 namespace carepath::mdp {
 
 void Solver::Workspace::compute_one(const BitSet* avoid, const BitSet& target) {
-  if (query.maximize()) prob1e(*query.model, avoid, target, one, graph);
-  else prob1a(*query.model, avoid, target, zero, one, graph);
+  if (query.maximize()) prob1e(*query.model, avoid, target, pre.one, pre.graph);
+  else prob1a(*query.model, avoid, target, pre.zero, pre.one, pre.graph);
 }
 
 void Solver::Workspace::precompute_reachability(const BitSet* avoid, const BitSet& target) {
@@ -14,43 +14,43 @@ void Solver::Workspace::precompute_reachability(const BitSet* avoid, const BitSe
   // Prob0 makes the solution unique and is always needed. Prob1E (max) is put off (see run()): where every
   // SCC of the rest is a single state, the closed form gives the probability-1 states exactly 1 anyway.
   // Prob1A (min) is one backward search, cheaper than the SCC search it can make unnecessary.
-  if (query.maximize()) prob0a(m, avoid, target, zero, graph);
-  else prob0e(m, avoid, target, zero, graph);
-  one_computed = query.options.produce_policy || query.sound || !query.maximize();
-  if (one_computed) compute_one(avoid, target);
-  else one = target;
+  if (query.maximize()) prob0a(m, avoid, target, pre.zero, pre.graph);
+  else prob0e(m, avoid, target, pre.zero, pre.graph);
+  pre.one_computed = query.options.produce_policy || query.sound || !query.maximize();
+  if (pre.one_computed) compute_one(avoid, target);
+  else pre.one = target;
   const std::size_t n = m.state_count();
-  maybe.assign(n, true);
+  pre.maybe.assign(n, true);
   for (std::size_t s = 0; s < n; ++s) {
-    if (zero.test(s)) {
-      maybe.reset(s);
+    if (pre.zero.test(s)) {
+      pre.maybe.reset(s);
       lo[s] = hi[s] = 0.0;
-    } else if (one.test(s)) {
-      maybe.reset(s);
+    } else if (pre.one.test(s)) {
+      pre.maybe.reset(s);
       lo[s] = hi[s] = 1.0;
     }
   }
-  choice_ok.assign(m.choice_count(), true);
+  pre.choice_ok.assign(m.choice_count(), true);
 }
 
 void Solver::Workspace::precompute_reward(const BitSet& target) {
   const Model& m = *query.model;
   // Finite exactly where the target is reached almost surely: under every scheduler (max) or some (min).
   if (query.maximize()) {
-    prob0e(m, nullptr, target, zero, graph);
-    prob1a(m, nullptr, target, zero, one, graph);
+    prob0e(m, nullptr, target, pre.zero, pre.graph);
+    prob1a(m, nullptr, target, pre.zero, pre.one, pre.graph);
   } else {
-    prob1e(m, nullptr, target, one, graph);
+    prob1e(m, nullptr, target, pre.one, pre.graph);
   }
   const std::size_t n = m.state_count();
-  infinite = one;
-  infinite.flip();
+  pre.infinite = pre.one;
+  pre.infinite.flip();
   // Value exactly 0: for min, the target is reached almost surely by zero-reward choices; for max, no
   // positive reward can be collected before the target.
   const auto gs = m.group_start();
   const auto rs = m.row_start();
   const auto cols = m.columns();
-  BitSet& zero_reward = in_scc;  // scratch until the SCC loop
+  BitSet& zero_reward = pre.zero_reward;
   if (query.maximize()) {
     zero_reward.assign(n, false);
     for (std::size_t s = 0; s < n; ++s) {
@@ -59,55 +59,54 @@ void Solver::Workspace::precompute_reward(const BitSet& target) {
         if ((*query.reward)[c] != 0.0) zero_reward.set(s);
       }
     }
-    graph.stack.clear();
+    pre.graph.stack.clear();
     // Where every state but the targets has a rewarded choice (leader_async's step counts), there is
     // nothing to spread: the search would only visit every transition to confirm it.
     if (zero_reward.count() + target.count() < n) {
-      zero_reward.for_each([&](std::size_t s) { graph.stack.push_back(static_cast<StateIndex>(s)); });
+      zero_reward.for_each([&](std::size_t s) { pre.graph.stack.push_back(static_cast<StateIndex>(s)); });
     }
-    const BackwardGraph& backward = backward_graph(m, graph);
+    const BackwardGraph& backward = backward_graph(m, pre.graph);
     const std::uint32_t* ps = backward.start.data();
     const StateIndex* pred = backward.sources.data();
-    while (!graph.stack.empty()) {  // can reach a rewarded choice without passing the target
-      const StateIndex t = graph.stack.back();
-      graph.stack.pop_back();
+    while (!pre.graph.stack.empty()) {  // can reach a rewarded choice without passing the target
+      const StateIndex t = pre.graph.stack.back();
+      pre.graph.stack.pop_back();
       for (std::uint32_t i = ps[t]; i < ps[t + 1]; ++i) {
         if (!zero_reward.test(pred[i]) && !target.test(pred[i])) {
           zero_reward.set(pred[i]);
-          graph.stack.push_back(pred[i]);
+          pre.graph.stack.push_back(pred[i]);
         }
       }
     }
     zero_reward.flip();
   } else {
-    BitSet& free_choice = graph.other;
+    BitSet& free_choice = pre.free_choice;
     free_choice.assign(m.choice_count(), false);
     for (std::size_t c = 0; c < m.choice_count(); ++c) {
       if ((*query.reward)[c] == 0.0) free_choice.set(c);
     }
-    BitSet mask = free_choice;  // prob1e uses graph.other itself
-    prob1e(m, nullptr, target, zero_reward, graph, &mask);
+    prob1e(m, nullptr, target, zero_reward, pre.graph, &free_choice);
   }
-  maybe.assign(n, false);
+  pre.maybe.assign(n, false);
   for (std::size_t s = 0; s < n; ++s) {
     if (target.test(s)) {
       lo[s] = hi[s] = 0.0;
-    } else if (infinite.test(s)) {
+    } else if (pre.infinite.test(s)) {
       lo[s] = hi[s] = kInfinity;
     } else if (zero_reward.test(s)) {
       lo[s] = hi[s] = 0.0;
     } else {
-      maybe.set(s);
+      pre.maybe.set(s);
     }
   }
   // A choice that can leave the almost-sure region has infinite value: never a candidate for min.
-  choice_ok.assign(m.choice_count(), true);
-  if (infinite.none()) return;
-  maybe.for_each([&](std::size_t s) {
+  pre.choice_ok.assign(m.choice_count(), true);
+  if (pre.infinite.none()) return;
+  pre.maybe.for_each([&](std::size_t s) {
     for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
       for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) {
-        if (infinite.test(cols[j])) {
-          choice_ok.reset(c);
+        if (pre.infinite.test(cols[j])) {
+          pre.choice_ok.reset(c);
           break;
         }
       }
@@ -126,28 +125,28 @@ void Solver::Workspace::graph_policy(const BitSet* avoid, const BitSet& target) 
   auto passable = [&](std::size_t s) { return !target.test(s) && (avoid == nullptr || !avoid->test(s)); };
   if (!query.has_reward() && query.maximize()) {
     // Attractor towards the target using choices that stay inside `one`.
-    queue.clear();
-    BitSet& reached = graph.marked;
+    pre.attractor_queue.clear();
+    BitSet& reached = pre.reached;
     reached = target;
-    target.for_each([&](std::size_t s) { queue.push_back(static_cast<std::uint32_t>(s)); });
-    const BackwardGraph& backward = backward_graph(m, graph);
+    target.for_each([&](std::size_t s) { pre.attractor_queue.push_back(static_cast<std::uint32_t>(s)); });
+    const BackwardGraph& backward = backward_graph(m, pre.graph);
     const std::uint32_t* ps = backward.start.data();
     const StateIndex* pred = backward.sources.data();
-    for (std::size_t head = 0; head < queue.size(); ++head) {
-      const StateIndex t = queue[head];
+    for (std::size_t head = 0; head < pre.attractor_queue.size(); ++head) {
+      const StateIndex t = pre.attractor_queue[head];
       for (std::uint32_t i = ps[t]; i < ps[t + 1]; ++i) {
         const StateIndex s = pred[i];
-        if (reached.test(s) || !one.test(s) || !passable(s)) continue;
+        if (reached.test(s) || !pre.one.test(s) || !passable(s)) continue;
         for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
           bool inside = true, hits = false;
           for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) {
-            inside = inside && one.test(cols[j]);
+            inside = inside && pre.one.test(cols[j]);
             hits = hits || reached.test(cols[j]);
           }
           if (inside && hits) {
             chosen[s] = c;
             reached.set(s);
-            queue.push_back(s);
+            pre.attractor_queue.push_back(s);
             break;
           }
         }
@@ -155,10 +154,10 @@ void Solver::Workspace::graph_policy(const BitSet* avoid, const BitSet& target) 
     }
   } else if (!query.has_reward()) {
     for (std::size_t s = 0; s < n; ++s) {
-      if (!zero.test(s) || !passable(s)) continue;
+      if (!pre.zero.test(s) || !passable(s)) continue;
       for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
         bool inside = true;
-        for (std::uint32_t j = rs[c]; j < rs[c + 1] && inside; ++j) inside = zero.test(cols[j]);
+        for (std::uint32_t j = rs[c]; j < rs[c + 1] && inside; ++j) inside = pre.zero.test(cols[j]);
         if (inside) {
           chosen[s] = c;
           break;

@@ -21,7 +21,7 @@ inline void Solver::Workspace::solve_single(StateIndex s) {
   double best_lo = query.worst(), best_hi = query.worst();
   std::uint32_t best_c = kNone;
   for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
-    if (!choice_ok.test(c)) continue;
+    if (!pre.choice_ok.test(c)) continue;
     double other = 0.0;
     double acc_lo = rew != nullptr ? rew[c] : 0.0;
     double acc_hi = acc_lo;
@@ -56,35 +56,35 @@ void Solver::Workspace::solve_mdp_scc(const std::uint32_t* states, std::uint32_t
   if (collapse) {
     collapse_end_components();
   } else {
-    std::swap(quotient, sys);  // no end components to collapse: solve the SCC's own equations (sys is not used again)
-    quotient_of.resize(count);
-    for (std::uint32_t i = 0; i < count; ++i) quotient_of[i] = i;
+    std::swap(eq.quotient, eq.sys);  // no end components to collapse: solve the SCC's own equations (sys is not used again)
+    eq.quotient_of.resize(count);
+    for (std::uint32_t i = 0; i < count; ++i) eq.quotient_of[i] = i;
   }
-  if (plan.method == SccMethod::kPolicyIteration) policy_iteration(quotient, plan.fallback);
-  else iterate(plan.method, quotient);
+  if (plan.method == SccMethod::kPolicyIteration) policy_iteration(eq.quotient, plan.fallback);
+  else iterate(plan.method, eq.quotient);
   write_back(states, count);
   // Policy: the quotient choice's owner takes it; other members of a collapsed end component walk
   // towards that owner inside the component.
   for (std::uint32_t i = 0; i < count; ++i) chosen[states[i]] = kNone;
-  for (std::uint32_t q = 0; q < quotient.n; ++q) {
-    const std::uint32_t c = policy_local[q];
-    if (c == kNone || c >= quotient.choices()) continue;
-    chosen[query.model->state_of_choice(quotient.choice_global[c])] = quotient.choice_global[c];
+  for (std::uint32_t q = 0; q < eq.quotient.n; ++q) {
+    const std::uint32_t c = sol.policy[q];
+    if (c == kNone || c >= eq.quotient.choices()) continue;
+    chosen[query.model->state_of_choice(eq.quotient.choice_global[c])] = eq.quotient.choice_global[c];
   }
-  if (collapse && collapsed && query.options.produce_policy) {
+  if (collapse && eq.collapsed && query.options.produce_policy) {
     for (bool progress = true; progress;) {
       progress = false;
-      for (std::uint32_t c = 0; c < sys.choices(); ++c) {
-        const std::uint32_t i = sys.choice_owner[c];
-        if (chosen[states[i]] != kNone || sys.exits[c]) continue;
+      for (std::uint32_t c = 0; c < eq.sys.choices(); ++c) {
+        const std::uint32_t i = eq.sys.choice_owner[c];
+        if (chosen[states[i]] != kNone || eq.sys.exits[c]) continue;
         bool inside = true, hits = false;
-        for (std::uint32_t j = sys.trans_start[c]; j < sys.trans_start[c + 1]; ++j) {
-          const std::uint32_t t = sys.trans_target[j];
-          inside = inside && quotient_of[t] == quotient_of[i];
+        for (std::uint32_t j = eq.sys.trans_start[c]; j < eq.sys.trans_start[c + 1]; ++j) {
+          const std::uint32_t t = eq.sys.trans_target[j];
+          inside = inside && eq.quotient_of[t] == eq.quotient_of[i];
           hits = hits || chosen[states[t]] != kNone;
         }
         if (inside && hits) {
-          chosen[states[i]] = sys.choice_global[c];
+          chosen[states[i]] = eq.sys.choice_global[c];
           progress = true;
         }
       }
@@ -92,7 +92,7 @@ void Solver::Workspace::solve_mdp_scc(const std::uint32_t* states, std::uint32_t
   }
   // Where the quotient took sys over, hand it back: each keeps the capacity it grew to, so the next solves
   // allocate nothing (swapping only one way made the second solve of a model grow sys again).
-  if (!collapse || !collapsed) std::swap(quotient, sys);
+  if (!collapse || !eq.collapsed) std::swap(eq.quotient, eq.sys);
 }
 
 // SCCs of the undecided states, over all their transitions, in reverse topological order.
@@ -123,12 +123,12 @@ void Solver::Workspace::decompose() {
   };
   // A state's transitions straight from one array: the search's step into a newly found state is then one
   // load it can prefetch, not the two dependent ones through the choice offsets.
-  state_row_start.resize(std::size_t{n} + 1);
-  std::uint32_t* srs = state_row_start.data();
+  scc.state_row_start.resize(std::size_t{n} + 1);
+  std::uint32_t* srs = scc.state_row_start.data();
   for (std::uint32_t v = 0; v <= n; ++v) srs[v] = rs[gs[v]];
   detail::tarjan(
       n, m.columns().data(), [srs](std::uint32_t v) { return std::pair{srs[v], srs[v + 1]}; },
-      [&](std::uint32_t v) { return maybe.test(v); }, Roots{&maybe, n}, tarjan,
+      [&](std::uint32_t v) { return pre.maybe.test(v); }, Roots{&pre.maybe, n}, scc.tarjan,
       [srs](std::uint32_t w) { __builtin_prefetch(srs + w); });
 
 }
@@ -142,7 +142,7 @@ void Solver::Workspace::run(const BitSet* avoid, const BitSet& target) {
   r.nonzero_sweeps = 0;
   r.sweep_seconds = 0.0;
   r.methods = kUsedGraph;
-  graph.forget();  // predecessor lists built for an earlier model are not this one's
+  pre.graph.forget();  // predecessor lists built for an earlier model are not this one's
   const bool timed = query.options.measure_time;
   const auto t0 = timed ? Clock::now() : Clock::time_point{};
   if (ordered_pass(avoid, target)) {
@@ -153,38 +153,38 @@ void Solver::Workspace::run(const BitSet* avoid, const BitSet& target) {
   lo.assign(n, 0.0);
   hi.assign(n, 0.0);
   chosen.assign(n, kNone);
-  local.resize(n);
+  scc.local.resize(n);
   if (!query.has_reward()) precompute_reachability(avoid, target);
   else precompute_reward(target);
   if (query.options.produce_policy) graph_policy(avoid, target);
   const auto t1 = timed ? Clock::now() : Clock::time_point{};
 
   const auto gs = m.group_start();
-  if (maybe.none()) {  // graph analysis decided every state
-    tarjan.start.assign(1, 0);
-    tarjan.nodes.clear();
+  if (pre.maybe.none()) {  // graph analysis decided every state
+    scc.tarjan.start.assign(1, 0);
+    scc.tarjan.nodes.clear();
   } else {
     decompose();
   }
-  if (!one_computed) {
+  if (!pre.one_computed) {
     bool trivial = true;
-    for (std::size_t k = 0; k + 1 < tarjan.start.size() && trivial; ++k) trivial = tarjan.start[k + 1] - tarjan.start[k] == 1;
+    for (std::size_t k = 0; k + 1 < scc.tarjan.start.size() && trivial; ++k) trivial = scc.tarjan.start[k + 1] - scc.tarjan.start[k] == 1;
     if (!trivial) {  // cycles remain: decide the probability-1 states by graph analysis after all
       // The SCC order stays valid for what is left; the loop below drops the decided states from each SCC.
       compute_one(avoid, target);
-      maybe.for_each([&](std::size_t s) {
-        if (one.test(s)) {
-          maybe.reset(s);
+      pre.maybe.for_each([&](std::size_t s) {
+        if (pre.one.test(s)) {
+          pre.maybe.reset(s);
           lo[s] = hi[s] = 1.0;
         }
       });
     }
-    one_computed = true;
+    pre.one_computed = true;
   }
 
-  in_scc.assign(n, false);
+  scc.in_scc.assign(n, false);
   bool upstream_exact = true;
-  const std::size_t scc_count = tarjan.start.size() - 1;
+  const std::size_t scc_count = scc.tarjan.start.size() - 1;
   // SCCs come in Tarjan's order, which jumps around the model's arrays: most are single states solved in a
   // few nanoseconds once their data is in cache, so their loads (choice range, transition range, targets and
   // probabilities, reward, the targets' values) are prefetched in stages a few SCCs ahead, each stage
@@ -194,9 +194,9 @@ void Solver::Workspace::run(const BitSet* avoid, const BitSet& target) {
   const StateIndex* p_cols = m.columns().data();
   const double* p_vals = m.values().data();
   const double* p_rew = query.has_reward() ? query.reward->data() : nullptr;
-  const std::uint32_t* p_nodes = tarjan.nodes.data();
-  const std::uint32_t* p_start = tarjan.start.data();
-  auto first_state = [&](std::size_t scc) { return p_nodes[p_start[scc]]; };
+  const std::uint32_t* p_nodes = scc.tarjan.nodes.data();
+  const std::uint32_t* p_start = scc.tarjan.start.data();
+  auto first_state = [&](std::size_t component) { return p_nodes[p_start[component]]; };
   constexpr std::size_t kStage = 4;  // SCCs between prefetch stages
   for (std::size_t k = 0; k < scc_count; ++k) {
     if (r.status == SolveStatus::kCancelled) break;
@@ -211,15 +211,15 @@ void Solver::Workspace::run(const BitSet* avoid, const BitSet& target) {
       __builtin_prefetch(p_cols + j);
       __builtin_prefetch(p_vals + j);
     }
-    std::uint32_t* states = tarjan.nodes.data() + tarjan.start[k];
-    std::uint32_t count = tarjan.start[k + 1] - tarjan.start[k];
+    std::uint32_t* states = scc.tarjan.nodes.data() + scc.tarjan.start[k];
+    std::uint32_t count = scc.tarjan.start[k + 1] - scc.tarjan.start[k];
     if (count > 1) {  // drop states decided after the decomposition (probability 1), keeping the order
       std::uint32_t kept = 0;
       for (std::uint32_t i = 0; i < count; ++i) {
-        if (maybe.test(states[i])) states[kept++] = states[i];
+        if (pre.maybe.test(states[i])) states[kept++] = states[i];
       }
       count = kept;
-    } else if (!maybe.test(states[0])) {
+    } else if (!pre.maybe.test(states[0])) {
       count = 0;
     }
     if (count == 0) continue;
@@ -232,7 +232,7 @@ void Solver::Workspace::run(const BitSet* avoid, const BitSet& target) {
     // except along the search's back edges — is what makes Gauss–Seidel converge fast here: index order
     // tripled the sweeps on zeroconf, and the search stack's order took 215 sweeps for zeroconf_N1000_K6's
     // four properties where this one takes 155.
-    for (std::uint32_t i = 0; i < count; ++i) in_scc.set(states[i]);
+    for (std::uint32_t i = 0; i < count; ++i) scc.in_scc.set(states[i]);
     const std::uint32_t before = r.methods;
     const SccPlan plan = plan_scc(states, count, upstream_exact);
     if (plan.exits_first) order_from_exits(states, count);
@@ -241,9 +241,9 @@ void Solver::Workspace::run(const BitSet* avoid, const BitSet& target) {
       if (plan.method == SccMethod::kIntervalIteration) iterate_intervals();
       else iterate_values();
       for (std::uint32_t i = 0; i < count; ++i) {
-        lo[states[i]] = xl[i];
-        hi[states[i]] = query.sound ? xu[i] : xl[i];
-        chosen[states[i]] = norm.choice_global[policy_local[i]];
+        lo[states[i]] = sol.xl[i];
+        hi[states[i]] = query.sound ? sol.xu[i] : sol.xl[i];
+        chosen[states[i]] = eq.norm.choice_global[sol.policy[i]];
       }
     } else {
       build_local(states, count, plan.shape);
@@ -254,7 +254,7 @@ void Solver::Workspace::run(const BitSet* avoid, const BitSet& target) {
       }
     }
     if ((r.methods & ~before & (kUsedGaussSeidel | kUsedIntervalIteration)) != 0) upstream_exact = false;
-    for (std::uint32_t i = 0; i < count; ++i) in_scc.reset(states[i]);
+    for (std::uint32_t i = 0; i < count; ++i) scc.in_scc.reset(states[i]);
   }
   const auto t2 = timed ? Clock::now() : Clock::time_point{};
 

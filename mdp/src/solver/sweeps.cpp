@@ -144,18 +144,18 @@ template <bool Maximize>
 bool Solver::Workspace::sweep(std::vector<double>& x, const std::vector<double>& b) const {
   const Closeness close = query.closeness();
 #if CAREPATH_FMA_CLONES
-  if (query.fused()) return sweep_values_fused<Maximize>(norm, x.data(), b.data(), close);
+  if (query.fused()) return sweep_values_fused<Maximize>(eq.norm, x.data(), b.data(), close);
 #endif
-  return sweep_values_plain<Maximize>(norm, x.data(), b.data(), close);
+  return sweep_values_plain<Maximize>(eq.norm, x.data(), b.data(), close);
 }
 
 template <bool Maximize>
 bool Solver::Workspace::sweep_bounds(std::vector<Bounds>& x) const {
   const Closeness close = query.closeness();
 #if CAREPATH_FMA_CLONES
-  if (query.fused()) return sweep_both_bounds_fused<Maximize>(norm, x.data(), close);
+  if (query.fused()) return sweep_both_bounds_fused<Maximize>(eq.norm, x.data(), close);
 #endif
-  return sweep_both_bounds_plain<Maximize>(norm, x.data(), close);
+  return sweep_both_bounds_plain<Maximize>(eq.norm, x.data(), close);
 }
 
 template bool Solver::Workspace::sweep<true>(std::vector<double>&, const std::vector<double>&) const;

@@ -220,33 +220,117 @@ using detail::Query;
 using detail::SccMethod;
 using detail::SccPlan;
 
-struct Solver::Workspace {
+namespace detail {
+
+// What the precomputation decides (precomputation.cpp), and its own scratch.
+struct Precomputation {
+  BitSet zero, one;   // states with value 0 (Prob0) and, probabilities, 1 (Prob1; rewards: reached almost surely)
+  BitSet maybe;       // the undecided states, left to the SCC driver
+  BitSet infinite;    // rewards: states with infinite value
+  BitSet choice_ok;   // per choice: a candidate for the optimum (rewards: cannot leave the almost-sure region)
+  bool one_computed = true;  // Prob1E put off (see precompute_reachability)
   GraphScratch graph;
-  BitSet zero, one, maybe, infinite, in_scc, choice_ok;
-  std::vector<double> lo, hi;  // per state: value (lo) and upper bound (hi, sound mode only)
-  std::vector<std::uint32_t> chosen;  // per state: chosen global choice (policy), kNone if unset
-  std::vector<std::uint32_t> local;   // state -> local index within the current SCC
-  detail::TarjanScratch tarjan, local_tarjan;
+  BitSet zero_reward;  // rewards: states whose value is 0
+  BitSet free_choice;  // Rmin: choices collecting no reward
+  BitSet reached;      // graph_policy: states the attractor has reached
+  std::vector<std::uint32_t> attractor_queue;
+};
+
+// The SCC decomposition of the undecided states and the numbering of the SCC being solved (scc_driver.cpp).
+struct SccDecomposition {
+  TarjanScratch tarjan;
   std::vector<std::uint32_t> state_row_start;  // n + 1: state v's transitions, for the SCC search
-  LocalSystem sys, quotient;
+  BitSet in_scc;                               // the states of the SCC being solved
+  std::vector<std::uint32_t> local;            // state -> its index within that SCC
+};
+
+// The equations of the SCC being solved, in the forms the stages hand each other.
+struct SccEquations {
+  LocalSystem sys;        // built from the model (build_local)
+  LocalSystem quotient;   // sys with end components collapsed, or sys itself taken over (collapsed false)
   std::vector<std::uint32_t> quotient_of;  // local state -> quotient state
-  std::vector<std::uint32_t> state_q, order, order_start;  // collapse_end_components: grouping by quotient state
-  std::vector<std::uint8_t> is_ec;
   bool collapsed = false;  // collapse_end_components built a quotient (else it took sys over)
-  std::vector<std::uint32_t> adj_start, adj_target;  // local adjacency for MEC search
-  std::vector<std::uint8_t> active;   // per local choice: candidate for an end component
-  std::vector<std::uint32_t> rev_start, rev_choice;  // reverse adjacency of a LocalSystem
-  std::vector<std::uint32_t> policy_local;  // per quotient state: chosen local choice
+  Normalized norm;         // the iteration form (normalize, build_normalized)
+  // scan_local with ec_candidates: the choices collapsing would consider, as adjacency over model states
+  // (local indices once may_have_end_component has read them), and whether one of them only loops.
+  std::vector<std::uint32_t> candidate_start, candidate_target;
+  bool candidate_loops_only = false;
+};
+
+// collapse_end_components's scratch (end_components.cpp).
+struct EndComponentScratch {
+  TarjanScratch tarjan;
+  std::vector<std::uint32_t> adj_start, adj_target;  // the active choices' adjacency
+  std::vector<std::uint8_t> active;                  // per local choice: candidate for an end component
+  std::vector<std::uint32_t> component;              // per local state: its SCC under the active choices
+  std::vector<std::uint32_t> component_quotient;     // per component: its quotient state, when an end component
+  std::vector<std::uint32_t> has_active;             // per local state: 1 if it keeps an active choice
+  std::vector<std::uint8_t> is_ec;                   // per component
+  std::vector<std::uint32_t> state_q, order, order_start, cursor;  // local states grouped by quotient state
+};
+
+// The solution of the SCC being solved, per local (or quotient) state.
+struct SccSolution {
+  std::vector<double> xl, xu;         // values (xl) and upper bounds (xu, sound mode only)
+  std::vector<std::uint32_t> policy;  // the chosen choice, an index into the equations' choices
+};
+
+// Policy iteration's scratch (policy_iteration.cpp): the linear solves, the reverse adjacency, sweep_ahead's.
+struct PolicyScratch {
+  std::vector<std::uint32_t> rev_start, rev_choice, reverse_cursor;  // reverse adjacency of a LocalSystem
+  std::vector<std::uint32_t> frontier;        // attractor_policy's search
   std::vector<std::uint32_t> policy_before;  // sweep_ahead: the policy to return to
   std::vector<std::uint32_t> policy_chunk;   // sweep_ahead: the improved policy after the last chunk
-  std::vector<double> xl, xu, xv;       // local values
-  std::vector<Bounds> xb;               // interval iteration: both bounds of a state side by side
-  Normalized norm;
-  std::vector<std::uint32_t> queue;
-  detail::LinearSystem linear;
-  detail::AbsorbingSystem absorbing;
+  std::vector<double> values_before;         // sweep_ahead: that policy's exact values
+  LinearSystem linear;
+  AbsorbingSystem absorbing;
   std::vector<double> dense;
-  detail::BlockScratch blocks;
+  BlockScratch blocks;
+};
+
+// Value and interval iteration's scratch (iteration.cpp).
+struct IterationScratch {
+  std::vector<double> guess;  // an upper bound guessed, after one sweep
+  std::vector<Bounds> bounds; // both bounds of a state side by side
+};
+
+// order_from_exits's scratch (normalize.cpp).
+struct ExitsFirstScratch {
+  std::vector<std::uint32_t> ordered;
+  BitSet seen;
+};
+
+// Step-bounded reachability's iterates (bounded.cpp).
+struct BoundedScratch {
+  std::vector<double> x, next;
+};
+
+}  // namespace detail
+
+using detail::Precomputation;
+using detail::SccDecomposition;
+using detail::SccEquations;
+using detail::EndComponentScratch;
+using detail::SccSolution;
+using detail::PolicyScratch;
+using detail::IterationScratch;
+using detail::ExitsFirstScratch;
+using detail::BoundedScratch;
+
+// The solver's workspace: the query, the per-state solution every stage reads and writes, and each stage's
+// own scratch. Everything grows to the largest model seen and is then reused: no allocation after warm-up.
+struct Solver::Workspace {
+  std::vector<double> lo, hi;         // per state: value (lo) and upper bound (hi, sound mode only)
+  std::vector<std::uint32_t> chosen;  // per state: chosen model choice (policy), kNone if unset
+  Precomputation pre;
+  SccDecomposition scc;
+  SccEquations eq;
+  SccSolution sol;
+  EndComponentScratch ec;
+  PolicyScratch pi;
+  IterationScratch it;
+  ExitsFirstScratch exits_first;
+  BoundedScratch bounded;
 
   Query query;  // the query being solved (start() sets it)
   const bool cpu_fma = cpu_has_fma();  // read once per solver
@@ -276,7 +360,6 @@ struct Solver::Workspace {
   void fill_exact_result(std::chrono::steady_clock::time_point t0);
   void fill_result(std::chrono::steady_clock::time_point t0, std::chrono::steady_clock::time_point t1,
                    std::chrono::steady_clock::time_point t2);
-  bool one_computed = true;
   void graph_policy(const BitSet* avoid, const BitSet& target);
   void solve_single(StateIndex s);
   void build_local(const std::uint32_t* states, std::uint32_t count, const LocalShape& shape);
@@ -314,12 +397,11 @@ struct Solver::Workspace {
       const StateIndex s = states[i];
       on_state(i, s);
       for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
-        if (choice_ok.test(c)) on_choice(i, s, c);
+        if (pre.choice_ok.test(c)) on_choice(i, s, c);
       }
     }
   }
   bool may_have_end_component(std::uint32_t count);
-  bool candidate_loops_only = false;  // scan_local with ec_candidates: some candidate choice only loops
   void build_normalized(const std::uint32_t* states, std::uint32_t count, const LocalShape& shape);
   void order_from_exits(std::uint32_t* states, std::uint32_t count);
   void iterate_values();
