@@ -133,9 +133,9 @@ void Solver::Workspace::decompose() {
 
 }
 
+// Every query but the step-bounded: the ordered pass where the model's numbering allows it, else the
+// precomputation, the SCC decomposition and each SCC solved in reverse topological order.
 void Solver::Workspace::run(const BitSet* avoid, const BitSet& target) {
-  const Model& m = *query.model;
-  const auto n = static_cast<std::uint32_t>(m.state_count());
   Result& r = *query.result;
   r.status = SolveStatus::kConverged;
   r.iterations = 0;
@@ -150,6 +150,23 @@ void Solver::Workspace::run(const BitSet* avoid, const BitSet& target) {
     fill_exact_result(t0);
     return;
   }
+  precompute(avoid, target);
+  const auto t1 = timed ? Clock::now() : Clock::time_point{};
+  if (pre.maybe.none()) {  // graph analysis decided every state
+    scc.tarjan.start.assign(1, 0);
+    scc.tarjan.nodes.clear();
+  } else {
+    decompose();
+  }
+  if (!pre.one_computed) complete_prob1(avoid, target);
+  solve_sccs();
+  const auto t2 = timed ? Clock::now() : Clock::time_point{};
+  fill_result(t0, t1, t2);
+}
+
+// The general path's start: every state's value and choice reset, then the graph precomputation.
+void Solver::Workspace::precompute(const BitSet* avoid, const BitSet& target) {
+  const auto n = static_cast<std::uint32_t>(query.model->state_count());
   lo.assign(n, 0.0);
   hi.assign(n, 0.0);
   chosen.assign(n, kNone);
@@ -157,39 +174,38 @@ void Solver::Workspace::run(const BitSet* avoid, const BitSet& target) {
   if (!query.has_reward()) precompute_reachability(avoid, target);
   else precompute_reward(target);
   if (query.options.produce_policy) graph_policy(avoid, target);
-  const auto t1 = timed ? Clock::now() : Clock::time_point{};
+}
 
-  const auto gs = m.group_start();
-  if (pre.maybe.none()) {  // graph analysis decided every state
-    scc.tarjan.start.assign(1, 0);
-    scc.tarjan.nodes.clear();
-  } else {
-    decompose();
+// Prob1E, put off by precompute_reachability, where the decomposition left an SCC of more than one state
+// (every SCC a single state: the closed form gives the probability-1 states exactly 1 anyway). The SCC
+// order stays valid for what is left; solve_sccs drops the decided states from each SCC.
+void Solver::Workspace::complete_prob1(const BitSet* avoid, const BitSet& target) {
+  const std::vector<std::uint32_t>& start = scc.tarjan.start;
+  bool trivial = true;
+  for (std::size_t k = 0; k + 1 < start.size() && trivial; ++k) trivial = start[k + 1] - start[k] == 1;
+  if (!trivial) {
+    compute_one(avoid, target);
+    pre.maybe.for_each([&](std::size_t s) {
+      if (pre.one.test(s)) {
+        pre.maybe.reset(s);
+        lo[s] = hi[s] = 1.0;
+      }
+    });
   }
-  if (!pre.one_computed) {
-    bool trivial = true;
-    for (std::size_t k = 0; k + 1 < scc.tarjan.start.size() && trivial; ++k) trivial = scc.tarjan.start[k + 1] - scc.tarjan.start[k] == 1;
-    if (!trivial) {  // cycles remain: decide the probability-1 states by graph analysis after all
-      // The SCC order stays valid for what is left; the loop below drops the decided states from each SCC.
-      compute_one(avoid, target);
-      pre.maybe.for_each([&](std::size_t s) {
-        if (pre.one.test(s)) {
-          pre.maybe.reset(s);
-          lo[s] = hi[s] = 1.0;
-        }
-      });
-    }
-    pre.one_computed = true;
-  }
+  pre.one_computed = true;
+}
 
-  scc.in_scc.assign(n, false);
+// The SCCs in reverse topological order, each after the SCCs it reaches. They come in Tarjan's order, which
+// jumps around the model's arrays: most are single states solved in a few nanoseconds once their data is in
+// cache, so their loads (choice range, transition range, targets and probabilities, reward, the targets'
+// values) are prefetched in stages a few SCCs ahead, each stage reading what the previous one brought in.
+void Solver::Workspace::solve_sccs() {
+  const Model& m = *query.model;
+  Result& r = *query.result;
+  scc.in_scc.assign(m.state_count(), false);
   bool upstream_exact = true;
   const std::size_t scc_count = scc.tarjan.start.size() - 1;
-  // SCCs come in Tarjan's order, which jumps around the model's arrays: most are single states solved in a
-  // few nanoseconds once their data is in cache, so their loads (choice range, transition range, targets and
-  // probabilities, reward, the targets' values) are prefetched in stages a few SCCs ahead, each stage
-  // reading what the previous one brought in.
-  const std::uint32_t* p_gs = gs.data();
+  const std::uint32_t* p_gs = m.group_start().data();
   const std::uint32_t* p_rs = m.row_start().data();
   const StateIndex* p_cols = m.columns().data();
   const double* p_vals = m.values().data();
@@ -212,53 +228,55 @@ void Solver::Workspace::run(const BitSet* avoid, const BitSet& target) {
       __builtin_prefetch(p_vals + j);
     }
     std::uint32_t* states = scc.tarjan.nodes.data() + scc.tarjan.start[k];
-    std::uint32_t count = scc.tarjan.start[k + 1] - scc.tarjan.start[k];
-    if (count > 1) {  // drop states decided after the decomposition (probability 1), keeping the order
-      std::uint32_t kept = 0;
-      for (std::uint32_t i = 0; i < count; ++i) {
-        if (pre.maybe.test(states[i])) states[kept++] = states[i];
-      }
-      count = kept;
-    } else if (!pre.maybe.test(states[0])) {
-      count = 0;
-    }
+    const std::uint32_t count = undecided_states(states, scc.tarjan.start[k + 1] - scc.tarjan.start[k]);
     if (count == 0) continue;
     if (count == 1) {
       solve_single(states[0]);
       r.methods |= kUsedClosedForm;
       continue;
     }
-    // Tarjan's order within the SCC — the order the states' searches ended in, so successors come first
-    // except along the search's back edges — is what makes Gauss–Seidel converge fast here: index order
-    // tripled the sweeps on zeroconf, and the search stack's order took 215 sweeps for zeroconf_N1000_K6's
-    // four properties where this one takes 155.
-    for (std::uint32_t i = 0; i < count; ++i) scc.in_scc.set(states[i]);
     const std::uint32_t before = r.methods;
-    const SccPlan plan = plan_scc(states, count, upstream_exact);
-    if (plan.exits_first) order_from_exits(states, count);
-    if (plan.in_place) {
-      build_normalized(states, count, plan.shape);
-      if (plan.method == SccMethod::kIntervalIteration) iterate_intervals();
-      else iterate_values();
-      for (std::uint32_t i = 0; i < count; ++i) {
-        lo[states[i]] = sol.xl[i];
-        hi[states[i]] = query.sound ? sol.xu[i] : sol.xl[i];
-        chosen[states[i]] = eq.norm.choice_global[sol.policy[i]];
-      }
-    } else {
-      build_local(states, count, plan.shape);
-      if (plan.method == SccMethod::kLinear) {
-        solve_dtmc_scc(states, count, plan);
-      } else {
-        solve_mdp_scc(states, count, plan);
-      }
-    }
+    solve_scc(states, count, upstream_exact);
     if ((r.methods & ~before & (kUsedGaussSeidel | kUsedIntervalIteration)) != 0) upstream_exact = false;
-    for (std::uint32_t i = 0; i < count; ++i) scc.in_scc.reset(states[i]);
   }
-  const auto t2 = timed ? Clock::now() : Clock::time_point{};
+}
 
-  fill_result(t0, t1, t2);
+// The SCC's states still undecided (complete_prob1 may have decided some), moved to its front in order.
+std::uint32_t Solver::Workspace::undecided_states(std::uint32_t* states, std::uint32_t count) const {
+  if (count == 1) return pre.maybe.test(states[0]) ? 1 : 0;
+  std::uint32_t kept = 0;
+  for (std::uint32_t i = 0; i < count; ++i) {
+    if (pre.maybe.test(states[i])) states[kept++] = states[i];
+  }
+  return kept;
+}
+
+// An SCC of more than one state, by its plan. Tarjan's order within it — the order the states' searches
+// ended in, so successors come first except along the search's back edges — is what makes Gauss–Seidel
+// converge fast here: index order tripled the sweeps on zeroconf, and the search stack's order took 215
+// sweeps for zeroconf_N1000_K6's four properties where this one takes 155.
+void Solver::Workspace::solve_scc(std::uint32_t* states, std::uint32_t count, bool upstream_exact) {
+  for (std::uint32_t i = 0; i < count; ++i) scc.in_scc.set(states[i]);
+  const SccPlan plan = plan_scc(states, count, upstream_exact);
+  if (plan.exits_first) order_from_exits(states, count);
+  if (plan.in_place) {
+    build_normalized(states, count, plan.shape);
+    if (plan.method == SccMethod::kIntervalIteration) iterate_intervals();
+    else iterate_values();
+    for (std::uint32_t i = 0; i < count; ++i) {
+      lo[states[i]] = sol.xl[i];
+      hi[states[i]] = query.sound ? sol.xu[i] : sol.xl[i];
+      chosen[states[i]] = eq.norm.choice_global[sol.policy[i]];
+    }
+  } else {
+    build_local(states, count, plan.shape);
+    if (plan.method == SccMethod::kLinear) {
+      solve_dtmc_scc(states, count, plan);
+    } else {
+      solve_mdp_scc(states, count, plan);
+    }
+  }
+  for (std::uint32_t i = 0; i < count; ++i) scc.in_scc.reset(states[i]);
 }
 
 }  // namespace carepath::mdp

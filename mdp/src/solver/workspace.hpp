@@ -348,6 +348,12 @@ struct Solver::Workspace {
   }
 
   void run(const BitSet* avoid, const BitSet& target);
+  // The SCC driver's steps (scc_driver.cpp).
+  void precompute(const BitSet* avoid, const BitSet& target);
+  void complete_prob1(const BitSet* avoid, const BitSet& target);
+  void solve_sccs();
+  [[nodiscard]] std::uint32_t undecided_states(std::uint32_t* states, std::uint32_t count) const;
+  void solve_scc(std::uint32_t* states, std::uint32_t count, bool upstream_exact);
   void precompute_reachability(const BitSet* avoid, const BitSet& target);
   void precompute_reward(const BitSet& target);
   void compute_one(const BitSet* avoid, const BitSet& target);
