@@ -7,7 +7,7 @@
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
 build=${1:-$repo/build}
-bench="$build/bin/carepath-bench"
+bench=${CAREPATH_BENCH:-$build/bin/carepath-bench}
 [[ -x $bench ]] || { echo "callgrind-gate: $bench not found; build first (make build)" >&2; exit 2; }
 command -v valgrind > /dev/null || { echo "callgrind-gate: valgrind not installed" >&2; exit 2; }
 out=$(mktemp -d)

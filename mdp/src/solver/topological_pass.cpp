@@ -4,37 +4,36 @@
 
 namespace carepath::mdp {
 
-// Models numbered in topological order — every successor of an undecided state, other than itself, has a
-// larger index — need neither graph analysis nor SCC search: one pass from the last state down with the
-// closed form is exact (a state whose choices only loop gets 0, or infinity for rewards, which is what
-// Prob0 and the almost-sure analysis would decide). carepath's own validation models are built this way.
-// The order is checked while solving: a successor below its state that is not decided ends the pass
-// (false), and run() starts over on the general path. Writes lo (and chosen with a policy) only.
+namespace {
+
+// One ordered pass over a model (the state arrays, the target and avoid sets, the values written), as
+// always-inlined steps so that the pass compiles to the one loop it was written as.
 template <bool HasReward, bool Policy, bool Maximize, bool HasAvoid>
-bool Solver::Workspace::topological_pass(const BitSet* avoid, const BitSet& target) {
-  const Model& m = *query.model;
-  const auto n = static_cast<std::uint32_t>(m.state_count());
-  const std::uint32_t* gs = m.group_start().data();
-  const std::uint32_t* rs = m.row_start().data();
-  const StateIndex* cols = m.columns().data();
-  const double* vals = m.values().data();
-  const double* rew = HasReward ? query.reward->data() : nullptr;
-  const std::uint64_t* target_words = target.word_data();
-  const std::uint64_t* avoid_words = HasAvoid ? avoid->word_data() : nullptr;
-  auto in = [](const std::uint64_t* words, StateIndex s) { return ((words[s >> 6] >> (s & 63)) & 1u) != 0; };
-  constexpr double kLoopValue = HasReward ? kInfinity : 0.0;
-  constexpr double kTargetValue = HasReward ? 0.0 : 1.0;
-  lo.resize(n);
-  if (Policy) chosen.resize(n);
-  double* x = lo.data();
-  std::uint32_t* choice_of = Policy ? chosen.data() : nullptr;
-  double previous = 0.0;  // x[s + 1]
-  // The value of choice c of state s, its transitions from j to j_end; false where the order breaks.
+struct OrderedPass {
+  static constexpr double kLoopValue = HasReward ? kInfinity : 0.0;
+  static constexpr double kTargetValue = HasReward ? 0.0 : 1.0;
+  const std::uint32_t* gs;
+  const std::uint32_t* rs;
+  const StateIndex* cols;
+  const double* vals;
+  const double* rew;
+  const std::uint64_t* target_words;
+  const std::uint64_t* avoid_words;
+  double* x;
+  std::uint32_t* choice_of;
+
+  [[gnu::always_inline]] static bool in(const std::uint64_t* words, StateIndex s) {
+    return ((words[s >> 6] >> (s & 63)) & 1u) != 0;
+  }
+
+  // The value of choice c of state s, its transitions from j to j_end, given previous = x[s + 1]; false where
+  // the order breaks.
   // x[s] = (next x[s+1] + acc) / other is computed as (next / other) x[s+1] + acc / other: the divisions
   // do not wait for x[s+1] (the state just solved, still in a register), so one multiply and one add are
   // all that lie on the chain a path's states form. Correctly rounded quotients keep certainties exact:
   // where next == other (no failure outcome) the factor is exactly 1.
-  auto choice_value = [&](StateIndex s, std::uint32_t c, std::uint32_t j, std::uint32_t j_end, double& value) {
+  [[gnu::always_inline]] bool choice_value(StateIndex s, std::uint32_t c, std::uint32_t j, std::uint32_t j_end,
+                                           double previous, double& value) const {
     double other = 0.0;
     double acc = HasReward ? rew[c] : 0.0;
     double next = 0.0;  // probability of moving to s + 1
@@ -61,59 +60,87 @@ bool Solver::Workspace::topological_pass(const BitSet* avoid, const BitSet& targ
       if (next != 0.0) value += (next / other) * previous;
     }
     return true;
-  };
+  }
+
   // A target or avoid state: its value is known, nothing to read.
-  auto settle_decided = [&](StateIndex s) {
+  [[gnu::always_inline]] bool settle_decided(StateIndex s, double& previous) const {
     if (!in(target_words, s) && (!HasAvoid || !in(avoid_words, s))) return false;
     x[s] = previous = in(target_words, s) ? kTargetValue : 0.0;
     return true;
-  };
-  if (m.is_dtmc()) {
-    // One choice per state (choice s of state s): descending, state s's transitions end where state
-    // s + 1's begin, so each offset is read once and no choice bookkeeping is needed.
+  }
+
+  // One choice per state (choice s of state s): descending, state s's transitions end where state s + 1's
+  // begin, so each offset is read once and no choice bookkeeping is needed.
+  [[gnu::always_inline]] bool solve_dtmc(std::uint32_t n) const {
+    double previous = 0.0;  // x[s + 1]
     std::uint32_t j_end = rs[n];
     for (StateIndex s = n; s-- > 0;) {
       const std::uint32_t j_begin = rs[s];
       const std::uint32_t state_j_end = j_end;
       j_end = j_begin;
-      if (!settle_decided(s)) {
+      if (!settle_decided(s, previous)) {
         double v = 0.0;
-        if (!choice_value(s, s, j_begin, state_j_end, v)) return false;
+        if (!choice_value(s, s, j_begin, state_j_end, previous, v)) return false;
         x[s] = previous = v;
       }
       if (Policy) choice_of[s] = s;
     }
     return true;
   }
+
   // Descending, state s's choices end where state s + 1's begin: each offset is read once.
-  std::uint32_t c_end = gs[n];
-  for (StateIndex s = n; s-- > 0;) {
-    const std::uint32_t c_begin = gs[s];
-    const std::uint32_t state_c_end = c_end;
-    c_end = c_begin;
-    if (settle_decided(s)) {
-      if (Policy) choice_of[s] = c_begin;
-      continue;
-    }
-    double best = 0.0;
-    if (!choice_value(s, c_begin, rs[c_begin], rs[c_begin + 1], best)) return false;
-    std::uint32_t best_c = c_begin;
-    // Further choices; the first best is kept. A probability at its bound (1 maximizing, 0 minimizing)
-    // cannot be beaten, so the remaining choices are not read — nor need they be in order: York's final
-    // node, whose own move leads back up the path beside its [end], is solved here for Pmax.
-    for (std::uint32_t c = c_begin + 1; c < state_c_end; ++c) {
-      if (!HasReward && best == (Maximize ? 1.0 : 0.0)) break;
-      double v = 0.0;
-      if (!choice_value(s, c, rs[c], rs[c + 1], v)) return false;
-      if (Maximize ? v > best : v < best) {
-        best = v;
-        best_c = c;
+  [[gnu::always_inline]] bool solve_mdp(std::uint32_t n) const {
+    double previous = 0.0;  // x[s + 1]
+    std::uint32_t c_end = gs[n];
+    for (StateIndex s = n; s-- > 0;) {
+      const std::uint32_t c_begin = gs[s];
+      const std::uint32_t state_c_end = c_end;
+      c_end = c_begin;
+      if (settle_decided(s, previous)) {
+        if (Policy) choice_of[s] = c_begin;
+        continue;
       }
+      double best = 0.0;
+      if (!choice_value(s, c_begin, rs[c_begin], rs[c_begin + 1], previous, best)) return false;
+      std::uint32_t best_c = c_begin;
+      // Further choices; the first best is kept. A probability at its bound (1 maximizing, 0 minimizing)
+      // cannot be beaten, so the remaining choices are not read — nor need they be in order: York's final
+      // node, whose own move leads back up the path beside its [end], is solved here for Pmax.
+      for (std::uint32_t c = c_begin + 1; c < state_c_end; ++c) {
+        if (!HasReward && best == (Maximize ? 1.0 : 0.0)) break;
+        double v = 0.0;
+        if (!choice_value(s, c, rs[c], rs[c + 1], previous, v)) return false;
+        if (Maximize ? v > best : v < best) {
+          best = v;
+          best_c = c;
+        }
+      }
+      x[s] = previous = best;
+      if (Policy) choice_of[s] = best_c;
     }
-    x[s] = previous = best;
-    if (Policy) choice_of[s] = best_c;
+    return true;
   }
-  return true;
+};
+
+}  // namespace
+
+// Models numbered in topological order — every successor of an undecided state, other than itself, has a
+// larger index — need neither graph analysis nor SCC search: one pass from the last state down with the
+// closed form is exact (a state whose choices only loop gets 0, or infinity for rewards, which is what
+// Prob0 and the almost-sure analysis would decide). carepath's own validation models are built this way.
+// The order is checked while solving: a successor below its state that is not decided ends the pass
+// (false), and run() starts over on the general path. Writes lo (and chosen with a policy) only.
+template <bool HasReward, bool Policy, bool Maximize, bool HasAvoid>
+bool Solver::Workspace::topological_pass(const BitSet* avoid, const BitSet& target) {
+  const Model& m = *query.model;
+  const auto n = static_cast<std::uint32_t>(m.state_count());
+  lo.resize(n);
+  if (Policy) chosen.resize(n);
+  const OrderedPass<HasReward, Policy, Maximize, HasAvoid> pass{
+      m.group_start().data(), m.row_start().data(), m.columns().data(), m.values().data(),
+      HasReward ? query.reward->data() : nullptr, target.word_data(), HasAvoid ? avoid->word_data() : nullptr,
+      lo.data(), Policy ? chosen.data() : nullptr};
+  return m.is_dtmc() ? pass.solve_dtmc(n) : pass.solve_mdp(n);
 }
 
 // topological_pass for this query.
