@@ -7,28 +7,34 @@
 
 namespace carepath::mdp {
 
-// Maximal end components of `sys` restricted to candidate choices (no exit, no constant part), found by
-// repeated SCC refinement; each becomes one quotient state whose choices are its members' other choices.
-void Solver::Workspace::collapse_end_components() {
-  const std::uint32_t n = eq.sys.n;
-  ec.active.assign(eq.sys.choices(), 0);
+namespace {
+
+// The candidate choices (no exit, no constant part) refined to the maximal end components' by repeated SCC
+// search: a choice with a transition leaving its owner's SCC is dropped, until none is. Fills ec.active and
+// ec.component (per local state); returns the number of components.
+std::uint32_t refine_components(const LocalSystem& sys, EndComponentScratch& ec) {
+  const std::uint32_t n = sys.n;
+  ec.active.assign(sys.choices(), 0);
   bool any_active = false;
-  for (std::uint32_t c = 0; c < eq.sys.choices(); ++c) {
-    ec.active[c] = (!eq.sys.exits[c] && eq.sys.b_lo[c] == 0.0) ? 1 : 0;
+  for (std::uint32_t c = 0; c < sys.choices(); ++c) {
+    ec.active[c] = (!sys.exits[c] && sys.b_lo[c] == 0.0) ? 1 : 0;
     any_active = any_active || ec.active[c] != 0;
   }
-  std::vector<std::uint32_t>& comp = ec.component;  // SCC id per local state
+  std::vector<std::uint32_t>& comp = ec.component;
   comp.assign(n, 0);
   // Without a candidate choice (every choice rewarded, as leader_async's step counts) each state is its own
   // component and none is an end component: no search needed.
-  if (!any_active) std::iota(comp.begin(), comp.end(), 0u);
-  for (; any_active;) {
+  if (!any_active) {
+    std::iota(comp.begin(), comp.end(), 0u);
+    return n;
+  }
+  for (;;) {
     ec.adj_start.assign(n + 1, 0);
     ec.adj_target.clear();
     for (std::uint32_t i = 0; i < n; ++i) {
-      for (std::uint32_t c = eq.sys.state_choice_start[i]; c < eq.sys.state_choice_start[i + 1]; ++c) {
+      for (std::uint32_t c = sys.state_choice_start[i]; c < sys.state_choice_start[i + 1]; ++c) {
         if (!ec.active[c]) continue;
-        for (std::uint32_t j = eq.sys.trans_start[c]; j < eq.sys.trans_start[c + 1]; ++j) ec.adj_target.push_back(eq.sys.trans_target[j]);
+        for (std::uint32_t j = sys.trans_start[c]; j < sys.trans_start[c + 1]; ++j) ec.adj_target.push_back(sys.trans_target[j]);
       }
       ec.adj_start[i + 1] = static_cast<std::uint32_t>(ec.adj_target.size());
     }
@@ -39,11 +45,11 @@ void Solver::Workspace::collapse_end_components() {
       for (std::uint32_t j = ec.tarjan.start[k]; j < ec.tarjan.start[k + 1]; ++j) comp[ec.tarjan.nodes[j]] = k;
     }
     bool changed = false;
-    for (std::uint32_t c = 0; c < eq.sys.choices(); ++c) {
+    for (std::uint32_t c = 0; c < sys.choices(); ++c) {
       if (!ec.active[c]) continue;
-      const std::uint32_t own = comp[eq.sys.choice_owner[c]];
-      for (std::uint32_t j = eq.sys.trans_start[c]; j < eq.sys.trans_start[c + 1]; ++j) {
-        if (comp[eq.sys.trans_target[j]] != own) {
+      const std::uint32_t own = comp[sys.choice_owner[c]];
+      for (std::uint32_t j = sys.trans_start[c]; j < sys.trans_start[c + 1]; ++j) {
+        if (comp[sys.trans_target[j]] != own) {
           ec.active[c] = 0;
           changed = true;
           break;
@@ -54,94 +60,120 @@ void Solver::Workspace::collapse_end_components() {
     // zero-reward choices form no cycle, every one of leader_async6's 57 for Rmin).
     if (!changed || ec.tarjan.start.size() - 1 == n) break;
   }
-  // A component is an end component if each member keeps an active choice (singletons: a pure loop).
-  // Members of other components become quotient states of their own.
-  const std::uint32_t comps = any_active ? static_cast<std::uint32_t>(ec.tarjan.start.size() - 1) : n;
-  std::vector<std::uint32_t>& qid = ec.component_quotient;  // per component: quotient id
-  qid.assign(comps, kNone);
-  std::vector<std::uint32_t>& has_active = ec.has_active;  // per state, 1 if it has an active choice
-  has_active.assign(n, 0);
-  for (std::uint32_t c = 0; c < eq.sys.choices(); ++c) {
-    if (ec.active[c]) has_active[eq.sys.choice_owner[c]] = 1;
+  return static_cast<std::uint32_t>(ec.tarjan.start.size() - 1);
+}
+
+// A component is an end component if each member keeps an active choice (singletons: a pure loop). Fills
+// ec.is_ec; returns whether there is one.
+bool mark_end_components(const LocalSystem& sys, std::uint32_t comps, EndComponentScratch& ec) {
+  ec.has_active.assign(sys.n, 0);
+  for (std::uint32_t c = 0; c < sys.choices(); ++c) {
+    if (ec.active[c]) ec.has_active[sys.choice_owner[c]] = 1;
   }
   ec.is_ec.assign(comps, 1);
-  for (std::uint32_t i = 0; i < n; ++i) {
-    if (!has_active[i]) ec.is_ec[comp[i]] = 0;
+  for (std::uint32_t i = 0; i < sys.n; ++i) {
+    if (!ec.has_active[i]) ec.is_ec[ec.component[i]] = 0;
   }
-  // No end component, and no choice that only loops (the quotient would drop it): the quotient is sys
-  // itself, so take it over instead of copying it (half the memory written on large SCCs).
   bool any_ec = false;
   for (std::uint32_t k = 0; k < comps && !any_ec; ++k) any_ec = ec.is_ec[k] != 0;
-  bool any_loop_only = false;
-  for (std::uint32_t c = 0; c < eq.sys.choices() && !any_ec && !any_loop_only; ++c) {
-    if (eq.sys.exits[c]) continue;
+  return any_ec;
+}
+
+// Whether some choice never leaves its state (the quotient drops such choices).
+bool has_loop_only_choice(const LocalSystem& sys) {
+  for (std::uint32_t c = 0; c < sys.choices(); ++c) {
+    if (sys.exits[c]) continue;
     bool loops = true;
-    for (std::uint32_t j = eq.sys.trans_start[c]; j < eq.sys.trans_start[c + 1] && loops; ++j) loops = eq.sys.trans_target[j] == eq.sys.choice_owner[c];
-    any_loop_only = loops;
+    for (std::uint32_t j = sys.trans_start[c]; j < sys.trans_start[c + 1] && loops; ++j) loops = sys.trans_target[j] == sys.choice_owner[c];
+    if (loops) return true;
   }
-  eq.collapsed = any_ec || any_loop_only;
-  if (!eq.collapsed) {
-    eq.quotient_of.resize(n);
-    for (std::uint32_t i = 0; i < n; ++i) eq.quotient_of[i] = i;
-    std::swap(eq.quotient, eq.sys);  // sys is not read again for this SCC
-    return;
-  }
+  return false;
+}
+
+// The quotient states: one per end component, one per other local state. Fills ec.state_q and the local
+// states grouped by quotient state, in local order within each (ec.order from ec.order_start; a counting
+// sort); returns the number of quotient states.
+std::uint32_t number_quotient_states(std::uint32_t n, std::uint32_t comps, EndComponentScratch& ec) {
+  ec.component_quotient.assign(comps, kNone);
   ec.state_q.resize(n);
   std::uint32_t q_count = 0;
   for (std::uint32_t i = 0; i < n; ++i) {
-    const std::uint32_t k = comp[i];
+    const std::uint32_t k = ec.component[i];
     if (ec.is_ec[k]) {
-      if (qid[k] == kNone) qid[k] = q_count++;
-      ec.state_q[i] = qid[k];
+      if (ec.component_quotient[k] == kNone) ec.component_quotient[k] = q_count++;
+      ec.state_q[i] = ec.component_quotient[k];
     } else {
       ec.state_q[i] = q_count++;
     }
   }
-  // Local states grouped by quotient state, in local order within each (a counting sort).
   ec.order_start.assign(q_count + 1, 0);
   for (std::uint32_t i = 0; i < n; ++i) ++ec.order_start[ec.state_q[i] + 1];
   for (std::uint32_t q = 0; q < q_count; ++q) ec.order_start[q + 1] += ec.order_start[q];
   ec.order.resize(n);
   ec.cursor.assign(ec.order_start.begin(), ec.order_start.end() - 1);
   for (std::uint32_t i = 0; i < n; ++i) ec.order[ec.cursor[ec.state_q[i]]++] = i;
-  // Quotient system: group choices by quotient state; drop choices that stay inside their own EC. Sized
-  // for every choice and transition of sys (an upper bound), filled by index, trimmed at the end.
-  eq.quotient.resize(q_count, eq.sys.choices(), eq.sys.trans_target.size());
+  return q_count;
+}
+
+// The quotient system: choices grouped by quotient state, those that stay inside their own end component
+// dropped. Sized for every choice and transition of sys (an upper bound), filled by index, trimmed.
+void build_quotient(const LocalSystem& sys, std::uint32_t q_count, const EndComponentScratch& ec, LocalSystem& quotient) {
+  quotient.resize(q_count, sys.choices(), sys.trans_target.size());
   std::uint32_t k = 0, kept = 0;
-  eq.quotient.trans_start[0] = 0;
+  quotient.trans_start[0] = 0;
   for (std::uint32_t q = 0; q < q_count; ++q) {
-    eq.quotient.state_choice_start[q] = k;
+    quotient.state_choice_start[q] = k;
     for (std::uint32_t pos = ec.order_start[q]; pos < ec.order_start[q + 1]; ++pos) {
       const std::uint32_t i = ec.order[pos];
-      for (std::uint32_t c = eq.sys.state_choice_start[i]; c < eq.sys.state_choice_start[i + 1]; ++c) {
+      for (std::uint32_t c = sys.state_choice_start[i]; c < sys.state_choice_start[i + 1]; ++c) {
         // Mass not returning to the quotient state: leaving the SCC, or to another quotient state.
-        bool stays = !eq.sys.exits[c];
+        bool stays = !sys.exits[c];
         double internal_other = 0.0;
-        for (std::uint32_t j = eq.sys.trans_start[c]; j < eq.sys.trans_start[c + 1]; ++j) {
-          if (ec.state_q[eq.sys.trans_target[j]] != q) {
+        for (std::uint32_t j = sys.trans_start[c]; j < sys.trans_start[c + 1]; ++j) {
+          if (ec.state_q[sys.trans_target[j]] != q) {
             stays = false;
-            internal_other += eq.sys.trans_p[j];
+            internal_other += sys.trans_p[j];
           }
         }
         if (stays) continue;
-        for (std::uint32_t j = eq.sys.trans_start[c]; j < eq.sys.trans_start[c + 1]; ++j) {
-          eq.quotient.trans_target[kept] = ec.state_q[eq.sys.trans_target[j]];
-          eq.quotient.trans_p[kept] = eq.sys.trans_p[j];
+        for (std::uint32_t j = sys.trans_start[c]; j < sys.trans_start[c + 1]; ++j) {
+          quotient.trans_target[kept] = ec.state_q[sys.trans_target[j]];
+          quotient.trans_p[kept] = sys.trans_p[j];
           ++kept;
         }
-        eq.quotient.choice_global[k] = eq.sys.choice_global[c];
-        eq.quotient.choice_owner[k] = q;
-        eq.quotient.b_lo[k] = eq.sys.b_lo[c];
-        eq.quotient.b_hi[k] = eq.sys.b_hi[c];
-        eq.quotient.non_self[k] = eq.sys.external[c] + internal_other;
-        eq.quotient.external[k] = eq.sys.external[c];
-        eq.quotient.exits[k] = eq.sys.exits[c];
-        eq.quotient.trans_start[++k] = kept;
+        quotient.choice_global[k] = sys.choice_global[c];
+        quotient.choice_owner[k] = q;
+        quotient.b_lo[k] = sys.b_lo[c];
+        quotient.b_hi[k] = sys.b_hi[c];
+        quotient.non_self[k] = sys.external[c] + internal_other;
+        quotient.external[k] = sys.external[c];
+        quotient.exits[k] = sys.exits[c];
+        quotient.trans_start[++k] = kept;
       }
     }
   }
-  eq.quotient.state_choice_start[q_count] = k;
-  eq.quotient.trim(k, kept);
+  quotient.state_choice_start[q_count] = k;
+  quotient.trim(k, kept);
+}
+
+}  // namespace
+
+// Maximal end components of `sys` restricted to candidate choices (no exit, no constant part), found by
+// repeated SCC refinement; each becomes one quotient state whose choices are its members' other choices.
+// Without an end component or a choice that only loops (which the quotient would drop), the quotient is
+// sys itself: taken over instead of copied (half the memory written on large SCCs).
+void Solver::Workspace::collapse_end_components() {
+  const std::uint32_t n = eq.sys.n;
+  const std::uint32_t comps = refine_components(eq.sys, ec);
+  eq.collapsed = mark_end_components(eq.sys, comps, ec) || has_loop_only_choice(eq.sys);
+  if (!eq.collapsed) {
+    eq.quotient_of.resize(n);
+    for (std::uint32_t i = 0; i < n; ++i) eq.quotient_of[i] = i;
+    std::swap(eq.quotient, eq.sys);  // sys is not read again for this SCC
+    return;
+  }
+  const std::uint32_t q_count = number_quotient_states(n, comps, ec);
+  build_quotient(eq.sys, q_count, ec, eq.quotient);
   eq.quotient_of.assign(ec.state_q.begin(), ec.state_q.end());
 }
 
