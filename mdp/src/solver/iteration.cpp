@@ -31,86 +31,101 @@ void Solver::Workspace::iterate_values() {
 // upper bound until they meet within epsilon. Probabilities start from [0, 1]; rewards from 0 and an
 // upper bound guessed and verified inductively (optimistic value iteration, Hartmanns & Kaminski 2020).
 void Solver::Workspace::iterate_intervals() {
-  query.result->methods |= kUsedIntervalIteration;
+  Result& r = *query.result;
+  r.methods |= kUsedIntervalIteration;
   const std::uint32_t n = eq.norm.n;
   sol.xl.assign(n, 0.0);
   sol.xu.assign(n, query.has_reward() ? kInfinity : 1.0);
   it.guess.resize(n);
   std::uint64_t sweeps = 0;
-  auto sweep = [&](std::vector<double>& x, const std::vector<double>& b) { return sweep_any(x, b); };
-  const Closeness close = query.closeness();
-  auto gap_ok = [&] {
-    for (std::uint32_t i = 0; i < n; ++i) {
-      if (!close.gap_within(sol.xl[i], sol.xu[i])) return false;
-    }
-    return true;
-  };
   bool upper_known = !query.has_reward();
   std::uint64_t single_sweeps = 0;  // of one iterate: the lower bound's before an upper one is known, and the guesses'
   const auto t0 = query.options.measure_time ? Clock::now() : Clock::time_point{};
   bool stop = false;
   while (!stop) {
     if (query.cancelled()) {
-      query.result->status = SolveStatus::kCancelled;
+      r.status = SolveStatus::kCancelled;
       break;
     }
     if (upper_known) {
-      // Both bounds in one pass from here on.
-      it.bounds.resize(n);
-      for (std::uint32_t i = 0; i < n; ++i) it.bounds[i] = Bounds{sol.xl[i], sol.xu[i]};
-      const std::uint64_t first = sweeps;
-      for (;;) {
-        if (query.cancelled()) {
-          query.result->status = SolveStatus::kCancelled;
-          break;
-        }
-        ++sweeps;
-        if (query.maximize() ? sweep_bounds<true>(it.bounds) : sweep_bounds<false>(it.bounds)) break;
-        if (sweeps >= query.options.max_iterations) {
-          query.result->status = SolveStatus::kIterationCap;
-          break;
-        }
-      }
-      for (std::uint32_t i = 0; i < n; ++i) {
-        sol.xl[i] = it.bounds[i].lo;
-        sol.xu[i] = it.bounds[i].hi;
-      }
-      query.result->nonzero_sweeps += 2 * (sweeps - first) * eq.norm.nonzeros();
+      sweep_both_bounds(sweeps);
       break;
     }
     ++sweeps;
     ++single_sweeps;
-    const bool lower_settled = sweep(sol.xl, eq.norm.b_lo);
+    const bool lower_settled = sweep_any(sol.xl, eq.norm.b_lo);
     if (lower_settled || sweeps % 64 == 0) {
-      // Guess an upper bound a little above the lower iterate, from tight to loose, and keep the first
-      // that one Gauss–Seidel sweep does not raise (then it is above the unique fixpoint).
-      for (double delta = std::max(query.options.epsilon, 1e-14); delta <= 1e-2 && !upper_known; delta *= 10.0) {
-        // u = l + delta (l + 1): for non-negative rewards one sweep from u raises no state when l is exact.
-        for (std::uint32_t i = 0; i < n; ++i) sol.xu[i] = sol.xl[i] + delta * (std::abs(sol.xl[i]) + 1.0);
-        std::copy(sol.xu.begin(), sol.xu.end(), it.guess.begin());
-        sweep(it.guess, eq.norm.b_hi);
-        ++single_sweeps;
-        bool inductive = true;
-        // Zero-reward moves make the inequality tight (B(u) = u exactly in real arithmetic): allow the
-        // rounding of one sweep, 4 ulps.
-        for (std::uint32_t i = 0; i < n && inductive; ++i) inductive = it.guess[i] <= sol.xu[i] + 4 * kUlp * std::abs(sol.xu[i]);
-        if (inductive) {
-          upper_known = true;
-          sol.xu.swap(it.guess);
-        }
-      }
+      upper_known = guess_upper_bound(single_sweeps);
       if (!upper_known) sol.xu.assign(n, kInfinity);
-      else stop = gap_ok();
+      else stop = gaps_within();
     }
     if (!stop && sweeps >= query.options.max_iterations) {
-      query.result->status = SolveStatus::kIterationCap;
+      r.status = SolveStatus::kIterationCap;
       break;
     }
   }
-  query.result->iterations += sweeps;
-  query.result->nonzero_sweeps += single_sweeps * eq.norm.nonzeros();
-  if (query.options.measure_time) query.result->sweep_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+  r.iterations += sweeps;
+  r.nonzero_sweeps += single_sweeps * eq.norm.nonzeros();
+  if (query.options.measure_time) r.sweep_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
   greedy_policy(sol.xl);
+}
+
+// Both bounds in one pass each sweep, from sol.xl and sol.xu, until every gap is within epsilon, the
+// iteration cap (counted on from `sweeps`) or cancellation.
+void Solver::Workspace::sweep_both_bounds(std::uint64_t& sweeps) {
+  Result& r = *query.result;
+  const std::uint32_t n = eq.norm.n;
+  it.bounds.resize(n);
+  for (std::uint32_t i = 0; i < n; ++i) it.bounds[i] = Bounds{sol.xl[i], sol.xu[i]};
+  const std::uint64_t first = sweeps;
+  for (;;) {
+    if (query.cancelled()) {
+      r.status = SolveStatus::kCancelled;
+      break;
+    }
+    ++sweeps;
+    if (query.maximize() ? sweep_bounds<true>(it.bounds) : sweep_bounds<false>(it.bounds)) break;
+    if (sweeps >= query.options.max_iterations) {
+      r.status = SolveStatus::kIterationCap;
+      break;
+    }
+  }
+  for (std::uint32_t i = 0; i < n; ++i) {
+    sol.xl[i] = it.bounds[i].lo;
+    sol.xu[i] = it.bounds[i].hi;
+  }
+  r.nonzero_sweeps += 2 * (sweeps - first) * eq.norm.nonzeros();
+}
+
+// Guesses an upper bound a little above the lower iterate, from tight to loose, and keeps the first that one
+// Gauss–Seidel sweep does not raise (then it is above the unique fixpoint): into sol.xu, returning true.
+bool Solver::Workspace::guess_upper_bound(std::uint64_t& single_sweeps) {
+  const std::uint32_t n = eq.norm.n;
+  for (double delta = std::max(query.options.epsilon, 1e-14); delta <= 1e-2; delta *= 10.0) {
+    // u = l + delta (l + 1): for non-negative rewards one sweep from u raises no state when l is exact.
+    for (std::uint32_t i = 0; i < n; ++i) sol.xu[i] = sol.xl[i] + delta * (std::abs(sol.xl[i]) + 1.0);
+    std::copy(sol.xu.begin(), sol.xu.end(), it.guess.begin());
+    sweep_any(it.guess, eq.norm.b_hi);
+    ++single_sweeps;
+    bool inductive = true;
+    // Zero-reward moves make the inequality tight (B(u) = u exactly in real arithmetic): allow the
+    // rounding of one sweep, 4 ulps.
+    for (std::uint32_t i = 0; i < n && inductive; ++i) inductive = it.guess[i] <= sol.xu[i] + 4 * kUlp * std::abs(sol.xu[i]);
+    if (inductive) {
+      sol.xu.swap(it.guess);
+      return true;
+    }
+  }
+  return false;
+}
+
+// Whether every state's bounds are within epsilon of each other.
+bool Solver::Workspace::gaps_within() const {
+  const Closeness close = query.closeness();
+  for (std::uint32_t i = 0; i < eq.norm.n; ++i) {
+    if (!close.gap_within(sol.xl[i], sol.xu[i])) return false;
+  }
+  return true;
 }
 
 }  // namespace carepath::mdp

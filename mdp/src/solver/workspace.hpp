@@ -412,6 +412,9 @@ struct Solver::Workspace {
   void order_from_exits(std::uint32_t* states, std::uint32_t count);
   void iterate_values();
   void iterate_intervals();
+  void sweep_both_bounds(std::uint64_t& sweeps);
+  bool guess_upper_bound(std::uint64_t& single_sweeps);
+  [[nodiscard]] bool gaps_within() const;
   template <bool Maximize>
   bool sweep(std::vector<double>& x, const std::vector<double>& b) const;
   template <bool Maximize>
