@@ -1,6 +1,8 @@
 // Prob0A/Prob0E/Prob1E/Prob1A by backward search over the model's predecessor lists.
 #include <carepath/mdp/graph.hpp>
 
+#include "graph_internals.hpp"
+
 #include <limits>
 
 namespace carepath::mdp {
@@ -90,10 +92,15 @@ void prob1e_rounds(const Model& m, const BitSet* avoid, const BitSet& target, Bi
 
 }  // namespace
 
+GraphScratch::GraphScratch() : internals(std::make_unique<detail::GraphInternals>()) {}
+GraphScratch::~GraphScratch() = default;
+GraphScratch::GraphScratch(GraphScratch&&) noexcept = default;
+GraphScratch& GraphScratch::operator=(GraphScratch&&) noexcept = default;
+
 const BackwardGraph& backward_graph(const Model& m, GraphScratch& g) {
   if (m.has_backward_graph() || m.state_count() == 0) return m.backward_graph();
   if (g.backward_of != &m) {
-    g.backward.build(m, false);
+    detail::build_backward_graph(m, false, g.backward, g.internals->build.last, g.internals->build.cursor);
     g.backward_of = &m;
   }
   return g.backward;
@@ -102,7 +109,7 @@ const BackwardGraph& backward_graph(const Model& m, GraphScratch& g) {
 const BackwardGraph& backward_choice_graph(const Model& m, GraphScratch& g) {
   if (m.has_backward_graph() || m.state_count() == 0) return m.backward_graph();
   if (g.backward_choices_of != &m) {
-    g.backward.build_choices(m);
+    detail::build_backward_choices(m, g.backward, g.internals->build.last, g.internals->build.cursor);
     g.backward_choices_of = &m;
   }
   return g.backward;
@@ -171,7 +178,7 @@ void prob1e(const Model& m, const BitSet* avoid, const BitSet& target, BitSet& o
                          [&](ChoiceIndex c, StateIndex) { return choices == nullptr || choices->test(c); });
   // Usable choices: allowed, with every successor in U. When all choices of U are, U is the answer: each
   // of its states reaches the target, and every step of the way is a usable choice.
-  BitSet& usable = g.usable;
+  BitSet& usable = g.internals->prob1e.usable;
   usable.assign(m.choice_count(), false);
   bool all_usable = true;
   u.for_each([&](std::size_t s) {
@@ -190,12 +197,12 @@ void prob1e(const Model& m, const BitSet* avoid, const BitSet& target, BitSet& o
   // status: kOut (not in U), kIn (in V, attached), kOrphan (in U, not attached yet)
   constexpr std::uint8_t kOut = 0, kIn = 1, kOrphan = 2;
   constexpr std::uint32_t kNil = std::numeric_limits<std::uint32_t>::max();
-  auto& status = g.status;
-  auto& parent = g.parent;
-  auto& via = g.via;
-  auto& head = g.child_head;
-  auto& links = g.child_links;
-  auto& orphans = g.orphans;
+  auto& status = g.internals->prob1e.status;
+  auto& parent = g.internals->prob1e.parent;
+  auto& via = g.internals->prob1e.via;
+  auto& head = g.internals->prob1e.child_head;
+  auto& links = g.internals->prob1e.child_links;
+  auto& orphans = g.internals->prob1e.orphans;
   status.assign(n, kOut);
   parent.resize(n);
   via.resize(n);
@@ -233,7 +240,7 @@ void prob1e(const Model& m, const BitSet* avoid, const BitSet& target, BitSet& o
     }
   };
   // Orphans s and every state discovered through it (children whose parent is still that state).
-  auto& work = g.work;
+  auto& work = g.internals->prob1e.work;
   auto orphan = [&](StateIndex s) {
     status[s] = kOrphan;
     orphans.push_back(s);
@@ -256,7 +263,7 @@ void prob1e(const Model& m, const BitSet* avoid, const BitSet& target, BitSet& o
   stack.clear();
   target.for_each([&](std::size_t s) { stack.push_back(static_cast<StateIndex>(s)); });
   grow();
-  auto& leaving = g.leaving;
+  auto& leaving = g.internals->prob1e.leaving;
   for (;;) {
     // Orphans that found no way in leave U.
     leaving.clear();

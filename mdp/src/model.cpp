@@ -1,6 +1,8 @@
 // Model accessors and ModelBuilder: validation of every distribution, CSR assembly, the backward graph.
 #include <carepath/mdp/model.hpp>
 
+#include "graph_internals.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -271,16 +273,17 @@ void ModelBuilder::record_action(std::string_view action) {
   action_ids_.push_back(it->second);
 }
 
-void BackwardGraph::build(const Model& m, bool choices) {
+void detail::build_backward_graph(const Model& m, bool choices, BackwardGraph& out, std::vector<std::uint32_t>& last_seen,
+                                  std::vector<std::uint32_t>& cursor) {
   // Count distinct predecessors per target, prefix-sum, fill in source order (so each list ascends).
   constexpr StateIndex kNone = std::numeric_limits<StateIndex>::max();
   const std::size_t states = m.state_count();
   const auto gs = m.group_start();
   const auto rs = m.row_start();
   const auto cols = m.columns();
-  start.assign(states + 1, 0);
-  sources.resize(cols.size());  // upper bound; trimmed below without freeing
-  std::vector<StateIndex>& last = scratch_last;
+  out.start.assign(states + 1, 0);
+  out.sources.resize(cols.size());  // upper bound; trimmed below without freeing
+  std::vector<StateIndex>& last = last_seen;
   last.resize(states);
   auto for_each_edge = [&](auto&& f) {
     std::fill(last.begin(), last.end(), kNone);
@@ -294,28 +297,27 @@ void BackwardGraph::build(const Model& m, bool choices) {
       }
     }
   };
-  for_each_edge([&](StateIndex, StateIndex target) { ++start[target + 1]; });
-  for (std::size_t i = 1; i <= states; ++i) start[i] += start[i - 1];
-  std::vector<std::uint32_t>& cursor = scratch_cursor;
-  cursor.assign(start.begin(), start.end() - 1);
-  for_each_edge([&](StateIndex source, StateIndex target) { sources[cursor[target]++] = source; });
-  sources.resize(start[states]);
-  if (choices) build_choices(m);
+  for_each_edge([&](StateIndex, StateIndex target) { ++out.start[target + 1]; });
+  for (std::size_t i = 1; i <= states; ++i) out.start[i] += out.start[i - 1];
+  cursor.assign(out.start.begin(), out.start.end() - 1);
+  for_each_edge([&](StateIndex source, StateIndex target) { out.sources[cursor[target]++] = source; });
+  out.sources.resize(out.start[states]);
+  if (choices) build_backward_choices(m, out, last_seen, cursor);
 }
 
-void BackwardGraph::build_choices(const Model& m) {
-  // The same with choices as sources (a choice with two transitions into t counts once).
+void detail::build_backward_choices(const Model& m, BackwardGraph& out, std::vector<std::uint32_t>& last_seen,
+                                    std::vector<std::uint32_t>& cursor) {
+  // The same with choices as out.sources (a choice with two transitions into t counts once).
   constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
   const std::size_t states = m.state_count();
   const auto rs = m.row_start();
   const auto cols = m.columns();
-  std::vector<std::uint32_t>& last = scratch_last;
+  std::vector<std::uint32_t>& last = last_seen;
   last.resize(states);
-  std::vector<std::uint32_t>& cursor = scratch_cursor;
   const std::size_t choices = m.choice_count();
-  choice_start.assign(states + 1, 0);
-  choice_sources.resize(cols.size());
-  choice_source_states.resize(cols.size());
+  out.choice_start.assign(states + 1, 0);
+  out.choice_sources.resize(cols.size());
+  out.choice_source_states.resize(cols.size());
   auto for_each_choice_edge = [&](auto&& f) {
     std::fill(last.begin(), last.end(), kNone);
     for (std::uint32_t c = 0; c < choices; ++c) {
@@ -328,16 +330,16 @@ void BackwardGraph::build_choices(const Model& m) {
       }
     }
   };
-  for_each_choice_edge([&](std::uint32_t, StateIndex target) { ++choice_start[target + 1]; });
-  for (std::size_t i = 1; i <= states; ++i) choice_start[i] += choice_start[i - 1];
-  cursor.assign(choice_start.begin(), choice_start.end() - 1);
+  for_each_choice_edge([&](std::uint32_t, StateIndex target) { ++out.choice_start[target + 1]; });
+  for (std::size_t i = 1; i <= states; ++i) out.choice_start[i] += out.choice_start[i - 1];
+  cursor.assign(out.choice_start.begin(), out.choice_start.end() - 1);
   for_each_choice_edge([&](std::uint32_t c, StateIndex target) {
     const std::uint32_t at = cursor[target]++;
-    choice_sources[at] = c;
-    choice_source_states[at] = m.state_of_choice(c);
+    out.choice_sources[at] = c;
+    out.choice_source_states[at] = m.state_of_choice(c);
   });
-  choice_sources.resize(choice_start[states]);
-  choice_source_states.resize(choice_start[states]);
+  out.choice_sources.resize(out.choice_start[states]);
+  out.choice_source_states.resize(out.choice_start[states]);
 }
 
 Model ModelBuilder::finish() {
@@ -415,7 +417,7 @@ void ModelBuilder::finish_into(Model& m) {
     for (std::uint32_t c = m.group_start_[s]; c < m.group_start_[s + 1]; ++c) m.choice_state_[c] = static_cast<StateIndex>(s);
   }
   if (backward_graph_) {
-    m.backward_.build(m);
+    detail::build_backward_graph(m, true, m.backward_, backward_last_, backward_cursor_);
   } else {
     m.backward_.start.clear();
     m.backward_.sources.clear();

@@ -6,14 +6,24 @@
 #include <carepath/mdp/model.hpp>
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 namespace carepath::mdp {
+
+namespace detail {
+struct GraphInternals;
+}
 
 /// Scratch storage for the graph algorithms; reuse it to avoid allocation. For a model built without
 /// predecessor lists (ModelBuilder::set_backward_graph(false)) it holds the lists it built, for that model
 /// object until forget(): call forget() when such a model has been rebuilt in place.
 struct GraphScratch {
+  GraphScratch();
+  ~GraphScratch();
+  GraphScratch(GraphScratch&&) noexcept;
+  GraphScratch& operator=(GraphScratch&&) noexcept;
+
   std::vector<StateIndex> stack;
   std::vector<std::uint32_t> counter;
   BitSet marked;
@@ -24,18 +34,8 @@ struct GraphScratch {
   /// prob1e uses its decremental search from this many states on; smaller models take plain rounds, which
   /// cost less to set up (the decremental search made a 61-state model's solve 25% slower).
   std::size_t decremental_prob1e_from = 2048;
-  // prob1e's decremental search: per choice whether all successors are still candidates; per state its
-  // status, the successor and choice it joined by, and its children (links, lazily deleted).
-  BitSet usable;
-  struct ChildLink {
-    StateIndex child;
-    std::uint32_t next;
-  };
-  std::vector<std::uint8_t> status;
-  std::vector<StateIndex> parent, orphans, leaving, work;
-  std::vector<ChoiceIndex> via;
-  std::vector<std::uint32_t> child_head;
-  std::vector<ChildLink> child_links;
+  /// What the algorithms reuse that is no part of their interface (mdp/src/graph_internals.hpp).
+  std::unique_ptr<detail::GraphInternals> internals;
   void forget() noexcept { backward_of = backward_choices_of = nullptr; }
 };
 

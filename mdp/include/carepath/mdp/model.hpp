@@ -69,12 +69,6 @@ struct BackwardGraph {
   std::vector<std::uint32_t> choice_start;
   std::vector<std::uint32_t> choice_sources;
   std::vector<StateIndex> choice_source_states;
-  std::vector<std::uint32_t> scratch_last, scratch_cursor;  ///< reused by build(); no meaning outside it
-  /// (Re)builds the state-level lists of `m`, and with `choices` the choice-level ones, reusing this
-  /// object's storage (no allocation for same-size models).
-  void build(const class Model& m, bool choices = true);
-  /// (Re)builds the choice-level lists only.
-  void build_choices(const class Model& m);
   [[nodiscard]] bool empty() const noexcept { return start.empty(); }
 };
 
@@ -289,6 +283,7 @@ class ModelBuilder {
   bool any_action_ = false;
   bool choice_open_ = false;
   bool backward_graph_ = true;
+  std::vector<std::uint32_t> backward_last_, backward_cursor_;  // scratch of the predecessor lists' build
   bool filled_ = false;  // fill() was used: finish validates the arrays as a whole
   double sum_tolerance_ = kSumTolerance;
   StateIndex initial_ = 0;

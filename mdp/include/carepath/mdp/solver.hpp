@@ -66,7 +66,6 @@ struct SolverOptions {
 };
 
 inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
-inline constexpr std::uint32_t kNoChoice = std::numeric_limits<std::uint32_t>::max();
 
 struct Result {
   double value = 0.0;  ///< at the initial state
