@@ -116,7 +116,7 @@ void print(std::ostream& out, const std::string& model, const std::string& prope
   h = fnv(h, r.upper_values);
   h = fnv(h, r.policy);
   out << model << " | " << property << " | " << config << " | value " << hex(r.value) << " lower " << hex(r.lower)
-      << " upper " << hex(r.upper) << " exact " << r.exact << " bounded " << r.bounded << " status "
+      << " upper " << hex(r.upper) << " guarantee " << guarantee_name(r.guarantee) << " status "
       << status_name(r.status) << " iterations " << r.iterations << " sweeps " << r.nonzero_sweeps << " methods "
       << method_names(r.methods) << " states " << std::hex << h << std::dec << '\n';
 }

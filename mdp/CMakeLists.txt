@@ -15,6 +15,7 @@ add_library(carepath_mdp STATIC
   src/solver/scc_driver.cpp
   src/solver/scc_plan.cpp
   src/solver/solver.cpp
+  src/solver/sound_bounds.cpp
   src/solver/sweeps.cpp
   src/solver/topological_pass.cpp
   src/prism/compiled_model.cpp

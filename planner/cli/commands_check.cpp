@@ -54,8 +54,8 @@ mdp::SolverOptions solver_options(const CheckOptions& o) {
 }
 
 std::string worth_of(const mdp::Result& r, const CheckOptions& o) {
-  if (r.exact) return "exact";
-  if (r.bounded) return fmt::format("bounds [{:.17g}, {:.17g}]", r.lower, r.upper);
+  if (r.guarantee == mdp::Guarantee::kExact) return "exact";
+  if (r.guarantee == mdp::Guarantee::kSoundBounds) return fmt::format("bounds [{:.17g}, {:.17g}]", r.lower, r.upper);
   return fmt::format("estimate (epsilon {:g} {})", o.epsilon, o.absolute ? "absolute" : "relative");
 }
 
@@ -63,10 +63,11 @@ std::string value_text(double v) { return std::isinf(v) ? std::string(v > 0 ? "I
 
 void add_result(nlohmann::ordered_json& j, const mdp::Result& r) {
   j["value"] = json_number(r.value);
-  j["lower"] = json_number(r.bounded ? r.lower : r.value);
-  j["upper"] = json_number(r.bounded ? r.upper : r.value);
-  j["exact"] = r.exact;
-  j["bounded"] = r.bounded;
+  j["guarantee"] = std::string(mdp::guarantee_name(r.guarantee));
+  if (r.guarantee == mdp::Guarantee::kSoundBounds) {  // only where bounds exist
+    j["lower"] = json_number(r.lower);
+    j["upper"] = json_number(r.upper);
+  }
   j["status"] = std::string(mdp::status_name(r.status));
   j["iterations"] = r.iterations;
   j["method"] = mdp::method_names(r.methods);

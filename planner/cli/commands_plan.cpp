@@ -34,9 +34,7 @@ nlohmann::ordered_json candidate_json(const planner::Candidate& c) {
           {"length", c.path.length},
           {"success_product", c.path.success_product},
           {"success_probability", c.validation.success_probability},
-          {"lower", c.validation.success_probability},
-          {"upper", c.validation.success_probability},
-          {"exact", c.validation.exact},
+          {"guarantee", std::string(mdp::guarantee_name(c.validation.guarantee))},
           {"expected_distance", json_number(c.validation.expected_distance)}};
 }
 
@@ -44,7 +42,7 @@ std::string describe(const char* name, const planner::Candidate& c) {
   if (!c.path.found) return fmt::format("  {:<12} no path\n", name);
   return fmt::format("  {:<12} {}  length {:.3f}  prod Ps {:.6f}  validated P(success) {:.10f}{}  E[distance] {:.4f}\n",
                      name, fmt::join(c.path.nodes, " "), c.path.length, c.path.success_product,
-                     c.validation.success_probability, c.validation.exact ? " (exact)" : "",
+                     c.validation.success_probability, c.validation.guarantee == mdp::Guarantee::kExact ? " (exact)" : "",
                      c.validation.expected_distance);
 }
 

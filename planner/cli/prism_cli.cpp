@@ -205,8 +205,8 @@ void export_strategy(const std::string& file, const mdp::Model& model, const mdp
 
 std::string result_line(const mdp::Result& r, const Switches& s) {
   const std::string v = java_double(r.value);
-  if (r.exact) return "Result: " + v + " (exact)";
-  if (r.bounded) {
+  if (r.guarantee == mdp::Guarantee::kExact) return "Result: " + v + " (exact)";
+  if (r.guarantee == mdp::Guarantee::kSoundBounds) {
     const double error = (r.upper - r.lower) / 2;
     return "Result: " + v + " (+/- " + java_double(error) + "; sound bounds [" + java_double(r.lower) + ", " + java_double(r.upper) + "])";
   }

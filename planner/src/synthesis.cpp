@@ -39,7 +39,7 @@ Synthesis Synthesiser::synthesise(core::NodeId from, core::NodeId to, const core
   goal_.set(to);
   solver_.reachability(model_, nullptr, goal_, mdp::Objective::kMaximize, options_, result_);
   out.success_probability = result_.value;
-  out.exact = result_.exact;
+  out.guarantee = result_.guarantee;
   out.status = result_.status;
   out.policy.assign(n + 1, 0);
   for (core::NodeId u = 1; u <= n; ++u) {

@@ -55,11 +55,11 @@ Validation Validator::validate(std::span<const Move> moves) {
   end_.set(end_final);
   solver_.reachability(model_, nullptr, goal_, mdp::Objective::kMaximize, options_, result_);
   v.success_probability = result_.value;
-  v.exact = result_.exact;
+  v.guarantee = result_.guarantee;
   v.status = result_.status;
   solver_.total_reward(model_, distance_, end_, mdp::Objective::kMinimize, options_, result_);
   v.expected_distance = result_.value;
-  v.exact = v.exact && result_.exact;
+  v.guarantee = mdp::weaker(v.guarantee, result_.guarantee);
   if (result_.status != mdp::SolveStatus::kConverged) v.status = result_.status;
   v.states = static_cast<std::uint32_t>(model_.state_count());
   return v;

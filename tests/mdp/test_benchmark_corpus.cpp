@@ -11,6 +11,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <set>
 
 using namespace carepath::mdp;
@@ -68,15 +69,38 @@ TEST(BenchmarkCorpus, SoundModeBoundsContainThePrismReference) {
         EXPECT_TRUE(std::isinf(r.value));
         continue;
       }
-      EXPECT_TRUE(r.bounded);
+      EXPECT_EQ(r.guarantee, Guarantee::kSoundBounds);
       const double tolerance = 1e-6 * std::abs(expected) + 1e-15;
       EXPECT_NEAR(r.value, expected, tolerance) << method_names(r.methods);
-      // The reference itself is only good to ~1e-12 relative where it comes from interval iteration.
-      const double slack = 1e-11 * std::abs(expected) + 1e-300;
+      // The reference itself is only good to ~1e-12 relative where it comes from interval iteration; from
+      // PRISM's rational arithmetic (-exact) it is the true value rounded to a double, and the bounds must
+      // contain it (consensus_coin2_K4's Rmin = 192 was once a point at 191.99999999999991).
+      const bool rational = row.at("method").rfind("prism -exact", 0) == 0;
+      const double slack = rational ? std::numeric_limits<double>::epsilon() * std::abs(expected)
+                                    : 1e-11 * std::abs(expected) + 1e-300;
       EXPECT_LE(r.lower, expected + slack) << method_names(r.methods);
       EXPECT_GE(r.upper, expected - slack) << method_names(r.methods);
     }
   }
+}
+
+TEST(BenchmarkCorpus, SoundBoundsContainTheRationalValueThatPolicyIterationMisses) {
+  // consensus_coin2_K4: R{"steps"}min = 192 exactly (PRISM -exact); policy iteration answers 191.99999999999991
+  // in floating point, which sound mode once reported as a point (lower = upper).
+  const fs::path dir = fs::path(CAREPATH_SOURCE_DIR) / "tests/data/benchmarks/consensus_coin2_K4";
+  const Model model = read_prism_explicit(find_prism_export(dir));
+  Solver solver;
+  SolverOptions sound;
+  sound.sound = true;
+  const Result r = check(model, parse_property("R{\"steps\"}min=? [ F \"finished\" ]"), sound, solver);
+  EXPECT_EQ(r.guarantee, Guarantee::kSoundBounds);
+  EXPECT_LE(r.lower, 192.0);
+  EXPECT_GE(r.upper, 192.0);
+  EXPECT_LE(r.upper - r.lower, 1e-6 * 192.0);
+  const Result point = check(model, parse_property("R{\"steps\"}min=? [ F \"finished\" ]"), {}, solver);
+  EXPECT_EQ(point.guarantee, Guarantee::kExact);
+  EXPECT_NE(point.methods & kUsedPolicyIteration, 0u) << method_names(point.methods);
+  EXPECT_NEAR(point.value, 192.0, 1e-9);
 }
 
 TEST(BenchmarkCorpus, DefaultModeIsWithinItsEpsilon) {

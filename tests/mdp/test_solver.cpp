@@ -184,25 +184,37 @@ TEST(Solver, SelfLoopIsDividedOutExactly) {
   Solver solver;
   const Result r = solver.reachability(m, nullptr, single(3, 1), Objective::kMaximize);
   EXPECT_DOUBLE_EQ(r.value, 0.9 / 0.93);
-  EXPECT_TRUE(r.exact);
+  EXPECT_EQ(r.guarantee, Guarantee::kExact);
   EXPECT_EQ(r.iterations, 0u);
   EXPECT_NE(r.methods & kUsedClosedForm, 0u);
 }
 
 class HaddadMonmege : public ::testing::TestWithParam<std::uint32_t> {};
-TEST_P(HaddadMonmege, SoundModeGivesPointSeven) {
+TEST_P(HaddadMonmege, SoundModeBoundsContainPointSeven) {
   const Model m = haddad_monmege(GetParam());
   Solver solver;
   SolverOptions options;
   options.sound = true;
   options.epsilon = 1e-6;
+  options.max_iterations = 20000;
   const Result r = solver.reachability(m, nullptr, single(m.state_count(), 0), Objective::kMaximize, options);
-  EXPECT_NEAR(r.value, 0.7, 1e-6);
-  EXPECT_TRUE(r.bounded);
-  EXPECT_LE(r.lower, 0.7 + 1e-12);
-  EXPECT_GE(r.upper, 0.7 - 1e-12);
-  EXPECT_LE(r.upper - r.lower, 1e-6);
-  EXPECT_NE(r.methods & kUsedLinearSolve, 0u) << method_names(r.methods);
+  EXPECT_EQ(r.guarantee, Guarantee::kSoundBounds);
+  EXPECT_LE(r.lower, 0.7);
+  EXPECT_GE(r.upper, 0.7);
+  if (GetParam() <= 20) {
+    // LU, widened by its residual times the expected steps before leaving (about 2^20): tight.
+    EXPECT_NEAR(r.value, 0.7, 1e-6);
+    EXPECT_LE(r.upper - r.lower, 1e-6);
+    EXPECT_NE(r.methods & kUsedLinearSolve, 0u) << method_names(r.methods);
+  } else {
+    // About 2^100 steps to leave: that bound says nothing, so interval iteration runs, and cannot finish.
+    EXPECT_EQ(r.status, SolveStatus::kIterationCap);
+    EXPECT_NE(r.methods & kUsedIntervalIteration, 0u) << method_names(r.methods);
+  }
+  // Outside sound mode LU's value stands, as exact but for rounding.
+  const Result point = solver.reachability(m, nullptr, single(m.state_count(), 0), Objective::kMaximize);
+  EXPECT_EQ(point.guarantee, Guarantee::kExact);
+  EXPECT_NEAR(point.value, 0.7, 1e-12);
 }
 INSTANTIATE_TEST_SUITE_P(N, HaddadMonmege, ::testing::Values(20u, 100u));
 
@@ -215,7 +227,8 @@ TEST(HaddadMonmegeIteration, IntervalIterationAloneCannotFinishAndSaysSo) {
   options.max_iterations = 2000;
   const Result r = solver.reachability(m, nullptr, single(m.state_count(), 0), Objective::kMaximize, options);
   EXPECT_EQ(r.status, SolveStatus::kIterationCap);
-  EXPECT_FALSE(r.bounded);
+  // The bounds so far still hold; the status says they did not meet.
+  EXPECT_EQ(r.guarantee, Guarantee::kSoundBounds);
   EXPECT_LE(r.lower_values[m.initial_state()], 0.7);
   EXPECT_GE(r.upper_values[m.initial_state()], 0.7);
 }
@@ -389,7 +402,7 @@ TEST(Solver, PolicyIterationSweepingAheadStaysExact) {
   const Result r = solver.reachability(m, nullptr, target, Objective::kMaximize, o);
   EXPECT_NE(r.methods & kUsedPolicyIteration, 0u);
   EXPECT_EQ(r.methods & (kUsedGaussSeidel | kUsedIntervalIteration), 0u);
-  EXPECT_TRUE(r.exact);
+  EXPECT_EQ(r.guarantee, Guarantee::kExact);
   for (StateIndex s = 0; s < kChain; ++s) EXPECT_NEAR(r.values[s], best_max[s], 1e-12) << "state " << s;
   const auto achieved = dtmc_reachability(m, r.policy, target);
   for (StateIndex s = 0; s < kChain; ++s) EXPECT_NEAR(achieved[s], best_max[s], 1e-12) << "state " << s;
@@ -449,7 +462,7 @@ TEST(Solver, PolicyIterationEvaluatesAChainBlockByBlock) {
   o.produce_policy = true;
   const Result r = solver.total_reward(m, *m.reward("steps"), goal, Objective::kMinimize, o);
   EXPECT_NE(r.methods & kUsedPolicyIteration, 0u);
-  EXPECT_TRUE(r.exact);
+  EXPECT_EQ(r.guarantee, Guarantee::kExact);
   for (StateIndex s = 0; s <= kStates; ++s) {
     ASSERT_NEAR(r.values[s], expected[s], 1e-12 * expected[s]) << "state " << s;
     if (s < kStates) {
@@ -543,7 +556,7 @@ TEST(RandomMdps, SoundBoundsContainTheExactValue) {
       const Result er = solver.total_reward(r.model, reward, r.target, objective, exact);
       const Result br = solver.total_reward(r.model, reward, r.target, objective, sound);
       ASSERT_EQ(br.status, SolveStatus::kConverged) << trial;
-      ASSERT_TRUE(br.bounded) << trial;
+      ASSERT_EQ(br.guarantee, Guarantee::kSoundBounds) << trial;
       for (std::uint32_t s = 0; s < n; ++s) {
         if (std::isinf(er.values[s])) {
           ASSERT_TRUE(std::isinf(br.values[s])) << "trial " << trial;
@@ -601,7 +614,7 @@ TEST(Solver, TopologicalPassAcceptsDecidedStatesBelow) {
   o.produce_policy = true;
   const Result r = solver.reachability(m, &avoid, target, Objective::kMaximize, o);
   EXPECT_EQ(r.methods, kUsedClosedForm);
-  EXPECT_TRUE(r.exact);
+  EXPECT_EQ(r.guarantee, Guarantee::kExact);
   EXPECT_DOUBLE_EQ(r.value, 0.3 + 0.7 * 0.5);
   EXPECT_EQ(r.values[3], 0.0);
   EXPECT_EQ(r.values[4], 0.0);
@@ -791,7 +804,7 @@ TEST(Solver, StepBoundedReachabilityMatchesTheGeometricClosedForm) {
     const double closed = k == 0 ? 0.0 : 1.0 - 0.5 * std::pow(0.7, static_cast<double>(k - 1));
     EXPECT_NEAR(r.value, closed, 1e-14) << k;
     EXPECT_EQ(r.iterations, k);
-    EXPECT_TRUE(r.exact);
+    EXPECT_EQ(r.guarantee, Guarantee::kExact);
   }
   for (std::uint64_t k : {1u, 2u, 7u}) {
     solver.bounded_reachability(m, nullptr, single(3, 1), k, Objective::kMinimize, {}, r);

@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
 
 using namespace carepath::mdp;
 
@@ -88,11 +89,16 @@ TEST_P(YorkCorpus, AgreesWithPrismExactValues) {
     } else {
       const double tolerance = std::max(1e-12, GetParam().relative_slack * std::abs(expected));
       EXPECT_NEAR(r.value, expected, tolerance) << "method " << method_names(r.methods);
-      EXPECT_TRUE(r.bounded);
-      EXPECT_LE(r.lower, expected + tolerance);
-      EXPECT_GE(r.upper, expected - tolerance);
-      if (GetParam().relative_slack == 0.0) {
-        EXPECT_TRUE(r.exact) << method_names(r.methods);
+      if (GetParam().options.sound || GetParam().options.method == Method::kIntervalIteration) {
+        // Sound bounds contain PRISM's exact rational (value_precise is it rounded to a double: 1 ulp).
+        EXPECT_EQ(r.guarantee, Guarantee::kSoundBounds);
+        const double ulp = std::numeric_limits<double>::epsilon() * std::abs(expected);
+        EXPECT_LE(r.lower, expected + ulp) << method_names(r.methods);
+        EXPECT_GE(r.upper, expected - ulp) << method_names(r.methods);
+      } else {
+        EXPECT_EQ(r.guarantee, Guarantee::kExact) << method_names(r.methods);
+        EXPECT_EQ(r.lower, r.value);
+        EXPECT_EQ(r.upper, r.value);
       }
     }
     ++checked;
@@ -103,7 +109,7 @@ TEST_P(YorkCorpus, AgreesWithPrismExactValues) {
 INSTANTIATE_TEST_SUITE_P(
     Solvers, YorkCorpus,
     ::testing::Values(Configuration{"auto", with(Method::kAuto)}, Configuration{"exact", with(Method::kExact)},
-                      Configuration{"auto_sound", with(Method::kAuto, true)},
+                      Configuration{"auto_sound", with(Method::kAuto, true), 1e-6},
                       Configuration{"interval_1e12", with(Method::kIntervalIteration, true, 1e-12), 1e-11},
                       Configuration{"auto_prism_text", with(Method::kAuto), 0.0, true}),
     [](const auto& param_info) { return std::string(param_info.param.name); });
@@ -122,7 +128,7 @@ TEST(YorkCorpusModes, ValueIterationIsAnEstimateWithinItsEpsilon) {
     }
   }
   ASSERT_GT(expected, 0.0);
-  EXPECT_FALSE(r.exact);
+  EXPECT_EQ(r.guarantee, Guarantee::kEstimate);
   EXPECT_NE(r.methods & kUsedGaussSeidel, 0u);
   EXPECT_NEAR(r.value, expected, 1e-8 * expected);
 }

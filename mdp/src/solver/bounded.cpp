@@ -2,9 +2,38 @@
 // indicator (PRISM's step-bounded semantics), stopping early at a fixpoint.
 #include "workspace.hpp"
 
+#include <algorithm>
 #include <bit>
+#include <cmath>
+#include <limits>
 
 namespace carepath::mdp {
+
+namespace {
+
+// Sound mode: each step's sums of m non-negative products carry a relative error of at most
+// g = (m + 1) u (u = 2^-53), so after k steps the values are within (1 + g)^k - 1 <= k g / (1 - k g) of
+// the exact ones, relatively; where that is not small, [0, 1].
+void widen_steps(const Model& model, std::uint64_t steps, Result& result) {
+  const auto rs = model.row_start();
+  std::uint32_t widest = 0;
+  for (std::size_t c = 0; c + 1 < rs.size(); ++c) widest = std::max(widest, rs[c + 1] - rs[c]);
+  const double per_step = (widest + 1.0) * std::numeric_limits<double>::epsilon() / 2;
+  const double accumulated = static_cast<double>(steps) * per_step;
+  const double relative = accumulated < 0.5 ? accumulated / (1.0 - accumulated) : kInfinity;
+  result.lower_values.resize(result.values.size());
+  result.upper_values.resize(result.values.size());
+  for (std::size_t s = 0; s < result.values.size(); ++s) {
+    const double v = result.values[s];
+    result.lower_values[s] = std::isfinite(relative) ? std::max(0.0, v * (1.0 - 2 * relative)) : 0.0;
+    result.upper_values[s] = std::isfinite(relative) ? std::min(1.0, v * (1.0 + 2 * relative)) : 1.0;
+  }
+  result.lower = result.lower_values[model.initial_state()];
+  result.upper = result.upper_values[model.initial_state()];
+  result.guarantee = Guarantee::kSoundBounds;
+}
+
+}  // namespace
 
 void Solver::bounded_reachability(const Model& model, const BitSet* avoid, const BitSet& target, std::uint64_t steps,
                                   Objective objective, const SolverOptions& options, Result& result) {
@@ -47,11 +76,19 @@ void Solver::bounded_reachability(const Model& model, const BitSet* avoid, const
     if (!changed) break;
   }
   result.values.assign(x.begin(), x.end());
-  result.lower_values.clear();
-  result.upper_values.clear();
   result.policy.clear();
   result.value = result.lower = result.upper = x[model.initial_state()];
-  result.exact = result.bounded = result.status == SolveStatus::kConverged;
+  if (result.status == SolveStatus::kCancelled) {
+    result.guarantee = Guarantee::kEstimate;
+  } else if (options.sound) {
+    widen_steps(model, done, result);
+  } else {
+    result.guarantee = Guarantee::kExact;
+  }
+  if (!options.sound || result.status == SolveStatus::kCancelled) {
+    result.lower_values.clear();
+    result.upper_values.clear();
+  }
   result.iterations = done;
   result.nonzero_sweeps = done * model.transition_count();
   result.methods = kUsedStepBounded;

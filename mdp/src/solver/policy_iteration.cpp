@@ -32,7 +32,11 @@ void Solver::Workspace::solve_dtmc_scc(const std::uint32_t* states, std::uint32_
   for (std::uint32_t i = 0; i < count; ++i) sol.policy[i] = eq.sys.state_choice_start[i];
   // A DTMC's SCC is one block already.
   bool ok = solve_fixed_choices(eq.sys, sol.policy, eq.sys.b_lo, sol.xl, false);
-  if (ok && query.sound) ok = solve_fixed_choices(eq.sys, sol.policy, eq.sys.b_hi, sol.xu, false);
+  // Sound mode: the solution widened by a bound on its error, where that is within epsilon; else interval
+  // iteration (the fallback).
+  if (ok && query.sound) {
+    ok = solve_fixed_choices(eq.sys, sol.policy, eq.sys.b_hi, sol.xu, false) && widen_direct_solution(eq.sys, sol.policy);
+  }
   if (!ok) {  // numerically singular: fall back to iteration on the same equations
     eq.quotient = eq.sys;
     iterate(plan.fallback, eq.quotient);
@@ -213,7 +217,8 @@ void Solver::Workspace::policy_iteration(const LocalSystem& q, SccMethod fallbac
       return;
     }
   }
-  if (query.sound) sol.xu = sol.xl;  // exact: the bounds meet (outside sound mode xu is never read)
+  // Sound mode: bounds around the policy's values, else interval iteration.
+  if (query.sound && !bound_policy_values(q)) iterate(SccMethod::kIntervalIteration, q);
 }
 
 }  // namespace carepath::mdp

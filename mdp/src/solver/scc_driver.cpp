@@ -20,8 +20,10 @@ inline void Solver::Workspace::solve_single(StateIndex s) {
   const bool max = query.maximize();
   double best_lo = query.worst(), best_hi = query.worst();
   std::uint32_t best_c = kNone;
+  std::uint32_t widest = 0;  // the most transitions of a choice (sound mode's rounding bound)
   for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
     if (!pre.choice_ok.test(c)) continue;
+    widest = std::max(widest, rs[c + 1] - rs[c]);
     double other = 0.0;
     double acc_lo = rew != nullptr ? rew[c] : 0.0;
     double acc_hi = acc_lo;
@@ -49,6 +51,7 @@ inline void Solver::Workspace::solve_single(StateIndex s) {
   lo[s] = best_lo;
   hi[s] = query.sound ? best_hi : best_lo;
   chosen[s] = best_c;
+  if (query.sound) widen_closed_form(s, widest);
 }
 
 void Solver::Workspace::solve_mdp_scc(const std::uint32_t* states, std::uint32_t count, const SccPlan& plan) {
@@ -145,7 +148,8 @@ void Solver::Workspace::run(const BitSet* avoid, const BitSet& target) {
   pre.graph.forget();  // predecessor lists built for an earlier model are not this one's
   const bool timed = query.options.measure_time;
   const auto t0 = timed ? Clock::now() : Clock::time_point{};
-  if (ordered_pass(avoid, target)) {
+  // Sound mode takes the general path, whose closed forms bound their rounding (widen_closed_form).
+  if (!query.sound && ordered_pass(avoid, target)) {
     r.methods = kUsedClosedForm;
     fill_exact_result(t0);
     return;
@@ -203,7 +207,6 @@ void Solver::Workspace::solve_sccs() {
   const Model& m = *query.model;
   Result& r = *query.result;
   scc.in_scc.assign(m.state_count(), false);
-  bool upstream_exact = true;
   const std::size_t scc_count = scc.tarjan.start.size() - 1;
   const std::uint32_t* p_gs = m.group_start().data();
   const std::uint32_t* p_rs = m.row_start().data();
@@ -235,9 +238,7 @@ void Solver::Workspace::solve_sccs() {
       r.methods |= kUsedClosedForm;
       continue;
     }
-    const std::uint32_t before = r.methods;
-    solve_scc(states, count, upstream_exact);
-    if ((r.methods & ~before & (kUsedGaussSeidel | kUsedIntervalIteration)) != 0) upstream_exact = false;
+    solve_scc(states, count);
   }
 }
 
@@ -255,9 +256,9 @@ std::uint32_t Solver::Workspace::undecided_states(std::uint32_t* states, std::ui
 // ended in, so successors come first except along the search's back edges — is what makes Gauss–Seidel
 // converge fast here: index order tripled the sweeps on zeroconf, and the search stack's order took 215
 // sweeps for zeroconf_N1000_K6's four properties where this one takes 155.
-void Solver::Workspace::solve_scc(std::uint32_t* states, std::uint32_t count, bool upstream_exact) {
+void Solver::Workspace::solve_scc(std::uint32_t* states, std::uint32_t count) {
   for (std::uint32_t i = 0; i < count; ++i) scc.in_scc.set(states[i]);
-  const SccPlan plan = plan_scc(states, count, upstream_exact);
+  const SccPlan plan = plan_scc(states, count);
   if (plan.exits_first) order_from_exits(states, count);
   if (plan.in_place) {
     build_normalized(states, count, plan.shape);

@@ -7,11 +7,11 @@ namespace carepath::mdp {
 namespace {
 
 // SolverOptions::method for an SCC of `count` states that is not given to LU whole: kAuto resolved by size
-// (exact_scc_limit), and in sound mode interval iteration wherever the result could not be exact.
-Method resolved_method(const Query& query, std::uint32_t count, bool upstream_exact) {
+// (exact_scc_limit), and in sound mode interval iteration in place of Gauss–Seidel (policy iteration's
+// values are then bounded by bound_policy_values).
+Method resolved_method(const Query& query, std::uint32_t count) {
   Method method = query.options.method;
   if (method == Method::kAuto) method = count <= query.options.exact_scc_limit ? Method::kExact : Method::kValueIteration;
-  if (query.sound && method == Method::kExact && !upstream_exact) method = Method::kIntervalIteration;
   if (query.sound && method == Method::kValueIteration) method = Method::kIntervalIteration;
   return method;
 }
@@ -26,8 +26,8 @@ Method resolved_method(const Query& query, std::uint32_t count, bool upstream_ex
 // (may_have_end_component: a cycle of candidate choices, or one that only loops). A DTMC SCC under
 // kValueIteration is iterated in place (its only end component would be the whole SCC, decided by Prob0).
 // Minimizing SCCs that will be iterated get the exits-first Gauss–Seidel order.
-SccPlan Solver::Workspace::plan_scc(const std::uint32_t* states, std::uint32_t count, bool upstream_exact) {
-  const Method method = resolved_method(query, count, upstream_exact);
+SccPlan Solver::Workspace::plan_scc(const std::uint32_t* states, std::uint32_t count) {
+  const Method method = resolved_method(query, count);
   const bool iterated = method != Method::kExact;
   const SccMethod iteration = query.sound ? SccMethod::kIntervalIteration : SccMethod::kGaussSeidel;
   SccPlan plan;

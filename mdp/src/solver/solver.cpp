@@ -21,6 +21,15 @@ std::string method_names(std::uint32_t methods) {
   return out.empty() ? "none" : out;
 }
 
+std::string_view guarantee_name(Guarantee guarantee) {
+  switch (guarantee) {
+    case Guarantee::kExact: return "exact";
+    case Guarantee::kSoundBounds: return "sound-bounds";
+    case Guarantee::kEstimate: return "estimate";
+  }
+  return "unknown";
+}
+
 std::string_view status_name(SolveStatus status) {
   switch (status) {
     case SolveStatus::kConverged: return "converged";
@@ -31,7 +40,7 @@ std::string_view status_name(SolveStatus status) {
 }
 
 
-// The result of a topological pass: exact values, lower = upper.
+// The result of a topological pass (outside sound mode only): exact values, lower = upper.
 void Solver::Workspace::fill_exact_result(Clock::time_point t0) {
   const Model& m = *query.model;
   Result& r = *query.result;
@@ -44,14 +53,9 @@ void Solver::Workspace::fill_exact_result(Clock::time_point t0) {
   }
   r.value = r.values[m.initial_state()];
   r.lower = r.upper = r.value;
-  r.exact = r.bounded = true;
-  if (query.sound) {
-    r.lower_values.assign(r.values.begin(), r.values.end());
-    r.upper_values.assign(r.values.begin(), r.values.end());
-  } else {
-    r.lower_values.clear();
-    r.upper_values.clear();
-  }
+  r.guarantee = Guarantee::kExact;
+  r.lower_values.clear();
+  r.upper_values.clear();
   if (query.options.produce_policy) {
     const auto gs = m.group_start();
     const auto n = static_cast<std::uint32_t>(m.state_count());
@@ -62,6 +66,14 @@ void Solver::Workspace::fill_exact_result(Clock::time_point t0) {
   }
   r.precompute_seconds = 0.0;
   r.solve_seconds = query.options.measure_time ? std::chrono::duration<double>(Clock::now() - t0).count() : 0.0;
+}
+
+// Sound mode's bounds hold unless the solve was cancelled (the SCCs after it were never solved); outside it,
+// the values are exact when only direct methods ran and converged, else estimates.
+Guarantee Solver::Workspace::guarantee_of(const Result& r) const {
+  if (query.sound) return r.status == SolveStatus::kCancelled ? Guarantee::kEstimate : Guarantee::kSoundBounds;
+  const bool direct = (r.methods & (kUsedGaussSeidel | kUsedIntervalIteration)) == 0;
+  return direct && r.status == SolveStatus::kConverged ? Guarantee::kExact : Guarantee::kEstimate;
 }
 
 void Solver::Workspace::fill_result(Clock::time_point t0, Clock::time_point t1, Clock::time_point t2) {
@@ -84,9 +96,7 @@ void Solver::Workspace::fill_result(Clock::time_point t0, Clock::time_point t1, 
   }
   const StateIndex init = m.initial_state();
   r.value = r.values[init];
-  r.exact = (r.methods & (kUsedGaussSeidel | kUsedIntervalIteration)) == 0 && r.status == SolveStatus::kConverged;
-  r.bounded = r.exact || (query.sound && r.status == SolveStatus::kConverged);
-  if (query.sound && std::isfinite(r.lower_values.empty() ? 0.0 : lo[init]) && !std::isfinite(hi[init])) r.bounded = false;
+  r.guarantee = guarantee_of(r);
   r.lower = query.sound ? lo[init] : r.value;
   r.upper = query.sound ? hi[init] : r.value;
   if (query.options.produce_policy) {

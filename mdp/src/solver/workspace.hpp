@@ -31,6 +31,7 @@ namespace detail {
 using Clock = std::chrono::steady_clock;
 constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
 constexpr double kUlp = std::numeric_limits<double>::epsilon();
+constexpr double kUnitRoundoff = kUlp / 2;  // u: the relative error of one rounding
 
 // The sweeps' stopping test: SolverOptions::epsilon (at least 0, so that a sweep that changes nothing always
 // stops the iteration), relative or absolute.
@@ -213,6 +214,7 @@ using detail::Closeness;
 using detail::cpu_has_fma;
 using detail::kNone;
 using detail::kUlp;
+using detail::kUnitRoundoff;
 using detail::LocalShape;
 using detail::LocalSystem;
 using detail::Normalized;
@@ -282,6 +284,7 @@ struct PolicyScratch {
   std::vector<std::uint32_t> policy_before;  // sweep_ahead: the policy to return to
   std::vector<std::uint32_t> policy_chunk;   // sweep_ahead: the improved policy after the last chunk
   std::vector<double> values_before;         // sweep_ahead: that policy's exact values
+  std::vector<double> steps;                 // widen_direct_solution: expected steps before leaving
   LinearSystem linear;
   AbsorbingSystem absorbing;
   std::vector<double> dense;
@@ -353,7 +356,7 @@ struct Solver::Workspace {
   void complete_prob1(const BitSet* avoid, const BitSet& target);
   void solve_sccs();
   [[nodiscard]] std::uint32_t undecided_states(std::uint32_t* states, std::uint32_t count) const;
-  void solve_scc(std::uint32_t* states, std::uint32_t count, bool upstream_exact);
+  void solve_scc(std::uint32_t* states, std::uint32_t count);
   void precompute_reachability(const BitSet* avoid, const BitSet& target);
   void precompute_reward(const BitSet& target);
   void compute_one(const BitSet* avoid, const BitSet& target);
@@ -364,13 +367,18 @@ struct Solver::Workspace {
   bool topological_pass(const BitSet* avoid, const BitSet& target);
   bool ordered_pass(const BitSet* avoid, const BitSet& target);  // topological_pass for this query
   void fill_exact_result(std::chrono::steady_clock::time_point t0);
+  [[nodiscard]] Guarantee guarantee_of(const Result& r) const;
   void fill_result(std::chrono::steady_clock::time_point t0, std::chrono::steady_clock::time_point t1,
                    std::chrono::steady_clock::time_point t2);
   void graph_policy(const BitSet* avoid, const BitSet& target);
   void solve_single(StateIndex s);
+  void widen_closed_form(StateIndex s, std::uint32_t transitions);
+  // Sound mode's bounds around direct answers (sound_bounds.cpp).
+  bool widen_direct_solution(const LocalSystem& q, const std::vector<std::uint32_t>& choice_of);
+  bool bound_policy_values(const LocalSystem& q);
   void build_local(const std::uint32_t* states, std::uint32_t count, const LocalShape& shape);
   // The plan of the SCC (scc_plan.cpp): scans its states (scan_local) to decide.
-  SccPlan plan_scc(const std::uint32_t* states, std::uint32_t count, bool upstream_exact);
+  SccPlan plan_scc(const std::uint32_t* states, std::uint32_t count);
   void solve_dtmc_scc(const std::uint32_t* states, std::uint32_t count, const SccPlan& plan);
   void solve_mdp_scc(const std::uint32_t* states, std::uint32_t count, const SccPlan& plan);
   void collapse_end_components();

@@ -49,7 +49,8 @@ struct SolverOptions {
   double epsilon = 1e-6;          ///< stopping threshold of iterative methods
   bool relative = true;           ///< epsilon relative to the value (PRISM's default) or absolute
   std::uint64_t max_iterations = 1'000'000;  ///< per SCC, for iterative methods
-  bool sound = false;             ///< return guaranteed bounds [lower, upper] (interval iteration)
+  bool sound = false;             ///< return guaranteed bounds [lower, upper]: interval iteration, and direct answers
+                                  ///< widened by a bound on their rounding error (Guarantee::kSoundBounds)
   bool produce_policy = false;    ///< fill Result::policy
   /// kAuto: largest MDP SCC given to policy iteration (exact evaluations by LU), above which Gauss–Seidel or,
   /// when sound, interval iteration runs. Up to here policy iteration's tens of rounds beat thousands of
@@ -67,12 +68,23 @@ struct SolverOptions {
 
 inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
+/// What a Result's numbers are worth (as Storm's SolverGuarantee).
+enum class Guarantee {
+  kExact,        ///< direct methods only (graph analysis, closed form, LU, policy iteration), outside sound mode:
+                 ///< exact but for floating-point rounding; lower == upper == value, which are not bounds
+  kSoundBounds,  ///< sound mode: lower <= true value <= upper (interval iteration; direct answers widened by a
+                 ///< bound on their rounding error). An upper bound may be infinite where none was found
+  kEstimate      ///< an iterate (Gauss–Seidel's stopping test, or the iteration cap or cancellation): no bound
+};
+
+/// The guarantee of a figure made from two results: the weaker (an estimate, then sound bounds, then exact).
+[[nodiscard]] constexpr Guarantee weaker(Guarantee a, Guarantee b) noexcept { return a > b ? a : b; }
+
 struct Result {
   double value = 0.0;  ///< at the initial state
-  double lower = 0.0;  ///< sound lower bound at the initial state (== value when exact)
-  double upper = 0.0;  ///< sound upper bound (== value when exact); meaningful when `bounded`
-  bool exact = false;  ///< every value from graph analysis, closed form or LU (floating-point exact)
-  bool bounded = false;///< lower/upper are guaranteed bounds (exact or interval iteration)
+  double lower = 0.0;  ///< with kSoundBounds: a lower bound at the initial state; otherwise == value
+  double upper = 0.0;  ///< with kSoundBounds: an upper bound at the initial state; otherwise == value
+  Guarantee guarantee = Guarantee::kExact;
   SolveStatus status = SolveStatus::kConverged;
   std::uint64_t iterations = 0;  ///< sweeps of iterative methods plus policy-iteration rounds
   std::uint32_t methods = 0;     ///< bitwise OR of MethodUsed
@@ -88,6 +100,8 @@ struct Result {
   double sweep_seconds = 0.0;  ///< the part of solve_seconds spent in iterative sweeps (nonzero_sweeps of them)
 };
 
+/// "exact", "sound-bounds" or "estimate".
+[[nodiscard]] std::string_view guarantee_name(Guarantee guarantee);
 /// Human-readable name of a set of MethodUsed bits, e.g. "graph+closed-form+lu".
 [[nodiscard]] std::string method_names(std::uint32_t methods);
 [[nodiscard]] std::string_view status_name(SolveStatus status);

@@ -1,0 +1,144 @@
+// Sound mode's bounds around the answers of direct methods (closed form, LU, policy iteration), each a
+// bound on their rounding error or a fixpoint inequality checked with outward rounding. Interval iteration
+// (iteration.cpp) is the fallback where none is tight enough.
+#include "workspace.hpp"
+
+namespace carepath::mdp {
+
+namespace {
+
+// The largest residual |b'_c + sum p' x_t - x_i| of the normalized equations of the chain choice_of picks,
+// plus the rounding of computing it (every term non-negative: (m + 3) u of the sum).
+double largest_residual(const LocalSystem& q, const std::vector<std::uint32_t>& choice_of, const std::vector<double>& b,
+                        const std::vector<double>& x) {
+  double largest = 0.0;
+  for (std::uint32_t i = 0; i < q.n; ++i) {
+    const std::uint32_t c = choice_of[i];
+    double sum = b[c];
+    std::uint32_t terms = 1;
+    for (std::uint32_t j = q.trans_start[c]; j < q.trans_start[c + 1]; ++j) {
+      if (q.trans_target[j] == i) continue;
+      sum += q.trans_p[j] * x[q.trans_target[j]];
+      ++terms;
+    }
+    const double image = sum / q.non_self[c];
+    const double rounding = (terms + 3.0) * kUnitRoundoff * (image + x[i]);
+    largest = std::max(largest, std::abs(image - x[i]) + rounding);
+  }
+  return largest;
+}
+
+// One Gauss–Seidel sweep of the normalized equations from x, in place, each state's new value rounded
+// outward: up (Upper) by a bound on the sum's rounding — (2m + 8) u for m products of non-negative terms,
+// their normalized coefficients' own rounding, and the multiplication's — or down. True when no state moved
+// the wrong way (up for Upper, down otherwise). Then, in exact arithmetic, the result x' is a pre-fixpoint
+// B(x') <= x' (Upper: each x'_i is at least B_i of a vector above x') or a post-fixpoint B(x') >= x'.
+template <bool Upper, bool Maximize>
+bool rounded_sweep_keeps(const Normalized& norm, const std::vector<double>& b, std::vector<double>& x) {
+  for (std::uint32_t i = 0; i < norm.n; ++i) {
+    double best = Maximize ? -kInfinity : kInfinity;
+    for (std::uint32_t c = norm.state_start[i]; c < norm.state_start[i + 1]; ++c) {
+      double v = b[c];
+      for (std::uint32_t j = norm.choice_start[c]; j < norm.choice_start[c + 1]; ++j) v += norm.p[j] * x[norm.target[j]];
+      const double terms = norm.choice_start[c + 1] - norm.choice_start[c];
+      const double rounding = (2.0 * terms + 8.0) * kUnitRoundoff;
+      if (std::isfinite(v)) v *= Upper ? 1.0 + rounding : 1.0 - rounding;
+      best = Maximize ? std::max(best, v) : std::min(best, v);
+    }
+    if (norm.state_start[i] == norm.state_start[i + 1]) continue;
+    if (Upper ? best > x[i] : best < x[i]) return false;
+    x[i] = best;
+  }
+  return true;
+}
+
+}  // namespace
+
+// Sound mode: the closed form's rounding, bounded. Every term is non-negative, so the computed sums of m
+// products carry a relative error of at most m u / (1 - m u) (u = 2^-53) each, the division one more u:
+// (2m + 2) u in all, (2m + 5) u with the widening's own multiplication and some room. Probabilities stay
+// in [0, 1].
+void Solver::Workspace::widen_closed_form(StateIndex s, std::uint32_t transitions) {
+  const double relative = (2.0 * transitions + 5.0) * kUnitRoundoff;
+  lo[s] *= 1.0 - relative;
+  hi[s] *= 1.0 + relative;
+  if (!query.has_reward()) hi[s] = std::min(hi[s], 1.0);
+}
+
+// Sound mode: sol.xl and sol.xu, solved by LU for the constants b_lo and b_hi of a chain (choice_of: one
+// choice per state), widened into bounds. In the normalized equations x = P x + b' the true solution differs
+// from the computed x by e = (I - P)^-1 r, r the residual b' + P x - x; so |e_i| <= T_i max_j |r_j|, where
+// T = (I - P)^-1 1, the expected steps before leaving the SCC, is solved by the same method. The residual's
+// own rounding is added (every term non-negative: (m + 3) u of the sum), and T doubled for its error.
+bool Solver::Workspace::widen_direct_solution(const LocalSystem& q, const std::vector<std::uint32_t>& choice_of) {
+  if (!solve_fixed_choices(q, choice_of, q.non_self, pi.steps, false)) return false;
+  const double residual_lo = largest_residual(q, choice_of, q.b_lo, sol.xl);
+  const double residual_hi = largest_residual(q, choice_of, q.b_hi, sol.xu);
+  if (!std::isfinite(residual_lo) || !std::isfinite(residual_hi)) return false;
+  // Only where the bounds come out within epsilon (a chain that takes ~2^100 steps to leave, as Haddad and
+  // Monmege's, gets [0, 1] from this): otherwise false, and interval iteration runs.
+  const Closeness close = query.closeness();
+  for (std::uint32_t i = 0; i < q.n; ++i) {
+    const double margin = 2.0 * pi.steps[i];
+    const double upper = sol.xu[i] + margin * residual_hi;
+    if (!close.gap_within(sol.xl[i] - margin * residual_lo, query.has_reward() ? upper : std::min(upper, 1.0))) return false;
+  }
+  for (std::uint32_t i = 0; i < q.n; ++i) {
+    const double margin = 2.0 * pi.steps[i];
+    sol.xl[i] = std::max(0.0, sol.xl[i] - margin * residual_lo);
+    sol.xu[i] += margin * residual_hi;
+    if (!query.has_reward()) sol.xu[i] = std::min(sol.xu[i], 1.0);
+  }
+  return true;
+}
+
+// Sound mode after policy iteration (sol.xl: the policy's values for the lower constants, sol.policy its
+// choices). The policy's side is rigorous from its chain: its value bounds the optimum (from below for max,
+// above for min), and the computed values are within 2 T_i rho of its value (widen_direct_solution's bound,
+// rho the residual, T the expected steps before leaving). The other side is a guess x + delta s (T + 1)
+// (s = max |x| + 1: under the policy it falls by delta s a step), kept when a sweep rounded outward shows it
+// a pre-fixpoint (max: then above the least fixpoint, Knaster–Tarski) or a post-fixpoint (min: then below
+// the fixpoint, unique once Prob0E and the end-component collapse have run). False where no delta up to the
+// stopping threshold gives bounds within it: interval iteration runs instead.
+bool Solver::Workspace::bound_policy_values(const LocalSystem& q) {
+  const std::uint32_t n = q.n;
+  std::vector<double>& x_lo = pi.values_before;
+  std::vector<double>& x_hi = it.guess;
+  x_lo.assign(sol.xl.begin(), sol.xl.end());
+  if (!solve_fixed_choices(q, sol.policy, q.non_self, pi.steps, true)) return false;
+  if (!solve_fixed_choices(q, sol.policy, q.b_hi, x_hi, true)) return false;
+  const double residual_lo = largest_residual(q, sol.policy, q.b_lo, x_lo);
+  const double residual_hi = largest_residual(q, sol.policy, q.b_hi, x_hi);
+  if (!std::isfinite(residual_lo) || !std::isfinite(residual_hi)) return false;
+  sol.xu.resize(n);
+  double scale = 1.0;
+  for (std::uint32_t i = 0; i < n; ++i) scale = std::max(scale, std::abs(x_hi[i]) + 1.0);
+  normalize(q);
+  Result& r = *query.result;
+  const bool max = query.maximize();
+  auto clamp_upper = [&](double v) { return query.has_reward() ? v : std::min(v, 1.0); };
+  // Two shapes of the guess: delta s (T + 1), which falls along the policy's steps, and delta (|x| + 1),
+  // which rewards and exits keep apart from the fixpoint where the policy's steps do not.
+  for (double delta = 1e-14; delta <= std::max(query.options.epsilon, 1e-14); delta *= 10.0) {
+    for (const bool by_steps : {true, false}) {
+      for (std::uint32_t i = 0; i < n; ++i) {
+        const double guess = by_steps ? delta * scale * (pi.steps[i] + 1.0) : delta * (std::abs(x_hi[i]) + 1.0);
+        if (max) {
+          sol.xl[i] = std::max(0.0, x_lo[i] - 2.0 * pi.steps[i] * residual_lo);
+          sol.xu[i] = clamp_upper(x_hi[i] + guess);
+        } else {
+          sol.xl[i] = std::max(0.0, x_lo[i] - guess);
+          sol.xu[i] = clamp_upper(x_hi[i] + 2.0 * pi.steps[i] * residual_hi);
+        }
+      }
+      ++r.iterations;
+      r.nonzero_sweeps += eq.norm.nonzeros();
+      const bool kept = max ? rounded_sweep_keeps<true, true>(eq.norm, eq.norm.b_hi, sol.xu)
+                            : rounded_sweep_keeps<false, false>(eq.norm, eq.norm.b_lo, sol.xl);
+      if (kept) return gaps_within();
+    }
+  }
+  return false;
+}
+
+}  // namespace carepath::mdp
