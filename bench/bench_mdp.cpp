@@ -140,7 +140,7 @@ void BM_PlanAndValidateBungalow(benchmark::State& state) {
   finder.shortest_distance(15, 6, human);
   core::HeatOverlay heat(env);
   planner::apply_heat(env, human.nodes, 15, planner::heat_options(profile), heat);
-  planner::Planner p(env, {profile});
+  planner::Planner p(env, {planner::profile_rules(profile)});
   for (auto _ : state) {
     const auto& plan = p.plan(25, 17, &heat);
     benchmark::DoNotOptimize(&plan);

@@ -57,7 +57,7 @@ int run_plan(const PlanOptions& o) {
   if (o.human_to && !o.human) throw std::invalid_argument("--human-to needs --human");
   const auto profile = planner::parse_profile(o.profile);
   planner::PlannerOptions options;
-  options.profile = *profile;
+  options.rules = planner::profile_rules(*profile);
   options.synthesise = o.optimal || o.select == "optimal";
   options.select_optimal = o.select == "optimal";
 

@@ -50,7 +50,7 @@ int run_render(const RenderCliOptions& o) {
   }
   if (!o.path.empty()) r.paths.push_back({o.path, fmt::format("path {}", fmt::join(o.path, " ")), "#1565c0"});
   if (o.from) {
-    planner::Planner planner(env, {profile});
+    planner::Planner planner(env, {planner::profile_rules(profile)});
     const auto& plan = planner.plan(*o.from, *o.to, r.heat);
     auto label = [](const char* name, const planner::Candidate& c, bool selected) {
       return fmt::format("{}{}: P = {:.4f}", name, selected ? " (selected)" : "", c.validation.success_probability);

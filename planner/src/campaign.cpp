@@ -263,7 +263,15 @@ Json options_to_json(const ExecutiveOptions& o) {
               {"task_done_on_any_arrival", o.task_done_on_any_arrival},
               {"consecutive_return_limit", o.consecutive_return_limit},
               {"round_draw", o.round_draw},
-              {"max_steps", o.max_steps}};
+              {"max_steps", o.max_steps},
+              {"validate_on_base_map", o.rules.validate_on_base_map},
+              {"selection_rounding_digits", o.rules.selection_rounding_digits},
+              {"keep_distance_on_ties", o.rules.keep_distance_on_ties},
+              {"later_leg_write_wins", o.rules.later_leg_write_wins},
+              {"legs_by_rounded_product", o.rules.legs_by_rounded_product},
+              {"leg_success_digits", o.rules.leg_success_digits},
+              {"leg_distance_digits", o.rules.leg_distance_digits},
+              {"probability_search", probability_search_name(o.rules.probability_search)}};
 }
 
 Json configuration_to_json(const CampaignResult& r) {
@@ -331,6 +339,11 @@ class Reader {
       if (!v.is_string()) fail(at, "not a string");
     } else if constexpr (std::is_floating_point_v<T>) {
       if (!v.is_number()) fail(at, "not a number");
+    } else if constexpr (std::is_signed_v<T>) {
+      if (!v.is_number_integer()) fail(at, "not an integer");
+      if (v.get<std::int64_t>() > std::numeric_limits<T>::max() || v.get<std::int64_t>() < std::numeric_limits<T>::min()) {
+        fail(at, "out of range");
+      }
     } else {
       if (!v.is_number_unsigned()) fail(at, "not a non-negative integer");
       if (v.get<std::uint64_t>() > std::numeric_limits<T>::max()) fail(at, "too large");
@@ -373,6 +386,21 @@ ExecutiveOptions options_from_json(const Reader& in, const Json& j, const std::s
   o.consecutive_return_limit = in.get<std::uint32_t>(j, at, "consecutive_return_limit");
   o.round_draw = in.get<bool>(j, at, "round_draw");
   o.max_steps = in.get<std::uint32_t>(j, at, "max_steps");
+  // The profile rules: files written before they were options have none, and get the profile's.
+  o.rules = profile_rules(o.profile);
+  auto optional = [&](const char* key) { return j.is_object() && j.contains(key); };
+  if (optional("validate_on_base_map")) o.rules.validate_on_base_map = in.get<bool>(j, at, "validate_on_base_map");
+  if (optional("selection_rounding_digits")) o.rules.selection_rounding_digits = in.get<int>(j, at, "selection_rounding_digits");
+  if (optional("keep_distance_on_ties")) o.rules.keep_distance_on_ties = in.get<bool>(j, at, "keep_distance_on_ties");
+  if (optional("later_leg_write_wins")) o.rules.later_leg_write_wins = in.get<bool>(j, at, "later_leg_write_wins");
+  if (optional("legs_by_rounded_product")) o.rules.legs_by_rounded_product = in.get<bool>(j, at, "legs_by_rounded_product");
+  if (optional("leg_success_digits")) o.rules.leg_success_digits = in.get<int>(j, at, "leg_success_digits");
+  if (optional("leg_distance_digits")) o.rules.leg_distance_digits = in.get<int>(j, at, "leg_distance_digits");
+  if (optional("probability_search")) {
+    const auto search = parse_probability_search(in.get<std::string>(j, at, "probability_search"));
+    if (!search) in.fail(at + ".probability_search", "not dijkstra or label-correcting");
+    o.rules.probability_search = *search;
+  }
   return o;
 }
 

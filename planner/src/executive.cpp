@@ -62,6 +62,7 @@ ExecutiveOptions executive_options(Profile profile) {
   ExecutiveOptions o;
   o.profile = profile;
   o.heat = heat_options(profile);
+  o.rules = profile_rules(profile);
   if (profile == Profile::kYork2022) {
     o.validate = false;
     o.redirect_targets = RedirectTargets::kTable1AsRun;
@@ -78,10 +79,10 @@ Executive::Executive(const core::Environment& environment, std::vector<core::Nod
       tasks_(std::move(tasks)),
       end_(end),
       options_(options),
-      planner_(environment, PlannerOptions{options.profile, false, false}),
+      planner_(environment, PlannerOptions{options.rules, false, false}),
       finder_(environment),
       human_(environment),
-      mission_planner_(environment, options.profile),
+      mission_planner_(environment, options.rules),
       heat_(environment),
       plans_(environment.node_count() + 1),
       forbidden_(environment.node_count() + 1, 0),
@@ -223,7 +224,7 @@ EpisodeResult Executive::run(core::NodeId robot_start, core::NodeId human_start,
       path = &p.chosen().path;
       t.path_success = p.chosen().validation.success_probability;
     } else {
-      finder_.max_probability(robot, target, &heat_, options_.profile, path_);
+      finder_.max_probability(robot, target, &heat_, options_.rules.probability_search, path_);
       t.path_success = path_.success_product;
     }
 

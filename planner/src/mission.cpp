@@ -21,8 +21,8 @@ struct Leg {
 
 }  // namespace
 
-MissionPlanner::MissionPlanner(const core::Environment& environment, Profile profile)
-    : env_(&environment), profile_(profile), finder_(environment) {}
+MissionPlanner::MissionPlanner(const core::Environment& environment, const ProfileRules& rules)
+    : env_(&environment), rules_(rules), finder_(environment) {}
 
 MissionPlan MissionPlanner::plan(core::NodeId start, std::span<const core::NodeId> tasks, std::optional<core::NodeId> end) {
   const std::size_t m = tasks.size();
@@ -49,12 +49,12 @@ MissionPlan MissionPlanner::plan(core::NodeId start, std::span<const core::NodeI
         continue;
       }
       // york2022: the later write wins, so a pair carries the values of the later-listed node's search.
-      const bool york = profile_ == Profile::kYork2022;
-      const std::size_t a = york ? std::max(i, j) : i, b = york ? std::min(i, j) : j;
-      finder_.max_probability(list[a], list[b], nullptr, profile_, path);
-      if (york) {
-        l.success = numpy_round(path.success_product, 6);
-        l.distance = numpy_round(path.length, 2);
+      const bool later_wins = rules_.later_leg_write_wins;
+      const std::size_t a = later_wins ? std::max(i, j) : i, b = later_wins ? std::min(i, j) : j;
+      finder_.max_probability(list[a], list[b], nullptr, rules_.probability_search, path);
+      if (rules_.legs_by_rounded_product) {
+        l.success = numpy_round(path.success_product, rules_.leg_success_digits);
+        l.distance = numpy_round(path.length, rules_.leg_distance_digits);
       } else {
         l.success = path.found ? path.reach_probability : 0.0;
         l.tie = path.found ? path.success_product : 0.0;

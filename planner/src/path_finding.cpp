@@ -73,15 +73,15 @@ void PathFinder::shortest_distance(core::NodeId from, core::NodeId to, Path& out
   reconstruct(from, to, nullptr, out);
 }
 
-void PathFinder::max_probability(core::NodeId from, core::NodeId to, const core::HeatOverlay* overlay, Profile profile,
-                                 Path& out) {
+void PathFinder::max_probability(core::NodeId from, core::NodeId to, const core::HeatOverlay* overlay,
+                                 ProbabilitySearch search, Path& out) {
   out.reset();
   if (!env_->has_node(from) || !env_->has_node(to)) return;
   auto triple = [&](core::EdgeId e) -> const core::OutcomeTriple& {
     return core::outcome_of(*env_, overlay, e);
   };
   std::fill(previous_.begin(), previous_.end(), kNoNode);
-  if (profile == Profile::kYork2022) {
+  if (search == ProbabilitySearch::kLabelCorrecting) {
     // Graph.Dijkstra(method="Probability"): labels 0 (start 1), the same min-heap as for distances keyed
     // on probability, strict `>`; a label-correcting search that ends with the maximum product.
     std::fill(label_.begin(), label_.end(), 0.0);

@@ -11,24 +11,22 @@ Planner::Planner(const core::Environment& environment, PlannerOptions options)
 }
 
 const Plan& Planner::plan(core::NodeId from, core::NodeId to, const core::HeatOverlay* heat) {
-  const bool york = options_.profile == Profile::kYork2022;
+  const ProfileRules& rules = options_.rules;
   finder_.shortest_distance(from, to, plan_.distance.path);
-  finder_.max_probability(from, to, heat, options_.profile, plan_.probability.path);
-  // york2022 validates on the base map whatever map the paths came from (framework-spec §3.4 b).
-  const core::HeatOverlay* validation_map = york ? nullptr : heat;
+  finder_.max_probability(from, to, heat, rules.probability_search, plan_.probability.path);
+  const core::HeatOverlay* validation_map = rules.validate_on_base_map ? nullptr : heat;
   auto validate = [&](Candidate& c) {
     c.validation = c.path.found ? validator_.validate(*env_, validation_map, c.path.nodes) : Validation::unreachable();
   };
   validate(plan_.distance);
   validate(plan_.probability);
-  const double v_dist = plan_.distance.validation.success_probability;
-  const double v_prob = plan_.probability.validation.success_probability;
-  bool keep_distance;
-  if (york) {
-    keep_distance = plan_.distance.path.found && numpy_round(v_dist, 5) >= numpy_round(v_prob, 5);
-  } else {
-    keep_distance = plan_.distance.path.found && (v_dist > v_prob || !plan_.probability.path.found);
-  }
+  auto compared = [&](double v) {
+    return rules.selection_rounding_digits >= 0 ? numpy_round(v, rules.selection_rounding_digits) : v;
+  };
+  const double v_dist = compared(plan_.distance.validation.success_probability);
+  const double v_prob = compared(plan_.probability.validation.success_probability);
+  const bool distance_wins = rules.keep_distance_on_ties ? v_dist >= v_prob : v_dist > v_prob || !plan_.probability.path.found;
+  const bool keep_distance = plan_.distance.path.found && distance_wins;
   plan_.selected = keep_distance ? Selection::kDistance : Selection::kProbability;
   plan_.optimal.reset();
   plan_.optimal_value = 0.0;

@@ -198,6 +198,16 @@ TEST(Campaign, WithOptionSetsFieldsByTheirJsonNames) {
   EXPECT_THROW((void)with_option(o, "round_draw", "3"), std::invalid_argument);
   EXPECT_THROW((void)with_option(o, "hold_limit", "-1"), std::invalid_argument);
   EXPECT_THROW((void)with_option(o, "redirect_targets", "nowhere"), std::invalid_argument);
+  // The profile rules too (ProfileRules).
+  const auto york = executive_options(Profile::kYork2022);
+  EXPECT_TRUE(york.rules.keep_distance_on_ties);
+  EXPECT_FALSE(with_option(york, "keep_distance_on_ties", "false").rules.keep_distance_on_ties);
+  EXPECT_EQ(with_option(york, "selection_rounding_digits", "-1").rules.selection_rounding_digits, -1);
+  EXPECT_EQ(with_option(o, "probability_search", "label-correcting").rules.probability_search,
+            ProbabilitySearch::kLabelCorrecting);
+  EXPECT_EQ(with_option(o, "leg_success_digits", "4").rules.leg_success_digits, 4);
+  EXPECT_THROW((void)with_option(o, "probability_search", "bfs"), std::invalid_argument);
+  EXPECT_THROW((void)with_option(o, "selection_rounding_digits", "0.5"), std::invalid_argument);
 }
 
 TEST(Campaign, TwoProportionTestClosedForm) {

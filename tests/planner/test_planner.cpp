@@ -18,12 +18,42 @@ core::Environment bungalow() { return carepath::test::example_environment(); }
 
 TEST(Algorithm1, York2022KeepsTheDistancePathOnTheBaseMap) {
   const auto env = bungalow();
-  planner::Planner p(env, {planner::Profile::kYork2022});
+  planner::Planner p(env, {planner::profile_rules(planner::Profile::kYork2022)});
   const auto& plan = p.plan(25, 17, nullptr);
   EXPECT_EQ(plan.distance.validation.success_probability, 1.0);
   EXPECT_EQ(plan.probability.validation.success_probability, 1.0);
   EXPECT_EQ(plan.selected, planner::Selection::kDistance);  // ties go to the distance path (>=)
   EXPECT_EQ(plan.chosen().path.nodes, (std::vector<NodeId>{25, 10, 11, 14, 17}));
+}
+
+TEST(Algorithm1, York2022RulesAreRulesOneCanChange) {
+  // The same tie as above under york2022's rules but without keep_distance_on_ties: strictly better only.
+  const auto env = bungalow();
+  planner::ProfileRules rules = planner::profile_rules(planner::Profile::kYork2022);
+  rules.keep_distance_on_ties = false;
+  planner::Planner p(env, {rules});
+  const auto& plan = p.plan(25, 17, nullptr);
+  EXPECT_EQ(plan.distance.validation.success_probability, plan.probability.validation.success_probability);
+  EXPECT_EQ(plan.selected, planner::Selection::kProbability);
+}
+
+TEST(Algorithm1, ProfileRulesOfEachProfile) {
+  const planner::ProfileRules paper = planner::profile_rules(planner::Profile::kPaper);
+  EXPECT_FALSE(paper.validate_on_base_map);
+  EXPECT_LT(paper.selection_rounding_digits, 0);
+  EXPECT_FALSE(paper.keep_distance_on_ties);
+  EXPECT_FALSE(paper.later_leg_write_wins);
+  EXPECT_FALSE(paper.legs_by_rounded_product);
+  EXPECT_EQ(paper.probability_search, planner::ProbabilitySearch::kDijkstra);
+  const planner::ProfileRules york = planner::profile_rules(planner::Profile::kYork2022);
+  EXPECT_TRUE(york.validate_on_base_map);
+  EXPECT_EQ(york.selection_rounding_digits, 5);
+  EXPECT_TRUE(york.keep_distance_on_ties);
+  EXPECT_TRUE(york.later_leg_write_wins);
+  EXPECT_TRUE(york.legs_by_rounded_product);
+  EXPECT_EQ(york.leg_success_digits, 6);
+  EXPECT_EQ(york.leg_distance_digits, 2);
+  EXPECT_EQ(york.probability_search, planner::ProbabilitySearch::kLabelCorrecting);
 }
 
 TEST(Algorithm1, PaperValidatesOnTheHeatedMapAndDropsABlockedPath) {
@@ -33,7 +63,7 @@ TEST(Algorithm1, PaperValidatesOnTheHeatedMapAndDropsABlockedPath) {
   finder.shortest_distance(15, 6, human);
   core::HeatOverlay heat(env);
   planner::apply_heat(env, human.nodes, 15, planner::heat_options(planner::Profile::kPaper), heat);
-  planner::Planner p(env, {planner::Profile::kPaper});
+  planner::Planner p(env, {planner::profile_rules(planner::Profile::kPaper)});
   const auto& plan = p.plan(25, 17, &heat);
   // The distance path crosses the human's next node 11, blocked both ways in this profile.
   EXPECT_EQ(plan.distance.path.nodes, (std::vector<NodeId>{25, 10, 11, 14, 17}));
@@ -50,7 +80,7 @@ TEST(Algorithm1, York2022ValidatesOnTheBaseMapEvenWhenHeated) {
   finder.shortest_distance(15, 6, human);
   core::HeatOverlay heat(env);
   planner::apply_heat(env, human.nodes, 15, planner::heat_options(planner::Profile::kYork2022), heat);
-  planner::Planner p(env, {planner::Profile::kYork2022});
+  planner::Planner p(env, {planner::profile_rules(planner::Profile::kYork2022)});
   const auto& plan = p.plan(25, 17, &heat);
   EXPECT_EQ(plan.probability.path.nodes, (std::vector<NodeId>{25, 24, 22, 21, 19, 18, 14, 17}));
   EXPECT_EQ(plan.distance.validation.success_probability, 1.0);  // base map: the quirk of §3.4 (b)
@@ -66,7 +96,7 @@ TEST(Synthesis, NeverWorseThanEitherDijkstraPathOnAnyPair) {
     const double fail = (1.0 - t.success) / 3.0;
     risky.set(e, core::OutcomeTriple{t.success, 1.0 - t.success - fail, fail});
   }
-  planner::Planner p(env, {planner::Profile::kPaper, true});
+  planner::Planner p(env, {planner::profile_rules(planner::Profile::kPaper), true});
   planner::Validator check;
   std::size_t strictly_better = 0;
   for (NodeId a = 1; a <= env.node_count(); ++a) {
@@ -105,7 +135,7 @@ TEST(Synthesis, ThePolicyInducesThePath) {
 
 TEST(Synthesis, SelectOptimalChoosesTheThirdCandidate) {
   const auto env = bungalow();
-  planner::Planner p(env, {planner::Profile::kPaper, true, true});
+  planner::Planner p(env, {planner::profile_rules(planner::Profile::kPaper), true, true});
   const auto& plan = p.plan(25, 17, nullptr);
   EXPECT_EQ(plan.selected, planner::Selection::kOptimal);
   EXPECT_EQ(plan.optimal_value, 1.0);

@@ -61,6 +61,7 @@ struct ExecutiveOptions {
   std::uint32_t hold_limit = 10;        ///< this many consecutive holds fail the episode ("stuck")
   std::uint32_t redirect_after_holds = 2;  ///< ask an idle human to move after this many consecutive holds
   HeatOptions heat;                     ///< rules 1-4 of the heat map (profile-dependent, see heat_options)
+  ProfileRules rules{};                 ///< the planner's profile rules (profile_rules): selection, legs, search
   RedirectTargets redirect_targets = RedirectTargets::kSafeNodes;
   /// Quirk §9.13 (york2022: true): the robot moves on the heat map made from the human's position before the
   /// human's move in the same step. paper: false — the human moves, then the robot perceives it and plans.

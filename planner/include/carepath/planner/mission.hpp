@@ -31,13 +31,15 @@ struct MissionPlan {
 class MissionPlanner {
  public:
   static constexpr std::size_t kMaxTasks = 20;
-  MissionPlanner(const core::Environment& environment, Profile profile);
+  MissionPlanner(const core::Environment& environment, const ProfileRules& rules);
+  MissionPlanner(const core::Environment& environment, Profile profile)
+      : MissionPlanner(environment, profile_rules(profile)) {}
   /// Throws std::invalid_argument for an unknown node or more than kMaxTasks tasks.
   [[nodiscard]] MissionPlan plan(core::NodeId start, std::span<const core::NodeId> tasks, std::optional<core::NodeId> end);
 
  private:
   const core::Environment* env_;
-  Profile profile_;
+  ProfileRules rules_;
   PathFinder finder_;
   std::vector<double> value_, tie_;
   std::vector<std::uint8_t> parent_, reached_;

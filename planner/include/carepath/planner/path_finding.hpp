@@ -50,8 +50,12 @@ class PathFinder {
   ///   strict `>`, and an edge of Ps = 0 counted as 0.05 (so a path always exists).
   /// - paper: Dijkstra maximising prod Ps/(Ps+Pf) — the probability validation computes — with prod Ps as
   ///   the tie-break; blocked edges (Ps = 0) are not used, so the goal may be unreachable (found = false).
-  void max_probability(core::NodeId from, core::NodeId to, const core::HeatOverlay* overlay, Profile profile,
+  void max_probability(core::NodeId from, core::NodeId to, const core::HeatOverlay* overlay, ProbabilitySearch search,
                        Path& out);
+  /// The same with the profile's search (profile_rules(profile).probability_search).
+  void max_probability(core::NodeId from, core::NodeId to, const core::HeatOverlay* overlay, Profile profile, Path& out) {
+    max_probability(from, to, overlay, profile_rules(profile).probability_search, out);
+  }
 
   [[nodiscard]] const core::Environment& environment() const noexcept { return *env_; }
 

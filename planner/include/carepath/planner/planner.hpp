@@ -18,7 +18,7 @@ enum class Selection { kDistance, kProbability, kOptimal };
 }
 
 struct PlannerOptions {
-  Profile profile = Profile::kPaper;
+  ProfileRules rules{};            ///< the profile's rules (profile_rules); the paper's by default
   bool synthesise = false;         ///< also compute the optimal policy's path (a third candidate)
   bool select_optimal = false;     ///< choose the optimal path instead of Algorithm 1's choice (implies synthesise)
 };
