@@ -30,7 +30,7 @@ include(GNUInstallDirs)
 include(CarepathWarnings)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(SuiteSparse REQUIRED COMPONENTS KLU UMFPACK CHOLMOD AMD)
+find_package(SuiteSparse REQUIRED COMPONENTS KLU)  # KLU only (with AMD, COLAMD and BTF under it)
 find_package(ZLIB REQUIRED)
 find_package(Threads REQUIRED)
 find_package(fmt REQUIRED)

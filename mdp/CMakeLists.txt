@@ -47,7 +47,7 @@ target_compile_features(carepath_mdp PUBLIC cxx_std_20)
 target_compile_options(carepath_mdp PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-falign-functions=64>)
 target_link_libraries(carepath_mdp
   PUBLIC Threads::Threads
-  PRIVATE Eigen3::Eigen SuiteSparse::KLU SuiteSparse::UMFPACK ZLIB::ZLIB $<BUILD_INTERFACE:carepath_warnings>)
+  PRIVATE Eigen3::Eigen SuiteSparse::KLU ZLIB::ZLIB $<BUILD_INTERFACE:carepath_warnings>)
 
 # For executables only: large blocks marked for transparent huge pages (see src/huge_pages.cpp). Not part
 # of carepath::mdp, so programs embedding the engine keep their own allocator.
