@@ -49,8 +49,3 @@ target_link_libraries(carepath_mdp
   PUBLIC Threads::Threads
   PRIVATE Eigen3::Eigen SuiteSparse::KLU ZLIB::ZLIB $<BUILD_INTERFACE:carepath_warnings>)
 
-# For executables only: large blocks marked for transparent huge pages (see src/huge_pages.cpp). Not part
-# of carepath::mdp, so programs embedding the engine keep their own allocator.
-add_library(carepath_huge_pages OBJECT src/huge_pages.cpp)
-add_library(carepath::huge_pages ALIAS carepath_huge_pages)
-target_link_libraries(carepath_huge_pages PRIVATE $<BUILD_INTERFACE:carepath_warnings>)

@@ -23,13 +23,19 @@ target_include_directories(carepath_planner PUBLIC
 target_link_libraries(carepath_planner PUBLIC carepath::core carepath::mdp Random123::Random123 PRIVATE fmt::fmt nlohmann_json::nlohmann_json $<BUILD_INTERFACE:carepath_warnings>)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/generated/carepath/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/carepath)
 
+# The executables' allocator setup (cli/allocator_setup.cpp: large blocks marked for transparent huge
+# pages), linked into carepath, carepath-prism and carepath-bench. Not part of any library, so programs
+# embedding the engine keep their own allocator.
+add_library(carepath_allocator_setup OBJECT cli/allocator_setup.cpp)
+target_link_libraries(carepath_allocator_setup PRIVATE $<BUILD_INTERFACE:carepath_warnings>)
+
 if(CAREPATH_BUILD_CLI)
-  add_executable(carepath_cli $<TARGET_OBJECTS:carepath_huge_pages> cli/main.cpp cli/common.cpp cli/commands_info.cpp cli/commands_check.cpp cli/prism_runner.cpp cli/prism_cli.cpp cli/commands_prism.cpp cli/commands_plan.cpp cli/commands_mission.cpp cli/commands_export.cpp cli/commands_render.cpp cli/commands_simulate.cpp)
+  add_executable(carepath_cli $<TARGET_OBJECTS:carepath_allocator_setup> cli/main.cpp cli/common.cpp cli/commands_info.cpp cli/commands_check.cpp cli/prism_runner.cpp cli/prism_cli.cpp cli/commands_prism.cpp cli/commands_plan.cpp cli/commands_mission.cpp cli/commands_export.cpp cli/commands_render.cpp cli/commands_simulate.cpp)
   set_target_properties(carepath_cli PROPERTIES OUTPUT_NAME carepath)
   target_link_libraries(carepath_cli PRIVATE carepath::planner CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
                                              $<BUILD_INTERFACE:carepath_warnings>)
   # carepath-prism: PRISM's command line alone (the engine and the PRISM-language front end, no planner).
-  add_executable(carepath_prism $<TARGET_OBJECTS:carepath_huge_pages> cli/prism_main.cpp cli/prism_cli.cpp cli/prism_runner.cpp)
+  add_executable(carepath_prism $<TARGET_OBJECTS:carepath_allocator_setup> cli/prism_main.cpp cli/prism_cli.cpp cli/prism_runner.cpp)
   set_target_properties(carepath_prism PROPERTIES OUTPUT_NAME carepath-prism)
   target_include_directories(carepath_prism PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
   target_link_libraries(carepath_prism PRIVATE carepath::mdp carepath::core fmt::fmt-header-only $<BUILD_INTERFACE:carepath_warnings>)
