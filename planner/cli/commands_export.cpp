@@ -26,8 +26,7 @@ struct ExportOptions {
 };
 
 int run_export(const ExportOptions& o) {
-  const auto loaded = core::read_environment(o.environment);
-  for (const auto& w : loaded.warnings) fmt::print(stderr, "{}\n", w);
+  const auto loaded = load_environment(o.environment);
   const core::Environment& env = loaded.environment;
   if (o.path.empty()) throw std::invalid_argument("--path: give at least one node");
   for (core::NodeId v : o.path) require_node(env, o.environment, "--path", v);
@@ -44,7 +43,7 @@ int run_export(const ExportOptions& o) {
     require_node(env, o.environment, "--human-to", o.human_to);
     planner::HumanModel human_model(env);
     const planner::Path& human =
-        planner::heat_from_human(env, human_model, *o.human, o.human_to, planner::heat_options(*planner::parse_profile(o.profile)), heat);
+        planner::heat_from_human(env, human_model, *o.human, o.human_to, planner::heat_options(profile_option(o.profile)), heat);
     map = &heat;
     comment += fmt::format("; heat map of a human at {} predicted {}", *o.human, fmt::join(human.nodes, " "));
   }
@@ -77,7 +76,7 @@ Command register_export(CLI::App& app) {
   sub->add_option("-o,--output", o->output, "Output file (written atomically; default or '-': stdout)");
   sub->add_option("--human", o->human, "Human's node: export the heated map's triples");
   sub->add_option("--human-to", o->human_to, "Human's goal");
-  sub->add_option("--profile", o->profile, "Heat-map rules: paper (default) or york2022")->check(CLI::IsMember({"paper", "york2022"}));
+  add_profile_option(*sub, o->profile, "Heat-map rules: paper (default) or york2022");
   sub->add_flag("--json", o->json, "Machine-readable summary (with the model text when writing to stdout)");
   return {sub, [o] { return run_export(*o); }};
 }

@@ -1,5 +1,6 @@
 // `carepath info ENV.json [--json]`: what is in an environment file.
 #include "commands.hpp"
+#include "common.hpp"
 
 #include <carepath/core/environment_io.hpp>
 #include <carepath/planner/summary.hpp>
@@ -20,8 +21,7 @@ struct InfoOptions {
 };
 
 int run_info(const InfoOptions& options) {
-  const auto loaded = core::read_environment(options.environment);
-  for (const auto& w : loaded.warnings) fmt::print(stderr, "{}\n", w);
+  const auto loaded = load_environment(options.environment);
   const auto s = planner::summarize(loaded.environment);
   if (options.json) {
     nlohmann::ordered_json histogram = nlohmann::ordered_json::object();

@@ -1,5 +1,6 @@
 // `carepath mission ENV --start N [--tasks 3,6,... --end 22]`: the order of a mission's tasks.
 #include "commands.hpp"
+#include "common.hpp"
 
 #include <carepath/core/environment_io.hpp>
 #include <carepath/planner/mission.hpp>
@@ -25,8 +26,7 @@ struct MissionOptions {
 };
 
 int run_mission(const MissionOptions& o) {
-  const auto loaded = core::read_environment(o.environment);
-  for (const auto& w : loaded.warnings) fmt::print(stderr, "{}\n", w);
+  const auto loaded = load_environment(o.environment);
   const core::Environment& env = loaded.environment;
   std::vector<core::NodeId> tasks = o.tasks;
   std::optional<core::NodeId> end = o.end;
@@ -50,7 +50,7 @@ int run_mission(const MissionOptions& o) {
     if (!end) end = m->end;
     source = "mission '" + m->name + "'";
   }
-  planner::MissionPlanner planner(env, *planner::parse_profile(o.profile));
+  planner::MissionPlanner planner(env, profile_option(o.profile));
   const auto plan = planner.plan(o.start, tasks, end);
   if (o.json) {
     nlohmann::ordered_json out{{"environment", o.environment}, {"profile", o.profile}, {"tasks_from", source},
@@ -78,7 +78,7 @@ Command register_mission(CLI::App& app) {
   sub->add_option("--tasks", o->tasks, "Unordered task nodes (default: the environment's mission)")->delimiter(',');
   sub->add_option("--end", o->end, "Final node (default: the mission's end)");
   sub->add_option("--mission", o->mission, "Name of the environment's mission to use");
-  sub->add_option("--profile", o->profile, "paper (default) or york2022")->check(CLI::IsMember({"paper", "york2022"}));
+  add_profile_option(*sub, o->profile, "paper (default) or york2022");
   sub->add_flag("--json", o->json, "Machine-readable output");
   return {sub, [o] { return run_mission(*o); }};
 }

@@ -47,17 +47,16 @@ std::string describe(const char* name, const planner::Candidate& c) {
 }
 
 int run_plan(const PlanOptions& o) {
-  const auto loaded = core::read_environment(o.environment);
-  for (const auto& w : loaded.warnings) fmt::print(stderr, "{}\n", w);
+  const auto loaded = load_environment(o.environment);
   const core::Environment& env = loaded.environment;
   require_node(env, o.environment, "--from", o.from);
   require_node(env, o.environment, "--to", o.to);
   require_node(env, o.environment, "--human", o.human);
   require_node(env, o.environment, "--human-to", o.human_to);
   if (o.human_to && !o.human) throw std::invalid_argument("--human-to needs --human");
-  const auto profile = planner::parse_profile(o.profile);
+  const planner::Profile profile = profile_option(o.profile);
   planner::PlannerOptions options;
-  options.rules = planner::profile_rules(*profile);
+  options.rules = planner::profile_rules(profile);
   options.synthesise = o.optimal || o.select == "optimal";
   options.select_optimal = o.select == "optimal";
 
@@ -66,7 +65,7 @@ int run_plan(const PlanOptions& o) {
   planner::Path human_path;
   const core::HeatOverlay* map = nullptr;
   if (o.human) {
-    planner::HeatOptions h = planner::heat_options(*profile);
+    planner::HeatOptions h = planner::heat_options(profile);
     h.touch_scale = o.touch_scale;
     human_path = planner::heat_from_human(env, human_model, *o.human, o.human_to, h, heat);
     map = &heat;
@@ -111,7 +110,7 @@ Command register_plan(CLI::App& app) {
   sub->add_option("--to", o->to, "Robot's goal node")->required();
   sub->add_option("--human", o->human, "Human's node (heats the map)");
   sub->add_option("--human-to", o->human_to, "Human's goal: the predicted path is the shortest path to it");
-  sub->add_option("--profile", o->profile, "paper (default) or york2022")->check(CLI::IsMember({"paper", "york2022"}));
+  add_profile_option(*sub, o->profile, "paper (default) or york2022");
   sub->add_flag("--optimal", o->optimal, "Also synthesise the optimal policy's path (Pmax over the full MDP)");
   sub->add_option("--select", o->select, "algorithm1 (default) or optimal")->check(CLI::IsMember({"algorithm1", "optimal"}));
   sub->add_option("--touch-scale", o->touch_scale, "Heat factor of edges touching the human's path (default 0.90)")

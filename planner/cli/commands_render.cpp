@@ -26,8 +26,7 @@ struct RenderCliOptions {
 };
 
 int run_render(const RenderCliOptions& o) {
-  const auto loaded = core::read_environment(o.environment);
-  for (const auto& w : loaded.warnings) fmt::print(stderr, "{}\n", w);
+  const auto loaded = load_environment(o.environment);
   const core::Environment& env = loaded.environment;
   require_node(env, o.environment, "--from", o.from);
   require_node(env, o.environment, "--to", o.to);
@@ -35,7 +34,7 @@ int run_render(const RenderCliOptions& o) {
   require_node(env, o.environment, "--human-to", o.human_to);
   for (core::NodeId v : o.path) require_node(env, o.environment, "--path", v);
   if (o.from.has_value() != o.to.has_value()) throw std::invalid_argument("--from and --to go together");
-  const auto profile = *planner::parse_profile(o.profile);
+  const auto profile = profile_option(o.profile);
 
   planner::RenderOptions r;
   r.title = env.name();
@@ -94,7 +93,7 @@ Command register_render(CLI::App& app) {
   sub->add_option("--to", o->to, "... to this node");
   sub->add_option("--human", o->human, "Human's node (draws the heat map)");
   sub->add_option("--human-to", o->human_to, "Human's goal");
-  sub->add_option("--profile", o->profile, "paper (default) or york2022")->check(CLI::IsMember({"paper", "york2022"}));
+  add_profile_option(*sub, o->profile, "paper (default) or york2022");
   sub->add_flag("--json", o->json, "Machine-readable summary (with the SVG text when writing to stdout)");
   return {sub, [o] { return run_render(*o); }};
 }

@@ -1,6 +1,7 @@
 // `carepath simulate ENV ...`: a campaign of episodes over uncertainty levels (the paper's Table 1), and
 // `carepath merge DIR...`: shards of one campaign combined into the result a single run gives.
 #include "commands.hpp"
+#include "common.hpp"
 
 #include <carepath/core/environment_io.hpp>
 #include <carepath/planner/campaign.hpp>
@@ -249,10 +250,9 @@ struct SimulateOptions {
 };
 
 int run_simulate(const SimulateOptions& o) {
-  const auto loaded = core::read_environment(o.environment);
-  for (const auto& w : loaded.warnings) fmt::print(stderr, "{}\n", w);
+  const auto loaded = load_environment(o.environment);
   const core::Environment& env = loaded.environment;
-  const planner::Profile profile = *planner::parse_profile(o.profile);
+  const planner::Profile profile = profile_option(o.profile);
   planner::CampaignOptions c;
   c.uncertainties = parse_levels(o.uncertainty);
   c.episodes = o.episodes;
@@ -344,7 +344,7 @@ Command register_simulate(CLI::App& app) {
                   "Mission of the environment (default: paper_evaluation for paper, code_mission_one for york2022)");
   sub->add_option("--uncertainty", o->uncertainty, "Levels: a list 0,0.3,1 or a range FROM:TO:STEP (default 0:1:0.1)");
   sub->add_option("--episodes", o->episodes, "Episodes per level (default 25000)");
-  sub->add_option("--profile", o->profile, "paper (default) or york2022")->check(CLI::IsMember({"paper", "york2022"}));
+  add_profile_option(*sub, o->profile, "paper (default) or york2022");
   sub->add_option("--validate", o->validate, "Algorithm 1's validation at every step: on | off (default: paper on, york2022 off)")
       ->check(CLI::IsMember({"on", "off"}));
   sub->add_option("--threads", o->threads, "Worker threads (default: all cores)");

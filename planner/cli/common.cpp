@@ -1,4 +1,4 @@
-// JSON numbers and node checks for the CLI.
+// The CLI's shared helpers: the environment, --profile, JSON numbers and node checks.
 #include "common.hpp"
 
 #include <fmt/core.h>
@@ -7,6 +7,22 @@
 #include <stdexcept>
 
 namespace carepath::cli {
+
+core::LoadedEnvironment load_environment(const std::string& file) {
+  core::LoadedEnvironment loaded = core::read_environment(file);
+  for (const auto& w : loaded.warnings) fmt::print(stderr, "{}\n", w);
+  return loaded;
+}
+
+void add_profile_option(CLI::App& sub, std::string& profile, const std::string& description) {
+  sub.add_option("--profile", profile, description)->check(CLI::IsMember({"paper", "york2022"}));
+}
+
+planner::Profile profile_option(const std::string& profile) {
+  const auto parsed = planner::parse_profile(profile);
+  if (!parsed) throw std::invalid_argument(fmt::format("--profile {}: not paper or york2022", profile));
+  return *parsed;
+}
 
 nlohmann::ordered_json json_number(double v) {
   if (std::isinf(v)) return v > 0 ? "Infinity" : "-Infinity";

@@ -1,8 +1,13 @@
-// Helpers shared by the CLI's subcommands: JSON numbers and node-option checks.
+// Helpers shared by the CLI's subcommands: loading the environment, the --profile option, JSON numbers and
+// node-option checks.
 // Each subcommand prints its own output; these only keep the conventions in one place.
 #pragma once
 
 #include <carepath/core/environment.hpp>
+#include <carepath/core/environment_io.hpp>
+#include <carepath/planner/profile.hpp>
+
+#include <CLI/CLI.hpp>
 
 #include <nlohmann/json.hpp>
 
@@ -10,6 +15,15 @@
 #include <string>
 
 namespace carepath::cli {
+
+/// Reads an environment file and prints its warnings to stderr; throws what core::read_environment throws.
+[[nodiscard]] core::LoadedEnvironment load_environment(const std::string& file);
+
+/// Adds --profile (paper or york2022, checked) to a subcommand.
+void add_profile_option(CLI::App& sub, std::string& profile, const std::string& description = "paper (default) or york2022");
+
+/// The --profile value as a Profile; throws std::invalid_argument naming the option when it is neither.
+[[nodiscard]] planner::Profile profile_option(const std::string& profile);
 
 /// A double for JSON: infinities and NaN as the strings "Infinity", "-Infinity", "NaN" (JSON has no such numbers).
 nlohmann::ordered_json json_number(double v);
