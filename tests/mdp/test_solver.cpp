@@ -153,7 +153,7 @@ std::pair<std::vector<double>, std::vector<double>> brute_force_optimum(const Mo
 
 // A model from nested lists: per state, per choice, its (target, probability) transitions.
 using Transitions = std::vector<std::pair<StateIndex, double>>;
-Model model_of(const std::vector<std::vector<Transitions>>& states) {
+Model model_of(const std::vector<std::vector<Transitions>>& states, StateIndex initial = 0) {
   ModelBuilder b;
   for (const auto& choices : states) {
     b.add_state();
@@ -162,6 +162,7 @@ Model model_of(const std::vector<std::vector<Transitions>>& states) {
       for (const auto& [target, p] : transitions) b.add_transition(target, p);
     }
   }
+  b.set_initial_state(initial);
   return b.finish();
 }
 
@@ -236,22 +237,8 @@ TEST(HaddadMonmegeIteration, IntervalIterationAloneCannotFinishAndSaysSo) {
 TEST(Solver, MaxWithEndComponentNeedsCollapsing) {
   // s0 <-> s1 (an end component), s1 can exit to goal with 0.5 / fail with 0.5. Pmax = 0.5; the naive upper
   // iteration would stay at 1 forever.
-  ModelBuilder b;
-  b.add_state();
-  b.add_choice("to1");
-  b.add_transition(1, 1.0);
-  b.add_state();
-  b.add_choice("to0");
-  b.add_transition(0, 1.0);
-  b.add_choice("exit");
-  b.add_transition(2, 0.5);
-  b.add_transition(3, 0.5);
-  for (int s = 2; s <= 3; ++s) {
-    b.add_state();
-    b.add_choice();
-    b.add_transition(static_cast<StateIndex>(s), 1.0);
-  }
-  const Model m = b.finish();
+  // s1's choices: back to s0, or exit.
+  const Model m = model_of({{{{1, 1.0}}}, {{{0, 1.0}}, {{2, 0.5}, {3, 0.5}}}, {{{2, 1.0}}}, {{{3, 1.0}}}});
   Solver solver;
   for (Method method : {Method::kAuto, Method::kExact, Method::kIntervalIteration, Method::kValueIteration}) {
     SolverOptions options;
@@ -270,18 +257,7 @@ TEST(Solver, MaxWithEndComponentNeedsCollapsing) {
 
 TEST(Solver, UntilTreatsAvoidStatesAsFailures) {
   // s0 -> a (0.4), b (0.6); a -> goal. Pmax(!a U goal) = 0 via a; with s0 -> goal directly 0.6.
-  ModelBuilder b;
-  b.add_state();
-  b.add_choice();
-  b.add_transition(1, 0.4);
-  b.add_transition(2, 0.6);
-  b.add_state();
-  b.add_choice();
-  b.add_transition(2, 1.0);
-  b.add_state();
-  b.add_choice();
-  b.add_transition(2, 1.0);
-  const Model m = b.finish();
+  const Model m = model_of({{{{1, 0.4}, {2, 0.6}}}, {{{2, 1.0}}}, {{{2, 1.0}}}});
   Solver solver;
   BitSet avoid = single(3, 1);
   EXPECT_DOUBLE_EQ(solver.reachability(m, &avoid, single(3, 2), Objective::kMaximize).value, 0.6);
@@ -291,20 +267,7 @@ TEST(Solver, UntilTreatsAvoidStatesAsFailures) {
 TEST(Solver, RewardsFollowPrismSemantics) {
   // s0: "a" (reward 1) -> s1; "b" (reward 5) -> goal. s1 (reward 2) -> goal 0.5, s1 0.5.
   // Rmin = min(1 + 2/0.5, 5) = 5; Rmax = max(5, 5) = 5 with a: 1 + 4 = 5. Use 3 for b: Rmin = 3, Rmax = 5.
-  ModelBuilder b;
-  b.add_state();
-  b.add_choice("a");
-  b.add_transition(1, 1.0);
-  b.add_choice("b");
-  b.add_transition(2, 1.0);
-  b.add_state();
-  b.add_choice();
-  b.add_transition(2, 0.5);
-  b.add_transition(1, 0.5);
-  b.add_state();
-  b.add_choice();
-  b.add_transition(2, 1.0);
-  const Model m = b.finish();
+  const Model m = model_of({{{{1, 1.0}}, {{2, 1.0}}}, {{{2, 0.5}, {1, 0.5}}}, {{{2, 1.0}}}});  // s0: a, b
   const RewardStructure reward{"r", {1.0, 3.0, 2.0, 0.0}};
   Solver solver;
   EXPECT_DOUBLE_EQ(solver.total_reward(m, reward, single(3, 2), Objective::kMinimize).value, 3.0);
@@ -317,21 +280,7 @@ TEST(Solver, RewardsFollowPrismSemantics) {
 TEST(Solver, RminCollapsesZeroRewardEndComponents) {
   // s0 <-> s1 at zero reward; s1 -> goal at reward 4; s0 -> goal at reward 7. Rmin = 4 (wander for free),
   // while the least fixpoint of plain value iteration would be 0.
-  ModelBuilder b;
-  b.add_state();
-  b.add_choice();
-  b.add_transition(1, 1.0);
-  b.add_choice();
-  b.add_transition(2, 1.0);
-  b.add_state();
-  b.add_choice();
-  b.add_transition(0, 1.0);
-  b.add_choice();
-  b.add_transition(2, 1.0);
-  b.add_state();
-  b.add_choice();
-  b.add_transition(2, 1.0);
-  const Model m = b.finish();
+  const Model m = model_of({{{{1, 1.0}}, {{2, 1.0}}}, {{{0, 1.0}}, {{2, 1.0}}}, {{{2, 1.0}}}});
   const RewardStructure reward{"r", {0.0, 7.0, 0.0, 4.0, 0.0}};
   Solver solver;
   for (Method method : {Method::kAuto, Method::kValueIteration, Method::kIntervalIteration}) {
@@ -585,27 +534,9 @@ TEST(Solver, ReusedWorkspaceGivesIdenticalResults) {
 // The topological pass accepts successors below a state when they are decided (target or avoid), and still
 // answers exactly in closed form: 1 -> {0 (target): 0.3, 2: 0.7}, 2 -> {0: 0.5, 3: 0.2, 4 (avoid): 0.3}.
 TEST(Solver, TopologicalPassAcceptsDecidedStatesBelow) {
-  ModelBuilder b;
-  b.add_state();  // 0: target
-  b.add_choice();
-  b.add_transition(0, 1.0);
-  b.add_state();  // 1
-  b.add_choice();
-  b.add_transition(0, 0.3);
-  b.add_transition(2, 0.7);
-  b.add_state();  // 2
-  b.add_choice();
-  b.add_transition(0, 0.5);
-  b.add_transition(3, 0.2);
-  b.add_transition(4, 0.3);
-  b.add_state();  // 3: a trap
-  b.add_choice();
-  b.add_transition(3, 1.0);
-  b.add_state();  // 4: avoid
-  b.add_choice();
-  b.add_transition(1, 1.0);
-  b.set_initial_state(1);
-  const Model m = b.finish();
+  // 0: target, 3: a trap, 4: avoid; initial state 1.
+  const Model m = model_of({{{{0, 1.0}}}, {{{0, 0.3}, {2, 0.7}}}, {{{0, 0.5}, {3, 0.2}, {4, 0.3}}}, {{{3, 1.0}}}, {{{1, 1.0}}}},
+                           1);
   BitSet target(5), avoid(5);
   target.set(0);
   avoid.set(4);
@@ -783,20 +714,7 @@ TEST(Solver, StepBoundedReachabilityMatchesTheGeometricClosedForm) {
   // s0: "wait" reaches goal with 0.3, stays with 0.7; "risk" reaches goal with 0.5, else a trap.
   // Pmax(F<=k): wait while steps remain, risk on the last: v_k = 0.3 + 0.7 v_{k-1}, v_1 = 0.5, so
   // v_k = 1 - 0.5 * 0.7^(k-1). Pmin(F<=k) = min(1 - 0.7^k, 0.5).
-  ModelBuilder b;
-  b.add_state();
-  b.add_choice();
-  b.add_transition(1, 0.3);
-  b.add_transition(0, 0.7);
-  b.add_choice();
-  b.add_transition(1, 0.5);
-  b.add_transition(2, 0.5);
-  for (int s = 1; s <= 2; ++s) {
-    b.add_state();
-    b.add_choice();
-    b.add_transition(static_cast<StateIndex>(s), 1.0);
-  }
-  const Model m = b.finish();
+  const Model m = model_of({{{{1, 0.3}, {0, 0.7}}, {{1, 0.5}, {2, 0.5}}}, {{{1, 1.0}}}, {{{2, 1.0}}}});
   Solver solver;
   Result r;
   for (std::uint64_t k : {0u, 1u, 2u, 5u, 20u}) {
