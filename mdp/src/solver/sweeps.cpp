@@ -10,16 +10,9 @@ namespace carepath::mdp {
 // close(state, best). Value is a double (one iterate) or Bounds (both, compared component by component);
 // value_of(c, j, end) is choice c's value on the iterate from its transitions [j, end), leaving j at end
 // (a choice's transitions follow the previous choice's, so the index runs on and each choice reads one
-// offset). States without choices are skipped, never closed.
-// The sweep is mostly bound by instruction throughput (about 6 a cycle on zeroconf_N1000_K6, whose iterate
-// and structure stream from L2 and L3 with the prefetch ahead). Where a system's order puts a state right
-// after one it reads (Tarjan's finishing order: 31% of the maximizing systems' transitions), waiting for
-// that state's store costs about 16% more (docs/benchmarks.md); fused multiply-adds and that product summed
-// last in its choice (multiply_add, Normalized::previous_state_last) shorten the wait. This shape — 64-bit indices (a 32-bit index that may wrap costs an address computation per transition), the
-// transition index carried on, a loop over states with one over their choices inside — takes 36-38% fewer
-// instructions per sweep than a loop over choices with 32-bit [choice_start[c], choice_start[c + 1])
-// ranges and the state boundary tested per choice, and sweeps zeroconf 20-25% faster.
-// Always inlined: left to the compiler, the default sweep took 21% more instructions (zeroconf_N1000_K2).
+// offset). States without choices are skipped, never closed. The shape — 64-bit indices, the transition
+// index carried on, states outside and their choices inside, always inlined — is the fastest measured
+// (docs/benchmarks.md, "Why the solver's code is shaped so").
 template <bool Maximize, class Value, class ValueOf, class Close>
 [[gnu::always_inline]] inline void for_each_state_best(const Normalized& norm, ValueOf&& value_of, Close&& close) {
   // best op v, written so that the compiler keeps best in its register (maxsd/minsd v into it, no copy).
@@ -32,9 +25,8 @@ template <bool Maximize, class Value, class ValueOf, class Close>
   for (std::size_t i = 0; i < states; ++i) {
     const std::size_t state_end = state_start[i + 1];
     if (c == state_end) continue;
-    // The first choice's value is the best so far: the same as keep_better(v, -inf or +inf), which is v for
-    // every v, without the load of that bound and one compare a state. 7-10% off the sweeps of zeroconf's and
-    // consensus's systems, with the same iterates bit for bit (docs/benchmarks.md).
+    // The first choice's value is the best so far: keep_better(v, -inf or +inf) is v for every v, without the
+    // load of that bound and one compare a state (same iterates bit for bit; docs/benchmarks.md).
     Value best = value_of(c, j, std::size_t{choice_start[c + 1]});
     while (++c < state_end) {
       const Value v = value_of(c, j, std::size_t{choice_start[c + 1]});
@@ -50,9 +42,8 @@ template <bool Maximize, class Value, class ValueOf, class Close>
 
 namespace {
 
-// p x + v: fused (rounded once) where the sweep is compiled for FMA. In Gauss–Seidel order a state often
-// reads the one updated just before it (31% of zeroconf_N1000_K6's maximizing systems' transitions, 18-25%
-// of consensus_coin4_K2's); the wait on that write runs through this step, one instruction shorter fused.
+// p x + v: fused (rounded once) where the sweep is compiled for FMA: in Gauss–Seidel order a state often
+// reads the one updated just before it, and the wait on that write is one instruction shorter fused.
 template <bool Fused>
 [[gnu::always_inline]] inline double multiply_add(double p, double x, double v) {
   if constexpr (Fused) return __builtin_fma(p, x, v);

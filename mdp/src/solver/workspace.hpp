@@ -108,10 +108,7 @@ struct Bounds {
 
 struct Normalized {
   // The sweep prefetches the iterate of the transition this far ahead (its reads of x are a gather the
-  // hardware cannot predict; 15-25% off zeroconf's sweeps); `target` is padded with as many zeros. 96
-  // since the sweep's loops were tightened (fewer instructions a transition, so further to look ahead):
-  // zeroconf_N1000_K6's four systems 1.46-1.65 -> 1.44-1.46 ns per nonzero on a standalone copy of the
-  // sweep, where 192 was level with 96 and 128 and 256 fell between 64 and 96.
+  // hardware cannot predict); `target` is padded with as many zeros. 96: docs/benchmarks.md.
   static constexpr std::uint32_t kPrefetchDistance = 96;
   std::uint32_t n = 0;
   std::vector<std::uint32_t> state_start;   // n + 1, into choices
@@ -120,8 +117,8 @@ struct Normalized {
   std::vector<double> p, b_lo, b_hi;
   std::vector<std::uint32_t> choice_global;  // model choice per choice (build_normalized only)
   // Every choice has a transition, so that the sweep's loop over a choice's transitions needs no test
-  // before its first (one compare and branch a choice fewer; 6-9% fewer sweep instructions on zeroconf):
-  // a choice with none of its own gets one of probability 0 to its own state, whose value is finite in
+  // before its first (one compare and branch a choice fewer): a choice with none of its own gets one of
+  // probability 0 to its own state, whose value is finite in
   // every iterate (states with infinite values are decided before any iteration). Not nonzeros: these
   // are left out of Result::nonzero_sweeps.
   std::uint32_t padding_transitions = 0;
@@ -136,8 +133,8 @@ struct Normalized {
   }
 
   // In Gauss–Seidel order state i often reads state i - 1, written just before it. With that product summed
-  // last in its choice, only the choice's last step waits on the write. Alone level with the stored order;
-  // with fused multiply-adds 2-7% faster than FMA alone (docs/benchmarks.md). Changes only each sum's order.
+  // last in its choice, only the choice's last step waits on the write (with fused multiply-adds: faster,
+  // docs/benchmarks.md). Changes only each sum's order.
   void previous_state_last() {
     for (std::uint32_t i = 1; i < n; ++i) {
       for (std::uint32_t c = state_start[i]; c < state_start[i + 1]; ++c) {

@@ -53,15 +53,12 @@ struct SolverOptions {
                                   ///< widened by a bound on their rounding error (Guarantee::kSoundBounds)
   bool produce_policy = false;    ///< fill Result::policy
   /// kAuto: largest MDP SCC given to policy iteration (exact evaluations by LU), above which Gauss–Seidel or,
-  /// when sound, interval iteration runs. Up to here policy iteration's tens of rounds beat thousands of
-  /// interval sweeps (leader_async6 Rmin sound: 0.15 s against 0.63 s) and match Gauss–Seidel's speed with
-  /// exact values (leader_async5/6, wlan4 default: 10-25% faster than with 5000); beyond ~20000 states the
-  /// factorisations cost more (zeroconf_N1000_K2's 37879-state SCC).
+  /// when sound, interval iteration runs (why 20000: docs/benchmarks.md).
   std::uint32_t exact_scc_limit = 20000;
   const std::atomic<bool>* cancel = nullptr; ///< polled between sweeps
   bool measure_time = true;       ///< fill Result::precompute_seconds / solve_seconds / sweep_seconds (a few clock reads)
-  /// Iterative sweeps use fused multiply-adds where the CPU has them (x86-64 with FMA): 7-9% faster per
-  /// nonzero where Gauss–Seidel's order makes a state wait on the one just updated (docs/benchmarks.md).
+  /// Iterative sweeps use fused multiply-adds where the CPU has them (x86-64 with FMA): faster where
+  /// Gauss–Seidel's order makes a state wait on the one just updated (docs/benchmarks.md).
   /// Iterates then differ in the last bits from a machine without FMA; false gives the same iterates everywhere.
   bool fused_multiply_add = true;
 };
