@@ -8,7 +8,7 @@
 namespace carepath::bench {
 void register_dynamic_benchmarks();
 void register_prism_builds();
-}
+}  // namespace carepath::bench
 
 int main(int argc, char** argv) {
   benchmark::AddCustomContext("carepath_version", carepath::kVersion);

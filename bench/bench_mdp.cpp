@@ -112,7 +112,8 @@ void BM_ValidatePathBungalow(benchmark::State& state) {
   core::HeatOverlay overlay(env);
   for (core::EdgeId e = 0; e < env.directed_edge_count(); e += 2) {  // give every other move a failure risk
     const auto& t = env.edge(e).outcome;
-    overlay.set(e, core::OutcomeTriple{t.success * 0.95, t.retry + t.success * 0.05 * 2.0 / 3.0, t.success * 0.05 / 3.0});
+    overlay.set(e,
+                core::OutcomeTriple{t.success * 0.95, t.retry + t.success * 0.05 * 2.0 / 3.0, t.success * 0.05 / 3.0});
   }
   planner::PathFinder finder(env);
   planner::Path path;
@@ -307,7 +308,8 @@ std::vector<std::unique_ptr<CorpusModel>>& corpus() {
 void register_corpus() {
   namespace fs = std::filesystem;
   const char* env = std::getenv("CAREPATH_BENCHMARK_CORPUS");
-  const fs::path root = env != nullptr ? fs::path(env) : fs::path(CAREPATH_SOURCE_DIR) / "../shared/reference/benchmarks";
+  const fs::path root =
+      env != nullptr ? fs::path(env) : fs::path(CAREPATH_SOURCE_DIR) / "../shared/reference/benchmarks";
   if (!fs::exists(root / "quiet_times.json")) {
     std::cerr << "carepath-bench: benchmark corpus not found at " << root.string()
               << " (set CAREPATH_BENCHMARK_CORPUS); BM_BenchmarkCorpus is skipped\n";
@@ -317,7 +319,8 @@ void register_corpus() {
   const auto quiet = nlohmann::json::parse(in);
   const char* filter = std::getenv("CAREPATH_CORPUS_MODELS");  // comma-separated subset, optional
   for (const auto& [name, info] : quiet.at("benchmarks").items()) {
-    if (filter != nullptr && std::string(",") .append(filter).append(",").find("," + name + ",") == std::string::npos) continue;
+    if (filter != nullptr && std::string(",").append(filter).append(",").find("," + name + ",") == std::string::npos)
+      continue;
     auto c = std::make_unique<CorpusModel>();
     c->name = name;
     mdp::PrismExplicitFiles files = mdp::find_prism_export(root / name);
@@ -347,5 +350,7 @@ void register_corpus() {
 }  // namespace
 
 namespace carepath::bench {
-void register_dynamic_benchmarks() { register_corpus(); }
+void register_dynamic_benchmarks() {
+  register_corpus();
+}
 }  // namespace carepath::bench

@@ -68,7 +68,8 @@ void run_build(benchmark::State& state, const SourceModel* m) {
   const double seconds = best;
   state.counters["states"] = static_cast<double>(stats.states);
   state.counters["transitions"] = static_cast<double>(stats.transitions);
-  state.counters["ns_per_transition"] = seconds * 1e9 / static_cast<double>(std::max<std::uint64_t>(stats.transitions, 1));
+  state.counters["ns_per_transition"] =
+      seconds * 1e9 / static_cast<double>(std::max<std::uint64_t>(stats.transitions, 1));
   state.counters["prism_build_s"] = m->prism_build_s;
   state.counters["speedup_vs_prism"] = m->prism_build_s > 0 ? m->prism_build_s / seconds : 0.0;
   state.counters["best_build_s"] = seconds;
@@ -84,7 +85,8 @@ std::vector<std::unique_ptr<SourceModel>>& sources() {
 
 void register_builds() {
   const char* env = std::getenv("CAREPATH_BENCHMARK_CORPUS");
-  const fs::path root = env != nullptr ? fs::path(env) : fs::path(CAREPATH_SOURCE_DIR) / "../shared/reference/benchmarks";
+  const fs::path root =
+      env != nullptr ? fs::path(env) : fs::path(CAREPATH_SOURCE_DIR) / "../shared/reference/benchmarks";
   if (!fs::exists(root / "results.json") || !fs::exists(root / "quiet_times.json")) {
     std::cerr << "carepath-bench: benchmark sources not found at " << root.string()
               << " (set CAREPATH_BENCHMARK_CORPUS); BM_PrismBuild is skipped\n";
@@ -95,7 +97,8 @@ void register_builds() {
   const char* filter = std::getenv("CAREPATH_CORPUS_MODELS");  // comma-separated subset, optional
   for (const auto& b : results.at("benchmarks")) {
     const std::string name = b.at("name");
-    if (filter != nullptr && std::string(",").append(filter).append(",").find("," + name + ",") == std::string::npos) continue;
+    if (filter != nullptr && std::string(",").append(filter).append(",").find("," + name + ",") == std::string::npos)
+      continue;
     fs::path file;
     for (const char* ext : {".nm", ".pm", ".sm"}) {
       if (fs::exists(root / name / (name + ext))) file = root / name / (name + ext);
@@ -104,28 +107,29 @@ void register_builds() {
     auto m = std::make_unique<SourceModel>();
     m->name = name;
     m->source = std::make_unique<mdp::prism::ModelSource>(mdp::prism::ModelSource::read(file));
-    m->constants = mdp::prism::expand_constant_settings(mdp::prism::parse_constant_settings(b.at("constants").get<std::string>()),
-                                                        m->source->undefined_constants(), true)
-                       .front();
+    m->constants =
+        mdp::prism::expand_constant_settings(mdp::prism::parse_constant_settings(b.at("constants").get<std::string>()),
+                                             m->source->undefined_constants(), true)
+            .front();
     const auto& times = quiet.at("benchmarks");
     if (times.contains(name)) m->prism_build_s = times.at(name).at("build_s").at("explicit_default").get<double>();
     const SourceModel* p = m.get();
     sources().push_back(std::move(m));
-    auto* bm = benchmark::RegisterBenchmark(("BM_PrismBuild/" + name).c_str(), [p](benchmark::State& s) { run_build(s, p); });
-    bm->Arg(0)
-        ->Arg(1)
-        ->ArgName("threads")
-        ->Unit(benchmark::kMillisecond);
-    if (p->prism_build_s > 5.0) bm->Iterations(2);  // seconds a build: the best of two
-    else bm->MinTime(0.5);
+    auto* bm =
+        benchmark::RegisterBenchmark(("BM_PrismBuild/" + name).c_str(), [p](benchmark::State& s) { run_build(s, p); });
+    bm->Arg(0)->Arg(1)->ArgName("threads")->Unit(benchmark::kMillisecond);
+    if (p->prism_build_s > 5.0)
+      bm->Iterations(2);  // seconds a build: the best of two
+    else
+      bm->MinTime(0.5);
   }
 }
 
 // ---- A York model's text to its Pmax ----------------------------------------------------------------------
 
 const fs::path kYorkModels = fs::path(CAREPATH_SOURCE_DIR) / "tests/data/york/models";
-const char* const kYorkModel = "york_fixed_000_dist_s8_f24.prism";   // 9 states
-const char* const kYorkLarger = "york_free_000_s22_f12.prism";        // the free-policy shape
+const char* const kYorkModel = "york_fixed_000_dist_s8_f24.prism";  // 9 states
+const char* const kYorkLarger = "york_free_000_s22_f12.prism";      // the free-policy shape
 constexpr const char* kPmax = "Pmax=? [F (end & s=final)]";
 
 // range(0): 0 the 9-state fixed model, 1 a free-policy one. Parse + build + property + solve, from the text.
@@ -219,5 +223,7 @@ BENCHMARK(BM_CarepathPrismProcess)->Unit(benchmark::kMillisecond)->UseRealTime()
 }  // namespace
 
 namespace carepath::bench {
-void register_prism_builds() { register_builds(); }
+void register_prism_builds() {
+  register_builds();
+}
 }  // namespace carepath::bench

@@ -71,8 +71,10 @@ void BM_Table1Campaign(benchmark::State& state) {
     benchmark::DoNotOptimize(&r);
   }
   const double runs = static_cast<double>(state.iterations());
-  state.counters["episodes/s"] = benchmark::Counter(runs * static_cast<double>(r.total_episodes()), benchmark::Counter::kIsRate);
-  state.counters["steps/s"] = benchmark::Counter(runs * static_cast<double>(r.total_steps()), benchmark::Counter::kIsRate);
+  state.counters["episodes/s"] =
+      benchmark::Counter(runs * static_cast<double>(r.total_episodes()), benchmark::Counter::kIsRate);
+  state.counters["steps/s"] =
+      benchmark::Counter(runs * static_cast<double>(r.total_steps()), benchmark::Counter::kIsRate);
   state.counters["validations/s"] =
       benchmark::Counter(runs * static_cast<double>(r.total_validations()), benchmark::Counter::kIsRate);
   state.SetLabel(std::string(variant_name(state.range(0))) + ", mission " + mission.name);

@@ -29,7 +29,9 @@ Spread spread_of(const std::vector<double>& values) {
   return Spread{median_of(values), *low, *high};
 }
 
-std::string seconds(double s) { return s < 1 ? fmt::format("{:.4f}", s) : fmt::format("{:.2f}", s); }
+std::string seconds(double s) {
+  return s < 1 ? fmt::format("{:.4f}", s) : fmt::format("{:.2f}", s);
+}
 
 std::string ratio(double r) {
   if (r <= 0) return "n/a";
@@ -46,7 +48,9 @@ std::string thousands(double v) {
   return out;
 }
 
-std::string sweep_figure(const CorpusRow& r) { return r.swept ? fmt::format("{:.2f}", r.ns_per_nnz_sweep.median) : "—"; }
+std::string sweep_figure(const CorpusRow& r) {
+  return r.swept ? fmt::format("{:.2f}", r.ns_per_nnz_sweep.median) : "—";
+}
 
 }  // namespace
 
@@ -112,7 +116,8 @@ std::vector<CorpusRepetition> read_corpus_repetitions(const std::string& path) {
   return out;
 }
 
-std::vector<CorpusRow> summarise_corpus(const std::vector<CorpusRepetition>& repetitions, const ReportOptions& options) {
+std::vector<CorpusRow> summarise_corpus(const std::vector<CorpusRepetition>& repetitions,
+                                        const ReportOptions& options) {
   std::map<std::pair<std::string, std::string>, std::vector<const CorpusRepetition*>> groups;
   for (const auto& r : repetitions) groups[{r.model, r.mode}].push_back(&r);
   std::vector<CorpusRow> rows;
@@ -160,7 +165,8 @@ std::string corpus_markdown(const std::vector<CorpusRow>& rows) {
     (r.mode == "default" ? slot.first : slot.second) = &r;
   }
   std::string out =
-      "| model | states | nonzeros | default: sweeps | default: check s (warm / cold) | PRISM `-explicit` s | ratio (warm / cold) "
+      "| model | states | nonzeros | default: sweeps | default: check s (warm / cold) | PRISM `-explicit` s | ratio "
+      "(warm / cold) "
       "| sound: sweeps | sound: check s (warm / cold) | PRISM `-explicit -ii` s | ratio (warm / cold) "
       "| ns per nonzero per sweep (default / sound) |\n"
       "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
@@ -168,7 +174,8 @@ std::string corpus_markdown(const std::vector<CorpusRow>& rows) {
   auto mode_cells = [](const CorpusRow* r) {
     if (r == nullptr || r->kept == 0) return std::string("— | — | — | —");
     return fmt::format("{:.0f} | {} / {} | {:.3f} | {} / {}", r->sweeps, seconds(r->check_s.median),
-                       seconds(r->cold_check_s.median), r->prism_s, ratio(r->speedup.median), ratio(r->cold_speedup.median));
+                       seconds(r->cold_check_s.median), r->prism_s, ratio(r->speedup.median),
+                       ratio(r->cold_speedup.median));
   };
   for (const auto& model : order) {
     const auto [d, s] = by_model[model];
@@ -178,8 +185,9 @@ std::string corpus_markdown(const std::vector<CorpusRow>& rows) {
                        thousands(any.nonzeros), mode_cells(d), mode_cells(s), sweep_figure(d != nullptr ? *d : none),
                        sweep_figure(s != nullptr ? *s : none));
   }
-  out += "\n| model | mode | repetitions kept | ns per nonzero per sweep: median (range) | ratio warm: median (range) "
-         "| ratio cold: median (range) |\n| --- | --- | ---: | ---: | ---: | ---: |\n";
+  out +=
+      "\n| model | mode | repetitions kept | ns per nonzero per sweep: median (range) | ratio warm: median (range) "
+      "| ratio cold: median (range) |\n| --- | --- | ---: | ---: | ---: | ---: |\n";
   for (const auto& r : rows) {
     const std::string ns = r.swept ? fmt::format("{:.2f} ({:.2f}–{:.2f})", r.ns_per_nnz_sweep.median,
                                                  r.ns_per_nnz_sweep.low, r.ns_per_nnz_sweep.high)
@@ -188,8 +196,8 @@ std::string corpus_markdown(const std::vector<CorpusRow>& rows) {
       return r.kept == 0 || x.median <= 0 ? std::string("—")
                                           : fmt::format("{} ({}–{})", ratio(x.median), ratio(x.low), ratio(x.high));
     };
-    out += fmt::format("| {} | {} | {} of {} | {} | {} | {} |\n", r.model, r.mode, r.kept, r.total, ns, range(r.speedup),
-                       range(r.cold_speedup));
+    out += fmt::format("| {} | {} | {} of {} | {} | {} | {} |\n", r.model, r.mode, r.kept, r.total, ns,
+                       range(r.speedup), range(r.cold_speedup));
   }
   return out;
 }
@@ -201,11 +209,13 @@ std::string corpus_targets(const std::vector<CorpusRow>& rows, const ReportOptio
     const std::string name = r.model + "/" + r.mode;
     if (r.kept == 0) {
       ++unmeasured;
-      out += fmt::format("{}: no repetition with the probe at {:.2f} or more ({} read)\n", name, options.min_clock, r.total);
+      out += fmt::format("{}: no repetition with the probe at {:.2f} or more ({} read)\n", name, options.min_clock,
+                         r.total);
       continue;
     }
     if (r.speedup.median > 0) {  // PRISM answered some property
-      for (const auto& [what, x] : {std::pair<const char*, const Spread&>{"warm", r.speedup}, {"cold", r.cold_speedup}}) {
+      for (const auto& [what, x] :
+           {std::pair<const char*, const Spread&>{"warm", r.speedup}, {"cold", r.cold_speedup}}) {
         const bool ok = x.median >= options.ratio_target;
         misses += ok ? 0 : 1;
         out += fmt::format("{}: {} ratio {:.1f}× (lowest {:.1f}×), target {:.0f}×: {}\n", name, what, x.median, x.low,
@@ -216,10 +226,12 @@ std::string corpus_targets(const std::vector<CorpusRow>& rows, const ReportOptio
       const bool ok = r.ns_per_nnz_sweep.median <= options.sweep_target_ns;
       misses += ok ? 0 : 1;
       out += fmt::format("{}: {:.2f} ns per nonzero per sweep (highest {:.2f}), target {:.2f}: {}\n", name,
-                         r.ns_per_nnz_sweep.median, r.ns_per_nnz_sweep.high, options.sweep_target_ns, ok ? "met" : "MISSED");
+                         r.ns_per_nnz_sweep.median, r.ns_per_nnz_sweep.high, options.sweep_target_ns,
+                         ok ? "met" : "MISSED");
     }
   }
-  out += fmt::format("{} missed, {} without a kept repetition (medians over the repetitions kept)\n", misses, unmeasured);
+  out +=
+      fmt::format("{} missed, {} without a kept repetition (medians over the repetitions kept)\n", misses, unmeasured);
   if (missed != nullptr) *missed = misses + unmeasured;
   return out;
 }

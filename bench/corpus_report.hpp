@@ -48,9 +48,9 @@ struct CorpusRow {
 };
 
 struct ReportOptions {
-  double min_clock = 0.0;         // keep a repetition only if clock_before and clock_after are at least this
-  double ratio_target = 25.0;     // check time at least this many times below PRISM's
-  double sweep_target_ns = 1.5;   // ns per nonzero per sweep at most this
+  double min_clock = 0.0;        // keep a repetition only if clock_before and clock_after are at least this
+  double ratio_target = 25.0;    // check time at least this many times below PRISM's
+  double sweep_target_ns = 1.5;  // ns per nonzero per sweep at most this
 };
 
 // Reads every corpus repetition of one Google Benchmark JSON file (other benchmarks are skipped).
@@ -69,6 +69,7 @@ std::string corpus_markdown(const std::vector<CorpusRow>& rows);
 
 // One line per figure the issue sets a target for, marked "met" or "MISSED", and a last line with the count
 // missed. Rows with no repetition kept are listed as such, not counted as met.
-std::string corpus_targets(const std::vector<CorpusRow>& rows, const ReportOptions& options, std::size_t* missed = nullptr);
+std::string corpus_targets(const std::vector<CorpusRow>& rows, const ReportOptions& options,
+                           std::size_t* missed = nullptr);
 
 }  // namespace carepath::bench

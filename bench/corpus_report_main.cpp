@@ -14,9 +14,12 @@ int main(int argc, char** argv) {
   std::vector<std::string> files;
   carepath::bench::ReportOptions options;
   bool check = false;
-  app.add_option("files", files, "Google Benchmark JSON files (their repetitions are pooled)")->required()->check(CLI::ExistingFile);
-  app.add_option("--min-clock", options.min_clock,
-                 "keep only repetitions whose machine probe (clock_before and clock_after, adds per ns) read at least this")
+  app.add_option("files", files, "Google Benchmark JSON files (their repetitions are pooled)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  app.add_option(
+         "--min-clock", options.min_clock,
+         "keep only repetitions whose machine probe (clock_before and clock_after, adds per ns) read at least this")
       ->capture_default_str();
   app.add_option("--ratio-target", options.ratio_target, "times below PRISM's check time")->capture_default_str();
   app.add_option("--sweep-target", options.sweep_target_ns, "ns per nonzero per sweep")->capture_default_str();

@@ -121,8 +121,9 @@ void print(std::ostream& out, const std::string& model, const std::string& prope
       << method_names(r.methods) << " states " << std::hex << h << std::dec << '\n';
 }
 
-void check_all(std::ostream& out, const std::string& name, const Model& model, const std::vector<std::string>& properties,
-               const PropertyConstants& constants, bool all_configurations, Solver& solver) {
+void check_all(std::ostream& out, const std::string& name, const Model& model,
+               const std::vector<std::string>& properties, const PropertyConstants& constants, bool all_configurations,
+               Solver& solver) {
   for (const std::string& text : properties) {
     const Property property = parse_property(text, constants);
     for (const Configuration& c : configurations(all_configurations)) {
@@ -155,9 +156,11 @@ int main(int argc, char** argv) {
     Solver solver;
     std::ostream& out = std::cout;
     if (!york.empty()) {
-      if (!fs::exists(fs::path(york) / "results.csv")) throw std::runtime_error(york + ": no results.csv (not a York corpus)");
+      if (!fs::exists(fs::path(york) / "results.csv"))
+        throw std::runtime_error(york + ": no results.csv (not a York corpus)");
       std::map<std::string, std::string> final_of;
-      for (const auto& row : read_rows(fs::path(york) / "results.csv")) final_of[row.at("model_file")] = row.at("final");
+      for (const auto& row : read_rows(fs::path(york) / "results.csv"))
+        final_of[row.at("model_file")] = row.at("final");
       for (const auto& [model_file, final_node] : final_of) {
         const std::string stem = (fs::path(york) / "explicit" / fs::path(model_file).stem()).string();
         PrismExplicitFiles files;

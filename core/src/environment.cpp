@@ -9,8 +9,12 @@
 
 namespace carepath::core {
 namespace {
-std::uint64_t pair_key(NodeId u, NodeId v) { return (std::uint64_t{u} << 32) | v; }
-EnvironmentError problem(std::string text) { return EnvironmentError({}, {}, std::move(text)); }
+std::uint64_t pair_key(NodeId u, NodeId v) {
+  return (std::uint64_t{u} << 32) | v;
+}
+EnvironmentError problem(std::string text) {
+  return EnvironmentError({}, {}, std::move(text));
+}
 }  // namespace
 
 EdgeId Environment::find_edge(NodeId u, NodeId v) const noexcept {
@@ -70,8 +74,9 @@ bool operator==(const Environment& a, const Environment& b) {
 }
 
 void Environment::index_edges() {
-  std::sort(edges_.begin(), edges_.end(),
-            [](const DirectedEdge& x, const DirectedEdge& y) { return pair_key(x.from, x.to) < pair_key(y.from, y.to); });
+  std::sort(edges_.begin(), edges_.end(), [](const DirectedEdge& x, const DirectedEdge& y) {
+    return pair_key(x.from, x.to) < pair_key(y.from, y.to);
+  });
   first_out_.assign(node_count_ + 2, 0);
   for (const auto& e : edges_) ++first_out_[e.from + 1];
   for (std::size_t i = 1; i < first_out_.size(); ++i) first_out_[i] += first_out_[i - 1];
@@ -132,8 +137,7 @@ RiskLevelId EnvironmentBuilder::add_risk_level(std::string name, OutcomeTriple o
 
 RiskLevelId EnvironmentBuilder::add_risk_level_from_success(std::string name, double success) {
   if (!std::isfinite(success) || success < 0.0 || success > 1.0) {
-    throw problem("success probability " + std::to_string(success) + " of risk level '" + name +
-                  "' is outside [0, 1]");
+    throw problem("success probability " + std::to_string(success) + " of risk level '" + name + "' is outside [0, 1]");
   }
   return add_risk_level(std::move(name), outcome_from_success(success), false);
 }
@@ -197,8 +201,8 @@ EnvironmentBuilder& EnvironmentBuilder::add_mission(Mission mission) {
   if (mission.name.empty()) throw problem("mission has no name");
   if (env_.find_mission(mission.name)) throw problem("duplicate mission '" + mission.name + "'");
   for (NodeId t : mission.unordered_tasks) require_node(t, "task");
-  for (const auto* opt : {&mission.end, &mission.start, &mission.agent_start, &mission.agent_goal,
-                          &mission.human_start, &mission.human_goal}) {
+  for (const auto* opt : {&mission.end, &mission.start, &mission.agent_start, &mission.agent_goal, &mission.human_start,
+                          &mission.human_goal}) {
     if (*opt) require_node(**opt, "mission node");
   }
   env_.missions_.push_back(std::move(mission));

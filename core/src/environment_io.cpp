@@ -3,6 +3,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <sys/stat.h>
+#include <unistd.h>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -10,8 +12,6 @@
 #include <limits>
 #include <sstream>
 #include <system_error>
-#include <sys/stat.h>
-#include <unistd.h>
 
 namespace carepath::core {
 namespace {
@@ -60,7 +60,8 @@ class Reader {
 
   NodeId node_id_at(const json& value, const std::string& pointer) const {
     if (!value.is_number_integer()) {
-      fail(pointer, std::string("expected an integer node id, found ") + (value.is_number() ? "a fractional number" : value.type_name()));
+      fail(pointer, std::string("expected an integer node id, found ") +
+                        (value.is_number() ? "a fractional number" : value.type_name()));
     }
     const auto id = value.get<std::int64_t>();
     if (id == 0) fail(pointer, "node id 0 is reserved for the failure state; ids start at 1");
@@ -185,7 +186,8 @@ LoadedEnvironment parse_environment(std::string_view json_text, const std::strin
     std::string where;
     if (auto q = what.find('\''); q != std::string::npos) {
       const std::string literal = what.substr(q + 1, what.rfind('\'') - q - 1);
-      if (auto at = json_text.find(literal); at != std::string_view::npos) where = " at " + line_and_column(json_text, at + 1);
+      if (auto at = json_text.find(literal); at != std::string_view::npos)
+        where = " at " + line_and_column(json_text, at + 1);
       what = "number " + literal + " is not a finite double";
     }
     r.fail("", "invalid JSON" + where + ": " + what);
@@ -196,7 +198,8 @@ LoadedEnvironment parse_environment(std::string_view json_text, const std::strin
 
   const std::string format = r.string_at(r.member(root, "", "format"), "/format");
   if (format != kEnvironmentFormat) {
-    r.fail("/format", "unknown format version '" + format + "' (this reader knows '" + std::string(kEnvironmentFormat) + "')");
+    r.fail("/format",
+           "unknown format version '" + format + "' (this reader knows '" + std::string(kEnvironmentFormat) + "')");
   }
 
   EnvironmentBuilder builder;
@@ -248,13 +251,17 @@ LoadedEnvironment parse_environment(std::string_view json_text, const std::strin
     const NodeId to = r.node_id_at(r.member(edge, p, "to"), p + "/to");
     const double distance = r.number_at(r.member(edge, p, "distance"), p + "/distance");
     if (!is_valid_distance(distance)) {
-      r.fail(p + "/distance", "distance " + Reader::format(distance) + " is not a positive finite number of at most 1e12");
+      r.fail(p + "/distance",
+             "distance " + Reader::format(distance) + " is not a positive finite number of at most 1e12");
     }
     const std::string risk = r.string_at(r.member(edge, p, "risk"), p + "/risk");
     std::string field = p;
-    if (from > nodes.size()) field = p + "/from";
-    else if (to > nodes.size()) field = p + "/to";
-    else if (std::find(risk_names.begin(), risk_names.end(), risk) == risk_names.end()) field = p + "/risk";
+    if (from > nodes.size())
+      field = p + "/from";
+    else if (to > nodes.size())
+      field = p + "/to";
+    else if (std::find(risk_names.begin(), risk_names.end(), risk) == risk_names.end())
+      field = p + "/risk";
     r.at(field, [&] { builder.add_edge(from, to, distance, risk); });
   }
 
@@ -304,7 +311,9 @@ LoadedEnvironment read_environment(const std::filesystem::path& path) {
 }
 
 namespace {
-json node_ref(const std::optional<NodeId>& id) { return id ? json(*id) : json(nullptr); }
+json node_ref(const std::optional<NodeId>& id) {
+  return id ? json(*id) : json(nullptr);
+}
 }  // namespace
 
 std::string environment_to_json(const Environment& env) {
@@ -333,8 +342,8 @@ std::string environment_to_json(const Environment& env) {
   json edges = json::array();
   for (const auto& e : env.edges()) {
     if (!env.directed() && e.from > e.to) continue;  // each unordered pair once
-    edges.push_back(json{{"from", e.from}, {"to", e.to}, {"distance", e.distance},
-                         {"risk", env.risk_levels()[e.risk].name}});
+    edges.push_back(
+        json{{"from", e.from}, {"to", e.to}, {"distance", e.distance}, {"risk", env.risk_levels()[e.risk].name}});
   }
   root["edges"] = std::move(edges);
   json levels = json::array();
@@ -351,10 +360,14 @@ std::string environment_to_json(const Environment& env) {
   json missions = json::array();
   for (const auto& m : env.missions()) {
     json mission{{"name", m.name}, {"unordered_tasks", m.unordered_tasks}, {"end", node_ref(m.end)}};
-    if (m.start) mission["start"] = *m.start;
-    else if (!m.start_rule.empty()) mission["start"] = m.start_rule;
-    if (m.agent_start || m.agent_goal) mission["agent"] = json{{"start", node_ref(m.agent_start)}, {"goal", node_ref(m.agent_goal)}};
-    if (m.human_start || m.human_goal) mission["human"] = json{{"start", node_ref(m.human_start)}, {"goal", node_ref(m.human_goal)}};
+    if (m.start)
+      mission["start"] = *m.start;
+    else if (!m.start_rule.empty())
+      mission["start"] = m.start_rule;
+    if (m.agent_start || m.agent_goal)
+      mission["agent"] = json{{"start", node_ref(m.agent_start)}, {"goal", node_ref(m.agent_goal)}};
+    if (m.human_start || m.human_goal)
+      mission["human"] = json{{"start", node_ref(m.human_start)}, {"goal", node_ref(m.human_goal)}};
     if (!m.source.empty()) mission["source"] = m.source;
     if (!m.note.empty()) mission["note"] = m.note;
     missions.push_back(std::move(mission));
@@ -363,7 +376,9 @@ std::string environment_to_json(const Environment& env) {
   return root.dump(2) + "\n";
 }
 
-void write_environment(std::ostream& out, const Environment& environment) { out << environment_to_json(environment); }
+void write_environment(std::ostream& out, const Environment& environment) {
+  out << environment_to_json(environment);
+}
 
 void save_environment(const std::filesystem::path& path, const Environment& environment) {
   try {

@@ -7,8 +7,8 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <limits>
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <ostream>
 #include <sstream>
@@ -65,8 +65,12 @@ std::string fmt17(double x) {
   return out;
 }
 
-bool is_comment(std::string_view line) { return !line.empty() && line.front() == '#'; }
-bool is_blank(std::string_view line) { return line.find_first_not_of(" \t") == std::string_view::npos; }
+bool is_comment(std::string_view line) {
+  return !line.empty() && line.front() == '#';
+}
+bool is_blank(std::string_view line) {
+  return line.find_first_not_of(" \t") == std::string_view::npos;
+}
 
 // Reads the first non-comment line (the count line), remembering a "# Reward structure "name"" header.
 std::string_view header_line(LineReader& in, std::string* structure_name) {
@@ -77,7 +81,8 @@ std::string_view header_line(LineReader& in, std::string* structure_name) {
       if (structure_name != nullptr && line.substr(0, kTag.size()) == kTag) {
         const auto q1 = line.find('"');
         const auto q2 = line.rfind('"');
-        *structure_name = (q1 != std::string_view::npos && q2 > q1) ? std::string(line.substr(q1 + 1, q2 - q1 - 1)) : "";
+        *structure_name =
+            (q1 != std::string_view::npos && q2 > q1) ? std::string(line.substr(q1 + 1, q2 - q1 - 1)) : "";
       }
       continue;
     }
@@ -91,7 +96,8 @@ std::uint64_t field_uint(LineReader& in, Fields& f, const char* what) {
   std::string_view s;
   std::uint64_t v = 0;
   if (!f.next(s)) in.fail(std::string("missing ") + what);
-  if (!parse_uint(s, v)) in.fail(std::string("expected a non-negative integer for ") + what + ", found '" + std::string(s) + "'");
+  if (!parse_uint(s, v))
+    in.fail(std::string("expected a non-negative integer for ") + what + ", found '" + std::string(s) + "'");
   return v;
 }
 
@@ -109,7 +115,8 @@ void no_more(LineReader& in, Fields& f) {
 }
 
 void check_state(LineReader& in, std::uint64_t s, std::uint64_t states, const char* what) {
-  if (s >= states) in.fail(std::string(what) + " " + std::to_string(s) + " is out of range (" + std::to_string(states) + " states)");
+  if (s >= states)
+    in.fail(std::string(what) + " " + std::to_string(s) + " is out of range (" + std::to_string(states) + " states)");
 }
 
 Model read_tra(const std::filesystem::path& path) {
@@ -123,7 +130,8 @@ Model read_tra(const std::filesystem::path& path) {
   std::uint64_t choices = states, transitions = second;
   if (mdp) {
     choices = second;
-    if (!parse_uint(third_s, transitions)) in.fail("expected the number of transitions, found '" + std::string(third_s) + "'");
+    if (!parse_uint(third_s, transitions))
+      in.fail("expected the number of transitions, found '" + std::string(third_s) + "'");
     no_more(in, head);
   }
   if (states == 0) in.fail("the model has no states");
@@ -157,9 +165,12 @@ Model read_tra(const std::filesystem::path& path) {
     check_state(in, s, states, "source state");
     check_state(in, t, states, "target state");
     if (!started || s != current_state) {
-      if (started && s < current_state) in.fail("lines are not sorted by source state (" + std::to_string(s) + " after " + std::to_string(current_state) + ")");
+      if (started && s < current_state)
+        in.fail("lines are not sorted by source state (" + std::to_string(s) + " after " +
+                std::to_string(current_state) + ")");
       if ((!started && s != 0) || (started && s != current_state + 1)) {
-        in.fail("state " + std::to_string(started ? current_state + 1 : 0) + " has no transitions (every state needs a choice)");
+        in.fail("state " + std::to_string(started ? current_state + 1 : 0) +
+                " has no transitions (every state needs a choice)");
       }
       if (k != 0) in.fail("the first choice of state " + std::to_string(s) + " must be 0, found " + std::to_string(k));
       attributed(last_line, [&] {
@@ -170,7 +181,9 @@ Model read_tra(const std::filesystem::path& path) {
       current_choice = 0;
       started = true;
     } else if (k != current_choice) {
-      if (k != current_choice + 1) in.fail("choice " + std::to_string(k) + " of state " + std::to_string(s) + " follows choice " + std::to_string(current_choice));
+      if (k != current_choice + 1)
+        in.fail("choice " + std::to_string(k) + " of state " + std::to_string(s) + " follows choice " +
+                std::to_string(current_choice));
       attributed(last_line, [&] { b.add_choice(action); });
       current_choice = k;
     }
@@ -178,12 +191,16 @@ Model read_tra(const std::filesystem::path& path) {
     last_line = in.line_number();
     ++seen;
   }
-  if (seen != transitions) in.fail("the header announces " + std::to_string(transitions) + " transitions, the file has " + std::to_string(seen));
-  if (started && current_state + 1 != states) in.fail("state " + std::to_string(current_state + 1) + " has no transitions (every state needs a choice)");
+  if (seen != transitions)
+    in.fail("the header announces " + std::to_string(transitions) + " transitions, the file has " +
+            std::to_string(seen));
+  if (started && current_state + 1 != states)
+    in.fail("state " + std::to_string(current_state + 1) + " has no transitions (every state needs a choice)");
   Model m;
   attributed(last_line, [&] { b.finish_into(m); });
   if (mdp && m.choice_count() != choices) {
-    throw ModelError(in.name() + ": the header announces " + std::to_string(choices) + " choices, the file has " + std::to_string(m.choice_count()));
+    throw ModelError(in.name() + ": the header announces " + std::to_string(choices) + " choices, the file has " +
+                     std::to_string(m.choice_count()));
   }
   return m;
 }
@@ -209,12 +226,14 @@ void read_lab(const std::filesystem::path& path, Model& m, StateIndex& initial) 
     if (is_blank(line) || is_comment(line)) continue;
     const auto colon = line.find(':');
     std::uint64_t s = 0;
-    if (colon == std::string_view::npos || !parse_uint(line.substr(0, colon), s)) in.fail("expected 's: label indices'");
+    if (colon == std::string_view::npos || !parse_uint(line.substr(0, colon), s))
+      in.fail("expected 's: label indices'");
     check_state(in, s, m.state_count(), "state");
     Fields f(line.substr(colon + 1));
     while (f.next(token)) {
       std::uint64_t index = 0;
-      if (!parse_uint(token, index) || index >= names.size()) in.fail("unknown label index '" + std::string(token) + "'");
+      if (!parse_uint(token, index) || index >= names.size())
+        in.fail("unknown label index '" + std::string(token) + "'");
       sets[index].set(s);
     }
   }
@@ -222,7 +241,9 @@ void read_lab(const std::filesystem::path& path, Model& m, StateIndex& initial) 
   for (std::size_t i = 0; i < names.size(); ++i) {
     if (names[i] == "init") {
       const std::size_t count = sets[i].count();
-      if (count != 1) throw ModelError(in.name() + ": the \"init\" label holds in " + std::to_string(count) + " states; exactly one is supported");
+      if (count != 1)
+        throw ModelError(in.name() + ": the \"init\" label holds in " + std::to_string(count) +
+                         " states; exactly one is supported");
       sets[i].for_each([&](std::size_t s) { initial = static_cast<StateIndex>(s); });
       have_init = true;
     }
@@ -239,7 +260,8 @@ void read_srew(const std::filesystem::path& path, const Model& m, std::map<std::
   const std::uint64_t states = field_uint(in, head, "the number of states");
   const std::uint64_t count = field_uint(in, head, "the number of entries");
   no_more(in, head);
-  if (states != m.state_count()) in.fail("the header says " + std::to_string(states) + " states, the model has " + std::to_string(m.state_count()));
+  if (states != m.state_count())
+    in.fail("the header says " + std::to_string(states) + " states, the model has " + std::to_string(m.state_count()));
   auto [it, inserted] = rewards.try_emplace(name, m.choice_count(), 0.0);
   if (inserted) order.push_back(name);
   std::vector<double>& r = it->second;
@@ -257,7 +279,8 @@ void read_srew(const std::filesystem::path& path, const Model& m, std::map<std::
     for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) r[c] += value;  // collected on leaving s, by any choice
     ++seen;
   }
-  if (seen != count) in.fail("the header announces " + std::to_string(count) + " entries, the file has " + std::to_string(seen));
+  if (seen != count)
+    in.fail("the header announces " + std::to_string(count) + " entries, the file has " + std::to_string(seen));
 }
 
 void read_trew(const std::filesystem::path& path, const Model& m, std::map<std::string, std::vector<double>>& rewards,
@@ -271,9 +294,13 @@ void read_trew(const std::filesystem::path& path, const Model& m, std::map<std::
   std::string_view third_s;
   const bool mdp = head.next(third_s);
   std::uint64_t count = second;
-  if (mdp && !parse_uint(third_s, count)) in.fail("expected the number of entries, found '" + std::string(third_s) + "'");
-  if (states != m.state_count()) in.fail("the header says " + std::to_string(states) + " states, the model has " + std::to_string(m.state_count()));
-  if (mdp && second != m.choice_count()) in.fail("the header says " + std::to_string(second) + " choices, the model has " + std::to_string(m.choice_count()));
+  if (mdp && !parse_uint(third_s, count))
+    in.fail("expected the number of entries, found '" + std::string(third_s) + "'");
+  if (states != m.state_count())
+    in.fail("the header says " + std::to_string(states) + " states, the model has " + std::to_string(m.state_count()));
+  if (mdp && second != m.choice_count())
+    in.fail("the header says " + std::to_string(second) + " choices, the model has " +
+            std::to_string(m.choice_count()));
   auto [it, inserted] = rewards.try_emplace(name, m.choice_count(), 0.0);
   if (inserted) order.push_back(name);
   std::vector<double>& r = it->second;
@@ -314,7 +341,8 @@ void read_trew(const std::filesystem::path& path, const Model& m, std::map<std::
     }
     ++seen;
   }
-  if (seen != count) in.fail("the header announces " + std::to_string(count) + " entries, the file has " + std::to_string(seen));
+  if (seen != count)
+    in.fail("the header announces " + std::to_string(count) + " entries, the file has " + std::to_string(seen));
 }
 
 // A .sta file: "(v1,v2,...)", then "s:(value,value,...)" for every state in order, each value an integer
@@ -335,9 +363,11 @@ void read_sta(const std::filesystem::path& path, Model& m) {
     parts.clear();
     for (std::size_t from = 0;;) {
       const auto comma = text.find(',', from);
-      std::string_view part = text.substr(from, comma == std::string_view::npos ? std::string_view::npos : comma - from);
+      std::string_view part =
+          text.substr(from, comma == std::string_view::npos ? std::string_view::npos : comma - from);
       const auto first = part.find_first_not_of(" \t");
-      part = first == std::string_view::npos ? std::string_view{} : part.substr(first, part.find_last_not_of(" \t") - first + 1);
+      part = first == std::string_view::npos ? std::string_view{}
+                                             : part.substr(first, part.find_last_not_of(" \t") - first + 1);
       parts.push_back(part);
       if (comma == std::string_view::npos) return;
       from = comma + 1;
@@ -348,7 +378,8 @@ void read_sta(const std::filesystem::path& path, Model& m) {
   split(inside_parentheses(head, "the variable names"), parts);
   for (const std::string_view name : parts) {
     if (!detail::is_identifier(name)) in.fail("'" + std::string(name) + "' is not a variable name");
-    if (v.variable_index(name) != StateValuations::kNoVariable) in.fail("variable '" + std::string(name) + "' is named twice");
+    if (v.variable_index(name) != StateValuations::kNoVariable)
+      in.fail("variable '" + std::string(name) + "' is named twice");
     v.variables.emplace_back(name);
   }
   const std::size_t width = v.variables.size();
@@ -362,11 +393,14 @@ void read_sta(const std::filesystem::path& path, Model& m) {
     const auto colon = line.find(':');
     std::uint64_t s = 0;
     if (colon == std::string_view::npos || !parse_uint(line.substr(0, colon), s)) in.fail("expected 's:(values)'");
-    if (s != expected) in.fail("states must be listed in order 0, 1, ...; expected " + std::to_string(expected) + ", found " + std::to_string(s));
+    if (s != expected)
+      in.fail("states must be listed in order 0, 1, ...; expected " + std::to_string(expected) + ", found " +
+              std::to_string(s));
     check_state(in, s, m.state_count(), "state");
     split(inside_parentheses(line.substr(colon + 1), "the state's values"), parts);
     const std::vector<std::string_view>& values = parts;
-    if (values.size() != width) in.fail("expected " + std::to_string(width) + " values, found " + std::to_string(values.size()));
+    if (values.size() != width)
+      in.fail("expected " + std::to_string(width) + " values, found " + std::to_string(values.size()));
     for (std::size_t i = 0; i < width; ++i) {
       const std::string_view text = values[i];
       std::int64_t value = 0;
@@ -376,7 +410,8 @@ void read_sta(const std::filesystem::path& path, Model& m) {
       } else {
         kind = Kind::kInteger;
         if (!detail::parse_int(text, value)) {
-          in.fail("expected an integer, true or false for variable '" + v.variables[i] + "', found '" + std::string(text) + "'");
+          in.fail("expected an integer, true or false for variable '" + v.variables[i] + "', found '" +
+                  std::string(text) + "'");
         }
       }
       if (kinds[i] != Kind::kUnknown && kinds[i] != kind) {
@@ -389,7 +424,8 @@ void read_sta(const std::filesystem::path& path, Model& m) {
     ++expected;
   }
   if (expected != m.state_count()) {
-    throw ModelError(in.name() + ": lists " + std::to_string(expected) + " states, the model has " + std::to_string(m.state_count()));
+    throw ModelError(in.name() + ": lists " + std::to_string(expected) + " states, the model has " +
+                     std::to_string(m.state_count()));
   }
   for (const Kind kind : kinds) v.is_boolean.push_back(kind == Kind::kBoolean ? 1 : 0);
   m.set_state_valuations(std::move(v));
@@ -414,7 +450,8 @@ Model read_prism_explicit(const PrismExplicitFiles& files) {
   for (const auto& p : files.srew) read_srew(p, m, rewards, order);
   for (const auto& p : files.trew) read_trew(p, m, rewards, order);
   // The unnamed structure, if any, comes first (R=? with no name means the first structure).
-  std::stable_sort(order.begin(), order.end(), [](const std::string& a, const std::string& b) { return a.empty() && !b.empty(); });
+  std::stable_sort(order.begin(), order.end(),
+                   [](const std::string& a, const std::string& b) { return a.empty() && !b.empty(); });
   for (const auto& name : order) m.add_reward(RewardStructure{name, std::move(rewards[name])});
   return m;
 }
@@ -461,16 +498,24 @@ void write_prism_tra(std::ostream& out, const Model& m) {
   const bool chain = type == ModelType::kDtmc || type == ModelType::kCtmc;
   const auto rates = m.rates();
   const bool with_transition_actions = !m.transition_action_ids().empty();
-  out << "# Transitions (" << (type == ModelType::kDtmc ? "DTMC" : type == ModelType::kCtmc ? "CTMC" : type == ModelType::kLts ? "LTS" : "MDP") << ")\n";
-  if (chain) out << m.state_count() << ' ' << m.transition_count() << '\n';
-  else out << m.state_count() << ' ' << m.choice_count() << ' ' << m.transition_count() << '\n';
+  out << "# Transitions ("
+      << (type == ModelType::kDtmc   ? "DTMC"
+          : type == ModelType::kCtmc ? "CTMC"
+          : type == ModelType::kLts  ? "LTS"
+                                     : "MDP")
+      << ")\n";
+  if (chain)
+    out << m.state_count() << ' ' << m.transition_count() << '\n';
+  else
+    out << m.state_count() << ' ' << m.choice_count() << ' ' << m.transition_count() << '\n';
   for (std::size_t s = 0; s < m.state_count(); ++s) {
     for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
       for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) {
         out << s << ' ';
         if (!chain) out << (c - gs[s]) << ' ';
         out << m.columns()[j];
-        if (type != ModelType::kLts) out << ' ' << fmt17(type == ModelType::kCtmc && !rates.empty() ? rates[j] : m.values()[j]);
+        if (type != ModelType::kLts)
+          out << ' ' << fmt17(type == ModelType::kCtmc && !rates.empty() ? rates[j] : m.values()[j]);
         const std::string_view action = with_transition_actions ? m.transition_action_name(j) : m.action_name(c);
         if (!action.empty()) out << ' ' << action;
         out << '\n';
@@ -511,8 +556,10 @@ void write_prism_sta(std::ostream& out, const Model& m) {
     for (std::size_t i = 0; i < v->variables.size(); ++i) {
       const std::int64_t value = v->value(s, i);
       if (i != 0) out << ',';
-      if (v->is_boolean[i] != 0) out << (value != 0 ? "true" : "false");
-      else out << value;
+      if (v->is_boolean[i] != 0)
+        out << (value != 0 ? "true" : "false");
+      else
+        out << value;
     }
     out << ")\n";
   }
@@ -550,8 +597,10 @@ void write_prism_trew(std::ostream& out, const Model& m, const RewardStructure& 
     }
   }
   out << "# Reward structure" << (reward.name.empty() ? "" : " \"" + reward.name + "\"") << "\n# Transition rewards\n";
-  if (chain) out << m.state_count() << ' ' << count << '\n';
-  else out << m.state_count() << ' ' << m.choice_count() << ' ' << count << '\n';
+  if (chain)
+    out << m.state_count() << ' ' << count << '\n';
+  else
+    out << m.state_count() << ' ' << m.choice_count() << ' ' << count << '\n';
   out << body.str();
 }
 
@@ -656,7 +705,8 @@ Model read_drn(const std::filesystem::path& path) {
     f.next(word);
     if (word == "state") {
       const std::uint64_t s = field_uint(in, f, "the state index");
-      if (s != (any_state ? current + 1 : 0)) in.fail("states must be listed in order 0, 1, ...; found " + std::to_string(s));
+      if (s != (any_state ? current + 1 : 0))
+        in.fail("states must be listed in order 0, 1, ...; found " + std::to_string(s));
       check_state(in, s, states, "state");
       attributed([&] { b.add_state(); });
       for (auto& r : state_rewards) r.push_back(0.0);  // index s: states come in order
@@ -665,7 +715,8 @@ Model read_drn(const std::filesystem::path& path) {
       choice_open = false;
       std::string_view rest = f.rest();
       if (parse_bracket(in, rest, values)) {
-        if (values.size() != reward_names.size()) in.fail("expected " + std::to_string(reward_names.size()) + " state rewards");
+        if (values.size() != reward_names.size())
+          in.fail("expected " + std::to_string(reward_names.size()) + " state rewards");
         for (std::size_t i = 0; i < values.size(); ++i) state_rewards[i][s] = values[i];
       }
       Fields lf(rest);
@@ -697,7 +748,8 @@ Model read_drn(const std::filesystem::path& path) {
     } else {
       // "t : p"
       std::uint64_t t = 0;
-      if (!parse_uint(word, t)) in.fail("expected 'state', 'action' or 'target : probability', found '" + std::string(word) + "'");
+      if (!parse_uint(word, t))
+        in.fail("expected 'state', 'action' or 'target : probability', found '" + std::string(word) + "'");
       std::string_view colon;
       if (!f.next(colon) || colon != ":") in.fail("expected ':' after the target state");
       const double p = field_double(in, f, "the probability");
@@ -712,7 +764,9 @@ Model read_drn(const std::filesystem::path& path) {
       attributed([&] { b.add_transition(static_cast<StateIndex>(t), p); });
     }
   }
-  if (!any_state || current + 1 != states) in.fail("the header announces " + std::to_string(states) + " states, the file lists " + std::to_string(any_state ? current + 1 : 0));
+  if (!any_state || current + 1 != states)
+    in.fail("the header announces " + std::to_string(states) + " states, the file lists " +
+            std::to_string(any_state ? current + 1 : 0));
   b.set_initial_state(initial);
   Model m;
   attributed([&] { b.finish_into(m); });
@@ -756,15 +810,19 @@ void write_drn(std::ostream& out, const Model& m) {
     for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
       out << "\taction ";
       const bool named = !m.action_name(c).empty();
-      if (named && !dtmc) out << m.action_name(c);
-      else out << (c - gs[s]);
+      if (named && !dtmc)
+        out << m.action_name(c);
+      else
+        out << (c - gs[s]);
       if (!m.rewards().empty()) {
         out << " [";
-        for (std::size_t i = 0; i < m.rewards().size(); ++i) out << (i ? ", " : "") << fmt17(m.rewards()[i].choice_reward[c]);
+        for (std::size_t i = 0; i < m.rewards().size(); ++i)
+          out << (i ? ", " : "") << fmt17(m.rewards()[i].choice_reward[c]);
         out << ']';
       }
       out << '\n';
-      for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) out << "\t\t" << m.columns()[j] << " : " << fmt17(m.values()[j]) << '\n';
+      for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j)
+        out << "\t\t" << m.columns()[j] << " : " << fmt17(m.values()[j]) << '\n';
     }
   }
 }

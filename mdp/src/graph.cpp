@@ -38,8 +38,8 @@ void backward_reach(const Model& m, const BitSet* avoid, const BitSet& target, B
 // The same over choice-level predecessor lists: a passable state s owning a choice c into a newly reached
 // state joins when joins(c, s) holds.
 template <class Joins>
-void backward_reach_choices(const BitSet* avoid, const BitSet& target, const BackwardGraph& b,
-                            BitSet& reached, GraphScratch& g, Joins&& joins) {
+void backward_reach_choices(const BitSet* avoid, const BitSet& target, const BackwardGraph& b, BitSet& reached,
+                            GraphScratch& g, Joins&& joins) {
   g.stack.clear();
   reached.for_each([&](std::size_t s) { g.stack.push_back(static_cast<StateIndex>(s)); });
   const std::uint32_t* cps = b.choice_start.data();
@@ -186,8 +186,10 @@ void prob1e(const Model& m, const BitSet* avoid, const BitSet& target, BitSet& o
     for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
       bool ok = choices == nullptr || choices->test(c);
       for (std::uint32_t j = rs[c]; j < rs[c + 1] && ok; ++j) ok = u.test(cols[j]);
-      if (ok) usable.set(c);
-      else all_usable = false;
+      if (ok)
+        usable.set(c);
+      else
+        all_usable = false;
     }
   });
   if (all_usable) {

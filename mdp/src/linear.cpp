@@ -2,8 +2,8 @@
 // for absorbing chains, and their block-by-block solve.
 #include "linear.hpp"
 
-#include <Eigen/Dense>
 #include <klu.h>
+#include <Eigen/Dense>
 
 #include <cmath>
 #include <numeric>
@@ -151,8 +151,7 @@ bool solve_absorbing(AbsorbingSystem& s, LinearSystem& scratch, std::vector<doub
   return true;
 }
 
-bool solve_absorbing_by_blocks(AbsorbingSystem& s, LinearSystem& scratch, std::vector<double>& dense,
-                               BlockScratch& w) {
+bool solve_absorbing_by_blocks(AbsorbingSystem& s, LinearSystem& scratch, std::vector<double>& dense, BlockScratch& w) {
   // Small systems are eliminated whole: the search would cost more than it saves, and the elimination's
   // order is what gets the York models' expected rewards (~2400) within 1e-12 of PRISM's rationals — a few
   // units in the last place that block order can miss.
@@ -173,7 +172,10 @@ bool solve_absorbing_by_blocks(AbsorbingSystem& s, LinearSystem& scratch, std::v
   }
   const std::uint32_t* start = w.start.data();
   tarjan(
-      n, w.target.data(), [start](std::uint32_t v) { return std::pair{start[v], start[v + 1]}; },
+      n, w.target.data(),
+      [start](std::uint32_t v) {
+        return std::pair{start[v], start[v + 1]};
+      },
       [](std::uint32_t) { return true; }, std::views::iota(0u, n), w.tarjan);
   const std::size_t blocks = w.tarjan.start.size() - 1;
   if (blocks == 1) return solve_absorbing(s, scratch, dense, kBlockEliminationLimit);

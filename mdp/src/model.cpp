@@ -26,18 +26,23 @@ std::string sum_fault(double sum, double tolerance) {
 
 std::string_view model_type_name(ModelType type) noexcept {
   switch (type) {
-    case ModelType::kDtmc: return "dtmc";
-    case ModelType::kCtmc: return "ctmc";
-    case ModelType::kMdp: return "mdp";
-    case ModelType::kLts: return "lts";
+    case ModelType::kDtmc:
+      return "dtmc";
+    case ModelType::kCtmc:
+      return "ctmc";
+    case ModelType::kMdp:
+      return "mdp";
+    case ModelType::kLts:
+      return "lts";
   }
   return "mdp";
 }
 
 void Model::set_rates(std::vector<double> rates, std::vector<double> exit_rates) {
   if (rates.size() != transition_count() || exit_rates.size() != state_count()) {
-    throw ModelError("CTMC rates: " + std::to_string(rates.size()) + " rates for " + std::to_string(transition_count()) +
-                     " transitions, " + std::to_string(exit_rates.size()) + " exit rates for " + std::to_string(state_count()) + " states");
+    throw ModelError("CTMC rates: " + std::to_string(rates.size()) + " rates for " +
+                     std::to_string(transition_count()) + " transitions, " + std::to_string(exit_rates.size()) +
+                     " exit rates for " + std::to_string(state_count()) + " states");
   }
   rates_ = std::move(rates);
   exit_rates_ = std::move(exit_rates);
@@ -46,11 +51,15 @@ void Model::set_rates(std::vector<double> rates, std::vector<double> exit_rates)
 
 void Model::set_transition_actions(std::vector<std::string> table, std::vector<std::uint32_t> ids) {
   if (ids.size() != transition_count()) {
-    throw ModelError("transition actions: " + std::to_string(ids.size()) + " for " + std::to_string(transition_count()) + " transitions");
+    throw ModelError("transition actions: " + std::to_string(ids.size()) + " for " +
+                     std::to_string(transition_count()) + " transitions");
   }
-  if (table.empty() || !table.front().empty()) throw ModelError("transition actions: entry 0 of the action table must be \"\"");
+  if (table.empty() || !table.front().empty())
+    throw ModelError("transition actions: entry 0 of the action table must be \"\"");
   for (const std::uint32_t id : ids) {
-    if (id >= table.size()) throw ModelError("transition actions: id " + std::to_string(id) + " outside the table of " + std::to_string(table.size()));
+    if (id >= table.size())
+      throw ModelError("transition actions: id " + std::to_string(id) + " outside the table of " +
+                       std::to_string(table.size()));
   }
   if (!action_ids_.empty() && table.size() < action_table_.size()) {
     throw ModelError("transition actions: the table must extend the choices' action table");
@@ -89,8 +98,8 @@ std::size_t StateValuations::variable_index(std::string_view name) const noexcep
 void Model::set_state_valuations(StateValuations valuations) {
   const std::size_t width = valuations.variables.size();
   if (valuations.is_boolean.size() != width || valuations.values.size() != width * state_count()) {
-    throw ModelError("state valuations: " + std::to_string(valuations.values.size()) + " values of " + std::to_string(width) +
-                     " variables for " + std::to_string(state_count()) + " states");
+    throw ModelError("state valuations: " + std::to_string(valuations.values.size()) + " values of " +
+                     std::to_string(width) + " variables for " + std::to_string(state_count()) + " states");
   }
   valuations_ = std::move(valuations);
 }
@@ -268,13 +277,14 @@ void ModelBuilder::record_action(std::string_view action) {
     action_ids_.assign(row_start_.size() - 1, 0);  // the choices before the first named one
   }
   // One name per distinct action (a string per choice cost zeroconf's parse 1.5 million strings).
-  auto [it, inserted] = action_index_.try_emplace(std::string{action}, static_cast<std::uint32_t>(action_table_.size()));
+  auto [it, inserted] =
+      action_index_.try_emplace(std::string{action}, static_cast<std::uint32_t>(action_table_.size()));
   if (inserted) action_table_.emplace_back(action);
   action_ids_.push_back(it->second);
 }
 
-void detail::build_backward_graph(const Model& m, bool choices, BackwardGraph& out, std::vector<std::uint32_t>& last_seen,
-                                  std::vector<std::uint32_t>& cursor) {
+void detail::build_backward_graph(const Model& m, bool choices, BackwardGraph& out,
+                                  std::vector<std::uint32_t>& last_seen, std::vector<std::uint32_t>& cursor) {
   // Count distinct predecessors per target, prefix-sum, fill in source order (so each list ascends).
   constexpr StateIndex kNone = std::numeric_limits<StateIndex>::max();
   const std::size_t states = m.state_count();
@@ -360,11 +370,12 @@ void ModelBuilder::finish_into(Model& m) {
       check_filled();
       if (any_action_) {
         if (action_ids_.size() != row_start_.size() - 1 || action_table_.empty() || !action_table_.front().empty()) {
-          throw ModelError("choice actions: " + std::to_string(action_ids_.size()) + " ids for " + std::to_string(row_start_.size() - 1) +
-                           " choices (and entry 0 of the table must be \"\")");
+          throw ModelError("choice actions: " + std::to_string(action_ids_.size()) + " ids for " +
+                           std::to_string(row_start_.size() - 1) + " choices (and entry 0 of the table must be \"\")");
         }
         for (const std::uint32_t id : action_ids_) {
-          if (id >= action_table_.size()) throw ModelError("choice actions: id " + std::to_string(id) + " outside the table");
+          if (id >= action_table_.size())
+            throw ModelError("choice actions: id " + std::to_string(id) + " outside the table");
         }
       }
     } catch (...) {
@@ -379,10 +390,14 @@ void ModelBuilder::finish_into(Model& m) {
     // Targets in range: one scan; the offending state and choice are looked up only on error.
     for (std::size_t t = 0; t < columns_.size(); ++t) {
       if (columns_[t] < states) continue;
-      const auto c = static_cast<std::uint32_t>(std::upper_bound(row_start_.begin(), row_start_.end(), static_cast<std::uint32_t>(t)) - row_start_.begin() - 1);
-      const auto st = static_cast<StateIndex>(std::upper_bound(group_start_.begin(), group_start_.end(), c) - group_start_.begin() - 1);
-      reject(st, c - group_start_[st],
-             "target state " + std::to_string(columns_[t]) + " is out of range (" + std::to_string(states) + " states)");
+      const auto c = static_cast<std::uint32_t>(
+          std::upper_bound(row_start_.begin(), row_start_.end(), static_cast<std::uint32_t>(t)) - row_start_.begin() -
+          1);
+      const auto st = static_cast<StateIndex>(std::upper_bound(group_start_.begin(), group_start_.end(), c) -
+                                              group_start_.begin() - 1);
+      reject(
+          st, c - group_start_[st],
+          "target state " + std::to_string(columns_[t]) + " is out of range (" + std::to_string(states) + " states)");
     }
     group_start_.push_back(static_cast<std::uint32_t>(row_start_.size()));
     row_start_.push_back(static_cast<std::uint32_t>(columns_.size()));
@@ -414,7 +429,8 @@ void ModelBuilder::finish_into(Model& m) {
   const std::size_t choices = m.row_start_.size() - 1;
   m.choice_state_.resize(choices);
   for (std::size_t s = 0; s < states; ++s) {
-    for (std::uint32_t c = m.group_start_[s]; c < m.group_start_[s + 1]; ++c) m.choice_state_[c] = static_cast<StateIndex>(s);
+    for (std::uint32_t c = m.group_start_[s]; c < m.group_start_[s + 1]; ++c)
+      m.choice_state_[c] = static_cast<StateIndex>(s);
   }
   if (backward_graph_) {
     detail::build_backward_graph(m, true, m.backward_, backward_last_, backward_cursor_);

@@ -67,8 +67,10 @@ class Parser {
     } else {
       fail("expected 'P' or 'R'");
     }
-    if (accept("max")) p.objective = Objective::kMaximize;
-    else if (accept("min")) p.objective = Objective::kMinimize;
+    if (accept("max"))
+      p.objective = Objective::kMaximize;
+    else if (accept("min"))
+      p.objective = Objective::kMinimize;
     expect("=");
     expect("?");
     expect("[");
@@ -79,7 +81,8 @@ class Parser {
       p.target = disjunction();
     } else {
       StateFormula left = disjunction();
-      if (!peek_word("U") && text_.compare(pos_, 2, "U<") != 0) fail("expected 'U' (only F and U path formulas are supported)");
+      if (!peek_word("U") && text_.compare(pos_, 2, "U<") != 0)
+        fail("expected 'U' (only F and U path formulas are supported)");
       accept("U");
       if (p.kind == Property::Kind::kReward) fail("reward properties take F, not U");
       p.step_bound = bound();
@@ -158,7 +161,8 @@ class Parser {
       const std::size_t digits = end;
       while (end < text_.size() && std::isdigit(static_cast<unsigned char>(text_[end]))) ++end;
       if (end == digits) fail("expected a number after '-'");
-      if (!detail::parse_int(std::string_view(text_).substr(pos_, end - pos_), o.value)) fail("the number does not fit in 64 bits");
+      if (!detail::parse_int(std::string_view(text_).substr(pos_, end - pos_), o.value))
+        fail("the number does not fit in 64 bits");
       pos_ = end;
       return o;
     }
@@ -204,7 +208,8 @@ class Parser {
     while (end < text_.size() && std::isdigit(static_cast<unsigned char>(text_[end]))) ++end;
     if (end == pos_) fail("expected a step count after '<='");
     std::uint64_t k = 0;
-    if (!detail::parse_uint(std::string_view(text_).substr(pos_, end - pos_), k)) fail("the step count after '<=' is too large (at most 2^64 - 1)");
+    if (!detail::parse_uint(std::string_view(text_).substr(pos_, end - pos_), k))
+      fail("the step count after '<=' is too large (at most 2^64 - 1)");
     pos_ = end;
     return k;
   }
@@ -240,7 +245,8 @@ class Parser {
     if (!accept(token)) fail(std::string("expected '") + token + "'");
   }
   [[noreturn]] void fail(const std::string& what) const {
-    throw std::invalid_argument("property '" + printable(text_) + "', at column " + std::to_string(pos_ + 1) + ": " + what);
+    throw std::invalid_argument("property '" + printable(text_) + "', at column " + std::to_string(pos_ + 1) + ": " +
+                                what);
   }
   const std::string& text_;
   const PropertyConstants& constants_;
@@ -260,7 +266,8 @@ StateFormula parse_state_formula(const std::string& text, const PropertyConstant
 std::pair<std::string, std::int64_t> parse_constant(std::string_view definition) {
   const auto eq = definition.find('=');
   std::int64_t value = 0;
-  if (eq == std::string_view::npos || !detail::is_identifier(definition.substr(0, eq)) || !detail::parse_int(definition.substr(eq + 1), value)) {
+  if (eq == std::string_view::npos || !detail::is_identifier(definition.substr(0, eq)) ||
+      !detail::parse_int(definition.substr(eq + 1), value)) {
     throw std::invalid_argument("'" + std::string(definition) + "': expected NAME=INTEGER, e.g. final=8");
   }
   return {std::string(definition.substr(0, eq)), value};
@@ -288,7 +295,8 @@ PropertiesFile read_properties(const std::string& path) {
       const auto open = line.find('"');
       const auto close = open == std::string::npos ? open : line.find('"', open + 1);
       const auto eq = close == std::string::npos ? close : line.find('=', close);
-      if (eq == std::string::npos || trim(line.substr(5, open - 5)).size() != 0 || trim(line.substr(close + 1, eq - close - 1)).size() != 0) {
+      if (eq == std::string::npos || trim(line.substr(5, open - 5)).size() != 0 ||
+          trim(line.substr(close + 1, eq - close - 1)).size() != 0) {
         fail("expected label \"name\" = formula");
       }
       file.labels.emplace_back(line.substr(open + 1, close - open - 1), trim(line.substr(eq + 1)));
@@ -298,11 +306,13 @@ PropertiesFile read_properties(const std::string& path) {
       std::string type, rest;
       words >> type;
       std::getline(words, rest);
-      if (type != "int") fail("only integer constants are supported ('const int name = value'), found 'const " + type + "'");
+      if (type != "int")
+        fail("only integer constants are supported ('const int name = value'), found 'const " + type + "'");
       const auto eq = rest.find('=');
       const std::string name = trim(rest.substr(0, eq));
       if (!detail::is_identifier(name)) fail("expected a constant's name after 'const int', found '" + name + "'");
-      if (file.constants.count(name) != 0 || std::find(file.undefined_constants.begin(), file.undefined_constants.end(), name) != file.undefined_constants.end()) {
+      if (file.constants.count(name) != 0 || std::find(file.undefined_constants.begin(), file.undefined_constants.end(),
+                                                       name) != file.undefined_constants.end()) {
         fail("constant '" + name + "' is declared twice");
       }
       if (eq == std::string::npos) {
@@ -322,11 +332,14 @@ PropertiesFile read_properties(const std::string& path) {
   return file;
 }
 
-std::vector<std::string> read_properties_file(const std::string& path) { return read_properties(path).properties; }
+std::vector<std::string> read_properties_file(const std::string& path) {
+  return read_properties(path).properties;
+}
 
 void define_labels(Model& model, const PropertiesFile& file, const PropertyConstants& constants) {
   for (const auto& [name, formula] : file.labels) {
-    if (name == "init" || name == "deadlock") throw ModelError("label \"" + name + "\" is built in and cannot be defined");
+    if (name == "init" || name == "deadlock")
+      throw ModelError("label \"" + name + "\" is built in and cannot be defined");
     try {
       model.set_label(name, evaluate(model, parse_state_formula(formula, constants)));
     } catch (const std::invalid_argument& e) {
@@ -347,7 +360,8 @@ std::size_t variable_of(const Model& model, const std::string& name) {
     throw ModelError("'" + name + "' is a label of the model: write it quoted, \"" + name + "\"");
   }
   if (v == nullptr) {
-    throw ModelError("'" + name + "' is not a constant, and the model has no state valuations to read it as a variable " +
+    throw ModelError("'" + name +
+                     "' is not a constant, and the model has no state valuations to read it as a variable " +
                      "(give its .sta file)");
   }
   if (index == StateValuations::kNoVariable) {
@@ -376,12 +390,16 @@ BitSet compare(const Model& model, const StateFormula& f) {
     }
     return side;
   };
-  auto spelled = [](const Operand& o) { return o.kind == Operand::Kind::kName ? o.name : o.kind == Operand::Kind::kBoolean ? (o.value ? "true" : "false") : std::to_string(o.value); };
+  auto spelled = [](const Operand& o) {
+    return o.kind == Operand::Kind::kName      ? o.name
+           : o.kind == Operand::Kind::kBoolean ? (o.value ? "true" : "false")
+                                               : std::to_string(o.value);
+  };
   const Side left = side_of(f.sides[0]);
   const Side right = side_of(f.sides[1]);
   if (left.boolean != right.boolean) {
-    throw ModelError("cannot compare " + spelled(f.sides[0]) + " (" + (left.boolean ? "boolean" : "integer") + ") with " +
-                     spelled(f.sides[1]) + " (" + (right.boolean ? "boolean" : "integer") + ")");
+    throw ModelError("cannot compare " + spelled(f.sides[0]) + " (" + (left.boolean ? "boolean" : "integer") +
+                     ") with " + spelled(f.sides[1]) + " (" + (right.boolean ? "boolean" : "integer") + ")");
   }
   if (left.boolean && f.comparison != C::kEqual && f.comparison != C::kNotEqual) {
     throw ModelError("booleans compare with = and != only (" + spelled(f.sides[0]) + ", " + spelled(f.sides[1]) + ")");
@@ -393,12 +411,24 @@ BitSet compare(const Model& model, const StateFormula& f) {
     const std::int64_t b = right.variable == StateValuations::kNoVariable ? right.value : v->value(s, right.variable);
     bool yes = false;
     switch (f.comparison) {
-      case C::kEqual: yes = a == b; break;
-      case C::kNotEqual: yes = a != b; break;
-      case C::kLess: yes = a < b; break;
-      case C::kLessEqual: yes = a <= b; break;
-      case C::kGreater: yes = a > b; break;
-      case C::kGreaterEqual: yes = a >= b; break;
+      case C::kEqual:
+        yes = a == b;
+        break;
+      case C::kNotEqual:
+        yes = a != b;
+        break;
+      case C::kLess:
+        yes = a < b;
+        break;
+      case C::kLessEqual:
+        yes = a <= b;
+        break;
+      case C::kGreater:
+        yes = a > b;
+        break;
+      case C::kGreaterEqual:
+        yes = a >= b;
+        break;
     }
     if (yes) holds.set(s);
   }
@@ -413,22 +443,26 @@ BitSet evaluate(const Model& model, const StateFormula& f) {
     case StateFormula::Kind::kVariable: {
       const std::size_t index = variable_of(model, f.label);
       const StateValuations* v = model.state_valuations();
-      if (v->is_boolean[index] == 0) throw ModelError("variable '" + f.label + "' is an integer: compare it, e.g. " + f.label + "=1");
+      if (v->is_boolean[index] == 0)
+        throw ModelError("variable '" + f.label + "' is an integer: compare it, e.g. " + f.label + "=1");
       BitSet holds(n);
       for (std::size_t s = 0; s < n; ++s) {
         if (v->value(s, index) != 0) holds.set(s);
       }
       return holds;
     }
-    case StateFormula::Kind::kCompare: return compare(model, f);
+    case StateFormula::Kind::kCompare:
+      return compare(model, f);
     case StateFormula::Kind::kStates:
       if (f.states == nullptr || f.states->size() != n) {
-        throw ModelError("a state set of " + std::to_string(f.states == nullptr ? 0 : f.states->size()) + " states used on a model of " +
-                         std::to_string(n) + " states");
+        throw ModelError("a state set of " + std::to_string(f.states == nullptr ? 0 : f.states->size()) +
+                         " states used on a model of " + std::to_string(n) + " states");
       }
       return *f.states;
-    case StateFormula::Kind::kTrue: return BitSet(n, true);
-    case StateFormula::Kind::kFalse: return BitSet(n, false);
+    case StateFormula::Kind::kTrue:
+      return BitSet(n, true);
+    case StateFormula::Kind::kFalse:
+      return BitSet(n, false);
     case StateFormula::Kind::kLabel: {
       const BitSet* set = model.label(f.label);
       if (set == nullptr && f.label == "init") {
@@ -474,19 +508,22 @@ void check(const Model& model, const Property& p, const SolverOptions& options, 
   if (p.objective) {
     objective = *p.objective;
   } else if (type == ModelType::kMdp || type == ModelType::kLts) {
-    throw ModelError(std::string(p.kind == Property::Kind::kReward ? "R=?" : "P=?") + " needs a DTMC or CTMC; this model is " +
-                     (type == ModelType::kLts ? "an LTS" : "an MDP") + ": use " + (p.kind == Property::Kind::kReward ? "Rmax or Rmin" : "Pmax or Pmin"));
+    throw ModelError(std::string(p.kind == Property::Kind::kReward ? "R=?" : "P=?") +
+                     " needs a DTMC or CTMC; this model is " + (type == ModelType::kLts ? "an LTS" : "an MDP") +
+                     ": use " + (p.kind == Property::Kind::kReward ? "Rmax or Rmin" : "Pmax or Pmin"));
   }
   if (type == ModelType::kCtmc && p.step_bound) {
     // F<=t on a CTMC bounds time, not steps: that needs uniformisation of the rates (Model::rates()).
-    throw ModelError("time-bounded properties of CTMCs (F<=t, U<=t) are not supported yet; unbounded ones use the embedded DTMC");
+    throw ModelError(
+        "time-bounded properties of CTMCs (F<=t, U<=t) are not supported yet; unbounded ones use the embedded DTMC");
   }
   const BitSet target = evaluate(model, p.target);
   if (p.kind == Property::Kind::kReward) {
     const RewardStructure* reward = nullptr;
     if (p.reward_index) {
       if (*p.reward_index >= model.rewards().size()) {
-        throw ModelError("no reward structure " + std::to_string(*p.reward_index + 1) + " (the model has " + std::to_string(model.rewards().size()) + ")");
+        throw ModelError("no reward structure " + std::to_string(*p.reward_index + 1) + " (the model has " +
+                         std::to_string(model.rewards().size()) + ")");
       }
       reward = &model.rewards()[*p.reward_index];
     } else {
@@ -505,9 +542,11 @@ void check(const Model& model, const Property& p, const SolverOptions& options, 
       const auto choice = static_cast<std::uint32_t>(negative - values.begin());
       const auto gs = model.group_start();
       const auto state = static_cast<std::uint32_t>(std::upper_bound(gs.begin(), gs.end(), choice) - gs.begin() - 1);
-      throw ModelError("reward structure " + (reward->name.empty() ? std::string("(unnamed)") : "\"" + reward->name + "\"") +
-                       " has a negative reward, " + shortest_decimal(*negative) + " on choice " + std::to_string(choice - gs[state]) +
-                       " of state " + std::to_string(state) + ": expected total rewards need rewards >= 0");
+      throw ModelError("reward structure " +
+                       (reward->name.empty() ? std::string("(unnamed)") : "\"" + reward->name + "\"") +
+                       " has a negative reward, " + shortest_decimal(*negative) + " on choice " +
+                       std::to_string(choice - gs[state]) + " of state " + std::to_string(state) +
+                       ": expected total rewards need rewards >= 0");
     }
     solver.total_reward(model, *reward, target, objective, options, result);
     return;

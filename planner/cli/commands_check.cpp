@@ -59,7 +59,9 @@ std::string worth_of(const mdp::Result& r, const CheckOptions& o) {
   return fmt::format("estimate (epsilon {:g} {})", o.epsilon, o.absolute ? "absolute" : "relative");
 }
 
-std::string value_text(double v) { return std::isinf(v) ? std::string(v > 0 ? "Infinity" : "-Infinity") : fmt::format("{:.17g}", v); }
+std::string value_text(double v) {
+  return std::isinf(v) ? std::string(v > 0 ? "Infinity" : "-Infinity") : fmt::format("{:.17g}", v);
+}
 
 void add_result(nlohmann::ordered_json& j, const mdp::Result& r) {
   j["value"] = json_number(r.value);
@@ -76,9 +78,12 @@ void add_result(nlohmann::ordered_json& j, const mdp::Result& r) {
 nlohmann::ordered_json constants_json(const mdp::prism::ConstantValues& constants) {
   nlohmann::ordered_json j = nlohmann::ordered_json::object();
   for (const auto& [name, v] : constants) {
-    if (v.type == mdp::prism::ValueType::kBool) j[name] = v.integer != 0;
-    else if (v.type == mdp::prism::ValueType::kInt) j[name] = v.integer;
-    else j[name] = json_number(v.real);
+    if (v.type == mdp::prism::ValueType::kBool)
+      j[name] = v.integer != 0;
+    else if (v.type == mdp::prism::ValueType::kInt)
+      j[name] = v.integer;
+    else
+      j[name] = json_number(v.real);
   }
   return j;
 }
@@ -86,10 +91,13 @@ nlohmann::ordered_json constants_json(const mdp::prism::ConstantValues& constant
 // A PRISM-language model: built once per setting of its constants, each property checked per setting of
 // the properties' constants; one result row each, as text or JSON.
 int run_check_prism(const CheckOptions& o) {
-  if (!o.tra.empty() || !o.drn.empty() || !o.explicit_dir.empty() || !o.lab.empty() || !o.sta.empty() || !o.srew.empty() || !o.trew.empty()) {
-    throw std::invalid_argument("give either a PRISM-language model or explicit files (--tra, --drn, --explicit), not both");
+  if (!o.tra.empty() || !o.drn.empty() || !o.explicit_dir.empty() || !o.lab.empty() || !o.sta.empty() ||
+      !o.srew.empty() || !o.trew.empty()) {
+    throw std::invalid_argument(
+        "give either a PRISM-language model or explicit files (--tra, --drn, --explicit), not both");
   }
-  if (!o.model_props.empty() && !o.props_file.empty()) throw std::invalid_argument("give the properties file once (positional or --props)");
+  if (!o.model_props.empty() && !o.props_file.empty())
+    throw std::invalid_argument("give the properties file once (positional or --props)");
   PrismRequest request;
   request.model_path = o.model;
   request.properties_path = o.model_props.empty() ? o.props_file : o.model_props;
@@ -107,11 +115,13 @@ int run_check_prism(const CheckOptions& o) {
   const PrismSources sources = read_prism_sources(request);
   for (const auto& w : sources.model.warnings()) fmt::print(stderr, "warning: {}\n", w);
   if (sources.selected.empty() && o.export_dir.empty()) {
-    throw std::invalid_argument("give at least one property (a properties file, --props FILE or -p TEXT) or --export DIR");
+    throw std::invalid_argument(
+        "give at least one property (a properties file, --props FILE or -p TEXT) or --export DIR");
   }
   const auto settings = model_settings(sources, request);
   if (!o.export_dir.empty() && settings.size() > 1) {
-    throw std::invalid_argument("--export writes one model: give each of the model's constants one value (not a range)");
+    throw std::invalid_argument(
+        "--export writes one model: give each of the model's constants one value (not a range)");
   }
   mdp::Solver solver;
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
@@ -127,9 +137,10 @@ int run_check_prism(const CheckOptions& o) {
       if (!o.json) fmt::print("exported {} files to {}\n", files.size(), o.export_dir);
     }
     if (!o.json) {
-      fmt::print("{}: {}{}, {} states ({} initial), {} transitions, {} choices, {} deadlocks fixed; built in {:.3f} s\n", o.model,
-                 mdp::model_type_name(built.type), model_constants.empty() ? "" : " (" + model_constants + ")", st.states, st.initial_states,
-                 st.transitions, st.choices, st.deadlocks, st.build_seconds);
+      fmt::print(
+          "{}: {}{}, {} states ({} initial), {} transitions, {} choices, {} deadlocks fixed; built in {:.3f} s\n",
+          o.model, mdp::model_type_name(built.type), model_constants.empty() ? "" : " (" + model_constants + ")",
+          st.states, st.initial_states, st.transitions, st.choices, st.deadlocks, st.build_seconds);
     }
     const nlohmann::ordered_json model_json = {{"type", std::string(mdp::model_type_name(built.type))},
                                                {"states", st.states},
@@ -148,8 +159,10 @@ int run_check_prism(const CheckOptions& o) {
       if (!c.result) {
         ++failures;
         j["error"] = c.error;
-        if (o.json) rows.push_back(j);
-        else fmt::print("{}\n  error: {}\n", shown, c.error);
+        if (o.json)
+          rows.push_back(j);
+        else
+          fmt::print("{}\n  error: {}\n", shown, c.error);
         continue;
       }
       const mdp::Result& r = *c.result;
@@ -163,9 +176,12 @@ int run_check_prism(const CheckOptions& o) {
                       {"sweeps", r.sweep_seconds}};
         rows.push_back(j);
       } else {
-        fmt::print("{}\n  value {}  ({}; {}, {} iterations, {})\n  parse {:.3f} s, build {:.3f} s, precompute {:.6f} s, solve {:.6f} s\n", shown,
-                   value_text(r.value), worth_of(r, o), mdp::status_name(r.status), r.iterations, mdp::method_names(r.methods),
-                   sources.parse_seconds, st.build_seconds, r.precompute_seconds, r.solve_seconds);
+        fmt::print(
+            "{}\n  value {}  ({}; {}, {} iterations, {})\n  parse {:.3f} s, build {:.3f} s, precompute {:.6f} s, solve "
+            "{:.6f} s\n",
+            shown, value_text(r.value), worth_of(r, o), mdp::status_name(r.status), r.iterations,
+            mdp::method_names(r.methods), sources.parse_seconds, st.build_seconds, r.precompute_seconds,
+            r.solve_seconds);
       }
     }
     if (o.json && sources.selected.empty()) {
@@ -188,11 +204,13 @@ int run_check(const CheckOptions& o) {
   const auto t0 = Clock::now();
   mdp::Model model;
   // --export DIR without a PRISM-language model is the folder of an export to read (its older name).
-  if (!o.explicit_dir.empty() && !o.export_dir.empty()) throw std::invalid_argument("give the folder to read once (--explicit DIR)");
+  if (!o.explicit_dir.empty() && !o.export_dir.empty())
+    throw std::invalid_argument("give the folder to read once (--explicit DIR)");
   const std::string explicit_dir = !o.explicit_dir.empty() ? o.explicit_dir : o.export_dir;
   const int sources = (o.drn.empty() ? 0 : 1) + (o.tra.empty() ? 0 : 1) + (explicit_dir.empty() ? 0 : 1);
   if (sources > 1) throw std::invalid_argument("give one model: MODEL.prism, --tra FILE, --drn FILE or --explicit DIR");
-  if (!o.sta.empty() && o.tra.empty()) throw std::invalid_argument("--sta goes with --tra (--explicit reads the folder's .sta itself)");
+  if (!o.sta.empty() && o.tra.empty())
+    throw std::invalid_argument("--sta goes with --tra (--explicit reads the folder's .sta itself)");
   mdp::PropertyConstants constants;
   for (const std::string& list : o.constants) {
     // NAME=VALUE, several separated by commas; integers only for explicit models.
@@ -207,7 +225,8 @@ int run_check(const CheckOptions& o) {
       } catch (const std::invalid_argument& e) {
         throw std::invalid_argument(std::string("--const ") + e.what());
       }
-      if (!constants.insert(constant).second) throw std::invalid_argument("--const: '" + constant.first + "' is given twice");
+      if (!constants.insert(constant).second)
+        throw std::invalid_argument("--const: '" + constant.first + "' is given twice");
     }
   }
   if (!o.drn.empty()) {
@@ -215,7 +234,9 @@ int run_check(const CheckOptions& o) {
   } else if (!explicit_dir.empty()) {
     model = mdp::read_prism_explicit(mdp::find_prism_export(explicit_dir));
   } else {
-    if (o.tra.empty()) throw std::invalid_argument("give the model: MODEL.prism [PROPS], --tra FILE [--lab FILE], --drn FILE or --explicit DIR");
+    if (o.tra.empty())
+      throw std::invalid_argument(
+          "give the model: MODEL.prism [PROPS], --tra FILE [--lab FILE], --drn FILE or --explicit DIR");
     mdp::PrismExplicitFiles files;
     files.tra = o.tra;
     files.lab = o.lab;
@@ -232,11 +253,14 @@ int run_check(const CheckOptions& o) {
     const mdp::PropertiesFile file = mdp::read_properties(o.props_file);
     for (const auto& [name, value] : file.constants) {
       if (!constants.emplace(name, value).second) {
-        throw std::invalid_argument("--const " + name + ": " + o.props_file + " defines it already (= " + std::to_string(value) + ")");
+        throw std::invalid_argument("--const " + name + ": " + o.props_file +
+                                    " defines it already (= " + std::to_string(value) + ")");
       }
     }
     for (const auto& name : file.undefined_constants) {
-      if (constants.count(name) == 0) throw std::invalid_argument(o.props_file + ": constant '" + name + "' has no value; give --const " + name + "=VALUE");
+      if (constants.count(name) == 0)
+        throw std::invalid_argument(o.props_file + ": constant '" + name + "' has no value; give --const " + name +
+                                    "=VALUE");
     }
     mdp::define_labels(model, file, constants);
     properties.insert(properties.end(), file.properties.begin(), file.properties.end());
@@ -255,13 +279,18 @@ int run_check(const CheckOptions& o) {
       j["states"] = model.state_count();
       j["choices"] = model.choice_count();
       j["transitions"] = model.transition_count();
-      j["times"] = {{"parse", parse_seconds}, {"precompute", r.precompute_seconds}, {"solve", r.solve_seconds}, {"sweeps", r.sweep_seconds}};
+      j["times"] = {{"parse", parse_seconds},
+                    {"precompute", r.precompute_seconds},
+                    {"solve", r.solve_seconds},
+                    {"sweeps", r.sweep_seconds}};
       results.push_back(j);
     } else {
-      fmt::print("{}\n  value {}  ({}; {}, {} iterations, {})\n  model: {} states, {} choices, {} transitions; "
-                 "parse {:.3f} s, precompute {:.6f} s, solve {:.6f} s\n",
-                 text, value_text(r.value), worth_of(r, o), mdp::status_name(r.status), r.iterations, mdp::method_names(r.methods),
-                 model.state_count(), model.choice_count(), model.transition_count(), parse_seconds, r.precompute_seconds, r.solve_seconds);
+      fmt::print(
+          "{}\n  value {}  ({}; {}, {} iterations, {})\n  model: {} states, {} choices, {} transitions; "
+          "parse {:.3f} s, precompute {:.6f} s, solve {:.6f} s\n",
+          text, value_text(r.value), worth_of(r, o), mdp::status_name(r.status), r.iterations,
+          mdp::method_names(r.methods), model.state_count(), model.choice_count(), model.transition_count(),
+          parse_seconds, r.precompute_seconds, r.solve_seconds);
     }
   }
   if (o.json) fmt::print("{}\n", results.size() == 1 ? results[0].dump(2) : results.dump(2));
@@ -272,29 +301,35 @@ int run_check(const CheckOptions& o) {
 
 Command register_check(CLI::App& app) {
   auto o = std::make_shared<CheckOptions>();
-  auto* sub = app.add_subcommand("check",
-                                 "Model-check a PRISM-language model (MODEL.prism|.pm|.nm|.sm [PROPS]) or an explicit one "
-                                 "(PRISM .tra/.lab/.sta/.srew/.trew, or Storm DRN)");
+  auto* sub =
+      app.add_subcommand("check",
+                         "Model-check a PRISM-language model (MODEL.prism|.pm|.nm|.sm [PROPS]) or an explicit one "
+                         "(PRISM .tra/.lab/.sta/.srew/.trew, or Storm DRN)");
   sub->add_option("model", o->model, "PRISM-language model file (dtmc, mdp, ctmc), read natively");
   sub->add_option("properties", o->model_props, "PRISM properties file for the model");
   sub->add_option("--tra", o->tra, "PRISM transitions file (.tra, or .tra.gz)");
   sub->add_option("--lab", o->lab, "PRISM labels file (.lab); its \"init\" label gives the initial state");
-  sub->add_option("--sta", o->sta, "PRISM states file (.sta): the variables' values, for properties such as F (end & s=3)");
-  sub->add_option("--const", o->constants,
-                  "Constants, NAME=VALUE[,NAME=VALUE...]; for PRISM-language models also ranges NAME=LOW:HIGH or LOW:STEP:HIGH "
-                  "(one result per combination) (repeatable)");
+  sub->add_option("--sta", o->sta,
+                  "PRISM states file (.sta): the variables' values, for properties such as F (end & s=3)");
+  sub->add_option(
+      "--const", o->constants,
+      "Constants, NAME=VALUE[,NAME=VALUE...]; for PRISM-language models also ranges NAME=LOW:HIGH or LOW:STEP:HIGH "
+      "(one result per combination) (repeatable)");
   sub->add_option("--srew", o->srew, "PRISM state rewards (repeatable; the file's header names the structure)");
   sub->add_option("--trew", o->trew, "PRISM transition rewards (repeatable)");
   sub->add_option("--drn", o->drn, "Storm DRN file instead of the PRISM files");
-  sub->add_option("--prop,-p", o->properties,
-                  "Property, e.g. 'Pmax=? [F \"goal\"]', 'Pmin=? [!\"a\" U \"b\"]', 'R{\"time\"}min=? [F \"done\"]' (repeatable)")
-  ;
+  sub->add_option(
+      "--prop,-p", o->properties,
+      "Property, e.g. 'Pmax=? [F \"goal\"]', 'Pmin=? [!\"a\" U \"b\"]', 'R{\"time\"}min=? [F \"done\"]' (repeatable)");
   sub->add_option("--props", o->props_file, "PRISM properties file: its properties, labels and constants");
-  sub->add_option("--explicit", o->explicit_dir, "Folder written by prism -exportmodel DIR/NAME.all (.tra/.lab/.sta/.srew/.trew, .gz too)");
-  sub->add_option("--export", o->export_dir,
-                  "With a PRISM-language model: write its explicit files (as prism -exportmodel DIR/MODEL.all) into this folder. "
-                  "Without one: the same as --explicit (an export to read)");
-  sub->add_option("--max-states", o->max_states, "PRISM-language models: the most reachable states to explore before stopping with an error")
+  sub->add_option("--explicit", o->explicit_dir,
+                  "Folder written by prism -exportmodel DIR/NAME.all (.tra/.lab/.sta/.srew/.trew, .gz too)");
+  sub->add_option(
+      "--export", o->export_dir,
+      "With a PRISM-language model: write its explicit files (as prism -exportmodel DIR/MODEL.all) into this folder. "
+      "Without one: the same as --explicit (an export to read)");
+  sub->add_option("--max-states", o->max_states,
+                  "PRISM-language models: the most reachable states to explore before stopping with an error")
       ->check(CLI::PositiveNumber);
   sub->add_option("--threads", o->threads, "PRISM-language models: threads building the model (0: one per core)");
   sub->add_option("--method", o->method, "auto | exact (LU, policy iteration) | vi (Gauss-Seidel) | ii (interval)")
@@ -303,8 +338,9 @@ Command register_check(CLI::App& app) {
   sub->add_flag("--absolute", o->absolute, "Epsilon is absolute (default: relative)");
   sub->add_flag("--sound", o->sound, "Guaranteed bounds [lower, upper] (interval iteration where not exact)");
   sub->add_option("--max-iterations", o->max_iterations, "Iteration cap per SCC");
-  sub->add_flag("--no-fma", o->no_fma,
-                "Sweeps without fused multiply-adds: the same iterates on every machine (default: FMA where the CPU has it)");
+  sub->add_flag(
+      "--no-fma", o->no_fma,
+      "Sweeps without fused multiply-adds: the same iterates on every machine (default: FMA where the CPU has it)");
   sub->add_flag("--json", o->json, "Machine-readable output");
   return {sub, [o] { return run_check(*o); }};
 }

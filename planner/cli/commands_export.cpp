@@ -32,7 +32,8 @@ int run_export(const ExportOptions& o) {
   for (core::NodeId v : o.path) require_node(env, o.environment, "--path", v);
   for (std::size_t i = 0; i < o.path.size(); ++i) {
     if (i + 1 < o.path.size() && env.find_edge(o.path[i], o.path[i + 1]) == core::kNoEdge) {
-      throw std::invalid_argument(fmt::format("--path: no edge {} -> {} in {}", o.path[i], o.path[i + 1], o.environment));
+      throw std::invalid_argument(
+          fmt::format("--path: no edge {} -> {} in {}", o.path[i], o.path[i + 1], o.environment));
     }
   }
   core::HeatOverlay heat(env);
@@ -42,21 +43,24 @@ int run_export(const ExportOptions& o) {
     require_node(env, o.environment, "--human", o.human);
     require_node(env, o.environment, "--human-to", o.human_to);
     planner::HumanModel human_model(env);
-    const planner::Path& human =
-        planner::heat_from_human(env, human_model, *o.human, o.human_to, planner::heat_options(profile_option(o.profile)), heat);
+    const planner::Path& human = planner::heat_from_human(env, human_model, *o.human, o.human_to,
+                                                          planner::heat_options(profile_option(o.profile)), heat);
     map = &heat;
     comment += fmt::format("; heat map of a human at {} predicted {}", *o.human, fmt::join(human.nodes, " "));
   }
   std::ostringstream text;
-  planner::write_prism_model(text, env, map, o.path.front(), o.path.back(), planner::policy_from_path(env, o.path), comment);
+  planner::write_prism_model(text, env, map, o.path.front(), o.path.back(), planner::policy_from_path(env, o.path),
+                             comment);
   const bool to_stdout = o.output.empty() || o.output == "-";
   if (!to_stdout) core::write_file_atomically(o.output, text.str());
   if (o.json) {
-    nlohmann::ordered_json out{{"environment", o.environment}, {"path", o.path}, {"start", o.path.front()},
-                               {"final", o.path.back()}, {"heated", o.human.has_value()},
-                               {"property", "Pmax=? [ F (end & s=final) ]"}};
-    if (to_stdout) out["model"] = text.str();
-    else out["file"] = o.output;
+    nlohmann::ordered_json out{{"environment", o.environment},  {"path", o.path},
+                               {"start", o.path.front()},       {"final", o.path.back()},
+                               {"heated", o.human.has_value()}, {"property", "Pmax=? [ F (end & s=final) ]"}};
+    if (to_stdout)
+      out["model"] = text.str();
+    else
+      out["file"] = o.output;
     fmt::print("{}\n", out.dump(2));
   } else if (to_stdout) {
     fmt::print("{}", text.str());
@@ -70,7 +74,8 @@ int run_export(const ExportOptions& o) {
 
 Command register_export(CLI::App& app) {
   auto o = std::make_shared<ExportOptions>();
-  auto* sub = app.add_subcommand("export-prism", "Write a path's validation model as PRISM-language text (the original's shape)");
+  auto* sub = app.add_subcommand("export-prism",
+                                 "Write a path's validation model as PRISM-language text (the original's shape)");
   sub->add_option("environment", o->environment, "Environment JSON file")->required();
   sub->add_option("--path", o->path, "The path, e.g. 25,10,11,14,17")->delimiter(',')->required();
   sub->add_option("-o,--output", o->output, "Output file (written atomically; default or '-': stdout)");

@@ -27,24 +27,24 @@ int run_info(const InfoOptions& options) {
     nlohmann::ordered_json histogram = nlohmann::ordered_json::object();
     for (const auto& [level, count] : s.risk_histogram) histogram[level] = count;
     nlohmann::ordered_json out{{"file", options.environment},
-                       {"name", s.name},
-                       {"nodes", s.nodes},
-                       {"edges", s.edges},
-                       {"directed_edges", s.directed_edges},
-                       {"directed", s.directed},
-                       {"risk_histogram", histogram},
-                       {"degree", {{"min", s.min_degree}, {"max", s.max_degree}}},
-                       {"components", s.components},
-                       {"connected", s.connected},
-                       {"positions", s.has_positions},
-                       {"safe_nodes", s.safe_nodes},
-                       {"missions", s.missions},
-                       {"warnings", loaded.warnings}};
+                               {"name", s.name},
+                               {"nodes", s.nodes},
+                               {"edges", s.edges},
+                               {"directed_edges", s.directed_edges},
+                               {"directed", s.directed},
+                               {"risk_histogram", histogram},
+                               {"degree", {{"min", s.min_degree}, {"max", s.max_degree}}},
+                               {"components", s.components},
+                               {"connected", s.connected},
+                               {"positions", s.has_positions},
+                               {"safe_nodes", s.safe_nodes},
+                               {"missions", s.missions},
+                               {"warnings", loaded.warnings}};
     fmt::print("{}\n", out.dump(2));
     return 0;
   }
-  fmt::print("{}: {} nodes, {} edges ({} moves), {}\n", s.name.empty() ? options.environment : s.name, s.nodes,
-             s.edges, s.directed_edges, s.directed ? "directed" : "undirected");
+  fmt::print("{}: {} nodes, {} edges ({} moves), {}\n", s.name.empty() ? options.environment : s.name, s.nodes, s.edges,
+             s.directed_edges, s.directed ? "directed" : "undirected");
   std::string histogram;
   for (const auto& [level, count] : s.risk_histogram) {
     histogram += fmt::format("{}{}={}", histogram.empty() ? "" : " ", level, count);

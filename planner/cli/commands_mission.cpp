@@ -44,7 +44,8 @@ int run_mission(const MissionOptions& o) {
           break;
         }
       }
-      if (m == nullptr) throw std::invalid_argument(fmt::format("{}: no mission with tasks; give --tasks", o.environment));
+      if (m == nullptr)
+        throw std::invalid_argument(fmt::format("{}: no mission with tasks; give --tasks", o.environment));
     }
     tasks = m->unordered_tasks;
     if (!end) end = m->end;
@@ -53,10 +54,16 @@ int run_mission(const MissionOptions& o) {
   planner::MissionPlanner planner(env, profile_option(o.profile));
   const auto plan = planner.plan(o.start, tasks, end);
   if (o.json) {
-    nlohmann::ordered_json out{{"environment", o.environment}, {"profile", o.profile}, {"tasks_from", source},
-                               {"start", o.start}, {"tasks", tasks}, {"plan", plan.order},
-                               {"success_product", plan.success_product}, {"distance", plan.distance},
-                               {"shortest_plan", plan.shortest_order}, {"shortest_distance", plan.shortest_distance}};
+    nlohmann::ordered_json out{{"environment", o.environment},
+                               {"profile", o.profile},
+                               {"tasks_from", source},
+                               {"start", o.start},
+                               {"tasks", tasks},
+                               {"plan", plan.order},
+                               {"success_product", plan.success_product},
+                               {"distance", plan.distance},
+                               {"shortest_plan", plan.shortest_order},
+                               {"shortest_distance", plan.shortest_distance}};
     out["end"] = end ? nlohmann::ordered_json(*end) : nlohmann::ordered_json(nullptr);
     fmt::print("{}\n", out.dump(2));
     return 0;
@@ -64,7 +71,8 @@ int run_mission(const MissionOptions& o) {
   fmt::print("mission from {} ({}, profile {})\n", o.start, source, o.profile);
   fmt::print("  most likely to succeed: {}  product {:.16g}  distance {:.2f}\n", fmt::join(plan.order, " "),
              plan.success_product, plan.distance);
-  fmt::print("  shortest:               {}  distance {:.2f}\n", fmt::join(plan.shortest_order, " "), plan.shortest_distance);
+  fmt::print("  shortest:               {}  distance {:.2f}\n", fmt::join(plan.shortest_order, " "),
+             plan.shortest_distance);
   return 0;
 }
 

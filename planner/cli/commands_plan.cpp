@@ -40,10 +40,10 @@ nlohmann::ordered_json candidate_json(const planner::Candidate& c) {
 
 std::string describe(const char* name, const planner::Candidate& c) {
   if (!c.path.found) return fmt::format("  {:<12} no path\n", name);
-  return fmt::format("  {:<12} {}  length {:.3f}  prod Ps {:.6f}  validated P(success) {:.10f}{}  E[distance] {:.4f}\n",
-                     name, fmt::join(c.path.nodes, " "), c.path.length, c.path.success_product,
-                     c.validation.success_probability, c.validation.guarantee == mdp::Guarantee::kExact ? " (exact)" : "",
-                     c.validation.expected_distance);
+  return fmt::format(
+      "  {:<12} {}  length {:.3f}  prod Ps {:.6f}  validated P(success) {:.10f}{}  E[distance] {:.4f}\n", name,
+      fmt::join(c.path.nodes, " "), c.path.length, c.path.success_product, c.validation.success_probability,
+      c.validation.guarantee == mdp::Guarantee::kExact ? " (exact)" : "", c.validation.expected_distance);
 }
 
 int run_plan(const PlanOptions& o) {
@@ -79,7 +79,9 @@ int run_plan(const PlanOptions& o) {
     out["profile"] = o.profile;
     out["from"] = o.from;
     out["to"] = o.to;
-    if (o.human) out["human"] = {{"node", *o.human}, {"predicted_path", human_path.nodes}, {"heated_edges", heat.heated_edges().size()}};
+    if (o.human)
+      out["human"] = {
+          {"node", *o.human}, {"predicted_path", human_path.nodes}, {"heated_edges", heat.heated_edges().size()}};
     out["distance_path"] = candidate_json(plan.distance);
     out["probability_path"] = candidate_json(plan.probability);
     if (plan.optimal) {
@@ -96,7 +98,8 @@ int run_plan(const PlanOptions& o) {
   fmt::print("{}", describe("distance", plan.distance));
   fmt::print("{}", describe("probability", plan.probability));
   if (plan.optimal) fmt::print("{}", describe("optimal", *plan.optimal));
-  fmt::print("  selected     {} ({})\n", planner::selection_name(plan.selected), fmt::join(plan.chosen().path.nodes, " "));
+  fmt::print("  selected     {} ({})\n", planner::selection_name(plan.selected),
+             fmt::join(plan.chosen().path.nodes, " "));
   return 0;
 }
 
@@ -112,7 +115,8 @@ Command register_plan(CLI::App& app) {
   sub->add_option("--human-to", o->human_to, "Human's goal: the predicted path is the shortest path to it");
   add_profile_option(*sub, o->profile, "paper (default) or york2022");
   sub->add_flag("--optimal", o->optimal, "Also synthesise the optimal policy's path (Pmax over the full MDP)");
-  sub->add_option("--select", o->select, "algorithm1 (default) or optimal")->check(CLI::IsMember({"algorithm1", "optimal"}));
+  sub->add_option("--select", o->select, "algorithm1 (default) or optimal")
+      ->check(CLI::IsMember({"algorithm1", "optimal"}));
   sub->add_option("--touch-scale", o->touch_scale, "Heat factor of edges touching the human's path (default 0.90)")
       ->check(CLI::Range(0.0, 1.0));
   sub->add_flag("--json", o->json, "Machine-readable output");

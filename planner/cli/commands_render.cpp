@@ -41,7 +41,8 @@ int run_render(const RenderCliOptions& o) {
   core::HeatOverlay heat(env);
   planner::HumanModel human_model(env);
   if (o.human) {
-    const planner::Path& human = planner::heat_from_human(env, human_model, *o.human, o.human_to, planner::heat_options(profile), heat);
+    const planner::Path& human =
+        planner::heat_from_human(env, human_model, *o.human, o.human_to, planner::heat_options(profile), heat);
     r.heat = &heat;
     r.human = o.human;
     r.human_path = human.nodes;
@@ -55,23 +56,28 @@ int run_render(const RenderCliOptions& o) {
       return fmt::format("{}{}: P = {:.4f}", name, selected ? " (selected)" : "", c.validation.success_probability);
     };
     if (plan.distance.path.found)
-      r.paths.push_back({plan.distance.path.nodes, label("distance", plan.distance, plan.selected == planner::Selection::kDistance), "#1565c0"});
+      r.paths.push_back({plan.distance.path.nodes,
+                         label("distance", plan.distance, plan.selected == planner::Selection::kDistance), "#1565c0"});
     if (plan.probability.path.found)
       r.paths.push_back({plan.probability.path.nodes,
-                         label("probability", plan.probability, plan.selected == planner::Selection::kProbability), "#6a1b9a"});
+                         label("probability", plan.probability, plan.selected == planner::Selection::kProbability),
+                         "#6a1b9a"});
     r.title += fmt::format(" — robot {} -> {} ({} profile)", *o.from, *o.to, o.profile);
   }
   const std::string svg = planner::render_svg(env, r);
   const bool to_stdout = o.output.empty() || o.output == "-";
   if (!to_stdout) core::write_file_atomically(o.output, svg);
   if (o.json) {
-    nlohmann::ordered_json out{{"environment", o.environment}, {"title", r.title}, {"positions", env.has_positions() ? "file" : "layout"}};
+    nlohmann::ordered_json out{
+        {"environment", o.environment}, {"title", r.title}, {"positions", env.has_positions() ? "file" : "layout"}};
     nlohmann::ordered_json paths = nlohmann::ordered_json::array();
     for (const auto& p : r.paths) paths.push_back({{"label", p.label}, {"nodes", p.nodes}, {"colour", p.colour}});
     out["paths"] = paths;
     out["heated_edges"] = r.heat != nullptr ? r.heat->heated_edges().size() : 0;
-    if (to_stdout) out["svg"] = svg;
-    else out["file"] = o.output;
+    if (to_stdout)
+      out["svg"] = svg;
+    else
+      out["file"] = o.output;
     fmt::print("{}\n", out.dump(2));
   } else if (to_stdout) {
     fmt::print("{}", svg);
@@ -85,7 +91,8 @@ int run_render(const RenderCliOptions& o) {
 
 Command register_render(CLI::App& app) {
   auto o = std::make_shared<RenderCliOptions>();
-  auto* sub = app.add_subcommand("render", "Draw the home as SVG: risk levels, paths, the human, heated and blocked moves");
+  auto* sub =
+      app.add_subcommand("render", "Draw the home as SVG: risk levels, paths, the human, heated and blocked moves");
   sub->add_option("environment", o->environment, "Environment JSON file")->required();
   sub->add_option("-o,--output", o->output, "SVG file (written atomically; default or '-': stdout)");
   sub->add_option("--path", o->path, "A path to draw, e.g. 25,10,11,14,17")->delimiter(',');

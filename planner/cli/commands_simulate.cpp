@@ -45,7 +45,8 @@ std::vector<double> parse_levels(const std::string& text) {
     std::vector<std::string> parts;
     std::stringstream in(text);
     for (std::string p; std::getline(in, p, ':');) parts.push_back(p);
-    if (parts.size() != 3) throw std::invalid_argument(fmt::format("--uncertainty '{}': a range is FROM:TO:STEP", text));
+    if (parts.size() != 3)
+      throw std::invalid_argument(fmt::format("--uncertainty '{}': a range is FROM:TO:STEP", text));
     const double from = parse_number(parts[0], "--uncertainty"), to = parse_number(parts[1], "--uncertainty"),
                  step = parse_number(parts[2], "--uncertainty");
     if (!(step > 0.0)) throw std::invalid_argument(fmt::format("--uncertainty '{}': STEP must be positive", text));
@@ -86,7 +87,8 @@ planner::MissionSpec choose_mission(const core::Environment& env, const std::str
     if (m == nullptr) {
       std::vector<std::string> names;
       for (const auto& x : env.missions()) names.push_back(x.name);
-      throw std::invalid_argument(fmt::format("{}: no mission '{}' (missions: {})", file, name, fmt::join(names, ", ")));
+      throw std::invalid_argument(
+          fmt::format("{}: no mission '{}' (missions: {})", file, name, fmt::join(names, ", ")));
     }
   } else {
     // The profile's own mission when the file has it (the bungalow's), else the first with tasks and an end.
@@ -95,7 +97,8 @@ planner::MissionSpec choose_mission(const core::Environment& env, const std::str
       if (m != nullptr) break;
       if (!candidate.unordered_tasks.empty() && candidate.end) m = &candidate;
     }
-    if (m == nullptr) throw std::invalid_argument(fmt::format("{}: no mission with tasks and an end; give --mission", file));
+    if (m == nullptr)
+      throw std::invalid_argument(fmt::format("{}: no mission with tasks and an end; give --mission", file));
   }
   if (m->unordered_tasks.empty() || !m->end) {
     throw std::invalid_argument(fmt::format("{}: mission '{}' needs unordered tasks and an end node", file, m->name));
@@ -129,15 +132,17 @@ void print_table(const planner::CampaignResult& r) {
                l.redirect_percent(), l.max_redirects, l.mean_steps(), l.validations, right);
   }
   fmt::print(
-      "(paper: Table 1 as printed; 'paper' count and max: the original runs' Results.txt; z: two-proportion test of our "
+      "(paper: Table 1 as printed; 'paper' count and max: the original runs' Results.txt; z: two-proportion test of "
+      "our "
       "success rate against them, * = differs at the 99% level)\n");
   const double episodes = static_cast<double>(r.total_episodes());
   if (r.wall_seconds > 0.0 && episodes > 0) {
-    fmt::print("{:.0f} episodes, {} steps, {} validations in {:.2f} s on {} threads: {:.0f} episodes/s, {:.0f} steps/s, "
-               "{:.0f} validations/s\n",
-               episodes, r.total_steps(), r.total_validations(), r.wall_seconds, r.threads, episodes / r.wall_seconds,
-               static_cast<double>(r.total_steps()) / r.wall_seconds,
-               static_cast<double>(r.total_validations()) / r.wall_seconds);
+    fmt::print(
+        "{:.0f} episodes, {} steps, {} validations in {:.2f} s on {} threads: {:.0f} episodes/s, {:.0f} steps/s, "
+        "{:.0f} validations/s\n",
+        episodes, r.total_steps(), r.total_validations(), r.wall_seconds, r.threads, episodes / r.wall_seconds,
+        static_cast<double>(r.total_steps()) / r.wall_seconds,
+        static_cast<double>(r.total_validations()) / r.wall_seconds);
   }
 }
 
@@ -195,18 +200,18 @@ void narrate(const planner::EpisodeResult& e, const std::vector<planner::TraceSt
                             t.consecutive_holds, t.human_task ? *t.human_task : 0);
         break;
     }
-    const std::string human = t.human_from == t.human_to
-                                  ? fmt::format("human stays at {} ({})", t.human_from, planner::human_move_name(t.human_move))
-                                  : fmt::format("human {} -> {} ({})", t.human_from, t.human_to,
-                                                planner::human_move_name(t.human_move));
+    const std::string human =
+        t.human_from == t.human_to
+            ? fmt::format("human stays at {} ({})", t.human_from, planner::human_move_name(t.human_move))
+            : fmt::format("human {} -> {} ({})", t.human_from, t.human_to, planner::human_move_name(t.human_move));
     if (validated && t.robot_from != t.robot_target) {
       robot += fmt::format(" [{} path to {}, Pmax {:.4f}]", planner::selection_name(t.selected), t.robot_target,
                            t.path_success);
     }
     fmt::print("  step {:>3}: {}; {}\n", t.step, human, robot);
   }
-  fmt::print("  => {} after {} steps, {} holds, {} redirects, {} validations\n", planner::episode_outcome_name(e.outcome),
-             e.steps, e.holds, e.redirects, e.validations);
+  fmt::print("  => {} after {} steps, {} holds, {} redirects, {} validations\n",
+             planner::episode_outcome_name(e.outcome), e.steps, e.holds, e.redirects, e.validations);
 }
 
 class ProgressBar {
@@ -217,8 +222,8 @@ class ProgressBar {
     const double f = static_cast<double>(done) / static_cast<double>(total);
     const int filled = static_cast<int>(f * 30);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    fmt::print(stderr, "\r[{:<30}] {:5.1f}%  {}/{} episodes  {:.1f} s", std::string(static_cast<std::size_t>(filled), '#'),
-               100.0 * f, done, total, seconds);
+    fmt::print(stderr, "\r[{:<30}] {:5.1f}%  {}/{} episodes  {:.1f} s",
+               std::string(static_cast<std::size_t>(filled), '#'), 100.0 * f, done, total, seconds);
     if (done == total) fmt::print(stderr, "\n");
     std::fflush(stderr);
   }
@@ -280,7 +285,8 @@ int run_simulate(const SimulateOptions& o) {
       if (!o.json) narrate(e, trace, executive.mission_plan(e.robot_start).order, u, *o.trace, c.executive.validate);
       if (!o.out.empty()) {
         fs::create_directories(o.out);
-        core::write_file_atomically(fs::path(o.out) / fmt::format("trace_u{}_e{}.csv", u, *o.trace), trace_to_csv(trace));
+        core::write_file_atomically(fs::path(o.out) / fmt::format("trace_u{}_e{}.csv", u, *o.trace),
+                                    trace_to_csv(trace));
       }
     }
     if (o.episodes == 0) return 0;
@@ -312,7 +318,9 @@ int run_merge(const MergeOptions& o) {
   std::vector<std::string> sources;
   for (const auto& input : o.inputs) {
     const fs::path file = fs::is_directory(input) ? fs::path(input) / "results.json" : fs::path(input);
-    if (!fs::exists(file)) throw std::invalid_argument(fmt::format("{}: no such file (expected a result of carepath simulate --out)", file.string()));
+    if (!fs::exists(file))
+      throw std::invalid_argument(
+          fmt::format("{}: no such file (expected a result of carepath simulate --out)", file.string()));
     sources.push_back(file.string());
     parts.push_back(planner::campaign_from_json(core::read_file(file), file.string()));
   }
@@ -338,22 +346,25 @@ int run_merge(const MergeOptions& o) {
 
 Command register_simulate(CLI::App& app) {
   auto o = std::make_shared<SimulateOptions>();
-  auto* sub = app.add_subcommand("simulate", "Run the paper's evaluation: episodes of a mission over uncertainty levels");
+  auto* sub =
+      app.add_subcommand("simulate", "Run the paper's evaluation: episodes of a mission over uncertainty levels");
   sub->add_option("environment", o->environment, "Environment JSON file")->required();
   sub->add_option("--mission", o->mission,
                   "Mission of the environment (default: paper_evaluation for paper, code_mission_one for york2022)");
   sub->add_option("--uncertainty", o->uncertainty, "Levels: a list 0,0.3,1 or a range FROM:TO:STEP (default 0:1:0.1)");
   sub->add_option("--episodes", o->episodes, "Episodes per level (default 25000)");
   add_profile_option(*sub, o->profile, "paper (default) or york2022");
-  sub->add_option("--validate", o->validate, "Algorithm 1's validation at every step: on | off (default: paper on, york2022 off)")
+  sub->add_option("--validate", o->validate,
+                  "Algorithm 1's validation at every step: on | off (default: paper on, york2022 off)")
       ->check(CLI::IsMember({"on", "off"}));
   sub->add_option("--threads", o->threads, "Worker threads (default: all cores)");
   sub->add_option("--seed", o->seed, "Seed of the episodes' streams (default 2022)");
   sub->add_option("--shard", o->shard, "Run slice K of N of every level's episodes (K/N, 1-based)");
   sub->add_option("--out", o->out, "Write results.json, results.csv and success.svg (and traces) into this directory");
   sub->add_flag("--json", o->json, "Print the result as JSON");
-  sub->add_option("--trace", o->trace, "Narrate episode K of each level (and write its step CSV with --out); with "
-                                       "--episodes 0 only that");
+  sub->add_option("--trace", o->trace,
+                  "Narrate episode K of each level (and write its step CSV with --out); with "
+                  "--episodes 0 only that");
   sub->add_option("--touch-scale", o->touch_scale, "Heat factor of edges touching the human's path (default 0.90)")
       ->check(CLI::Range(0.0, 1.0));
   sub->add_option("--threshold", o->threshold, "Move threshold: hold below this success probability (default 0.9)")
@@ -365,8 +376,9 @@ Command register_simulate(CLI::App& app) {
                   "safe-nodes-not-in-plan (before 2022-05-17) | safe-list-exhausted | safe-list-per-episode")
       ->check(CLI::IsMember({"safe-nodes", "table1-as-run", "safe-list-per-run", "safe-nodes-not-in-plan",
                              "safe-list-exhausted", "safe-list-per-episode"}));
-  sub->add_option("--set", o->settings, "Set any behaviour option by its JSON name, e.g. plan_before_human_moves=true "
-                                        "(repeatable; applied last)");
+  sub->add_option("--set", o->settings,
+                  "Set any behaviour option by its JSON name, e.g. plan_before_human_moves=true "
+                  "(repeatable; applied last)");
   sub->add_flag("--quiet", o->quiet, "No progress bar");
   return {sub, [o] { return run_simulate(*o); }};
 }

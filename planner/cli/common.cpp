@@ -33,7 +33,8 @@ nlohmann::ordered_json json_number(double v) {
 void require_node(const core::Environment& env, const std::string& file, const char* option,
                   std::optional<core::NodeId> id) {
   if (id && !env.has_node(*id)) {
-    throw std::invalid_argument(fmt::format("{} {}: no such node in {} (nodes 1..{})", option, *id, file, env.node_count()));
+    throw std::invalid_argument(
+        fmt::format("{} {}: no such node in {} (nodes 1..{})", option, *id, file, env.node_count()));
   }
 }
 

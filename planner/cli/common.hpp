@@ -20,7 +20,8 @@ namespace carepath::cli {
 [[nodiscard]] core::LoadedEnvironment load_environment(const std::string& file);
 
 /// Adds --profile (paper or york2022, checked) to a subcommand.
-void add_profile_option(CLI::App& sub, std::string& profile, const std::string& description = "paper (default) or york2022");
+void add_profile_option(CLI::App& sub, std::string& profile,
+                        const std::string& description = "paper (default) or york2022");
 
 /// The --profile value as a Profile; throws std::invalid_argument naming the option when it is neither.
 [[nodiscard]] planner::Profile profile_option(const std::string& profile);

@@ -68,17 +68,22 @@ const std::set<std::string, std::less<>> kIgnoredFlags{
     // output and book-keeping
     "fixdl", "nocompact", "noprobchecks", "zerorewardcheck", "nopre", "pre", "prob0", "prob1", "noprob0", "noprob1",
     "verbose", "v", "extraddinfo", "extrareachinfo", "noexportheaders", "exportlabels", "exportstates"};
-const std::set<std::string, std::less<>> kIgnoredWithValue{"javamaxmem", "javastack", "cuddmaxmem", "cuddepsilon", "timeout",
-                                                           "sbmax", "gsmax", "sbl", "gsl", "mainlog", "log", "omega"};
+const std::set<std::string, std::less<>> kIgnoredWithValue{"javamaxmem", "javastack", "cuddmaxmem", "cuddepsilon",
+                                                           "timeout",    "sbmax",     "gsmax",      "sbl",
+                                                           "gsl",        "mainlog",   "log",        "omega"};
 
 Switches parse_switches(const std::vector<std::string>& args) {
   Switches s;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     if (a.size() < 2 || a[0] != '-' || (a[1] >= '0' && a[1] <= '9')) {
-      if (s.model.empty()) s.model = a;
-      else if (s.properties_file.empty()) s.properties_file = a;
-      else throw std::invalid_argument("Invalid argument syntax: " + a + " (one model file and one properties file at most)");
+      if (s.model.empty())
+        s.model = a;
+      else if (s.properties_file.empty())
+        s.properties_file = a;
+      else
+        throw std::invalid_argument("Invalid argument syntax: " + a +
+                                    " (one model file and one properties file at most)");
       continue;
     }
     const std::string name = a.substr(a[1] == '-' ? 2 : 1);
@@ -116,15 +121,18 @@ Switches parse_switches(const std::vector<std::string>& args) {
       const std::string v = value();
       char* end = nullptr;
       s.epsilon = std::strtod(v.c_str(), &end);
-      if (end != v.c_str() + v.size() || !(s.epsilon > 0)) throw std::invalid_argument("Invalid value for -" + name + " switch: " + v);
+      if (end != v.c_str() + v.size() || !(s.epsilon > 0))
+        throw std::invalid_argument("Invalid value for -" + name + " switch: " + v);
     } else if (name == "maxiters") {
       const std::string v = value();
       const auto r = std::from_chars(v.data(), v.data() + v.size(), s.max_iterations);
-      if (r.ec != std::errc{} || r.ptr != v.data() + v.size() || s.max_iterations == 0) throw std::invalid_argument("Invalid value for -maxiters switch: " + v);
+      if (r.ec != std::errc{} || r.ptr != v.data() + v.size() || s.max_iterations == 0)
+        throw std::invalid_argument("Invalid value for -maxiters switch: " + v);
     } else if (name == "maxstates") {
       const std::string v = value();
       const auto r = std::from_chars(v.data(), v.data() + v.size(), s.max_states);
-      if (r.ec != std::errc{} || r.ptr != v.data() + v.size() || s.max_states == 0) throw std::invalid_argument("Invalid value for -maxstates switch: " + v);
+      if (r.ec != std::errc{} || r.ptr != v.data() + v.size() || s.max_states == 0)
+        throw std::invalid_argument("Invalid value for -maxstates switch: " + v);
     } else if (name == "relative" || name == "rel") {
       s.relative = true;
     } else if (name == "absolute" || name == "abs") {
@@ -134,9 +142,11 @@ Switches parse_switches(const std::vector<std::string>& args) {
     } else if (kIgnoredWithValue.count(name) != 0) {
       s.notes.push_back("-" + name + " " + value());
     } else if (name == "help" || name == "version") {
-      throw std::invalid_argument("-" + name + ": this is carepath's PRISM front end (carepath " + std::string(kVersion) + "); see carepath --help");
+      throw std::invalid_argument("-" + name + ": this is carepath's PRISM front end (carepath " +
+                                  std::string(kVersion) + "); see carepath --help");
     } else {
-      throw std::invalid_argument("Invalid switch -" + name + " (carepath's PRISM front end; docs/cli.md lists the switches it takes)");
+      throw std::invalid_argument("Invalid switch -" + name +
+                                  " (carepath's PRISM front end; docs/cli.md lists the switches it takes)");
     }
   }
   if (s.model.empty()) throw std::invalid_argument("No model file specified");
@@ -145,8 +155,8 @@ Switches parse_switches(const std::vector<std::string>& args) {
 
 // -exportmodel F[:opts]: F is BASE.ext or BASE.ext1,ext2 (PRISM's form); .all is every explicit file,
 // .rew both reward files. The options are read for :proplabels only.
-void export_model_files(const Switches& s, const PrismSources& sources, mdp::prism::BuiltModel& built, const mdp::prism::ConstantValues& props,
-                        std::FILE* out) {
+void export_model_files(const Switches& s, const PrismSources& sources, mdp::prism::BuiltModel& built,
+                        const mdp::prism::ConstantValues& props, std::FILE* out) {
   std::string spec = s.export_model;
   std::string options;
   if (const auto colon = spec.rfind(':'); colon != std::string::npos && colon > 1) {  // not a Windows drive letter
@@ -156,7 +166,8 @@ void export_model_files(const Switches& s, const PrismSources& sources, mdp::pri
   const auto dot = spec.find_last_of('.');
   const auto slash = spec.find_last_of('/');
   if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) {
-    throw std::invalid_argument("-exportmodel " + s.export_model + ": give a file with an extension (.tra, .sta, .lab, .srew, .trew, .rew, .all)");
+    throw std::invalid_argument("-exportmodel " + s.export_model +
+                                ": give a file with an extension (.tra, .sta, .lab, .srew, .trew, .rew, .all)");
   }
   std::string base = spec.substr(0, dot);
   if (base.empty() || base.back() == '/') base += std::filesystem::path(s.model).stem().string();
@@ -167,17 +178,28 @@ void export_model_files(const Switches& s, const PrismSources& sources, mdp::pri
     const std::size_t comma = std::min(list.find(',', start), list.size());
     std::string e = list.substr(start, comma - start);
     start = comma + 1;
-    if (e == "all") extensions.insert({"tra", "sta", "lab", "srew", "trew"});
-    else if (e == "rew") extensions.insert({"srew", "trew"});
-    else if (e == "tra" || e == "sta" || e == "lab" || e == "srew" || e == "trew") extensions.insert(e);
-    else throw std::invalid_argument("-exportmodel: unknown or unsupported extension ." + e + " (carepath writes .tra .sta .lab .srew .trew)");
+    if (e == "all")
+      extensions.insert({"tra", "sta", "lab", "srew", "trew"});
+    else if (e == "rew")
+      extensions.insert({"srew", "trew"});
+    else if (e == "tra" || e == "sta" || e == "lab" || e == "srew" || e == "trew")
+      extensions.insert(e);
+    else
+      throw std::invalid_argument("-exportmodel: unknown or unsupported extension ." + e +
+                                  " (carepath writes .tra .sta .lab .srew .trew)");
   }
-  if (options.find("proplabels") != std::string::npos && sources.properties) sources.properties->define_labels(built, props);
+  if (options.find("proplabels") != std::string::npos && sources.properties)
+    sources.properties->define_labels(built, props);
   mdp::prism::export_explicit(built, base, [&](const std::string& file, const std::string& contents) {
     const std::string ext = file.substr(file.find_last_of('.') + 1);
     if (extensions.count(ext) == 0) return;
     core::write_file_atomically(file, contents);
-    fmt::print(out, "Exported {} to \"{}\".\n", ext == "tra" ? "transitions" : ext == "sta" ? "states" : ext == "lab" ? "labels" : "rewards", file);
+    fmt::print(out, "Exported {} to \"{}\".\n",
+               ext == "tra"   ? "transitions"
+               : ext == "sta" ? "states"
+               : ext == "lab" ? "labels"
+                              : "rewards",
+               file);
   });
 }
 
@@ -192,14 +214,17 @@ void export_strategy(const std::string& file, const mdp::Model& model, const mdp
     const std::uint32_t local = result.policy.empty() ? 0 : result.policy[s];
     const std::uint32_t c = gs[s] + (gs[s] + local < gs[s + 1] ? local : 0);
     for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) {
-      body << s << ' ' << model.columns()[j] << ' ' << fmt::format("{}", model.values()[j]);  // shortest digits, as PRISM
-      const std::string_view action = model.transition_action_ids().empty() ? model.action_name(c) : model.transition_action_name(j);
+      body << s << ' ' << model.columns()[j] << ' '
+           << fmt::format("{}", model.values()[j]);  // shortest digits, as PRISM
+      const std::string_view action =
+          model.transition_action_ids().empty() ? model.action_name(c) : model.transition_action_name(j);
       if (!action.empty()) body << ' ' << action;
       body << '\n';
       ++transitions;
     }
   }
-  core::write_file_atomically(file, std::to_string(model.state_count()) + " " + std::to_string(transitions) + "\n" + body.str());
+  core::write_file_atomically(
+      file, std::to_string(model.state_count()) + " " + std::to_string(transitions) + "\n" + body.str());
   fmt::print(out, "\nAdversary written to file \"{}\".\n", file);
 }
 
@@ -208,10 +233,12 @@ std::string result_line(const mdp::Result& r, const Switches& s) {
   if (r.guarantee == mdp::Guarantee::kExact) return "Result: " + v + " (exact)";
   if (r.guarantee == mdp::Guarantee::kSoundBounds) {
     const double error = (r.upper - r.lower) / 2;
-    return "Result: " + v + " (+/- " + java_double(error) + "; sound bounds [" + java_double(r.lower) + ", " + java_double(r.upper) + "])";
+    return "Result: " + v + " (+/- " + java_double(error) + "; sound bounds [" + java_double(r.lower) + ", " +
+           java_double(r.upper) + "])";
   }
-  return "Result: " + v + " (estimate: " + std::string(mdp::status_name(r.status)) + " after " + std::to_string(r.iterations) +
-         " iterations, epsilon " + java_double(s.epsilon) + (s.relative ? " relative" : " absolute") + ")";
+  return "Result: " + v + " (estimate: " + std::string(mdp::status_name(r.status)) + " after " +
+         std::to_string(r.iterations) + " iterations, epsilon " + java_double(s.epsilon) +
+         (s.relative ? " relative" : " absolute") + ")";
 }
 
 }  // namespace
@@ -224,7 +251,11 @@ int run_prism_command(const std::vector<std::string>& args, std::FILE* out) {
   fmt::print(out, "Command line: {}\n", command_line);
   try {
     const Switches s = parse_switches(args);
-    for (const auto& note : s.notes) fmt::print(out, "\nNote: switch {} accepted and ignored (carepath has one explicit engine and picks its methods per SCC).\n", note);
+    for (const auto& note : s.notes)
+      fmt::print(
+          out,
+          "\nNote: switch {} accepted and ignored (carepath has one explicit engine and picks its methods per SCC).\n",
+          note);
     PrismRequest request;
     request.model_path = s.model;
     request.properties_path = s.properties_file;
@@ -247,16 +278,21 @@ int run_prism_command(const std::vector<std::string>& args, std::FILE* out) {
     const PrismSources sources = read_prism_sources(request);
     fmt::print(out, "\nType:        {}\n", [&] {
       switch (sources.model.type()) {
-        case mdp::ModelType::kDtmc: return "DTMC";
-        case mdp::ModelType::kCtmc: return "CTMC";
-        case mdp::ModelType::kLts: return "LTS";
-        default: return "MDP";
+        case mdp::ModelType::kDtmc:
+          return "DTMC";
+        case mdp::ModelType::kCtmc:
+          return "CTMC";
+        case mdp::ModelType::kLts:
+          return "LTS";
+        default:
+          return "MDP";
       }
     }());
     for (const auto& w : sources.model.warnings()) fmt::print(out, "\nWarning: {}\n", w);
     if (sources.properties) {
       fmt::print(out, "\n{} propert{}:\n", sources.selected.size(), sources.selected.size() == 1 ? "y" : "ies");
-      for (std::size_t k = 0; k < sources.selected.size(); ++k) fmt::print(out, "({}) {}\n", k + 1, sources.properties->text(sources.selected[k]));
+      for (std::size_t k = 0; k < sources.selected.size(); ++k)
+        fmt::print(out, "({}) {}\n", k + 1, sources.properties->text(sources.selected[k]));
     }
     mdp::Solver solver;
     bool failed = false;
@@ -269,11 +305,16 @@ int run_prism_command(const std::vector<std::string>& args, std::FILE* out) {
       const auto& st = built.statistics;
       fmt::print(out, "\nTime for model construction: {:.3f} seconds.\n", st.build_seconds);
       if (st.deadlocks > 0) fmt::print(out, "\nWarning: Deadlocks detected and fixed in {} states\n", st.deadlocks);
-      fmt::print(out, "\nStates:      {} ({} initial)\nTransitions: {}\n", st.states, st.initial_states, st.transitions);
-      if (!built.model.is_dtmc() || built.type == mdp::ModelType::kMdp) fmt::print(out, "Choices:     {}\n", st.choices);
-      if (!s.export_model.empty()) export_model_files(s, sources, built, property_settings(sources, request).front(), out);
+      fmt::print(out, "\nStates:      {} ({} initial)\nTransitions: {}\n", st.states, st.initial_states,
+                 st.transitions);
+      if (!built.model.is_dtmc() || built.type == mdp::ModelType::kMdp)
+        fmt::print(out, "Choices:     {}\n", st.choices);
+      if (!s.export_model.empty())
+        export_model_files(s, sources, built, property_settings(sources, request).front(), out);
       for (const PrismCheck& c : check_all(sources, request, built, solver)) {
-        fmt::print(out, "\n---------------------------------------------------------------------\n\nModel checking: {}\n", c.text);
+        fmt::print(out,
+                   "\n---------------------------------------------------------------------\n\nModel checking: {}\n",
+                   c.text);
         const std::string pc = describe_constants(c.property_constants);
         if (!pc.empty()) fmt::print(out, "Property constants: {}\n", pc);
         if (!c.result) {
@@ -283,7 +324,8 @@ int run_prism_command(const std::vector<std::string>& args, std::FILE* out) {
         }
         const mdp::Result& r = *c.result;
         if (!s.export_strategy.empty()) export_strategy(s.export_strategy, built.model, r, out);
-        fmt::print(out, "\nValue in the {}initial state: {}\n", st.initial_states > 1 ? "first " : "", java_double(r.value));
+        fmt::print(out, "\nValue in the {}initial state: {}\n", st.initial_states > 1 ? "first " : "",
+                   java_double(r.value));
         fmt::print(out, "\nTime for model checking: {:.3f} seconds.\n", c.check_seconds);
         fmt::print(out, "\n{}\n", result_line(r, s));
       }

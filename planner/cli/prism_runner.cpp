@@ -11,7 +11,9 @@ namespace carepath::cli {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 // The settings whose names the given constants declare (the rest go to the other file).
 std::vector<mdp::prism::ConstantSetting> settings_for(const std::vector<mdp::prism::ConstantSetting>& all,
@@ -43,7 +45,8 @@ PrismSources read_prism_sources(const PrismRequest& request) {
     for (const auto& name : request.selection) {
       const std::ptrdiff_t i = sources.properties->find(name);
       if (i < 0) {
-        throw std::invalid_argument("no property " + name + " (there are " + std::to_string(sources.properties->size()) +
+        throw std::invalid_argument("no property " + name + " (there are " +
+                                    std::to_string(sources.properties->size()) +
                                     "; give a 1-based number or a property's name)");
       }
       sources.selected.push_back(static_cast<std::size_t>(i));
@@ -56,7 +59,8 @@ PrismSources read_prism_sources(const PrismRequest& request) {
     if (sources.properties) {
       for (const auto& u : sources.properties->undefined_constants()) known = known || u.name == s.name;
     }
-    if (!known) throw std::invalid_argument("--const " + s.name + ": not an undefined constant of the model or its properties");
+    if (!known)
+      throw std::invalid_argument("--const " + s.name + ": not an undefined constant of the model or its properties");
   }
   sources.parse_seconds = seconds_since(t0);
   return sources;
@@ -73,8 +77,8 @@ std::vector<mdp::prism::ConstantValues> property_settings(const PrismSources& so
   return mdp::prism::expand_constant_settings(settings_for(request.constants, declared), declared);
 }
 
-std::vector<PrismCheck> check_all(const PrismSources& sources, const PrismRequest& request, mdp::prism::BuiltModel& built,
-                                  mdp::Solver& solver) {
+std::vector<PrismCheck> check_all(const PrismSources& sources, const PrismRequest& request,
+                                  mdp::prism::BuiltModel& built, mdp::Solver& solver) {
   std::vector<PrismCheck> out;
   if (!sources.properties) return out;
   const auto settings = property_settings(sources, request);
@@ -108,13 +112,15 @@ std::string describe_constants(const mdp::prism::ConstantValues& constants) {
   return s;
 }
 
-std::vector<std::string> export_model(const mdp::prism::BuiltModel& built, const std::string& directory, const std::string& base) {
+std::vector<std::string> export_model(const mdp::prism::BuiltModel& built, const std::string& directory,
+                                      const std::string& base) {
   std::filesystem::create_directories(directory);
   std::vector<std::string> written;
-  mdp::prism::export_explicit(built, (std::filesystem::path(directory) / base).string(), [&](const std::string& file, const std::string& contents) {
-    core::write_file_atomically(file, contents);
-    written.push_back(file);
-  });
+  mdp::prism::export_explicit(built, (std::filesystem::path(directory) / base).string(),
+                              [&](const std::string& file, const std::string& contents) {
+                                core::write_file_atomically(file, contents);
+                                written.push_back(file);
+                              });
   return written;
 }
 

@@ -17,10 +17,10 @@ namespace carepath::cli {
 
 struct PrismRequest {
   std::string model_path;
-  std::string properties_path;                   ///< optional
-  std::vector<std::string> properties;           ///< given one by one (-p, -pctl), after the file's
-  std::string inline_source_name = "-p";         ///< how errors name the one-by-one properties
-  std::vector<std::string> selection;            ///< property names or 1-based numbers (-prop); empty: all
+  std::string properties_path;            ///< optional
+  std::vector<std::string> properties;    ///< given one by one (-p, -pctl), after the file's
+  std::string inline_source_name = "-p";  ///< how errors name the one-by-one properties
+  std::vector<std::string> selection;     ///< property names or 1-based numbers (-prop); empty: all
   std::vector<mdp::prism::ConstantSetting> constants;
   mdp::prism::BuildOptions build;
   mdp::SolverOptions solver;
@@ -47,21 +47,24 @@ struct PrismSources {
 [[nodiscard]] PrismSources read_prism_sources(const PrismRequest& request);
 
 /// Every setting of the model's undefined constants (one empty setting when it has none).
-[[nodiscard]] std::vector<mdp::prism::ConstantValues> model_settings(const PrismSources& sources, const PrismRequest& request);
+[[nodiscard]] std::vector<mdp::prism::ConstantValues> model_settings(const PrismSources& sources,
+                                                                     const PrismRequest& request);
 /// Every setting of the properties' undefined constants.
-[[nodiscard]] std::vector<mdp::prism::ConstantValues> property_settings(const PrismSources& sources, const PrismRequest& request);
+[[nodiscard]] std::vector<mdp::prism::ConstantValues> property_settings(const PrismSources& sources,
+                                                                        const PrismRequest& request);
 
 /// The selected properties' checks on one built model, each with every property setting (PRISM's order:
 /// property by property, the last constant varying fastest). A property that cannot be checked gets its
 /// error; a fault of the model itself (a missing constant) is thrown.
-[[nodiscard]] std::vector<PrismCheck> check_all(const PrismSources& sources, const PrismRequest& request, mdp::prism::BuiltModel& built,
-                                                mdp::Solver& solver);
+[[nodiscard]] std::vector<PrismCheck> check_all(const PrismSources& sources, const PrismRequest& request,
+                                                mdp::prism::BuiltModel& built, mdp::Solver& solver);
 
 /// "N=1, x=0.5" for messages and headers.
 [[nodiscard]] std::string describe_constants(const mdp::prism::ConstantValues& constants);
 
 /// Writes the model's explicit files (PRISM's -exportmodel .all) into `directory` as BASE.tra, ...,
 /// atomically; returns the files written.
-std::vector<std::string> export_model(const mdp::prism::BuiltModel& built, const std::string& directory, const std::string& base);
+std::vector<std::string> export_model(const mdp::prism::BuiltModel& built, const std::string& directory,
+                                      const std::string& base);
 
 }  // namespace carepath::cli

@@ -46,11 +46,21 @@ namespace {
 void record(LevelResult& level, const EpisodeResult& e) {
   ++level.episodes;
   switch (e.outcome) {
-    case EpisodeOutcome::kSuccess: ++level.success; break;
-    case EpisodeOutcome::kCatastrophic: ++level.catastrophic; break;
-    case EpisodeOutcome::kStuck: ++level.stuck; break;
-    case EpisodeOutcome::kReturns: ++level.returns; break;
-    case EpisodeOutcome::kStepLimit: ++level.step_limit; break;
+    case EpisodeOutcome::kSuccess:
+      ++level.success;
+      break;
+    case EpisodeOutcome::kCatastrophic:
+      ++level.catastrophic;
+      break;
+    case EpisodeOutcome::kStuck:
+      ++level.stuck;
+      break;
+    case EpisodeOutcome::kReturns:
+      ++level.returns;
+      break;
+    case EpisodeOutcome::kStepLimit:
+      ++level.step_limit;
+      break;
   }
   if (e.redirects > 0) ++level.episodes_with_redirect;
   level.redirects += e.redirects;
@@ -197,12 +207,15 @@ CampaignResult run_campaign(const core::Environment& env, const MissionSpec& mis
     }
   }
   if (!per_run_levels.empty()) {
-    parallel_items(threads, per_run_levels.size(), [&](unsigned t, std::uint64_t i) {
-      const std::size_t level = per_run_levels[static_cast<std::size_t>(i)];
-      executives[t].reset_safe_list();
-      independent_from[level] = run_range(t, level, 0, last, true);
-      executives[t].exhaust_safe_list();
-    }, progress);
+    parallel_items(
+        threads, per_run_levels.size(),
+        [&](unsigned t, std::uint64_t i) {
+          const std::size_t level = per_run_levels[static_cast<std::size_t>(i)];
+          executives[t].reset_safe_list();
+          independent_from[level] = run_range(t, level, 0, last, true);
+          executives[t].exhaust_safe_list();
+        },
+        progress);
   }
 
   // Phase 2: the shard's remaining episodes of every level, in chunks over the threads.
@@ -217,10 +230,13 @@ CampaignResult run_campaign(const core::Environment& env, const MissionSpec& mis
       chunks.push_back(Chunk{l, b, std::min(last, b + kChunk)});
     }
   }
-  parallel_items(threads, chunks.size(), [&](unsigned t, std::uint64_t i) {
-    const Chunk& c = chunks[static_cast<std::size_t>(i)];
-    run_range(t, c.level, c.begin, c.end, false);
-  }, progress);
+  parallel_items(
+      threads, chunks.size(),
+      [&](unsigned t, std::uint64_t i) {
+        const Chunk& c = chunks[static_cast<std::size_t>(i)];
+        run_range(t, c.level, c.begin, c.end, false);
+      },
+      progress);
   if (o.progress) o.progress(total, total);
 
   CampaignResult r;
@@ -285,8 +301,7 @@ Json configuration_to_json(const CampaignResult& r) {
 
 /// The 95% Wilson interval of a level's success rate, in percent: an estimate from its episodes.
 Json success_ci95(const LevelResult& l) {
-  const auto [low, high] =
-      wilson_interval(static_cast<double>(l.success), static_cast<double>(l.episodes));
+  const auto [low, high] = wilson_interval(static_cast<double>(l.success), static_cast<double>(l.episodes));
   return Json::array({100.0 * low, 100.0 * high});
 }
 
@@ -341,7 +356,8 @@ class Reader {
       if (!v.is_number()) fail(at, "not a number");
     } else if constexpr (std::is_signed_v<T>) {
       if (!v.is_number_integer()) fail(at, "not an integer");
-      if (v.get<std::int64_t>() > std::numeric_limits<T>::max() || v.get<std::int64_t>() < std::numeric_limits<T>::min()) {
+      if (v.get<std::int64_t>() > std::numeric_limits<T>::max() ||
+          v.get<std::int64_t>() < std::numeric_limits<T>::min()) {
         fail(at, "out of range");
       }
     } else {
@@ -390,10 +406,12 @@ ExecutiveOptions options_from_json(const Reader& in, const Json& j, const std::s
   o.rules = profile_rules(o.profile);
   auto optional = [&](const char* key) { return j.is_object() && j.contains(key); };
   if (optional("validate_on_base_map")) o.rules.validate_on_base_map = in.get<bool>(j, at, "validate_on_base_map");
-  if (optional("selection_rounding_digits")) o.rules.selection_rounding_digits = in.get<int>(j, at, "selection_rounding_digits");
+  if (optional("selection_rounding_digits"))
+    o.rules.selection_rounding_digits = in.get<int>(j, at, "selection_rounding_digits");
   if (optional("keep_distance_on_ties")) o.rules.keep_distance_on_ties = in.get<bool>(j, at, "keep_distance_on_ties");
   if (optional("later_leg_write_wins")) o.rules.later_leg_write_wins = in.get<bool>(j, at, "later_leg_write_wins");
-  if (optional("legs_by_rounded_product")) o.rules.legs_by_rounded_product = in.get<bool>(j, at, "legs_by_rounded_product");
+  if (optional("legs_by_rounded_product"))
+    o.rules.legs_by_rounded_product = in.get<bool>(j, at, "legs_by_rounded_product");
   if (optional("leg_success_digits")) o.rules.leg_success_digits = in.get<int>(j, at, "leg_success_digits");
   if (optional("leg_distance_digits")) o.rules.leg_distance_digits = in.get<int>(j, at, "leg_distance_digits");
   if (optional("probability_search")) {
@@ -424,11 +442,12 @@ ExecutiveOptions with_option(const ExecutiveOptions& options, std::string_view n
       throw std::invalid_argument(fmt::format("--set {}={}: not a value (true/false or a number)", key, value));
     }
   }
-  const bool kind_ok = j[key].is_boolean()          ? v.is_boolean()
+  const bool kind_ok = j[key].is_boolean()           ? v.is_boolean()
                        : j[key].is_number_unsigned() ? v.is_number_unsigned()
                        : j[key].is_number()          ? v.is_number()
                                                      : v.is_string();
-  if (!kind_ok) throw std::invalid_argument(fmt::format("--set {}={}: expected a value like {}", key, value, j[key].dump()));
+  if (!kind_ok)
+    throw std::invalid_argument(fmt::format("--set {}={}: expected a value like {}", key, value, j[key].dump()));
   j[key] = v;
   const Reader in("--set");
   return options_from_json(in, j, "options");
@@ -472,7 +491,8 @@ CampaignResult campaign_from_json(std::string_view text, std::string_view source
   r.shard_count = in.get<std::uint32_t>(c, "configuration", "shard_count");
   if (r.shard_count == 0) in.fail("configuration.shard_count", "must be at least 1");
   for (auto s : in.counts(j, "", "shards")) {
-    if (s >= r.shard_count) in.fail("shards", fmt::format("shard index {} is not below shard_count {}", s, r.shard_count));
+    if (s >= r.shard_count)
+      in.fail("shards", fmt::format("shard index {} is not below shard_count {}", s, r.shard_count));
     r.shards.push_back(static_cast<std::uint32_t>(s));
   }
   r.threads = in.get<unsigned>(j, "", "threads");
@@ -533,8 +553,8 @@ CampaignResult merge_campaigns(const std::vector<CampaignResult>& parts, const s
           fmt::format("{}: {} differs from {}'s: not shards of one campaign", name(i), field, name(0)));
     }
     if (p.levels.size() != merged.levels.size()) {
-      throw std::invalid_argument(fmt::format("{}: {} levels, {} has {}", name(i), p.levels.size(), name(0),
-                                              merged.levels.size()));
+      throw std::invalid_argument(
+          fmt::format("{}: {} levels, {} has {}", name(i), p.levels.size(), name(0), merged.levels.size()));
     }
     for (std::size_t l = 0; l < p.levels.size(); ++l) {
       if (p.levels[l].uncertainty != merged.levels[l].uncertainty) {
@@ -545,7 +565,8 @@ CampaignResult merge_campaigns(const std::vector<CampaignResult>& parts, const s
     }
     for (std::uint32_t s : p.shards) {
       if (std::find(merged.shards.begin(), merged.shards.end(), s) != merged.shards.end()) {
-        throw std::invalid_argument(fmt::format("{}: shard {}/{} is already in the merge", name(i), s + 1, p.shard_count));
+        throw std::invalid_argument(
+            fmt::format("{}: shard {}/{} is already in the merge", name(i), s + 1, p.shard_count));
       }
       merged.shards.push_back(s);
     }
@@ -560,16 +581,16 @@ CampaignResult merge_campaigns(const std::vector<CampaignResult>& parts, const s
 
 std::string campaign_to_csv(const CampaignResult& r) {
   std::string out =
-      "uncertainty,episodes,success,failed,success_percent,success_ci95_low,success_ci95_high,catastrophic,stuck,returns,"
+      "uncertainty,episodes,success,failed,success_percent,success_ci95_low,success_ci95_high,catastrophic,stuck,"
+      "returns,"
       "step_limit,"
       "episodes_with_redirect,redirect_percent,max_redirects,redirects,mean_steps,holds,validations,seconds\n";
   for (const auto& l : r.levels) {
     const auto [low, high] = wilson_interval(static_cast<double>(l.success), static_cast<double>(l.episodes));
-    out += fmt::format("{},{},{},{},{:.4f},{:.4f},{:.4f},{},{},{},{},{},{:.4f},{},{},{:.4f},{},{},{:.6f}\n", l.uncertainty,
-                       l.episodes, l.success, l.failed(), l.success_percent(), 100.0 * low, 100.0 * high, l.catastrophic,
-                       l.stuck, l.returns, l.step_limit,
-                       l.episodes_with_redirect, l.redirect_percent(), l.max_redirects, l.redirects, l.mean_steps(),
-                       l.holds, l.validations, l.seconds);
+    out += fmt::format("{},{},{},{},{:.4f},{:.4f},{:.4f},{},{},{},{},{},{:.4f},{},{},{:.4f},{},{},{:.6f}\n",
+                       l.uncertainty, l.episodes, l.success, l.failed(), l.success_percent(), 100.0 * low, 100.0 * high,
+                       l.catastrophic, l.stuck, l.returns, l.step_limit, l.episodes_with_redirect, l.redirect_percent(),
+                       l.max_redirects, l.redirects, l.mean_steps(), l.holds, l.validations, l.seconds);
   }
   return out;
 }
@@ -583,28 +604,32 @@ std::string campaign_to_svg(const CampaignResult& r) {
       "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{0}\" height=\"{1}\" viewBox=\"0 0 {0} {1}\" "
       "font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n",
       kWidth, kHeight);
-  s += fmt::format("<text x=\"{}\" y=\"22\" font-size=\"14\">{} — profile {}, validation {}, {} episodes per level</text>\n",
-                   kLeft, r.environment, profile_name(r.executive.profile), r.executive.validate ? "on" : "off",
-                   r.levels.empty() ? 0 : r.levels.front().episodes);
+  s += fmt::format(
+      "<text x=\"{}\" y=\"22\" font-size=\"14\">{} — profile {}, validation {}, {} episodes per level</text>\n", kLeft,
+      r.environment, profile_name(r.executive.profile), r.executive.validate ? "on" : "off",
+      r.levels.empty() ? 0 : r.levels.front().episodes);
   for (int pct = 0; pct <= 100; pct += 10) {
     const double y = y_of(pct);
-    s += fmt::format("<line x1=\"{}\" y1=\"{:.1f}\" x2=\"{}\" y2=\"{:.1f}\" stroke=\"#ddd\"/>\n", kLeft, y, kLeft + plot_w, y);
+    s += fmt::format("<line x1=\"{}\" y1=\"{:.1f}\" x2=\"{}\" y2=\"{:.1f}\" stroke=\"#ddd\"/>\n", kLeft, y,
+                     kLeft + plot_w, y);
     s += fmt::format("<text x=\"{}\" y=\"{:.1f}\" text-anchor=\"end\">{}%</text>\n", kLeft - 6, y + 4, pct);
   }
   for (int tenth = 0; tenth <= 10; ++tenth) {
     const double x = x_of(tenth / 10.0);
-    s += fmt::format("<line x1=\"{:.1f}\" y1=\"{}\" x2=\"{:.1f}\" y2=\"{}\" stroke=\"#ddd\"/>\n", x, kTop, x, kTop + plot_h);
-    s += fmt::format("<text x=\"{:.1f}\" y=\"{}\" text-anchor=\"middle\">{:.1f}</text>\n", x, kTop + plot_h + 18, tenth / 10.0);
+    s += fmt::format("<line x1=\"{:.1f}\" y1=\"{}\" x2=\"{:.1f}\" y2=\"{}\" stroke=\"#ddd\"/>\n", x, kTop, x,
+                     kTop + plot_h);
+    s += fmt::format("<text x=\"{:.1f}\" y=\"{}\" text-anchor=\"middle\">{:.1f}</text>\n", x, kTop + plot_h + 18,
+                     tenth / 10.0);
   }
   s += fmt::format("<text x=\"{:.1f}\" y=\"{}\" text-anchor=\"middle\">human uncertainty</text>\n", kLeft + plot_w / 2,
                    kHeight - 16);
-  s += fmt::format("<rect x=\"{}\" y=\"{}\" width=\"{:.1f}\" height=\"{:.1f}\" fill=\"none\" stroke=\"#333\"/>\n", kLeft,
-                   kTop, plot_w, plot_h);
+  s += fmt::format("<rect x=\"{}\" y=\"{}\" width=\"{:.1f}\" height=\"{:.1f}\" fill=\"none\" stroke=\"#333\"/>\n",
+                   kLeft, kTop, plot_w, plot_h);
   auto polyline = [&](const std::vector<std::pair<double, double>>& pts, const char* colour, bool dashed) {
     std::string points;
     for (const auto& [u, pct] : pts) points += fmt::format("{:.1f},{:.1f} ", x_of(u), y_of(pct));
-    std::string out = fmt::format("<polyline points=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"2\"{}/>\n", points,
-                                  colour, dashed ? " stroke-dasharray=\"6 4\"" : "");
+    std::string out = fmt::format("<polyline points=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"2\"{}/>\n",
+                                  points, colour, dashed ? " stroke-dasharray=\"6 4\"" : "");
     for (const auto& [u, pct] : pts) {
       out += fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"3\" fill=\"{}\"/>\n", x_of(u), y_of(pct), colour);
     }
@@ -633,8 +658,9 @@ std::string campaign_to_svg(const CampaignResult& r) {
   for (std::size_t i = 0; i < legend.size(); ++i) {
     const auto& [label, colour, dashed] = legend[i];
     const double y = kTop + 10 + 22.0 * static_cast<double>(i);
-    s += fmt::format("<line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"{}\" stroke-width=\"2\"{}/>\n", lx,
-                     y, lx + 24, y, colour, dashed ? " stroke-dasharray=\"6 4\"" : "");
+    s += fmt::format(
+        "<line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"{}\" stroke-width=\"2\"{}/>\n", lx, y,
+        lx + 24, y, colour, dashed ? " stroke-dasharray=\"6 4\"" : "");
     s += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\">{}</text>\n", lx + 30, y + 4, label);
   }
   s += "</svg>\n";

@@ -11,20 +11,26 @@ namespace carepath::planner {
 
 std::string_view redirect_targets_name(RedirectTargets r) noexcept {
   switch (r) {
-    case RedirectTargets::kSafeNodes: return "safe-nodes";
-    case RedirectTargets::kSafeListPerRun: return "safe-list-per-run";
-    case RedirectTargets::kSafeListExhausted: return "safe-list-exhausted";
-    case RedirectTargets::kSafeListPerEpisode: return "safe-list-per-episode";
-    case RedirectTargets::kSafeNodesNotInPlan: return "safe-nodes-not-in-plan";
-    case RedirectTargets::kTable1AsRun: return "table1-as-run";
+    case RedirectTargets::kSafeNodes:
+      return "safe-nodes";
+    case RedirectTargets::kSafeListPerRun:
+      return "safe-list-per-run";
+    case RedirectTargets::kSafeListExhausted:
+      return "safe-list-exhausted";
+    case RedirectTargets::kSafeListPerEpisode:
+      return "safe-list-per-episode";
+    case RedirectTargets::kSafeNodesNotInPlan:
+      return "safe-nodes-not-in-plan";
+    case RedirectTargets::kTable1AsRun:
+      return "table1-as-run";
   }
   return "?";
 }
 
 std::optional<RedirectTargets> parse_redirect_targets(std::string_view name) noexcept {
-  for (auto r : {RedirectTargets::kSafeNodes, RedirectTargets::kSafeListPerRun, RedirectTargets::kSafeListExhausted,
-                 RedirectTargets::kSafeListPerEpisode, RedirectTargets::kSafeNodesNotInPlan,
-                 RedirectTargets::kTable1AsRun}) {
+  for (auto r :
+       {RedirectTargets::kSafeNodes, RedirectTargets::kSafeListPerRun, RedirectTargets::kSafeListExhausted,
+        RedirectTargets::kSafeListPerEpisode, RedirectTargets::kSafeNodesNotInPlan, RedirectTargets::kTable1AsRun}) {
     if (redirect_targets_name(r) == name) return r;
   }
   return std::nullopt;
@@ -37,23 +43,34 @@ RedirectTargets redirect_targets_at(RedirectTargets rule, double uncertainty) no
 
 std::string_view episode_outcome_name(EpisodeOutcome o) noexcept {
   switch (o) {
-    case EpisodeOutcome::kSuccess: return "success";
-    case EpisodeOutcome::kCatastrophic: return "catastrophic";
-    case EpisodeOutcome::kStuck: return "stuck";
-    case EpisodeOutcome::kReturns: return "returns";
-    case EpisodeOutcome::kStepLimit: return "step-limit";
+    case EpisodeOutcome::kSuccess:
+      return "success";
+    case EpisodeOutcome::kCatastrophic:
+      return "catastrophic";
+    case EpisodeOutcome::kStuck:
+      return "stuck";
+    case EpisodeOutcome::kReturns:
+      return "returns";
+    case EpisodeOutcome::kStepLimit:
+      return "step-limit";
   }
   return "?";
 }
 
 std::string_view robot_action_name(RobotAction a) noexcept {
   switch (a) {
-    case RobotAction::kMove: return "move";
-    case RobotAction::kStay: return "stay";
-    case RobotAction::kFail: return "fail";
-    case RobotAction::kHold: return "hold";
-    case RobotAction::kRedirect: return "redirect";
-    case RobotAction::kArrive: return "arrive";
+    case RobotAction::kMove:
+      return "move";
+    case RobotAction::kStay:
+      return "stay";
+    case RobotAction::kFail:
+      return "fail";
+    case RobotAction::kHold:
+      return "hold";
+    case RobotAction::kRedirect:
+      return "redirect";
+    case RobotAction::kArrive:
+      return "arrive";
   }
   return "?";
 }
@@ -104,7 +121,9 @@ Executive::Executive(const core::Environment& environment, std::vector<core::Nod
 void Executive::reset_safe_list() noexcept {
   for (core::NodeId v : env_->safe_nodes()) safe_left_[v] = 1;
 }
-void Executive::exhaust_safe_list() noexcept { std::fill(safe_left_.begin(), safe_left_.end(), std::uint8_t{0}); }
+void Executive::exhaust_safe_list() noexcept {
+  std::fill(safe_left_.begin(), safe_left_.end(), std::uint8_t{0});
+}
 std::size_t Executive::safe_list_size() const noexcept {
   std::size_t n = 0;
   for (core::NodeId v : env_->safe_nodes()) n += safe_left_[v];
@@ -140,7 +159,8 @@ core::NodeId Executive::redirect_target(std::span<const core::NodeId> plan, std:
       }
       break;
     case RedirectTargets::kSafeListExhausted:
-    case RedirectTargets::kTable1AsRun: break;
+    case RedirectTargets::kTable1AsRun:
+      break;
     case RedirectTargets::kSafeNodesNotInPlan:
       for (core::NodeId v : env_->safe_nodes()) {
         if (std::find(plan.begin(), plan.end(), v) == plan.end()) candidates_.push_back(v);

@@ -11,7 +11,6 @@
 namespace carepath::planner {
 namespace {
 
-
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 struct Leg {
@@ -24,11 +23,14 @@ struct Leg {
 MissionPlanner::MissionPlanner(const core::Environment& environment, const ProfileRules& rules)
     : env_(&environment), rules_(rules), finder_(environment) {}
 
-MissionPlan MissionPlanner::plan(core::NodeId start, std::span<const core::NodeId> tasks, std::optional<core::NodeId> end) {
+MissionPlan MissionPlanner::plan(core::NodeId start, std::span<const core::NodeId> tasks,
+                                 std::optional<core::NodeId> end) {
   const std::size_t m = tasks.size();
-  if (m > kMaxTasks) throw std::invalid_argument("mission: " + std::to_string(m) + " tasks; at most " + std::to_string(kMaxTasks));
+  if (m > kMaxTasks)
+    throw std::invalid_argument("mission: " + std::to_string(m) + " tasks; at most " + std::to_string(kMaxTasks));
   auto check = [&](core::NodeId v, const char* what) {
-    if (!env_->has_node(v)) throw std::invalid_argument(std::string("mission: ") + what + " " + std::to_string(v) + " is not a node");
+    if (!env_->has_node(v))
+      throw std::invalid_argument(std::string("mission: ") + what + " " + std::to_string(v) + " is not a node");
   };
   check(start, "start");
   for (core::NodeId t : tasks) check(t, "task");

@@ -77,9 +77,7 @@ void PathFinder::max_probability(core::NodeId from, core::NodeId to, const core:
                                  ProbabilitySearch search, Path& out) {
   out.reset();
   if (!env_->has_node(from) || !env_->has_node(to)) return;
-  auto triple = [&](core::EdgeId e) -> const core::OutcomeTriple& {
-    return core::outcome_of(*env_, overlay, e);
-  };
+  auto triple = [&](core::EdgeId e) -> const core::OutcomeTriple& { return core::outcome_of(*env_, overlay, e); };
   std::fill(previous_.begin(), previous_.end(), kNoNode);
   if (search == ProbabilitySearch::kLabelCorrecting) {
     // Graph.Dijkstra(method="Probability"): labels 0 (start 1), the same min-heap as for distances keyed

@@ -25,7 +25,8 @@ const Plan& Planner::plan(core::NodeId from, core::NodeId to, const core::HeatOv
   };
   const double v_dist = compared(plan_.distance.validation.success_probability);
   const double v_prob = compared(plan_.probability.validation.success_probability);
-  const bool distance_wins = rules.keep_distance_on_ties ? v_dist >= v_prob : v_dist > v_prob || !plan_.probability.path.found;
+  const bool distance_wins =
+      rules.keep_distance_on_ties ? v_dist >= v_prob : v_dist > v_prob || !plan_.probability.path.found;
   const bool keep_distance = plan_.distance.path.found && distance_wins;
   plan_.selected = keep_distance ? Selection::kDistance : Selection::kProbability;
   plan_.optimal.reset();

@@ -74,8 +74,8 @@ void write_prism_model(std::ostream& out, const core::Environment& env, const co
   out << "const int start = " << start << ";\nconst int final = " << final_node << ";\n\n";
   out << "// Create action selections\n";
   for (core::NodeId u = 1; u <= n; ++u) {
-    out << "const int a_s" << u << " = " << (u < actions.size() ? actions[u] : 1) << "; \t// Selected action in the range 1 to "
-        << env.degree(u) << ";\n";
+    out << "const int a_s" << u << " = " << (u < actions.size() ? actions[u] : 1)
+        << "; \t// Selected action in the range 1 to " << env.degree(u) << ";\n";
   }
   out << "\n\n\nmodule workflow\n\tend : bool init false;\n\ts : [0.." << n << "] init " << start << ";\n\n";
   for (core::NodeId u = 1; u <= n; ++u) {
@@ -91,7 +91,8 @@ void write_prism_model(std::ostream& out, const core::Environment& env, const co
   }
   out << "\n\t[end] (!end) & (s=0 | s=final) -> (end'=true);\n\nendmodule\n\n\n\nrewards \"distance\" \n";
   for (core::NodeId u = 1; u <= n; ++u) {
-    for (const auto& e : env.out_edges(u)) out << "\t[s" << u << "_s" << e.to << "] true : " << shortest(e.distance) << ";\n";
+    for (const auto& e : env.out_edges(u))
+      out << "\t[s" << u << "_s" << e.to << "] true : " << shortest(e.distance) << ";\n";
   }
   out << "endrewards\n";
 }

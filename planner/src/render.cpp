@@ -68,10 +68,14 @@ std::string risk_colour(double success, double lo, double hi) {
 std::string escape(const std::string& s) {
   std::string out;
   for (char c : s) {
-    if (c == '<') out += "&lt;";
-    else if (c == '>') out += "&gt;";
-    else if (c == '&') out += "&amp;";
-    else out += c;
+    if (c == '<')
+      out += "&lt;";
+    else if (c == '>')
+      out += "&gt;";
+    else if (c == '&')
+      out += "&amp;";
+    else
+      out += c;
   }
   return out;
 }
@@ -106,9 +110,11 @@ std::string render_svg(const core::Environment& env, const RenderOptions& o) {
   // Arrowheads of a fixed size (userSpaceOnUse), one per colour (context-stroke is not universally supported).
   svg += "<defs>";
   for (const char* colour : {"#ff8c00", "#7a0000", "#1565c0", "#6a1b9a", "#c2185b", "#2e7d32"}) {
-    svg += fmt::format("<marker id=\"arrow{}\" viewBox=\"0 0 10 10\" refX=\"9\" refY=\"5\" markerUnits=\"userSpaceOnUse\" "
-                       "markerWidth=\"11\" markerHeight=\"11\" orient=\"auto\"><path d=\"M 0 0 L 10 5 L 0 10 z\" fill=\"{}\"/></marker>",
-                       colour + 1, colour);
+    svg += fmt::format(
+        "<marker id=\"arrow{}\" viewBox=\"0 0 10 10\" refX=\"9\" refY=\"5\" markerUnits=\"userSpaceOnUse\" "
+        "markerWidth=\"11\" markerHeight=\"11\" orient=\"auto\"><path d=\"M 0 0 L 10 5 L 0 10 z\" "
+        "fill=\"{}\"/></marker>",
+        colour + 1, colour);
   }
   svg += "</defs>\n";
   auto arrow = [](const std::string& colour) { return "url(#arrow" + colour.substr(1) + ")"; };
@@ -117,10 +123,11 @@ std::string render_svg(const core::Environment& env, const RenderOptions& o) {
   // Edges (each undirected edge once), coloured by risk level.
   for (const auto& e : env.edges()) {
     if (!env.directed() && e.from > e.to) continue;
-    svg += fmt::format("<line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"{}\" stroke-width=\"4\" "
-                       "stroke-linecap=\"round\"><title>{}-{}: {} (Ps {}), {} m</title></line>\n",
-                       px(e.from), py(e.from), px(e.to), py(e.to), risk_colour(e.outcome.success, lo, hi), e.from, e.to,
-                       env.risk_levels()[e.risk].name, e.outcome.success, e.distance);
+    svg += fmt::format(
+        "<line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"{}\" stroke-width=\"4\" "
+        "stroke-linecap=\"round\"><title>{}-{}: {} (Ps {}), {} m</title></line>\n",
+        px(e.from), py(e.from), px(e.to), py(e.to), risk_colour(e.outcome.success, lo, hi), e.from, e.to,
+        env.risk_levels()[e.risk].name, e.outcome.success, e.distance);
   }
   // Heat: each heated direction drawn beside the edge (offset to its right), dashed, arrowhead mid-way.
   if (o.heat != nullptr) {
@@ -131,10 +138,12 @@ std::string render_svg(const core::Environment& env, const RenderOptions& o) {
       const double len = std::max(std::hypot(x2 - x1, y2 - y1), 1e-9);
       const double nx = -(y2 - y1) / len * 4.0, ny = (x2 - x1) / len * 4.0;  // right-hand normal, 4 px
       const std::string colour = blocked ? "#7a0000" : "#ff8c00";
-      svg += fmt::format("<polyline points=\"{:.1f},{:.1f} {:.1f},{:.1f} {:.1f},{:.1f}\" fill=\"none\" stroke=\"{}\" "
-                         "stroke-width=\"{}\" stroke-dasharray=\"6 4\" marker-mid=\"{}\"><title>{} -> {}: Ps {:.5f}</title></polyline>\n",
-                         x1 + nx, y1 + ny, (x1 + x2) / 2 + nx, (y1 + y2) / 2 + ny, x2 + nx, y2 + ny, colour, blocked ? 3.5 : 2.5,
-                         arrow(colour), e.from, e.to, o.heat->outcome(id).success);
+      svg += fmt::format(
+          "<polyline points=\"{:.1f},{:.1f} {:.1f},{:.1f} {:.1f},{:.1f}\" fill=\"none\" stroke=\"{}\" "
+          "stroke-width=\"{}\" stroke-dasharray=\"6 4\" marker-mid=\"{}\"><title>{} -> {}: Ps "
+          "{:.5f}</title></polyline>\n",
+          x1 + nx, y1 + ny, (x1 + x2) / 2 + nx, (y1 + y2) / 2 + ny, x2 + nx, y2 + ny, colour, blocked ? 3.5 : 2.5,
+          arrow(colour), e.from, e.to, o.heat->outcome(id).success);
     }
   }
   // Paths, each slightly offset so overlapping paths stay visible.
@@ -144,24 +153,29 @@ std::string render_svg(const core::Environment& env, const RenderOptions& o) {
     const double offset = (static_cast<double>(k) - static_cast<double>(o.paths.size() - 1) / 2.0) * 6.0;
     std::string points;
     for (core::NodeId v : p.nodes) points += fmt::format("{:.1f},{:.1f} ", px(v) + offset, py(v) + offset);
-    svg += fmt::format("<polyline points=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"5\" stroke-opacity=\"0.85\" "
-                       "stroke-linejoin=\"round\" marker-end=\"{}\"/>\n",
-                       points, p.colour, arrow(p.colour));
+    svg += fmt::format(
+        "<polyline points=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"5\" stroke-opacity=\"0.85\" "
+        "stroke-linejoin=\"round\" marker-end=\"{}\"/>\n",
+        points, p.colour, arrow(p.colour));
   }
   if (o.human_path.size() >= 2) {
     std::string points;
     for (core::NodeId v : o.human_path) points += fmt::format("{:.1f},{:.1f} ", px(v), py(v));
-    svg += fmt::format("<polyline points=\"{}\" fill=\"none\" stroke=\"#c2185b\" stroke-width=\"3\" "
-                       "stroke-dasharray=\"2 5\" stroke-linecap=\"round\" marker-end=\"{}\"/>\n", points, arrow("#c2185b"));
+    svg += fmt::format(
+        "<polyline points=\"{}\" fill=\"none\" stroke=\"#c2185b\" stroke-width=\"3\" "
+        "stroke-dasharray=\"2 5\" stroke-linecap=\"round\" marker-end=\"{}\"/>\n",
+        points, arrow("#c2185b"));
   }
   // Nodes.
   for (core::NodeId v = 1; v <= n; ++v) {
     const bool safe = env.is_safe(v);
     const bool human = o.human && *o.human == v;
-    svg += fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"13\" fill=\"{}\" stroke=\"{}\" stroke-width=\"{}\"/>\n", px(v),
-                       py(v), human ? "#f8bbd0" : "#ffffff", safe ? "#2e7d32" : "#333333", safe ? 4 : 1.5);
-    svg += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" font-size=\"12\" text-anchor=\"middle\" "
-                       "dominant-baseline=\"central\">{}</text>\n", px(v), py(v), v);
+    svg += fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"13\" fill=\"{}\" stroke=\"{}\" stroke-width=\"{}\"/>\n",
+                       px(v), py(v), human ? "#f8bbd0" : "#ffffff", safe ? "#2e7d32" : "#333333", safe ? 4 : 1.5);
+    svg += fmt::format(
+        "<text x=\"{:.1f}\" y=\"{:.1f}\" font-size=\"12\" text-anchor=\"middle\" "
+        "dominant-baseline=\"central\">{}</text>\n",
+        px(v), py(v), v);
   }
   // Legend.
   const double lx = o.width + 10;
@@ -169,18 +183,20 @@ std::string render_svg(const core::Environment& env, const RenderOptions& o) {
   svg += fmt::format("<text x=\"{}\" y=\"{}\" font-size=\"14\" font-weight=\"bold\">Risk level (Ps)</text>\n", lx, ly);
   for (const auto& level : env.risk_levels()) {
     ly += 20;
-    svg += fmt::format("<line x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"{}\" stroke-width=\"4\"/>"
-                       "<text x=\"{}\" y=\"{}\" font-size=\"12\">{} ({})</text>\n",
-                       lx, ly - 4, lx + 30, ly - 4, risk_colour(level.outcome.success, lo, hi), lx + 38, ly, level.name,
-                       level.outcome.success);
+    svg += fmt::format(
+        "<line x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"{}\" stroke-width=\"4\"/>"
+        "<text x=\"{}\" y=\"{}\" font-size=\"12\">{} ({})</text>\n",
+        lx, ly - 4, lx + 30, ly - 4, risk_colour(level.outcome.success, lo, hi), lx + 38, ly, level.name,
+        level.outcome.success);
   }
   ly += 30;
   auto legend_line = [&](const std::string& colour, const std::string& dash, double width, const std::string& text) {
     ly += 20;
-    svg += fmt::format("<line x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"{}\" stroke-width=\"{}\"{}/>"
-                       "<text x=\"{}\" y=\"{}\" font-size=\"12\">{}</text>\n",
-                       lx, ly - 4, lx + 30, ly - 4, colour, width, dash.empty() ? "" : " stroke-dasharray=\"" + dash + "\"",
-                       lx + 38, ly, escape(text));
+    svg += fmt::format(
+        "<line x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"{}\" stroke-width=\"{}\"{}/>"
+        "<text x=\"{}\" y=\"{}\" font-size=\"12\">{}</text>\n",
+        lx, ly - 4, lx + 30, ly - 4, colour, width, dash.empty() ? "" : " stroke-dasharray=\"" + dash + "\"", lx + 38,
+        ly, escape(text));
   };
   for (const auto& p : o.paths) legend_line(p.colour, "", 5, p.label);
   if (o.human) legend_line("#c2185b", "2 5", 3, "human's predicted path");
@@ -189,12 +205,16 @@ std::string render_svg(const core::Environment& env, const RenderOptions& o) {
     legend_line("#7a0000", "6 4", 5, "blocked move");
   }
   ly += 24;
-  svg += fmt::format("<circle cx=\"{}\" cy=\"{}\" r=\"9\" fill=\"white\" stroke=\"#2e7d32\" stroke-width=\"4\"/>"
-                     "<text x=\"{}\" y=\"{}\" font-size=\"12\">safe node</text>\n", lx + 15, ly - 4, lx + 38, ly);
+  svg += fmt::format(
+      "<circle cx=\"{}\" cy=\"{}\" r=\"9\" fill=\"white\" stroke=\"#2e7d32\" stroke-width=\"4\"/>"
+      "<text x=\"{}\" y=\"{}\" font-size=\"12\">safe node</text>\n",
+      lx + 15, ly - 4, lx + 38, ly);
   if (o.human) {
     ly += 24;
-    svg += fmt::format("<circle cx=\"{}\" cy=\"{}\" r=\"9\" fill=\"#f8bbd0\" stroke=\"#333\"/>"
-                       "<text x=\"{}\" y=\"{}\" font-size=\"12\">human ({})</text>\n", lx + 15, ly - 4, lx + 38, ly, *o.human);
+    svg += fmt::format(
+        "<circle cx=\"{}\" cy=\"{}\" r=\"9\" fill=\"#f8bbd0\" stroke=\"#333\"/>"
+        "<text x=\"{}\" y=\"{}\" font-size=\"12\">human ({})</text>\n",
+        lx + 15, ly - 4, lx + 38, ly, *o.human);
   }
   svg += "</svg>\n";
   return svg;

@@ -16,7 +16,8 @@ EnvironmentSummary summarize(const core::Environment& env) {
   for (const auto& e : env.edges()) {
     if (env.directed() || e.from < e.to) ++per_level[e.risk];
   }
-  for (std::size_t i = 0; i < per_level.size(); ++i) s.risk_histogram.emplace_back(env.risk_levels()[i].name, per_level[i]);
+  for (std::size_t i = 0; i < per_level.size(); ++i)
+    s.risk_histogram.emplace_back(env.risk_levels()[i].name, per_level[i]);
   s.min_degree = env.node_count() == 0 ? 0 : env.degree(1);
   for (core::NodeId u = 1; u <= env.node_count(); ++u) {
     s.min_degree = std::min(s.min_degree, env.degree(u));

@@ -73,7 +73,7 @@ TEST(CorpusReport, TheProbeFilterDropsSlowRepetitions) {
   options.min_clock = 3.2;
   const auto rows = cb::summarise_corpus(cb::read_corpus_repetitions(kData + "corpus_runs.json"), options);
   const auto& big = row_of(rows, "big", "default");
-  EXPECT_EQ(big.kept, 2u);  // repetition 1 had the probe at 2.0 before
+  EXPECT_EQ(big.kept, 2u);                              // repetition 1 had the probe at 2.0 before
   EXPECT_DOUBLE_EQ(big.ns_per_nnz_sweep.median, 1.25);  // (1.2 + 1.3) / 2
   EXPECT_DOUBLE_EQ(big.ns_per_nnz_sweep.high, 1.3);
   EXPECT_NEAR(big.speedup.median, (40.0 + 33.3) / 2, 1e-12);
@@ -86,12 +86,15 @@ TEST(CorpusReport, TargetsMetAndMissed) {
   std::size_t missed = 99;
   std::string text = cb::corpus_targets(cb::summarise_corpus(reps, options), options, &missed);
   EXPECT_EQ(missed, 0u) << text;
-  EXPECT_NE(text.find("big/default: 1.30 ns per nonzero per sweep (highest 1.60), target 1.50: met"), std::string::npos) << text;
+  EXPECT_NE(text.find("big/default: 1.30 ns per nonzero per sweep (highest 1.60), target 1.50: met"), std::string::npos)
+      << text;
 
   options.sweep_target_ns = 1.25;
   text = cb::corpus_targets(cb::summarise_corpus(reps, options), options, &missed);
   EXPECT_EQ(missed, 1u) << text;
-  EXPECT_NE(text.find("big/default: 1.30 ns per nonzero per sweep (highest 1.60), target 1.25: MISSED"), std::string::npos) << text;
+  EXPECT_NE(text.find("big/default: 1.30 ns per nonzero per sweep (highest 1.60), target 1.25: MISSED"),
+            std::string::npos)
+      << text;
 
   options.sweep_target_ns = 1.5;
   options.ratio_target = 30.0;  // big/default cold: median of 32, 20, 26.64 is 26.64
@@ -109,9 +112,10 @@ TEST(CorpusReport, TargetsMetAndMissed) {
 TEST(CorpusReport, MarkdownTableAsTheDocsShowIt) {
   const auto rows = cb::summarise_corpus(cb::read_corpus_repetitions(kData + "corpus_runs.json"), {});
   const std::string md = cb::corpus_markdown(rows);
-  EXPECT_NE(md.find("| small ¹ | 600 | 1,000 | 12 | 0.0010 / 0.0013 | 4.000 | 4000× / 3200× |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| small ¹ | 600 | 1,000 | 12 | 0.0010 / 0.0013 | 4.000 | 4000× / 3200× |"), std::string::npos)
+      << md;
   EXPECT_NE(md.find("| big | 2,000 | 5,000 | 12 | 0.1200 / 0.1500 | 4.000 | 33.3× / 26.6× |"), std::string::npos) << md;
-  EXPECT_NE(md.find("| — / — |\n"), std::string::npos) << md;       // small: nothing swept
+  EXPECT_NE(md.find("| — / — |\n"), std::string::npos) << md;        // small: nothing swept
   EXPECT_NE(md.find("| 1.30 / 1.05 |\n"), std::string::npos) << md;  // big: medians of both modes
   EXPECT_NE(md.find("| big | default | 3 of 3 | 1.30 (1.20–1.60) | 33.3× (25.0×–40.0×) |"), std::string::npos) << md;
 }
@@ -121,9 +125,10 @@ TEST(CorpusReport, BadInputNamesTheFileAndTheField) {
             kData + "corpus_missing_field.json: benchmarks[0] (big/default): field 'ns_per_nnz_sweep' is missing");
   EXPECT_EQ(error_of("corpus_not_a_number.json"),
             kData + "corpus_not_a_number.json: benchmarks[0] (big/default): field 'speedup' is not a number");
-  EXPECT_EQ(error_of("corpus_bad_mode.json"), kData +
-                                                  "corpus_bad_mode.json: benchmarks[0]: name 'BM_BenchmarkCorpus/big/quick': "
-                                                  "mode 'quick' is neither default nor sound");
+  EXPECT_EQ(error_of("corpus_bad_mode.json"),
+            kData +
+                "corpus_bad_mode.json: benchmarks[0]: name 'BM_BenchmarkCorpus/big/quick': "
+                "mode 'quick' is neither default nor sound");
   EXPECT_EQ(error_of("corpus_bad_run_type.json"),
             kData + "corpus_bad_run_type.json: benchmarks[0]: field 'run_type' is not a string");
   EXPECT_NE(error_of("corpus_truncated.json").find("corpus_truncated.json: not JSON (byte"), std::string::npos);

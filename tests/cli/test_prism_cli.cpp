@@ -40,14 +40,14 @@ std::vector<std::string> results(const std::string& log) {
   return out;
 }
 
-
 }  // namespace
 
 TEST(PrismCommandLine, EveryYorkModelPrintsPrismsExactValues) {
   const auto rows = carepath::test::read_csv(kYork + "/results.csv");
   // york.props in file order, to find each row's property.
-  const std::vector<std::string> props = {"Pmax=?[F(end&s=final)]", "Pmin=?[F(end&s=final)]", "R{\"distance\"}min=?[Fend]",
-                                          "R{\"distance\"}max=?[Fend]", "R{\"distance\"}min=?[F(end&s=final)]"};
+  const std::vector<std::string> props = {"Pmax=?[F(end&s=final)]", "Pmin=?[F(end&s=final)]",
+                                          "R{\"distance\"}min=?[Fend]", "R{\"distance\"}max=?[Fend]",
+                                          "R{\"distance\"}min=?[F(end&s=final)]"};
   std::map<std::string, std::vector<std::string>> printed;
   std::size_t checked = 0;
   for (const auto& row : rows) {
@@ -81,7 +81,8 @@ TEST(PrismCommandLine, ErrorsArePrintedAsPrismDoesAndExitWithOne) {
   int code = -1;
   std::string log = run({"/nonexistent/Model_1.prism", "-pctl", "Pmax=? [F (end & s=final)]"}, code);
   EXPECT_EQ(code, 1);
-  EXPECT_NE(log.find("\nError: /nonexistent/Model_1.prism: cannot open the file for reading.\n"), std::string::npos) << log;
+  EXPECT_NE(log.find("\nError: /nonexistent/Model_1.prism: cannot open the file for reading.\n"), std::string::npos)
+      << log;
   log = run({kYork + "/models/york_fixed_000_dist_s8_f24.prism", "-pctl", "Pmax=? [F nope]"}, code);
   EXPECT_EQ(code, 1);
   EXPECT_NE(log.find("Error: -pctl:1:11: unknown name 'nope'"), std::string::npos) << log;
@@ -93,7 +94,9 @@ TEST(PrismCommandLine, ErrorsArePrintedAsPrismDoesAndExitWithOne) {
 TEST(PrismCommandLine, IntervalIterationSaysItsBounds) {
   int code = -1;
   // The free-policy model iterates (its value is not found in closed form); -ii gives sound bounds.
-  const std::string log = run({kYork + "/models/york_free_000_s22_f12.prism", "-pctl", "Pmax=? [F (end & s=final)]", "-ii", "-epsilon", "1e-9"}, code);
+  const std::string log = run(
+      {kYork + "/models/york_free_000_s22_f12.prism", "-pctl", "Pmax=? [F (end & s=final)]", "-ii", "-epsilon", "1e-9"},
+      code);
   ASSERT_EQ(code, 0) << log;
   const auto at = log.find("\nResult: ");
   ASSERT_NE(at, std::string::npos) << log;

@@ -12,7 +12,9 @@
 
 namespace carepath::test {
 inline std::atomic<std::size_t> g_allocations{0};
-inline std::size_t allocations() { return g_allocations.load(std::memory_order_relaxed); }
+inline std::size_t allocations() {
+  return g_allocations.load(std::memory_order_relaxed);
+}
 }  // namespace carepath::test
 
 void* operator new(std::size_t size) {
@@ -20,8 +22,18 @@ void* operator new(std::size_t size) {
   if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
   throw std::bad_alloc();
 }
-void* operator new[](std::size_t size) { return ::operator new(size); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void* operator new[](std::size_t size) {
+  return ::operator new(size);
+}
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+  std::free(p);
+}

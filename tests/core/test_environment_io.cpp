@@ -13,7 +13,9 @@ using nlohmann::json;
 
 namespace {
 
-std::string example(const std::string& name) { return std::string(CAREPATH_SOURCE_DIR) + "/examples/environments/" + name; }
+std::string example(const std::string& name) {
+  return std::string(CAREPATH_SOURCE_DIR) + "/examples/environments/" + name;
+}
 
 json minimal() {
   return json::parse(R"({
@@ -52,7 +54,8 @@ TEST(EnvironmentFile, BungalowHasTheDocumentedFacts) {
   EXPECT_EQ(env.edge_count(), 60u);
   EXPECT_EQ(env.directed_edge_count(), 120u);
   EXPECT_TRUE(env.has_positions());
-  EXPECT_EQ(std::vector<NodeId>(env.safe_nodes().begin(), env.safe_nodes().end()), (std::vector<NodeId>{13, 14, 20, 24}));
+  EXPECT_EQ(std::vector<NodeId>(env.safe_nodes().begin(), env.safe_nodes().end()),
+            (std::vector<NodeId>{13, 14, 20, 24}));
   EXPECT_EQ(env.risk_levels().size(), 9u);
   ASSERT_NE(env.find_mission("paper_evaluation"), nullptr);
   EXPECT_EQ(env.find_mission("paper_evaluation")->end, std::optional<NodeId>(22));
@@ -115,9 +118,13 @@ TEST(EnvironmentFile, MissingFileIsNamed) {
   }
 }
 
-TEST(MalformedEnvironment, InvalidJson) { expect_error(std::string("{\"format\": \"york-env/1\",\n \"nodes\": [}"), "", "invalid JSON at line 2"); }
+TEST(MalformedEnvironment, InvalidJson) {
+  expect_error(std::string("{\"format\": \"york-env/1\",\n \"nodes\": [}"), "", "invalid JSON at line 2");
+}
 
-TEST(MalformedEnvironment, TopLevelNotAnObject) { expect_error(std::string("[1, 2]"), "", "expected an object"); }
+TEST(MalformedEnvironment, TopLevelNotAnObject) {
+  expect_error(std::string("[1, 2]"), "", "expected an object");
+}
 
 TEST(MalformedEnvironment, UnknownFormatVersion) {
   json doc = minimal();

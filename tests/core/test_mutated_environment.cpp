@@ -36,9 +36,31 @@ void pointers(const json& j, const json::json_pointer& at, std::vector<json::jso
 
 // Values at the edges of what the format allows, and of the wrong types.
 json weird_value(std::mt19937_64& rng) {
-  const json values[] = {0, -1, 1e308, -1e308, 1.5, 0.5, 2, 4294967295u, 4294967296u, 9223372036854775807ll,
-                         -0.0, "", "x", nullptr, true, json::array(), json::object(), "L", "VH", 1e-320, 99999,
-                         1e12, 1.0000001e12, 0.9, 1.0};
+  const json values[] = {0,
+                         -1,
+                         1e308,
+                         -1e308,
+                         1.5,
+                         0.5,
+                         2,
+                         4294967295u,
+                         4294967296u,
+                         9223372036854775807ll,
+                         -0.0,
+                         "",
+                         "x",
+                         nullptr,
+                         true,
+                         json::array(),
+                         json::object(),
+                         "L",
+                         "VH",
+                         1e-320,
+                         99999,
+                         1e12,
+                         1.0000001e12,
+                         0.9,
+                         1.0};
   return values[rng() % std::size(values)];
 }
 
@@ -54,8 +76,10 @@ void mutate(json& doc, std::mt19937_64& rng) {
     if (roll < 6) {
       doc[at] = weird_value(rng);
     } else if (roll < 8) {
-      if (parent.is_object()) parent.erase(key);
-      else parent.erase(parent.begin() + std::stol(key));
+      if (parent.is_object())
+        parent.erase(key);
+      else
+        parent.erase(parent.begin() + std::stol(key));
     } else if (parent.is_array()) {
       parent.insert(parent.begin() + std::stol(key), json(doc[at]));  // a duplicate element
     } else if (doc[at].is_number()) {

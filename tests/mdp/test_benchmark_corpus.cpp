@@ -30,12 +30,14 @@ std::vector<Case> cases() {
   std::set<std::string> seen;
   // In-repo copies first; then the shared corpus, models up to kMaxStates only (the rest is for bench/).
   constexpr std::size_t kMaxStates = 100'000;
-  for (const fs::path& root : {fs::path(CAREPATH_SOURCE_DIR) / "tests/data/benchmarks", fs::path(CAREPATH_SHARED_DIR) / "reference/benchmarks"}) {
+  for (const fs::path& root : {fs::path(CAREPATH_SOURCE_DIR) / "tests/data/benchmarks",
+                               fs::path(CAREPATH_SHARED_DIR) / "reference/benchmarks"}) {
     if (!fs::exists(root / "results.csv")) continue;
     const auto rows = carepath::test::read_csv((root / "results.csv").string());
     for (const auto& row : rows) {
       const std::string& name = row.at("benchmark");
-      if (seen.count(name) != 0 || std::stoul(row.at("states")) > kMaxStates || !fs::is_directory(root / name)) continue;
+      if (seen.count(name) != 0 || std::stoul(row.at("states")) > kMaxStates || !fs::is_directory(root / name))
+        continue;
       if (out.empty() || out.back().name != name) out.push_back(Case{name, root / name, {}});
       out.back().rows.push_back(row);
     }
@@ -44,7 +46,9 @@ std::vector<Case> cases() {
   return out;
 }
 
-double reference(const carepath::test::CsvRow& row) { return carepath::test::parse_value(row.at("value_precise")); }
+double reference(const carepath::test::CsvRow& row) {
+  return carepath::test::parse_value(row.at("value_precise"));
+}
 
 }  // namespace
 
@@ -52,7 +56,8 @@ TEST(BenchmarkCorpus, SoundModeBoundsContainThePrismReference) {
   const auto all = cases();
   ASSERT_GE(all.size(), 5u) << "the in-repo benchmark copies are missing";
   if (!fs::exists(fs::path(CAREPATH_SHARED_DIR) / "reference/benchmarks")) {
-    std::cout << "note: " << CAREPATH_SHARED_DIR << "/reference/benchmarks not found; checking the in-repo copies only\n";
+    std::cout << "note: " << CAREPATH_SHARED_DIR
+              << "/reference/benchmarks not found; checking the in-repo copies only\n";
   }
   Solver solver;
   SolverOptions sound;
@@ -76,8 +81,8 @@ TEST(BenchmarkCorpus, SoundModeBoundsContainThePrismReference) {
       // PRISM's rational arithmetic (-exact) it is the true value rounded to a double, and the bounds must
       // contain it (consensus_coin2_K4's Rmin = 192 was once a point at 191.99999999999991).
       const bool rational = row.at("method").rfind("prism -exact", 0) == 0;
-      const double slack = rational ? std::numeric_limits<double>::epsilon() * std::abs(expected)
-                                    : 1e-11 * std::abs(expected) + 1e-300;
+      const double slack =
+          rational ? std::numeric_limits<double>::epsilon() * std::abs(expected) : 1e-11 * std::abs(expected) + 1e-300;
       EXPECT_LE(r.lower, expected + slack) << method_names(r.methods);
       EXPECT_GE(r.upper, expected - slack) << method_names(r.methods);
     }

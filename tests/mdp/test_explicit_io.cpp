@@ -49,7 +49,8 @@ Model read_tra_lab(const fs::path& tra, const fs::path& lab = {}, const fs::path
 }
 
 // The states of a formula on the three-state model with kSta's valuations, as a list.
-std::vector<std::size_t> states_of(const Model& m, const std::string& formula, const PropertyConstants& constants = {}) {
+std::vector<std::size_t> states_of(const Model& m, const std::string& formula,
+                                   const PropertyConstants& constants = {}) {
   std::vector<std::size_t> out;
   evaluate(m, parse_state_formula(formula, constants)).for_each([&](std::size_t s) { out.push_back(s); });
   return out;
@@ -59,8 +60,8 @@ std::vector<std::size_t> states_of(const Model& m, const std::string& formula, c
 
 TEST(PrismExplicit, ReadsTransitionsLabelsAndRewards) {
   TempDir dir;
-  PrismExplicitFiles files{dir.write("m.tra", kTra), dir.write("m.lab", kLab), {dir.write("m.srew", kSrew)},
-                           {dir.write("m.trew", kTrew)}};
+  PrismExplicitFiles files{
+      dir.write("m.tra", kTra), dir.write("m.lab", kLab), {dir.write("m.srew", kSrew)}, {dir.write("m.trew", kTrew)}};
   const Model m = read_prism_explicit(files);
   EXPECT_EQ(m.state_count(), 3u);
   EXPECT_EQ(m.choice_count(), 4u);
@@ -93,7 +94,9 @@ TEST(PrismExplicit, DtmcFilesAndTransitionRewardsAsExpectations) {
   TempDir dir;
   const std::string tra = "# Transitions (DTMC)\n2 3\n0 0 0.25\n0 1 0.75\n1 1 1\n";
   const std::string trew = "# Reward structure\n# Transition rewards\n2 2\n0 0 4\n0 1 8\n";
-  PrismExplicitFiles files{dir.write("d.tra", tra), dir.write("d.lab", "0=\"init\" 1=\"done\"\n0: 0\n1: 1\n"), {},
+  PrismExplicitFiles files{dir.write("d.tra", tra),
+                           dir.write("d.lab", "0=\"init\" 1=\"done\"\n0: 0\n1: 1\n"),
+                           {},
                            {dir.write("d.trew", trew)}};
   const Model m = read_prism_explicit(files);
   EXPECT_TRUE(m.is_dtmc());
@@ -114,7 +117,9 @@ TEST(PrismExplicit, WriteThenReadGivesTheSameModel) {
   write_prism_lab(lab, m);
   write_prism_trew(trew, m, m.rewards()[0]);
   write_prism_srew(srew, m, m.rewards()[0]);
-  PrismExplicitFiles again{dir.write("a.tra", tra.str()), dir.write("a.lab", lab.str()), {dir.write("a.srew", srew.str())},
+  PrismExplicitFiles again{dir.write("a.tra", tra.str()),
+                           dir.write("a.lab", lab.str()),
+                           {dir.write("a.srew", srew.str())},
                            {dir.write("a.trew", trew.str())}};
   const Model back = read_prism_explicit(again);
   EXPECT_EQ(std::vector<double>(back.values().begin(), back.values().end()),
@@ -261,13 +266,14 @@ TEST(MalformedRewards, StateCountMismatch) {
 }
 TEST(MalformedRewards, NoSuchChoice) {
   TempDir dir;
-  PrismExplicitFiles files{dir.write("m.tra", kTra), dir.write("m.lab", kLab), {}, {dir.write("m.trew", "3 4 1\n1 3 1 2\n")}};
+  PrismExplicitFiles files{
+      dir.write("m.tra", kTra), dir.write("m.lab", kLab), {}, {dir.write("m.trew", "3 4 1\n1 3 1 2\n")}};
   expect_error([&] { (void)read_prism_explicit(files); }, "m.trew:2:", "state 1 has no choice 3");
 }
 TEST(MalformedRewards, InconsistentChoiceReward) {
   TempDir dir;
-  PrismExplicitFiles files{dir.write("m.tra", kTra), dir.write("m.lab", kLab), {},
-                           {dir.write("m.trew", "3 4 2\n0 0 1 2\n0 0 2 3\n")}};
+  PrismExplicitFiles files{
+      dir.write("m.tra", kTra), dir.write("m.lab", kLab), {}, {dir.write("m.trew", "3 4 2\n0 0 1 2\n0 0 2 3\n")}};
   expect_error([&] { (void)read_prism_explicit(files); }, "m.trew:3:", "two different rewards");
 }
 TEST(MalformedDrn, UnsupportedType) {
@@ -291,9 +297,10 @@ TEST(MalformedDrn, HeaderFarLargerThanTheFile) {
   const std::string drn =
       "@type: DTMC\n@reward_models\nsteps\n@nr_states\n4000000000\n@model\n"
       "state 0 [1] init\n\taction 0 [0]\n\t\t0 : 1\n";
-  expect_error([&] { (void)read_drn(dir.write("m.drn", drn)); }, "m.drn:", "announces 4000000000 states, the file lists 1");
-  expect_error([&] { (void)read_drn(dir.write("n.drn", "@type: DTMC\n@nr_states\n4294967295\n@model\n")); }, "n.drn:",
-               "too large for 32-bit indices");
+  expect_error([&] { (void)read_drn(dir.write("m.drn", drn)); },
+               "m.drn:", "announces 4000000000 states, the file lists 1");
+  expect_error([&] { (void)read_drn(dir.write("n.drn", "@type: DTMC\n@nr_states\n4294967295\n@model\n")); },
+               "n.drn:", "too large for 32-bit indices");
 }
 
 TEST(MalformedDrn, StatesOutOfOrder) {
@@ -313,7 +320,10 @@ TEST(PrismExplicit, ReadsStateValuationsAndWritesThemBack) {
   std::ostringstream sta;
   write_prism_sta(sta, m);
   EXPECT_EQ(sta.str(), kSta);
-  EXPECT_EQ(read_tra_lab(dir.write("a.tra", kTra), dir.write("a.lab", kLab), dir.write("a.sta", sta.str())).state_valuations()->values, v->values);
+  EXPECT_EQ(read_tra_lab(dir.write("a.tra", kTra), dir.write("a.lab", kLab), dir.write("a.sta", sta.str()))
+                .state_valuations()
+                ->values,
+            v->values);
   // Without a .sta file there are none, and writing them is an error; an export folder's .sta is found.
   EXPECT_EQ(read_tra_lab(dir.write("b.tra", kTra)).state_valuations(), nullptr);
   EXPECT_THROW(write_prism_sta(sta, read_tra_lab(dir.write("b.tra", kTra))), ModelError);
@@ -376,14 +386,14 @@ TEST(Property, ComparesVariablesConstantsAndIntegers) {
 TEST(PropertiesFile, ReadsPropertiesLabelsAndConstants) {
   TempDir dir;
   const PropertiesFile file = read_properties(dir.write("a.props",
-                                                         "// York, as PRISM would take it\n"
-                                                         "const int final = 24;\n"
-                                                         "const int start;\n"
-                                                         "label \"arrived\" = end & s=final;\n"
-                                                         "\n"
-                                                         "Pmax=? [ F \"arrived\" ];\n"
-                                                         "R{\"distance\"}min=? [ F end ];\n")
-                                                   .string());
+                                                        "// York, as PRISM would take it\n"
+                                                        "const int final = 24;\n"
+                                                        "const int start;\n"
+                                                        "label \"arrived\" = end & s=final;\n"
+                                                        "\n"
+                                                        "Pmax=? [ F \"arrived\" ];\n"
+                                                        "R{\"distance\"}min=? [ F end ];\n")
+                                                  .string());
   EXPECT_EQ(file.properties, (std::vector<std::string>{"Pmax=? [ F \"arrived\" ]", "R{\"distance\"}min=? [ F end ]"}));
   ASSERT_EQ(file.labels.size(), 1u);
   EXPECT_EQ(file.labels[0].first, "arrived");
@@ -450,7 +460,8 @@ TEST(Property, RejectsWhatItCannotCheck) {
     (void)parse_property("Pmax=? [ F<=18446744073709551616 \"goal\" ]");
     ADD_FAILURE() << "a step count of 2^64 was accepted";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("column 13: the step count after '<=' is too large"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("column 13: the step count after '<=' is too large"), std::string::npos)
+        << e.what();
   }
   EXPECT_EQ(parse_property("Pmax=? [ F<=18446744073709551615 \"goal\" ]").step_bound, 18446744073709551615u);
   // Control bytes in the text are spelled out in the message, which a NUL used to cut short.
@@ -459,17 +470,20 @@ TEST(Property, RejectsWhatItCannotCheck) {
     (void)parse_property(std::string(kText, sizeof kText - 1));
     ADD_FAILURE() << "text after the property was accepted";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("'Pmax=? [ F \"goal\"\\n\\x00 ]', at column 19"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("'Pmax=? [ F \"goal\"\\n\\x00 ]', at column 19"), std::string::npos)
+        << e.what();
   }
   TempDir dir;
   const Model m = read_tra_lab(dir.write("m.tra", kTra), dir.write("m.lab", kLab));
   Solver solver;
   expect_error([&] { (void)check(m, parse_property("P=? [ F \"goal\" ]"), {}, solver); }, "P=?", "needs a DTMC");
-  expect_error([&] { (void)check(m, parse_property("Pmax=? [ F \"nope\" ]"), {}, solver); }, "unknown label \"nope\"", "\"goal\"");
+  expect_error([&] { (void)check(m, parse_property("Pmax=? [ F \"nope\" ]"), {}, solver); }, "unknown label \"nope\"",
+               "\"goal\"");
   // An unquoted name is a variable (or a constant); a label's name unquoted says how to write it.
-  expect_error([&] { (void)check(m, parse_property("Pmax=? [ F goal ]"), {}, solver); }, "'goal' is a label of the model",
-               "write it quoted, \"goal\"");
-  expect_error([&] { (void)check(m, parse_property("R{\"x\"}min=? [ F \"goal\" ]"), {}, solver); }, "no reward structure", "x");
+  expect_error([&] { (void)check(m, parse_property("Pmax=? [ F goal ]"), {}, solver); },
+               "'goal' is a label of the model", "write it quoted, \"goal\"");
+  expect_error([&] { (void)check(m, parse_property("R{\"x\"}min=? [ F \"goal\" ]"), {}, solver); },
+               "no reward structure", "x");
 }
 
 TEST(Property, RefusesNegativeRewards) {

@@ -169,8 +169,9 @@ TEST_P(GraphAnalysis, AgreesWithTheFixpointDefinitionsOnRandomMdps) {
     for (bool changed = true; changed;) {
       changed = false;
       for (std::size_t s = 0; s < n; ++s) {
-        if (!y[s] && naive.passable(s) &&
-            naive.any_choice(s, [&](std::uint32_t c) { return naive.any_succ(c, [&](std::uint32_t t) { return y[t]; }); })) {
+        if (!y[s] && naive.passable(s) && naive.any_choice(s, [&](std::uint32_t c) {
+              return naive.any_succ(c, [&](std::uint32_t t) { return y[t]; });
+            })) {
           y[s] = changed = true;
         }
       }
@@ -180,5 +181,8 @@ TEST_P(GraphAnalysis, AgreesWithTheFixpointDefinitionsOnRandomMdps) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Prob1E, GraphAnalysis, ::testing::Values(std::size_t{0}, std::numeric_limits<std::size_t>::max()),
-                         [](const auto& param_info) { return param_info.param == 0 ? std::string("decremental") : std::string("rounds"); });
+INSTANTIATE_TEST_SUITE_P(Prob1E, GraphAnalysis,
+                         ::testing::Values(std::size_t{0}, std::numeric_limits<std::size_t>::max()),
+                         [](const auto& param_info) {
+                           return param_info.param == 0 ? std::string("decremental") : std::string("rounds");
+                         });

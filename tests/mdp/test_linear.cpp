@@ -26,10 +26,14 @@ AbsorbingSystem ladder(std::uint32_t n) {
   for (std::uint32_t i = 0; i < n; ++i) {
     s.rhs[i] = 1.0;
     s.exit[i] = 0.1;
-    if (i + 1 < n) s.add(i, i + 1, 0.6);
-    else s.exit[i] += 0.6;
-    if (i % 7 == 6 && i >= 3) s.add(i, i - 3, 0.3);
-    else s.exit[i] += 0.3;
+    if (i + 1 < n)
+      s.add(i, i + 1, 0.6);
+    else
+      s.exit[i] += 0.6;
+    if (i % 7 == 6 && i >= 3)
+      s.add(i, i - 3, 0.3);
+    else
+      s.exit[i] += 0.3;
   }
   return s;
 }
@@ -61,9 +65,11 @@ TEST(BlockSolve, AgreesWithTheWholeSystemOnBlocksAndSingles) {
     Solvers a, b;
     ASSERT_TRUE(solve_absorbing_by_blocks(by_blocks, a.linear, a.dense, a.blocks)) << n;
     ASSERT_TRUE(solve_absorbing(whole, b.linear, b.dense)) << n;
-    for (std::uint32_t i = 0; i < n; ++i) EXPECT_NEAR(by_blocks.rhs[i], whole.rhs[i], 1e-12 * whole.rhs[i]) << n << " " << i;
+    for (std::uint32_t i = 0; i < n; ++i)
+      EXPECT_NEAR(by_blocks.rhs[i], whole.rhs[i], 1e-12 * whole.rhs[i]) << n << " " << i;
     std::size_t multi = 0;
-    for (std::size_t k = 0; k + 1 < a.blocks.tarjan.start.size(); ++k) multi += a.blocks.tarjan.start[k + 1] - a.blocks.tarjan.start[k] > 1;
+    for (std::size_t k = 0; k + 1 < a.blocks.tarjan.start.size(); ++k)
+      multi += a.blocks.tarjan.start[k + 1] - a.blocks.tarjan.start[k] > 1;
     EXPECT_GT(multi, 10u) << n;  // both kinds of block were solved
   }
 }

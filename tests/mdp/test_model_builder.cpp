@@ -39,8 +39,10 @@ TEST(ModelBuilder, BuildsRowGroupedCsrAndBackwardGraph) {
   EXPECT_EQ(m.choice_count(), 4u);
   EXPECT_EQ(m.transition_count(), 5u);
   EXPECT_FALSE(m.is_dtmc());
-  EXPECT_EQ(std::vector<std::uint32_t>(m.group_start().begin(), m.group_start().end()), (std::vector<std::uint32_t>{0, 2, 3, 4}));
-  EXPECT_EQ(std::vector<std::uint32_t>(m.row_start().begin(), m.row_start().end()), (std::vector<std::uint32_t>{0, 2, 3, 4, 5}));
+  EXPECT_EQ(std::vector<std::uint32_t>(m.group_start().begin(), m.group_start().end()),
+            (std::vector<std::uint32_t>{0, 2, 3, 4}));
+  EXPECT_EQ(std::vector<std::uint32_t>(m.row_start().begin(), m.row_start().end()),
+            (std::vector<std::uint32_t>{0, 2, 3, 4, 5}));
   ASSERT_TRUE(m.has_action_names());
   EXPECT_EQ(m.action_ids().size(), 4u);
   EXPECT_EQ(m.action_name(1), "b");
@@ -48,62 +50,75 @@ TEST(ModelBuilder, BuildsRowGroupedCsrAndBackwardGraph) {
   EXPECT_EQ(m.action_name(3), "a");
   EXPECT_EQ(m.action_table().size(), 3u);  // "", "a", "b": each name stored once
   // Predecessors of state 2: states 0, 1, 2 (each once).
-  std::vector<StateIndex> pred2(m.predecessors().begin() + m.pred_start()[2], m.predecessors().begin() + m.pred_start()[3]);
+  std::vector<StateIndex> pred2(m.predecessors().begin() + m.pred_start()[2],
+                                m.predecessors().begin() + m.pred_start()[3]);
   EXPECT_EQ(pred2, (std::vector<StateIndex>{0, 1, 2}));
   EXPECT_EQ(m.state_of_choice(2), 1u);
 }
 
 TEST(ModelBuilder, RejectsProbabilityOutsideUnitInterval) {
-  expect_model_error([] {
-    ModelBuilder b;
-    b.add_state();
-    b.add_choice();
-    b.add_transition(0, 1.5);
-  }, "state 0, choice 0: probability 1.5");
-  expect_model_error([] {
-    ModelBuilder b;
-    b.add_state();
-    b.add_choice();
-    b.add_transition(0, 0.0);
-  }, "outside (0, 1]");
-  expect_model_error([] {
-    ModelBuilder b;
-    b.add_state();
-    b.add_choice();
-    b.add_transition(0, std::nan(""));
-  }, "outside (0, 1]");
+  expect_model_error(
+      [] {
+        ModelBuilder b;
+        b.add_state();
+        b.add_choice();
+        b.add_transition(0, 1.5);
+      },
+      "state 0, choice 0: probability 1.5");
+  expect_model_error(
+      [] {
+        ModelBuilder b;
+        b.add_state();
+        b.add_choice();
+        b.add_transition(0, 0.0);
+      },
+      "outside (0, 1]");
+  expect_model_error(
+      [] {
+        ModelBuilder b;
+        b.add_state();
+        b.add_choice();
+        b.add_transition(0, std::nan(""));
+      },
+      "outside (0, 1]");
 }
 
 TEST(ModelBuilder, RejectsDistributionNotSummingToOne) {
-  expect_model_error([] {
-    ModelBuilder b;
-    b.add_state();
-    b.add_choice();
-    b.add_transition(0, 0.5);
-    b.add_choice();
-    b.add_transition(0, 1.0);
-  }, "state 0, choice 0: probabilities sum to 0.5");
+  expect_model_error(
+      [] {
+        ModelBuilder b;
+        b.add_state();
+        b.add_choice();
+        b.add_transition(0, 0.5);
+        b.add_choice();
+        b.add_transition(0, 1.0);
+      },
+      "state 0, choice 0: probabilities sum to 0.5");
 }
 
 TEST(ModelBuilder, RejectsTargetOutOfRange) {
-  expect_model_error([] {
-    ModelBuilder b;
-    b.add_state();
-    b.add_choice();
-    b.add_transition(3, 1.0);
-    (void)b.finish();
-  }, "state 0, choice 0: target state 3 is out of range");
+  expect_model_error(
+      [] {
+        ModelBuilder b;
+        b.add_state();
+        b.add_choice();
+        b.add_transition(3, 1.0);
+        (void)b.finish();
+      },
+      "state 0, choice 0: target state 3 is out of range");
 }
 
 TEST(ModelBuilder, RejectsStateWithoutChoices) {
-  expect_model_error([] {
-    ModelBuilder b;
-    b.add_state();
-    b.add_choice();
-    b.add_transition(0, 1.0);
-    b.add_state();
-    (void)b.finish();
-  }, "state 1, choice 0: state has no choices");
+  expect_model_error(
+      [] {
+        ModelBuilder b;
+        b.add_state();
+        b.add_choice();
+        b.add_transition(0, 1.0);
+        b.add_state();
+        (void)b.finish();
+      },
+      "state 1, choice 0: state has no choices");
 }
 
 TEST(ModelBuilder, ReuseKeepsResultsIdentical) {
@@ -147,10 +162,13 @@ TEST(ModelBuilderFill, GivesTheModelTheCallsBuild) {
   EXPECT_EQ(m.state_count(), 3u);
   EXPECT_EQ(m.choice_count(), 4u);
   EXPECT_EQ(m.transition_count(), 5u);
-  EXPECT_EQ(std::vector<std::uint32_t>(m.group_start().begin(), m.group_start().end()), (std::vector<std::uint32_t>{0, 2, 3, 4}));
-  EXPECT_EQ(std::vector<std::uint32_t>(m.row_start().begin(), m.row_start().end()), (std::vector<std::uint32_t>{0, 2, 3, 4, 5}));
+  EXPECT_EQ(std::vector<std::uint32_t>(m.group_start().begin(), m.group_start().end()),
+            (std::vector<std::uint32_t>{0, 2, 3, 4}));
+  EXPECT_EQ(std::vector<std::uint32_t>(m.row_start().begin(), m.row_start().end()),
+            (std::vector<std::uint32_t>{0, 2, 3, 4, 5}));
   EXPECT_EQ(m.state_of_choice(2), 1u);
-  std::vector<StateIndex> pred2(m.predecessors().begin() + m.pred_start()[2], m.predecessors().begin() + m.pred_start()[3]);
+  std::vector<StateIndex> pred2(m.predecessors().begin() + m.pred_start()[2],
+                                m.predecessors().begin() + m.pred_start()[3]);
   EXPECT_EQ(pred2, (std::vector<StateIndex>{0, 1, 2}));
   // Reused, after an incremental model and after a rejected fill, the builder gives the same model again.
   b.add_state();
@@ -163,7 +181,8 @@ TEST(ModelBuilderFill, GivesTheModelTheCallsBuild) {
   EXPECT_THROW(b.finish_into(other), ModelError);
   fill_three_states(b);
   b.finish_into(other);
-  EXPECT_EQ(std::vector<double>(other.values().begin(), other.values().end()), (std::vector<double>{0.5, 0.5, 1.0, 1.0, 1.0}));
+  EXPECT_EQ(std::vector<double>(other.values().begin(), other.values().end()),
+            (std::vector<double>{0.5, 0.5, 1.0, 1.0, 1.0}));
 }
 
 TEST(ModelBuilderFill, RejectsEachMalformedEntryNamingStateAndChoice) {
@@ -173,17 +192,24 @@ TEST(ModelBuilderFill, RejectsEachMalformedEntryNamingStateAndChoice) {
     const char* message;
   };
   const Case cases[] = {
-      {"probability above 1", [](const auto& a) { a.values[2] = 1.5; }, "state 0, choice 1: probability 1.5 to state 0 is outside (0, 1]"},
-      {"probability NaN", [](const auto& a) { a.values[3] = std::nan(""); }, "state 1, choice 0: probability nan to state 2 is outside"},
+      {"probability above 1", [](const auto& a) { a.values[2] = 1.5; },
+       "state 0, choice 1: probability 1.5 to state 0 is outside (0, 1]"},
+      {"probability NaN", [](const auto& a) { a.values[3] = std::nan(""); },
+       "state 1, choice 0: probability nan to state 2 is outside"},
       {"sum below 1", [](const auto& a) { a.values[1] = 0.25; }, "state 0, choice 0: probabilities sum to 0.75, not 1"},
-      {"target out of range", [](const auto& a) { a.columns[4] = 3; }, "state 2, choice 0: target state 3 is out of range (3 states)"},
+      {"target out of range", [](const auto& a) { a.columns[4] = 3; },
+       "state 2, choice 0: target state 3 is out of range (3 states)"},
       {"state without choices", [](const auto& a) { a.group_start[1] = 0; }, "state 0, choice 0: state has no choices"},
-      {"choice without transitions", [](const auto& a) { a.row_start[1] = 0; }, "state 0, choice 0: choice has no transitions"},
-      {"descending choices", [](const auto& a) { a.group_start[2] = 1; }, "state 1: choices [2, 1) are not an ascending range"},
-      {"descending transitions", [](const auto& a) { a.row_start[2] = 1; }, "state 0, choice 1: transitions [2, 1) are not an ascending range"},
+      {"choice without transitions", [](const auto& a) { a.row_start[1] = 0; },
+       "state 0, choice 0: choice has no transitions"},
+      {"descending choices", [](const auto& a) { a.group_start[2] = 1; },
+       "state 1: choices [2, 1) are not an ascending range"},
+      {"descending transitions", [](const auto& a) { a.row_start[2] = 1; },
+       "state 0, choice 1: transitions [2, 1) are not an ascending range"},
       {"offsets not from 0", [](const auto& a) { a.group_start[0] = 1; }, "group_start[0] is 1, not 0"},
       {"transitions not from 0", [](const auto& a) { a.row_start[0] = 1; }, "row_start[0] is 1, not 0"},
-      {"choices past the end", [](const auto& a) { a.group_start[2] = 5; }, "state 1: choices [2, 5) are not an ascending range within 4 choices"},
+      {"choices past the end", [](const auto& a) { a.group_start[2] = 5; },
+       "state 1: choices [2, 5) are not an ascending range within 4 choices"},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.what);

@@ -14,9 +14,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <cstdlib>
 #include <random>
 #include <span>
 #include <sstream>
@@ -31,7 +31,9 @@ using namespace carepath::mdp;
 const fs::path kYorkExplicit = fs::path(CAREPATH_SOURCE_DIR) / "tests/data/york/explicit";
 const fs::path kBenchmarks = fs::path(CAREPATH_SOURCE_DIR) / "tests/data/benchmarks";
 
-void spit(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
+void spit(const fs::path& p, const std::string& text) {
+  std::ofstream(p, std::ios::binary) << text;
+}
 
 // "m2.srew": a reward file's name in the round's folder (appended: GCC 12 warns falsely of overlapping
 // copies in chained operator+ here).
@@ -45,9 +47,12 @@ std::string fmt_name(std::size_t k, const char* extension) {
 // Fragments that explicit files and properties are made of, and ones that break them at the edges:
 // numbers past 32 and 64 bits, non-finite spellings, the DRN keywords, separators.
 constexpr std::array<const char*, 30> kFragments = {
-    "0", "1", "-1", "2", "1e308", "nan", "inf", "-0", "0.5", " ", "\n", "\t", "4294967295", "4294967296",
-    "99999999999999999999", "#", "\"", "@model", "@type: MDP", "@nr_states", "state", "action", ":", "init",
-    "0=", "a", "\r", "1.5", "e", "."};
+    "0",     "1",      "-1",         "2",          "1e308",
+    "nan",   "inf",    "-0",         "0.5",        " ",
+    "\n",    "\t",     "4294967295", "4294967296", "99999999999999999999",
+    "#",     "\"",     "@model",     "@type: MDP", "@nr_states",
+    "state", "action", ":",          "init",       "0=",
+    "a",     "\r",     "1.5",        "e",          "."};
 
 // One to four edits: delete a run, insert a fragment, overwrite a byte, truncate, duplicate a piece
 // elsewhere, change a digit.
@@ -91,8 +96,8 @@ using carepath::test::TempDir;
 // Whatever loads must check without surprises: probabilities in [0, 1] with lower <= upper, rewards
 // >= 0 or Infinity, and only the errors check() documents.
 void check_what_loaded(const Model& m, Solver& solver, const std::string& context) {
-  const char* properties[] = {"Pmax=? [ F \"goal\" ]", "Pmin=? [ F \"goal\" ]", "Pmax=? [ !\"goal\" U \"init\" ]",
-                              "Rmin=? [ F \"goal\" ]", "Rmax=? [ F \"goal\" ]", "Pmax=? [ F<=5 \"goal\" ]",
+  const char* properties[] = {"Pmax=? [ F \"goal\" ]",   "Pmin=? [ F \"goal\" ]", "Pmax=? [ !\"goal\" U \"init\" ]",
+                              "Rmin=? [ F \"goal\" ]",   "Rmax=? [ F \"goal\" ]", "Pmax=? [ F<=5 \"goal\" ]",
                               "Pmax=? [ F (end & s>3) ]"};
   for (const char* text : properties) {
     for (const bool sound : {false, true}) {
@@ -130,8 +135,11 @@ TEST(MutatedInput, PrismExplicitFilesLoadOrAreRefusedWithModelError) {
   std::vector<PrismExplicitFiles> sources;
   for (std::size_t i = 0; i < 10; ++i) {
     const fs::path& tra = york[i];
-    sources.push_back({tra, fs::path(tra).replace_extension(".lab"), {fs::path(tra).replace_extension(".srew")},
-                       {fs::path(tra).replace_extension(".trew")}, fs::path(tra).replace_extension(".sta")});
+    sources.push_back({tra,
+                       fs::path(tra).replace_extension(".lab"),
+                       {fs::path(tra).replace_extension(".srew")},
+                       {fs::path(tra).replace_extension(".trew")},
+                       fs::path(tra).replace_extension(".sta")});
   }
   for (const char* name : {"leader_sync3_2", "csma2_2"}) sources.push_back(find_prism_export(kBenchmarks / name));
   TempDir dir;
@@ -206,10 +214,16 @@ TEST(MutatedInput, DrnFilesLoadOrAreRefusedWithModelError) {
 }
 
 TEST(MutatedInput, PropertiesParseOrAreRefusedWithInvalidArgument) {
-  const char* seeds[] = {"Pmax=? [F \"goal\"]", "Pmin=? [ !\"a\" U \"b\" ]", "P=? [F<=10 \"x\"]",
-                         "R{\"time\"}min=? [F \"end\" & \"s\"]", "Rmax=? [ F !(\"a\" | \"b\") ]", "R=? [F true]",
-                         "Pmin=? [F<=0 false]", "Pmax=? [ \"a\" U<=3 (\"b\" | !\"c\") ]",
-                         "Pmax=? [ F (end & s=final) ]", "P=? [ F !(coin1=coin2) & x<=-3 | y!=k ]"};
+  const char* seeds[] = {"Pmax=? [F \"goal\"]",
+                         "Pmin=? [ !\"a\" U \"b\" ]",
+                         "P=? [F<=10 \"x\"]",
+                         "R{\"time\"}min=? [F \"end\" & \"s\"]",
+                         "Rmax=? [ F !(\"a\" | \"b\") ]",
+                         "R=? [F true]",
+                         "Pmin=? [F<=0 false]",
+                         "Pmax=? [ \"a\" U<=3 (\"b\" | !\"c\") ]",
+                         "Pmax=? [ F (end & s=final) ]",
+                         "P=? [ F !(coin1=coin2) & x<=-3 | y!=k ]"};
   std::mt19937_64 rng(2022);
   int parsed = 0, refused = 0;
   for (int round = 0; round < 100000; ++round) {
@@ -233,13 +247,15 @@ TEST(MutatedInput, PropertiesParseOrAreRefusedWithInvalidArgument) {
 // fails with "file:line:column: problem"; a state limit, a constant left without a value and a model whose
 // states cannot be numbered in 32 bits fail with the file's name. Never a crash, a hang or another exception.
 constexpr std::array<const char*, 40> kPrismFragments = {
-    "0", "1", "-1", "2147483647", "2147483648", "1e308", "0.5", " ", "\n", "(", ")", "[", "]", "..", ";", ":",
-    "'", "->", "+", "&", "|", "!", "=", "<=", "?", "/", "*", "x", "module", "endmodule", "const int", "formula",
-    "label \"", "rewards", "init", "endinit", "system", "||", "max(", "pow("};
+    "0",         "1",       "-1",       "2147483647", "2147483648", "1e308",   "0.5",    " ",  "\n",     "(",
+    ")",         "[",       "]",        "..",         ";",          ":",       "'",      "->", "+",      "&",
+    "|",         "!",       "=",        "<=",         "?",          "/",       "*",      "x",  "module", "endmodule",
+    "const int", "formula", "label \"", "rewards",    "init",       "endinit", "system", "||", "max(",   "pow("};
 
 TEST(MutatedInput, PrismLanguageBuildsOrFailsWithFileLineAndColumn) {
   std::vector<std::pair<fs::path, std::string>> sources;  // model, its constants
-  for (const auto& e : fs::directory_iterator(fs::path(CAREPATH_SOURCE_DIR) / "tests/data/york/models")) sources.emplace_back(e.path(), "");
+  for (const auto& e : fs::directory_iterator(fs::path(CAREPATH_SOURCE_DIR) / "tests/data/york/models"))
+    sources.emplace_back(e.path(), "");
   std::sort(sources.begin(), sources.end());
   sources.resize(12);
   sources.emplace_back(kBenchmarks / "leader_sync3_2/leader_sync3_2.pm", "");
@@ -259,8 +275,11 @@ TEST(MutatedInput, PrismLanguageBuildsOrFailsWithFileLineAndColumn) {
     return what.size() > i + 1 && what[i] == ' ';
   };
   // The file named: "m.prism: ..." or "constant N (int) of m.prism has no value ...".
-  auto named = [](const std::string& what) { return what.rfind("m.prism", 0) == 0 || what.find(" of m.prism ") != std::string::npos; };
-  std::mt19937_64 rng(std::getenv("CAREPATH_MUTATION_SEED") ? std::stoull(std::getenv("CAREPATH_MUTATION_SEED")) : 20261218);
+  auto named = [](const std::string& what) {
+    return what.rfind("m.prism", 0) == 0 || what.find(" of m.prism ") != std::string::npos;
+  };
+  std::mt19937_64 rng(std::getenv("CAREPATH_MUTATION_SEED") ? std::stoull(std::getenv("CAREPATH_MUTATION_SEED"))
+                                                            : 20261218);
   std::size_t built = 0, refused = 0;
   Solver solver;
   for (int round = 0; round < 4000; ++round) {
@@ -269,7 +288,8 @@ TEST(MutatedInput, PrismLanguageBuildsOrFailsWithFileLineAndColumn) {
     const std::string context = path.filename().string() + " round " + std::to_string(round);
     try {
       const auto source = prism::ModelSource::parse(text, "m.prism");
-      auto settings = prism::expand_constant_settings(prism::parse_constant_settings(constants), source.undefined_constants(), true);
+      auto settings = prism::expand_constant_settings(prism::parse_constant_settings(constants),
+                                                      source.undefined_constants(), true);
       prism::BuildOptions options;
       options.threads = 1;
       options.max_states = 200'000;
@@ -277,9 +297,10 @@ TEST(MutatedInput, PrismLanguageBuildsOrFailsWithFileLineAndColumn) {
       ++built;
       EXPECT_EQ(model.model.state_count(), model.statistics.states) << context;
       const bool chain = source.type() != ModelType::kMdp;
-      const auto props = prism::PropertySource::parse(chain ? "P=? [ F \"deadlock\" ]; P=? [ !\"deadlock\" U<=4 \"init\" ];"
-                                                            : "Pmax=? [ F \"deadlock\" ]; Pmin=? [ !\"deadlock\" U<=4 \"init\" ];",
-                                                      source, "m.props");
+      const auto props =
+          prism::PropertySource::parse(chain ? "P=? [ F \"deadlock\" ]; P=? [ !\"deadlock\" U<=4 \"init\" ];"
+                                             : "Pmax=? [ F \"deadlock\" ]; Pmin=? [ !\"deadlock\" U<=4 \"init\" ];",
+                                       source, "m.props");
       for (std::size_t i = 0; i < props.size(); ++i) {
         SolverOptions o;
         o.max_iterations = 5000;

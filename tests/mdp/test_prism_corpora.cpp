@@ -31,7 +31,8 @@ const fs::path kShared = CAREPATH_SHARED_DIR;
 prism::ConstantValues constants_of(const prism::ModelSource& source, const std::string& text) {
   const auto settings = prism::parse_constant_settings(text);
   const auto all = prism::expand_constant_settings(settings, source.undefined_constants(), /*allow_extra=*/true);
-  if (all.size() != 1) throw std::runtime_error("constants '" + text + "' give " + std::to_string(all.size()) + " settings");
+  if (all.size() != 1)
+    throw std::runtime_error("constants '" + text + "' give " + std::to_string(all.size()) + " settings");
   return all.front();
 }
 
@@ -66,7 +67,8 @@ TEST(PrismYorkCorpus, EveryModelThroughTheFrontEndMatchesPrismExact) {
     for (const auto* row : model_rows) {
       const std::ptrdiff_t k = [&] {
         for (std::size_t i = 0; i < props.size(); ++i) {
-          if (carepath::test::without_blanks(props.text(i)) == carepath::test::without_blanks(row->at("property"))) return static_cast<std::ptrdiff_t>(i);
+          if (carepath::test::without_blanks(props.text(i)) == carepath::test::without_blanks(row->at("property")))
+            return static_cast<std::ptrdiff_t>(i);
         }
         return std::ptrdiff_t{-1};
       }();
@@ -189,7 +191,8 @@ TEST(PrismBenchmarkSources, CountsExportsAndValuesMatchPrismsExplicitExport) {
     for (const auto& text : b.properties) {
       std::ptrdiff_t k = -1;
       for (std::size_t i = 0; i < props.size(); ++i) {
-        if (carepath::test::without_blanks(props.text(i)) == carepath::test::without_blanks(text)) k = static_cast<std::ptrdiff_t>(i);
+        if (carepath::test::without_blanks(props.text(i)) == carepath::test::without_blanks(text))
+          k = static_cast<std::ptrdiff_t>(i);
       }
       ASSERT_GE(k, 0) << text;
       const Result ours = check(built.model, props.instantiate(static_cast<std::size_t>(k), built, {}), {}, solver);
@@ -240,7 +243,9 @@ TEST(PrismRegressionSuite, EveryConfigurationPrismBuiltHasPrismsSizes) {
     // PRISM's explicit engine refuses system...endsystem; carepath builds it, and its symbolic engines'
     // export beside the model gives the counts.
     const bool system_construct = file == "functionality/language/system.sm";
-    const auto count = [&](const char* field) { return entry.at(field).is_null() ? ~std::uint64_t{0} : entry.at(field).get<std::uint64_t>(); };
+    const auto count = [&](const char* field) {
+      return entry.at(field).is_null() ? ~std::uint64_t{0} : entry.at(field).get<std::uint64_t>();
+    };
     try {
       const auto source = prism::ModelSource::read(kPrismTests / file);
       const auto built = prism::build(source, constants_of(source, constants));
@@ -250,7 +255,8 @@ TEST(PrismRegressionSuite, EveryConfigurationPrismBuiltHasPrismsSizes) {
         ++compared;
         continue;
       }
-      ASSERT_TRUE(prism_built) << "PRISM refused it (" << entry.at("error").get<std::string>() << "); carepath built it";
+      ASSERT_TRUE(prism_built) << "PRISM refused it (" << entry.at("error").get<std::string>()
+                               << "); carepath built it";
       EXPECT_EQ(built.statistics.states, count("states"));
       EXPECT_EQ(built.statistics.transitions, count("transitions"));
       // PRISM gives no choice count for DTMCs and CTMCs: one choice per state.

@@ -23,12 +23,14 @@ prism::BuildOptions one_thread() {
   return o;
 }
 
-prism::BuiltModel build_text(const std::string& text, const prism::ConstantValues& constants = {}, prism::BuildOptions options = one_thread()) {
+prism::BuiltModel build_text(const std::string& text, const prism::ConstantValues& constants = {},
+                             prism::BuildOptions options = one_thread()) {
   return prism::build(prism::ModelSource::parse(text, "t.prism"), constants, options);
 }
 
 // The error that reading or building the text raises (a test failure if it builds).
-prism::LanguageError error_of(const std::string& text, const prism::ConstantValues& constants = {}, prism::BuildOptions options = one_thread()) {
+prism::LanguageError error_of(const std::string& text, const prism::ConstantValues& constants = {},
+                              prism::BuildOptions options = one_thread()) {
   try {
     (void)build_text(text, constants, options);
   } catch (const prism::LanguageError& e) {
@@ -38,7 +40,9 @@ prism::LanguageError error_of(const std::string& text, const prism::ConstantValu
   return prism::LanguageError("", 0, 0, "");
 }
 
-bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+bool contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
 
 // A one-module DTMC whose constants are what a test inspects.
 std::string with_constants(const std::string& declarations) {
@@ -125,7 +129,8 @@ TEST(PrismExpressions, UndefinedConstantsComeFromTheCaller) {
   const std::string text = with_constants("const int N; const double p; const bool f;");
   const auto source = prism::ModelSource::parse(text, "t.prism");
   ASSERT_EQ(source.undefined_constants().size(), 3u);
-  const auto built = prism::build(source, {{"N", Value::of_int(4)}, {"p", Value::of_double(0.25)}, {"f", Value::of_bool(true)}}, one_thread());
+  const auto built = prism::build(
+      source, {{"N", Value::of_int(4)}, {"p", Value::of_double(0.25)}, {"f", Value::of_bool(true)}}, one_thread());
   EXPECT_EQ(built.constants.at("N"), Value::of_int(4));
   EXPECT_EQ(built.constants.at("p"), Value::of_double(0.25));
   try {
@@ -159,11 +164,13 @@ TEST(PrismExpressions, ExperimentRangesExpandAsPrismCountsThem) {
   EXPECT_NEAR(all[1].at("x").real, 0.1, 1e-15);
   EXPECT_NEAR(all[10].at("x").real, 1.0, 1e-12);
   EXPECT_EQ(all[43].at("N"), Value::of_int(4));
-  const auto stepped = prism::expand_constant_settings(prism::parse_constant_settings("N=1:2:6"), {{"N", ValueType::kInt}});
+  const auto stepped =
+      prism::expand_constant_settings(prism::parse_constant_settings("N=1:2:6"), {{"N", ValueType::kInt}});
   ASSERT_EQ(stepped.size(), 3u);  // 1, 3, 5
   EXPECT_EQ(stepped[2].at("N"), Value::of_int(5));
   EXPECT_THROW((void)prism::parse_constant_settings("N"), std::invalid_argument);
-  EXPECT_THROW((void)prism::expand_constant_settings(prism::parse_constant_settings("M=1"), needed), std::invalid_argument);
+  EXPECT_THROW((void)prism::expand_constant_settings(prism::parse_constant_settings("M=1"), needed),
+               std::invalid_argument);
 }
 
 // ---- Composition ------------------------------------------------------------------------------------------
@@ -174,7 +181,7 @@ module a x : [0..2] init 0; [go] x=0 -> 0.5:(x'=1) + 0.5:(x'=2); endmodule
 module b y : [0..2] init 0; [go] y=0 -> 0.3:(y'=1) + 0.7:(y'=2); endmodule
 )";
   const auto built = build_text(model);
-  EXPECT_EQ(built.statistics.states, 5u);        // (0,0) and the four products
+  EXPECT_EQ(built.statistics.states, 5u);            // (0,0) and the four products
   EXPECT_EQ(built.statistics.transitions, 4u + 4u);  // four from the start, a self-loop at each deadlock
   EXPECT_EQ(built.statistics.deadlocks, 4u);
   EXPECT_NEAR(value_of(model, "P=? [ F x=1 & y=1 ]"), 0.15, 1e-15);
@@ -359,8 +366,8 @@ TEST(PrismErrors, AnUpdateLeavingItsRangeNamesTheCommandAndTheState) {
   EXPECT_EQ(e.file(), "t.prism");
   EXPECT_EQ(e.line(), 3u) << e.what();
   EXPECT_GT(e.column(), 0u) << e.what();
-  EXPECT_TRUE(contains(e.what(), "x=2")) << e.what();      // the state
-  EXPECT_TRUE(contains(e.what(), "x'=x+1")) << e.what();   // the command
+  EXPECT_TRUE(contains(e.what(), "x=2")) << e.what();     // the state
+  EXPECT_TRUE(contains(e.what(), "x'=x+1")) << e.what();  // the command
   EXPECT_TRUE(contains(e.what(), "range")) << e.what();
 }
 
@@ -370,8 +377,11 @@ TEST(PrismErrors, ProbabilitiesNotSummingToOne) {
   EXPECT_TRUE(contains(e.what(), "sum")) << e.what();
   EXPECT_TRUE(contains(e.what(), "0.9")) << e.what();
   // PRISM's explicit engine allows |sum - 1| / sum < 1e-12 (Evaluator.checkProbabilitySum), no more.
-  EXPECT_NO_THROW((void)build_text("dtmc\nmodule m x : [0..1] init 0; [] true -> 0.5:(x'=0) + 0.4999999999999:(x'=1); endmodule\n"));
-  EXPECT_THROW((void)build_text("dtmc\nmodule m x : [0..1] init 0; [] true -> 0.5:(x'=0) + 0.499999:(x'=1); endmodule\n"), prism::LanguageError);
+  EXPECT_NO_THROW((void)build_text(
+      "dtmc\nmodule m x : [0..1] init 0; [] true -> 0.5:(x'=0) + 0.4999999999999:(x'=1); endmodule\n"));
+  EXPECT_THROW(
+      (void)build_text("dtmc\nmodule m x : [0..1] init 0; [] true -> 0.5:(x'=0) + 0.499999:(x'=1); endmodule\n"),
+      prism::LanguageError);
 }
 
 TEST(PrismErrors, NegativeProbabilityOrRate) {
@@ -384,14 +394,17 @@ TEST(PrismErrors, NegativeProbabilityOrRate) {
 }
 
 TEST(PrismErrors, DuplicateNames) {
-  auto e = error_of("dtmc\nconst int a = 1;\nconst int a = 2;\nmodule m x : [0..1] init 0; [] true -> true; endmodule\n");
+  auto e =
+      error_of("dtmc\nconst int a = 1;\nconst int a = 2;\nmodule m x : [0..1] init 0; [] true -> true; endmodule\n");
   EXPECT_EQ(e.line(), 3u) << e.what();
   EXPECT_TRUE(contains(e.what(), "'a'") || contains(e.what(), " a ")) << e.what();
-  e = error_of("dtmc\nmodule m x : [0..1] init 0; [] true -> true; endmodule\nmodule n\n x : [0..1] init 0; endmodule\n");
+  e = error_of(
+      "dtmc\nmodule m x : [0..1] init 0; [] true -> true; endmodule\nmodule n\n x : [0..1] init 0; endmodule\n");
   EXPECT_EQ(e.line(), 4u) << e.what();
   e = error_of("dtmc\nmodule m x : [0..1] init 0; [] true -> true; endmodule\nmodule m y : [0..1] init 0; endmodule\n");
   EXPECT_EQ(e.line(), 3u) << e.what();
-  e = error_of("dtmc\nmodule m x : [0..1] init 0; [] true -> true; endmodule\nlabel \"l\" = x=0;\nlabel \"l\" = x=1;\n");
+  e = error_of(
+      "dtmc\nmodule m x : [0..1] init 0; [] true -> true; endmodule\nlabel \"l\" = x=0;\nlabel \"l\" = x=1;\n");
   EXPECT_EQ(e.line(), 4u) << e.what();
 }
 
@@ -442,7 +455,8 @@ TEST(PrismErrors, TooManyStatesStopsTheBuild) {
   prism::BuildOptions options = one_thread();
   options.max_states = 100;
   try {
-    (void)build_text("dtmc\nmodule m x : [0..1000] init 0; [] x<1000 -> (x'=x+1); [] x=1000 -> true; endmodule\n", {}, options);
+    (void)build_text("dtmc\nmodule m x : [0..1000] init 0; [] x<1000 -> (x'=x+1); [] x=1000 -> true; endmodule\n", {},
+                     options);
     ADD_FAILURE() << "no error";
   } catch (const ModelError& e) {
     EXPECT_TRUE(contains(e.what(), "more than 100 reachable states")) << e.what();

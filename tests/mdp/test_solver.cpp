@@ -3,8 +3,8 @@
 #include <carepath/mdp/graph.hpp>
 #include <carepath/mdp/solver.hpp>
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
+#include <Eigen/Dense>
 
 #include <cmath>
 #include <random>
@@ -103,7 +103,8 @@ std::vector<double> dtmc_reachability(const Model& m, const std::vector<std::uin
   std::vector<std::vector<std::pair<std::uint32_t, double>>> succ(n);
   for (std::size_t s = 0; s < n; ++s) {
     const std::uint32_t c = m.group_start()[s] + policy[s];
-    for (std::uint32_t j = m.row_start()[c]; j < m.row_start()[c + 1]; ++j) succ[s].emplace_back(m.columns()[j], m.values()[j]);
+    for (std::uint32_t j = m.row_start()[c]; j < m.row_start()[c + 1]; ++j)
+      succ[s].emplace_back(m.columns()[j], m.values()[j]);
   }
   std::vector<bool> reaches(n, false);
   for (bool changed = true; changed;) {
@@ -383,10 +384,14 @@ TEST(Solver, PolicyIterationEvaluatesAChainBlockByBlock) {
   for (StateIndex i = 0; i < kStates; ++i) {
     b.add_state();
     const StateIndex next = i + 1;  // kGoal after the last
-    if (i + 1 < kRing) choice({{next, 1.0}});
-    else if (i + 1 == kRing) choice({{next, q}, {0, 1.0 - q}});
-    else if (i < kRing + kAlone || (i - kRing - kAlone) % 2 == 0) choice({{next, 1.0}});
-    else choice({{next, q}, {i - 1, 1.0 - q}});
+    if (i + 1 < kRing)
+      choice({{next, 1.0}});
+    else if (i + 1 == kRing)
+      choice({{next, q}, {0, 1.0 - q}});
+    else if (i < kRing + kAlone || (i - kRing - kAlone) % 2 == 0)
+      choice({{next, 1.0}});
+    else
+      choice({{next, q}, {i - 1, 1.0 - q}});
     if (i != 0) choice({{0, 1.0}});  // reset: makes the whole an SCC
   }
   b.add_state();
@@ -460,10 +465,7 @@ TEST(RandomMdps, IterativeMethodsReachTheOptimumAndTheirPoliciesAchieveIt) {
 // 0 -> 1 (0.5) | target (0.25) | trap; 1 -> 0 (0.5) | target (0.5): x0 = 0.5 x1 + 0.25, x1 = 0.5 x0 + 0.5
 // give x0 = 2/3, x1 = 5/6.
 TEST(Solver, NegativeEpsilonIteratesToAFixpoint) {
-  const Model m = model_of({{{{1, 0.5}, {2, 0.25}, {3, 0.25}}},
-                            {{{0, 0.5}, {2, 0.5}}},
-                            {{{2, 1.0}}},
-                            {{{3, 1.0}}}});
+  const Model m = model_of({{{{1, 0.5}, {2, 0.25}, {3, 0.25}}}, {{{0, 0.5}, {2, 0.5}}}, {{{2, 1.0}}}, {{{3, 1.0}}}});
   BitSet target(4);
   target.set(2);
   Solver solver;
@@ -535,8 +537,8 @@ TEST(Solver, ReusedWorkspaceGivesIdenticalResults) {
 // answers exactly in closed form: 1 -> {0 (target): 0.3, 2: 0.7}, 2 -> {0: 0.5, 3: 0.2, 4 (avoid): 0.3}.
 TEST(Solver, TopologicalPassAcceptsDecidedStatesBelow) {
   // 0: target, 3: a trap, 4: avoid; initial state 1.
-  const Model m = model_of({{{{0, 1.0}}}, {{{0, 0.3}, {2, 0.7}}}, {{{0, 0.5}, {3, 0.2}, {4, 0.3}}}, {{{3, 1.0}}}, {{{1, 1.0}}}},
-                           1);
+  const Model m =
+      model_of({{{{0, 1.0}}}, {{{0, 0.3}, {2, 0.7}}}, {{{0, 0.5}, {3, 0.2}, {4, 0.3}}}, {{{3, 1.0}}}, {{{1, 1.0}}}}, 1);
   BitSet target(5), avoid(5);
   target.set(0);
   avoid.set(4);
@@ -624,10 +626,8 @@ TEST(Solver, TopologicalPassStopsAtAProbabilityOfOne) {
 // 0.5, 2: 0.5} (1) or {2} (3.5); 1 -> {0} (1) or {2} (5). Rmin: x0 = min(1 + 0.5 x1, 3.5), x1 = min(1 + x0,
 // 5) give x0 = 3, x1 = 4; Rmax: x0 = 3.5, x1 = 5. Two true nonzeros in each system (0 -> 1, 1 -> 0).
 TEST(Solver, ChoicesWithoutTransitionsInTheirSccAreIteratedExactly) {
-  const Model prob = model_of({{{{1, 0.5}, {3, 0.5}}, {{2, 0.3}, {3, 0.7}}},
-                               {{{0, 0.6}, {2, 0.4}}, {{1, 1.0}}},
-                               {{{2, 1.0}}},
-                               {{{3, 1.0}}}});
+  const Model prob = model_of(
+      {{{{1, 0.5}, {3, 0.5}}, {{2, 0.3}, {3, 0.7}}}, {{{0, 0.6}, {2, 0.4}}, {{1, 1.0}}}, {{{2, 1.0}}}, {{{3, 1.0}}}});
   BitSet target(4);
   target.set(2);
   Solver solver;

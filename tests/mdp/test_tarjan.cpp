@@ -33,7 +33,10 @@ TarjanScratch decompose(const Graph& g, const std::vector<bool>& in_domain) {
   TarjanScratch t;
   const std::uint32_t* start = g.start.data();
   tarjan(
-      g.n, g.target.data(), [start](std::uint32_t v) { return std::pair{start[v], start[v + 1]}; },
+      g.n, g.target.data(),
+      [start](std::uint32_t v) {
+        return std::pair{start[v], start[v + 1]};
+      },
       [&](std::uint32_t v) { return static_cast<bool>(in_domain[v]); }, std::views::iota(0u, g.n), t);
   return t;
 }

@@ -21,7 +21,8 @@ const std::string kYork = std::string(CAREPATH_SOURCE_DIR) + "/tests/data/york";
 // results.csv speaks of the PRISM model; the explicit files carry labels "goal" and "end" for its targets.
 std::string explicit_property(std::string p) {
   auto replace = [&](const std::string& from, const std::string& to) {
-    for (auto at = p.find(from); at != std::string::npos; at = p.find(from, at + to.size())) p.replace(at, from.size(), to);
+    for (auto at = p.find(from); at != std::string::npos; at = p.find(from, at + to.size()))
+      p.replace(at, from.size(), to);
   };
   replace("(end & s=final)", "\"goal\"");
   replace("F end ]", "F \"end\" ]");
@@ -30,7 +31,8 @@ std::string explicit_property(std::string p) {
 
 // The explicit files of a model of results.csv; with_states adds its .sta (the variables end and s).
 Model load(const std::string& model_file, bool with_states = false) {
-  const std::string stem = kYork + "/explicit/" + model_file.substr(0, model_file.size() - std::string(".prism").size());
+  const std::string stem =
+      kYork + "/explicit/" + model_file.substr(0, model_file.size() - std::string(".prism").size());
   PrismExplicitFiles files;
   files.tra = stem + ".tra";
   files.lab = stem + ".lab";

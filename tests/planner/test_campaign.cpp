@@ -222,7 +222,8 @@ TEST(Campaign, TwoProportionTestClosedForm) {
   EXPECT_EQ(zero_low, 0.0);
   EXPECT_NEAR(zero_high, 0.277533, 1e-6);  // z^2 / (n + z^2) = 3.8415 / 13.8415
   // The corrected table sums to 25 000 episodes per level.
-  for (const auto& row : kOriginalRuns) EXPECT_EQ(row.success + row.failed, kOriginalEpisodesPerLevel) << row.uncertainty;
+  for (const auto& row : kOriginalRuns)
+    EXPECT_EQ(row.success + row.failed, kOriginalEpisodesPerLevel) << row.uncertainty;
 }
 
 // york2022 against the original runs (framework-spec §8-§10): at 4 000 episodes per level, the success rate

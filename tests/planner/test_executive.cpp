@@ -291,9 +291,9 @@ TEST(Executive, RejectsNodesThatDoNotExist) {
 }
 
 TEST(Executive, RedirectRuleNamesRoundTrip) {
-  for (auto r : {RedirectTargets::kSafeNodes, RedirectTargets::kSafeListPerRun, RedirectTargets::kSafeListExhausted,
-                 RedirectTargets::kSafeListPerEpisode, RedirectTargets::kSafeNodesNotInPlan,
-                 RedirectTargets::kTable1AsRun}) {
+  for (auto r :
+       {RedirectTargets::kSafeNodes, RedirectTargets::kSafeListPerRun, RedirectTargets::kSafeListExhausted,
+        RedirectTargets::kSafeListPerEpisode, RedirectTargets::kSafeNodesNotInPlan, RedirectTargets::kTable1AsRun}) {
     EXPECT_EQ(parse_redirect_targets(redirect_targets_name(r)), r);
   }
   EXPECT_FALSE(parse_redirect_targets("nowhere").has_value());

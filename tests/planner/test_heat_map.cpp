@@ -12,7 +12,9 @@ using namespace carepath;
 using core::NodeId;
 
 namespace {
-core::Environment bungalow() { return carepath::test::example_environment(); }
+core::Environment bungalow() {
+  return carepath::test::example_environment();
+}
 }  // namespace
 
 TEST(HeatMap, GoldenHeatedPathOfTheOriginalCode) {

@@ -15,7 +15,9 @@ using namespace carepath;
 using core::NodeId;
 
 namespace {
-core::Environment bungalow() { return carepath::test::example_environment(); }
+core::Environment bungalow() {
+  return carepath::test::example_environment();
+}
 struct Golden {
   NodeId start;
   std::vector<NodeId> plan;

@@ -14,7 +14,9 @@ using namespace carepath;
 using core::NodeId;
 
 namespace {
-core::Environment bungalow() { return carepath::test::example_environment(); }
+core::Environment bungalow() {
+  return carepath::test::example_environment();
+}
 }  // namespace
 
 TEST(PathFinding, GoldenPathsOfTheOriginalCode) {
@@ -94,7 +96,10 @@ TEST(PathFinding, PaperProfileMaximisesTheReachProbabilityAndAvoidsBlockedEdges)
   b.add_risk_level("safe", core::OutcomeTriple{0.9, 0.1, 0.0});
   b.add_risk_level("blocked", core::OutcomeTriple{0.0, 1.0, 0.0});
   b.add_node(1).add_node(2).add_node(3).add_node(4);
-  b.add_edge(1, 3, 1.0, "direct").add_edge(1, 2, 1.0, "safe").add_edge(2, 3, 1.0, "safe").add_edge(3, 4, 1.0, "blocked");
+  b.add_edge(1, 3, 1.0, "direct")
+      .add_edge(1, 2, 1.0, "safe")
+      .add_edge(2, 3, 1.0, "safe")
+      .add_edge(3, 4, 1.0, "blocked");
   const auto env = b.build();
   planner::PathFinder finder(env);
   planner::Path p;

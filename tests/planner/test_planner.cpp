@@ -13,7 +13,9 @@ using namespace carepath;
 using core::NodeId;
 
 namespace {
-core::Environment bungalow() { return carepath::test::example_environment(); }
+core::Environment bungalow() {
+  return carepath::test::example_environment();
+}
 }  // namespace
 
 TEST(Algorithm1, York2022KeepsTheDistancePathOnTheBaseMap) {
@@ -103,7 +105,8 @@ TEST(Synthesis, NeverWorseThanEitherDijkstraPathOnAnyPair) {
     for (NodeId b = 1; b <= env.node_count(); ++b) {
       const auto& plan = p.plan(a, b, &risky);
       ASSERT_TRUE(plan.optimal.has_value());
-      const double best = std::max(plan.distance.validation.success_probability, plan.probability.validation.success_probability);
+      const double best =
+          std::max(plan.distance.validation.success_probability, plan.probability.validation.success_probability);
       EXPECT_GE(plan.optimal_value, best - 1e-12) << a << "->" << b;
       ASSERT_TRUE(plan.optimal->path.found) << a << "->" << b;
       EXPECT_EQ(plan.optimal->path.nodes.front(), a);

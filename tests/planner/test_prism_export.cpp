@@ -35,7 +35,8 @@ double after_colon_before(const std::string& s, std::size_t end) {
 
 TEST(PrismExport, SameModelAsTheYorkCorpusFiles) {
   const std::string york = std::string(CAREPATH_SOURCE_DIR) + "/tests/data/york";
-  const auto env = core::read_environment(std::string(CAREPATH_SOURCE_DIR) + "/examples/environments/bungalow.json").environment;
+  const auto env =
+      core::read_environment(std::string(CAREPATH_SOURCE_DIR) + "/examples/environments/bungalow.json").environment;
   std::ifstream in(york + "/manifest.json");
   const auto manifest = nlohmann::json::parse(in);
   std::size_t checked = 0;
@@ -63,7 +64,8 @@ TEST(PrismExport, SameModelAsTheYorkCorpusFiles) {
     std::vector<std::uint32_t> actions(env.node_count() + 1, 0);
     for (const auto& [node, action] : m.at("policy").items()) actions[std::stoul(node)] = action.get<std::uint32_t>();
     std::ostringstream ours;
-    planner::write_prism_model(ours, env, &triples, m.at("start").get<core::NodeId>(), m.at("final").get<core::NodeId>(), actions);
+    planner::write_prism_model(ours, env, &triples, m.at("start").get<core::NodeId>(),
+                               m.at("final").get<core::NodeId>(), actions);
     const auto a = model_lines(ours.str()), b = model_lines(corpus);
     EXPECT_EQ(a.size(), b.size()) << m.at("file");
     for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i) {
@@ -78,7 +80,8 @@ TEST(PrismExport, SameModelAsTheYorkCorpusFiles) {
 }
 
 TEST(PrismExport, PolicyFromPathPointsEachNodeAtItsSuccessor) {
-  const auto env = core::read_environment(std::string(CAREPATH_SOURCE_DIR) + "/examples/environments/bungalow.json").environment;
+  const auto env =
+      core::read_environment(std::string(CAREPATH_SOURCE_DIR) + "/examples/environments/bungalow.json").environment;
   const std::vector<core::NodeId> path{25, 10, 11, 14, 17};
   const auto actions = planner::policy_from_path(env, path);
   for (std::size_t i = 0; i + 1 < path.size(); ++i) {

@@ -19,7 +19,8 @@ std::size_t count(const std::string& haystack, const std::string& needle) {
 }  // namespace
 
 TEST(Render, DrawsEveryEdgeHeatedMoveAndLevel) {
-  const auto env = core::read_environment(std::string(CAREPATH_SOURCE_DIR) + "/examples/environments/bungalow.json").environment;
+  const auto env =
+      core::read_environment(std::string(CAREPATH_SOURCE_DIR) + "/examples/environments/bungalow.json").environment;
   core::HeatOverlay heat(env);
   const std::vector<core::NodeId> human{15, 11, 8, 4, 6};
   planner::apply_heat(env, human, 15, planner::heat_options(planner::Profile::kPaper), heat);

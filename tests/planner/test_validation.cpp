@@ -34,7 +34,8 @@ TEST(Validation, MatchesTheClosedFormOnRandomPaths) {
 }
 
 TEST(Validation, BaseMapPathsAreCertainAndInvalidPathsAreWorthNothing) {
-  const auto env = core::read_environment(std::string(CAREPATH_SOURCE_DIR) + "/examples/environments/bungalow.json").environment;
+  const auto env =
+      core::read_environment(std::string(CAREPATH_SOURCE_DIR) + "/examples/environments/bungalow.json").environment;
   planner::Validator validator;
   const std::vector<core::NodeId> path{25, 10, 11, 14, 17};
   const auto v = validator.validate(env, nullptr, path);

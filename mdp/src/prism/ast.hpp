@@ -32,7 +32,23 @@ enum class ExprKind : std::uint8_t {
   kFunction,    ///< function, operands
 };
 
-enum class Operator : std::uint8_t { kNot, kNegate, kImplies, kIff, kEq, kNe, kLt, kLe, kGt, kGe, kAdd, kSub, kMul, kDiv, kPow };
+enum class Operator : std::uint8_t {
+  kNot,
+  kNegate,
+  kImplies,
+  kIff,
+  kEq,
+  kNe,
+  kLt,
+  kLe,
+  kGt,
+  kGe,
+  kAdd,
+  kSub,
+  kMul,
+  kDiv,
+  kPow
+};
 enum class Function : std::uint8_t { kMin, kMax, kFloor, kCeil, kRound, kPow, kMod, kLog };
 
 struct Expression {
@@ -56,8 +72,12 @@ struct Expression {
     return e;
   }
   [[nodiscard]] bool is_literal() const noexcept { return kind == ExprKind::kLiteral; }
-  [[nodiscard]] bool is_true() const noexcept { return kind == ExprKind::kLiteral && type == ValueType::kBool && value.integer != 0; }
-  [[nodiscard]] bool is_false() const noexcept { return kind == ExprKind::kLiteral && type == ValueType::kBool && value.integer == 0; }
+  [[nodiscard]] bool is_true() const noexcept {
+    return kind == ExprKind::kLiteral && type == ValueType::kBool && value.integer != 0;
+  }
+  [[nodiscard]] bool is_false() const noexcept {
+    return kind == ExprKind::kLiteral && type == ValueType::kBool && value.integer == 0;
+  }
 };
 
 /// The expression as PRISM would print it (for messages): operators spaced as in PRISM's toString.
@@ -135,10 +155,18 @@ struct RewardStructDecl {
 
 /// system ... endsystem: PRISM's process-algebra operators over modules.
 struct SystemExpr {
-  enum class Kind : std::uint8_t { kModule, kReference, kFullParallel, kInterleaved, kParallel, kHide, kRename } kind = Kind::kModule;
-  std::string name;                                      ///< kModule, kReference
-  std::vector<SystemExpr> operands;                      ///< kFullParallel, kInterleaved: n; kParallel: 2; kHide, kRename: 1
-  std::vector<std::string> actions;                      ///< kParallel (synchronised), kHide (hidden)
+  enum class Kind : std::uint8_t {
+    kModule,
+    kReference,
+    kFullParallel,
+    kInterleaved,
+    kParallel,
+    kHide,
+    kRename
+  } kind = Kind::kModule;
+  std::string name;                  ///< kModule, kReference
+  std::vector<SystemExpr> operands;  ///< kFullParallel, kInterleaved: n; kParallel: 2; kHide, kRename: 1
+  std::vector<std::string> actions;  ///< kParallel (synchronised), kHide (hidden)
   std::vector<std::pair<std::string, std::string>> renames;  ///< kRename: {a<-b} as (a, b)
   Position position;
 };
@@ -146,7 +174,7 @@ struct SystemExpr {
 enum class ModelKeyword : std::uint8_t { kDtmc, kCtmc, kMdp, kPta, kPomdp, kPopta };
 
 struct ModelFile {
-  std::string name;  ///< the file, for messages
+  std::string name;                           ///< the file, for messages
   std::shared_ptr<const std::string> source;  ///< the text (commands' texts are views into it)
   std::optional<ModelKeyword> keyword;
   Position keyword_position;

@@ -49,8 +49,9 @@ std::vector<Layout> layout_of(const ModelDefinition& d, const std::vector<Value>
       l.low = lo.integer;
       l.high = hi.integer;
       if (l.low > l.high) {
-        throw LanguageError(d.name, var.position.line, var.position.column,
-                            "the range of " + var.name + " is empty: [" + std::to_string(l.low) + ".." + std::to_string(l.high) + "]");
+        throw LanguageError(
+            d.name, var.position.line, var.position.column,
+            "the range of " + var.name + " is empty: [" + std::to_string(l.low) + ".." + std::to_string(l.high) + "]");
       }
     }
     const auto span = static_cast<std::uint64_t>(l.high - l.low);
@@ -79,7 +80,8 @@ void make_static(CompiledCommand& c, ModelType type) {
     double p = 1.0;
     if (u.has_probability) u.probability.real(nullptr, p);
     if (!std::isfinite(p) || p < 0.0) {
-      c.static_fault = std::string(rates ? "rate " : "probability ") + Value::of_double(p).to_string() + (std::isfinite(p) ? " is negative" : " is not finite");
+      c.static_fault = std::string(rates ? "rate " : "probability ") + Value::of_double(p).to_string() +
+                       (std::isfinite(p) ? " is negative" : " is not finite");
       break;
     }
     if (p == 0.0) continue;
@@ -87,9 +89,11 @@ void make_static(CompiledCommand& c, ModelType type) {
     c.static_outcomes.push_back(Outcome{p, &u, 0, 0});
   }
   if (c.static_fault.empty() && c.static_outcomes.empty()) {
-    c.static_fault = std::string(rates ? "the rates" : "the probabilities") + (c.updates.size() > 1 ? " sum to zero" : " is zero");
+    c.static_fault =
+        std::string(rates ? "the rates" : "the probabilities") + (c.updates.size() > 1 ? " sum to zero" : " is zero");
   }
-  if (c.static_fault.empty() && (type == ModelType::kDtmc || type == ModelType::kMdp) && !(std::abs((sum - 1.0) / sum) < 1e-12)) {
+  if (c.static_fault.empty() && (type == ModelType::kDtmc || type == ModelType::kMdp) &&
+      !(std::abs((sum - 1.0) / sum) < 1e-12)) {
     c.static_fault = "the probabilities sum to " + Value::of_double(sum).to_string() + ", not 1";
   }
   c.is_static = true;
@@ -140,7 +144,9 @@ void build_dispatch(CompiledModel& model, CompiledModule& m) {
     if (i == v1 || size_of(v1) * size_of(i) > kMaxKeys) continue;
     std::size_t score = 0;  // conjuncts the pair decides and v1 alone does not
     for (const Guard& g : guards) {
-      if (std::any_of(g.reads.begin(), g.reads.end(), [&](const auto& r) { return within(r, v1, i) && !within(r, v1, v1); })) ++score;
+      if (std::any_of(g.reads.begin(), g.reads.end(),
+                      [&](const auto& r) { return within(r, v1, i) && !within(r, v1, v1); }))
+        ++score;
     }
     if (score > best2) {
       best2 = score;
@@ -179,7 +185,8 @@ void build_dispatch(CompiledModel& model, CompiledModule& m) {
   m.entry_start.assign(size1 * size2 + 1, 0);
   for (std::uint64_t key = 0; key < size1 * size2; ++key) {
     state[static_cast<std::size_t>(v1)] = static_cast<std::int32_t>(low1 + static_cast<std::int64_t>(key / size2));
-    if (v2 >= 0) state[static_cast<std::size_t>(v2)] = static_cast<std::int32_t>(low2 + static_cast<std::int64_t>(key % size2));
+    if (v2 >= 0)
+      state[static_cast<std::size_t>(v2)] = static_cast<std::int32_t>(low2 + static_cast<std::int64_t>(key % size2));
     for (std::size_t k = 0; k < guards.size(); ++k) {
       const Guard& g = guards[k];
       std::vector<bool> left(g.conjuncts.size(), false);
@@ -220,8 +227,8 @@ StateCodec::StateCodec(std::vector<Layout> layout) : layout_(std::move(layout)) 
   std::uint32_t words = 1;
   for (const Layout& l : layout_) {
     words = std::max(words, l.word + 1);
-    fields_.push_back(Field{static_cast<std::uint32_t>(l.mask), static_cast<std::int32_t>(l.low), static_cast<std::uint16_t>(l.word),
-                            static_cast<std::uint8_t>(l.shift)});
+    fields_.push_back(Field{static_cast<std::uint32_t>(l.mask), static_cast<std::int32_t>(l.low),
+                            static_cast<std::uint16_t>(l.word), static_cast<std::uint8_t>(l.shift)});
   }
   words_ = words;
   used_bits_.assign(words_, 0);
@@ -241,7 +248,8 @@ StateFunction CompiledModel::compile(const Expression& e, std::string_view what,
   Expression folded;
   EvaluationError error;
   if (!folded_copy(e, constants, folded, error)) {
-    fail(error.position, error.problem + " (in " + std::string(what) + (owner.empty() ? "" : " " + std::string(owner)) + ")");
+    fail(error.position,
+         error.problem + " (in " + std::string(what) + (owner.empty() ? "" : " " + std::string(owner)) + ")");
   }
   return StateFunction(std::move(folded), ranges);
 }
@@ -254,7 +262,8 @@ std::string CompiledModel::describe_state(const std::int32_t* values) const {
   std::string s = "(";
   for (std::size_t v = 0; v < codec.variables(); ++v) {
     if (v > 0) s += ",";
-    s += definition->variables[v].name + "=" + (codec.layout(v).boolean ? (values[v] != 0 ? "true" : "false") : std::to_string(values[v]));
+    s += definition->variables[v].name + "=" +
+         (codec.layout(v).boolean ? (values[v] != 0 ? "true" : "false") : std::to_string(values[v]));
   }
   return s + ")";
 }
@@ -277,10 +286,11 @@ static std::string one_line(std::string_view text) {
   return out;
 }
 
-void CompiledModel::fail_in_state(const CompiledCommand& c, const std::int32_t* values, const std::string& problem) const {
+void CompiledModel::fail_in_state(const CompiledCommand& c, const std::int32_t* values,
+                                  const std::string& problem) const {
   const auto& cd = *c.source;
-  fail(cd.position, problem + ", in state " + describe_state(values) + ", command " + std::to_string(c.number) + " of module " +
-                        definition->modules[c.module].name + ": " + one_line(cd.text));
+  fail(cd.position, problem + ", in state " + describe_state(values) + ", command " + std::to_string(c.number) +
+                        " of module " + definition->modules[c.module].name + ": " + one_line(cd.text));
 }
 
 void CompiledModel::function_fault(const StateFunction& f, const std::string& context, const CompiledCommand* command,
@@ -303,7 +313,8 @@ CompiledModel compile_model(const ModelDefinition& d, std::vector<Value> constan
   model.definition = &d;
   model.type = d.type;
   model.codec = StateCodec(layout_of(d, constants));
-  for (std::size_t v = 0; v < model.codec.variables(); ++v) model.ranges.push_back(VariableRange{model.codec.layout(v).low, model.codec.layout(v).high});
+  for (std::size_t v = 0; v < model.codec.variables(); ++v)
+    model.ranges.push_back(VariableRange{model.codec.layout(v).low, model.codec.layout(v).high});
   model.constants = std::move(constants);
   const StateCodec& codec = model.codec;
   model.modules.resize(d.modules.size());
@@ -343,7 +354,8 @@ CompiledModel compile_model(const ModelDefinition& d, std::vector<Value> constan
           }
           const std::uint64_t clear = l.mask << l.shift;
           const std::uint64_t set = (static_cast<std::uint64_t>(v - l.low) & l.mask) << l.shift;
-          auto patch = std::find_if(cu.patches.begin(), cu.patches.end(), [&](const WordPatch& p) { return p.word == l.word; });
+          auto patch =
+              std::find_if(cu.patches.begin(), cu.patches.end(), [&](const WordPatch& p) { return p.word == l.word; });
           if (patch == cu.patches.end()) {
             cu.patches.push_back(WordPatch{l.word, clear, set});
           } else {
@@ -362,13 +374,14 @@ CompiledModel compile_model(const ModelDefinition& d, std::vector<Value> constan
   // not its elements, so the pointers stay valid.)
   model.summary.reserve(model.commands.size());
   for (const CompiledCommand& c : model.commands) {
-    model.summary.push_back(CompiledModel::CommandSummary{c.action, c.module, c.is_static ? c.static_outcomes.data() : nullptr,
-                                                          static_cast<std::uint32_t>(c.static_outcomes.size()), c.is_static,
-                                                          !c.static_fault.empty()});
+    model.summary.push_back(CompiledModel::CommandSummary{
+        c.action, c.module, c.is_static ? c.static_outcomes.data() : nullptr,
+        static_cast<std::uint32_t>(c.static_outcomes.size()), c.is_static, !c.static_fault.empty()});
   }
   model.modules_with_action.assign(d.actions.size() + 1, {});
   for (std::size_t m = 0; m < d.modules.size(); ++m) {
-    for (const std::uint32_t a : d.modules[m].alphabet) model.modules_with_action[a].push_back(static_cast<std::uint32_t>(m));
+    for (const std::uint32_t a : d.modules[m].alphabet)
+      model.modules_with_action[a].push_back(static_cast<std::uint32_t>(m));
   }
   return model;
 }

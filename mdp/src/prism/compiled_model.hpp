@@ -37,12 +37,14 @@ class StateCodec {
     const Field* f = fields_.data();
     const std::size_t n = fields_.size();
     for (std::size_t v = 0; v < n; ++v) {
-      values[v] = static_cast<std::int32_t>(static_cast<std::int64_t>((words[f[v].word] >> f[v].shift) & f[v].mask) + f[v].low);
+      values[v] =
+          static_cast<std::int32_t>(static_cast<std::int64_t>((words[f[v].word] >> f[v].shift) & f[v].mask) + f[v].low);
     }
   }
   void set(std::uint64_t* words, std::uint32_t variable, std::int32_t value) const noexcept {
     const Layout& l = layout_[variable];
-    words[l.word] = (words[l.word] & ~(l.mask << l.shift)) | ((static_cast<std::uint64_t>(value - l.low) & l.mask) << l.shift);
+    words[l.word] =
+        (words[l.word] & ~(l.mask << l.shift)) | ((static_cast<std::uint64_t>(value - l.low) & l.mask) << l.shift);
   }
   [[nodiscard]] std::int32_t get(const std::uint64_t* words, std::size_t variable) const noexcept {
     const Field& f = fields_[variable];
@@ -151,7 +153,7 @@ struct CompiledModel {
   };
   std::vector<CommandSummary> summary;
   std::vector<CompiledModule> modules;
-  std::vector<StateFunction> residuals;                    ///< the undecided parts of guards (CompiledModule::entries)
+  std::vector<StateFunction> residuals;  ///< the undecided parts of guards (CompiledModule::entries)
   std::vector<std::vector<std::uint32_t>> modules_with_action;  ///< per action: the modules whose alphabet has it
   bool guards_indexed = false;
 
@@ -163,7 +165,8 @@ struct CompiledModel {
 
   [[noreturn]] void fail(Position at, const std::string& problem) const;
   [[nodiscard]] std::string describe_state(const std::int32_t* values) const;
-  [[noreturn]] void fail_in_state(const CompiledCommand& c, const std::int32_t* values, const std::string& problem) const;
+  [[noreturn]] void fail_in_state(const CompiledCommand& c, const std::int32_t* values,
+                                  const std::string& problem) const;
   /// For a function that faulted in a state: the tree evaluator's message, with the state (and command).
   [[noreturn]] void function_fault(const StateFunction& f, const std::string& context, const CompiledCommand* command,
                                    const std::int32_t* values) const;

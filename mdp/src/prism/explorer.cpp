@@ -20,7 +20,9 @@ namespace carepath::mdp::prism::detail {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 // The most states an init ... endinit block is tested on (PRISM enumerates every valuation, as here).
 constexpr std::uint64_t kMaxInitCandidates = std::uint64_t{1} << 26;
@@ -81,7 +83,10 @@ void parallel_slices(unsigned parts, std::uint64_t begin, std::uint64_t end, std
 class Builder {
  public:
   Builder(const ModelDefinition& d, std::vector<Value> constants, const BuildOptions& options)
-      : d_(d), options_(options), threads_(std::max(1u, thread_count(options))), model_(compile_model(d, std::move(constants))),
+      : d_(d),
+        options_(options),
+        threads_(std::max(1u, thread_count(options))),
+        model_(compile_model(d, std::move(constants))),
         store_(model_.codec.words(), options.max_states, d.name) {}
 
   BuiltModel run();
@@ -128,8 +133,9 @@ std::vector<std::vector<std::int32_t>> Builder::initial_valuations() const {
         EvaluationError error;
         if (!evaluate(*var.init, model_.constants, {}, x, error)) model_.fail(error.position, error.problem);
         if (x.integer < l.low || x.integer > l.high) {
-          model_.fail(var.init->position, "the initial value of " + var.name + " (" + std::to_string(x.integer) + ") is outside its range [" +
-                                              std::to_string(l.low) + ".." + std::to_string(l.high) + "]");
+          model_.fail(var.init->position, "the initial value of " + var.name + " (" + std::to_string(x.integer) +
+                                              ") is outside its range [" + std::to_string(l.low) + ".." +
+                                              std::to_string(l.high) + "]");
         }
         v[i] = static_cast<std::int32_t>(x.integer);
       } else {
@@ -144,8 +150,9 @@ std::vector<std::vector<std::int32_t>> Builder::initial_valuations() const {
   for (const auto& l : codec.layouts()) {
     const auto size = static_cast<std::uint64_t>(l.high - l.low) + 1;
     if (candidates > kMaxInitCandidates / size) {
-      model_.fail(d_.init->position, "init ... endinit over more than " + std::to_string(kMaxInitCandidates) +
-                                         " valuations of the variables (every one is tested, as PRISM does); narrow the ranges");
+      model_.fail(d_.init->position,
+                  "init ... endinit over more than " + std::to_string(kMaxInitCandidates) +
+                      " valuations of the variables (every one is tested, as PRISM does); narrow the ranges");
     }
     candidates *= size;
   }
@@ -202,7 +209,8 @@ void Builder::explore() {
   for (unsigned t = 0; t < threads_; ++t) generators.emplace_back(model_, store_);
   for (std::uint32_t s = 0; s < store_.size();) {
     if (!model_.guards_indexed && store_.size() > kIndexAfter) index_guards(model_);
-    const auto end = static_cast<std::uint32_t>(std::min<std::uint64_t>(store_.size(), std::uint64_t{s} + (model_.guards_indexed ? kBatch : kIndexAfter)));
+    const auto end = static_cast<std::uint32_t>(
+        std::min<std::uint64_t>(store_.size(), std::uint64_t{s} + (model_.guards_indexed ? kBatch : kIndexAfter)));
     const unsigned parts = end - s >= kParallelBatch ? threads_ : 1;
     for (unsigned p = 0; p < parts; ++p) buffers[p].clear();
     parallel_slices(parts, s, end, 1, [&](unsigned part, std::uint64_t b, std::uint64_t e) {
@@ -232,7 +240,9 @@ void Builder::write_model(BuiltModel& out) const {
   table.emplace_back();
   for (const auto& name : d_.actions) table.push_back(name);
   // Java's Objects.toString(null) is "null": a DTMC's transitions to one target sort by action that way.
-  auto action_string = [&](std::uint32_t id) -> std::string_view { return id == 0 ? std::string_view("null") : std::string_view(table[id]); };
+  auto action_string = [&](std::uint32_t id) -> std::string_view {
+    return id == 0 ? std::string_view("null") : std::string_view(table[id]);
+  };
 
   std::uint32_t c_out = 0, j_out = 0;
   // States come in PRISM's order, so the discovery-order arrays are read at random: each is fetched a few
@@ -285,7 +295,8 @@ void Builder::write_model(BuiltModel& out) const {
         const double v = a.values[i];
         const std::uint32_t act = chain ? transition_ids[i] : 0;
         std::uint32_t k = i;
-        while (k > first && (a.columns[k - 1] > t || (chain && a.columns[k - 1] == t && action_string(transition_ids[k - 1]) > action_string(act)))) {
+        while (k > first && (a.columns[k - 1] > t || (chain && a.columns[k - 1] == t &&
+                                                      action_string(transition_ids[k - 1]) > action_string(act)))) {
           a.columns[k] = a.columns[k - 1];
           a.values[k] = a.values[k - 1];
           if (chain) transition_ids[k] = transition_ids[k - 1];
@@ -373,7 +384,8 @@ void Builder::write_labels_and_rewards(BuiltModel& out) const {
       model_.codec.decode(store_.state(order_[s]), state.data());
       for (std::size_t l = 0; l < labels.size(); ++l) {
         bool holds = false;
-        if (!labels[l].boolean(state.data(), holds)) model_.function_fault(labels[l], "label \"" + d_.labels[l].name + "\"", nullptr, state.data());
+        if (!labels[l].boolean(state.data(), holds))
+          model_.function_fault(labels[l], "label \"" + d_.labels[l].name + "\"", nullptr, state.data());
         if (holds) label_sets[l].set(s);
       }
       for (std::size_t r = 0; r < plans.size(); ++r) {
@@ -385,15 +397,20 @@ void Builder::write_labels_and_rewards(BuiltModel& out) const {
         double state_reward = 0.0;
         const bool fixed_deadlock = deadlock.test(s);
         for (std::size_t i = 0; i < items; ++i) {
-          if (plan.transition[i] != 0 && fixed_deadlock) continue;  // no reward on a fixed deadlock's loop (ConstructRewards)
+          if (plan.transition[i] != 0 && fixed_deadlock)
+            continue;  // no reward on a fixed deadlock's loop (ConstructRewards)
           bool holds = false;
-          if (!plan.guards[i].boolean(state.data(), holds)) model_.function_fault(plan.guards[i], "a reward guard", nullptr, state.data());
+          if (!plan.guards[i].boolean(state.data(), holds))
+            model_.function_fault(plan.guards[i], "a reward guard", nullptr, state.data());
           if (!holds) continue;
           double v = 0.0;
-          if (!plan.values[i].real(state.data(), v)) model_.function_fault(plan.values[i], "a reward", nullptr, state.data());
+          if (!plan.values[i].real(state.data(), v))
+            model_.function_fault(plan.values[i], "a reward", nullptr, state.data());
           if (!std::isfinite(v)) {
-            model_.fail(d_.rewards[r].items[i].position, "the reward " + to_string(plan.values[i].expression()) + " is " +
-                                                               Value::of_double(v).to_string() + " (not finite) in state " + model_.describe_state(state.data()));
+            model_.fail(d_.rewards[r].items[i].position, "the reward " + to_string(plan.values[i].expression()) +
+                                                             " is " + Value::of_double(v).to_string() +
+                                                             " (not finite) in state " +
+                                                             model_.describe_state(state.data()));
           }
           item_holds[i] = 1;
           item_value[i] = v;
@@ -467,10 +484,12 @@ BuiltModel Builder::run() {
   for (std::size_t v = 0; v < model_.codec.variables(); ++v) {
     const auto& var = d_.variables[v];
     const Layout& l = model_.codec.layout(v);
-    out.variables.push_back(VariableInfo{var.name, l.boolean ? ValueType::kBool : ValueType::kInt, l.low, l.high,
-                                         var.module < 0 ? std::string() : d_.modules[static_cast<std::size_t>(var.module)].name});
+    out.variables.push_back(
+        VariableInfo{var.name, l.boolean ? ValueType::kBool : ValueType::kInt, l.low, l.high,
+                     var.module < 0 ? std::string() : d_.modules[static_cast<std::size_t>(var.module)].name});
   }
-  for (std::size_t c = 0; c < d_.constants.size(); ++c) out.constants.emplace(d_.constants[c].name, model_.constants[c]);
+  for (std::size_t c = 0; c < d_.constants.size(); ++c)
+    out.constants.emplace(d_.constants[c].name, model_.constants[c]);
   if (options_.state_valuations) out.model.set_state_valuations(state_valuations(out));
   auto& st = out.statistics;
   st.states = out.model.state_count();

@@ -16,6 +16,7 @@ namespace carepath::mdp::prism::detail {
 /// std::invalid_argument (a missing or mistyped value).
 [[nodiscard]] std::vector<Value> constant_values(const ModelDefinition& model, const ConstantValues& given);
 
-[[nodiscard]] BuiltModel build_model(const ModelDefinition& model, const ConstantValues& given, const BuildOptions& options);
+[[nodiscard]] BuiltModel build_model(const ModelDefinition& model, const ConstantValues& given,
+                                     const BuildOptions& options);
 
 }  // namespace carepath::mdp::prism::detail

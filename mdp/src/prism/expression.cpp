@@ -13,60 +13,91 @@ namespace {
 constexpr std::int64_t kIntMin = std::numeric_limits<std::int32_t>::min();
 constexpr std::int64_t kIntMax = std::numeric_limits<std::int32_t>::max();
 
-bool numeric(ValueType t) { return t == ValueType::kInt || t == ValueType::kDouble; }
+bool numeric(ValueType t) {
+  return t == ValueType::kInt || t == ValueType::kDouble;
+}
 
 int precedence(const Expression& e) {
   // Higher binds tighter (PRISM's order, lowest first).
   switch (e.kind) {
-    case ExprKind::kIte: return 1;
-    case ExprKind::kOr: return 4;
-    case ExprKind::kAnd: return 5;
-    case ExprKind::kUnary: return e.op == Operator::kNot ? 6 : 12;
+    case ExprKind::kIte:
+      return 1;
+    case ExprKind::kOr:
+      return 4;
+    case ExprKind::kAnd:
+      return 5;
+    case ExprKind::kUnary:
+      return e.op == Operator::kNot ? 6 : 12;
     case ExprKind::kBinary:
       switch (e.op) {
-        case Operator::kImplies: return 2;
-        case Operator::kIff: return 3;
+        case Operator::kImplies:
+          return 2;
+        case Operator::kIff:
+          return 3;
         case Operator::kEq:
-        case Operator::kNe: return 7;
+        case Operator::kNe:
+          return 7;
         case Operator::kLt:
         case Operator::kLe:
         case Operator::kGt:
-        case Operator::kGe: return 8;
+        case Operator::kGe:
+          return 8;
         case Operator::kAdd:
-        case Operator::kSub: return 9;
+        case Operator::kSub:
+          return 9;
         case Operator::kMul:
-        case Operator::kDiv: return 10;
-        case Operator::kPow: return 11;
-        default: return 13;
+        case Operator::kDiv:
+          return 10;
+        case Operator::kPow:
+          return 11;
+        default:
+          return 13;
       }
-    default: return 13;
+    default:
+      return 13;
   }
 }
 
 const char* symbol(Operator op) {
   switch (op) {
-    case Operator::kNot: return "!";
-    case Operator::kNegate: return "-";
-    case Operator::kImplies: return "=>";
-    case Operator::kIff: return "<=>";
-    case Operator::kEq: return "=";
-    case Operator::kNe: return "!=";
-    case Operator::kLt: return "<";
-    case Operator::kLe: return "<=";
-    case Operator::kGt: return ">";
-    case Operator::kGe: return ">=";
-    case Operator::kAdd: return "+";
-    case Operator::kSub: return "-";
-    case Operator::kMul: return "*";
-    case Operator::kDiv: return "/";
-    case Operator::kPow: return "^";
+    case Operator::kNot:
+      return "!";
+    case Operator::kNegate:
+      return "-";
+    case Operator::kImplies:
+      return "=>";
+    case Operator::kIff:
+      return "<=>";
+    case Operator::kEq:
+      return "=";
+    case Operator::kNe:
+      return "!=";
+    case Operator::kLt:
+      return "<";
+    case Operator::kLe:
+      return "<=";
+    case Operator::kGt:
+      return ">";
+    case Operator::kGe:
+      return ">=";
+    case Operator::kAdd:
+      return "+";
+    case Operator::kSub:
+      return "-";
+    case Operator::kMul:
+      return "*";
+    case Operator::kDiv:
+      return "/";
+    case Operator::kPow:
+      return "^";
   }
   return "?";
 }
 
 void print(const Expression& e, const std::vector<std::string>* names, std::string& out);
 
-void print_operand(const Expression& operand, int parent, bool tight, const std::vector<std::string>* names, std::string& out) {
+void print_operand(const Expression& operand, int parent, bool tight, const std::vector<std::string>* names,
+                   std::string& out) {
   const int p = precedence(operand);
   const bool parens = tight ? p <= parent : p < parent;
   if (parens) out += '(';
@@ -76,12 +107,18 @@ void print_operand(const Expression& operand, int parent, bool tight, const std:
 
 void print(const Expression& e, const std::vector<std::string>* names, std::string& out) {
   switch (e.kind) {
-    case ExprKind::kLiteral: out += e.value.to_string(); return;
-    case ExprKind::kIdentifier: out += e.name; return;
+    case ExprKind::kLiteral:
+      out += e.value.to_string();
+      return;
+    case ExprKind::kIdentifier:
+      out += e.name;
+      return;
     case ExprKind::kConstant:
     case ExprKind::kVariable:
-      if (!e.name.empty()) out += e.name;
-      else if (names != nullptr && e.variable >= 0 && static_cast<std::size_t>(e.variable) < names->size()) out += (*names)[static_cast<std::size_t>(e.variable)];
+      if (!e.name.empty())
+        out += e.name;
+      else if (names != nullptr && e.variable >= 0 && static_cast<std::size_t>(e.variable) < names->size())
+        out += (*names)[static_cast<std::size_t>(e.variable)];
       else {
         out += '#';
         out += std::to_string(e.variable);
@@ -162,8 +199,10 @@ namespace {
 void single_variable_into(const Expression& e, std::int32_t& found) {
   if (found == -2) return;
   if (e.kind == ExprKind::kVariable) {
-    if (found == -1) found = e.variable;
-    else if (found != e.variable) found = -2;
+    if (found == -1)
+      found = e.variable;
+    else if (found != e.variable)
+      found = -2;
     return;
   }
   for (const auto& o : e.operands) single_variable_into(o, found);
@@ -179,7 +218,8 @@ std::int32_t single_variable(const Expression& e) {
 std::vector<std::int32_t> variables_read(const Expression& e) {
   std::vector<std::int32_t> out;
   visit(e, [&](const Expression& x) {
-    if (x.kind == ExprKind::kVariable && std::find(out.begin(), out.end(), x.variable) == out.end()) out.push_back(x.variable);
+    if (x.kind == ExprKind::kVariable && std::find(out.begin(), out.end(), x.variable) == out.end())
+      out.push_back(x.variable);
   });
   return out;
 }
@@ -188,7 +228,8 @@ namespace {
 
 // The common guard parts, tabulated without the interpreter: `x OP c` or `c OP x` for an integer literal c,
 // `b` and `!b` for the variable itself. Gives false when e has another shape.
-bool tabulate_simple(const Expression& e, std::int32_t variable, std::int64_t low, std::int64_t high, std::vector<Slot>& out) {
+bool tabulate_simple(const Expression& e, std::int32_t variable, std::int64_t low, std::int64_t high,
+                     std::vector<Slot>& out) {
   auto is_var = [&](const Expression& x) { return x.kind == ExprKind::kVariable && x.variable == variable; };
   auto fill = [&](auto&& holds) {
     out.clear();
@@ -198,7 +239,8 @@ bool tabulate_simple(const Expression& e, std::int32_t variable, std::int64_t lo
   };
   if (e.type != ValueType::kBool) return false;
   if (is_var(e)) return fill([](std::int64_t v) { return v != 0; });
-  if (e.kind == ExprKind::kUnary && e.op == Operator::kNot && is_var(e.operands[0])) return fill([](std::int64_t v) { return v == 0; });
+  if (e.kind == ExprKind::kUnary && e.op == Operator::kNot && is_var(e.operands[0]))
+    return fill([](std::int64_t v) { return v == 0; });
   if (e.kind != ExprKind::kBinary || e.operands.size() != 2) return false;
   const Expression& a = e.operands[0];
   const Expression& b = e.operands[1];
@@ -209,27 +251,44 @@ bool tabulate_simple(const Expression& e, std::int32_t variable, std::int64_t lo
   Operator op = e.op;
   if (var_right) {  // c OP x is x OP' c
     switch (op) {
-      case Operator::kLt: op = Operator::kGt; break;
-      case Operator::kLe: op = Operator::kGe; break;
-      case Operator::kGt: op = Operator::kLt; break;
-      case Operator::kGe: op = Operator::kLe; break;
-      default: break;
+      case Operator::kLt:
+        op = Operator::kGt;
+        break;
+      case Operator::kLe:
+        op = Operator::kGe;
+        break;
+      case Operator::kGt:
+        op = Operator::kLt;
+        break;
+      case Operator::kGe:
+        op = Operator::kLe;
+        break;
+      default:
+        break;
     }
   }
   switch (op) {
-    case Operator::kEq: return fill([c](std::int64_t v) { return v == c; });
-    case Operator::kNe: return fill([c](std::int64_t v) { return v != c; });
-    case Operator::kLt: return fill([c](std::int64_t v) { return v < c; });
-    case Operator::kLe: return fill([c](std::int64_t v) { return v <= c; });
-    case Operator::kGt: return fill([c](std::int64_t v) { return v > c; });
-    case Operator::kGe: return fill([c](std::int64_t v) { return v >= c; });
-    default: return false;
+    case Operator::kEq:
+      return fill([c](std::int64_t v) { return v == c; });
+    case Operator::kNe:
+      return fill([c](std::int64_t v) { return v != c; });
+    case Operator::kLt:
+      return fill([c](std::int64_t v) { return v < c; });
+    case Operator::kLe:
+      return fill([c](std::int64_t v) { return v <= c; });
+    case Operator::kGt:
+      return fill([c](std::int64_t v) { return v > c; });
+    case Operator::kGe:
+      return fill([c](std::int64_t v) { return v >= c; });
+    default:
+      return false;
   }
 }
 
 }  // namespace
 
-bool tabulate(const Expression& e, std::int32_t variable, std::int64_t low, std::int64_t high, std::size_t variables, std::vector<Slot>& out) {
+bool tabulate(const Expression& e, std::int32_t variable, std::int64_t low, std::int64_t high, std::size_t variables,
+              std::vector<Slot>& out) {
   if (tabulate_simple(e, variable, low, high, out)) return true;
   std::vector<std::int32_t> state(variables, 0);
   out.clear();
@@ -239,8 +298,10 @@ bool tabulate(const Expression& e, std::int32_t variable, std::int64_t low, std:
     EvaluationError error;
     if (!evaluate(e, {}, state, value, error)) return false;
     Slot s{0};
-    if (e.type == ValueType::kDouble) s.d = value.to_double();
-    else s.i = value.integer;
+    if (e.type == ValueType::kDouble)
+      s.d = value.to_double();
+    else
+      s.i = value.integer;
     out.push_back(s);
   }
   return true;
@@ -258,17 +319,30 @@ void type_check(Expression& e, const TypeContext& context, const std::string& fi
   for (auto& o : e.operands) type_check(o, context, file);
   auto operand_type = [&](std::size_t i) { return e.operands[i].type; };
   switch (e.kind) {
-    case ExprKind::kLiteral: e.type = e.value.type; return;
-    case ExprKind::kIdentifier: type_error(file, e, "unknown name '" + e.name + "'");
-    case ExprKind::kVariable: e.type = context.variable_type(e.variable); return;
-    case ExprKind::kConstant: e.type = context.constant_type(e.variable); return;
-    case ExprKind::kLabel: e.type = ValueType::kBool; return;
+    case ExprKind::kLiteral:
+      e.type = e.value.type;
+      return;
+    case ExprKind::kIdentifier:
+      type_error(file, e, "unknown name '" + e.name + "'");
+    case ExprKind::kVariable:
+      e.type = context.variable_type(e.variable);
+      return;
+    case ExprKind::kConstant:
+      e.type = context.constant_type(e.variable);
+      return;
+    case ExprKind::kLabel:
+      e.type = ValueType::kBool;
+      return;
     case ExprKind::kUnary:
       if (e.op == Operator::kNot) {
-        if (operand_type(0) != ValueType::kBool) type_error(file, e, "'!' needs a boolean, but " + quoted(e.operands[0]) + " is " + std::string(type_name(operand_type(0))));
+        if (operand_type(0) != ValueType::kBool)
+          type_error(
+              file, e,
+              "'!' needs a boolean, but " + quoted(e.operands[0]) + " is " + std::string(type_name(operand_type(0))));
         e.type = ValueType::kBool;
       } else {
-        if (!numeric(operand_type(0))) type_error(file, e, "'-' needs a number, but " + quoted(e.operands[0]) + " is a boolean");
+        if (!numeric(operand_type(0)))
+          type_error(file, e, "'-' needs a number, but " + quoted(e.operands[0]) + " is a boolean");
         e.type = operand_type(0);
       }
       return;
@@ -276,8 +350,9 @@ void type_check(Expression& e, const TypeContext& context, const std::string& fi
     case ExprKind::kOr:
       for (std::size_t i = 0; i < e.operands.size(); ++i) {
         if (operand_type(i) != ValueType::kBool) {
-          type_error(file, e.operands[i], std::string(e.kind == ExprKind::kAnd ? "'&'" : "'|'") + " needs booleans, but " +
-                                              quoted(e.operands[i]) + " is " + std::string(type_name(operand_type(i))));
+          type_error(file, e.operands[i],
+                     std::string(e.kind == ExprKind::kAnd ? "'&'" : "'|'") + " needs booleans, but " +
+                         quoted(e.operands[i]) + " is " + std::string(type_name(operand_type(i))));
         }
       }
       e.type = ValueType::kBool;
@@ -294,8 +369,9 @@ void type_check(Expression& e, const TypeContext& context, const std::string& fi
         case Operator::kEq:
         case Operator::kNe:
           if ((a == ValueType::kBool) != (b == ValueType::kBool)) {
-            type_error(file, e, "cannot compare " + quoted(e.operands[0]) + " (" + std::string(type_name(a)) + ") with " + quoted(e.operands[1]) + " (" +
-                                    std::string(type_name(b)) + ")");
+            type_error(file, e,
+                       "cannot compare " + quoted(e.operands[0]) + " (" + std::string(type_name(a)) + ") with " +
+                           quoted(e.operands[1]) + " (" + std::string(type_name(b)) + ")");
           }
           e.type = ValueType::kBool;
           return;
@@ -317,35 +393,49 @@ void type_check(Expression& e, const TypeContext& context, const std::string& fi
           if (!numeric(a) || !numeric(b)) type_error(file, e, op + " needs numbers, not booleans");
           e.type = ValueType::kDouble;
           return;
-        default: break;
+        default:
+          break;
       }
       return;
     }
     case ExprKind::kIte: {
-      if (operand_type(0) != ValueType::kBool) type_error(file, e.operands[0], "the condition of '? :' must be a boolean");
+      if (operand_type(0) != ValueType::kBool)
+        type_error(file, e.operands[0], "the condition of '? :' must be a boolean");
       const ValueType a = operand_type(1), b = operand_type(2);
-      if ((a == ValueType::kBool) != (b == ValueType::kBool)) type_error(file, e, "the two branches of '? :' have different types (" + std::string(type_name(a)) + ", " + std::string(type_name(b)) + ")");
-      e.type = a == ValueType::kBool ? ValueType::kBool : (a == ValueType::kInt && b == ValueType::kInt ? ValueType::kInt : ValueType::kDouble);
+      if ((a == ValueType::kBool) != (b == ValueType::kBool))
+        type_error(file, e,
+                   "the two branches of '? :' have different types (" + std::string(type_name(a)) + ", " +
+                       std::string(type_name(b)) + ")");
+      e.type = a == ValueType::kBool
+                   ? ValueType::kBool
+                   : (a == ValueType::kInt && b == ValueType::kInt ? ValueType::kInt : ValueType::kDouble);
       return;
     }
     case ExprKind::kFunction: {
       bool all_int = true;
       for (std::size_t i = 0; i < e.operands.size(); ++i) {
-        if (!numeric(operand_type(i))) type_error(file, e.operands[i], "the arguments of " + e.name + " must be numbers, not booleans");
+        if (!numeric(operand_type(i)))
+          type_error(file, e.operands[i], "the arguments of " + e.name + " must be numbers, not booleans");
         all_int = all_int && operand_type(i) == ValueType::kInt;
       }
       switch (e.function) {
         case Function::kMin:
         case Function::kMax:
-        case Function::kPow: e.type = all_int ? ValueType::kInt : ValueType::kDouble; return;
+        case Function::kPow:
+          e.type = all_int ? ValueType::kInt : ValueType::kDouble;
+          return;
         case Function::kFloor:
         case Function::kCeil:
-        case Function::kRound: e.type = ValueType::kInt; return;
+        case Function::kRound:
+          e.type = ValueType::kInt;
+          return;
         case Function::kMod:
           if (!all_int) type_error(file, e, "mod takes integers");
           e.type = ValueType::kInt;
           return;
-        case Function::kLog: e.type = ValueType::kDouble; return;
+        case Function::kLog:
+          e.type = ValueType::kDouble;
+          return;
       }
       return;
     }
@@ -371,7 +461,8 @@ struct Evaluator {
   }
   bool checked_int(const Expression& e, double v, Value& out) {
     if (!(v >= static_cast<double>(kIntMin) && v <= static_cast<double>(kIntMax))) {
-      return fail(e, "the value of " + to_string(e) + " (" + Value::of_double(v).to_string() + ") is not a 32-bit integer");
+      return fail(
+          e, "the value of " + to_string(e) + " (" + Value::of_double(v).to_string() + ") is not a 32-bit integer");
     }
     out = Value::of_int(static_cast<std::int64_t>(v));
     return true;
@@ -384,19 +475,25 @@ struct Evaluator {
 
   bool run(const Expression& e, Value& out) {
     switch (e.kind) {
-      case ExprKind::kLiteral: out = e.value; return true;
+      case ExprKind::kLiteral:
+        out = e.value;
+        return true;
       case ExprKind::kConstant:
-        if (e.variable < 0 || static_cast<std::size_t>(e.variable) >= constants.size()) return fail(e, "constant " + e.name + " has no value");
+        if (e.variable < 0 || static_cast<std::size_t>(e.variable) >= constants.size())
+          return fail(e, "constant " + e.name + " has no value");
         out = cast_to(constants[static_cast<std::size_t>(e.variable)], e.type);
         return true;
       case ExprKind::kVariable: {
-        if (e.variable < 0 || static_cast<std::size_t>(e.variable) >= state.size()) return fail(e, "'" + e.name + "' is a variable; a constant expression is needed here");
+        if (e.variable < 0 || static_cast<std::size_t>(e.variable) >= state.size())
+          return fail(e, "'" + e.name + "' is a variable; a constant expression is needed here");
         const std::int32_t v = state[static_cast<std::size_t>(e.variable)];
         out = e.type == ValueType::kBool ? Value::of_bool(v != 0) : Value::of_int(v);
         return true;
       }
-      case ExprKind::kIdentifier: return fail(e, "unknown name '" + e.name + "'");
-      case ExprKind::kLabel: return fail(e, "a label cannot be evaluated here");
+      case ExprKind::kIdentifier:
+        return fail(e, "unknown name '" + e.name + "'");
+      case ExprKind::kLabel:
+        return fail(e, "a label cannot be evaluated here");
       case ExprKind::kUnary: {
         Value a;
         if (!run(e.operands[0], a)) return false;
@@ -439,8 +536,10 @@ struct Evaluator {
         out = cast_to(out, e.type);
         return true;
       }
-      case ExprKind::kBinary: return binary(e, out);
-      case ExprKind::kFunction: return function(e, out);
+      case ExprKind::kBinary:
+        return binary(e, out);
+      case ExprKind::kFunction:
+        return function(e, out);
     }
     return fail(e, "cannot evaluate");
   }
@@ -460,13 +559,27 @@ struct Evaluator {
     const bool ints = a.type != ValueType::kDouble && b.type != ValueType::kDouble;
     const double x = a.to_double(), y = b.to_double();
     switch (e.op) {
-      case Operator::kIff: out = Value::of_bool((a.integer != 0) == (b.integer != 0)); return true;
-      case Operator::kEq: out = Value::of_bool(ints ? a.integer == b.integer : x == y); return true;
-      case Operator::kNe: out = Value::of_bool(ints ? a.integer != b.integer : x != y); return true;
-      case Operator::kLt: out = Value::of_bool(ints ? a.integer < b.integer : x < y); return true;
-      case Operator::kLe: out = Value::of_bool(ints ? a.integer <= b.integer : x <= y); return true;
-      case Operator::kGt: out = Value::of_bool(ints ? a.integer > b.integer : x > y); return true;
-      case Operator::kGe: out = Value::of_bool(ints ? a.integer >= b.integer : x >= y); return true;
+      case Operator::kIff:
+        out = Value::of_bool((a.integer != 0) == (b.integer != 0));
+        return true;
+      case Operator::kEq:
+        out = Value::of_bool(ints ? a.integer == b.integer : x == y);
+        return true;
+      case Operator::kNe:
+        out = Value::of_bool(ints ? a.integer != b.integer : x != y);
+        return true;
+      case Operator::kLt:
+        out = Value::of_bool(ints ? a.integer < b.integer : x < y);
+        return true;
+      case Operator::kLe:
+        out = Value::of_bool(ints ? a.integer <= b.integer : x <= y);
+        return true;
+      case Operator::kGt:
+        out = Value::of_bool(ints ? a.integer > b.integer : x > y);
+        return true;
+      case Operator::kGe:
+        out = Value::of_bool(ints ? a.integer >= b.integer : x >= y);
+        return true;
       case Operator::kAdd:
         if (ints) return int_result(e, a.integer + b.integer, out);
         out = Value::of_double(x + y);
@@ -479,18 +592,24 @@ struct Evaluator {
         if (ints) return int_result(e, a.integer * b.integer, out);
         out = Value::of_double(x * y);
         return true;
-      case Operator::kDiv: out = Value::of_double(x / y); return true;
-      case Operator::kPow: return power(e, a, b, out);
-      default: break;
+      case Operator::kDiv:
+        out = Value::of_double(x / y);
+        return true;
+      case Operator::kPow:
+        return power(e, a, b, out);
+      default:
+        break;
     }
     return fail(e, "cannot evaluate");
   }
 
   bool power(const Expression& e, const Value& a, const Value& b, Value& out) {
     if (e.type == ValueType::kInt) {
-      if (b.integer < 0) return fail(e, "negative exponent in the integer power " + to_string(e) + " (write a double base, e.g. 2.0)");
+      if (b.integer < 0)
+        return fail(e, "negative exponent in the integer power " + to_string(e) + " (write a double base, e.g. 2.0)");
       const double p = std::pow(static_cast<double>(a.integer), static_cast<double>(b.integer));
-      if (!(p >= static_cast<double>(kIntMin) && p <= static_cast<double>(kIntMax))) return fail(e, "integer overflow evaluating " + to_string(e));
+      if (!(p >= static_cast<double>(kIntMin) && p <= static_cast<double>(kIntMax)))
+        return fail(e, "integer overflow evaluating " + to_string(e));
       out = Value::of_int(static_cast<std::int64_t>(p));
       return true;
     }
@@ -502,8 +621,10 @@ struct Evaluator {
     Value a;
     if (!run(e.operands[0], a)) return false;
     switch (e.function) {
-      case Function::kFloor: return checked_int(e, std::floor(a.to_double()), out);
-      case Function::kCeil: return checked_int(e, std::ceil(a.to_double()), out);
+      case Function::kFloor:
+        return checked_int(e, std::floor(a.to_double()), out);
+      case Function::kCeil:
+        return checked_int(e, std::ceil(a.to_double()), out);
       case Function::kRound: {
         // Java's Math.round: floor(x + 1/2) computed exactly (x - floor(x) is exact for doubles).
         const double x = a.to_double();
@@ -538,7 +659,8 @@ struct Evaluator {
       case Function::kMod: {
         Value b;
         if (!run(e.operands[1], b)) return false;
-        if (b.integer <= 0) return fail(e, "mod with a non-positive divisor (" + std::to_string(b.integer) + ") in " + to_string(e));
+        if (b.integer <= 0)
+          return fail(e, "mod with a non-positive divisor (" + std::to_string(b.integer) + ") in " + to_string(e));
         const std::int64_t r = a.integer % b.integer;
         out = Value::of_int(r < 0 ? r + b.integer : r);
         return true;
@@ -642,7 +764,8 @@ Value constant_value(const std::string& file, const std::string& name, ValueType
   if (definition != nullptr) {
     EvaluationError error;
     if (!evaluate(*definition, constants, {}, v, error)) {
-      throw LanguageError(file, error.position.line, error.position.column, error.problem + " (in the definition of constant " + name + ")");
+      throw LanguageError(file, error.position.line, error.position.column,
+                          error.problem + " (in the definition of constant " + name + ")");
     }
     return cast_to(v, type);
   }
@@ -653,8 +776,8 @@ Value constant_value(const std::string& file, const std::string& name, ValueType
   }
   v = it->second;
   if (!(v.type == type || (type == ValueType::kDouble && v.type == ValueType::kInt))) {
-    throw std::invalid_argument("constant " + name + " of " + file + " is declared " + std::string(type_name(type)) + ", but is given " +
-                                v.to_string() + " (" + std::string(type_name(v.type)) + ")");
+    throw std::invalid_argument("constant " + name + " of " + file + " is declared " + std::string(type_name(type)) +
+                                ", but is given " + v.to_string() + " (" + std::string(type_name(v.type)) + ")");
   }
   return cast_to(v, type);
 }
@@ -706,10 +829,12 @@ bool folded_copy(const Expression& e, std::span<const Value> constants, Expressi
     case ExprKind::kIte: {
       Expression condition;
       if (!folded_copy(e.operands[0], constants, condition, error)) return false;
-      if (condition.is_literal()) return folded_copy(e.operands[condition.value.integer != 0 ? 1 : 2], constants, out, error);
+      if (condition.is_literal())
+        return folded_copy(e.operands[condition.value.integer != 0 ? 1 : 2], constants, out, error);
       break;
     }
-    default: break;
+    default:
+      break;
   }
   // The rest: fold the operands, then the node (as fold() does).
   Expression result;

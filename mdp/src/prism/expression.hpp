@@ -40,8 +40,9 @@ bool evaluate(const Expression& e, std::span<const Value> constants, std::span<c
 /// without one, the caller's value by name (an int may stand for a double), cast to the declared type.
 /// Throws LanguageError for a fault in the definition, std::invalid_argument for a missing or mistyped
 /// given value; `file` names the model or properties file in the message.
-[[nodiscard]] Value constant_value(const std::string& file, const std::string& name, ValueType type, const Expression* definition,
-                                   std::span<const Value> constants, const ConstantValues& given);
+[[nodiscard]] Value constant_value(const std::string& file, const std::string& name, ValueType type,
+                                   const Expression* definition, std::span<const Value> constants,
+                                   const ConstantValues& given);
 
 /// Replaces constants by their values and folds every part that reads no variable (errors in a part that
 /// is evaluated are reported as evaluate() does); simplifies true & x, false | x, ? : on a literal.
@@ -63,6 +64,7 @@ void visit_mutable(Expression& e, const std::function<void(Expression&)>& f);
 [[nodiscard]] std::int32_t single_variable(const Expression& e);
 /// The value of `e` (which reads only `variable`) at each value low..high of it, as slots of e's type
 /// (doubles in d, ints and booleans in i); false if one of them faults. `variables` sizes the state.
-bool tabulate(const Expression& e, std::int32_t variable, std::int64_t low, std::int64_t high, std::size_t variables, std::vector<Slot>& out);
+bool tabulate(const Expression& e, std::int32_t variable, std::int64_t low, std::int64_t high, std::size_t variables,
+              std::vector<Slot>& out);
 
 }  // namespace carepath::mdp::prism::detail

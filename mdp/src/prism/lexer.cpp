@@ -125,50 +125,93 @@ struct CharClasses {
   }
 };
 constexpr CharClasses kClasses{};
-inline std::uint8_t class_of(char c) { return kClasses.of[static_cast<unsigned char>(c)]; }
-bool is_digit(char c) { return class_of(c) == kDigit; }
-bool is_identifier_start(char c) { return class_of(c) == kLetter; }
-bool is_identifier_char(char c) { return (class_of(c) & (kLetter | kDigit)) != 0; }
+inline std::uint8_t class_of(char c) {
+  return kClasses.of[static_cast<unsigned char>(c)];
+}
+bool is_digit(char c) {
+  return class_of(c) == kDigit;
+}
+bool is_identifier_start(char c) {
+  return class_of(c) == kLetter;
+}
+bool is_identifier_char(char c) {
+  return (class_of(c) & (kLetter | kDigit)) != 0;
+}
 
 }  // namespace
 
 std::string spelling(Token token, Keyword keyword) {
   switch (token) {
-    case Token::kEnd: return "the end of the text";
-    case Token::kInteger: return "an integer";
-    case Token::kReal: return "a number";
-    case Token::kIdentifier: return "a name";
-    case Token::kPrimed: return "a primed variable (x')";
-    case Token::kNot: return "'!'";
-    case Token::kAnd: return "'&'";
-    case Token::kOr: return "'|'";
-    case Token::kImplies: return "'=>'";
-    case Token::kIff: return "'<=>'";
-    case Token::kArrow: return "'->'";
-    case Token::kColon: return "':'";
-    case Token::kSemicolon: return "';'";
-    case Token::kComma: return "','";
-    case Token::kDots: return "'..'";
-    case Token::kLParen: return "'('";
-    case Token::kRParen: return "')'";
-    case Token::kLBracket: return "'['";
-    case Token::kRBracket: return "']'";
-    case Token::kLBrace: return "'{'";
-    case Token::kRBrace: return "'}'";
-    case Token::kEq: return "'='";
-    case Token::kNe: return "'!='";
-    case Token::kLt: return "'<'";
-    case Token::kGt: return "'>'";
-    case Token::kLe: return "'<='";
-    case Token::kGe: return "'>='";
-    case Token::kPlus: return "'+'";
-    case Token::kMinus: return "'-'";
-    case Token::kTimes: return "'*'";
-    case Token::kDivide: return "'/'";
-    case Token::kPower: return "'^'";
-    case Token::kRename: return "'<-'";
-    case Token::kQuestion: return "'?'";
-    case Token::kQuote: return "'\"'";
+    case Token::kEnd:
+      return "the end of the text";
+    case Token::kInteger:
+      return "an integer";
+    case Token::kReal:
+      return "a number";
+    case Token::kIdentifier:
+      return "a name";
+    case Token::kPrimed:
+      return "a primed variable (x')";
+    case Token::kNot:
+      return "'!'";
+    case Token::kAnd:
+      return "'&'";
+    case Token::kOr:
+      return "'|'";
+    case Token::kImplies:
+      return "'=>'";
+    case Token::kIff:
+      return "'<=>'";
+    case Token::kArrow:
+      return "'->'";
+    case Token::kColon:
+      return "':'";
+    case Token::kSemicolon:
+      return "';'";
+    case Token::kComma:
+      return "','";
+    case Token::kDots:
+      return "'..'";
+    case Token::kLParen:
+      return "'('";
+    case Token::kRParen:
+      return "')'";
+    case Token::kLBracket:
+      return "'['";
+    case Token::kRBracket:
+      return "']'";
+    case Token::kLBrace:
+      return "'{'";
+    case Token::kRBrace:
+      return "'}'";
+    case Token::kEq:
+      return "'='";
+    case Token::kNe:
+      return "'!='";
+    case Token::kLt:
+      return "'<'";
+    case Token::kGt:
+      return "'>'";
+    case Token::kLe:
+      return "'<='";
+    case Token::kGe:
+      return "'>='";
+    case Token::kPlus:
+      return "'+'";
+    case Token::kMinus:
+      return "'-'";
+    case Token::kTimes:
+      return "'*'";
+    case Token::kDivide:
+      return "'/'";
+    case Token::kPower:
+      return "'^'";
+    case Token::kRename:
+      return "'<-'";
+    case Token::kQuestion:
+      return "'?'";
+    case Token::kQuote:
+      return "'\"'";
     case Token::kKeyword:
       for (const auto& k : kKeywords) {
         if (k.keyword == keyword) {
@@ -197,7 +240,8 @@ std::vector<Lexeme> tokenize(std::string_view source, const std::string& file) {
     column = static_cast<std::uint32_t>(i - line_start + 1);
   };
   auto push = [&](Token token, std::size_t length, Keyword keyword = Keyword::kNone) {
-    out.push_back(Lexeme{token, keyword, line, static_cast<std::uint32_t>(i - line_start + 1), std::string_view(source.data() + i, length)});
+    out.push_back(Lexeme{token, keyword, line, static_cast<std::uint32_t>(i - line_start + 1),
+                         std::string_view(source.data() + i, length)});
     i += length;
   };
   while (i < source.size()) {
@@ -260,49 +304,98 @@ std::vector<Lexeme> tokenize(std::string_view source, const std::string& file) {
     const char d = i + 1 < source.size() ? source[i + 1] : '\0';
     const char e = i + 2 < source.size() ? source[i + 2] : '\0';
     switch (c) {
-      case '!': d == '=' ? push(Token::kNe, 2) : push(Token::kNot, 1); continue;
-      case '&': push(Token::kAnd, 1); continue;
-      case '|': push(Token::kOr, 1); continue;
-      case '=': d == '>' ? push(Token::kImplies, 2) : push(Token::kEq, 1); continue;
-      case '<':
-        if (d == '=' && e == '>') push(Token::kIff, 3);
-        else if (d == '=') push(Token::kLe, 2);
-        else if (d == '-') push(Token::kRename, 2);
-        else push(Token::kLt, 1);
+      case '!':
+        d == '=' ? push(Token::kNe, 2) : push(Token::kNot, 1);
         continue;
-      case '>': d == '=' ? push(Token::kGe, 2) : push(Token::kGt, 1); continue;
-      case '-': d == '>' ? push(Token::kArrow, 2) : push(Token::kMinus, 1); continue;
-      case ':': push(Token::kColon, 1); continue;
-      case ';': push(Token::kSemicolon, 1); continue;
-      case ',': push(Token::kComma, 1); continue;
+      case '&':
+        push(Token::kAnd, 1);
+        continue;
+      case '|':
+        push(Token::kOr, 1);
+        continue;
+      case '=':
+        d == '>' ? push(Token::kImplies, 2) : push(Token::kEq, 1);
+        continue;
+      case '<':
+        if (d == '=' && e == '>')
+          push(Token::kIff, 3);
+        else if (d == '=')
+          push(Token::kLe, 2);
+        else if (d == '-')
+          push(Token::kRename, 2);
+        else
+          push(Token::kLt, 1);
+        continue;
+      case '>':
+        d == '=' ? push(Token::kGe, 2) : push(Token::kGt, 1);
+        continue;
+      case '-':
+        d == '>' ? push(Token::kArrow, 2) : push(Token::kMinus, 1);
+        continue;
+      case ':':
+        push(Token::kColon, 1);
+        continue;
+      case ';':
+        push(Token::kSemicolon, 1);
+        continue;
+      case ',':
+        push(Token::kComma, 1);
+        continue;
       case '.':
         if (d == '.') {
           push(Token::kDots, 2);
           continue;
         }
         break;
-      case '(': push(Token::kLParen, 1); continue;
-      case ')': push(Token::kRParen, 1); continue;
-      case '[': push(Token::kLBracket, 1); continue;
-      case ']': push(Token::kRBracket, 1); continue;
-      case '{': push(Token::kLBrace, 1); continue;
-      case '}': push(Token::kRBrace, 1); continue;
-      case '+': push(Token::kPlus, 1); continue;
-      case '*': push(Token::kTimes, 1); continue;
-      case '/': push(Token::kDivide, 1); continue;
-      case '^': push(Token::kPower, 1); continue;
-      case '?': push(Token::kQuestion, 1); continue;
-      case '"': push(Token::kQuote, 1); continue;
+      case '(':
+        push(Token::kLParen, 1);
+        continue;
+      case ')':
+        push(Token::kRParen, 1);
+        continue;
+      case '[':
+        push(Token::kLBracket, 1);
+        continue;
+      case ']':
+        push(Token::kRBracket, 1);
+        continue;
+      case '{':
+        push(Token::kLBrace, 1);
+        continue;
+      case '}':
+        push(Token::kRBrace, 1);
+        continue;
+      case '+':
+        push(Token::kPlus, 1);
+        continue;
+      case '*':
+        push(Token::kTimes, 1);
+        continue;
+      case '/':
+        push(Token::kDivide, 1);
+        continue;
+      case '^':
+        push(Token::kPower, 1);
+        continue;
+      case '?':
+        push(Token::kQuestion, 1);
+        continue;
+      case '"':
+        push(Token::kQuote, 1);
+        continue;
       case '#':
         advance(0);
-        throw LanguageError(file, line, column, "PRISM preprocessor blocks (#...#) are not supported: run PRISM's prismpp first");
-      default: break;
+        throw LanguageError(file, line, column,
+                            "PRISM preprocessor blocks (#...#) are not supported: run PRISM's prismpp first");
+      default:
+        break;
     }
-    std::string shown = (static_cast<unsigned char>(c) >= 32 && static_cast<unsigned char>(c) < 127) ? std::string(1, c) : "\\x" + [&] {
-      const char* hex = "0123456789abcdef";
-      const auto u = static_cast<unsigned char>(c);
-      return std::string{hex[u >> 4], hex[u & 15]};
-    }();
+    std::string shown =
+        (static_cast<unsigned char>(c) >= 32 && static_cast<unsigned char>(c) < 127) ? std::string(1, c) : "\\x" + [&] {
+          const char* hex = "0123456789abcdef";
+          const auto u = static_cast<unsigned char>(c);
+          return std::string{hex[u >> 4], hex[u & 15]};
+        }();
     advance(0);
     throw LanguageError(file, line, column, "unexpected character '" + shown + "'");
   }

@@ -52,7 +52,9 @@ void expand_all_formulas(ModelFile& f) {
   std::vector<int> state(f.formulas.size(), 0);  // 0 new, 1 in progress, 2 done
   std::function<void(std::size_t)> expand_one = [&](std::size_t i) {
     if (state[i] == 2) return;
-    if (state[i] == 1) fail(f.name, f.formulas[i].position, "formula " + f.formulas[i].name + " refers to itself (through other formulas)");
+    if (state[i] == 1)
+      fail(f.name, f.formulas[i].position,
+           "formula " + f.formulas[i].name + " refers to itself (through other formulas)");
     state[i] = 1;
     std::vector<std::pair<std::string, Position>> used;
     collect_identifiers(f.formulas[i].expression, used);
@@ -116,20 +118,26 @@ void expand_renamed_modules(ModelFile& f) {
     for (std::size_t j = 0; j < f.modules.size(); ++j) {
       if (f.modules[j].name == renamed.base && j != i) base = &f.modules[j];
     }
-    if (base == nullptr) fail(f.name, renamed.base_position, "no module " + renamed.base + " to rename (in module " + renamed.name + ")");
-    if (base->is_renamed()) fail(f.name, renamed.base_position, "module " + renamed.base + " is itself a renamed module defined later; rename the original module");
+    if (base == nullptr)
+      fail(f.name, renamed.base_position, "no module " + renamed.base + " to rename (in module " + renamed.name + ")");
+    if (base->is_renamed())
+      fail(f.name, renamed.base_position,
+           "module " + renamed.base + " is itself a renamed module defined later; rename the original module");
     std::map<std::string, std::string, std::less<>> map;
     for (std::size_t k = 0; k < renamed.renames.size(); ++k) {
       const auto& [from, to] = renamed.renames[k];
       if (formula_names.count(from) != 0) {
-        fail(f.name, renamed.rename_positions[k], "formula " + from + " cannot be renamed: formulas are expanded before module renaming");
+        fail(f.name, renamed.rename_positions[k],
+             "formula " + from + " cannot be renamed: formulas are expanded before module renaming");
       }
-      if (!map.emplace(from, to).second) fail(f.name, renamed.rename_positions[k], "'" + from + "' is renamed twice in module " + renamed.name);
+      if (!map.emplace(from, to).second)
+        fail(f.name, renamed.rename_positions[k], "'" + from + "' is renamed twice in module " + renamed.name);
     }
     for (const auto& d : base->variables) {
       if (map.count(d.name) == 0) {
-        fail(f.name, renamed.position, "module " + renamed.name + " must rename variable " + d.name + " of module " + base->name +
-                                           " (every local variable needs a new name)");
+        fail(f.name, renamed.position,
+             "module " + renamed.name + " must rename variable " + d.name + " of module " + base->name +
+                 " (every local variable needs a new name)");
       }
     }
     Module copy = *base;
@@ -179,7 +187,8 @@ void resolve_names(Expression& e, const Names& names, const std::string& file) {
       e.kind = ExprKind::kConstant;
       e.variable = c;
     } else if (const std::int32_t v = names.model->find_variable(e.name); v >= 0) {
-      if (!names.variables_allowed) fail(file, e.position, names.what + " reads variable " + e.name + "; it must be constant");
+      if (!names.variables_allowed)
+        fail(file, e.position, names.what + " reads variable " + e.name + "; it must be constant");
       e.kind = ExprKind::kVariable;
       e.variable = v;
     } else {
@@ -201,7 +210,8 @@ void resolve_names(Expression& e, const Names& names, const std::string& file) {
 TypeContext types_of(const ModelDefinition& d, const std::vector<ExtraConstant>* extra) {
   TypeContext t;
   t.variable_type = [&d](std::int32_t v) {
-    return d.variables[static_cast<std::size_t>(v)].kind == VariableDecl::Kind::kBool ? ValueType::kBool : ValueType::kInt;
+    return d.variables[static_cast<std::size_t>(v)].kind == VariableDecl::Kind::kBool ? ValueType::kBool
+                                                                                      : ValueType::kInt;
   };
   t.constant_type = [&d, extra](std::int32_t c) {
     const auto i = static_cast<std::size_t>(c);
@@ -214,40 +224,59 @@ TypeContext types_of(const ModelDefinition& d, const std::vector<ExtraConstant>*
 // `what` names the expression in the message; it is only built when the type is wrong.
 template <typename What>
 void expect_type(const std::string& file, const Expression& e, ValueType wanted, const What& what) {
-  const bool ok = wanted == ValueType::kDouble ? (e.type == ValueType::kDouble || e.type == ValueType::kInt) : e.type == wanted;
+  const bool ok =
+      wanted == ValueType::kDouble ? (e.type == ValueType::kDouble || e.type == ValueType::kInt) : e.type == wanted;
   if (!ok) {
-    fail(file, e.position, std::string(what()) + " must be " + (wanted == ValueType::kBool ? "a boolean" : wanted == ValueType::kInt ? "an integer" : "a number") +
-                               ", but \"" + to_string(e) + "\" is " + (e.type == ValueType::kBool ? "a boolean" : e.type == ValueType::kInt ? "an integer" : "a double"));
+    fail(file, e.position,
+         std::string(what()) + " must be " +
+             (wanted == ValueType::kBool  ? "a boolean"
+              : wanted == ValueType::kInt ? "an integer"
+                                          : "a number") +
+             ", but \"" + to_string(e) + "\" is " +
+             (e.type == ValueType::kBool  ? "a boolean"
+              : e.type == ValueType::kInt ? "an integer"
+                                          : "a double"));
   }
 }
 
 std::string kind_of_model_keyword(ModelKeyword k) {
   switch (k) {
-    case ModelKeyword::kPta: return "pta";
-    case ModelKeyword::kPomdp: return "pomdp";
-    case ModelKeyword::kPopta: return "popta";
-    default: return "";
+    case ModelKeyword::kPta:
+      return "pta";
+    case ModelKeyword::kPomdp:
+      return "pomdp";
+    case ModelKeyword::kPopta:
+      return "popta";
+    default:
+      return "";
   }
 }
 
-void check_system(const ModelFile& f, const SystemExpr& s, std::map<std::string, int, std::less<>>& seen, const std::set<std::string, std::less<>>& actions) {
+void check_system(const ModelFile& f, const SystemExpr& s, std::map<std::string, int, std::less<>>& seen,
+                  const std::set<std::string, std::less<>>& actions) {
   switch (s.kind) {
     case SystemExpr::Kind::kModule: {
-      const bool exists = std::any_of(f.modules.begin(), f.modules.end(), [&](const Module& m) { return m.name == s.name; });
+      const bool exists =
+          std::any_of(f.modules.begin(), f.modules.end(), [&](const Module& m) { return m.name == s.name; });
       if (!exists) fail(f.name, s.position, "no module " + s.name + " (in the system construct)");
-      if (++seen[s.name] > 1) fail(f.name, s.position, "module " + s.name + " appears more than once in the system construct");
+      if (++seen[s.name] > 1)
+        fail(f.name, s.position, "module " + s.name + " appears more than once in the system construct");
       return;
     }
-    case SystemExpr::Kind::kReference: fail(f.name, s.position, "references to named systems (\"" + s.name + "\") are not supported");
-    default: break;
+    case SystemExpr::Kind::kReference:
+      fail(f.name, s.position, "references to named systems (\"" + s.name + "\") are not supported");
+    default:
+      break;
   }
   std::set<std::string, std::less<>> listed;
   for (const auto& a : s.actions) {
-    if (actions.count(a) == 0) fail(f.name, s.position, "action " + a + " in the system construct is not an action of the model");
+    if (actions.count(a) == 0)
+      fail(f.name, s.position, "action " + a + " in the system construct is not an action of the model");
     if (!listed.insert(a).second) fail(f.name, s.position, "action " + a + " is listed twice in the system construct");
   }
   for (const auto& [from, to] : s.renames) {
-    if (actions.count(from) == 0) fail(f.name, s.position, "action " + from + " in the system construct is not an action of the model");
+    if (actions.count(from) == 0)
+      fail(f.name, s.position, "action " + from + " in the system construct is not an action of the model");
     (void)to;
   }
   for (const auto& o : s.operands) check_system(f, o, seen, actions);
@@ -265,12 +294,14 @@ void system_actions(const SystemExpr& s, std::vector<std::string>& actions) {
 
 void ModelDefinition::index_constants() {
   constant_index.clear();
-  for (std::size_t i = 0; i < constants.size(); ++i) constant_index.emplace(constants[i].name, static_cast<std::int32_t>(i));
+  for (std::size_t i = 0; i < constants.size(); ++i)
+    constant_index.emplace(constants[i].name, static_cast<std::int32_t>(i));
 }
 
 void ModelDefinition::index_variables() {
   variable_index.clear();
-  for (std::size_t i = 0; i < variables.size(); ++i) variable_index.emplace(variables[i].name, static_cast<std::int32_t>(i));
+  for (std::size_t i = 0; i < variables.size(); ++i)
+    variable_index.emplace(variables[i].name, static_cast<std::int32_t>(i));
 }
 
 void ModelDefinition::index_actions() {
@@ -325,7 +356,8 @@ std::vector<std::string> ModelDefinition::variable_names() const {
   return out;
 }
 
-void resolve(Expression& e, const ModelDefinition& model, const std::vector<ExtraConstant>& extra_constants, const std::string& file) {
+void resolve(Expression& e, const ModelDefinition& model, const std::vector<ExtraConstant>& extra_constants,
+             const std::string& file) {
   if (!model.formulas.empty()) {
     FormulaTable table;
     std::vector<NamedExpression> formulas = model.formulas;
@@ -346,10 +378,13 @@ ModelDefinition check_model(ModelFile f) {
 
   // Model types and constructs carepath does not build.
   if (f.keyword && !kind_of_model_keyword(*f.keyword).empty()) {
-    fail(file, f.keyword_position, "model type '" + kind_of_model_keyword(*f.keyword) +
-                                       "' is not supported (carepath builds dtmc, mdp and ctmc models; PRISM itself cannot build PTAs explicitly)");
+    fail(file, f.keyword_position,
+         "model type '" + kind_of_model_keyword(*f.keyword) +
+             "' is not supported (carepath builds dtmc, mdp and ctmc models; PRISM itself cannot build PTAs "
+             "explicitly)");
   }
-  if (f.has_observables) fail(file, f.observables_position, "observables (partially observable models) are not supported");
+  if (f.has_observables)
+    fail(file, f.observables_position, "observables (partially observable models) are not supported");
   for (const auto& g : f.globals) {
     if (g.kind == VariableDecl::Kind::kClock) fail(file, g.position, "clock variables (PTAs) are not supported");
   }
@@ -385,12 +420,14 @@ ModelDefinition check_model(ModelFile f) {
   {
     std::set<std::string, std::less<>> label_names;
     for (const auto& l : f.labels) {
-      if (l.name == "init" || l.name == "deadlock") fail(file, l.position, "\"" + l.name + "\" is a built-in label and cannot be defined");
+      if (l.name == "init" || l.name == "deadlock")
+        fail(file, l.position, "\"" + l.name + "\" is a built-in label and cannot be defined");
       if (!label_names.insert(l.name).second) fail(file, l.position, "label \"" + l.name + "\" is defined twice");
     }
     std::set<std::string, std::less<>> reward_names;
     for (const auto& r : f.rewards) {
-      if (!r.name.empty() && !reward_names.insert(r.name).second) fail(file, r.position, "reward structure \"" + r.name + "\" is defined twice");
+      if (!r.name.empty() && !reward_names.insert(r.name).second)
+        fail(file, r.position, "reward structure \"" + r.name + "\" is defined twice");
     }
   }
 
@@ -411,7 +448,8 @@ ModelDefinition check_model(ModelFile f) {
     std::vector<int> state(d.constants.size(), 0);
     std::function<void(std::size_t)> order = [&](std::size_t i) {
       if (state[i] == 2) return;
-      if (state[i] == 1) fail(file, d.constants[i].position, "the definition of constant " + d.constants[i].name + " depends on itself");
+      if (state[i] == 1)
+        fail(file, d.constants[i].position, "the definition of constant " + d.constants[i].name + " depends on itself");
       state[i] = 1;
       if (d.constants[i].value) {
         visit(*d.constants[i].value, [&](const Expression& e) {
@@ -427,7 +465,8 @@ ModelDefinition check_model(ModelFile f) {
   for (auto& c : d.constants) {
     if (!c.value) continue;
     type_check(*c.value, types, file);
-    expect_type(file, *c.value, c.type, [&] { return "constant " + c.name + " (declared " + std::string(type_name(c.type)) + ")"; });
+    expect_type(file, *c.value, c.type,
+                [&] { return "constant " + c.name + " (declared " + std::string(type_name(c.type)) + ")"; });
   }
 
   // Variables: globals, then each module's.
@@ -458,8 +497,10 @@ ModelDefinition check_model(ModelFile f) {
         names.what = "the initial value of " + v.name;
         resolve_names(*v.init, names, file);
         type_check(*v.init, types, file);
-        expect_type(file, *v.init, v.kind == VariableDecl::Kind::kBool ? ValueType::kBool : ValueType::kInt, [&] { return "the initial value of " + v.name; });
-        if (f.init) fail(file, v.init->position, "initial values of variables cannot be combined with an init ... endinit block");
+        expect_type(file, *v.init, v.kind == VariableDecl::Kind::kBool ? ValueType::kBool : ValueType::kInt,
+                    [&] { return "the initial value of " + v.name; });
+        if (f.init)
+          fail(file, v.init->position, "initial values of variables cannot be combined with an init ... endinit block");
       }
     }
   }
@@ -468,7 +509,8 @@ ModelDefinition check_model(ModelFile f) {
   // renaming introduces.
   for (const auto& m : f.modules) {
     for (const auto& c : m.commands) {
-      if (!c.action.empty() && std::find(d.actions.begin(), d.actions.end(), c.action) == d.actions.end()) d.actions.push_back(c.action);
+      if (!c.action.empty() && std::find(d.actions.begin(), d.actions.end(), c.action) == d.actions.end())
+        d.actions.push_back(c.action);
     }
   }
   if (f.system) {
@@ -476,7 +518,8 @@ ModelDefinition check_model(ModelFile f) {
     std::map<std::string, int, std::less<>> seen;
     check_system(f, *f.system, seen, action_set);
     for (const auto& m : f.modules) {
-      if (seen.count(m.name) == 0) fail(file, f.system_position, "module " + m.name + " does not appear in the system construct");
+      if (seen.count(m.name) == 0)
+        fail(file, f.system_position, "module " + m.name + " does not appear in the system construct");
     }
     system_actions(*f.system, d.actions);
     d.system = std::move(f.system);
@@ -514,11 +557,13 @@ ModelDefinition check_model(ModelFile f) {
           if (a.variable_index < 0) fail(file, a.position, "update of " + a.variable + "', which is not a variable");
           const auto& var = d.variables[static_cast<std::size_t>(a.variable_index)];
           if (var.module >= 0 && static_cast<std::size_t>(var.module) != mi) {
-            fail(file, a.position, "module " + m.name + " cannot update variable " + a.variable + " of module " +
-                                       f.modules[static_cast<std::size_t>(var.module)].name);
+            fail(file, a.position,
+                 "module " + m.name + " cannot update variable " + a.variable + " of module " +
+                     f.modules[static_cast<std::size_t>(var.module)].name);
           }
           if (var.module < 0 && !c.action.empty()) {
-            fail(file, a.position, "a synchronising command ([" + c.action + "]) cannot update global variable " + a.variable);
+            fail(file, a.position,
+                 "a synchronising command ([" + c.action + "]) cannot update global variable " + a.variable);
           }
           if (std::find(assigned.begin(), assigned.end(), a.variable_index) != assigned.end()) {
             fail(file, a.position, "variable " + a.variable + " is updated twice in one update");
@@ -526,11 +571,13 @@ ModelDefinition check_model(ModelFile f) {
           assigned.push_back(a.variable_index);
           resolve_names(a.value, names, file);
           type_check(a.value, types, file);
-          expect_type(file, a.value, var.kind == VariableDecl::Kind::kBool ? ValueType::kBool : ValueType::kInt, [&] { return "the new value of " + a.variable; });
+          expect_type(file, a.value, var.kind == VariableDecl::Kind::kBool ? ValueType::kBool : ValueType::kInt,
+                      [&] { return "the new value of " + a.variable; });
         }
       }
       cd.updates = std::move(c.updates);
-      if (cd.action != 0 && std::find(def.alphabet.begin(), def.alphabet.end(), cd.action) == def.alphabet.end()) def.alphabet.push_back(cd.action);
+      if (cd.action != 0 && std::find(def.alphabet.begin(), def.alphabet.end(), cd.action) == def.alphabet.end())
+        def.alphabet.push_back(cd.action);
       def.commands.push_back(std::move(cd));
     }
     std::sort(def.alphabet.begin(), def.alphabet.end());
@@ -540,9 +587,15 @@ ModelDefinition check_model(ModelFile f) {
   // Model type: as declared, or PRISM's guess (an LTS when no command has a probability, else an MDP).
   if (f.keyword) {
     switch (*f.keyword) {
-      case ModelKeyword::kDtmc: d.type = ModelType::kDtmc; break;
-      case ModelKeyword::kCtmc: d.type = ModelType::kCtmc; break;
-      default: d.type = ModelType::kMdp; break;
+      case ModelKeyword::kDtmc:
+        d.type = ModelType::kDtmc;
+        break;
+      case ModelKeyword::kCtmc:
+        d.type = ModelType::kCtmc;
+        break;
+      default:
+        d.type = ModelType::kMdp;
+        break;
     }
   } else {
     d.type = any_probability ? ModelType::kMdp : ModelType::kLts;
@@ -566,8 +619,9 @@ ModelDefinition check_model(ModelFile f) {
         id.action = d.find_action(item.action);
         if (id.action == 0) {
           id.action = ModelDefinition::kNoAction;
-          d.warnings.push_back(file + ":" + std::to_string(item.position.line) + ":" + std::to_string(item.position.column) +
-                               ": reward structure" + (r.name.empty() ? std::string() : " \"" + r.name + "\"") + " names action " +
+          d.warnings.push_back(file + ":" + std::to_string(item.position.line) + ":" +
+                               std::to_string(item.position.column) + ": reward structure" +
+                               (r.name.empty() ? std::string() : " \"" + r.name + "\"") + " names action " +
                                item.action + ", which no command has");
         }
       }

@@ -14,7 +14,7 @@
 namespace carepath::mdp::prism::detail {
 
 struct ModelDefinition {
-  std::string name;  ///< the file, for messages
+  std::string name;                           ///< the file, for messages
   std::shared_ptr<const std::string> source;  ///< the model's text
   ModelType type = ModelType::kMdp;
 
@@ -24,9 +24,9 @@ struct ModelDefinition {
     std::optional<Expression> value;  ///< resolved; empty for an undefined constant
     Position position;
   };
-  std::vector<Constant> constants;                ///< file order
-  std::vector<std::uint32_t> evaluation_order;    ///< indices into constants, each after those it reads
-  std::vector<UndefinedConstant> undefined;       ///< file order
+  std::vector<Constant> constants;              ///< file order
+  std::vector<std::uint32_t> evaluation_order;  ///< indices into constants, each after those it reads
+  std::vector<UndefinedConstant> undefined;     ///< file order
 
   struct Variable {
     std::string name;
@@ -58,7 +58,8 @@ struct ModelDefinition {
 
   struct RewardItemDef {
     bool transition = false;
-    std::uint32_t action = 0;  ///< transition items: 0 for "[]", otherwise the action; kNoAction if the model has no such action
+    std::uint32_t action =
+        0;  ///< transition items: 0 for "[]", otherwise the action; kNoAction if the model has no such action
     Expression guard, value;
     Position position;
   };

@@ -22,7 +22,6 @@ bool is_model_type_word(std::string_view w) {
 Parser::Parser(std::string_view source, std::string file)
     : source_(source), file_(std::move(file)), lexemes_(tokenize(source, file_)) {}
 
-
 bool Parser::accept(Token token) {
   if (!next_is(token)) return false;
   take();
@@ -38,25 +37,33 @@ bool Parser::accept(Keyword keyword) {
 namespace {
 std::string describe(const Lexeme& l) {
   switch (l.token) {
-    case Token::kEnd: return "the end of the file";
+    case Token::kEnd:
+      return "the end of the file";
     case Token::kInteger:
-    case Token::kReal: return "'" + std::string(l.text) + "'";
-    case Token::kIdentifier: return "'" + std::string(l.text) + "'";
-    case Token::kPrimed: return "'" + std::string(l.text) + "''";
-    case Token::kKeyword: return "the keyword '" + std::string(l.text) + "'";
-    default: return spelling(l.token);
+    case Token::kReal:
+      return "'" + std::string(l.text) + "'";
+    case Token::kIdentifier:
+      return "'" + std::string(l.text) + "'";
+    case Token::kPrimed:
+      return "'" + std::string(l.text) + "''";
+    case Token::kKeyword:
+      return "the keyword '" + std::string(l.text) + "'";
+    default:
+      return spelling(l.token);
   }
 }
 }  // namespace
 
 const Lexeme& Parser::expect(Token token, std::string_view context) {
-  if (!next_is(token)) fail_here("expected " + spelling(token) + " " + std::string(context) + ", found " + describe(peek()));
+  if (!next_is(token))
+    fail_here("expected " + spelling(token) + " " + std::string(context) + ", found " + describe(peek()));
   return take();
 }
 
 void Parser::expect(Keyword keyword, std::string_view context) {
   if (!next_is(keyword)) {
-    fail_here("expected " + spelling(Token::kKeyword, keyword) + " " + std::string(context) + ", found " + describe(peek()));
+    fail_here("expected " + spelling(Token::kKeyword, keyword) + " " + std::string(context) + ", found " +
+              describe(peek()));
   }
   take();
 }
@@ -139,22 +146,38 @@ struct BinaryOperator {
 
 BinaryOperator binary_operator(Token t) {
   switch (t) {
-    case Token::kImplies: return {0, ExprKind::kBinary, Operator::kImplies, true};
-    case Token::kIff: return {1, ExprKind::kBinary, Operator::kIff, false};
-    case Token::kOr: return {2, ExprKind::kOr, Operator::kAdd, false};
-    case Token::kAnd: return {3, ExprKind::kAnd, Operator::kAdd, false};
-    case Token::kEq: return {5, ExprKind::kBinary, Operator::kEq, false};
-    case Token::kNe: return {5, ExprKind::kBinary, Operator::kNe, false};
-    case Token::kLt: return {6, ExprKind::kBinary, Operator::kLt, false};
-    case Token::kLe: return {6, ExprKind::kBinary, Operator::kLe, false};
-    case Token::kGt: return {6, ExprKind::kBinary, Operator::kGt, false};
-    case Token::kGe: return {6, ExprKind::kBinary, Operator::kGe, false};
-    case Token::kPlus: return {7, ExprKind::kBinary, Operator::kAdd, false};
-    case Token::kMinus: return {7, ExprKind::kBinary, Operator::kSub, false};
-    case Token::kTimes: return {8, ExprKind::kBinary, Operator::kMul, false};
-    case Token::kDivide: return {8, ExprKind::kBinary, Operator::kDiv, false};
-    case Token::kPower: return {9, ExprKind::kBinary, Operator::kPow, true};
-    default: return {};
+    case Token::kImplies:
+      return {0, ExprKind::kBinary, Operator::kImplies, true};
+    case Token::kIff:
+      return {1, ExprKind::kBinary, Operator::kIff, false};
+    case Token::kOr:
+      return {2, ExprKind::kOr, Operator::kAdd, false};
+    case Token::kAnd:
+      return {3, ExprKind::kAnd, Operator::kAdd, false};
+    case Token::kEq:
+      return {5, ExprKind::kBinary, Operator::kEq, false};
+    case Token::kNe:
+      return {5, ExprKind::kBinary, Operator::kNe, false};
+    case Token::kLt:
+      return {6, ExprKind::kBinary, Operator::kLt, false};
+    case Token::kLe:
+      return {6, ExprKind::kBinary, Operator::kLe, false};
+    case Token::kGt:
+      return {6, ExprKind::kBinary, Operator::kGt, false};
+    case Token::kGe:
+      return {6, ExprKind::kBinary, Operator::kGe, false};
+    case Token::kPlus:
+      return {7, ExprKind::kBinary, Operator::kAdd, false};
+    case Token::kMinus:
+      return {7, ExprKind::kBinary, Operator::kSub, false};
+    case Token::kTimes:
+      return {8, ExprKind::kBinary, Operator::kMul, false};
+    case Token::kDivide:
+      return {8, ExprKind::kBinary, Operator::kDiv, false};
+    case Token::kPower:
+      return {9, ExprKind::kBinary, Operator::kPow, true};
+    default:
+      return {};
   }
 }
 
@@ -167,7 +190,8 @@ void Parser::set_depth(Expression& e) {
   std::uint32_t d = 0;
   for (const auto& o : e.operands) d = std::max(d, o.depth);
   e.depth = d + 1;
-  if (e.depth > kMaxDepth) fail_at(e.position, "expression nested more than " + std::to_string(kMaxDepth) + " levels deep");
+  if (e.depth > kMaxDepth)
+    fail_at(e.position, "expression nested more than " + std::to_string(kMaxDepth) + " levels deep");
 }
 
 // Precedence climbing over the binary operators of level `min_level` and above: an operand, then operators
@@ -240,23 +264,36 @@ Expression Parser::parse_function(std::string name, Position at) {
   e.kind = ExprKind::kFunction;
   e.name = std::move(name);
   e.position = at;
-  if (e.name == "min") e.function = Function::kMin;
-  else if (e.name == "max") e.function = Function::kMax;
-  else if (e.name == "floor") e.function = Function::kFloor;
-  else if (e.name == "ceil") e.function = Function::kCeil;
-  else if (e.name == "round") e.function = Function::kRound;
-  else if (e.name == "pow") e.function = Function::kPow;
-  else if (e.name == "mod") e.function = Function::kMod;
-  else if (e.name == "log") e.function = Function::kLog;
-  else fail_at(at, "unknown function '" + e.name + "' (PRISM has min, max, floor, ceil, round, pow, mod, log)");
+  if (e.name == "min")
+    e.function = Function::kMin;
+  else if (e.name == "max")
+    e.function = Function::kMax;
+  else if (e.name == "floor")
+    e.function = Function::kFloor;
+  else if (e.name == "ceil")
+    e.function = Function::kCeil;
+  else if (e.name == "round")
+    e.function = Function::kRound;
+  else if (e.name == "pow")
+    e.function = Function::kPow;
+  else if (e.name == "mod")
+    e.function = Function::kMod;
+  else if (e.name == "log")
+    e.function = Function::kLog;
+  else
+    fail_at(at, "unknown function '" + e.name + "' (PRISM has min, max, floor, ceil, round, pow, mod, log)");
   e.operands.push_back(parse_expression(labels_allowed_));
   while (accept(Token::kComma)) e.operands.push_back(parse_expression(labels_allowed_));
   expect(Token::kRParen, "closing the function's arguments");
   const std::size_t n = e.operands.size();
   const bool unary = e.function == Function::kFloor || e.function == Function::kCeil || e.function == Function::kRound;
   const bool binary_only = e.function == Function::kPow || e.function == Function::kMod || e.function == Function::kLog;
-  if ((unary && n != 1) || (binary_only && n != 2) || ((e.function == Function::kMin || e.function == Function::kMax) && n < 2)) {
-    fail_at(at, "function " + e.name + " takes " + (unary ? "one argument" : binary_only ? "two arguments" : "two or more arguments") +
+  if ((unary && n != 1) || (binary_only && n != 2) ||
+      ((e.function == Function::kMin || e.function == Function::kMax) && n < 2)) {
+    fail_at(at, "function " + e.name + " takes " +
+                    (unary         ? "one argument"
+                     : binary_only ? "two arguments"
+                                   : "two or more arguments") +
                     ", not " + std::to_string(n));
   }
   set_depth(e);
@@ -309,20 +346,27 @@ Expression Parser::parse_basic() {
       return e;
     }
     case Token::kQuote: {
-      if (!labels_allowed_) fail_at(at, "a label (\"name\") may be used only in properties and label definitions of properties files");
+      if (!labels_allowed_)
+        fail_at(at, "a label (\"name\") may be used only in properties and label definitions of properties files");
       take();
       Expression e;
       e.kind = ExprKind::kLabel;
       e.position = at;
-      if (next_is(Token::kIdentifier) || next_is(Token::kKeyword)) e.name = std::string(take().text);
-      else fail_here("expected a label name after '\"'");
+      if (next_is(Token::kIdentifier) || next_is(Token::kKeyword))
+        e.name = std::string(take().text);
+      else
+        fail_here("expected a label name after '\"'");
       expect(Token::kQuote, "closing the label name");
       return e;
     }
     case Token::kKeyword:
       switch (l.keyword) {
-        case Keyword::kTrue: take(); return Expression::literal(Value::of_bool(true), at);
-        case Keyword::kFalse: take(); return Expression::literal(Value::of_bool(false), at);
+        case Keyword::kTrue:
+          take();
+          return Expression::literal(Value::of_bool(true), at);
+        case Keyword::kFalse:
+          take();
+          return Expression::literal(Value::of_bool(false), at);
         case Keyword::kMin:
         case Keyword::kMax: {
           take();
@@ -334,15 +378,19 @@ Expression Parser::parse_basic() {
           take();
           expect(Token::kLParen, "after func");
           std::string name;
-          if (next_is(Keyword::kMin) || next_is(Keyword::kMax) || next_is(Token::kIdentifier)) name = std::string(take().text);
-          else fail_here("expected a function name in func(...)");
+          if (next_is(Keyword::kMin) || next_is(Keyword::kMax) || next_is(Token::kIdentifier))
+            name = std::string(take().text);
+          else
+            fail_here("expected a function name in func(...)");
           expect(Token::kComma, "after the function name in func(...)");
           return parse_function(std::move(name), at);
         }
-        default: break;
+        default:
+          break;
       }
       break;
-    default: break;
+    default:
+      break;
   }
   if (hook_ != nullptr) {
     Expression e;
@@ -399,7 +447,8 @@ Update Parser::parse_update(std::optional<Expression> probability, Position at) 
     const Position element_at = position_of(peek());
     expect(Token::kLParen, "starting an update (x'=...)");
     if (!next_is(Token::kPrimed)) {
-      if (next_is(Token::kIdentifier)) fail_here("expected a primed variable, as in (" + std::string(peek().text) + "'=...)");
+      if (next_is(Token::kIdentifier))
+        fail_here("expected a primed variable, as in (" + std::string(peek().text) + "'=...)");
       fail_here("expected a primed variable (x') in the update, found " + describe(peek()));
     }
     Assignment a;
@@ -419,8 +468,10 @@ Command Parser::parse_command() {
   const Lexeme& open = expect(Token::kLBracket, "starting a command");
   c.position = position_of(open);
   const char* text_begin = open.text.data();
-  if (next_is(Token::kIdentifier)) c.action = std::string(take().text);
-  else if (next_is(Token::kKeyword)) fail_here("the keyword '" + std::string(peek().text) + "' cannot be an action name");
+  if (next_is(Token::kIdentifier))
+    c.action = std::string(take().text);
+  else if (next_is(Token::kKeyword))
+    fail_here("the keyword '" + std::string(peek().text) + "' cannot be an action name");
   expect(Token::kRBracket, "closing the command's action");
   c.guard = parse_expression(false);
   expect(Token::kArrow, "after the command's guard");
@@ -481,7 +532,8 @@ Module Parser::parse_module(Position at) {
     if (next_is(Token::kIdentifier) && peek(1).token == Token::kColon) {
       fail_here("variable declarations must come before the module's commands");
     }
-    fail_here("expected a command ([action] guard -> updates;) or 'endmodule' in module " + m.name + ", found " + describe(peek()));
+    fail_here("expected a command ([action] guard -> updates;) or 'endmodule' in module " + m.name + ", found " +
+              describe(peek()));
   }
   take();
   return m;
@@ -492,8 +544,10 @@ RewardStructDecl Parser::parse_rewards(Position at) {
   r.position = at;
   if (next_is(Token::kQuote)) {
     take();
-    if (next_is(Token::kIdentifier) || next_is(Token::kKeyword)) r.name = std::string(take().text);
-    else fail_here("expected the reward structure's name");
+    if (next_is(Token::kIdentifier) || next_is(Token::kKeyword))
+      r.name = std::string(take().text);
+    else
+      fail_here("expected the reward structure's name");
     expect(Token::kQuote, "closing the reward structure's name");
   }
   while (!next_is(Keyword::kEndRewards)) {
@@ -637,15 +691,29 @@ ModelFile Parser::parse_model_file() {
       bool is_type = true;
       switch (l.keyword) {
         case Keyword::kDtmc:
-        case Keyword::kProbabilistic: type = ModelKeyword::kDtmc; break;
+        case Keyword::kProbabilistic:
+          type = ModelKeyword::kDtmc;
+          break;
         case Keyword::kMdp:
-        case Keyword::kNondeterministic: type = ModelKeyword::kMdp; break;
+        case Keyword::kNondeterministic:
+          type = ModelKeyword::kMdp;
+          break;
         case Keyword::kCtmc:
-        case Keyword::kStochastic: type = ModelKeyword::kCtmc; break;
-        case Keyword::kPta: type = ModelKeyword::kPta; break;
-        case Keyword::kPomdp: type = ModelKeyword::kPomdp; break;
-        case Keyword::kPopta: type = ModelKeyword::kPopta; break;
-        default: is_type = false; break;
+        case Keyword::kStochastic:
+          type = ModelKeyword::kCtmc;
+          break;
+        case Keyword::kPta:
+          type = ModelKeyword::kPta;
+          break;
+        case Keyword::kPomdp:
+          type = ModelKeyword::kPomdp;
+          break;
+        case Keyword::kPopta:
+          type = ModelKeyword::kPopta;
+          break;
+        default:
+          is_type = false;
+          break;
       }
       if (is_type) {
         take();
@@ -658,9 +726,12 @@ ModelFile Parser::parse_model_file() {
         case Keyword::kConst: {
           take();
           ValueType constant_type = ValueType::kInt;
-          if (accept(Keyword::kInt)) constant_type = ValueType::kInt;
-          else if (accept(Keyword::kDouble)) constant_type = ValueType::kDouble;
-          else if (accept(Keyword::kBool)) constant_type = ValueType::kBool;
+          if (accept(Keyword::kInt))
+            constant_type = ValueType::kInt;
+          else if (accept(Keyword::kDouble))
+            constant_type = ValueType::kDouble;
+          else if (accept(Keyword::kBool))
+            constant_type = ValueType::kBool;
           parse_constant(file, constant_type, at);
           continue;
         }
@@ -685,11 +756,14 @@ ModelFile Parser::parse_model_file() {
           NamedExpression lab;
           lab.position = position_of(peek());
           if (!accept(Token::kQuote)) {
-            if (next_is(Token::kIdentifier)) fail_here("label names must be in double quotes: label \"" + std::string(peek().text) + "\" = ...;");
+            if (next_is(Token::kIdentifier))
+              fail_here("label names must be in double quotes: label \"" + std::string(peek().text) + "\" = ...;");
             fail_here("expected a label name in double quotes");
           }
-          if (next_is(Token::kIdentifier) || next_is(Token::kKeyword)) lab.name = std::string(take().text);
-          else fail_here("expected the label's name");
+          if (next_is(Token::kIdentifier) || next_is(Token::kKeyword))
+            lab.name = std::string(take().text);
+          else
+            fail_here("expected the label's name");
           expect(Token::kQuote, "closing the label's name");
           expect(Token::kEq, "after the label's name");
           lab.expression = parse_expression(false);
@@ -734,13 +808,16 @@ ModelFile Parser::parse_model_file() {
           expect(Keyword::kEndSystem, "after the system's expression");
           continue;
         }
-        default: break;
+        default:
+          break;
       }
     }
     if (l.token == Token::kIdentifier && is_model_type_word(l.text)) {
-      fail_at(at, "model type '" + std::string(l.text) + "' is not supported (carepath reads dtmc, mdp and ctmc models)");
+      fail_at(at,
+              "model type '" + std::string(l.text) + "' is not supported (carepath reads dtmc, mdp and ctmc models)");
     }
-    fail_here("expected a model type, const, formula, label, global, module, rewards, init or system; found " + describe(l));
+    fail_here("expected a model type, const, formula, label, global, module, rewards, init or system; found " +
+              describe(l));
   }
   return file;
 }

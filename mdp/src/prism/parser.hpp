@@ -37,7 +37,9 @@ class Parser {
     return l;
   }
   [[nodiscard]] bool next_is(Token token) const noexcept { return peek().token == token; }
-  [[nodiscard]] bool next_is(Keyword keyword) const noexcept { return peek().token == Token::kKeyword && peek().keyword == keyword; }
+  [[nodiscard]] bool next_is(Keyword keyword) const noexcept {
+    return peek().token == Token::kKeyword && peek().keyword == keyword;
+  }
   bool accept(Token token);
   bool accept(Keyword keyword);
   const Lexeme& expect(Token token, std::string_view context);

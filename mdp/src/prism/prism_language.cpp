@@ -46,17 +46,22 @@ LanguageError::LanguageError(std::string file, std::uint32_t line, std::uint32_t
 
 std::string_view type_name(ValueType type) noexcept {
   switch (type) {
-    case ValueType::kInt: return "int";
-    case ValueType::kDouble: return "double";
-    case ValueType::kBool: return "bool";
+    case ValueType::kInt:
+      return "int";
+    case ValueType::kDouble:
+      return "double";
+    case ValueType::kBool:
+      return "bool";
   }
   return "int";
 }
 
 std::string Value::to_string() const {
   switch (type) {
-    case ValueType::kInt: return std::to_string(integer);
-    case ValueType::kBool: return integer != 0 ? "true" : "false";
+    case ValueType::kInt:
+      return std::to_string(integer);
+    case ValueType::kBool:
+      return integer != 0 ? "true" : "false";
     case ValueType::kDouble: {
       if (std::isnan(real)) return "NaN";
       if (std::isinf(real)) return real > 0 ? "Infinity" : "-Infinity";
@@ -83,12 +88,14 @@ std::vector<ConstantSetting> parse_constant_settings(std::string_view text) {
       continue;
     }
     const auto eq = entry.find('=');
-    if (eq == std::string::npos) throw std::invalid_argument("'" + entry + "': expected NAME=VALUE (or NAME=LOW:HIGH, NAME=LOW:STEP:HIGH)");
+    if (eq == std::string::npos)
+      throw std::invalid_argument("'" + entry + "': expected NAME=VALUE (or NAME=LOW:HIGH, NAME=LOW:STEP:HIGH)");
     ConstantSetting s;
     s.name = trim(std::string_view(entry).substr(0, eq));
     const std::string value = trim(std::string_view(entry).substr(eq + 1));
     if (s.name.empty() || !(std::isalpha(static_cast<unsigned char>(s.name[0])) != 0 || s.name[0] == '_') ||
-        s.name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_") != std::string::npos) {
+        s.name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_") !=
+            std::string::npos) {
       throw std::invalid_argument("'" + entry + "': '" + s.name + "' is not a constant name");
     }
     if (value.empty()) throw std::invalid_argument("'" + entry + "': no value for " + s.name);
@@ -120,7 +127,8 @@ namespace {
 
 Value parse_typed(const std::string& text, ValueType type, const std::string& name) {
   auto bad = [&]() -> Value {
-    throw std::invalid_argument("constant " + name + " is " + std::string(type_name(type)) + ": '" + text + "' is not a value of that type");
+    throw std::invalid_argument("constant " + name + " is " + std::string(type_name(type)) + ": '" + text +
+                                "' is not a value of that type");
   };
   if (type == ValueType::kBool) {
     if (text == "true") return Value::of_bool(true);
@@ -149,28 +157,38 @@ std::vector<Value> expand_one(const ConstantSetting& s, ValueType type) {
   if (type == ValueType::kInt) {
     const std::int64_t lo = parse_typed(s.low, type, s.name).integer, hi = parse_typed(s.high, type, s.name).integer;
     const std::int64_t step = s.step.empty() ? 1 : parse_typed(s.step, type, s.name).integer;
-    if (hi < lo) throw std::invalid_argument("constant " + s.name + ": the range " + s.low + ":" + s.high + " runs backwards");
+    if (hi < lo)
+      throw std::invalid_argument("constant " + s.name + ": the range " + s.low + ":" + s.high + " runs backwards");
     if (step <= 0) throw std::invalid_argument("constant " + s.name + ": the step of a range must be positive");
-    if (!s.step.empty() && step > hi - lo) throw std::invalid_argument("constant " + s.name + ": the step " + s.step + " is bigger than the range");
+    if (!s.step.empty() && step > hi - lo)
+      throw std::invalid_argument("constant " + s.name + ": the step " + s.step + " is bigger than the range");
     for (std::int64_t v = lo; v <= hi; v += step) {
       out.push_back(Value::of_int(v));
-      if (out.size() > kMaxSteps) throw std::invalid_argument("constant " + s.name + ": the range has more than a million values");
+      if (out.size() > kMaxSteps)
+        throw std::invalid_argument("constant " + s.name + ": the range has more than a million values");
     }
   } else {
     const double lo = parse_typed(s.low, type, s.name).real, hi = parse_typed(s.high, type, s.name).real;
     const double step = s.step.empty() ? 1.0 : parse_typed(s.step, type, s.name).real;
-    if (!std::isfinite(lo) || !std::isfinite(hi)) throw std::invalid_argument("constant " + s.name + ": the ends of a range must be finite");
-    if (hi < lo) throw std::invalid_argument("constant " + s.name + ": the range " + s.low + ":" + s.high + " runs backwards");
-    if (!(step > 0.0) || !std::isfinite(step)) throw std::invalid_argument("constant " + s.name + ": the step of a range must be positive");
-    if (!s.step.empty() && step > hi - lo) throw std::invalid_argument("constant " + s.name + ": the step " + s.step + " is bigger than the range");
+    if (!std::isfinite(lo) || !std::isfinite(hi))
+      throw std::invalid_argument("constant " + s.name + ": the ends of a range must be finite");
+    if (hi < lo)
+      throw std::invalid_argument("constant " + s.name + ": the range " + s.low + ":" + s.high + " runs backwards");
+    if (!(step > 0.0) || !std::isfinite(step))
+      throw std::invalid_argument("constant " + s.name + ": the step of a range must be positive");
+    if (!s.step.empty() && step > hi - lo)
+      throw std::invalid_argument("constant " + s.name + ": the step " + s.step + " is bigger than the range");
     for (std::size_t i = 0;; ++i) {
       const double v = lo + static_cast<double>(i) * step;
       if (!(v <= hi + 0.001 * step)) break;
       out.push_back(Value::of_double(v));
-      if (out.size() > kMaxSteps) throw std::invalid_argument("constant " + s.name + ": the range has more than a million values");
+      if (out.size() > kMaxSteps)
+        throw std::invalid_argument("constant " + s.name + ": the range has more than a million values");
     }
   }
-  if (out.empty()) throw std::invalid_argument("constant " + s.name + ": the range " + s.low + ":" + (s.step.empty() ? "" : s.step + ":") + s.high + " is empty");
+  if (out.empty())
+    throw std::invalid_argument("constant " + s.name + ": the range " + s.low + ":" +
+                                (s.step.empty() ? "" : s.step + ":") + s.high + " is empty");
   return out;
 }
 
@@ -186,13 +204,17 @@ std::vector<ConstantValues> expand_constant_settings(const std::vector<ConstantS
     }
     if (declared == nullptr) {
       if (allow_extra) continue;
-      throw std::invalid_argument("constant " + s.name + " is not an undefined constant of the model or its properties");
+      throw std::invalid_argument("constant " + s.name +
+                                  " is not an undefined constant of the model or its properties");
     }
     axes.emplace_back(s.name, expand_one(s, declared->type));
   }
   for (const auto& n : needed) {
-    const bool given = std::any_of(settings.begin(), settings.end(), [&](const ConstantSetting& s) { return s.name == n.name; });
-    if (!given) throw std::invalid_argument("constant " + n.name + " (" + std::string(type_name(n.type)) + ") has no value: give it with --const " + n.name + "=VALUE");
+    const bool given =
+        std::any_of(settings.begin(), settings.end(), [&](const ConstantSetting& s) { return s.name == n.name; });
+    if (!given)
+      throw std::invalid_argument("constant " + n.name + " (" + std::string(type_name(n.type)) +
+                                  ") has no value: give it with --const " + n.name + "=VALUE");
   }
   std::vector<ConstantValues> out(1);
   // The last setting varies fastest (PRISM's UndefinedConstants iterates that way).
@@ -207,7 +229,8 @@ std::vector<ConstantValues> expand_constant_settings(const std::vector<ConstantS
       }
     }
     out = std::move(next);
-    if (out.size() > 1'000'000) throw std::invalid_argument("the constants' ranges give more than a million combinations");
+    if (out.size() > 1'000'000)
+      throw std::invalid_argument("the constants' ranges give more than a million combinations");
   }
   return out;
 }
@@ -229,14 +252,23 @@ ModelSource ModelSource::read(const std::filesystem::path& path) {
   text << in.rdbuf();
   if (in.bad()) throw ModelError(path.string() + ": read error");
   const std::string contents = text.str();
-  if (contents.find('\0') != std::string::npos) throw ModelError(path.string() + ": not a text file (it holds a NUL byte)");
+  if (contents.find('\0') != std::string::npos)
+    throw ModelError(path.string() + ": not a text file (it holds a NUL byte)");
   return parse(contents, path.string());
 }
 
-ModelType ModelSource::type() const noexcept { return definition_->type; }
-const std::string& ModelSource::name() const noexcept { return definition_->name; }
-const std::vector<UndefinedConstant>& ModelSource::undefined_constants() const noexcept { return definition_->undefined; }
-const std::vector<std::string>& ModelSource::warnings() const noexcept { return definition_->warnings; }
+ModelType ModelSource::type() const noexcept {
+  return definition_->type;
+}
+const std::string& ModelSource::name() const noexcept {
+  return definition_->name;
+}
+const std::vector<UndefinedConstant>& ModelSource::undefined_constants() const noexcept {
+  return definition_->undefined;
+}
+const std::vector<std::string>& ModelSource::warnings() const noexcept {
+  return definition_->warnings;
+}
 
 StateSpace::StateSpace(std::vector<Field> fields, std::uint32_t words, std::vector<std::uint64_t> packed)
     : fields_(std::move(fields)), words_(words), packed_(std::move(packed)) {}
@@ -281,8 +313,10 @@ void export_explicit(const BuiltModel& built, const std::string& base,
       for (std::size_t i = 0; i < built.variables.size(); ++i) {
         if (i != 0) line += ',';
         const std::int32_t v = built.states.value(s, i);
-        if (built.variables[i].type == ValueType::kBool) line += v != 0 ? "true" : "false";
-        else line += std::to_string(v);
+        if (built.variables[i].type == ValueType::kBool)
+          line += v != 0 ? "true" : "false";
+        else
+          line += std::to_string(v);
       }
       line += ")\n";
       o << line;

@@ -17,30 +17,42 @@ constexpr std::uint32_t kInlineStack = 128;
 
 Opcode compare_op(Operator op, bool doubles) {
   switch (op) {
-    case Operator::kEq: return doubles ? Opcode::kEqD : Opcode::kEqI;
-    case Operator::kNe: return doubles ? Opcode::kNeD : Opcode::kNeI;
-    case Operator::kLt: return doubles ? Opcode::kLtD : Opcode::kLtI;
-    case Operator::kLe: return doubles ? Opcode::kLeD : Opcode::kLeI;
-    case Operator::kGt: return doubles ? Opcode::kGtD : Opcode::kGtI;
-    default: return doubles ? Opcode::kGeD : Opcode::kGeI;
+    case Operator::kEq:
+      return doubles ? Opcode::kEqD : Opcode::kEqI;
+    case Operator::kNe:
+      return doubles ? Opcode::kNeD : Opcode::kNeI;
+    case Operator::kLt:
+      return doubles ? Opcode::kLtD : Opcode::kLtI;
+    case Operator::kLe:
+      return doubles ? Opcode::kLeD : Opcode::kLeI;
+    case Operator::kGt:
+      return doubles ? Opcode::kGtD : Opcode::kGtI;
+    default:
+      return doubles ? Opcode::kGeD : Opcode::kGeI;
   }
 }
 
 Opcode fused_compare(Operator op, bool swapped) {
   // var OP imm, or imm OP var (swapped: the relation mirrored)
   switch (op) {
-    case Operator::kEq: return Opcode::kVarEqImm;
-    case Operator::kNe: return Opcode::kVarNeImm;
-    case Operator::kLt: return swapped ? Opcode::kVarGtImm : Opcode::kVarLtImm;
-    case Operator::kLe: return swapped ? Opcode::kVarGeImm : Opcode::kVarLeImm;
-    case Operator::kGt: return swapped ? Opcode::kVarLtImm : Opcode::kVarGtImm;
-    default: return swapped ? Opcode::kVarLeImm : Opcode::kVarGeImm;
+    case Operator::kEq:
+      return Opcode::kVarEqImm;
+    case Operator::kNe:
+      return Opcode::kVarNeImm;
+    case Operator::kLt:
+      return swapped ? Opcode::kVarGtImm : Opcode::kVarLtImm;
+    case Operator::kLe:
+      return swapped ? Opcode::kVarGeImm : Opcode::kVarLeImm;
+    case Operator::kGt:
+      return swapped ? Opcode::kVarLtImm : Opcode::kVarGtImm;
+    default:
+      return swapped ? Opcode::kVarLeImm : Opcode::kVarGeImm;
   }
 }
 
 bool is_comparison(Operator op) {
-  return op == Operator::kEq || op == Operator::kNe || op == Operator::kLt || op == Operator::kLe || op == Operator::kGt ||
-         op == Operator::kGe;
+  return op == Operator::kEq || op == Operator::kNe || op == Operator::kLt || op == Operator::kLe ||
+         op == Operator::kGt || op == Operator::kGe;
 }
 
 }  // namespace
@@ -48,8 +60,10 @@ bool is_comparison(Operator op) {
 Program::Program(const Expression& e, std::span<const VariableRange> ranges) : ranges_(ranges), type_(e.type) {
   if (e.is_literal()) {
     constant_ = true;
-    if (e.type == ValueType::kDouble) constant_value_.d = e.value.real;
-    else constant_value_.i = e.value.integer;
+    if (e.type == ValueType::kDouble)
+      constant_value_.d = e.value.real;
+    else
+      constant_value_.i = e.value.integer;
     ranges_ = {};
     return;
   }
@@ -180,7 +194,8 @@ void Program::emit_value(const Expression& e) {
           depth.add(1);
           return;
         }
-        const ValueType as = doubles ? ValueType::kDouble : (a.type == ValueType::kBool ? ValueType::kBool : ValueType::kInt);
+        const ValueType as =
+            doubles ? ValueType::kDouble : (a.type == ValueType::kBool ? ValueType::kBool : ValueType::kInt);
         emit(a, as);
         emit(b, as);
         push(compare_op(e.op, doubles));
@@ -192,11 +207,21 @@ void Program::emit_value(const Expression& e) {
       emit(a, as);
       emit(b, as);
       switch (e.op) {
-        case Operator::kAdd: push(doubles ? Opcode::kAddD : Opcode::kAddI); break;
-        case Operator::kSub: push(doubles ? Opcode::kSubD : Opcode::kSubI); break;
-        case Operator::kMul: push(doubles ? Opcode::kMulD : Opcode::kMulI); break;
-        case Operator::kDiv: push(Opcode::kDivD); break;
-        default: push(doubles ? Opcode::kPowD : Opcode::kPowI); break;
+        case Operator::kAdd:
+          push(doubles ? Opcode::kAddD : Opcode::kAddI);
+          break;
+        case Operator::kSub:
+          push(doubles ? Opcode::kSubD : Opcode::kSubI);
+          break;
+        case Operator::kMul:
+          push(doubles ? Opcode::kMulD : Opcode::kMulI);
+          break;
+        case Operator::kDiv:
+          push(Opcode::kDivD);
+          break;
+        default:
+          push(doubles ? Opcode::kPowD : Opcode::kPowI);
+          break;
       }
       depth.add(-1);
       return;
@@ -206,7 +231,8 @@ void Program::emit_value(const Expression& e) {
         case Function::kMin:
         case Function::kMax: {
           const bool doubles = e.type == ValueType::kDouble;
-          const Opcode op = e.function == Function::kMin ? (doubles ? Opcode::kMinD : Opcode::kMinI) : (doubles ? Opcode::kMaxD : Opcode::kMaxI);
+          const Opcode op = e.function == Function::kMin ? (doubles ? Opcode::kMinD : Opcode::kMinI)
+                                                         : (doubles ? Opcode::kMaxD : Opcode::kMaxI);
           emit(e.operands[0], e.type);
           for (std::size_t i = 1; i < e.operands.size(); ++i) {
             emit(e.operands[i], e.type);
@@ -219,7 +245,9 @@ void Program::emit_value(const Expression& e) {
         case Function::kCeil:
         case Function::kRound:
           emit(e.operands[0], ValueType::kDouble);
-          push(e.function == Function::kFloor ? Opcode::kFloor : e.function == Function::kCeil ? Opcode::kCeil : Opcode::kRound);
+          push(e.function == Function::kFloor  ? Opcode::kFloor
+               : e.function == Function::kCeil ? Opcode::kCeil
+                                               : Opcode::kRound);
           return;
         case Function::kPow: {
           const ValueType as = e.type;
@@ -271,23 +299,35 @@ bool Program::run(const std::int32_t* state, Slot& out) const noexcept {
     const Instruction& in = code[pc];
     switch (in.op) {
       case Opcode::kPushInt:
-      case Opcode::kPushDouble: stack[top++] = in.imm; break;
+      case Opcode::kPushDouble:
+        stack[top++] = in.imm;
+        break;
       case Opcode::kTable: {
         const Slot* table = tables_.data() + in.imm.i;
         stack[top++] = table[1 + (state[in.a] - table[0].i)];
         break;
       }
-      case Opcode::kLoad: stack[top++].i = state[in.a]; break;
-      case Opcode::kToDouble: stack[top - 1].d = static_cast<double>(stack[top - 1].i); break;
-      case Opcode::kPop: --top; break;
-      case Opcode::kNot: stack[top - 1].i = stack[top - 1].i == 0 ? 1 : 0; break;
+      case Opcode::kLoad:
+        stack[top++].i = state[in.a];
+        break;
+      case Opcode::kToDouble:
+        stack[top - 1].d = static_cast<double>(stack[top - 1].i);
+        break;
+      case Opcode::kPop:
+        --top;
+        break;
+      case Opcode::kNot:
+        stack[top - 1].i = stack[top - 1].i == 0 ? 1 : 0;
+        break;
       case Opcode::kNegI: {
         const std::int64_t v = -stack[top - 1].i;
         if (v > kIntMax) return false;
         stack[top - 1].i = v;
         break;
       }
-      case Opcode::kNegD: stack[top - 1].d = -stack[top - 1].d; break;
+      case Opcode::kNegD:
+        stack[top - 1].d = -stack[top - 1].d;
+        break;
       case Opcode::kAddI:
       case Opcode::kSubI:
       case Opcode::kMulI: {
@@ -297,49 +337,124 @@ bool Program::run(const std::int32_t* state, Slot& out) const noexcept {
         stack[--top - 1].i = v;
         break;
       }
-      case Opcode::kAddD: stack[top - 2].d += stack[top - 1].d; --top; break;
-      case Opcode::kSubD: stack[top - 2].d -= stack[top - 1].d; --top; break;
-      case Opcode::kMulD: stack[top - 2].d *= stack[top - 1].d; --top; break;
-      case Opcode::kDivD: stack[top - 2].d /= stack[top - 1].d; --top; break;
-      case Opcode::kEqI: stack[top - 2].i = stack[top - 2].i == stack[top - 1].i; --top; break;
-      case Opcode::kNeI: stack[top - 2].i = stack[top - 2].i != stack[top - 1].i; --top; break;
-      case Opcode::kLtI: stack[top - 2].i = stack[top - 2].i < stack[top - 1].i; --top; break;
-      case Opcode::kLeI: stack[top - 2].i = stack[top - 2].i <= stack[top - 1].i; --top; break;
-      case Opcode::kGtI: stack[top - 2].i = stack[top - 2].i > stack[top - 1].i; --top; break;
-      case Opcode::kGeI: stack[top - 2].i = stack[top - 2].i >= stack[top - 1].i; --top; break;
-      case Opcode::kEqD: stack[top - 2].i = stack[top - 2].d == stack[top - 1].d; --top; break;
-      case Opcode::kNeD: stack[top - 2].i = stack[top - 2].d != stack[top - 1].d; --top; break;
-      case Opcode::kLtD: stack[top - 2].i = stack[top - 2].d < stack[top - 1].d; --top; break;
-      case Opcode::kLeD: stack[top - 2].i = stack[top - 2].d <= stack[top - 1].d; --top; break;
-      case Opcode::kGtD: stack[top - 2].i = stack[top - 2].d > stack[top - 1].d; --top; break;
-      case Opcode::kGeD: stack[top - 2].i = stack[top - 2].d >= stack[top - 1].d; --top; break;
-      case Opcode::kVarEqImm: stack[top++].i = state[in.a] == in.imm.i; break;
-      case Opcode::kVarNeImm: stack[top++].i = state[in.a] != in.imm.i; break;
-      case Opcode::kVarLtImm: stack[top++].i = state[in.a] < in.imm.i; break;
-      case Opcode::kVarLeImm: stack[top++].i = state[in.a] <= in.imm.i; break;
-      case Opcode::kVarGtImm: stack[top++].i = state[in.a] > in.imm.i; break;
-      case Opcode::kVarGeImm: stack[top++].i = state[in.a] >= in.imm.i; break;
-      case Opcode::kJump: pc = in.a - 1; break;
+      case Opcode::kAddD:
+        stack[top - 2].d += stack[top - 1].d;
+        --top;
+        break;
+      case Opcode::kSubD:
+        stack[top - 2].d -= stack[top - 1].d;
+        --top;
+        break;
+      case Opcode::kMulD:
+        stack[top - 2].d *= stack[top - 1].d;
+        --top;
+        break;
+      case Opcode::kDivD:
+        stack[top - 2].d /= stack[top - 1].d;
+        --top;
+        break;
+      case Opcode::kEqI:
+        stack[top - 2].i = stack[top - 2].i == stack[top - 1].i;
+        --top;
+        break;
+      case Opcode::kNeI:
+        stack[top - 2].i = stack[top - 2].i != stack[top - 1].i;
+        --top;
+        break;
+      case Opcode::kLtI:
+        stack[top - 2].i = stack[top - 2].i < stack[top - 1].i;
+        --top;
+        break;
+      case Opcode::kLeI:
+        stack[top - 2].i = stack[top - 2].i <= stack[top - 1].i;
+        --top;
+        break;
+      case Opcode::kGtI:
+        stack[top - 2].i = stack[top - 2].i > stack[top - 1].i;
+        --top;
+        break;
+      case Opcode::kGeI:
+        stack[top - 2].i = stack[top - 2].i >= stack[top - 1].i;
+        --top;
+        break;
+      case Opcode::kEqD:
+        stack[top - 2].i = stack[top - 2].d == stack[top - 1].d;
+        --top;
+        break;
+      case Opcode::kNeD:
+        stack[top - 2].i = stack[top - 2].d != stack[top - 1].d;
+        --top;
+        break;
+      case Opcode::kLtD:
+        stack[top - 2].i = stack[top - 2].d < stack[top - 1].d;
+        --top;
+        break;
+      case Opcode::kLeD:
+        stack[top - 2].i = stack[top - 2].d <= stack[top - 1].d;
+        --top;
+        break;
+      case Opcode::kGtD:
+        stack[top - 2].i = stack[top - 2].d > stack[top - 1].d;
+        --top;
+        break;
+      case Opcode::kGeD:
+        stack[top - 2].i = stack[top - 2].d >= stack[top - 1].d;
+        --top;
+        break;
+      case Opcode::kVarEqImm:
+        stack[top++].i = state[in.a] == in.imm.i;
+        break;
+      case Opcode::kVarNeImm:
+        stack[top++].i = state[in.a] != in.imm.i;
+        break;
+      case Opcode::kVarLtImm:
+        stack[top++].i = state[in.a] < in.imm.i;
+        break;
+      case Opcode::kVarLeImm:
+        stack[top++].i = state[in.a] <= in.imm.i;
+        break;
+      case Opcode::kVarGtImm:
+        stack[top++].i = state[in.a] > in.imm.i;
+        break;
+      case Opcode::kVarGeImm:
+        stack[top++].i = state[in.a] >= in.imm.i;
+        break;
+      case Opcode::kJump:
+        pc = in.a - 1;
+        break;
       case Opcode::kJumpIfFalse:
         if (stack[--top].i == 0) pc = in.a - 1;
         break;
       case Opcode::kJumpIfFalseKeep:
-        if (stack[top - 1].i == 0) pc = in.a - 1;
-        else --top;
+        if (stack[top - 1].i == 0)
+          pc = in.a - 1;
+        else
+          --top;
         break;
       case Opcode::kJumpIfTrueKeep:
-        if (stack[top - 1].i != 0) pc = in.a - 1;
-        else --top;
+        if (stack[top - 1].i != 0)
+          pc = in.a - 1;
+        else
+          --top;
         break;
-      case Opcode::kMinI: stack[top - 2].i = stack[top - 1].i < stack[top - 2].i ? stack[top - 1].i : stack[top - 2].i; --top; break;
-      case Opcode::kMaxI: stack[top - 2].i = stack[top - 1].i > stack[top - 2].i ? stack[top - 1].i : stack[top - 2].i; --top; break;
+      case Opcode::kMinI:
+        stack[top - 2].i = stack[top - 1].i < stack[top - 2].i ? stack[top - 1].i : stack[top - 2].i;
+        --top;
+        break;
+      case Opcode::kMaxI:
+        stack[top - 2].i = stack[top - 1].i > stack[top - 2].i ? stack[top - 1].i : stack[top - 2].i;
+        --top;
+        break;
       case Opcode::kMinD:
       case Opcode::kMaxD: {
         const double x = stack[top - 2].d, y = stack[top - 1].d;
         double r;
-        if (std::isnan(x) || std::isnan(y)) r = std::numeric_limits<double>::quiet_NaN();
-        else if (in.op == Opcode::kMinD) r = (y < x || (y == x && std::signbit(y))) ? y : x;
-        else r = (y > x || (y == x && !std::signbit(y))) ? y : x;
+        if (std::isnan(x) || std::isnan(y))
+          r = std::numeric_limits<double>::quiet_NaN();
+        else if (in.op == Opcode::kMinD)
+          r = (y < x || (y == x && std::signbit(y))) ? y : x;
+        else
+          r = (y > x || (y == x && !std::signbit(y))) ? y : x;
         stack[--top - 1].d = r;
         break;
       }
@@ -348,8 +463,10 @@ bool Program::run(const std::int32_t* state, Slot& out) const noexcept {
       case Opcode::kRound: {
         const double x = stack[top - 1].d;
         double r;
-        if (in.op == Opcode::kFloor) r = std::floor(x);
-        else if (in.op == Opcode::kCeil) r = std::ceil(x);
+        if (in.op == Opcode::kFloor)
+          r = std::floor(x);
+        else if (in.op == Opcode::kCeil)
+          r = std::ceil(x);
         else {
           const double f = std::floor(x);
           r = x - f >= 0.5 ? f + 1.0 : f;
@@ -366,7 +483,10 @@ bool Program::run(const std::int32_t* state, Slot& out) const noexcept {
         stack[--top - 1].i = static_cast<std::int64_t>(p);
         break;
       }
-      case Opcode::kPowD: stack[top - 2].d = std::pow(stack[top - 2].d, stack[top - 1].d); --top; break;
+      case Opcode::kPowD:
+        stack[top - 2].d = std::pow(stack[top - 2].d, stack[top - 1].d);
+        --top;
+        break;
       case Opcode::kModI: {
         const std::int64_t x = stack[top - 2].i, y = stack[top - 1].i;
         if (y <= 0) return false;
@@ -376,8 +496,9 @@ bool Program::run(const std::int32_t* state, Slot& out) const noexcept {
       }
       case Opcode::kLogD: {
         const double x = stack[top - 2].d, b = stack[top - 1].d;
-        stack[--top - 1].d = (b <= 0.0 || b == 1.0 || std::isinf(b) || std::isnan(b)) ? std::numeric_limits<double>::quiet_NaN()
-                                                                                       : std::log(x) / std::log(b);
+        stack[--top - 1].d = (b <= 0.0 || b == 1.0 || std::isinf(b) || std::isnan(b))
+                                 ? std::numeric_limits<double>::quiet_NaN()
+                                 : std::log(x) / std::log(b);
         break;
       }
     }

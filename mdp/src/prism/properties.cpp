@@ -33,10 +33,10 @@ struct ParsedProperty {
 struct PropertyFile {
   std::shared_ptr<const ModelDefinition> model;
   std::string name;
-  std::vector<ExtraConstant> constant_types;      ///< the file's constants, numbered after the model's
+  std::vector<ExtraConstant> constant_types;  ///< the file's constants, numbered after the model's
   std::vector<std::optional<Expression>> constant_values;
   std::vector<Position> constant_positions;
-  std::vector<std::uint32_t> constant_order;      ///< evaluation order (indices into the file's constants)
+  std::vector<std::uint32_t> constant_order;  ///< evaluation order (indices into the file's constants)
   std::vector<UndefinedConstant> undefined;
   std::vector<NamedExpression> labels;
   std::vector<ParsedProperty> properties;
@@ -64,7 +64,8 @@ bool refuse_nested(Parser& parser, Expression&, void*) {
       case Keyword::kA:
       case Keyword::kFilter:
         parser.fail_here("nested operators (" + std::string(l.text) + " inside a state formula) are not supported yet");
-      default: break;
+      default:
+        break;
     }
   }
   return false;
@@ -72,7 +73,8 @@ bool refuse_nested(Parser& parser, Expression&, void*) {
 
 class PropertyParser {
  public:
-  PropertyParser(std::string_view text, const std::string& name, PropertyFile& file) : parser_(text, name), file_(file) {
+  PropertyParser(std::string_view text, const std::string& name, PropertyFile& file)
+      : parser_(text, name), file_(file) {
     parser_.set_basic_hook(&refuse_nested, nullptr);
   }
 
@@ -89,11 +91,13 @@ class PropertyParser {
       if (parser_.accept(Token::kSemicolon)) continue;
       parse_property();
       if (!parser_.accept(Token::kSemicolon) && !parser_.next_is(Token::kEnd)) {
-        parser_.fail_here("expected ';' after the property, found " + spelling(parser_.peek().token, parser_.peek().keyword));
+        parser_.fail_here("expected ';' after the property, found " +
+                          spelling(parser_.peek().token, parser_.peek().keyword));
       }
       while (parser_.accept(Token::kSemicolon)) {
       }
-      if (single && !parser_.next_is(Token::kEnd)) parser_.fail_here("one property expected (several are separated by ';' in a properties file)");
+      if (single && !parser_.next_is(Token::kEnd))
+        parser_.fail_here("one property expected (several are separated by ';' in a properties file)");
     }
   }
 
@@ -102,9 +106,12 @@ class PropertyParser {
     const Position at = Parser::position_of(parser_.peek());
     ValueType type = ValueType::kInt;
     if (parser_.accept(Keyword::kConst)) {
-      if (parser_.accept(Keyword::kInt)) type = ValueType::kInt;
-      else if (parser_.accept(Keyword::kDouble)) type = ValueType::kDouble;
-      else if (parser_.accept(Keyword::kBool)) type = ValueType::kBool;
+      if (parser_.accept(Keyword::kInt))
+        type = ValueType::kInt;
+      else if (parser_.accept(Keyword::kDouble))
+        type = ValueType::kDouble;
+      else if (parser_.accept(Keyword::kBool))
+        type = ValueType::kBool;
     } else {
       parser_.take();  // rate / prob
       type = ValueType::kDouble;
@@ -113,7 +120,8 @@ class PropertyParser {
     std::optional<Expression> value;
     if (parser_.accept(Token::kEq)) value = parser_.parse_expression(false);
     parser_.expect(Token::kSemicolon, "after the constant's definition");
-    if (file_.model->find_constant(name) >= 0 || file_.model->find_variable(name) >= 0 || file_.model->find_formula(name) != nullptr) {
+    if (file_.model->find_constant(name) >= 0 || file_.model->find_variable(name) >= 0 ||
+        file_.model->find_formula(name) != nullptr) {
       parser_.fail_at(at, "'" + name + "' is already a name of the model");
     }
     for (const auto& c : file_.constant_types) {
@@ -130,13 +138,16 @@ class PropertyParser {
     NamedExpression l;
     l.position = Parser::position_of(parser_.peek());
     parser_.expect(Token::kQuote, "before the label's name (label \"name\" = ...;)");
-    if (parser_.next_is(Token::kIdentifier) || parser_.next_is(Token::kKeyword)) l.name = std::string(parser_.take().text);
-    else parser_.fail_here("expected the label's name");
+    if (parser_.next_is(Token::kIdentifier) || parser_.next_is(Token::kKeyword))
+      l.name = std::string(parser_.take().text);
+    else
+      parser_.fail_here("expected the label's name");
     parser_.expect(Token::kQuote, "closing the label's name");
     parser_.expect(Token::kEq, "after the label's name");
     l.expression = parser_.parse_expression(true);
     parser_.expect(Token::kSemicolon, "after the label");
-    if (l.name == "init" || l.name == "deadlock") parser_.fail_at(l.position, "\"" + l.name + "\" is a built-in label and cannot be defined");
+    if (l.name == "init" || l.name == "deadlock")
+      parser_.fail_at(l.position, "\"" + l.name + "\" is a built-in label and cannot be defined");
     for (const auto& other : file_.labels) {
       if (other.name == l.name) parser_.fail_at(l.position, "label \"" + l.name + "\" is defined twice");
     }
@@ -146,10 +157,13 @@ class PropertyParser {
   std::optional<Objective> parse_objective_and_query(bool allow_min_max) {
     std::optional<Objective> objective;
     if (allow_min_max) {
-      if (parser_.accept(Keyword::kMin)) objective = Objective::kMinimize;
-      else if (parser_.accept(Keyword::kMax)) objective = Objective::kMaximize;
+      if (parser_.accept(Keyword::kMin))
+        objective = Objective::kMinimize;
+      else if (parser_.accept(Keyword::kMax))
+        objective = Objective::kMaximize;
     }
-    if (parser_.next_is(Token::kLt) || parser_.next_is(Token::kLe) || parser_.next_is(Token::kGt) || parser_.next_is(Token::kGe)) {
+    if (parser_.next_is(Token::kLt) || parser_.next_is(Token::kLe) || parser_.next_is(Token::kGt) ||
+        parser_.next_is(Token::kGe)) {
       parser_.fail_here("bounded operators (P>=p, R<r, ...) are not supported yet; ask for the value with =?");
     }
     parser_.expect(Token::kEq, "(carepath answers =? queries)");
@@ -174,7 +188,8 @@ class PropertyParser {
       }
       return;
     }
-    if (parser_.next_is(Token::kGe) || parser_.next_is(Token::kGt) || parser_.next_is(Token::kLBracket) || parser_.next_is(Token::kEq)) {
+    if (parser_.next_is(Token::kGe) || parser_.next_is(Token::kGt) || parser_.next_is(Token::kLBracket) ||
+        parser_.next_is(Token::kEq)) {
       parser_.fail_here("lower and interval bounds (F>=k, F[a,b], F=k) are not supported yet");
     }
   }
@@ -184,14 +199,16 @@ class PropertyParser {
     const Lexeme& first = parser_.peek();
     p.position = Parser::position_of(first);
     const char* begin = first.text.data();
-    if (parser_.next_is(Token::kQuote) && parser_.peek(2).token == Token::kQuote && parser_.peek(3).token == Token::kColon) {
+    if (parser_.next_is(Token::kQuote) && parser_.peek(2).token == Token::kQuote &&
+        parser_.peek(3).token == Token::kColon) {
       parser_.take();
       p.name = std::string(parser_.take().text);
       parser_.take();
       parser_.take();
       begin = parser_.peek().text.data();
       for (const auto& other : file_.properties) {
-        if (!other.name.empty() && other.name == p.name) parser_.fail_at(p.position, "property \"" + p.name + "\" is named twice");
+        if (!other.name.empty() && other.name == p.name)
+          parser_.fail_at(p.position, "property \"" + p.name + "\" is named twice");
       }
     }
     const Lexeme& op = parser_.peek();
@@ -216,8 +233,10 @@ class PropertyParser {
         p.kind = Property::Kind::kReward;
         if (parser_.accept(Token::kLBrace)) {
           if (parser_.accept(Token::kQuote)) {
-            if (parser_.next_is(Token::kIdentifier) || parser_.next_is(Token::kKeyword)) p.reward_name = std::string(parser_.take().text);
-            else parser_.fail_here("expected a reward structure's name");
+            if (parser_.next_is(Token::kIdentifier) || parser_.next_is(Token::kKeyword))
+              p.reward_name = std::string(parser_.take().text);
+            else
+              parser_.fail_here("expected a reward structure's name");
             parser_.expect(Token::kQuote, "closing the reward structure's name");
           } else {
             p.reward_index = parser_.parse_expression(false);
@@ -238,25 +257,30 @@ class PropertyParser {
       case Keyword::kA:
       case Keyword::kFilter:
         parser_.fail_here("the " + std::string(op.text) + " operator is not supported yet (carepath checks P and R)");
-      default: parser_.fail_here("expected a P or R operator (carepath checks P=?, Pmin=?, Pmax=?, R=?, Rmin=?, Rmax=?)");
+      default:
+        parser_.fail_here("expected a P or R operator (carepath checks P=?, Pmin=?, Pmax=?, R=?, Rmin=?, Rmax=?)");
     }
     parser_.expect(Token::kLBracket, "opening the operator's path formula");
     if (p.kind == Property::Kind::kReward) {
       if (parser_.next_is(Keyword::kC) || parser_.next_is(Keyword::kI) || parser_.next_is(Keyword::kS)) {
-        parser_.fail_here("reward operator " + std::string(parser_.peek().text) + " is not supported yet (carepath checks R[F φ])");
+        parser_.fail_here("reward operator " + std::string(parser_.peek().text) +
+                          " is not supported yet (carepath checks R[F φ])");
       }
       if (!parser_.accept(Keyword::kF)) parser_.fail_here("expected F in the reward operator (R[F φ])");
-      if (parser_.next_is(Token::kLe) || parser_.next_is(Token::kLt)) parser_.fail_here("bounded reachability rewards (F<=k) are not supported");
+      if (parser_.next_is(Token::kLe) || parser_.next_is(Token::kLt))
+        parser_.fail_here("bounded reachability rewards (F<=k) are not supported");
       p.target = parser_.parse_expression(true);
     } else if (parser_.accept(Keyword::kF)) {
       parse_bound(p);
       p.target = parser_.parse_expression(true);
     } else if (parser_.next_is(Keyword::kG) || parser_.next_is(Keyword::kX)) {
-      parser_.fail_here("path operator " + std::string(parser_.peek().text) + " is not supported yet (carepath checks F and U)");
+      parser_.fail_here("path operator " + std::string(parser_.peek().text) +
+                        " is not supported yet (carepath checks F and U)");
     } else {
       Expression left = parser_.parse_expression(true);
       if (parser_.next_is(Keyword::kW) || parser_.next_is(Keyword::kR)) {
-        parser_.fail_here("path operator " + std::string(parser_.peek().text) + " is not supported yet (carepath checks F and U)");
+        parser_.fail_here("path operator " + std::string(parser_.peek().text) +
+                          " is not supported yet (carepath checks F and U)");
       }
       if (!parser_.accept(Keyword::kU)) parser_.fail_here("expected a path formula (F φ or φ U ψ)");
       parse_bound(p);
@@ -283,21 +307,27 @@ void resolve_file(PropertyFile& f, std::size_t from_property, std::size_t from_l
       const ValueType declared = f.constant_types[i].type;
       const ValueType got = f.constant_values[i]->type;
       if (!(got == declared || (declared == ValueType::kDouble && got == ValueType::kInt))) {
-        fail(f.name, f.constant_positions[i], "constant " + f.constant_types[i].name + " is declared " + std::string(type_name(declared)) +
-                                                  " but its value is " + std::string(type_name(got)));
+        fail(f.name, f.constant_positions[i],
+             "constant " + f.constant_types[i].name + " is declared " + std::string(type_name(declared)) +
+                 " but its value is " + std::string(type_name(got)));
       }
-      if (reads_variables(*f.constant_values[i])) fail(f.name, f.constant_positions[i], "the value of constant " + f.constant_types[i].name + " must be constant");
+      if (reads_variables(*f.constant_values[i]))
+        fail(f.name, f.constant_positions[i],
+             "the value of constant " + f.constant_types[i].name + " must be constant");
     }
     // Evaluation order of the file's constants (each after those it reads), refusing cycles.
     const std::size_t model_constants = f.model->constants.size();
     std::vector<int> state(f.constant_values.size(), 0);
     std::function<void(std::size_t)> order = [&](std::size_t i) {
       if (state[i] == 2) return;
-      if (state[i] == 1) fail(f.name, f.constant_positions[i], "the definition of constant " + f.constant_types[i].name + " depends on itself");
+      if (state[i] == 1)
+        fail(f.name, f.constant_positions[i],
+             "the definition of constant " + f.constant_types[i].name + " depends on itself");
       state[i] = 1;
       if (f.constant_values[i]) {
         visit(*f.constant_values[i], [&](const Expression& e) {
-          if (e.kind == ExprKind::kConstant && static_cast<std::size_t>(e.variable) >= model_constants) order(static_cast<std::size_t>(e.variable) - model_constants);
+          if (e.kind == ExprKind::kConstant && static_cast<std::size_t>(e.variable) >= model_constants)
+            order(static_cast<std::size_t>(e.variable) - model_constants);
         });
       }
       state[i] = 2;
@@ -307,7 +337,8 @@ void resolve_file(PropertyFile& f, std::size_t from_property, std::size_t from_l
   }
   for (std::size_t i = from_label; i < f.labels.size(); ++i) {
     resolve_one(f.labels[i].expression);
-    if (f.labels[i].expression.type != ValueType::kBool) fail(f.name, f.labels[i].position, "label \"" + f.labels[i].name + "\" must be a boolean expression");
+    if (f.labels[i].expression.type != ValueType::kBool)
+      fail(f.name, f.labels[i].position, "label \"" + f.labels[i].name + "\" must be a boolean expression");
   }
   for (std::size_t i = from_property; i < f.properties.size(); ++i) {
     ParsedProperty& p = f.properties[i];
@@ -342,7 +373,9 @@ std::vector<Value> all_constants(const PropertyFile& f, const BuiltModel& built,
   std::vector<Value> values;
   for (const auto& c : f.model->constants) {
     const auto it = built.constants.find(c.name);
-    if (it == built.constants.end()) throw ModelError(f.name + ": the built model has no value of constant " + c.name + " (built from another model?)");
+    if (it == built.constants.end())
+      throw ModelError(f.name + ": the built model has no value of constant " + c.name +
+                       " (built from another model?)");
     values.push_back(it->second);
   }
   const std::size_t base = values.size();
@@ -371,9 +404,11 @@ class StateSets {
         const BitSet* set = label_(e.name);
         if (set == nullptr) {
           std::string known;
-          for (const auto& name : built_.model.label_names()) known += (known.empty() ? "" : ", ") + ("\"" + name + "\"");
+          for (const auto& name : built_.model.label_names())
+            known += (known.empty() ? "" : ", ") + ("\"" + name + "\"");
           for (const auto& l : f_.labels) known += (known.empty() ? "" : ", ") + ("\"" + l.name + "\"");
-          fail(f_.name, e.position, "unknown label \"" + e.name + "\" (there are " + (known.empty() ? std::string("none") : known) + ")");
+          fail(f_.name, e.position,
+               "unknown label \"" + e.name + "\" (there are " + (known.empty() ? std::string("none") : known) + ")");
         }
         return *set;
       }
@@ -386,13 +421,16 @@ class StateSets {
       case ExprKind::kOr: {
         BitSet s = of(e.operands[0]);
         for (std::size_t i = 1; i < e.operands.size(); ++i) {
-          if (e.kind == ExprKind::kAnd) s &= of(e.operands[i]);
-          else s |= of(e.operands[i]);
+          if (e.kind == ExprKind::kAnd)
+            s &= of(e.operands[i]);
+          else
+            s |= of(e.operands[i]);
         }
         return s;
       }
       case ExprKind::kBinary:
-        if (e.op == Operator::kImplies || e.op == Operator::kIff || ((e.op == Operator::kEq || e.op == Operator::kNe) && e.operands[0].type == ValueType::kBool)) {
+        if (e.op == Operator::kImplies || e.op == Operator::kIff ||
+            ((e.op == Operator::kEq || e.op == Operator::kNe) && e.operands[0].type == ValueType::kBool)) {
           BitSet a = of(e.operands[0]);
           const BitSet b = of(e.operands[1]);
           if (e.op == Operator::kImplies) {
@@ -419,7 +457,8 @@ class StateSets {
           return a;
         }
         break;
-      default: break;
+      default:
+        break;
     }
     fail(f_.name, e.position, "a label can only be combined with !, &, |, =>, <=> and ? : here");
   }
@@ -503,10 +542,18 @@ void PropertySource::add(std::string_view text, std::string name) {
   f.name = saved;
 }
 
-std::size_t PropertySource::size() const noexcept { return file_->properties.size(); }
-const std::string& PropertySource::text(std::size_t i) const { return file_->properties.at(i).text; }
-const std::string& PropertySource::property_name(std::size_t i) const { return file_->properties.at(i).name; }
-const std::vector<UndefinedConstant>& PropertySource::undefined_constants() const noexcept { return file_->undefined; }
+std::size_t PropertySource::size() const noexcept {
+  return file_->properties.size();
+}
+const std::string& PropertySource::text(std::size_t i) const {
+  return file_->properties.at(i).text;
+}
+const std::string& PropertySource::property_name(std::size_t i) const {
+  return file_->properties.at(i).name;
+}
+const std::vector<UndefinedConstant>& PropertySource::undefined_constants() const noexcept {
+  return file_->undefined;
+}
 
 std::ptrdiff_t PropertySource::find(std::string_view name) const noexcept {
   for (std::size_t i = 0; i < file_->properties.size(); ++i) {
@@ -560,7 +607,8 @@ Property PropertySource::instantiate(std::size_t i, const BuiltModel& built, con
   auto integer = [&](const detail::Expression& e) {
     Value v;
     detail::EvaluationError error;
-    if (!detail::evaluate(e, values, {}, v, error)) throw LanguageError(f.name, error.position.line, error.position.column, error.problem);
+    if (!detail::evaluate(e, values, {}, v, error))
+      throw LanguageError(f.name, error.position.line, error.position.column, error.problem);
     return v.integer;
   };
   Property out;
@@ -570,13 +618,16 @@ Property PropertySource::instantiate(std::size_t i, const BuiltModel& built, con
   out.text = p.text;
   if (p.reward_index) {
     const std::int64_t k = integer(*p.reward_index);
-    if (k < 1) throw LanguageError(f.name, p.position.line, p.position.column, "reward structure index " + std::to_string(k) + " (they count from 1)");
+    if (k < 1)
+      throw LanguageError(f.name, p.position.line, p.position.column,
+                          "reward structure index " + std::to_string(k) + " (they count from 1)");
     out.reward_index = static_cast<std::size_t>(k - 1);
   }
   if (p.bound) {
     std::int64_t k = integer(*p.bound);
     if (p.strict_bound) --k;
-    if (k < 0) throw LanguageError(f.name, p.bound->position.line, p.bound->position.column, "the step bound is negative");
+    if (k < 0)
+      throw LanguageError(f.name, p.bound->position.line, p.bound->position.column, "the step bound is negative");
     out.step_bound = static_cast<std::uint64_t>(k);
   }
   out.target = state_formula(p.target);

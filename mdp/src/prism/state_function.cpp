@@ -5,20 +5,24 @@
 
 #include "expression.hpp"
 
-
 namespace carepath::mdp::prism::detail {
 namespace {
 
-bool small(const VariableRange& r) { return r.high - r.low + 1 <= StateFunction::kMaxTable; }
+bool small(const VariableRange& r) {
+  return r.high - r.low + 1 <= StateFunction::kMaxTable;
+}
 
 }  // namespace
 
-StateFunction::StateFunction(Expression folded, std::span<const VariableRange> ranges) : expression_(std::move(folded)) {
+StateFunction::StateFunction(Expression folded, std::span<const VariableRange> ranges)
+    : expression_(std::move(folded)) {
   const Expression& e = expression_;
   if (e.is_literal()) {
     form_ = Form::kConstant;
-    if (e.type == ValueType::kDouble) constant_.d = e.value.to_double();
-    else constant_.i = e.value.integer;
+    if (e.type == ValueType::kDouble)
+      constant_.d = e.value.to_double();
+    else
+      constant_.i = e.value.integer;
     return;
   }
   if (const std::int32_t v = single_variable(e); v >= 0) {
@@ -37,7 +41,8 @@ StateFunction::StateFunction(Expression folded, std::span<const VariableRange> r
     Conjunct conjunct;
     std::vector<Slot> values;
     if (v >= 0 && small(ranges[static_cast<std::size_t>(v)]) &&
-        tabulate(c, v, ranges[static_cast<std::size_t>(v)].low, ranges[static_cast<std::size_t>(v)].high, ranges.size(), values)) {
+        tabulate(c, v, ranges[static_cast<std::size_t>(v)].low, ranges[static_cast<std::size_t>(v)].high, ranges.size(),
+                 values)) {
       conjunct.variable = static_cast<std::uint32_t>(v);
       conjunct.low = ranges[conjunct.variable].low;
       conjunct.bits = static_cast<std::uint32_t>(bits_.size());

@@ -29,11 +29,18 @@ class StateFunction {
   // Each returns false on an evaluation fault (the caller re-evaluates expression() for the message).
   bool boolean(const std::int32_t* state, bool& out) const noexcept {
     switch (form_) {
-      case Form::kConstant: out = constant_.i != 0; return true;
-      case Form::kTable: out = table_[static_cast<std::size_t>(state[variable_] - low_)].i != 0; return true;
-      case Form::kConjunction: return clause(0, conjuncts_.size(), state, out);
-      case Form::kDisjunction: return disjunction(state, out);
-      case Form::kProgram: break;
+      case Form::kConstant:
+        out = constant_.i != 0;
+        return true;
+      case Form::kTable:
+        out = table_[static_cast<std::size_t>(state[variable_] - low_)].i != 0;
+        return true;
+      case Form::kConjunction:
+        return clause(0, conjuncts_.size(), state, out);
+      case Form::kDisjunction:
+        return disjunction(state, out);
+      case Form::kProgram:
+        break;
     }
     Slot s;
     if (!program_.run(state, s)) return false;
@@ -64,8 +71,12 @@ class StateFunction {
 
   bool slot(const std::int32_t* state, Slot& out) const noexcept {
     switch (form_) {
-      case Form::kConstant: out = constant_; return true;
-      case Form::kTable: out = table_[static_cast<std::size_t>(state[variable_] - low_)]; return true;
+      case Form::kConstant:
+        out = constant_;
+        return true;
+      case Form::kTable:
+        out = table_[static_cast<std::size_t>(state[variable_] - low_)];
+        return true;
       case Form::kConjunction:
       case Form::kDisjunction: {
         bool b = false;
@@ -73,7 +84,8 @@ class StateFunction {
         out.i = b ? 1 : 0;
         return true;
       }
-      case Form::kProgram: break;
+      case Form::kProgram:
+        break;
     }
     return program_.run(state, out);
   }

@@ -82,7 +82,8 @@ std::vector<std::uint32_t> StateStore::sorted_order(const std::vector<std::uint3
       const std::uint32_t shift = 64 - bits + low;
       const std::uint32_t width = std::min<std::uint32_t>(16, bits - low);
       const std::uint64_t mask = (std::uint64_t{1} << width) - 1;
-      for (std::uint32_t i = 0; i < n; ++i) digit[i] = static_cast<std::uint16_t>((packed_[static_cast<std::size_t>(i) * words_ + w] >> shift) & mask);
+      for (std::uint32_t i = 0; i < n; ++i)
+        digit[i] = static_cast<std::uint16_t>((packed_[static_cast<std::size_t>(i) * words_ + w] >> shift) & mask);
       std::fill(count.begin(), count.begin() + static_cast<std::ptrdiff_t>(mask + 2), 0u);
       for (std::uint32_t i = 0; i < n; ++i) ++count[static_cast<std::size_t>(digit[order[i]]) + 1];
       for (std::size_t k = 1; k <= mask + 1; ++k) count[k] += count[k - 1];
@@ -102,6 +103,8 @@ std::vector<std::uint64_t> StateStore::permuted(const std::vector<std::uint32_t>
   return out;
 }
 
-void StateStore::release_table() noexcept { table_ = {}; }
+void StateStore::release_table() noexcept {
+  table_ = {};
+}
 
 }  // namespace carepath::mdp::prism::detail

@@ -15,7 +15,9 @@ class StateStore {
 
   [[nodiscard]] std::uint32_t words() const noexcept { return words_; }
   [[nodiscard]] std::uint32_t size() const noexcept { return count_; }
-  [[nodiscard]] const std::uint64_t* state(std::uint32_t index) const noexcept { return &packed_[static_cast<std::size_t>(index) * words_]; }
+  [[nodiscard]] const std::uint64_t* state(std::uint32_t index) const noexcept {
+    return &packed_[static_cast<std::size_t>(index) * words_];
+  }
 
   [[nodiscard]] std::uint64_t key_of(const std::uint64_t* words) const noexcept {
     if (words_ == 1) return words[0];

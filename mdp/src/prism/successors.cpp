@@ -46,7 +46,8 @@ void compose(const SystemExpr& s, const ModelDefinition& d, std::span<const Comp
       auto map = [&](std::uint32_t a) -> std::uint32_t {
         if (a == 0) return 0;
         const std::string& name = d.actions[a - 1];
-        if (s.kind == SystemExpr::Kind::kHide) return std::find(s.actions.begin(), s.actions.end(), name) != s.actions.end() ? 0 : a;
+        if (s.kind == SystemExpr::Kind::kHide)
+          return std::find(s.actions.begin(), s.actions.end(), name) != s.actions.end() ? 0 : a;
         for (const auto& [from, to] : s.renames) {
           if (from == name) return d.find_action(to);
         }
@@ -63,7 +64,8 @@ void compose(const SystemExpr& s, const ModelDefinition& d, std::span<const Comp
       out.insert(out.end(), inner.begin(), inner.end());
       return;
     }
-    default: break;
+    default:
+      break;
   }
   std::vector<SystemChoice> left;
   std::vector<std::uint32_t> left_alphabet;
@@ -74,7 +76,8 @@ void compose(const SystemExpr& s, const ModelDefinition& d, std::span<const Comp
     compose(s.operands[i], d, commands, enabled_by_module, right, right_alphabet);
     std::vector<std::uint32_t> sync;
     if (s.kind == SystemExpr::Kind::kFullParallel) {
-      std::set_intersection(left_alphabet.begin(), left_alphabet.end(), right_alphabet.begin(), right_alphabet.end(), std::back_inserter(sync));
+      std::set_intersection(left_alphabet.begin(), left_alphabet.end(), right_alphabet.begin(), right_alphabet.end(),
+                            std::back_inserter(sync));
     } else if (s.kind == SystemExpr::Kind::kParallel) {
       for (const auto& name : s.actions) sync.push_back(d.find_action(name));
       std::sort(sync.begin(), sync.end());
@@ -97,7 +100,8 @@ void compose(const SystemExpr& s, const ModelDefinition& d, std::span<const Comp
       }
     }
     std::vector<std::uint32_t> merged;
-    std::set_union(left_alphabet.begin(), left_alphabet.end(), right_alphabet.begin(), right_alphabet.end(), std::back_inserter(merged));
+    std::set_union(left_alphabet.begin(), left_alphabet.end(), right_alphabet.begin(), right_alphabet.end(),
+                   std::back_inserter(merged));
     left = std::move(result);
     left_alphabet = std::move(merged);
   }
@@ -129,7 +133,8 @@ SuccessorGenerator::SuccessorGenerator(const CompiledModel& model, const StateSt
 }
 
 std::uint32_t SuccessorGenerator::push_pending(const std::uint64_t* words, SuccessorBuffer& out) const {
-  if (out.pending_words + words_ > out.pending.size()) out.pending.resize(std::max<std::size_t>(1024, out.pending.size() * 2));
+  if (out.pending_words + words_ > out.pending.size())
+    out.pending.resize(std::max<std::size_t>(1024, out.pending.size() * 2));
   std::uint64_t* at = out.pending.data() + out.pending_words;
   for (std::uint32_t w = 0; w < words_; ++w) at[w] = words[w];
   const auto index = static_cast<std::uint32_t>(out.pending_words / words_);
@@ -137,7 +142,8 @@ std::uint32_t SuccessorGenerator::push_pending(const std::uint64_t* words, Succe
   return index;
 }
 
-bool SuccessorGenerator::pending_equals(const SuccessorBuffer& out, std::uint32_t pending, const std::uint64_t* words) const noexcept {
+bool SuccessorGenerator::pending_equals(const SuccessorBuffer& out, std::uint32_t pending,
+                                        const std::uint64_t* words) const noexcept {
   const std::uint64_t* p = out.pending.data() + static_cast<std::size_t>(pending) * words_;
   for (std::uint32_t w = 0; w < words_; ++w) {
     if (p[w] != words[w]) return false;
@@ -176,15 +182,16 @@ void SuccessorGenerator::reset_merge_index(std::size_t expected) {
   merge_mask_ = size - 1;
 }
 
-std::size_t SuccessorGenerator::find_merge(const SuccessorBuffer& out, std::size_t first, const std::uint64_t* words, std::uint32_t action,
-                                           bool check_action) const noexcept {
+std::size_t SuccessorGenerator::find_merge(const SuccessorBuffer& out, std::size_t first, const std::uint64_t* words,
+                                           std::uint32_t action, bool check_action) const noexcept {
   if (!merge_indexed_) {
     for (std::size_t j = first; j < out.target.size(); ++j) {
       if ((!check_action || out.transition_action[j] == action) && pending_equals(out, out.target[j], words)) return j;
     }
     return SIZE_MAX;
   }
-  for (std::size_t slot = hash_words(words, check_action ? action : 0) & merge_mask_;; slot = (slot + 1) & merge_mask_) {
+  for (std::size_t slot = hash_words(words, check_action ? action : 0) & merge_mask_;;
+       slot = (slot + 1) & merge_mask_) {
     const std::uint32_t entry = merge_slots_[slot];
     if (entry == 0) return SIZE_MAX;
     const std::size_t j = first + entry - 1;
@@ -221,7 +228,8 @@ void SuccessorGenerator::collect_enabled() {
       if (entry.residual >= 0) {
         bool enabled = false;
         const StateFunction& residual = model_.residuals[static_cast<std::size_t>(entry.residual)];
-        if (!residual.boolean(state, enabled)) model_.function_fault(residual, "the guard", &model_.commands[entry.command], state);
+        if (!residual.boolean(state, enabled))
+          model_.function_fault(residual, "the guard", &model_.commands[entry.command], state);
         if (!enabled) continue;
       }
       const CompiledModel::CommandSummary& command = model_.summary[entry.command];
@@ -245,7 +253,8 @@ void SuccessorGenerator::collect_enabled() {
 void SuccessorGenerator::evaluate_outcomes(std::uint32_t c) {
   const std::int32_t* state = values_.data();
   if (model_.summary[c].is_static) {
-    if (model_.summary[c].static_faulty) model_.fail_in_state(model_.commands[c], state, model_.commands[c].static_fault);
+    if (model_.summary[c].static_faulty)
+      model_.fail_in_state(model_.commands[c], state, model_.commands[c].static_fault);
     return;
   }
   const CompiledCommand& command = model_.commands[c];
@@ -259,15 +268,23 @@ void SuccessorGenerator::evaluate_outcomes(std::uint32_t c) {
     const std::string& name = model_.definition->variables[variable].name;
     model_.fail_in_state(command, state,
                          "the update " + name + "'=" + to_string(value) + " gives " +
-                             (l.boolean ? (v != 0 ? std::string("true") : std::string("false")) : std::to_string(v)) + ", outside the range [" +
-                             std::to_string(l.low) + ".." + std::to_string(l.high) + "] of " + name);
+                             (l.boolean ? (v != 0 ? std::string("true") : std::string("false")) : std::to_string(v)) +
+                             ", outside the range [" + std::to_string(l.low) + ".." + std::to_string(l.high) + "] of " +
+                             name);
   };
   for (const CompiledUpdate& u : command.updates) {
     double p = 1.0;
     if (u.has_probability) {
-      if (!u.probability.real(state, p)) model_.function_fault(u.probability, rates ? "a rate" : "a probability", &command, state);
-      if (!std::isfinite(p)) model_.fail_in_state(command, state, std::string(rates ? "rate " : "probability ") + Value::of_double(p).to_string() + " is not finite");
-      if (p < 0.0) model_.fail_in_state(command, state, std::string(rates ? "rate " : "probability ") + Value::of_double(p).to_string() + " is negative");
+      if (!u.probability.real(state, p))
+        model_.function_fault(u.probability, rates ? "a rate" : "a probability", &command, state);
+      if (!std::isfinite(p))
+        model_.fail_in_state(
+            command, state,
+            std::string(rates ? "rate " : "probability ") + Value::of_double(p).to_string() + " is not finite");
+      if (p < 0.0)
+        model_.fail_in_state(
+            command, state,
+            std::string(rates ? "rate " : "probability ") + Value::of_double(p).to_string() + " is negative");
     }
     if (p == 0.0) continue;
     sum += p;
@@ -281,7 +298,9 @@ void SuccessorGenerator::evaluate_outcomes(std::uint32_t c) {
     Outcome o{p, &u, static_cast<std::uint32_t>(deltas_.size()), 0};
     for (const CompiledAssignment& a : u.dynamic) {
       std::int64_t v = 0;
-      if (!a.value.integer(state, v)) model_.function_fault(a.value, "the update of " + model_.definition->variables[a.variable].name, &command, state);
+      if (!a.value.integer(state, v))
+        model_.function_fault(a.value, "the update of " + model_.definition->variables[a.variable].name, &command,
+                              state);
       const Layout& l = model_.codec.layout(a.variable);
       if (v < l.low || v > l.high) out_of_range(a.variable, a.value.expression(), v);
       deltas_.push_back(Delta{a.variable, static_cast<std::int32_t>(v)});
@@ -291,7 +310,9 @@ void SuccessorGenerator::evaluate_outcomes(std::uint32_t c) {
   }
   outcome_count_[c] = static_cast<std::uint32_t>(outcomes_.size()) - outcome_start_[c];
   if (outcome_count_[c] == 0) {
-    model_.fail_in_state(command, state, std::string(rates ? "the rates" : "the probabilities") + (command.updates.size() > 1 ? " sum to zero" : " is zero"));
+    model_.fail_in_state(command, state,
+                         std::string(rates ? "the rates" : "the probabilities") +
+                             (command.updates.size() > 1 ? " sum to zero" : " is zero"));
   }
   if (model_.type == ModelType::kDtmc || model_.type == ModelType::kMdp) {
     // PRISM's explicit engine: |(sum - 1) / sum| < 1e-12 (Evaluator.checkProbabilitySum).
@@ -323,7 +344,8 @@ void SuccessorGenerator::default_combinations() {
     const std::size_t group_end = i;
     if (modules < model_.modules_with_action[a].size()) continue;
     if (modules == group_end - group_begin) {  // one command per module (the usual case): one choice
-      combinations_.push_back(Combination{a, static_cast<std::uint32_t>(parts_.size()), static_cast<std::uint32_t>(modules)});
+      combinations_.push_back(
+          Combination{a, static_cast<std::uint32_t>(parts_.size()), static_cast<std::uint32_t>(modules)});
       for (std::size_t k = group_begin; k < group_end; ++k) parts_.push_back(enabled_[k].command);
       continue;
     }
@@ -340,7 +362,8 @@ void SuccessorGenerator::default_combinations() {
         }
       } else {
         const std::size_t so_far = combinations_.size() - first_combination;
-        previous_combinations_.assign(combinations_.begin() + static_cast<std::ptrdiff_t>(first_combination), combinations_.end());
+        previous_combinations_.assign(combinations_.begin() + static_cast<std::ptrdiff_t>(first_combination),
+                                      combinations_.end());
         combinations_.resize(first_combination);
         for (std::size_t k = begin; k < end; ++k) {
           for (std::size_t l = 0; l < so_far; ++l) {
@@ -369,12 +392,14 @@ void SuccessorGenerator::system_combinations() {
   std::vector<std::uint32_t> alphabet;
   compose(*d.system, d, model_.commands, enabled_by_module, choices, alphabet);
   // Unlabelled choices first, then by action, as the default composition orders them.
-  std::stable_sort(choices.begin(), choices.end(), [](const SystemChoice& x, const SystemChoice& y) { return x.action < y.action; });
+  std::stable_sort(choices.begin(), choices.end(),
+                   [](const SystemChoice& x, const SystemChoice& y) { return x.action < y.action; });
   for (auto& ch : choices) {
     // The commands in module order, so that probabilities multiply as in the default composition.
     std::sort(ch.commands.begin(), ch.commands.end(),
               [&](std::uint32_t x, std::uint32_t y) { return model_.summary[x].module < model_.summary[y].module; });
-    combinations_.push_back(Combination{ch.action, static_cast<std::uint32_t>(parts_.size()), static_cast<std::uint32_t>(ch.commands.size())});
+    combinations_.push_back(Combination{ch.action, static_cast<std::uint32_t>(parts_.size()),
+                                        static_cast<std::uint32_t>(ch.commands.size())});
     parts_.insert(parts_.end(), ch.commands.begin(), ch.commands.end());
   }
 }
@@ -407,7 +432,8 @@ void SuccessorGenerator::expand(const Combination& combination, SuccessorBuffer&
     for (std::uint32_t i = 0; i < combination.count; ++i) {
       const Outcome& o = bases_[i][digits_[i]];
       p = i == 0 ? o.probability : p * o.probability;
-      for (const WordPatch& patch : o.update->patches) words[patch.word] = (words[patch.word] & ~patch.clear) | patch.set;
+      for (const WordPatch& patch : o.update->patches)
+        words[patch.word] = (words[patch.word] & ~patch.clear) | patch.set;
       for (std::uint32_t k = 0; k < o.delta_count; ++k) {
         const Delta& delta = deltas_[o.delta_start + k];
         model_.codec.set(words, delta.variable, delta.value);
@@ -461,7 +487,8 @@ void SuccessorGenerator::finish_mdp_choice(std::uint32_t action, std::size_t fir
     if (e - b != n) continue;
     bool same = true;
     for (std::size_t x = 0; x < n && same; ++x) {
-      same = pending_equals(out, out.target[b + x], out.pending.data() + static_cast<std::size_t>(out.target[first + x]) * words_) &&
+      same = pending_equals(out, out.target[b + x],
+                            out.pending.data() + static_cast<std::size_t>(out.target[first + x]) * words_) &&
              doubles_close_relative(out.value[b + x], out.value[first + x]);
     }
     if (same) {
@@ -486,8 +513,10 @@ void SuccessorGenerator::generate(std::uint32_t state, SuccessorBuffer& out) {
   deltas_.clear();
   choice_sums_.clear();
   collect_enabled();
-  if (model_.definition->system) system_combinations();
-  else default_combinations();
+  if (model_.definition->system)
+    system_combinations();
+  else
+    default_combinations();
 
   const std::size_t choices_before = out.choice_action.size();
   if (model_.is_chain()) {

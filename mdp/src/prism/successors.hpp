@@ -16,16 +16,16 @@ namespace carepath::mdp::prism::detail {
 /// What a generator produced for a run of states, in order.
 // Cache-line aligned: one per thread, side by side in a vector, each written at every transition.
 struct alignas(64) SuccessorBuffer {
-  std::vector<std::uint32_t> choice_count;      ///< per state
-  std::vector<std::uint8_t> deadlock;           ///< per state: its self-loop was added
-  std::vector<std::uint32_t> transition_count;  ///< per choice
-  std::vector<std::uint32_t> choice_action;     ///< per choice (0: unlabelled)
-  std::vector<std::uint32_t> target;            ///< per transition: its target's index in `pending`
-  std::vector<double> value;                    ///< probability, or rate for a CTMC
-  std::vector<std::uint32_t> transition_action; ///< per transition, DTMCs and CTMCs only
-  std::vector<std::uint64_t> pending;           ///< target states, packed (words each); pending_words in use
+  std::vector<std::uint32_t> choice_count;       ///< per state
+  std::vector<std::uint8_t> deadlock;            ///< per state: its self-loop was added
+  std::vector<std::uint32_t> transition_count;   ///< per choice
+  std::vector<std::uint32_t> choice_action;      ///< per choice (0: unlabelled)
+  std::vector<std::uint32_t> target;             ///< per transition: its target's index in `pending`
+  std::vector<double> value;                     ///< probability, or rate for a CTMC
+  std::vector<std::uint32_t> transition_action;  ///< per transition, DTMCs and CTMCs only
+  std::vector<std::uint64_t> pending;            ///< target states, packed (words each); pending_words in use
   std::size_t pending_words = 0;
-  std::uint64_t normalised_states = 0;          ///< DTMC states with more than one choice (normalised)
+  std::uint64_t normalised_states = 0;  ///< DTMC states with more than one choice (normalised)
 
   void clear() noexcept;
   [[nodiscard]] std::size_t pending_count(std::uint32_t words) const noexcept { return pending_words / words; }
@@ -61,15 +61,16 @@ class alignas(64) SuccessorGenerator {
   void expand(const Combination& combination, SuccessorBuffer& out);
   void finish_mdp_choice(std::uint32_t action, std::size_t first, SuccessorBuffer& out);
   std::uint32_t push_pending(const std::uint64_t* words, SuccessorBuffer& out) const;
-  [[nodiscard]] bool pending_equals(const SuccessorBuffer& out, std::uint32_t pending, const std::uint64_t* words) const noexcept;
+  [[nodiscard]] bool pending_equals(const SuccessorBuffer& out, std::uint32_t pending,
+                                    const std::uint64_t* words) const noexcept;
   [[nodiscard]] bool pending_less(const SuccessorBuffer& out, std::uint32_t a, std::uint32_t b) const noexcept;
   // Merging outcomes to the same target: a linear scan of the transitions so far while they are few, a hash
   // index over them (reset per merge run) once there are more (a synchronised DTMC step can have thousands).
   void reset_merge_index(std::size_t expected);
   /// The transition in [first, out.target.size()) to `words` with `action`, or SIZE_MAX; `add` inserts
   /// out.target.size() - 1 as the entry for `words` when none exists (after the caller pushed it).
-  [[nodiscard]] std::size_t find_merge(const SuccessorBuffer& out, std::size_t first, const std::uint64_t* words, std::uint32_t action,
-                                       bool check_action) const noexcept;
+  [[nodiscard]] std::size_t find_merge(const SuccessorBuffer& out, std::size_t first, const std::uint64_t* words,
+                                       std::uint32_t action, bool check_action) const noexcept;
   void add_merge(const SuccessorBuffer& out, std::size_t first, std::size_t index);
   [[nodiscard]] std::uint64_t hash_words(const std::uint64_t* words, std::uint32_t action) const noexcept;
 

@@ -34,12 +34,16 @@ std::uint32_t refine_components(const LocalSystem& sys, EndComponentScratch& ec)
     for (std::uint32_t i = 0; i < n; ++i) {
       for (std::uint32_t c = sys.state_choice_start[i]; c < sys.state_choice_start[i + 1]; ++c) {
         if (!ec.active[c]) continue;
-        for (std::uint32_t j = sys.trans_start[c]; j < sys.trans_start[c + 1]; ++j) ec.adj_target.push_back(sys.trans_target[j]);
+        for (std::uint32_t j = sys.trans_start[c]; j < sys.trans_start[c + 1]; ++j)
+          ec.adj_target.push_back(sys.trans_target[j]);
       }
       ec.adj_start[i + 1] = static_cast<std::uint32_t>(ec.adj_target.size());
     }
     detail::tarjan(
-        n, ec.adj_target.data(), [&](std::uint32_t v) { return std::pair{ec.adj_start[v], ec.adj_start[v + 1]}; },
+        n, ec.adj_target.data(),
+        [&](std::uint32_t v) {
+          return std::pair{ec.adj_start[v], ec.adj_start[v + 1]};
+        },
         [](std::uint32_t) { return true; }, std::views::iota(0u, n), ec.tarjan);
     for (std::uint32_t k = 0; k + 1 < ec.tarjan.start.size(); ++k) {
       for (std::uint32_t j = ec.tarjan.start[k]; j < ec.tarjan.start[k + 1]; ++j) comp[ec.tarjan.nodes[j]] = k;
@@ -84,7 +88,8 @@ bool has_loop_only_choice(const LocalSystem& sys) {
   for (std::uint32_t c = 0; c < sys.choices(); ++c) {
     if (sys.exits[c]) continue;
     bool loops = true;
-    for (std::uint32_t j = sys.trans_start[c]; j < sys.trans_start[c + 1] && loops; ++j) loops = sys.trans_target[j] == sys.choice_owner[c];
+    for (std::uint32_t j = sys.trans_start[c]; j < sys.trans_start[c + 1] && loops; ++j)
+      loops = sys.trans_target[j] == sys.choice_owner[c];
     if (loops) return true;
   }
   return false;
@@ -117,7 +122,8 @@ std::uint32_t number_quotient_states(std::uint32_t n, std::uint32_t comps, EndCo
 
 // The quotient system: choices grouped by quotient state, those that stay inside their own end component
 // dropped. Sized for every choice and transition of sys (an upper bound), filled by index, trimmed.
-void build_quotient(const LocalSystem& sys, std::uint32_t q_count, const EndComponentScratch& ec, LocalSystem& quotient) {
+void build_quotient(const LocalSystem& sys, std::uint32_t q_count, const EndComponentScratch& ec,
+                    LocalSystem& quotient) {
   quotient.resize(q_count, sys.choices(), sys.trans_target.size());
   std::uint32_t k = 0, kept = 0;
   quotient.trans_start[0] = 0;
@@ -188,7 +194,10 @@ bool Solver::Workspace::may_have_end_component(std::uint32_t count) {
   for (std::uint32_t& t : eq.candidate_target) t = scc.local[t];
   const std::uint32_t* start = eq.candidate_start.data();
   detail::tarjan(
-      count, eq.candidate_target.data(), [start](std::uint32_t v) { return std::pair{start[v], start[v + 1]}; },
+      count, eq.candidate_target.data(),
+      [start](std::uint32_t v) {
+        return std::pair{start[v], start[v + 1]};
+      },
       [](std::uint32_t) { return true; }, std::views::iota(0u, count), ec.tarjan);
   return ec.tarjan.start.size() - 1 != count;  // some cycle: look closer (collapse_end_components)
 }

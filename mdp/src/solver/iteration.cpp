@@ -23,7 +23,8 @@ void Solver::Workspace::iterate_values() {
   }
   query.result->iterations += sweeps;
   query.result->nonzero_sweeps += sweeps * eq.norm.nonzeros();
-  if (query.options.measure_time) query.result->sweep_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+  if (query.options.measure_time)
+    query.result->sweep_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
   greedy_policy(sol.xl);  // (value iteration runs outside sound mode only, where xu is never read)
 }
 
@@ -56,8 +57,10 @@ void Solver::Workspace::iterate_intervals() {
     const bool lower_settled = sweep_any(sol.xl, eq.norm.b_lo);
     if (lower_settled || sweeps % 64 == 0) {
       upper_known = guess_upper_bound(single_sweeps);
-      if (!upper_known) sol.xu.assign(n, kInfinity);
-      else stop = gaps_within();
+      if (!upper_known)
+        sol.xu.assign(n, kInfinity);
+      else
+        stop = gaps_within();
     }
     if (!stop && sweeps >= query.options.max_iterations) {
       r.status = SolveStatus::kIterationCap;
@@ -110,7 +113,8 @@ bool Solver::Workspace::guess_upper_bound(std::uint64_t& single_sweeps) {
     bool inductive = true;
     // Zero-reward moves make the inequality tight (B(u) = u exactly in real arithmetic): allow the
     // rounding of one sweep, 4 ulps.
-    for (std::uint32_t i = 0; i < n && inductive; ++i) inductive = it.guess[i] <= sol.xu[i] + 4 * kUlp * std::abs(sol.xu[i]);
+    for (std::uint32_t i = 0; i < n && inductive; ++i)
+      inductive = it.guess[i] <= sol.xu[i] + 4 * kUlp * std::abs(sol.xu[i]);
     if (inductive) {
       sol.xu.swap(it.guess);
       return true;

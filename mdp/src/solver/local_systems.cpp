@@ -71,7 +71,8 @@ void Solver::Workspace::build_local(const std::uint32_t* states, std::uint32_t c
   const StateIndex* cols = m.columns().data();
   const double* vals = m.values().data();
   const double* rew = query.has_reward() ? query.reward->data() : nullptr;
-  eq.sys.resize(count, shape.choices, shape.transitions);  // transitions: an upper bound (those leaving the SCC are not kept)
+  eq.sys.resize(count, shape.choices,
+                shape.transitions);  // transitions: an upper bound (those leaving the SCC are not kept)
   std::uint32_t* trans_target = eq.sys.trans_target.data();
   double* trans_p = eq.sys.trans_p.data();
   const double* xlo = lo.data();

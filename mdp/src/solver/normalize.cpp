@@ -72,7 +72,8 @@ void Solver::Workspace::order_from_exits(std::uint32_t* states, std::uint32_t co
     for (std::uint32_t c = gs[s]; c < gs[s + 1] && !exits; ++c) {
       if (!pre.choice_ok.test(c)) continue;
       exits = query.has_reward() && (*query.reward)[c] != 0.0;  // for rewards, where value is collected
-      for (std::uint32_t j = rs[c]; j < rs[c + 1] && !exits; ++j) exits = !scc.in_scc.test(cols[j]) && lo[cols[j]] > 0.0;
+      for (std::uint32_t j = rs[c]; j < rs[c + 1] && !exits; ++j)
+        exits = !scc.in_scc.test(cols[j]) && lo[cols[j]] > 0.0;
     }
     if (exits) {
       seen.set(s);

@@ -35,7 +35,8 @@ void Solver::Workspace::solve_dtmc_scc(const std::uint32_t* states, std::uint32_
   // Sound mode: the solution widened by a bound on its error, where that is within epsilon; else interval
   // iteration (the fallback).
   if (ok && query.sound) {
-    ok = solve_fixed_choices(eq.sys, sol.policy, eq.sys.b_hi, sol.xu, false) && widen_direct_solution(eq.sys, sol.policy);
+    ok = solve_fixed_choices(eq.sys, sol.policy, eq.sys.b_hi, sol.xu, false) &&
+         widen_direct_solution(eq.sys, sol.policy);
   }
   if (!ok) {  // numerically singular: fall back to iteration on the same equations
     eq.quotient = eq.sys;
@@ -66,7 +67,8 @@ void Solver::Workspace::build_reverse(const LocalSystem& q) {
   pi.rev_choice.resize(q.trans_target.size());
   pi.reverse_cursor.assign(pi.rev_start.begin(), pi.rev_start.end() - 1);
   for (std::uint32_t c = 0; c < q.choices(); ++c) {
-    for (std::uint32_t j = q.trans_start[c]; j < q.trans_start[c + 1]; ++j) pi.rev_choice[pi.reverse_cursor[q.trans_target[j]]++] = c;
+    for (std::uint32_t j = q.trans_start[c]; j < q.trans_start[c + 1]; ++j)
+      pi.rev_choice[pi.reverse_cursor[q.trans_target[j]]++] = c;
   }
 }
 
@@ -165,7 +167,8 @@ bool Solver::Workspace::sweep_ahead(const LocalSystem& q) {
       ++sweeps;
       converged = sweep_any(sol.xl, eq.norm.b_lo);
     }
-    if (query.options.measure_time) query.result->sweep_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+    if (query.options.measure_time)
+      query.result->sweep_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
     improve();
     if (sol.policy == pi.policy_chunk) break;
     pi.policy_chunk.assign(sol.policy.begin(), sol.policy.end());

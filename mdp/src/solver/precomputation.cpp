@@ -5,8 +5,10 @@
 namespace carepath::mdp {
 
 void Solver::Workspace::compute_one(const BitSet* avoid, const BitSet& target) {
-  if (query.maximize()) prob1e(*query.model, avoid, target, pre.one, pre.graph);
-  else prob1a(*query.model, avoid, target, pre.zero, pre.one, pre.graph);
+  if (query.maximize())
+    prob1e(*query.model, avoid, target, pre.one, pre.graph);
+  else
+    prob1a(*query.model, avoid, target, pre.zero, pre.one, pre.graph);
 }
 
 void Solver::Workspace::precompute_reachability(const BitSet* avoid, const BitSet& target) {
@@ -14,11 +16,15 @@ void Solver::Workspace::precompute_reachability(const BitSet* avoid, const BitSe
   // Prob0 makes the solution unique and is always needed. Prob1E (max) is put off (see run()): where every
   // SCC of the rest is a single state, the closed form gives the probability-1 states exactly 1 anyway.
   // Prob1A (min) is one backward search, cheaper than the SCC search it can make unnecessary.
-  if (query.maximize()) prob0a(m, avoid, target, pre.zero, pre.graph);
-  else prob0e(m, avoid, target, pre.zero, pre.graph);
+  if (query.maximize())
+    prob0a(m, avoid, target, pre.zero, pre.graph);
+  else
+    prob0e(m, avoid, target, pre.zero, pre.graph);
   pre.one_computed = query.options.produce_policy || query.sound || !query.maximize();
-  if (pre.one_computed) compute_one(avoid, target);
-  else pre.one = target;
+  if (pre.one_computed)
+    compute_one(avoid, target);
+  else
+    pre.one = target;
   const std::size_t n = m.state_count();
   pre.maybe.assign(n, true);
   for (std::size_t s = 0; s < n; ++s) {
@@ -196,8 +202,10 @@ void Solver::Workspace::precompute_reward(const BitSet& target) {
 // stay inside Prob0E. Elsewhere (and for rewards) any choice is optimal.
 void Solver::Workspace::graph_policy(const BitSet* avoid, const BitSet& target) {
   if (query.has_reward()) return;
-  if (query.maximize()) attractor_to_target(*query.model, avoid, target, pre.one, chosen, pre);
-  else stay_in_zero(*query.model, avoid, target, pre.zero, chosen);
+  if (query.maximize())
+    attractor_to_target(*query.model, avoid, target, pre.one, chosen, pre);
+  else
+    stay_in_zero(*query.model, avoid, target, pre.zero, chosen);
 }
 
 }  // namespace carepath::mdp

@@ -59,12 +59,15 @@ void Solver::Workspace::solve_mdp_scc(const std::uint32_t* states, std::uint32_t
   if (collapse) {
     collapse_end_components();
   } else {
-    std::swap(eq.quotient, eq.sys);  // no end components to collapse: solve the SCC's own equations (sys is not used again)
+    std::swap(eq.quotient,
+              eq.sys);  // no end components to collapse: solve the SCC's own equations (sys is not used again)
     eq.quotient_of.resize(count);
     for (std::uint32_t i = 0; i < count; ++i) eq.quotient_of[i] = i;
   }
-  if (plan.method == SccMethod::kPolicyIteration) policy_iteration(eq.quotient, plan.fallback);
-  else iterate(plan.method, eq.quotient);
+  if (plan.method == SccMethod::kPolicyIteration)
+    policy_iteration(eq.quotient, plan.fallback);
+  else
+    iterate(plan.method, eq.quotient);
   write_back(states, count);
   // Policy: the quotient choice's owner takes it; other members of a collapsed end component walk
   // towards that owner inside the component.
@@ -112,7 +115,8 @@ void Solver::Workspace::decompose() {
       std::uint32_t v, n;
       std::uint32_t operator*() const { return v; }
       Iter& operator++() {
-        do ++v; while (v < n && !set->test(v));
+        do ++v;
+        while (v < n && !set->test(v));
         return *this;
       }
       bool operator!=(const Iter& o) const { return v != o.v; }
@@ -130,10 +134,12 @@ void Solver::Workspace::decompose() {
   std::uint32_t* srs = scc.state_row_start.data();
   for (std::uint32_t v = 0; v <= n; ++v) srs[v] = rs[gs[v]];
   detail::tarjan(
-      n, m.columns().data(), [srs](std::uint32_t v) { return std::pair{srs[v], srs[v + 1]}; },
+      n, m.columns().data(),
+      [srs](std::uint32_t v) {
+        return std::pair{srs[v], srs[v + 1]};
+      },
       [&](std::uint32_t v) { return pre.maybe.test(v); }, Roots{&pre.maybe, n}, scc.tarjan,
       [srs](std::uint32_t w) { __builtin_prefetch(srs + w); });
-
 }
 
 // Every query but the step-bounded: the ordered pass where the model's numbering allows it, else the
@@ -175,8 +181,10 @@ void Solver::Workspace::precompute(const BitSet* avoid, const BitSet& target) {
   hi.assign(n, 0.0);
   chosen.assign(n, kNone);
   scc.local.resize(n);
-  if (!query.has_reward()) precompute_reachability(avoid, target);
-  else precompute_reward(target);
+  if (!query.has_reward())
+    precompute_reachability(avoid, target);
+  else
+    precompute_reward(target);
   if (query.options.produce_policy) graph_policy(avoid, target);
 }
 
@@ -262,8 +270,10 @@ void Solver::Workspace::solve_scc(std::uint32_t* states, std::uint32_t count) {
   if (plan.exits_first) order_from_exits(states, count);
   if (plan.in_place) {
     build_normalized(states, count, plan.shape);
-    if (plan.method == SccMethod::kIntervalIteration) iterate_intervals();
-    else iterate_values();
+    if (plan.method == SccMethod::kIntervalIteration)
+      iterate_intervals();
+    else
+      iterate_values();
     for (std::uint32_t i = 0; i < count; ++i) {
       lo[states[i]] = sol.xl[i];
       hi[states[i]] = query.sound ? sol.xu[i] : sol.xl[i];

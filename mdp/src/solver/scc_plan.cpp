@@ -11,7 +11,8 @@ namespace {
 // values are then bounded by bound_policy_values).
 Method resolved_method(const Query& query, std::uint32_t count) {
   Method method = query.options.method;
-  if (method == Method::kAuto) method = count <= query.options.exact_scc_limit ? Method::kExact : Method::kValueIteration;
+  if (method == Method::kAuto)
+    method = count <= query.options.exact_scc_limit ? Method::kExact : Method::kValueIteration;
   if (query.sound && method == Method::kValueIteration) method = Method::kIntervalIteration;
   return method;
 }

@@ -7,10 +7,13 @@
 namespace carepath::mdp {
 
 std::string method_names(std::uint32_t methods) {
-  static constexpr std::pair<std::uint32_t, const char*> kNames[] = {
-      {kUsedGraph, "graph"},          {kUsedClosedForm, "closed-form"},          {kUsedLinearSolve, "lu"},
-      {kUsedPolicyIteration, "policy-iteration"}, {kUsedGaussSeidel, "gauss-seidel"}, {kUsedIntervalIteration, "interval-iteration"},
-      {kUsedStepBounded, "bounded-steps"}};
+  static constexpr std::pair<std::uint32_t, const char*> kNames[] = {{kUsedGraph, "graph"},
+                                                                     {kUsedClosedForm, "closed-form"},
+                                                                     {kUsedLinearSolve, "lu"},
+                                                                     {kUsedPolicyIteration, "policy-iteration"},
+                                                                     {kUsedGaussSeidel, "gauss-seidel"},
+                                                                     {kUsedIntervalIteration, "interval-iteration"},
+                                                                     {kUsedStepBounded, "bounded-steps"}};
   std::string out;
   for (const auto& [bit, name] : kNames) {
     if ((methods & bit) != 0) {
@@ -23,22 +26,27 @@ std::string method_names(std::uint32_t methods) {
 
 std::string_view guarantee_name(Guarantee guarantee) {
   switch (guarantee) {
-    case Guarantee::kExact: return "exact";
-    case Guarantee::kSoundBounds: return "sound-bounds";
-    case Guarantee::kEstimate: return "estimate";
+    case Guarantee::kExact:
+      return "exact";
+    case Guarantee::kSoundBounds:
+      return "sound-bounds";
+    case Guarantee::kEstimate:
+      return "estimate";
   }
   return "unknown";
 }
 
 std::string_view status_name(SolveStatus status) {
   switch (status) {
-    case SolveStatus::kConverged: return "converged";
-    case SolveStatus::kIterationCap: return "iteration-cap";
-    case SolveStatus::kCancelled: return "cancelled";
+    case SolveStatus::kConverged:
+      return "converged";
+    case SolveStatus::kIterationCap:
+      return "iteration-cap";
+    case SolveStatus::kCancelled:
+      return "cancelled";
   }
   return "unknown";
 }
-
 
 // The result of a topological pass (outside sound mode only): exact values, lower = upper.
 void Solver::Workspace::fill_exact_result(Clock::time_point t0) {
@@ -120,8 +128,8 @@ void Solver::reachability(const Model& model, const BitSet* avoid, const BitSet&
   ws_->run(avoid, target);
 }
 
-void Solver::total_reward(const Model& model, const RewardStructure& reward, const BitSet& target,
-                          Objective objective, const SolverOptions& options, Result& result) {
+void Solver::total_reward(const Model& model, const RewardStructure& reward, const BitSet& target, Objective objective,
+                          const SolverOptions& options, Result& result) {
   ws_->start(model, &reward.choice_reward, objective, options, result);
   ws_->run(nullptr, target);
 }

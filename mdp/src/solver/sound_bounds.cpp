@@ -39,7 +39,8 @@ bool rounded_sweep_keeps(const Normalized& norm, const std::vector<double>& b, s
     double best = Maximize ? -kInfinity : kInfinity;
     for (std::uint32_t c = norm.state_start[i]; c < norm.state_start[i + 1]; ++c) {
       double v = b[c];
-      for (std::uint32_t j = norm.choice_start[c]; j < norm.choice_start[c + 1]; ++j) v += norm.p[j] * x[norm.target[j]];
+      for (std::uint32_t j = norm.choice_start[c]; j < norm.choice_start[c + 1]; ++j)
+        v += norm.p[j] * x[norm.target[j]];
       const double terms = norm.choice_start[c + 1] - norm.choice_start[c];
       const double rounding = (2.0 * terms + 8.0) * kUnitRoundoff;
       if (std::isfinite(v)) v *= Upper ? 1.0 + rounding : 1.0 - rounding;
@@ -81,7 +82,8 @@ bool Solver::Workspace::widen_direct_solution(const LocalSystem& q, const std::v
   for (std::uint32_t i = 0; i < q.n; ++i) {
     const double margin = 2.0 * pi.steps[i];
     const double upper = sol.xu[i] + margin * residual_hi;
-    if (!close.gap_within(sol.xl[i] - margin * residual_lo, query.has_reward() ? upper : std::min(upper, 1.0))) return false;
+    if (!close.gap_within(sol.xl[i] - margin * residual_lo, query.has_reward() ? upper : std::min(upper, 1.0)))
+      return false;
   }
   for (std::uint32_t i = 0; i < q.n; ++i) {
     const double margin = 2.0 * pi.steps[i];

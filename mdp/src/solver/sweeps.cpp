@@ -46,8 +46,10 @@ namespace {
 // reads the one updated just before it, and the wait on that write is one instruction shorter fused.
 template <bool Fused>
 [[gnu::always_inline]] inline double multiply_add(double p, double x, double v) {
-  if constexpr (Fused) return __builtin_fma(p, x, v);
-  else return v + p * x;
+  if constexpr (Fused)
+    return __builtin_fma(p, x, v);
+  else
+    return v + p * x;
 }
 
 // One Gauss–Seidel sweep in place; returns true when no state moved by more than epsilon.
@@ -102,7 +104,8 @@ template <bool Maximize, bool Fused>
         return Bounds{lower, upper};
       },
       [&](std::size_t i, Bounds best) {
-        if (close_enough) close_enough = close.gap_within(best.lo, best.hi);  // once a gap is too wide, the answer is known
+        if (close_enough)
+          close_enough = close.gap_within(best.lo, best.hi);  // once a gap is too wide, the answer is known
         xx[i] = best;
       });
   return close_enough;

@@ -42,8 +42,10 @@ struct OrderedPass {
       const double p = vals[j];
       if (t > s) {
         other += p;
-        if (t == s + 1) next += p;
-        else acc += p * x[t];
+        if (t == s + 1)
+          next += p;
+        else
+          acc += p * x[t];
       } else if (t != s) {
         // A decided state below s (its value is known without solving); anything else breaks the order.
         if (in(target_words, t)) {
@@ -136,10 +138,15 @@ bool Solver::Workspace::topological_pass(const BitSet* avoid, const BitSet& targ
   const auto n = static_cast<std::uint32_t>(m.state_count());
   lo.resize(n);
   if (Policy) chosen.resize(n);
-  const OrderedPass<HasReward, Policy, Maximize, HasAvoid> pass{
-      m.group_start().data(), m.row_start().data(), m.columns().data(), m.values().data(),
-      HasReward ? query.reward->data() : nullptr, target.word_data(), HasAvoid ? avoid->word_data() : nullptr,
-      lo.data(), Policy ? chosen.data() : nullptr};
+  const OrderedPass<HasReward, Policy, Maximize, HasAvoid> pass{m.group_start().data(),
+                                                                m.row_start().data(),
+                                                                m.columns().data(),
+                                                                m.values().data(),
+                                                                HasReward ? query.reward->data() : nullptr,
+                                                                target.word_data(),
+                                                                HasAvoid ? avoid->word_data() : nullptr,
+                                                                lo.data(),
+                                                                Policy ? chosen.data() : nullptr};
   return m.is_dtmc() ? pass.solve_dtmc(n) : pass.solve_mdp(n);
 }
 
@@ -147,15 +154,24 @@ bool Solver::Workspace::topological_pass(const BitSet* avoid, const BitSet& targ
 bool Solver::Workspace::ordered_pass(const BitSet* avoid, const BitSet& target) {
   const bool policy = query.options.produce_policy;
   if (!query.has_reward() && avoid != nullptr) {
-    if (policy) return query.maximize() ? topological_pass<false, true, true, true>(avoid, target) : topological_pass<false, true, false, true>(avoid, target);
-    return query.maximize() ? topological_pass<false, false, true, true>(avoid, target) : topological_pass<false, false, false, true>(avoid, target);
+    if (policy)
+      return query.maximize() ? topological_pass<false, true, true, true>(avoid, target)
+                              : topological_pass<false, true, false, true>(avoid, target);
+    return query.maximize() ? topological_pass<false, false, true, true>(avoid, target)
+                            : topological_pass<false, false, false, true>(avoid, target);
   }
   if (!query.has_reward()) {
-    if (policy) return query.maximize() ? topological_pass<false, true, true>(avoid, target) : topological_pass<false, true, false>(avoid, target);
-    return query.maximize() ? topological_pass<false, false, true>(avoid, target) : topological_pass<false, false, false>(avoid, target);
+    if (policy)
+      return query.maximize() ? topological_pass<false, true, true>(avoid, target)
+                              : topological_pass<false, true, false>(avoid, target);
+    return query.maximize() ? topological_pass<false, false, true>(avoid, target)
+                            : topological_pass<false, false, false>(avoid, target);
   }
-  if (policy) return query.maximize() ? topological_pass<true, true, true>(avoid, target) : topological_pass<true, true, false>(avoid, target);
-  return query.maximize() ? topological_pass<true, false, true>(avoid, target) : topological_pass<true, false, false>(avoid, target);
+  if (policy)
+    return query.maximize() ? topological_pass<true, true, true>(avoid, target)
+                            : topological_pass<true, true, false>(avoid, target);
+  return query.maximize() ? topological_pass<true, false, true>(avoid, target)
+                          : topological_pass<true, false, false>(avoid, target);
 }
 
 }  // namespace carepath::mdp

@@ -9,10 +9,10 @@
 #include "../tarjan.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
-#include <atomic>
 #include <limits>
 #include <vector>
 
@@ -22,7 +22,6 @@
 #else
 #define CAREPATH_FMA_CLONES 0
 #endif
-
 
 namespace carepath::mdp {
 
@@ -88,9 +87,7 @@ struct LocalSystem {
     trans_target.resize(transition_count);
     trans_p.resize(transition_count);
   }
-  void trim(std::uint32_t choice_count, std::size_t transition_count) {
-    resize(n, choice_count, transition_count);
-  }
+  void trim(std::uint32_t choice_count, std::size_t transition_count) { resize(n, choice_count, transition_count); }
 };
 
 // Size of an SCC's equations: candidate choices and transitions; whether each state has one candidate.
@@ -157,17 +154,16 @@ struct Normalized {
   }
 };
 
-
 // How one SCC of more than one state is solved (Solver::Workspace::plan_scc decides it, in one place).
 enum class SccMethod {
-  kLinear,             // one choice per state: the chain's equations by LU (GTH elimination or KLU)
-  kPolicyIteration,    // policy iteration with exact (LU) evaluations
-  kGaussSeidel,        // Gauss–Seidel value iteration: an estimate
-  kIntervalIteration   // interval iteration: sound bounds
+  kLinear,            // one choice per state: the chain's equations by LU (GTH elimination or KLU)
+  kPolicyIteration,   // policy iteration with exact (LU) evaluations
+  kGaussSeidel,       // Gauss–Seidel value iteration: an estimate
+  kIntervalIteration  // interval iteration: sound bounds
 };
 
 struct SccPlan {
-  LocalShape shape;                            // its candidate choices and transitions
+  LocalShape shape;  // its candidate choices and transitions
   SccMethod method = SccMethod::kGaussSeidel;
   SccMethod fallback = SccMethod::kGaussSeidel;  // where a direct method fails numerically (singular system)
   bool in_place = false;     // normalized equations straight from the model (build_normalized), no LocalSystem
@@ -223,10 +219,10 @@ namespace detail {
 
 // What the precomputation decides (precomputation.cpp), and its own scratch.
 struct Precomputation {
-  BitSet zero, one;   // states with value 0 (Prob0) and, probabilities, 1 (Prob1; rewards: reached almost surely)
-  BitSet maybe;       // the undecided states, left to the SCC driver
-  BitSet infinite;    // rewards: states with infinite value
-  BitSet choice_ok;   // per choice: a candidate for the optimum (rewards: cannot leave the almost-sure region)
+  BitSet zero, one;  // states with value 0 (Prob0) and, probabilities, 1 (Prob1; rewards: reached almost surely)
+  BitSet maybe;      // the undecided states, left to the SCC driver
+  BitSet infinite;   // rewards: states with infinite value
+  BitSet choice_ok;  // per choice: a candidate for the optimum (rewards: cannot leave the almost-sure region)
   bool one_computed = true;  // Prob1E put off (see precompute_reachability)
   GraphScratch graph;
   BitSet zero_reward;  // rewards: states whose value is 0
@@ -245,11 +241,11 @@ struct SccDecomposition {
 
 // The equations of the SCC being solved, in the forms the stages hand each other.
 struct SccEquations {
-  LocalSystem sys;        // built from the model (build_local)
-  LocalSystem quotient;   // sys with end components collapsed, or sys itself taken over (collapsed false)
+  LocalSystem sys;       // built from the model (build_local)
+  LocalSystem quotient;  // sys with end components collapsed, or sys itself taken over (collapsed false)
   std::vector<std::uint32_t> quotient_of;  // local state -> quotient state
-  bool collapsed = false;  // collapse_end_components built a quotient (else it took sys over)
-  Normalized norm;         // the iteration form (normalize, build_normalized)
+  bool collapsed = false;                  // collapse_end_components built a quotient (else it took sys over)
+  Normalized norm;                         // the iteration form (normalize, build_normalized)
   // scan_local with ec_candidates: the choices collapsing would consider, as adjacency over model states
   // (local indices once may_have_end_component has read them), and whether one of them only loops.
   std::vector<std::uint32_t> candidate_start, candidate_target;
@@ -277,11 +273,11 @@ struct SccSolution {
 // Policy iteration's scratch (policy_iteration.cpp): the linear solves, the reverse adjacency, sweep_ahead's.
 struct PolicyScratch {
   std::vector<std::uint32_t> rev_start, rev_choice, reverse_cursor;  // reverse adjacency of a LocalSystem
-  std::vector<std::uint32_t> frontier;        // attractor_policy's search
-  std::vector<std::uint32_t> policy_before;  // sweep_ahead: the policy to return to
-  std::vector<std::uint32_t> policy_chunk;   // sweep_ahead: the improved policy after the last chunk
-  std::vector<double> values_before;         // sweep_ahead: that policy's exact values
-  std::vector<double> steps;                 // widen_direct_solution: expected steps before leaving
+  std::vector<std::uint32_t> frontier;                               // attractor_policy's search
+  std::vector<std::uint32_t> policy_before;                          // sweep_ahead: the policy to return to
+  std::vector<std::uint32_t> policy_chunk;  // sweep_ahead: the improved policy after the last chunk
+  std::vector<double> values_before;        // sweep_ahead: that policy's exact values
+  std::vector<double> steps;                // widen_direct_solution: expected steps before leaving
   LinearSystem linear;
   AbsorbingSystem absorbing;
   std::vector<double> dense;
@@ -290,8 +286,8 @@ struct PolicyScratch {
 
 // Value and interval iteration's scratch (iteration.cpp).
 struct IterationScratch {
-  std::vector<double> guess;  // an upper bound guessed, after one sweep
-  std::vector<Bounds> bounds; // both bounds of a state side by side
+  std::vector<double> guess;   // an upper bound guessed, after one sweep
+  std::vector<Bounds> bounds;  // both bounds of a state side by side
 };
 
 // order_from_exits's scratch (normalize.cpp).
@@ -307,15 +303,15 @@ struct BoundedScratch {
 
 }  // namespace detail
 
+using detail::BoundedScratch;
+using detail::EndComponentScratch;
+using detail::ExitsFirstScratch;
+using detail::IterationScratch;
+using detail::PolicyScratch;
 using detail::Precomputation;
 using detail::SccDecomposition;
 using detail::SccEquations;
-using detail::EndComponentScratch;
 using detail::SccSolution;
-using detail::PolicyScratch;
-using detail::IterationScratch;
-using detail::ExitsFirstScratch;
-using detail::BoundedScratch;
 
 // The solver's workspace: the query, the per-state solution every stage reads and writes, and each stage's
 // own scratch. Everything grows to the largest model seen and is then reused: no allocation after warm-up.
@@ -332,7 +328,7 @@ struct Solver::Workspace {
   ExitsFirstScratch exits_first;
   BoundedScratch bounded;
 
-  Query query;  // the query being solved (start() sets it)
+  Query query;                         // the query being solved (start() sets it)
   const bool cpu_fma = cpu_has_fma();  // read once per solver
 
   // Sets the query for the stages to read: the entry points call it first.
@@ -383,16 +379,18 @@ struct Solver::Workspace {
   bool attractor_policy(const LocalSystem& q);
   bool evaluate_policy(const LocalSystem& q, const std::vector<double>& b, std::vector<double>& x);
   // by_blocks: the chain may fall apart into strongly connected blocks (a policy's, inside an MDP's SCC).
-  bool solve_fixed_choices(const LocalSystem& q, const std::vector<std::uint32_t>& choice_of, const std::vector<double>& b,
-                           std::vector<double>& x, bool by_blocks);
+  bool solve_fixed_choices(const LocalSystem& q, const std::vector<std::uint32_t>& choice_of,
+                           const std::vector<double>& b, std::vector<double>& x, bool by_blocks);
   void policy_iteration(const LocalSystem& q, SccMethod fallback);
   static constexpr std::uint64_t kRoundsBeforeSweeps = 8, kSweepsAhead = 1000, kSweepChunk = 16;
   bool sweep_ahead(const LocalSystem& q);
   // Gauss–Seidel or interval iteration (method) on q's normalized equations.
   void iterate(SccMethod method, const LocalSystem& q) {
     normalize(q);
-    if (method == SccMethod::kIntervalIteration) iterate_intervals();
-    else iterate_values();
+    if (method == SccMethod::kIntervalIteration)
+      iterate_intervals();
+    else
+      iterate_values();
   }
   void normalize(const LocalSystem& q);
   // ec_candidates: also gather the choices collapsing would consider, for may_have_end_component().
@@ -427,7 +425,8 @@ struct Solver::Workspace {
   bool sweep_any(std::vector<double>& x, const std::vector<double>& b) const {
     return query.maximize() ? sweep<true>(x, b) : sweep<false>(x, b);
   }
-  double choice_value(const LocalSystem& q, std::uint32_t c, const std::vector<double>& x, const std::vector<double>& b) const;
+  double choice_value(const LocalSystem& q, std::uint32_t c, const std::vector<double>& x,
+                      const std::vector<double>& b) const;
   void greedy_policy(const std::vector<double>& x);
   void write_back(const std::uint32_t* states, std::uint32_t count);
 };

@@ -27,7 +27,9 @@ inline constexpr EdgeId kNoEdge = std::numeric_limits<EdgeId>::max();
 /// and the shortest path read "no path".
 inline constexpr double kMaxEdgeDistance = 1e12;
 /// A distance an edge may have: positive, finite and at most kMaxEdgeDistance (NaN fails every compare).
-[[nodiscard]] constexpr bool is_valid_distance(double d) noexcept { return d > 0.0 && d <= kMaxEdgeDistance; }
+[[nodiscard]] constexpr bool is_valid_distance(double d) noexcept {
+  return d > 0.0 && d <= kMaxEdgeDistance;
+}
 
 struct Position {
   double x = 0.0;
@@ -79,9 +81,7 @@ class Environment {
   [[nodiscard]] bool has_node(NodeId id) const noexcept { return id >= 1 && id <= node_count_; }
   [[nodiscard]] std::size_t directed_edge_count() const noexcept { return edges_.size(); }
   /// Edges as the file lists them: each unordered pair once when undirected.
-  [[nodiscard]] std::size_t edge_count() const noexcept {
-    return directed_ ? edges_.size() : edges_.size() / 2;
-  }
+  [[nodiscard]] std::size_t edge_count() const noexcept { return directed_ ? edges_.size() : edges_.size() / 2; }
 
   /// All directed edge records, sorted by (from, to).
   [[nodiscard]] std::span<const DirectedEdge> edges() const noexcept { return edges_; }
@@ -129,10 +129,10 @@ class Environment {
   std::vector<RiskLevel> risk_levels_;
   std::vector<std::optional<Position>> positions_;  // indexed by node id; [0] unused
   std::string positions_frame_;
-  std::vector<std::string> labels_;                 // indexed by node id; [0] unused
-  std::vector<DirectedEdge> edges_;                 // sorted by (from, to)
-  std::vector<EdgeId> first_out_;                   // size node_count + 2
-  std::vector<NodeId> safe_nodes_;                  // ascending
+  std::vector<std::string> labels_;  // indexed by node id; [0] unused
+  std::vector<DirectedEdge> edges_;  // sorted by (from, to)
+  std::vector<EdgeId> first_out_;    // size node_count + 2
+  std::vector<NodeId> safe_nodes_;   // ascending
   std::vector<Mission> missions_;
   // O(1) edge lookup: a dense (N+1)x(N+1) table for homes of up to kDenseLookupMaxNodes, else a hash map.
   static constexpr std::size_t kDenseLookupMaxNodes = 2048;

@@ -24,8 +24,10 @@ class BitSet {
   [[nodiscard]] const std::uint64_t* word_data() const noexcept { return words_.data(); }
   void set(std::size_t i, bool value = true) noexcept {
     const std::uint64_t mask = std::uint64_t{1} << (i & 63);
-    if (value) words_[i >> 6] |= mask;
-    else words_[i >> 6] &= ~mask;
+    if (value)
+      words_[i >> 6] |= mask;
+    else
+      words_[i >> 6] &= ~mask;
   }
   void reset(std::size_t i) noexcept { set(i, false); }
   /// Resizes to `size` and sets every bit to `value`, keeping the storage's capacity (no allocation when it fits).

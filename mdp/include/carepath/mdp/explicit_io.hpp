@@ -12,10 +12,10 @@
 namespace carepath::mdp {
 
 struct PrismExplicitFiles {
-  std::filesystem::path tra;                     ///< required
-  std::filesystem::path lab;                     ///< optional (without it: only "init" = state 0)
-  std::vector<std::filesystem::path> srew;       ///< state rewards; "# Reward structure "name"" names each
-  std::vector<std::filesystem::path> trew;       ///< transition rewards
+  std::filesystem::path tra;                ///< required
+  std::filesystem::path lab;                ///< optional (without it: only "init" = state 0)
+  std::vector<std::filesystem::path> srew;  ///< state rewards; "# Reward structure "name"" names each
+  std::vector<std::filesystem::path> trew;  ///< transition rewards
   /// Optional: the variables' values per state (Model::state_valuations). Last, so that aggregate
   /// initialisers written before it existed keep their meaning.
   std::filesystem::path sta{};

@@ -141,7 +141,8 @@ class Model {
   /// transitions apart by action): indices into action_table(); empty when the model has none.
   [[nodiscard]] std::span<const std::uint32_t> transition_action_ids() const noexcept { return transition_action_ids_; }
   [[nodiscard]] std::string_view transition_action_name(std::uint32_t transition) const noexcept {
-    return transition_action_ids_.empty() ? std::string_view{} : std::string_view{action_table_[transition_action_ids_[transition]]};
+    return transition_action_ids_.empty() ? std::string_view{}
+                                          : std::string_view{action_table_[transition_action_ids_[transition]]};
   }
   /// Sets the action table (entry 0 must be "") and the per-transition actions. Throws ModelError on a size
   /// mismatch or an id outside the table.
@@ -204,16 +205,19 @@ class ModelBuilder {
   }
   /// Starts a new choice of the most recently added state.
   ChoiceIndex add_choice(std::string_view action = {}) {
-    if (group_start_.empty()) [[unlikely]] throw ModelError("add_choice before any add_state");
+    if (group_start_.empty()) [[unlikely]]
+      throw ModelError("add_choice before any add_state");
     close_choice();
     row_start_.push_back(static_cast<std::uint32_t>(columns_.size()));
     choice_open_ = true;
-    if (!action.empty() || any_action_) [[unlikely]] record_action(action);
+    if (!action.empty() || any_action_) [[unlikely]]
+      record_action(action);
     return static_cast<ChoiceIndex>(row_start_.size() - 1);
   }
   void add_transition(StateIndex target, double probability) {
     // !(p > 0 && p <= 1) also catches NaN; infinities fail p <= 1 or p > 0.
-    if (!choice_open_ || !(probability > 0.0 && probability <= 1.0)) [[unlikely]] reject_transition(target, probability);
+    if (!choice_open_ || !(probability > 0.0 && probability <= 1.0)) [[unlikely]]
+      reject_transition(target, probability);
     columns_.push_back(target);
     values_.push_back(probability);
   }
@@ -265,7 +269,8 @@ class ModelBuilder {
     const std::size_t first = row_start_.back();
     double sum = 0.0;
     for (std::size_t j = first; j < values_.size(); ++j) sum += values_[j];
-    if (first == columns_.size() || !(std::abs(sum - 1.0) <= sum_tolerance_)) [[unlikely]] reject_choice(sum);
+    if (first == columns_.size() || !(std::abs(sum - 1.0) <= sum_tolerance_)) [[unlikely]]
+      reject_choice(sum);
   }
   [[noreturn]] void reject_choice(double sum) const;
   [[noreturn]] void reject_transition(StateIndex target, double probability) const;

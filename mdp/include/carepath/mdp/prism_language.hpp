@@ -44,7 +44,9 @@ struct Value {
   [[nodiscard]] static Value of_int(std::int64_t v) noexcept { return {ValueType::kInt, v, 0.0}; }
   [[nodiscard]] static Value of_double(double v) noexcept { return {ValueType::kDouble, 0, v}; }
   [[nodiscard]] static Value of_bool(bool v) noexcept { return {ValueType::kBool, v ? 1 : 0, 0.0}; }
-  [[nodiscard]] double to_double() const noexcept { return type == ValueType::kDouble ? real : static_cast<double>(integer); }
+  [[nodiscard]] double to_double() const noexcept {
+    return type == ValueType::kDouble ? real : static_cast<double>(integer);
+  }
   /// As PRISM prints it: 3, 0.25, true.
   [[nodiscard]] std::string to_string() const;
   friend bool operator==(const Value&, const Value&) = default;
@@ -97,7 +99,9 @@ class ModelSource {
   /// Notes PRISM would print as warnings (a guard never satisfied, ...), in file order.
   [[nodiscard]] const std::vector<std::string>& warnings() const noexcept;
   [[nodiscard]] const detail::ModelDefinition& definition() const noexcept { return *definition_; }
-  [[nodiscard]] const std::shared_ptr<const detail::ModelDefinition>& shared_definition() const noexcept { return definition_; }
+  [[nodiscard]] const std::shared_ptr<const detail::ModelDefinition>& shared_definition() const noexcept {
+    return definition_;
+  }
 
  private:
   std::shared_ptr<const detail::ModelDefinition> definition_;
@@ -138,7 +142,8 @@ class StateSpace {
   [[nodiscard]] std::size_t variables() const noexcept { return fields_.size(); }
   [[nodiscard]] std::int32_t value(std::size_t state, std::size_t variable) const noexcept {
     const Field& f = fields_[variable];
-    return static_cast<std::int32_t>(static_cast<std::int64_t>((packed_[state * words_ + f.word] >> f.shift) & f.mask) + f.low);
+    return static_cast<std::int32_t>(static_cast<std::int64_t>((packed_[state * words_ + f.word] >> f.shift) & f.mask) +
+                                     f.low);
   }
   /// A state's values (booleans as 0 and 1) into out[0 .. variables()).
   void values(std::size_t state, std::int32_t* out) const noexcept {
@@ -157,7 +162,7 @@ struct BuildStatistics {
   double exploration_seconds = 0.0;  ///< reachable states and their transitions
   double numbering_seconds = 0.0;    ///< PRISM's state order and the model's arrays
   double labels_rewards_seconds = 0.0;
-  double build_seconds = 0.0;        ///< all of the above
+  double build_seconds = 0.0;  ///< all of the above
 };
 
 struct BuiltModel {
@@ -177,7 +182,8 @@ struct BuiltModel {
 /// found while exploring (naming the command and the state's variable values), ModelError otherwise (too
 /// many states), and std::invalid_argument when `constants` lacks an undefined constant or gives it a value
 /// of the wrong type.
-[[nodiscard]] BuiltModel build(const ModelSource& source, const ConstantValues& constants, const BuildOptions& options = {});
+[[nodiscard]] BuiltModel build(const ModelSource& source, const ConstantValues& constants,
+                               const BuildOptions& options = {});
 
 /// The state valuations of a built model (for Model::set_state_valuations and the generic .sta writer).
 [[nodiscard]] StateValuations state_valuations(const BuiltModel& built);

@@ -25,12 +25,13 @@ class PropertySource {
   /// type error, or for an operator carepath does not check.
   [[nodiscard]] static PropertySource read(const std::filesystem::path& path, const ModelSource& model);
   /// Parses properties-file text (properties separated by ';', labels, constants).
-  [[nodiscard]] static PropertySource parse(std::string_view text, const ModelSource& model, std::string name = "<properties>");
+  [[nodiscard]] static PropertySource parse(std::string_view text, const ModelSource& model,
+                                            std::string name = "<properties>");
   /// A property alone, as given to -p (appended after the file's properties, if any).
   void add(std::string_view text, std::string name = "-p");
 
   [[nodiscard]] std::size_t size() const noexcept;
-  [[nodiscard]] const std::string& text(std::size_t i) const;      ///< as written
+  [[nodiscard]] const std::string& text(std::size_t i) const;           ///< as written
   [[nodiscard]] const std::string& property_name(std::size_t i) const;  ///< "name" of "name": ..., else empty
   /// The index of the property named `name`, or of the 1-based number `name`; -1 when there is none.
   [[nodiscard]] std::ptrdiff_t find(std::string_view name) const noexcept;

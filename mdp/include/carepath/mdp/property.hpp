@@ -36,8 +36,8 @@ struct Operand {
 struct StateFormula {
   enum class Kind { kTrue, kFalse, kLabel, kNot, kAnd, kOr, kVariable, kCompare, kStates } kind = Kind::kTrue;
   enum class Comparison { kEqual, kNotEqual, kLess, kLessEqual, kGreater, kGreaterEqual };
-  std::string label;                   ///< kLabel: the label; kVariable: the boolean variable
-  std::vector<StateFormula> operands;  ///< kNot: one; kAnd, kOr: two
+  std::string label;                           ///< kLabel: the label; kVariable: the boolean variable
+  std::vector<StateFormula> operands;          ///< kNot: one; kAnd, kOr: two
   Comparison comparison = Comparison::kEqual;  ///< kCompare
   std::vector<Operand> sides;                  ///< kCompare: left and right
   std::shared_ptr<const BitSet> states{};      ///< kStates: one bit per state of the model it was computed on
@@ -45,13 +45,13 @@ struct StateFormula {
 
 struct Property {
   enum class Kind { kProbability, kReward } kind = Kind::kProbability;
-  std::optional<Objective> objective;  ///< empty for P=? / R=? (DTMCs only)
-  std::string reward_name;             ///< R{"name"}; empty means the first structure
+  std::optional<Objective> objective;       ///< empty for P=? / R=? (DTMCs only)
+  std::string reward_name;                  ///< R{"name"}; empty means the first structure
   std::optional<std::size_t> reward_index;  ///< R{k}: the k-th structure (0-based here), instead of a name
-  std::optional<StateFormula> left;    ///< φ of φ U ψ; empty for F ψ
+  std::optional<StateFormula> left;         ///< φ of φ U ψ; empty for F ψ
   std::optional<std::uint64_t> step_bound;  ///< k of F<=k / U<=k (probabilities only)
-  StateFormula target;                 ///< ψ
-  std::string text;                    ///< as given
+  StateFormula target;                      ///< ψ
+  std::string text;                         ///< as given
 };
 
 /// One constant given as "NAME=VALUE" (carepath check --const final=24); throws std::invalid_argument

@@ -19,11 +19,11 @@ enum class Objective { kMaximize, kMinimize };
 /// How the strongly connected components of the undecided states are solved. Single-state SCCs are
 /// always solved in closed form (the self-loop divided out); the graph precomputation is always run.
 enum class Method {
-  kAuto,             ///< SCCs with one choice per state: sparse LU; MDP SCCs: policy iteration with LU
-                     ///< up to `exact_scc_limit` states, Gauss–Seidel (or interval, when sound) above.
-  kExact,            ///< Every SCC by LU (DTMC SCCs) or policy iteration with LU evaluation (MDP SCCs).
-  kValueIteration,   ///< Gauss–Seidel value iteration in every SCC of more than one state.
-  kIntervalIteration ///< Interval iteration in every SCC of more than one state (implies sound).
+  kAuto,              ///< SCCs with one choice per state: sparse LU; MDP SCCs: policy iteration with LU
+                      ///< up to `exact_scc_limit` states, Gauss–Seidel (or interval, when sound) above.
+  kExact,             ///< Every SCC by LU (DTMC SCCs) or policy iteration with LU evaluation (MDP SCCs).
+  kValueIteration,    ///< Gauss–Seidel value iteration in every SCC of more than one state.
+  kIntervalIteration  ///< Interval iteration in every SCC of more than one state (implies sound).
 };
 
 enum class SolveStatus {
@@ -34,29 +34,29 @@ enum class SolveStatus {
 
 /// Which algorithm produced the values; a solve reports each one it used.
 enum MethodUsed : std::uint32_t {
-  kUsedGraph = 1u << 0,           ///< values fixed by Prob0/Prob1 precomputation
-  kUsedClosedForm = 1u << 1,      ///< single-state SCCs, self-loop divided out
-  kUsedLinearSolve = 1u << 2,     ///< DTMC SCCs solved by LU
-  kUsedPolicyIteration = 1u << 3, ///< MDP SCCs solved by policy iteration with LU evaluation
-  kUsedGaussSeidel = 1u << 4,     ///< Gauss–Seidel value iteration (an estimate, not a bound)
-  kUsedIntervalIteration = 1u << 5,///< interval iteration (sound bounds)
-  kUsedStepBounded = 1u << 6       ///< k Jacobi steps of a step-bounded property (exact in floating point)
+  kUsedGraph = 1u << 0,              ///< values fixed by Prob0/Prob1 precomputation
+  kUsedClosedForm = 1u << 1,         ///< single-state SCCs, self-loop divided out
+  kUsedLinearSolve = 1u << 2,        ///< DTMC SCCs solved by LU
+  kUsedPolicyIteration = 1u << 3,    ///< MDP SCCs solved by policy iteration with LU evaluation
+  kUsedGaussSeidel = 1u << 4,        ///< Gauss–Seidel value iteration (an estimate, not a bound)
+  kUsedIntervalIteration = 1u << 5,  ///< interval iteration (sound bounds)
+  kUsedStepBounded = 1u << 6         ///< k Jacobi steps of a step-bounded property (exact in floating point)
 };
 
 /// Plain options with in-code defaults. No global state.
 struct SolverOptions {
   Method method = Method::kAuto;
-  double epsilon = 1e-6;          ///< stopping threshold of iterative methods
-  bool relative = true;           ///< epsilon relative to the value (PRISM's default) or absolute
+  double epsilon = 1e-6;                     ///< stopping threshold of iterative methods
+  bool relative = true;                      ///< epsilon relative to the value (PRISM's default) or absolute
   std::uint64_t max_iterations = 1'000'000;  ///< per SCC, for iterative methods
-  bool sound = false;             ///< return guaranteed bounds [lower, upper]: interval iteration, and direct answers
-                                  ///< widened by a bound on their rounding error (Guarantee::kSoundBounds)
-  bool produce_policy = false;    ///< fill Result::policy
+  bool sound = false;           ///< return guaranteed bounds [lower, upper]: interval iteration, and direct answers
+                                ///< widened by a bound on their rounding error (Guarantee::kSoundBounds)
+  bool produce_policy = false;  ///< fill Result::policy
   /// kAuto: largest MDP SCC given to policy iteration (exact evaluations by LU), above which Gauss–Seidel or,
   /// when sound, interval iteration runs (why 20000: docs/benchmarks.md).
   std::uint32_t exact_scc_limit = 20000;
-  const std::atomic<bool>* cancel = nullptr; ///< polled between sweeps
-  bool measure_time = true;       ///< fill Result::precompute_seconds / solve_seconds / sweep_seconds (a few clock reads)
+  const std::atomic<bool>* cancel = nullptr;  ///< polled between sweeps
+  bool measure_time = true;  ///< fill Result::precompute_seconds / solve_seconds / sweep_seconds (a few clock reads)
   /// Iterative sweeps use fused multiply-adds where the CPU has them (x86-64 with FMA): faster where
   /// Gauss–Seidel's order makes a state wait on the one just updated (docs/benchmarks.md).
   /// Iterates then differ in the last bits from a machine without FMA; false gives the same iterates everywhere.
@@ -75,7 +75,9 @@ enum class Guarantee {
 };
 
 /// The guarantee of a figure made from two results: the weaker (an estimate, then sound bounds, then exact).
-[[nodiscard]] constexpr Guarantee weaker(Guarantee a, Guarantee b) noexcept { return a > b ? a : b; }
+[[nodiscard]] constexpr Guarantee weaker(Guarantee a, Guarantee b) noexcept {
+  return a > b ? a : b;
+}
 
 struct Result {
   double value = 0.0;  ///< at the initial state
@@ -83,12 +85,14 @@ struct Result {
   double upper = 0.0;  ///< with kSoundBounds: an upper bound at the initial state; otherwise == value
   Guarantee guarantee = Guarantee::kExact;
   SolveStatus status = SolveStatus::kConverged;
-  std::uint64_t iterations = 0;  ///< sweeps of iterative methods plus policy-iteration rounds
-  std::uint32_t methods = 0;     ///< bitwise OR of MethodUsed
-  std::uint64_t nonzero_sweeps = 0;  ///< transition updates by iterative sweeps, one per transition of the SCC's equations and iterate (a pass updating both bounds counts twice; the equations' zero-probability padding is not counted); for ns/nonzero/sweep
-  std::vector<double> values;       ///< every state's value (the midpoint of the bounds when sound)
-  std::vector<double> lower_values; ///< every state's lower bound, filled when sound
-  std::vector<double> upper_values; ///< every state's upper bound, filled when sound
+  std::uint64_t iterations = 0;      ///< sweeps of iterative methods plus policy-iteration rounds
+  std::uint32_t methods = 0;         ///< bitwise OR of MethodUsed
+  std::uint64_t nonzero_sweeps = 0;  ///< transition updates by iterative sweeps, one per transition of the SCC's
+                                     ///< equations and iterate (a pass updating both bounds counts twice; the
+                                     ///< equations' zero-probability padding is not counted); for ns/nonzero/sweep
+  std::vector<double> values;        ///< every state's value (the midpoint of the bounds when sound)
+  std::vector<double> lower_values;  ///< every state's lower bound, filled when sound
+  std::vector<double> upper_values;  ///< every state's upper bound, filled when sound
   /// With produce_policy: an optimal choice per state (index within the state; 0 where every choice is
   /// optimal, e.g. target states). For max, the policy also reaches the target with the optimal probability.
   std::vector<std::uint32_t> policy;

@@ -31,7 +31,7 @@ struct CampaignOptions {
   std::vector<double> uncertainties{0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0};
   std::uint64_t episodes = 25000;  ///< per level, before sharding
   std::uint64_t seed = 2022;
-  unsigned threads = 0;            ///< 0: all hardware threads
+  unsigned threads = 0;  ///< 0: all hardware threads
   Shard shard;
   ExecutiveOptions executive;
   /// Called on the calling thread about five times a second while the campaign runs (episodes done, total).
@@ -44,9 +44,9 @@ struct LevelResult {
   std::uint64_t episodes = 0;
   std::uint64_t success = 0;
   std::uint64_t catastrophic = 0, stuck = 0, returns = 0, step_limit = 0;  ///< causes of failure
-  std::uint64_t episodes_with_redirect = 0;  ///< Table 1's "Total Redirects"
-  std::uint64_t redirects = 0;               ///< redirect requests in all episodes
-  std::uint64_t max_redirects = 0;           ///< Table 1's "Max Redirect Requests"
+  std::uint64_t episodes_with_redirect = 0;                                ///< Table 1's "Total Redirects"
+  std::uint64_t redirects = 0;                                             ///< redirect requests in all episodes
+  std::uint64_t max_redirects = 0;                                         ///< Table 1's "Max Redirect Requests"
   std::uint64_t steps = 0, holds = 0, validations = 0, distance_chosen = 0;
   /// Episodes and successes by number of redirects (index = redirects in the episode).
   std::vector<std::uint64_t> episodes_by_redirects, success_by_redirects;
@@ -70,7 +70,7 @@ struct LevelResult {
 };
 
 struct CampaignResult {
-  std::string environment;     ///< the environment's name
+  std::string environment;  ///< the environment's name
   MissionSpec mission;
   ExecutiveOptions executive;
   std::uint64_t seed = 0;
@@ -79,7 +79,7 @@ struct CampaignResult {
   std::vector<std::uint32_t> shards;  ///< the shard indices this result holds (ascending)
   std::vector<LevelResult> levels;
   unsigned threads = 0;
-  double wall_seconds = 0.0;   ///< for merged results: the sum over the parts
+  double wall_seconds = 0.0;  ///< for merged results: the sum over the parts
 
   [[nodiscard]] bool complete() const noexcept { return shards.size() == shard_count; }
   [[nodiscard]] std::uint64_t total_episodes() const noexcept;
@@ -106,7 +106,8 @@ EpisodeResult replay_episode(const core::Environment& environment, const Mission
 /// `options` with one field set by its name in the JSON form ("plan_before_human_moves", "heat_touch_scale",
 /// ...; see docs/cli.md) to `value` (true/false, a number, or a rule name). Throws std::invalid_argument for an
 /// unknown name or a value of the wrong kind.
-[[nodiscard]] ExecutiveOptions with_option(const ExecutiveOptions& options, std::string_view name, std::string_view value);
+[[nodiscard]] ExecutiveOptions with_option(const ExecutiveOptions& options, std::string_view name,
+                                           std::string_view value);
 
 /// JSON ("carepath-campaign/1"): configuration, shards, and `levels` with every count; see docs/formats.md.
 [[nodiscard]] std::string campaign_to_json(const CampaignResult& result);

@@ -57,11 +57,11 @@ struct ExecutiveOptions {
   /// Algorithm 1 at every step: validate the distance and the probability path, keep the better. Off: the
   /// robot follows the max-probability path, as the original's evaluation (its PRISM call was switched off).
   bool validate = true;
-  double move_threshold = 0.9;          ///< hold when the next move's success probability is below this
-  std::uint32_t hold_limit = 10;        ///< this many consecutive holds fail the episode ("stuck")
+  double move_threshold = 0.9;             ///< hold when the next move's success probability is below this
+  std::uint32_t hold_limit = 10;           ///< this many consecutive holds fail the episode ("stuck")
   std::uint32_t redirect_after_holds = 2;  ///< ask an idle human to move after this many consecutive holds
-  HeatOptions heat;                     ///< rules 1-4 of the heat map (profile-dependent, see heat_options)
-  ProfileRules rules{};                 ///< the planner's profile rules (profile_rules): selection, legs, search
+  HeatOptions heat;                        ///< rules 1-4 of the heat map (profile-dependent, see heat_options)
+  ProfileRules rules{};                    ///< the planner's profile rules (profile_rules): selection, legs, search
   RedirectTargets redirect_targets = RedirectTargets::kSafeNodes;
   /// Quirk §9.13 (york2022: true): the robot moves on the heat map made from the human's position before the
   /// human's move in the same step. paper: false — the human moves, then the robot perceives it and plans.
@@ -96,7 +96,7 @@ struct EpisodeResult {
   std::uint32_t steps = 0;
   std::uint32_t holds = 0;
   std::uint32_t redirects = 0;
-  std::uint32_t validations = 0;   ///< validation models built and solved (2 per step with validation on)
+  std::uint32_t validations = 0;      ///< validation models built and solved (2 per step with validation on)
   std::uint32_t distance_chosen = 0;  ///< steps on which Algorithm 1 kept the distance path
 };
 
@@ -107,8 +107,8 @@ enum class RobotAction : std::uint8_t { kMove, kStay, kFail, kHold, kRedirect, k
 struct TraceStep {
   std::uint32_t step = 0;
   core::NodeId robot_from = 0, robot_to = 0, robot_target = 0, next_node = 0;
-  core::OutcomeTriple move;               ///< the triple of the move attempted (or held at)
-  double path_success = 0.0;              ///< the chosen path's validated Pmax (validation on), else prod Ps
+  core::OutcomeTriple move;   ///< the triple of the move attempted (or held at)
+  double path_success = 0.0;  ///< the chosen path's validated Pmax (validation on), else prod Ps
   Selection selected = Selection::kProbability;
   RobotAction action = RobotAction::kHold;
   std::uint32_t consecutive_holds = 0;
@@ -163,10 +163,10 @@ class Executive {
   MissionPlanner mission_planner_;
   core::HeatOverlay heat_;
   Path path_;
-  std::vector<std::optional<MissionPlan>> plans_;  // by start node
-  std::vector<std::uint8_t> forbidden_;            // by node, scratch
-  std::vector<std::uint8_t> safe_left_;            // by node: still in the episode's safe list
-  std::vector<core::NodeId> candidates_;           // scratch
+  std::vector<std::optional<MissionPlan>> plans_;       // by start node
+  std::vector<std::uint8_t> forbidden_;                 // by node, scratch
+  std::vector<std::uint8_t> safe_left_;                 // by node: still in the episode's safe list
+  std::vector<core::NodeId> candidates_;                // scratch
   RedirectTargets rule_ = RedirectTargets::kSafeNodes;  // options_.redirect_targets at this run's level
 };
 

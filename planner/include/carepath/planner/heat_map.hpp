@@ -14,9 +14,9 @@
 namespace carepath::planner {
 
 struct HeatOptions {
-  double path_scale = 0.5;     ///< rule 1: both ends on the predicted path
-  double touch_scale = 0.90;   ///< rule 2: one end on it (the committed code says 0.95; 0.90 reproduces Table 1)
-  bool numpy_rounding = false; ///< york2022: round S', the lost mass and its thirds to 5 decimals, half-even
+  double path_scale = 0.5;           ///< rule 1: both ends on the predicted path
+  double touch_scale = 0.90;         ///< rule 2: one end on it (the committed code says 0.95; 0.90 reproduces Table 1)
+  bool numpy_rounding = false;       ///< york2022: round S', the lost mass and its thirds to 5 decimals, half-even
   bool symmetric_next_block = true;  ///< rule 4 blocks both directions at the human's next node (paper);
                                      ///< york2022 blocks only the edges entering it
 };

@@ -14,9 +14,9 @@
 namespace carepath::planner {
 
 struct MissionPlan {
-  std::vector<core::NodeId> order;        ///< start, the tasks in visiting order, end (when given)
-  double success_product = 0.0;           ///< product of the legs' success values (see MissionPlanner)
-  double distance = 0.0;                  ///< sum of the legs' lengths
+  std::vector<core::NodeId> order;           ///< start, the tasks in visiting order, end (when given)
+  double success_product = 0.0;              ///< product of the legs' success values (see MissionPlanner)
+  double distance = 0.0;                     ///< sum of the legs' lengths
   std::vector<core::NodeId> shortest_order;  ///< the minimum-distance order (same form)
   double shortest_distance = 0.0;
 };
@@ -35,7 +35,8 @@ class MissionPlanner {
   MissionPlanner(const core::Environment& environment, Profile profile)
       : MissionPlanner(environment, profile_rules(profile)) {}
   /// Throws std::invalid_argument for an unknown node or more than kMaxTasks tasks.
-  [[nodiscard]] MissionPlan plan(core::NodeId start, std::span<const core::NodeId> tasks, std::optional<core::NodeId> end);
+  [[nodiscard]] MissionPlan plan(core::NodeId start, std::span<const core::NodeId> tasks,
+                                 std::optional<core::NodeId> end);
 
  private:
   const core::Environment* env_;

@@ -17,9 +17,9 @@ namespace carepath::planner {
 struct Path {
   std::vector<core::NodeId> nodes;  ///< from start to goal; [start] when start == goal
   bool found = false;
-  double length = 0.0;               ///< sum of distances, accumulated start to goal
-  double success_product = 1.0;      ///< prod Ps over the edges (the original code's "probability")
-  double reach_probability = 1.0;    ///< prod Ps / (Ps + Pf): the chance of arriving when stays are retried
+  double length = 0.0;             ///< sum of distances, accumulated start to goal
+  double success_product = 1.0;    ///< prod Ps over the edges (the original code's "probability")
+  double reach_probability = 1.0;  ///< prod Ps / (Ps + Pf): the chance of arriving when stays are retried
 
   /// Back to a default Path, keeping the node list's capacity (no allocation on reuse).
   void reset() noexcept {
@@ -53,7 +53,8 @@ class PathFinder {
   void max_probability(core::NodeId from, core::NodeId to, const core::HeatOverlay* overlay, ProbabilitySearch search,
                        Path& out);
   /// The same with the profile's search (profile_rules(profile).probability_search).
-  void max_probability(core::NodeId from, core::NodeId to, const core::HeatOverlay* overlay, Profile profile, Path& out) {
+  void max_probability(core::NodeId from, core::NodeId to, const core::HeatOverlay* overlay, Profile profile,
+                       Path& out) {
     max_probability(from, to, overlay, profile_rules(profile).probability_search, out);
   }
 

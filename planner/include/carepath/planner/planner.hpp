@@ -18,9 +18,9 @@ enum class Selection { kDistance, kProbability, kOptimal };
 }
 
 struct PlannerOptions {
-  ProfileRules rules{};            ///< the profile's rules (profile_rules); the paper's by default
-  bool synthesise = false;         ///< also compute the optimal policy's path (a third candidate)
-  bool select_optimal = false;     ///< choose the optimal path instead of Algorithm 1's choice (implies synthesise)
+  ProfileRules rules{};         ///< the profile's rules (profile_rules); the paper's by default
+  bool synthesise = false;      ///< also compute the optimal policy's path (a third candidate)
+  bool select_optimal = false;  ///< choose the optimal path instead of Algorithm 1's choice (implies synthesise)
 };
 
 struct Candidate {

@@ -22,9 +22,9 @@ enum class Profile { kPaper, kYork2022 };
 
 /// How the highest-probability path is searched (PathFinder::max_probability).
 enum class ProbabilitySearch {
-  kDijkstra,         ///< paper: Dijkstra maximising prod Ps/(Ps+Pf), prod Ps the tie-break; blocked edges unused
-  kLabelCorrecting   ///< york2022: Graph.Dijkstra(method="Probability"), a label-correcting search on prod Ps
-                     ///< with a min-heap, strict >, and Ps = 0 counted as 0.05
+  kDijkstra,        ///< paper: Dijkstra maximising prod Ps/(Ps+Pf), prod Ps the tie-break; blocked edges unused
+  kLabelCorrecting  ///< york2022: Graph.Dijkstra(method="Probability"), a label-correcting search on prod Ps
+                    ///< with a min-heap, strict >, and Ps = 0 counted as 0.05
 };
 
 /// The planner's rules that differ between the profiles (framework-spec §3.4, §5, §6), in one place: built

@@ -12,7 +12,8 @@ namespace carepath::planner {
 struct Synthesis {
   double success_probability = 0.0;  ///< Pmax=? [F s=goal] from the start, over all policies
   Path path;                         ///< the path the optimal policy follows (found = false if value 0)
-  std::vector<core::NodeId> policy;  ///< per node (index = node id, [0] unused): the neighbour it moves to; 0 at the goal
+  std::vector<core::NodeId>
+      policy;  ///< per node (index = node id, [0] unused): the neighbour it moves to; 0 at the goal
   mdp::Guarantee guarantee = mdp::Guarantee::kExact;  ///< what success_probability is worth
   mdp::SolveStatus status = mdp::SolveStatus::kConverged;
 };

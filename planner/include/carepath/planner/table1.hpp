@@ -2,23 +2,23 @@
 // corrected (framework-spec §8-§9.14, from Results.txt), plus the two-proportion test used to compare with them.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
 #include <optional>
 #include <utility>
-#include <algorithm>
 
 namespace carepath::planner {
 
 struct Table1Row {
   double uncertainty;
-  double success_percent;           ///< as printed
-  std::uint32_t success;            ///< "Success Rate" (a count)
-  std::uint32_t failed;             ///< "Fail Rate" (a count)
+  double success_percent;                ///< as printed
+  std::uint32_t success;                 ///< "Success Rate" (a count)
+  std::uint32_t failed;                  ///< "Fail Rate" (a count)
   std::uint32_t episodes_with_redirect;  ///< "Total Redirects": episodes with at least one redirect
-  double redirect_percent;          ///< as printed
-  std::uint32_t max_redirects;      ///< "Max Redirect Requests"
+  double redirect_percent;               ///< as printed
+  std::uint32_t max_redirects;           ///< "Max Redirect Requests"
 };
 
 /// Table 1 exactly as printed (typos included: 0.2 success 24 872, 1.0 success 22 104).
