@@ -3,7 +3,7 @@ MAKEFLAGS += --no-print-directory
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 PRESET ?= release
 
-.PHONY: all setup configure build demo test bench asan clean format
+.PHONY: all setup configure build demo test bench asan clean format format-check
 
 all: build
 
@@ -57,6 +57,10 @@ asan: setup
 
 format:
 	@clang-format -i $$(git ls-files '*.hpp' '*.cpp')
+
+# Fails, naming each file and line, where the sources differ from clang-format's output (.ci/run runs it).
+format-check:
+	@clang-format --dry-run --Werror $$(git ls-files '*.hpp' '*.cpp')
 
 clean:
 	@rm -rf build build-debug build-asan
