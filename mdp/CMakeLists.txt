@@ -1,5 +1,6 @@
 # carepath::mdp: a generic sparse MDP engine (model, builder, precomputation, solvers, explicit-file I/O).
 add_library(carepath_mdp STATIC
+  src/drn.cpp
   src/explicit_io.cpp
   src/graph.cpp
   src/linear.cpp

@@ -1,0 +1,245 @@
+// Storm's DRN text format ("@type: DTMC" or "MDP", "@model", "state s [rewards] labels", "action a
+// [rewards]", "t : p"): reader with "file:line: problem" errors, and writer.
+#include <carepath/mdp/explicit_io.hpp>
+
+#include "explicit_fields.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <ostream>
+#include <sstream>
+
+namespace carepath::mdp {
+
+namespace {
+using detail::check_state;
+using detail::field_double;
+using detail::field_uint;
+using detail::Fields;
+using detail::fmt17;
+using detail::header_line;
+using detail::is_blank;
+using detail::is_comment;
+using detail::kMaxEntries;
+using detail::kReserveCap;
+using detail::LineReader;
+using detail::no_more;
+using detail::parse_double;
+using detail::parse_uint;
+}  // namespace
+
+namespace {
+// Parses "[a, b, c]" at the start of `rest`; returns the values and advances `rest` past it.
+bool parse_bracket(LineReader& in, std::string_view& rest, std::vector<double>& values) {
+  const auto start = rest.find_first_not_of(" \t");
+  if (start == std::string_view::npos || rest[start] != '[') return false;
+  const auto close = rest.find(']', start);
+  if (close == std::string_view::npos) in.fail("unclosed '['");
+  std::string_view inner = rest.substr(start + 1, close - start - 1);
+  values.clear();
+  while (!inner.empty()) {
+    const auto comma = inner.find(',');
+    std::string_view item = inner.substr(0, comma);
+    while (!item.empty() && (item.front() == ' ' || item.front() == '\t')) item.remove_prefix(1);
+    while (!item.empty() && (item.back() == ' ' || item.back() == '\t')) item.remove_suffix(1);
+    double v = 0;
+    if (!parse_double(item, v)) in.fail("expected a reward value, found '" + std::string(item) + "'");
+    values.push_back(v);
+    if (comma == std::string_view::npos) break;
+    inner.remove_prefix(comma + 1);
+  }
+  rest.remove_prefix(close + 1);
+  return true;
+}
+}  // namespace
+
+Model read_drn(const std::filesystem::path& path) {
+  LineReader in(path);
+  std::string_view line;
+  std::string type;
+  std::vector<std::string> reward_names;
+  std::uint64_t states = 0;
+  bool in_model = false;
+  std::string pending;  // section header waiting for its value line
+  while (!in_model && in.next(line)) {
+    if (line.substr(0, 2) == "//" || is_blank(line)) continue;
+    if (line.substr(0, 5) == "@type") {
+      const auto colon = line.find(':');
+      std::string_view v = colon == std::string_view::npos ? std::string_view{} : line.substr(colon + 1);
+      while (!v.empty() && v.front() == ' ') v.remove_prefix(1);
+      type = std::string(v);
+      if (type != "DTMC" && type != "MDP") in.fail("unsupported model type '" + type + "' (DTMC and MDP are)");
+    } else if (line == "@model") {
+      in_model = true;
+    } else if (line.front() == '@') {
+      pending = std::string(line);
+    } else if (pending == "@reward_models") {
+      Fields f(line);
+      std::string_view name;
+      while (f.next(name)) reward_names.emplace_back(name);
+      pending.clear();
+    } else if (pending == "@nr_states") {
+      if (!parse_uint(line, states)) in.fail("expected the number of states");
+      pending.clear();
+    } else {
+      pending.clear();
+    }
+  }
+  if (type.empty()) in.fail("missing '@type'");
+  if (!in_model) in.fail("missing '@model'");
+  if (states == 0) in.fail("missing or zero '@nr_states'");
+  if (states > kMaxEntries) in.fail("model too large for 32-bit indices");
+
+  // Sized by the states the file lists, not by its header (see read_tra): rewards grow a state at a time
+  // and each label keeps its states until the model is built.
+  ModelBuilder b;
+  std::vector<std::vector<double>> choice_rewards(reward_names.size());
+  std::vector<std::vector<double>> state_rewards(reward_names.size());
+  std::map<std::string, std::vector<StateIndex>> labels;
+  std::vector<std::string> label_order;
+  StateIndex initial = 0;
+  bool have_init = false;
+  std::uint64_t current = 0;
+  bool any_state = false, choice_open = false;
+  std::vector<double> values;
+  auto attributed = [&](auto&& call) {
+    try {
+      call();
+    } catch (const ModelError& e) {
+      in.fail(e.what());
+    }
+  };
+  while (in.next(line)) {
+    if (line.substr(0, 2) == "//" || is_blank(line)) continue;
+    Fields f(line);
+    std::string_view word;
+    f.next(word);
+    if (word == "state") {
+      const std::uint64_t s = field_uint(in, f, "the state index");
+      if (s != (any_state ? current + 1 : 0))
+        in.fail("states must be listed in order 0, 1, ...; found " + std::to_string(s));
+      check_state(in, s, states, "state");
+      attributed([&] { b.add_state(); });
+      for (auto& r : state_rewards) r.push_back(0.0);  // index s: states come in order
+      current = s;
+      any_state = true;
+      choice_open = false;
+      std::string_view rest = f.rest();
+      if (parse_bracket(in, rest, values)) {
+        if (values.size() != reward_names.size())
+          in.fail("expected " + std::to_string(reward_names.size()) + " state rewards");
+        for (std::size_t i = 0; i < values.size(); ++i) state_rewards[i][s] = values[i];
+      }
+      Fields lf(rest);
+      std::string_view label;
+      while (lf.next(label)) {
+        std::string name(label);
+        if (name.size() >= 2 && name.front() == '"' && name.back() == '"') name = name.substr(1, name.size() - 2);
+        if (name == "init") {
+          if (have_init) in.fail("a second initial state");
+          initial = static_cast<StateIndex>(s);
+          have_init = true;
+        }
+        auto [it, inserted] = labels.try_emplace(name);
+        if (inserted) label_order.push_back(name);
+        it->second.push_back(static_cast<StateIndex>(s));
+      }
+    } else if (word == "action") {
+      if (!any_state) in.fail("'action' before any 'state'");
+      std::string_view action;
+      if (!f.next(action)) in.fail("missing the action name");
+      std::string_view rest = f.rest();
+      std::vector<double> rew;
+      if (parse_bracket(in, rest, rew) && rew.size() != reward_names.size()) {
+        in.fail("expected " + std::to_string(reward_names.size()) + " action rewards");
+      }
+      attributed([&] { b.add_choice(type == "MDP" ? action : std::string_view{}); });
+      for (std::size_t i = 0; i < reward_names.size(); ++i) choice_rewards[i].push_back(i < rew.size() ? rew[i] : 0.0);
+      choice_open = true;
+    } else {
+      // "t : p"
+      std::uint64_t t = 0;
+      if (!parse_uint(word, t))
+        in.fail("expected 'state', 'action' or 'target : probability', found '" + std::string(word) + "'");
+      std::string_view colon;
+      if (!f.next(colon) || colon != ":") in.fail("expected ':' after the target state");
+      const double p = field_double(in, f, "the probability");
+      no_more(in, f);
+      check_state(in, t, states, "target state");
+      if (!choice_open) {
+        if (type != "DTMC") in.fail("transition before any 'action' of the state");
+        attributed([&] { b.add_choice(); });
+        for (auto& cr : choice_rewards) cr.push_back(0.0);
+        choice_open = true;
+      }
+      attributed([&] { b.add_transition(static_cast<StateIndex>(t), p); });
+    }
+  }
+  if (!any_state || current + 1 != states)
+    in.fail("the header announces " + std::to_string(states) + " states, the file lists " +
+            std::to_string(any_state ? current + 1 : 0));
+  b.set_initial_state(initial);
+  Model m;
+  attributed([&] { b.finish_into(m); });
+  if (type == "DTMC" && !m.is_dtmc()) throw ModelError(in.name() + ": a DTMC state has more than one action");
+  for (const auto& name : label_order) {
+    BitSet holds(m.state_count());
+    for (const StateIndex s : labels[name]) holds.set(s);
+    m.set_label(name, std::move(holds));
+  }
+  if (!have_init) {
+    BitSet init(m.state_count());
+    init.set(0);
+    m.set_label("init", std::move(init));
+  }
+  const auto gs = m.group_start();
+  for (std::size_t i = 0; i < reward_names.size(); ++i) {
+    for (std::size_t s = 0; s < m.state_count(); ++s) {
+      for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) choice_rewards[i][c] += state_rewards[i][s];
+    }
+    m.add_reward(RewardStructure{reward_names[i], std::move(choice_rewards[i])});
+  }
+  return m;
+}
+
+void write_drn(std::ostream& out, const Model& m) {
+  const bool dtmc = m.is_dtmc();
+  out << "// Exported by carepath\n@type: " << (dtmc ? "DTMC" : "MDP") << "\n@parameters\n\n@reward_models\n";
+  for (std::size_t i = 0; i < m.rewards().size(); ++i) {
+    out << (i ? " " : "") << (m.rewards()[i].name.empty() ? "unnamed" + std::to_string(i + 1) : m.rewards()[i].name);
+  }
+  out << "\n@nr_states\n" << m.state_count() << "\n@nr_choices\n" << m.choice_count() << "\n@model\n";
+  const auto gs = m.group_start();
+  const auto rs = m.row_start();
+  for (std::size_t s = 0; s < m.state_count(); ++s) {
+    out << "state " << s;
+    if (s == m.initial_state()) out << " init";
+    for (const auto& name : m.label_names()) {
+      if (name != "init" && m.label(name)->test(s)) out << ' ' << name;
+    }
+    out << '\n';
+    for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
+      out << "\taction ";
+      const bool named = !m.action_name(c).empty();
+      if (named && !dtmc)
+        out << m.action_name(c);
+      else
+        out << (c - gs[s]);
+      if (!m.rewards().empty()) {
+        out << " [";
+        for (std::size_t i = 0; i < m.rewards().size(); ++i)
+          out << (i ? ", " : "") << fmt17(m.rewards()[i].choice_reward[c]);
+        out << ']';
+      }
+      out << '\n';
+      for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j)
+        out << "\t\t" << m.columns()[j] << " : " << fmt17(m.values()[j]) << '\n';
+    }
+  }
+}
+
+}  // namespace carepath::mdp
