@@ -25,6 +25,7 @@ add_library(carepath_mdp STATIC
   src/prism/lexer.cpp
   src/prism/model_definition.cpp
   src/prism/parser.cpp
+  src/prism/parser_expressions.cpp
   src/prism/prism_language.cpp
   src/prism/program.cpp
   src/prism/properties.cpp

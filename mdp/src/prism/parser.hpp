@@ -11,6 +11,9 @@
 
 namespace carepath::mdp::prism::detail {
 
+/// A lexeme as an error message names it ("the end of the file", "'x'", "the keyword 'module'").
+std::string describe(const Lexeme& l);
+
 class Parser {
  public:
   /// Nesting of expressions beyond which parsing stops with an error instead of exhausting the stack (here
