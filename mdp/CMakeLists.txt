@@ -21,6 +21,7 @@ add_library(carepath_mdp STATIC
   src/solver/topological_pass.cpp
   src/prism/compiled_model.cpp
   src/prism/expression.cpp
+  src/prism/expression_evaluation.cpp
   src/prism/explorer.cpp
   src/prism/lexer.cpp
   src/prism/model_definition.cpp
