@@ -4,6 +4,7 @@
 #include "graph_internals.hpp"
 
 #include <limits>
+#include <span>
 
 namespace carepath::mdp {
 namespace {
@@ -139,6 +140,179 @@ void prob0e(const Model& m, const BitSet* avoid, const BitSet& target, BitSet& o
   out.flip();
 }
 
+namespace {
+
+// Prob1E's decremental search (see prob1e): V is a forest of discovery paths towards the target, each
+// state recording the choice and successor it joined by; when states leave U, the states that had joined
+// through them are orphaned with everything discovered through them, and only the orphans search again.
+class DecrementalProb1e {
+ public:
+  DecrementalProb1e(const Model& m, const BitSet& target, GraphScratch& g)
+      : gs_(m.group_start()),
+        rs_(m.row_start()),
+        cols_(m.columns()),
+        backward_(backward_choice_graph(m, g)),
+        target_(target),
+        search_(g.internals->prob1e),
+        stack_(g.stack) {}
+
+  // U: the states that reach the target by allowed choices. Marks the usable choices (allowed, every
+  // successor in U); true when every choice of U is usable, and U is the answer.
+  bool usable_choices(const BitSet& u, const BitSet* choices, std::size_t choice_count) {
+    search_.usable.assign(choice_count, false);
+    bool all_usable = true;
+    u.for_each([&](std::size_t s) {
+      if (target_.test(s)) return;
+      for (std::uint32_t c = gs_[s]; c < gs_[s + 1]; ++c) {
+        bool ok = choices == nullptr || choices->test(c);
+        for (std::uint32_t j = rs_[c]; j < rs_[c + 1] && ok; ++j) ok = u.test(cols_[j]);
+        if (ok)
+          search_.usable.set(c);
+        else
+          all_usable = false;
+      }
+    });
+    return all_usable;
+  }
+
+  // The greatest fixpoint from U, into out.
+  void run(const BitSet& u, std::size_t n, BitSet& out) {
+    start(u, n);
+    stack_.clear();
+    target_.for_each([&](std::size_t s) { stack_.push_back(static_cast<StateIndex>(s)); });
+    grow();
+    while (remove_leaving()) {
+      rejoin();
+      grow();
+    }
+    out.assign(n, false);
+    for (std::size_t s = 0; s < n; ++s) {
+      if (search_.status[s] == kIn) out.set(s);
+    }
+  }
+
+ private:
+  // status: kOut (not in U), kIn (in V, attached), kOrphan (in U, not attached yet)
+  static constexpr std::uint8_t kOut = 0, kIn = 1, kOrphan = 2;
+  static constexpr std::uint32_t kNil = std::numeric_limits<std::uint32_t>::max();
+
+  void start(const BitSet& u, std::size_t n) {
+    search_.status.assign(n, kOut);
+    search_.parent.resize(n);
+    search_.via.resize(n);
+    search_.child_head.assign(n, kNil);
+    search_.child_links.clear();
+    search_.orphans.clear();
+    u.for_each([&](std::size_t s) {
+      if (target_.test(s)) {
+        search_.status[s] = kIn;
+        search_.via[s] = kNil;
+        return;
+      }
+      search_.status[s] = kOrphan;
+      search_.orphans.push_back(static_cast<StateIndex>(s));
+    });
+  }
+
+  void attach(StateIndex s, ChoiceIndex c, StateIndex t) {
+    search_.status[s] = kIn;
+    search_.parent[s] = t;
+    search_.via[s] = c;
+    search_.child_links.push_back({s, search_.child_head[t]});
+    search_.child_head[t] = static_cast<std::uint32_t>(search_.child_links.size() - 1);
+    stack_.push_back(s);
+  }
+
+  // Backward search from the attached states on the stack into orphans, through usable choices.
+  void grow() {
+    const std::uint32_t* cps = backward_.choice_start.data();
+    while (!stack_.empty()) {
+      const StateIndex t = stack_.back();
+      stack_.pop_back();
+      for (std::uint32_t i = cps[t]; i < cps[t + 1]; ++i) {
+        const ChoiceIndex c = backward_.choice_sources[i];
+        const StateIndex s = backward_.choice_source_states[i];
+        if (search_.status[s] == kOrphan && search_.usable.test(c)) attach(s, c, t);
+      }
+    }
+  }
+
+  // Orphans s and every state discovered through it (children whose parent is still that state).
+  void orphan(StateIndex s) {
+    search_.status[s] = kOrphan;
+    search_.orphans.push_back(s);
+    auto& work = search_.work;
+    work.clear();
+    work.push_back(s);
+    while (!work.empty()) {
+      const StateIndex x = work.back();
+      work.pop_back();
+      for (std::uint32_t l = search_.child_head[x]; l != kNil; l = search_.child_links[l].next) {
+        const StateIndex child = search_.child_links[l].child;
+        if (search_.status[child] == kIn && search_.parent[child] == x) {
+          search_.status[child] = kOrphan;
+          search_.orphans.push_back(child);
+          work.push_back(child);
+        }
+      }
+      search_.child_head[x] = kNil;  // all its children are orphans now
+    }
+  }
+
+  // Orphans that found no way in leave U: their choices and the choices into them become unusable, and the
+  // states that had joined by such a choice are orphaned. False when none left (the fixpoint).
+  bool remove_leaving() {
+    auto& leaving = search_.leaving;
+    leaving.clear();
+    for (const StateIndex s : search_.orphans) {
+      if (search_.status[s] == kOrphan) {
+        search_.status[s] = kOut;
+        leaving.push_back(s);
+      }
+    }
+    search_.orphans.clear();
+    if (leaving.empty()) return false;
+    const std::uint32_t* cps = backward_.choice_start.data();
+    for (const StateIndex r : leaving) {
+      for (std::uint32_t c = gs_[r]; c < gs_[r + 1]; ++c) search_.usable.reset(c);
+      for (std::uint32_t i = cps[r]; i < cps[r + 1]; ++i) {
+        const ChoiceIndex c = backward_.choice_sources[i];
+        if (!search_.usable.test(c)) continue;
+        search_.usable.reset(c);
+        const StateIndex s = backward_.choice_source_states[i];
+        if (search_.status[s] == kIn && search_.via[s] == c) orphan(s);
+      }
+    }
+    return true;
+  }
+
+  // Orphans with a usable choice into an attached state rejoin (the search then grows from them).
+  void rejoin() {
+    stack_.clear();
+    for (const StateIndex s : search_.orphans) {
+      if (search_.status[s] != kOrphan) continue;
+      for (std::uint32_t c = gs_[s]; c < gs_[s + 1] && search_.status[s] == kOrphan; ++c) {
+        if (!search_.usable.test(c)) continue;
+        for (std::uint32_t j = rs_[c]; j < rs_[c + 1]; ++j) {
+          if (search_.status[cols_[j]] == kIn) {
+            attach(s, c, cols_[j]);
+            break;
+          }
+        }
+      }
+    }
+  }
+
+  std::span<const std::uint32_t> gs_, rs_;
+  std::span<const StateIndex> cols_;
+  const BackwardGraph& backward_;
+  const BitSet& target_;
+  detail::Prob1eSearch& search_;
+  std::vector<StateIndex>& stack_;
+};
+
+}  // namespace
+
 void prob1e(const Model& m, const BitSet* avoid, const BitSet& target, BitSet& out, GraphScratch& g,
             const BitSet* choices) {
   // Greatest fixpoint: U := states with Pmax > 0; repeat V := states that reach target using only
@@ -157,156 +331,18 @@ void prob1e(const Model& m, const BitSet* avoid, const BitSet& target, BitSet& o
     prob1e_rounds(m, avoid, target, out, g, choices);
     return;
   }
-  // U := states with Pmax > 0; repeat: V := the states of U that reach the target by usable choices (all
-  // successors in U); U := V; until stable. Kept decrementally: V is a forest of discovery paths towards
-  // the target (each state records the choice and successor it joined by). When states leave, the choices
-  // into them become unusable, the states that had joined by such a choice are orphaned with everything
-  // discovered through them, and only the orphans search for a new way in. A round then costs what it
-  // changes, not O(transitions of U) again (zeroconf's 30 rounds were 90% of its Prob1E).
-  const auto gs = m.group_start();
-  const auto rs = m.row_start();
-  const auto cols = m.columns();
-  const std::size_t n = m.state_count();
-  const BackwardGraph& backward = backward_choice_graph(m, g);
-  const std::uint32_t* cps = backward.choice_start.data();
-  const ChoiceIndex* cpred = backward.choice_sources.data();
-  const StateIndex* cpred_state = backward.choice_source_states.data();
-  // U: the states that reach the target by allowed choices.
+  // Kept decrementally (DecrementalProb1e): a round then costs what it changes, not O(transitions of U)
+  // again (zeroconf's 30 rounds were 90% of its Prob1E).
+  DecrementalProb1e search(m, target, g);
   BitSet& u = g.other;
   u = target;
-  backward_reach_choices(avoid, target, backward, u, g,
+  backward_reach_choices(avoid, target, backward_choice_graph(m, g), u, g,
                          [&](ChoiceIndex c, StateIndex) { return choices == nullptr || choices->test(c); });
-  // Usable choices: allowed, with every successor in U. When all choices of U are, U is the answer: each
-  // of its states reaches the target, and every step of the way is a usable choice.
-  BitSet& usable = g.internals->prob1e.usable;
-  usable.assign(m.choice_count(), false);
-  bool all_usable = true;
-  u.for_each([&](std::size_t s) {
-    if (target.test(s)) return;
-    for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
-      bool ok = choices == nullptr || choices->test(c);
-      for (std::uint32_t j = rs[c]; j < rs[c + 1] && ok; ++j) ok = u.test(cols[j]);
-      if (ok)
-        usable.set(c);
-      else
-        all_usable = false;
-    }
-  });
-  if (all_usable) {
+  if (search.usable_choices(u, choices, m.choice_count())) {
     out = u;
     return;
   }
-  // status: kOut (not in U), kIn (in V, attached), kOrphan (in U, not attached yet)
-  constexpr std::uint8_t kOut = 0, kIn = 1, kOrphan = 2;
-  constexpr std::uint32_t kNil = std::numeric_limits<std::uint32_t>::max();
-  auto& status = g.internals->prob1e.status;
-  auto& parent = g.internals->prob1e.parent;
-  auto& via = g.internals->prob1e.via;
-  auto& head = g.internals->prob1e.child_head;
-  auto& links = g.internals->prob1e.child_links;
-  auto& orphans = g.internals->prob1e.orphans;
-  status.assign(n, kOut);
-  parent.resize(n);
-  via.resize(n);
-  head.assign(n, kNil);
-  links.clear();
-  orphans.clear();
-  u.for_each([&](std::size_t s) {
-    if (target.test(s)) {
-      status[s] = kIn;
-      via[s] = kNil;
-      return;
-    }
-    status[s] = kOrphan;
-    orphans.push_back(static_cast<StateIndex>(s));
-  });
-  auto& stack = g.stack;
-  auto attach = [&](StateIndex s, ChoiceIndex c, StateIndex t) {
-    status[s] = kIn;
-    parent[s] = t;
-    via[s] = c;
-    links.push_back({s, head[t]});
-    head[t] = static_cast<std::uint32_t>(links.size() - 1);
-    stack.push_back(s);
-  };
-  // Backward search from the attached states on the stack into orphans, through usable choices.
-  auto grow = [&] {
-    while (!stack.empty()) {
-      const StateIndex t = stack.back();
-      stack.pop_back();
-      for (std::uint32_t i = cps[t]; i < cps[t + 1]; ++i) {
-        const ChoiceIndex c = cpred[i];
-        const StateIndex s = cpred_state[i];
-        if (status[s] == kOrphan && usable.test(c)) attach(s, c, t);
-      }
-    }
-  };
-  // Orphans s and every state discovered through it (children whose parent is still that state).
-  auto& work = g.internals->prob1e.work;
-  auto orphan = [&](StateIndex s) {
-    status[s] = kOrphan;
-    orphans.push_back(s);
-    work.clear();
-    work.push_back(s);
-    while (!work.empty()) {
-      const StateIndex x = work.back();
-      work.pop_back();
-      for (std::uint32_t l = head[x]; l != kNil; l = links[l].next) {
-        const StateIndex child = links[l].child;
-        if (status[child] == kIn && parent[child] == x) {
-          status[child] = kOrphan;
-          orphans.push_back(child);
-          work.push_back(child);
-        }
-      }
-      head[x] = kNil;  // all its children are orphans now
-    }
-  };
-  stack.clear();
-  target.for_each([&](std::size_t s) { stack.push_back(static_cast<StateIndex>(s)); });
-  grow();
-  auto& leaving = g.internals->prob1e.leaving;
-  for (;;) {
-    // Orphans that found no way in leave U.
-    leaving.clear();
-    for (const StateIndex s : orphans) {
-      if (status[s] == kOrphan) {
-        status[s] = kOut;
-        leaving.push_back(s);
-      }
-    }
-    orphans.clear();
-    if (leaving.empty()) break;
-    for (const StateIndex r : leaving) {
-      for (std::uint32_t c = gs[r]; c < gs[r + 1]; ++c) usable.reset(c);
-      for (std::uint32_t i = cps[r]; i < cps[r + 1]; ++i) {
-        const ChoiceIndex c = cpred[i];
-        if (!usable.test(c)) continue;
-        usable.reset(c);
-        const StateIndex s = cpred_state[i];
-        if (status[s] == kIn && via[s] == c) orphan(s);
-      }
-    }
-    // Orphans with a usable choice into an attached state rejoin, and the search grows from them.
-    stack.clear();
-    for (const StateIndex s : orphans) {
-      if (status[s] != kOrphan) continue;
-      for (std::uint32_t c = gs[s]; c < gs[s + 1] && status[s] == kOrphan; ++c) {
-        if (!usable.test(c)) continue;
-        for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) {
-          if (status[cols[j]] == kIn) {
-            attach(s, c, cols[j]);
-            break;
-          }
-        }
-      }
-    }
-    grow();
-  }
-  out.assign(n, false);
-  for (std::size_t s = 0; s < n; ++s) {
-    if (status[s] == kIn) out.set(s);
-  }
+  search.run(u, m.state_count(), out);
 }
 
 void prob1a(const Model& m, const BitSet* avoid, const BitSet& target, const BitSet& prob0e_states, BitSet& out,
