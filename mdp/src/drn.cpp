@@ -57,12 +57,18 @@ bool parse_bracket(LineReader& in, std::string_view& rest, std::vector<double>& 
 }
 }  // namespace
 
-Model read_drn(const std::filesystem::path& path) {
-  LineReader in(path);
-  std::string_view line;
-  std::string type;
+namespace {
+
+// What the lines before "@model" say.
+struct DrnHeader {
+  std::string type;  // "DTMC" or "MDP"
   std::vector<std::string> reward_names;
   std::uint64_t states = 0;
+};
+
+DrnHeader read_drn_header(LineReader& in) {
+  DrnHeader h;
+  std::string_view line;
   bool in_model = false;
   std::string pending;  // section header waiting for its value line
   while (!in_model && in.next(line)) {
@@ -71,8 +77,8 @@ Model read_drn(const std::filesystem::path& path) {
       const auto colon = line.find(':');
       std::string_view v = colon == std::string_view::npos ? std::string_view{} : line.substr(colon + 1);
       while (!v.empty() && v.front() == ' ') v.remove_prefix(1);
-      type = std::string(v);
-      if (type != "DTMC" && type != "MDP") in.fail("unsupported model type '" + type + "' (DTMC and MDP are)");
+      h.type = std::string(v);
+      if (h.type != "DTMC" && h.type != "MDP") in.fail("unsupported model type '" + h.type + "' (DTMC and MDP are)");
     } else if (line == "@model") {
       in_model = true;
     } else if (line.front() == '@') {
@@ -80,130 +86,176 @@ Model read_drn(const std::filesystem::path& path) {
     } else if (pending == "@reward_models") {
       Fields f(line);
       std::string_view name;
-      while (f.next(name)) reward_names.emplace_back(name);
+      while (f.next(name)) h.reward_names.emplace_back(name);
       pending.clear();
     } else if (pending == "@nr_states") {
-      if (!parse_uint(line, states)) in.fail("expected the number of states");
+      if (!parse_uint(line, h.states)) in.fail("expected the number of states");
       pending.clear();
     } else {
       pending.clear();
     }
   }
-  if (type.empty()) in.fail("missing '@type'");
+  if (h.type.empty()) in.fail("missing '@type'");
   if (!in_model) in.fail("missing '@model'");
-  if (states == 0) in.fail("missing or zero '@nr_states'");
-  if (states > kMaxEntries) in.fail("model too large for 32-bit indices");
+  if (h.states == 0) in.fail("missing or zero '@nr_states'");
+  if (h.states > kMaxEntries) in.fail("model too large for 32-bit indices");
+  return h;
+}
 
-  // Sized by the states the file lists, not by its header (see read_tra): rewards grow a state at a time
-  // and each label keeps its states until the model is built.
-  ModelBuilder b;
-  std::vector<std::vector<double>> choice_rewards(reward_names.size());
-  std::vector<std::vector<double>> state_rewards(reward_names.size());
-  std::map<std::string, std::vector<StateIndex>> labels;
-  std::vector<std::string> label_order;
-  StateIndex initial = 0;
-  bool have_init = false;
-  std::uint64_t current = 0;
-  bool any_state = false, choice_open = false;
-  std::vector<double> values;
-  auto attributed = [&](auto&& call) {
+// The "@model" section, line by line, into a ModelBuilder, its labels and rewards. Sized by the states the
+// file lists, not by its header (see read_tra): rewards grow a state at a time and each label keeps its
+// states until the model is built.
+class DrnBody {
+ public:
+  DrnBody(LineReader& in, const DrnHeader& header)
+      : in_(in), h_(header), choice_rewards_(header.reward_names.size()), state_rewards_(header.reward_names.size()) {}
+
+  void read() {
+    std::string_view line;
+    while (in_.next(line)) {
+      if (line.substr(0, 2) == "//" || is_blank(line)) continue;
+      Fields f(line);
+      std::string_view word;
+      f.next(word);
+      if (word == "state") {
+        state_line(f);
+      } else if (word == "action") {
+        action_line(f);
+      } else {
+        transition_line(word, f);
+      }
+    }
+    if (!any_state_ || current_ + 1 != h_.states)
+      in_.fail("the header announces " + std::to_string(h_.states) + " states, the file lists " +
+               std::to_string(any_state_ ? current_ + 1 : 0));
+  }
+
+  Model finish() {
+    b_.set_initial_state(initial_);
+    Model m;
+    attributed([&] { b_.finish_into(m); });
+    if (h_.type == "DTMC" && !m.is_dtmc()) throw ModelError(in_.name() + ": a DTMC state has more than one action");
+    for (const auto& name : label_order_) {
+      BitSet holds(m.state_count());
+      for (const StateIndex s : labels_[name]) holds.set(s);
+      m.set_label(name, std::move(holds));
+    }
+    if (!have_init_) {
+      BitSet init(m.state_count());
+      init.set(0);
+      m.set_label("init", std::move(init));
+    }
+    const auto gs = m.group_start();
+    for (std::size_t i = 0; i < h_.reward_names.size(); ++i) {
+      for (std::size_t s = 0; s < m.state_count(); ++s) {
+        for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) choice_rewards_[i][c] += state_rewards_[i][s];
+      }
+      m.add_reward(RewardStructure{h_.reward_names[i], std::move(choice_rewards_[i])});
+    }
+    return m;
+  }
+
+ private:
+  template <class Call>
+  void attributed(Call&& call) {
     try {
       call();
     } catch (const ModelError& e) {
-      in.fail(e.what());
-    }
-  };
-  while (in.next(line)) {
-    if (line.substr(0, 2) == "//" || is_blank(line)) continue;
-    Fields f(line);
-    std::string_view word;
-    f.next(word);
-    if (word == "state") {
-      const std::uint64_t s = field_uint(in, f, "the state index");
-      if (s != (any_state ? current + 1 : 0))
-        in.fail("states must be listed in order 0, 1, ...; found " + std::to_string(s));
-      check_state(in, s, states, "state");
-      attributed([&] { b.add_state(); });
-      for (auto& r : state_rewards) r.push_back(0.0);  // index s: states come in order
-      current = s;
-      any_state = true;
-      choice_open = false;
-      std::string_view rest = f.rest();
-      if (parse_bracket(in, rest, values)) {
-        if (values.size() != reward_names.size())
-          in.fail("expected " + std::to_string(reward_names.size()) + " state rewards");
-        for (std::size_t i = 0; i < values.size(); ++i) state_rewards[i][s] = values[i];
-      }
-      Fields lf(rest);
-      std::string_view label;
-      while (lf.next(label)) {
-        std::string name(label);
-        if (name.size() >= 2 && name.front() == '"' && name.back() == '"') name = name.substr(1, name.size() - 2);
-        if (name == "init") {
-          if (have_init) in.fail("a second initial state");
-          initial = static_cast<StateIndex>(s);
-          have_init = true;
-        }
-        auto [it, inserted] = labels.try_emplace(name);
-        if (inserted) label_order.push_back(name);
-        it->second.push_back(static_cast<StateIndex>(s));
-      }
-    } else if (word == "action") {
-      if (!any_state) in.fail("'action' before any 'state'");
-      std::string_view action;
-      if (!f.next(action)) in.fail("missing the action name");
-      std::string_view rest = f.rest();
-      std::vector<double> rew;
-      if (parse_bracket(in, rest, rew) && rew.size() != reward_names.size()) {
-        in.fail("expected " + std::to_string(reward_names.size()) + " action rewards");
-      }
-      attributed([&] { b.add_choice(type == "MDP" ? action : std::string_view{}); });
-      for (std::size_t i = 0; i < reward_names.size(); ++i) choice_rewards[i].push_back(i < rew.size() ? rew[i] : 0.0);
-      choice_open = true;
-    } else {
-      // "t : p"
-      std::uint64_t t = 0;
-      if (!parse_uint(word, t))
-        in.fail("expected 'state', 'action' or 'target : probability', found '" + std::string(word) + "'");
-      std::string_view colon;
-      if (!f.next(colon) || colon != ":") in.fail("expected ':' after the target state");
-      const double p = field_double(in, f, "the probability");
-      no_more(in, f);
-      check_state(in, t, states, "target state");
-      if (!choice_open) {
-        if (type != "DTMC") in.fail("transition before any 'action' of the state");
-        attributed([&] { b.add_choice(); });
-        for (auto& cr : choice_rewards) cr.push_back(0.0);
-        choice_open = true;
-      }
-      attributed([&] { b.add_transition(static_cast<StateIndex>(t), p); });
+      in_.fail(e.what());
     }
   }
-  if (!any_state || current + 1 != states)
-    in.fail("the header announces " + std::to_string(states) + " states, the file lists " +
-            std::to_string(any_state ? current + 1 : 0));
-  b.set_initial_state(initial);
-  Model m;
-  attributed([&] { b.finish_into(m); });
-  if (type == "DTMC" && !m.is_dtmc()) throw ModelError(in.name() + ": a DTMC state has more than one action");
-  for (const auto& name : label_order) {
-    BitSet holds(m.state_count());
-    for (const StateIndex s : labels[name]) holds.set(s);
-    m.set_label(name, std::move(holds));
-  }
-  if (!have_init) {
-    BitSet init(m.state_count());
-    init.set(0);
-    m.set_label("init", std::move(init));
-  }
-  const auto gs = m.group_start();
-  for (std::size_t i = 0; i < reward_names.size(); ++i) {
-    for (std::size_t s = 0; s < m.state_count(); ++s) {
-      for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) choice_rewards[i][c] += state_rewards[i][s];
+
+  // "state s [rewards] labels"
+  void state_line(Fields& f) {
+    const std::uint64_t s = field_uint(in_, f, "the state index");
+    if (s != (any_state_ ? current_ + 1 : 0))
+      in_.fail("states must be listed in order 0, 1, ...; found " + std::to_string(s));
+    check_state(in_, s, h_.states, "state");
+    attributed([&] { b_.add_state(); });
+    for (auto& r : state_rewards_) r.push_back(0.0);  // index s: states come in order
+    current_ = s;
+    any_state_ = true;
+    choice_open_ = false;
+    std::string_view rest = f.rest();
+    if (parse_bracket(in_, rest, values_)) {
+      if (values_.size() != h_.reward_names.size())
+        in_.fail("expected " + std::to_string(h_.reward_names.size()) + " state rewards");
+      for (std::size_t i = 0; i < values_.size(); ++i) state_rewards_[i][s] = values_[i];
     }
-    m.add_reward(RewardStructure{reward_names[i], std::move(choice_rewards[i])});
+    Fields lf(rest);
+    std::string_view label;
+    while (lf.next(label)) add_label(label, s);
   }
-  return m;
+
+  void add_label(std::string_view label, std::uint64_t s) {
+    std::string name(label);
+    if (name.size() >= 2 && name.front() == '"' && name.back() == '"') name = name.substr(1, name.size() - 2);
+    if (name == "init") {
+      if (have_init_) in_.fail("a second initial state");
+      initial_ = static_cast<StateIndex>(s);
+      have_init_ = true;
+    }
+    auto [it, inserted] = labels_.try_emplace(name);
+    if (inserted) label_order_.push_back(name);
+    it->second.push_back(static_cast<StateIndex>(s));
+  }
+
+  // "action a [rewards]"
+  void action_line(Fields& f) {
+    if (!any_state_) in_.fail("'action' before any 'state'");
+    std::string_view action;
+    if (!f.next(action)) in_.fail("missing the action name");
+    std::string_view rest = f.rest();
+    std::vector<double> rew;
+    if (parse_bracket(in_, rest, rew) && rew.size() != h_.reward_names.size()) {
+      in_.fail("expected " + std::to_string(h_.reward_names.size()) + " action rewards");
+    }
+    attributed([&] { b_.add_choice(h_.type == "MDP" ? action : std::string_view{}); });
+    for (std::size_t i = 0; i < h_.reward_names.size(); ++i)
+      choice_rewards_[i].push_back(i < rew.size() ? rew[i] : 0.0);
+    choice_open_ = true;
+  }
+
+  // "t : p"
+  void transition_line(std::string_view word, Fields& f) {
+    std::uint64_t t = 0;
+    if (!parse_uint(word, t))
+      in_.fail("expected 'state', 'action' or 'target : probability', found '" + std::string(word) + "'");
+    std::string_view colon;
+    if (!f.next(colon) || colon != ":") in_.fail("expected ':' after the target state");
+    const double p = field_double(in_, f, "the probability");
+    no_more(in_, f);
+    check_state(in_, t, h_.states, "target state");
+    if (!choice_open_) {
+      if (h_.type != "DTMC") in_.fail("transition before any 'action' of the state");
+      attributed([&] { b_.add_choice(); });
+      for (auto& cr : choice_rewards_) cr.push_back(0.0);
+      choice_open_ = true;
+    }
+    attributed([&] { b_.add_transition(static_cast<StateIndex>(t), p); });
+  }
+
+  LineReader& in_;
+  const DrnHeader& h_;
+  ModelBuilder b_;
+  std::vector<std::vector<double>> choice_rewards_, state_rewards_;
+  std::map<std::string, std::vector<StateIndex>> labels_;
+  std::vector<std::string> label_order_;
+  StateIndex initial_ = 0;
+  bool have_init_ = false;
+  std::uint64_t current_ = 0;
+  bool any_state_ = false, choice_open_ = false;
+  std::vector<double> values_;
+};
+
+}  // namespace
+
+Model read_drn(const std::filesystem::path& path) {
+  LineReader in(path);
+  const DrnHeader header = read_drn_header(in);
+  DrnBody body(in, header);
+  body.read();
+  return body.finish();
 }
 
 void write_drn(std::ostream& out, const Model& m) {
