@@ -370,13 +370,10 @@ void resolve(Expression& e, const ModelDefinition& model, const std::vector<Extr
   type_check(e, types_of(model, &extra_constants), file);
 }
 
-ModelDefinition check_model(ModelFile f) {
-  const std::string file = f.name;
-  ModelDefinition d;
-  d.name = file;
-  d.source = f.source;
+namespace {
 
-  // Model types and constructs carepath does not build.
+// The model types and constructs carepath does not build.
+void refuse_unsupported(const ModelFile& f, const std::string& file) {
   if (f.keyword && !kind_of_model_keyword(*f.keyword).empty()) {
     fail(file, f.keyword_position,
          "model type '" + kind_of_model_keyword(*f.keyword) +
@@ -395,13 +392,10 @@ ModelDefinition check_model(ModelFile f) {
     if (m.has_invariant) fail(file, m.position, "module invariants (PTAs) are not supported");
   }
   if (f.modules.empty()) fail(file, Position{1, 1}, "the model has no module");
+}
 
-  // Formulas, then renamed modules (PRISM expands formulas before renaming).
-  expand_all_formulas(f);
-  d.formulas = f.formulas;
-  expand_renamed_modules(f);
-
-  // Names: one meaning each.
+// Names: one meaning each.
+void claim_names(const ModelFile& f, const std::string& file) {
   std::map<std::string, std::string, std::less<>> used;  // name -> what it is
   auto claim = [&](const std::string& name, const std::string& what, Position at) {
     const auto [it, inserted] = used.emplace(name, what);
@@ -430,8 +424,10 @@ ModelDefinition check_model(ModelFile f) {
         fail(file, r.position, "reward structure \"" + r.name + "\" is defined twice");
     }
   }
+}
 
-  // Constants: declared in file order, resolved against each other only, evaluated in dependency order.
+// Constants: declared in file order, resolved against each other only, evaluated in dependency order.
+void define_constants(ModelFile& f, ModelDefinition& d, const std::string& file) {
   for (auto& c : f.constants) {
     d.constants.push_back(ModelDefinition::Constant{c.name, c.type, std::nullopt, c.position});
     if (!c.value) d.undefined.push_back(UndefinedConstant{c.name, c.type});
@@ -461,15 +457,19 @@ ModelDefinition check_model(ModelFile f) {
     };
     for (std::size_t i = 0; i < d.constants.size(); ++i) order(i);
   }
-  const TypeContext types = types_of(d, nullptr);
+}
+
+void check_constant_types(ModelDefinition& d, const TypeContext& types, const std::string& file) {
   for (auto& c : d.constants) {
     if (!c.value) continue;
     type_check(*c.value, types, file);
     expect_type(file, *c.value, c.type,
                 [&] { return "constant " + c.name + " (declared " + std::string(type_name(c.type)) + ")"; });
   }
+}
 
-  // Variables: globals, then each module's.
+// Variables: globals, then each module's.
+void define_variables(const ModelFile& f, ModelDefinition& d, const TypeContext& types, const std::string& file) {
   auto add_variable = [&](const VariableDecl& v, std::int32_t module) {
     d.variables.push_back(ModelDefinition::Variable{v.name, v.kind, v.low, v.high, v.init, module, v.position});
   };
@@ -504,9 +504,11 @@ ModelDefinition check_model(ModelFile f) {
       }
     }
   }
+}
 
-  // Actions, in PRISM's order: first use, module by module, command by command; then those a system's
-  // renaming introduces.
+// Actions, in PRISM's order: first use, module by module, command by command; then those a system's
+// renaming introduces.
+void define_actions(ModelFile& f, ModelDefinition& d, const std::string& file) {
   for (const auto& m : f.modules) {
     for (const auto& c : m.commands) {
       if (!c.action.empty() && std::find(d.actions.begin(), d.actions.end(), c.action) == d.actions.end())
@@ -525,9 +527,40 @@ ModelDefinition check_model(ModelFile f) {
     d.system = std::move(f.system);
   }
   d.index_actions();
+}
 
-  // Modules: commands resolved and checked.
-  Names names{&d, nullptr, true, ""};
+// Modules: commands resolved and checked. Returns whether some update has a probability (or rate).
+// An update's assignments: each to a variable this module may update, once, with a value of its type.
+void check_assignments(Update& u, std::size_t mi, const Command& c, const ModelFile& f, const ModelDefinition& d,
+                       const Names& names, const TypeContext& types, const std::string& file) {
+  const Module& m = f.modules[mi];
+  std::vector<std::int32_t> assigned;  // an update assigns a few variables
+  for (auto& a : u.assignments) {
+    a.variable_index = d.find_variable(a.variable);
+    if (a.variable_index < 0) fail(file, a.position, "update of " + a.variable + "', which is not a variable");
+    const auto& var = d.variables[static_cast<std::size_t>(a.variable_index)];
+    if (var.module >= 0 && static_cast<std::size_t>(var.module) != mi) {
+      fail(file, a.position,
+           "module " + m.name + " cannot update variable " + a.variable + " of module " +
+               f.modules[static_cast<std::size_t>(var.module)].name);
+    }
+    if (var.module < 0 && !c.action.empty()) {
+      fail(file, a.position,
+           "a synchronising command ([" + c.action + "]) cannot update global variable " + a.variable);
+    }
+    if (std::find(assigned.begin(), assigned.end(), a.variable_index) != assigned.end()) {
+      fail(file, a.position, "variable " + a.variable + " is updated twice in one update");
+    }
+    assigned.push_back(a.variable_index);
+    resolve_names(a.value, names, file);
+    type_check(a.value, types, file);
+    expect_type(file, a.value, var.kind == VariableDecl::Kind::kBool ? ValueType::kBool : ValueType::kInt,
+                [&] { return "the new value of " + a.variable; });
+  }
+}
+
+bool define_modules(ModelFile& f, ModelDefinition& d, const Names& names, const TypeContext& types,
+                    const std::string& file) {
   bool any_probability = false;
   for (std::size_t mi = 0; mi < f.modules.size(); ++mi) {
     Module& m = f.modules[mi];
@@ -551,29 +584,7 @@ ModelDefinition check_model(ModelFile f) {
           type_check(*u.probability, types, file);
           expect_type(file, *u.probability, ValueType::kDouble, [&] { return "a probability or rate"; });
         }
-        std::vector<std::int32_t> assigned;  // an update assigns a few variables
-        for (auto& a : u.assignments) {
-          a.variable_index = d.find_variable(a.variable);
-          if (a.variable_index < 0) fail(file, a.position, "update of " + a.variable + "', which is not a variable");
-          const auto& var = d.variables[static_cast<std::size_t>(a.variable_index)];
-          if (var.module >= 0 && static_cast<std::size_t>(var.module) != mi) {
-            fail(file, a.position,
-                 "module " + m.name + " cannot update variable " + a.variable + " of module " +
-                     f.modules[static_cast<std::size_t>(var.module)].name);
-          }
-          if (var.module < 0 && !c.action.empty()) {
-            fail(file, a.position,
-                 "a synchronising command ([" + c.action + "]) cannot update global variable " + a.variable);
-          }
-          if (std::find(assigned.begin(), assigned.end(), a.variable_index) != assigned.end()) {
-            fail(file, a.position, "variable " + a.variable + " is updated twice in one update");
-          }
-          assigned.push_back(a.variable_index);
-          resolve_names(a.value, names, file);
-          type_check(a.value, types, file);
-          expect_type(file, a.value, var.kind == VariableDecl::Kind::kBool ? ValueType::kBool : ValueType::kInt,
-                      [&] { return "the new value of " + a.variable; });
-        }
+        check_assignments(u, mi, c, f, d, names, types, file);
       }
       cd.updates = std::move(c.updates);
       if (cd.action != 0 && std::find(def.alphabet.begin(), def.alphabet.end(), cd.action) == def.alphabet.end())
@@ -584,23 +595,25 @@ ModelDefinition check_model(ModelFile f) {
     d.modules.push_back(std::move(def));
   }
 
-  // Model type: as declared, or PRISM's guess (an LTS when no command has a probability, else an MDP).
-  if (f.keyword) {
-    switch (*f.keyword) {
-      case ModelKeyword::kDtmc:
-        d.type = ModelType::kDtmc;
-        break;
-      case ModelKeyword::kCtmc:
-        d.type = ModelType::kCtmc;
-        break;
-      default:
-        d.type = ModelType::kMdp;
-        break;
-    }
-  } else {
-    d.type = any_probability ? ModelType::kMdp : ModelType::kLts;
-  }
+  return any_probability;
+}
 
+// Model type: as declared, or PRISM's guess (an LTS when no command has a probability, else an MDP).
+ModelType model_type(const ModelFile& f, bool any_probability) {
+  if (!f.keyword) return any_probability ? ModelType::kMdp : ModelType::kLts;
+  switch (*f.keyword) {
+    case ModelKeyword::kDtmc:
+      return ModelType::kDtmc;
+    case ModelKeyword::kCtmc:
+      return ModelType::kCtmc;
+    default:
+      return ModelType::kMdp;
+  }
+}
+
+// Labels, reward structures, init ... endinit and the formulas kept for properties.
+void define_labels_and_rewards(ModelFile& f, ModelDefinition& d, const Names& names, const TypeContext& types,
+                               const std::string& file) {
   for (auto& l : f.labels) {
     resolve_names(l.expression, names, file);
     type_check(l.expression, types, file);
@@ -648,6 +661,30 @@ ModelDefinition check_model(ModelFile f) {
     resolve_names(fm.expression, names, file);
     type_check(fm.expression, types, file);
   }
+}
+
+}  // namespace
+
+ModelDefinition check_model(ModelFile f) {
+  const std::string file = f.name;
+  ModelDefinition d;
+  d.name = file;
+  d.source = f.source;
+  refuse_unsupported(f, file);
+  // Formulas, then renamed modules (PRISM expands formulas before renaming).
+  expand_all_formulas(f);
+  d.formulas = f.formulas;
+  expand_renamed_modules(f);
+  claim_names(f, file);
+  define_constants(f, d, file);
+  const TypeContext types = types_of(d, nullptr);
+  check_constant_types(d, types, file);
+  define_variables(f, d, types, file);
+  define_actions(f, d, file);
+  const Names names{&d, nullptr, true, ""};
+  const bool any_probability = define_modules(f, d, names, types, file);
+  d.type = model_type(f, any_probability);
+  define_labels_and_rewards(f, d, names, types, file);
   return d;
 }
 
