@@ -97,6 +97,22 @@ class Builder {
   void append(const SuccessorBuffer& b);
   void write_model(BuiltModel& out) const;
   void write_labels_and_rewards(BuiltModel& out) const;
+  struct RewardPlan {  // a reward structure's items, compiled
+    std::vector<StateFunction> guards, values;
+    std::vector<std::uint8_t> transition;
+    std::vector<std::uint32_t> action;
+    bool has_transition = false;
+  };
+  struct RewardScratch {  // one state's items: their values, whether their guards hold, the state reward
+    std::vector<double> value;
+    std::vector<std::uint8_t> holds;
+    double state_reward = 0.0;
+  };
+  std::vector<RewardPlan> compile_reward_plans() const;
+  void evaluate_items(const RewardPlan& plan, std::size_t r, const std::int32_t* state, bool fixed_deadlock,
+                      RewardScratch& scratch) const;
+  void reward_state(const Model& model, const RewardPlan& plan, const RewardScratch& scratch, std::uint32_t s,
+                    RewardStructure& rew) const;
 
   const ModelDefinition& d_;
   BuildOptions options_;
@@ -329,25 +345,71 @@ void Builder::write_model(BuiltModel& out) const {
   if (model_.type == ModelType::kCtmc) out.model.set_rates(std::move(rates), std::move(exit_rates));
 }
 
-void Builder::write_labels_and_rewards(BuiltModel& out) const {
-  Model& model = out.model;
-  const auto n = static_cast<std::uint32_t>(order_.size());
-  BitSet init(n), deadlock(n);
-  for (const std::uint32_t i : initial_) init.set(rank_[i]);
-  for (std::uint32_t i = 0; i < n; ++i) {
-    if (deadlock_[i] != 0) deadlock.set(rank_[i]);
+// Per state: each item's value where its guard holds (for the transition rewards), and their state reward.
+void Builder::evaluate_items(const RewardPlan& plan, std::size_t r, const std::int32_t* state, bool fixed_deadlock,
+                             RewardScratch& scratch) const {
+  const std::size_t items = plan.guards.size();
+  scratch.value.assign(items, 0.0);
+  scratch.holds.assign(items, 0);
+  scratch.state_reward = 0.0;
+  for (std::size_t i = 0; i < items; ++i) {
+    if (plan.transition[i] != 0 && fixed_deadlock) continue;  // no reward on a fixed deadlock's loop (ConstructRewards)
+    bool holds = false;
+    if (!plan.guards[i].boolean(state, holds)) model_.function_fault(plan.guards[i], "a reward guard", nullptr, state);
+    if (!holds) continue;
+    double v = 0.0;
+    if (!plan.values[i].real(state, v)) model_.function_fault(plan.values[i], "a reward", nullptr, state);
+    if (!std::isfinite(v)) {
+      model_.fail(d_.rewards[r].items[i].position, "the reward " + to_string(plan.values[i].expression()) + " is " +
+                                                       Value::of_double(v).to_string() + " (not finite) in state " +
+                                                       model_.describe_state(state));
+    }
+    scratch.holds[i] = 1;
+    scratch.value[i] = v;
+    if (plan.transition[i] == 0) scratch.state_reward += v;
   }
-  std::vector<StateFunction> labels;
-  for (const auto& l : d_.labels) labels.push_back(model_.compile(l.expression, "label", l.name));
-  std::vector<BitSet> label_sets(labels.size(), BitSet(n));
+}
 
-  struct Plan {  // a reward structure's items, compiled
-    std::vector<StateFunction> guards, values;
-    std::vector<std::uint8_t> transition;
-    std::vector<std::uint32_t> action;
-    bool has_transition = false;
+// State s's rewards in one structure: its state reward, and per choice (or, for a chain, per transition)
+// PRISM's sum of every item whose action is the choice's (or transition's) and whose guard holds.
+void Builder::reward_state(const Model& model, const RewardPlan& plan, const RewardScratch& scratch, std::uint32_t s,
+                           RewardStructure& rew) const {
+  const auto gs = model.group_start();
+  const auto rs = model.row_start();
+  const bool chain = model_.is_chain();
+  const bool ctmc = model_.type == ModelType::kCtmc;
+  const double state_reward = scratch.state_reward;
+  rew.state_reward[s] = state_reward;
+  auto action_reward = [&](std::uint32_t action) {
+    double sum = 0.0;
+    for (std::size_t i = 0; i < plan.guards.size(); ++i) {
+      if (plan.transition[i] != 0 && scratch.holds[i] != 0 && plan.action[i] == action) sum += scratch.value[i];
+    }
+    return sum;
   };
-  std::vector<Plan> plans(d_.rewards.size());
+  const auto choice_actions = model.action_ids();
+  for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
+    if (!chain) {
+      const double t = plan.has_transition ? action_reward(choice_actions.empty() ? 0 : choice_actions[c]) : 0.0;
+      rew.transition_reward[c] = t;
+      rew.choice_reward[c] = state_reward + t;
+      continue;
+    }
+    const auto transition_actions = model.transition_action_ids();
+    double expected = 0.0;
+    for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) {
+      const double t = plan.has_transition ? action_reward(transition_actions[j]) : 0.0;
+      rew.transition_reward[j] = t;
+      expected += (ctmc ? model.rates()[j] : model.values()[j]) * t;
+    }
+    // A CTMC's reward per visit of its embedded DTMC: (state rate reward + sum of rate * reward) / exit rate.
+    rew.choice_reward[c] = ctmc ? (state_reward + expected) / model.exit_rates()[s] : state_reward + expected;
+  }
+}
+
+// The reward structures' items, compiled.
+std::vector<Builder::RewardPlan> Builder::compile_reward_plans() const {
+  std::vector<RewardPlan> plans(d_.rewards.size());
   for (std::size_t r = 0; r < d_.rewards.size(); ++r) {
     const auto& def = d_.rewards[r];
     const std::string what = "reward structure " + (def.name.empty() ? std::to_string(r + 1) : "\"" + def.name + "\"");
@@ -359,15 +421,22 @@ void Builder::write_labels_and_rewards(BuiltModel& out) const {
       plans[r].has_transition = plans[r].has_transition || item.transition;
     }
   }
-  const auto gs = model.group_start();
-  const auto rs = model.row_start();
-  const auto values = model.values();
-  const auto rates = model.rates();
-  const auto exit_rates = model.exit_rates();
-  const auto choice_actions = model.action_ids();
-  const auto transition_actions = model.transition_action_ids();
+  return plans;
+}
+
+void Builder::write_labels_and_rewards(BuiltModel& out) const {
+  Model& model = out.model;
+  const auto n = static_cast<std::uint32_t>(order_.size());
+  BitSet init(n), deadlock(n);
+  for (const std::uint32_t i : initial_) init.set(rank_[i]);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    if (deadlock_[i] != 0) deadlock.set(rank_[i]);
+  }
+  std::vector<StateFunction> labels;
+  for (const auto& l : d_.labels) labels.push_back(model_.compile(l.expression, "label", l.name));
+  std::vector<BitSet> label_sets(labels.size(), BitSet(n));
+  const std::vector<RewardPlan> plans = compile_reward_plans();
   const bool chain = model_.is_chain();
-  const bool ctmc = model_.type == ModelType::kCtmc;
   std::vector<RewardStructure> rewards(d_.rewards.size());
   for (std::size_t r = 0; r < rewards.size(); ++r) {
     rewards[r].name = d_.rewards[r].name;
@@ -378,8 +447,7 @@ void Builder::write_labels_and_rewards(BuiltModel& out) const {
   // Slices of states on 64-state boundaries, so that threads never share a label's bit word.
   parallel_slices(threads_, 0, n, 64, [&](unsigned, std::uint64_t begin, std::uint64_t end) {
     std::vector<std::int32_t> state(model_.codec.variables());
-    std::vector<double> item_value;
-    std::vector<std::uint8_t> item_holds;
+    RewardScratch scratch;
     for (auto s = static_cast<std::uint32_t>(begin); s < end; ++s) {
       model_.codec.decode(store_.state(order_[s]), state.data());
       for (std::size_t l = 0; l < labels.size(); ++l) {
@@ -389,58 +457,8 @@ void Builder::write_labels_and_rewards(BuiltModel& out) const {
         if (holds) label_sets[l].set(s);
       }
       for (std::size_t r = 0; r < plans.size(); ++r) {
-        const Plan& plan = plans[r];
-        RewardStructure& rew = rewards[r];
-        const std::size_t items = plan.guards.size();
-        item_value.assign(items, 0.0);
-        item_holds.assign(items, 0);
-        double state_reward = 0.0;
-        const bool fixed_deadlock = deadlock.test(s);
-        for (std::size_t i = 0; i < items; ++i) {
-          if (plan.transition[i] != 0 && fixed_deadlock)
-            continue;  // no reward on a fixed deadlock's loop (ConstructRewards)
-          bool holds = false;
-          if (!plan.guards[i].boolean(state.data(), holds))
-            model_.function_fault(plan.guards[i], "a reward guard", nullptr, state.data());
-          if (!holds) continue;
-          double v = 0.0;
-          if (!plan.values[i].real(state.data(), v))
-            model_.function_fault(plan.values[i], "a reward", nullptr, state.data());
-          if (!std::isfinite(v)) {
-            model_.fail(d_.rewards[r].items[i].position, "the reward " + to_string(plan.values[i].expression()) +
-                                                             " is " + Value::of_double(v).to_string() +
-                                                             " (not finite) in state " +
-                                                             model_.describe_state(state.data()));
-          }
-          item_holds[i] = 1;
-          item_value[i] = v;
-          if (plan.transition[i] == 0) state_reward += v;
-        }
-        rew.state_reward[s] = state_reward;
-        // PRISM sums every item whose action is the choice's (or transition's) and whose guard holds.
-        auto action_reward = [&](std::uint32_t action) {
-          double sum = 0.0;
-          for (std::size_t i = 0; i < items; ++i) {
-            if (plan.transition[i] != 0 && item_holds[i] != 0 && plan.action[i] == action) sum += item_value[i];
-          }
-          return sum;
-        };
-        for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
-          if (!chain) {
-            const double t = plan.has_transition ? action_reward(choice_actions.empty() ? 0 : choice_actions[c]) : 0.0;
-            rew.transition_reward[c] = t;
-            rew.choice_reward[c] = state_reward + t;
-            continue;
-          }
-          double expected = 0.0;
-          for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) {
-            const double t = plan.has_transition ? action_reward(transition_actions[j]) : 0.0;
-            rew.transition_reward[j] = t;
-            expected += (ctmc ? rates[j] : values[j]) * t;
-          }
-          // A CTMC's reward per visit of its embedded DTMC: (state rate reward + sum of rate * reward) / exit rate.
-          rew.choice_reward[c] = ctmc ? (state_reward + expected) / exit_rates[s] : state_reward + expected;
-        }
+        evaluate_items(plans[r], r, state.data(), deadlock.test(s), scratch);
+        reward_state(model, plans[r], scratch, s, rewards[r]);
       }
     }
   });
