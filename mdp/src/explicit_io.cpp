@@ -259,45 +259,75 @@ void read_trew(const std::filesystem::path& path, const Model& m, std::map<std::
 
 // A .sta file: "(v1,v2,...)", then "s:(value,value,...)" for every state in order, each value an integer
 // or true/false (a variable keeps its kind across states).
+// A .sta part "(...)": what is inside the parentheses.
+std::string_view inside_parentheses(LineReader& in, std::string_view text, const char* what) {
+  const auto open = text.find_first_not_of(" \t");
+  const auto close = text.find_last_not_of(" \t");
+  if (open == std::string_view::npos || text[open] != '(' || text[close] != ')') {
+    in.fail(std::string("expected ") + what + " in parentheses, found '" + std::string(text) + "'");
+  }
+  return text.substr(open + 1, close - open - 1);
+}
+
+// The comma-separated, trimmed parts of text into `parts` (reused line after line: no allocation per state).
+void split_commas(std::string_view text, std::vector<std::string_view>& parts) {
+  parts.clear();
+  for (std::size_t from = 0;;) {
+    const auto comma = text.find(',', from);
+    std::string_view part = text.substr(from, comma == std::string_view::npos ? std::string_view::npos : comma - from);
+    const auto first = part.find_first_not_of(" \t");
+    part = first == std::string_view::npos ? std::string_view{}
+                                           : part.substr(first, part.find_last_not_of(" \t") - first + 1);
+    parts.push_back(part);
+    if (comma == std::string_view::npos) return;
+    from = comma + 1;
+  }
+}
+
+enum class StaKind : std::uint8_t { kUnknown, kInteger, kBoolean };
+
+// One state's values into v.values, each an integer or true/false, of the kind the variable had before.
+void read_sta_values(LineReader& in, const std::vector<std::string_view>& values, StateValuations& v,
+                     std::vector<StaKind>& kinds) {
+  const std::size_t width = v.variables.size();
+  if (values.size() != width)
+    in.fail("expected " + std::to_string(width) + " values, found " + std::to_string(values.size()));
+  for (std::size_t i = 0; i < width; ++i) {
+    const std::string_view text = values[i];
+    std::int64_t value = 0;
+    StaKind kind = StaKind::kBoolean;
+    if (text == "true" || text == "false") {
+      value = text == "true" ? 1 : 0;
+    } else {
+      kind = StaKind::kInteger;
+      if (!detail::parse_int(text, value)) {
+        in.fail("expected an integer, true or false for variable '" + v.variables[i] + "', found '" +
+                std::string(text) + "'");
+      }
+    }
+    if (kinds[i] != StaKind::kUnknown && kinds[i] != kind) {
+      in.fail("variable '" + v.variables[i] + "' is " + (kinds[i] == StaKind::kBoolean ? "boolean" : "an integer") +
+              " in the states before, found '" + std::string(text) + "'");
+    }
+    kinds[i] = kind;
+    v.values.push_back(value);
+  }
+}
+
 void read_sta(const std::filesystem::path& path, Model& m) {
   LineReader in(path);
   const std::string_view head = header_line(in, nullptr);
-  auto inside_parentheses = [&](std::string_view text, const char* what) {
-    const auto open = text.find_first_not_of(" \t");
-    const auto close = text.find_last_not_of(" \t");
-    if (open == std::string_view::npos || text[open] != '(' || text[close] != ')') {
-      in.fail(std::string("expected ") + what + " in parentheses, found '" + std::string(text) + "'");
-    }
-    return text.substr(open + 1, close - open - 1);
-  };
-  // The comma-separated, trimmed parts of text into `parts` (reused line after line: no allocation per state).
-  auto split = [](std::string_view text, std::vector<std::string_view>& parts) {
-    parts.clear();
-    for (std::size_t from = 0;;) {
-      const auto comma = text.find(',', from);
-      std::string_view part =
-          text.substr(from, comma == std::string_view::npos ? std::string_view::npos : comma - from);
-      const auto first = part.find_first_not_of(" \t");
-      part = first == std::string_view::npos ? std::string_view{}
-                                             : part.substr(first, part.find_last_not_of(" \t") - first + 1);
-      parts.push_back(part);
-      if (comma == std::string_view::npos) return;
-      from = comma + 1;
-    }
-  };
   StateValuations v;
   std::vector<std::string_view> parts;
-  split(inside_parentheses(head, "the variable names"), parts);
+  split_commas(inside_parentheses(in, head, "the variable names"), parts);
   for (const std::string_view name : parts) {
     if (!detail::is_identifier(name)) in.fail("'" + std::string(name) + "' is not a variable name");
     if (v.variable_index(name) != StateValuations::kNoVariable)
       in.fail("variable '" + std::string(name) + "' is named twice");
     v.variables.emplace_back(name);
   }
-  const std::size_t width = v.variables.size();
-  enum class Kind : std::uint8_t { kUnknown, kInteger, kBoolean };
-  std::vector<Kind> kinds(width, Kind::kUnknown);
-  v.values.reserve(width * m.state_count());
+  std::vector<StaKind> kinds(v.variables.size(), StaKind::kUnknown);
+  v.values.reserve(v.variables.size() * m.state_count());
   std::uint64_t expected = 0;
   std::string_view line;
   while (in.next(line)) {
@@ -309,37 +339,15 @@ void read_sta(const std::filesystem::path& path, Model& m) {
       in.fail("states must be listed in order 0, 1, ...; expected " + std::to_string(expected) + ", found " +
               std::to_string(s));
     check_state(in, s, m.state_count(), "state");
-    split(inside_parentheses(line.substr(colon + 1), "the state's values"), parts);
-    const std::vector<std::string_view>& values = parts;
-    if (values.size() != width)
-      in.fail("expected " + std::to_string(width) + " values, found " + std::to_string(values.size()));
-    for (std::size_t i = 0; i < width; ++i) {
-      const std::string_view text = values[i];
-      std::int64_t value = 0;
-      Kind kind = Kind::kBoolean;
-      if (text == "true" || text == "false") {
-        value = text == "true" ? 1 : 0;
-      } else {
-        kind = Kind::kInteger;
-        if (!detail::parse_int(text, value)) {
-          in.fail("expected an integer, true or false for variable '" + v.variables[i] + "', found '" +
-                  std::string(text) + "'");
-        }
-      }
-      if (kinds[i] != Kind::kUnknown && kinds[i] != kind) {
-        in.fail("variable '" + v.variables[i] + "' is " + (kinds[i] == Kind::kBoolean ? "boolean" : "an integer") +
-                " in the states before, found '" + std::string(text) + "'");
-      }
-      kinds[i] = kind;
-      v.values.push_back(value);
-    }
+    split_commas(inside_parentheses(in, line.substr(colon + 1), "the state's values"), parts);
+    read_sta_values(in, parts, v, kinds);
     ++expected;
   }
   if (expected != m.state_count()) {
     throw ModelError(in.name() + ": lists " + std::to_string(expected) + " states, the model has " +
                      std::to_string(m.state_count()));
   }
-  for (const Kind kind : kinds) v.is_boolean.push_back(kind == Kind::kBoolean ? 1 : 0);
+  for (const StaKind kind : kinds) v.is_boolean.push_back(kind == StaKind::kBoolean ? 1 : 0);
   m.set_state_valuations(std::move(v));
 }
 
