@@ -312,9 +312,120 @@ bool reads_variables(const Expression& e) {
   return false;
 }
 
+namespace {
+
+// The type of each kind of node, its operands' types known (type_check's cases).
+void type_unary(Expression& e, const std::string& file) {
+  if (e.op == Operator::kNot) {
+    if (e.operands[0].type != ValueType::kBool)
+      type_error(
+          file, e,
+          "'!' needs a boolean, but " + quoted(e.operands[0]) + " is " + std::string(type_name(e.operands[0].type)));
+    e.type = ValueType::kBool;
+  } else {
+    if (!numeric(e.operands[0].type))
+      type_error(file, e, "'-' needs a number, but " + quoted(e.operands[0]) + " is a boolean");
+    e.type = e.operands[0].type;
+  }
+}
+
+void type_and_or(Expression& e, const std::string& file) {
+  for (std::size_t i = 0; i < e.operands.size(); ++i) {
+    if (e.operands[i].type != ValueType::kBool) {
+      type_error(file, e.operands[i],
+                 std::string(e.kind == ExprKind::kAnd ? "'&'" : "'|'") + " needs booleans, but " +
+                     quoted(e.operands[i]) + " is " + std::string(type_name(e.operands[i].type)));
+    }
+  }
+  e.type = ValueType::kBool;
+}
+
+void type_binary(Expression& e, const std::string& file) {
+  const ValueType a = e.operands[0].type, b = e.operands[1].type;
+  const std::string op = std::string("'") + symbol(e.op) + "'";
+  switch (e.op) {
+    case Operator::kImplies:
+    case Operator::kIff:
+      if (a != ValueType::kBool || b != ValueType::kBool) type_error(file, e, op + " needs booleans on both sides");
+      e.type = ValueType::kBool;
+      return;
+    case Operator::kEq:
+    case Operator::kNe:
+      if ((a == ValueType::kBool) != (b == ValueType::kBool)) {
+        type_error(file, e,
+                   "cannot compare " + quoted(e.operands[0]) + " (" + std::string(type_name(a)) + ") with " +
+                       quoted(e.operands[1]) + " (" + std::string(type_name(b)) + ")");
+      }
+      e.type = ValueType::kBool;
+      return;
+    case Operator::kLt:
+    case Operator::kLe:
+    case Operator::kGt:
+    case Operator::kGe:
+      if (!numeric(a) || !numeric(b)) type_error(file, e, op + " compares numbers, not booleans");
+      e.type = ValueType::kBool;
+      return;
+    case Operator::kAdd:
+    case Operator::kSub:
+    case Operator::kMul:
+    case Operator::kPow:
+      if (!numeric(a) || !numeric(b)) type_error(file, e, op + " needs numbers, not booleans");
+      e.type = (a == ValueType::kInt && b == ValueType::kInt) ? ValueType::kInt : ValueType::kDouble;
+      return;
+    case Operator::kDiv:
+      if (!numeric(a) || !numeric(b)) type_error(file, e, op + " needs numbers, not booleans");
+      e.type = ValueType::kDouble;
+      return;
+    default:
+      break;
+  }
+}
+
+void type_ite(Expression& e, const std::string& file) {
+  if (e.operands[0].type != ValueType::kBool)
+    type_error(file, e.operands[0], "the condition of '? :' must be a boolean");
+  const ValueType a = e.operands[1].type, b = e.operands[2].type;
+  if ((a == ValueType::kBool) != (b == ValueType::kBool))
+    type_error(file, e,
+               "the two branches of '? :' have different types (" + std::string(type_name(a)) + ", " +
+                   std::string(type_name(b)) + ")");
+  e.type = a == ValueType::kBool
+               ? ValueType::kBool
+               : (a == ValueType::kInt && b == ValueType::kInt ? ValueType::kInt : ValueType::kDouble);
+}
+
+void type_function(Expression& e, const std::string& file) {
+  bool all_int = true;
+  for (std::size_t i = 0; i < e.operands.size(); ++i) {
+    if (!numeric(e.operands[i].type))
+      type_error(file, e.operands[i], "the arguments of " + e.name + " must be numbers, not booleans");
+    all_int = all_int && e.operands[i].type == ValueType::kInt;
+  }
+  switch (e.function) {
+    case Function::kMin:
+    case Function::kMax:
+    case Function::kPow:
+      e.type = all_int ? ValueType::kInt : ValueType::kDouble;
+      return;
+    case Function::kFloor:
+    case Function::kCeil:
+    case Function::kRound:
+      e.type = ValueType::kInt;
+      return;
+    case Function::kMod:
+      if (!all_int) type_error(file, e, "mod takes integers");
+      e.type = ValueType::kInt;
+      return;
+    case Function::kLog:
+      e.type = ValueType::kDouble;
+      return;
+  }
+}
+
+}  // namespace
+
 void type_check(Expression& e, const TypeContext& context, const std::string& file) {
   for (auto& o : e.operands) type_check(o, context, file);
-  auto operand_type = [&](std::size_t i) { return e.operands[i].type; };
   switch (e.kind) {
     case ExprKind::kLiteral:
       e.type = e.value.type;
@@ -331,111 +442,21 @@ void type_check(Expression& e, const TypeContext& context, const std::string& fi
       e.type = ValueType::kBool;
       return;
     case ExprKind::kUnary:
-      if (e.op == Operator::kNot) {
-        if (operand_type(0) != ValueType::kBool)
-          type_error(
-              file, e,
-              "'!' needs a boolean, but " + quoted(e.operands[0]) + " is " + std::string(type_name(operand_type(0))));
-        e.type = ValueType::kBool;
-      } else {
-        if (!numeric(operand_type(0)))
-          type_error(file, e, "'-' needs a number, but " + quoted(e.operands[0]) + " is a boolean");
-        e.type = operand_type(0);
-      }
+      type_unary(e, file);
       return;
     case ExprKind::kAnd:
     case ExprKind::kOr:
-      for (std::size_t i = 0; i < e.operands.size(); ++i) {
-        if (operand_type(i) != ValueType::kBool) {
-          type_error(file, e.operands[i],
-                     std::string(e.kind == ExprKind::kAnd ? "'&'" : "'|'") + " needs booleans, but " +
-                         quoted(e.operands[i]) + " is " + std::string(type_name(operand_type(i))));
-        }
-      }
-      e.type = ValueType::kBool;
+      type_and_or(e, file);
       return;
-    case ExprKind::kBinary: {
-      const ValueType a = operand_type(0), b = operand_type(1);
-      const std::string op = std::string("'") + symbol(e.op) + "'";
-      switch (e.op) {
-        case Operator::kImplies:
-        case Operator::kIff:
-          if (a != ValueType::kBool || b != ValueType::kBool) type_error(file, e, op + " needs booleans on both sides");
-          e.type = ValueType::kBool;
-          return;
-        case Operator::kEq:
-        case Operator::kNe:
-          if ((a == ValueType::kBool) != (b == ValueType::kBool)) {
-            type_error(file, e,
-                       "cannot compare " + quoted(e.operands[0]) + " (" + std::string(type_name(a)) + ") with " +
-                           quoted(e.operands[1]) + " (" + std::string(type_name(b)) + ")");
-          }
-          e.type = ValueType::kBool;
-          return;
-        case Operator::kLt:
-        case Operator::kLe:
-        case Operator::kGt:
-        case Operator::kGe:
-          if (!numeric(a) || !numeric(b)) type_error(file, e, op + " compares numbers, not booleans");
-          e.type = ValueType::kBool;
-          return;
-        case Operator::kAdd:
-        case Operator::kSub:
-        case Operator::kMul:
-        case Operator::kPow:
-          if (!numeric(a) || !numeric(b)) type_error(file, e, op + " needs numbers, not booleans");
-          e.type = (a == ValueType::kInt && b == ValueType::kInt) ? ValueType::kInt : ValueType::kDouble;
-          return;
-        case Operator::kDiv:
-          if (!numeric(a) || !numeric(b)) type_error(file, e, op + " needs numbers, not booleans");
-          e.type = ValueType::kDouble;
-          return;
-        default:
-          break;
-      }
+    case ExprKind::kBinary:
+      type_binary(e, file);
       return;
-    }
-    case ExprKind::kIte: {
-      if (operand_type(0) != ValueType::kBool)
-        type_error(file, e.operands[0], "the condition of '? :' must be a boolean");
-      const ValueType a = operand_type(1), b = operand_type(2);
-      if ((a == ValueType::kBool) != (b == ValueType::kBool))
-        type_error(file, e,
-                   "the two branches of '? :' have different types (" + std::string(type_name(a)) + ", " +
-                       std::string(type_name(b)) + ")");
-      e.type = a == ValueType::kBool
-                   ? ValueType::kBool
-                   : (a == ValueType::kInt && b == ValueType::kInt ? ValueType::kInt : ValueType::kDouble);
+    case ExprKind::kIte:
+      type_ite(e, file);
       return;
-    }
-    case ExprKind::kFunction: {
-      bool all_int = true;
-      for (std::size_t i = 0; i < e.operands.size(); ++i) {
-        if (!numeric(operand_type(i)))
-          type_error(file, e.operands[i], "the arguments of " + e.name + " must be numbers, not booleans");
-        all_int = all_int && operand_type(i) == ValueType::kInt;
-      }
-      switch (e.function) {
-        case Function::kMin:
-        case Function::kMax:
-        case Function::kPow:
-          e.type = all_int ? ValueType::kInt : ValueType::kDouble;
-          return;
-        case Function::kFloor:
-        case Function::kCeil:
-        case Function::kRound:
-          e.type = ValueType::kInt;
-          return;
-        case Function::kMod:
-          if (!all_int) type_error(file, e, "mod takes integers");
-          e.type = ValueType::kInt;
-          return;
-        case Function::kLog:
-          e.type = ValueType::kDouble;
-          return;
-      }
+    case ExprKind::kFunction:
+      type_function(e, file);
       return;
-    }
   }
 }
 
