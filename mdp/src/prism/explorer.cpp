@@ -96,6 +96,7 @@ class Builder {
   void explore();
   void append(const SuccessorBuffer& b);
   void write_model(BuiltModel& out) const;
+  void prefetch_state(std::uint32_t s, std::uint32_t n, int stage) const;
   void write_labels_and_rewards(BuiltModel& out) const;
   struct RewardPlan {  // a reward structure's items, compiled
     std::vector<StateFunction> guards, values;
@@ -237,6 +238,70 @@ void Builder::explore() {
   }
 }
 
+// States come in PRISM's order, so the discovery-order arrays are read at random: each is fetched a few
+// states ahead (stage 0 the state's first choice, 1 its choices' first transitions, 2 their targets, 3 the
+// targets' ranks).
+void Builder::prefetch_state(std::uint32_t s, std::uint32_t n, int stage) const {
+  if (s >= n) return;
+  const std::uint32_t old = order_[s];
+  if (stage == 0) {
+    __builtin_prefetch(&state_first_choice_[old]);
+    return;
+  }
+  const std::uint32_t c = state_first_choice_[old];
+  if (stage == 1) {
+    __builtin_prefetch(&choice_first_transition_[c]);
+    __builtin_prefetch(&choice_action_[c]);
+    return;
+  }
+  const std::uint32_t j = choice_first_transition_[c];
+  if (stage == 2) {
+    __builtin_prefetch(&target_[j]);
+    __builtin_prefetch(&value_[j]);
+    return;
+  }
+  __builtin_prefetch(&rank_[target_[j]]);
+}
+
+namespace {
+
+// A choice's transitions [first, end) sorted by target (then action, for chains): an insertion sort, choices
+// are short.
+template <class ActionString>
+void sort_transitions(ModelBuilder::Arrays& a, std::uint32_t first, std::uint32_t end, bool chain,
+                      std::vector<std::uint32_t>& transition_ids, const ActionString& action_string) {
+  for (std::uint32_t i = first + 1; i < end; ++i) {
+    const StateIndex t = a.columns[i];
+    const double v = a.values[i];
+    const std::uint32_t act = chain ? transition_ids[i] : 0;
+    std::uint32_t k = i;
+    while (k > first && (a.columns[k - 1] > t || (chain && a.columns[k - 1] == t &&
+                                                  action_string(transition_ids[k - 1]) > action_string(act)))) {
+      a.columns[k] = a.columns[k - 1];
+      a.values[k] = a.values[k - 1];
+      if (chain) transition_ids[k] = transition_ids[k - 1];
+      --k;
+    }
+    a.columns[k] = t;
+    a.values[k] = v;
+    if (chain) transition_ids[k] = act;
+  }
+}
+
+// A CTMC choice's rates [first, end) into `rates`, its values made the embedded DTMC's (what untimed
+// properties use, as in PRISM): rate / exit rate. Returns the exit rate.
+double embed_rates(ModelBuilder::Arrays& a, std::uint32_t first, std::uint32_t end, std::vector<double>& rates) {
+  double exit = 0.0;
+  for (std::uint32_t i = first; i < end; ++i) exit += a.values[i];
+  for (std::uint32_t i = first; i < end; ++i) {
+    rates[i] = a.values[i];
+    a.values[i] = a.values[i] / exit;
+  }
+  return exit;
+}
+
+}  // namespace
+
 void Builder::write_model(BuiltModel& out) const {
   const auto n = static_cast<std::uint32_t>(order_.size());
   const std::size_t choices = choice_action_.size();
@@ -261,35 +326,12 @@ void Builder::write_model(BuiltModel& out) const {
   };
 
   std::uint32_t c_out = 0, j_out = 0;
-  // States come in PRISM's order, so the discovery-order arrays are read at random: each is fetched a few
-  // states ahead (the state's first choice, then its choices' first transitions, then their targets).
-  constexpr std::uint32_t kAhead = 24;
-  auto prefetch_state = [&](std::uint32_t s, int stage) {
-    if (s >= n) return;
-    const std::uint32_t old = order_[s];
-    if (stage == 0) {
-      __builtin_prefetch(&state_first_choice_[old]);
-      return;
-    }
-    const std::uint32_t c = state_first_choice_[old];
-    if (stage == 1) {
-      __builtin_prefetch(&choice_first_transition_[c]);
-      __builtin_prefetch(&choice_action_[c]);
-      return;
-    }
-    const std::uint32_t j = choice_first_transition_[c];
-    if (stage == 2) {
-      __builtin_prefetch(&target_[j]);
-      __builtin_prefetch(&value_[j]);
-      return;
-    }
-    __builtin_prefetch(&rank_[target_[j]]);
-  };
+  constexpr std::uint32_t kAhead = 24;  // see prefetch_state
   for (std::uint32_t s = 0; s < n; ++s) {
-    prefetch_state(s + kAhead, 0);
-    prefetch_state(s + kAhead * 3 / 4, 1);
-    prefetch_state(s + kAhead / 2, 2);
-    prefetch_state(s + kAhead / 4, 3);
+    prefetch_state(s + kAhead, n, 0);
+    prefetch_state(s + kAhead * 3 / 4, n, 1);
+    prefetch_state(s + kAhead / 2, n, 2);
+    prefetch_state(s + kAhead / 4, n, 3);
     const std::uint32_t old = order_[s];
     a.group_start[s] = c_out;
     const std::uint32_t c_begin = state_first_choice_[old];
@@ -305,33 +347,8 @@ void Builder::write_model(BuiltModel& out) const {
         if (chain) transition_ids[j_out] = transition_action_[j];
         ++j_out;
       }
-      // Sorted by target (then action, for chains): an insertion sort, choices are short.
-      for (std::uint32_t i = first + 1; i < j_out; ++i) {
-        const StateIndex t = a.columns[i];
-        const double v = a.values[i];
-        const std::uint32_t act = chain ? transition_ids[i] : 0;
-        std::uint32_t k = i;
-        while (k > first && (a.columns[k - 1] > t || (chain && a.columns[k - 1] == t &&
-                                                      action_string(transition_ids[k - 1]) > action_string(act)))) {
-          a.columns[k] = a.columns[k - 1];
-          a.values[k] = a.values[k - 1];
-          if (chain) transition_ids[k] = transition_ids[k - 1];
-          --k;
-        }
-        a.columns[k] = t;
-        a.values[k] = v;
-        if (chain) transition_ids[k] = act;
-      }
-      if (model_.type == ModelType::kCtmc) {
-        // The embedded DTMC (what untimed properties use, as in PRISM): rate / exit rate.
-        double exit = 0.0;
-        for (std::uint32_t i = first; i < j_out; ++i) exit += a.values[i];
-        for (std::uint32_t i = first; i < j_out; ++i) {
-          rates[i] = a.values[i];
-          a.values[i] = a.values[i] / exit;
-        }
-        exit_rates[s] = exit;
-      }
+      sort_transitions(a, first, j_out, chain, transition_ids, action_string);
+      if (model_.type == ModelType::kCtmc) exit_rates[s] = embed_rates(a, first, j_out, rates);
       ++c_out;
     }
   }
