@@ -8,6 +8,7 @@
 #include <charconv>
 #include <cstdlib>
 #include <limits>
+#include <optional>
 
 namespace carepath::mdp::prism::detail {
 namespace {
@@ -372,138 +373,156 @@ SystemExpr Parser::parse_system_atomic() {
   return e;
 }
 
+namespace {
+
+// The model type a keyword declares (PRISM's synonyms included), or none.
+std::optional<ModelKeyword> model_keyword(Keyword keyword) {
+  switch (keyword) {
+    case Keyword::kDtmc:
+    case Keyword::kProbabilistic:
+      return ModelKeyword::kDtmc;
+    case Keyword::kMdp:
+    case Keyword::kNondeterministic:
+      return ModelKeyword::kMdp;
+    case Keyword::kCtmc:
+    case Keyword::kStochastic:
+      return ModelKeyword::kCtmc;
+    case Keyword::kPta:
+      return ModelKeyword::kPta;
+    case Keyword::kPomdp:
+      return ModelKeyword::kPomdp;
+    case Keyword::kPopta:
+      return ModelKeyword::kPopta;
+    default:
+      return std::nullopt;
+  }
+}
+
+}  // namespace
+
+// "const [int|double|bool] name [= value];", the keyword taken.
+void Parser::parse_typed_constant(ModelFile& file, Position at) {
+  ValueType constant_type = ValueType::kInt;
+  if (accept(Keyword::kInt))
+    constant_type = ValueType::kInt;
+  else if (accept(Keyword::kDouble))
+    constant_type = ValueType::kDouble;
+  else if (accept(Keyword::kBool))
+    constant_type = ValueType::kBool;
+  parse_constant(file, constant_type, at);
+}
+
+// "formula name = expression;", the keyword taken.
+void Parser::parse_formula(ModelFile& file) {
+  NamedExpression f;
+  f.position = position_of(peek());
+  f.name = expect_identifier("for the formula");
+  expect(Token::kEq, "after the formula's name");
+  f.expression = parse_expression(false);
+  expect(Token::kSemicolon, "after the formula");
+  file.formulas.push_back(std::move(f));
+}
+
+// "label "name" = expression;", the keyword taken.
+void Parser::parse_label(ModelFile& file) {
+  NamedExpression lab;
+  lab.position = position_of(peek());
+  if (!accept(Token::kQuote)) {
+    if (next_is(Token::kIdentifier))
+      fail_here("label names must be in double quotes: label \"" + std::string(peek().text) + "\" = ...;");
+    fail_here("expected a label name in double quotes");
+  }
+  if (next_is(Token::kIdentifier) || next_is(Token::kKeyword))
+    lab.name = std::string(take().text);
+  else
+    fail_here("expected the label's name");
+  expect(Token::kQuote, "closing the label's name");
+  expect(Token::kEq, "after the label's name");
+  lab.expression = parse_expression(false);
+  expect(Token::kSemicolon, "after the label");
+  file.labels.push_back(std::move(lab));
+}
+
+// "system ... endsystem", the keyword taken.
+void Parser::parse_system(ModelFile& file, Position at) {
+  if (file.system) fail_at(at, "there are two system ... endsystem blocks (named systems are not supported)");
+  if (next_is(Token::kQuote)) fail_here("named systems (system \"name\" ... endsystem) are not supported");
+  file.system = parse_system_full_parallel();
+  file.system_position = at;
+  expect(Keyword::kEndSystem, "after the system's expression");
+}
+
+// One item of the model file that starts with a keyword; false when the keyword starts none.
+bool Parser::parse_keyword_item(ModelFile& file, const Lexeme& l, Position at) {
+  if (const auto type = model_keyword(l.keyword)) {
+    take();
+    if (file.keyword) fail_at(at, "there are two model type declarations");
+    file.keyword = *type;
+    file.keyword_position = at;
+    return true;
+  }
+  switch (l.keyword) {
+    case Keyword::kConst:
+      take();
+      parse_typed_constant(file, at);
+      return true;
+    case Keyword::kRate:
+    case Keyword::kProb:
+      take();
+      parse_constant(file, ValueType::kDouble, at);
+      return true;
+    case Keyword::kFormula:
+      take();
+      parse_formula(file);
+      return true;
+    case Keyword::kLabel:
+      take();
+      parse_label(file);
+      return true;
+    case Keyword::kGlobal:
+      take();
+      file.globals.push_back(parse_declaration());
+      return true;
+    case Keyword::kModule:
+      take();
+      file.modules.push_back(parse_module(at));
+      return true;
+    case Keyword::kRewards:
+      take();
+      file.rewards.push_back(parse_rewards(at));
+      return true;
+    case Keyword::kInit:
+      take();
+      if (file.init) fail_at(at, "there are two init ... endinit blocks");
+      file.init = parse_expression(false);
+      file.init_position = at;
+      expect(Keyword::kEndInit, "after the initial states' expression");
+      return true;
+    case Keyword::kObservables:
+    case Keyword::kObservable:
+      file.has_observables = true;
+      file.observables_position = at;
+      // Skip to the end of the construct: the model type check refuses the model with a clear message.
+      take();
+      while (!next_is(Token::kEnd) && !next_is(Keyword::kEndObservables) && !next_is(Token::kSemicolon)) take();
+      take();
+      return true;
+    case Keyword::kSystem:
+      take();
+      parse_system(file, at);
+      return true;
+    default:
+      return false;
+  }
+}
+
 ModelFile Parser::parse_model_file() {
   ModelFile file;
   file.name = file_;
   while (!next_is(Token::kEnd)) {
     const Lexeme& l = peek();
     const Position at = position_of(l);
-    if (l.token == Token::kKeyword) {
-      ModelKeyword type = ModelKeyword::kMdp;
-      bool is_type = true;
-      switch (l.keyword) {
-        case Keyword::kDtmc:
-        case Keyword::kProbabilistic:
-          type = ModelKeyword::kDtmc;
-          break;
-        case Keyword::kMdp:
-        case Keyword::kNondeterministic:
-          type = ModelKeyword::kMdp;
-          break;
-        case Keyword::kCtmc:
-        case Keyword::kStochastic:
-          type = ModelKeyword::kCtmc;
-          break;
-        case Keyword::kPta:
-          type = ModelKeyword::kPta;
-          break;
-        case Keyword::kPomdp:
-          type = ModelKeyword::kPomdp;
-          break;
-        case Keyword::kPopta:
-          type = ModelKeyword::kPopta;
-          break;
-        default:
-          is_type = false;
-          break;
-      }
-      if (is_type) {
-        take();
-        if (file.keyword) fail_at(at, "there are two model type declarations");
-        file.keyword = type;
-        file.keyword_position = at;
-        continue;
-      }
-      switch (l.keyword) {
-        case Keyword::kConst: {
-          take();
-          ValueType constant_type = ValueType::kInt;
-          if (accept(Keyword::kInt))
-            constant_type = ValueType::kInt;
-          else if (accept(Keyword::kDouble))
-            constant_type = ValueType::kDouble;
-          else if (accept(Keyword::kBool))
-            constant_type = ValueType::kBool;
-          parse_constant(file, constant_type, at);
-          continue;
-        }
-        case Keyword::kRate:
-        case Keyword::kProb:
-          take();
-          parse_constant(file, ValueType::kDouble, at);
-          continue;
-        case Keyword::kFormula: {
-          take();
-          NamedExpression f;
-          f.position = position_of(peek());
-          f.name = expect_identifier("for the formula");
-          expect(Token::kEq, "after the formula's name");
-          f.expression = parse_expression(false);
-          expect(Token::kSemicolon, "after the formula");
-          file.formulas.push_back(std::move(f));
-          continue;
-        }
-        case Keyword::kLabel: {
-          take();
-          NamedExpression lab;
-          lab.position = position_of(peek());
-          if (!accept(Token::kQuote)) {
-            if (next_is(Token::kIdentifier))
-              fail_here("label names must be in double quotes: label \"" + std::string(peek().text) + "\" = ...;");
-            fail_here("expected a label name in double quotes");
-          }
-          if (next_is(Token::kIdentifier) || next_is(Token::kKeyword))
-            lab.name = std::string(take().text);
-          else
-            fail_here("expected the label's name");
-          expect(Token::kQuote, "closing the label's name");
-          expect(Token::kEq, "after the label's name");
-          lab.expression = parse_expression(false);
-          expect(Token::kSemicolon, "after the label");
-          file.labels.push_back(std::move(lab));
-          continue;
-        }
-        case Keyword::kGlobal:
-          take();
-          file.globals.push_back(parse_declaration());
-          continue;
-        case Keyword::kModule:
-          take();
-          file.modules.push_back(parse_module(at));
-          continue;
-        case Keyword::kRewards:
-          take();
-          file.rewards.push_back(parse_rewards(at));
-          continue;
-        case Keyword::kInit:
-          take();
-          if (file.init) fail_at(at, "there are two init ... endinit blocks");
-          file.init = parse_expression(false);
-          file.init_position = at;
-          expect(Keyword::kEndInit, "after the initial states' expression");
-          continue;
-        case Keyword::kObservables:
-        case Keyword::kObservable:
-          file.has_observables = true;
-          file.observables_position = at;
-          // Skip to the end of the construct: the model type check refuses the model with a clear message.
-          take();
-          while (!next_is(Token::kEnd) && !next_is(Keyword::kEndObservables) && !next_is(Token::kSemicolon)) take();
-          take();
-          continue;
-        case Keyword::kSystem: {
-          take();
-          if (file.system) fail_at(at, "there are two system ... endsystem blocks (named systems are not supported)");
-          if (next_is(Token::kQuote)) fail_here("named systems (system \"name\" ... endsystem) are not supported");
-          file.system = parse_system_full_parallel();
-          file.system_position = at;
-          expect(Keyword::kEndSystem, "after the system's expression");
-          continue;
-        }
-        default:
-          break;
-      }
-    }
+    if (l.token == Token::kKeyword && parse_keyword_item(file, l, at)) continue;
     if (l.token == Token::kIdentifier && is_model_type_word(l.text)) {
       fail_at(at,
               "model type '" + std::string(l.text) + "' is not supported (carepath reads dtmc, mdp and ctmc models)");

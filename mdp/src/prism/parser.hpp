@@ -74,6 +74,12 @@ class Parser {
   void leave() noexcept { --depth_; }
 
   void parse_constant(ModelFile& file, ValueType type, Position at);
+  // The model file's items (parse_model_file), each after its keyword.
+  bool parse_keyword_item(ModelFile& file, const Lexeme& l, Position at);
+  void parse_typed_constant(ModelFile& file, Position at);
+  void parse_formula(ModelFile& file);
+  void parse_label(ModelFile& file);
+  void parse_system(ModelFile& file, Position at);
   VariableDecl parse_declaration();
   Module parse_module(Position at);
   Command parse_command();
