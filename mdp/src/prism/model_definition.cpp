@@ -108,66 +108,86 @@ void rename_identifiers(Expression& e, const std::map<std::string, std::string, 
   for (auto& o : e.operands) rename_identifiers(o, map);
 }
 
+using RenameMap = std::map<std::string, std::string, std::less<>>;
+
+// The module `renamed` renames: defined, and not itself renamed.
+const Module& rename_base(const ModelFile& f, std::size_t i) {
+  const Module& renamed = f.modules[i];
+  const Module* base = nullptr;
+  for (std::size_t j = 0; j < f.modules.size(); ++j) {
+    if (f.modules[j].name == renamed.base && j != i) base = &f.modules[j];
+  }
+  if (base == nullptr)
+    fail(f.name, renamed.base_position, "no module " + renamed.base + " to rename (in module " + renamed.name + ")");
+  if (base->is_renamed())
+    fail(f.name, renamed.base_position,
+         "module " + renamed.base + " is itself a renamed module defined later; rename the original module");
+  return *base;
+}
+
+// The renaming of `renamed` as a map: no formula renamed, no name twice, every local variable of base.
+RenameMap rename_map(const ModelFile& f, const Module& renamed, const Module& base,
+                     const std::set<std::string, std::less<>>& formula_names) {
+  RenameMap map;
+  for (std::size_t k = 0; k < renamed.renames.size(); ++k) {
+    const auto& [from, to] = renamed.renames[k];
+    if (formula_names.count(from) != 0) {
+      fail(f.name, renamed.rename_positions[k],
+           "formula " + from + " cannot be renamed: formulas are expanded before module renaming");
+    }
+    if (!map.emplace(from, to).second)
+      fail(f.name, renamed.rename_positions[k], "'" + from + "' is renamed twice in module " + renamed.name);
+  }
+  for (const auto& d : base.variables) {
+    if (map.count(d.name) == 0) {
+      fail(f.name, renamed.position,
+           "module " + renamed.name + " must rename variable " + d.name + " of module " + base.name +
+               " (every local variable needs a new name)");
+    }
+  }
+  return map;
+}
+
+// A copy of base with the map applied to its variables, actions and expressions.
+Module renamed_copy(const Module& base, const Module& renamed, const RenameMap& map) {
+  Module copy = base;
+  copy.name = renamed.name;
+  copy.position = renamed.position;
+  auto rn = [&](std::optional<Expression>& e) {
+    if (e) rename_identifiers(*e, map);
+  };
+  for (auto& d : copy.variables) {
+    d.name = map.at(d.name);
+    rn(d.low);
+    rn(d.high);
+    rn(d.init);
+  }
+  for (auto& c : copy.commands) {
+    if (!c.action.empty()) {
+      const auto it = map.find(c.action);
+      if (it != map.end()) c.action = it->second;
+    }
+    rename_identifiers(c.guard, map);
+    for (auto& u : c.updates) {
+      rn(u.probability);
+      for (auto& a : u.assignments) {
+        const auto it = map.find(a.variable);
+        if (it != map.end()) a.variable = it->second;
+        rename_identifiers(a.value, map);
+      }
+    }
+  }
+  return copy;
+}
+
 void expand_renamed_modules(ModelFile& f) {
   std::set<std::string, std::less<>> formula_names;
   for (const auto& fm : f.formulas) formula_names.insert(fm.name);
   for (std::size_t i = 0; i < f.modules.size(); ++i) {
     if (!f.modules[i].is_renamed()) continue;
-    Module& renamed = f.modules[i];
-    const Module* base = nullptr;
-    for (std::size_t j = 0; j < f.modules.size(); ++j) {
-      if (f.modules[j].name == renamed.base && j != i) base = &f.modules[j];
-    }
-    if (base == nullptr)
-      fail(f.name, renamed.base_position, "no module " + renamed.base + " to rename (in module " + renamed.name + ")");
-    if (base->is_renamed())
-      fail(f.name, renamed.base_position,
-           "module " + renamed.base + " is itself a renamed module defined later; rename the original module");
-    std::map<std::string, std::string, std::less<>> map;
-    for (std::size_t k = 0; k < renamed.renames.size(); ++k) {
-      const auto& [from, to] = renamed.renames[k];
-      if (formula_names.count(from) != 0) {
-        fail(f.name, renamed.rename_positions[k],
-             "formula " + from + " cannot be renamed: formulas are expanded before module renaming");
-      }
-      if (!map.emplace(from, to).second)
-        fail(f.name, renamed.rename_positions[k], "'" + from + "' is renamed twice in module " + renamed.name);
-    }
-    for (const auto& d : base->variables) {
-      if (map.count(d.name) == 0) {
-        fail(f.name, renamed.position,
-             "module " + renamed.name + " must rename variable " + d.name + " of module " + base->name +
-                 " (every local variable needs a new name)");
-      }
-    }
-    Module copy = *base;
-    copy.name = renamed.name;
-    copy.position = renamed.position;
-    auto rn = [&](std::optional<Expression>& e) {
-      if (e) rename_identifiers(*e, map);
-    };
-    for (auto& d : copy.variables) {
-      d.name = map.at(d.name);
-      rn(d.low);
-      rn(d.high);
-      rn(d.init);
-    }
-    for (auto& c : copy.commands) {
-      if (!c.action.empty()) {
-        const auto it = map.find(c.action);
-        if (it != map.end()) c.action = it->second;
-      }
-      rename_identifiers(c.guard, map);
-      for (auto& u : c.updates) {
-        rn(u.probability);
-        for (auto& a : u.assignments) {
-          const auto it = map.find(a.variable);
-          if (it != map.end()) a.variable = it->second;
-          rename_identifiers(a.value, map);
-        }
-      }
-    }
-    f.modules[i] = std::move(copy);
+    const Module& base = rename_base(f, i);
+    const RenameMap map = rename_map(f, f.modules[i], base, formula_names);
+    f.modules[i] = renamed_copy(base, f.modules[i], map);
   }
 }
 
