@@ -298,42 +298,52 @@ class PropertyParser {
 };
 
 // Resolves and type-checks the expressions added since `from_property` / `from_label`.
+// The file's constants resolved and checked: each of its declared type (a double may take an integer) and
+// constant.
+void resolve_constants(PropertyFile& f) {
+  auto resolve_one = [&](Expression& e) { resolve(e, *f.model, f.constant_types, f.name); };
+  for (std::size_t i = 0; i < f.constant_values.size(); ++i) {
+    if (!f.constant_values[i]) continue;
+    resolve_one(*f.constant_values[i]);
+    const ValueType declared = f.constant_types[i].type;
+    const ValueType got = f.constant_values[i]->type;
+    if (!(got == declared || (declared == ValueType::kDouble && got == ValueType::kInt))) {
+      fail(f.name, f.constant_positions[i],
+           "constant " + f.constant_types[i].name + " is declared " + std::string(type_name(declared)) +
+               " but its value is " + std::string(type_name(got)));
+    }
+    if (reads_variables(*f.constant_values[i]))
+      fail(f.name, f.constant_positions[i], "the value of constant " + f.constant_types[i].name + " must be constant");
+  }
+}
+
+// The evaluation order of the file's constants (each after those it reads), refusing cycles.
+void order_constants(PropertyFile& f) {
+  const std::size_t model_constants = f.model->constants.size();
+  std::vector<int> state(f.constant_values.size(), 0);
+  std::function<void(std::size_t)> order = [&](std::size_t i) {
+    if (state[i] == 2) return;
+    if (state[i] == 1)
+      fail(f.name, f.constant_positions[i],
+           "the definition of constant " + f.constant_types[i].name + " depends on itself");
+    state[i] = 1;
+    if (f.constant_values[i]) {
+      visit(*f.constant_values[i], [&](const Expression& e) {
+        if (e.kind == ExprKind::kConstant && static_cast<std::size_t>(e.variable) >= model_constants)
+          order(static_cast<std::size_t>(e.variable) - model_constants);
+      });
+    }
+    state[i] = 2;
+    f.constant_order.push_back(static_cast<std::uint32_t>(i));
+  };
+  for (std::size_t i = 0; i < f.constant_values.size(); ++i) order(i);
+}
+
 void resolve_file(PropertyFile& f, std::size_t from_property, std::size_t from_label, bool constants) {
   auto resolve_one = [&](Expression& e) { resolve(e, *f.model, f.constant_types, f.name); };
   if (constants) {
-    for (std::size_t i = 0; i < f.constant_values.size(); ++i) {
-      if (!f.constant_values[i]) continue;
-      resolve_one(*f.constant_values[i]);
-      const ValueType declared = f.constant_types[i].type;
-      const ValueType got = f.constant_values[i]->type;
-      if (!(got == declared || (declared == ValueType::kDouble && got == ValueType::kInt))) {
-        fail(f.name, f.constant_positions[i],
-             "constant " + f.constant_types[i].name + " is declared " + std::string(type_name(declared)) +
-                 " but its value is " + std::string(type_name(got)));
-      }
-      if (reads_variables(*f.constant_values[i]))
-        fail(f.name, f.constant_positions[i],
-             "the value of constant " + f.constant_types[i].name + " must be constant");
-    }
-    // Evaluation order of the file's constants (each after those it reads), refusing cycles.
-    const std::size_t model_constants = f.model->constants.size();
-    std::vector<int> state(f.constant_values.size(), 0);
-    std::function<void(std::size_t)> order = [&](std::size_t i) {
-      if (state[i] == 2) return;
-      if (state[i] == 1)
-        fail(f.name, f.constant_positions[i],
-             "the definition of constant " + f.constant_types[i].name + " depends on itself");
-      state[i] = 1;
-      if (f.constant_values[i]) {
-        visit(*f.constant_values[i], [&](const Expression& e) {
-          if (e.kind == ExprKind::kConstant && static_cast<std::size_t>(e.variable) >= model_constants)
-            order(static_cast<std::size_t>(e.variable) - model_constants);
-        });
-      }
-      state[i] = 2;
-      f.constant_order.push_back(static_cast<std::uint32_t>(i));
-    };
-    for (std::size_t i = 0; i < f.constant_values.size(); ++i) order(i);
+    resolve_constants(f);
+    order_constants(f);
   }
   for (std::size_t i = from_label; i < f.labels.size(); ++i) {
     resolve_one(f.labels[i].expression);
