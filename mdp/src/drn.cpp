@@ -16,23 +16,6 @@
 namespace carepath::mdp {
 
 namespace {
-using detail::check_state;
-using detail::field_double;
-using detail::field_uint;
-using detail::Fields;
-using detail::fmt17;
-using detail::header_line;
-using detail::is_blank;
-using detail::is_comment;
-using detail::kMaxEntries;
-using detail::kReserveCap;
-using detail::LineReader;
-using detail::no_more;
-using detail::parse_double;
-using detail::parse_uint;
-}  // namespace
-
-namespace {
 // Parses "[a, b, c]" at the start of `rest`; returns the values and advances `rest` past it.
 bool parse_bracket(LineReader& in, std::string_view& rest, std::vector<double>& values) {
   const auto start = rest.find_first_not_of(" \t");

@@ -113,3 +113,21 @@ inline void check_state(LineReader& in, std::uint64_t s, std::uint64_t states, c
 }
 
 }  // namespace carepath::mdp::detail
+
+namespace carepath::mdp {
+// The readers' and writers' names for these (explicit_io.cpp, drn.cpp).
+using detail::check_state;
+using detail::field_double;
+using detail::field_uint;
+using detail::Fields;
+using detail::fmt17;
+using detail::header_line;
+using detail::is_blank;
+using detail::is_comment;
+using detail::kMaxEntries;
+using detail::kReserveCap;
+using detail::LineReader;
+using detail::no_more;
+using detail::parse_double;
+using detail::parse_uint;
+}  // namespace carepath::mdp

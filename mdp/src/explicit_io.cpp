@@ -16,21 +16,6 @@
 namespace carepath::mdp {
 namespace {
 
-using detail::check_state;
-using detail::field_double;
-using detail::field_uint;
-using detail::Fields;
-using detail::fmt17;
-using detail::header_line;
-using detail::is_blank;
-using detail::is_comment;
-using detail::kMaxEntries;
-using detail::kReserveCap;
-using detail::LineReader;
-using detail::no_more;
-using detail::parse_double;
-using detail::parse_uint;
-
 Model read_tra(const std::filesystem::path& path) {
   LineReader in(path);
   std::string_view line = header_line(in, nullptr);
