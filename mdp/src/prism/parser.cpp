@@ -90,6 +90,12 @@ void Parser::enter(Position at) {
   if (++depth_ > kMaxDepth) {
     fail_at(at, "expression nested more than " + std::to_string(kMaxDepth) + " levels deep");
   }
+  // A safety net for builds whose frames are larger than a release build's (sanitizers): the recursion
+  // stays within kStackBudget bytes below where the parser was made, whatever a level costs.
+  const auto here = reinterpret_cast<std::uintptr_t>(__builtin_frame_address(0));
+  if (stack_base_ > here && stack_base_ - here > kStackBudget) {
+    fail_at(at, "expression nested " + std::to_string(depth_) + " levels deep, more than the parser's stack allows");
+  }
 }
 
 // ---------------------------------------------------------------------------------------------------------

@@ -5,6 +5,7 @@
 #include "ast.hpp"
 #include "lexer.hpp"
 
+#include <cstdint>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -20,6 +21,9 @@ class Parser {
   /// or in the passes over the tree): parentheses, !, unary minus and ? : while parsing, and the depth of
   /// the tree built (a chain of 5000 subtractions is 5000 deep).
   static constexpr int kMaxDepth = 2000;
+  /// Bytes of stack the expression recursion may use (see enter()); a release build needs well under a
+  /// megabyte for kMaxDepth levels.
+  static constexpr std::uintptr_t kStackBudget = std::uintptr_t{4} << 20;
 
   Parser(std::string_view source, std::string file);
 
@@ -96,6 +100,7 @@ class Parser {
   std::vector<Lexeme> lexemes_;
   std::size_t next_ = 0;
   int depth_ = 0;
+  std::uintptr_t stack_base_ = reinterpret_cast<std::uintptr_t>(__builtin_frame_address(0));
   bool labels_allowed_ = false;
   BasicHook hook_ = nullptr;
   void* hook_context_ = nullptr;
