@@ -405,6 +405,7 @@ void Builder::reward_state(const Model& model, const RewardPlan& plan, const Rew
     return sum;
   };
   const auto choice_actions = model.action_ids();
+  const auto transition_actions = model.transition_action_ids();
   for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
     if (!chain) {
       const double t = plan.has_transition ? action_reward(choice_actions.empty() ? 0 : choice_actions[c]) : 0.0;
@@ -412,7 +413,6 @@ void Builder::reward_state(const Model& model, const RewardPlan& plan, const Rew
       rew.choice_reward[c] = state_reward + t;
       continue;
     }
-    const auto transition_actions = model.transition_action_ids();
     double expected = 0.0;
     for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) {
       const double t = plan.has_transition ? action_reward(transition_actions[j]) : 0.0;

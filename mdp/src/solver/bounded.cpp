@@ -18,7 +18,7 @@ void widen_steps(const Model& model, std::uint64_t steps, Result& result) {
   const auto rs = model.row_start();
   std::uint32_t widest = 0;
   for (std::size_t c = 0; c + 1 < rs.size(); ++c) widest = std::max(widest, rs[c + 1] - rs[c]);
-  const double per_step = (widest + 1.0) * std::numeric_limits<double>::epsilon() / 2;
+  const double per_step = (widest + 1.0) * kUnitRoundoff;
   const double accumulated = static_cast<double>(steps) * per_step;
   const double relative = accumulated < 0.5 ? accumulated / (1.0 - accumulated) : kInfinity;
   result.lower_values.resize(result.values.size());

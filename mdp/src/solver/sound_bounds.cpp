@@ -104,8 +104,8 @@ bool Solver::Workspace::widen_direct_solution(const LocalSystem& q, const std::v
 // stopping threshold gives bounds within it: interval iteration runs instead.
 bool Solver::Workspace::bound_policy_values(const LocalSystem& q) {
   const std::uint32_t n = q.n;
-  std::vector<double>& x_lo = pi.values_before;
-  std::vector<double>& x_hi = it.guess;
+  std::vector<double>& x_lo = pi.policy_lo;
+  std::vector<double>& x_hi = pi.policy_hi;
   x_lo.assign(sol.xl.begin(), sol.xl.end());
   if (!solve_fixed_choices(q, sol.policy, q.non_self, pi.steps, true)) return false;
   if (!solve_fixed_choices(q, sol.policy, q.b_hi, x_hi, true)) return false;
