@@ -6,7 +6,7 @@
 
 #include "expression.hpp"
 #include "model_definition.hpp"
-#include "parser.hpp"
+#include "property_file.hpp"
 #include "state_function.hpp"
 
 #include <fstream>
@@ -15,287 +15,11 @@
 
 namespace carepath::mdp::prism {
 namespace detail {
-
-struct ParsedProperty {
-  std::string name;  ///< "name": ...
-  std::string text;  ///< as written
-  Position position;
-  Property::Kind kind = Property::Kind::kProbability;
-  std::optional<Objective> objective;
-  std::string reward_name;
-  std::optional<Expression> reward_index;  ///< R{k}
-  std::optional<Expression> left;          ///< φ of φ U ψ
-  Expression target;
-  std::optional<Expression> bound;
-  bool strict_bound = false;  ///< F<k rather than F<=k
-};
-
-struct PropertyFile {
-  std::shared_ptr<const ModelDefinition> model;
-  std::string name;
-  std::vector<ExtraConstant> constant_types;  ///< the file's constants, numbered after the model's
-  std::vector<std::optional<Expression>> constant_values;
-  std::vector<Position> constant_positions;
-  std::vector<std::uint32_t> constant_order;  ///< evaluation order (indices into the file's constants)
-  std::vector<UndefinedConstant> undefined;
-  std::vector<NamedExpression> labels;
-  std::vector<ParsedProperty> properties;
-};
-
 namespace {
 
 [[noreturn]] void fail(const std::string& file, Position at, const std::string& problem) {
   throw LanguageError(file, at.line, at.column, problem);
 }
-
-// Refuses operators inside state formulas (nested P, R, S, E, A, filters) with a clear message.
-bool refuse_nested(Parser& parser, Expression&, void*) {
-  const Lexeme& l = parser.peek();
-  if (l.token == Token::kKeyword) {
-    switch (l.keyword) {
-      case Keyword::kP:
-      case Keyword::kPmin:
-      case Keyword::kPmax:
-      case Keyword::kR:
-      case Keyword::kRmin:
-      case Keyword::kRmax:
-      case Keyword::kS:
-      case Keyword::kE:
-      case Keyword::kA:
-      case Keyword::kFilter:
-        parser.fail_here("nested operators (" + std::string(l.text) + " inside a state formula) are not supported yet");
-      default:
-        break;
-    }
-  }
-  return false;
-}
-
-class PropertyParser {
- public:
-  PropertyParser(std::string_view text, const std::string& name, PropertyFile& file)
-      : parser_(text, name), file_(file) {
-    parser_.set_basic_hook(&refuse_nested, nullptr);
-  }
-
-  void parse_file(bool single) {
-    while (!parser_.next_is(Token::kEnd)) {
-      if (parser_.next_is(Keyword::kConst) || parser_.next_is(Keyword::kRate) || parser_.next_is(Keyword::kProb)) {
-        parse_constant();
-        continue;
-      }
-      if (parser_.next_is(Keyword::kLabel)) {
-        parse_label();
-        continue;
-      }
-      if (parser_.accept(Token::kSemicolon)) continue;
-      parse_property();
-      if (!parser_.accept(Token::kSemicolon) && !parser_.next_is(Token::kEnd)) {
-        parser_.fail_here("expected ';' after the property, found " +
-                          spelling(parser_.peek().token, parser_.peek().keyword));
-      }
-      while (parser_.accept(Token::kSemicolon)) {
-      }
-      if (single && !parser_.next_is(Token::kEnd))
-        parser_.fail_here("one property expected (several are separated by ';' in a properties file)");
-    }
-  }
-
- private:
-  void parse_constant() {
-    const Position at = Parser::position_of(parser_.peek());
-    ValueType type = ValueType::kInt;
-    if (parser_.accept(Keyword::kConst)) {
-      if (parser_.accept(Keyword::kInt))
-        type = ValueType::kInt;
-      else if (parser_.accept(Keyword::kDouble))
-        type = ValueType::kDouble;
-      else if (parser_.accept(Keyword::kBool))
-        type = ValueType::kBool;
-    } else {
-      parser_.take();  // rate / prob
-      type = ValueType::kDouble;
-    }
-    const std::string name = parser_.expect_identifier("for the constant");
-    std::optional<Expression> value;
-    if (parser_.accept(Token::kEq)) value = parser_.parse_expression(false);
-    parser_.expect(Token::kSemicolon, "after the constant's definition");
-    if (file_.model->find_constant(name) >= 0 || file_.model->find_variable(name) >= 0 ||
-        file_.model->find_formula(name) != nullptr) {
-      parser_.fail_at(at, "'" + name + "' is already a name of the model");
-    }
-    for (const auto& c : file_.constant_types) {
-      if (c.name == name) parser_.fail_at(at, "constant " + name + " is defined twice");
-    }
-    file_.constant_types.push_back(ExtraConstant{name, type});
-    file_.constant_values.push_back(std::move(value));
-    file_.constant_positions.push_back(at);
-    if (!file_.constant_values.back()) file_.undefined.push_back(UndefinedConstant{name, type});
-  }
-
-  void parse_label() {
-    parser_.take();
-    NamedExpression l;
-    l.position = Parser::position_of(parser_.peek());
-    parser_.expect(Token::kQuote, "before the label's name (label \"name\" = ...;)");
-    if (parser_.next_is(Token::kIdentifier) || parser_.next_is(Token::kKeyword))
-      l.name = std::string(parser_.take().text);
-    else
-      parser_.fail_here("expected the label's name");
-    parser_.expect(Token::kQuote, "closing the label's name");
-    parser_.expect(Token::kEq, "after the label's name");
-    l.expression = parser_.parse_expression(true);
-    parser_.expect(Token::kSemicolon, "after the label");
-    if (l.name == "init" || l.name == "deadlock")
-      parser_.fail_at(l.position, "\"" + l.name + "\" is a built-in label and cannot be defined");
-    for (const auto& other : file_.labels) {
-      if (other.name == l.name) parser_.fail_at(l.position, "label \"" + l.name + "\" is defined twice");
-    }
-    file_.labels.push_back(std::move(l));
-  }
-
-  std::optional<Objective> parse_objective_and_query(bool allow_min_max) {
-    std::optional<Objective> objective;
-    if (allow_min_max) {
-      if (parser_.accept(Keyword::kMin))
-        objective = Objective::kMinimize;
-      else if (parser_.accept(Keyword::kMax))
-        objective = Objective::kMaximize;
-    }
-    if (parser_.next_is(Token::kLt) || parser_.next_is(Token::kLe) || parser_.next_is(Token::kGt) ||
-        parser_.next_is(Token::kGe)) {
-      parser_.fail_here("bounded operators (P>=p, R<r, ...) are not supported yet; ask for the value with =?");
-    }
-    parser_.expect(Token::kEq, "(carepath answers =? queries)");
-    parser_.expect(Token::kQuestion, "after '=' (=?)");
-    return objective;
-  }
-
-  void parse_bound(ParsedProperty& p) {
-    const bool at_most = parser_.accept(Token::kLe);
-    const bool below = !at_most && parser_.accept(Token::kLt);
-    if (at_most || below) {
-      p.strict_bound = below;
-      // PRISM's TimeBound: "F<=k (b)" bounds by k alone, not by the call k(b).
-      if (parser_.next_is(Token::kIdentifier) && parser_.peek(1).token == Token::kLParen) {
-        Expression e;
-        e.kind = ExprKind::kIdentifier;
-        e.position = Parser::position_of(parser_.peek());
-        e.name = std::string(parser_.take().text);
-        p.bound = std::move(e);
-      } else {
-        p.bound = parser_.parse_expression(false);
-      }
-      return;
-    }
-    if (parser_.next_is(Token::kGe) || parser_.next_is(Token::kGt) || parser_.next_is(Token::kLBracket) ||
-        parser_.next_is(Token::kEq)) {
-      parser_.fail_here("lower and interval bounds (F>=k, F[a,b], F=k) are not supported yet");
-    }
-  }
-
-  void parse_property() {
-    ParsedProperty p;
-    const Lexeme& first = parser_.peek();
-    p.position = Parser::position_of(first);
-    const char* begin = first.text.data();
-    if (parser_.next_is(Token::kQuote) && parser_.peek(2).token == Token::kQuote &&
-        parser_.peek(3).token == Token::kColon) {
-      parser_.take();
-      p.name = std::string(parser_.take().text);
-      parser_.take();
-      parser_.take();
-      begin = parser_.peek().text.data();
-      for (const auto& other : file_.properties) {
-        if (!other.name.empty() && other.name == p.name)
-          parser_.fail_at(p.position, "property \"" + p.name + "\" is named twice");
-      }
-    }
-    const Lexeme& op = parser_.peek();
-    if (op.token != Token::kKeyword) {
-      parser_.fail_here("expected a P or R operator (carepath checks P=?, Pmin=?, Pmax=?, R=?, Rmin=?, Rmax=?)");
-    }
-    switch (op.keyword) {
-      case Keyword::kP:
-        parser_.take();
-        p.kind = Property::Kind::kProbability;
-        p.objective = parse_objective_and_query(true);
-        break;
-      case Keyword::kPmin:
-      case Keyword::kPmax:
-        parser_.take();
-        p.kind = Property::Kind::kProbability;
-        parse_objective_and_query(false);
-        p.objective = op.keyword == Keyword::kPmin ? Objective::kMinimize : Objective::kMaximize;
-        break;
-      case Keyword::kR:
-        parser_.take();
-        p.kind = Property::Kind::kReward;
-        if (parser_.accept(Token::kLBrace)) {
-          if (parser_.accept(Token::kQuote)) {
-            if (parser_.next_is(Token::kIdentifier) || parser_.next_is(Token::kKeyword))
-              p.reward_name = std::string(parser_.take().text);
-            else
-              parser_.fail_here("expected a reward structure's name");
-            parser_.expect(Token::kQuote, "closing the reward structure's name");
-          } else {
-            p.reward_index = parser_.parse_expression(false);
-          }
-          parser_.expect(Token::kRBrace, "closing R{...}");
-        }
-        p.objective = parse_objective_and_query(true);
-        break;
-      case Keyword::kRmin:
-      case Keyword::kRmax:
-        parser_.take();
-        p.kind = Property::Kind::kReward;
-        parse_objective_and_query(false);
-        p.objective = op.keyword == Keyword::kRmin ? Objective::kMinimize : Objective::kMaximize;
-        break;
-      case Keyword::kS:
-      case Keyword::kE:
-      case Keyword::kA:
-      case Keyword::kFilter:
-        parser_.fail_here("the " + std::string(op.text) + " operator is not supported yet (carepath checks P and R)");
-      default:
-        parser_.fail_here("expected a P or R operator (carepath checks P=?, Pmin=?, Pmax=?, R=?, Rmin=?, Rmax=?)");
-    }
-    parser_.expect(Token::kLBracket, "opening the operator's path formula");
-    if (p.kind == Property::Kind::kReward) {
-      if (parser_.next_is(Keyword::kC) || parser_.next_is(Keyword::kI) || parser_.next_is(Keyword::kS)) {
-        parser_.fail_here("reward operator " + std::string(parser_.peek().text) +
-                          " is not supported yet (carepath checks R[F φ])");
-      }
-      if (!parser_.accept(Keyword::kF)) parser_.fail_here("expected F in the reward operator (R[F φ])");
-      if (parser_.next_is(Token::kLe) || parser_.next_is(Token::kLt))
-        parser_.fail_here("bounded reachability rewards (F<=k) are not supported");
-      p.target = parser_.parse_expression(true);
-    } else if (parser_.accept(Keyword::kF)) {
-      parse_bound(p);
-      p.target = parser_.parse_expression(true);
-    } else if (parser_.next_is(Keyword::kG) || parser_.next_is(Keyword::kX)) {
-      parser_.fail_here("path operator " + std::string(parser_.peek().text) +
-                        " is not supported yet (carepath checks F and U)");
-    } else {
-      Expression left = parser_.parse_expression(true);
-      if (parser_.next_is(Keyword::kW) || parser_.next_is(Keyword::kR)) {
-        parser_.fail_here("path operator " + std::string(parser_.peek().text) +
-                          " is not supported yet (carepath checks F and U)");
-      }
-      if (!parser_.accept(Keyword::kU)) parser_.fail_here("expected a path formula (F φ or φ U ψ)");
-      parse_bound(p);
-      p.left = std::move(left);
-      p.target = parser_.parse_expression(true);
-    }
-    if (parser_.next_is(Token::kLBrace)) parser_.fail_here("filters ({...} inside the operator) are not supported yet");
-    const Lexeme& close = parser_.expect(Token::kRBracket, "closing the operator's path formula");
-    p.text = std::string(begin, static_cast<std::size_t>(close.text.data() + 1 - begin));
-    file_.properties.push_back(std::move(p));
-  }
-
-  Parser parser_;
-  PropertyFile& file_;
-};
 
 // Resolves and type-checks the expressions added since `from_property` / `from_label`.
 // The file's constants resolved and checked: each of its declared type (a double may take an integer) and
@@ -524,8 +248,7 @@ PropertySource PropertySource::parse(std::string_view text, const ModelSource& m
   source.file_ = std::make_shared<detail::PropertyFile>();
   source.file_->model = model.shared_definition();
   source.file_->name = std::move(name);
-  detail::PropertyParser parser(text, source.file_->name, *source.file_);
-  parser.parse_file(false);
+  detail::parse_properties(text, source.file_->name, *source.file_, false);
   detail::resolve_file(*source.file_, 0, 0, true);
   return source;
 }
@@ -540,8 +263,7 @@ void PropertySource::add(std::string_view text, std::string name) {
   const std::string saved = f.name;
   f.name = std::move(name);
   try {
-    detail::PropertyParser parser(text, f.name, f);
-    parser.parse_file(true);
+    detail::parse_properties(text, f.name, f, true);
     if (f.properties.size() == before) throw LanguageError(f.name, 1, 1, "no property given");
     detail::resolve_file(f, before, f.labels.size(), false);
   } catch (...) {
