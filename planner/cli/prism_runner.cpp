@@ -91,8 +91,19 @@ std::vector<PrismCheck> check_all(const PrismSources& sources, const PrismReques
       check.property_constants = setting;
       const auto t0 = Clock::now();
       try {
-        const mdp::Property property = sources.properties->instantiate(i, built, setting);
-        check.result = mdp::check(built.model, property, request.solver, solver);
+        check.outcome = sources.properties->check(i, built, setting, request.solver, solver);
+        const mdp::prism::PropertyResult& o = *check.outcome;
+        if (o.solve) {
+          check.result = o.solve;
+        } else {
+          mdp::Result r;
+          r.value = r.lower = r.upper = o.value.to_double();
+          r.guarantee = o.guarantee == mdp::Guarantee::kSoundBounds ? mdp::Guarantee::kEstimate : o.guarantee;
+          r.status = o.status;
+          r.iterations = o.iterations;
+          r.methods = o.methods;
+          check.result = r;
+        }
       } catch (const std::exception& e) {
         check.error = e.what();
       }

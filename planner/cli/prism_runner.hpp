@@ -31,7 +31,10 @@ struct PrismCheck {
   std::size_t property = 0;
   std::string text;
   mdp::prism::ConstantValues property_constants;  ///< the properties' undefined constants in this run
+  /// The solver's result when the property is one P or R operator it solved; otherwise one made from the
+  /// property's value (a number; booleans as 0 and 1), what it is worth and its iteration count.
   std::optional<mdp::Result> result;
+  std::optional<mdp::prism::PropertyResult> outcome;  ///< the property's result as PRISM types it
   std::string error;
   double check_seconds = 0.0;
 };

@@ -30,6 +30,8 @@ enum class ExprKind : std::uint8_t {
   kOr,          ///< n-ary disjunction
   kIte,         ///< c ? a : b
   kFunction,    ///< function, operands
+  kOperator,    ///< a property operator (P, R, S, filter; properties only): `variable` indexes the properties
+                ///< file's operator table, operands hold its sub-expressions
 };
 
 enum class Operator : std::uint8_t {

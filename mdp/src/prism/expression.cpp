@@ -160,6 +160,9 @@ void print(const Expression& e, const std::vector<std::string>* names, std::stri
       }
       out += ")";
       return;
+    case ExprKind::kOperator:
+      out += e.name;  // the operator as written
+      return;
   }
 }
 
@@ -305,7 +308,7 @@ bool tabulate(const Expression& e, std::int32_t variable, std::int64_t low, std:
 }
 
 bool reads_variables(const Expression& e) {
-  if (e.kind == ExprKind::kVariable || e.kind == ExprKind::kLabel) return true;
+  if (e.kind == ExprKind::kVariable || e.kind == ExprKind::kLabel || e.kind == ExprKind::kOperator) return true;
   for (const auto& o : e.operands) {
     if (reads_variables(o)) return true;
   }
@@ -456,6 +459,10 @@ void type_check(Expression& e, const TypeContext& context, const std::string& fi
       return;
     case ExprKind::kFunction:
       type_function(e, file);
+      return;
+    case ExprKind::kOperator:
+      if (!context.operator_type) type_error(file, e, "a property operator (" + e.name + ") is only allowed in properties");
+      e.type = context.operator_type(e);
       return;
   }
 }

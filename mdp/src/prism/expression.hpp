@@ -22,6 +22,9 @@ struct EvaluationError {
 struct TypeContext {
   std::function<ValueType(std::int32_t)> variable_type;
   std::function<ValueType(std::int32_t)> constant_type;
+  /// The type of a property operator, its operands typed already (throws for a type error); empty outside
+  /// properties, where an operator is an error.
+  std::function<ValueType(Expression&)> operator_type{};
 };
 
 /// Fills every node's type, or throws LanguageError(file, position, problem) for a type error.

@@ -112,6 +112,8 @@ struct Evaluator {
         return binary(e, out);
       case ExprKind::kFunction:
         return function(e, out);
+      case ExprKind::kOperator:
+        return fail(e, "a property operator (" + e.name + ") cannot be evaluated here");
     }
     return fail(e, "cannot evaluate");
   }

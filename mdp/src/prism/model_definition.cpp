@@ -377,7 +377,7 @@ std::vector<std::string> ModelDefinition::variable_names() const {
 }
 
 void resolve(Expression& e, const ModelDefinition& model, const std::vector<ExtraConstant>& extra_constants,
-             const std::string& file) {
+             const std::string& file, const std::function<ValueType(Expression&)>& operator_type) {
   if (!model.formulas.empty()) {
     FormulaTable table;
     std::vector<NamedExpression> formulas = model.formulas;
@@ -387,7 +387,9 @@ void resolve(Expression& e, const ModelDefinition& model, const std::vector<Extr
   }
   Names names{&model, &extra_constants, true, ""};
   resolve_names(e, names, file);
-  type_check(e, types_of(model, &extra_constants), file);
+  TypeContext types = types_of(model, &extra_constants);
+  types.operator_type = operator_type;
+  type_check(e, types, file);
 }
 
 namespace {

@@ -5,6 +5,7 @@
 
 #include "ast.hpp"
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -99,7 +100,8 @@ struct ExtraConstant {
   std::string name;
   ValueType type = ValueType::kInt;
 };
+/// `operator_type` types property operators (see TypeContext); empty where they are not allowed.
 void resolve(Expression& e, const ModelDefinition& model, const std::vector<ExtraConstant>& extra_constants,
-             const std::string& file);
+             const std::string& file, const std::function<ValueType(Expression&)>& operator_type = {});
 
 }  // namespace carepath::mdp::prism::detail

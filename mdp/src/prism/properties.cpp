@@ -7,7 +7,7 @@
 #include "expression.hpp"
 #include "model_definition.hpp"
 #include "property_file.hpp"
-#include "state_function.hpp"
+#include "checker.hpp"
 
 #include <fstream>
 #include <functional>
@@ -63,8 +63,127 @@ void order_constants(PropertyFile& f) {
   for (std::size_t i = 0; i < f.constant_values.size(); ++i) order(i);
 }
 
+// The file's formulas, expanded wherever a name reads one (each formula may read those before it).
+void expand_file_formulas(Expression& e, const PropertyFile& f, int depth = 0) {
+  if (e.kind == ExprKind::kIdentifier) {
+    for (const auto& formula : f.formulas) {
+      if (formula.name != e.name) continue;
+      if (depth > 64) fail(f.name, e.position, "formula " + e.name + " is defined in terms of itself");
+      const Position at = e.position;
+      e = formula.expression;
+      e.position = at;
+      expand_file_formulas(e, f, depth + 1);
+      return;
+    }
+    return;
+  }
+  for (auto& o : e.operands) expand_file_formulas(o, f, depth);
+}
+
+bool is_label_name(const PropertyFile& f, const std::string& name) {
+  if (name == "init" || name == "deadlock") return true;
+  for (const auto& l : f.model->labels) {
+    if (l.name == name) return true;
+  }
+  for (const auto& l : f.labels) {
+    if (l.name == name) return true;
+  }
+  return false;
+}
+
+// "name" naming an earlier property (and no label) stands for that property, as in PRISM.
+void expand_property_references(Expression& e, const PropertyFile& f, std::size_t before) {
+  if (e.kind == ExprKind::kLabel && !is_label_name(f, e.name)) {
+    for (std::size_t i = 0; i < before; ++i) {
+      if (f.properties[i].name == e.name) {
+        e = f.properties[i].expression;
+        return;
+      }
+    }
+    return;
+  }
+  for (auto& o : e.operands) expand_property_references(o, f, before);
+}
+
+// The type of a property operator (its operands typed already), refusing operands of the wrong type.
+ValueType operator_type(const PropertyFile& f, Expression& e) {
+  const OperatorNode& n = f.operators.at(static_cast<std::size_t>(e.variable));
+  const bool continuous = f.model->type == ModelType::kCtmc;
+  auto operand = [&](OperandSlot slot) -> const Expression& { return e.operands[static_cast<std::size_t>(slot)]; };
+  auto boolean = [&](OperandSlot slot, const char* what) {
+    if (slot == kNoOperand) return;
+    if (operand(slot).type != ValueType::kBool)
+      fail(f.name, operand(slot).position,
+           std::string(what) + " must be a boolean state formula, but " + to_string(operand(slot)) + " is " +
+               std::string(type_name(operand(slot).type)));
+  };
+  auto constant_number = [&](OperandSlot slot, const char* what, bool integer) {
+    if (slot == kNoOperand) return;
+    const Expression& x = operand(slot);
+    if (x.type == ValueType::kBool || (integer && x.type != ValueType::kInt))
+      fail(f.name, x.position,
+           std::string(what) + " must be " + (integer ? "an integer" : "a number") + ", but " + to_string(x) +
+               " is " + std::string(type_name(x.type)));
+    if (reads_variables(x)) fail(f.name, x.position, std::string(what) + " must be constant: " + to_string(x));
+  };
+  const ValueType result = n.relation == Relation::kQuery ? ValueType::kDouble : ValueType::kBool;
+  switch (n.kind) {
+    case OperatorKind::kProbability:
+      boolean(n.left, "the left operand of the path formula");
+      boolean(n.right, "the operand of the path formula");
+      constant_number(n.lower, "a time bound", !continuous);
+      constant_number(n.upper, "a time bound", !continuous);
+      constant_number(n.bound, "a probability bound", false);
+      return result;
+    case OperatorKind::kReward:
+      constant_number(n.reward_index, "a reward structure's index", true);
+      boolean(n.right, "the target of the reward operator");
+      constant_number(n.lower, "a time bound", !continuous);
+      constant_number(n.upper, "a time bound", !continuous);
+      constant_number(n.bound, "a reward bound", false);
+      return result;
+    case OperatorKind::kSteadyState:
+      boolean(n.right, "the operand of S");
+      constant_number(n.bound, "a probability bound", false);
+      return result;
+    case OperatorKind::kFilter: {
+      boolean(n.states, "the states of a filter");
+      const Expression& x = operand(n.filtered);
+      const std::string op(filter_name(n.filter));
+      switch (n.filter) {
+        case FilterOp::kCount:
+          boolean(n.filtered, "the operand of filter(count, ...)");
+          return ValueType::kInt;
+        case FilterOp::kForall:
+        case FilterOp::kExists:
+          boolean(n.filtered, ("the operand of filter(" + op + ", ...)").c_str());
+          return ValueType::kBool;
+        case FilterOp::kMin:
+        case FilterOp::kMax:
+        case FilterOp::kSum:
+        case FilterOp::kAvg:
+        case FilterOp::kArgmin:
+        case FilterOp::kArgmax:
+          if (x.type == ValueType::kBool)
+            fail(f.name, x.position, "the operand of filter(" + op + ", ...) must be a number, but " + to_string(x) +
+                                         " is bool");
+          return n.filter == FilterOp::kAvg ? ValueType::kDouble
+                 : (n.filter == FilterOp::kArgmin || n.filter == FilterOp::kArgmax) ? ValueType::kBool
+                                                                                    : x.type;
+        default:
+          return x.type;
+      }
+    }
+  }
+  return result;
+}
+
 void resolve_file(PropertyFile& f, std::size_t from_property, std::size_t from_label, bool constants) {
-  auto resolve_one = [&](Expression& e) { resolve(e, *f.model, f.constant_types, f.name); };
+  const std::function<ValueType(Expression&)> types = [&f](Expression& e) { return operator_type(f, e); };
+  auto resolve_one = [&](Expression& e) {
+    expand_file_formulas(e, f);
+    resolve(e, *f.model, f.constant_types, f.name, types);
+  };
   if (constants) {
     resolve_constants(f);
     order_constants(f);
@@ -76,19 +195,8 @@ void resolve_file(PropertyFile& f, std::size_t from_property, std::size_t from_l
   }
   for (std::size_t i = from_property; i < f.properties.size(); ++i) {
     ParsedProperty& p = f.properties[i];
-    auto boolean = [&](Expression& e, const char* what) {
-      resolve_one(e);
-      if (e.type != ValueType::kBool) fail(f.name, e.position, std::string(what) + " must be a boolean state formula");
-    };
-    boolean(p.target, "the target");
-    if (p.left) boolean(*p.left, "the left side of U");
-    auto integer = [&](Expression& e, const char* what) {
-      resolve_one(e);
-      if (e.type != ValueType::kInt) fail(f.name, e.position, std::string(what) + " must be an integer");
-      if (reads_variables(e)) fail(f.name, e.position, std::string(what) + " must be constant");
-    };
-    if (p.bound) integer(*p.bound, "a step bound");
-    if (p.reward_index) integer(*p.reward_index, "a reward structure's index");
+    expand_property_references(p.expression, f, i);
+    resolve_one(p.expression);
   }
 }
 
@@ -121,124 +229,6 @@ std::vector<Value> all_constants(const PropertyFile& f, const BuiltModel& built,
   }
   return values;
 }
-
-// The states satisfying a boolean expression: labels as sets, boolean structure over labels as set algebra,
-// every label-free part evaluated state by state.
-class StateSets {
- public:
-  StateSets(const PropertyFile& f, const BuiltModel& built, std::vector<Value> constants,
-            std::function<const BitSet*(const std::string&)> label)
-      : f_(f), built_(built), constants_(std::move(constants)), label_(std::move(label)) {}
-
-  BitSet of(const Expression& e) const {
-    const std::size_t n = built_.model.state_count();
-    if (!contains_label(e)) return evaluated(e);
-    switch (e.kind) {
-      case ExprKind::kLabel: {
-        const BitSet* set = label_(e.name);
-        if (set == nullptr) {
-          std::string known;
-          for (const auto& name : built_.model.label_names())
-            known += (known.empty() ? "" : ", ") + ("\"" + name + "\"");
-          for (const auto& l : f_.labels) known += (known.empty() ? "" : ", ") + ("\"" + l.name + "\"");
-          fail(f_.name, e.position,
-               "unknown label \"" + e.name + "\" (there are " + (known.empty() ? std::string("none") : known) + ")");
-        }
-        return *set;
-      }
-      case ExprKind::kUnary: {
-        BitSet s = of(e.operands[0]);
-        s.flip();
-        return s;
-      }
-      case ExprKind::kAnd:
-      case ExprKind::kOr: {
-        BitSet s = of(e.operands[0]);
-        for (std::size_t i = 1; i < e.operands.size(); ++i) {
-          if (e.kind == ExprKind::kAnd)
-            s &= of(e.operands[i]);
-          else
-            s |= of(e.operands[i]);
-        }
-        return s;
-      }
-      case ExprKind::kBinary:
-        if (e.op == Operator::kImplies || e.op == Operator::kIff ||
-            ((e.op == Operator::kEq || e.op == Operator::kNe) && e.operands[0].type == ValueType::kBool)) {
-          BitSet a = of(e.operands[0]);
-          const BitSet b = of(e.operands[1]);
-          if (e.op == Operator::kImplies) {
-            a.flip();
-            a |= b;
-            return a;
-          }
-          BitSet result(n);
-          for (std::size_t s = 0; s < n; ++s) {
-            if ((a.test(s) == b.test(s)) == (e.op != Operator::kNe)) result.set(s);
-          }
-          return result;
-        }
-        break;
-      case ExprKind::kIte:
-        if (e.type == ValueType::kBool) {
-          BitSet c = of(e.operands[0]);
-          BitSet a = of(e.operands[1]);
-          BitSet b = of(e.operands[2]);
-          a &= c;
-          c.flip();
-          b &= c;
-          a |= b;
-          return a;
-        }
-        break;
-      default:
-        break;
-    }
-    fail(f_.name, e.position, "a label can only be combined with !, &, |, =>, <=> and ? : here");
-  }
-
- private:
-  static bool contains_label(const Expression& e) {
-    if (e.kind == ExprKind::kLabel) return true;
-    for (const auto& o : e.operands) {
-      if (contains_label(o)) return true;
-    }
-    return false;
-  }
-
-  BitSet evaluated(const Expression& e) const {
-    const std::size_t n = built_.model.state_count();
-    Expression folded = e;
-    EvaluationError error;
-    if (!fold(folded, constants_, error)) fail(f_.name, error.position, error.problem);
-    BitSet out(n);
-    if (folded.is_literal()) {
-      if (folded.value.integer != 0) out = BitSet(n, true);
-      return out;
-    }
-    std::vector<VariableRange> ranges;
-    for (const auto& v : built_.variables) ranges.push_back(VariableRange{v.low, v.high});
-    const StateFunction function(std::move(folded), ranges);
-    std::vector<std::int32_t> values(built_.states.variables());
-    for (std::size_t s = 0; s < n; ++s) {
-      built_.states.values(s, values.data());
-      bool holds = false;
-      if (!function.boolean(values.data(), holds)) {
-        Value ignored;
-        EvaluationError why;
-        evaluate(function.expression(), {}, values, ignored, why);
-        fail(f_.name, why.position, why.problem + " in state " + std::to_string(s));
-      }
-      if (holds) out.set(s);
-    }
-    return out;
-  }
-
-  const PropertyFile& f_;
-  const BuiltModel& built_;
-  std::vector<Value> constants_;
-  std::function<const BitSet*(const std::string&)> label_;
-};
 
 }  // namespace
 }  // namespace detail
@@ -305,66 +295,85 @@ void PropertySource::define_labels(BuiltModel& built, const ConstantValues& cons
   const detail::PropertyFile& f = *file_;
   const auto values = detail::all_constants(f, built, constants);
   for (const auto& l : f.labels) {
-    const detail::StateSets sets(f, built, values, [&](const std::string& name) { return built.model.label(name); });
-    built.model.set_label(l.name, sets.of(l.expression));
+    detail::Checker checker(f, built, values, nullptr, nullptr);
+    BitSet set = checker.states(l.expression);
+    built.model.set_label(l.name, std::move(set));
   }
 }
 
 Property PropertySource::instantiate(std::size_t i, const BuiltModel& built, const ConstantValues& constants) const {
+  using detail::OperatorKind;
+  using detail::PathKind;
   const detail::PropertyFile& f = *file_;
   const detail::ParsedProperty& p = f.properties.at(i);
-  const auto values = detail::all_constants(f, built, constants);
-  // Labels: the model's (and those define_labels added), else the file's, computed on demand.
-  std::vector<std::pair<std::string, std::shared_ptr<BitSet>>> file_labels;
-  std::function<const BitSet*(const std::string&)> lookup = [&](const std::string& name) -> const BitSet* {
-    if (const BitSet* set = built.model.label(name)) return set;
-    for (const auto& [n, set] : file_labels) {
-      if (n == name) return set.get();
-    }
-    for (const auto& l : f.labels) {
-      if (l.name != name) continue;
-      const detail::StateSets sets(f, built, values, lookup);
-      file_labels.emplace_back(name, std::make_shared<BitSet>(sets.of(l.expression)));
-      return file_labels.back().second.get();
-    }
-    return nullptr;
+  auto refuse = [&]() -> Property {
+    throw LanguageError(f.name, p.position.line, p.position.column,
+                        "this property is not one P or R operator of F or U; check it with PropertySource::check");
   };
-  const detail::StateSets sets(f, built, values, lookup);
-  auto state_formula = [&](const detail::Expression& e) {
+  const detail::Expression& e = p.expression;
+  if (e.kind != detail::ExprKind::kOperator) return refuse();
+  const detail::OperatorNode& n = f.operators.at(static_cast<std::size_t>(e.variable));
+  const bool probability = n.kind == OperatorKind::kProbability &&
+                           (n.path == PathKind::kEventually || n.path == PathKind::kUntil) && n.lower == detail::kNoOperand;
+  const bool reward = n.kind == OperatorKind::kReward && n.path == PathKind::kReachReward;
+  if ((!probability && !reward) || n.relation != detail::Relation::kQuery) return refuse();
+  const auto values = detail::all_constants(f, built, constants);
+  detail::Checker checker(f, built, values, nullptr, nullptr);
+  auto operand = [&](detail::OperandSlot s) -> const detail::Expression& { return e.operands[static_cast<std::size_t>(s)]; };
+  auto state_formula = [&](const detail::Expression& x) {
     StateFormula formula;
     formula.kind = StateFormula::Kind::kStates;
-    formula.states = std::make_shared<const BitSet>(sets.of(e));
+    formula.states = std::make_shared<const BitSet>(checker.states(x));
     return formula;
   };
-  auto integer = [&](const detail::Expression& e) {
+  auto integer = [&](const detail::Expression& x) {
     Value v;
     detail::EvaluationError error;
-    if (!detail::evaluate(e, values, {}, v, error))
+    if (!detail::evaluate(x, values, {}, v, error))
       throw LanguageError(f.name, error.position.line, error.position.column, error.problem);
     return v.integer;
   };
   Property out;
-  out.kind = p.kind;
-  out.objective = p.objective;
-  out.reward_name = p.reward_name;
+  out.kind = reward ? Property::Kind::kReward : Property::Kind::kProbability;
+  out.objective = n.objective;
+  out.reward_name = n.reward_name;
   out.text = p.text;
-  if (p.reward_index) {
-    const std::int64_t k = integer(*p.reward_index);
+  if (n.reward_index != detail::kNoOperand) {
+    const std::int64_t k = integer(operand(n.reward_index));
     if (k < 1)
       throw LanguageError(f.name, p.position.line, p.position.column,
                           "reward structure index " + std::to_string(k) + " (they count from 1)");
     out.reward_index = static_cast<std::size_t>(k - 1);
   }
-  if (p.bound) {
-    std::int64_t k = integer(*p.bound);
-    if (p.strict_bound) --k;
+  if (n.upper != detail::kNoOperand) {
+    if (built.type == ModelType::kCtmc) return refuse();
+    std::int64_t k = integer(operand(n.upper));
+    if (n.upper_strict) --k;
     if (k < 0)
-      throw LanguageError(f.name, p.bound->position.line, p.bound->position.column, "the step bound is negative");
+      throw LanguageError(f.name, operand(n.upper).position.line, operand(n.upper).position.column,
+                          "the step bound is negative");
     out.step_bound = static_cast<std::uint64_t>(k);
   }
-  out.target = state_formula(p.target);
-  if (p.left) out.left = state_formula(*p.left);
+  out.target = state_formula(operand(n.right));
+  if (n.left != detail::kNoOperand) out.left = state_formula(operand(n.left));
   return out;
+}
+
+PropertyResult PropertySource::check(std::size_t i, const BuiltModel& built, const ConstantValues& constants,
+                                     const SolverOptions& options, Solver& solver) const {
+  const detail::PropertyFile& f = *file_;
+  const detail::ParsedProperty& p = f.properties.at(i);
+  detail::Checker checker(f, built, detail::all_constants(f, built, constants), &options, &solver);
+  return checker.check_property(p.expression);
+}
+
+std::pair<std::uint32_t, std::uint32_t> PropertySource::lines(std::size_t i) const {
+  const detail::ParsedProperty& p = file_->properties.at(i);
+  return {p.position.line, p.after_line};
+}
+
+ModelType PropertySource::model_type() const noexcept {
+  return file_->model->type;
 }
 
 }  // namespace carepath::mdp::prism

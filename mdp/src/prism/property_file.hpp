@@ -7,6 +7,7 @@
 #include "ast.hpp"
 #include "model_definition.hpp"
 
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -16,18 +17,77 @@
 namespace carepath::mdp::prism::detail {
 
 
+/// PRISM's property operators (parser/ast/ExpressionProb, ExpressionReward, ExpressionSS, ExpressionFilter),
+/// each an Expression of kind kOperator whose `variable` indexes PropertyFile::operators and whose operands
+/// hold the operator's sub-expressions (so name resolution and type checking reach them).
+enum class OperatorKind : std::uint8_t { kProbability, kReward, kSteadyState, kFilter };
+/// =? or a bound: P>=0.5 [...] is true in a state where the probability is at least 0.5.
+enum class Relation : std::uint8_t { kQuery, kLess, kLessEqual, kGreater, kGreaterEqual };
+/// The path formula of P (X, F, G, U, W, R) or of R (F: reachability, C<=t: cumulative, C: total,
+/// I=t: instantaneous, S: long-run average).
+enum class PathKind : std::uint8_t {
+  kNext,
+  kEventually,
+  kGlobally,
+  kUntil,
+  kWeakUntil,
+  kRelease,
+  kReachReward,
+  kCumulative,
+  kTotal,
+  kInstantaneous,
+  kLongRun,
+  kNone  ///< S [φ]: a state formula, no path
+};
+enum class FilterOp : std::uint8_t {
+  kMin,
+  kMax,
+  kArgmin,
+  kArgmax,
+  kCount,
+  kSum,
+  kAvg,
+  kFirst,
+  kRange,
+  kForall,
+  kExists,
+  kState,
+  kPrint,
+  kPrintAll
+};
+[[nodiscard]] std::string_view filter_name(FilterOp op) noexcept;
+
+/// Operand slot: an index into the kOperator expression's operands, -1 when absent.
+using OperandSlot = std::int32_t;
+inline constexpr OperandSlot kNoOperand = -1;
+
+struct OperatorNode {
+  OperatorKind kind = OperatorKind::kProbability;
+  std::optional<Objective> objective;  ///< min / max; empty for P=? and for bounds (min or max from the relation)
+  Relation relation = Relation::kQuery;
+  OperandSlot bound = kNoOperand;  ///< p of P>=p
+  // R
+  std::string reward_name;      ///< R{"name"}; empty: R{k} or the first structure
+  OperandSlot reward_index = kNoOperand;  ///< R{k}
+  // The path formula.
+  PathKind path = PathKind::kNone;
+  OperandSlot left = kNoOperand;   ///< φ of φ U ψ, φ W ψ, φ R ψ
+  OperandSlot right = kNoOperand;  ///< ψ of the binary operators; the operand of X, F, G; S's state formula
+  OperandSlot lower = kNoOperand, upper = kNoOperand;  ///< time bounds: F>=t, F<=t, F[t1,t2], F=t (both the same slot), I=t, C<=t
+  bool lower_strict = false, upper_strict = false;
+  // filter(op, filtered, states)
+  FilterOp filter = FilterOp::kFirst;
+  OperandSlot filtered = kNoOperand;
+  OperandSlot states = kNoOperand;  ///< empty: every state
+  Position position;
+};
+
 struct ParsedProperty {
   std::string name;  ///< "name": ...
   std::string text;  ///< as written
   Position position;
-  Property::Kind kind = Property::Kind::kProbability;
-  std::optional<Objective> objective;
-  std::string reward_name;
-  std::optional<Expression> reward_index;  ///< R{k}
-  std::optional<Expression> left;          ///< φ of φ U ψ
-  Expression target;
-  std::optional<Expression> bound;
-  bool strict_bound = false;  ///< F<k rather than F<=k
+  Expression expression;
+  std::uint32_t after_line = 0;  ///< the line where the item before it ended: its comment lies in between
 };
 
 struct PropertyFile {
@@ -38,8 +98,11 @@ struct PropertyFile {
   std::vector<Position> constant_positions;
   std::vector<std::uint32_t> constant_order;  ///< evaluation order (indices into the file's constants)
   std::vector<UndefinedConstant> undefined;
+  std::vector<NamedExpression> formulas;  ///< the file's own formulas (expanded where used)
   std::vector<NamedExpression> labels;
   std::vector<ParsedProperty> properties;
+  std::vector<OperatorNode> operators;  ///< indexed by kOperator expressions
+  std::uint32_t last_line = 0;          ///< where the last item parsed ended
 };
 
 /// Parses properties-file text into `file` (appending): constants, labels and properties; `single` refuses

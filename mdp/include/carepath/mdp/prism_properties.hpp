@@ -1,14 +1,17 @@
-// PRISM properties over PRISM-language models: properties files (constants, labels, named properties) and
-// the operators the engine checks — P and R, =? with min/max, F, U, step bounds — whose state formulas
-// are full PRISM expressions over the model's variables, constants, formulas and labels (PRISM manual,
-// "Property Specification"). Other operators are refused with a clear message.
+// PRISM properties over PRISM-language models (PRISM manual, "Property Specification"): properties files
+// (constants, formulas, labels, named properties), full PRISM expressions with nested P, R and S operators
+// (=?, min/max, bounds), path formulas X F G U W R with step or time bounds, reward formulas F C<=t C I=t S,
+// filters, and PRISM's default filter over the initial states. What is outside (LTL, multi-objective,
+// games, POMDPs, PTAs) is refused by name.
 #pragma once
 
 #include <carepath/mdp/prism_language.hpp>
 #include <carepath/mdp/property.hpp>
 
 #include <filesystem>
+#include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -18,6 +21,22 @@ namespace carepath::mdp::prism {
 namespace detail {
 struct PropertyFile;
 }
+
+/// A property's result as PRISM gives it: a bool, an int or a double (the range when several initial states
+/// give different values), what it is worth, and how it was computed.
+struct PropertyResult {
+  Value value;
+  std::optional<std::pair<double, double>> range;  ///< a range over several initial states (or filter(range))
+  Guarantee guarantee = Guarantee::kExact;         ///< the weakest of the numerical steps that went into it
+  SolveStatus status = SolveStatus::kConverged;    ///< the worst of them
+  std::uint64_t iterations = 0;                    ///< summed over the steps
+  std::uint32_t methods = 0;                       ///< MethodUsed bits of every step
+  double error_bound = 0.0;  ///< truncation error of CTMC uniformisation sums (summed), 0 without them
+  /// The solver's result when the property is one P or R operator solved by it (bounds, policy, times);
+  /// its value is then the value at the model's initial state.
+  std::optional<Result> solve;
+  std::vector<std::string> printed;  ///< what filter(print, ...) and filter(printall, ...) print
+};
 
 class PropertySource {
  public:
@@ -43,7 +62,19 @@ class PropertySource {
   void define_labels(BuiltModel& built, const ConstantValues& constants) const;
   /// Property i on the built model, its state formulas evaluated to sets of the model's states (so the
   /// result only applies to that model). Throws LanguageError or ModelError (an unknown label, ...).
+  /// Only for properties that are one P or R operator of F or U (step-bounded) over state formulas; others
+  /// throw LanguageError (use check()).
   [[nodiscard]] Property instantiate(std::size_t i, const BuiltModel& built, const ConstantValues& constants) const;
+
+  /// Checks property i on the built model (every operator, filters, PRISM's default filter). Throws
+  /// LanguageError or ModelError for a fault (an unknown label, P=? on an MDP, a constant missing, ...).
+  [[nodiscard]] PropertyResult check(std::size_t i, const BuiltModel& built, const ConstantValues& constants,
+                                     const SolverOptions& options, Solver& solver) const;
+  /// The line where property i starts, and where the item before it ended (its comment lies between: what
+  /// PRISM's test mode reads RESULT specifications from).
+  [[nodiscard]] std::pair<std::uint32_t, std::uint32_t> lines(std::size_t i) const;
+  /// The model's type (from the model file the properties were read for).
+  [[nodiscard]] ModelType model_type() const noexcept;
 
  private:
   std::shared_ptr<detail::PropertyFile> file_;

@@ -1,0 +1,82 @@
+// Numerical analyses beside reachability and total reward, over every state at once: step-bounded
+// iteration (X, U<=k, U[k1,k2], C<=k, I=k), steady state by BSCCs, CTMC transient analysis by uniformisation
+// with Poisson (Fox–Glynn) weights — the algorithms of PRISM's explicit engine (DTMCModelChecker,
+// MDPModelChecker, CTMCModelChecker), generic: no PRISM language, no homes.
+#pragma once
+
+#include <carepath/mdp/bit_set.hpp>
+#include <carepath/mdp/model.hpp>
+#include <carepath/mdp/solver.hpp>
+
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <vector>
+
+namespace carepath::mdp {
+
+/// x[s] <- opt over the choices of s of sum_t p(s,t) x[t], `steps` times, where states outside `keep` (when
+/// given) get 0 and states in `one` (when given) get 1: from x = [psi] with keep = phi and one = psi, the
+/// probabilities of phi U<=k psi; from any x with keep = phi alone, k steps that must stay in phi. On a
+/// CTMC the steps are the embedded DTMC's. `objective` is ignored on a DTMC.
+void bounded_steps(const Model& model, std::vector<double>& x, std::uint64_t steps, const BitSet* keep,
+                   const BitSet* one, Objective objective);
+
+/// One step's probability of reaching `target` (X target), per state.
+[[nodiscard]] std::vector<double> next_probabilities(const Model& model, const BitSet& target, Objective objective);
+
+/// Expected reward accumulated in the first k steps (R[C<=k]) per state: each step earns its choice's reward
+/// (state reward plus the choice's expected transition reward).
+[[nodiscard]] std::vector<double> cumulative_reward(const Model& model, const RewardStructure& reward,
+                                                    std::uint64_t steps, Objective objective);
+/// Expected state reward at step k (R[I=k]) per state, from the state rewards (one per state).
+[[nodiscard]] std::vector<double> instantaneous_reward(const Model& model, std::span<const double> state_reward,
+                                                       std::uint64_t steps, Objective objective);
+
+/// The bottom strongly connected components of a DTMC or CTMC, each a list of states (ascending).
+[[nodiscard]] std::vector<std::vector<StateIndex>> bottom_sccs(const Model& model);
+
+/// The stationary distribution of one BSCC (of a DTMC, or of a CTMC by its rates), in the order of `states`:
+/// GTH state reduction (Grassmann, Taksar & Heyman 1985; only non-negative quantities, so full relative
+/// accuracy) up to kStationaryDenseLimit states, a sparse LU solve above.
+inline constexpr std::size_t kStationaryDenseLimit = 1500;
+[[nodiscard]] std::vector<double> stationary_distribution(const Model& model, std::span<const StateIndex> states);
+
+/// Long-run values of a DTMC or CTMC: each state's limit of the expected value of `per_state` (the
+/// fraction of time in a set, with its indicator; the long-run average reward, with reward rates):
+/// sum over the BSCCs B of P(reach B) * sum_{s in B} pi_B(s) per_state(s). Reachability by `solver`.
+struct LongRunResult {
+  std::vector<double> values;
+  Guarantee guarantee = Guarantee::kExact;
+  std::uint64_t iterations = 0;
+  std::size_t bsccs = 0;
+};
+[[nodiscard]] LongRunResult long_run_values(const Model& model, std::span<const double> per_state,
+                                            const SolverOptions& options, Solver& solver);
+
+/// Poisson probabilities e^-lambda lambda^i / i! for i in [left, right] (weights[i - left]): the window the
+/// transient sums need, cut where each tail holds less than `accuracy`; `truncated` is the mass outside the
+/// window (1 - the sum of the weights), the error bound of a uniformisation sum over values in [0, 1].
+struct PoissonWeights {
+  std::uint64_t left = 0, right = 0;
+  std::vector<double> weights;
+  double truncated = 0.0;
+};
+[[nodiscard]] PoissonWeights poisson_weights(double lambda, double accuracy);
+
+/// CTMC transient analysis by uniformisation (rate q = 1.02 x the largest exit rate, as PRISM): results with
+/// the truncation error bound of the Poisson sum and the number of matrix-vector products.
+struct TransientResult {
+  std::vector<double> values;
+  double error_bound = 0.0;
+  std::uint64_t iterations = 0;
+};
+/// x(s) <- E_s[x(X_t)], where states in `absorbing` (when given) do not move: from x = [psi] with absorbing
+/// = psi or not phi, the probabilities of phi U<=t psi.
+[[nodiscard]] TransientResult ctmc_transient(const Model& model, std::vector<double> x, double time,
+                                             const BitSet* absorbing, double accuracy = 1e-12);
+/// E_s[ integral_0^t rate(X_u) du ] (R[C<=t]), `rate` one reward rate per state.
+[[nodiscard]] TransientResult ctmc_cumulative(const Model& model, std::span<const double> rate, double time,
+                                              double accuracy = 1e-12);
+
+}  // namespace carepath::mdp

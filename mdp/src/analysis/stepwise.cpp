@@ -1,0 +1,75 @@
+// Step-bounded analyses by repeated Jacobi steps over every state (PRISM's explicit engine's
+// computeBoundedUntilProbs, computeNextProbs, computeCumulativeRewards, computeInstantaneousRewards).
+#include <carepath/mdp/analysis.hpp>
+
+#include <algorithm>
+
+namespace carepath::mdp {
+namespace {
+
+// The best (or worst) over the choices of s of reward(c) + sum_t p(c,t) x[t].
+template <class ChoiceReward>
+double choice_optimum(const Model& model, StateIndex s, const std::vector<double>& x, Objective objective,
+                      ChoiceReward&& reward) {
+  const auto groups = model.group_start();
+  const auto rows = model.row_start();
+  const auto columns = model.columns();
+  const auto values = model.values();
+  double best = 0.0;
+  for (std::uint32_t c = groups[s]; c < groups[s + 1]; ++c) {
+    double sum = reward(c);
+    for (std::uint32_t j = rows[c]; j < rows[c + 1]; ++j) sum += values[j] * x[columns[j]];
+    if (c == groups[s] || (objective == Objective::kMaximize ? sum > best : sum < best)) best = sum;
+  }
+  return best;
+}
+
+}  // namespace
+
+void bounded_steps(const Model& model, std::vector<double>& x, std::uint64_t steps, const BitSet* keep,
+                   const BitSet* one, Objective objective) {
+  const std::size_t n = model.state_count();
+  std::vector<double> next(n);
+  for (std::uint64_t k = 0; k < steps; ++k) {
+    for (StateIndex s = 0; s < n; ++s) {
+      if (one != nullptr && one->test(s))
+        next[s] = 1.0;
+      else if (keep != nullptr && !keep->test(s))
+        next[s] = 0.0;
+      else
+        next[s] = choice_optimum(model, s, x, objective, [](std::uint32_t) { return 0.0; });
+    }
+    x.swap(next);
+  }
+}
+
+std::vector<double> next_probabilities(const Model& model, const BitSet& target, Objective objective) {
+  const std::size_t n = model.state_count();
+  std::vector<double> x(n, 0.0);
+  target.for_each([&](std::size_t s) { x[s] = 1.0; });
+  std::vector<double> out(n);
+  for (StateIndex s = 0; s < n; ++s) out[s] = choice_optimum(model, s, x, objective, [](std::uint32_t) { return 0.0; });
+  return out;
+}
+
+std::vector<double> cumulative_reward(const Model& model, const RewardStructure& reward, std::uint64_t steps,
+                                      Objective objective) {
+  const std::size_t n = model.state_count();
+  std::vector<double> x(n, 0.0), next(n);
+  const auto& r = reward.choice_reward;
+  for (std::uint64_t k = 0; k < steps; ++k) {
+    for (StateIndex s = 0; s < n; ++s)
+      next[s] = choice_optimum(model, s, x, objective, [&](std::uint32_t c) { return r[c]; });
+    x.swap(next);
+  }
+  return x;
+}
+
+std::vector<double> instantaneous_reward(const Model& model, std::span<const double> state_reward,
+                                         std::uint64_t steps, Objective objective) {
+  std::vector<double> x(state_reward.begin(), state_reward.end());
+  bounded_steps(model, x, steps, nullptr, nullptr, objective);
+  return x;
+}
+
+}  // namespace carepath::mdp

@@ -1,0 +1,148 @@
+// CTMC transient analysis by uniformisation (Jensen's method; PRISM's CTMCModelChecker with FoxGlynn): the
+// uniformised DTMC P = I + Q/q stepped as often as the Poisson weights of q*t need, their sum weighting
+// each step.
+#include <carepath/mdp/analysis.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace carepath::mdp {
+
+PoissonWeights poisson_weights(double lambda, double accuracy) {
+  PoissonWeights w;
+  if (!(lambda >= 0.0) || !std::isfinite(lambda)) throw std::invalid_argument("Poisson rate must be finite and >= 0");
+  if (lambda == 0.0) {
+    w.weights = {1.0};
+    return w;
+  }
+  // From the mode outwards (Fox & Glynn 1988 start there too): the mode's weight from log-gamma, the rest by
+  // the ratios lambda/(i+1) and i/lambda, each tail stopped once a geometric bound of it is below accuracy/2.
+  const auto mode = static_cast<std::uint64_t>(std::floor(lambda));
+  const double md = static_cast<double>(mode);
+  const double at_mode = std::exp(-lambda + md * std::log(lambda) - std::lgamma(md + 1.0));
+  std::vector<double> below, above;
+  double wi = at_mode;
+  std::uint64_t left = mode;
+  while (left > 0) {
+    const double ratio = static_cast<double>(left) / lambda;  // w[left-1] / w[left] <= 1, falling leftwards
+    const double tail_bound = wi * ratio / (1.0 - std::min(ratio, 1.0 - 1e-16));
+    if (tail_bound < accuracy / 2) break;
+    wi *= ratio;
+    --left;
+    below.push_back(wi);
+  }
+  wi = at_mode;
+  std::uint64_t right = mode;
+  for (;;) {
+    const double ratio = lambda / static_cast<double>(right + 1);
+    if (ratio < 1.0) {
+      const double tail_bound = wi * ratio / (1.0 - ratio);
+      if (tail_bound < accuracy / 2) break;
+    }
+    wi *= ratio;
+    ++right;
+    above.push_back(wi);
+    if (right - mode > 100'000'000) throw std::runtime_error("Poisson window too wide");
+  }
+  w.left = left;
+  w.right = right;
+  w.weights.reserve(below.size() + 1 + above.size());
+  w.weights.assign(below.rbegin(), below.rend());
+  w.weights.push_back(at_mode);
+  w.weights.insert(w.weights.end(), above.begin(), above.end());
+  double total = 0.0;
+  for (const double x : w.weights) total += x;
+  w.truncated = std::max(0.0, 1.0 - total) + 1e-15 * static_cast<double>(w.weights.size());
+  return w;
+}
+
+namespace {
+
+struct Uniformised {
+  const Model& model;
+  const BitSet* absorbing;
+  double q = 0.0;
+  std::span<const double> rates, exits;
+
+  Uniformised(const Model& m, const BitSet* a) : model(m), absorbing(a), rates(m.rates()), exits(m.exit_rates()) {
+    if (rates.empty()) throw ModelError("transient analysis needs a CTMC (a model with rates)");
+    double largest = 0.0;
+    for (std::size_t s = 0; s < m.state_count(); ++s) {
+      if (absorbing == nullptr || !absorbing->test(s)) largest = std::max(largest, exits[s]);
+    }
+    q = largest > 0.0 ? 1.02 * largest : 1.0;
+  }
+
+  // y = P x, P the uniformised chain (absorbing states kept where they are).
+  void step(const std::vector<double>& x, std::vector<double>& y) const {
+    const auto groups = model.group_start();
+    const auto rows = model.row_start();
+    const auto columns = model.columns();
+    for (std::size_t s = 0; s < model.state_count(); ++s) {
+      if (absorbing != nullptr && absorbing->test(s)) {
+        y[s] = x[s];
+        continue;
+      }
+      double sum = (1.0 - exits[s] / q) * x[s];
+      for (std::uint32_t e = rows[groups[s]]; e < rows[groups[s + 1]]; ++e) sum += rates[e] / q * x[columns[e]];
+      y[s] = sum;
+    }
+  }
+};
+
+}  // namespace
+
+TransientResult ctmc_transient(const Model& model, std::vector<double> x, double time, const BitSet* absorbing,
+                               double accuracy) {
+  if (!(time >= 0.0)) throw std::invalid_argument("a time bound must be >= 0");
+  const Uniformised u(model, absorbing);
+  const PoissonWeights w = poisson_weights(u.q * time, accuracy);
+  const std::size_t n = model.state_count();
+  TransientResult out;
+  out.values.assign(n, 0.0);
+  std::vector<double> y(n);
+  for (std::uint64_t i = 0;; ++i) {
+    if (i >= w.left) {
+      const double weight = w.weights[i - w.left];
+      for (std::size_t s = 0; s < n; ++s) out.values[s] += weight * x[s];
+    }
+    if (i == w.right) break;
+    u.step(x, y);
+    x.swap(y);
+    ++out.iterations;
+  }
+  double largest = 0.0;
+  for (const double v : x) largest = std::max(largest, std::abs(v));
+  out.error_bound = w.truncated * std::max(largest, 1.0);
+  return out;
+}
+
+TransientResult ctmc_cumulative(const Model& model, std::span<const double> rate, double time, double accuracy) {
+  if (!(time >= 0.0)) throw std::invalid_argument("a time bound must be >= 0");
+  const Uniformised u(model, nullptr);
+  const PoissonWeights w = poisson_weights(u.q * time, accuracy);
+  const std::size_t n = model.state_count();
+  TransientResult out;
+  out.values.assign(n, 0.0);
+  std::vector<double> x(rate.begin(), rate.end()), y(n);
+  // E[integral_0^t r(X_u) du] = sum_i (1/q) P(N_t > i) (P^i r), N_t ~ Poisson(q t).
+  double cumulative = 0.0;
+  double largest = 0.0;
+  for (const double r : rate) largest = std::max(largest, std::abs(r));
+  for (std::uint64_t i = 0;; ++i) {
+    if (i >= w.left) cumulative += w.weights[i - w.left];
+    const double factor = std::max(0.0, 1.0 - cumulative) / u.q;
+    for (std::size_t s = 0; s < n; ++s) out.values[s] += factor * x[s];
+    if (i == w.right) break;
+    u.step(x, y);
+    x.swap(y);
+    ++out.iterations;
+  }
+  // Beyond the window, P(N_t > i) sums to at most the truncated mass times the mean's tail: bound it by
+  // t * truncated * max rate.
+  out.error_bound = (w.truncated * time + 1e-15 * static_cast<double>(w.weights.size()) / u.q) * largest;
+  return out;
+}
+
+}  // namespace carepath::mdp

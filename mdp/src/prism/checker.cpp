@@ -1,0 +1,663 @@
+// Property expressions over every state (PRISM's explicit StateModelChecker, ProbModelChecker and
+// NonProbModelChecker): model expressions state by state, labels as sets, P/R/S operators by the engine's
+// analyses, filters, and the default filter over the initial states (ExpressionFilter.addDefaultFilterIfNeeded).
+#include "checker.hpp"
+
+#include <carepath/mdp/analysis.hpp>
+
+#include "expression.hpp"
+#include "state_function.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace carepath::mdp::prism::detail {
+namespace {
+
+bool contains(const Expression& e, ExprKind kind) {
+  if (e.kind == kind) return true;
+  for (const auto& o : e.operands) {
+    if (contains(o, kind)) return true;
+  }
+  return false;
+}
+
+Objective flipped(Objective o) {
+  return o == Objective::kMaximize ? Objective::kMinimize : Objective::kMaximize;
+}
+
+BitSet complement(BitSet s) {
+  s.flip();
+  return s;
+}
+
+StateValues doubles(std::vector<double> v) {
+  StateValues out;
+  out.type = ValueType::kDouble;
+  out.real = std::move(v);
+  return out;
+}
+
+StateValues booleans(const BitSet& s) {
+  StateValues out;
+  out.type = ValueType::kBool;
+  out.integer.resize(s.size());
+  for (std::size_t i = 0; i < s.size(); ++i) out.integer[i] = s.test(i) ? 1 : 0;
+  return out;
+}
+
+bool compare(double value, Relation relation, double bound) {
+  switch (relation) {
+    case Relation::kLess:
+      return value < bound;
+    case Relation::kLessEqual:
+      return value <= bound;
+    case Relation::kGreater:
+      return value > bound;
+    case Relation::kGreaterEqual:
+      return value >= bound;
+    case Relation::kQuery:
+      break;
+  }
+  return false;
+}
+
+}  // namespace
+
+Checker::Checker(const PropertyFile& file, const BuiltModel& built, std::vector<Value> constants,
+                 const SolverOptions* options, Solver* solver)
+    : file_(file), built_(built), constants_(std::move(constants)), options_(options), solver_(solver) {}
+
+void Checker::fail(Position at, const std::string& problem) const {
+  throw LanguageError(file_.name, at.line, at.column, problem);
+}
+
+Value Checker::constant(const Expression& e) {
+  Value v;
+  EvaluationError error;
+  if (!evaluate(e, constants_, {}, v, error)) fail(error.position, error.problem);
+  return v;
+}
+
+const BitSet& Checker::label(const Expression& e) {
+  if (const BitSet* set = built_.model.label(e.name)) return *set;
+  if (const auto it = file_labels_.find(e.name); it != file_labels_.end()) return *it->second;
+  for (const auto& l : file_.labels) {
+    if (l.name != e.name) continue;
+    if (std::find(labels_in_progress_.begin(), labels_in_progress_.end(), l.name) != labels_in_progress_.end())
+      fail(l.position, "label \"" + l.name + "\" is defined in terms of itself");
+    labels_in_progress_.push_back(l.name);
+    auto set = std::make_shared<BitSet>(states(l.expression));
+    labels_in_progress_.pop_back();
+    return *file_labels_.emplace(l.name, std::move(set)).first->second;
+  }
+  std::string known;
+  for (const auto& name : built_.model.label_names()) known += (known.empty() ? "" : ", ") + ("\"" + name + "\"");
+  for (const auto& l : file_.labels) known += (known.empty() ? "" : ", ") + ("\"" + l.name + "\"");
+  fail(e.position, "unknown label \"" + e.name + "\" (there are " + (known.empty() ? std::string("none") : known) + ")");
+}
+
+const BitSet& Checker::initial_states() {
+  Expression init;
+  init.kind = ExprKind::kLabel;
+  init.name = "init";
+  return label(init);
+}
+
+void Checker::record(const Result& r, bool top) {
+  Guarantee g = r.guarantee;
+  if (g == Guarantee::kSoundBounds && !top) g = Guarantee::kEstimate;  // bounds not carried through expressions
+  report_.guarantee = weaker(report_.guarantee, g);
+  if (r.status != SolveStatus::kConverged) report_.status = r.status;
+  report_.iterations += r.iterations;
+  report_.methods |= r.methods;
+  if (top) report_.solve = r;
+}
+
+// -- model expressions ---------------------------------------------------------------------------------------
+
+StateValues Checker::plain(const Expression& e) {
+  const std::size_t n = built_.model.state_count();
+  Expression folded;
+  EvaluationError error;
+  if (!folded_copy(e, constants_, folded, error)) fail(error.position, error.problem);
+  StateValues out;
+  out.type = e.type;
+  if (e.type == ValueType::kDouble)
+    out.real.assign(n, 0.0);
+  else
+    out.integer.assign(n, 0);
+  if (folded.is_literal()) {
+    const Value v = cast_to(folded.value, e.type);
+    if (e.type == ValueType::kDouble)
+      std::fill(out.real.begin(), out.real.end(), v.real);
+    else
+      std::fill(out.integer.begin(), out.integer.end(), v.integer);
+    return out;
+  }
+  std::vector<VariableRange> ranges;
+  for (const auto& v : built_.variables) ranges.push_back(VariableRange{v.low, v.high});
+  const StateFunction function(std::move(folded), ranges);
+  std::vector<std::int32_t> state(built_.states.variables());
+  for (std::size_t s = 0; s < n; ++s) {
+    built_.states.values(s, state.data());
+    bool ok = true;
+    if (e.type == ValueType::kDouble) {
+      ok = function.real(state.data(), out.real[s]);
+    } else if (e.type == ValueType::kBool) {
+      bool holds = false;
+      ok = function.boolean(state.data(), holds);
+      out.integer[s] = holds ? 1 : 0;
+    } else {
+      ok = function.integer(state.data(), out.integer[s]);
+    }
+    if (!ok) {
+      Value ignored;
+      EvaluationError why;
+      evaluate(function.expression(), {}, state, ignored, why);
+      fail(why.position, why.problem + " in state " + std::to_string(s));
+    }
+  }
+  return out;
+}
+
+// A node above labels or operators: its operands' values, combined state by state by the evaluator (so
+// PRISM's arithmetic, division and overflow rules hold), on a copy of the node whose operands are literals.
+StateValues Checker::elementwise(const Expression& e) {
+  std::vector<StateValues> operands;
+  operands.reserve(e.operands.size());
+  for (const auto& o : e.operands) operands.push_back(values(o));
+  Expression node;
+  node.kind = e.kind;
+  node.op = e.op;
+  node.function = e.function;
+  node.type = e.type;
+  node.name = e.name;
+  node.position = e.position;
+  for (const auto& o : e.operands) node.operands.push_back(Expression::literal(Value{}, o.position));
+  const std::size_t n = built_.model.state_count();
+  StateValues out;
+  out.type = e.type;
+  if (e.type == ValueType::kDouble)
+    out.real.resize(n);
+  else
+    out.integer.resize(n);
+  out.single = std::all_of(operands.begin(), operands.end(), [](const StateValues& v) { return v.single; });
+  for (std::size_t s = 0; s < n; ++s) {
+    for (std::size_t k = 0; k < operands.size(); ++k) {
+      node.operands[k].value = operands[k].at(s);
+      node.operands[k].type = operands[k].type;
+    }
+    Value v;
+    EvaluationError error;
+    if (!evaluate(node, constants_, {}, v, error)) fail(error.position, error.problem + " in state " + std::to_string(s));
+    v = cast_to(v, e.type);
+    if (e.type == ValueType::kDouble)
+      out.real[s] = v.real;
+    else
+      out.integer[s] = v.integer;
+  }
+  return out;
+}
+
+StateValues Checker::values(const Expression& e) {
+  if (e.kind == ExprKind::kOperator) return check_operator(e);
+  if (e.kind == ExprKind::kLabel) return booleans(label(e));
+  if (!contains(e, ExprKind::kOperator) && !contains(e, ExprKind::kLabel)) return plain(e);
+  if (e.type == ValueType::kBool &&
+      (e.kind == ExprKind::kAnd || e.kind == ExprKind::kOr || (e.kind == ExprKind::kUnary && e.op == Operator::kNot))) {
+    StateValues v = booleans(states(e));
+    return v;
+  }
+  return elementwise(e);
+}
+
+BitSet Checker::states(const Expression& e) {
+  const std::size_t n = built_.model.state_count();
+  if (e.kind == ExprKind::kLabel) return label(e);
+  if (e.kind == ExprKind::kUnary && e.op == Operator::kNot) return complement(states(e.operands[0]));
+  if (e.kind == ExprKind::kAnd || e.kind == ExprKind::kOr) {
+    if (contains(e, ExprKind::kOperator) || contains(e, ExprKind::kLabel)) {
+      BitSet s = states(e.operands[0]);
+      for (std::size_t i = 1; i < e.operands.size(); ++i) {
+        if (e.kind == ExprKind::kAnd)
+          s &= states(e.operands[i]);
+        else
+          s |= states(e.operands[i]);
+      }
+      return s;
+    }
+  }
+  const StateValues v = values(e);
+  if (v.type != ValueType::kBool) fail(e.position, "expected a boolean state formula: " + to_string(e));
+  BitSet out(n);
+  for (std::size_t s = 0; s < n; ++s) {
+    if (v.integer[s] != 0) out.set(s);
+  }
+  return out;
+}
+
+// -- operators -------------------------------------------------------------------------------------------------
+
+Checker::Bounds Checker::bounds_of(const OperatorNode& n, const Expression& e) {
+  Bounds b;
+  const bool continuous = built_.type == ModelType::kCtmc;
+  auto read = [&](OperandSlot slot, bool strict, bool upper, double& out) {
+    const Expression& x = e.operands[static_cast<std::size_t>(slot)];
+    const Value v = constant(x);
+    double t = v.to_double();
+    if (!continuous) {
+      std::int64_t k = v.integer;
+      if (strict) k += upper ? -1 : 1;
+      t = static_cast<double>(k);
+    }
+    if (t < 0.0 || std::isnan(t))
+      fail(x.position, "the time bound " + to_string(x) + " is negative" + (strict ? " (once strict: <k is <=k-1)" : ""));
+    out = t;
+  };
+  if (n.lower != kNoOperand) {
+    b.has_lower = true;
+    read(n.lower, n.lower_strict, false, b.lower);
+  }
+  if (n.upper != kNoOperand) {
+    b.has_upper = true;
+    read(n.upper, n.upper_strict, true, b.upper);
+  }
+  return b;
+}
+
+std::vector<double> Checker::until(const BitSet* phi, const BitSet& psi, const Bounds& bounds, Objective objective,
+                                   bool top) {
+  const Model& m = built_.model;
+  const std::size_t n = m.state_count();
+  const bool continuous = built_.type == ModelType::kCtmc;
+  const BitSet not_phi = phi != nullptr ? complement(*phi) : BitSet(n);
+  const BitSet* avoid = phi != nullptr ? &not_phi : nullptr;
+  Result r;
+  auto unbounded = [&]() {
+    solver_->reachability(m, avoid, psi, objective, *options_, r);
+    record(r, top && !bounds.has_lower);
+    return r.values;
+  };
+  if (!bounds.has_lower && !bounds.has_upper) return unbounded();
+  if (bounds.has_lower && bounds.has_upper && bounds.upper < bounds.lower) return std::vector<double>(n, 0.0);
+  std::vector<double> x;
+  if (!continuous) {
+    const auto k2 = static_cast<std::uint64_t>(bounds.upper - (bounds.has_lower ? bounds.lower : 0.0));
+    if (!bounds.has_upper) {
+      x = unbounded();
+    } else if (!bounds.has_lower) {
+      solver_->bounded_reachability(m, avoid, psi, k2, objective, *options_, r);
+      record(r, top);
+      return r.values;
+    } else {
+      x.assign(n, 0.0);
+      psi.for_each([&](std::size_t s) { x[s] = 1.0; });
+      bounded_steps(m, x, k2, phi, &psi, objective);
+      report_.methods |= kUsedStepBounded;
+    }
+    bounded_steps(m, x, static_cast<std::uint64_t>(bounds.lower), phi, nullptr, objective);
+    report_.methods |= kUsedStepBounded;
+    return x;
+  }
+  // CTMC: uniformisation.
+  if (!bounds.has_upper) {
+    x = unbounded();
+  } else {
+    const double t = bounds.upper - (bounds.has_lower ? bounds.lower : 0.0);
+    BitSet absorbing = psi;
+    absorbing |= not_phi;
+    std::vector<double> start(n, 0.0);
+    psi.for_each([&](std::size_t s) { start[s] = 1.0; });
+    const TransientResult tr = ctmc_transient(m, std::move(start), t, &absorbing);
+    report_.error_bound += tr.error_bound;
+    report_.iterations += tr.iterations;
+    report_.guarantee = weaker(report_.guarantee, Guarantee::kEstimate);
+    x = tr.values;
+    if (!bounds.has_lower || bounds.lower == 0.0) return x;
+  }
+  if (bounds.lower == 0.0) return x;
+  for (std::size_t s = 0; s < n; ++s) {
+    if (phi != nullptr && !phi->test(s)) x[s] = 0.0;
+  }
+  const TransientResult tr = ctmc_transient(m, std::move(x), bounds.lower, phi != nullptr ? &not_phi : nullptr);
+  report_.error_bound += tr.error_bound;
+  report_.iterations += tr.iterations;
+  report_.guarantee = weaker(report_.guarantee, Guarantee::kEstimate);
+  return tr.values;
+}
+
+std::vector<double> Checker::probabilities(const OperatorNode& n, const Expression& e, Objective objective, bool top) {
+  const std::size_t count = built_.model.state_count();
+  auto operand = [&](OperandSlot s) -> const Expression& { return e.operands[static_cast<std::size_t>(s)]; };
+  const Bounds bounds = bounds_of(n, e);
+  auto one_minus = [](std::vector<double> v) {
+    for (double& x : v) x = 1.0 - x;
+    return v;
+  };
+  switch (n.path) {
+    case PathKind::kNext: {
+      if (bounds.has_lower || bounds.has_upper)
+        fail(n.position, "time-bounded next (X with a bound) is outside what carepath checks");
+      return next_probabilities(built_.model, states(operand(n.right)), objective);
+    }
+    case PathKind::kEventually:
+      return until(nullptr, states(operand(n.right)), bounds, objective, top);
+    case PathKind::kGlobally:
+      report_.solve.reset();
+      return one_minus(until(nullptr, complement(states(operand(n.right))), bounds, flipped(objective), false));
+    case PathKind::kUntil: {
+      const BitSet phi = states(operand(n.left));
+      return until(&phi, states(operand(n.right)), bounds, objective, top);
+    }
+    case PathKind::kWeakUntil: {
+      // a W b = !((!b) U (!a & !b))
+      const BitSet a = states(operand(n.left));
+      const BitSet b = states(operand(n.right));
+      const BitSet not_b = complement(b);
+      BitSet neither = complement(a);
+      neither &= not_b;
+      return one_minus(until(&not_b, neither, bounds, flipped(objective), false));
+    }
+    case PathKind::kRelease: {
+      // a R b = !((!a) U (!b))
+      const BitSet not_a = complement(states(operand(n.left)));
+      return one_minus(until(&not_a, complement(states(operand(n.right))), bounds, flipped(objective), false));
+    }
+    default:
+      break;
+  }
+  (void)count;
+  fail(n.position, "not a path formula of P");
+}
+
+std::vector<double> Checker::rewards(const OperatorNode& n, const Expression& e, Objective objective, bool top) {
+  const Model& m = built_.model;
+  const std::size_t count = m.state_count();
+  const bool continuous = built_.type == ModelType::kCtmc;
+  const bool nondeterministic = built_.type == ModelType::kMdp;
+  const RewardStructure* reward = nullptr;
+  if (n.reward_index != kNoOperand) {
+    const std::int64_t k = constant(e.operands[static_cast<std::size_t>(n.reward_index)]).integer;
+    if (k < 1 || static_cast<std::size_t>(k) > m.rewards().size())
+      fail(n.position, "reward structure index " + std::to_string(k) + " is out of range (the model has " +
+                           std::to_string(m.rewards().size()) + ")");
+    reward = &m.rewards()[static_cast<std::size_t>(k - 1)];
+  } else {
+    reward = m.reward(n.reward_name);
+    if (reward == nullptr) {
+      if (n.reward_name.empty()) fail(n.position, "the model has no reward structures");
+      fail(n.position, "reward structure \"" + n.reward_name + "\" is not defined");
+    }
+  }
+  // A state's reward rate: the state reward plus, per unit of time (CTMC) or per step (DTMC), its expected
+  // transition reward.
+  auto reward_rates = [&]() {
+    std::vector<double> rate(count, 0.0);
+    if (!continuous) {
+      for (StateIndex s = 0; s < count; ++s) rate[s] = reward->choice_reward[m.group_start()[s]];
+      return rate;
+    }
+    const auto groups = m.group_start();
+    const auto rows = m.row_start();
+    for (StateIndex s = 0; s < count; ++s) {
+      double r = reward->state_reward.empty() ? 0.0 : reward->state_reward[s];
+      if (!reward->transition_reward.empty()) {
+        for (std::uint32_t j = rows[groups[s]]; j < rows[groups[s + 1]]; ++j)
+          r += m.rates()[j] * reward->transition_reward[j];
+      }
+      rate[s] = r;
+    }
+    return rate;
+  };
+  const Bounds bounds = bounds_of(n, e);
+  Result r;
+  switch (n.path) {
+    case PathKind::kReachReward:
+      solver_->total_reward(m, *reward, states(e.operands[static_cast<std::size_t>(n.right)]), objective, *options_, r);
+      record(r, top);
+      return r.values;
+    case PathKind::kCumulative: {
+      if (!continuous) {
+        report_.methods |= kUsedStepBounded;
+        return cumulative_reward(m, *reward, static_cast<std::uint64_t>(bounds.upper), objective);
+      }
+      const TransientResult tr = ctmc_cumulative(m, reward_rates(), bounds.upper);
+      report_.error_bound += tr.error_bound;
+      report_.iterations += tr.iterations;
+      report_.guarantee = weaker(report_.guarantee, Guarantee::kEstimate);
+      return tr.values;
+    }
+    case PathKind::kInstantaneous: {
+      if (reward->state_reward.empty() && !reward->choice_reward.empty())
+        fail(n.position, "instantaneous rewards (I=t) need the structure's state rewards");
+      std::vector<double> state_reward = reward->state_reward;
+      if (!continuous) {
+        report_.methods |= kUsedStepBounded;
+        return instantaneous_reward(m, state_reward, static_cast<std::uint64_t>(bounds.upper), objective);
+      }
+      const TransientResult tr = ctmc_transient(m, std::move(state_reward), bounds.upper, nullptr);
+      report_.error_bound += tr.error_bound;
+      report_.iterations += tr.iterations;
+      report_.guarantee = weaker(report_.guarantee, Guarantee::kEstimate);
+      return tr.values;
+    }
+    case PathKind::kTotal: {
+      if (nondeterministic) fail(n.position, "total rewards (R[C]) on MDPs are not supported yet");
+      // Total reward is finite exactly where the chain ends, almost surely, in BSCCs earning nothing:
+      // R[C] = R[F Z] with Z their union (infinite where Z is missed with positive probability).
+      const std::vector<double> rate = reward_rates();
+      BitSet zero(count);
+      for (const auto& b : bottom_sccs(m)) {
+        if (std::all_of(b.begin(), b.end(), [&](StateIndex s) { return rate[s] == 0.0; })) {
+          for (const StateIndex s : b) zero.set(s);
+        }
+      }
+      solver_->total_reward(m, *reward, zero, objective, *options_, r);
+      record(r, top);
+      return r.values;
+    }
+    case PathKind::kLongRun: {
+      if (nondeterministic) fail(n.position, "long-run average rewards (R[S]) on MDPs are outside what carepath checks");
+      const LongRunResult lr = long_run_values(m, reward_rates(), *options_, *solver_);
+      report_.guarantee = weaker(report_.guarantee, lr.guarantee);
+      report_.iterations += lr.iterations;
+      return lr.values;
+    }
+    default:
+      break;
+  }
+  fail(n.position, "not a reward formula");
+}
+
+std::vector<double> Checker::steady_state(const OperatorNode& n, const Expression& e) {
+  if (built_.type == ModelType::kMdp)
+    fail(n.position, "the steady-state operator S on MDPs is outside what carepath checks (DTMCs and CTMCs)");
+  const BitSet target = states(e.operands[static_cast<std::size_t>(n.right)]);
+  std::vector<double> indicator(built_.model.state_count(), 0.0);
+  target.for_each([&](std::size_t s) { indicator[s] = 1.0; });
+  const LongRunResult lr = long_run_values(built_.model, indicator, *options_, *solver_);
+  report_.guarantee = weaker(report_.guarantee, lr.guarantee);
+  report_.iterations += lr.iterations;
+  return lr.values;
+}
+
+StateValues Checker::check_operator(const Expression& e) {
+  const OperatorNode& n = file_.operators.at(static_cast<std::size_t>(e.variable));
+  if (n.kind == OperatorKind::kFilter) return filter(n, e);
+  if (options_ == nullptr || solver_ == nullptr) fail(n.position, "a property operator cannot be used in a label");
+  const bool top = depth_ == 0;
+  ++depth_;
+  struct Leave {
+    int& depth;
+    ~Leave() { --depth; }
+  } leave{depth_};
+  const bool nondeterministic = built_.type == ModelType::kMdp;
+  Objective objective = Objective::kMaximize;
+  if (n.objective) {
+    objective = *n.objective;
+  } else if (n.relation != Relation::kQuery) {
+    // P>=p holds when every policy reaches p: the minimum; P<=p when every policy stays below: the maximum.
+    objective = (n.relation == Relation::kGreater || n.relation == Relation::kGreaterEqual) ? Objective::kMinimize
+                                                                                            : Objective::kMaximize;
+  } else if (nondeterministic && n.kind != OperatorKind::kSteadyState) {
+    const char* op = n.kind == OperatorKind::kProbability ? "P" : "R";
+    fail(n.position, std::string("can't use \"") + op + "=?\" for nondeterministic models; use \"" + op +
+                         "min=?\" or \"" + op + "max=?\"");
+  }
+  std::vector<double> v;
+  switch (n.kind) {
+    case OperatorKind::kProbability:
+      v = probabilities(n, e, objective, top);
+      break;
+    case OperatorKind::kReward:
+      v = rewards(n, e, objective, top);
+      break;
+    case OperatorKind::kSteadyState:
+      v = steady_state(n, e);
+      break;
+    case OperatorKind::kFilter:
+      break;
+  }
+  if (n.relation == Relation::kQuery) return doubles(std::move(v));
+  const Expression& bound_expression = e.operands[static_cast<std::size_t>(n.bound)];
+  const double bound = constant(bound_expression).to_double();
+  if (n.kind != OperatorKind::kReward && (bound < 0.0 || bound > 1.0))
+    fail(bound_expression.position, "the probability bound " + to_string(bound_expression) + " is not in [0,1]");
+  StateValues out;
+  out.type = ValueType::kBool;
+  out.integer.resize(v.size());
+  for (std::size_t s = 0; s < v.size(); ++s) out.integer[s] = compare(v[s], n.relation, bound) ? 1 : 0;
+  return out;
+}
+
+StateValues Checker::filter(const OperatorNode& n, const Expression& e) {
+  const std::size_t count = built_.model.state_count();
+  ++depth_;
+  struct Leave {
+    int& depth;
+    ~Leave() { --depth; }
+  } leave{depth_};
+  const StateValues inner = values(e.operands[static_cast<std::size_t>(n.filtered)]);
+  const BitSet where = n.states != kNoOperand ? states(e.operands[static_cast<std::size_t>(n.states)]) : BitSet(count, true);
+  if (where.none()) fail(n.position, "the filter's states are empty (filter satisfies no states)");
+  std::vector<std::size_t> chosen;
+  where.for_each([&](std::size_t s) { chosen.push_back(s); });
+  auto constant_result = [&](Value v) {
+    StateValues out;
+    out.type = v.type;
+    out.single = true;
+    if (v.type == ValueType::kDouble)
+      out.real.assign(count, v.real);
+    else
+      out.integer.assign(count, v.integer);
+    return out;
+  };
+  switch (n.filter) {
+    case FilterOp::kMin:
+    case FilterOp::kMax:
+    case FilterOp::kRange: {
+      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+      for (const std::size_t s : chosen) {
+        lo = std::min(lo, inner.number(s));
+        hi = std::max(hi, inner.number(s));
+      }
+      const double pick = n.filter == FilterOp::kMax ? hi : lo;
+      StateValues out = constant_result(inner.type == ValueType::kDouble
+                                            ? Value::of_double(pick)
+                                            : Value::of_int(static_cast<std::int64_t>(pick)));
+      if (n.filter == FilterOp::kRange) out.range = std::pair{lo, hi};
+      return out;
+    }
+    case FilterOp::kArgmin:
+    case FilterOp::kArgmax: {
+      double best = n.filter == FilterOp::kArgmax ? -std::numeric_limits<double>::infinity()
+                                                  : std::numeric_limits<double>::infinity();
+      for (const std::size_t s : chosen)
+        best = n.filter == FilterOp::kArgmax ? std::max(best, inner.number(s)) : std::min(best, inner.number(s));
+      BitSet out(count);
+      for (const std::size_t s : chosen) {
+        if (inner.number(s) == best) out.set(s);
+      }
+      return booleans(out);
+    }
+    case FilterOp::kCount: {
+      std::int64_t k = 0;
+      for (const std::size_t s : chosen) k += inner.integer[s] != 0 ? 1 : 0;
+      return constant_result(Value::of_int(k));
+    }
+    case FilterOp::kSum:
+    case FilterOp::kAvg: {
+      double total = 0.0;
+      std::int64_t itotal = 0;
+      for (const std::size_t s : chosen) {
+        total += inner.number(s);
+        if (inner.type != ValueType::kDouble) itotal += inner.integer[s];
+      }
+      if (n.filter == FilterOp::kAvg) return constant_result(Value::of_double(total / static_cast<double>(chosen.size())));
+      return constant_result(inner.type == ValueType::kDouble ? Value::of_double(total) : Value::of_int(itotal));
+    }
+    case FilterOp::kFirst:
+      return constant_result(inner.at(chosen.front()));
+    case FilterOp::kState:
+      if (chosen.size() != 1)
+        fail(n.position, "filter(state, ...) needs exactly one state, but " + std::to_string(chosen.size()) +
+                             " satisfy the filter");
+      return constant_result(inner.at(chosen.front()));
+    case FilterOp::kForall:
+    case FilterOp::kExists: {
+      const bool all = n.filter == FilterOp::kForall;
+      bool result = all;
+      for (const std::size_t s : chosen) {
+        if ((inner.integer[s] != 0) != all) {
+          result = !all;
+          break;
+        }
+      }
+      return constant_result(Value::of_bool(result));
+    }
+    case FilterOp::kPrint:
+    case FilterOp::kPrintAll:
+      for (const std::size_t s : chosen) {
+        const Value v = inner.at(s);
+        if (n.filter == FilterOp::kPrint && v.type != ValueType::kBool && v.to_double() == 0.0) continue;
+        if (n.filter == FilterOp::kPrint && v.type == ValueType::kBool && v.integer == 0) continue;
+        report_.printed.push_back(std::to_string(s) + ":" + v.to_string());
+      }
+      return inner;
+  }
+  return inner;
+}
+
+PropertyResult Checker::check_property(const Expression& e) {
+  report_ = PropertyResult{};
+  StateValues v = values(e);
+  const BitSet& init = initial_states();
+  std::vector<std::size_t> initial;
+  init.for_each([&](std::size_t s) { initial.push_back(s); });
+  if (initial.empty()) fail(e.position, "the model has no initial state");
+  if (v.single) {
+    report_.value = v.at(initial.front());
+    report_.range = v.range;
+  } else if (v.type == ValueType::kBool) {
+    bool all = true;
+    for (const std::size_t s : initial) all = all && v.integer[s] != 0;
+    report_.value = Value::of_bool(all);
+  } else if (initial.size() == 1) {
+    report_.value = v.at(initial.front());
+  } else {
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (const std::size_t s : initial) {
+      lo = std::min(lo, v.number(s));
+      hi = std::max(hi, v.number(s));
+    }
+    report_.value = v.at(initial.front());
+    if (lo != hi) report_.range = std::pair{lo, hi};
+  }
+  if (report_.solve && (e.kind != ExprKind::kOperator || report_.value.type != ValueType::kDouble)) report_.solve.reset();
+  if (report_.solve) report_.solve->value = report_.value.real;
+  return report_;
+}
+
+}  // namespace carepath::mdp::prism::detail
