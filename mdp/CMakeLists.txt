@@ -31,6 +31,7 @@ add_library(carepath_mdp STATIC
   src/prism/program.cpp
   src/prism/properties.cpp
   src/prism/property_parser.cpp
+  src/prism/regression.cpp
   src/prism/checker.cpp
   src/analysis/stepwise.cpp
   src/analysis/steady_state.cpp
@@ -42,7 +43,7 @@ add_library(carepath::mdp ALIAS carepath_mdp)
 # GCC 12 warns -Wrestrict on `"literal" + std::string(...)` after inlining (a false positive, GCC bug 105329);
 # the front end builds its messages that way throughout.
 set_source_files_properties(src/prism/compiled_model.cpp src/prism/expression.cpp src/prism/explorer.cpp src/prism/lexer.cpp
-                            src/prism/model_definition.cpp src/prism/parser.cpp src/prism/prism_language.cpp src/prism/program.cpp src/prism/properties.cpp src/prism/property_parser.cpp src/prism/checker.cpp
+                            src/prism/model_definition.cpp src/prism/parser.cpp src/prism/prism_language.cpp src/prism/program.cpp src/prism/properties.cpp src/prism/property_parser.cpp src/prism/checker.cpp src/prism/regression.cpp
                             src/prism/state_function.cpp src/prism/state_store.cpp src/prism/successors.cpp
                             PROPERTIES COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>")
 set_target_properties(carepath_mdp PROPERTIES EXPORT_NAME mdp OUTPUT_NAME carepath_mdp POSITION_INDEPENDENT_CODE ON)

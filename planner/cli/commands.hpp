@@ -23,5 +23,6 @@ Command register_render(CLI::App& app);
 Command register_simulate(CLI::App& app);
 Command register_merge(CLI::App& app);
 Command register_prism(CLI::App& app);
+Command register_test(CLI::App& app);
 
 }  // namespace carepath::cli

@@ -19,7 +19,10 @@ std::vector<std::vector<StateIndex>> bottom_sccs(const Model& model) {
   const auto columns = model.columns();
   detail::TarjanScratch t;
   detail::tarjan(
-      n, columns.data(), [&](std::uint32_t v) { return std::pair{rows[groups[v]], rows[groups[v + 1]]}; },
+      n, columns.data(),
+      [&](std::uint32_t v) {
+        return std::pair{rows[groups[v]], rows[groups[v + 1]]};
+      },
       [](std::uint32_t) { return true; }, std::views::iota(0u, n), t);
   std::vector<std::uint32_t> component(n);
   for (std::uint32_t k = 0; k + 1 < t.start.size(); ++k) {
@@ -154,8 +157,8 @@ LongRunResult long_run_values(const Model& model, std::span<const double> per_st
       continue;
     }
     solver.reachability(model, nullptr, target, Objective::kMaximize, options, reach);
-    out.guarantee = weaker(out.guarantee, reach.guarantee == Guarantee::kSoundBounds ? Guarantee::kEstimate
-                                                                                     : reach.guarantee);
+    out.guarantee =
+        weaker(out.guarantee, reach.guarantee == Guarantee::kSoundBounds ? Guarantee::kEstimate : reach.guarantee);
     out.iterations += reach.iterations;
     for (std::size_t s = 0; s < n; ++s) out.values[s] += value * reach.values[s];
   }

@@ -65,8 +65,8 @@ std::vector<double> cumulative_reward(const Model& model, const RewardStructure&
   return x;
 }
 
-std::vector<double> instantaneous_reward(const Model& model, std::span<const double> state_reward,
-                                         std::uint64_t steps, Objective objective) {
+std::vector<double> instantaneous_reward(const Model& model, std::span<const double> state_reward, std::uint64_t steps,
+                                         Objective objective) {
   std::vector<double> x(state_reward.begin(), state_reward.end());
   bounded_steps(model, x, steps, nullptr, nullptr, objective);
   return x;

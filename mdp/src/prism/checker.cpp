@@ -73,6 +73,10 @@ void Checker::fail(Position at, const std::string& problem) const {
   throw LanguageError(file_.name, at.line, at.column, problem);
 }
 
+void Checker::refuse(Position at, const std::string& problem) const {
+  throw Unsupported(file_.name, at.line, at.column, problem);
+}
+
 Value Checker::constant(const Expression& e) {
   Value v;
   EvaluationError error;
@@ -95,7 +99,8 @@ const BitSet& Checker::label(const Expression& e) {
   std::string known;
   for (const auto& name : built_.model.label_names()) known += (known.empty() ? "" : ", ") + ("\"" + name + "\"");
   for (const auto& l : file_.labels) known += (known.empty() ? "" : ", ") + ("\"" + l.name + "\"");
-  fail(e.position, "unknown label \"" + e.name + "\" (there are " + (known.empty() ? std::string("none") : known) + ")");
+  fail(e.position,
+       "unknown label \"" + e.name + "\" (there are " + (known.empty() ? std::string("none") : known) + ")");
 }
 
 const BitSet& Checker::initial_states() {
@@ -191,7 +196,8 @@ StateValues Checker::elementwise(const Expression& e) {
     }
     Value v;
     EvaluationError error;
-    if (!evaluate(node, constants_, {}, v, error)) fail(error.position, error.problem + " in state " + std::to_string(s));
+    if (!evaluate(node, constants_, {}, v, error))
+      fail(error.position, error.problem + " in state " + std::to_string(s));
     v = cast_to(v, e.type);
     if (e.type == ValueType::kDouble)
       out.real[s] = v.real;
@@ -253,7 +259,8 @@ Checker::Bounds Checker::bounds_of(const OperatorNode& n, const Expression& e) {
       t = static_cast<double>(k);
     }
     if (t < 0.0 || std::isnan(t))
-      fail(x.position, "the time bound " + to_string(x) + " is negative" + (strict ? " (once strict: <k is <=k-1)" : ""));
+      fail(x.position,
+           "the time bound " + to_string(x) + " is negative" + (strict ? " (once strict: <k is <=k-1)" : ""));
     out = t;
   };
   if (n.lower != kNoOperand) {
@@ -281,7 +288,8 @@ std::vector<double> Checker::until(const BitSet* phi, const BitSet& psi, const B
     return r.values;
   };
   if (!bounds.has_lower && !bounds.has_upper) return unbounded();
-  if (bounds.has_lower && bounds.has_upper && bounds.upper < bounds.lower) return std::vector<double>(n, 0.0);
+  if (bounds.has_lower && bounds.has_upper && bounds.upper < bounds.lower)
+    throw std::invalid_argument("the time bound is an empty interval (its upper bound is below its lower bound)");
   std::vector<double> x;
   if (!continuous) {
     const auto k2 = static_cast<std::uint64_t>(bounds.upper - (bounds.has_lower ? bounds.lower : 0.0));
@@ -339,7 +347,7 @@ std::vector<double> Checker::probabilities(const OperatorNode& n, const Expressi
   switch (n.path) {
     case PathKind::kNext: {
       if (bounds.has_lower || bounds.has_upper)
-        fail(n.position, "time-bounded next (X with a bound) is outside what carepath checks");
+        refuse(n.position, "time-bounded next (X with a bound) is outside what carepath checks");
       return next_probabilities(built_.model, states(operand(n.right)), objective);
     }
     case PathKind::kEventually:
@@ -444,7 +452,7 @@ std::vector<double> Checker::rewards(const OperatorNode& n, const Expression& e,
       return tr.values;
     }
     case PathKind::kTotal: {
-      if (nondeterministic) fail(n.position, "total rewards (R[C]) on MDPs are not supported yet");
+      if (nondeterministic) refuse(n.position, "total rewards (R[C]) on MDPs are not supported yet");
       // Total reward is finite exactly where the chain ends, almost surely, in BSCCs earning nothing:
       // R[C] = R[F Z] with Z their union (infinite where Z is missed with positive probability).
       const std::vector<double> rate = reward_rates();
@@ -459,7 +467,8 @@ std::vector<double> Checker::rewards(const OperatorNode& n, const Expression& e,
       return r.values;
     }
     case PathKind::kLongRun: {
-      if (nondeterministic) fail(n.position, "long-run average rewards (R[S]) on MDPs are outside what carepath checks");
+      if (nondeterministic)
+        refuse(n.position, "long-run average rewards (R[S]) on MDPs are outside what carepath checks");
       const LongRunResult lr = long_run_values(m, reward_rates(), *options_, *solver_);
       report_.guarantee = weaker(report_.guarantee, lr.guarantee);
       report_.iterations += lr.iterations;
@@ -473,7 +482,7 @@ std::vector<double> Checker::rewards(const OperatorNode& n, const Expression& e,
 
 std::vector<double> Checker::steady_state(const OperatorNode& n, const Expression& e) {
   if (built_.type == ModelType::kMdp)
-    fail(n.position, "the steady-state operator S on MDPs is outside what carepath checks (DTMCs and CTMCs)");
+    refuse(n.position, "the steady-state operator S on MDPs is outside what carepath checks (DTMCs and CTMCs)");
   const BitSet target = states(e.operands[static_cast<std::size_t>(n.right)]);
   std::vector<double> indicator(built_.model.state_count(), 0.0);
   target.for_each([&](std::size_t s) { indicator[s] = 1.0; });
@@ -540,7 +549,8 @@ StateValues Checker::filter(const OperatorNode& n, const Expression& e) {
     ~Leave() { --depth; }
   } leave{depth_};
   const StateValues inner = values(e.operands[static_cast<std::size_t>(n.filtered)]);
-  const BitSet where = n.states != kNoOperand ? states(e.operands[static_cast<std::size_t>(n.states)]) : BitSet(count, true);
+  const BitSet where =
+      n.states != kNoOperand ? states(e.operands[static_cast<std::size_t>(n.states)]) : BitSet(count, true);
   if (where.none()) fail(n.position, "the filter's states are empty (filter satisfies no states)");
   std::vector<std::size_t> chosen;
   where.for_each([&](std::size_t s) { chosen.push_back(s); });
@@ -564,9 +574,8 @@ StateValues Checker::filter(const OperatorNode& n, const Expression& e) {
         hi = std::max(hi, inner.number(s));
       }
       const double pick = n.filter == FilterOp::kMax ? hi : lo;
-      StateValues out = constant_result(inner.type == ValueType::kDouble
-                                            ? Value::of_double(pick)
-                                            : Value::of_int(static_cast<std::int64_t>(pick)));
+      StateValues out = constant_result(
+          inner.type == ValueType::kDouble ? Value::of_double(pick) : Value::of_int(static_cast<std::int64_t>(pick)));
       if (n.filter == FilterOp::kRange) out.range = std::pair{lo, hi};
       return out;
     }
@@ -595,7 +604,8 @@ StateValues Checker::filter(const OperatorNode& n, const Expression& e) {
         total += inner.number(s);
         if (inner.type != ValueType::kDouble) itotal += inner.integer[s];
       }
-      if (n.filter == FilterOp::kAvg) return constant_result(Value::of_double(total / static_cast<double>(chosen.size())));
+      if (n.filter == FilterOp::kAvg)
+        return constant_result(Value::of_double(total / static_cast<double>(chosen.size())));
       return constant_result(inner.type == ValueType::kDouble ? Value::of_double(total) : Value::of_int(itotal));
     }
     case FilterOp::kFirst:
@@ -655,7 +665,8 @@ PropertyResult Checker::check_property(const Expression& e) {
     report_.value = v.at(initial.front());
     if (lo != hi) report_.range = std::pair{lo, hi};
   }
-  if (report_.solve && (e.kind != ExprKind::kOperator || report_.value.type != ValueType::kDouble)) report_.solve.reset();
+  if (report_.solve && (e.kind != ExprKind::kOperator || report_.value.type != ValueType::kDouble))
+    report_.solve.reset();
   if (report_.solve) report_.solve->value = report_.value.real;
   return report_;
 }

@@ -20,7 +20,7 @@ struct StateValues {
   ValueType type = ValueType::kBool;
   std::vector<std::int64_t> integer;
   std::vector<double> real;
-  bool single = false;  ///< the same value everywhere (a filter's result)
+  bool single = false;                             ///< the same value everywhere (a filter's result)
   std::optional<std::pair<double, double>> range;  ///< filter(range, ...): the interval
 
   [[nodiscard]] std::size_t size() const noexcept { return type == ValueType::kDouble ? real.size() : integer.size(); }
@@ -42,8 +42,8 @@ struct StateValues {
 class Checker {
  public:
   /// `options` and `solver` may be null when only model expressions and labels are evaluated.
-  Checker(const PropertyFile& file, const BuiltModel& built, std::vector<Value> constants,
-          const SolverOptions* options, Solver* solver);
+  Checker(const PropertyFile& file, const BuiltModel& built, std::vector<Value> constants, const SolverOptions* options,
+          Solver* solver);
 
   [[nodiscard]] StateValues values(const Expression& e);
   [[nodiscard]] BitSet states(const Expression& e);
@@ -70,6 +70,7 @@ class Checker {
   const BitSet& initial_states();
   void record(const Result& r, bool top);
   [[noreturn]] void fail(Position at, const std::string& problem) const;
+  [[noreturn]] void refuse(Position at, const std::string& problem) const;  ///< throws Unsupported
 
   const PropertyFile& file_;
   const BuiltModel& built_;

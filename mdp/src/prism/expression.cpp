@@ -461,7 +461,8 @@ void type_check(Expression& e, const TypeContext& context, const std::string& fi
       type_function(e, file);
       return;
     case ExprKind::kOperator:
-      if (!context.operator_type) type_error(file, e, "a property operator (" + e.name + ") is only allowed in properties");
+      if (!context.operator_type)
+        type_error(file, e, "a property operator (" + e.name + ") is only allowed in properties");
       e.type = context.operator_type(e);
       return;
   }

@@ -385,8 +385,8 @@ std::vector<Lexeme> tokenize(std::string_view source, const std::string& file) {
         continue;
       case '#':
         advance(0);
-        throw LanguageError(file, line, column,
-                            "PRISM preprocessor blocks (#...#) are not supported: run PRISM's prismpp first");
+        throw Unsupported(file, line, column,
+                          "PRISM preprocessor blocks (#...#) are not supported: run PRISM's prismpp first");
       default:
         break;
     }

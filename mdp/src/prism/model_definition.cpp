@@ -16,6 +16,10 @@ namespace {
   throw LanguageError(file, at.line, at.column, problem);
 }
 
+[[noreturn]] void refuse(const std::string& file, Position at, const std::string& problem) {
+  throw Unsupported(file, at.line, at.column, problem);
+}
+
 // ---- Formulas ------------------------------------------------------------------------------------------
 
 struct FormulaTable {
@@ -284,7 +288,7 @@ void check_system(const ModelFile& f, const SystemExpr& s, std::map<std::string,
       return;
     }
     case SystemExpr::Kind::kReference:
-      fail(f.name, s.position, "references to named systems (\"" + s.name + "\") are not supported");
+      refuse(f.name, s.position, "references to named systems (\"" + s.name + "\") are not supported");
     default:
       break;
   }
@@ -397,21 +401,21 @@ namespace {
 // The model types and constructs carepath does not build.
 void refuse_unsupported(const ModelFile& f, const std::string& file) {
   if (f.keyword && !kind_of_model_keyword(*f.keyword).empty()) {
-    fail(file, f.keyword_position,
-         "model type '" + kind_of_model_keyword(*f.keyword) +
-             "' is not supported (carepath builds dtmc, mdp and ctmc models; PRISM itself cannot build PTAs "
-             "explicitly)");
+    refuse(file, f.keyword_position,
+           "model type '" + kind_of_model_keyword(*f.keyword) +
+               "' is not supported (carepath builds dtmc, mdp and ctmc models; PRISM itself cannot build PTAs "
+               "explicitly)");
   }
   if (f.has_observables)
-    fail(file, f.observables_position, "observables (partially observable models) are not supported");
+    refuse(file, f.observables_position, "observables (partially observable models) are not supported");
   for (const auto& g : f.globals) {
-    if (g.kind == VariableDecl::Kind::kClock) fail(file, g.position, "clock variables (PTAs) are not supported");
+    if (g.kind == VariableDecl::Kind::kClock) refuse(file, g.position, "clock variables (PTAs) are not supported");
   }
   for (const auto& m : f.modules) {
     for (const auto& v : m.variables) {
-      if (v.kind == VariableDecl::Kind::kClock) fail(file, v.position, "clock variables (PTAs) are not supported");
+      if (v.kind == VariableDecl::Kind::kClock) refuse(file, v.position, "clock variables (PTAs) are not supported");
     }
-    if (m.has_invariant) fail(file, m.position, "module invariants (PTAs) are not supported");
+    if (m.has_invariant) refuse(file, m.position, "module invariants (PTAs) are not supported");
   }
   if (f.modules.empty()) fail(file, Position{1, 1}, "the model has no module");
 }

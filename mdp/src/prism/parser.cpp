@@ -82,6 +82,10 @@ void Parser::fail_here(const std::string& problem) const {
   throw LanguageError(file_, peek().line, peek().column, problem);
 }
 
+void Parser::refuse_here(const std::string& problem) const {
+  throw Unsupported(file_, peek().line, peek().column, problem);
+}
+
 void Parser::fail_at(Position at, const std::string& problem) const {
   throw LanguageError(file_, at.line, at.column, problem);
 }
@@ -452,7 +456,7 @@ void Parser::parse_label(ModelFile& file) {
 // "system ... endsystem", the keyword taken.
 void Parser::parse_system(ModelFile& file, Position at) {
   if (file.system) fail_at(at, "there are two system ... endsystem blocks (named systems are not supported)");
-  if (next_is(Token::kQuote)) fail_here("named systems (system \"name\" ... endsystem) are not supported");
+  if (next_is(Token::kQuote)) refuse_here("named systems (system \"name\" ... endsystem) are not supported");
   file.system = parse_system_full_parallel();
   file.system_position = at;
   expect(Keyword::kEndSystem, "after the system's expression");
@@ -530,8 +534,9 @@ ModelFile Parser::parse_model_file() {
     const Position at = position_of(l);
     if (l.token == Token::kKeyword && parse_keyword_item(file, l, at)) continue;
     if (l.token == Token::kIdentifier && is_model_type_word(l.text)) {
-      fail_at(at,
-              "model type '" + std::string(l.text) + "' is not supported (carepath reads dtmc, mdp and ctmc models)");
+      throw Unsupported(
+          file_, at.line, at.column,
+          "model type '" + std::string(l.text) + "' is not supported (carepath reads dtmc, mdp and ctmc models)");
     }
     fail_here("expected a model type, const, formula, label, global, module, rewards, init or system; found " +
               describe(l));

@@ -38,6 +38,8 @@ class Parser {
     const std::size_t i = next_ + ahead;
     return i < lexemes_.size() ? lexemes_[i] : lexemes_.back();
   }
+  /// The lexeme taken last (the first one before anything was taken).
+  [[nodiscard]] const Lexeme& previous() const noexcept { return lexemes_[next_ == 0 ? 0 : next_ - 1]; }
   const Lexeme& take() noexcept {
     const Lexeme& l = lexemes_[next_];
     if (next_ + 1 < lexemes_.size()) ++next_;
@@ -53,6 +55,13 @@ class Parser {
   void expect(Keyword keyword, std::string_view context);
   std::string expect_identifier(std::string_view context);
   [[noreturn]] void fail_here(const std::string& problem) const;
+  /// Refuses a construct carepath does not check (throws Unsupported at the next lexeme).
+  [[noreturn]] void refuse_here(const std::string& problem) const;
+  /// After an error was caught mid-expression: forget the nesting left open.
+  void reset_nesting() noexcept {
+    depth_ = 0;
+    labels_allowed_ = false;
+  }
   [[noreturn]] void fail_at(Position at, const std::string& problem) const;
   [[nodiscard]] const std::string& file() const noexcept { return file_; }
   [[nodiscard]] static Position position_of(const Lexeme& l) noexcept { return {l.line, l.column}; }

@@ -241,6 +241,9 @@ Expression Parser::parse_basic() {
     case Token::kIdentifier: {
       take();
       std::string name(l.text);
+      if (hook_ != nullptr && name == "multi" && next_is(Token::kLParen))
+        throw Unsupported(file_, at.line, at.column,
+                          "multi-objective queries (multi(...)) are outside what carepath checks");
       if (accept(Token::kLParen)) return parse_function(std::move(name), at);
       Expression e;
       e.kind = ExprKind::kIdentifier;
@@ -256,6 +259,10 @@ Expression Parser::parse_basic() {
       enter(at);
       Expression e = parse_expression(labels_allowed_);
       leave();
+      if (hook_ != nullptr && (next_is(Keyword::kU) || next_is(Keyword::kW) || next_is(Keyword::kR)))
+        refuse_here("LTL path formulas (" + std::string(peek().text) +
+                    " inside parentheses) are outside what carepath checks: P takes one temporal operator over "
+                    "state formulas");
       expect(Token::kRParen, "closing '('");
       return e;
     }

@@ -257,6 +257,14 @@ ModelSource ModelSource::read(const std::filesystem::path& path) {
   return parse(contents, path.string());
 }
 
+ModelSource ModelSource::as_type(ModelType type) const {
+  auto copy = std::make_shared<detail::ModelDefinition>(*definition_);
+  copy->type = type;
+  ModelSource source;
+  source.definition_ = std::move(copy);
+  return source;
+}
+
 ModelType ModelSource::type() const noexcept {
   return definition_->type;
 }

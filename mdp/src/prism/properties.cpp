@@ -4,11 +4,12 @@
 // of a built model's states for the engine's check().
 #include <carepath/mdp/prism_properties.hpp>
 
+#include "checker.hpp"
 #include "expression.hpp"
 #include "model_definition.hpp"
 #include "property_file.hpp"
-#include "checker.hpp"
 
+#include <algorithm>
 #include <fstream>
 #include <functional>
 #include <sstream>
@@ -91,18 +92,19 @@ bool is_label_name(const PropertyFile& f, const std::string& name) {
   return false;
 }
 
-// "name" naming an earlier property (and no label) stands for that property, as in PRISM.
-void expand_property_references(Expression& e, const PropertyFile& f, std::size_t before) {
+// "name" naming a property (and no label) stands for that property, as in PRISM (before or after it).
+void expand_property_references(Expression& e, const PropertyFile& f, int depth = 0) {
   if (e.kind == ExprKind::kLabel && !is_label_name(f, e.name)) {
-    for (std::size_t i = 0; i < before; ++i) {
-      if (f.properties[i].name == e.name) {
-        e = f.properties[i].expression;
-        return;
-      }
+    for (const auto& p : f.properties) {
+      if (p.name != e.name || !p.refused.empty()) continue;
+      if (depth > 64) fail(f.name, e.position, "property \"" + e.name + "\" refers to itself");
+      e = p.parsed;
+      expand_property_references(e, f, depth + 1);
+      return;
     }
     return;
   }
-  for (auto& o : e.operands) expand_property_references(o, f, before);
+  for (auto& o : e.operands) expand_property_references(o, f, depth);
 }
 
 // The type of a property operator (its operands typed already), refusing operands of the wrong type.
@@ -122,8 +124,8 @@ ValueType operator_type(const PropertyFile& f, Expression& e) {
     const Expression& x = operand(slot);
     if (x.type == ValueType::kBool || (integer && x.type != ValueType::kInt))
       fail(f.name, x.position,
-           std::string(what) + " must be " + (integer ? "an integer" : "a number") + ", but " + to_string(x) +
-               " is " + std::string(type_name(x.type)));
+           std::string(what) + " must be " + (integer ? "an integer" : "a number") + ", but " + to_string(x) + " is " +
+               std::string(type_name(x.type)));
     if (reads_variables(x)) fail(f.name, x.position, std::string(what) + " must be constant: " + to_string(x));
   };
   const ValueType result = n.relation == Relation::kQuery ? ValueType::kDouble : ValueType::kBool;
@@ -165,9 +167,9 @@ ValueType operator_type(const PropertyFile& f, Expression& e) {
         case FilterOp::kArgmin:
         case FilterOp::kArgmax:
           if (x.type == ValueType::kBool)
-            fail(f.name, x.position, "the operand of filter(" + op + ", ...) must be a number, but " + to_string(x) +
-                                         " is bool");
-          return n.filter == FilterOp::kAvg ? ValueType::kDouble
+            fail(f.name, x.position,
+                 "the operand of filter(" + op + ", ...) must be a number, but " + to_string(x) + " is bool");
+          return n.filter == FilterOp::kAvg                                         ? ValueType::kDouble
                  : (n.filter == FilterOp::kArgmin || n.filter == FilterOp::kArgmax) ? ValueType::kBool
                                                                                     : x.type;
         default:
@@ -195,7 +197,8 @@ void resolve_file(PropertyFile& f, std::size_t from_property, std::size_t from_l
   }
   for (std::size_t i = from_property; i < f.properties.size(); ++i) {
     ParsedProperty& p = f.properties[i];
-    expand_property_references(p.expression, f, i);
+    if (!p.refused.empty()) continue;
+    expand_property_references(p.expression, f);
     resolve_one(p.expression);
   }
 }
@@ -211,7 +214,10 @@ std::string read_text(const std::filesystem::path& path) {
 }
 
 // Every constant value the file's expressions read: the model's, then the file's own (evaluated, or given).
-std::vector<Value> all_constants(const PropertyFile& f, const BuiltModel& built, const ConstantValues& given) {
+// With `missing`, a constant left without a value (or defined from one) is marked there instead of refused:
+// an error only for the properties that read it, as in PRISM.
+std::vector<Value> all_constants(const PropertyFile& f, const BuiltModel& built, const ConstantValues& given,
+                                 std::vector<bool>* missing = nullptr) {
   std::vector<Value> values;
   for (const auto& c : f.model->constants) {
     const auto it = built.constants.find(c.name);
@@ -222,12 +228,50 @@ std::vector<Value> all_constants(const PropertyFile& f, const BuiltModel& built,
   }
   const std::size_t base = values.size();
   values.resize(base + f.constant_types.size());
+  if (missing != nullptr) missing->assign(values.size(), false);
   for (const std::uint32_t i : f.constant_order) {
     const auto& decl = f.constant_types[i];
     const Expression* definition = f.constant_values[i] ? &*f.constant_values[i] : nullptr;
+    if (missing != nullptr) {
+      bool unset = definition == nullptr && given.find(decl.name) == given.end();
+      if (definition != nullptr) {
+        visit(*definition, [&](const Expression& e) {
+          if (e.kind == ExprKind::kConstant && (*missing)[static_cast<std::size_t>(e.variable)]) unset = true;
+        });
+      }
+      if (unset) {
+        (*missing)[base + i] = true;
+        values[base + i] = cast_to(Value::of_int(0), decl.type);
+        continue;
+      }
+    }
     values[base + i] = constant_value(f.name, decl.name, decl.type, definition, values, given);
   }
   return values;
+}
+
+// Refuses a property that reads (itself or through the file's labels) a constant without a value.
+void require_constants(const PropertyFile& f, const Expression& property, const std::vector<bool>& missing) {
+  std::vector<const Expression*> pending{&property};
+  std::vector<std::string> labels_seen;
+  while (!pending.empty()) {
+    const Expression* e = pending.back();
+    pending.pop_back();
+    visit(*e, [&](const Expression& x) {
+      if (x.kind == ExprKind::kConstant && missing[static_cast<std::size_t>(x.variable)]) {
+        const auto& decl = f.constant_types[static_cast<std::size_t>(x.variable) - f.model->constants.size()];
+        throw std::invalid_argument("constant " + decl.name + " (" + std::string(type_name(decl.type)) + ") of " +
+                                    f.name + " has no value: give it with --const " + decl.name + "=VALUE");
+      }
+      if (x.kind == ExprKind::kLabel &&
+          std::find(labels_seen.begin(), labels_seen.end(), x.name) == labels_seen.end()) {
+        labels_seen.push_back(x.name);
+        for (const auto& l : f.labels) {
+          if (l.name == x.name) pending.push_back(&l.expression);
+        }
+      }
+    });
+  }
 }
 
 }  // namespace
@@ -253,6 +297,7 @@ void PropertySource::add(std::string_view text, std::string name) {
   const std::string saved = f.name;
   f.name = std::move(name);
   try {
+    f.last_offset = 0;
     detail::parse_properties(text, f.name, f, true);
     if (f.properties.size() == before) throw LanguageError(f.name, 1, 1, "no property given");
     detail::resolve_file(f, before, f.labels.size(), false);
@@ -310,16 +355,20 @@ Property PropertySource::instantiate(std::size_t i, const BuiltModel& built, con
     throw LanguageError(f.name, p.position.line, p.position.column,
                         "this property is not one P or R operator of F or U; check it with PropertySource::check");
   };
+  if (!p.refused.empty()) throw Unsupported(f.name, p.position.line, p.position.column, p.refused);
   const detail::Expression& e = p.expression;
   if (e.kind != detail::ExprKind::kOperator) return refuse();
   const detail::OperatorNode& n = f.operators.at(static_cast<std::size_t>(e.variable));
   const bool probability = n.kind == OperatorKind::kProbability &&
-                           (n.path == PathKind::kEventually || n.path == PathKind::kUntil) && n.lower == detail::kNoOperand;
+                           (n.path == PathKind::kEventually || n.path == PathKind::kUntil) &&
+                           n.lower == detail::kNoOperand;
   const bool reward = n.kind == OperatorKind::kReward && n.path == PathKind::kReachReward;
   if ((!probability && !reward) || n.relation != detail::Relation::kQuery) return refuse();
   const auto values = detail::all_constants(f, built, constants);
   detail::Checker checker(f, built, values, nullptr, nullptr);
-  auto operand = [&](detail::OperandSlot s) -> const detail::Expression& { return e.operands[static_cast<std::size_t>(s)]; };
+  auto operand = [&](detail::OperandSlot s) -> const detail::Expression& {
+    return e.operands[static_cast<std::size_t>(s)];
+  };
   auto state_formula = [&](const detail::Expression& x) {
     StateFormula formula;
     formula.kind = StateFormula::Kind::kStates;
@@ -363,13 +412,37 @@ PropertyResult PropertySource::check(std::size_t i, const BuiltModel& built, con
                                      const SolverOptions& options, Solver& solver) const {
   const detail::PropertyFile& f = *file_;
   const detail::ParsedProperty& p = f.properties.at(i);
-  detail::Checker checker(f, built, detail::all_constants(f, built, constants), &options, &solver);
+  if (!p.refused.empty()) throw Unsupported(f.name, p.position.line, p.position.column, p.refused);
+  std::vector<bool> missing;
+  auto values = detail::all_constants(f, built, constants, &missing);
+  detail::require_constants(f, p.expression, missing);
+  detail::Checker checker(f, built, std::move(values), &options, &solver);
   return checker.check_property(p.expression);
 }
 
 std::pair<std::uint32_t, std::uint32_t> PropertySource::lines(std::size_t i) const {
   const detail::ParsedProperty& p = file_->properties.at(i);
   return {p.position.line, p.after_line};
+}
+
+std::string PropertySource::comment(std::size_t i) const {
+  return file_->properties.at(i).comment;
+}
+
+const std::string& PropertySource::refusal(std::size_t i) const {
+  return file_->properties.at(i).refused;
+}
+
+ConstantValues PropertySource::constant_values(const BuiltModel& built, const ConstantValues& given) const {
+  const detail::PropertyFile& f = *file_;
+  std::vector<bool> missing;
+  const auto values = detail::all_constants(f, built, given, &missing);
+  ConstantValues out;
+  const std::size_t base = f.model->constants.size();
+  for (std::size_t i = 0; i < f.constant_types.size(); ++i) {
+    if (!missing[base + i]) out.emplace(f.constant_types[i].name, values[base + i]);
+  }
+  return out;
 }
 
 ModelType PropertySource::model_type() const noexcept {

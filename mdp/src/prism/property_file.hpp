@@ -16,7 +16,6 @@
 
 namespace carepath::mdp::prism::detail {
 
-
 /// PRISM's property operators (parser/ast/ExpressionProb, ExpressionReward, ExpressionSS, ExpressionFilter),
 /// each an Expression of kind kOperator whose `variable` indexes PropertyFile::operators and whose operands
 /// hold the operator's sub-expressions (so name resolution and type checking reach them).
@@ -67,13 +66,14 @@ struct OperatorNode {
   Relation relation = Relation::kQuery;
   OperandSlot bound = kNoOperand;  ///< p of P>=p
   // R
-  std::string reward_name;      ///< R{"name"}; empty: R{k} or the first structure
+  std::string reward_name;                ///< R{"name"}; empty: R{k} or the first structure
   OperandSlot reward_index = kNoOperand;  ///< R{k}
   // The path formula.
   PathKind path = PathKind::kNone;
   OperandSlot left = kNoOperand;   ///< φ of φ U ψ, φ W ψ, φ R ψ
   OperandSlot right = kNoOperand;  ///< ψ of the binary operators; the operand of X, F, G; S's state formula
-  OperandSlot lower = kNoOperand, upper = kNoOperand;  ///< time bounds: F>=t, F<=t, F[t1,t2], F=t (both the same slot), I=t, C<=t
+  OperandSlot lower = kNoOperand,
+              upper = kNoOperand;  ///< time bounds: F>=t, F<=t, F[t1,t2], F=t (both the same slot), I=t, C<=t
   bool lower_strict = false, upper_strict = false;
   // filter(op, filtered, states)
   FilterOp filter = FilterOp::kFirst;
@@ -87,7 +87,10 @@ struct ParsedProperty {
   std::string text;  ///< as written
   Position position;
   Expression expression;
+  Expression parsed;             ///< the expression as parsed (what references to the property by name copy)
   std::uint32_t after_line = 0;  ///< the line where the item before it ended: its comment lies in between
+  std::string comment;           ///< the text between that item and this property (its comments)
+  std::string refused;           ///< a construct carepath does not check (Unsupported's message); no expression
 };
 
 struct PropertyFile {
@@ -103,6 +106,7 @@ struct PropertyFile {
   std::vector<ParsedProperty> properties;
   std::vector<OperatorNode> operators;  ///< indexed by kOperator expressions
   std::uint32_t last_line = 0;          ///< where the last item parsed ended
+  std::size_t last_offset = 0;          ///< the offset just after its last lexeme
 };
 
 /// Parses properties-file text into `file` (appending): constants, labels and properties; `single` refuses

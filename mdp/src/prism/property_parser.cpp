@@ -5,6 +5,8 @@
 
 #include "parser.hpp"
 
+#include <algorithm>
+
 namespace carepath::mdp::prism::detail {
 
 std::string_view filter_name(FilterOp op) noexcept {
@@ -61,25 +63,40 @@ class PropertyParser {
     while (!parser_.next_is(Token::kEnd)) {
       if (parser_.next_is(Keyword::kConst) || parser_.next_is(Keyword::kRate) || parser_.next_is(Keyword::kProb)) {
         parse_constant();
-        file_.last_line = parser_.peek().line;
+        item_ended();
         continue;
       }
       if (parser_.next_is(Keyword::kLabel)) {
         parse_label();
-        file_.last_line = parser_.peek().line;
+        item_ended();
         continue;
       }
       if (parser_.next_is(Keyword::kFormula)) {
         parse_formula();
-        file_.last_line = parser_.peek().line;
+        item_ended();
         continue;
       }
       if (parser_.accept(Token::kSemicolon)) continue;
-      parse_property();
-      if (!parser_.next_is(Token::kSemicolon) && !parser_.next_is(Token::kEnd)) {
-        parser_.fail_here("expected ';' after the property, found " + describe(parser_.peek()));
+      try {
+        parse_property();
+      } catch (const Unsupported& e) {
+        // The rest of the file still counts: this property is kept, refused, up to its ';'.
+        parser_.reset_nesting();
+        ParsedProperty p;
+        p.after_line = file_.last_line;
+        p.position = pending_position_;
+        p.name = pending_name_;
+        p.refused = e.problem();
+        p.comment = pending_comment_;
+        const char* begin = pending_begin_;
+        skip_property(begin);
+        const Lexeme& last = parser_.previous();
+        p.text = trimmed(begin, std::max(begin, last.text.data() + last.text.size()));
+        file_.properties.push_back(std::move(p));
       }
-      file_.last_line = parser_.peek().line;
+      // PRISM's grammar: ( Property ( ";" )? )* — the separator may be left out.
+      if (parser_.next_is(Token::kSemicolon)) parser_.take();
+      item_ended();
       while (parser_.accept(Token::kSemicolon)) {
       }
       if (single && !parser_.next_is(Token::kEnd))
@@ -88,6 +105,51 @@ class PropertyParser {
   }
 
  private:
+  // After a refusal: the rest of the property, up to its ';' or, since PRISM lets the separator out, up to a
+  // line starting, outside brackets, with what starts a property or a declaration.
+  void skip_property(const char* begin) {
+    int depth = 0;
+    while (!parser_.next_is(Token::kEnd)) {
+      const Lexeme& l = parser_.peek();
+      if (depth == 0 && l.token == Token::kSemicolon) return;
+      const bool new_line = l.text.data() > begin && l.line > parser_.previous().line;
+      if (depth == 0 && new_line && starts_item(l)) return;
+      if (l.token == Token::kLParen || l.token == Token::kLBracket || l.token == Token::kLBrace) ++depth;
+      if (l.token == Token::kRParen || l.token == Token::kRBracket || l.token == Token::kRBrace)
+        depth = std::max(0, depth - 1);
+      parser_.take();
+    }
+  }
+  static bool starts_item(const Lexeme& l) {
+    if (l.token == Token::kQuote) return true;
+    if (l.token != Token::kKeyword) return false;
+    switch (l.keyword) {
+      case Keyword::kP:
+      case Keyword::kPmin:
+      case Keyword::kPmax:
+      case Keyword::kR:
+      case Keyword::kRmin:
+      case Keyword::kRmax:
+      case Keyword::kS:
+      case Keyword::kE:
+      case Keyword::kA:
+      case Keyword::kFilter:
+      case Keyword::kConst:
+      case Keyword::kLabel:
+      case Keyword::kFormula:
+        return true;
+      default:
+        return false;
+    }
+  }
+
+  // The item just parsed ended with the lexeme taken last.
+  void item_ended() {
+    const Lexeme& l = parser_.previous();
+    file_.last_line = l.line;
+    file_.last_offset = static_cast<std::size_t>(l.text.data() + l.text.size() - source_.data());
+  }
+
   static bool hook(Parser&, Expression& out, void* context) {
     return static_cast<PropertyParser*>(context)->parse_operator(out);
   }
@@ -174,6 +236,10 @@ class PropertyParser {
     const Lexeme& first = parser_.peek();
     p.position = Parser::position_of(first);
     const char* begin = here();
+    const auto comment_begin = std::min(file_.last_offset, source_.size());
+    p.comment =
+        std::string(source_.substr(comment_begin, static_cast<std::size_t>(begin - source_.data()) - comment_begin));
+    pending_comment_ = p.comment;
     if (parser_.next_is(Token::kQuote) && parser_.peek(2).token == Token::kQuote &&
         parser_.peek(3).token == Token::kColon) {
       parser_.take();
@@ -186,8 +252,13 @@ class PropertyParser {
           parser_.fail_at(p.position, "property \"" + p.name + "\" is named twice");
       }
     }
+    pending_position_ = p.position;
+    pending_name_ = p.name;
+    pending_begin_ = begin;
     p.expression = parser_.parse_expression(true);
-    p.text = trimmed(begin, here());
+    p.parsed = p.expression;
+    const Lexeme& last = parser_.previous();
+    p.text = trimmed(begin, last.text.data() + last.text.size());
     file_.properties.push_back(std::move(p));
   }
 
@@ -230,18 +301,18 @@ class PropertyParser {
       case Keyword::kG:
       case Keyword::kU:
       case Keyword::kW:
-        parser_.fail_here("LTL path formulas (the temporal operator " + std::string(l.text) +
-                          " nested inside a formula) are outside what carepath checks: P, R and S take one "
-                          "temporal operator over state formulas");
+        parser_.refuse_here("LTL path formulas (the temporal operator " + std::string(l.text) +
+                            " nested inside a formula) are outside what carepath checks: P, R and S take one "
+                            "temporal operator over state formulas");
       case Keyword::kE:
       case Keyword::kA:
-        parser_.fail_here("the CTL path quantifier " + std::string(l.text) +
-                          " is outside what carepath checks (use P>0 [...] or P>=1 [...])");
+        parser_.refuse_here("the CTL path quantifier " + std::string(l.text) +
+                            " is outside what carepath checks (use P>0 [...] or P>=1 [...])");
       case Keyword::kPminmax:
       case Keyword::kPminmin:
       case Keyword::kPmaxmin:
       case Keyword::kPmaxmax:
-        parser_.fail_here("the game operator " + std::string(l.text) + " (SMGs) is outside what carepath checks");
+        parser_.refuse_here("the game operator " + std::string(l.text) + " (SMGs) is outside what carepath checks");
       default:
         return false;
     }
@@ -268,7 +339,7 @@ class PropertyParser {
       else if (parser_.accept(Keyword::kMax))
         node.objective = Objective::kMaximize;
       if (node.objective && (parser_.next_is(Keyword::kMin) || parser_.next_is(Keyword::kMax)))
-        parser_.fail_here("the game operators (minmin, minmax, ...) of SMGs are outside what carepath checks");
+        parser_.refuse_here("the game operators (minmin, minmax, ...) of SMGs are outside what carepath checks");
     }
     const Token t = parser_.peek().token;
     if (!node.objective && (t == Token::kLt || t == Token::kLe || t == Token::kGt || t == Token::kGe)) {
@@ -288,7 +359,7 @@ class PropertyParser {
     node.kind = OperatorKind::kProbability;
     const Keyword k = parser_.take().keyword;
     if (k == Keyword::kP && parser_.next_is(Token::kLParen))
-      parser_.fail_here("P(...) modifiers (partially observable or game models) are outside what carepath checks");
+      parser_.refuse_here("P(...) modifiers (partially observable or game models) are outside what carepath checks");
     if (k == Keyword::kP) {
       parse_relation(node, e, true);
     } else {
@@ -317,7 +388,7 @@ class PropertyParser {
         parser_.expect(Token::kRBrace, "closing R{...}");
       }
       if (parser_.next_is(Token::kLParen))
-        parser_.fail_here("R(...) modifiers (partially observable or game models) are outside what carepath checks");
+        parser_.refuse_here("R(...) modifiers (partially observable or game models) are outside what carepath checks");
       parse_relation(node, e, true);
     } else {
       node.objective = k == Keyword::kRmin ? Objective::kMinimize : Objective::kMaximize;
@@ -328,7 +399,7 @@ class PropertyParser {
       node.path = PathKind::kReachReward;
       if (parser_.next_is(Token::kLe) || parser_.next_is(Token::kLt) || parser_.next_is(Token::kGe) ||
           parser_.next_is(Token::kGt) || parser_.next_is(Token::kLBracket))
-        parser_.fail_here("time-bounded reachability rewards (F<=t) are outside what carepath checks");
+        parser_.refuse_here("time-bounded reachability rewards (F<=t) are outside what carepath checks");
       node.right = add(e, state_formula());
     } else if (parser_.accept(Keyword::kC)) {
       if (parser_.accept(Token::kLe)) {
@@ -347,11 +418,9 @@ class PropertyParser {
       node.lower = node.upper;
     } else if (parser_.accept(Keyword::kS)) {
       node.path = PathKind::kLongRun;
-    } else if (is_temporal(parser_) || parser_.next_is(Keyword::kG)) {
-      parser_.fail_here("the reward operator takes F, C, C<=t, I=t or S (found " + std::string(parser_.peek().text) +
-                        ")");
     } else {
-      parser_.fail_here("expected F, C, C<=t, I=t or S in the reward operator, found " + describe(parser_.peek()));
+      parser_.refuse_here("rewards of LTL path formulas (co-safe LTL, here starting with " + describe(parser_.peek()) +
+                          ") are outside what carepath checks: R takes F, C, C<=t, I=t or S");
     }
     close_operator(node, e);
   }
@@ -359,8 +428,7 @@ class PropertyParser {
   void parse_steady_state(OperatorNode& node, Expression& e) {
     node.kind = OperatorKind::kSteadyState;
     parser_.take();
-    if (parser_.next_is(Token::kLParen))
-      parser_.fail_here("S(...) modifiers are outside what carepath checks");
+    if (parser_.next_is(Token::kLParen)) parser_.refuse_here("S(...) modifiers are outside what carepath checks");
     parse_relation(node, e, true);
     parser_.expect(Token::kLBracket, "opening the steady-state operator's state formula");
     node.path = PathKind::kNone;
@@ -397,7 +465,7 @@ class PropertyParser {
       filter.kind = OperatorKind::kFilter;
       filter.position = node.position;
       const bool boolean = node.relation != Relation::kQuery;
-      filter.filter = boolean ? FilterOp::kForall
+      filter.filter = boolean      ? FilterOp::kForall
                       : min && max ? FilterOp::kRange
                       : min        ? FilterOp::kMin
                       : max        ? FilterOp::kMax
@@ -419,11 +487,11 @@ class PropertyParser {
     const Lexeme& op = parser_.peek();
     const std::string_view name = op.text;
     static constexpr std::pair<std::string_view, FilterOp> kOps[] = {
-        {"min", FilterOp::kMin},       {"max", FilterOp::kMax},     {"argmin", FilterOp::kArgmin},
-        {"argmax", FilterOp::kArgmax}, {"count", FilterOp::kCount}, {"sum", FilterOp::kSum},
-        {"+", FilterOp::kSum},         {"avg", FilterOp::kAvg},     {"first", FilterOp::kFirst},
-        {"range", FilterOp::kRange},   {"forall", FilterOp::kForall}, {"&", FilterOp::kForall},
-        {"exists", FilterOp::kExists}, {"|", FilterOp::kExists},    {"state", FilterOp::kState},
+        {"min", FilterOp::kMin},       {"max", FilterOp::kMax},          {"argmin", FilterOp::kArgmin},
+        {"argmax", FilterOp::kArgmax}, {"count", FilterOp::kCount},      {"sum", FilterOp::kSum},
+        {"+", FilterOp::kSum},         {"avg", FilterOp::kAvg},          {"first", FilterOp::kFirst},
+        {"range", FilterOp::kRange},   {"forall", FilterOp::kForall},    {"&", FilterOp::kForall},
+        {"exists", FilterOp::kExists}, {"|", FilterOp::kExists},         {"state", FilterOp::kState},
         {"print", FilterOp::kPrint},   {"printall", FilterOp::kPrintAll}};
     bool found = false;
     for (const auto& [text, value] : kOps) {
@@ -446,13 +514,13 @@ class PropertyParser {
   // A state formula inside an operator: temporal operators here would make an LTL formula.
   Expression state_formula(bool left_of_binary = false) {
     if (is_temporal(parser_))
-      parser_.fail_here("LTL path formulas (the temporal operator " + std::string(parser_.peek().text) +
-                        " inside another) are outside what carepath checks: P takes one temporal operator over "
-                        "state formulas");
+      parser_.refuse_here("LTL path formulas (the temporal operator " + std::string(parser_.peek().text) +
+                          " inside another) are outside what carepath checks: P takes one temporal operator over "
+                          "state formulas");
     Expression e = parser_.parse_expression(true);
     if (!left_of_binary && is_binary_temporal(parser_))
-      parser_.fail_here("LTL path formulas (" + std::string(parser_.peek().text) +
-                        " over a temporal formula) are outside what carepath checks");
+      parser_.refuse_here("LTL path formulas (" + std::string(parser_.peek().text) +
+                          " over a temporal formula) are outside what carepath checks");
     return e;
   }
 
@@ -469,7 +537,8 @@ class PropertyParser {
   }
 
   void parse_time_bound(OperatorNode& node, Expression& e) {
-    if (parser_.accept(Token::kLe) || (parser_.next_is(Token::kLt) && (node.upper_strict = true, parser_.take(), true))) {
+    if (parser_.accept(Token::kLe) ||
+        (parser_.next_is(Token::kLt) && (node.upper_strict = true, parser_.take(), true))) {
       node.upper = add(e, bound_expression());
     } else if (parser_.accept(Token::kGe) ||
                (parser_.next_is(Token::kGt) && (node.lower_strict = true, parser_.take(), true))) {
@@ -495,7 +564,10 @@ class PropertyParser {
     }
     Expression left = state_formula(true);
     if (!is_binary_temporal(parser_))
-      parser_.fail_here("expected a path formula (X, F, G, U, W or R) inside P[...], found " + describe(parser_.peek()));
+      parser_.refuse_here(
+          "P[...] over a state formula without a temporal operator (an LTL formula) is outside what "
+          "carepath checks; found " +
+          describe(parser_.peek()) + " after it");
     const Keyword k = parser_.take().keyword;
     node.path = k == Keyword::kU ? PathKind::kUntil : k == Keyword::kW ? PathKind::kWeakUntil : PathKind::kRelease;
     node.left = add(e, std::move(left));
@@ -504,6 +576,11 @@ class PropertyParser {
   }
 
   std::string_view source_;
+  // The property being parsed, for the record of a refused one.
+  Position pending_position_;
+  std::string pending_name_;
+  const char* pending_begin_ = nullptr;
+  std::string pending_comment_;
   Parser parser_;
   PropertyFile& file_;
 };

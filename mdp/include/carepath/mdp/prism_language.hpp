@@ -33,6 +33,13 @@ class LanguageError : public ModelError {
   std::string problem_;
 };
 
+/// A construct carepath does not build or check (outside its scope, or not yet): PRISM may accept it. The
+/// message names the construct; a regression run reports such a case as skipped, not failed.
+class Unsupported : public LanguageError {
+ public:
+  using LanguageError::LanguageError;
+};
+
 /// PRISM's three value types. Integers are 32-bit, as in PRISM (an overflow is an error, as there).
 enum class ValueType : std::uint8_t { kInt, kDouble, kBool };
 [[nodiscard]] std::string_view type_name(ValueType type) noexcept;
@@ -94,6 +101,9 @@ class ModelSource {
   [[nodiscard]] static ModelSource parse(std::string_view text, std::string name = "<model>");
 
   [[nodiscard]] ModelType type() const noexcept;
+  /// The same model read as another type (PRISM's -dtmc, -ctmc, -mdp): a DTMC's probabilities become a
+  /// CTMC's rates, a DTMC's states one-choice MDP states, and so on.
+  [[nodiscard]] ModelSource as_type(ModelType type) const;
   [[nodiscard]] const std::string& name() const noexcept;
   [[nodiscard]] const std::vector<UndefinedConstant>& undefined_constants() const noexcept;
   /// Notes PRISM would print as warnings (a guard never satisfied, ...), in file order.

@@ -8,8 +8,8 @@
 #include <carepath/mdp/prism_language.hpp>
 #include <carepath/mdp/property.hpp>
 
-#include <filesystem>
 #include <cstdint>
+#include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>
@@ -73,6 +73,12 @@ class PropertySource {
   /// The line where property i starts, and where the item before it ended (its comment lies between: what
   /// PRISM's test mode reads RESULT specifications from).
   [[nodiscard]] std::pair<std::uint32_t, std::uint32_t> lines(std::size_t i) const;
+  /// The text between the item before property i and the property (comments, where RESULT lines live).
+  [[nodiscard]] std::string comment(std::size_t i) const;
+  /// Why property i is not checked (a construct carepath does not check), or empty.
+  [[nodiscard]] const std::string& refusal(std::size_t i) const;
+  /// The values of the file's own constants (defined, or given; those left without one are left out).
+  [[nodiscard]] ConstantValues constant_values(const BuiltModel& built, const ConstantValues& given) const;
   /// The model's type (from the model file the properties were read for).
   [[nodiscard]] ModelType model_type() const noexcept;
 

@@ -1,0 +1,617 @@
+// PRISM's regression runner: prism-auto's test discovery (matching mode), .args switches mapped onto
+// carepath's options or refused by name, RESULT specifications found and compared as prism.ResultTesting.
+#include <carepath/mdp/prism_properties.hpp>
+#include <carepath/mdp/prism_regression.hpp>
+
+#include "expression.hpp"
+#include "parser.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <optional>
+#include <regex>
+#include <sstream>
+#include <stdexcept>
+
+namespace carepath::mdp::prism {
+namespace fs = std::filesystem;
+
+std::string_view status_name(RegressionRecord::Status status) noexcept {
+  switch (status) {
+    case RegressionRecord::Status::kPass:
+      return "PASS";
+    case RegressionRecord::Status::kFail:
+      return "FAIL";
+    case RegressionRecord::Status::kSkip:
+      return "SKIP";
+  }
+  return "?";
+}
+
+namespace {
+
+bool ends_with(const std::string& s, std::string_view suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+bool is_model_file(const fs::path& p) {
+  const std::string n = p.filename().string();
+  return n.size() > 5 && (ends_with(n, ".prism") || ends_with(n, ".nm") || ends_with(n, ".pm") || ends_with(n, ".sm"));
+}
+bool is_properties_file(const fs::path& p) {
+  const std::string n = p.filename().string();
+  return n.size() > 5 && (ends_with(n, ".props") || ends_with(n, ".pctl") || ends_with(n, ".csl"));
+}
+
+std::vector<fs::path> sorted_files(const fs::path& dir) {
+  std::vector<fs::path> out;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    if (entry.is_regular_file()) out.push_back(entry.path());
+  }
+  std::sort(out.begin(), out.end(), [](const fs::path& a, const fs::path& b) { return a.filename() < b.filename(); });
+  return out;
+}
+
+// prism-auto's getArgsListsFromFile: one list per line that is neither blank nor commented out; [[]] when
+// there is no file.
+std::vector<std::vector<std::string>> args_lines(const fs::path& file) {
+  std::ifstream in(file);
+  if (!in) return {{}};
+  std::vector<std::vector<std::string>> out;
+  std::string line;
+  while (std::getline(in, line)) {
+    std::istringstream words(line);
+    std::vector<std::string> args;
+    std::string w;
+    while (words >> w) args.push_back(w);
+    if (args.empty() || args.front().front() == '#') continue;
+    out.push_back(std::move(args));
+  }
+  return out;
+}
+
+void add_model_cases(const fs::path& model, const std::vector<fs::path>& properties,
+                     std::vector<RegressionCase>& out) {
+  for (const auto& margs : args_lines(fs::path(model.string() + ".args"))) {
+    for (const auto& props : properties) {
+      for (const auto& pargs : args_lines(fs::path(props.string() + ".args"))) {
+        RegressionCase c{model, props, margs};
+        c.switches.insert(c.switches.end(), pargs.begin(), pargs.end());
+        out.push_back(std::move(c));
+      }
+    }
+  }
+}
+
+std::vector<fs::path> matching_properties(const fs::path& model) {
+  std::vector<fs::path> out;
+  const std::string prefix = model.filename().string();
+  for (const auto& f : sorted_files(model.parent_path().empty() ? fs::path(".") : model.parent_path())) {
+    if (is_properties_file(f) && f.filename().string().rfind(prefix, 0) == 0) out.push_back(f);
+  }
+  return out;
+}
+
+void add_directory_cases(const fs::path& dir, std::vector<RegressionCase>& out) {
+  std::vector<fs::path> subdirs;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    if (entry.is_directory()) subdirs.push_back(entry.path());
+  }
+  std::sort(subdirs.begin(), subdirs.end());
+  for (const auto& d : subdirs) add_directory_cases(d, out);
+  for (const auto& f : sorted_files(dir)) {
+    if (is_model_file(f)) add_model_cases(f, matching_properties(f), out);
+  }
+}
+
+}  // namespace
+
+std::vector<RegressionCase> find_regression_cases(const fs::path& path) {
+  std::vector<RegressionCase> out;
+  if (!fs::exists(path)) throw std::invalid_argument(path.string() + ": no such file or folder");
+  if (fs::is_directory(path)) {
+    add_directory_cases(path, out);
+  } else if (is_model_file(path)) {
+    add_model_cases(path, matching_properties(path), out);
+  } else if (is_properties_file(path)) {
+    const std::string name = path.filename().string();
+    for (const auto& f : sorted_files(path.parent_path().empty() ? fs::path(".") : path.parent_path())) {
+      if (is_model_file(f) && name.rfind(f.filename().string(), 0) == 0) add_model_cases(f, {path}, out);
+    }
+  } else {
+    throw std::invalid_argument(path.string() + ": not a PRISM model (.prism .nm .pm .sm) or properties file "
+                                                "(.props .pctl .csl), nor a folder");
+  }
+  return out;
+}
+
+namespace {
+
+// -- switches -----------------------------------------------------------------------------------------------
+
+struct RunConfiguration {
+  SolverOptions solver;
+  std::vector<ConstantSetting> constants;
+  std::vector<std::string> selection;  // -prop
+  std::string skip;                    // a switch outside carepath's scope, named
+  std::optional<ModelType> model_type;  // -dtmc, -ctmc, -mdp
+};
+
+RunConfiguration configure(const std::vector<std::string>& switches, const RegressionOptions& options) {
+  RunConfiguration c;
+  c.solver = options.solver;
+  // Engines and numerical methods: carepath has one explicit engine and picks its methods per SCC.
+  static const std::vector<std::string> kAccepted = {
+      "-ex",       "-explicit", "-m",          "-mtbdd",    "-s",          "-sparse",   "-h",
+      "-hybrid",   "-gs",       "-gaussseidel", "-jacobi",  "-jor",        "-sor",      "-bgs",
+      "-bgaussseidel", "-power", "-pow",       "-pwr",      "-valiter",    "-politer",  "-modpoliter",
+      "-topological", "-nossdetect", "-fixdl", "-nofair",   "-pre",        "-nopre",    "-prob0",
+      "-prob1",    "-noprob0",  "-noprob1",    "-absolute", "-relative",   "-abs",      "-rel",
+      "-ddextraactionvars", "-ddextrastatevars", "-nocompact", "-gsmax", "-intervaliterfromabove",
+      "-test", "-testall"};
+  static const std::vector<std::string> kWithValue = {"-cuddmaxmem", "-javamaxmem", "-timeout", "-omega",
+                                                      "-ssmethod", "-sormethod", "-sbmax", "-sbl", "-gsl",
+                                                      "-cuddepsilon", "-maxtime"};
+  for (std::size_t i = 0; i < switches.size(); ++i) {
+    const std::string& s = switches[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= switches.size()) throw std::invalid_argument("switch " + s + " needs a value");
+      return switches[++i];
+    };
+    auto skip = [&](const std::string& why) {
+      if (c.skip.empty()) c.skip = why;
+    };
+    if (s == "-const") {
+      for (auto& setting : parse_constant_settings(value())) c.constants.push_back(std::move(setting));
+    } else if (s == "-prop" || s == "-property") {
+      c.selection.push_back(value());
+    } else if (s == "-e" || s == "-epsilon") {
+      c.solver.epsilon = std::stod(value());
+    } else if (s == "-maxiters") {
+      c.solver.max_iterations = std::stoull(value());
+    } else if (s == "-ii" || s == "-intervaliter") {
+      c.solver.sound = true;
+    } else if (s == "-absolute" || s == "-abs") {
+      c.solver.relative = false;
+    } else if (s == "-noprobchecks" || s == "-nosumchecks") {
+      skip("models whose probabilities do not sum to 1 (" + s + ") are refused by carepath's builder");
+    } else if (s == "-fair") {
+      skip("fairness (-fair) is outside carepath's scope");
+    } else if (std::find(kAccepted.begin(), kAccepted.end(), s) != kAccepted.end()) {
+      continue;
+    } else if (std::find(kWithValue.begin(), kWithValue.end(), s) != kWithValue.end()) {
+      (void)value();
+    } else if (s == "-transientmethod") {
+      const std::string m = value();
+      if (m != "unif" && m != "uniformisation") skip("transient method " + m + " (carepath uniformises)");
+    } else if (s == "-exact") {
+      skip("exact rational arithmetic (-exact) is not supported yet");
+    } else if (s == "-param") {
+      (void)value();
+      skip("parametric model checking (-param) is outside carepath's scope");
+    } else if (s == "-sim" || s == "-simmethod" || s == "-simsamples" || s == "-simconf" || s == "-simwidth") {
+      skip("simulation (" + s + ") is outside carepath's scope");
+    } else if (s == "-ptamethod") {
+      (void)value();
+      skip("PTAs (-ptamethod) are outside carepath's scope");
+    } else if (s == "-dtmc" || s == "-ctmc" || s == "-mdp") {
+      c.model_type = s == "-dtmc" ? ModelType::kDtmc : s == "-ctmc" ? ModelType::kCtmc : ModelType::kMdp;
+    } else if (s == "-lp" || s == "-paretoepsilon" || s == "-multimaxpoints") {
+      if (s != "-lp") (void)value();
+      skip("multi-objective model checking (" + s + ") is outside carepath's scope");
+    } else if (s == "-pathviaautomata") {
+      skip("LTL via automata (-pathviaautomata) is outside carepath's scope");
+    } else if (s.rfind("-export", 0) == 0) {
+      if (s != "-exportresultsmatrix") (void)value();
+      // The export is not what the test's RESULT lines check: accepted, nothing written.
+    } else if (s.rfind("-import", 0) == 0) {
+      skip("importing models from explicit files (" + s + ") is not what carepath test runs");
+    } else {
+      skip("switch " + s + " is not supported");
+    }
+  }
+  return c;
+}
+
+// -- RESULT specifications ----------------------------------------------------------------------------------
+
+std::string read_file(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// A constant value as PRISM's test mode compares it with a RESULT's: doubles numerically, others as text.
+bool constant_matches(const Value& v, const std::string& text) {
+  if (v.type == ValueType::kDouble) {
+    try {
+      const double d = std::stod(text);
+      return std::abs(d - v.real) <= 1e-12 * std::max(1.0, std::abs(d));
+    } catch (const std::exception&) {
+      return false;
+    }
+  }
+  return v.to_string() == text;
+}
+
+std::string trim(std::string s) {
+  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.pop_back();
+  std::size_t b = 0;
+  while (b < s.size() && std::isspace(static_cast<unsigned char>(s[b]))) ++b;
+  return s.substr(b);
+}
+
+// Property.getExpectedResultString: the first RESULT whose constants all match; nullopt when none does
+// (or when the comment has none).
+std::optional<std::string> expected_result(const std::string& comment, const ConstantValues& constants,
+                                           bool& any) {
+  static const std::regex kResult(R"(RESULT[ \t]*(\(([^\)]+)\))?[ \t]*:[ \t]*([^ \t\n\r]+))");
+  any = false;
+  for (auto it = std::sregex_iterator(comment.begin(), comment.end(), kResult); it != std::sregex_iterator(); ++it) {
+    any = true;
+    const std::string list = (*it)[2].matched ? (*it)[2].str() : "";
+    bool all = true;
+    std::istringstream items(list);
+    std::string item;
+    while (std::getline(items, item, ',')) {
+      item = trim(item);
+      if (item.empty()) continue;
+      const auto eq = item.find('=');
+      if (eq == std::string::npos) throw std::invalid_argument("badly formed RESULT specification " + it->str());
+      const auto c = constants.find(trim(item.substr(0, eq)));
+      all = all && c != constants.end() && constant_matches(c->second, trim(item.substr(eq + 1)));
+    }
+    if (all) return (*it)[3].str();
+  }
+  return std::nullopt;
+}
+
+// A RESULT that is an expression ("1/3", "N*0.5"): evaluated with the run's constants.
+std::optional<Value> evaluate_expected(const std::string& text, const ConstantValues& constants) {
+  try {
+    detail::Parser parser(text, "RESULT");
+    detail::Expression e = parser.parse_single_expression();
+    bool unknown = false;
+    detail::visit_mutable(e, [&](detail::Expression& x) {
+      if (x.kind != detail::ExprKind::kIdentifier) return;
+      const auto c = constants.find(x.name);
+      if (c == constants.end()) {
+        unknown = true;
+        return;
+      }
+      x = detail::Expression::literal(c->second, x.position);
+    });
+    if (unknown) return std::nullopt;
+    detail::TypeContext types;
+    types.variable_type = [](std::int32_t) { return ValueType::kInt; };
+    types.constant_type = [](std::int32_t) { return ValueType::kInt; };
+    detail::type_check(e, types, "RESULT");
+    Value v;
+    detail::EvaluationError error;
+    if (!detail::evaluate(e, {}, {}, v, error)) return std::nullopt;
+    return v;
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
+std::optional<double> parse_double(const std::string& text) {
+  if (text == "Infinity" || text == "+Infinity") return std::numeric_limits<double>::infinity();
+  if (text == "-Infinity") return -std::numeric_limits<double>::infinity();
+  if (text == "NaN") return std::numeric_limits<double>::quiet_NaN();
+  static const std::regex kFraction(R"((-?[0-9]+)/([0-9]+))");
+  std::smatch m;
+  if (std::regex_match(text, m, kFraction)) return std::stod(m[1].str()) / std::stod(m[2].str());
+  static const std::regex kNumber(R"([-+]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][-+]?[0-9]+)?)");
+  if (std::regex_match(text, kNumber)) return std::stod(text);
+  return std::nullopt;
+}
+
+std::string java_like(double x) {
+  if (std::isnan(x)) return "NaN";
+  if (std::isinf(x)) return x > 0 ? "Infinity" : "-Infinity";
+  std::ostringstream s;
+  s.precision(17);
+  s << x;
+  return s.str();
+}
+
+// ResultTesting's default accuracy: 1e-5 relative, plus 1e-12 for floating-point error.
+bool close_enough(double result, double expected) {
+  if (std::isnan(result) || std::isnan(expected)) return std::isnan(result) && std::isnan(expected);
+  if (std::isinf(result) || std::isinf(expected)) return result == expected;
+  const double slack = 1e-5 * std::abs(result) + 1e-12;
+  return result - slack <= expected && expected <= result + slack;
+}
+
+}  // namespace
+
+std::string compare_with_expected(const std::string& expected_text, const Value& value,
+                                  const std::optional<std::pair<double, double>>& range,
+                                  const ConstantValues& constants) {
+  std::string expected = expected_text;
+  switch (value.type) {
+    case ValueType::kBool: {
+      std::string lower = expected;
+      std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char ch) { return std::tolower(ch); });
+      bool want = false;
+      if (lower == "true") {
+        want = true;
+      } else if (lower == "false") {
+        want = false;
+      } else if (const auto v = evaluate_expected(expected, constants); v && v->type == ValueType::kBool) {
+        want = v->integer != 0;
+      } else {
+        return "the RESULT " + expected + " is not a boolean";
+      }
+      if ((value.integer != 0) != want) return "expected " + expected + ", got " + value.to_string();
+      return {};
+    }
+    case ValueType::kInt: {
+      std::optional<Value> v;
+      try {
+        std::size_t used = 0;
+        const long long k = std::stoll(expected, &used);
+        if (used == expected.size()) v = Value::of_int(k);
+      } catch (const std::exception&) {
+      }
+      if (!v) v = evaluate_expected(expected, constants);
+      if (!v || v->type != ValueType::kInt) {
+        // PRISM compares an int result only with an int; a double RESULT is read numerically here.
+        const auto d = parse_double(expected);
+        if (!d) return "the RESULT " + expected + " is not an integer";
+        if (!close_enough(static_cast<double>(value.integer), *d))
+          return "expected " + expected + ", got " + value.to_string();
+        return {};
+      }
+      if (v->integer != value.integer) return "expected " + expected + ", got " + value.to_string();
+      return {};
+    }
+    case ValueType::kDouble:
+      break;
+  }
+  if (!expected.empty() && expected.front() == '~') expected.erase(0, 1);
+  const double got = value.real;
+  const std::string got_text = range ? "[" + java_like(range->first) + "," + java_like(range->second) + "]"
+                                     : java_like(got);
+  static const std::regex kInterval(R"(\[([^,]+),([^,]+)\])");
+  std::smatch m;
+  if (std::regex_match(expected, m, kInterval)) {
+    const auto lo = parse_double(trim(m[1].str()));
+    const auto hi = parse_double(trim(m[2].str()));
+    if (!lo || !hi) return "the RESULT " + expected + " is not an interval of numbers";
+    const double a = range ? range->first : got, b = range ? range->second : got;
+    const double slack_a = 1e-5 * std::abs(a) + 1e-12, slack_b = 1e-5 * std::abs(b) + 1e-12;
+    if (!(a - slack_a <= *hi && *lo <= b + slack_b)) return "expected " + expected + ", got " + got_text;
+    return {};
+  }
+  std::optional<double> want = parse_double(expected);
+  if (!want) {
+    if (const auto v = evaluate_expected(expected, constants); v && v->type != ValueType::kBool) want = v->to_double();
+  }
+  if (!want) return "the RESULT " + expected + " is not a number";
+  if (range) return "expected " + expected + ", got the range " + got_text + " over the initial states";
+  if (!close_enough(got, *want)) return "expected " + expected + ", got " + got_text;
+  return {};
+}
+
+namespace {
+
+std::string join(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : " ") + x;
+  return s;
+}
+
+std::string describe(const ConstantValues& constants) {
+  std::string s;
+  for (const auto& [name, value] : constants) s += (s.empty() ? "" : ", ") + name + "=" + value.to_string();
+  return s;
+}
+
+// How many properties of a file carry a RESULT (for a run skipped or failed as a whole): groups of
+// comment lines holding RESULT, each group one property.
+std::size_t result_groups(const std::string& text) {
+  std::istringstream in(text);
+  std::string line;
+  std::size_t groups = 0;
+  bool in_group = false;
+  while (std::getline(in, line)) {
+    const bool result = line.find("//") != std::string::npos && line.find("RESULT") != std::string::npos;
+    const bool comment = trim(line).rfind("//", 0) == 0;
+    if (result && !in_group) ++groups;
+    if (result) in_group = true;
+    else if (!comment) in_group = false;
+  }
+  return groups;
+}
+
+bool error_matches(const std::string& expected, const std::string& message) {
+  if (expected.rfind("Error", 0) != 0) return false;
+  if (expected.rfind("Error:", 0) != 0) return true;
+  std::string lower_message = message;
+  std::transform(lower_message.begin(), lower_message.end(), lower_message.begin(),
+                 [](unsigned char ch) { return std::tolower(ch); });
+  std::istringstream words(expected.substr(6));
+  std::string word;
+  while (std::getline(words, word, ',')) {
+    std::transform(word.begin(), word.end(), word.begin(), [](unsigned char ch) { return std::tolower(ch); });
+    if (word.empty() || lower_message.find(word) == std::string::npos) return false;
+  }
+  return true;
+}
+
+using Clock = std::chrono::steady_clock;
+
+}  // namespace
+
+void run_regression_case(const RegressionCase& test, const RegressionOptions& options, Solver& solver,
+                         const std::function<void(RegressionRecord)>& emit) {
+  RegressionRecord base;
+  base.properties = test.properties.string();
+  base.switches = join(test.switches);
+  auto whole_run = [&](RegressionRecord::Status status, const std::string& why) {
+    const std::size_t n = std::max<std::size_t>(1, result_groups(read_file(test.properties)));
+    for (std::size_t k = 0; k < n; ++k) {
+      RegressionRecord r = base;
+      r.status = status;
+      r.reason = why;
+      r.property = n > 1 ? "(" + std::to_string(k + 1) + " of " + std::to_string(n) + " properties)" : "(the file)";
+      emit(std::move(r));
+    }
+  };
+  RunConfiguration config;
+  try {
+    config = configure(test.switches, options);
+  } catch (const std::exception& e) {
+    whole_run(RegressionRecord::Status::kFail, std::string("bad switches: ") + e.what());
+    return;
+  }
+  if (!config.skip.empty()) {
+    whole_run(RegressionRecord::Status::kSkip, config.skip);
+    return;
+  }
+  std::optional<ModelSource> model;
+  std::optional<PropertySource> properties;
+  try {
+    model = ModelSource::read(test.model);
+    if (config.model_type) model = model->as_type(*config.model_type);
+    properties = PropertySource::read(test.properties, *model);
+  } catch (const Unsupported& e) {
+    whole_run(RegressionRecord::Status::kSkip, e.what());
+    return;
+  } catch (const std::exception& e) {
+    whole_run(RegressionRecord::Status::kFail, e.what());
+    return;
+  }
+  std::vector<std::size_t> selected;
+  if (config.selection.empty()) {
+    for (std::size_t i = 0; i < properties->size(); ++i) selected.push_back(i);
+  }
+  for (const auto& name : config.selection) {
+    const std::ptrdiff_t i = properties->find(name);
+    if (i < 0) {
+      whole_run(RegressionRecord::Status::kFail, "-prop " + name + ": no such property");
+      return;
+    }
+    selected.push_back(static_cast<std::size_t>(i));
+  }
+  std::vector<ConstantValues> model_settings, property_settings;
+  try {
+    std::vector<ConstantSetting> for_model, for_properties;
+    for (const auto& s : config.constants) {
+      bool in_model = false;
+      for (const auto& u : model->undefined_constants()) in_model = in_model || u.name == s.name;
+      (in_model ? for_model : for_properties).push_back(s);
+    }
+    model_settings = expand_constant_settings(for_model, model->undefined_constants());
+    // Only the constants given must have values: a property reading one left open fails alone (PRISM's rule).
+    std::vector<UndefinedConstant> given;
+    for (const auto& u : properties->undefined_constants()) {
+      for (const auto& s : for_properties) {
+        if (s.name == u.name) given.push_back(u);
+      }
+    }
+    property_settings = expand_constant_settings(for_properties, given, true);
+  } catch (const std::exception& e) {
+    whole_run(RegressionRecord::Status::kFail, e.what());
+    return;
+  }
+  BuildOptions build_options;
+  build_options.max_states = options.max_states;
+  build_options.threads = 1;
+  for (const auto& model_setting : model_settings) {
+    std::optional<BuiltModel> built;
+    std::string build_error;
+    bool build_unsupported = false;
+    try {
+      built = build(*model, model_setting, build_options);
+    } catch (const Unsupported& e) {
+      build_error = e.what();
+      build_unsupported = true;
+    } catch (const std::exception& e) {
+      build_error = e.what();
+    }
+    for (const std::size_t i : selected) {
+      for (const auto& property_setting : property_settings) {
+        ConstantValues all = model_setting;
+        for (const auto& [k, v] : property_setting) all[k] = v;
+        if (built) {
+          for (const auto& [k, v] : built->constants) all.emplace(k, v);
+          try {
+            for (const auto& [k, v] : properties->constant_values(*built, property_setting)) all.emplace(k, v);
+          } catch (const std::exception&) {
+            // a fault in a constant's definition: the check below reports it
+          }
+        }
+        bool any = false;
+        const std::optional<std::string> expected = expected_result(properties->comment(i), all, any);
+        if (!any) continue;  // not a test
+        RegressionRecord r = base;
+        r.line = properties->lines(i).first;
+        r.property = properties->text(i);
+        r.constants = describe(all);
+        if (!expected) {
+          r.status = RegressionRecord::Status::kFail;
+          r.reason = "no RESULT specification for these constants (" + r.constants + ")";
+          emit(std::move(r));
+          continue;
+        }
+        r.expected = *expected;
+        const auto t0 = Clock::now();
+        std::string error;
+        bool unsupported = false;
+        std::optional<PropertyResult> result;
+        if (!properties->refusal(i).empty()) {
+          error = properties->refusal(i);
+          unsupported = true;
+        } else if (!built) {
+          error = build_error;
+          unsupported = build_unsupported;
+        } else {
+          try {
+            result = properties->check(i, *built, property_setting, config.solver, solver);
+          } catch (const Unsupported& e) {
+            error = e.what();
+            unsupported = true;
+          } catch (const std::exception& e) {
+            error = e.what();
+          }
+        }
+        r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+        if (unsupported) {
+          r.status = RegressionRecord::Status::kSkip;
+          r.reason = error;
+        } else if (!result) {
+          r.got = "error: " + error;
+          if (error_matches(*expected, error)) {
+            r.status = RegressionRecord::Status::kPass;
+          } else {
+            r.status = RegressionRecord::Status::kFail;
+            r.reason = expected->rfind("Error", 0) == 0 ? "the error does not name " + expected->substr(6)
+                                                        : "unexpected error";
+          }
+        } else {
+          r.got = result->range ? "[" + java_like(result->range->first) + "," + java_like(result->range->second) + "]"
+                                : (result->value.type == ValueType::kDouble ? java_like(result->value.real)
+                                                                            : result->value.to_string());
+          if (*expected == "?") {
+            r.status = RegressionRecord::Status::kPass;
+            r.reason = "RESULT ?: run, nothing compared";
+          } else if (expected->rfind("Error", 0) == 0) {
+            r.status = RegressionRecord::Status::kFail;
+            r.reason = "expected an error";
+          } else {
+            r.reason = compare_with_expected(*expected, result->value, result->range, all);
+            r.status = r.reason.empty() ? RegressionRecord::Status::kPass : RegressionRecord::Status::kFail;
+          }
+        }
+        emit(std::move(r));
+      }
+    }
+  }
+}
+
+}  // namespace carepath::mdp::prism
