@@ -98,7 +98,7 @@ int run_test(const TestOptions& o) {
     }
   }
   if (o.json) {
-    const nlohmann::ordered_json out = {{"passed", passed},   {"failed", failed},   {"skipped", skipped},
+    const nlohmann::ordered_json out = {{"passed", passed},      {"failed", failed},   {"skipped", skipped},
                                         {"cases", cases.size()}, {"seconds", seconds}, {"records", rows}};
     fmt::print("{}\n", out.dump(2));
   } else {

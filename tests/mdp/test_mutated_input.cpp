@@ -324,3 +324,79 @@ TEST(MutatedInput, PrismLanguageBuildsOrFailsWithFileLineAndColumn) {
   EXPECT_GT(built, 50u);
   EXPECT_GT(refused, 300u);
 }
+
+// PRISM's regression suite's properties files (the in-repo copy), mutated: each parses and checks, or fails
+// with file:line:column (or names its constant); never a crash, never a value outside [0, 1] for P=?.
+constexpr std::array<const char*, 36> kPropertyFragments = {
+    "P",  "R",    "S",        "filter(", "min", "max", "=?", ">=", "<",     "[",     "]",   "(",
+    ")",  "{",    "}",        "F",       "G",   "X",   "U",  "W",  "<=",    "[0,1]", "C",   "I=",
+    "\"", "init", "deadlock", ";",       ",",   "&",   "|",  "!",  "1e308", "-1",    "0.5", "\n"};
+
+TEST(MutatedInput, PrismPropertiesCheckOrFailWithFileLineAndColumn) {
+  const fs::path root = fs::path(CAREPATH_SOURCE_DIR) / "tests/data/prism-tests";
+  std::vector<std::pair<fs::path, fs::path>> cases;  // model, properties
+  for (const auto& e : fs::recursive_directory_iterator(root)) {
+    const std::string name = e.path().filename().string();
+    if (!e.is_regular_file() || name.size() < 7 || name.substr(name.size() - 6) != ".props") continue;
+    for (const auto& m : fs::directory_iterator(e.path().parent_path())) {
+      const std::string model = m.path().filename().string();
+      if (m.is_regular_file() && name.rfind(model, 0) == 0 && model.find(".props") == std::string::npos &&
+          model.find(".args") == std::string::npos && model != name)
+        cases.emplace_back(m.path(), e.path());
+    }
+  }
+  std::sort(cases.begin(), cases.end());
+  ASSERT_GE(cases.size(), 10u);
+  auto placed = [](const std::string& what) {
+    if (what.rfind("m.props:", 0) != 0) return false;
+    std::size_t i = std::string("m.props:").size();
+    for (int field = 0; field < 2; ++field) {
+      const std::size_t digits = i;
+      while (i < what.size() && what[i] >= '0' && what[i] <= '9') ++i;
+      if (i == digits || i >= what.size() || what[i] != ':') return false;
+      ++i;
+    }
+    return true;
+  };
+  std::mt19937_64 rng(20261218);
+  std::size_t checked = 0, refused = 0;
+  Solver solver;
+  for (int round = 0; round < 600; ++round) {
+    const auto& [model_path, props_path] = cases[static_cast<std::size_t>(round) % cases.size()];
+    const std::string context = props_path.filename().string() + " round " + std::to_string(round);
+    try {
+      const auto source = prism::ModelSource::read(model_path);
+      // Models with open constants are left out of the mutation (their .args give them).
+      if (!source.undefined_constants().empty()) continue;
+      const auto built = prism::build(source, {});
+      const auto props = prism::PropertySource::parse(
+          mutate(carepath::test::read_text(props_path), rng, kPropertyFragments), source, "m.props");
+      for (std::size_t i = 0; i < props.size(); ++i) {
+        try {
+          SolverOptions o;
+          o.max_iterations = 5000;
+          const auto r = props.check(i, built, {}, o, solver);
+          ++checked;
+          if (r.value.type == prism::ValueType::kDouble && props.text(i).rfind("P=?", 0) == 0 && !r.range) {
+            EXPECT_GE(r.value.real, -1e-12) << context << ": " << props.text(i);
+            EXPECT_LE(r.value.real, 1.0 + 1e-9) << context << ": " << props.text(i);
+          }
+        } catch (const prism::LanguageError& e) {
+          ++refused;
+          EXPECT_TRUE(placed(e.what())) << context << ": " << e.what();
+        } catch (const std::invalid_argument& e) {  // a constant without a value, an empty time interval
+          ++refused;
+          EXPECT_FALSE(std::string(e.what()).empty()) << context;
+        } catch (const ModelError& e) {
+          ++refused;
+          EXPECT_FALSE(std::string(e.what()).empty()) << context;
+        }
+      }
+    } catch (const prism::LanguageError& e) {
+      ++refused;
+      EXPECT_TRUE(placed(e.what())) << context << ": " << e.what();
+    }
+  }
+  EXPECT_GT(checked, 300u);
+  EXPECT_GT(refused, 50u);
+}

@@ -39,7 +39,9 @@ void bounded_steps(const Model& model, std::vector<double>& x, std::uint64_t ste
       else
         next[s] = choice_optimum(model, s, x, objective, [](std::uint32_t) { return 0.0; });
     }
+    const bool fixed_point = next == x;  // every later step gives the same vector: the rest are done
     x.swap(next);
+    if (fixed_point) break;
   }
 }
 
@@ -60,7 +62,9 @@ std::vector<double> cumulative_reward(const Model& model, const RewardStructure&
   for (std::uint64_t k = 0; k < steps; ++k) {
     for (StateIndex s = 0; s < n; ++s)
       next[s] = choice_optimum(model, s, x, objective, [&](std::uint32_t c) { return r[c]; });
+    const bool fixed_point = next == x;  // only where no reward is earned any more
     x.swap(next);
+    if (fixed_point) break;
   }
   return x;
 }

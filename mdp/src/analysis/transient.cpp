@@ -109,8 +109,15 @@ TransientResult ctmc_transient(const Model& model, std::vector<double> x, double
     }
     if (i == w.right) break;
     u.step(x, y);
+    const bool steady = x == y;  // the chain has settled (in floating point): later terms all weigh this vector
     x.swap(y);
     ++out.iterations;
+    if (steady) {
+      double rest = 0.0;
+      for (std::uint64_t j = std::max(i + 1, w.left); j <= w.right; ++j) rest += w.weights[j - w.left];
+      for (std::size_t s = 0; s < n; ++s) out.values[s] += rest * x[s];
+      break;
+    }
   }
   double largest = 0.0;
   for (const double v : x) largest = std::max(largest, std::abs(v));
@@ -136,8 +143,18 @@ TransientResult ctmc_cumulative(const Model& model, std::span<const double> rate
     for (std::size_t s = 0; s < n; ++s) out.values[s] += factor * x[s];
     if (i == w.right) break;
     u.step(x, y);
+    const bool steady = x == y;
     x.swap(y);
     ++out.iterations;
+    if (steady) {  // the rest of the sum weighs this vector: add up its factors without stepping
+      double rest = 0.0;
+      for (std::uint64_t j = i + 1; j <= w.right; ++j) {
+        if (j >= w.left) cumulative += w.weights[j - w.left];
+        rest += std::max(0.0, 1.0 - cumulative) / u.q;
+      }
+      for (std::size_t s = 0; s < n; ++s) out.values[s] += rest * x[s];
+      break;
+    }
   }
   // Beyond the window, P(N_t > i) sums to at most the truncated mass times the mean's tail: bound it by
   // t * truncated * max rate.

@@ -71,8 +71,7 @@ std::vector<std::vector<std::string>> args_lines(const fs::path& file) {
   return out;
 }
 
-void add_model_cases(const fs::path& model, const std::vector<fs::path>& properties,
-                     std::vector<RegressionCase>& out) {
+void add_model_cases(const fs::path& model, const std::vector<fs::path>& properties, std::vector<RegressionCase>& out) {
   for (const auto& margs : args_lines(fs::path(model.string() + ".args"))) {
     for (const auto& props : properties) {
       for (const auto& pargs : args_lines(fs::path(props.string() + ".args"))) {
@@ -120,8 +119,9 @@ std::vector<RegressionCase> find_regression_cases(const fs::path& path) {
       if (is_model_file(f) && name.rfind(f.filename().string(), 0) == 0) add_model_cases(f, {path}, out);
     }
   } else {
-    throw std::invalid_argument(path.string() + ": not a PRISM model (.prism .nm .pm .sm) or properties file "
-                                                "(.props .pctl .csl), nor a folder");
+    throw std::invalid_argument(path.string() +
+                                ": not a PRISM model (.prism .nm .pm .sm) or properties file "
+                                "(.props .pctl .csl), nor a folder");
   }
   return out;
 }
@@ -133,8 +133,8 @@ namespace {
 struct RunConfiguration {
   SolverOptions solver;
   std::vector<ConstantSetting> constants;
-  std::vector<std::string> selection;  // -prop
-  std::string skip;                    // a switch outside carepath's scope, named
+  std::vector<std::string> selection;   // -prop
+  std::string skip;                     // a switch outside carepath's scope, named
   std::optional<ModelType> model_type;  // -dtmc, -ctmc, -mdp
 };
 
@@ -142,17 +142,51 @@ RunConfiguration configure(const std::vector<std::string>& switches, const Regre
   RunConfiguration c;
   c.solver = options.solver;
   // Engines and numerical methods: carepath has one explicit engine and picks its methods per SCC.
-  static const std::vector<std::string> kAccepted = {
-      "-ex",       "-explicit", "-m",          "-mtbdd",    "-s",          "-sparse",   "-h",
-      "-hybrid",   "-gs",       "-gaussseidel", "-jacobi",  "-jor",        "-sor",      "-bgs",
-      "-bgaussseidel", "-power", "-pow",       "-pwr",      "-valiter",    "-politer",  "-modpoliter",
-      "-topological", "-nossdetect", "-fixdl", "-nofair",   "-pre",        "-nopre",    "-prob0",
-      "-prob1",    "-noprob0",  "-noprob1",    "-absolute", "-relative",   "-abs",      "-rel",
-      "-ddextraactionvars", "-ddextrastatevars", "-nocompact", "-gsmax", "-intervaliterfromabove",
-      "-test", "-testall"};
-  static const std::vector<std::string> kWithValue = {"-cuddmaxmem", "-javamaxmem", "-timeout", "-omega",
-                                                      "-ssmethod", "-sormethod", "-sbmax", "-sbl", "-gsl",
-                                                      "-cuddepsilon", "-maxtime"};
+  static const std::vector<std::string> kAccepted = {"-ex",
+                                                     "-explicit",
+                                                     "-m",
+                                                     "-mtbdd",
+                                                     "-s",
+                                                     "-sparse",
+                                                     "-h",
+                                                     "-hybrid",
+                                                     "-gs",
+                                                     "-gaussseidel",
+                                                     "-jacobi",
+                                                     "-jor",
+                                                     "-sor",
+                                                     "-bgs",
+                                                     "-bgaussseidel",
+                                                     "-power",
+                                                     "-pow",
+                                                     "-pwr",
+                                                     "-valiter",
+                                                     "-politer",
+                                                     "-modpoliter",
+                                                     "-topological",
+                                                     "-nossdetect",
+                                                     "-fixdl",
+                                                     "-nofair",
+                                                     "-pre",
+                                                     "-nopre",
+                                                     "-prob0",
+                                                     "-prob1",
+                                                     "-noprob0",
+                                                     "-noprob1",
+                                                     "-absolute",
+                                                     "-relative",
+                                                     "-abs",
+                                                     "-rel",
+                                                     "-ddextraactionvars",
+                                                     "-ddextrastatevars",
+                                                     "-nocompact",
+                                                     "-gsmax",
+                                                     "-intervaliterfromabove",
+                                                     "-test",
+                                                     "-testall"};
+  static const std::vector<std::string> kWithValue = {"-cuddmaxmem", "-javamaxmem",  "-timeout", "-omega",
+                                                      "-ssmethod",   "-sormethod",   "-sbmax",   "-sbl",
+                                                      "-gsl",        "-cuddepsilon", "-maxtime"};
   for (std::size_t i = 0; i < switches.size(); ++i) {
     const std::string& s = switches[i];
     auto value = [&]() -> std::string {
@@ -175,7 +209,7 @@ RunConfiguration configure(const std::vector<std::string>& switches, const Regre
     } else if (s == "-absolute" || s == "-abs") {
       c.solver.relative = false;
     } else if (s == "-noprobchecks" || s == "-nosumchecks") {
-      skip("models whose probabilities do not sum to 1 (" + s + ") are refused by carepath's builder");
+      skip("models whose probabilities do not sum to 1 (" + s + ") are not supported: carepath's builder refuses them");
     } else if (s == "-fair") {
       skip("fairness (-fair) is outside carepath's scope");
     } else if (std::find(kAccepted.begin(), kAccepted.end(), s) != kAccepted.end()) {
@@ -184,7 +218,8 @@ RunConfiguration configure(const std::vector<std::string>& switches, const Regre
       (void)value();
     } else if (s == "-transientmethod") {
       const std::string m = value();
-      if (m != "unif" && m != "uniformisation") skip("transient method " + m + " (carepath uniformises)");
+      if (m != "unif" && m != "uniformisation")
+        skip("transient method " + m + " is not supported (carepath uniformises)");
     } else if (s == "-exact") {
       skip("exact rational arithmetic (-exact) is not supported yet");
     } else if (s == "-param") {
@@ -245,8 +280,7 @@ std::string trim(std::string s) {
 
 // Property.getExpectedResultString: the first RESULT whose constants all match; nullopt when none does
 // (or when the comment has none).
-std::optional<std::string> expected_result(const std::string& comment, const ConstantValues& constants,
-                                           bool& any) {
+std::optional<std::string> expected_result(const std::string& comment, const ConstantValues& constants, bool& any) {
   static const std::regex kResult(R"(RESULT[ \t]*(\(([^\)]+)\))?[ \t]*:[ \t]*([^ \t\n\r]+))");
   any = false;
   for (auto it = std::sregex_iterator(comment.begin(), comment.end(), kResult); it != std::sregex_iterator(); ++it) {
@@ -374,8 +408,8 @@ std::string compare_with_expected(const std::string& expected_text, const Value&
   }
   if (!expected.empty() && expected.front() == '~') expected.erase(0, 1);
   const double got = value.real;
-  const std::string got_text = range ? "[" + java_like(range->first) + "," + java_like(range->second) + "]"
-                                     : java_like(got);
+  const std::string got_text =
+      range ? "[" + java_like(range->first) + "," + java_like(range->second) + "]" : java_like(got);
   static const std::regex kInterval(R"(\[([^,]+),([^,]+)\])");
   std::smatch m;
   if (std::regex_match(expected, m, kInterval)) {
@@ -422,8 +456,10 @@ std::size_t result_groups(const std::string& text) {
     const bool result = line.find("//") != std::string::npos && line.find("RESULT") != std::string::npos;
     const bool comment = trim(line).rfind("//", 0) == 0;
     if (result && !in_group) ++groups;
-    if (result) in_group = true;
-    else if (!comment) in_group = false;
+    if (result)
+      in_group = true;
+    else if (!comment)
+      in_group = false;
   }
   return groups;
 }

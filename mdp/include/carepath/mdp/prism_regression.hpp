@@ -28,7 +28,7 @@ struct RegressionCase {
 [[nodiscard]] std::vector<RegressionCase> find_regression_cases(const std::filesystem::path& path);
 
 struct RegressionOptions {
-  SolverOptions solver{};        ///< switches in .args adjust a copy (-e, -maxiters, -ii, ...)
+  SolverOptions solver{};  ///< switches in .args adjust a copy (-e, -maxiters, -ii, ...)
   std::uint64_t max_states = 5'000'000;
 };
 

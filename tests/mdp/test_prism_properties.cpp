@@ -1,0 +1,237 @@
+// PRISM's property language over PRISM-language models, against closed forms (geometric, exponential and
+// two-state chains), PRISM's own RESULT numbers (its regression suite, in-repo copy and ../shared), and
+// errors that must name file:line:column.
+#include <carepath/mdp/analysis.hpp>
+#include <carepath/mdp/prism_language.hpp>
+#include <carepath/mdp/prism_properties.hpp>
+#include <carepath/mdp/prism_regression.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <string>
+
+using namespace carepath::mdp;
+namespace fs = std::filesystem;
+
+namespace {
+
+// Checks property `text` (the first of it) on model text; the result as PRISM types it.
+prism::PropertyResult check_text(const std::string& model_text, const std::string& property,
+                                 const SolverOptions& options = {}) {
+  const auto source = prism::ModelSource::parse(model_text, "t.prism");
+  const auto built = prism::build(source, {});
+  const auto props = prism::PropertySource::parse(property, source, "t.props");
+  Solver solver;
+  return props.check(0, built, {}, options, solver);
+}
+double value(const std::string& model_text, const std::string& property) {
+  const auto r = check_text(model_text, property);
+  EXPECT_EQ(r.value.type, prism::ValueType::kDouble) << property;
+  return r.value.real;
+}
+
+// A coin flipped until heads: success 1/2 per step, then absorbed.
+const std::string kGeometric = R"(dtmc
+module m s : [0..1] init 0; [] s=0 -> 0.5:(s'=0) + 0.5:(s'=1); [] s=1 -> (s'=1); endmodule
+rewards "steps" s=0 : 1; endrewards
+rewards "done" s=1 : 1; endrewards
+)";
+// Rate 2 from s=0 to the absorbing s=1.
+const std::string kExponential = R"(ctmc
+module m s : [0..1] init 0; [] s=0 -> 2:(s'=1); endmodule
+rewards "waiting" s=0 : 1; endrewards
+)";
+// Rates a=1 (0 -> 1) and b=3 (1 -> 0): stationary P(s=0) = b/(a+b) = 3/4.
+const std::string kTwoState = R"(ctmc
+module m s : [0..1] init 0; [] s=0 -> 1:(s'=1); [] s=1 -> 3:(s'=0); endmodule
+rewards "up" s=1 : 2; endrewards
+)";
+const std::string kChoice = R"(mdp
+module m s : [0..2] init 0; [a] s=0 -> 0.5:(s'=1) + 0.5:(s'=2); [b] s=0 -> 0.9:(s'=1) + 0.1:(s'=0);
+[] s>0 -> (s'=s); endmodule
+)";
+
+}  // namespace
+
+TEST(PrismProperties, DiscreteTimePathFormulasMatchTheGeometricClosedForm) {
+  // Reached within k steps: 1 - 2^-k; from step 2 on (F[2,3]): the first success at step 2 or 3, or before
+  // (absorbed, so still there): 1 - 2^-3.
+  EXPECT_NEAR(value(kGeometric, "P=? [ F<=3 s=1 ]"), 1 - 0.125, 1e-15);
+  EXPECT_NEAR(value(kGeometric, "P=? [ F<3 s=1 ]"), 1 - 0.25, 1e-15);
+  EXPECT_NEAR(value(kGeometric, "P=? [ F[2,3] s=1 ]"), 1 - 0.125, 1e-15);
+  EXPECT_NEAR(value(kGeometric, "P=? [ s=0 U[2,3] s=1 ]"), 0.25 + 0.125, 1e-15);  // first success at 2 or 3
+  EXPECT_NEAR(value(kGeometric, "P=? [ F>=4 s=1 ]"), 1.0, 1e-12);
+  EXPECT_NEAR(value(kGeometric, "P=? [ X s=1 ]"), 0.5, 1e-15);
+  EXPECT_NEAR(value(kGeometric, "P=? [ G<=2 s=0 ]"), 0.25, 1e-15);  // s=0 at steps 0, 1 and 2
+  EXPECT_NEAR(value(kGeometric, "P=? [ G s=0 ]"), 0.0, 1e-12);
+  EXPECT_NEAR(value(kGeometric, "P=? [ s=0 W s=1 ]"), 1.0, 1e-12);
+  EXPECT_NEAR(value(kGeometric, "P=? [ s=1 R s=0 ]"), 0.0, 1e-12);  // s=0 must hold until s=1 does: it never does
+  // Rewards: expected steps until heads 2; cumulative over k steps 2(1 - 2^-k); instantaneous at step k 2^-k.
+  EXPECT_NEAR(value(kGeometric, "R{\"steps\"}=? [ F s=1 ]"), 2.0, 1e-12);
+  EXPECT_NEAR(value(kGeometric, "R{\"steps\"}=? [ C ]"), 2.0, 1e-12);
+  EXPECT_NEAR(value(kGeometric, "R{\"steps\"}=? [ C<=3 ]"), 2 * (1 - 0.125), 1e-15);
+  EXPECT_NEAR(value(kGeometric, "R{\"steps\"}=? [ I=3 ]"), 0.125, 1e-15);
+  EXPECT_EQ(value(kGeometric, "R{\"done\"}=? [ C ]"), kInfinity);
+  EXPECT_NEAR(value(kGeometric, "R{\"done\"}=? [ S ]"), 1.0, 1e-12);
+  EXPECT_NEAR(value(kGeometric, "S=? [ s=1 ]"), 1.0, 1e-12);
+}
+
+TEST(PrismProperties, ContinuousTimeMatchesTheExponentialClosedForm) {
+  const double t = 0.7;
+  EXPECT_NEAR(value(kExponential, "P=? [ F<=0.7 s=1 ]"), 1 - std::exp(-2 * t), 1e-10);
+  EXPECT_NEAR(value(kExponential, "P=? [ F[0.5,0.7] s=1 ]"), 1 - std::exp(-2 * t), 1e-10);
+  EXPECT_NEAR(value(kExponential, "P=? [ s=0 U[0.5,0.7] s=1 ]"), std::exp(-1.0) - std::exp(-2 * t), 1e-10);
+  EXPECT_NEAR(value(kExponential, "P=? [ G<=0.7 s=0 ]"), std::exp(-2 * t), 1e-10);
+  EXPECT_NEAR(value(kExponential, "P=? [ F s=1 ]"), 1.0, 1e-12);
+  // Time spent in s=0 up to t: (1 - e^-2t)/2; P(in s=0 at t) = e^-2t; expected time to leave 1/2.
+  EXPECT_NEAR(value(kExponential, "R=? [ C<=0.7 ]"), (1 - std::exp(-2 * t)) / 2, 1e-10);
+  EXPECT_NEAR(value(kExponential, "R=? [ I=0.7 ]"), std::exp(-2 * t), 1e-10);
+  EXPECT_NEAR(value(kExponential, "R=? [ F s=1 ]"), 0.5, 1e-12);
+  const auto r = check_text(kExponential, "P=? [ F<=0.7 s=1 ]");
+  EXPECT_GT(r.iterations, 0u);
+  EXPECT_LT(r.error_bound, 1e-11);
+  EXPECT_EQ(r.guarantee, Guarantee::kEstimate);  // a truncated sum: its error bound is what it is worth
+}
+
+TEST(PrismProperties, SteadyStateAndLongRunRewardMatchTheTwoStateChain) {
+  EXPECT_NEAR(value(kTwoState, "S=? [ s=0 ]"), 0.75, 1e-14);
+  EXPECT_NEAR(value(kTwoState, "R=? [ S ]"), 2 * 0.25, 1e-14);
+  // Transient: P(s=1 at t) = a/(a+b) (1 - e^-(a+b)t).
+  EXPECT_NEAR(value(kTwoState, "P=? [ F=0.3 s=1 ]"), 0.25 * (1 - std::exp(-4 * 0.3)), 1e-10);
+}
+
+TEST(PrismProperties, FiltersBoundsAndNestedOperators) {
+  EXPECT_EQ(check_text(kGeometric, "filter(count, s=0)").value, prism::Value::of_int(1));
+  EXPECT_NEAR(value(kGeometric, "filter(sum, P=? [ F<=1 s=1 ])"), 1.5, 1e-15);
+  EXPECT_NEAR(value(kGeometric, "filter(avg, P=? [ F<=1 s=1 ])"), 0.75, 1e-15);
+  EXPECT_NEAR(value(kGeometric, "filter(min, P=? [ X s=1 ], true)"), 0.5, 1e-15);
+  EXPECT_EQ(check_text(kGeometric, "filter(forall, P>=0.5 [ F<=1 s=1 ])").value, prism::Value::of_bool(true));
+  EXPECT_EQ(check_text(kGeometric, "filter(exists, P<0.5 [ X s=1 ])").value, prism::Value::of_bool(false));
+  EXPECT_EQ(check_text(kGeometric, "P>0.6 [ F<=1 s=1 ]").value, prism::Value::of_bool(false));
+  EXPECT_NEAR(value(kGeometric, "1 - P=? [ F<=2 s=1 ]"), 0.25, 1e-15);
+  EXPECT_NEAR(value(kGeometric, "P=? [ F<=2 s=1 ] * 2 + 1"), 2.5, 1e-15);
+  // Nested: from s=0, reach (within one step) a state where reaching s=1 within a step is certain.
+  EXPECT_NEAR(value(kGeometric, "P=? [ X P>=1 [ F<=1 s=1 ] ]"), 0.5, 1e-15);
+  EXPECT_NEAR(value(kGeometric, "P=? [ F s=1 {s=0}{max} ]"), 1.0, 1e-12);  // the old {states}{max} filter
+  // Several initial states: the range over them (PRISM's default filter).
+  const std::string every_start = R"(dtmc
+module m s : [0..1]; [] s=0 -> 0.5:(s'=0) + 0.5:(s'=1); [] s=1 -> (s'=1); endmodule
+init true endinit)";
+  const auto r = check_text(every_start, "P=? [ X s=1 ]");
+  ASSERT_TRUE(r.range.has_value());
+  EXPECT_DOUBLE_EQ(r.range->first, 0.5);
+  EXPECT_DOUBLE_EQ(r.range->second, 1.0);
+  EXPECT_EQ(check_text(every_start, "P>=0.5 [ X s=1 ]").value, prism::Value::of_bool(true));  // forall
+}
+
+TEST(PrismProperties, MdpsOptimiseAndRefuseAnUnqualifiedQuery) {
+  EXPECT_NEAR(value(kChoice, "Pmax=? [ F<=1 s=1 ]"), 0.9, 1e-15);
+  EXPECT_NEAR(value(kChoice, "Pmin=? [ F<=1 s=1 ]"), 0.5, 1e-15);
+  EXPECT_NEAR(value(kChoice, "Pmax=? [ F s=1 ]"), 1.0, 1e-12);  // b forever: 0.9 / (1 - 0.1)
+  EXPECT_NEAR(value(kChoice, "Pmin=? [ G s!=2 ]"), 0.5, 1e-12);
+  EXPECT_EQ(check_text(kChoice, "P>=0.5 [ F<=1 s=1 ]").value, prism::Value::of_bool(true));  // min over policies
+  EXPECT_THROW((void)check_text(kChoice, "P=? [ F s=1 ]"), prism::LanguageError);
+}
+
+TEST(PrismProperties, TypeErrorsAndUnknownNamesNameTheirPlace) {
+  auto message = [](const std::string& property) {
+    try {
+      (void)check_text(kGeometric, property);
+    } catch (const std::exception& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  EXPECT_EQ(message("P=? [ F s ]").rfind("t.props:1:", 0), 0u) << message("P=? [ F s ]");  // an int as a formula
+  EXPECT_NE(message("P=? [ F \"nowhere\" ]").find("unknown label \"nowhere\""), std::string::npos);
+  EXPECT_NE(message("R{\"nothing\"}=? [ F s=1 ]").find("reward structure \"nothing\" is not defined"), std::string::npos);
+  EXPECT_NE(message("P=? [ F s=1 ] & true").find("t.props:1:"), std::string::npos);  // a number where a bool goes
+  EXPECT_NE(message("P>=2 [ F s=1 ]").find("not in [0,1]"), std::string::npos);
+  EXPECT_NE(message("P=? [ F<=s s=1 ]").find("must be constant"), std::string::npos);
+  EXPECT_NE(message("P=? [ F s=1").find("t.props:1:"), std::string::npos);
+  // Outside the scope: refused by name, as Unsupported (a regression run skips it).
+  EXPECT_THROW((void)check_text(kGeometric, "P=? [ F G s=1 ]"), prism::Unsupported);
+  EXPECT_THROW((void)check_text(kGeometric, "E [ F s=1 ]"), prism::Unsupported);
+  EXPECT_NE(message("multi(P>=0.5 [ F s=1 ])").find("multi-objective"), std::string::npos);
+}
+
+TEST(PrismProperties, PoissonWeightsSumToOneAndUniformisationConverges) {
+  for (const double lambda : {0.0, 0.5, 7.0, 120.0, 5000.0}) {
+    const auto w = poisson_weights(lambda, 1e-12);
+    double total = 0.0;
+    for (const double x : w.weights) total += x;
+    EXPECT_NEAR(total, 1.0, 1e-11) << lambda;
+    EXPECT_LE(w.truncated, 1e-11) << lambda;
+    EXPECT_LE(w.left, static_cast<std::uint64_t>(lambda));
+    EXPECT_GE(w.right, static_cast<std::uint64_t>(lambda));
+  }
+  // The mode's weight from the closed form e^-l l^m / m!.
+  const auto w = poisson_weights(3.0, 1e-12);
+  EXPECT_NEAR(w.weights[3 - w.left], std::exp(-3.0) * 27.0 / 6.0, 1e-15);
+}
+
+TEST(PrismRegression, ExpectedResultsAreComparedAsPrismsTestMode) {
+  using prism::Value;
+  EXPECT_EQ(prism::compare_with_expected("0.5", Value::of_double(0.500004), {}, {}), "");
+  EXPECT_NE(prism::compare_with_expected("0.5", Value::of_double(0.50002), {}, {}), "");
+  EXPECT_EQ(prism::compare_with_expected("1/3", Value::of_double(1.0 / 3.0), {}, {}), "");
+  EXPECT_EQ(prism::compare_with_expected("~0.25", Value::of_double(0.25), {}, {}), "");
+  EXPECT_EQ(prism::compare_with_expected("Infinity", Value::of_double(kInfinity), {}, {}), "");
+  EXPECT_NE(prism::compare_with_expected("Infinity", Value::of_double(1e300), {}, {}), "");
+  EXPECT_EQ(prism::compare_with_expected("NaN", Value::of_double(std::nan("")), {}, {}), "");
+  EXPECT_EQ(prism::compare_with_expected("true", Value::of_bool(true), {}, {}), "");
+  EXPECT_NE(prism::compare_with_expected("false", Value::of_bool(true), {}, {}), "");
+  EXPECT_EQ(prism::compare_with_expected("3", Value::of_int(3), {}, {}), "");
+  EXPECT_EQ(prism::compare_with_expected("[0.1,0.2]", Value::of_double(0.15), {}, {}), "");
+  EXPECT_EQ(prism::compare_with_expected("N/4", Value::of_double(0.5), {}, {{"N", Value::of_int(2)}}), "");
+}
+
+namespace {
+struct SuiteCounts {
+  std::size_t passed = 0, failed = 0, skipped = 0;
+  std::string failures, unnamed_skips;
+};
+SuiteCounts run_suite(const fs::path& root) {
+  SuiteCounts c;
+  Solver solver;
+  for (const auto& test : prism::find_regression_cases(root)) {
+    prism::run_regression_case(test, {}, solver, [&](prism::RegressionRecord r) {
+      switch (r.status) {
+        case prism::RegressionRecord::Status::kPass:
+          ++c.passed;
+          break;
+        case prism::RegressionRecord::Status::kFail:
+          ++c.failed;
+          c.failures += r.properties + ":" + std::to_string(r.line) + " " + r.property + " [" + r.switches +
+                        "]: expected " + r.expected + ", got " + r.got + " " + r.reason + "\n";
+          break;
+        case prism::RegressionRecord::Status::kSkip:
+          ++c.skipped;
+          if (r.reason.find("outside") == std::string::npos && r.reason.find("not supported") == std::string::npos)
+            c.unnamed_skips += r.reason + "\n";
+          break;
+      }
+    });
+  }
+  return c;
+}
+}  // namespace
+
+TEST(PrismRegression, InRepoCopyOfPrismsSuitePassesEveryResultInScope) {
+  const auto c = run_suite(fs::path(CAREPATH_SOURCE_DIR) / "tests/data/prism-tests");
+  EXPECT_EQ(c.failed, 0u) << c.failures;
+  EXPECT_GE(c.passed, 300u);
+  EXPECT_EQ(c.unnamed_skips, "");
+}
+
+TEST(PrismRegression, PrismsWholeSuitePassesEveryResultInScope) {
+  const fs::path root = fs::path(CAREPATH_SHARED_DIR) / "reference/prism-tests";
+  if (!fs::exists(root)) GTEST_SKIP() << root.string() << " not found (../shared is not here)";
+  const auto c = run_suite(root);
+  EXPECT_EQ(c.failed, 0u) << c.failures;
+  EXPECT_GE(c.passed, 1090u);
+  EXPECT_EQ(c.unnamed_skips, "");
+  std::printf("PRISM's suite: %zu passed, %zu failed, %zu skipped\n", c.passed, c.failed, c.skipped);
+}
