@@ -74,11 +74,15 @@ TEST(PrismYorkCorpus, EveryModelThroughTheFrontEndMatchesPrismExact) {
       }();
       ASSERT_GE(k, 0) << row->at("property") << " is not in york.props";
       const Result r = check(built.model, props.instantiate(static_cast<std::size_t>(k), built, {}), {}, solver);
+      // The property language's own path (PropertySource::check, what carepath check and carepath test run).
+      const prism::PropertyResult full = props.check(static_cast<std::size_t>(k), built, {}, {}, solver);
       const double expected = carepath::test::parse_value(row->at("value_precise"));
       if (std::isinf(expected)) {
         EXPECT_TRUE(std::isinf(r.value)) << row->at("property");
+        EXPECT_TRUE(std::isinf(full.value.real)) << row->at("property");
       } else {
         EXPECT_NEAR(r.value, expected, 1e-12 * std::max(1.0, std::abs(expected))) << row->at("property");
+        EXPECT_NEAR(full.value.real, expected, 1e-12 * std::max(1.0, std::abs(expected))) << row->at("property");
       }
       ++checked;
     }
@@ -197,10 +201,13 @@ TEST(PrismBenchmarkSources, CountsExportsAndValuesMatchPrismsExplicitExport) {
       ASSERT_GE(k, 0) << text;
       const Result ours = check(built.model, props.instantiate(static_cast<std::size_t>(k), built, {}), {}, solver);
       const Result theirs = check(explicit_model, parse_property(text), {}, solver);
+      const prism::PropertyResult full = props.check(static_cast<std::size_t>(k), built, {}, {}, solver);
       if (std::isinf(theirs.value)) {
         EXPECT_TRUE(std::isinf(ours.value)) << text;
+        EXPECT_TRUE(std::isinf(full.value.real)) << text;
       } else {
         EXPECT_NEAR(ours.value, theirs.value, 1e-12 * std::max(1.0, std::abs(theirs.value))) << text;
+        EXPECT_NEAR(full.value.real, theirs.value, 1e-12 * std::max(1.0, std::abs(theirs.value))) << text;
       }
     }
   }
