@@ -23,7 +23,7 @@ configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/carepathConfig.cmake.i
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/carepathConfigVersion.cmake
   VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/carepathConfig.cmake ${PROJECT_BINARY_DIR}/carepathConfigVersion.cmake
-  ${PROJECT_SOURCE_DIR}/cmake/FindSuiteSparse.cmake ${PROJECT_SOURCE_DIR}/cmake/FindRandom123.cmake DESTINATION ${CAREPATH_CMAKE_DIR})
+  ${PROJECT_SOURCE_DIR}/cmake/FindSuiteSparse.cmake ${PROJECT_SOURCE_DIR}/cmake/FindRandom123.cmake ${PROJECT_SOURCE_DIR}/cmake/FindGMP.cmake DESTINATION ${CAREPATH_CMAKE_DIR})
 
 configure_file(${PROJECT_SOURCE_DIR}/cmake/carepath.pc.in ${PROJECT_BINARY_DIR}/carepath.pc @ONLY)
 install(FILES ${PROJECT_BINARY_DIR}/carepath.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

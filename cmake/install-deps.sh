@@ -8,7 +8,7 @@ packages=(
   libeigen3-dev libsuitesparse-dev zlib1g-dev
   libfmt-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libbenchmark-dev
-  librandom123-dev librsvg2-bin
+  librandom123-dev librsvg2-bin libgmp-dev
 )
 
 missing=()

@@ -36,6 +36,7 @@ add_library(carepath_mdp STATIC
   src/analysis/stepwise.cpp
   src/analysis/steady_state.cpp
   src/analysis/transient.cpp
+  src/exact/exact.cpp
   src/prism/state_function.cpp
   src/prism/state_store.cpp
   src/prism/successors.cpp)
@@ -56,5 +57,5 @@ target_compile_features(carepath_mdp PUBLIC cxx_std_20)
 target_compile_options(carepath_mdp PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-falign-functions=64>)
 target_link_libraries(carepath_mdp
   PUBLIC Threads::Threads
-  PRIVATE Eigen3::Eigen SuiteSparse::KLU ZLIB::ZLIB $<BUILD_INTERFACE:carepath_warnings>)
+  PRIVATE Eigen3::Eigen SuiteSparse::KLU ZLIB::ZLIB GMP::gmpxx $<BUILD_INTERFACE:carepath_warnings>)
 

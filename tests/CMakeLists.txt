@@ -27,7 +27,8 @@ carepath_add_test(test_mdp
   mdp/test_mutated_input.cpp
   mdp/test_prism_corpora.cpp
   mdp/test_prism_language.cpp
-  mdp/test_prism_properties.cpp)
+  mdp/test_prism_properties.cpp
+  mdp/test_exact.cpp)
 carepath_add_test(test_planner
   planner/test_summary.cpp
   planner/test_path_finding.cpp

@@ -4,6 +4,7 @@
 #include "checker.hpp"
 
 #include <carepath/mdp/analysis.hpp>
+#include <carepath/mdp/exact.hpp>
 
 #include "expression.hpp"
 #include "state_function.hpp"
@@ -668,6 +669,80 @@ PropertyResult Checker::check_property(const Expression& e) {
   if (report_.solve && (e.kind != ExprKind::kOperator || report_.value.type != ValueType::kDouble))
     report_.solve.reset();
   if (report_.solve) report_.solve->value = report_.value.real;
+  return report_;
+}
+
+PropertyResult Checker::check_property_exact(const Expression& e) {
+  report_ = PropertyResult{};
+  const auto refuse_exact = [&](const std::string& why) {
+    refuse(e.position, "exact arithmetic (-exact) " + why +
+                           " (carepath checks P and R of F and U, unbounded, alone and over state formulas, on DTMCs "
+                           "and MDPs)");
+  };
+  if (e.kind != ExprKind::kOperator) refuse_exact("of an expression over operators is not supported");
+  const OperatorNode& n = file_.operators.at(static_cast<std::size_t>(e.variable));
+  const bool probability = n.kind == OperatorKind::kProbability &&
+                           (n.path == PathKind::kEventually || n.path == PathKind::kUntil);
+  const bool reward = n.kind == OperatorKind::kReward && n.path == PathKind::kReachReward;
+  if (!probability && !reward) refuse_exact("of this operator is not supported");
+  if (n.lower != kNoOperand || n.upper != kNoOperand) refuse_exact("of time-bounded formulas is not supported");
+  if (n.relation != Relation::kQuery) refuse_exact("of bounded operators (P>=p) is not supported");
+  if (built_.type == ModelType::kCtmc) refuse_exact("on CTMCs is not supported");
+  for (const auto& o : e.operands) {
+    if (contains(o, ExprKind::kOperator)) refuse_exact("of nested operators is not supported");
+  }
+  const bool nondeterministic = built_.type == ModelType::kMdp;
+  if (nondeterministic && !n.objective) {
+    const char* op = probability ? "P" : "R";
+    fail(n.position, std::string("can't use \"") + op + "=?\" for nondeterministic models; use \"" + op +
+                         "min=?\" or \"" + op + "max=?\"");
+  }
+  const Objective objective = n.objective.value_or(Objective::kMaximize);
+  const Model& m = built_.model;
+  const BitSet target = states(e.operands[static_cast<std::size_t>(n.right)]);
+  std::optional<BitSet> not_phi;
+  if (n.left != kNoOperand) not_phi = complement(states(e.operands[static_cast<std::size_t>(n.left)]));
+  // The floating-point optimum's policy first: policy iteration in rationals then needs a round or none.
+  ExactOptions exact;
+  SolverOptions floating = *options_;
+  floating.produce_policy = nondeterministic;
+  floating.sound = false;
+  Result r;
+  const RewardStructure* structure = nullptr;
+  if (reward) {
+    if (n.reward_index != kNoOperand) {
+      const std::int64_t k = constant(e.operands[static_cast<std::size_t>(n.reward_index)]).integer;
+      if (k < 1 || static_cast<std::size_t>(k) > m.rewards().size())
+        fail(n.position, "reward structure index " + std::to_string(k) + " is out of range");
+      structure = &m.rewards()[static_cast<std::size_t>(k - 1)];
+    } else {
+      structure = m.reward(n.reward_name);
+      if (structure == nullptr)
+        fail(n.position, n.reward_name.empty() ? std::string("the model has no reward structures")
+                                               : "reward structure \"" + n.reward_name + "\" is not defined");
+    }
+    solver_->total_reward(m, *structure, target, objective, floating, r);
+  } else {
+    solver_->reachability(m, not_phi ? &*not_phi : nullptr, target, objective, floating, r);
+  }
+  if (nondeterministic) exact.initial_policy = r.policy;
+  const ExactResult x = reward ? exact_total_reward(m, *structure, target, objective, exact)
+                               : exact_reachability(m, not_phi ? &*not_phi : nullptr, target, objective, exact);
+  const BitSet& init = initial_states();
+  std::vector<std::size_t> initial;
+  init.for_each([&](std::size_t s) { initial.push_back(s); });
+  if (initial.empty()) fail(e.position, "the model has no initial state");
+  const ExactValue& first = x.values[initial.front()];
+  for (const std::size_t s : initial) {
+    if (!(x.values[s] == first))
+      refuse_exact("over several initial states with different values (a range) is not supported");
+  }
+  report_.value = Value::of_double(first.approximate);
+  report_.exact = first.text;
+  report_.exact_policy_rounds = x.policy_rounds;
+  report_.iterations = x.policy_rounds;
+  report_.methods = kUsedGraph | kUsedPolicyIteration;
+  report_.guarantee = Guarantee::kExact;
   return report_;
 }
 

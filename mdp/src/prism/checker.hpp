@@ -49,6 +49,8 @@ class Checker {
   [[nodiscard]] BitSet states(const Expression& e);
   /// A whole property: its values, then PRISM's default filter (forall / state / range over "init").
   [[nodiscard]] PropertyResult check_property(const Expression& e);
+  /// The same in rational arithmetic (PropertySource::check_exact's scope).
+  [[nodiscard]] PropertyResult check_property_exact(const Expression& e);
 
  private:
   struct Bounds {

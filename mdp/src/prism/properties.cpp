@@ -420,6 +420,18 @@ PropertyResult PropertySource::check(std::size_t i, const BuiltModel& built, con
   return checker.check_property(p.expression);
 }
 
+PropertyResult PropertySource::check_exact(std::size_t i, const BuiltModel& built, const ConstantValues& constants,
+                                           const SolverOptions& options, Solver& solver) const {
+  const detail::PropertyFile& f = *file_;
+  const detail::ParsedProperty& p = f.properties.at(i);
+  if (!p.refused.empty()) throw Unsupported(f.name, p.position.line, p.position.column, p.refused);
+  std::vector<bool> missing;
+  auto values = detail::all_constants(f, built, constants, &missing);
+  detail::require_constants(f, p.expression, missing);
+  detail::Checker checker(f, built, std::move(values), &options, &solver);
+  return checker.check_property_exact(p.expression);
+}
+
 std::pair<std::uint32_t, std::uint32_t> PropertySource::lines(std::size_t i) const {
   const detail::ParsedProperty& p = file_->properties.at(i);
   return {p.position.line, p.after_line};

@@ -36,6 +36,10 @@ struct PropertyResult {
   /// its value is then the value at the model's initial state.
   std::optional<Result> solve;
   std::vector<std::string> printed;  ///< what filter(print, ...) and filter(printall, ...) print
+  /// With exact arithmetic: the value as a fraction ("98023046875/99837566668", "Infinity"); `value` is then
+  /// its nearest double.
+  std::optional<std::string> exact;
+  std::uint64_t exact_policy_rounds = 0;  ///< policy iteration rounds of the exact solve
 };
 
 class PropertySource {
@@ -70,6 +74,10 @@ class PropertySource {
   /// LanguageError or ModelError for a fault (an unknown label, P=? on an MDP, a constant missing, ...).
   [[nodiscard]] PropertyResult check(std::size_t i, const BuiltModel& built, const ConstantValues& constants,
                                      const SolverOptions& options, Solver& solver) const;
+  /// The same in exact rational arithmetic (PRISM's -exact): P and R operators of F and U, unbounded, alone
+  /// and over state formulas without operators, on DTMCs and MDPs; anything else is Unsupported.
+  [[nodiscard]] PropertyResult check_exact(std::size_t i, const BuiltModel& built, const ConstantValues& constants,
+                                           const SolverOptions& options, Solver& solver) const;
   /// The line where property i starts, and where the item before it ended (its comment lies between: what
   /// PRISM's test mode reads RESULT specifications from).
   [[nodiscard]] std::pair<std::uint32_t, std::uint32_t> lines(std::size_t i) const;
