@@ -43,15 +43,21 @@ mpq_class simplest_between(mpq_class lo, std::optional<mpq_class> hi) {
   return x;
 }
 
+constexpr int kUlpWindow = 8;
+
 mpq_class rational_of(double x) {
   if (x == 0.0) return 0;
   if (!std::isfinite(x)) throw ModelError("exact arithmetic: a probability or reward that is not finite");
   const bool negative = x < 0;
   const double a = std::abs(x);
-  const mpq_class value(a);
-  const mpq_class below(std::nextafter(a, 0.0));
-  const mpq_class above(std::nextafter(a, std::numeric_limits<double>::infinity()));
-  mpq_class lo = (below + value) / 2, hi = (value + above) / 2;
+  // A few units in the last place either side: what a probability computed in floating point (1-0.7 is
+  // 0.30000000000000004) may have drifted from the fraction written (3/10).
+  double below = a, above = a;
+  for (int k = 0; k < kUlpWindow; ++k) {
+    below = std::nextafter(below, 0.0);
+    above = std::nextafter(above, std::numeric_limits<double>::infinity());
+  }
+  const mpq_class lo(below), hi(above);
   mpq_class r = simplest_between(lo, hi);
   return negative ? mpq_class(-r) : r;
 }
@@ -117,6 +123,15 @@ struct ExactModel {
   explicit ExactModel(const Model& model) : m(model) {
     probability.reserve(m.values().size());
     for (const double p : m.values()) probability.push_back(rational_of(p));
+    // Read as fractions, each distribution must still sum to 1 exactly.
+    for (std::uint32_t c = 0; c < m.choice_count(); ++c) {
+      mpq_class sum = 0;
+      for (std::uint32_t j = m.row_start()[c]; j < m.row_start()[c + 1]; ++j) sum += probability[j];
+      if (sum != 1)
+        throw ModelError("exact arithmetic: the probabilities of state " + std::to_string(m.state_of_choice(c)) +
+                         " (choice " + std::to_string(c - m.group_start()[m.state_of_choice(c)]) +
+                         "), read as fractions, sum to " + sum.get_str() + ", not 1");
+    }
   }
 };
 

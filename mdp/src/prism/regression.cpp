@@ -1,13 +1,16 @@
 // PRISM's regression runner: prism-auto's test discovery (matching mode), .args switches mapped onto
 // carepath's options or refused by name, RESULT specifications found and compared as prism.ResultTesting.
+#include <carepath/mdp/exact.hpp>
 #include <carepath/mdp/prism_properties.hpp>
 #include <carepath/mdp/prism_regression.hpp>
 
 #include "expression.hpp"
+#include <gmpxx.h>
 #include "parser.hpp"
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <fstream>
 #include <optional>
@@ -136,6 +139,7 @@ struct RunConfiguration {
   std::vector<std::string> selection;   // -prop
   std::string skip;                     // a switch outside carepath's scope, named
   std::optional<ModelType> model_type;  // -dtmc, -ctmc, -mdp
+  bool exact = false;                   // -exact
 };
 
 RunConfiguration configure(const std::vector<std::string>& switches, const RegressionOptions& options) {
@@ -221,7 +225,7 @@ RunConfiguration configure(const std::vector<std::string>& switches, const Regre
       if (m != "unif" && m != "uniformisation")
         skip("transient method " + m + " is not supported (carepath uniformises)");
     } else if (s == "-exact") {
-      skip("exact rational arithmetic (-exact) is not supported yet");
+      c.exact = true;
     } else if (s == "-param") {
       (void)value();
       skip("parametric model checking (-param) is outside carepath's scope");
@@ -358,6 +362,120 @@ bool close_enough(double result, double expected) {
   if (std::isinf(result) || std::isinf(expected)) return result == expected;
   const double slack = 1e-5 * std::abs(result) + 1e-12;
   return result - slack <= expected && expected <= result + slack;
+}
+
+// A RESULT read as PRISM's BigRational reads it: "a/b", a decimal (exactly: 0.1 is 1/10), "Infinity".
+std::optional<mpq_class> rational_of_text(std::string text) {
+  try {
+    if (text.find('/') != std::string::npos) {
+      mpq_class q(text);
+      q.canonicalize();
+      return q;
+    }
+    std::string digits;
+    long exponent = 0;
+    const auto e = text.find_first_of("eE");
+    if (e != std::string::npos) {
+      exponent = std::stol(text.substr(e + 1));
+      text = text.substr(0, e);
+    }
+    const auto dot = text.find('.');
+    if (dot != std::string::npos) {
+      exponent -= static_cast<long>(text.size() - dot - 1);
+      text.erase(dot, 1);
+    }
+    if (text.empty() || text == "-" || text.find_first_not_of("-+0123456789") != std::string::npos) return std::nullopt;
+    mpz_class numerator(text[0] == '+' ? text.substr(1) : text);
+    mpz_class scale;
+    mpz_ui_pow_ui(scale.get_mpz_t(), 10, static_cast<unsigned long>(std::labs(exponent)));
+    mpq_class q = exponent >= 0 ? mpq_class(numerator * scale) : mpq_class(numerator, scale);
+    q.canonicalize();
+    return q;
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
+// The simplest fraction rounding to a double (the value written, for decimals and small fractions).
+std::optional<mpq_class> simplest(double x) {
+  if (!std::isfinite(x)) return std::nullopt;
+  mpq_class q(simplest_fraction(x));
+  q.canonicalize();
+  return q;
+}
+
+// A RESULT expression evaluated in rationals (PRISM's evaluateBigRational): + - * / over numbers and the
+// run's constants.
+std::optional<mpq_class> evaluate_exactly(const detail::Expression& e, const ConstantValues& constants) {
+  using detail::ExprKind;
+  switch (e.kind) {
+    case ExprKind::kLiteral:
+      if (e.value.type == ValueType::kBool) return std::nullopt;
+      return e.value.type == ValueType::kInt ? std::optional<mpq_class>(mpq_class(static_cast<long>(e.value.integer)))
+                                              : simplest(e.value.real);
+    case ExprKind::kIdentifier: {
+      const auto c = constants.find(e.name);
+      if (c == constants.end() || c->second.type == ValueType::kBool) return std::nullopt;
+      return c->second.type == ValueType::kInt ? std::optional<mpq_class>(mpq_class(static_cast<long>(c->second.integer)))
+                                                : simplest(c->second.real);
+    }
+    case ExprKind::kUnary: {
+      if (e.op != detail::Operator::kNegate) return std::nullopt;
+      auto a = evaluate_exactly(e.operands[0], constants);
+      if (!a) return std::nullopt;
+      return mpq_class(-*a);
+    }
+    case ExprKind::kBinary: {
+      auto a = evaluate_exactly(e.operands[0], constants);
+      auto b = evaluate_exactly(e.operands[1], constants);
+      if (!a || !b) return std::nullopt;
+      switch (e.op) {
+        case detail::Operator::kAdd:
+          return mpq_class(*a + *b);
+        case detail::Operator::kSub:
+          return mpq_class(*a - *b);
+        case detail::Operator::kMul:
+          return mpq_class(*a * *b);
+        case detail::Operator::kDiv:
+          if (*b == 0) return std::nullopt;
+          return mpq_class(*a / *b);
+        default:
+          return std::nullopt;
+      }
+    }
+    default:
+      return std::nullopt;
+  }
+}
+
+std::optional<mpq_class> expected_exactly(const std::string& text, const ConstantValues& constants) {
+  if (auto q = rational_of_text(text)) return q;
+  try {
+    detail::Parser parser(text, "RESULT");
+    const detail::Expression e = parser.parse_single_expression();
+    return evaluate_exactly(e, constants);
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
+// ResultTesting.checkExactAgainstExpectedResultString: equal as rationals; close but not equal passes only
+// for a RESULT marked approximate (~).
+std::string compare_exact(const std::string& expected_text, const std::string& got, const ConstantValues& constants) {
+  std::string expected = expected_text;
+  const bool approximate = !expected.empty() && expected.front() == '~';
+  if (approximate) expected.erase(0, 1);
+  if (expected == "Infinity" || got == "Infinity")
+    return expected == got ? std::string() : "expected " + expected_text + ", got " + got;
+  const auto want = expected_exactly(expected, constants);
+  const auto have = rational_of_text(got);
+  if (!want) return "the RESULT " + expected_text + " is not a rational number";
+  if (!have) return "got " + got + ", not a rational number";
+  if (*want == *have) return {};
+  const double a = have->get_d(), b = want->get_d();
+  if (approximate && close_enough(a, b)) return {};
+  return std::string(close_enough(a, b) ? "inexact but close: " : "") + "expected " + expected_text + " = " +
+         want->get_str() + ", got " + got;
 }
 
 }  // namespace
@@ -543,6 +661,19 @@ void run_regression_case(const RegressionCase& test, const RegressionOptions& op
       (in_model ? for_model : for_properties).push_back(s);
     }
     model_settings = expand_constant_settings(for_model, model->undefined_constants());
+    if (config.exact) {
+      // PRISM -exact steps a range in rationals (0.1:0.1:0.9 gives 3/10, not 0.1+0.1+0.1): the values as the
+      // decimals they stand for.
+      for (auto& setting : model_settings) {
+        for (auto& [name, v] : setting) {
+          if (v.type == ValueType::kDouble) {
+            char buffer[64];
+            std::snprintf(buffer, sizeof buffer, "%.15g", v.real);
+            v.real = std::strtod(buffer, nullptr);
+          }
+        }
+      }
+    }
     // Only the constants given must have values: a property reading one left open fails alone (PRISM's rule).
     std::vector<UndefinedConstant> given;
     for (const auto& u : properties->undefined_constants()) {
@@ -608,7 +739,8 @@ void run_regression_case(const RegressionCase& test, const RegressionOptions& op
           unsupported = build_unsupported;
         } else {
           try {
-            result = properties->check(i, *built, property_setting, config.solver, solver);
+            result = config.exact ? properties->check_exact(i, *built, property_setting, config.solver, solver)
+                                  : properties->check(i, *built, property_setting, config.solver, solver);
           } catch (const Unsupported& e) {
             error = e.what();
             unsupported = true;
@@ -630,9 +762,10 @@ void run_regression_case(const RegressionCase& test, const RegressionOptions& op
                                                         : "unexpected error";
           }
         } else {
-          r.got = result->range ? "[" + java_like(result->range->first) + "," + java_like(result->range->second) + "]"
-                                : (result->value.type == ValueType::kDouble ? java_like(result->value.real)
-                                                                            : result->value.to_string());
+          r.got = result->exact ? *result->exact
+                  : result->range ? "[" + java_like(result->range->first) + "," + java_like(result->range->second) + "]"
+                                  : (result->value.type == ValueType::kDouble ? java_like(result->value.real)
+                                                                              : result->value.to_string());
           if (*expected == "?") {
             r.status = RegressionRecord::Status::kPass;
             r.reason = "RESULT ?: run, nothing compared";
@@ -640,7 +773,8 @@ void run_regression_case(const RegressionCase& test, const RegressionOptions& op
             r.status = RegressionRecord::Status::kFail;
             r.reason = "expected an error";
           } else {
-            r.reason = compare_with_expected(*expected, result->value, result->range, all);
+            r.reason = result->exact ? compare_exact(*expected, *result->exact, all)
+                                     : compare_with_expected(*expected, result->value, result->range, all);
             r.status = r.reason.empty() ? RegressionRecord::Status::kPass : RegressionRecord::Status::kFail;
           }
         }

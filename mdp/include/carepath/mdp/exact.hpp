@@ -1,7 +1,8 @@
 // Exact rational model checking, as PRISM's -exact and Storm's --exact: reachability probabilities and
 // expected total rewards of DTMCs and MDPs in GMP rationals, by graph precomputation and policy iteration
-// with exact linear solves. Each probability and reward of the model is read as the simplest fraction that
-// rounds to its double: the decimal written in a file (0.95 is 19/20) or a small fraction (1/3).
+// with exact linear solves. Each probability and reward of the model is read as the simplest fraction within
+// 8 units in the last place of its double: the decimal written in a file (0.95 is 19/20), a small fraction
+// (1/3), or one computed in floating point (1-0.7 is 3/10); each distribution must then sum to exactly 1.
 #pragma once
 
 #include <carepath/mdp/bit_set.hpp>
@@ -44,8 +45,7 @@ struct ExactOptions {
 [[nodiscard]] ExactResult exact_total_reward(const Model& model, const RewardStructure& reward, const BitSet& target,
                                              Objective objective, const ExactOptions& options = {});
 
-/// The simplest fraction (smallest denominator) that rounds to x, as text ("19/20"); exact for the decimals
-/// and small fractions models are written with.
+/// The simplest fraction (smallest denominator) within 8 units in the last place of x, as text ("19/20").
 [[nodiscard]] std::string simplest_fraction(double x);
 
 }  // namespace carepath::mdp
