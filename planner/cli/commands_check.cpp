@@ -30,6 +30,7 @@ struct CheckOptions {
   double epsilon = 1e-6;
   bool absolute = false;
   bool sound = false;
+  bool exact = false;
   bool no_fma = false;
   std::uint64_t max_iterations = 1'000'000;
   std::uint64_t max_states = mdp::prism::BuildOptions{}.max_states;
@@ -54,7 +55,7 @@ mdp::SolverOptions solver_options(const CheckOptions& o) {
 }
 
 std::string worth_of(const mdp::Result& r, const CheckOptions& o) {
-  if (r.guarantee == mdp::Guarantee::kExact) return "exact";
+  if (r.guarantee == mdp::Guarantee::kDirect) return "direct, floating point";
   if (r.guarantee == mdp::Guarantee::kSoundBounds) return fmt::format("bounds [{:.17g}, {:.17g}]", r.lower, r.upper);
   return fmt::format("estimate (epsilon {:g} {})", o.epsilon, o.absolute ? "absolute" : "relative");
 }
@@ -112,6 +113,7 @@ int run_check_prism(const CheckOptions& o) {
   request.build.max_states = o.max_states;
   request.build.threads = o.threads;
   request.solver = solver_options(o);
+  request.exact = o.exact;
   const PrismSources sources = read_prism_sources(request);
   for (const auto& w : sources.model.warnings()) fmt::print(stderr, "warning: {}\n", w);
   if (sources.selected.empty() && o.export_dir.empty()) {
@@ -166,8 +168,20 @@ int run_check_prism(const CheckOptions& o) {
         continue;
       }
       const mdp::Result& r = *c.result;
+      const auto& outcome = *c.outcome;
       if (o.json) {
         add_result(j, r);
+        if (outcome.exact) {
+          j["exact"] = *outcome.exact;
+          j["guarantee"] = "exact-rational";
+          j["policy_rounds"] = outcome.exact_policy_rounds;
+        } else if (outcome.value.type != mdp::prism::ValueType::kDouble) {
+          j["value"] = outcome.value.type == mdp::prism::ValueType::kBool
+                           ? nlohmann::ordered_json(outcome.value.integer != 0)
+                           : nlohmann::ordered_json(outcome.value.integer);
+        }
+        if (outcome.range) j["range"] = {json_number(outcome.range->first), json_number(outcome.range->second)};
+        if (outcome.error_bound > 0) j["truncation_error_bound"] = outcome.error_bound;
         j["model"] = model_json;
         j["times"] = {{"parse", sources.parse_seconds},
                       {"build", st.build_seconds},
@@ -175,13 +189,23 @@ int run_check_prism(const CheckOptions& o) {
                       {"solve", r.solve_seconds},
                       {"sweeps", r.sweep_seconds}};
         rows.push_back(j);
+      } else if (outcome.exact) {
+        fmt::print("{}\n  value {}  (exact rational, about {}; {} policy-iteration rounds)\n", shown, *outcome.exact,
+                   value_text(r.value), outcome.exact_policy_rounds);
+      } else if (outcome.value.type != mdp::prism::ValueType::kDouble) {
+        fmt::print("{}\n  value {}\n", shown, outcome.value.to_string());
       } else {
+        std::string worth = worth_of(r, o);
+        if (outcome.range)
+          worth = fmt::format("the range [{}, {}] over the initial states; ", value_text(outcome.range->first),
+                              value_text(outcome.range->second)) +
+                  worth;
+        if (outcome.error_bound > 0) worth += fmt::format("; truncation error <= {:.3g}", outcome.error_bound);
         fmt::print(
             "{}\n  value {}  ({}; {}, {} iterations, {})\n  parse {:.3f} s, build {:.3f} s, precompute {:.6f} s, solve "
             "{:.6f} s\n",
-            shown, value_text(r.value), worth_of(r, o), mdp::status_name(r.status), r.iterations,
-            mdp::method_names(r.methods), sources.parse_seconds, st.build_seconds, r.precompute_seconds,
-            r.solve_seconds);
+            shown, value_text(r.value), worth, mdp::status_name(r.status), r.iterations, mdp::method_names(r.methods),
+            sources.parse_seconds, st.build_seconds, r.precompute_seconds, r.solve_seconds);
       }
     }
     if (o.json && sources.selected.empty()) {
@@ -336,7 +360,10 @@ Command register_check(CLI::App& app) {
       ->check(CLI::IsMember({"auto", "exact", "vi", "gs", "ii"}));
   sub->add_option("--epsilon", o->epsilon, "Stopping threshold of iterative methods")->check(CLI::PositiveNumber);
   sub->add_flag("--absolute", o->absolute, "Epsilon is absolute (default: relative)");
-  sub->add_flag("--sound", o->sound, "Guaranteed bounds [lower, upper] (interval iteration where not exact)");
+  sub->add_flag("--sound", o->sound, "Guaranteed bounds [lower, upper] (interval iteration where not direct)");
+  sub->add_flag("--exact", o->exact,
+                "Exact rational arithmetic (PRISM's -exact): P and R of F and U on DTMCs and MDPs, as fractions "
+                "(PRISM-language models)");
   sub->add_option("--max-iterations", o->max_iterations, "Iteration cap per SCC");
   sub->add_flag(
       "--no-fma", o->no_fma,

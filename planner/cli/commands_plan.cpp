@@ -43,7 +43,7 @@ std::string describe(const char* name, const planner::Candidate& c) {
   return fmt::format(
       "  {:<12} {}  length {:.3f}  prod Ps {:.6f}  validated P(success) {:.10f}{}  E[distance] {:.4f}\n", name,
       fmt::join(c.path.nodes, " "), c.path.length, c.path.success_product, c.validation.success_probability,
-      c.validation.guarantee == mdp::Guarantee::kExact ? " (exact)" : "", c.validation.expected_distance);
+      c.validation.guarantee == mdp::Guarantee::kDirect ? " (direct)" : "", c.validation.expected_distance);
 }
 
 int run_plan(const PlanOptions& o) {

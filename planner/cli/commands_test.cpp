@@ -88,7 +88,8 @@ int run_test(const TestOptions& o) {
           line += "  = " + r.got;
           break;
         case RegressionRecord::Status::kFail:
-          line += "\n    expected " + r.expected + ", got " + r.got + (r.reason.empty() ? "" : ": " + r.reason);
+          line += "\n    expected " + r.expected + ", got " + r.got;
+          if (!r.reason.empty() && r.reason.rfind("expected ", 0) != 0) line += ": " + r.reason;
           break;
         case RegressionRecord::Status::kSkip:
           line += "\n    skipped: " + r.reason;

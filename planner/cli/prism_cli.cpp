@@ -230,7 +230,7 @@ void export_strategy(const std::string& file, const mdp::Model& model, const mdp
 
 std::string result_line(const mdp::Result& r, const Switches& s) {
   const std::string v = java_double(r.value);
-  if (r.guarantee == mdp::Guarantee::kExact) return "Result: " + v + " (exact)";
+  if (r.guarantee == mdp::Guarantee::kDirect) return "Result: " + v + " (floating point, direct: no iteration)";
   if (r.guarantee == mdp::Guarantee::kSoundBounds) {
     const double error = (r.upper - r.lower) / 2;
     return "Result: " + v + " (+/- " + java_double(error) + "; sound bounds [" + java_double(r.lower) + ", " +
@@ -272,6 +272,7 @@ int run_prism_command(const std::vector<std::string>& args, std::FILE* out) {
     request.solver.relative = s.relative;
     request.solver.max_iterations = s.max_iterations;
     request.solver.produce_policy = !s.export_strategy.empty();
+    request.exact = s.exact;
 
     fmt::print(out, "\nParsing model file \"{}\"...\n", s.model);
     if (!s.properties_file.empty()) fmt::print(out, "\nParsing properties file \"{}\"...\n", s.properties_file);
@@ -327,7 +328,12 @@ int run_prism_command(const std::vector<std::string>& args, std::FILE* out) {
         fmt::print(out, "\nValue in the {}initial state: {}\n", st.initial_states > 1 ? "first " : "",
                    java_double(r.value));
         fmt::print(out, "\nTime for model checking: {:.3f} seconds.\n", c.check_seconds);
-        fmt::print(out, "\n{}\n", result_line(r, s));
+        if (c.outcome && c.outcome->exact)
+          fmt::print(out, "\nResult: {} (exact rational; about {})\n", *c.outcome->exact, java_double(r.value));
+        else if (c.outcome && c.outcome->value.type != mdp::prism::ValueType::kDouble)
+          fmt::print(out, "\nResult: {}\n", c.outcome->value.to_string());
+        else
+          fmt::print(out, "\n{}\n", result_line(r, s));
       }
     }
     fmt::print(out, "\n---------------------------------------------------------------------\n");

@@ -91,7 +91,8 @@ std::vector<PrismCheck> check_all(const PrismSources& sources, const PrismReques
       check.property_constants = setting;
       const auto t0 = Clock::now();
       try {
-        check.outcome = sources.properties->check(i, built, setting, request.solver, solver);
+        check.outcome = request.exact ? sources.properties->check_exact(i, built, setting, request.solver, solver)
+                                      : sources.properties->check(i, built, setting, request.solver, solver);
         const mdp::prism::PropertyResult& o = *check.outcome;
         if (o.solve) {
           check.result = o.solve;

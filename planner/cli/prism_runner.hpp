@@ -24,6 +24,7 @@ struct PrismRequest {
   std::vector<mdp::prism::ConstantSetting> constants;
   mdp::prism::BuildOptions build;
   mdp::SolverOptions solver;
+  bool exact = false;  ///< rational arithmetic (PropertySource::check_exact; PRISM's -exact)
 };
 
 /// One check: which property, with which constants, and its result (or the error that stopped it).

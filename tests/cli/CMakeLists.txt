@@ -144,13 +144,25 @@ add_test(NAME cli_prism_seed_invocation COMMAND ${CMAKE_COMMAND} -DCOMMAND=${PRI
          -DMODEL=${YORK_MODELS}/york_fixed_000_dist_s8_f24.prism -P ${CMAKE_CURRENT_SOURCE_DIR}/prism_seed.cmake)
 add_test(NAME cli_prism_subcommand_props COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
          "-DARGS=prism;${YORK_MODELS}/york_fixed_000_dist_s8_f24.prism;${PROJECT_SOURCE_DIR}/tests/data/york/york.props;-prop;3;-explicit;-gs"
-         -DEXIT=0 "-DSTDOUT_REGEX=Note: switch -explicit accepted and ignored.*Result: 2.81103916457885[0-9]* \\(exact\\)" -P ${EXPECT})
+         -DEXIT=0 "-DSTDOUT_REGEX=Note: switch -explicit accepted and ignored.*Result: 2.81103916457885[0-9]* \\(floating point, direct: no iteration\\)" -P ${EXPECT})
 add_test(NAME cli_prism_const_experiment COMMAND ${CMAKE_COMMAND} -DCOMMAND=${PRISM_CLI}
          "-DARGS=${BENCH_SOURCES}/brp_N16_MAX2/brp_N16_MAX2.pm;-pctl;P=? [ F s=5 ];-const;N=16,MAX=2"
-         -DEXIT=0 "-DSTDOUT_REGEX=Model constants: MAX=2, N=16.*States:      677 \\(1 initial\\).*Result: 4.23333443773417[0-9]*E-4 \\(exact\\)" -P ${EXPECT})
+         -DEXIT=0 "-DSTDOUT_REGEX=Model constants: MAX=2, N=16.*States:      677 \\(1 initial\\).*Result: 4.23333443773417[0-9]*E-4 \\(floating point, direct: no iteration\\)" -P ${EXPECT})
 add_test(NAME cli_prism_error COMMAND ${CMAKE_COMMAND} -DCOMMAND=${PRISM_CLI}
          "-DARGS=${CMAKE_CURRENT_SOURCE_DIR}/data/out_of_range.pm;-pctl;P=? [ F x=2 ]"
          -DEXIT=1 "-DSTDOUT_REGEX=\nError: .*out_of_range.pm:3:3: the update x'=x\\+1 gives 3" -P ${EXPECT})
 add_test(NAME cli_prism_unknown_switch COMMAND ${CMAKE_COMMAND} -DCOMMAND=${PRISM_CLI}
          "-DARGS=${YORK_MODELS}/york_fixed_000_dist_s8_f24.prism;-frobnicate"
          -DEXIT=1 "-DSTDOUT_REGEX=Error: .*frobnicate" -P ${EXPECT})
+# PRISM's regression runner over the in-repo copy of its suite: every RESULT in scope passes.
+add_test(NAME cli_test_prism_suite_copy COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=test;${PROJECT_SOURCE_DIR}/tests/data/prism-tests;--quiet;--threads;2"
+         -DEXIT=0 "-DSTDOUT_REGEX=[0-9][0-9][0-9] passed, 0 failed, [0-9]+ skipped" -P ${EXPECT})
+# A failing RESULT fails the run (exit 1) and says what was expected.
+add_test(NAME cli_test_wrong_result COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=test;${PROJECT_SOURCE_DIR}/tests/cli/data/wrong_result.pm"
+         -DEXIT=1 "-DSTDOUT_REGEX=FAIL .*expected 0.6, got 0.5.*0 passed, 1 failed, 0 skipped" -P ${EXPECT})
+# PRISM -exact's fraction for the first York model (results.csv value_exact_rational).
+add_test(NAME cli_check_york_exact_rational COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=check;${PROJECT_SOURCE_DIR}/tests/data/york/models/york_fixed_000_dist_s8_f24.prism;-p;Pmax=? [ F (end & s=final) ];--exact;--json"
+         -DEXIT=0 "-DSTDOUT_REGEX=\"guarantee\": \"exact-rational\".*\"exact\": \"98023046875/99837566668\"" -P ${EXPECT})

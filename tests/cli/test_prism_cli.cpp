@@ -101,5 +101,7 @@ TEST(PrismCommandLine, IntervalIterationSaysItsBounds) {
   const auto at = log.find("\nResult: ");
   ASSERT_NE(at, std::string::npos) << log;
   const std::string line = log.substr(at + 1, log.find('\n', at + 1) - at - 1);
-  EXPECT_TRUE(line.find("(exact)") != std::string::npos || line.find("sound bounds [") != std::string::npos) << line;
+  EXPECT_TRUE(line.find("(floating point, direct") != std::string::npos ||
+              line.find("sound bounds [") != std::string::npos)
+      << line;
 }

@@ -103,7 +103,7 @@ TEST(BenchmarkCorpus, SoundBoundsContainTheRationalValueThatPolicyIterationMisse
   EXPECT_GE(r.upper, 192.0);
   EXPECT_LE(r.upper - r.lower, 1e-6 * 192.0);
   const Result point = check(model, parse_property("R{\"steps\"}min=? [ F \"finished\" ]"), {}, solver);
-  EXPECT_EQ(point.guarantee, Guarantee::kExact);
+  EXPECT_EQ(point.guarantee, Guarantee::kDirect);
   EXPECT_NE(point.methods & kUsedPolicyIteration, 0u) << method_names(point.methods);
   EXPECT_NEAR(point.value, 192.0, 1e-9);
 }

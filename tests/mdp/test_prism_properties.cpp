@@ -146,7 +146,8 @@ TEST(PrismProperties, TypeErrorsAndUnknownNamesNameTheirPlace) {
   };
   EXPECT_EQ(message("P=? [ F s ]").rfind("t.props:1:", 0), 0u) << message("P=? [ F s ]");  // an int as a formula
   EXPECT_NE(message("P=? [ F \"nowhere\" ]").find("unknown label \"nowhere\""), std::string::npos);
-  EXPECT_NE(message("R{\"nothing\"}=? [ F s=1 ]").find("reward structure \"nothing\" is not defined"), std::string::npos);
+  EXPECT_NE(message("R{\"nothing\"}=? [ F s=1 ]").find("reward structure \"nothing\" is not defined"),
+            std::string::npos);
   EXPECT_NE(message("P=? [ F s=1 ] & true").find("t.props:1:"), std::string::npos);  // a number where a bool goes
   EXPECT_NE(message("P>=2 [ F s=1 ]").find("not in [0,1]"), std::string::npos);
   EXPECT_NE(message("P=? [ F<=s s=1 ]").find("must be constant"), std::string::npos);

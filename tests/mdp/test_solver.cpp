@@ -186,7 +186,7 @@ TEST(Solver, SelfLoopIsDividedOutExactly) {
   Solver solver;
   const Result r = solver.reachability(m, nullptr, single(3, 1), Objective::kMaximize);
   EXPECT_DOUBLE_EQ(r.value, 0.9 / 0.93);
-  EXPECT_EQ(r.guarantee, Guarantee::kExact);
+  EXPECT_EQ(r.guarantee, Guarantee::kDirect);
   EXPECT_EQ(r.iterations, 0u);
   EXPECT_NE(r.methods & kUsedClosedForm, 0u);
 }
@@ -215,7 +215,7 @@ TEST_P(HaddadMonmege, SoundModeBoundsContainPointSeven) {
   }
   // Outside sound mode LU's value stands, as exact but for rounding.
   const Result point = solver.reachability(m, nullptr, single(m.state_count(), 0), Objective::kMaximize);
-  EXPECT_EQ(point.guarantee, Guarantee::kExact);
+  EXPECT_EQ(point.guarantee, Guarantee::kDirect);
   EXPECT_NEAR(point.value, 0.7, 1e-12);
 }
 INSTANTIATE_TEST_SUITE_P(N, HaddadMonmege, ::testing::Values(20u, 100u));
@@ -352,7 +352,7 @@ TEST(Solver, PolicyIterationSweepingAheadStaysExact) {
   const Result r = solver.reachability(m, nullptr, target, Objective::kMaximize, o);
   EXPECT_NE(r.methods & kUsedPolicyIteration, 0u);
   EXPECT_EQ(r.methods & (kUsedGaussSeidel | kUsedIntervalIteration), 0u);
-  EXPECT_EQ(r.guarantee, Guarantee::kExact);
+  EXPECT_EQ(r.guarantee, Guarantee::kDirect);
   for (StateIndex s = 0; s < kChain; ++s) EXPECT_NEAR(r.values[s], best_max[s], 1e-12) << "state " << s;
   const auto achieved = dtmc_reachability(m, r.policy, target);
   for (StateIndex s = 0; s < kChain; ++s) EXPECT_NEAR(achieved[s], best_max[s], 1e-12) << "state " << s;
@@ -416,7 +416,7 @@ TEST(Solver, PolicyIterationEvaluatesAChainBlockByBlock) {
   o.produce_policy = true;
   const Result r = solver.total_reward(m, *m.reward("steps"), goal, Objective::kMinimize, o);
   EXPECT_NE(r.methods & kUsedPolicyIteration, 0u);
-  EXPECT_EQ(r.guarantee, Guarantee::kExact);
+  EXPECT_EQ(r.guarantee, Guarantee::kDirect);
   for (StateIndex s = 0; s <= kStates; ++s) {
     ASSERT_NEAR(r.values[s], expected[s], 1e-12 * expected[s]) << "state " << s;
     if (s < kStates) {
@@ -547,7 +547,7 @@ TEST(Solver, TopologicalPassAcceptsDecidedStatesBelow) {
   o.produce_policy = true;
   const Result r = solver.reachability(m, &avoid, target, Objective::kMaximize, o);
   EXPECT_EQ(r.methods, kUsedClosedForm);
-  EXPECT_EQ(r.guarantee, Guarantee::kExact);
+  EXPECT_EQ(r.guarantee, Guarantee::kDirect);
   EXPECT_DOUBLE_EQ(r.value, 0.3 + 0.7 * 0.5);
   EXPECT_EQ(r.values[3], 0.0);
   EXPECT_EQ(r.values[4], 0.0);
@@ -722,7 +722,7 @@ TEST(Solver, StepBoundedReachabilityMatchesTheGeometricClosedForm) {
     const double closed = k == 0 ? 0.0 : 1.0 - 0.5 * std::pow(0.7, static_cast<double>(k - 1));
     EXPECT_NEAR(r.value, closed, 1e-14) << k;
     EXPECT_EQ(r.iterations, k);
-    EXPECT_EQ(r.guarantee, Guarantee::kExact);
+    EXPECT_EQ(r.guarantee, Guarantee::kDirect);
   }
   for (std::uint64_t k : {1u, 2u, 7u}) {
     solver.bounded_reachability(m, nullptr, single(3, 1), k, Objective::kMinimize, {}, r);

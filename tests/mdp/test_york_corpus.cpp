@@ -98,7 +98,7 @@ TEST_P(YorkCorpus, AgreesWithPrismExactValues) {
         EXPECT_LE(r.lower, expected + ulp) << method_names(r.methods);
         EXPECT_GE(r.upper, expected - ulp) << method_names(r.methods);
       } else {
-        EXPECT_EQ(r.guarantee, Guarantee::kExact) << method_names(r.methods);
+        EXPECT_EQ(r.guarantee, Guarantee::kDirect) << method_names(r.methods);
         EXPECT_EQ(r.lower, r.value);
         EXPECT_EQ(r.upper, r.value);
       }

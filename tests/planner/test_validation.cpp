@@ -28,7 +28,7 @@ TEST(Validation, MatchesTheClosedFormOnRandomPaths) {
     }
     const auto v = validator.validate(moves);
     EXPECT_NEAR(v.success_probability, closed, 1e-14 * closed) << trial;
-    EXPECT_EQ(v.guarantee, mdp::Guarantee::kExact);
+    EXPECT_EQ(v.guarantee, mdp::Guarantee::kDirect);
     EXPECT_EQ(v.states, moves.size() + 4);
   }
 }
@@ -106,7 +106,7 @@ TEST(Validation, AgreesWithPrismOnTheYorkCorpus) {
     const auto val = validator.validate(moves);
     EXPECT_NEAR(val.success_probability, m.at("exact_Pmax_reach_final_float").get<double>(), 1e-12) << m.at("file");
     EXPECT_NEAR(val.expected_distance, m.at("exact_Rmin_F_end_float").get<double>(), 1e-12) << m.at("file");
-    EXPECT_EQ(val.guarantee, mdp::Guarantee::kExact);
+    EXPECT_EQ(val.guarantee, mdp::Guarantee::kDirect);
     ++checked;
   }
   EXPECT_EQ(checked, 30u);

@@ -367,7 +367,8 @@ ExactResult exact_total_reward(const Model& m, const RewardStructure& reward, co
         for (std::uint32_t c = m.group_start()[s]; c < m.group_start()[s + 1]; ++c) {
           if (!allowed[c]) continue;
           bool closer = false;
-          for (std::uint32_t j = m.row_start()[c]; j < m.row_start()[c + 1]; ++j) closer = closer || assigned[m.columns()[j]];
+          for (std::uint32_t j = m.row_start()[c]; j < m.row_start()[c + 1]; ++j)
+            closer = closer || assigned[m.columns()[j]];
           if (closer) {
             layer.emplace_back(s, c - m.group_start()[s]);
             break;
@@ -388,7 +389,8 @@ ExactResult exact_total_reward(const Model& m, const RewardStructure& reward, co
       std::vector<std::vector<StateIndex>> predecessors(n);
       for (const StateIndex s : unknown) {
         const std::uint32_t c = m.group_start()[s] + policy[s];
-        for (std::uint32_t j = m.row_start()[c]; j < m.row_start()[c + 1]; ++j) predecessors[m.columns()[j]].push_back(s);
+        for (std::uint32_t j = m.row_start()[c]; j < m.row_start()[c + 1]; ++j)
+          predecessors[m.columns()[j]].push_back(s);
       }
       std::vector<bool> reach(n, false);
       std::deque<StateIndex> queue;
@@ -412,7 +414,7 @@ ExactResult exact_total_reward(const Model& m, const RewardStructure& reward, co
       for (const StateIndex s : unknown) policy[s] = attractor[s];
     }
     PolicyIteration pi{em, options, objective, &choice_reward, objective == Objective::kMinimize ? &allowed : nullptr,
-                       x, result};
+                       x,  result};
     pi.run(unknown, std::move(policy));
   }
   result.values.reserve(n);

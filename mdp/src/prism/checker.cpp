@@ -681,8 +681,8 @@ PropertyResult Checker::check_property_exact(const Expression& e) {
   };
   if (e.kind != ExprKind::kOperator) refuse_exact("of an expression over operators is not supported");
   const OperatorNode& n = file_.operators.at(static_cast<std::size_t>(e.variable));
-  const bool probability = n.kind == OperatorKind::kProbability &&
-                           (n.path == PathKind::kEventually || n.path == PathKind::kUntil);
+  const bool probability =
+      n.kind == OperatorKind::kProbability && (n.path == PathKind::kEventually || n.path == PathKind::kUntil);
   const bool reward = n.kind == OperatorKind::kReward && n.path == PathKind::kReachReward;
   if (!probability && !reward) refuse_exact("of this operator is not supported");
   if (n.lower != kNoOperand || n.upper != kNoOperand) refuse_exact("of time-bounded formulas is not supported");
@@ -742,7 +742,7 @@ PropertyResult Checker::check_property_exact(const Expression& e) {
   report_.exact_policy_rounds = x.policy_rounds;
   report_.iterations = x.policy_rounds;
   report_.methods = kUsedGraph | kUsedPolicyIteration;
-  report_.guarantee = Guarantee::kExact;
+  report_.guarantee = Guarantee::kDirect;
   return report_;
 }
 

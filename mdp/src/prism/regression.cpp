@@ -4,14 +4,14 @@
 #include <carepath/mdp/prism_properties.hpp>
 #include <carepath/mdp/prism_regression.hpp>
 
-#include "expression.hpp"
 #include <gmpxx.h>
+#include "expression.hpp"
 #include "parser.hpp"
 
 #include <algorithm>
 #include <chrono>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <optional>
 #include <regex>
@@ -412,12 +412,13 @@ std::optional<mpq_class> evaluate_exactly(const detail::Expression& e, const Con
     case ExprKind::kLiteral:
       if (e.value.type == ValueType::kBool) return std::nullopt;
       return e.value.type == ValueType::kInt ? std::optional<mpq_class>(mpq_class(static_cast<long>(e.value.integer)))
-                                              : simplest(e.value.real);
+                                             : simplest(e.value.real);
     case ExprKind::kIdentifier: {
       const auto c = constants.find(e.name);
       if (c == constants.end() || c->second.type == ValueType::kBool) return std::nullopt;
-      return c->second.type == ValueType::kInt ? std::optional<mpq_class>(mpq_class(static_cast<long>(c->second.integer)))
-                                                : simplest(c->second.real);
+      return c->second.type == ValueType::kInt
+                 ? std::optional<mpq_class>(mpq_class(static_cast<long>(c->second.integer)))
+                 : simplest(c->second.real);
     }
     case ExprKind::kUnary: {
       if (e.op != detail::Operator::kNegate) return std::nullopt;
@@ -714,12 +715,25 @@ void run_regression_case(const RegressionCase& test, const RegressionOptions& op
           }
         }
         bool any = false;
-        const std::optional<std::string> expected = expected_result(properties->comment(i), all, any);
+        std::optional<std::string> expected;
+        std::string bad_specification;
+        try {
+          expected = expected_result(properties->comment(i), all, any);
+        } catch (const std::exception& e) {
+          any = true;
+          bad_specification = e.what();
+        }
         if (!any) continue;  // not a test
         RegressionRecord r = base;
         r.line = properties->lines(i).first;
         r.property = properties->text(i);
         r.constants = describe(all);
+        if (!bad_specification.empty()) {
+          r.status = RegressionRecord::Status::kFail;
+          r.reason = bad_specification;
+          emit(std::move(r));
+          continue;
+        }
         if (!expected) {
           r.status = RegressionRecord::Status::kFail;
           r.reason = "no RESULT specification for these constants (" + r.constants + ")";
@@ -762,7 +776,7 @@ void run_regression_case(const RegressionCase& test, const RegressionOptions& op
                                                         : "unexpected error";
           }
         } else {
-          r.got = result->exact ? *result->exact
+          r.got = result->exact   ? *result->exact
                   : result->range ? "[" + java_like(result->range->first) + "," + java_like(result->range->second) + "]"
                                   : (result->value.type == ValueType::kDouble ? java_like(result->value.real)
                                                                               : result->value.to_string());

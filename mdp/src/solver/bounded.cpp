@@ -83,7 +83,7 @@ void Solver::bounded_reachability(const Model& model, const BitSet* avoid, const
   } else if (options.sound) {
     widen_steps(model, done, result);
   } else {
-    result.guarantee = Guarantee::kExact;
+    result.guarantee = Guarantee::kDirect;
   }
   if (!options.sound || result.status == SolveStatus::kCancelled) {
     result.lower_values.clear();

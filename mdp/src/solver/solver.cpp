@@ -26,8 +26,8 @@ std::string method_names(std::uint32_t methods) {
 
 std::string_view guarantee_name(Guarantee guarantee) {
   switch (guarantee) {
-    case Guarantee::kExact:
-      return "exact";
+    case Guarantee::kDirect:
+      return "direct";
     case Guarantee::kSoundBounds:
       return "sound-bounds";
     case Guarantee::kEstimate:
@@ -61,7 +61,7 @@ void Solver::Workspace::fill_exact_result(Clock::time_point t0) {
   }
   r.value = r.values[m.initial_state()];
   r.lower = r.upper = r.value;
-  r.guarantee = Guarantee::kExact;
+  r.guarantee = Guarantee::kDirect;
   r.lower_values.clear();
   r.upper_values.clear();
   if (query.options.produce_policy) {
@@ -81,7 +81,7 @@ void Solver::Workspace::fill_exact_result(Clock::time_point t0) {
 Guarantee Solver::Workspace::guarantee_of(const Result& r) const {
   if (query.sound) return r.status == SolveStatus::kCancelled ? Guarantee::kEstimate : Guarantee::kSoundBounds;
   const bool direct = (r.methods & (kUsedGaussSeidel | kUsedIntervalIteration)) == 0;
-  return direct && r.status == SolveStatus::kConverged ? Guarantee::kExact : Guarantee::kEstimate;
+  return direct && r.status == SolveStatus::kConverged ? Guarantee::kDirect : Guarantee::kEstimate;
 }
 
 void Solver::Workspace::fill_result(Clock::time_point t0, Clock::time_point t1, Clock::time_point t2) {

@@ -47,7 +47,7 @@ inline constexpr std::size_t kStationaryDenseLimit = 1500;
 /// sum over the BSCCs B of P(reach B) * sum_{s in B} pi_B(s) per_state(s). Reachability by `solver`.
 struct LongRunResult {
   std::vector<double> values;
-  Guarantee guarantee = Guarantee::kExact;
+  Guarantee guarantee = Guarantee::kDirect;
   std::uint64_t iterations = 0;
   std::size_t bsccs = 0;
 };

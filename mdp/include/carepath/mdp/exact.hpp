@@ -24,10 +24,10 @@ struct ExactValue {
 };
 
 struct ExactResult {
-  std::vector<ExactValue> values;        ///< every state's value
-  std::uint64_t policy_rounds = 0;       ///< policy iteration rounds (0 for a DTMC)
-  std::uint64_t linear_solves = 0;       ///< exact linear systems solved
-  std::size_t largest_system = 0;        ///< unknowns of the largest one
+  std::vector<ExactValue> values;   ///< every state's value
+  std::uint64_t policy_rounds = 0;  ///< policy iteration rounds (0 for a DTMC)
+  std::uint64_t linear_solves = 0;  ///< exact linear systems solved
+  std::size_t largest_system = 0;   ///< unknowns of the largest one
 };
 
 struct ExactOptions {

@@ -27,7 +27,7 @@ struct PropertyFile;
 struct PropertyResult {
   Value value;
   std::optional<std::pair<double, double>> range;  ///< a range over several initial states (or filter(range))
-  Guarantee guarantee = Guarantee::kExact;         ///< the weakest of the numerical steps that went into it
+  Guarantee guarantee = Guarantee::kDirect;        ///< the weakest of the numerical steps that went into it
   SolveStatus status = SolveStatus::kConverged;    ///< the worst of them
   std::uint64_t iterations = 0;                    ///< summed over the steps
   std::uint32_t methods = 0;                       ///< MethodUsed bits of every step

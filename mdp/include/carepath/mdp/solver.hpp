@@ -67,8 +67,9 @@ inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 /// What a Result's numbers are worth (as Storm's SolverGuarantee).
 enum class Guarantee {
-  kExact,        ///< direct methods only (graph analysis, closed form, LU, policy iteration), outside sound mode:
-                 ///< exact but for floating-point rounding; lower == upper == value, which are not bounds
+  kDirect,       ///< direct methods only (graph analysis, closed form, LU, policy iteration), outside sound mode:
+                 ///< exact but for floating-point rounding (not a rational: see exact.hpp for those);
+                 ///< lower == upper == value, which are not bounds
   kSoundBounds,  ///< sound mode: lower <= true value <= upper (interval iteration; direct answers widened by a
                  ///< bound on their rounding error). An upper bound may be infinite where none was found
   kEstimate      ///< an iterate (Gauss–Seidel's stopping test, or the iteration cap or cancellation): no bound
@@ -83,7 +84,7 @@ struct Result {
   double value = 0.0;  ///< at the initial state
   double lower = 0.0;  ///< with kSoundBounds: a lower bound at the initial state; otherwise == value
   double upper = 0.0;  ///< with kSoundBounds: an upper bound at the initial state; otherwise == value
-  Guarantee guarantee = Guarantee::kExact;
+  Guarantee guarantee = Guarantee::kDirect;
   SolveStatus status = SolveStatus::kConverged;
   std::uint64_t iterations = 0;      ///< sweeps of iterative methods plus policy-iteration rounds
   std::uint32_t methods = 0;         ///< bitwise OR of MethodUsed
@@ -101,7 +102,7 @@ struct Result {
   double sweep_seconds = 0.0;  ///< the part of solve_seconds spent in iterative sweeps (nonzero_sweeps of them)
 };
 
-/// "exact", "sound-bounds" or "estimate".
+/// "direct", "sound-bounds" or "estimate".
 [[nodiscard]] std::string_view guarantee_name(Guarantee guarantee);
 /// Human-readable name of a set of MethodUsed bits, e.g. "graph+closed-form+lu".
 [[nodiscard]] std::string method_names(std::uint32_t methods);

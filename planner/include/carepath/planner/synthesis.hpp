@@ -14,7 +14,7 @@ struct Synthesis {
   Path path;                         ///< the path the optimal policy follows (found = false if value 0)
   std::vector<core::NodeId>
       policy;  ///< per node (index = node id, [0] unused): the neighbour it moves to; 0 at the goal
-  mdp::Guarantee guarantee = mdp::Guarantee::kExact;  ///< what success_probability is worth
+  mdp::Guarantee guarantee = mdp::Guarantee::kDirect;  ///< what success_probability is worth
   mdp::SolveStatus status = mdp::SolveStatus::kConverged;
 };
 

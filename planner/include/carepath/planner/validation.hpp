@@ -22,8 +22,8 @@ struct Validation {
   double success_probability = 0.0;  ///< Pmax=? [F (end & s=final)]
   double expected_distance = 0.0;    ///< R{"distance"}min=? [F end]: distance walked, stays included
   mdp::SolveStatus status = mdp::SolveStatus::kConverged;
-  mdp::Guarantee guarantee = mdp::Guarantee::kExact;  ///< the weaker of the two values' (mdp::weaker)
-  std::uint32_t states = 0;                           ///< states of the validation model
+  mdp::Guarantee guarantee = mdp::Guarantee::kDirect;  ///< the weaker of the two values' (mdp::weaker)
+  std::uint32_t states = 0;                            ///< states of the validation model
 
   /// What a path that does not exist is worth: probability 0, infinite distance (exactly so).
   [[nodiscard]] static Validation unreachable() noexcept {
