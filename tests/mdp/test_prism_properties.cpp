@@ -154,8 +154,26 @@ TEST(PrismProperties, TypeErrorsAndUnknownNamesNameTheirPlace) {
   EXPECT_NE(message("P=? [ F s=1").find("t.props:1:"), std::string::npos);
   // Outside the scope: refused by name, as Unsupported (a regression run skips it).
   EXPECT_THROW((void)check_text(kGeometric, "P=? [ F G s=1 ]"), prism::Unsupported);
-  EXPECT_THROW((void)check_text(kGeometric, "E [ F s=1 ]"), prism::Unsupported);
   EXPECT_NE(message("multi(P>=0.5 [ F s=1 ])").find("multi-objective"), std::string::npos);
+}
+
+TEST(PrismProperties, CtlPathQuantifiersFollowTheGraph) {
+  auto holds = [](const std::string& property) {
+    const auto r = check_text(kGeometric, property);
+    EXPECT_EQ(r.value.type, prism::ValueType::kBool) << property;
+    return r.value.integer != 0;
+  };
+  EXPECT_TRUE(holds("E [ F s=1 ]"));
+  EXPECT_FALSE(holds("A [ F s=1 ]"));  // the path that stays in s=0 forever (probability 0, but a path)
+  EXPECT_TRUE(holds("E [ G s=0 ]"));
+  EXPECT_TRUE(holds("A [ G s<=1 ]"));
+  EXPECT_TRUE(holds("E [ X s=1 ]"));
+  EXPECT_FALSE(holds("A [ X s=1 ]"));
+  EXPECT_TRUE(holds("A [ s=0 W s=1 ]"));
+  EXPECT_FALSE(holds("A [ s=0 U s=1 ]"));
+  EXPECT_TRUE(holds("E [ s=1 R s=0 ]"));  // s=0 forever releases nothing: G s=0 is a path
+  EXPECT_TRUE(holds("filter(forall, A [ X A [ G s<=1 ] ])"));
+  EXPECT_THROW((void)check_text(kGeometric, "E [ F<=2 s=1 ]"), prism::LanguageError);  // PRISM refuses it too
 }
 
 TEST(PrismProperties, PoissonWeightsSumToOneAndUniformisationConverges) {
@@ -232,7 +250,7 @@ TEST(PrismRegression, PrismsWholeSuitePassesEveryResultInScope) {
   if (!fs::exists(root)) GTEST_SKIP() << root.string() << " not found (../shared is not here)";
   const auto c = run_suite(root);
   EXPECT_EQ(c.failed, 0u) << c.failures;
-  EXPECT_GE(c.passed, 1090u);
+  EXPECT_GE(c.passed, 1370u);
   EXPECT_EQ(c.unnamed_skips, "");
   std::printf("PRISM's suite: %zu passed, %zu failed, %zu skipped\n", c.passed, c.failed, c.skipped);
 }

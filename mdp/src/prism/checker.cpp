@@ -493,9 +493,156 @@ std::vector<double> Checker::steady_state(const OperatorNode& n, const Expressio
   return lr.values;
 }
 
+namespace {
+
+// CTL over the model's graph (a transition of positive probability or rate is an edge): the sets of
+// PRISM's NonProbModelChecker, from E [X], E [U] (bounded or not) and E [G] (bounded or not).
+class Ctl {
+ public:
+  explicit Ctl(const Model& m) : m_(m), n_(m.state_count()), pred_start_(n_ + 1, 0) {
+    const auto groups = m.group_start();
+    const auto rows = m.row_start();
+    const auto columns = m.columns();
+    for (StateIndex s = 0; s < n_; ++s) {
+      for (std::uint32_t j = rows[groups[s]]; j < rows[groups[s + 1]]; ++j) ++pred_start_[columns[j] + 1];
+    }
+    for (std::size_t t = 0; t < n_; ++t) pred_start_[t + 1] += pred_start_[t];
+    pred_.resize(pred_start_[n_]);
+    std::vector<std::uint32_t> fill(pred_start_.begin(), pred_start_.end() - 1);
+    for (StateIndex s = 0; s < n_; ++s) {
+      for (std::uint32_t j = rows[groups[s]]; j < rows[groups[s + 1]]; ++j) pred_[fill[columns[j]]++] = s;
+    }
+  }
+  // States with a successor in `to`.
+  BitSet pre(const BitSet& to) const {
+    BitSet out(n_);
+    to.for_each([&](std::size_t t) {
+      for (std::uint32_t k = pred_start_[t]; k < pred_start_[t + 1]; ++k) out.set(pred_[k]);
+    });
+    return out;
+  }
+  // E [phi U<=k psi] (k empty: unbounded): backward search from psi through phi, k layers at most.
+  BitSet until(const BitSet& phi, const BitSet& psi, std::optional<std::uint64_t> k) const {
+    BitSet reached = psi;
+    std::vector<StateIndex> frontier;
+    psi.for_each([&](std::size_t s) { frontier.push_back(static_cast<StateIndex>(s)); });
+    for (std::uint64_t layer = 0; !frontier.empty() && (!k || layer < *k); ++layer) {
+      std::vector<StateIndex> next;
+      for (const StateIndex t : frontier) {
+        for (std::uint32_t j = pred_start_[t]; j < pred_start_[t + 1]; ++j) {
+          const StateIndex s = pred_[j];
+          if (!reached.test(s) && phi.test(s)) {
+            reached.set(s);
+            next.push_back(s);
+          }
+        }
+      }
+      frontier.swap(next);
+    }
+    return reached;
+  }
+  // E [G<=k phi] (k empty: G): the greatest set inside phi whose states each have a successor in it.
+  BitSet globally(const BitSet& phi, std::optional<std::uint64_t> k) const {
+    if (k) {
+      BitSet s = phi;
+      for (std::uint64_t i = 0; i < *k; ++i) {
+        BitSet next = pre(s);
+        next &= phi;
+        if (next == s) break;
+        s = std::move(next);
+      }
+      return s;
+    }
+    const auto groups = m_.group_start();
+    const auto rows = m_.row_start();
+    const auto columns = m_.columns();
+    std::vector<std::uint32_t> inside(n_, 0);
+    BitSet s = phi;
+    std::vector<StateIndex> removed;
+    for (StateIndex v = 0; v < n_; ++v) {
+      if (!s.test(v)) continue;
+      for (std::uint32_t j = rows[groups[v]]; j < rows[groups[v + 1]]; ++j) inside[v] += s.test(columns[j]) ? 1u : 0u;
+      if (inside[v] == 0) removed.push_back(v);
+    }
+    for (const StateIndex v : removed) s.reset(v);
+    while (!removed.empty()) {
+      const StateIndex t = removed.back();
+      removed.pop_back();
+      for (std::uint32_t j = pred_start_[t]; j < pred_start_[t + 1]; ++j) {
+        const StateIndex v = pred_[j];
+        if (s.test(v) && --inside[v] == 0) {
+          s.reset(v);
+          removed.push_back(v);
+        }
+      }
+    }
+    return s;
+  }
+
+ private:
+  const Model& m_;
+  std::size_t n_;
+  std::vector<std::uint32_t> pred_start_;
+  std::vector<StateIndex> pred_;
+};
+
+}  // namespace
+
+BitSet Checker::path_quantifier(const OperatorNode& n, const Expression& e) {
+  const std::size_t count = built_.model.state_count();
+  const Bounds bounds = bounds_of(n, e);
+  // As in PRISM, CTL's path formulas are unbounded (its NonProbModelChecker refuses bounded ones).
+  if (bounds.has_lower || bounds.has_upper)
+    fail(n.position, "bounded path formulas are not allowed in CTL's E [...] and A [...] (as in PRISM)");
+  const std::optional<std::uint64_t> k;
+  const Ctl ctl(built_.model);
+  auto operand = [&](OperandSlot s) { return states(e.operands[static_cast<std::size_t>(s)]); };
+  const BitSet all(count, true);
+  const bool exists = n.kind == OperatorKind::kExistsPath;
+  switch (n.path) {
+    case PathKind::kNext:
+      if (k) refuse(n.position, "a time-bounded X in CTL is outside what carepath checks");
+      return exists ? ctl.pre(operand(n.right)) : complement(ctl.pre(complement(operand(n.right))));
+    case PathKind::kEventually:
+      return exists ? ctl.until(all, operand(n.right), k) : complement(ctl.globally(complement(operand(n.right)), k));
+    case PathKind::kGlobally:
+      return exists ? ctl.globally(operand(n.right), k) : complement(ctl.until(all, complement(operand(n.right)), k));
+    case PathKind::kUntil:
+    case PathKind::kWeakUntil: {
+      const BitSet a = operand(n.left), b = operand(n.right);
+      if (exists) {
+        BitSet out = ctl.until(a, b, k);
+        if (n.path == PathKind::kWeakUntil) out |= ctl.globally(a, k);
+        return out;
+      }
+      // A [a U b] = !(E [!b U (!a & !b)] | E [G !b]); A [a W b] = !E [!b U (!a & !b)].
+      const BitSet not_b = complement(b);
+      BitSet neither = complement(a);
+      neither &= not_b;
+      BitSet bad = ctl.until(not_b, neither, k);
+      if (n.path == PathKind::kUntil) bad |= ctl.globally(not_b, k);
+      return complement(bad);
+    }
+    case PathKind::kRelease: {
+      // a R b = !(!a U !b): E [a R b] = !A [!a U !b], A [a R b] = !E [!a U !b].
+      const BitSet not_a = complement(operand(n.left)), not_b = complement(operand(n.right));
+      if (!exists) return complement(ctl.until(not_a, not_b, k));
+      BitSet neither = operand(n.left);  // !(!a) & !(!b) = a & b
+      neither &= operand(n.right);
+      BitSet bad = ctl.until(operand(n.right), neither, k);
+      bad |= ctl.globally(operand(n.right), k);
+      return bad;
+    }
+    default:
+      break;
+  }
+  fail(n.position, "not a path formula");
+}
+
 StateValues Checker::check_operator(const Expression& e) {
   const OperatorNode& n = file_.operators.at(static_cast<std::size_t>(e.variable));
   if (n.kind == OperatorKind::kFilter) return filter(n, e);
+  if (n.kind == OperatorKind::kExistsPath || n.kind == OperatorKind::kAllPaths) return booleans(path_quantifier(n, e));
   if (options_ == nullptr || solver_ == nullptr) fail(n.position, "a property operator cannot be used in a label");
   const bool top = depth_ == 0;
   ++depth_;
@@ -528,6 +675,8 @@ StateValues Checker::check_operator(const Expression& e) {
       v = steady_state(n, e);
       break;
     case OperatorKind::kFilter:
+    case OperatorKind::kExistsPath:
+    case OperatorKind::kAllPaths:
       break;
   }
   if (n.relation == Relation::kQuery) return doubles(std::move(v));

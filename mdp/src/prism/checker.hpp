@@ -66,6 +66,7 @@ class Checker {
   std::vector<double> until(const BitSet* phi, const BitSet& psi, const Bounds& bounds, Objective objective, bool top);
   std::vector<double> rewards(const OperatorNode& n, const Expression& e, Objective objective, bool top);
   std::vector<double> steady_state(const OperatorNode& n, const Expression& e);
+  BitSet path_quantifier(const OperatorNode& n, const Expression& e);
   Bounds bounds_of(const OperatorNode& n, const Expression& e);
   Value constant(const Expression& e);
   const BitSet& label(const Expression& e);

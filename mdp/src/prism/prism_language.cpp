@@ -260,6 +260,10 @@ ModelSource ModelSource::read(const std::filesystem::path& path) {
 ModelSource ModelSource::as_type(ModelType type) const {
   auto copy = std::make_shared<detail::ModelDefinition>(*definition_);
   copy->type = type;
+  // The name indexes hold views of the names: rebuilt over the copy's own strings.
+  copy->index_constants();
+  copy->index_variables();
+  copy->index_actions();
   ModelSource source;
   source.definition_ = std::move(copy);
   return source;

@@ -148,6 +148,13 @@ ValueType operator_type(const PropertyFile& f, Expression& e) {
       boolean(n.right, "the operand of S");
       constant_number(n.bound, "a probability bound", false);
       return result;
+    case OperatorKind::kExistsPath:
+    case OperatorKind::kAllPaths:
+      boolean(n.left, "the left operand of the path formula");
+      boolean(n.right, "the operand of the path formula");
+      constant_number(n.lower, "a time bound", !continuous);
+      constant_number(n.upper, "a time bound", !continuous);
+      return ValueType::kBool;
     case OperatorKind::kFilter: {
       boolean(n.states, "the states of a filter");
       const Expression& x = operand(n.filtered);

@@ -19,7 +19,8 @@ namespace carepath::mdp::prism::detail {
 /// PRISM's property operators (parser/ast/ExpressionProb, ExpressionReward, ExpressionSS, ExpressionFilter),
 /// each an Expression of kind kOperator whose `variable` indexes PropertyFile::operators and whose operands
 /// hold the operator's sub-expressions (so name resolution and type checking reach them).
-enum class OperatorKind : std::uint8_t { kProbability, kReward, kSteadyState, kFilter };
+/// kExistsPath / kAllPaths: CTL's E [path] and A [path] (PRISM's NonProbModelChecker), over the graph.
+enum class OperatorKind : std::uint8_t { kProbability, kReward, kSteadyState, kFilter, kExistsPath, kAllPaths };
 /// =? or a bound: P>=0.5 [...] is true in a state where the probability is at least 0.5.
 enum class Relation : std::uint8_t { kQuery, kLess, kLessEqual, kGreater, kGreaterEqual };
 /// The path formula of P (X, F, G, U, W, R) or of R (F: reachability, C<=t: cumulative, C: total,

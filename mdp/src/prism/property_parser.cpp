@@ -306,8 +306,12 @@ class PropertyParser {
                             "temporal operator over state formulas");
       case Keyword::kE:
       case Keyword::kA:
-        parser_.refuse_here("the CTL path quantifier " + std::string(l.text) +
-                            " is outside what carepath checks (use P>0 [...] or P>=1 [...])");
+        node.kind = l.keyword == Keyword::kE ? OperatorKind::kExistsPath : OperatorKind::kAllPaths;
+        parser_.take();
+        parser_.expect(Token::kLBracket, "opening the path formula of E [...] or A [...]");
+        parse_path(node, e);
+        parser_.expect(Token::kRBracket, "closing the path formula");
+        break;
       case Keyword::kPminmax:
       case Keyword::kPminmin:
       case Keyword::kPmaxmin:
