@@ -133,6 +133,15 @@ TEST(PrismProperties, MdpsOptimiseAndRefuseAnUnqualifiedQuery) {
   EXPECT_NEAR(value(kChoice, "Pmin=? [ G s!=2 ]"), 0.5, 1e-12);
   EXPECT_EQ(check_text(kChoice, "P>=0.5 [ F<=1 s=1 ]").value, prism::Value::of_bool(true));  // min over policies
   EXPECT_THROW((void)check_text(kChoice, "P=? [ F s=1 ]"), prism::LanguageError);
+  // Total rewards: a loop earning 2 left with 1/3 per visit (3 on average), or a free self-loop to stay.
+  const std::string loop = R"(mdp
+module m s : [0..1] init 0; [a] s=0 -> 1/3:(s'=0) + 2/3:(s'=1); [b] s=0 -> (s'=0); [] s=1 -> (s'=1); endmodule
+rewards "a" [a] true : 2; endrewards
+rewards "b" [b] true : 1; endrewards)";
+  EXPECT_NEAR(value(loop, "R{\"a\"}max=? [ C ]"), 3.0, 1e-5);
+  EXPECT_NEAR(value(loop, "R{\"a\"}min=? [ C ]"), 0.0, 1e-12);  // b forever earns nothing
+  EXPECT_EQ(value(loop, "R{\"b\"}max=? [ C ]"), kInfinity);     // b forever earns 1 a step
+  EXPECT_NEAR(value(loop, "R{\"b\"}min=? [ C ]"), 0.0, 1e-12);
 }
 
 TEST(PrismProperties, TypeErrorsAndUnknownNamesNameTheirPlace) {
@@ -250,7 +259,7 @@ TEST(PrismRegression, PrismsWholeSuitePassesEveryResultInScope) {
   if (!fs::exists(root)) GTEST_SKIP() << root.string() << " not found (../shared is not here)";
   const auto c = run_suite(root);
   EXPECT_EQ(c.failed, 0u) << c.failures;
-  EXPECT_GE(c.passed, 1370u);
+  EXPECT_GE(c.passed, 1380u);
   EXPECT_EQ(c.unnamed_skips, "");
   std::printf("PRISM's suite: %zu passed, %zu failed, %zu skipped\n", c.passed, c.failed, c.skipped);
 }

@@ -49,6 +49,69 @@ std::vector<std::vector<StateIndex>> bottom_sccs(const Model& model) {
   return out;
 }
 
+std::vector<EndComponent> maximal_end_components(const Model& model, const std::vector<bool>& allowed_choices) {
+  const auto n = static_cast<std::uint32_t>(model.state_count());
+  const auto groups = model.group_start();
+  const auto rows = model.row_start();
+  const auto columns = model.columns();
+  std::vector<bool> allowed = allowed_choices.empty() ? std::vector<bool>(model.choice_count(), true) : allowed_choices;
+  std::vector<std::uint32_t> component(n, 0);
+  detail::TarjanScratch t;
+  std::vector<std::uint32_t> start(n + 1), targets;
+  for (;;) {
+    // The graph of the allowed choices.
+    targets.clear();
+    for (std::uint32_t s = 0; s < n; ++s) {
+      start[s] = static_cast<std::uint32_t>(targets.size());
+      for (std::uint32_t c = groups[s]; c < groups[s + 1]; ++c) {
+        if (!allowed[c]) continue;
+        for (std::uint32_t j = rows[c]; j < rows[c + 1]; ++j) targets.push_back(columns[j]);
+      }
+    }
+    start[n] = static_cast<std::uint32_t>(targets.size());
+    detail::tarjan(
+        n, targets.data(),
+        [&](std::uint32_t v) {
+          return std::pair{start[v], start[v + 1]};
+        },
+        [](std::uint32_t) { return true; }, std::views::iota(0u, n), t);
+    for (std::uint32_t k = 0; k + 1 < t.start.size(); ++k) {
+      for (std::uint32_t j = t.start[k]; j < t.start[k + 1]; ++j) component[t.nodes[j]] = k;
+    }
+    // A choice leaving its state's SCC is in no end component inside it.
+    bool changed = false;
+    for (std::uint32_t s = 0; s < n; ++s) {
+      for (std::uint32_t c = groups[s]; c < groups[s + 1]; ++c) {
+        if (!allowed[c]) continue;
+        for (std::uint32_t j = rows[c]; j < rows[c + 1]; ++j) {
+          if (component[columns[j]] != component[s]) {
+            allowed[c] = false;
+            changed = true;
+            break;
+          }
+        }
+      }
+    }
+    if (!changed) break;
+  }
+  std::vector<EndComponent> out;
+  std::vector<std::int64_t> index_of(t.start.empty() ? 0 : t.start.size() - 1, -1);
+  for (std::uint32_t s = 0; s < n; ++s) {
+    for (std::uint32_t c = groups[s]; c < groups[s + 1]; ++c) {
+      if (!allowed[c]) continue;
+      const std::uint32_t k = component[s];
+      if (index_of[k] < 0) {
+        index_of[k] = static_cast<std::int64_t>(out.size());
+        out.emplace_back();
+      }
+      auto& ec = out[static_cast<std::size_t>(index_of[k])];
+      if (ec.states.empty() || ec.states.back() != s) ec.states.push_back(s);
+      ec.choices.push_back(c);
+    }
+  }
+  return out;
+}
+
 namespace {
 
 // The weight of each transition: a CTMC's rate, a DTMC's probability (the stationary distribution of either

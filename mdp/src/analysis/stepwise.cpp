@@ -3,6 +3,7 @@
 #include <carepath/mdp/analysis.hpp>
 
 #include <algorithm>
+#include <cmath>
 
 namespace carepath::mdp {
 namespace {
@@ -67,6 +68,32 @@ std::vector<double> cumulative_reward(const Model& model, const RewardStructure&
     if (fixed_point) break;
   }
   return x;
+}
+
+IterationResult max_total_reward(const Model& model, const RewardStructure& reward, const BitSet& infinite,
+                                 const SolverOptions& options) {
+  const std::size_t n = model.state_count();
+  IterationResult out;
+  out.values.assign(n, 0.0);
+  infinite.for_each([&](std::size_t s) { out.values[s] = kInfinity; });
+  const auto& r = reward.choice_reward;
+  while (out.iterations < options.max_iterations) {
+    ++out.iterations;
+    double change = 0.0;
+    for (StateIndex s = 0; s < n; ++s) {
+      if (infinite.test(s)) continue;
+      const double v =
+          choice_optimum(model, s, out.values, Objective::kMaximize, [&](std::uint32_t c) { return r[c]; });
+      const double d = std::abs(v - out.values[s]);
+      change = std::max(change, options.relative && v != 0.0 ? d / std::abs(v) : d);
+      out.values[s] = v;  // Gauss–Seidel: later states see this sweep's values
+    }
+    if (change <= options.epsilon) {
+      out.converged = true;
+      break;
+    }
+  }
+  return out;
 }
 
 std::vector<double> instantaneous_reward(const Model& model, std::span<const double> state_reward, std::uint64_t steps,

@@ -5,6 +5,7 @@
 
 #include <carepath/mdp/analysis.hpp>
 #include <carepath/mdp/exact.hpp>
+#include <carepath/mdp/graph.hpp>
 
 #include "expression.hpp"
 #include "state_function.hpp"
@@ -453,7 +454,44 @@ std::vector<double> Checker::rewards(const OperatorNode& n, const Expression& e,
       return tr.values;
     }
     case PathKind::kTotal: {
-      if (nondeterministic) refuse(n.position, "total rewards (R[C]) on MDPs are not supported yet");
+      if (nondeterministic) {
+        // Rmin: stopping in an end component that earns nothing costs nothing more: R[F Z], Z their union.
+        // Rmax: infinite wherever an end component with a rewarding choice can be reached; elsewhere value
+        // iteration from 0 (zero-reward end components may be left for more).
+        const auto& reward_of = reward->choice_reward;
+        if (objective == Objective::kMinimize) {
+          BitSet stop(count);
+          std::vector<bool> free(m.choice_count());
+          for (std::uint32_t c = 0; c < m.choice_count(); ++c) free[c] = reward_of[c] == 0.0;
+          for (const auto& ec : maximal_end_components(m, free)) {
+            for (const StateIndex s : ec.states) stop.set(s);
+          }
+          solver_->total_reward(m, *reward, stop, objective, *options_, r);
+          record(r, top);
+          return r.values;
+        }
+        BitSet rewarding(count);
+        for (const auto& ec : maximal_end_components(m)) {
+          const bool earns =
+              std::any_of(ec.choices.begin(), ec.choices.end(), [&](std::uint32_t c) { return reward_of[c] > 0.0; });
+          if (earns) {
+            for (const StateIndex s : ec.states) rewarding.set(s);
+          }
+        }
+        BitSet infinite(count);
+        if (!rewarding.none()) {
+          BitSet cannot;
+          GraphScratch g;
+          prob0a(m, nullptr, rewarding, cannot, g);  // the states that cannot reach one
+          infinite = complement(cannot);
+        }
+        const IterationResult it = max_total_reward(m, *reward, infinite, *options_);
+        report_.iterations += it.iterations;
+        report_.methods |= kUsedGaussSeidel;
+        report_.guarantee = weaker(report_.guarantee, Guarantee::kEstimate);
+        if (!it.converged) report_.status = SolveStatus::kIterationCap;
+        return it.values;
+      }
       // Total reward is finite exactly where the chain ends, almost surely, in BSCCs earning nothing:
       // R[C] = R[F Z] with Z their union (infinite where Z is missed with positive probability).
       const std::vector<double> rate = reward_rates();

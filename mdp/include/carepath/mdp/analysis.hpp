@@ -29,12 +29,32 @@ void bounded_steps(const Model& model, std::vector<double>& x, std::uint64_t ste
 /// (state reward plus the choice's expected transition reward).
 [[nodiscard]] std::vector<double> cumulative_reward(const Model& model, const RewardStructure& reward,
                                                     std::uint64_t steps, Objective objective);
+/// Maximal expected total reward by value iteration from 0 (the least fixed point, what it converges to
+/// monotonically where no end component with a rewarding choice is reachable); states in `infinite` are
+/// infinity. Stops when no value changes by more than epsilon (relative, or absolute) in a sweep: an estimate.
+struct IterationResult {
+  std::vector<double> values;
+  std::uint64_t iterations = 0;
+  bool converged = false;
+};
+[[nodiscard]] IterationResult max_total_reward(const Model& model, const RewardStructure& reward,
+                                               const BitSet& infinite, const SolverOptions& options);
+
 /// Expected state reward at step k (R[I=k]) per state, from the state rewards (one per state).
 [[nodiscard]] std::vector<double> instantaneous_reward(const Model& model, std::span<const double> state_reward,
                                                        std::uint64_t steps, Objective objective);
 
 /// The bottom strongly connected components of a DTMC or CTMC, each a list of states (ascending).
 [[nodiscard]] std::vector<std::vector<StateIndex>> bottom_sccs(const Model& model);
+
+/// The maximal end components of an MDP using only the choices in `allowed` (all when empty): each a set of
+/// states and the choices that stay inside it (de Alfaro's iterated SCC refinement; Baier & Katoen 10.6.3).
+struct EndComponent {
+  std::vector<StateIndex> states;      ///< ascending
+  std::vector<std::uint32_t> choices;  ///< global choice indices, each staying within `states`
+};
+[[nodiscard]] std::vector<EndComponent> maximal_end_components(const Model& model,
+                                                               const std::vector<bool>& allowed = {});
 
 /// The stationary distribution of one BSCC (of a DTMC, or of a CTMC by its rates), in the order of `states`:
 /// GTH state reduction (Grassmann, Taksar & Heyman 1985; only non-negative quantities, so full relative
