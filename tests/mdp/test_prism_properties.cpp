@@ -259,7 +259,7 @@ TEST(PrismRegression, PrismsWholeSuitePassesEveryResultInScope) {
   if (!fs::exists(root)) GTEST_SKIP() << root.string() << " not found (../shared is not here)";
   const auto c = run_suite(root);
   EXPECT_EQ(c.failed, 0u) << c.failures;
-  EXPECT_GE(c.passed, 1380u);
+  EXPECT_GE(c.passed, 1460u);
   EXPECT_EQ(c.unnamed_skips, "");
   std::printf("PRISM's suite: %zu passed, %zu failed, %zu skipped\n", c.passed, c.failed, c.skipped);
 }

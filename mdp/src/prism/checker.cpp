@@ -347,6 +347,11 @@ std::vector<double> Checker::probabilities(const OperatorNode& n, const Expressi
     return v;
   };
   switch (n.path) {
+    case PathKind::kNone: {
+      std::vector<double> v(count, 0.0);
+      states(operand(n.right)).for_each([&](std::size_t s) { v[s] = 1.0; });
+      return v;
+    }
     case PathKind::kNext: {
       if (bounds.has_lower || bounds.has_upper)
         refuse(n.position, "time-bounded next (X with a bound) is outside what carepath checks");
@@ -638,6 +643,8 @@ BitSet Checker::path_quantifier(const OperatorNode& n, const Expression& e) {
   const BitSet all(count, true);
   const bool exists = n.kind == OperatorKind::kExistsPath;
   switch (n.path) {
+    case PathKind::kNone:
+      return operand(n.right);
     case PathKind::kNext:
       if (k) refuse(n.position, "a time-bounded X in CTL is outside what carepath checks");
       return exists ? ctl.pre(operand(n.right)) : complement(ctl.pre(complement(operand(n.right))));

@@ -567,6 +567,13 @@ class PropertyParser {
       return;
     }
     Expression left = state_formula(true);
+    if (parser_.next_is(Token::kRBracket) || parser_.next_is(Token::kLBrace)) {
+      // A state formula as the path formula (LTL without a temporal operator): holds of a path where it holds
+      // at its start.
+      node.path = PathKind::kNone;
+      node.right = add(e, std::move(left));
+      return;
+    }
     if (!is_binary_temporal(parser_))
       parser_.refuse_here(
           "P[...] over a state formula without a temporal operator (an LTL formula) is outside what "
