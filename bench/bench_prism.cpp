@@ -5,6 +5,7 @@
 
 #include <carepath/mdp/prism_language.hpp>
 #include <carepath/mdp/prism_properties.hpp>
+#include <carepath/mdp/prism_regression.hpp>
 #include <carepath/mdp/property.hpp>
 
 #include <nlohmann/json.hpp>
@@ -219,6 +220,48 @@ void BM_CarepathPrismProcess(benchmark::State& state) {
   if (failures > 0) state.SkipWithError("carepath-prism failed");
 }
 BENCHMARK(BM_CarepathPrismProcess)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// ---- Issue 19: CTMC transient analysis and PRISM's regression suite ---------------------------------------
+
+// PRISM's cluster CTMC (ctmc_csl.sm, N=4: 820 states, 3,616 transitions; tests/data/prism-tests), a
+// time-bounded reachability by uniformisation: range(0) is the time bound (2, 200, 2000 hours).
+void BM_CtmcTimeBoundedReachability(benchmark::State& state) {
+  const fs::path model = fs::path(CAREPATH_SOURCE_DIR) / "tests/data/prism-tests/functionality/verify/ctmc_csl.sm";
+  const auto source = mdp::prism::ModelSource::read(model);
+  const auto built = mdp::prism::build(source, {});
+  const auto props = mdp::prism::PropertySource::parse(
+      "P=? [ F<=" + std::to_string(state.range(0)) + " !\"minimum\" ]", source, "-pctl");
+  mdp::Solver solver;
+  mdp::prism::PropertyResult r;
+  for (auto _ : state) {
+    r = props.check(0, built, {}, {}, solver);
+    benchmark::DoNotOptimize(r.value.real);
+  }
+  state.counters["states"] = static_cast<double>(built.model.state_count());
+  state.counters["products"] = static_cast<double>(r.iterations);  // matrix-vector products of the Poisson sum
+  state.counters["error_bound"] = r.error_bound;
+}
+BENCHMARK(BM_CtmcTimeBoundedReachability)->Arg(2)->Arg(200)->Arg(2000)->Unit(benchmark::kMillisecond);
+
+// The in-repo copy of PRISM's regression suite (13 models, 21 run configurations), every RESULT checked,
+// one thread: what `carepath test tests/data/prism-tests --threads 1` does after its start-up.
+void BM_RegressionSuiteCopy(benchmark::State& state) {
+  const auto cases = mdp::prism::find_regression_cases(fs::path(CAREPATH_SOURCE_DIR) / "tests/data/prism-tests");
+  mdp::Solver solver;
+  std::size_t passed = 0, failed = 0;
+  for (auto _ : state) {
+    passed = failed = 0;
+    for (const auto& c : cases) {
+      mdp::prism::run_regression_case(c, {}, solver, [&](mdp::prism::RegressionRecord r) {
+        passed += r.status == mdp::prism::RegressionRecord::Status::kPass;
+        failed += r.status == mdp::prism::RegressionRecord::Status::kFail;
+      });
+    }
+  }
+  state.counters["passed"] = static_cast<double>(passed);
+  state.counters["failed"] = static_cast<double>(failed);
+}
+BENCHMARK(BM_RegressionSuiteCopy)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

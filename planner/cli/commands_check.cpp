@@ -200,12 +200,18 @@ int run_check_prism(const CheckOptions& o) {
           worth = fmt::format("the range [{}, {}] over the initial states; ", value_text(outcome.range->first),
                               value_text(outcome.range->second)) +
                   worth;
-        if (outcome.error_bound > 0) worth += fmt::format("; truncation error <= {:.3g}", outcome.error_bound);
-        fmt::print(
-            "{}\n  value {}  ({}; {}, {} iterations, {})\n  parse {:.3f} s, build {:.3f} s, precompute {:.6f} s, solve "
-            "{:.6f} s\n",
-            shown, value_text(r.value), worth, mdp::status_name(r.status), r.iterations, mdp::method_names(r.methods),
-            sources.parse_seconds, st.build_seconds, r.precompute_seconds, r.solve_seconds);
+        if (outcome.error_bound > 0 && (r.methods & (mdp::kUsedGaussSeidel | mdp::kUsedIntervalIteration)) == 0)
+          worth = fmt::format("estimate: a Poisson sum truncated with error <= {:.3g}", outcome.error_bound);
+        else if (outcome.error_bound > 0)
+          worth += fmt::format("; truncation error <= {:.3g}", outcome.error_bound);
+        fmt::print("{}\n  value {}  ({}; {}, {} iterations, {})\n", shown, value_text(r.value), worth,
+                   mdp::status_name(r.status), r.iterations, mdp::method_names(r.methods));
+        if (outcome.solve)
+          fmt::print("  parse {:.3f} s, build {:.3f} s, precompute {:.6f} s, solve {:.6f} s\n", sources.parse_seconds,
+                     st.build_seconds, r.precompute_seconds, r.solve_seconds);
+        else
+          fmt::print("  parse {:.3f} s, build {:.3f} s, check {:.6f} s\n", sources.parse_seconds, st.build_seconds,
+                     c.check_seconds);
       }
     }
     if (o.json && sources.selected.empty()) {

@@ -323,6 +323,7 @@ std::vector<double> Checker::until(const BitSet* phi, const BitSet& psi, const B
     const TransientResult tr = ctmc_transient(m, std::move(start), t, &absorbing);
     report_.error_bound += tr.error_bound;
     report_.iterations += tr.iterations;
+    report_.methods |= kUsedUniformisation;
     report_.guarantee = weaker(report_.guarantee, Guarantee::kEstimate);
     x = tr.values;
     if (!bounds.has_lower || bounds.lower == 0.0) return x;
@@ -334,6 +335,7 @@ std::vector<double> Checker::until(const BitSet* phi, const BitSet& psi, const B
   const TransientResult tr = ctmc_transient(m, std::move(x), bounds.lower, phi != nullptr ? &not_phi : nullptr);
   report_.error_bound += tr.error_bound;
   report_.iterations += tr.iterations;
+  report_.methods |= kUsedUniformisation;
   report_.guarantee = weaker(report_.guarantee, Guarantee::kEstimate);
   return tr.values;
 }
@@ -441,6 +443,7 @@ std::vector<double> Checker::rewards(const OperatorNode& n, const Expression& e,
       const TransientResult tr = ctmc_cumulative(m, reward_rates(), bounds.upper);
       report_.error_bound += tr.error_bound;
       report_.iterations += tr.iterations;
+      report_.methods |= kUsedUniformisation;
       report_.guarantee = weaker(report_.guarantee, Guarantee::kEstimate);
       return tr.values;
     }
@@ -455,6 +458,7 @@ std::vector<double> Checker::rewards(const OperatorNode& n, const Expression& e,
       const TransientResult tr = ctmc_transient(m, std::move(state_reward), bounds.upper, nullptr);
       report_.error_bound += tr.error_bound;
       report_.iterations += tr.iterations;
+      report_.methods |= kUsedUniformisation;
       report_.guarantee = weaker(report_.guarantee, Guarantee::kEstimate);
       return tr.values;
     }
@@ -514,6 +518,7 @@ std::vector<double> Checker::rewards(const OperatorNode& n, const Expression& e,
       if (nondeterministic)
         refuse(n.position, "long-run average rewards (R[S]) on MDPs are outside what carepath checks");
       const LongRunResult lr = long_run_values(m, reward_rates(), *options_, *solver_);
+      report_.methods |= kUsedSteadyState;
       report_.guarantee = weaker(report_.guarantee, lr.guarantee);
       report_.iterations += lr.iterations;
       return lr.values;
@@ -531,6 +536,7 @@ std::vector<double> Checker::steady_state(const OperatorNode& n, const Expressio
   std::vector<double> indicator(built_.model.state_count(), 0.0);
   target.for_each([&](std::size_t s) { indicator[s] = 1.0; });
   const LongRunResult lr = long_run_values(built_.model, indicator, *options_, *solver_);
+  report_.methods |= kUsedSteadyState;
   report_.guarantee = weaker(report_.guarantee, lr.guarantee);
   report_.iterations += lr.iterations;
   return lr.values;

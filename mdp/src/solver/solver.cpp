@@ -13,7 +13,9 @@ std::string method_names(std::uint32_t methods) {
                                                                      {kUsedPolicyIteration, "policy-iteration"},
                                                                      {kUsedGaussSeidel, "gauss-seidel"},
                                                                      {kUsedIntervalIteration, "interval-iteration"},
-                                                                     {kUsedStepBounded, "bounded-steps"}};
+                                                                     {kUsedStepBounded, "bounded-steps"},
+                                                                     {kUsedUniformisation, "uniformisation"},
+                                                                     {kUsedSteadyState, "steady-state"}};
   std::string out;
   for (const auto& [bit, name] : kNames) {
     if ((methods & bit) != 0) {

@@ -40,7 +40,9 @@ enum MethodUsed : std::uint32_t {
   kUsedPolicyIteration = 1u << 3,    ///< MDP SCCs solved by policy iteration with LU evaluation
   kUsedGaussSeidel = 1u << 4,        ///< Gauss–Seidel value iteration (an estimate, not a bound)
   kUsedIntervalIteration = 1u << 5,  ///< interval iteration (sound bounds)
-  kUsedStepBounded = 1u << 6         ///< k Jacobi steps of a step-bounded property (exact in floating point)
+  kUsedStepBounded = 1u << 6,        ///< k Jacobi steps of a step-bounded property (exact in floating point)
+  kUsedUniformisation = 1u << 7,     ///< CTMC transient analysis (a truncated Poisson sum: its error bound)
+  kUsedSteadyState = 1u << 8         ///< stationary distributions of BSCCs (GTH or LU)
 };
 
 /// Plain options with in-code defaults. No global state.
