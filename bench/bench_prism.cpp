@@ -229,8 +229,8 @@ void BM_CtmcTimeBoundedReachability(benchmark::State& state) {
   const fs::path model = fs::path(CAREPATH_SOURCE_DIR) / "tests/data/prism-tests/functionality/verify/ctmc_csl.sm";
   const auto source = mdp::prism::ModelSource::read(model);
   const auto built = mdp::prism::build(source, {});
-  const auto props = mdp::prism::PropertySource::parse(
-      "P=? [ F<=" + std::to_string(state.range(0)) + " !\"minimum\" ]", source, "-pctl");
+  const auto props = mdp::prism::PropertySource::parse("P=? [ F<=" + std::to_string(state.range(0)) + " !\"minimum\" ]",
+                                                       source, "-pctl");
   mdp::Solver solver;
   mdp::prism::PropertyResult r;
   for (auto _ : state) {

@@ -101,6 +101,7 @@ struct Benchmark {
   std::string constants;
   std::size_t states = 0, transitions = 0, choices = 0;
   std::vector<std::string> properties;
+  std::vector<std::string> precise;  ///< value_precise: PRISM -exact's value (or interval iteration at 1e-12)
 };
 
 // In-repo copies first; then the shared corpus up to kMaxStates (all of it with CAREPATH_LARGE_CORPUS=1).
@@ -128,6 +129,7 @@ std::vector<Benchmark> benchmarks() {
         b.choices = row.at("type") == "DTMC" ? b.states : std::stoul(row.at("choices"));
       }
       b.properties.push_back(row.at("property"));
+      b.precise.push_back(row.at("value_precise"));
     }
     for (auto& [name, b] : found) {
       if (b.source.empty()) continue;
@@ -192,7 +194,8 @@ TEST(PrismBenchmarkSources, CountsExportsAndValuesMatchPrismsExplicitExport) {
     expect_export_equal(built, b);
 
     const Model explicit_model = read_prism_explicit(find_prism_export(b.dir));
-    for (const auto& text : b.properties) {
+    for (std::size_t p = 0; p < b.properties.size(); ++p) {
+      const std::string& text = b.properties[p];
       std::ptrdiff_t k = -1;
       for (std::size_t i = 0; i < props.size(); ++i) {
         if (carepath::test::without_blanks(props.text(i)) == carepath::test::without_blanks(text))
@@ -208,6 +211,21 @@ TEST(PrismBenchmarkSources, CountsExportsAndValuesMatchPrismsExplicitExport) {
       } else {
         EXPECT_NEAR(ours.value, theirs.value, 1e-12 * std::max(1.0, std::abs(theirs.value))) << text;
         EXPECT_NEAR(full.value.real, theirs.value, 1e-12 * std::max(1.0, std::abs(theirs.value))) << text;
+      }
+      // Sound mode through the property language: within 1e-6 relative of PRISM's precise value, and the
+      // bounds contain it.
+      SolverOptions sound;
+      sound.sound = true;
+      const prism::PropertyResult bounded = props.check(static_cast<std::size_t>(k), built, {}, sound, solver);
+      const double precise = carepath::test::parse_value(b.precise[p]);
+      if (std::isinf(precise)) {
+        EXPECT_TRUE(std::isinf(bounded.value.real)) << text;
+      } else {
+        EXPECT_NEAR(bounded.value.real, precise, 1e-6 * std::max(1.0, std::abs(precise))) << text;
+        ASSERT_TRUE(bounded.solve.has_value()) << text;
+        EXPECT_EQ(bounded.guarantee, Guarantee::kSoundBounds) << text;
+        EXPECT_LE(bounded.solve->lower, precise * (1 + 1e-12) + 1e-300) << text;
+        EXPECT_GE(bounded.solve->upper, precise * (1 - 1e-12)) << text;
       }
     }
   }
