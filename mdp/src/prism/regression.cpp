@@ -14,7 +14,6 @@
 #include <cstdio>
 #include <fstream>
 #include <optional>
-#include <regex>
 #include <sstream>
 #include <stdexcept>
 
@@ -284,12 +283,43 @@ std::string trim(std::string s) {
 
 // Property.getExpectedResultString: the first RESULT whose constants all match; nullopt when none does
 // (or when the comment has none).
+// One RESULT specification: PRISM's pattern RESULT[ \t]*(\(([^)]+)\))?[ \t]*:[ \t]*([^ \t\n\r]+), matched by
+// hand (GCC 12 warns falsely inside std::regex in the sanitizer build).
+struct ResultSpecification {
+  std::string constants, value, text;
+};
+std::vector<ResultSpecification> result_specifications(const std::string& comment) {
+  std::vector<ResultSpecification> out;
+  auto blank = [](char c) { return c == ' ' || c == '\t'; };
+  for (std::size_t at = comment.find("RESULT"); at != std::string::npos; at = comment.find("RESULT", at + 1)) {
+    std::size_t i = at + 6;
+    while (i < comment.size() && blank(comment[i])) ++i;
+    ResultSpecification r;
+    if (i < comment.size() && comment[i] == '(') {
+      const std::size_t close = comment.find(')', i + 1);
+      if (close == std::string::npos || close == i + 1) continue;
+      r.constants = comment.substr(i + 1, close - i - 1);
+      i = close + 1;
+      while (i < comment.size() && blank(comment[i])) ++i;
+    }
+    if (i >= comment.size() || comment[i] != ':') continue;
+    ++i;
+    while (i < comment.size() && blank(comment[i])) ++i;
+    const std::size_t begin = i;
+    while (i < comment.size() && !blank(comment[i]) && comment[i] != '\n' && comment[i] != '\r') ++i;
+    if (i == begin) continue;
+    r.value = comment.substr(begin, i - begin);
+    r.text = comment.substr(at, i - at);
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
 std::optional<std::string> expected_result(const std::string& comment, const ConstantValues& constants, bool& any) {
-  static const std::regex kResult(R"(RESULT[ \t]*(\(([^\)]+)\))?[ \t]*:[ \t]*([^ \t\n\r]+))");
   any = false;
-  for (auto it = std::sregex_iterator(comment.begin(), comment.end(), kResult); it != std::sregex_iterator(); ++it) {
+  for (const auto& spec : result_specifications(comment)) {
     any = true;
-    const std::string list = (*it)[2].matched ? (*it)[2].str() : "";
+    const std::string& list = spec.constants;
     bool all = true;
     std::istringstream items(list);
     std::string item;
@@ -297,11 +327,11 @@ std::optional<std::string> expected_result(const std::string& comment, const Con
       item = trim(item);
       if (item.empty()) continue;
       const auto eq = item.find('=');
-      if (eq == std::string::npos) throw std::invalid_argument("badly formed RESULT specification " + it->str());
+      if (eq == std::string::npos) throw std::invalid_argument("badly formed RESULT specification " + spec.text);
       const auto c = constants.find(trim(item.substr(0, eq)));
       all = all && c != constants.end() && constant_matches(c->second, trim(item.substr(eq + 1)));
     }
-    if (all) return (*it)[3].str();
+    if (all) return spec.value;
   }
   return std::nullopt;
 }
@@ -339,12 +369,22 @@ std::optional<double> parse_double(const std::string& text) {
   if (text == "Infinity" || text == "+Infinity") return std::numeric_limits<double>::infinity();
   if (text == "-Infinity") return -std::numeric_limits<double>::infinity();
   if (text == "NaN") return std::numeric_limits<double>::quiet_NaN();
-  static const std::regex kFraction(R"((-?[0-9]+)/([0-9]+))");
-  std::smatch m;
-  if (std::regex_match(text, m, kFraction)) return std::stod(m[1].str()) / std::stod(m[2].str());
-  static const std::regex kNumber(R"([-+]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][-+]?[0-9]+)?)");
-  if (std::regex_match(text, kNumber)) return std::stod(text);
-  return std::nullopt;
+  auto digits = [](std::string_view s) {
+    return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
+  };
+  const auto slash = text.find('/');
+  if (slash != std::string::npos) {  // -?[0-9]+/[0-9]+
+    const std::string_view a = std::string_view(text).substr(0, slash), b = std::string_view(text).substr(slash + 1);
+    if (digits(a.substr(a.starts_with("-") ? 1 : 0)) && digits(b))
+      return std::stod(std::string(a)) / std::stod(std::string(b));
+    return std::nullopt;
+  }
+  // A decimal number: digits, one point, an exponent; all of the text.
+  if (text.empty() || text.find_first_not_of("+-0123456789.eE") != std::string::npos) return std::nullopt;
+  char* end = nullptr;
+  const double d = std::strtod(text.c_str(), &end);
+  if (end != text.c_str() + text.size()) return std::nullopt;
+  return d;
 }
 
 std::string java_like(double x) {
@@ -529,11 +569,12 @@ std::string compare_with_expected(const std::string& expected_text, const Value&
   const double got = value.real;
   const std::string got_text =
       range ? "[" + java_like(range->first) + "," + java_like(range->second) + "]" : java_like(got);
-  static const std::regex kInterval(R"(\[([^,]+),([^,]+)\])");
-  std::smatch m;
-  if (std::regex_match(expected, m, kInterval)) {
-    const auto lo = parse_double(trim(m[1].str()));
-    const auto hi = parse_double(trim(m[2].str()));
+  // [lo,hi]
+  if (expected.size() > 4 && expected.front() == '[' && expected.back() == ']' &&
+      std::count(expected.begin(), expected.end(), ',') == 1) {
+    const auto comma = expected.find(',');
+    const auto lo = parse_double(trim(expected.substr(1, comma - 1)));
+    const auto hi = parse_double(trim(expected.substr(comma + 1, expected.size() - comma - 2)));
     if (!lo || !hi) return "the RESULT " + expected + " is not an interval of numbers";
     const double a = range ? range->first : got, b = range ? range->second : got;
     const double slack_a = 1e-5 * std::abs(a) + 1e-12, slack_b = 1e-5 * std::abs(b) + 1e-12;
