@@ -303,6 +303,95 @@ ExactResult exact_reachability(const Model& m, const BitSet* avoid, const BitSet
   return result;
 }
 
+namespace {
+
+// Each choice's reward, from the structure as declared where known (exact sums of exact terms).
+std::vector<mpq_class> choice_rewards(const ExactModel& em, const RewardStructure& reward) {
+  const Model& m = em.m;
+  std::vector<mpq_class> out(m.choice_count(), 0);
+  const bool declared = !reward.state_reward.empty();
+  for (StateIndex s = 0; s < m.state_count(); ++s) {
+    for (std::uint32_t c = m.group_start()[s]; c < m.group_start()[s + 1]; ++c) {
+      if (!declared) {
+        out[c] = rational_of(reward.choice_reward[c]);
+        continue;
+      }
+      mpq_class r = rational_of(reward.state_reward[s]);
+      if (reward.transition_reward.size() == m.choice_count()) {
+        r += rational_of(reward.transition_reward[c]);  // an MDP's: one per choice
+      } else if (!reward.transition_reward.empty()) {
+        for (std::uint32_t j = m.row_start()[c]; j < m.row_start()[c + 1]; ++j)
+          r += em.probability[j] * rational_of(reward.transition_reward[j]);
+      }
+      out[c] = r;
+    }
+  }
+  return out;
+}
+
+// The attractor of the target over the allowed choices: each unknown state takes a choice that leads one
+// step closer (a proper policy: the target is reached with probability 1).
+std::vector<std::uint32_t> attractor_policy(const Model& m, const BitSet& target,
+                                            const std::vector<StateIndex>& unknown, const std::vector<bool>& allowed) {
+  std::vector<bool> assigned(m.state_count(), false);
+  target.for_each([&](std::size_t s) { assigned[s] = true; });
+  std::vector<std::uint32_t> policy(m.state_count(), 0);
+  for (bool progress = true; progress;) {
+    progress = false;
+    std::vector<std::pair<StateIndex, std::uint32_t>> layer;
+    for (const StateIndex s : unknown) {
+      if (assigned[s]) continue;
+      for (std::uint32_t c = m.group_start()[s]; c < m.group_start()[s + 1]; ++c) {
+        if (!allowed[c]) continue;
+        bool closer = false;
+        for (std::uint32_t j = m.row_start()[c]; j < m.row_start()[c + 1]; ++j)
+          closer = closer || assigned[m.columns()[j]];
+        if (closer) {
+          layer.emplace_back(s, c - m.group_start()[s]);
+          break;
+        }
+      }
+    }
+    for (const auto& [s, c] : layer) {
+      assigned[s] = true;
+      policy[s] = c;
+      progress = true;
+    }
+  }
+  return policy;
+}
+
+// Whether every unknown state reaches the target under the policy (using allowed choices only).
+bool is_proper(const Model& m, const BitSet& target, const std::vector<StateIndex>& unknown,
+               const std::vector<std::uint32_t>& policy, const std::vector<bool>& allowed) {
+  if (policy.size() != m.state_count()) return false;
+  std::vector<std::vector<StateIndex>> predecessors(m.state_count());
+  for (const StateIndex s : unknown) {
+    const std::uint32_t c = m.group_start()[s] + policy[s];
+    if (!allowed[c]) return false;
+    for (std::uint32_t j = m.row_start()[c]; j < m.row_start()[c + 1]; ++j) predecessors[m.columns()[j]].push_back(s);
+  }
+  std::vector<bool> reach(m.state_count(), false);
+  std::deque<StateIndex> queue;
+  target.for_each([&](std::size_t s) {
+    reach[s] = true;
+    queue.push_back(static_cast<StateIndex>(s));
+  });
+  while (!queue.empty()) {
+    const StateIndex t = queue.front();
+    queue.pop_front();
+    for (const StateIndex s : predecessors[t]) {
+      if (!reach[s]) {
+        reach[s] = true;
+        queue.push_back(s);
+      }
+    }
+  }
+  return std::all_of(unknown.begin(), unknown.end(), [&](StateIndex s) { return reach[s]; });
+}
+
+}  // namespace
+
 ExactResult exact_total_reward(const Model& m, const RewardStructure& reward, const BitSet& target, Objective objective,
                                const ExactOptions& options) {
   const std::size_t n = m.state_count();
@@ -317,27 +406,7 @@ ExactResult exact_total_reward(const Model& m, const RewardStructure& reward, co
     prob1a(m, nullptr, target, zero, finite, g);
   }
   ExactModel em(m);
-  // Each choice's reward, from the structure as declared where known (exact sums of exact terms).
-  std::vector<mpq_class> choice_reward(m.choice_count(), 0);
-  const bool declared = !reward.state_reward.empty();
-  for (StateIndex s = 0; s < n; ++s) {
-    for (std::uint32_t c = m.group_start()[s]; c < m.group_start()[s + 1]; ++c) {
-      if (!declared) {
-        choice_reward[c] = rational_of(reward.choice_reward[c]);
-        continue;
-      }
-      mpq_class r = rational_of(reward.state_reward[s]);
-      if (!reward.transition_reward.empty()) {
-        if (reward.transition_reward.size() == m.choice_count()) {
-          r += rational_of(reward.transition_reward[c]);
-        } else {
-          for (std::uint32_t j = m.row_start()[c]; j < m.row_start()[c + 1]; ++j)
-            r += em.probability[j] * rational_of(reward.transition_reward[j]);
-        }
-      }
-      choice_reward[c] = r;
-    }
-  }
+  std::vector<mpq_class> reward_of = choice_rewards(em, reward);
   // A policy of Rmin may only use choices that stay where the target is surely reachable.
   std::vector<bool> allowed(m.choice_count(), true);
   for (std::uint32_t c = 0; c < m.choice_count(); ++c) {
@@ -351,69 +420,11 @@ ExactResult exact_total_reward(const Model& m, const RewardStructure& reward, co
     if (finite.test(s) && !target.test(s)) unknown.push_back(s);
   }
   ExactResult result;
-  std::vector<std::uint32_t> policy = starting_policy(m, options);
   if (!unknown.empty()) {
-    // A proper start (every unknown state reaches the target with probability 1): the attractor of the
-    // target over allowed choices, each state taking a choice that leads one step closer.
-    std::vector<bool> assigned(n, false);
-    target.for_each([&](std::size_t s) { assigned[s] = true; });
-    bool progress = true;
-    std::vector<std::uint32_t> attractor(n, 0);
-    while (progress) {
-      progress = false;
-      std::vector<std::pair<StateIndex, std::uint32_t>> layer;
-      for (const StateIndex s : unknown) {
-        if (assigned[s]) continue;
-        for (std::uint32_t c = m.group_start()[s]; c < m.group_start()[s + 1]; ++c) {
-          if (!allowed[c]) continue;
-          bool closer = false;
-          for (std::uint32_t j = m.row_start()[c]; j < m.row_start()[c + 1]; ++j)
-            closer = closer || assigned[m.columns()[j]];
-          if (closer) {
-            layer.emplace_back(s, c - m.group_start()[s]);
-            break;
-          }
-        }
-      }
-      for (const auto& [s, c] : layer) {
-        assigned[s] = true;
-        attractor[s] = c;
-        progress = true;
-      }
-    }
-    // The given policy if it is proper and allowed, else the attractor's.
-    bool proper = options.initial_policy.size() == n;
-    for (const StateIndex s : unknown) proper = proper && allowed[m.group_start()[s] + policy[s]];
-    if (proper) {
-      // Proper when every unknown state reaches the target under it (a backward search).
-      std::vector<std::vector<StateIndex>> predecessors(n);
-      for (const StateIndex s : unknown) {
-        const std::uint32_t c = m.group_start()[s] + policy[s];
-        for (std::uint32_t j = m.row_start()[c]; j < m.row_start()[c + 1]; ++j)
-          predecessors[m.columns()[j]].push_back(s);
-      }
-      std::vector<bool> reach(n, false);
-      std::deque<StateIndex> queue;
-      target.for_each([&](std::size_t s) {
-        reach[s] = true;
-        queue.push_back(static_cast<StateIndex>(s));
-      });
-      while (!queue.empty()) {
-        const StateIndex t = queue.front();
-        queue.pop_front();
-        for (const StateIndex s : predecessors[t]) {
-          if (!reach[s]) {
-            reach[s] = true;
-            queue.push_back(s);
-          }
-        }
-      }
-      for (const StateIndex s : unknown) proper = proper && reach[s];
-    }
-    if (!proper) {
-      for (const StateIndex s : unknown) policy[s] = attractor[s];
-    }
-    PolicyIteration pi{em, options, objective, &choice_reward, objective == Objective::kMinimize ? &allowed : nullptr,
+    // The given policy if it is proper, else the attractor's.
+    std::vector<std::uint32_t> policy = options.initial_policy;
+    if (!is_proper(m, target, unknown, policy, allowed)) policy = attractor_policy(m, target, unknown, allowed);
+    PolicyIteration pi{em, options, objective, &reward_of, objective == Objective::kMinimize ? &allowed : nullptr,
                        x,  result};
     pi.run(unknown, std::move(policy));
   }

@@ -65,6 +65,29 @@ bool compare(double value, Relation relation, double bound) {
   return false;
 }
 
+// A state's reward rate: the state reward plus, per unit of time (CTMC) or per step (DTMC), its expected
+// transition reward.
+std::vector<double> rates_of(const BuiltModel& built, const RewardStructure& reward) {
+  const Model& m = built.model;
+  const std::size_t count = m.state_count();
+  std::vector<double> rate(count, 0.0);
+  if (built.type != ModelType::kCtmc) {
+    for (StateIndex s = 0; s < count; ++s) rate[s] = reward.choice_reward[m.group_start()[s]];
+    return rate;
+  }
+  const auto groups = m.group_start();
+  const auto rows = m.row_start();
+  for (StateIndex s = 0; s < count; ++s) {
+    double r = reward.state_reward.empty() ? 0.0 : reward.state_reward[s];
+    if (!reward.transition_reward.empty()) {
+      for (std::uint32_t j = rows[groups[s]]; j < rows[groups[s + 1]]; ++j)
+        r += m.rates()[j] * reward.transition_reward[j];
+    }
+    rate[s] = r;
+  }
+  return rate;
+}
+
 }  // namespace
 
 Checker::Checker(const PropertyFile& file, const BuiltModel& built, std::vector<Value> constants,
@@ -389,45 +412,89 @@ std::vector<double> Checker::probabilities(const OperatorNode& n, const Expressi
   fail(n.position, "not a path formula of P");
 }
 
-std::vector<double> Checker::rewards(const OperatorNode& n, const Expression& e, Objective objective, bool top) {
+// R[C]: total reward (see docs/semantics.md, "The property language").
+std::vector<double> Checker::total_rewards(const RewardStructure& reward_structure, Objective objective, bool top) {
   const Model& m = built_.model;
   const std::size_t count = m.state_count();
-  const bool continuous = built_.type == ModelType::kCtmc;
   const bool nondeterministic = built_.type == ModelType::kMdp;
-  const RewardStructure* reward = nullptr;
+  const RewardStructure* reward = &reward_structure;
+  auto reward_rates = [&]() { return rates_of(built_, *reward); };
+  Result r;
+  if (nondeterministic) {
+    // Rmin: stopping in an end component that earns nothing costs nothing more: R[F Z], Z their union.
+    // Rmax: infinite wherever an end component with a rewarding choice can be reached; elsewhere value
+    // iteration from 0 (zero-reward end components may be left for more).
+    const auto& reward_of = reward->choice_reward;
+    if (objective == Objective::kMinimize) {
+      BitSet stop(count);
+      std::vector<bool> free(m.choice_count());
+      for (std::uint32_t c = 0; c < m.choice_count(); ++c) free[c] = reward_of[c] == 0.0;
+      for (const auto& ec : maximal_end_components(m, free)) {
+        for (const StateIndex s : ec.states) stop.set(s);
+      }
+      solver_->total_reward(m, *reward, stop, objective, *options_, r);
+      record(r, top);
+      return r.values;
+    }
+    BitSet rewarding(count);
+    for (const auto& ec : maximal_end_components(m)) {
+      const bool earns =
+          std::any_of(ec.choices.begin(), ec.choices.end(), [&](std::uint32_t c) { return reward_of[c] > 0.0; });
+      if (earns) {
+        for (const StateIndex s : ec.states) rewarding.set(s);
+      }
+    }
+    BitSet infinite(count);
+    if (!rewarding.none()) {
+      BitSet cannot;
+      GraphScratch g;
+      prob0a(m, nullptr, rewarding, cannot, g);  // the states that cannot reach one
+      infinite = complement(cannot);
+    }
+    const IterationResult it = max_total_reward(m, *reward, infinite, *options_);
+    report_.iterations += it.iterations;
+    report_.methods |= kUsedGaussSeidel;
+    report_.guarantee = weaker(report_.guarantee, Guarantee::kEstimate);
+    if (!it.converged) report_.status = SolveStatus::kIterationCap;
+    return it.values;
+  }
+  // Total reward is finite exactly where the chain ends, almost surely, in BSCCs earning nothing:
+  // R[C] = R[F Z] with Z their union (infinite where Z is missed with positive probability).
+  const std::vector<double> rate = reward_rates();
+  BitSet zero(count);
+  for (const auto& b : bottom_sccs(m)) {
+    if (std::all_of(b.begin(), b.end(), [&](StateIndex s) { return rate[s] == 0.0; })) {
+      for (const StateIndex s : b) zero.set(s);
+    }
+  }
+  solver_->total_reward(m, *reward, zero, objective, *options_, r);
+  record(r, top);
+  return r.values;
+}
+
+const RewardStructure& Checker::reward_structure(const OperatorNode& n, const Expression& e) {
+  const Model& m = built_.model;
   if (n.reward_index != kNoOperand) {
     const std::int64_t k = constant(e.operands[static_cast<std::size_t>(n.reward_index)]).integer;
     if (k < 1 || static_cast<std::size_t>(k) > m.rewards().size())
       fail(n.position, "reward structure index " + std::to_string(k) + " is out of range (the model has " +
                            std::to_string(m.rewards().size()) + ")");
-    reward = &m.rewards()[static_cast<std::size_t>(k - 1)];
-  } else {
-    reward = m.reward(n.reward_name);
-    if (reward == nullptr) {
-      if (n.reward_name.empty()) fail(n.position, "the model has no reward structures");
-      fail(n.position, "reward structure \"" + n.reward_name + "\" is not defined");
-    }
+    return m.rewards()[static_cast<std::size_t>(k - 1)];
   }
-  // A state's reward rate: the state reward plus, per unit of time (CTMC) or per step (DTMC), its expected
-  // transition reward.
-  auto reward_rates = [&]() {
-    std::vector<double> rate(count, 0.0);
-    if (!continuous) {
-      for (StateIndex s = 0; s < count; ++s) rate[s] = reward->choice_reward[m.group_start()[s]];
-      return rate;
-    }
-    const auto groups = m.group_start();
-    const auto rows = m.row_start();
-    for (StateIndex s = 0; s < count; ++s) {
-      double r = reward->state_reward.empty() ? 0.0 : reward->state_reward[s];
-      if (!reward->transition_reward.empty()) {
-        for (std::uint32_t j = rows[groups[s]]; j < rows[groups[s + 1]]; ++j)
-          r += m.rates()[j] * reward->transition_reward[j];
-      }
-      rate[s] = r;
-    }
-    return rate;
-  };
+  const RewardStructure* reward = m.reward(n.reward_name);
+  if (reward == nullptr) {
+    if (n.reward_name.empty()) fail(n.position, "the model has no reward structures");
+    fail(n.position, "reward structure \"" + n.reward_name + "\" is not defined");
+  }
+  return *reward;
+}
+
+std::vector<double> Checker::rewards(const OperatorNode& n, const Expression& e, Objective objective, bool top) {
+  const Model& m = built_.model;
+  const bool continuous = built_.type == ModelType::kCtmc;
+  const bool nondeterministic = built_.type == ModelType::kMdp;
+  const RewardStructure* reward = &reward_structure(n, e);
+  auto reward_rates = [&]() { return rates_of(built_, *reward); };
   const Bounds bounds = bounds_of(n, e);
   Result r;
   switch (n.path) {
@@ -462,58 +529,8 @@ std::vector<double> Checker::rewards(const OperatorNode& n, const Expression& e,
       report_.guarantee = weaker(report_.guarantee, Guarantee::kEstimate);
       return tr.values;
     }
-    case PathKind::kTotal: {
-      if (nondeterministic) {
-        // Rmin: stopping in an end component that earns nothing costs nothing more: R[F Z], Z their union.
-        // Rmax: infinite wherever an end component with a rewarding choice can be reached; elsewhere value
-        // iteration from 0 (zero-reward end components may be left for more).
-        const auto& reward_of = reward->choice_reward;
-        if (objective == Objective::kMinimize) {
-          BitSet stop(count);
-          std::vector<bool> free(m.choice_count());
-          for (std::uint32_t c = 0; c < m.choice_count(); ++c) free[c] = reward_of[c] == 0.0;
-          for (const auto& ec : maximal_end_components(m, free)) {
-            for (const StateIndex s : ec.states) stop.set(s);
-          }
-          solver_->total_reward(m, *reward, stop, objective, *options_, r);
-          record(r, top);
-          return r.values;
-        }
-        BitSet rewarding(count);
-        for (const auto& ec : maximal_end_components(m)) {
-          const bool earns =
-              std::any_of(ec.choices.begin(), ec.choices.end(), [&](std::uint32_t c) { return reward_of[c] > 0.0; });
-          if (earns) {
-            for (const StateIndex s : ec.states) rewarding.set(s);
-          }
-        }
-        BitSet infinite(count);
-        if (!rewarding.none()) {
-          BitSet cannot;
-          GraphScratch g;
-          prob0a(m, nullptr, rewarding, cannot, g);  // the states that cannot reach one
-          infinite = complement(cannot);
-        }
-        const IterationResult it = max_total_reward(m, *reward, infinite, *options_);
-        report_.iterations += it.iterations;
-        report_.methods |= kUsedGaussSeidel;
-        report_.guarantee = weaker(report_.guarantee, Guarantee::kEstimate);
-        if (!it.converged) report_.status = SolveStatus::kIterationCap;
-        return it.values;
-      }
-      // Total reward is finite exactly where the chain ends, almost surely, in BSCCs earning nothing:
-      // R[C] = R[F Z] with Z their union (infinite where Z is missed with positive probability).
-      const std::vector<double> rate = reward_rates();
-      BitSet zero(count);
-      for (const auto& b : bottom_sccs(m)) {
-        if (std::all_of(b.begin(), b.end(), [&](StateIndex s) { return rate[s] == 0.0; })) {
-          for (const StateIndex s : b) zero.set(s);
-        }
-      }
-      solver_->total_reward(m, *reward, zero, objective, *options_, r);
-      record(r, top);
-      return r.values;
-    }
+    case PathKind::kTotal:
+      return total_rewards(*reward, objective, top);
     case PathKind::kLongRun: {
       if (nondeterministic)
         refuse(n.position, "long-run average rewards (R[S]) on MDPs are outside what carepath checks");
@@ -910,17 +927,7 @@ PropertyResult Checker::check_property_exact(const Expression& e) {
   Result r;
   const RewardStructure* structure = nullptr;
   if (reward) {
-    if (n.reward_index != kNoOperand) {
-      const std::int64_t k = constant(e.operands[static_cast<std::size_t>(n.reward_index)]).integer;
-      if (k < 1 || static_cast<std::size_t>(k) > m.rewards().size())
-        fail(n.position, "reward structure index " + std::to_string(k) + " is out of range");
-      structure = &m.rewards()[static_cast<std::size_t>(k - 1)];
-    } else {
-      structure = m.reward(n.reward_name);
-      if (structure == nullptr)
-        fail(n.position, n.reward_name.empty() ? std::string("the model has no reward structures")
-                                               : "reward structure \"" + n.reward_name + "\" is not defined");
-    }
+    structure = &reward_structure(n, e);
     solver_->total_reward(m, *structure, target, objective, floating, r);
   } else {
     solver_->reachability(m, not_phi ? &*not_phi : nullptr, target, objective, floating, r);

@@ -65,6 +65,8 @@ class Checker {
   std::vector<double> probabilities(const OperatorNode& n, const Expression& e, Objective objective, bool top);
   std::vector<double> until(const BitSet* phi, const BitSet& psi, const Bounds& bounds, Objective objective, bool top);
   std::vector<double> rewards(const OperatorNode& n, const Expression& e, Objective objective, bool top);
+  std::vector<double> total_rewards(const RewardStructure& reward, Objective objective, bool top);
+  const RewardStructure& reward_structure(const OperatorNode& n, const Expression& e);
   std::vector<double> steady_state(const OperatorNode& n, const Expression& e);
   BitSet path_quantifier(const OperatorNode& n, const Expression& e);
   Bounds bounds_of(const OperatorNode& n, const Expression& e);

@@ -643,200 +643,252 @@ using Clock = std::chrono::steady_clock;
 
 }  // namespace
 
-void run_regression_case(const RegressionCase& test, const RegressionOptions& options, Solver& solver,
-                         const std::function<void(RegressionRecord)>& emit) {
-  RegressionRecord base;
-  base.properties = test.properties.string();
-  base.switches = join(test.switches);
-  auto whole_run = [&](RegressionRecord::Status status, const std::string& why) {
-    const std::size_t n = std::max<std::size_t>(1, result_groups(read_file(test.properties)));
+namespace {
+
+// One run configuration: its sources and constants settings, then each model setting's build and each
+// property's checks, a record per RESULT.
+class CaseRun {
+ public:
+  CaseRun(const RegressionCase& test, const RegressionOptions& options, Solver& solver,
+          const std::function<void(RegressionRecord)>& emit)
+      : test_(test), options_(options), solver_(solver), emit_(emit) {
+    base_.properties = test.properties.string();
+    base_.switches = join(test.switches);
+  }
+
+  void run() {
+    if (!prepare()) return;
+    BuildOptions build_options;
+    build_options.max_states = options_.max_states;
+    build_options.threads = 1;
+    for (const auto& model_setting : model_settings_) {
+      Built b;
+      try {
+        b.model = build(*model_, model_setting, build_options);
+      } catch (const Unsupported& e) {
+        b.error = e.what();
+        b.unsupported = true;
+      } catch (const std::exception& e) {
+        b.error = e.what();
+      }
+      for (const std::size_t i : selected_) {
+        for (const auto& property_setting : property_settings_) check(i, b, model_setting, property_setting);
+      }
+    }
+  }
+
+ private:
+  struct Built {
+    std::optional<BuiltModel> model;
+    std::string error;
+    bool unsupported = false;
+  };
+
+  // The whole run skipped or failed, once per property of the file that carries a RESULT.
+  void whole_run(RegressionRecord::Status status, const std::string& why) {
+    const std::size_t n = std::max<std::size_t>(1, result_groups(read_file(test_.properties)));
     for (std::size_t k = 0; k < n; ++k) {
-      RegressionRecord r = base;
+      RegressionRecord r = base_;
       r.status = status;
       r.reason = why;
       r.property = n > 1 ? "(" + std::to_string(k + 1) + " of " + std::to_string(n) + " properties)" : "(the file)";
-      emit(std::move(r));
+      emit_(std::move(r));
     }
-  };
-  RunConfiguration config;
-  try {
-    config = configure(test.switches, options);
-  } catch (const std::exception& e) {
-    whole_run(RegressionRecord::Status::kFail, std::string("bad switches: ") + e.what());
-    return;
   }
-  if (!config.skip.empty()) {
-    whole_run(RegressionRecord::Status::kSkip, config.skip);
-    return;
-  }
-  std::optional<ModelSource> model;
-  std::optional<PropertySource> properties;
-  try {
-    model = ModelSource::read(test.model);
-    if (config.model_type) model = model->as_type(*config.model_type);
-    properties = PropertySource::read(test.properties, *model);
-  } catch (const Unsupported& e) {
-    whole_run(RegressionRecord::Status::kSkip, e.what());
-    return;
-  } catch (const std::exception& e) {
-    whole_run(RegressionRecord::Status::kFail, e.what());
-    return;
-  }
-  std::vector<std::size_t> selected;
-  if (config.selection.empty()) {
-    for (std::size_t i = 0; i < properties->size(); ++i) selected.push_back(i);
-  }
-  for (const auto& name : config.selection) {
-    const std::ptrdiff_t i = properties->find(name);
-    if (i < 0) {
-      whole_run(RegressionRecord::Status::kFail, "-prop " + name + ": no such property");
-      return;
+
+  // Switches, sources, the properties selected and the constants' settings; false when the run ends here.
+  bool prepare() {
+    try {
+      config_ = configure(test_.switches, options_);
+    } catch (const std::exception& e) {
+      whole_run(RegressionRecord::Status::kFail, std::string("bad switches: ") + e.what());
+      return false;
     }
-    selected.push_back(static_cast<std::size_t>(i));
+    if (!config_.skip.empty()) {
+      whole_run(RegressionRecord::Status::kSkip, config_.skip);
+      return false;
+    }
+    try {
+      model_ = ModelSource::read(test_.model);
+      if (config_.model_type) model_ = model_->as_type(*config_.model_type);
+      properties_ = PropertySource::read(test_.properties, *model_);
+    } catch (const Unsupported& e) {
+      whole_run(RegressionRecord::Status::kSkip, e.what());
+      return false;
+    } catch (const std::exception& e) {
+      whole_run(RegressionRecord::Status::kFail, e.what());
+      return false;
+    }
+    if (config_.selection.empty()) {
+      for (std::size_t i = 0; i < properties_->size(); ++i) selected_.push_back(i);
+    }
+    for (const auto& name : config_.selection) {
+      const std::ptrdiff_t i = properties_->find(name);
+      if (i < 0) {
+        whole_run(RegressionRecord::Status::kFail, "-prop " + name + ": no such property");
+        return false;
+      }
+      selected_.push_back(static_cast<std::size_t>(i));
+    }
+    try {
+      settings();
+    } catch (const std::exception& e) {
+      whole_run(RegressionRecord::Status::kFail, e.what());
+      return false;
+    }
+    return true;
   }
-  std::vector<ConstantValues> model_settings, property_settings;
-  try {
+
+  void settings() {
     std::vector<ConstantSetting> for_model, for_properties;
-    for (const auto& s : config.constants) {
+    for (const auto& s : config_.constants) {
       bool in_model = false;
-      for (const auto& u : model->undefined_constants()) in_model = in_model || u.name == s.name;
+      for (const auto& u : model_->undefined_constants()) in_model = in_model || u.name == s.name;
       (in_model ? for_model : for_properties).push_back(s);
     }
-    model_settings = expand_constant_settings(for_model, model->undefined_constants());
-    if (config.exact) {
+    model_settings_ = expand_constant_settings(for_model, model_->undefined_constants());
+    if (config_.exact) {
       // PRISM -exact steps a range in rationals (0.1:0.1:0.9 gives 3/10, not 0.1+0.1+0.1): the values as the
       // decimals they stand for.
-      for (auto& setting : model_settings) {
+      for (auto& setting : model_settings_) {
         for (auto& [name, v] : setting) {
-          if (v.type == ValueType::kDouble) {
-            char buffer[64];
-            std::snprintf(buffer, sizeof buffer, "%.15g", v.real);
-            v.real = std::strtod(buffer, nullptr);
-          }
+          if (v.type != ValueType::kDouble) continue;
+          char buffer[64];
+          std::snprintf(buffer, sizeof buffer, "%.15g", v.real);
+          v.real = std::strtod(buffer, nullptr);
         }
       }
     }
     // Only the constants given must have values: a property reading one left open fails alone (PRISM's rule).
     std::vector<UndefinedConstant> given;
-    for (const auto& u : properties->undefined_constants()) {
+    for (const auto& u : properties_->undefined_constants()) {
       for (const auto& s : for_properties) {
         if (s.name == u.name) given.push_back(u);
       }
     }
-    property_settings = expand_constant_settings(for_properties, given, true);
-  } catch (const std::exception& e) {
-    whole_run(RegressionRecord::Status::kFail, e.what());
-    return;
+    property_settings_ = expand_constant_settings(for_properties, given, true);
   }
-  BuildOptions build_options;
-  build_options.max_states = options.max_states;
-  build_options.threads = 1;
-  for (const auto& model_setting : model_settings) {
-    std::optional<BuiltModel> built;
-    std::string build_error;
-    bool build_unsupported = false;
+
+  // Every constant a RESULT may name: the model's, the properties file's (defined or given).
+  ConstantValues all_constants(const Built& b, const ConstantValues& model_setting,
+                               const ConstantValues& property_setting) const {
+    ConstantValues all = model_setting;
+    for (const auto& [k, v] : property_setting) all[k] = v;
+    if (!b.model) return all;
+    for (const auto& [k, v] : b.model->constants) all.emplace(k, v);
     try {
-      built = build(*model, model_setting, build_options);
-    } catch (const Unsupported& e) {
-      build_error = e.what();
-      build_unsupported = true;
-    } catch (const std::exception& e) {
-      build_error = e.what();
+      for (const auto& [k, v] : properties_->constant_values(*b.model, property_setting)) all.emplace(k, v);
+    } catch (const std::exception&) {
+      // a fault in a constant's definition: the check reports it
     }
-    for (const std::size_t i : selected) {
-      for (const auto& property_setting : property_settings) {
-        ConstantValues all = model_setting;
-        for (const auto& [k, v] : property_setting) all[k] = v;
-        if (built) {
-          for (const auto& [k, v] : built->constants) all.emplace(k, v);
-          try {
-            for (const auto& [k, v] : properties->constant_values(*built, property_setting)) all.emplace(k, v);
-          } catch (const std::exception&) {
-            // a fault in a constant's definition: the check below reports it
-          }
-        }
-        bool any = false;
-        std::optional<std::string> expected;
-        std::string bad_specification;
-        try {
-          expected = expected_result(properties->comment(i), all, any);
-        } catch (const std::exception& e) {
-          any = true;
-          bad_specification = e.what();
-        }
-        if (!any) continue;  // not a test
-        RegressionRecord r = base;
-        r.line = properties->lines(i).first;
-        r.property = properties->text(i);
-        r.constants = describe(all);
-        if (!bad_specification.empty()) {
-          r.status = RegressionRecord::Status::kFail;
-          r.reason = bad_specification;
-          emit(std::move(r));
-          continue;
-        }
-        if (!expected) {
-          r.status = RegressionRecord::Status::kFail;
-          r.reason = "no RESULT specification for these constants (" + r.constants + ")";
-          emit(std::move(r));
-          continue;
-        }
-        r.expected = *expected;
-        const auto t0 = Clock::now();
-        std::string error;
-        bool unsupported = false;
-        std::optional<PropertyResult> result;
-        if (!properties->refusal(i).empty()) {
-          error = properties->refusal(i);
-          unsupported = true;
-        } else if (!built) {
-          error = build_error;
-          unsupported = build_unsupported;
-        } else {
-          try {
-            result = config.exact ? properties->check_exact(i, *built, property_setting, config.solver, solver)
-                                  : properties->check(i, *built, property_setting, config.solver, solver);
-          } catch (const Unsupported& e) {
-            error = e.what();
-            unsupported = true;
-          } catch (const std::exception& e) {
-            error = e.what();
-          }
-        }
-        r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-        if (unsupported) {
-          r.status = RegressionRecord::Status::kSkip;
-          r.reason = error;
-        } else if (!result) {
-          r.got = "error: " + error;
-          if (error_matches(*expected, error)) {
-            r.status = RegressionRecord::Status::kPass;
-          } else {
-            r.status = RegressionRecord::Status::kFail;
-            r.reason = expected->rfind("Error", 0) == 0 ? "the error does not name " + expected->substr(6)
-                                                        : "unexpected error";
-          }
-        } else {
-          r.got = result->exact   ? *result->exact
-                  : result->range ? "[" + java_like(result->range->first) + "," + java_like(result->range->second) + "]"
-                                  : (result->value.type == ValueType::kDouble ? java_like(result->value.real)
-                                                                              : result->value.to_string());
-          if (*expected == "?") {
-            r.status = RegressionRecord::Status::kPass;
-            r.reason = "RESULT ?: run, nothing compared";
-          } else if (expected->rfind("Error", 0) == 0) {
-            r.status = RegressionRecord::Status::kFail;
-            r.reason = "expected an error";
-          } else {
-            r.reason = result->exact ? compare_exact(*expected, *result->exact, all)
-                                     : compare_with_expected(*expected, result->value, result->range, all);
-            r.status = r.reason.empty() ? RegressionRecord::Status::kPass : RegressionRecord::Status::kFail;
-          }
-        }
-        emit(std::move(r));
+    return all;
+  }
+
+  void check(std::size_t i, const Built& b, const ConstantValues& model_setting,
+             const ConstantValues& property_setting) {
+    const ConstantValues all = all_constants(b, model_setting, property_setting);
+    bool any = false;
+    std::optional<std::string> expected;
+    std::string bad_specification;
+    try {
+      expected = expected_result(properties_->comment(i), all, any);
+    } catch (const std::exception& e) {
+      any = true;
+      bad_specification = e.what();
+    }
+    if (!any) return;  // not a test
+    RegressionRecord r = base_;
+    r.line = properties_->lines(i).first;
+    r.property = properties_->text(i);
+    r.constants = describe(all);
+    if (!bad_specification.empty() || !expected) {
+      r.status = RegressionRecord::Status::kFail;
+      r.reason = !bad_specification.empty() ? bad_specification
+                                            : "no RESULT specification for these constants (" + r.constants + ")";
+      emit_(std::move(r));
+      return;
+    }
+    r.expected = *expected;
+    const auto t0 = Clock::now();
+    std::string error;
+    bool unsupported = false;
+    std::optional<PropertyResult> result;
+    if (!properties_->refusal(i).empty()) {
+      error = properties_->refusal(i);
+      unsupported = true;
+    } else if (!b.model) {
+      error = b.error;
+      unsupported = b.unsupported;
+    } else {
+      try {
+        result = config_.exact ? properties_->check_exact(i, *b.model, property_setting, config_.solver, solver_)
+                               : properties_->check(i, *b.model, property_setting, config_.solver, solver_);
+      } catch (const Unsupported& e) {
+        error = e.what();
+        unsupported = true;
+      } catch (const std::exception& e) {
+        error = e.what();
       }
     }
+    r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    judge(r, result, error, unsupported, all);
+    emit_(std::move(r));
   }
+
+  // The record's status: skipped, the error expected (or not), or the value compared.
+  static void judge(RegressionRecord& r, const std::optional<PropertyResult>& result, const std::string& error,
+                    bool unsupported, const ConstantValues& all) {
+    const std::string& expected = r.expected;
+    if (unsupported) {
+      r.status = RegressionRecord::Status::kSkip;
+      r.reason = error;
+      return;
+    }
+    if (!result) {
+      r.got = "error: " + error;
+      const bool matches = error_matches(expected, error);
+      r.status = matches ? RegressionRecord::Status::kPass : RegressionRecord::Status::kFail;
+      if (!matches)
+        r.reason =
+            expected.rfind("Error", 0) == 0 ? "the error does not name " + expected.substr(6) : "unexpected error";
+      return;
+    }
+    r.got = result->exact   ? *result->exact
+            : result->range ? "[" + java_like(result->range->first) + "," + java_like(result->range->second) + "]"
+                            : (result->value.type == ValueType::kDouble ? java_like(result->value.real)
+                                                                        : result->value.to_string());
+    if (expected == "?") {
+      r.status = RegressionRecord::Status::kPass;
+      r.reason = "RESULT ?: run, nothing compared";
+      return;
+    }
+    if (expected.rfind("Error", 0) == 0) {
+      r.status = RegressionRecord::Status::kFail;
+      r.reason = "expected an error";
+      return;
+    }
+    r.reason = result->exact ? compare_exact(expected, *result->exact, all)
+                             : compare_with_expected(expected, result->value, result->range, all);
+    r.status = r.reason.empty() ? RegressionRecord::Status::kPass : RegressionRecord::Status::kFail;
+  }
+
+  const RegressionCase& test_;
+  const RegressionOptions& options_;
+  Solver& solver_;
+  const std::function<void(RegressionRecord)>& emit_;
+  RegressionRecord base_;
+  RunConfiguration config_;
+  std::optional<ModelSource> model_;
+  std::optional<PropertySource> properties_;
+  std::vector<std::size_t> selected_;
+  std::vector<ConstantValues> model_settings_, property_settings_;
+};
+
+}  // namespace
+
+void run_regression_case(const RegressionCase& test, const RegressionOptions& options, Solver& solver,
+                         const std::function<void(RegressionRecord)>& emit) {
+  CaseRun(test, options, solver, emit).run();
 }
 
 }  // namespace carepath::mdp::prism
