@@ -116,6 +116,22 @@ struct RationalSystem {
   }
 };
 
+// Marks, in `reach`, every state with a path to one already marked along `predecessors` (breadth first
+// from `queue`, which holds the marked states to start from).
+void backward_closure(const std::vector<std::vector<StateIndex>>& predecessors, std::deque<StateIndex>& queue,
+                      std::vector<bool>& reach) {
+  while (!queue.empty()) {
+    const StateIndex t = queue.front();
+    queue.pop_front();
+    for (const StateIndex s : predecessors[t]) {
+      if (!reach[s]) {
+        reach[s] = true;
+        queue.push_back(s);
+      }
+    }
+  }
+}
+
 struct ExactModel {
   const Model& m;
   std::vector<mpq_class> probability;  // per transition
@@ -179,16 +195,7 @@ struct PolicyIteration {
         }
       }
     }
-    while (!queue.empty()) {
-      const StateIndex t = queue.front();
-      queue.pop_front();
-      for (const StateIndex s : predecessors[t]) {
-        if (!reach[s]) {
-          reach[s] = true;
-          queue.push_back(s);
-        }
-      }
-    }
+    backward_closure(predecessors, queue, reach);
     return reach;
   }
 
@@ -377,16 +384,7 @@ bool is_proper(const Model& m, const BitSet& target, const std::vector<StateInde
     reach[s] = true;
     queue.push_back(static_cast<StateIndex>(s));
   });
-  while (!queue.empty()) {
-    const StateIndex t = queue.front();
-    queue.pop_front();
-    for (const StateIndex s : predecessors[t]) {
-      if (!reach[s]) {
-        reach[s] = true;
-        queue.push_back(s);
-      }
-    }
-  }
+  backward_closure(predecessors, queue, reach);
   return std::all_of(unknown.begin(), unknown.end(), [&](StateIndex s) { return reach[s]; });
 }
 

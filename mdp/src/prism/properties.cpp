@@ -415,28 +415,33 @@ Property PropertySource::instantiate(std::size_t i, const BuiltModel& built, con
   return out;
 }
 
-PropertyResult PropertySource::check(std::size_t i, const BuiltModel& built, const ConstantValues& constants,
-                                     const SolverOptions& options, Solver& solver) const {
-  const detail::PropertyFile& f = *file_;
+namespace {
+
+// Property i's checker: refused properties refused, constants without values refused where read.
+std::pair<const detail::Expression*, detail::Checker> checker_for(const detail::PropertyFile& f, std::size_t i,
+                                                                  const BuiltModel& built,
+                                                                  const ConstantValues& constants,
+                                                                  const SolverOptions& options, Solver& solver) {
   const detail::ParsedProperty& p = f.properties.at(i);
   if (!p.refused.empty()) throw Unsupported(f.name, p.position.line, p.position.column, p.refused);
   std::vector<bool> missing;
   auto values = detail::all_constants(f, built, constants, &missing);
   detail::require_constants(f, p.expression, missing);
-  detail::Checker checker(f, built, std::move(values), &options, &solver);
-  return checker.check_property(p.expression);
+  return {&p.expression, detail::Checker(f, built, std::move(values), &options, &solver)};
+}
+
+}  // namespace
+
+PropertyResult PropertySource::check(std::size_t i, const BuiltModel& built, const ConstantValues& constants,
+                                     const SolverOptions& options, Solver& solver) const {
+  auto [expression, checker] = checker_for(*file_, i, built, constants, options, solver);
+  return checker.check_property(*expression);
 }
 
 PropertyResult PropertySource::check_exact(std::size_t i, const BuiltModel& built, const ConstantValues& constants,
                                            const SolverOptions& options, Solver& solver) const {
-  const detail::PropertyFile& f = *file_;
-  const detail::ParsedProperty& p = f.properties.at(i);
-  if (!p.refused.empty()) throw Unsupported(f.name, p.position.line, p.position.column, p.refused);
-  std::vector<bool> missing;
-  auto values = detail::all_constants(f, built, constants, &missing);
-  detail::require_constants(f, p.expression, missing);
-  detail::Checker checker(f, built, std::move(values), &options, &solver);
-  return checker.check_property_exact(p.expression);
+  auto [expression, checker] = checker_for(*file_, i, built, constants, options, solver);
+  return checker.check_property_exact(*expression);
 }
 
 std::pair<std::uint32_t, std::uint32_t> PropertySource::lines(std::size_t i) const {
