@@ -72,3 +72,30 @@ TEST(ExactArithmetic, EveryYorkValueIsPrismExactsFraction) {
   }
   EXPECT_EQ(checked, 230u);
 }
+
+TEST(ExactArithmetic, TheInRepoCaseStudiesArePrismExactsFractions) {
+  // consensus, brp, leader, csma: up to 1,038 states; PRISM -exact's value_exact_rational for each property.
+  const fs::path root = fs::path(CAREPATH_SOURCE_DIR) / "tests/data/benchmarks";
+  Solver solver;
+  std::size_t checked = 0;
+  for (const auto& row : carepath::test::read_csv((root / "results.csv").string())) {
+    const std::string& name = row.at("benchmark");
+    SCOPED_TRACE(name + ": " + row.at("property"));
+    fs::path source;
+    for (const char* ext : {".nm", ".pm", ".sm"}) {
+      if (fs::exists(root / name / (name + ext))) source = root / name / (name + ext);
+    }
+    ASSERT_FALSE(source.empty());
+    const auto model = prism::ModelSource::read(source);
+    const auto settings = prism::expand_constant_settings(prism::parse_constant_settings(row.at("constants")),
+                                                          model.undefined_constants(), true);
+    const auto built = prism::build(model, settings.front());
+    auto props = prism::PropertySource::read(root / name / (name + ".props"), model);
+    props.add(row.at("property"));
+    const auto r = props.check_exact(props.size() - 1, built, {}, {}, solver);
+    ASSERT_TRUE(r.exact.has_value());
+    EXPECT_EQ(*r.exact, row.at("value_exact_rational"));
+    ++checked;
+  }
+  EXPECT_EQ(checked, 17u);
+}
