@@ -182,6 +182,7 @@ int run_check_prism(const CheckOptions& o) {
         }
         if (outcome.range) j["range"] = {json_number(outcome.range->first), json_number(outcome.range->second)};
         if (outcome.error_bound > 0) j["truncation_error_bound"] = outcome.error_bound;
+        if (!outcome.printed.empty()) j["printed"] = outcome.printed;
         j["model"] = model_json;
         j["times"] = {{"parse", sources.parse_seconds},
                       {"build", st.build_seconds},
@@ -189,7 +190,9 @@ int run_check_prism(const CheckOptions& o) {
                       {"solve", r.solve_seconds},
                       {"sweeps", r.sweep_seconds}};
         rows.push_back(j);
-      } else if (outcome.exact) {
+        continue;
+      }
+      if (outcome.exact) {
         fmt::print("{}\n  value {}  (exact rational, about {}; {} policy-iteration rounds)\n", shown, *outcome.exact,
                    value_text(r.value), outcome.exact_policy_rounds);
       } else if (outcome.value.type != mdp::prism::ValueType::kDouble) {
@@ -213,6 +216,7 @@ int run_check_prism(const CheckOptions& o) {
           fmt::print("  parse {:.3f} s, build {:.3f} s, check {:.6f} s\n", sources.parse_seconds, st.build_seconds,
                      c.check_seconds);
       }
+      for (const auto& line : outcome.printed) fmt::print("  {}\n", line);  // filter(print, ...): state:value
     }
     if (o.json && sources.selected.empty()) {
       nlohmann::ordered_json j;
