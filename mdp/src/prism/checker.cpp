@@ -198,13 +198,7 @@ StateValues Checker::elementwise(const Expression& e) {
   std::vector<StateValues> operands;
   operands.reserve(e.operands.size());
   for (const auto& o : e.operands) operands.push_back(values(o));
-  Expression node;
-  node.kind = e.kind;
-  node.op = e.op;
-  node.function = e.function;
-  node.type = e.type;
-  node.name = e.name;
-  node.position = e.position;
+  Expression node = node_without_operands(e);
   for (const auto& o : e.operands) node.operands.push_back(Expression::literal(Value{}, o.position));
   const std::size_t n = built_.model.state_count();
   StateValues out;

@@ -55,6 +55,9 @@ bool fold(Expression& e, std::span<const Value> constants, EvaluationError& erro
 /// operand is false, the branch a constant condition does not take).
 bool folded_copy(const Expression& e, std::span<const Value> constants, Expression& out, EvaluationError& error);
 
+/// A copy of the node itself (kind, operator, type, value, name, index, place, depth), without its operands.
+[[nodiscard]] Expression node_without_operands(const Expression& e);
+
 /// Calls f on every node (pre-order).
 void visit(const Expression& e, const std::function<void(const Expression&)>& f);
 void visit_mutable(Expression& e, const std::function<void(Expression&)>& f);

@@ -356,6 +356,20 @@ Value constant_value(const std::string& file, const std::string& name, ValueType
   return cast_to(v, type);
 }
 
+Expression node_without_operands(const Expression& e) {
+  Expression node;
+  node.kind = e.kind;
+  node.op = e.op;
+  node.function = e.function;
+  node.type = e.type;
+  node.value = e.value;
+  node.name = e.name;
+  node.variable = e.variable;
+  node.position = e.position;
+  node.depth = e.depth;
+  return node;
+}
+
 bool folded_copy(const Expression& e, std::span<const Value> constants, Expression& out, EvaluationError& error) {
   switch (e.kind) {
     case ExprKind::kLiteral:
@@ -411,16 +425,7 @@ bool folded_copy(const Expression& e, std::span<const Value> constants, Expressi
       break;
   }
   // The rest: fold the operands, then the node (as fold() does).
-  Expression result;
-  result.kind = e.kind;
-  result.op = e.op;
-  result.function = e.function;
-  result.type = e.type;
-  result.value = e.value;
-  result.name = e.name;
-  result.variable = e.variable;
-  result.position = e.position;
-  result.depth = e.depth;
+  Expression result = node_without_operands(e);
   result.operands.reserve(e.operands.size());
   for (const auto& o : e.operands) {
     Expression f;

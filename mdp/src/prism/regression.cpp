@@ -9,6 +9,7 @@
 #include "parser.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -387,13 +388,13 @@ std::optional<double> parse_double(const std::string& text) {
   return d;
 }
 
+// A result as the records show it: the shortest digits that read back (0.2, not 0.20000000000000001).
 std::string java_like(double x) {
   if (std::isnan(x)) return "NaN";
   if (std::isinf(x)) return x > 0 ? "Infinity" : "-Infinity";
-  std::ostringstream s;
-  s.precision(17);
-  s << x;
-  return s.str();
+  char buffer[64];
+  const auto r = std::to_chars(buffer, buffer + sizeof buffer, x);
+  return std::string(buffer, r.ptr);
 }
 
 // ResultTesting's default accuracy: 1e-5 relative, plus 1e-12 for floating-point error.
