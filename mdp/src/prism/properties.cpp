@@ -362,7 +362,7 @@ Property PropertySource::instantiate(std::size_t i, const BuiltModel& built, con
     throw LanguageError(f.name, p.position.line, p.position.column,
                         "this property is not one P or R operator of F or U; check it with PropertySource::check");
   };
-  if (!p.refused.empty()) throw Unsupported(f.name, p.position.line, p.position.column, p.refused);
+  if (!p.refused.empty()) throw Unsupported(f.name, p.refused_at.line, p.refused_at.column, p.refused);
   const detail::Expression& e = p.expression;
   if (e.kind != detail::ExprKind::kOperator) return refuse();
   const detail::OperatorNode& n = f.operators.at(static_cast<std::size_t>(e.variable));
@@ -423,7 +423,7 @@ std::pair<const detail::Expression*, detail::Checker> checker_for(const detail::
                                                                   const ConstantValues& constants,
                                                                   const SolverOptions& options, Solver& solver) {
   const detail::ParsedProperty& p = f.properties.at(i);
-  if (!p.refused.empty()) throw Unsupported(f.name, p.position.line, p.position.column, p.refused);
+  if (!p.refused.empty()) throw Unsupported(f.name, p.refused_at.line, p.refused_at.column, p.refused);
   std::vector<bool> missing;
   auto values = detail::all_constants(f, built, constants, &missing);
   detail::require_constants(f, p.expression, missing);

@@ -92,6 +92,7 @@ struct ParsedProperty {
   std::uint32_t after_line = 0;  ///< the line where the item before it ended: its comment lies in between
   std::string comment;           ///< the text between that item and this property (its comments)
   std::string refused;           ///< a construct carepath does not check (Unsupported's message); no expression
+  Position refused_at;           ///< where the construct is
 };
 
 struct PropertyFile {

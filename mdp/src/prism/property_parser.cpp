@@ -87,6 +87,7 @@ class PropertyParser {
         p.position = pending_position_;
         p.name = pending_name_;
         p.refused = e.problem();
+        p.refused_at = Position{e.line(), e.column()};
         p.comment = pending_comment_;
         const char* begin = pending_begin_;
         skip_property(begin);
