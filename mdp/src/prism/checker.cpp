@@ -402,7 +402,6 @@ std::vector<double> Checker::probabilities(const OperatorNode& n, const Expressi
     default:
       break;
   }
-  (void)count;
   fail(n.position, "not a path formula of P");
 }
 
@@ -557,6 +556,8 @@ namespace {
 
 // CTL over the model's graph (a transition of positive probability or rate is an edge): the sets of
 // PRISM's NonProbModelChecker, from E [X], E [U] (bounded or not) and E [G] (bounded or not).
+// Its predecessor lists keep one entry per transition (not the model's distinct sources): E [G]'s counters
+// count a state's transitions into the set, and each removal must take back one per transition.
 class Ctl {
  public:
   explicit Ctl(const Model& m) : m_(m), n_(m.state_count()), pred_start_(n_ + 1, 0) {
