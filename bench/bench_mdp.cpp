@@ -338,6 +338,16 @@ void register_corpus() {
     }
     const CorpusModel* model = c.get();
     corpus().push_back(std::move(c));
+    // Reading the export alone (its .tra and .lab, plain or .gz): MB/s of the files as stored.
+    std::uintmax_t bytes = fs::file_size(files.tra) + (files.lab.empty() ? 0 : fs::file_size(files.lab));
+    benchmark::RegisterBenchmark(("BM_ReadCorpus/" + name).c_str(), [files, bytes](benchmark::State& s) {
+      mdp::PrismExplicitFiles tra_lab;
+      tra_lab.tra = files.tra;
+      tra_lab.lab = files.lab;
+      for (auto _ : s) benchmark::DoNotOptimize(mdp::read_prism_explicit(tra_lab));
+      s.SetBytesProcessed(static_cast<std::int64_t>(bytes) * static_cast<std::int64_t>(s.iterations()));
+      s.SetLabel(files.tra.extension() == ".gz" ? "gzip" : "plain");
+    })->Unit(benchmark::kMillisecond);
     for (bool sound : {false, true}) {
       benchmark::RegisterBenchmark(("BM_BenchmarkCorpus/" + name + (sound ? "/sound" : "/default")).c_str(),
                                    [model, sound](benchmark::State& s) { run_corpus(s, model, sound); })

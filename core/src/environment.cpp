@@ -144,6 +144,10 @@ RiskLevelId EnvironmentBuilder::add_risk_level_from_success(std::string name, do
 
 EnvironmentBuilder& EnvironmentBuilder::add_node(NodeId id, std::optional<Position> position, std::string label) {
   if (id == kFailureNode) throw problem("node id 0 is reserved for the failure state; ids start at 1");
+  if (id > kMaxNodeId) {
+    throw problem("node id " + std::to_string(id) + " is larger than the most nodes an environment may have (" +
+                  std::to_string(kMaxNodeId) + ")");
+  }
   if (!env_.edges_.empty()) throw problem("add all nodes before the first edge");
   if (position && (!std::isfinite(position->x) || !std::isfinite(position->y))) {
     throw problem("position of node " + std::to_string(id) + " is not finite");

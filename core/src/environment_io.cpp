@@ -224,6 +224,12 @@ LoadedEnvironment parse_environment(std::string_view json_text, const std::strin
     const std::string p = "/nodes/" + std::to_string(i);
     const json& node = r.object_at(nodes[i], p);
     const NodeId id = r.node_id_at(r.member(node, p, "id"), p + "/id");
+    // Ids are contiguous from 1: one above the node count is an error before anything is sized by it (a
+    // node 100000000 in a two-node file took 5.5 GB before this check moved here).
+    if (id > nodes.size()) {
+      r.fail(p + "/id", "node ids are not contiguous from 1: id " + std::to_string(id) + " exceeds the node count " +
+                            std::to_string(nodes.size()));
+    }
     std::optional<Position> position;
     const bool has_x = node.contains("x"), has_y = node.contains("y");
     if (has_x != has_y) r.fail(p, "a position needs both 'x' and 'y'");
@@ -232,17 +238,6 @@ LoadedEnvironment parse_environment(std::string_view json_text, const std::strin
     if (auto it = node.find("label"); it != node.end()) label = r.string_at(*it, p + "/label");
     r.at(p + "/id", [&] { builder.add_node(id, position, std::move(label)); });
   }
-  // Contiguity is a property of the whole list; check it before edges refer to the nodes.
-  {
-    for (std::size_t i = 0; i < nodes.size(); ++i) {
-      const auto id = nodes[i]["id"].get<std::uint64_t>();
-      if (id > nodes.size()) {
-        r.fail("/nodes/" + std::to_string(i) + "/id", "node ids are not contiguous from 1: id " + std::to_string(id) +
-                                                          " exceeds the node count " + std::to_string(nodes.size()));
-      }
-    }
-  }
-
   const json& edges = r.array_at(r.member(root, "", "edges"), "/edges");
   for (std::size_t i = 0; i < edges.size(); ++i) {
     const std::string p = "/edges/" + std::to_string(i);
@@ -298,12 +293,17 @@ LoadedEnvironment parse_environment(std::string_view json_text, const std::strin
 }
 
 std::string read_file(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw EnvironmentError(path.string(), "", "is a folder, not a file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw EnvironmentError(path.string(), "", "cannot open the file for reading");
-  std::ostringstream text;
-  text << in.rdbuf();
+  // One copy of the file in memory (a stringstream held two: 4.2 GB for a 2 GB file).
+  std::string text;
+  if (const auto size = std::filesystem::file_size(path, ec); !ec) text.reserve(static_cast<std::size_t>(size));
+  char chunk[1 << 16];
+  while (in.read(chunk, sizeof chunk) || in.gcount() > 0) text.append(chunk, static_cast<std::size_t>(in.gcount()));
   if (in.bad()) throw EnvironmentError(path.string(), "", "read error");
-  return text.str();
+  return text;
 }
 
 LoadedEnvironment read_environment(const std::filesystem::path& path) {

@@ -30,7 +30,7 @@ bool parse_bracket(LineReader& in, std::string_view& rest, std::vector<double>& 
     while (!item.empty() && (item.front() == ' ' || item.front() == '\t')) item.remove_prefix(1);
     while (!item.empty() && (item.back() == ' ' || item.back() == '\t')) item.remove_suffix(1);
     double v = 0;
-    if (!parse_double(item, v)) in.fail("expected a reward value, found '" + std::string(item) + "'");
+    if (!parse_double(item, v)) in.fail("expected a finite reward value, found '" + std::string(item) + "'");
     values.push_back(v);
     if (comma == std::string_view::npos) break;
     inner.remove_prefix(comma + 1);

@@ -88,18 +88,17 @@ inline std::string_view header_line(LineReader& in, std::string* structure_name)
 inline std::uint64_t field_uint(LineReader& in, Fields& f, const char* what) {
   std::string_view s;
   std::uint64_t v = 0;
-  if (!f.next(s)) in.fail(std::string("missing ") + what);
-  if (!parse_uint(s, v))
-    in.fail(std::string("expected a non-negative integer for ") + what + ", found '" + std::string(s) + "'");
-  return v;
+  if (f.number(v, s)) return v;
+  if (s.empty()) in.fail(std::string("missing ") + what);
+  in.fail(std::string("expected a non-negative integer for ") + what + ", found '" + std::string(s) + "'");
 }
 
 inline double field_double(LineReader& in, Fields& f, const char* what) {
   std::string_view s;
   double v = 0;
-  if (!f.next(s)) in.fail(std::string("missing ") + what);
-  if (!parse_double(s, v)) in.fail(std::string("expected a number for ") + what + ", found '" + std::string(s) + "'");
-  return v;
+  if (f.number(v, s)) return v;
+  if (s.empty()) in.fail(std::string("missing ") + what);
+  in.fail(std::string("expected a finite number for ") + what + ", found '" + std::string(s) + "'");
 }
 
 inline void no_more(LineReader& in, Fields& f) {

@@ -118,7 +118,14 @@ void read_lab(const std::filesystem::path& path, Model& m, StateIndex& initial) 
     if (index != names.size()) in.fail("label indices must count up from 0, found " + std::to_string(index));
     names.emplace_back(token.substr(eq + 2, token.size() - eq - 3));
   }
-  std::vector<BitSet> sets(names.size(), BitSet(m.state_count()));
+  // Every label's set is a bit per state: refuse a header whose sets would outgrow kMaxLabelBits before
+  // sizing any (30,000 labels over 300,000 states asked 1.1 GB of a 4.9 MB file); then size each set
+  // when its label first holds, so that memory follows what the file says.
+  if (static_cast<double>(names.size()) * static_cast<double>(m.state_count()) > static_cast<double>(kMaxLabelBits)) {
+    in.fail(std::to_string(names.size()) + " labels over " + std::to_string(m.state_count()) +
+            " states: more label bits than the " + std::to_string(kMaxLabelBits) + " a model may hold");
+  }
+  std::vector<BitSet> sets(names.size());
   while (in.next(line)) {
     if (is_blank(line) || is_comment(line)) continue;
     const auto colon = line.find(':');
@@ -131,11 +138,13 @@ void read_lab(const std::filesystem::path& path, Model& m, StateIndex& initial) 
       std::uint64_t index = 0;
       if (!parse_uint(token, index) || index >= names.size())
         in.fail("unknown label index '" + std::string(token) + "'");
+      if (sets[index].size() == 0) sets[index] = BitSet(m.state_count());
       sets[index].set(s);
     }
   }
   bool have_init = false;
   for (std::size_t i = 0; i < names.size(); ++i) {
+    if (sets[i].size() == 0) sets[i] = BitSet(m.state_count());  // a label that holds nowhere
     if (names[i] == "init") {
       const std::size_t count = sets[i].count();
       if (count != 1)

@@ -6,20 +6,38 @@
 
 #include <zlib.h>
 
+#include <algorithm>
+#include <bit>
 #include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <string_view>
 #include <system_error>
+#include <type_traits>
+#include <vector>
 
 namespace carepath::mdp::detail {
 
+/// The longest line the explicit readers accept (bytes, without its end): a longer one is an error naming
+/// the file and line, so that a line of a gigabyte (in a megabyte of .gz) is not read into memory.
+inline constexpr std::size_t kMaxLineBytes = std::size_t{1} << 24;
+
+/// Lines of a file, each a view into one block buffer (no copy, no allocation per line). A line may not
+/// hold a NUL or another control byte other than a tab (nor a CR but at its end): either is an error
+/// naming the line and column, with the byte written escaped, since it would change what the line says.
 class LineReader {
  public:
   explicit LineReader(const std::filesystem::path& path) : name_(path.string()) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec)) throw ModelError(name_ + ": is a folder, not a file");
     file_ = gzopen(name_.c_str(), "rb");
     if (file_ == nullptr) throw ModelError(name_ + ": cannot open the file for reading");
-    gzbuffer(file_, 1 << 17);
+    gzbuffer(file_, kBlock);
+    buffer_.resize(2 * kBlock);
   }
   ~LineReader() {
     if (file_ != nullptr) gzclose(file_);
@@ -27,25 +45,39 @@ class LineReader {
   LineReader(const LineReader&) = delete;
   LineReader& operator=(const LineReader&) = delete;
 
-  /// Next line without its end; false at end of file. Throws on a read error.
+  /// Next line without its end (LF or CRLF); false at end of file. Throws on a read error, a line longer
+  /// than kMaxLineBytes, or a control byte.
   bool next(std::string_view& line) {
-    buffer_.clear();
+    std::size_t scanned = begin_;  // no line end nor forbidden byte in [begin_, scanned)
     for (;;) {
-      char chunk[8192];
-      if (gzgets(file_, chunk, sizeof chunk) == nullptr) {
-        int code = 0;
-        const char* message = gzerror(file_, &code);
-        if (code != Z_OK && code != Z_STREAM_END) fail(std::string("read error: ") + message);
-        if (buffer_.empty()) return false;
-        break;
+      const char* data = buffer_.data();
+      bool cr_at_block_end = false;
+      for (std::size_t at = special_at(data, scanned, end_); at < end_; at = special_at(data, at + 1, end_)) {
+        const char c = data[at];
+        if (c == '\n') {
+          line = take(at, at + 1);
+          return true;
+        }
+        if (c == '\t') continue;
+        if (c == '\r' && at + 1 < end_ && data[at + 1] == '\n') continue;  // CRLF
+        if (c == '\r' && at + 1 == end_ && !eof_) {
+          scanned = at;  // a CR at the end of the block: decided once the next block is read
+          cr_at_block_end = true;
+          break;
+        }
+        if (c == '\r' && at + 1 == end_) continue;  // a CR ending the file
+        ++line_number_;
+        fail_control(std::string_view(data + begin_, at + 1 - begin_));
       }
-      buffer_ += chunk;
-      if (!buffer_.empty() && buffer_.back() == '\n') break;
+      if (!cr_at_block_end) scanned = end_;
+      if (eof_) {
+        if (begin_ == end_) return false;
+        line = take(end_, end_);
+        return true;
+      }
+      fill();
+      scanned -= shifted_;
     }
-    ++line_number_;
-    while (!buffer_.empty() && (buffer_.back() == '\n' || buffer_.back() == '\r')) buffer_.pop_back();
-    line = buffer_;
-    return true;
   }
 
   [[noreturn]] void fail(const std::string& what) const {
@@ -55,11 +87,110 @@ class LineReader {
   [[nodiscard]] std::size_t line_number() const { return line_number_; }
 
  private:
+  static constexpr unsigned kBlock = 1u << 18;
+
+  // The line [begin_, stop), the next one starting at `after`; checks its bytes.
+  std::string_view take(std::size_t stop, std::size_t after) {
+    ++line_number_;
+    std::size_t length = stop - begin_;
+    if (length > kMaxLineBytes) fail_long();
+    const char* text = buffer_.data() + begin_;
+    if (length > 0 && text[length - 1] == '\r') --length;
+    begin_ = after;
+    return {text, length};
+  }
+
+  // The first byte in [from, to) below 0x20 (a line end, a tab, a CR or a forbidden byte) or equal to 0x7f,
+  // or `to`: eight bytes at a time. In each word such a byte sets its high bit in `flags`, and the borrow's
+  // false alarms only ever sit above a true one, so the lowest set bit is the byte sought.
+  static std::size_t special_at(const char* data, std::size_t from, std::size_t to) noexcept {
+    static_assert(std::endian::native == std::endian::little, "the lowest flagged byte is the first in memory");
+    constexpr std::uint64_t kOnes = 0x0101010101010101ull, kHigh = 0x8080808080808080ull;
+    std::size_t i = from;
+    for (; i + 8 <= to; i += 8) {
+      std::uint64_t x = 0;
+      std::memcpy(&x, data + i, 8);
+      const std::uint64_t del = x ^ (0x7f * kOnes);
+      const std::uint64_t flags = (((x - 0x20 * kOnes) & ~x) | ((del - kOnes) & ~del)) & kHigh;
+      if (flags != 0) return i + static_cast<std::size_t>(__builtin_ctzll(flags) >> 3);
+    }
+    for (; i < to; ++i) {
+      const auto byte = static_cast<unsigned char>(data[i]);
+      if (byte < 0x20 || byte == 0x7f) return i;
+    }
+    return to;
+  }
+
+  // Moves the unread part to the front (growing the buffer when one line fills it) and reads a block.
+  void fill() {
+    const std::size_t pending = end_ - begin_;
+    if (pending > kMaxLineBytes) {
+      ++line_number_;
+      fail_long();
+    }
+    if (begin_ > 0) std::memmove(buffer_.data(), buffer_.data() + begin_, pending);
+    shifted_ = begin_;
+    begin_ = 0;
+    end_ = pending;
+    if (buffer_.size() - end_ < kBlock) buffer_.resize(std::max(2 * buffer_.size(), end_ + kBlock));
+    const int got = gzread(file_, buffer_.data() + end_, static_cast<unsigned>(buffer_.size() - end_));
+    if (got < 0) {
+      int code = 0;
+      const char* message = gzerror(file_, &code);
+      fail(std::string("read error: ") + message);
+    }
+    if (got == 0) {
+      int code = 0;
+      const char* message = gzerror(file_, &code);
+      if (code != Z_OK && code != Z_STREAM_END && code != Z_BUF_ERROR) fail(std::string("read error: ") + message);
+      eof_ = true;
+    }
+    end_ += static_cast<std::size_t>(got);
+  }
+
+  [[noreturn]] void fail_long() const {
+    fail("line longer than " + std::to_string(kMaxLineBytes) + " bytes (the most a line may hold)");
+  }
+  [[noreturn]] void fail_control(std::string_view text) const {
+    for (std::size_t i = 0; i < text.size(); ++i) {
+      const auto byte = static_cast<unsigned char>(text[i]);
+      if ((byte < 0x20 && byte != '\t') || byte == 0x7f) {
+        constexpr char kHex[] = "0123456789abcdef";
+        const std::string escaped = {'\\', 'x', kHex[byte >> 4], kHex[byte & 15]};
+        fail("column " + std::to_string(i + 1) + " holds the control byte " + escaped +
+             (byte == 0 ? " (a NUL: not a text file?)" : ""));
+      }
+    }
+    fail("a control byte");
+  }
+
   std::string name_;
   gzFile file_ = nullptr;
-  std::string buffer_;
+  std::vector<char> buffer_;
+  std::size_t begin_ = 0, end_ = 0;  // the unread bytes of buffer_
+  std::size_t shifted_ = 0;          // how far the last fill() moved the unread bytes down
+  bool eof_ = false;
   std::size_t line_number_ = 0;
 };
+
+/// A whole text file in one string (one copy in memory: the file's size is reserved before reading). Throws
+/// ModelError naming the file for a folder, a file that cannot be read, or a NUL byte (naming its line).
+inline std::string read_text_file(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw ModelError(path.string() + ": is a folder, not a file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ModelError(path.string() + ": cannot open the file for reading");
+  std::string text;
+  if (const auto size = std::filesystem::file_size(path, ec); !ec) text.reserve(static_cast<std::size_t>(size));
+  char chunk[1 << 16];
+  while (in.read(chunk, sizeof chunk) || in.gcount() > 0) text.append(chunk, static_cast<std::size_t>(in.gcount()));
+  if (in.bad()) throw ModelError(path.string() + ": read error");
+  if (const auto nul = text.find('\0'); nul != std::string::npos) {
+    const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(nul), '\n');
+    throw ModelError(path.string() + ":" + std::to_string(line) + ": not a text file (it holds a NUL byte)");
+  }
+  return text;
+}
 
 /// Splits whitespace-separated fields.
 class Fields {
@@ -78,6 +209,74 @@ class Fields {
   }
   [[nodiscard]] std::string_view rest() const { return rest_; }
 
+  /// The next field read as a number in place (one pass over its digits, not a split and then a parse):
+  /// true when there is a field and all of it is the number; false with the field in `field` otherwise
+  /// (empty when there is none).
+  template <class Number>
+  bool number(Number& out, std::string_view& field) {
+    std::size_t i = 0;
+    while (i < rest_.size() && (rest_[i] == ' ' || rest_[i] == '\t')) ++i;
+    rest_.remove_prefix(i);
+    const char* begin = rest_.data();
+    const char* end = begin + rest_.size();
+    if constexpr (std::is_floating_point_v<Number>) {
+      if (const char* stop = simple_decimal(begin, end, out)) {
+        rest_.remove_prefix(static_cast<std::size_t>(stop - begin));
+        return true;
+      }
+    }
+    const auto [stop, ec] = std::from_chars(begin, end, out);
+    if (ec == std::errc() && stop != begin && (stop == end || *stop == ' ' || *stop == '\t')) {
+      if constexpr (std::is_floating_point_v<Number>) {
+        if (!std::isfinite(out)) return fail_field(field);
+      }
+      rest_.remove_prefix(static_cast<std::size_t>(stop - begin));
+      return true;
+    }
+    return fail_field(field);
+  }
+
+ private:
+  // Clinger's fast path for the decimals explicit files hold ("0.98", "1", "0.3333333333333333"): digits
+  // with at most one '.', at most 19 significant digits forming an integer below 2^53, and at most 22
+  // after the point, so that integer / 10^k (both exact doubles) is one correctly rounded division, the
+  // value std::from_chars gives. Returns where the field ends, or nullptr to leave it to std::from_chars
+  // (signs, exponents, longer digit strings, anything else).
+  template <class Number>
+  static const char* simple_decimal(const char* p, const char* end, Number& out) noexcept {
+    static constexpr double kPowers[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                                         1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+    std::uint64_t mantissa = 0;
+    int digits = 0, after_point = -1;
+    const char* q = p;
+    for (; q != end; ++q) {
+      const char c = *q;
+      if (c >= '0' && c <= '9') {
+        if (++digits > 19) return nullptr;
+        mantissa = mantissa * 10 + static_cast<std::uint64_t>(c - '0');
+        if (after_point >= 0) ++after_point;
+      } else if (c == '.' && after_point < 0) {
+        after_point = 0;
+      } else if (c == ' ' || c == '\t') {
+        break;
+      } else {
+        return nullptr;
+      }
+    }
+    if (digits == 0 || after_point == 0 || mantissa > (std::uint64_t{1} << 53) || after_point > 22) return nullptr;
+    const auto value = static_cast<double>(mantissa);
+    out = static_cast<Number>(after_point > 0 ? value / kPowers[after_point] : value);
+    return q;
+  }
+
+  bool fail_field(std::string_view& field) {
+    std::size_t j = 0;
+    while (j < rest_.size() && rest_[j] != ' ' && rest_[j] != '\t') ++j;
+    field = rest_.substr(0, j);
+    return false;
+  }
+
+ public:
  private:
   std::string_view rest_;
 };
@@ -87,9 +286,11 @@ inline bool parse_uint(std::string_view s, std::uint64_t& out) {
   return ec == std::errc() && p == s.data() + s.size();
 }
 
+/// A whole finite number: false for "nan", "inf" and the like, which no explicit file may hold (a DRN
+/// reward [nan] was read and `check` printed "value nan" with exit 0).
 inline bool parse_double(std::string_view s, double& out) {
   auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
-  return ec == std::errc() && p == s.data() + s.size();
+  return ec == std::errc() && p == s.data() + s.size() && std::isfinite(out);
 }
 
 /// A whole signed 64-bit integer ("-3"): false when empty, out of range or followed by anything.

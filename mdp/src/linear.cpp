@@ -176,7 +176,7 @@ bool solve_absorbing_by_blocks(AbsorbingSystem& s, LinearSystem& scratch, std::v
       [start](std::uint32_t v) {
         return std::pair{start[v], start[v + 1]};
       },
-      [](std::uint32_t) { return true; }, std::views::iota(0u, n), w.tarjan);
+      [](std::uint32_t) { return true; }, AllNodes{n}, w.tarjan);
   const std::size_t blocks = w.tarjan.start.size() - 1;
   if (blocks == 1) return solve_absorbing(s, scratch, dense, kBlockEliminationLimit);
   // Blocks come successors first, so every transition out of a block leads to solved unknowns, whose

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cctype>
 #include <charconv>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -99,25 +100,37 @@ class Parser {
   }
 
  private:
+  // a | b | c is one kOr node of three operands (and & likewise), so that a long chain nests no deeper
+  // than one level: parsing, evaluation and destruction recurse only through parentheses and !.
   StateFormula disjunction() {
     StateFormula f = conjunction();
-    while (accept("|")) f = binary(StateFormula::Kind::kOr, std::move(f), conjunction());
-    return f;
+    if (!accept("|")) return f;
+    StateFormula chain = n_ary(StateFormula::Kind::kOr, std::move(f));
+    do {
+      chain.operands.push_back(conjunction());
+    } while (accept("|"));
+    return chain;
   }
   StateFormula conjunction() {
     StateFormula f = unary();
-    while (accept("&")) f = binary(StateFormula::Kind::kAnd, std::move(f), unary());
-    return f;
+    if (!accept("&")) return f;
+    StateFormula chain = n_ary(StateFormula::Kind::kAnd, std::move(f));
+    do {
+      chain.operands.push_back(unary());
+    } while (accept("&"));
+    return chain;
   }
   StateFormula unary() {
     skip();
     if (accept("!")) {
+      const Nesting level(*this);
       StateFormula f;
       f.kind = StateFormula::Kind::kNot;
       f.operands.push_back(unary());
       return f;
     }
     if (accept("(")) {
+      const Nesting level(*this);
       StateFormula f = disjunction();
       expect(")");
       return f;
@@ -193,13 +206,28 @@ class Parser {
     if (accept(">")) return C::kGreater;
     return std::nullopt;
   }
-  static StateFormula binary(StateFormula::Kind kind, StateFormula a, StateFormula b) {
+  static StateFormula n_ary(StateFormula::Kind kind, StateFormula first) {
     StateFormula f;
     f.kind = kind;
-    f.operands.push_back(std::move(a));
-    f.operands.push_back(std::move(b));
+    f.operands.push_back(std::move(first));
     return f;
   }
+  // One level of parentheses or !, bounded by kMaxPropertyNesting so that deep input is an error, not a
+  // stack overflow (here or in evaluate and the destructor, which recurse as deep).
+  class Nesting {
+   public:
+    explicit Nesting(Parser& parser) : parser_(parser) {
+      if (++parser_.depth_ > kMaxPropertyNesting)
+        parser_.fail("formula nested more than " + std::to_string(kMaxPropertyNesting) +
+                     " levels deep (parentheses and !)");
+    }
+    ~Nesting() { --parser_.depth_; }
+    Nesting(const Nesting&) = delete;
+    Nesting& operator=(const Nesting&) = delete;
+
+   private:
+    Parser& parser_;
+  };
   std::optional<std::uint64_t> bound() {
     skip();
     if (!accept("<=")) return std::nullopt;
@@ -245,12 +273,15 @@ class Parser {
     if (!accept(token)) fail(std::string("expected '") + token + "'");
   }
   [[noreturn]] void fail(const std::string& what) const {
-    throw std::invalid_argument("property '" + printable(text_) + "', at column " + std::to_string(pos_ + 1) + ": " +
-                                what);
+    // A long property is quoted by its first kQuoted bytes, so that the message stays one short line.
+    constexpr std::size_t kQuoted = 120;
+    const std::string quoted = text_.size() <= kQuoted ? printable(text_) : printable(text_.substr(0, kQuoted)) + "...";
+    throw std::invalid_argument("property '" + quoted + "', at column " + std::to_string(pos_ + 1) + ": " + what);
   }
   const std::string& text_;
   const PropertyConstants& constants_;
   std::size_t pos_ = 0;
+  int depth_ = 0;
 };
 
 }  // namespace
@@ -274,6 +305,8 @@ std::pair<std::string, std::int64_t> parse_constant(std::string_view definition)
 }
 
 PropertiesFile read_properties(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw ModelError(path + ": is a folder, not a file");
   std::ifstream in(path);
   if (!in) throw ModelError(path + ": cannot open the file for reading");
   PropertiesFile file;
@@ -327,6 +360,7 @@ PropertiesFile read_properties(const std::string& path) {
       }
     } else {
       file.properties.push_back(line);
+      file.property_lines.push_back(number);
     }
   }
   return file;
@@ -483,13 +517,13 @@ BitSet evaluate(const Model& model, const StateFormula& f) {
       return s;
     }
     case StateFormula::Kind::kAnd: {
-      BitSet s = evaluate(model, f.operands[0]);
-      s &= evaluate(model, f.operands[1]);
+      BitSet s = evaluate(model, f.operands.at(0));
+      for (std::size_t i = 1; i < f.operands.size(); ++i) s &= evaluate(model, f.operands[i]);
       return s;
     }
     case StateFormula::Kind::kOr: {
-      BitSet s = evaluate(model, f.operands[0]);
-      s |= evaluate(model, f.operands[1]);
+      BitSet s = evaluate(model, f.operands.at(0));
+      for (std::size_t i = 1; i < f.operands.size(); ++i) s |= evaluate(model, f.operands[i]);
       return s;
     }
   }

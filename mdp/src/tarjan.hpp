@@ -33,6 +33,23 @@ struct TarjanScratch {
 /// true are visited and followed. `roots` lists the nodes to start from (in order). `prefetch(w)` is
 /// called for the next edge's target while the current one is handled, to start loading what
 /// offsets(w) reads (on large models each newly discovered node is a chain of cache misses).
+/// The roots 0, 1, ..., count - 1 in order (std::views::iota's job; clang 14 cannot compile iota_view with
+/// GCC 12's library, and the fuzzing and ThreadSanitizer builds use clang).
+struct AllNodes {
+  std::uint32_t count;
+  struct Iter {
+    std::uint32_t v;
+    std::uint32_t operator*() const { return v; }
+    Iter& operator++() {
+      ++v;
+      return *this;
+    }
+    bool operator!=(const Iter& o) const { return v != o.v; }
+  };
+  [[nodiscard]] Iter begin() const { return {0}; }
+  [[nodiscard]] Iter end() const { return {count}; }
+};
+
 template <class Offsets, class InDomain, class Roots, class Prefetch>
 void tarjan(std::uint32_t n, const std::uint32_t* targets, Offsets&& offsets, InDomain&& in_domain, Roots&& roots,
             TarjanScratch& t, Prefetch&& prefetch) {

@@ -283,6 +283,7 @@ int run_check(const CheckOptions& o) {
   const mdp::SolverOptions options = solver_options(o);
 
   std::vector<std::string> properties = o.properties;
+  std::vector<std::string> origins(properties.size());  // "FILE:LINE: " for a properties file's, for messages
   if (!o.props_file.empty()) {
     const mdp::PropertiesFile file = mdp::read_properties(o.props_file);
     for (const auto& [name, value] : file.constants) {
@@ -298,13 +299,21 @@ int run_check(const CheckOptions& o) {
     }
     mdp::define_labels(model, file, constants);
     properties.insert(properties.end(), file.properties.begin(), file.properties.end());
+    for (const std::size_t line : file.property_lines)
+      origins.push_back(o.props_file + ":" + std::to_string(line) + ": ");
   }
   if (properties.empty()) throw std::invalid_argument("give at least one property: --prop TEXT or --props FILE");
 
   mdp::Solver solver;
   nlohmann::ordered_json results = nlohmann::ordered_json::array();
-  for (const auto& text : properties) {
-    const mdp::Property property = mdp::parse_property(text, constants);
+  for (std::size_t i = 0; i < properties.size(); ++i) {
+    const std::string& text = properties[i];
+    mdp::Property property;
+    try {
+      property = mdp::parse_property(text, constants);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(origins[i] + e.what());
+    }
     const mdp::Result r = mdp::check(model, property, options, solver);
     if (o.json) {
       nlohmann::ordered_json j;
@@ -364,17 +373,21 @@ Command register_check(CLI::App& app) {
       "Without one: the same as --explicit (an export to read)");
   sub->add_option("--max-states", o->max_states,
                   "PRISM-language models: the most reachable states to explore before stopping with an error")
+      ->check(whole_number())
       ->check(CLI::PositiveNumber);
-  sub->add_option("--threads", o->threads, "PRISM-language models: threads building the model (0: one per core)");
+  sub->add_option("--threads", o->threads, "PRISM-language models: threads building the model (0: one per core)")
+      ->check(whole_number());
   sub->add_option("--method", o->method, "auto | exact (LU, policy iteration) | vi (Gauss-Seidel) | ii (interval)")
       ->check(CLI::IsMember({"auto", "exact", "vi", "gs", "ii"}));
-  sub->add_option("--epsilon", o->epsilon, "Stopping threshold of iterative methods")->check(CLI::PositiveNumber);
+  sub->add_option("--epsilon", o->epsilon, "Stopping threshold of iterative methods")
+      ->check(finite_number())
+      ->check(CLI::PositiveNumber);
   sub->add_flag("--absolute", o->absolute, "Epsilon is absolute (default: relative)");
   sub->add_flag("--sound", o->sound, "Guaranteed bounds [lower, upper] (interval iteration where not direct)");
   sub->add_flag("--exact", o->exact,
                 "Exact rational arithmetic (PRISM's -exact): P and R of F and U on DTMCs and MDPs, as fractions "
                 "(PRISM-language models)");
-  sub->add_option("--max-iterations", o->max_iterations, "Iteration cap per SCC");
+  sub->add_option("--max-iterations", o->max_iterations, "Iteration cap per SCC")->check(whole_number());
   sub->add_flag(
       "--no-fma", o->no_fma,
       "Sweeps without fused multiply-adds: the same iterates on every machine (default: FMA where the CPU has it)");

@@ -118,6 +118,7 @@ Command register_plan(CLI::App& app) {
   sub->add_option("--select", o->select, "algorithm1 (default) or optimal")
       ->check(CLI::IsMember({"algorithm1", "optimal"}));
   sub->add_option("--touch-scale", o->touch_scale, "Heat factor of edges touching the human's path (default 0.90)")
+      ->check(finite_number())
       ->check(CLI::Range(0.0, 1.0));
   sub->add_flag("--json", o->json, "Machine-readable output");
   return {sub, [o] { return run_plan(*o); }};

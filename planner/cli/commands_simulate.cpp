@@ -36,6 +36,8 @@ double parse_number(const std::string& text, const std::string& what) {
   return v;
 }
 
+constexpr std::size_t kMaxLevels = 10000;
+
 /// "0,0.3,1" or "0:1:0.1" (both ends included); values rounded to 1e-9 so that 0.1 steps give 0.3, not
 /// 0.30000000000000004.
 std::vector<double> parse_levels(const std::string& text) {
@@ -51,8 +53,13 @@ std::vector<double> parse_levels(const std::string& text) {
                  step = parse_number(parts[2], "--uncertainty");
     if (!(step > 0.0)) throw std::invalid_argument(fmt::format("--uncertainty '{}': STEP must be positive", text));
     if (to < from) throw std::invalid_argument(fmt::format("--uncertainty '{}': TO is below FROM", text));
-    const auto count = static_cast<std::size_t>(std::floor((to - from) / step + 1e-9)) + 1;
-    if (count > 10000) throw std::invalid_argument(fmt::format("--uncertainty '{}': more than 10000 levels", text));
+    // Counted as a double first: a step of 1e-20 gives 1e20 levels, past what a size_t cast may take.
+    const double levels = std::floor((to - from) / step + 1e-9) + 1.0;
+    if (!(levels <= double(kMaxLevels))) {
+      throw std::invalid_argument(fmt::format("--uncertainty '{}': {:.3g} levels, more than the {} a campaign may have",
+                                              text, levels, kMaxLevels));
+    }
+    const auto count = static_cast<std::size_t>(levels);
     for (std::size_t i = 0; i < count; ++i) out.push_back(clean(from + static_cast<double>(i) * step));
   } else {
     std::stringstream in(text);
@@ -277,6 +284,10 @@ int run_simulate(const SimulateOptions& o) {
   }
   const planner::MissionSpec mission = choose_mission(env, o.environment, o.mission, profile);
 
+  if (o.trace && o.episodes > 0 && *o.trace >= o.episodes) {
+    throw std::invalid_argument(
+        fmt::format("--trace {}: the run's episodes are 0..{} (--episodes {})", *o.trace, o.episodes - 1, o.episodes));
+  }
   if (o.trace) {
     planner::Executive executive(env, mission.tasks, mission.end, c.executive);
     for (double u : c.uncertainties) {
@@ -352,24 +363,28 @@ Command register_simulate(CLI::App& app) {
   sub->add_option("--mission", o->mission,
                   "Mission of the environment (default: paper_evaluation for paper, code_mission_one for york2022)");
   sub->add_option("--uncertainty", o->uncertainty, "Levels: a list 0,0.3,1 or a range FROM:TO:STEP (default 0:1:0.1)");
-  sub->add_option("--episodes", o->episodes, "Episodes per level (default 25000)");
+  sub->add_option("--episodes", o->episodes, "Episodes per level (default 25000)")->check(whole_number());
   add_profile_option(*sub, o->profile, "paper (default) or york2022");
   sub->add_option("--validate", o->validate,
                   "Algorithm 1's validation at every step: on | off (default: paper on, york2022 off)")
       ->check(CLI::IsMember({"on", "off"}));
-  sub->add_option("--threads", o->threads, "Worker threads (default: all cores)");
-  sub->add_option("--seed", o->seed, "Seed of the episodes' streams (default 2022)");
+  sub->add_option("--threads", o->threads, "Worker threads (default: all cores)")->check(whole_number());
+  sub->add_option("--seed", o->seed, "Seed of the episodes' streams (default 2022)")->check(whole_number());
   sub->add_option("--shard", o->shard, "Run slice K of N of every level's episodes (K/N, 1-based)");
   sub->add_option("--out", o->out, "Write results.json, results.csv and success.svg (and traces) into this directory");
   sub->add_flag("--json", o->json, "Print the result as JSON");
   sub->add_option("--trace", o->trace,
                   "Narrate episode K of each level (and write its step CSV with --out); with "
-                  "--episodes 0 only that");
+                  "--episodes 0 only that")
+      ->check(whole_number());
   sub->add_option("--touch-scale", o->touch_scale, "Heat factor of edges touching the human's path (default 0.90)")
+      ->check(finite_number())
       ->check(CLI::Range(0.0, 1.0));
   sub->add_option("--threshold", o->threshold, "Move threshold: hold below this success probability (default 0.9)")
+      ->check(finite_number())
       ->check(CLI::Range(0.0, 1.0));
   sub->add_option("--hold-limit", o->hold_limit, "Consecutive holds that fail an episode (default 10)")
+      ->check(whole_number())
       ->check(CLI::Range(1u, 1000000u));
   sub->add_option("--redirect-targets", o->redirect_targets,
                   "safe-nodes (paper) | table1-as-run (york2022) | safe-list-per-run (the committed code) | "

@@ -2,6 +2,7 @@
 // per property (PASS, FAIL with expected and got, SKIP with the construct outside carepath's scope), then the
 // counts; --json writes the records. The exit status is 1 when anything failed.
 #include "commands.hpp"
+#include "common.hpp"
 
 #include <carepath/mdp/prism_regression.hpp>
 
@@ -119,8 +120,9 @@ Command register_test(CLI::App& app) {
   sub->add_option("paths", o->paths, "Model files, properties files or folders (searched recursively)")->required();
   sub->add_flag("--json", o->json, "Write the records and counts as JSON");
   sub->add_flag("--quiet", o->quiet, "Print only failures and skips (and the counts)");
-  sub->add_option("--threads", o->threads, "Runs in parallel (default: all cores)");
-  sub->add_option("--max-states", o->max_states, "Largest model built (more states: the run fails, naming it)");
+  sub->add_option("--threads", o->threads, "Runs in parallel (default: all cores)")->check(whole_number());
+  sub->add_option("--max-states", o->max_states, "Largest model built (more states: the run fails, naming it)")
+      ->check(whole_number());
   return {sub, [o] { return run_test(*o); }};
 }
 

@@ -3,6 +3,8 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <stdexcept>
 
@@ -28,6 +30,30 @@ nlohmann::ordered_json json_number(double v) {
   if (std::isinf(v)) return v > 0 ? "Infinity" : "-Infinity";
   if (std::isnan(v)) return "NaN";
   return v;
+}
+
+CLI::Validator finite_number() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        double v = 0.0;
+        const char* end = text.data() + text.size();
+        const auto [ptr, ec] = std::from_chars(text.data(), end, v);
+        if (text.empty() || ec != std::errc{} || ptr != end || !std::isfinite(v))
+          return "'" + text + "' is not a finite number";
+        return {};
+      },
+      "NUMBER");
+}
+
+CLI::Validator whole_number() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        if (text.empty() || text.size() > 20 ||
+            !std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; }))
+          return "'" + text + "' is not a whole number (digits only, no sign)";
+        return {};
+      },
+      "COUNT");
 }
 
 void require_node(const core::Environment& env, const std::string& file, const char* option,

@@ -29,6 +29,13 @@ void add_profile_option(CLI::App& sub, std::string& profile,
 /// A double for JSON: infinities and NaN as the strings "Infinity", "-Infinity", "NaN" (JSON has no such numbers).
 nlohmann::ordered_json json_number(double v);
 
+/// A check for options read as numbers: the text is a finite decimal number (CLI11's own range checks let
+/// "nan" through, and --epsilon nan ran every iteration to the cap).
+[[nodiscard]] CLI::Validator finite_number();
+/// A check for counts, ids and seeds: the text is digits only (CLI11 reads "-5" into an unsigned option as
+/// 2^64 - 5, and --episodes -1 sized a campaign by it).
+[[nodiscard]] CLI::Validator whole_number();
+
 /// Throws std::invalid_argument "OPTION ID: no such node in FILE (nodes 1..N)" when `id` is given but not a node.
 void require_node(const core::Environment& environment, const std::string& file, const char* option,
                   std::optional<core::NodeId> id);

@@ -87,6 +87,10 @@ void check_options(const CampaignOptions& o) {
   for (double u : o.uncertainties) {
     if (!(u >= 0.0 && u <= 1.0)) throw std::invalid_argument(fmt::format("uncertainty {} is outside [0, 1]", u));
   }
+  if (o.episodes > kMaxEpisodes) {
+    throw std::invalid_argument(
+        fmt::format("{} episodes per level: more than the {} a campaign may run", o.episodes, kMaxEpisodes));
+  }
   if (o.shard.count == 0 || o.shard.index >= o.shard.count) {
     throw std::invalid_argument(fmt::format("shard {}/{} does not exist", o.shard.index + 1, o.shard.count));
   }
@@ -164,7 +168,10 @@ void parallel_items(unsigned threads, std::uint64_t count, const std::function<v
 CampaignResult run_campaign(const core::Environment& env, const MissionSpec& mission, const CampaignOptions& o) {
   check_options(o);
   const auto start = std::chrono::steady_clock::now();
-  const auto [first, last] = shard_range(o.episodes, o.shard);
+  // Not a structured binding: the lambdas below capture these, which clang 14 refuses for bindings.
+  const std::pair<std::uint64_t, std::uint64_t> range = shard_range(o.episodes, o.shard);
+  const std::uint64_t first = range.first;
+  const std::uint64_t last = range.second;
   const std::size_t level_count = o.uncertainties.size();
   const std::uint64_t total = (last - first) * level_count;
 
@@ -223,17 +230,24 @@ CampaignResult run_campaign(const core::Environment& env, const MissionSpec& mis
     std::size_t level;
     std::uint64_t begin, end;
   };
+  // Chunks are numbered, not listed: their count grows with the episodes, and a list of them was memory
+  // sized by --episodes (3 GB before std::bad_alloc at 2^64 - 1).
   constexpr std::uint64_t kChunk = 64;
-  std::vector<Chunk> chunks;
+  std::vector<std::uint64_t> chunks_before(level_count + 1, 0);  // chunks of the levels before level l
   for (std::size_t l = 0; l < level_count; ++l) {
-    for (std::uint64_t b = std::max(first, independent_from[l]); b < last; b += kChunk) {
-      chunks.push_back(Chunk{l, b, std::min(last, b + kChunk)});
-    }
+    const std::uint64_t begin = std::max(first, independent_from[l]);
+    chunks_before[l + 1] = chunks_before[l] + (begin < last ? (last - begin + kChunk - 1) / kChunk : 0);
   }
+  auto chunk_at = [&](std::uint64_t i) {
+    const auto l = static_cast<std::size_t>(std::upper_bound(chunks_before.begin(), chunks_before.end(), i) -
+                                            chunks_before.begin() - 1);
+    const std::uint64_t b = std::max(first, independent_from[l]) + (i - chunks_before[l]) * kChunk;
+    return Chunk{l, b, last - b > kChunk ? b + kChunk : last};
+  };
   parallel_items(
-      threads, chunks.size(),
+      threads, chunks_before[level_count],
       [&](unsigned t, std::uint64_t i) {
-        const Chunk& c = chunks[static_cast<std::size_t>(i)];
+        const Chunk c = chunk_at(i);
         run_range(t, c.level, c.begin, c.end, false);
       },
       progress);

@@ -180,7 +180,8 @@ TEST(MalformedTra, BadHeader) {
 TEST(MalformedTra, NotANumber) {
   TempDir dir;
   const auto p = dir.write("n.tra", "2 2 2\n0 0 1 half\n1 0 1 1\n");
-  expect_error([&] { (void)read_tra_lab(p); }, "n.tra:2:", "expected a number for the probability, found 'half'");
+  expect_error([&] { (void)read_tra_lab(p); },
+               "n.tra:2:", "expected a finite number for the probability, found 'half'");
 }
 TEST(MalformedTra, TargetOutOfRange) {
   TempDir dir;

@@ -37,7 +37,7 @@ TarjanScratch decompose(const Graph& g, const std::vector<bool>& in_domain) {
       [start](std::uint32_t v) {
         return std::pair{start[v], start[v + 1]};
       },
-      [&](std::uint32_t v) { return static_cast<bool>(in_domain[v]); }, std::views::iota(0u, g.n), t);
+      [&](std::uint32_t v) { return static_cast<bool>(in_domain[v]); }, detail::AllNodes{g.n}, t);
   return t;
 }
 

@@ -23,7 +23,7 @@ std::vector<std::vector<StateIndex>> bottom_sccs(const Model& model) {
       [&](std::uint32_t v) {
         return std::pair{rows[groups[v]], rows[groups[v + 1]]};
       },
-      [](std::uint32_t) { return true; }, std::views::iota(0u, n), t);
+      [](std::uint32_t) { return true; }, detail::AllNodes{n}, t);
   std::vector<std::uint32_t> component(n);
   for (std::uint32_t k = 0; k + 1 < t.start.size(); ++k) {
     for (std::uint32_t j = t.start[k]; j < t.start[k + 1]; ++j) component[t.nodes[j]] = k;
@@ -74,7 +74,7 @@ std::vector<EndComponent> maximal_end_components(const Model& model, const std::
         [&](std::uint32_t v) {
           return std::pair{start[v], start[v + 1]};
         },
-        [](std::uint32_t) { return true; }, std::views::iota(0u, n), t);
+        [](std::uint32_t) { return true; }, detail::AllNodes{n}, t);
     for (std::uint32_t k = 0; k + 1 < t.start.size(); ++k) {
       for (std::uint32_t j = t.start[k]; j < t.start[k + 1]; ++j) component[t.nodes[j]] = k;
     }

@@ -4,6 +4,7 @@
 
 #include <carepath/mdp/explicit_io.hpp>
 
+#include "../line_reader.hpp"
 #include "explorer.hpp"
 #include "model_definition.hpp"
 #include "parser.hpp"
@@ -236,25 +237,21 @@ std::vector<ConstantValues> expand_constant_settings(const std::vector<ConstantS
 }
 
 ModelSource ModelSource::parse(std::string_view text, std::string name) {
-  auto text_copy = std::make_shared<const std::string>(text);
-  detail::Parser parser(*text_copy, name);
+  return from_text(std::make_shared<const std::string>(text), std::move(name));
+}
+
+ModelSource ModelSource::from_text(std::shared_ptr<const std::string> text, std::string name) {
+  detail::Parser parser(*text, name);
   detail::ModelFile file = parser.parse_model_file();
-  file.source = std::move(text_copy);
+  file.source = std::move(text);
   ModelSource source;
   source.definition_ = std::make_shared<const detail::ModelDefinition>(detail::check_model(std::move(file)));
   return source;
 }
 
 ModelSource ModelSource::read(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ModelError(path.string() + ": cannot open the file for reading");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw ModelError(path.string() + ": read error");
-  const std::string contents = text.str();
-  if (contents.find('\0') != std::string::npos)
-    throw ModelError(path.string() + ": not a text file (it holds a NUL byte)");
-  return parse(contents, path.string());
+  // Read once and parsed in place: the file is in memory once (it was three times).
+  return from_text(std::make_shared<const std::string>(carepath::mdp::detail::read_text_file(path)), path.string());
 }
 
 ModelSource ModelSource::as_type(ModelType type) const {

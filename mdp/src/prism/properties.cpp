@@ -4,6 +4,7 @@
 // of a built model's states for the engine's check().
 #include <carepath/mdp/prism_properties.hpp>
 
+#include "../line_reader.hpp"
 #include "checker.hpp"
 #include "expression.hpp"
 #include "model_definition.hpp"
@@ -210,16 +211,6 @@ void resolve_file(PropertyFile& f, std::size_t from_property, std::size_t from_l
   }
 }
 
-std::string read_text(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ModelError(path.string() + ": cannot open the file for reading");
-  std::ostringstream text;
-  text << in.rdbuf();
-  const std::string s = text.str();
-  if (s.find('\0') != std::string::npos) throw ModelError(path.string() + ": not a text file (it holds a NUL byte)");
-  return s;
-}
-
 // Every constant value the file's expressions read: the model's, then the file's own (evaluated, or given).
 // With `missing`, a constant left without a value (or defined from one) is marked there instead of refused:
 // an error only for the properties that read it, as in PRISM.
@@ -295,7 +286,7 @@ PropertySource PropertySource::parse(std::string_view text, const ModelSource& m
 }
 
 PropertySource PropertySource::read(const std::filesystem::path& path, const ModelSource& model) {
-  return parse(detail::read_text(path), model, path.string());
+  return parse(carepath::mdp::detail::read_text_file(path), model, path.string());
 }
 
 void PropertySource::add(std::string_view text, std::string name) {

@@ -44,7 +44,7 @@ std::uint32_t refine_components(const LocalSystem& sys, EndComponentScratch& ec)
         [&](std::uint32_t v) {
           return std::pair{ec.adj_start[v], ec.adj_start[v + 1]};
         },
-        [](std::uint32_t) { return true; }, std::views::iota(0u, n), ec.tarjan);
+        [](std::uint32_t) { return true; }, detail::AllNodes{n}, ec.tarjan);
     for (std::uint32_t k = 0; k + 1 < ec.tarjan.start.size(); ++k) {
       for (std::uint32_t j = ec.tarjan.start[k]; j < ec.tarjan.start[k + 1]; ++j) comp[ec.tarjan.nodes[j]] = k;
     }
@@ -198,7 +198,7 @@ bool Solver::Workspace::may_have_end_component(std::uint32_t count) {
       [start](std::uint32_t v) {
         return std::pair{start[v], start[v + 1]};
       },
-      [](std::uint32_t) { return true; }, std::views::iota(0u, count), ec.tarjan);
+      [](std::uint32_t) { return true; }, detail::AllNodes{count}, ec.tarjan);
   return ec.tarjan.start.size() - 1 != count;  // some cycle: look closer (collapse_end_components)
 }
 

@@ -122,9 +122,9 @@ void Solver::Workspace::decompose() {
       bool operator!=(const Iter& o) const { return v != o.v; }
     };
     Iter begin() const {
-      Iter it{set, 0, n};
-      if (n > 0 && !set->test(0)) ++it;
-      return it;
+      Iter first{set, 0, n};
+      if (n > 0 && !set->test(0)) ++first;
+      return first;
     }
     Iter end() const { return Iter{set, n, n}; }
   };

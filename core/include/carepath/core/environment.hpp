@@ -21,6 +21,9 @@ using EdgeId = std::uint32_t;       ///< Index of a directed edge record, 0..dir
 using RiskLevelId = std::uint32_t;  ///< Index into risk_levels().
 
 inline constexpr NodeId kFailureNode = 0;
+/// The largest node id an environment may have (ids are contiguous from 1, so also the most nodes): the
+/// builder sizes its tables by the largest id, and refuses one above this before allocating anything.
+inline constexpr NodeId kMaxNodeId = NodeId{1} << 24;
 inline constexpr EdgeId kNoEdge = std::numeric_limits<EdgeId>::max();
 /// The largest edge distance accepted (a million km in metres). Path lengths and expected distances are
 /// sums of distances and must stay finite: edges of 1e308 each made a path's length overflow to infinity

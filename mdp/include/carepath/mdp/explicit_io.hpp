@@ -4,12 +4,17 @@
 
 #include <carepath/mdp/model.hpp>
 
+#include <cstdint>
 #include <filesystem>
 #include <iosfwd>
 #include <string>
 #include <vector>
 
 namespace carepath::mdp {
+
+/// The most bits (labels × states) a .lab file's labels may take: 2^32, 512 MiB. A header declaring more
+/// is refused before anything is sized by it.
+inline constexpr std::uint64_t kMaxLabelBits = std::uint64_t{1} << 32;
 
 struct PrismExplicitFiles {
   std::filesystem::path tra;                ///< required

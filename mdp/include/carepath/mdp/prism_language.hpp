@@ -114,6 +114,7 @@ class ModelSource {
   }
 
  private:
+  static ModelSource from_text(std::shared_ptr<const std::string> text, std::string name);
   std::shared_ptr<const detail::ModelDefinition> definition_;
 };
 

@@ -37,7 +37,7 @@ struct StateFormula {
   enum class Kind { kTrue, kFalse, kLabel, kNot, kAnd, kOr, kVariable, kCompare, kStates } kind = Kind::kTrue;
   enum class Comparison { kEqual, kNotEqual, kLess, kLessEqual, kGreater, kGreaterEqual };
   std::string label;                           ///< kLabel: the label; kVariable: the boolean variable
-  std::vector<StateFormula> operands;          ///< kNot: one; kAnd, kOr: two
+  std::vector<StateFormula> operands;          ///< kNot: one; kAnd, kOr: two or more
   Comparison comparison = Comparison::kEqual;  ///< kCompare
   std::vector<Operand> sides;                  ///< kCompare: left and right
   std::shared_ptr<const BitSet> states{};      ///< kStates: one bit per state of the model it was computed on
@@ -54,6 +54,10 @@ struct Property {
   std::string text;                         ///< as given
 };
 
+/// The deepest nesting of parentheses and ! that parse_property and parse_state_formula accept; deeper
+/// input is an error naming the column (a chain a & b & c ... is one level, however long).
+inline constexpr int kMaxPropertyNesting = 1000;
+
 /// One constant given as "NAME=VALUE" (carepath check --const final=24); throws std::invalid_argument
 /// unless NAME is an identifier and VALUE a 64-bit integer.
 [[nodiscard]] std::pair<std::string, std::int64_t> parse_constant(std::string_view definition);
@@ -68,6 +72,7 @@ struct Property {
 /// integer constants (`const int final = 24;`, or `const int final;` to be given by the caller).
 struct PropertiesFile {
   std::vector<std::string> properties;
+  std::vector<std::size_t> property_lines;                  ///< the line of each property (1-based), for messages
   std::vector<std::pair<std::string, std::string>> labels;  ///< name, formula text, in file order
   PropertyConstants constants;                              ///< those the file gives a value
   std::vector<std::string> undefined_constants;             ///< `const int name;`

@@ -27,6 +27,10 @@ struct Shard {
   std::uint32_t count = 1;
 };
 
+/// The most episodes per level run_campaign accepts (more is refused, naming the figure: at a million
+/// episodes a second it would run for 11 days).
+inline constexpr std::uint64_t kMaxEpisodes = 1'000'000'000'000;
+
 struct CampaignOptions {
   std::vector<double> uncertainties{0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0};
   std::uint64_t episodes = 25000;  ///< per level, before sharding
