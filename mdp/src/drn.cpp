@@ -42,10 +42,59 @@ bool parse_bracket(LineReader& in, std::string_view& rest, std::vector<double>& 
 
 namespace {
 
+// A name as DRN writes it: bare when it is letters, digits and _ . - (and not empty), otherwise in double
+// quotes as Storm writes a label with a space. Names with a quotation mark or a control byte have no form
+// (Storm refuses them too): ModelError naming what.
+bool bare_name(std::string_view name) {
+  if (name.empty()) return false;
+  return std::all_of(name.begin(), name.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '.' ||
+           c == '-';
+  });
+}
+std::string drn_name(std::string_view name, const char* what) {
+  if (bare_name(name)) return std::string(name);
+  for (const char c : name) {
+    if (c == '"' || static_cast<unsigned char>(c) < 0x20 || c == 0x7f)
+      throw ModelError(std::string(what) + " '" + std::string(name) +
+                       "' cannot be written to DRN: it holds a quotation mark or a control byte");
+  }
+  std::string quoted(1, '"');  // (appended, not "\"" + name + "\"": GCC 12 warns of a false overlap there)
+  quoted.append(name);
+  quoted.push_back('"');
+  return quoted;
+}
+
+// The next name of a line of names: bare (up to whitespace) or "quoted" (up to the closing quote).
+bool next_name(LineReader& in, std::string_view& rest, std::string& name) {
+  std::size_t i = 0;
+  while (i < rest.size() && (rest[i] == ' ' || rest[i] == '\t')) ++i;
+  rest.remove_prefix(i);
+  if (rest.empty()) return false;
+  if (rest.front() == '"') {
+    const auto close = rest.find('"', 1);
+    if (close == std::string_view::npos) in.fail("unterminated quoted name");
+    name.assign(rest.substr(1, close - 1));
+    rest.remove_prefix(close + 1);
+    if (!rest.empty() && rest.front() != ' ' && rest.front() != '\t') in.fail("expected a space after a quoted name");
+    return true;
+  }
+  std::size_t j = 0;
+  while (j < rest.size() && rest[j] != ' ' && rest[j] != '\t') ++j;
+  name.assign(rest.substr(0, j));
+  rest.remove_prefix(j);
+  return true;
+}
+
+// The comment write_drn puts before "@model" to list every label, those that hold in no state too (DRN has
+// no place for them; Storm reads it as a comment).
+constexpr std::string_view kLabelsComment = "//labels:";
+
 // What the lines before "@model" say.
 struct DrnHeader {
   std::string type;  // "DTMC" or "MDP"
   std::vector<std::string> reward_names;
+  std::vector<std::string> labels;  // from the labels comment, when there is one
   std::uint64_t states = 0;
 };
 
@@ -55,6 +104,11 @@ DrnHeader read_drn_header(LineReader& in) {
   bool in_model = false;
   std::string pending;  // section header waiting for its value line
   while (!in_model && in.next(line)) {
+    if (line.substr(0, kLabelsComment.size()) == kLabelsComment) {
+      std::string_view rest = line.substr(kLabelsComment.size());
+      for (std::string name; next_name(in, rest, name);) h.labels.push_back(name);
+      continue;
+    }
     if (line.substr(0, 2) == "//" || is_blank(line)) continue;
     if (line.substr(0, 5) == "@type") {
       const auto colon = line.find(':');
@@ -67,9 +121,8 @@ DrnHeader read_drn_header(LineReader& in) {
     } else if (line.front() == '@') {
       pending = std::string(line);
     } else if (pending == "@reward_models") {
-      Fields f(line);
-      std::string_view name;
-      while (f.next(name)) h.reward_names.emplace_back(name);
+      std::string_view rest = line;
+      for (std::string name; next_name(in, rest, name);) h.reward_names.push_back(name);
       pending.clear();
     } else if (pending == "@nr_states") {
       if (!parse_uint(line, h.states)) in.fail("expected the number of states");
@@ -91,7 +144,11 @@ DrnHeader read_drn_header(LineReader& in) {
 class DrnBody {
  public:
   DrnBody(LineReader& in, const DrnHeader& header)
-      : in_(in), h_(header), choice_rewards_(header.reward_names.size()), state_rewards_(header.reward_names.size()) {}
+      : in_(in), h_(header), choice_rewards_(header.reward_names.size()), state_rewards_(header.reward_names.size()) {
+    for (const auto& name : header.labels) {
+      if (labels_.try_emplace(name).second) label_order_.push_back(name);
+    }
+  }
 
   void read() {
     std::string_view line;
@@ -165,14 +222,10 @@ class DrnBody {
         in_.fail("expected " + std::to_string(h_.reward_names.size()) + " state rewards");
       for (std::size_t i = 0; i < values_.size(); ++i) state_rewards_[i][s] = values_[i];
     }
-    Fields lf(rest);
-    std::string_view label;
-    while (lf.next(label)) add_label(label, s);
+    for (std::string name; next_name(in_, rest, name);) add_label(name, s);
   }
 
-  void add_label(std::string_view label, std::uint64_t s) {
-    std::string name(label);
-    if (name.size() >= 2 && name.front() == '"' && name.back() == '"') name = name.substr(1, name.size() - 2);
+  void add_label(const std::string& name, std::uint64_t s) {
     if (name == "init") {
       if (have_init_) in_.fail("a second initial state");
       initial_ = static_cast<StateIndex>(s);
@@ -243,18 +296,23 @@ Model read_drn(const std::filesystem::path& path) {
 
 void write_drn(std::ostream& out, const Model& m) {
   const bool dtmc = m.is_dtmc();
-  out << "// Exported by carepath\n@type: " << (dtmc ? "DTMC" : "MDP") << "\n@parameters\n\n@reward_models\n";
-  for (std::size_t i = 0; i < m.rewards().size(); ++i) {
-    out << (i ? " " : "") << (m.rewards()[i].name.empty() ? "unnamed" + std::to_string(i + 1) : m.rewards()[i].name);
-  }
+  // Names first (a name that cannot be written throws before anything is written).
+  std::vector<std::string> labels, rewards;
+  for (const auto& name : m.label_names()) labels.push_back(drn_name(name, "label"));
+  for (const auto& r : m.rewards()) rewards.push_back(r.name.empty() ? std::string(2, '"') : drn_name(r.name, "reward structure"));
+  out << "// Exported by carepath\n" << kLabelsComment;
+  for (const auto& name : labels) out << ' ' << name;
+  out << "\n@type: " << (dtmc ? "DTMC" : "MDP") << "\n@parameters\n\n@reward_models\n";
+  for (std::size_t i = 0; i < rewards.size(); ++i) out << (i ? " " : "") << rewards[i];
   out << "\n@nr_states\n" << m.state_count() << "\n@nr_choices\n" << m.choice_count() << "\n@model\n";
   const auto gs = m.group_start();
   const auto rs = m.row_start();
   for (std::size_t s = 0; s < m.state_count(); ++s) {
     out << "state " << s;
     if (s == m.initial_state()) out << " init";
-    for (const auto& name : m.label_names()) {
-      if (name != "init" && m.label(name)->test(s)) out << ' ' << name;
+    const auto names = m.label_names();
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      if (names[i] != "init" && m.label(names[i])->test(s)) out << ' ' << labels[i];
     }
     out << '\n';
     for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {

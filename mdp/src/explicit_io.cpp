@@ -443,7 +443,14 @@ void write_prism_lab(std::ostream& out, const Model& m) {
   std::vector<std::string> names;
   names.emplace_back("init");
   for (const auto& n : m.label_names()) {
-    if (n != "init") names.push_back(n);
+    if (n == "init") continue;
+    // The .lab header is split at spaces and each name read between quotes: a name must fit that.
+    const bool writable = !n.empty() && std::none_of(n.begin(), n.end(), [](char c) {
+      return c == ' ' || c == '"' || static_cast<unsigned char>(c) < 0x20 || c == 0x7f;
+    });
+    if (!writable)
+      throw ModelError("label '" + n + "' cannot be written to a .lab file (no spaces, quotes or control bytes)");
+    names.push_back(n);
   }
   out << "# Labels\n";
   for (std::size_t i = 0; i < names.size(); ++i) out << (i ? " " : "") << i << "=\"" << names[i] << '"';

@@ -24,5 +24,6 @@ Command register_simulate(CLI::App& app);
 Command register_merge(CLI::App& app);
 Command register_prism(CLI::App& app);
 Command register_test(CLI::App& app);
+Command register_convert(CLI::App& app);
 
 }  // namespace carepath::cli

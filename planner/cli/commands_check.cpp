@@ -36,7 +36,12 @@ struct CheckOptions {
   std::uint64_t max_states = mdp::prism::BuildOptions{}.max_states;
   unsigned threads = 0;
   bool json = false;
+  double timeout_seconds = 0.0;  // --timeout: 0 = none; counted from `started`
+  std::chrono::steady_clock::time_point started = std::chrono::steady_clock::now();
 };
+
+// Exit status of a check whose results are all there but one or more was cut short by --timeout.
+constexpr int kExitTimedOut = 3;
 
 mdp::SolverOptions solver_options(const CheckOptions& o) {
   mdp::SolverOptions options;
@@ -51,13 +56,18 @@ mdp::SolverOptions solver_options(const CheckOptions& o) {
   options.sound = o.sound;
   options.max_iterations = o.max_iterations;
   options.fused_multiply_add = !o.no_fma;
+  if (o.timeout_seconds > 0.0) {
+    options.deadline = o.started + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                       std::chrono::duration<double>(o.timeout_seconds));
+  }
   return options;
 }
 
 std::string worth_of(const mdp::Result& r, const CheckOptions& o) {
   if (r.guarantee == mdp::Guarantee::kDirect) return "direct, floating point";
   if (r.guarantee == mdp::Guarantee::kSoundBounds) return fmt::format("bounds [{:.17g}, {:.17g}]", r.lower, r.upper);
-  return fmt::format("estimate (epsilon {:g} {})", o.epsilon, o.absolute ? "absolute" : "relative");
+  if (r.status == mdp::SolveStatus::kCancelled) return "estimate, not a bound: cut short by --timeout";
+  return fmt::format("estimate, not a bound (epsilon {:g} {})", o.epsilon, o.absolute ? "absolute" : "relative");
 }
 
 std::string value_text(double v) {
@@ -128,6 +138,7 @@ int run_check_prism(const CheckOptions& o) {
   mdp::Solver solver;
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
   int failures = 0;
+  bool timed_out = false;
   for (const auto& setting : settings) {
     mdp::prism::BuiltModel built = mdp::prism::build(sources.model, setting, request.build);
     const auto& st = built.statistics;
@@ -169,6 +180,7 @@ int run_check_prism(const CheckOptions& o) {
       }
       const mdp::Result& r = *c.result;
       const auto& outcome = *c.outcome;
+      if (r.status == mdp::SolveStatus::kCancelled) timed_out = true;
       if (o.json) {
         add_result(j, r);
         if (outcome.exact) {
@@ -227,7 +239,8 @@ int run_check_prism(const CheckOptions& o) {
     }
   }
   if (o.json) fmt::print("{}\n", rows.size() == 1 ? rows[0].dump(2) : rows.dump(2));
-  return failures == 0 ? 0 : 1;
+  if (failures != 0) return 1;
+  return timed_out ? kExitTimedOut : 0;
 }
 
 // An explicit model: PRISM's exported files, a folder of them, or Storm DRN.
@@ -305,6 +318,7 @@ int run_check(const CheckOptions& o) {
   if (properties.empty()) throw std::invalid_argument("give at least one property: --prop TEXT or --props FILE");
 
   mdp::Solver solver;
+  bool timed_out = false;
   nlohmann::ordered_json results = nlohmann::ordered_json::array();
   for (std::size_t i = 0; i < properties.size(); ++i) {
     const std::string& text = properties[i];
@@ -315,6 +329,7 @@ int run_check(const CheckOptions& o) {
       throw std::invalid_argument(origins[i] + e.what());
     }
     const mdp::Result r = mdp::check(model, property, options, solver);
+    if (r.status == mdp::SolveStatus::kCancelled) timed_out = true;
     if (o.json) {
       nlohmann::ordered_json j;
       j["property"] = text;
@@ -337,7 +352,7 @@ int run_check(const CheckOptions& o) {
     }
   }
   if (o.json) fmt::print("{}\n", results.size() == 1 ? results[0].dump(2) : results.dump(2));
-  return 0;
+  return timed_out ? kExitTimedOut : 0;
 }
 
 }  // namespace
@@ -388,6 +403,11 @@ Command register_check(CLI::App& app) {
                 "Exact rational arithmetic (PRISM's -exact): P and R of F and U on DTMCs and MDPs, as fractions "
                 "(PRISM-language models)");
   sub->add_option("--max-iterations", o->max_iterations, "Iteration cap per SCC")->check(whole_number());
+  sub->add_option("--timeout", o->timeout_seconds,
+                  "Stop iterating after SECONDS from the start (status 'cancelled', with the bounds reached in "
+                  "--sound mode; exit 3)")
+      ->check(finite_number())
+      ->check(CLI::PositiveNumber);
   sub->add_flag(
       "--no-fma", o->no_fma,
       "Sweeps without fused multiply-adds: the same iterates on every machine (default: FMA where the CPU has it)");

@@ -55,7 +55,7 @@ void Solver::bounded_reachability(const Model& model, const BitSet* avoid, const
   // (F<=10^18) finishes once the iterate settles instead of running for ever.
   std::uint64_t done = 0;
   while (done < steps) {
-    if (options.cancel != nullptr && options.cancel->load(std::memory_order_relaxed)) {
+    if (detail::past_deadline_or_cancelled(options)) {
       result.status = SolveStatus::kCancelled;
       break;
     }

@@ -226,7 +226,10 @@ void Solver::Workspace::solve_sccs() {
   auto first_state = [&](std::size_t component) { return p_nodes[p_start[component]]; };
   constexpr std::size_t kStage = 4;  // SCCs between prefetch stages
   for (std::size_t k = 0; k < scc_count; ++k) {
-    if (r.status == SolveStatus::kCancelled) break;
+    if (r.status == SolveStatus::kCancelled) {
+      widen_unsolved(k);
+      break;
+    }
     if (k + 3 * kStage < scc_count) __builtin_prefetch(p_gs + first_state(k + 3 * kStage));
     if (k + 2 * kStage < scc_count) {
       const std::uint32_t c = p_gs[first_state(k + 2 * kStage)];
@@ -247,6 +250,24 @@ void Solver::Workspace::solve_sccs() {
       continue;
     }
     solve_scc(states, count);
+  }
+}
+
+// A cancelled solve in sound mode: components first_component.. were never solved, so their states get the
+// bounds that hold for any value (probabilities in [0, 1], rewards in [0, inf]); the solved ones keep theirs
+// (an interrupted interval iteration's iterates are bounds too). Outside sound mode the values stay the
+// estimate they are.
+void Solver::Workspace::widen_unsolved(std::size_t first_component) {
+  if (!query.sound) return;
+  const std::size_t scc_count = scc.tarjan.start.size() - 1;
+  const double top = query.has_reward() ? kInfinity : 1.0;
+  for (std::size_t k = first_component; k < scc_count; ++k) {
+    for (std::uint32_t i = scc.tarjan.start[k]; i < scc.tarjan.start[k + 1]; ++i) {
+      const std::uint32_t s = scc.tarjan.nodes[i];
+      if (!pre.maybe.test(s)) continue;
+      lo[s] = 0.0;
+      hi[s] = top;
+    }
   }
 }
 

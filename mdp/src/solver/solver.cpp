@@ -78,10 +78,10 @@ void Solver::Workspace::fill_exact_result(Clock::time_point t0) {
   r.solve_seconds = query.options.measure_time ? std::chrono::duration<double>(Clock::now() - t0).count() : 0.0;
 }
 
-// Sound mode's bounds hold unless the solve was cancelled (the SCCs after it were never solved); outside it,
-// the values are exact when only direct methods ran and converged, else estimates.
+// Sound mode's bounds hold, cancelled or not (a cancelled solve widens what it did not solve: solve_sccs);
+// outside it, the values are exact when only direct methods ran and converged, else estimates.
 Guarantee Solver::Workspace::guarantee_of(const Result& r) const {
-  if (query.sound) return r.status == SolveStatus::kCancelled ? Guarantee::kEstimate : Guarantee::kSoundBounds;
+  if (query.sound) return Guarantee::kSoundBounds;
   const bool direct = (r.methods & (kUsedGaussSeidel | kUsedIntervalIteration)) == 0;
   return direct && r.status == SolveStatus::kConverged ? Guarantee::kDirect : Guarantee::kEstimate;
 }

@@ -45,6 +45,13 @@ struct Closeness {
 };
 
 // Whether the CPU has fused multiply-add (then the sweeps' FMA build runs; see multiply_add).
+// Whether a solve should stop now: the cancel flag raised, or the deadline (when one is set) passed.
+inline bool past_deadline_or_cancelled(const SolverOptions& options) {
+  if (options.cancel != nullptr && options.cancel->load(std::memory_order_relaxed)) return true;
+  return options.deadline != std::chrono::steady_clock::time_point::max() &&
+         std::chrono::steady_clock::now() >= options.deadline;
+}
+
 inline bool cpu_has_fma() {
 #if CAREPATH_FMA_CLONES
   __builtin_cpu_init();
@@ -188,9 +195,7 @@ struct Query {
     return maximize() ? candidate > incumbent : candidate < incumbent;
   }
   [[nodiscard]] double worst() const { return maximize() ? -kInfinity : kInfinity; }
-  [[nodiscard]] bool cancelled() const {
-    return options.cancel != nullptr && options.cancel->load(std::memory_order_relaxed);
-  }
+  [[nodiscard]] bool cancelled() const { return past_deadline_or_cancelled(options); }
   // Whether the fixpoint needs end components collapsed to be unique (Pmax: all; Rmin: zero-reward ones).
   [[nodiscard]] bool needs_collapse() const { return has_reward() ? !maximize() : maximize(); }
   [[nodiscard]] bool fused() const { return fma; }
@@ -349,6 +354,7 @@ struct Solver::Workspace {
   void precompute(const BitSet* avoid, const BitSet& target);
   void complete_prob1(const BitSet* avoid, const BitSet& target);
   void solve_sccs();
+  void widen_unsolved(std::size_t first_component);
   [[nodiscard]] std::uint32_t undecided_states(std::uint32_t* states, std::uint32_t count) const;
   void solve_scc(std::uint32_t* states, std::uint32_t count);
   void precompute_reachability(const BitSet* avoid, const BitSet& target);

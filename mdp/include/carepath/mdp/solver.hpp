@@ -6,6 +6,7 @@
 #include <carepath/mdp/model.hpp>
 
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <limits>
 #include <memory>
@@ -29,7 +30,7 @@ enum class Method {
 enum class SolveStatus {
   kConverged,     ///< the stopping criterion was met (or the value is exact)
   kIterationCap,  ///< max_iterations reached: the value is the last iterate
-  kCancelled      ///< the cancel flag was raised
+  kCancelled      ///< the cancel flag was raised, or the deadline passed
 };
 
 /// Which algorithm produced the values; a solve reports each one it used.
@@ -58,6 +59,10 @@ struct SolverOptions {
   /// when sound, interval iteration runs (why 20000: docs/benchmarks.md).
   std::uint32_t exact_scc_limit = 20000;
   const std::atomic<bool>* cancel = nullptr;  ///< polled between sweeps
+  /// The solve stops at the first sweep after this time (SolveStatus::kCancelled, as when `cancel` is
+  /// raised), with what it reached: in sound mode bounds that still hold (states not yet solved widened
+  /// to [0, 1], or [0, inf] for rewards), otherwise an estimate. The clock is read only when it is set.
+  std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
   bool measure_time = true;  ///< fill Result::precompute_seconds / solve_seconds / sweep_seconds (a few clock reads)
   /// Iterative sweeps use fused multiply-adds where the CPU has them (x86-64 with FMA): faster where
   /// Gauss–Seidel's order makes a state wait on the one just updated (docs/benchmarks.md).
