@@ -28,7 +28,8 @@ carepath_add_test(test_mdp
   mdp/test_prism_corpora.cpp
   mdp/test_prism_language.cpp
   mdp/test_prism_properties.cpp
-  mdp/test_exact.cpp)
+  mdp/test_exact.cpp
+  mdp/test_hostile_input.cpp)
 carepath_add_test(test_planner
   planner/test_summary.cpp
   planner/test_path_finding.cpp

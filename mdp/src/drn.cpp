@@ -299,7 +299,8 @@ void write_drn(std::ostream& out, const Model& m) {
   // Names first (a name that cannot be written throws before anything is written).
   std::vector<std::string> labels, rewards;
   for (const auto& name : m.label_names()) labels.push_back(drn_name(name, "label"));
-  for (const auto& r : m.rewards()) rewards.push_back(r.name.empty() ? std::string(2, '"') : drn_name(r.name, "reward structure"));
+  for (const auto& r : m.rewards())
+    rewards.push_back(r.name.empty() ? std::string(2, '"') : drn_name(r.name, "reward structure"));
   out << "// Exported by carepath\n" << kLabelsComment;
   for (const auto& name : labels) out << ' ' << name;
   out << "\n@type: " << (dtmc ? "DTMC" : "MDP") << "\n@parameters\n\n@reward_models\n";

@@ -33,8 +33,7 @@ mdp::Model read_input(const ConvertOptions& o) {
   const int inputs =
       (o.model.empty() ? 0 : 1) + (o.drn.empty() ? 0 : 1) + (o.tra.empty() ? 0 : 1) + (o.explicit_dir.empty() ? 0 : 1);
   if (inputs != 1) throw std::invalid_argument("give one model: MODEL.prism, --tra FILE, --drn FILE or --explicit DIR");
-  if (!o.constants.empty() && o.model.empty())
-    throw std::invalid_argument("--const goes with a PRISM-language model");
+  if (!o.constants.empty() && o.model.empty()) throw std::invalid_argument("--const goes with a PRISM-language model");
   if (!o.model.empty()) {
     PrismRequest request;
     request.model_path = o.model;
@@ -82,10 +81,9 @@ int run_convert(const ConvertOptions& o) {
     // One .srew/.trew pair per structure, named as PRISM's -exportmodel names them (BASE.rew_NAME.*).
     for (std::size_t i = 0; i < model.rewards().size(); ++i) {
       const auto& r = model.rewards()[i];
-      const std::string base =
-          model.rewards().size() == 1 && r.name.empty()
-              ? o.output
-              : o.output + ".rew_" + (r.name.empty() ? "unnamed" + std::to_string(i + 1) : r.name);
+      const std::string base = model.rewards().size() == 1 && r.name.empty()
+                                   ? o.output
+                                   : o.output + ".rew_" + (r.name.empty() ? "unnamed" + std::to_string(i + 1) : r.name);
       files.emplace_back(base + ".srew", text_of([&](std::ostream& out) { mdp::write_prism_srew(out, model, r); }));
       files.emplace_back(base + ".trew", text_of([&](std::ostream& out) { mdp::write_prism_trew(out, model, r); }));
     }
@@ -104,8 +102,8 @@ int run_convert(const ConvertOptions& o) {
 
 Command register_convert(CLI::App& app) {
   auto o = std::make_shared<ConvertOptions>();
-  CLI::App* sub = app.add_subcommand(
-      "convert", "Convert a model between PRISM's language, PRISM's explicit files and Storm's DRN");
+  CLI::App* sub =
+      app.add_subcommand("convert", "Convert a model between PRISM's language, PRISM's explicit files and Storm's DRN");
   sub->add_option("model", o->model, "PRISM-language model file (dtmc, mdp, ctmc)");
   sub->add_option("--const", o->constants, "The PRISM-language model's constants, NAME=VALUE[,NAME=VALUE...]");
   sub->add_option("--tra", o->tra, "PRISM transitions file (.tra, or .tra.gz)");

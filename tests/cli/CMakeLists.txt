@@ -166,3 +166,54 @@ add_test(NAME cli_test_wrong_result COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
 add_test(NAME cli_check_york_exact_rational COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
          "-DARGS=check;${PROJECT_SOURCE_DIR}/tests/data/york/models/york_fixed_000_dist_s8_f24.prism;-p;Pmax=? [ F (end & s=final) ];--exact;--json"
          -DEXIT=0 "-DSTDOUT_REGEX=\"guarantee\": \"exact-rational\".*\"exact\": \"98023046875/99837566668\"" -P ${EXPECT})
+
+# Issue 23: hostile input from the command line gets an error naming what is wrong (exit 1, or 2 for an
+# option CLI11 refuses), never a crash, a wrapped count or a silently wrong run.
+set(BUNGALOW ${EXAMPLES}/bungalow.json)
+set(YORK_EXPLICIT ${PROJECT_SOURCE_DIR}/tests/data/york/explicit/york_fixed_000_dist_s8_f24)
+add_test(NAME cli_hostile_negative_episodes COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=simulate;${BUNGALOW};--episodes;-1" -DEXIT=2 "-DSTDERR_REGEX=--episodes: '-1' is not a whole number" -P ${EXPECT})
+add_test(NAME cli_hostile_negative_seed COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=simulate;${BUNGALOW};--seed;-5;--episodes;1" -DEXIT=2 "-DSTDERR_REGEX=--seed: '-5' is not a whole number" -P ${EXPECT})
+add_test(NAME cli_hostile_too_many_episodes COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=simulate;${BUNGALOW};--episodes;18446744073709551615" -DEXIT=1 -DONE_LINE_STDERR=ON
+         "-DSTDERR_REGEX=18446744073709551615 episodes per level: more than the 1000000000000" -P ${EXPECT})
+add_test(NAME cli_hostile_tiny_step COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=simulate;${BUNGALOW};--uncertainty;0:1:1e-20;--episodes;1" -DEXIT=1 -DONE_LINE_STDERR=ON
+         "-DSTDERR_REGEX=1e\\+20 levels, more than the 10000 a campaign may have" -P ${EXPECT})
+add_test(NAME cli_hostile_trace_outside_the_run COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=simulate;${BUNGALOW};--trace;30;--episodes;10" -DEXIT=1 -DONE_LINE_STDERR=ON
+         "-DSTDERR_REGEX=--trace 30: the run's episodes are 0..9" -P ${EXPECT})
+add_test(NAME cli_hostile_epsilon_nan COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=check;--tra;${YORK_EXPLICIT}.tra;-p;Pmax=? [F \"goal\"];--epsilon;nan" -DEXIT=2
+         "-DSTDERR_REGEX=--epsilon: 'nan' is not a finite number" -P ${EXPECT})
+add_test(NAME cli_hostile_props_folder COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=check;--tra;${YORK_EXPLICIT}.tra;--props;${CMAKE_CURRENT_SOURCE_DIR}/data" -DEXIT=1 -DONE_LINE_STDERR=ON
+         "-DSTDERR_REGEX=data: is a folder, not a file" -P ${EXPECT})
+add_test(NAME cli_hostile_info_folder COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=info;${EXAMPLES}" -DEXIT=1 -DONE_LINE_STDERR=ON "-DSTDERR_REGEX=environments: is a folder, not a file" -P ${EXPECT})
+add_test(NAME cli_hostile_deep_props COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=check;--tra;${YORK_EXPLICIT}.tra;--lab;${YORK_EXPLICIT}.lab;--props;${CMAKE_CURRENT_SOURCE_DIR}/data/deep.props"
+         -DEXIT=1 -DONE_LINE_STDERR=ON "-DSTDERR_REGEX=deep.props:2: property .*nested more than 1000 levels deep" -P ${EXPECT})
+# A solve that would take hours (interval iteration on a cycle left with probability 1e-9) stops at
+# --timeout with status cancelled, the bounds reached (they contain PRISM's 1/(2 - 1e-9)), and exit 3.
+add_test(NAME cli_check_timeout COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=check;--tra;${CMAKE_CURRENT_SOURCE_DIR}/data/slow.tra;--lab;${CMAKE_CURRENT_SOURCE_DIR}/data/slow.lab;-p;P=? [F \"goal\"];--method;ii;--max-iterations;100000000000;--timeout;0.3;--json"
+         -DEXIT=3 "-DSTDOUT_REGEX=\"guarantee\": \"sound-bounds\".*\"status\": \"cancelled\"" -P ${EXPECT})
+# carepath convert: the York model to DRN and back to PRISM's files; both read back to PRISM's value.
+add_test(NAME cli_convert_to_drn COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=convert;--tra;${YORK_EXPLICIT}.tra;--lab;${YORK_EXPLICIT}.lab;--to;drn;-o;${CMAKE_CURRENT_BINARY_DIR}/converted/york.drn"
+         -DEXIT=0 "-DSTDOUT_REGEX=wrote 1 file" -P ${EXPECT})
+set_tests_properties(cli_convert_to_drn PROPERTIES FIXTURES_SETUP york_drn)
+add_test(NAME cli_convert_drn_to_prism COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=convert;--drn;${CMAKE_CURRENT_BINARY_DIR}/converted/york.drn;--to;prism;-o;${CMAKE_CURRENT_BINARY_DIR}/converted/york"
+         -DEXIT=0 "-DSTDOUT_REGEX=wrote 2 files" -P ${EXPECT})
+set_tests_properties(cli_convert_drn_to_prism PROPERTIES FIXTURES_REQUIRED york_drn FIXTURES_SETUP york_prism)
+add_test(NAME cli_check_converted_drn COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=check;--drn;${CMAKE_CURRENT_BINARY_DIR}/converted/york.drn;-p;Pmax=? [F \"goal\"];--json"
+         -DEXIT=0 "-DSTDOUT_REGEX=\"value\": 0.98182528026715" -P ${EXPECT})
+set_tests_properties(cli_check_converted_drn PROPERTIES FIXTURES_REQUIRED york_drn)
+add_test(NAME cli_check_converted_prism COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=check;--tra;${CMAKE_CURRENT_BINARY_DIR}/converted/york.tra;--lab;${CMAKE_CURRENT_BINARY_DIR}/converted/york.lab;-p;Pmax=? [F \"goal\"];--json"
+         -DEXIT=0 "-DSTDOUT_REGEX=\"value\": 0.98182528026715" -P ${EXPECT})
+set_tests_properties(cli_check_converted_prism PROPERTIES FIXTURES_REQUIRED york_prism)

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 
@@ -285,4 +286,36 @@ TEST(MalformedEnvironment, PositionWithoutY) {
   json doc = minimal();
   doc["nodes"][0]["x"] = 3.0;
   expect_error(doc, "/nodes/0", "needs both 'x' and 'y'");
+}
+
+// Issue 23: an id far above the node count is refused before anything is sized by it (a node 100000000
+// in a two-node file took 5.5 GB and 17 s; 4294967293 ended in std::bad_alloc).
+TEST(HostileEnvironment, AHugeNodeIdIsRefusedBeforeSizingAnything) {
+  for (const std::int64_t id : {std::int64_t{100000000}, std::int64_t{4294967293}}) {
+    json doc = minimal();
+    doc["nodes"][1]["id"] = id;
+    const auto t0 = std::chrono::steady_clock::now();
+    expect_error(doc, "/nodes/1/id", "node ids are not contiguous from 1: id " + std::to_string(id));
+    EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(5)) << "a guard against sizing, not a timing";
+  }
+}
+
+TEST(HostileEnvironment, TheBuilderRefusesAnIdAboveTheLimit) {
+  EnvironmentBuilder b;
+  try {
+    b.add_node(kMaxNodeId + 1);
+    FAIL() << "expected an error";
+  } catch (const EnvironmentError& e) {
+    EXPECT_NE(std::string(e.what()).find("larger than the most nodes an environment may have"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(HostileEnvironment, AFolderIsNamedAsOne) {
+  try {
+    (void)read_environment(CAREPATH_SOURCE_DIR "/examples");
+    FAIL() << "expected an error";
+  } catch (const EnvironmentError& e) {
+    EXPECT_NE(std::string(e.what()).find("is a folder, not a file"), std::string::npos) << e.what();
+  }
 }

@@ -251,5 +251,21 @@ TEST(Campaign, York2022ReproducesTable1SuccessRates) {
   EXPECT_EQ(r.levels[2].max_redirects, 1u);
 }
 
+// Issue 23: a count of episodes past the limit is refused, not used to size anything (--episodes -1 was
+// read as 2^64 - 1 and a chunk list took 3 GB before std::bad_alloc).
+TEST(Campaign, EpisodesPastTheLimitAreRefused) {
+  const auto env = test::example_environment();
+  for (const std::uint64_t episodes : {kMaxEpisodes + 1, ~std::uint64_t{0}}) {
+    auto o = small(Profile::kPaper, episodes);
+    try {
+      (void)run_campaign(env, mission_one(env), o);
+      FAIL() << "expected an error for " << episodes;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("more than the 1000000000000 a campaign may run"), std::string::npos)
+          << e.what();
+    }
+  }
+}
+
 }  // namespace
 }  // namespace carepath::planner
