@@ -13,6 +13,7 @@ option(CAREPATH_BUILD_TESTS "Build the test suite" ${CAREPATH_TOP_LEVEL})
 option(CAREPATH_BUILD_BENCH "Build the benchmark program" ${CAREPATH_TOP_LEVEL})
 option(CAREPATH_BUILD_CLI "Build the carepath command-line tool" ON)
 option(CAREPATH_WERROR "Treat warnings as errors" ${CAREPATH_TOP_LEVEL})
+option(CAREPATH_BUILD_FUZZ "Build the libFuzzer targets (clang; the fuzz preset)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -54,6 +55,10 @@ if(CAREPATH_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+endif()
+
+if(CAREPATH_BUILD_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 include(CarepathInstall)

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Idempotent setup: installs the Debian packages carepath builds against, if any are missing.
 # Runs non-interactively (apt-get, as root or through sudo); does nothing when all are present.
+# Usage: cmake/install-deps.sh [--sanitizers]
 set -euo pipefail
 
 packages=(
@@ -10,6 +11,10 @@ packages=(
   libgtest-dev libbenchmark-dev
   librandom123-dev librsvg2-bin libgmp-dev
 )
+# --sanitizers: also clang and its runtimes, for the fuzz and tsan presets (.ci/run, docs/reliability.md).
+if [ "${1:-}" = "--sanitizers" ]; then
+  packages+=(clang libclang-rt-dev)
+fi
 
 missing=()
 for p in "${packages[@]}"; do

@@ -217,3 +217,9 @@ add_test(NAME cli_check_converted_prism COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI
          "-DARGS=check;--tra;${CMAKE_CURRENT_BINARY_DIR}/converted/york.tra;--lab;${CMAKE_CURRENT_BINARY_DIR}/converted/york.lab;-p;Pmax=? [F \"goal\"];--json"
          -DEXIT=0 "-DSTDOUT_REGEX=\"value\": 0.98182528026715" -P ${EXPECT})
 set_tests_properties(cli_check_converted_prism PROPERTIES FIXTURES_REQUIRED york_prism)
+# Campaigns on 2 and 8 threads (the ThreadSanitizer preset runs these): the same counts as one thread.
+foreach(threads 2 8)
+  add_test(NAME cli_simulate_threads_${threads} COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+           "-DARGS=simulate;${BUNGALOW};--uncertainty;0,0.5,1;--episodes;200;--threads;${threads};--json"
+           -DEXIT=0 "-DSTDOUT_REGEX=\"threads\": ${threads}" -P ${EXPECT})
+endforeach()

@@ -9,6 +9,7 @@
 #include <carepath/mdp/solver.hpp>
 
 #include "../../mdp/src/line_reader.hpp"
+#include "../fuzz/fuzzed_mdp.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -175,8 +176,9 @@ TEST(HostileNumbers, NonFiniteProbabilitiesAndRewardsAreRefused) {
     EXPECT_NE(error_of([&] { (void)read_prism_explicit(f); }).find("expected a finite number for the probability"),
               std::string::npos)
         << bad;
-    const auto drn = dir.write("r.drn", std::string("@type: DTMC\n@reward_models\nr\n@nr_states\n1\n@model\nstate 0 [") +
-                                            bad + "] init\n\taction 0\n\t\t0 : 1\n");
+    const auto drn =
+        dir.write("r.drn", std::string("@type: DTMC\n@reward_models\nr\n@nr_states\n1\n@model\nstate 0 [") + bad +
+                               "] init\n\taction 0\n\t\t0 : 1\n");
     EXPECT_NE(error_of([&] { (void)read_drn(drn); }).find("r.drn:7: expected a finite reward value"), std::string::npos)
         << bad;
   }
@@ -438,6 +440,27 @@ TEST(RoundTrip, PrismExplicitWriteThenReadGivesTheSameModel) {
     ASSERT_NE(back.label("never"), nullptr);
     EXPECT_EQ(back.label("never")->count(), 0u);
   }
+}
+
+}  // namespace
+}  // namespace carepath::mdp
+
+namespace carepath::mdp {
+namespace {
+
+// Every input of fuzz_solver's seed corpus — its findings among them (finding-lu-above-one: LU's rounding
+// gave a probability of 1.0000000000000002) — holds the target's invariants.
+TEST(FuzzFindings, SolverSeedsHoldTheInvariants) {
+  namespace fs = std::filesystem;
+  std::size_t checked = 0;
+  for (const auto& entry : fs::directory_iterator(fs::path(CAREPATH_SOURCE_DIR) / "tests/data/fuzz/solver")) {
+    const std::string bytes = test::read_text(entry.path());
+    fuzz::FuzzedMdp f;
+    if (!fuzz::fuzzed_mdp(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size(), f)) continue;
+    EXPECT_EQ(fuzz::solver_invariant_violation(f), "") << entry.path();
+    ++checked;
+  }
+  EXPECT_GE(checked, 5u);
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 // Result: values, bounds, policy and times, from the workspace the stages left.
 #include "workspace.hpp"
 
+#include <algorithm>
+
 #include <string>
 
 namespace carepath::mdp {
@@ -92,6 +94,14 @@ void Solver::Workspace::fill_result(Clock::time_point t0, Clock::time_point t1, 
   const auto gs = m.group_start();
   Result& r = *query.result;
   r.values.resize(n);
+  // A probability is in [0, 1]: a direct solve's rounding can land an ulp outside (LU gave 1.0000000000000002
+  // on a fuzzed MDP with 1e-9 probabilities), and moving it back only brings it nearer the true value.
+  if (!query.has_reward()) {
+    for (std::uint32_t s = 0; s < n; ++s) {
+      lo[s] = std::clamp(lo[s], 0.0, 1.0);
+      hi[s] = std::clamp(hi[s], 0.0, 1.0);
+    }
+  }
   if (query.sound) {
     r.lower_values.assign(lo.begin(), lo.end());
     r.upper_values.assign(hi.begin(), hi.end());

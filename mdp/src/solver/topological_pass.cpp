@@ -2,6 +2,8 @@
 // one pass from the last state down, with no graph analysis or SCC search.
 #include "workspace.hpp"
 
+#include <algorithm>
+
 namespace carepath::mdp {
 
 namespace {
@@ -64,6 +66,11 @@ struct OrderedPass {
     return true;
   }
 
+  // The value kept for a state: a probability's rounding can pass 1 by an ulp (a fuzzed MDP with 1e-9
+  // probabilities gave 1.0000000000000002), so it is clamped — on the store, off the chain the next state
+  // waits for (that one reads the unclamped value and is clamped in turn).
+  [[gnu::always_inline]] static double stored(double v) { return HasReward ? v : std::min(v, kTargetValue); }
+
   // A target or avoid state: its value is known, nothing to read.
   [[gnu::always_inline]] bool settle_decided(StateIndex s, double& previous) const {
     if (!in(target_words, s) && (!HasAvoid || !in(avoid_words, s))) return false;
@@ -83,7 +90,8 @@ struct OrderedPass {
       if (!settle_decided(s, previous)) {
         double v = 0.0;
         if (!choice_value(s, s, j_begin, state_j_end, previous, v)) return false;
-        x[s] = previous = v;
+        previous = v;
+        x[s] = stored(v);
       }
       if (Policy) choice_of[s] = s;
     }
@@ -117,7 +125,8 @@ struct OrderedPass {
           best_c = c;
         }
       }
-      x[s] = previous = best;
+      previous = best;
+      x[s] = stored(best);
       if (Policy) choice_of[s] = best_c;
     }
     return true;
