@@ -36,8 +36,8 @@ class LineReader {
     if (std::filesystem::is_directory(path, ec)) throw ModelError(name_ + ": is a folder, not a file");
     file_ = gzopen(name_.c_str(), "rb");
     if (file_ == nullptr) throw ModelError(name_ + ": cannot open the file for reading");
-    gzbuffer(file_, kBlock);
-    buffer_.resize(2 * kBlock);
+    gzbuffer(file_, 1u << 16);
+    buffer_.resize(kFirstBlock);  // small files stay small; a large one grows the buffer to 2 kBlock
   }
   ~LineReader() {
     if (file_ != nullptr) gzclose(file_);
@@ -87,7 +87,8 @@ class LineReader {
   [[nodiscard]] std::size_t line_number() const { return line_number_; }
 
  private:
-  static constexpr unsigned kBlock = 1u << 18;
+  static constexpr unsigned kBlock = 1u << 18;       // the most read at once
+  static constexpr unsigned kFirstBlock = 1u << 14;  // the buffer's first size
 
   // The line [begin_, stop), the next one starting at `after`; checks its bytes.
   std::string_view take(std::size_t stop, std::size_t after) {
@@ -132,8 +133,13 @@ class LineReader {
     shifted_ = begin_;
     begin_ = 0;
     end_ = pending;
-    if (buffer_.size() - end_ < kBlock) buffer_.resize(std::max(2 * buffer_.size(), end_ + kBlock));
-    const int got = gzread(file_, buffer_.data() + end_, static_cast<unsigned>(buffer_.size() - end_));
+    // Double the buffer when the last read filled it (a large file: reads grow to kBlock, the buffer to
+    // 2 kBlock) or when the pending line leaves less than kFirstBlock free (a long line, up to kMaxLineBytes).
+    if ((grow_ && buffer_.size() < 2 * std::size_t{kBlock}) || buffer_.size() - end_ < kFirstBlock)
+      buffer_.resize(2 * buffer_.size());
+    const std::size_t room = std::min<std::size_t>(buffer_.size() - end_, kBlock);
+    const int got = gzread(file_, buffer_.data() + end_, static_cast<unsigned>(room));
+    grow_ = got > 0 && static_cast<std::size_t>(got) == room;
     if (got < 0) {
       int code = 0;
       const char* message = gzerror(file_, &code);
@@ -170,6 +176,7 @@ class LineReader {
   std::size_t begin_ = 0, end_ = 0;  // the unread bytes of buffer_
   std::size_t shifted_ = 0;          // how far the last fill() moved the unread bytes down
   bool eof_ = false;
+  bool grow_ = false;  // the last read filled the room it had
   std::size_t line_number_ = 0;
 };
 

@@ -465,3 +465,31 @@ TEST(FuzzFindings, SolverSeedsHoldTheInvariants) {
 
 }  // namespace
 }  // namespace carepath::mdp
+
+#include <carepath/mdp/prism_language.hpp>
+#include <carepath/mdp/prism_properties.hpp>
+
+namespace carepath::mdp {
+namespace {
+
+// fuzz_properties' finding: a lower step bound without an upper one (U>=3) cast 0 - 3 to a step count
+// (undefined behaviour). PRISM's values: the initial state is not "goal", so "goal" U>=3 "goal" is 0; goal
+// is absorbing and reached with probability 1 under every policy, so true U>=2 "goal" is 1.
+TEST(FuzzFindings, UntilWithOnlyALowerBound) {
+  const auto source = prism::ModelSource::parse(
+      "mdp\nconst int N = 3;\nmodule m\n  s : [0..N] init 0;\n  [a] s<N -> 0.5 : (s'=s+1) + 0.5 : true;\n"
+      "  [b] true -> (s'=N);\nendmodule\nlabel \"goal\" = s=N;\n",
+      "fuzz.nm");
+  const prism::BuiltModel built = prism::build(source, {}, {});
+  const auto props = prism::PropertySource::parse(
+      "Pmin=? [ \"goal\" U>=3 \"goal\"];\nPmax=? [ true U>=2 \"goal\" ];\nPmin=? [ true U>=2 \"goal\" ];", source);
+  Solver solver;
+  const double expected[] = {0.0, 1.0, 1.0};
+  for (std::size_t i = 0; i < 3; ++i) {
+    const prism::PropertyResult r = props.check(i, built, {}, SolverOptions{}, solver);
+    EXPECT_NEAR(r.value.to_double(), expected[i], 1e-12) << props.text(i);
+  }
+}
+
+}  // namespace
+}  // namespace carepath::mdp

@@ -17,6 +17,14 @@
 namespace carepath::mdp::prism::detail {
 namespace {
 
+// A step bound held as a double (after strictness) as a count: negative is none, and a bound past 2^64 is
+// 2^64 - 1 (casting it was undefined behaviour: U>=3 with no upper bound computed 0 - 3 and cast it).
+std::uint64_t step_count(double steps) {
+  if (!(steps > 0.0)) return 0;
+  if (steps >= 18446744073709551615.0) return ~std::uint64_t{0};
+  return static_cast<std::uint64_t>(steps);
+}
+
 bool contains(const Expression& e, ExprKind kind) {
   if (e.kind == kind) return true;
   for (const auto& o : e.operands) {
@@ -311,7 +319,7 @@ std::vector<double> Checker::until(const BitSet* phi, const BitSet& psi, const B
     throw std::invalid_argument("the time bound is an empty interval (its upper bound is below its lower bound)");
   std::vector<double> x;
   if (!continuous) {
-    const auto k2 = static_cast<std::uint64_t>(bounds.upper - (bounds.has_lower ? bounds.lower : 0.0));
+    const std::uint64_t k2 = bounds.has_upper ? step_count(bounds.upper - (bounds.has_lower ? bounds.lower : 0.0)) : 0;
     if (!bounds.has_upper) {
       x = unbounded();
     } else if (!bounds.has_lower) {
@@ -324,7 +332,7 @@ std::vector<double> Checker::until(const BitSet* phi, const BitSet& psi, const B
       bounded_steps(m, x, k2, phi, &psi, objective);
       report_.methods |= kUsedStepBounded;
     }
-    bounded_steps(m, x, static_cast<std::uint64_t>(bounds.lower), phi, nullptr, objective);
+    bounded_steps(m, x, step_count(bounds.lower), phi, nullptr, objective);
     report_.methods |= kUsedStepBounded;
     return x;
   }
@@ -498,7 +506,7 @@ std::vector<double> Checker::rewards(const OperatorNode& n, const Expression& e,
     case PathKind::kCumulative: {
       if (!continuous) {
         report_.methods |= kUsedStepBounded;
-        return cumulative_reward(m, *reward, static_cast<std::uint64_t>(bounds.upper), objective);
+        return cumulative_reward(m, *reward, step_count(bounds.upper), objective);
       }
       const TransientResult tr = ctmc_cumulative(m, reward_rates(), bounds.upper);
       report_.error_bound += tr.error_bound;
@@ -513,7 +521,7 @@ std::vector<double> Checker::rewards(const OperatorNode& n, const Expression& e,
       std::vector<double> state_reward = reward->state_reward;
       if (!continuous) {
         report_.methods |= kUsedStepBounded;
-        return instantaneous_reward(m, state_reward, static_cast<std::uint64_t>(bounds.upper), objective);
+        return instantaneous_reward(m, state_reward, step_count(bounds.upper), objective);
       }
       const TransientResult tr = ctmc_transient(m, std::move(state_reward), bounds.upper, nullptr);
       report_.error_bound += tr.error_bound;
