@@ -53,9 +53,12 @@ if(CAREPATH_BUILD_CLI)
 endif()
 add_subdirectory(consumer)
 
-# Counts global allocations, so it is a program of its own.
-carepath_add_test(test_mdp_allocation mdp/test_allocation.cpp)
-carepath_add_test(test_planner_allocation planner/test_allocation.cpp)
+# Counts global allocations, so it is a program of its own. Not under ThreadSanitizer, whose runtime
+# defines operator new and delete itself (the tsan preset).
+if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize=thread")
+  carepath_add_test(test_mdp_allocation mdp/test_allocation.cpp)
+  carepath_add_test(test_planner_allocation planner/test_allocation.cpp)
+endif()
 
 # carepath-bench-report's summary (built with the benchmarks).
 if(TARGET carepath_bench_report)

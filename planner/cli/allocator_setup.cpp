@@ -57,7 +57,7 @@ bool enabled() noexcept {
   return on;
 }
 
-void* allocate(std::size_t size) {
+[[maybe_unused]] void* allocate(std::size_t size) {
   const bool huge = enabled();
   void* p = std::malloc(size == 0 ? 1 : size);
   if (p == nullptr) throw std::bad_alloc();
@@ -76,6 +76,17 @@ void* allocate(std::size_t size) {
 
 }  // namespace
 
+// ThreadSanitizer's runtime defines operator new and delete itself (statically, with clang): the tsan
+// preset's executables keep its allocator, so that it sees every allocation.
+#if defined(__SANITIZE_THREAD__)
+#define CAREPATH_THREAD_SANITIZER 1
+#elif defined(__has_feature)
+#if __has_feature(thread_sanitizer)
+#define CAREPATH_THREAD_SANITIZER 1
+#endif
+#endif
+
+#ifndef CAREPATH_THREAD_SANITIZER
 void* operator new(std::size_t size) {
   return allocate(size);
 }
@@ -94,3 +105,4 @@ void operator delete(void* p, std::size_t) noexcept {
 void operator delete[](void* p, std::size_t) noexcept {
   std::free(p);
 }
+#endif

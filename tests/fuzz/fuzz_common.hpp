@@ -21,7 +21,8 @@ namespace carepath::fuzz {
 inline std::filesystem::path as_file(std::string_view bytes, const std::string& extension) {
   const auto path =
       std::filesystem::temp_directory_path() / ("carepath-fuzz-" + std::to_string(::getpid()) + extension);
-  std::ofstream(path, std::ios::binary | std::ios::trunc).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  std::ofstream(path, std::ios::binary | std::ios::trunc)
+      .write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
   return path;
 }
 

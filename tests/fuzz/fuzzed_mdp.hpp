@@ -118,8 +118,7 @@ inline std::string solver_invariant_violation(const FuzzedMdp& f) {
       const double v = r.values[s];
       if (!(v >= 0.0 && v <= 1.0)) return describe("value", static_cast<int>(method), s, v, 0.0, 1.0);
       // Direct answers lie inside the sound bounds (up to their own rounding).
-      if (r.guarantee == Guarantee::kDirect &&
-          (v < bounds.lower_values[s] - 1e-9 || v > bounds.upper_values[s] + 1e-9))
+      if (r.guarantee == Guarantee::kDirect && (v < bounds.lower_values[s] - 1e-9 || v > bounds.upper_values[s] + 1e-9))
         return describe("direct value", static_cast<int>(method), s, v, bounds.lower_values[s], bounds.upper_values[s]);
     }
   }
