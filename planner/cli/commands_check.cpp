@@ -113,13 +113,7 @@ int run_check_prism(const CheckOptions& o) {
   request.model_path = o.model;
   request.properties_path = o.model_props.empty() ? o.props_file : o.model_props;
   request.properties = o.properties;
-  for (const auto& text : o.constants) {
-    try {
-      for (auto& s : mdp::prism::parse_constant_settings(text)) request.constants.push_back(std::move(s));
-    } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(std::string("--const ") + e.what());
-    }
-  }
+  request.constants = const_options(o.constants);
   request.build.max_states = o.max_states;
   request.build.threads = o.threads;
   request.solver = solver_options(o);

@@ -37,13 +37,7 @@ mdp::Model read_input(const ConvertOptions& o) {
   if (!o.model.empty()) {
     PrismRequest request;
     request.model_path = o.model;
-    for (const auto& text : o.constants) {
-      try {
-        for (auto& s : mdp::prism::parse_constant_settings(text)) request.constants.push_back(std::move(s));
-      } catch (const std::invalid_argument& e) {
-        throw std::invalid_argument(std::string("--const ") + e.what());
-      }
-    }
+    request.constants = const_options(o.constants);
     const PrismSources sources = read_prism_sources(request);
     const auto settings = model_settings(sources, request);
     if (settings.size() != 1)

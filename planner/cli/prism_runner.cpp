@@ -124,6 +124,18 @@ std::string describe_constants(const mdp::prism::ConstantValues& constants) {
   return s;
 }
 
+std::vector<mdp::prism::ConstantSetting> const_options(const std::vector<std::string>& texts) {
+  std::vector<mdp::prism::ConstantSetting> settings;
+  for (const auto& text : texts) {
+    try {
+      for (auto& s : mdp::prism::parse_constant_settings(text)) settings.push_back(std::move(s));
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string("--const ") + e.what());
+    }
+  }
+  return settings;
+}
+
 std::vector<std::string> export_model(const mdp::prism::BuiltModel& built, const std::string& directory,
                                       const std::string& base) {
   std::filesystem::create_directories(directory);

@@ -47,6 +47,10 @@ struct PrismSources {
   double parse_seconds = 0.0;
 };
 
+/// The settings of `--const` options (each NAME=VALUE[,NAME=LOW:STEP:HIGH...]), in order; throws
+/// std::invalid_argument "--const ..." for one that does not parse.
+[[nodiscard]] std::vector<mdp::prism::ConstantSetting> const_options(const std::vector<std::string>& texts);
+
 /// Reads the model and properties; throws with the file's message on an error.
 [[nodiscard]] PrismSources read_prism_sources(const PrismRequest& request);
 
