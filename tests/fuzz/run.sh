@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Runs each libFuzzer target of a `fuzz` preset build for SECONDS (default 60) on a scratch copy of its
-# seed corpus (tests/data/fuzz/<target>/), and fails on the first crash, leak, timeout or out-of-memory.
+# seed corpus (tests/data/fuzz/<target>/, plus the PRISM models of tests/data/ under 4 KB for prism_language
+# and examples/environments/ for environment), and fails on the first crash, leak, timeout or out-of-memory.
 # Usage: tests/fuzz/run.sh [BUILD_DIR] [SECONDS] [TARGET...]     (BUILD_DIR default: build-fuzz)
 # Prints each target's executions; a crashing input is left in BUILD_DIR/fuzz/findings/.
 set -euo pipefail
@@ -20,7 +21,13 @@ for t in "${targets[@]}"; do
     exit 2
   fi
   corpus=$(mktemp -d)
-  cp -r "tests/data/fuzz/$t/." "$corpus/"
+  [ -d "tests/data/fuzz/$t" ] && cp -r "tests/data/fuzz/$t/." "$corpus/"
+  # Seeds the repository holds already, taken where they are rather than copied into tests/data/fuzz/.
+  case $t in
+    prism_language) find tests/data/prism-tests tests/data/benchmarks \( -name '*.pm' -o -name '*.nm' -o -name '*.sm' \) \
+                      -size -4k -exec cp {} "$corpus/" \; ;;
+    environment) cp examples/environments/*.json "$corpus/" ;;
+  esac
   log="$build/fuzz/$t.log"
   # -timeout: one input may run 10 s at most; -rss_limit_mb: 2 GB; -max_len: 64 KB of input.
   if ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
