@@ -28,14 +28,7 @@ struct ExportOptions {
 int run_export(const ExportOptions& o) {
   const auto loaded = load_environment(o.environment);
   const core::Environment& env = loaded.environment;
-  if (o.path.empty()) throw std::invalid_argument("--path: give at least one node");
-  for (core::NodeId v : o.path) require_node(env, o.environment, "--path", v);
-  for (std::size_t i = 0; i < o.path.size(); ++i) {
-    if (i + 1 < o.path.size() && env.find_edge(o.path[i], o.path[i + 1]) == core::kNoEdge) {
-      throw std::invalid_argument(
-          fmt::format("--path: no edge {} -> {} in {}", o.path[i], o.path[i + 1], o.environment));
-    }
-  }
+  require_walk(env, o.environment, "--path", o.path);
   core::HeatOverlay heat(env);
   const core::HeatOverlay* map = nullptr;
   std::string comment = fmt::format("policy path: {}", fmt::join(o.path, " -> "));

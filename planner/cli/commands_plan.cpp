@@ -3,6 +3,7 @@
 #include "common.hpp"
 
 #include <carepath/core/environment_io.hpp>
+#include <carepath/planner/executive.hpp>
 #include <carepath/planner/heat_map.hpp>
 #include <carepath/planner/planner.hpp>
 
@@ -28,22 +29,63 @@ struct PlanOptions {
   bool json = false;
 };
 
-nlohmann::ordered_json candidate_json(const planner::Candidate& c) {
+/// prod Ps of a candidate on the map it was validated on (the search may have found it on another one).
+double validated_product(const core::Environment& env, const core::HeatOverlay* validation_map,
+                         const planner::Candidate& c) {
+  if (!c.path.found) return 0.0;
+  planner::Path p = c.path;
+  planner::measure_path(env, validation_map, p);
+  return p.success_product;
+}
+
+nlohmann::ordered_json candidate_json(const core::Environment& env, const core::HeatOverlay* validation_map,
+                                      const planner::Candidate& c) {
   return {{"found", c.path.found},
           {"nodes", c.path.nodes},
           {"length", c.path.length},
-          {"success_product", c.path.success_product},
+          {"success_product", validated_product(env, validation_map, c)},
+          {"status", std::string(planner::validation_status_name(c.validation.status))},
           {"success_probability", c.validation.success_probability},
           {"guarantee", std::string(mdp::guarantee_name(c.validation.guarantee))},
           {"expected_distance", json_number(c.validation.expected_distance)}};
 }
 
-std::string describe(const char* name, const planner::Candidate& c) {
+std::string describe(const core::Environment& env, const core::HeatOverlay* validation_map, const char* name,
+                     const planner::Candidate& c) {
   if (!c.path.found) return fmt::format("  {:<12} no path\n", name);
   return fmt::format(
       "  {:<12} {}  length {:.3f}  prod Ps {:.6f}  validated P(success) {:.10f}{}  E[distance] {:.4f}\n", name,
-      fmt::join(c.path.nodes, " "), c.path.length, c.path.success_product, c.validation.success_probability,
-      c.validation.guarantee == mdp::Guarantee::kDirect ? " (direct)" : "", c.validation.expected_distance);
+      fmt::join(c.path.nodes, " "), c.path.length, validated_product(env, validation_map, c),
+      c.validation.success_probability, c.validation.guarantee == mdp::Guarantee::kDirect ? " (direct)" : "",
+      c.validation.expected_distance);
+}
+
+/// What the executive would do with the plan: move along the chosen path's first edge, or hold (its rule:
+/// hold when the move's success probability on the robot's map is below the move threshold).
+struct Action {
+  bool hold = false;
+  std::string text;
+  std::optional<core::NodeId> next;
+};
+
+Action action_of(const core::Environment& env, const core::HeatOverlay* map, const planner::Plan& plan,
+                 core::NodeId from, core::NodeId to) {
+  const double threshold = planner::ExecutiveOptions{}.move_threshold;
+  if (from == to) return {false, "already at the goal", std::nullopt};
+  const planner::Candidate& c = plan.chosen();
+  if (!c.path.found) return {true, "no safe path: hold (no path avoids the blocked moves)", std::nullopt};
+  if (c.validation.success_probability <= 0.0) {
+    return {true, "no safe path: hold (the selected path's validated P(success) is 0)", std::nullopt};
+  }
+  const core::NodeId next = c.path.nodes[1];
+  const double success = core::outcome_of(env, map, env.find_edge(from, next)).success;
+  if (success < threshold) {
+    return {true,
+            fmt::format("hold: the first move {} -> {} has Ps {:.6g}, below the executive's threshold {}", from, next,
+                        success, threshold),
+            next};
+  }
+  return {false, fmt::format("move {} -> {} (Ps {:.6g})", from, next, success), next};
 }
 
 int run_plan(const PlanOptions& o) {
@@ -72,6 +114,8 @@ int run_plan(const PlanOptions& o) {
   }
   planner::Planner planner(env, options);
   const planner::Plan& plan = planner.plan(o.from, o.to, map);
+  const core::HeatOverlay* validation_map = options.rules.validate_on_base_map ? nullptr : map;
+  const Action action = action_of(env, map, plan, o.from, o.to);
 
   if (o.json) {
     nlohmann::ordered_json out;
@@ -82,24 +126,31 @@ int run_plan(const PlanOptions& o) {
     if (o.human)
       out["human"] = {
           {"node", *o.human}, {"predicted_path", human_path.nodes}, {"heated_edges", heat.heated_edges().size()}};
-    out["distance_path"] = candidate_json(plan.distance);
-    out["probability_path"] = candidate_json(plan.probability);
+    out["validated_on"] = validation_map != nullptr ? "heated map" : "base map";
+    out["distance_path"] = candidate_json(env, validation_map, plan.distance);
+    out["probability_path"] = candidate_json(env, validation_map, plan.probability);
     if (plan.optimal) {
-      out["optimal_path"] = candidate_json(*plan.optimal);
+      out["optimal_path"] = candidate_json(env, validation_map, *plan.optimal);
       out["optimal_path"]["policy_value"] = plan.optimal_value;
     }
     out["selected"] = std::string(planner::selection_name(plan.selected));
     out["selected_nodes"] = plan.chosen().path.nodes;
+    out["action"] = {{"hold", action.hold}, {"text", action.text}};
+    if (action.next) out["action"]["next"] = *action.next;
     fmt::print("{}\n", out.dump(2));
     return 0;
   }
   fmt::print("{} -> {} on {} (profile {}{})\n", o.from, o.to, env.name(), o.profile,
              o.human ? fmt::format("; human at {} predicted {}", *o.human, fmt::join(human_path.nodes, " ")) : "");
-  fmt::print("{}", describe("distance", plan.distance));
-  fmt::print("{}", describe("probability", plan.probability));
-  if (plan.optimal) fmt::print("{}", describe("optimal", *plan.optimal));
+  if (o.human)
+    fmt::print("  (prod Ps and P(success) on the {} map, where the profile validates)\n",
+               validation_map != nullptr ? "heated" : "base");
+  fmt::print("{}", describe(env, validation_map, "distance", plan.distance));
+  fmt::print("{}", describe(env, validation_map, "probability", plan.probability));
+  if (plan.optimal) fmt::print("{}", describe(env, validation_map, "optimal", *plan.optimal));
   fmt::print("  selected     {} ({})\n", planner::selection_name(plan.selected),
              fmt::join(plan.chosen().path.nodes, " "));
+  fmt::print("  action       {}\n", action.text);
   return 0;
 }
 

@@ -32,7 +32,7 @@ int run_render(const RenderCliOptions& o) {
   require_node(env, o.environment, "--to", o.to);
   require_node(env, o.environment, "--human", o.human);
   require_node(env, o.environment, "--human-to", o.human_to);
-  for (core::NodeId v : o.path) require_node(env, o.environment, "--path", v);
+  if (!o.path.empty()) require_walk(env, o.environment, "--path", o.path);
   if (o.from.has_value() != o.to.has_value()) throw std::invalid_argument("--from and --to go together");
   const auto profile = profile_option(o.profile);
 

@@ -64,4 +64,16 @@ void require_node(const core::Environment& env, const std::string& file, const c
   }
 }
 
+void require_walk(const core::Environment& env, const std::string& file, const char* option,
+                  const std::vector<core::NodeId>& path) {
+  if (path.empty()) throw std::invalid_argument(fmt::format("{}: give at least one node", option));
+  for (core::NodeId v : path) require_node(env, file, option, v);
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    if (env.find_edge(path[i], path[i + 1]) == core::kNoEdge) {
+      throw std::invalid_argument(fmt::format("{}: no edge {} -> {} in {} (a path must follow the graph's edges)",
+                                              option, path[i], path[i + 1], file));
+    }
+  }
+}
+
 }  // namespace carepath::cli

@@ -13,6 +13,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace carepath::cli {
 
@@ -39,5 +40,10 @@ nlohmann::ordered_json json_number(double v);
 /// Throws std::invalid_argument "OPTION ID: no such node in FILE (nodes 1..N)" when `id` is given but not a node.
 void require_node(const core::Environment& environment, const std::string& file, const char* option,
                   std::optional<core::NodeId> id);
+
+/// Throws std::invalid_argument naming OPTION when `path` is empty, holds an unknown node or two consecutive
+/// nodes without an edge ("--path: no edge 25 -> 17 in FILE ...").
+void require_walk(const core::Environment& environment, const std::string& file, const char* option,
+                  const std::vector<core::NodeId>& path);
 
 }  // namespace carepath::cli

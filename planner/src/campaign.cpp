@@ -297,6 +297,7 @@ Json options_to_json(const ExecutiveOptions& o) {
               {"validate_on_base_map", o.rules.validate_on_base_map},
               {"selection_rounding_digits", o.rules.selection_rounding_digits},
               {"keep_distance_on_ties", o.rules.keep_distance_on_ties},
+              {"shorter_path_on_ties", o.rules.shorter_path_on_ties},
               {"later_leg_write_wins", o.rules.later_leg_write_wins},
               {"legs_by_rounded_product", o.rules.legs_by_rounded_product},
               {"leg_success_digits", o.rules.leg_success_digits},
@@ -423,6 +424,7 @@ ExecutiveOptions options_from_json(const Reader& in, const Json& j, const std::s
   if (optional("selection_rounding_digits"))
     o.rules.selection_rounding_digits = in.get<int>(j, at, "selection_rounding_digits");
   if (optional("keep_distance_on_ties")) o.rules.keep_distance_on_ties = in.get<bool>(j, at, "keep_distance_on_ties");
+  if (optional("shorter_path_on_ties")) o.rules.shorter_path_on_ties = in.get<bool>(j, at, "shorter_path_on_ties");
   if (optional("later_leg_write_wins")) o.rules.later_leg_write_wins = in.get<bool>(j, at, "later_leg_write_wins");
   if (optional("legs_by_rounded_product"))
     o.rules.legs_by_rounded_product = in.get<bool>(j, at, "legs_by_rounded_product");

@@ -17,6 +17,7 @@ PathFinder::PathFinder(const core::Environment& environment)
     : env_(&environment),
       label_(environment.node_count() + 1),
       tie_(environment.node_count() + 1),
+      length_(environment.node_count() + 1),
       previous_(environment.node_count() + 1),
       done_(environment.node_count() + 1) {
   heap_.reserve(environment.directed_edge_count() + 1);
@@ -108,18 +109,26 @@ void PathFinder::max_probability(core::NodeId from, core::NodeId to, const core:
     reconstruct(from, to, overlay, out);
     return;
   }
-  // paper: Dijkstra on (reach, success), both maximised lexicographically; factors are <= 1, so labels only
-  // shrink along a path and the first settlement of a node is final.
+  // paper: Dijkstra on (reach, length, success) lexicographically — reach maximised, then the shorter path,
+  // then the higher prod Ps. Factors are <= 1 and distances >= 0, so labels only worsen along a path and the
+  // first settlement of a node is final.
   std::fill(label_.begin(), label_.end(), -1.0);
   std::fill(tie_.begin(), tie_.end(), -1.0);
+  std::fill(length_.begin(), length_.end(), std::numeric_limits<double>::infinity());
   std::fill(done_.begin(), done_.end(), 0);
   label_[from] = 1.0;
   tie_[from] = 1.0;
+  length_[from] = 0.0;
   heap2_.clear();
-  heap2_.push_back({1.0, 1.0, from});
-  auto lower = [](const Entry& a, const Entry& b) {  // max-heap; smaller node id first among equals
-    if (a.reach != b.reach) return a.reach < b.reach;
-    if (a.success != b.success) return a.success < b.success;
+  heap2_.push_back({1.0, 0.0, 1.0, from});
+  auto better = [](double reach, double length, double success, double reach_b, double length_b, double success_b) {
+    if (reach != reach_b) return reach > reach_b;
+    if (length != length_b) return length < length_b;
+    return success > success_b;
+  };
+  auto lower = [&](const Entry& a, const Entry& b) {  // max-heap; smaller node id first among equals
+    if (a.reach != b.reach || a.length != b.length || a.success != b.success)
+      return better(b.reach, b.length, b.success, a.reach, a.length, a.success);
     return a.node > b.node;
   };
   while (!heap2_.empty()) {
@@ -136,12 +145,14 @@ void PathFinder::max_probability(core::NodeId from, core::NodeId to, const core:
       const core::NodeId v = env_->edge(e).to;
       if (done_[v] != 0) continue;
       const double reach = top.reach * (t.success / (t.success + t.fail));
+      const double length = top.length + env_->edge(e).distance;
       const double success = top.success * t.success;
-      if (reach > label_[v] || (reach == label_[v] && success > tie_[v])) {
+      if (better(reach, length, success, label_[v], length_[v], tie_[v])) {
         label_[v] = reach;
+        length_[v] = length;
         tie_[v] = success;
         previous_[v] = top.node;
-        heap2_.push_back({reach, success, v});
+        heap2_.push_back({reach, length, success, v});
         std::push_heap(heap2_.begin(), heap2_.end(), lower);
       }
     }

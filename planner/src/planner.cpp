@@ -12,11 +12,26 @@ Planner::Planner(const core::Environment& environment, PlannerOptions options)
 
 const Plan& Planner::plan(core::NodeId from, core::NodeId to, const core::HeatOverlay* heat) {
   const ProfileRules& rules = options_.rules;
+  plan_.optimal.reset();
+  plan_.optimal_value = 0.0;
+  plan_.selected = Selection::kDistance;
+  plan_.status = !env_->has_node(from) ? PlanStatus::kUnknownStart
+                 : !env_->has_node(to) ? PlanStatus::kUnknownGoal
+                                       : PlanStatus::kPlanned;
+  if (plan_.status != PlanStatus::kPlanned) {
+    const auto at = static_cast<std::uint32_t>(plan_.status == PlanStatus::kUnknownStart ? 0 : 1);
+    for (Candidate* c : {&plan_.distance, &plan_.probability}) {
+      c->path.reset();
+      c->validation = Validation::refused(ValidationStatus::kUnknownNode, at);
+    }
+    return plan_;
+  }
   finder_.shortest_distance(from, to, plan_.distance.path);
   finder_.max_probability(from, to, heat, rules.probability_search, plan_.probability.path);
   const core::HeatOverlay* validation_map = rules.validate_on_base_map ? nullptr : heat;
   auto validate = [&](Candidate& c) {
-    c.validation = c.path.found ? validator_.validate(*env_, validation_map, c.path.nodes) : Validation::unreachable();
+    c.validation = c.path.found ? validator_.validate(*env_, validation_map, c.path.nodes)
+                               : Validation::refused(ValidationStatus::kNoPath);
   };
   validate(plan_.distance);
   validate(plan_.probability);
@@ -25,12 +40,15 @@ const Plan& Planner::plan(core::NodeId from, core::NodeId to, const core::HeatOv
   };
   const double v_dist = compared(plan_.distance.validation.success_probability);
   const double v_prob = compared(plan_.probability.validation.success_probability);
+  // paper: equal probabilities go to the shorter path (the distance path unless the two are as long).
   const bool distance_wins =
-      rules.keep_distance_on_ties ? v_dist >= v_prob : v_dist > v_prob || !plan_.probability.path.found;
+      rules.keep_distance_on_ties
+          ? v_dist >= v_prob
+          : v_dist > v_prob || !plan_.probability.path.found ||
+                (rules.shorter_path_on_ties && v_dist == v_prob &&
+                 plan_.distance.path.length <= plan_.probability.path.length);
   const bool keep_distance = plan_.distance.path.found && distance_wins;
   plan_.selected = keep_distance ? Selection::kDistance : Selection::kProbability;
-  plan_.optimal.reset();
-  plan_.optimal_value = 0.0;
   if (options_.synthesise) {
     Synthesis s = synthesiser_.synthesise(from, to, heat);
     plan_.optimal_value = s.success_probability;

@@ -1,6 +1,8 @@
 // Validator: York-shaped fixed-policy model into the engine's arrays, two solves.
 #include <carepath/planner/validation.hpp>
 
+#include <fmt/core.h>
+
 namespace carepath::planner {
 
 Validator::Validator() {
@@ -56,24 +58,67 @@ Validation Validator::validate(std::span<const Move> moves) {
   solver_.reachability(model_, nullptr, goal_, mdp::Objective::kMaximize, options_, result_);
   v.success_probability = result_.value;
   v.guarantee = result_.guarantee;
-  v.status = result_.status;
+  v.status = validation_status_of(result_.status);
   solver_.total_reward(model_, distance_, end_, mdp::Objective::kMinimize, options_, result_);
   v.expected_distance = result_.value;
   v.guarantee = mdp::weaker(v.guarantee, result_.guarantee);
-  if (result_.status != mdp::SolveStatus::kConverged) v.status = result_.status;
+  if (result_.status != mdp::SolveStatus::kConverged) v.status = validation_status_of(result_.status);
   v.states = static_cast<std::uint32_t>(model_.state_count());
   return v;
 }
 
 Validation Validator::validate(const core::Environment& env, const core::HeatOverlay* overlay,
                                std::span<const core::NodeId> path) {
+  if (path.empty()) return Validation::refused(ValidationStatus::kEmptyPath);
   moves_.clear();
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    if (!env.has_node(path[i])) return Validation::refused(ValidationStatus::kUnknownNode, static_cast<std::uint32_t>(i));
+  }
   for (std::size_t i = 0; i + 1 < path.size(); ++i) {
     const core::EdgeId e = env.find_edge(path[i], path[i + 1]);
-    if (e == core::kNoEdge) return Validation::unreachable();
+    if (e == core::kNoEdge) return Validation::refused(ValidationStatus::kNotAWalk, static_cast<std::uint32_t>(i));
     moves_.push_back(Move{env.edge(e).distance, core::outcome_of(env, overlay, e)});
   }
   return validate(moves_);
+}
+
+std::string_view validation_status_name(ValidationStatus s) noexcept {
+  switch (s) {
+    case ValidationStatus::kConverged:
+      return "converged";
+    case ValidationStatus::kIterationCap:
+      return "iteration-cap";
+    case ValidationStatus::kCancelled:
+      return "cancelled";
+    case ValidationStatus::kEmptyPath:
+      return "empty-path";
+    case ValidationStatus::kUnknownNode:
+      return "unknown-node";
+    case ValidationStatus::kNotAWalk:
+      return "not-a-walk";
+    case ValidationStatus::kNoPath:
+      return "no-path";
+  }
+  return "unknown";
+}
+
+std::string describe_refusal(const Validation& v, std::span<const core::NodeId> path) {
+  const std::size_t i = v.invalid_at;
+  switch (v.status) {
+    case ValidationStatus::kEmptyPath:
+      return "the path holds no node";
+    case ValidationStatus::kUnknownNode:
+      return i < path.size() ? fmt::format("node {} (path[{}]) is not in the environment", path[i], i)
+                             : fmt::format("path[{}] is not a node of the environment", i);
+    case ValidationStatus::kNotAWalk:
+      return i + 1 < path.size()
+                 ? fmt::format("{} -> {} (path[{}..{}]) is not an edge of the environment", path[i], path[i + 1], i, i + 1)
+                 : fmt::format("path[{}..{}] is not an edge of the environment", i, i + 1);
+    case ValidationStatus::kNoPath:
+      return "no path between the two nodes";
+    default:
+      return {};
+  }
 }
 
 }  // namespace carepath::planner

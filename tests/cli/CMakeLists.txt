@@ -37,6 +37,20 @@ add_test(NAME cli_plan_json_york2022 COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
 add_test(NAME cli_plan_unknown_node COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
          "-DARGS=plan;${EXAMPLES}/bungalow.json;--from;25;--to;99" -DEXIT=1 -DONE_LINE_STDERR=ON
          "-DSTDERR_REGEX=--to 99: no such node" -P ${EXPECT})
+# Issue 20: the executive's answer when no candidate is safe, and refused non-walks.
+add_test(NAME cli_plan_no_safe_path COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=plan;${EXAMPLES}/bungalow.json;--from;25;--to;17;--human;25"
+         -DEXIT=0 "-DSTDOUT_REGEX=action       no safe path: hold" -P ${EXPECT})
+add_test(NAME cli_plan_product_on_validated_map COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=plan;${EXAMPLES}/bungalow.json;--from;25;--to;17;--human;15;--human-to;6"
+         -DEXIT=0 "-DSTDOUT_REGEX=distance     25 10 11 14 17  length 3.100  prod Ps 0.000000  validated P.success. 0.0000000000"
+         -P ${EXPECT})
+add_test(NAME cli_render_refuses_a_non_walk COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=render;${EXAMPLES}/bungalow.json;--path;25,17;-o;-" -DEXIT=1 -DONE_LINE_STDERR=ON
+         "-DSTDERR_REGEX=--path: no edge 25 -> 17 in .*bungalow.json" -P ${EXPECT})
+add_test(NAME cli_export_refuses_a_non_walk COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=export-prism;${EXAMPLES}/bungalow.json;--path;25,17" -DEXIT=1 -DONE_LINE_STDERR=ON
+         "-DSTDERR_REGEX=--path: no edge 25 -> 17 in .*bungalow.json" -P ${EXPECT})
 add_test(NAME cli_check_york_exact COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
          "-DARGS=check;--tra;${PROJECT_SOURCE_DIR}/tests/data/york/explicit/york_fixed_000_dist_s8_f24.tra;--lab;${PROJECT_SOURCE_DIR}/tests/data/york/explicit/york_fixed_000_dist_s8_f24.lab;-p;Pmax=? [F \"goal\"];--json"
          -DEXIT=0 "-DSTDOUT_REGEX=\"value\": 0.98182528026715" -P ${EXPECT})

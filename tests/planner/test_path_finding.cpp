@@ -78,13 +78,16 @@ TEST(PathFinding, EveryPairAgreesWithFloydWarshall) {
       EXPECT_NEAR(p.length, dist[a][b], 1e-9) << a << "->" << b;
       EXPECT_EQ(p.nodes.front(), a);
       EXPECT_EQ(p.nodes.back(), b);
-      for (auto profile : {planner::Profile::kYork2022, planner::Profile::kPaper}) {
-        finder.max_probability(a, b, nullptr, profile, p);
-        ASSERT_TRUE(p.found);
-        EXPECT_NEAR(p.success_product, prob[a][b], 1e-15) << a << "->" << b << " " << planner::profile_name(profile);
-        // Base map: Pf = 0, so arriving is certain once stays are retried.
-        EXPECT_EQ(p.reach_probability, 1.0);
-      }
+      // york2022 maximises prod Ps. paper maximises reach, which is 1 on every path of the base map (Pf = 0: arriving
+      // is certain once stays are retried), so its tie-break, the shorter path, decides: a shortest path.
+      finder.max_probability(a, b, nullptr, planner::Profile::kYork2022, p);
+      ASSERT_TRUE(p.found);
+      EXPECT_NEAR(p.success_product, prob[a][b], 1e-15) << a << "->" << b << " york2022";
+      EXPECT_EQ(p.reach_probability, 1.0);
+      finder.max_probability(a, b, nullptr, planner::Profile::kPaper, p);
+      ASSERT_TRUE(p.found);
+      EXPECT_NEAR(p.length, dist[a][b], 1e-9) << a << "->" << b << " paper";
+      EXPECT_EQ(p.reach_probability, 1.0);
     }
   }
 }

@@ -145,3 +145,54 @@ TEST(Synthesis, SelectOptimalChoosesTheThirdCandidate) {
   EXPECT_EQ(plan.chosen().path.nodes.front(), 25u);
   EXPECT_EQ(plan.chosen().path.nodes.back(), 17u);
 }
+
+// Issue 20 §3: in the paper profile equal validated probabilities go to the shorter path — the search's
+// tie-break and Algorithm 1's selection. Both pairs validate to P = 1 on every candidate (no failure risk on
+// the base map), so the shortest path (Dijkstra by distance, checked against the edge lengths) must be chosen.
+TEST(Algorithm1, PaperBreaksTiesOnDistance) {
+  struct Case {
+    const char* file;
+    NodeId from, to;
+    double shortest;  // the shortest length, summed from the file's edges along the distance path
+  };
+  for (const Case& c : {Case{"bungalow.json", 25, 17, 3.1}, Case{"csi_cobot.json", 1, 30, 5.5}}) {
+    const auto env = carepath::test::example_environment(c.file);
+    planner::Planner p(env, {planner::profile_rules(planner::Profile::kPaper)});
+    const auto& plan = p.plan(c.from, c.to, nullptr);
+    ASSERT_EQ(plan.status, planner::PlanStatus::kPlanned);
+    EXPECT_EQ(plan.distance.validation.success_probability, plan.probability.validation.success_probability) << c.file;
+    EXPECT_NEAR(plan.chosen().path.length, c.shortest, 1e-9) << c.file;
+    EXPECT_NEAR(plan.probability.path.length, c.shortest, 1e-9) << c.file << ": the search's tie-break";
+    EXPECT_EQ(plan.selected, planner::Selection::kDistance) << c.file;
+  }
+}
+
+// Issue 20 §2: unknown nodes and paths that are not walks are refused with their own status, not "0, converged".
+TEST(Algorithm1, InvalidInputIsRefusedWithItsOwnStatus) {
+  const auto env = bungalow();
+  planner::Validator v;
+  const NodeId not_a_walk[] = {25, 17};
+  const auto a = v.validate(env, nullptr, not_a_walk);
+  EXPECT_FALSE(a.valid());
+  EXPECT_EQ(a.status, planner::ValidationStatus::kNotAWalk);
+  EXPECT_EQ(a.invalid_at, 0u);
+  EXPECT_EQ(planner::describe_refusal(a, not_a_walk), "25 -> 17 (path[0..1]) is not an edge of the environment");
+  const NodeId unknown[] = {25, 10, 99};
+  const auto b = v.validate(env, nullptr, unknown);
+  EXPECT_EQ(b.status, planner::ValidationStatus::kUnknownNode);
+  EXPECT_EQ(b.invalid_at, 2u);
+  EXPECT_EQ(planner::describe_refusal(b, unknown), "node 99 (path[2]) is not in the environment");
+  EXPECT_EQ(v.validate(env, nullptr, {}).status, planner::ValidationStatus::kEmptyPath);
+  const NodeId here[] = {7};
+  const auto c = v.validate(env, nullptr, here);
+  EXPECT_TRUE(c.valid());
+  EXPECT_EQ(c.success_probability, 1.0);
+  EXPECT_EQ(c.expected_distance, 0.0);
+
+  planner::Planner p(env);
+  EXPECT_EQ(p.plan(25, 99, nullptr).status, planner::PlanStatus::kUnknownGoal);
+  EXPECT_FALSE(p.plan(25, 99, nullptr).has_path());
+  EXPECT_FALSE(p.plan(25, 99, nullptr).chosen().validation.valid());
+  EXPECT_EQ(p.plan(0, 17, nullptr).status, planner::PlanStatus::kUnknownStart);
+  EXPECT_TRUE(p.plan(25, 17, nullptr).has_path());
+}

@@ -48,8 +48,9 @@ class PathFinder {
   /// Highest success probability on the (optionally heated) map.
   /// - york2022: label-correcting search on prod Ps with the original's min-heap of (probability, node),
   ///   strict `>`, and an edge of Ps = 0 counted as 0.05 (so a path always exists).
-  /// - paper: Dijkstra maximising prod Ps/(Ps+Pf) — the probability validation computes — with prod Ps as
-  ///   the tie-break; blocked edges (Ps = 0) are not used, so the goal may be unreachable (found = false).
+  /// - paper: Dijkstra maximising prod Ps/(Ps+Pf) — the probability validation computes — with the shorter
+  ///   length, then the higher prod Ps, as tie-breaks (exact ties: equal in floating point); blocked edges
+  ///   (Ps = 0) are not used, so the goal may be unreachable (found = false).
   void max_probability(core::NodeId from, core::NodeId to, const core::HeatOverlay* overlay, ProbabilitySearch search,
                        Path& out);
   /// The same with the profile's search (profile_rules(profile).probability_search).
@@ -63,11 +64,11 @@ class PathFinder {
  private:
   void reconstruct(core::NodeId from, core::NodeId to, const core::HeatOverlay* overlay, Path& out) const;
   const core::Environment* env_;
-  std::vector<double> label_, tie_;
+  std::vector<double> label_, tie_, length_;
   std::vector<core::NodeId> previous_;
   std::vector<std::pair<double, core::NodeId>> heap_;
   struct Entry {
-    double reach, success;
+    double reach, length, success;
     core::NodeId node;
   };
   std::vector<Entry> heap2_;

@@ -39,6 +39,10 @@ struct ProfileRules {
   /// york2022: the distance path is kept when its value is at least the other's (>=); paper: only when
   /// strictly better (or the probability path does not exist).
   bool keep_distance_on_ties = false;
+  /// paper (carepath's reading): when keep_distance_on_ties is off and the two validated probabilities are
+  /// equal, the shorter path wins (the distance path unless both are as long); off (york2022 with
+  /// keep_distance_on_ties turned off): the probability path wins ties.
+  bool shorter_path_on_ties = true;
   /// york2022: a task pair's leg carries the search of the later-listed node (Mission.py's later write wins).
   bool later_leg_write_wins = false;
   /// york2022: a leg is worth round(prod Ps, leg_success_digits) over round(length, leg_distance_digits), as
@@ -55,6 +59,7 @@ struct ProfileRules {
     r.validate_on_base_map = true;
     r.selection_rounding_digits = 5;
     r.keep_distance_on_ties = true;
+    r.shorter_path_on_ties = false;
     r.later_leg_write_wins = true;
     r.legs_by_rounded_product = true;
     r.probability_search = ProbabilitySearch::kLabelCorrecting;

@@ -7,7 +7,10 @@
 #include <carepath/core/heat_overlay.hpp>
 #include <carepath/mdp/solver.hpp>
 
+#include <cstdint>
 #include <span>
+#include <string>
+#include <string_view>
 
 namespace carepath::planner {
 
@@ -17,24 +20,56 @@ struct Move {
   core::OutcomeTriple outcome;
 };
 
+/// What a validation's numbers are worth. The first three are the solver's (mdp::SolveStatus); the others say
+/// the input was refused before anything was solved — its probability 0 and infinite distance are placeholders,
+/// not validated values, so a controller must test valid() (or the status) before it trusts them.
+enum class ValidationStatus : std::uint8_t {
+  kConverged,     ///< solved: the stopping criterion was met (the validation model is solved in closed form)
+  kIterationCap,  ///< solved, but the solver stopped at its iteration cap
+  kCancelled,     ///< solved, but cut short (cancel flag or deadline)
+  kEmptyPath,     ///< refused: the path holds no node
+  kUnknownNode,   ///< refused: path[invalid_at] is not a node of the environment
+  kNotAWalk,      ///< refused: path[invalid_at] and path[invalid_at + 1] are not joined by an edge
+  kNoPath,        ///< refused: the planner found no path between the two nodes, so there was nothing to validate
+};
+[[nodiscard]] std::string_view validation_status_name(ValidationStatus s) noexcept;
+[[nodiscard]] constexpr ValidationStatus validation_status_of(mdp::SolveStatus s) noexcept {
+  return s == mdp::SolveStatus::kConverged      ? ValidationStatus::kConverged
+         : s == mdp::SolveStatus::kIterationCap ? ValidationStatus::kIterationCap
+                                                : ValidationStatus::kCancelled;
+}
+
 /// What validation says of a path.
 struct Validation {
   double success_probability = 0.0;  ///< Pmax=? [F (end & s=final)]
   double expected_distance = 0.0;    ///< R{"distance"}min=? [F end]: distance walked, stays included
-  mdp::SolveStatus status = mdp::SolveStatus::kConverged;
+  ValidationStatus status = ValidationStatus::kConverged;
   mdp::Guarantee guarantee = mdp::Guarantee::kDirect;  ///< the weaker of the two values' (mdp::weaker)
-  std::uint32_t states = 0;                            ///< states of the validation model
+  std::uint32_t states = 0;                            ///< states of the validation model (0 when refused)
+  std::uint32_t invalid_at = 0;                        ///< kUnknownNode, kNotAWalk: the offending node's index
 
-  /// What a path that does not exist is worth: probability 0, infinite distance (exactly so).
-  [[nodiscard]] static Validation unreachable() noexcept {
+  /// True when the path was validated (solved), whatever the solver's status; false when it was refused.
+  [[nodiscard]] constexpr bool valid() const noexcept {
+    return status == ValidationStatus::kConverged || status == ValidationStatus::kIterationCap ||
+           status == ValidationStatus::kCancelled;
+  }
+  /// A refused input: probability 0 and infinite distance as placeholders, `status` saying why.
+  [[nodiscard]] static Validation refused(ValidationStatus why, std::uint32_t at = 0) noexcept {
     Validation v;
     v.expected_distance = mdp::kInfinity;
+    v.status = why;
+    v.invalid_at = at;
     return v;
   }
 };
 
-/// Builds and solves validation models. One per thread; after the first path of a given length it
-/// allocates nothing, and it never throws on the hot path (invalid paths give probability 0).
+/// One line on why a path was refused ("node 99 (path[1]) is not in the environment", "25 -> 17 (path[0..1]) is
+/// not an edge", ...), for messages; "" for a validated path. Allocates: not for the hot path.
+[[nodiscard]] std::string describe_refusal(const Validation& validation, std::span<const core::NodeId> path);
+
+/// Builds and solves validation models. Thread-compatible: one per thread (a `const core::Environment` may be
+/// shared by all). After the first path of a given length it allocates nothing, and it never throws: invalid
+/// input gets a refusal status (Validation::valid() is false), never an exception.
 class Validator {
  public:
   Validator();
@@ -46,8 +81,9 @@ class Validator {
   /// Rmin ever takes.)
   Validation validate(std::span<const Move> moves);
 
-  /// Validates a node path on the environment (through the overlay's triples when given). An edge that
-  /// does not exist makes the path invalid: probability 0, infinite distance.
+  /// Validates a node path on the environment (through the overlay's triples when given). An empty path, an
+  /// unknown node or consecutive nodes without an edge are refused (kEmptyPath, kUnknownNode, kNotAWalk, with
+  /// `invalid_at`): nothing is solved. A one-node path is valid (already there: probability 1, distance 0).
   Validation validate(const core::Environment& environment, const core::HeatOverlay* overlay,
                       std::span<const core::NodeId> path);
 
