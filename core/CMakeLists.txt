@@ -1,6 +1,7 @@
 # carepath::core: the home graph, risk levels, heat overlay and environment files. Knows nothing of MDPs.
 add_library(carepath_core STATIC
   src/environment.cpp
+  src/content_hash.cpp
   src/environment_io.cpp
   src/error.cpp
   src/heat_overlay.cpp)

@@ -1,5 +1,12 @@
 # carepath::planner: path finding, validation through carepath::mdp, human model, missions, and the CLI.
 configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/carepath/version.hpp @ONLY)
+# The commit, read at every build (not only at configure time) so results name the code that produced them.
+set(CAREPATH_SOURCE_COMMIT_CPP ${CMAKE_CURRENT_BINARY_DIR}/generated/source_commit.cpp)
+add_custom_target(carepath_source_commit
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${CAREPATH_SOURCE_COMMIT_CPP}
+          -P ${PROJECT_SOURCE_DIR}/cmake/source-commit.cmake
+  BYPRODUCTS ${CAREPATH_SOURCE_COMMIT_CPP}
+  COMMENT "Recording the source commit" VERBATIM)
 
 add_library(carepath_planner STATIC
   src/campaign.cpp
@@ -13,7 +20,9 @@ add_library(carepath_planner STATIC
   src/render.cpp
   src/summary.cpp
   src/synthesis.cpp
-  src/validation.cpp)
+  src/validation.cpp
+  ${CAREPATH_SOURCE_COMMIT_CPP})
+add_dependencies(carepath_planner carepath_source_commit)
 add_library(carepath::planner ALIAS carepath_planner)
 set_target_properties(carepath_planner PROPERTIES EXPORT_NAME planner OUTPUT_NAME carepath_planner POSITION_INDEPENDENT_CODE ON)
 target_include_directories(carepath_planner PUBLIC

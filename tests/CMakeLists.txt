@@ -11,10 +11,14 @@ function(carepath_add_test name)
 endfunction()
 
 carepath_add_test(test_core
+  core/test_content_hash.cpp
   core/test_environment.cpp
   core/test_environment_io.cpp
   core/test_heat_overlay.cpp
   core/test_mutated_environment.cpp)
+file(SHA256 ${PROJECT_SOURCE_DIR}/examples/environments/bungalow.json CAREPATH_BUNGALOW_SHA256)
+target_compile_definitions(test_core PRIVATE CAREPATH_BUNGALOW_SHA256="${CAREPATH_BUNGALOW_SHA256}"
+  CAREPATH_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 carepath_add_test(test_mdp
   mdp/test_model_builder.cpp
   mdp/test_york_corpus.cpp

@@ -3,6 +3,7 @@
 #include "commands.hpp"
 #include "common.hpp"
 
+#include <carepath/core/content_hash.hpp>
 #include <carepath/core/environment_io.hpp>
 #include <carepath/planner/campaign.hpp>
 #include <carepath/planner/table1.hpp>
@@ -113,35 +114,50 @@ planner::MissionSpec choose_mission(const core::Environment& env, const std::str
   return planner::MissionSpec{m->name, m->unordered_tasks, *m->end};
 }
 
+/// "shard 3 of 4", "shards 1, 3 of 4": the command line's 1-based numbers.
+std::string shards_text(const planner::CampaignResult& r) {
+  std::vector<std::uint32_t> numbers;
+  for (std::uint32_t s : r.shards) numbers.push_back(s + 1);
+  return fmt::format("{} {} of {}", numbers.size() == 1 ? "shard" : "shards", fmt::join(numbers, ", "), r.shard_count);
+}
+
 void print_table(const planner::CampaignResult& r) {
   const auto& o = r.executive;
+  const bool table1 = planner::reproduces_table1(r);
   fmt::print("{} · mission '{}' ({} tasks, end {}) · profile {} · validation {} · seed {} · {} episodes per level{}\n",
              r.environment, r.mission.name, r.mission.tasks.size(), r.mission.end, planner::profile_name(o.profile),
              o.validate ? "on" : "off", r.seed, r.episodes,
-             r.shard_count > 1 ? fmt::format(" · shards {} of {}", r.shards.size(), r.shard_count) : std::string());
-  fmt::print("{:>5} {:>8} {:>7} {:>6} {:>11} {:>9} {:>8} {:>4} {:>6} {:>11} | {:>8} {:>8} {:>5} {:>6} {:>7}\n", "unc.",
-             "success%", "success", "failed", "catas+stuck", "redirect", "redir%", "max", "steps", "validations",
-             "paper%", "paper", "max", "z", "redir%");
+             r.shard_count > 1 ? " · " + shards_text(r) : std::string());
+  if (!table1) {
+    fmt::print(
+        "(not compared with the paper's Table 1: only profile york2022 with validation off, on the bungalow with "
+        "Table 1's mission code_mission_one, reproduces it)\n");
+  }
+  fmt::print("{:>5} {:>8} {:>7} {:>6} {:>11} {:>9} {:>8} {:>4} {:>6} {:>11}{}\n", "unc.", "success%", "success",
+             "failed", "catas+stuck", "redirect", "redir%", "max", "steps", "validations",
+             table1 ? fmt::format(" | {:>8} {:>8} {:>5} {:>6} {:>7}", "paper%", "paper", "max", "z", "redir%")
+                    : std::string());
   for (const auto& l : r.levels) {
     const auto paper = planner::table1_row(planner::kPaperTable1, l.uncertainty);
     const auto original = planner::table1_row(planner::kOriginalRuns, l.uncertainty);
     std::string right;
-    if (paper && original) {
+    if (table1 && paper && original) {
       const double n = planner::kOriginalEpisodesPerLevel;
       const double z = planner::two_proportion_z(static_cast<double>(l.success), static_cast<double>(l.episodes),
                                                  original->success, n);
-      right = fmt::format("{:>8.2f} {:>8} {:>5} {:>+6.2f}{} {:>6.2f}", paper->success_percent, original->success,
+      right = fmt::format(" | {:>8.2f} {:>8} {:>5} {:>+6.2f}{} {:>6.2f}", paper->success_percent, original->success,
                           original->max_redirects, z, std::abs(z) < planner::kZ99 ? ' ' : '*', paper->redirect_percent);
     }
-    fmt::print("{:>5.2f} {:>8.2f} {:>7} {:>6} {:>11} {:>9} {:>8.2f} {:>4} {:>6.1f} {:>11} | {}\n", l.uncertainty,
+    fmt::print("{:>5.2f} {:>8.2f} {:>7} {:>6} {:>11} {:>9} {:>8.2f} {:>4} {:>6.1f} {:>11}{}\n", l.uncertainty,
                l.success_percent(), l.success, l.failed(),
                fmt::format("{}+{}", l.catastrophic, l.stuck + l.returns + l.step_limit), l.episodes_with_redirect,
                l.redirect_percent(), l.max_redirects, l.mean_steps(), l.validations, right);
   }
-  fmt::print(
-      "(paper: Table 1 as printed; 'paper' count and max: the original runs' Results.txt; z: two-proportion test of "
-      "our "
-      "success rate against them, * = differs at the 99% level)\n");
+  if (table1) {
+    fmt::print(
+        "(paper: Table 1 as printed; 'paper' count and max: the original runs' Results.txt; z: two-proportion test "
+        "of our success rate against them, * = differs at the 99% level)\n");
+  }
   const double episodes = static_cast<double>(r.total_episodes());
   if (r.wall_seconds > 0.0 && episodes > 0) {
     fmt::print(
@@ -163,7 +179,7 @@ void write_outputs(const planner::CampaignResult& r, const std::string& dir) {
 std::string trace_to_csv(const std::vector<planner::TraceStep>& trace) {
   std::string out =
       "step,robot_from,robot_target,next_node,success,retry,fail,path_success,selected,action,robot_to,"
-      "consecutive_holds,human_from,human_move,human_to,human_task,waypoint\n";
+      "consecutive_holds,human_from,human_move,human_to,human_task,waypoint_index\n";
   for (const auto& t : trace) {
     out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", t.step, t.robot_from, t.robot_target,
                        t.next_node, t.move.success, t.move.retry, t.move.fail, t.path_success,
@@ -217,8 +233,10 @@ void narrate(const planner::EpisodeResult& e, const std::vector<planner::TraceSt
     }
     fmt::print("  step {:>3}: {}; {}\n", t.step, human, robot);
   }
-  fmt::print("  => {} after {} steps, {} holds, {} redirects, {} validations\n",
-             planner::episode_outcome_name(e.outcome), e.steps, e.holds, e.redirects, e.validations);
+  auto count = [](std::uint64_t n, const char* one, const char* many) { return fmt::format("{} {}", n, n == 1 ? one : many); };
+  fmt::print("  => {} after {}, {}, {}, {}\n", planner::episode_outcome_name(e.outcome), count(e.steps, "step", "steps"),
+             count(e.holds, "hold", "holds"), count(e.redirects, "redirect", "redirects"),
+             count(e.validations, "validation", "validations"));
 }
 
 class ProgressBar {
@@ -307,7 +325,9 @@ int run_simulate(const SimulateOptions& o) {
 
   ProgressBar bar(!o.quiet && isatty(fileno(stderr)) != 0);
   c.progress = [&bar](std::uint64_t done, std::uint64_t total) { bar(done, total); };
-  const planner::CampaignResult r = planner::run_campaign(env, mission, c);
+  planner::CampaignResult r = planner::run_campaign(env, mission, c);
+  r.environment_file = o.environment;
+  r.environment_file_sha256 = core::sha256_hex(core::read_file(o.environment));
   if (!o.out.empty()) write_outputs(r, o.out);
   if (o.json) {
     fmt::print("{}", planner::campaign_to_json(r));

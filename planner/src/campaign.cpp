@@ -1,6 +1,8 @@
 // run_campaign (threads over chunks of episodes), merge_campaigns, and the JSON / CSV / SVG forms of a result.
 #include <carepath/planner/campaign.hpp>
 #include <carepath/planner/table1.hpp>
+#include <carepath/version.hpp>
+#include <carepath/core/content_hash.hpp>
 
 #include <fmt/core.h>
 #include <fmt/ranges.h>
@@ -14,6 +16,7 @@
 #include <future>
 #include <stdexcept>
 #include <thread>
+#include <tuple>
 
 namespace carepath::planner {
 
@@ -255,6 +258,9 @@ CampaignResult run_campaign(const core::Environment& env, const MissionSpec& mis
 
   CampaignResult r;
   r.environment = env.name();
+  r.environment_hash = core::environment_content_hash(env);
+  r.version = kVersion;
+  r.commit = source_commit();
   r.mission = mission;
   r.executive = o.executive;
   r.seed = o.seed;
@@ -306,7 +312,8 @@ Json options_to_json(const ExecutiveOptions& o) {
 }
 
 Json configuration_to_json(const CampaignResult& r) {
-  return Json{{"environment", r.environment},
+  return Json{{"environment", Json{{"name", r.environment}, {"content_sha256", r.environment_hash}}},
+              {"carepath", Json{{"version", r.version}, {"commit", r.commit}}},
               {"mission", Json{{"name", r.mission.name}, {"tasks", r.mission.tasks}, {"end", r.mission.end}}},
               {"options", options_to_json(r.executive)},
               {"seed", r.seed},
@@ -320,6 +327,13 @@ Json success_ci95(const LevelResult& l) {
   return Json::array({100.0 * low, 100.0 * high});
 }
 
+/// The 99% Wilson interval, in percent (the campaign plot's bands).
+Json success_ci99(const LevelResult& l) {
+  const auto [low, high] =
+      wilson_interval(static_cast<double>(l.success), static_cast<double>(l.episodes), kZ99);
+  return Json::array({100.0 * low, 100.0 * high});
+}
+
 Json level_to_json(const LevelResult& l) {
   return Json{{"uncertainty", l.uncertainty},
               {"episodes", l.episodes},
@@ -327,6 +341,7 @@ Json level_to_json(const LevelResult& l) {
               {"failed", l.failed()},
               {"success_percent", l.success_percent()},
               {"success_percent_ci95", success_ci95(l)},
+              {"success_percent_ci99", success_ci99(l)},
               {"catastrophic", l.catastrophic},
               {"stuck", l.stuck},
               {"returns", l.returns},
@@ -472,9 +487,13 @@ ExecutiveOptions with_option(const ExecutiveOptions& options, std::string_view n
 std::string campaign_to_json(const CampaignResult& r) {
   Json levels = Json::array();
   for (const auto& l : r.levels) levels.push_back(level_to_json(l));
-  Json out{{"format", "carepath-campaign/1"},
+  std::vector<std::uint32_t> shards;  // 1-based, as --shard K/N names them
+  for (std::uint32_t s : r.shards) shards.push_back(s + 1);
+  Json out{{"format", kCampaignFormat},
            {"configuration", configuration_to_json(r)},
-           {"shards", r.shards},
+           {"provenance", Json{{"environment_file", r.environment_file},
+                               {"environment_file_sha256", r.environment_file_sha256}}},
+           {"shards", shards},
            {"complete", r.complete()},
            {"threads", r.threads},
            {"wall_seconds", r.wall_seconds},
@@ -493,10 +512,23 @@ CampaignResult campaign_from_json(std::string_view text, std::string_view source
   } catch (const nlohmann::json::parse_error& e) {
     throw std::invalid_argument(fmt::format("{}: not JSON: {}", source, e.what()));
   }
-  if (in.get<std::string>(j, "", "format") != "carepath-campaign/1") in.fail("format", "not carepath-campaign/1");
+  const std::string format = in.get<std::string>(j, "", "format");
+  if (format == "carepath-campaign/1") {
+    in.fail("format", "carepath-campaign/1 was written by an older carepath and records neither the environment's "
+                      "content nor the version that ran it: run the campaign again");
+  }
+  if (format != kCampaignFormat) in.fail("format", fmt::format("'{}' is not {}", format, kCampaignFormat));
   CampaignResult r;
   const Json& c = in.field(j, "", "configuration");
-  r.environment = in.get<std::string>(c, "configuration", "environment");
+  const Json& environment = in.field(c, "configuration", "environment");
+  r.environment = in.get<std::string>(environment, "configuration.environment", "name");
+  r.environment_hash = in.get<std::string>(environment, "configuration.environment", "content_sha256");
+  const Json& carepath = in.field(c, "configuration", "carepath");
+  r.version = in.get<std::string>(carepath, "configuration.carepath", "version");
+  r.commit = in.get<std::string>(carepath, "configuration.carepath", "commit");
+  const Json& provenance = in.field(j, "", "provenance");
+  r.environment_file = in.get<std::string>(provenance, "provenance", "environment_file");
+  r.environment_file_sha256 = in.get<std::string>(provenance, "provenance", "environment_file_sha256");
   const Json& m = in.field(c, "configuration", "mission");
   r.mission.name = in.get<std::string>(m, "configuration.mission", "name");
   for (auto t : in.counts(m, "configuration.mission", "tasks")) r.mission.tasks.push_back(static_cast<core::NodeId>(t));
@@ -507,9 +539,9 @@ CampaignResult campaign_from_json(std::string_view text, std::string_view source
   r.shard_count = in.get<std::uint32_t>(c, "configuration", "shard_count");
   if (r.shard_count == 0) in.fail("configuration.shard_count", "must be at least 1");
   for (auto s : in.counts(j, "", "shards")) {
-    if (s >= r.shard_count)
-      in.fail("shards", fmt::format("shard index {} is not below shard_count {}", s, r.shard_count));
-    r.shards.push_back(static_cast<std::uint32_t>(s));
+    if (s < 1 || s > r.shard_count)
+      in.fail("shards", fmt::format("shard {} is not in 1..{} (shard_count)", s, r.shard_count));
+    r.shards.push_back(static_cast<std::uint32_t>(s - 1));
   }
   r.threads = in.get<unsigned>(j, "", "threads");
   r.wall_seconds = in.get<double>(j, "", "wall_seconds");
@@ -549,6 +581,26 @@ CampaignResult campaign_from_json(std::string_view text, std::string_view source
   return r;
 }
 
+namespace {
+/// The first leaf where two JSON values differ: its path ("configuration.environment.content_sha256") and both
+/// values as JSON text (shortened).
+std::tuple<std::string, std::string, std::string> first_difference(const Json& a, const Json& b,
+                                                                   const std::string& at) {
+  if (a.is_object() && b.is_object()) {
+    for (auto it = a.begin(); it != a.end(); ++it) {
+      const std::string where = at + "." + it.key();
+      if (!b.contains(it.key())) return {where, it.value().dump(), "missing"};
+      if (b[it.key()] != it.value()) return first_difference(it.value(), b[it.key()], where);
+    }
+    for (auto it = b.begin(); it != b.end(); ++it) {
+      if (!a.contains(it.key())) return {at + "." + it.key(), "missing", it.value().dump()};
+    }
+  }
+  auto shortened = [](std::string text) { return text.size() > 80 ? text.substr(0, 77) + "..." : text; };
+  return {at, shortened(a.dump()), shortened(b.dump())};
+}
+}  // namespace
+
 CampaignResult merge_campaigns(const std::vector<CampaignResult>& parts, const std::vector<std::string>& sources) {
   if (parts.empty()) throw std::invalid_argument("nothing to merge");
   auto name = [&](std::size_t i) { return i < sources.size() ? sources[i] : fmt::format("part {}", i + 1); };
@@ -558,15 +610,9 @@ CampaignResult merge_campaigns(const std::vector<CampaignResult>& parts, const s
     const CampaignResult& p = parts[i];
     if (configuration_to_json(p).dump() != configuration) {
       const Json a = configuration_to_json(parts[0]), b = configuration_to_json(p);
-      std::string field = "configuration";
-      for (auto it = a.begin(); it != a.end(); ++it) {
-        if (!b.contains(it.key()) || b[it.key()] != it.value()) {
-          field = "configuration." + it.key();
-          break;
-        }
-      }
-      throw std::invalid_argument(
-          fmt::format("{}: {} differs from {}'s: not shards of one campaign", name(i), field, name(0)));
+      const auto [field, theirs, ours] = first_difference(b, a, "configuration");
+      throw std::invalid_argument(fmt::format("{}: {} is {}, {}'s is {}: not shards of one campaign", name(i), field,
+                                              theirs, name(0), ours));
     }
     if (p.levels.size() != merged.levels.size()) {
       throw std::invalid_argument(
@@ -595,35 +641,57 @@ CampaignResult merge_campaigns(const std::vector<CampaignResult>& parts, const s
 
 // ---------------------------------------------------------------------------------------------- CSV, SVG
 
+bool reproduces_table1(const CampaignResult& r) {
+  std::vector<core::NodeId> tasks = r.mission.tasks;
+  std::sort(tasks.begin(), tasks.end());
+  return r.executive.profile == Profile::kYork2022 && !r.executive.validate && r.environment == kTable1Environment &&
+         r.mission.end == kTable1Mission.end &&
+         std::equal(tasks.begin(), tasks.end(), kTable1Mission.tasks.begin(), kTable1Mission.tasks.end());
+}
+
 std::string campaign_to_csv(const CampaignResult& r) {
   std::string out =
       "uncertainty,episodes,success,failed,success_percent,success_ci95_low,success_ci95_high,catastrophic,stuck,"
       "returns,"
       "step_limit,"
-      "episodes_with_redirect,redirect_percent,max_redirects,redirects,mean_steps,holds,validations,seconds\n";
+      "episodes_with_redirect,redirect_percent,max_redirects,redirects,mean_steps,holds,validations,"
+      "failure_percent,success_ci99_low,success_ci99_high,failure_ci99_low,failure_ci99_high,seconds\n";
   for (const auto& l : r.levels) {
     const auto [low, high] = wilson_interval(static_cast<double>(l.success), static_cast<double>(l.episodes));
-    out += fmt::format("{},{},{},{},{:.4f},{:.4f},{:.4f},{},{},{},{},{},{:.4f},{},{},{:.4f},{},{},{:.6f}\n",
-                       l.uncertainty, l.episodes, l.success, l.failed(), l.success_percent(), 100.0 * low, 100.0 * high,
-                       l.catastrophic, l.stuck, l.returns, l.step_limit, l.episodes_with_redirect, l.redirect_percent(),
-                       l.max_redirects, l.redirects, l.mean_steps(), l.holds, l.validations, l.seconds);
+    const double n = static_cast<double>(l.episodes);
+    const auto [low99, high99] = wilson_interval(static_cast<double>(l.success), n, kZ99);
+    const auto [fail_low99, fail_high99] = wilson_interval(static_cast<double>(l.failed()), n, kZ99);
+    out += fmt::format(
+        "{},{},{},{},{:.4f},{:.4f},{:.4f},{},{},{},{},{},{:.4f},{},{},{:.4f},{},{},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},"
+        "{:.6f}\n",
+        l.uncertainty, l.episodes, l.success, l.failed(), l.success_percent(), 100.0 * low, 100.0 * high, l.catastrophic,
+        l.stuck, l.returns, l.step_limit, l.episodes_with_redirect, l.redirect_percent(), l.max_redirects, l.redirects,
+        l.mean_steps(), l.holds, l.validations, n > 0 ? 100.0 * static_cast<double>(l.failed()) / n : 0.0,
+        100.0 * low99, 100.0 * high99, 100.0 * fail_low99, 100.0 * fail_high99, l.seconds);
   }
   return out;
 }
 
 std::string campaign_to_svg(const CampaignResult& r) {
-  constexpr double kWidth = 720, kHeight = 440, kLeft = 70, kRight = 190, kTop = 40, kBottom = 60;
+  constexpr double kWidth = 760, kHeight = 460, kLeft = 70, kRight = 230, kTop = 50, kBottom = 60;
   const double plot_w = kWidth - kLeft - kRight, plot_h = kHeight - kTop - kBottom;
   auto x_of = [&](double u) { return kLeft + u * plot_w; };
   auto y_of = [&](double pct) { return kTop + (1.0 - pct / 100.0) * plot_h; };
+  const bool table1 = reproduces_table1(r);
   std::string s = fmt::format(
       "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{0}\" height=\"{1}\" viewBox=\"0 0 {0} {1}\" "
-      "font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n",
+      "font-family=\"DejaVu Sans, Arial, sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" "
+      "fill=\"white\"/>\n",
       kWidth, kHeight);
   s += fmt::format(
-      "<text x=\"{}\" y=\"22\" font-size=\"14\">{} — profile {}, validation {}, {} episodes per level</text>\n", kLeft,
-      r.environment, profile_name(r.executive.profile), r.executive.validate ? "on" : "off",
+      "<text x=\"{}\" y=\"20\" font-size=\"14\">{} — mission {}, profile {}, validation {}, {} episodes per "
+      "level</text>\n",
+      kLeft, r.environment, r.mission.name, profile_name(r.executive.profile), r.executive.validate ? "on" : "off",
       r.levels.empty() ? 0 : r.levels.front().episodes);
+  s += fmt::format("<text x=\"{}\" y=\"38\" font-size=\"11\" fill=\"#555\">{}</text>\n", kLeft,
+                   table1 ? "bands: 99% Wilson intervals; dashed: the paper's Table 1 (this run reproduces it)"
+                          : "bands: 99% Wilson intervals; not compared with the paper's Table 1 (another mission, "
+                            "profile or validation setting)");
   for (int pct = 0; pct <= 100; pct += 10) {
     const double y = y_of(pct);
     s += fmt::format("<line x1=\"{}\" y1=\"{:.1f}\" x2=\"{}\" y2=\"{:.1f}\" stroke=\"#ddd\"/>\n", kLeft, y,
@@ -651,34 +719,66 @@ std::string campaign_to_svg(const CampaignResult& r) {
     }
     return out;
   };
-  std::vector<std::pair<double, double>> ours_success, ours_redirect, paper_success, paper_redirect;
-  for (const auto& l : r.levels) {
-    ours_success.emplace_back(l.uncertainty, l.success_percent());
-    ours_redirect.emplace_back(l.uncertainty, l.redirect_percent());
+  // A band: the 99% interval's upper edge left to right, then its lower edge back.
+  auto band = [&](const std::vector<std::tuple<double, double, double>>& pts, const char* colour) {
+    std::string points;
+    for (const auto& [u, low, high] : pts) points += fmt::format("{:.1f},{:.1f} ", x_of(u), y_of(high));
+    for (auto it = pts.rbegin(); it != pts.rend(); ++it)
+      points += fmt::format("{:.1f},{:.1f} ", x_of(std::get<0>(*it)), y_of(std::get<1>(*it)));
+    return fmt::format("<polygon points=\"{}\" fill=\"{}\" fill-opacity=\"0.22\" stroke=\"none\"/>\n", points, colour);
+  };
+  struct Series {
+    const char* label;
+    const char* colour;
+    std::vector<std::pair<double, double>> line;
+    std::vector<std::tuple<double, double, double>> interval;
+  };
+  // Okabe–Ito colours (distinguishable with the common colour-vision deficiencies).
+  std::array<Series, 3> series{{{"success %", "#0072b2", {}, {}},
+                                {"failure %", "#d55e00", {}, {}},
+                                {"episodes with a redirect %", "#009e73", {}, {}}}};
+  std::vector<const LevelResult*> levels;
+  for (const auto& l : r.levels) levels.push_back(&l);
+  std::sort(levels.begin(), levels.end(), [](auto* a, auto* b) { return a->uncertainty < b->uncertainty; });
+  for (const LevelResult* l : levels) {
+    const double n = static_cast<double>(l->episodes);
+    const std::array<double, 3> counts{static_cast<double>(l->success), static_cast<double>(l->failed()),
+                                       static_cast<double>(l->episodes_with_redirect)};
+    for (std::size_t k = 0; k < series.size(); ++k) {
+      const auto [low, high] = wilson_interval(counts[k], n, kZ99);
+      series[k].line.emplace_back(l->uncertainty, n > 0 ? 100.0 * counts[k] / n : 0.0);
+      series[k].interval.emplace_back(l->uncertainty, 100.0 * low, 100.0 * high);
+    }
   }
-  for (const auto& row : kPaperTable1) {
-    paper_success.emplace_back(row.uncertainty, row.success_percent);
-    paper_redirect.emplace_back(row.uncertainty, row.redirect_percent);
+  for (const auto& x : series) s += band(x.interval, x.colour);
+  if (table1) {
+    std::vector<std::pair<double, double>> paper_success, paper_failure, paper_redirect;
+    for (const auto& row : kPaperTable1) {
+      paper_success.emplace_back(row.uncertainty, row.success_percent);
+      paper_failure.emplace_back(row.uncertainty, 100.0 - row.success_percent);
+      paper_redirect.emplace_back(row.uncertainty, row.redirect_percent);
+    }
+    s += polyline(paper_success, series[0].colour, true);
+    s += polyline(paper_failure, series[1].colour, true);
+    s += polyline(paper_redirect, series[2].colour, true);
   }
-  std::sort(ours_success.begin(), ours_success.end());
-  std::sort(ours_redirect.begin(), ours_redirect.end());
-  s += polyline(paper_success, "#1f77b4", true);
-  s += polyline(paper_redirect, "#d62728", true);
-  s += polyline(ours_success, "#1f77b4", false);
-  s += polyline(ours_redirect, "#d62728", false);
+  for (const auto& x : series) s += polyline(x.line, x.colour, false);
   const double lx = kLeft + plot_w + 16;
-  const std::array<std::tuple<const char*, const char*, bool>, 4> legend{{{"success % (carepath)", "#1f77b4", false},
-                                                                          {"success % (paper)", "#1f77b4", true},
-                                                                          {"redirect % (carepath)", "#d62728", false},
-                                                                          {"redirect % (paper)", "#d62728", true}}};
-  for (std::size_t i = 0; i < legend.size(); ++i) {
-    const auto& [label, colour, dashed] = legend[i];
-    const double y = kTop + 10 + 22.0 * static_cast<double>(i);
+  double ly = kTop + 10;
+  auto legend = [&](const std::string& label, const char* colour, bool dashed) {
     s += fmt::format(
-        "<line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"{}\" stroke-width=\"2\"{}/>\n", lx, y,
-        lx + 24, y, colour, dashed ? " stroke-dasharray=\"6 4\"" : "");
-    s += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\">{}</text>\n", lx + 30, y + 4, label);
+        "<line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"{}\" stroke-width=\"2\"{}/>\n", lx, ly,
+        lx + 24, ly, colour, dashed ? " stroke-dasharray=\"6 4\"" : "");
+    s += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\">{}</text>\n", lx + 30, ly + 4, label);
+    ly += 22;
+  };
+  for (const auto& x : series) legend(x.label, x.colour, false);
+  if (table1) {
+    for (const auto& x : series) legend(std::string(x.label) + " (paper)", x.colour, true);
   }
+  s += fmt::format("<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"24\" height=\"10\" fill=\"#888\" fill-opacity=\"0.3\"/>"
+                   "<text x=\"{:.1f}\" y=\"{:.1f}\">99% interval</text>\n",
+                   lx, ly - 5, lx + 30, ly + 4);
   s += "</svg>\n";
   return s;
 }

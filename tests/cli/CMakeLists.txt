@@ -124,6 +124,19 @@ add_test(NAME cli_merge_missing COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
          "-DSTDERR_REGEX=/nonexistent/shard1: no such file \\(expected a result of carepath simulate --out\\)" -P ${EXPECT})
 add_test(NAME cli_merge_equals_single_run COMMAND ${CMAKE_COMMAND} -DCLI=${CLI} -DENV=${EXAMPLES}/bungalow.json
          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/merge_check -P ${CMAKE_CURRENT_SOURCE_DIR}/merge_check.cmake)
+add_test(NAME cli_merge_refuses_another_home COMMAND ${CMAKE_COMMAND} -DCLI=${CLI} -DENV=${EXAMPLES}/bungalow.json
+         -DWORK=${CMAKE_CURRENT_BINARY_DIR}/merge_mismatch -P ${CMAKE_CURRENT_SOURCE_DIR}/merge_mismatch.cmake)
+# Issue 20: counts in words as English has them; the trace CSV's waypoint column is named for what it holds.
+add_test(NAME cli_simulate_trace_counts_in_words COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=simulate;${EXAMPLES}/bungalow.json;--uncertainty;0.3;--episodes;0;--trace;0;--out;${CMAKE_CURRENT_BINARY_DIR}/trace_words"
+         -DEXIT=0 "-DSTDOUT_REGEX==> [a-z]+ after [0-9]+ steps, (1 hold|([02-9]|[1-9][0-9]+) holds), (1 redirect|([02-9]|[1-9][0-9]+) redirects), "
+         -DFILE=${CMAKE_CURRENT_BINARY_DIR}/trace_words/trace_u0.3_e0.csv "-DFILE_REGEX=^step,robot_from,robot_target,.*,human_task,waypoint_index\n"
+         -P ${EXPECT})
+# Issue 20: only what reproduces Table 1 is compared with it.
+add_test(NAME cli_simulate_paper_is_not_compared_with_table1 COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=simulate;${EXAMPLES}/bungalow.json;--uncertainty;0.3;--episodes;40;--threads;2"
+         -DEXIT=0 "-DSTDOUT_REGEX=not compared with the paper's Table 1.*\n 0.30 +[0-9.]+ +[0-9]+ +[0-9]+ +[0-9]+\\+[0-9]+ +[0-9]+ +[0-9.]+ +[0-9]+ +[0-9.]+ +[0-9]+\n[0-9]+ episodes"
+         -P ${EXPECT})
 
 # PRISM-language models read natively. York model 000: PRISM -exact 98023046875/99837566668 = 0.9818252802671563,
 # Rmin 70161827500/24959391667 = 2.81103916457885.

@@ -2,8 +2,11 @@
 // equal the campaign's, JSON round trips and errors; and york2022 against the original runs' Table 1 counts.
 #include "../common/fixtures.hpp"
 
+#include <carepath/core/content_hash.hpp>
+#include <carepath/core/environment_io.hpp>
 #include <carepath/planner/campaign.hpp>
 #include <carepath/planner/table1.hpp>
+#include <carepath/version.hpp>
 
 #include <gtest/gtest.h>
 
@@ -104,8 +107,66 @@ TEST(Campaign, MergeRejectsPartsOfDifferentCampaignsAndDuplicates) {
     (void)merge_campaigns({a, b}, {"x", "y"});
     FAIL() << "different seeds accepted";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("y: configuration.seed differs"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("y: configuration.seed is 100, x's is 99"), std::string::npos) << e.what();
   }
+}
+
+// Issue 20 §1: shards of different homes, or run by another carepath, are not one campaign.
+TEST(Campaign, MergeRefusesAnotherEnvironmentContentOrAnotherCarepath) {
+  const auto env = test::example_environment();
+  // The same home with every edge VH: the same name, another content.
+  std::string text = core::environment_to_json(env);
+  for (const char* level : {"\"L\"", "\"ML\"", "\"M\"", "\"MH\"", "\"HL\"", "\"HM\"", "\"H\"", "\"HH\""}) {
+    const std::string from = std::string("\"risk\": ") + level;
+    for (auto at = text.find(from); at != std::string::npos; at = text.find(from, at)) text.replace(at, from.size(), "\"risk\": \"VH\"");
+  }
+  const auto risky = core::parse_environment(text, "risky").environment;
+  ASSERT_EQ(risky.name(), env.name());
+  auto o = small(Profile::kYork2022, 40);
+  o.shard = Shard{0, 2};
+  const auto a = run_campaign(env, mission_one(env), o);
+  EXPECT_EQ(a.environment_hash, core::environment_content_hash(env));
+  EXPECT_EQ(a.version, std::string(kVersion));
+  o.shard = Shard{1, 2};
+  const auto b = run_campaign(risky, mission_one(risky), o);
+  ASSERT_NE(a.environment_hash, b.environment_hash);
+  auto expect_refused = [&](const CampaignResult& other, const std::string& message) {
+    try {
+      (void)merge_campaigns({a, other}, {"x", "y"});
+      FAIL() << "merged: " << message;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+    }
+  };
+  expect_refused(b, "y: configuration.environment.content_sha256 is \"" + b.environment_hash + "\"");
+  auto c = run_campaign(env, mission_one(env), o);
+  auto other_commit = c;
+  other_commit.commit = "0000000000000000000000000000000000000000";
+  expect_refused(other_commit, "y: configuration.carepath.commit is \"0000000000000000000000000000000000000000\"");
+  auto other_version = c;
+  other_version.version = "0.0.1";
+  expect_refused(other_version, "y: configuration.carepath.version is \"0.0.1\"");
+  auto other_mission = c;
+  other_mission.mission.end = 21;
+  expect_refused(other_mission, "y: configuration.mission.end is 21, x's is 22");
+  auto other_option = c;
+  other_option.executive.move_threshold = 0.8;
+  expect_refused(other_option, "y: configuration.options.move_threshold is 0.8, x's is 0.9");
+  // The matching shard merges, and its counts are the whole run's.
+  const auto merged = merge_campaigns({a, c}, {"x", "y"});
+  o.shard = Shard{0, 1};
+  const auto whole = run_campaign(env, mission_one(env), o);
+  expect_same_counts(whole, merged);
+}
+
+TEST(Campaign, ShardsAreNumberedAsOnTheCommandLine) {
+  const auto env = test::example_environment();
+  auto o = small(Profile::kYork2022, 40);
+  o.shard = Shard{2, 4};  // --shard 3/4
+  const auto r = run_campaign(env, mission_one(env), o);
+  const std::string json = campaign_to_json(r);
+  EXPECT_NE(json.find("\"shards\": [\n    3\n  ]"), std::string::npos) << json.substr(0, 600);
+  EXPECT_EQ(campaign_from_json(json, "r.json").shards, std::vector<std::uint32_t>{2});
 }
 
 TEST(Campaign, ReplayedEpisodesAreTheCampaignsEpisodes) {
@@ -151,7 +212,8 @@ TEST(Campaign, JsonRoundTripsAndNamesWhatIsWrong) {
     }
   };
   expect_error("{", "r.json: not JSON");
-  expect_error(R"({"format": "other"})", "r.json: format: not carepath-campaign/1");
+  expect_error(R"({"format": "other"})", "r.json: format: 'other' is not carepath-campaign/2");
+  expect_error(R"({"format": "carepath-campaign/1"})", "written by an older carepath");
   std::string broken = json;
   broken.replace(broken.find("\"success\": "), 11, "\"succes\": ");
   expect_error(broken, "r.json: levels[0].success: missing");
@@ -170,7 +232,19 @@ TEST(Campaign, CsvAndSvgHaveARowAndAPointPerLevel) {
   const std::string svg = campaign_to_svg(r);
   EXPECT_NE(svg.find("<svg"), std::string::npos);
   EXPECT_EQ(std::count(svg.begin(), svg.end(), '\n') > 20, true);
-  EXPECT_NE(svg.find("success % (paper)"), std::string::npos);
+  // A paper-profile run does not reproduce Table 1: no paper series, and the plot says so.
+  EXPECT_FALSE(reproduces_table1(r));
+  EXPECT_EQ(svg.find("success % (paper)"), std::string::npos);
+  EXPECT_NE(svg.find("not compared with the paper"), std::string::npos);
+  EXPECT_NE(svg.find("failure %"), std::string::npos);
+  std::size_t bands = 0;
+  for (auto at = svg.find("<polygon"); at != std::string::npos; at = svg.find("<polygon", at + 1)) ++bands;
+  EXPECT_EQ(bands, 3u);  // success, failure, redirect: one 99% band each
+  const auto york = run_campaign(env, mission_one(env), small(Profile::kYork2022, 20));
+  EXPECT_TRUE(reproduces_table1(york));
+  EXPECT_NE(campaign_to_svg(york).find("success % (paper)"), std::string::npos);
+  EXPECT_NE(csv.find("failure_percent,success_ci99_low,success_ci99_high,failure_ci99_low,failure_ci99_high,seconds"),
+            std::string::npos);
 }
 
 TEST(Campaign, RejectsBadOptions) {

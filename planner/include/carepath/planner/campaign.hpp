@@ -74,7 +74,13 @@ struct LevelResult {
 };
 
 struct CampaignResult {
-  std::string environment;  ///< the environment's name
+  std::string environment;       ///< the environment's name
+  std::string environment_hash;  ///< core::environment_content_hash: SHA-256 of its canonical text
+  std::string version;           ///< carepath's version (kVersion) and source commit that ran the campaign
+  std::string commit;
+  /// Where the environment came from, for citing (the CLI sets them; not compared by merge, which compares
+  /// the content hash): the file as given and the SHA-256 of its bytes (what `sha256sum FILE` prints).
+  std::string environment_file, environment_file_sha256;
   MissionSpec mission;
   ExecutiveOptions executive;
   std::uint64_t seed = 0;
@@ -101,9 +107,9 @@ EpisodeResult replay_episode(const core::Environment& environment, const Mission
                              const ExecutiveOptions& options, std::uint64_t seed, double uncertainty,
                              std::uint64_t episode, std::vector<TraceStep>* trace);
 
-/// Combines shards of one campaign (same environment, mission, options, seed, episodes, shard count, levels;
-/// no shard twice) into the result one run of those shards gives. Throws std::invalid_argument naming
-/// `sources[i]` and the field that differs.
+/// Combines shards of one campaign (same environment content, mission, options, seed, episodes, shard count,
+/// levels, carepath version and commit; no shard twice) into the result one run of those shards gives. Throws
+/// std::invalid_argument naming `sources[i]`, the field that differs and both values.
 [[nodiscard]] CampaignResult merge_campaigns(const std::vector<CampaignResult>& parts,
                                              const std::vector<std::string>& sources);
 
@@ -113,13 +119,23 @@ EpisodeResult replay_episode(const core::Environment& environment, const Mission
 [[nodiscard]] ExecutiveOptions with_option(const ExecutiveOptions& options, std::string_view name,
                                            std::string_view value);
 
-/// JSON ("carepath-campaign/1"): configuration, shards, and `levels` with every count; see docs/formats.md.
+inline constexpr std::string_view kCampaignFormat = "carepath-campaign/2";
+
+/// JSON (kCampaignFormat): configuration (with the environment's content hash and carepath's version and
+/// commit), provenance, shards (numbered 1..N as on the command line), and `levels` with every count; see
+/// docs/formats.md.
 [[nodiscard]] std::string campaign_to_json(const CampaignResult& result);
 /// Reads campaign_to_json's output; throws std::invalid_argument "source: field: what is wrong".
 [[nodiscard]] CampaignResult campaign_from_json(std::string_view text, std::string_view source);
-/// One row per level with Table 1's columns and the causes of failure.
+/// True when the campaign is what Table 1 was: profile york2022 with validation off, on the environment named
+/// bungalow, with Table 1's mission (kTable1Mission, in any order). Only such results are compared with it.
+[[nodiscard]] bool reproduces_table1(const CampaignResult& result);
+
+/// One row per level with Table 1's columns, the causes of failure, and the 99% intervals of success and
+/// failure (Wilson; an estimate's interval, not sound bounds).
 [[nodiscard]] std::string campaign_to_csv(const CampaignResult& result);
-/// Success % and redirect % against uncertainty, beside the paper's Table 1 (SVG).
+/// Success %, failure % and redirect % against uncertainty with 99% interval bands (SVG), and the paper's
+/// Table 1 beside them when the result reproduces it (reproduces_table1).
 [[nodiscard]] std::string campaign_to_svg(const CampaignResult& result);
 
 }  // namespace carepath::planner

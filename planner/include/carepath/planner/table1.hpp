@@ -54,6 +54,15 @@ inline constexpr std::array<Table1Row, 11> kOriginalRuns{{
 
 inline constexpr std::uint32_t kOriginalEpisodesPerLevel = 25000;
 
+/// What Table 1 was run on: the bungalow, and the original code's mission (Simulate.py's mission one: tasks
+/// 3 6 9 12 16 24 28 29, end 22; the bungalow file's `code_mission_one`), with validation off.
+inline constexpr const char* kTable1Environment = "bungalow";
+struct Table1Mission {
+  std::array<std::uint32_t, 8> tasks;  ///< ascending
+  std::uint32_t end;
+};
+inline constexpr Table1Mission kTable1Mission{{3, 6, 9, 12, 16, 24, 28, 29}, 22};
+
 /// The row of `table` for an uncertainty level (to 1e-9), if the table has one.
 [[nodiscard]] inline std::optional<Table1Row> table1_row(const std::array<Table1Row, 11>& table, double uncertainty) {
   for (const auto& row : table) {
