@@ -1,12 +1,13 @@
 # carepath::core: the home graph, risk levels, heat overlay and environment files. Knows nothing of MDPs.
-add_library(carepath_core STATIC
+add_library(carepath_core
   src/environment.cpp
   src/content_hash.cpp
   src/environment_io.cpp
   src/error.cpp
   src/heat_overlay.cpp)
 add_library(carepath::core ALIAS carepath_core)
-set_target_properties(carepath_core PROPERTIES EXPORT_NAME core OUTPUT_NAME carepath_core POSITION_INDEPENDENT_CODE ON)
+set_target_properties(carepath_core PROPERTIES EXPORT_NAME core OUTPUT_NAME carepath_core POSITION_INDEPENDENT_CODE ON
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
 target_include_directories(carepath_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

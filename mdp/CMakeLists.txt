@@ -1,5 +1,5 @@
 # carepath::mdp: a generic sparse MDP engine (model, builder, precomputation, solvers, explicit-file I/O).
-add_library(carepath_mdp STATIC
+add_library(carepath_mdp
   src/drn.cpp
   src/explicit_io.cpp
   src/graph.cpp
@@ -47,7 +47,8 @@ set_source_files_properties(src/prism/compiled_model.cpp src/prism/expression.cp
                             src/prism/model_definition.cpp src/prism/parser.cpp src/prism/prism_language.cpp src/prism/program.cpp src/prism/properties.cpp src/prism/property_parser.cpp src/prism/checker.cpp src/prism/regression.cpp
                             src/prism/state_function.cpp src/prism/state_store.cpp src/prism/successors.cpp
                             PROPERTIES COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>")
-set_target_properties(carepath_mdp PROPERTIES EXPORT_NAME mdp OUTPUT_NAME carepath_mdp POSITION_INDEPENDENT_CODE ON)
+set_target_properties(carepath_mdp PROPERTIES EXPORT_NAME mdp OUTPUT_NAME carepath_mdp POSITION_INDEPENDENT_CODE ON
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
 target_include_directories(carepath_mdp PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

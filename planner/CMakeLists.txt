@@ -8,7 +8,7 @@ add_custom_target(carepath_source_commit
   BYPRODUCTS ${CAREPATH_SOURCE_COMMIT_CPP}
   COMMENT "Recording the source commit" VERBATIM)
 
-add_library(carepath_planner STATIC
+add_library(carepath_planner
   src/campaign.cpp
   src/executive.cpp
   src/heat_map.cpp
@@ -24,7 +24,8 @@ add_library(carepath_planner STATIC
   ${CAREPATH_SOURCE_COMMIT_CPP})
 add_dependencies(carepath_planner carepath_source_commit)
 add_library(carepath::planner ALIAS carepath_planner)
-set_target_properties(carepath_planner PROPERTIES EXPORT_NAME planner OUTPUT_NAME carepath_planner POSITION_INDEPENDENT_CODE ON)
+set_target_properties(carepath_planner PROPERTIES EXPORT_NAME planner OUTPUT_NAME carepath_planner POSITION_INDEPENDENT_CODE ON
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
 target_include_directories(carepath_planner PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>

@@ -1,14 +1,21 @@
-# The installed package consumed as a user would: install into a temporary prefix, then configure,
-# build and run tests/consumer/project with find_package(carepath CONFIG REQUIRED).
-add_test(NAME consumer_find_package
-  COMMAND ${CMAKE_COMMAND}
-    -DBUILD_DIR=${PROJECT_BINARY_DIR}
-    -DPROJECT_DIR=${CMAKE_CURRENT_SOURCE_DIR}/project
-    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/work
-    -DENVIRONMENT=${PROJECT_SOURCE_DIR}/examples/environments/bungalow.json
-    -DCONFIG=$<CONFIG>
-    "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}"
-    "-DLINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
-    -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
-    -P ${CMAKE_CURRENT_SOURCE_DIR}/run-consumer.cmake)
-set_tests_properties(consumer_find_package PROPERTIES TIMEOUT 600 RUN_SERIAL ON)
+# The installed package consumed as a user would (tests/consumer/run-consumer.cmake): this build's (static)
+# libraries, and a shared-library build of the same sources, each through find_package and pkg-config after
+# the installed tree is moved.
+foreach(kind static shared)
+  if(kind STREQUAL "shared")
+    set(mode -DSHARED=ON -DSOURCE_DIR=${PROJECT_SOURCE_DIR})
+  else()
+    set(mode -DBUILD_DIR=${PROJECT_BINARY_DIR})
+  endif()
+  add_test(NAME consumer_${kind}
+    COMMAND ${CMAKE_COMMAND} ${mode}
+      -DPROJECT_DIR=${CMAKE_CURRENT_SOURCE_DIR}/project
+      -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/work_${kind}
+      -DENVIRONMENT=${PROJECT_SOURCE_DIR}/examples/environments/bungalow.json
+      -DCONFIG=$<CONFIG>
+      "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}"
+      "-DLINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
+      -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/run-consumer.cmake)
+  set_tests_properties(consumer_${kind} PROPERTIES TIMEOUT 1200 RUN_SERIAL ON)
+endforeach()
