@@ -12,6 +12,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <fstream>
+#include <cctype>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -237,6 +240,41 @@ int run_check_prism(const CheckOptions& o) {
   return timed_out ? kExitTimedOut : 0;
 }
 
+/// Refuses a PRISM-language file given where an explicit one is expected (--tra, --drn), saying how to give it:
+/// its first word (comments skipped) is a model type or a declaration keyword of PRISM's language.
+void refuse_prism_language(const std::string& file, const char* option, const char* expected) {
+  if (file.size() > 3 && file.compare(file.size() - 3, 3, ".gz") == 0) return;
+  std::ifstream in(file, std::ios::binary);
+  if (!in) return;  // the reader names the file
+  std::string head(4096, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  std::size_t i = 0;
+  while (i < head.size()) {
+    if (std::isspace(static_cast<unsigned char>(head[i])) != 0) {
+      ++i;
+    } else if (head.compare(i, 2, "//") == 0) {
+      i = std::min(head.find('\n', i), head.size());
+    } else {
+      break;
+    }
+  }
+  std::size_t end = i;
+  while (end < head.size() && (std::isalpha(static_cast<unsigned char>(head[end])) != 0 || head[end] == '_')) ++end;
+  const std::string word = head.substr(i, end - i);
+  static const std::array<const char*, 15> kKeywords{"dtmc",   "mdp",    "ctmc",   "probabilistic", "nondeterministic",
+                                                     "stochastic", "pta", "const",  "module",        "formula",
+                                                     "label",  "global", "rewards", "init",          "system"};
+  for (const char* keyword : kKeywords) {
+    if (word == keyword) {
+      throw std::invalid_argument(fmt::format(
+          "{}: this is PRISM-language text (it begins with '{}'), not {} as {} expects: check it as `carepath check "
+          "{} [PROPS]`, without {}",
+          file, word, expected, option, file, option));
+    }
+  }
+}
+
 // An explicit model: PRISM's exported files, a folder of them, or Storm DRN.
 int run_check(const CheckOptions& o) {
   if (!o.model.empty()) return run_check_prism(o);
@@ -270,6 +308,8 @@ int run_check(const CheckOptions& o) {
         throw std::invalid_argument("--const: '" + constant.first + "' is given twice");
     }
   }
+  if (!o.tra.empty()) refuse_prism_language(o.tra, "--tra", "PRISM's explicit transitions (.tra)");
+  if (!o.drn.empty()) refuse_prism_language(o.drn, "--drn", "Storm's DRN");
   if (!o.drn.empty()) {
     model = mdp::read_drn(o.drn);
   } else if (!explicit_dir.empty()) {
@@ -383,14 +423,13 @@ Command register_check(CLI::App& app) {
   sub->add_option("--max-states", o->max_states,
                   "PRISM-language models: the most reachable states to explore before stopping with an error")
       ->check(whole_number())
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   sub->add_option("--threads", o->threads, "PRISM-language models: threads building the model (0: one per core)")
       ->check(whole_number());
   sub->add_option("--method", o->method, "auto | exact (LU, policy iteration) | vi (Gauss-Seidel) | ii (interval)")
       ->check(CLI::IsMember({"auto", "exact", "vi", "gs", "ii"}));
   sub->add_option("--epsilon", o->epsilon, "Stopping threshold of iterative methods")
-      ->check(finite_number())
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   sub->add_flag("--absolute", o->absolute, "Epsilon is absolute (default: relative)");
   sub->add_flag("--sound", o->sound, "Guaranteed bounds [lower, upper] (interval iteration where not direct)");
   sub->add_flag("--exact", o->exact,
@@ -400,8 +439,7 @@ Command register_check(CLI::App& app) {
   sub->add_option("--timeout", o->timeout_seconds,
                   "Stop iterating after SECONDS from the start (status 'cancelled', with the bounds reached in "
                   "--sound mode; exit 3)")
-      ->check(finite_number())
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   sub->add_flag(
       "--no-fma", o->no_fma,
       "Sweeps without fused multiply-adds: the same iterates on every machine (default: FMA where the CPU has it)");

@@ -68,7 +68,9 @@ int run_mission(const MissionOptions& o) {
     fmt::print("{}\n", out.dump(2));
     return 0;
   }
-  fmt::print("mission from {} ({}, profile {})\n", o.start, source, o.profile);
+  fmt::print("mission from {} ({}, profile {}){}\n", o.start, source, o.profile,
+             end ? fmt::format(", ending at {}", *end)
+                 : std::string(", no end node: the order ends at its last task (give --end N to end elsewhere)"));
   fmt::print("  most likely to succeed: {}  product {:.16g}  distance {:.2f}\n", fmt::join(plan.order, " "),
              plan.success_product, plan.distance);
   fmt::print("  shortest:               {}  distance {:.2f}\n", fmt::join(plan.shortest_order, " "),
@@ -84,7 +86,8 @@ Command register_mission(CLI::App& app) {
   sub->add_option("environment", o->environment, "Environment JSON file")->required();
   sub->add_option("--start", o->start, "Robot's start node")->required();
   sub->add_option("--tasks", o->tasks, "Unordered task nodes (default: the environment's mission)")->delimiter(',');
-  sub->add_option("--end", o->end, "Final node (default: the mission's end)");
+  sub->add_option("--end", o->end,
+                  "Final node (default: the mission's end; with --tasks and no --end the order ends at its last task)");
   sub->add_option("--mission", o->mission, "Name of the environment's mission to use");
   add_profile_option(*sub, o->profile, "paper (default) or york2022");
   sub->add_flag("--json", o->json, "Machine-readable output");

@@ -32,6 +32,20 @@ nlohmann::ordered_json json_number(double v) {
   return v;
 }
 
+CLI::Validator positive_number() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        double v = 0.0;
+        const char* end = text.data() + text.size();
+        const auto [ptr, ec] = std::from_chars(text.data(), end, v);
+        if (text.empty() || ec != std::errc{} || ptr != end || !std::isfinite(v))
+          return "'" + text + "' is not a finite number";
+        if (!(v > 0.0)) return "'" + text + "' is not a number above 0";
+        return {};
+      },
+      "NUMBER > 0");
+}
+
 CLI::Validator finite_number() {
   return CLI::Validator(
       [](std::string& text) -> std::string {

@@ -33,6 +33,9 @@ nlohmann::ordered_json json_number(double v);
 /// A check for options read as numbers: the text is a finite decimal number (CLI11's own range checks let
 /// "nan" through, and --epsilon nan ran every iteration to the cap).
 [[nodiscard]] CLI::Validator finite_number();
+/// A finite number above 0, with a short message ("'0' is not a number above 0"; CLI11's PositiveNumber prints
+/// the range up to DBL_MAX in 309 digits).
+[[nodiscard]] CLI::Validator positive_number();
 /// A check for counts, ids and seeds: the text is digits only (CLI11 reads "-5" into an unsigned option as
 /// 2^64 - 5, and --episodes -1 sized a campaign by it).
 [[nodiscard]] CLI::Validator whole_number();

@@ -9,6 +9,7 @@
 
 #include <cstdio>
 #include <exception>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -24,14 +25,28 @@ int main(int argc, char** argv) {
       carepath::cli::register_test(app),     carepath::cli::register_convert(app),
   };
 
+  auto command_names = [&app] {
+    std::string names;
+    for (const CLI::App* sub : app.get_subcommands({})) names += (names.empty() ? "" : ", ") + sub->get_name();
+    return names;
+  };
   try {
     app.parse(argc, argv);
+  } catch (const CLI::ExtrasError& e) {
+    // A first word that names no command: say so, and list the commands.
+    if (app.get_subcommands().empty() && argc > 1 && argv[1][0] != '-') {
+      fmt::print(stderr, "carepath: error: unknown command '{}' (commands: {}; carepath --help)\n", argv[1],
+                 command_names());
+      return 2;
+    }
+    return app.exit(e) == 0 ? 0 : 2;
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   if (app.get_subcommands().empty()) {
-    fmt::print("{}", app.help());
-    return 0;
+    // No command: the help, on stderr, and the usage error's exit status.
+    fmt::print(stderr, "{}", app.help());
+    return 2;
   }
   try {
     for (const auto& command : commands) {

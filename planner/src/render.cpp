@@ -2,8 +2,10 @@
 #include <carepath/planner/render.hpp>
 
 #include <fmt/core.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -58,12 +60,26 @@ std::vector<core::Position> layout(const core::Environment& env) {
 }
 
 namespace {
-// Green (safe) to red (risky) by success probability over the levels in use.
-std::string risk_colour(double success, double lo, double hi) {
-  const double t = hi > lo ? (hi - success) / (hi - lo) : 0.0;  // 0 safest, 1 riskiest
-  const int r = static_cast<int>(std::lround(40 + 200 * t)), g = static_cast<int>(std::lround(170 - 120 * t)),
-            b = static_cast<int>(std::lround(60 - 30 * t));
-  return fmt::format("#{:02x}{:02x}{:02x}", r, g, b);
+// Viridis at nine evenly spaced points (matplotlib's table), dark purple to yellow.
+constexpr std::array<std::array<int, 3>, 9> kViridis{{{68, 1, 84},
+                                                     {71, 44, 122},
+                                                     {59, 82, 139},
+                                                     {44, 114, 142},
+                                                     {33, 145, 140},
+                                                     {39, 173, 129},
+                                                     {92, 200, 99},
+                                                     {170, 220, 50},
+                                                     {253, 231, 37}}};
+// t in [0, 1] on viridis, linear between the table's points.
+std::string viridis(double t) {
+  t = std::clamp(t, 0.0, 1.0) * static_cast<double>(kViridis.size() - 1);
+  const auto i = std::min(static_cast<std::size_t>(t), kViridis.size() - 2);
+  const double f = t - static_cast<double>(i);
+  std::array<int, 3> c{};
+  for (std::size_t k = 0; k < 3; ++k) {
+    c[k] = static_cast<int>(std::lround(kViridis[i][k] + f * (kViridis[i + 1][k] - kViridis[i][k])));
+  }
+  return fmt::format("#{:02x}{:02x}{:02x}", c[0], c[1], c[2]);
 }
 std::string escape(const std::string& s) {
   std::string out;
@@ -79,9 +95,21 @@ std::string escape(const std::string& s) {
   }
   return out;
 }
-}  // namespace
 
-std::string render_svg(const core::Environment& env, const RenderOptions& o) {
+// Okabe–Ito colours (distinguishable with the common colour-vision deficiencies) for what is drawn over the map.
+constexpr const char* kHumanColour = "#cc79a7";     // reddish purple: the human and its predicted path
+constexpr const char* kStartColour = "#56b4e9";     // sky blue
+constexpr const char* kGoalColour = "#009e73";      // bluish green
+constexpr const char* kConflictColour = "#f0e442";  // yellow
+constexpr const char* kHeatedColour = "#e69f00";    // orange
+constexpr const char* kBlockedColour = "#000000";
+
+struct Panel {
+  std::string body;  // SVG elements, drawn from (0, 0)
+  double width = 0.0, height = 0.0;
+};
+
+Panel draw_panel(const core::Environment& env, const RenderOptions& o) {
   const auto pos = layout(env);
   const std::size_t n = env.node_count();
   double min_x = std::numeric_limits<double>::infinity(), max_x = -min_x, min_y = min_x, max_y = -min_x;
@@ -97,36 +125,33 @@ std::string render_svg(const core::Environment& env, const RenderOptions& o) {
   const double height = span_y * scale + 2 * margin + 30.0;
   auto px = [&](core::NodeId v) { return margin + (pos[v].x - min_x) * scale; };
   auto py = [&](core::NodeId v) { return margin + 30.0 + (pos[v].y - min_y) * scale; };
+  const std::vector<std::string> colours = risk_level_colours(env);
+  // A second cue beside the colour: riskier levels are drawn wider (3 px for the safest in use, 6 for the riskiest).
+  std::vector<double> widths(env.risk_levels().size(), 4.0);
+  {
+    double lo = 1.0, hi = 0.0;
+    for (std::size_t r = 0; r < colours.size(); ++r) {
+      if (colours[r].empty()) continue;
+      lo = std::min(lo, env.risk_levels()[r].outcome.success);
+      hi = std::max(hi, env.risk_levels()[r].outcome.success);
+    }
+    for (std::size_t r = 0; r < colours.size(); ++r) {
+      const double t = hi > lo ? (hi - env.risk_levels()[r].outcome.success) / (hi - lo) : 0.5;
+      widths[r] = 3.0 + 3.0 * std::clamp(t, 0.0, 1.0);
+    }
+  }
 
-  double lo = 1.0, hi = 0.0;
-  for (const auto& level : env.risk_levels()) {
-    lo = std::min(lo, level.outcome.success);
-    hi = std::max(hi, level.outcome.success);
-  }
-  std::string svg = fmt::format(
-      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{:.0f}\" height=\"{:.0f}\" viewBox=\"0 0 {:.0f} {:.0f}\" "
-      "font-family=\"DejaVu Sans, Arial, sans-serif\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n",
-      o.width + legend_width, std::max(height, 420.0), o.width + legend_width, std::max(height, 420.0));
-  // Arrowheads of a fixed size (userSpaceOnUse), one per colour (context-stroke is not universally supported).
-  svg += "<defs>";
-  for (const char* colour : {"#ff8c00", "#7a0000", "#1565c0", "#6a1b9a", "#c2185b", "#2e7d32"}) {
-    svg += fmt::format(
-        "<marker id=\"arrow{}\" viewBox=\"0 0 10 10\" refX=\"9\" refY=\"5\" markerUnits=\"userSpaceOnUse\" "
-        "markerWidth=\"11\" markerHeight=\"11\" orient=\"auto\"><path d=\"M 0 0 L 10 5 L 0 10 z\" "
-        "fill=\"{}\"/></marker>",
-        colour + 1, colour);
-  }
-  svg += "</defs>\n";
-  auto arrow = [](const std::string& colour) { return "url(#arrow" + colour.substr(1) + ")"; };
+  std::string svg;
+  auto arrow = [](const std::string& colour) { return fmt::format("url(#arrow{})", colour.substr(1)); };
   svg += fmt::format("<text x=\"{}\" y=\"26\" font-size=\"18\" font-weight=\"bold\">{}</text>\n", margin,
                      escape(o.title.empty() ? env.name() : o.title));
   // Edges (each undirected edge once), coloured by risk level.
   for (const auto& e : env.edges()) {
     if (!env.directed() && e.from > e.to) continue;
     svg += fmt::format(
-        "<line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"{}\" stroke-width=\"4\" "
+        "<line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"{}\" stroke-width=\"{:.1f}\" "
         "stroke-linecap=\"round\"><title>{}-{}: {} (Ps {}), {} m</title></line>\n",
-        px(e.from), py(e.from), px(e.to), py(e.to), risk_colour(e.outcome.success, lo, hi), e.from, e.to,
+        px(e.from), py(e.from), px(e.to), py(e.to), colours[e.risk], widths[e.risk], e.from, e.to,
         env.risk_levels()[e.risk].name, e.outcome.success, e.distance);
   }
   // Heat: each heated direction drawn beside the edge (offset to its right), dashed, arrowhead mid-way.
@@ -137,7 +162,7 @@ std::string render_svg(const core::Environment& env, const RenderOptions& o) {
       const double x1 = px(e.from), y1 = py(e.from), x2 = px(e.to), y2 = py(e.to);
       const double len = std::max(std::hypot(x2 - x1, y2 - y1), 1e-9);
       const double nx = -(y2 - y1) / len * 4.0, ny = (x2 - x1) / len * 4.0;  // right-hand normal, 4 px
-      const std::string colour = blocked ? "#7a0000" : "#ff8c00";
+      const std::string colour = blocked ? kBlockedColour : kHeatedColour;
       svg += fmt::format(
           "<polyline points=\"{:.1f},{:.1f} {:.1f},{:.1f} {:.1f},{:.1f}\" fill=\"none\" stroke=\"{}\" "
           "stroke-width=\"{}\" stroke-dasharray=\"6 4\" marker-mid=\"{}\"><title>{} -> {}: Ps "
@@ -146,7 +171,7 @@ std::string render_svg(const core::Environment& env, const RenderOptions& o) {
           arrow(colour), e.from, e.to, o.heat->outcome(id).success);
     }
   }
-  // Paths, each slightly offset so overlapping paths stay visible.
+  // The robot's paths, each slightly offset so overlapping paths stay visible.
   for (std::size_t k = 0; k < o.paths.size(); ++k) {
     const auto& p = o.paths[k];
     if (p.nodes.size() < 2) continue;
@@ -158,36 +183,51 @@ std::string render_svg(const core::Environment& env, const RenderOptions& o) {
         "stroke-linejoin=\"round\" marker-end=\"{}\"/>\n",
         points, p.colour, arrow(p.colour));
   }
+  // The human's predicted path, above the heat and the robot's paths, on a white casing.
   if (o.human_path.size() >= 2) {
     std::string points;
     for (core::NodeId v : o.human_path) points += fmt::format("{:.1f},{:.1f} ", px(v), py(v));
     svg += fmt::format(
-        "<polyline points=\"{}\" fill=\"none\" stroke=\"#c2185b\" stroke-width=\"3\" "
-        "stroke-dasharray=\"2 5\" stroke-linecap=\"round\" marker-end=\"{}\"/>\n",
-        points, arrow("#c2185b"));
+        "<polyline points=\"{0}\" fill=\"none\" stroke=\"white\" stroke-width=\"11\" stroke-opacity=\"0.9\" "
+        "stroke-linejoin=\"round\" stroke-linecap=\"round\"/>\n<polyline points=\"{0}\" fill=\"none\" "
+        "stroke=\"{1}\" stroke-width=\"6\" stroke-linejoin=\"round\" stroke-linecap=\"round\" marker-end=\"{2}\"/>\n",
+        points, kHumanColour, arrow(kHumanColour));
   }
-  // Nodes.
+  // Nodes: fill by role (human, start, goal, conflict), a thick ring for safe nodes.
+  const std::vector<core::NodeId> conflicts = o.mark_conflicts ? conflict_nodes(o) : std::vector<core::NodeId>{};
+  auto role_fill = [&](core::NodeId v) -> std::string {
+    if (o.human && *o.human == v) return kHumanColour;
+    if (o.start && *o.start == v) return kStartColour;
+    if (o.goal && *o.goal == v) return kGoalColour;
+    return "#ffffff";
+  };
   for (core::NodeId v = 1; v <= n; ++v) {
     const bool safe = env.is_safe(v);
-    const bool human = o.human && *o.human == v;
-    svg += fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"13\" fill=\"{}\" stroke=\"{}\" stroke-width=\"{}\"/>\n",
-                       px(v), py(v), human ? "#f8bbd0" : "#ffffff", safe ? "#2e7d32" : "#333333", safe ? 4 : 1.5);
+    // A conflict is marked by a yellow halo, so that it shows on the start, the goal and the human's node too.
+    if (std::binary_search(conflicts.begin(), conflicts.end(), v)) {
+      svg += fmt::format(
+          "<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"20\" fill=\"{}\" stroke=\"#222222\" stroke-width=\"1\"/>\n", px(v),
+          py(v), kConflictColour);
+    }
+    svg += fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"13\" fill=\"{}\" stroke=\"#222222\" stroke-width=\"{}\"/>\n",
+                       px(v), py(v), role_fill(v), safe ? 4.5 : 1.5);
     svg += fmt::format(
         "<text x=\"{:.1f}\" y=\"{:.1f}\" font-size=\"12\" text-anchor=\"middle\" "
         "dominant-baseline=\"central\">{}</text>\n",
         px(v), py(v), v);
   }
-  // Legend.
+  // Legend: the levels in use, then what else is drawn.
   const double lx = o.width + 10;
   double ly = 60;
   svg += fmt::format("<text x=\"{}\" y=\"{}\" font-size=\"14\" font-weight=\"bold\">Risk level (Ps)</text>\n", lx, ly);
-  for (const auto& level : env.risk_levels()) {
+  for (std::size_t r = 0; r < env.risk_levels().size(); ++r) {
+    if (colours[r].empty()) continue;
+    const auto& level = env.risk_levels()[r];
     ly += 20;
     svg += fmt::format(
-        "<line x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"{}\" stroke-width=\"4\"/>"
+        "<line x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"{}\" stroke-width=\"{:.1f}\"/>"
         "<text x=\"{}\" y=\"{}\" font-size=\"12\">{} ({})</text>\n",
-        lx, ly - 4, lx + 30, ly - 4, risk_colour(level.outcome.success, lo, hi), lx + 38, ly, level.name,
-        level.outcome.success);
+        lx, ly - 4, lx + 30, ly - 4, colours[r], widths[r], lx + 38, ly, escape(level.name), level.outcome.success);
   }
   ly += 30;
   auto legend_line = [&](const std::string& colour, const std::string& dash, double width, const std::string& text) {
@@ -199,25 +239,108 @@ std::string render_svg(const core::Environment& env, const RenderOptions& o) {
         ly, escape(text));
   };
   for (const auto& p : o.paths) legend_line(p.colour, "", 5, p.label);
-  if (o.human) legend_line("#c2185b", "2 5", 3, "human's predicted path");
+  if (o.human_path.size() >= 2) legend_line(kHumanColour, "", 6, "human's predicted path");
   if (o.heat != nullptr) {
-    legend_line("#ff8c00", "6 4", 3, "heated move (success lowered)");
-    legend_line("#7a0000", "6 4", 5, "blocked move");
+    legend_line(kHeatedColour, "6 4", 3, "heated move (success lowered)");
+    legend_line(kBlockedColour, "6 4", 4, "blocked move (Ps = 0)");
   }
-  ly += 24;
-  svg += fmt::format(
-      "<circle cx=\"{}\" cy=\"{}\" r=\"9\" fill=\"white\" stroke=\"#2e7d32\" stroke-width=\"4\"/>"
-      "<text x=\"{}\" y=\"{}\" font-size=\"12\">safe node</text>\n",
-      lx + 15, ly - 4, lx + 38, ly);
-  if (o.human) {
+  ly += 10;
+  auto legend_node = [&](const std::string& fill, double ring, const std::string& text) {
     ly += 24;
     svg += fmt::format(
-        "<circle cx=\"{}\" cy=\"{}\" r=\"9\" fill=\"#f8bbd0\" stroke=\"#333\"/>"
-        "<text x=\"{}\" y=\"{}\" font-size=\"12\">human ({})</text>\n",
-        lx + 15, ly - 4, lx + 38, ly, *o.human);
+        "<circle cx=\"{}\" cy=\"{}\" r=\"9\" fill=\"{}\" stroke=\"#222222\" stroke-width=\"{}\"/>"
+        "<text x=\"{}\" y=\"{}\" font-size=\"12\">{}</text>\n",
+        lx + 15, ly - 4, fill, ring, lx + 38, ly, escape(text));
+  };
+  if (o.start) legend_node(kStartColour, 1.5, fmt::format("robot's start ({})", *o.start));
+  if (o.goal) legend_node(kGoalColour, 1.5, fmt::format("robot's goal ({})", *o.goal));
+  if (o.human) legend_node(kHumanColour, 1.5, fmt::format("human ({})", *o.human));
+  if (!conflicts.empty()) {
+    ly += 8;
+    svg += fmt::format("<circle cx=\"{}\" cy=\"{}\" r=\"14\" fill=\"{}\" stroke=\"#222222\" stroke-width=\"1\"/>",
+                       lx + 15, ly + 20, kConflictColour);
+    legend_node("#ffffff", 1.5, fmt::format("conflict: robot meets human ({})", fmt::join(conflicts, " ")));
+    ly += 8;
   }
-  svg += "</svg>\n";
+  legend_node("#ffffff", 4.5, "safe node (thick ring)");
+  return {svg, o.width + legend_width, std::max(height, ly + 30)};
+}
+
+std::string svg_open(double width, double height) {
+  std::string svg = fmt::format(
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{:.0f}\" height=\"{:.0f}\" viewBox=\"0 0 {:.0f} {:.0f}\" "
+      "font-family=\"DejaVu Sans, Arial, sans-serif\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n",
+      width, height, width, height);
+  // Arrowheads of a fixed size (userSpaceOnUse), one per colour (context-stroke is not universally supported).
+  svg += "<defs>";
+  for (const char* colour : {kHeatedColour, kBlockedColour, kHumanColour, "#0072b2", "#d55e00", "#009e73", "#1565c0",
+                             "#6a1b9a"}) {
+    svg += fmt::format(
+        "<marker id=\"arrow{}\" viewBox=\"0 0 10 10\" refX=\"9\" refY=\"5\" markerUnits=\"userSpaceOnUse\" "
+        "markerWidth=\"11\" markerHeight=\"11\" orient=\"auto\"><path d=\"M 0 0 L 10 5 L 0 10 z\" "
+        "fill=\"{}\"/></marker>",
+        colour + 1, colour);
+  }
+  svg += "</defs>\n";
   return svg;
+}
+
+}  // namespace
+
+std::vector<std::string> risk_level_colours(const core::Environment& env) {
+  std::vector<std::size_t> used(env.risk_levels().size(), 0);
+  for (const auto& e : env.edges()) ++used[e.risk];
+  std::vector<std::size_t> order;
+  for (std::size_t r = 0; r < used.size(); ++r) {
+    if (used[r] > 0) order.push_back(r);
+  }
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return env.risk_levels()[a].outcome.success > env.risk_levels()[b].outcome.success;
+  });
+  std::vector<std::string> colours(used.size());
+  // Safest at 0.88 of the scale (yellow-green, still visible on white), riskiest at 0 (dark purple).
+  for (std::size_t rank = 0; rank < order.size(); ++rank) {
+    const double t =
+        order.size() == 1 ? 0.4 : 0.88 * (1.0 - static_cast<double>(rank) / static_cast<double>(order.size() - 1));
+    colours[order[rank]] = viridis(t);
+  }
+  return colours;
+}
+
+std::vector<core::NodeId> conflict_nodes(const RenderOptions& o) {
+  std::vector<core::NodeId> human = o.human_path;
+  std::sort(human.begin(), human.end());
+  std::vector<core::NodeId> out;
+  for (const auto& p : o.paths) {
+    for (core::NodeId v : p.nodes) {
+      if (std::binary_search(human.begin(), human.end(), v)) out.push_back(v);
+    }
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+std::string render_svg(const core::Environment& env, const RenderOptions& o) {
+  const Panel panel = draw_panel(env, o);
+  return svg_open(panel.width, panel.height) + panel.body + "</svg>\n";
+}
+
+std::string render_panels_svg(const core::Environment& env, const std::vector<RenderOptions>& panels) {
+  std::vector<Panel> drawn;
+  double width = 0.0, height = 0.0;
+  for (const auto& o : panels) {
+    drawn.push_back(draw_panel(env, o));
+    width += drawn.back().width;
+    height = std::max(height, drawn.back().height);
+  }
+  std::string svg = svg_open(width, height);
+  double x = 0.0;
+  for (const Panel& p : drawn) {
+    svg += fmt::format("<g transform=\"translate({:.1f},0)\">\n{}</g>\n", x, p.body);
+    x += p.width;
+  }
+  return svg + "</svg>\n";
 }
 
 }  // namespace carepath::planner

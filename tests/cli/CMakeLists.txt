@@ -6,7 +6,6 @@ set(EXAMPLES ${PROJECT_SOURCE_DIR}/examples/environments)
 add_test(NAME cli_help COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI} -DARGS=--help -DEXIT=0 -DSTDOUT_REGEX=info -P ${EXPECT})
 add_test(NAME cli_version COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI} -DARGS=--version -DEXIT=0
          "-DSTDOUT_REGEX=^carepath ${PROJECT_VERSION}\n$" -P ${EXPECT})
-add_test(NAME cli_no_command_prints_help COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI} -DEXIT=0 -DSTDOUT_REGEX=Subcommands -P ${EXPECT})
 add_test(NAME cli_unknown_option COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI} -DARGS=--frobnicate -DEXIT=2 -P ${EXPECT})
 foreach(env bungalow living_area csi_cobot)
   add_test(NAME cli_info_${env} COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI} "-DARGS=info;${EXAMPLES}/${env}.json"
@@ -48,6 +47,14 @@ add_test(NAME cli_plan_product_on_validated_map COMMAND ${CMAKE_COMMAND} -DCOMMA
 add_test(NAME cli_render_refuses_a_non_walk COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
          "-DARGS=render;${EXAMPLES}/bungalow.json;--path;25,17;-o;-" -DEXIT=1 -DONE_LINE_STDERR=ON
          "-DSTDERR_REGEX=--path: no edge 25 -> 17 in .*bungalow.json" -P ${EXPECT})
+add_test(NAME cli_render_panels COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=render;${EXAMPLES}/bungalow.json;--from;25;--to;17;--human;15;--human-to;6;--panels;--touch-scale;0.95;--json;-o;${CMAKE_CURRENT_BINARY_DIR}/panels.svg"
+         -DEXIT=0 "-DSTDOUT_REGEX=\"title\": \"\\(a\\) conflicted paths.*\"conflict_nodes\": \\[[^]]*11.*\"title\": \"\\(b\\) updated path"
+         -DFILE=${CMAKE_CURRENT_BINARY_DIR}/panels.svg "-DFILE_REGEX=<g transform=.*robot's start \\(25\\).*<g transform="
+         -P ${EXPECT})
+add_test(NAME cli_render_panels_need_a_human COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=render;${EXAMPLES}/bungalow.json;--from;25;--to;17;--panels" -DEXIT=1 -DONE_LINE_STDERR=ON
+         "-DSTDERR_REGEX=--panels draws the plan before and after" -P ${EXPECT})
 add_test(NAME cli_export_refuses_a_non_walk COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
          "-DARGS=export-prism;${EXAMPLES}/bungalow.json;--path;25,17" -DEXIT=1 -DONE_LINE_STDERR=ON
          "-DSTDERR_REGEX=--path: no edge 25 -> 17 in .*bungalow.json" -P ${EXPECT})
@@ -126,6 +133,21 @@ add_test(NAME cli_merge_equals_single_run COMMAND ${CMAKE_COMMAND} -DCLI=${CLI} 
          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/merge_check -P ${CMAKE_CURRENT_SOURCE_DIR}/merge_check.cmake)
 add_test(NAME cli_merge_refuses_another_home COMMAND ${CMAKE_COMMAND} -DCLI=${CLI} -DENV=${EXAMPLES}/bungalow.json
          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/merge_mismatch -P ${CMAKE_CURRENT_SOURCE_DIR}/merge_mismatch.cmake)
+# Issue 20: no command prints the help and fails; an unknown one is named; short messages; PRISM text as --tra.
+add_test(NAME cli_no_command COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI} "-DARGS=" -DEXIT=2
+         "-DSTDERR_REGEX=Usage: carepath.*Subcommands:" -P ${EXPECT})
+add_test(NAME cli_unknown_command COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI} "-DARGS=frobnicate" -DEXIT=2
+         -DONE_LINE_STDERR=ON "-DSTDERR_REGEX=unknown command 'frobnicate' \\(commands: info, check, plan," -P ${EXPECT})
+add_test(NAME cli_check_epsilon_zero COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=check;--drn;x.drn;-p;P=? [F \"a\"];--epsilon;0" -DEXIT=2
+         "-DSTDERR_REGEX=^--epsilon: '0' is not a number above 0\n" -P ${EXPECT})
+add_test(NAME cli_check_prism_text_as_tra COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=check;--tra;${PROJECT_SOURCE_DIR}/tests/data/york/models/york_fixed_000_dist_s8_f24.prism;-p;Pmax=? [F \"goal\"]"
+         -DEXIT=1 -DONE_LINE_STDERR=ON "-DSTDERR_REGEX=this is PRISM-language text \\(it begins with 'mdp'\\).*without --tra"
+         -P ${EXPECT})
+add_test(NAME cli_mission_without_end_says_so COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=mission;${EXAMPLES}/bungalow.json;--start;5;--tasks;3;6;9" -DEXIT=0
+         "-DSTDOUT_REGEX=no end node: the order ends at its last task" -P ${EXPECT})
 # Issue 20: counts in words as English has them; the trace CSV's waypoint column is named for what it holds.
 add_test(NAME cli_simulate_trace_counts_in_words COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
          "-DARGS=simulate;${EXAMPLES}/bungalow.json;--uncertainty;0.3;--episodes;0;--trace;0;--out;${CMAKE_CURRENT_BINARY_DIR}/trace_words"

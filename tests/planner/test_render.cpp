@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 using namespace carepath;
@@ -32,10 +33,58 @@ TEST(Render, DrawsEveryEdgeHeatedMoveAndLevel) {
   const std::string svg = planner::render_svg(env, o);
   EXPECT_EQ(svg.rfind("<svg", 0), 0u);
   EXPECT_NE(svg.find("</svg>"), std::string::npos);
-  EXPECT_EQ(count(svg, "<line x1=") - 0, env.edge_count() + env.risk_levels().size() + 4);  // edges + legend lines
+  // The bungalow's edges use 7 of its 9 levels (L and H appear on none): the legend lists those 7.
+  std::size_t used = 0;
+  for (std::size_t r = 0; r < env.risk_levels().size(); ++r) {
+    bool in_use = false;
+    for (const auto& e : env.edges()) in_use = in_use || e.risk == r;
+    const std::string entry = ">" + env.risk_levels()[r].name + " (";
+    EXPECT_EQ(svg.find(entry) != std::string::npos, in_use) << entry;
+    used += in_use ? 1 : 0;
+  }
+  EXPECT_EQ(used, 7u);
+  EXPECT_EQ(count(svg, "<line x1="), env.edge_count() + used + 4);  // edges + legend lines
   EXPECT_EQ(count(svg, "stroke-dasharray=\"6 4\" marker-mid"), heat.heated_edges().size());
-  for (const auto& level : env.risk_levels()) EXPECT_NE(svg.find(">" + level.name + " ("), std::string::npos);
   EXPECT_NE(svg.find("human (15)"), std::string::npos);
+  // The predicted human path is drawn after (above) every heated move.
+  EXPECT_GT(svg.find("stroke=\"#cc79a7\" stroke-width=\"6\""), svg.rfind("marker-mid"));
+  // 11 is on the robot's path and on the human's: a conflict, marked and listed.
+  EXPECT_EQ(planner::conflict_nodes(o), (std::vector<core::NodeId>{11}));
+  EXPECT_NE(svg.find("conflict: robot meets human (11)"), std::string::npos);
+}
+
+TEST(Render, EachLevelInUseHasItsOwnColour) {
+  for (const char* file : {"bungalow.json", "csi_cobot.json", "living_area.json"}) {
+    const auto env =
+        core::read_environment(std::string(CAREPATH_SOURCE_DIR) + "/examples/environments/" + file).environment;
+    const auto colours = planner::risk_level_colours(env);
+    std::vector<std::string> in_use;
+    for (std::size_t r = 0; r < colours.size(); ++r) {
+      bool used = false;
+      for (const auto& e : env.edges()) used = used || e.risk == r;
+      EXPECT_EQ(colours[r].empty(), !used) << file << " level " << env.risk_levels()[r].name;
+      if (used) in_use.push_back(colours[r]);
+    }
+    std::sort(in_use.begin(), in_use.end());
+    EXPECT_EQ(std::unique(in_use.begin(), in_use.end()), in_use.end()) << file << ": two levels share a colour";
+  }
+}
+
+TEST(Render, PanelsSideBySide) {
+  const auto env =
+      core::read_environment(std::string(CAREPATH_SOURCE_DIR) + "/examples/environments/bungalow.json").environment;
+  planner::RenderOptions a, b;
+  a.title = "(a) first";
+  b.title = "(b) second";
+  a.start = b.start = 25;
+  a.goal = b.goal = 17;
+  const std::string one = planner::render_svg(env, a);
+  const std::string two = planner::render_panels_svg(env, {a, b});
+  EXPECT_EQ(count(two, "<g transform=\"translate("), 2u);
+  EXPECT_NE(two.find("(a) first"), std::string::npos);
+  EXPECT_NE(two.find("(b) second"), std::string::npos);
+  EXPECT_EQ(count(two, "robot's start (25)"), 2u);
+  EXPECT_EQ(count(one, "robot's goal (17)"), 1u);
 }
 
 TEST(Render, LayoutWithoutPositionsFollowsTheDistances) {
