@@ -25,6 +25,7 @@ demo: build
 	@mkdir -p build/demo
 	@build/bin/carepath render examples/environments/bungalow.json --from 25 --to 17 -o build/demo/figure3_base.svg
 	@build/bin/carepath render examples/environments/bungalow.json --from 25 --to 17 --human 15 --human-to 6 -o build/demo/figure3_heated.svg
+	@build/bin/carepath render examples/environments/bungalow.json --from 25 --to 17 --human 15 --human-to 6 --panels -o build/demo/figure3_panels.svg
 	@echo
 	@echo "== The evaluation's mission (Section 3): tasks 3 6 9 12 16 24 29 and end 22, ordered from start node 5"
 	@build/bin/carepath mission examples/environments/bungalow.json --start 5 --mission paper_evaluation

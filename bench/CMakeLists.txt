@@ -2,9 +2,14 @@
 add_executable(carepath_bench $<TARGET_OBJECTS:carepath_allocator_setup> bench_main.cpp bench_machine.cpp bench_core.cpp bench_mdp.cpp bench_prism.cpp bench_readers.cpp bench_simulation.cpp)
 set_target_properties(carepath_bench PROPERTIES OUTPUT_NAME carepath-bench)
 target_link_libraries(carepath_bench PRIVATE carepath::planner benchmark::benchmark nlohmann_json::nlohmann_json ZLIB::ZLIB $<BUILD_INTERFACE:carepath_warnings>)
-target_compile_definitions(carepath_bench PRIVATE CAREPATH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                                                  CAREPATH_PRISM_EXE="$<TARGET_FILE:carepath_prism>")
-add_dependencies(carepath_bench carepath_prism)
+target_compile_definitions(carepath_bench PRIVATE CAREPATH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# BM_CarepathPrismProcess times the carepath-prism executable: built only with the CLI (skipped without it).
+if(TARGET carepath_prism)
+  target_compile_definitions(carepath_bench PRIVATE CAREPATH_PRISM_EXE="$<TARGET_FILE:carepath_prism>")
+  add_dependencies(carepath_bench carepath_prism)
+else()
+  target_compile_definitions(carepath_bench PRIVATE CAREPATH_PRISM_EXE="")
+endif()
 
 # carepath-bench-report: the corpus table and its targets from carepath-bench's JSON (docs/benchmarks.md).
 add_library(carepath_bench_report STATIC corpus_report.cpp)

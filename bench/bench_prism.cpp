@@ -193,6 +193,10 @@ BENCHMARK(BM_PrismYorkStage)->ArgsProduct({{0, 1}, {0, 1, 2}})->Unit(benchmark::
 // The seed's Prism.py call, timed from spawn to exit (output to /dev/null).
 void BM_CarepathPrismProcess(benchmark::State& state) {
   const std::string exe = CAREPATH_PRISM_EXE;
+  if (exe.empty()) {
+    state.SkipWithError("carepath-prism was not built (CAREPATH_BUILD_CLI=OFF)");
+    return;
+  }
   const std::string model = (kYorkModels / kYorkModel).string();
   const fs::path out_dir = fs::temp_directory_path() / ("carepath_bench_prism_" + std::to_string(::getpid()));
   fs::create_directories(out_dir);

@@ -11,12 +11,12 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
-#include <chrono>
-#include <fstream>
-#include <cctype>
 #include <array>
+#include <cctype>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <memory>
 
@@ -262,9 +262,9 @@ void refuse_prism_language(const std::string& file, const char* option, const ch
   std::size_t end = i;
   while (end < head.size() && (std::isalpha(static_cast<unsigned char>(head[end])) != 0 || head[end] == '_')) ++end;
   const std::string word = head.substr(i, end - i);
-  static const std::array<const char*, 15> kKeywords{"dtmc",   "mdp",    "ctmc",   "probabilistic", "nondeterministic",
-                                                     "stochastic", "pta", "const",  "module",        "formula",
-                                                     "label",  "global", "rewards", "init",          "system"};
+  static const std::array<const char*, 15> kKeywords{
+      "dtmc",   "mdp",     "ctmc",  "probabilistic", "nondeterministic", "stochastic", "pta",   "const",
+      "module", "formula", "label", "global",        "rewards",          "init",       "system"};
   for (const char* keyword : kKeywords) {
     if (word == keyword) {
       throw std::invalid_argument(fmt::format(
@@ -428,8 +428,7 @@ Command register_check(CLI::App& app) {
       ->check(whole_number());
   sub->add_option("--method", o->method, "auto | exact (LU, policy iteration) | vi (Gauss-Seidel) | ii (interval)")
       ->check(CLI::IsMember({"auto", "exact", "vi", "gs", "ii"}));
-  sub->add_option("--epsilon", o->epsilon, "Stopping threshold of iterative methods")
-      ->check(positive_number());
+  sub->add_option("--epsilon", o->epsilon, "Stopping threshold of iterative methods")->check(positive_number());
   sub->add_flag("--absolute", o->absolute, "Epsilon is absolute (default: relative)");
   sub->add_flag("--sound", o->sound, "Guaranteed bounds [lower, upper] (interval iteration where not direct)");
   sub->add_flag("--exact", o->exact,

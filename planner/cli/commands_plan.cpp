@@ -53,11 +53,11 @@ nlohmann::ordered_json candidate_json(const core::Environment& env, const core::
 std::string describe(const core::Environment& env, const core::HeatOverlay* validation_map, const char* name,
                      const planner::Candidate& c) {
   if (!c.path.found) return fmt::format("  {:<12} no path\n", name);
-  return fmt::format(
-      "  {:<12} {}  length {:.3f}  prod Ps {:.6f}  validated P(success) {:.10f}{}  E[distance] {:.4f}\n", name,
-      fmt::join(c.path.nodes, " "), c.path.length, validated_product(env, validation_map, c),
-      c.validation.success_probability, c.validation.guarantee == mdp::Guarantee::kDirect ? " (direct)" : "",
-      c.validation.expected_distance);
+  return fmt::format("  {:<12} {}  length {:.3f}  prod Ps {:.6f}  validated P(success) {:.10f}{}  E[distance] {:.4f}\n",
+                     name, fmt::join(c.path.nodes, " "), c.path.length, validated_product(env, validation_map, c),
+                     c.validation.success_probability,
+                     c.validation.guarantee == mdp::Guarantee::kDirect ? " (direct)" : "",
+                     c.validation.expected_distance);
 }
 
 /// What the executive would do with the plan: move along the chosen path's first edge, or hold (its rule:

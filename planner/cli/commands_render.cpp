@@ -62,7 +62,8 @@ int run_render(const RenderCliOptions& o) {
   if (o.from.has_value() != o.to.has_value()) throw std::invalid_argument("--from and --to go together");
   if (o.human_to && !o.human) throw std::invalid_argument("--human-to needs --human");
   if (o.panels && (!o.from || !o.human))
-    throw std::invalid_argument("--panels draws the plan before and after the human's heat: give --from, --to and --human");
+    throw std::invalid_argument(
+        "--panels draws the plan before and after the human's heat: give --from, --to and --human");
   const auto profile = profile_option(o.profile);
 
   planner::RenderOptions r;
@@ -104,8 +105,7 @@ int run_render(const RenderCliOptions& o) {
   const bool to_stdout = o.output.empty() || o.output == "-";
   if (!to_stdout) core::write_file_atomically(o.output, svg);
   if (o.json) {
-    nlohmann::ordered_json out{
-        {"environment", o.environment}, {"positions", env.has_positions() ? "file" : "layout"}};
+    nlohmann::ordered_json out{{"environment", o.environment}, {"positions", env.has_positions() ? "file" : "layout"}};
     nlohmann::ordered_json panel_list = nlohmann::ordered_json::array();
     for (const planner::RenderOptions& p : o.panels ? panels : std::vector<planner::RenderOptions>{r}) {
       nlohmann::ordered_json paths = nlohmann::ordered_json::array();

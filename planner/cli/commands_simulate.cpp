@@ -126,8 +126,7 @@ void print_table(const planner::CampaignResult& r) {
   const bool table1 = planner::reproduces_table1(r);
   fmt::print("{} · mission '{}' ({} tasks, end {}) · profile {} · validation {} · seed {} · {} episodes per level{}\n",
              r.environment, r.mission.name, r.mission.tasks.size(), r.mission.end, planner::profile_name(o.profile),
-             o.validate ? "on" : "off", r.seed, r.episodes,
-             r.shard_count > 1 ? " · " + shards_text(r) : std::string());
+             o.validate ? "on" : "off", r.seed, r.episodes, r.shard_count > 1 ? " · " + shards_text(r) : std::string());
   if (!table1) {
     fmt::print(
         "(not compared with the paper's Table 1: only profile york2022 with validation off, on the bungalow with "
@@ -233,10 +232,12 @@ void narrate(const planner::EpisodeResult& e, const std::vector<planner::TraceSt
     }
     fmt::print("  step {:>3}: {}; {}\n", t.step, human, robot);
   }
-  auto count = [](std::uint64_t n, const char* one, const char* many) { return fmt::format("{} {}", n, n == 1 ? one : many); };
-  fmt::print("  => {} after {}, {}, {}, {}\n", planner::episode_outcome_name(e.outcome), count(e.steps, "step", "steps"),
-             count(e.holds, "hold", "holds"), count(e.redirects, "redirect", "redirects"),
-             count(e.validations, "validation", "validations"));
+  auto count = [](std::uint64_t n, const char* one, const char* many) {
+    return fmt::format("{} {}", n, n == 1 ? one : many);
+  };
+  fmt::print("  => {} after {}, {}, {}, {}\n", planner::episode_outcome_name(e.outcome),
+             count(e.steps, "step", "steps"), count(e.holds, "hold", "holds"),
+             count(e.redirects, "redirect", "redirects"), count(e.validations, "validation", "validations"));
 }
 
 class ProgressBar {

@@ -1,8 +1,8 @@
 // run_campaign (threads over chunks of episodes), merge_campaigns, and the JSON / CSV / SVG forms of a result.
+#include <carepath/core/content_hash.hpp>
 #include <carepath/planner/campaign.hpp>
 #include <carepath/planner/table1.hpp>
 #include <carepath/version.hpp>
-#include <carepath/core/content_hash.hpp>
 
 #include <fmt/core.h>
 #include <fmt/ranges.h>
@@ -329,8 +329,7 @@ Json success_ci95(const LevelResult& l) {
 
 /// The 99% Wilson interval, in percent (the campaign plot's bands).
 Json success_ci99(const LevelResult& l) {
-  const auto [low, high] =
-      wilson_interval(static_cast<double>(l.success), static_cast<double>(l.episodes), kZ99);
+  const auto [low, high] = wilson_interval(static_cast<double>(l.success), static_cast<double>(l.episodes), kZ99);
   return Json::array({100.0 * low, 100.0 * high});
 }
 
@@ -491,8 +490,8 @@ std::string campaign_to_json(const CampaignResult& r) {
   for (std::uint32_t s : r.shards) shards.push_back(s + 1);
   Json out{{"format", kCampaignFormat},
            {"configuration", configuration_to_json(r)},
-           {"provenance", Json{{"environment_file", r.environment_file},
-                               {"environment_file_sha256", r.environment_file_sha256}}},
+           {"provenance",
+            Json{{"environment_file", r.environment_file}, {"environment_file_sha256", r.environment_file_sha256}}},
            {"shards", shards},
            {"complete", r.complete()},
            {"threads", r.threads},
@@ -514,8 +513,9 @@ CampaignResult campaign_from_json(std::string_view text, std::string_view source
   }
   const std::string format = in.get<std::string>(j, "", "format");
   if (format == "carepath-campaign/1") {
-    in.fail("format", "carepath-campaign/1 was written by an older carepath and records neither the environment's "
-                      "content nor the version that ran it: run the campaign again");
+    in.fail("format",
+            "carepath-campaign/1 was written by an older carepath and records neither the environment's "
+            "content nor the version that ran it: run the campaign again");
   }
   if (format != kCampaignFormat) in.fail("format", fmt::format("'{}' is not {}", format, kCampaignFormat));
   CampaignResult r;
@@ -611,8 +611,8 @@ CampaignResult merge_campaigns(const std::vector<CampaignResult>& parts, const s
     if (configuration_to_json(p).dump() != configuration) {
       const Json a = configuration_to_json(parts[0]), b = configuration_to_json(p);
       const auto [field, theirs, ours] = first_difference(b, a, "configuration");
-      throw std::invalid_argument(fmt::format("{}: {} is {}, {}'s is {}: not shards of one campaign", name(i), field,
-                                              theirs, name(0), ours));
+      throw std::invalid_argument(
+          fmt::format("{}: {} is {}, {}'s is {}: not shards of one campaign", name(i), field, theirs, name(0), ours));
     }
     if (p.levels.size() != merged.levels.size()) {
       throw std::invalid_argument(
@@ -664,10 +664,11 @@ std::string campaign_to_csv(const CampaignResult& r) {
     out += fmt::format(
         "{},{},{},{},{:.4f},{:.4f},{:.4f},{},{},{},{},{},{:.4f},{},{},{:.4f},{},{},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},"
         "{:.6f}\n",
-        l.uncertainty, l.episodes, l.success, l.failed(), l.success_percent(), 100.0 * low, 100.0 * high, l.catastrophic,
-        l.stuck, l.returns, l.step_limit, l.episodes_with_redirect, l.redirect_percent(), l.max_redirects, l.redirects,
-        l.mean_steps(), l.holds, l.validations, n > 0 ? 100.0 * static_cast<double>(l.failed()) / n : 0.0,
-        100.0 * low99, 100.0 * high99, 100.0 * fail_low99, 100.0 * fail_high99, l.seconds);
+        l.uncertainty, l.episodes, l.success, l.failed(), l.success_percent(), 100.0 * low, 100.0 * high,
+        l.catastrophic, l.stuck, l.returns, l.step_limit, l.episodes_with_redirect, l.redirect_percent(),
+        l.max_redirects, l.redirects, l.mean_steps(), l.holds, l.validations,
+        n > 0 ? 100.0 * static_cast<double>(l.failed()) / n : 0.0, 100.0 * low99, 100.0 * high99, 100.0 * fail_low99,
+        100.0 * fail_high99, l.seconds);
   }
   return out;
 }
@@ -776,9 +777,10 @@ std::string campaign_to_svg(const CampaignResult& r) {
   if (table1) {
     for (const auto& x : series) legend(std::string(x.label) + " (paper)", x.colour, true);
   }
-  s += fmt::format("<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"24\" height=\"10\" fill=\"#888\" fill-opacity=\"0.3\"/>"
-                   "<text x=\"{:.1f}\" y=\"{:.1f}\">99% interval</text>\n",
-                   lx, ly - 5, lx + 30, ly + 4);
+  s += fmt::format(
+      "<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"24\" height=\"10\" fill=\"#888\" fill-opacity=\"0.3\"/>"
+      "<text x=\"{:.1f}\" y=\"{:.1f}\">99% interval</text>\n",
+      lx, ly - 5, lx + 30, ly + 4);
   s += "</svg>\n";
   return s;
 }

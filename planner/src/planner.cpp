@@ -31,7 +31,7 @@ const Plan& Planner::plan(core::NodeId from, core::NodeId to, const core::HeatOv
   const core::HeatOverlay* validation_map = rules.validate_on_base_map ? nullptr : heat;
   auto validate = [&](Candidate& c) {
     c.validation = c.path.found ? validator_.validate(*env_, validation_map, c.path.nodes)
-                               : Validation::refused(ValidationStatus::kNoPath);
+                                : Validation::refused(ValidationStatus::kNoPath);
   };
   validate(plan_.distance);
   validate(plan_.probability);
@@ -41,12 +41,11 @@ const Plan& Planner::plan(core::NodeId from, core::NodeId to, const core::HeatOv
   const double v_dist = compared(plan_.distance.validation.success_probability);
   const double v_prob = compared(plan_.probability.validation.success_probability);
   // paper: equal probabilities go to the shorter path (the distance path unless the two are as long).
-  const bool distance_wins =
-      rules.keep_distance_on_ties
-          ? v_dist >= v_prob
-          : v_dist > v_prob || !plan_.probability.path.found ||
-                (rules.shorter_path_on_ties && v_dist == v_prob &&
-                 plan_.distance.path.length <= plan_.probability.path.length);
+  const bool distance_wins = rules.keep_distance_on_ties
+                                 ? v_dist >= v_prob
+                                 : v_dist > v_prob || !plan_.probability.path.found ||
+                                       (rules.shorter_path_on_ties && v_dist == v_prob &&
+                                        plan_.distance.path.length <= plan_.probability.path.length);
   const bool keep_distance = plan_.distance.path.found && distance_wins;
   plan_.selected = keep_distance ? Selection::kDistance : Selection::kProbability;
   if (options_.synthesise) {

@@ -62,14 +62,14 @@ std::vector<core::Position> layout(const core::Environment& env) {
 namespace {
 // Viridis at nine evenly spaced points (matplotlib's table), dark purple to yellow.
 constexpr std::array<std::array<int, 3>, 9> kViridis{{{68, 1, 84},
-                                                     {71, 44, 122},
-                                                     {59, 82, 139},
-                                                     {44, 114, 142},
-                                                     {33, 145, 140},
-                                                     {39, 173, 129},
-                                                     {92, 200, 99},
-                                                     {170, 220, 50},
-                                                     {253, 231, 37}}};
+                                                      {71, 44, 122},
+                                                      {59, 82, 139},
+                                                      {44, 114, 142},
+                                                      {33, 145, 140},
+                                                      {39, 173, 129},
+                                                      {92, 200, 99},
+                                                      {170, 220, 50},
+                                                      {253, 231, 37}}};
 // t in [0, 1] on viridis, linear between the table's points.
 std::string viridis(double t) {
   t = std::clamp(t, 0.0, 1.0) * static_cast<double>(kViridis.size() - 1);
@@ -209,8 +209,9 @@ Panel draw_panel(const core::Environment& env, const RenderOptions& o) {
           "<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"20\" fill=\"{}\" stroke=\"#222222\" stroke-width=\"1\"/>\n", px(v),
           py(v), kConflictColour);
     }
-    svg += fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"13\" fill=\"{}\" stroke=\"#222222\" stroke-width=\"{}\"/>\n",
-                       px(v), py(v), role_fill(v), safe ? 4.5 : 1.5);
+    svg += fmt::format(
+        "<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"13\" fill=\"{}\" stroke=\"#222222\" stroke-width=\"{}\"/>\n", px(v),
+        py(v), role_fill(v), safe ? 4.5 : 1.5);
     svg += fmt::format(
         "<text x=\"{:.1f}\" y=\"{:.1f}\" font-size=\"12\" text-anchor=\"middle\" "
         "dominant-baseline=\"central\">{}</text>\n",
@@ -273,8 +274,8 @@ std::string svg_open(double width, double height) {
       width, height, width, height);
   // Arrowheads of a fixed size (userSpaceOnUse), one per colour (context-stroke is not universally supported).
   svg += "<defs>";
-  for (const char* colour : {kHeatedColour, kBlockedColour, kHumanColour, "#0072b2", "#d55e00", "#009e73", "#1565c0",
-                             "#6a1b9a"}) {
+  for (const char* colour :
+       {kHeatedColour, kBlockedColour, kHumanColour, "#0072b2", "#d55e00", "#009e73", "#1565c0", "#6a1b9a"}) {
     svg += fmt::format(
         "<marker id=\"arrow{}\" viewBox=\"0 0 10 10\" refX=\"9\" refY=\"5\" markerUnits=\"userSpaceOnUse\" "
         "markerWidth=\"11\" markerHeight=\"11\" orient=\"auto\"><path d=\"M 0 0 L 10 5 L 0 10 z\" "

@@ -72,7 +72,8 @@ Validation Validator::validate(const core::Environment& env, const core::HeatOve
   if (path.empty()) return Validation::refused(ValidationStatus::kEmptyPath);
   moves_.clear();
   for (std::size_t i = 0; i < path.size(); ++i) {
-    if (!env.has_node(path[i])) return Validation::refused(ValidationStatus::kUnknownNode, static_cast<std::uint32_t>(i));
+    if (!env.has_node(path[i]))
+      return Validation::refused(ValidationStatus::kUnknownNode, static_cast<std::uint32_t>(i));
   }
   for (std::size_t i = 0; i + 1 < path.size(); ++i) {
     const core::EdgeId e = env.find_edge(path[i], path[i + 1]);
@@ -111,9 +112,9 @@ std::string describe_refusal(const Validation& v, std::span<const core::NodeId> 
       return i < path.size() ? fmt::format("node {} (path[{}]) is not in the environment", path[i], i)
                              : fmt::format("path[{}] is not a node of the environment", i);
     case ValidationStatus::kNotAWalk:
-      return i + 1 < path.size()
-                 ? fmt::format("{} -> {} (path[{}..{}]) is not an edge of the environment", path[i], path[i + 1], i, i + 1)
-                 : fmt::format("path[{}..{}] is not an edge of the environment", i, i + 1);
+      return i + 1 < path.size() ? fmt::format("{} -> {} (path[{}..{}]) is not an edge of the environment", path[i],
+                                               path[i + 1], i, i + 1)
+                                 : fmt::format("path[{}..{}] is not an edge of the environment", i, i + 1);
     case ValidationStatus::kNoPath:
       return "no path between the two nodes";
     default:

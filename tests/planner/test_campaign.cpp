@@ -118,7 +118,8 @@ TEST(Campaign, MergeRefusesAnotherEnvironmentContentOrAnotherCarepath) {
   std::string text = core::environment_to_json(env);
   for (const char* level : {"\"L\"", "\"ML\"", "\"M\"", "\"MH\"", "\"HL\"", "\"HM\"", "\"H\"", "\"HH\""}) {
     const std::string from = std::string("\"risk\": ") + level;
-    for (auto at = text.find(from); at != std::string::npos; at = text.find(from, at)) text.replace(at, from.size(), "\"risk\": \"VH\"");
+    for (auto at = text.find(from); at != std::string::npos; at = text.find(from, at))
+      text.replace(at, from.size(), "\"risk\": \"VH\"");
   }
   const auto risky = core::parse_environment(text, "risky").environment;
   ASSERT_EQ(risky.name(), env.name());

@@ -36,8 +36,8 @@ struct ProfileRules {
   /// york2022: the two validated probabilities are compared rounded to this many digits (numpy's rounding,
   /// 5); negative: unrounded.
   int selection_rounding_digits = -1;
-  /// york2022: the distance path is kept when its value is at least the other's (>=); paper: only when
-  /// strictly better (or the probability path does not exist).
+  /// york2022: the distance path is kept when its value is at least the other's (>=); paper: when strictly
+  /// better, when the probability path does not exist, or on a tie by shorter_path_on_ties.
   bool keep_distance_on_ties = false;
   /// paper (carepath's reading): when keep_distance_on_ties is off and the two validated probabilities are
   /// equal, the shorter path wins (the distance path unless both are as long); off (york2022 with

@@ -22,7 +22,7 @@ struct RenderOptions {
   std::vector<RenderedPath> paths;
   const core::HeatOverlay* heat = nullptr;  ///< heated moves dashed orange, blocked ones dashed black
   std::optional<core::NodeId> human;
-  std::vector<core::NodeId> human_path;  ///< predicted; drawn above the heat overlay and the robot's paths
+  std::vector<core::NodeId> human_path;     ///< predicted; drawn above the heat overlay and the robot's paths
   std::optional<core::NodeId> start, goal;  ///< the robot's; filled and named in the legend
   /// Fill the nodes that lie on a robot path and on the human's predicted path (where they would meet).
   bool mark_conflicts = true;
