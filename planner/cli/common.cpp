@@ -32,15 +32,23 @@ nlohmann::ordered_json json_number(double v) {
   return v;
 }
 
+namespace {
+/// The whole text as a finite double, or nothing.
+std::optional<double> finite_value(const std::string& text) {
+  double v = 0.0;
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, v);
+  if (text.empty() || ec != std::errc{} || ptr != end || !std::isfinite(v)) return std::nullopt;
+  return v;
+}
+}  // namespace
+
 CLI::Validator positive_number() {
   return CLI::Validator(
       [](std::string& text) -> std::string {
-        double v = 0.0;
-        const char* end = text.data() + text.size();
-        const auto [ptr, ec] = std::from_chars(text.data(), end, v);
-        if (text.empty() || ec != std::errc{} || ptr != end || !std::isfinite(v))
-          return "'" + text + "' is not a finite number";
-        if (!(v > 0.0)) return "'" + text + "' is not a number above 0";
+        const std::optional<double> v = finite_value(text);
+        if (!v) return "'" + text + "' is not a finite number";
+        if (!(*v > 0.0)) return "'" + text + "' is not a number above 0";
         return {};
       },
       "NUMBER > 0");
@@ -49,12 +57,7 @@ CLI::Validator positive_number() {
 CLI::Validator finite_number() {
   return CLI::Validator(
       [](std::string& text) -> std::string {
-        double v = 0.0;
-        const char* end = text.data() + text.size();
-        const auto [ptr, ec] = std::from_chars(text.data(), end, v);
-        if (text.empty() || ec != std::errc{} || ptr != end || !std::isfinite(v))
-          return "'" + text + "' is not a finite number";
-        return {};
+        return finite_value(text) ? std::string() : "'" + text + "' is not a finite number";
       },
       "NUMBER");
 }
