@@ -2,6 +2,8 @@
 #include <carepath/core/content_hash.hpp>
 #include <carepath/core/environment_io.hpp>
 
+#include <array>
+#include <cstdint>
 #include <cstring>
 
 namespace carepath::core {
@@ -66,7 +68,7 @@ std::string sha256_hex(std::string_view bytes) {
   std::array<std::uint32_t, 8> state{0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a,
                                      0x510e527f, 0x9b05688c, 0x1f83d9ab, 0x5be0cd19};
   const auto* data = reinterpret_cast<const unsigned char*>(bytes.data());
-  std::size_t whole = bytes.size() / 64 * 64;
+  const std::size_t whole = bytes.size() / 64 * 64;
   for (std::size_t i = 0; i < whole; i += 64) compress(state, data + i);
   // Padding: 0x80, zeros, then the message length in bits as a 64-bit big-endian number.
   std::array<unsigned char, 128> tail{};

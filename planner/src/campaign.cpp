@@ -321,15 +321,10 @@ Json configuration_to_json(const CampaignResult& r) {
               {"shard_count", r.shard_count}};
 }
 
-/// The 95% Wilson interval of a level's success rate, in percent: an estimate from its episodes.
-Json success_ci95(const LevelResult& l) {
-  const auto [low, high] = wilson_interval(static_cast<double>(l.success), static_cast<double>(l.episodes));
-  return Json::array({100.0 * low, 100.0 * high});
-}
-
-/// The 99% Wilson interval, in percent (the campaign plot's bands).
-Json success_ci99(const LevelResult& l) {
-  const auto [low, high] = wilson_interval(static_cast<double>(l.success), static_cast<double>(l.episodes), kZ99);
+/// The Wilson interval of a level's success rate at critical value z, in percent: an estimate from its
+/// episodes (95% in the JSON beside 99%, the campaign plot's bands).
+Json success_interval(const LevelResult& l, double z) {
+  const auto [low, high] = wilson_interval(static_cast<double>(l.success), static_cast<double>(l.episodes), z);
   return Json::array({100.0 * low, 100.0 * high});
 }
 
@@ -339,8 +334,8 @@ Json level_to_json(const LevelResult& l) {
               {"success", l.success},
               {"failed", l.failed()},
               {"success_percent", l.success_percent()},
-              {"success_percent_ci95", success_ci95(l)},
-              {"success_percent_ci99", success_ci99(l)},
+              {"success_percent_ci95", success_interval(l, kZ95)},
+              {"success_percent_ci99", success_interval(l, kZ99)},
               {"catastrophic", l.catastrophic},
               {"stuck", l.stuck},
               {"returns", l.returns},

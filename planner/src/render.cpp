@@ -193,7 +193,7 @@ Panel draw_panel(const core::Environment& env, const RenderOptions& o) {
         "stroke=\"{1}\" stroke-width=\"6\" stroke-linejoin=\"round\" stroke-linecap=\"round\" marker-end=\"{2}\"/>\n",
         points, kHumanColour, arrow(kHumanColour));
   }
-  // Nodes: fill by role (human, start, goal, conflict), a thick ring for safe nodes.
+  // Nodes: filled by role (human, start, goal), a yellow halo for conflicts, a thick ring for safe nodes.
   const std::vector<core::NodeId> conflicts = o.mark_conflicts ? conflict_nodes(o) : std::vector<core::NodeId>{};
   auto role_fill = [&](core::NodeId v) -> std::string {
     if (o.human && *o.human == v) return kHumanColour;

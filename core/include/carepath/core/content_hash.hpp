@@ -4,8 +4,6 @@
 
 #include <carepath/core/environment.hpp>
 
-#include <array>
-#include <cstdint>
 #include <string>
 #include <string_view>
 

@@ -24,7 +24,7 @@ struct RenderOptions {
   std::optional<core::NodeId> human;
   std::vector<core::NodeId> human_path;     ///< predicted; drawn above the heat overlay and the robot's paths
   std::optional<core::NodeId> start, goal;  ///< the robot's; filled and named in the legend
-  /// Fill the nodes that lie on a robot path and on the human's predicted path (where they would meet).
+  /// Mark (a yellow halo, listed in the legend) the nodes on a robot path and on the human's predicted path.
   bool mark_conflicts = true;
   std::string title;
   double width = 960.0;  ///< of the drawing area, in px (the legend is beside it)
