@@ -669,7 +669,7 @@ std::string campaign_to_csv(const CampaignResult& r) {
 }
 
 std::string campaign_to_svg(const CampaignResult& r) {
-  constexpr double kWidth = 760, kHeight = 460, kLeft = 70, kRight = 230, kTop = 50, kBottom = 60;
+  constexpr double kWidth = 820, kHeight = 460, kLeft = 70, kRight = 250, kTop = 50, kBottom = 60;
   const double plot_w = kWidth - kLeft - kRight, plot_h = kHeight - kTop - kBottom;
   auto x_of = [&](double u) { return kLeft + u * plot_w; };
   auto y_of = [&](double pct) { return kTop + (1.0 - pct / 100.0) * plot_h; };
@@ -680,7 +680,7 @@ std::string campaign_to_svg(const CampaignResult& r) {
       "fill=\"white\"/>\n",
       kWidth, kHeight);
   s += fmt::format(
-      "<text x=\"{}\" y=\"20\" font-size=\"14\">{} — mission {}, profile {}, validation {}, {} episodes per "
+      "<text x=\"{}\" y=\"20\" font-size=\"14\">{} — mission {}, profile {}, validation {}, {} episodes a "
       "level</text>\n",
       kLeft, r.environment, r.mission.name, profile_name(r.executive.profile), r.executive.validate ? "on" : "off",
       r.levels.empty() ? 0 : r.levels.front().episodes);
@@ -732,7 +732,7 @@ std::string campaign_to_svg(const CampaignResult& r) {
   // Okabe–Ito colours (distinguishable with the common colour-vision deficiencies).
   std::array<Series, 3> series{{{"success %", "#0072b2", {}, {}},
                                 {"failure %", "#d55e00", {}, {}},
-                                {"episodes with a redirect %", "#009e73", {}, {}}}};
+                                {"redirected episodes %", "#009e73", {}, {}}}};
   std::vector<const LevelResult*> levels;
   for (const auto& l : r.levels) levels.push_back(&l);
   std::sort(levels.begin(), levels.end(), [](auto* a, auto* b) { return a->uncertainty < b->uncertainty; });
