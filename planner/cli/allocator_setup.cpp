@@ -57,11 +57,11 @@ bool enabled() noexcept {
   return on;
 }
 
-[[maybe_unused]] void* allocate(std::size_t size) {
+/// malloc with the huge-page advice; nullptr when malloc fails.
+[[maybe_unused]] void* allocate_or_null(std::size_t size) noexcept {
   const bool huge = enabled();
   void* p = std::malloc(size == 0 ? 1 : size);
-  if (p == nullptr) throw std::bad_alloc();
-  if (!huge) return p;
+  if (p == nullptr || !huge) return p;
   if (size >= kThreshold) advise_huge(p, size);
   // Past the advised part of the heap (or outside it): advise the heap's new stretch before it is touched
   // (sbrk(0) reads a cached value).
@@ -71,6 +71,12 @@ bool enabled() noexcept {
   if (end > seen && advised_end.compare_exchange_strong(seen, end, std::memory_order_relaxed)) {
     advise_huge(reinterpret_cast<void*>(seen), end - seen);
   }
+  return p;
+}
+
+[[maybe_unused]] void* allocate(std::size_t size) {
+  void* p = allocate_or_null(size);
+  if (p == nullptr) throw std::bad_alloc();
   return p;
 }
 
@@ -103,6 +109,20 @@ void operator delete(void* p, std::size_t) noexcept {
   std::free(p);
 }
 void operator delete[](void* p, std::size_t) noexcept {
+  std::free(p);
+}
+// The nothrow forms too (std::stable_sort's temporary buffer uses them): every new paired with its delete
+// comes from malloc and goes back to free, or AddressSanitizer reports a mismatch.
+void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
+  return allocate_or_null(size);
+}
+void* operator new[](std::size_t size, const std::nothrow_t&) noexcept {
+  return allocate_or_null(size);
+}
+void operator delete(void* p, const std::nothrow_t&) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, const std::nothrow_t&) noexcept {
   std::free(p);
 }
 #endif
