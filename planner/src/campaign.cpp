@@ -306,6 +306,7 @@ Json options_to_json(const ExecutiveOptions& o) {
               {"shorter_path_on_ties", o.rules.shorter_path_on_ties},
               {"later_leg_write_wins", o.rules.later_leg_write_wins},
               {"legs_by_rounded_product", o.rules.legs_by_rounded_product},
+              {"first_maximum_in_permutation_order", o.rules.first_maximum_in_permutation_order},
               {"leg_success_digits", o.rules.leg_success_digits},
               {"leg_distance_digits", o.rules.leg_distance_digits},
               {"probability_search", probability_search_name(o.rules.probability_search)}};
@@ -437,6 +438,8 @@ ExecutiveOptions options_from_json(const Reader& in, const Json& j, const std::s
   if (optional("later_leg_write_wins")) o.rules.later_leg_write_wins = in.get<bool>(j, at, "later_leg_write_wins");
   if (optional("legs_by_rounded_product"))
     o.rules.legs_by_rounded_product = in.get<bool>(j, at, "legs_by_rounded_product");
+  if (optional("first_maximum_in_permutation_order"))
+    o.rules.first_maximum_in_permutation_order = in.get<bool>(j, at, "first_maximum_in_permutation_order");
   if (optional("leg_success_digits")) o.rules.leg_success_digits = in.get<int>(j, at, "leg_success_digits");
   if (optional("leg_distance_digits")) o.rules.leg_distance_digits = in.get<int>(j, at, "leg_distance_digits");
   if (optional("probability_search")) {

@@ -3,6 +3,7 @@
 // shortest order.
 #include <carepath/planner/mission.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -17,6 +18,57 @@ struct Leg {
   double success = 1.0, tie = 1.0, distance = 0.0;
   bool skip = false;  // equal nodes: no leg
 };
+
+/// The first permutation of the m tasks (list positions 1..m; start at 0, the end at k - 1 when there is one),
+/// in itertools.permutations order, whose left-to-right product of leg successes — skipped legs left out —
+/// equals `target` exactly (the maximum, so one exists). Depth-first in that order; a prefix is dropped when
+/// even the best real-valued completion of it (a backward Held–Karp over the remaining tasks, widened by a
+/// relative 1e-12, far above the rounding of 2 x 21 products) stays below the target.
+std::vector<std::size_t> first_maximiser(std::size_t m, std::size_t k, bool has_end, double target,
+                                         const std::vector<Leg>& leg) {
+  auto leg_of = [&](std::size_t from, std::size_t to) -> const Leg& { return leg[from * k + to]; };
+  auto factor = [](const Leg& l) { return l.skip ? 1.0 : l.success; };
+  const std::size_t full = (std::size_t{1} << m) - 1;
+  // bound[mask * m + t]: the best product of the legs from task t (the last of `mask`) through the other tasks
+  // and to the end.
+  std::vector<double> bound((full + 1) * m, 0.0);
+  for (std::size_t t = 0; t < m; ++t) bound[full * m + t] = has_end ? factor(leg_of(t + 1, k - 1)) : 1.0;
+  for (std::size_t mask = full; mask-- > 1;) {
+    for (std::size_t t = 0; t < m; ++t) {
+      if (!(mask >> t & 1u)) continue;
+      double best = 0.0;
+      for (std::size_t next = 0; next < m; ++next) {
+        if (mask >> next & 1u) continue;
+        best = std::max(best, factor(leg_of(t + 1, next + 1)) * bound[(mask | std::size_t{1} << next) * m + next]);
+      }
+      bound[mask * m + t] = best;
+    }
+  }
+  constexpr double kMargin = 1.0 + 1e-12;
+  std::vector<std::size_t> chosen;
+  chosen.reserve(m);
+  auto search = [&](auto& self, std::size_t mask, std::size_t from, double value) -> bool {
+    if (mask == full) {
+      const double product = has_end && !leg_of(from, k - 1).skip ? value * leg_of(from, k - 1).success : value;
+      return product == target;
+    }
+    for (std::size_t t = 0; t < m; ++t) {
+      if (mask >> t & 1u) continue;
+      const Leg& l = leg_of(from, t + 1);
+      const double next = l.skip ? value : value * l.success;
+      const std::size_t next_mask = mask | std::size_t{1} << t;
+      if (next * bound[next_mask * m + t] * kMargin < target) continue;
+      chosen.push_back(t);
+      if (self(self, next_mask, t + 1, next)) return true;
+      chosen.pop_back();
+    }
+    return false;
+  };
+  if (!search(search, 0, 0, 1.0)) {
+    throw std::logic_error("mission: no permutation reaches the Held–Karp maximum (a bug: please report it)");
+  }
+  return chosen;
+}
 
 }  // namespace
 
@@ -175,6 +227,24 @@ MissionPlan MissionPlanner::plan(core::NodeId start, std::span<const core::NodeI
     }
   };
   solve(false, result.order, result.success_product, result.distance);
+  if (rules_.first_maximum_in_permutation_order) {
+    // Mission.py keeps the first permutation (itertools order) whose product equals the maximum exactly.
+    // Held–Karp's value is that maximum (left-to-right products, and rounding is monotone), but not that
+    // permutation: search the permutations in order, pruned by the best real-valued completion of a prefix.
+    std::vector<std::size_t> first = first_maximiser(m, k, end.has_value(), result.success_product, leg);
+    std::vector<core::NodeId> order{start};
+    for (std::size_t t : first) order.push_back(tasks[t]);
+    if (end) order.push_back(*end);
+    double distance = 0.0;
+    for (std::size_t i = 0, from = 0; i < first.size() + (end ? 1 : 0); ++i) {
+      const std::size_t to = i < first.size() ? first[i] + 1 : k - 1;
+      const Leg& l = leg_of(from, to);
+      if (!l.skip) distance += l.distance;
+      from = to;
+    }
+    result.order = std::move(order);
+    result.distance = distance;
+  }
   double ignored = 0.0;
   solve(true, result.shortest_order, result.shortest_distance, ignored);
   return result;

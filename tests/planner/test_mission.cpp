@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <random>
 
 using namespace carepath;
@@ -127,4 +128,98 @@ TEST(Mission, RejectsUnknownNodesAndTooManyTasks) {
   EXPECT_THROW((void)planner.plan(1, bad, NodeId{22}), std::invalid_argument);
   std::vector<NodeId> many(21, 3);
   EXPECT_THROW((void)planner.plan(1, many, NodeId{22}), std::invalid_argument);
+}
+
+namespace {
+/// Mission.py's ordering, literally: legs between list positions (start, tasks..., end) from the later-listed
+/// node's max-probability search on the base map, success round(prod Ps, 6); every permutation of the task
+/// positions in itertools.permutations order (lexicographic in positions); the product left to right, legs
+/// between equal nodes skipped; the first permutation with the maximum product kept (only a strictly greater
+/// product replaces it).
+std::vector<NodeId> mission_py_order(const core::Environment& env, NodeId start, const std::vector<NodeId>& tasks,
+                                     NodeId end) {
+  std::vector<NodeId> list{start};
+  list.insert(list.end(), tasks.begin(), tasks.end());
+  list.push_back(end);
+  const std::size_t k = list.size(), m = tasks.size();
+  planner::PathFinder finder(env);
+  planner::Path p;
+  std::vector<double> success(k * k, 0.0);
+  std::vector<bool> skip(k * k, false);
+  for (std::size_t i = 0; i < k; ++i) {
+    for (std::size_t j = 0; j < k; ++j) {
+      if (list[i] == list[j]) {
+        skip[i * k + j] = true;
+        continue;
+      }
+      finder.max_probability(list[std::max(i, j)], list[std::min(i, j)], nullptr, planner::Profile::kYork2022, p);
+      success[i * k + j] = planner::numpy_round(p.success_product, 6);
+    }
+  }
+  std::vector<std::size_t> positions(m);
+  for (std::size_t i = 0; i < m; ++i) positions[i] = i + 1;
+  double best = -1.0;
+  std::vector<std::size_t> best_positions;
+  do {
+    double product = 1.0;
+    std::size_t from = 0;
+    for (std::size_t i = 0; i <= m; ++i) {
+      const std::size_t to = i < m ? positions[i] : k - 1;
+      if (!skip[from * k + to]) product *= success[from * k + to];
+      from = to;
+    }
+    if (product > best) {
+      best = product;
+      best_positions = positions;
+    }
+  } while (std::next_permutation(positions.begin(), positions.end()));
+  std::vector<NodeId> order{start};
+  for (std::size_t q : best_positions) order.push_back(list[q]);
+  order.push_back(end);
+  return order;
+}
+}  // namespace
+
+// Issue 21 §1: the original's order on any task set, not only on §6's (whose maximisers are unique).
+TEST(Mission, York2022OrderIsTheOriginalsFirstMaximiser) {
+  const auto env = bungalow();
+  planner::MissionPlanner planner(env, planner::Profile::kYork2022);
+  // The issue's example, planned by the original code: 20 23 29 26 1 7 15 11 10 (Held–Karp alone gave
+  // 20 23 29 26 7 1 15 11 10, the same product to the last digit shown).
+  const std::vector<NodeId> tasks{1, 7, 15, 23, 26, 29, 11};
+  EXPECT_EQ(planner.plan(20, tasks, NodeId{10}).order, (std::vector<NodeId>{20, 23, 29, 26, 1, 7, 15, 11, 10}));
+  EXPECT_EQ(mission_py_order(env, 20, tasks, 10), (std::vector<NodeId>{20, 23, 29, 26, 1, 7, 15, 11, 10}));
+}
+
+TEST(Mission, York2022OrderAgreesWithMissionPyOnRandomTaskSets) {
+  std::size_t cases = 0, differed_from_first_guess = 0;
+  for (const char* file : {"bungalow.json", "csi_cobot.json", "living_area.json"}) {
+    const auto env = carepath::test::example_environment(file);
+    const auto n = static_cast<NodeId>(env.node_count());
+    planner::MissionPlanner planner(env, planner::Profile::kYork2022);
+    planner::ProfileRules held_karp_only = planner::profile_rules(planner::Profile::kYork2022);
+    held_karp_only.first_maximum_in_permutation_order = false;
+    planner::MissionPlanner plain(env, held_karp_only);
+    std::mt19937 rng(2021);
+    std::uniform_int_distribution<NodeId> node(1, n);
+    for (int trial = 0; trial < 60; ++trial) {
+      const std::size_t size = 1 + static_cast<std::size_t>(trial % 8);  // 1..8 tasks (8! permutations)
+      std::vector<NodeId> tasks;
+      while (tasks.size() < size) {
+        const NodeId t = node(rng);
+        // Distinct tasks, but start and end may be tasks too (legs between equal nodes are skipped).
+        if (std::find(tasks.begin(), tasks.end(), t) == tasks.end()) tasks.push_back(t);
+      }
+      const NodeId start = trial % 5 == 0 ? tasks.front() : node(rng);
+      const NodeId end = trial % 7 == 0 ? tasks.back() : node(rng);
+      const auto expected = mission_py_order(env, start, tasks, end);
+      EXPECT_EQ(planner.plan(start, tasks, end).order, expected) << file << " trial " << trial;
+      differed_from_first_guess += plain.plan(start, tasks, end).order != expected ? 1u : 0u;
+      ++cases;
+    }
+  }
+  EXPECT_EQ(cases, 180u);
+  // Not asserted (it depends on the homes), but reported: how often Held–Karp's own tie rule was not the
+  // original's order.
+  std::printf("Held–Karp's order differed from Mission.py's in %zu of %zu cases\n", differed_from_first_guess, cases);
 }

@@ -23,10 +23,12 @@ struct MissionPlan {
 
 /// Leg values, by profile (legs are max-probability paths on the base map):
 /// - york2022: success = round(prod Ps, 6), distance = round(length, 2), as Mission.py (numpy's rounding: the
-///   products are numpy floats); a leg between equal
-///   nodes is skipped; the plan is the first maximiser in itertools.permutations order (ties by exact float
-///   equality, broken towards the lexicographically smaller order of task positions).
-/// - paper: success = the leg's reach probability prod Ps/(Ps+Pf), with prod Ps as a tie-break; no rounding.
+///   products are numpy floats); a leg between equal nodes is skipped; the plan is the first permutation in
+///   itertools.permutations order whose left-to-right product equals the maximum exactly, as Mission.py's
+///   brute force keeps (Held–Karp gives the maximum, a search in permutation order pruned by a backward
+///   Held–Karp bound finds that permutation: ProfileRules::first_maximum_in_permutation_order).
+/// - paper: success = the leg's reach probability prod Ps/(Ps+Pf), with prod Ps as a tie-break; no rounding;
+///   among equal orders Held–Karp keeps, state by state, the predecessor task of the smallest position.
 /// At most 20 tasks (2^20 x 20 subset states).
 class MissionPlanner {
  public:

@@ -48,6 +48,10 @@ struct ProfileRules {
   /// york2022: a leg is worth round(prod Ps, leg_success_digits) over round(length, leg_distance_digits), as
   /// Mission.py; paper: its reach probability prod Ps/(Ps+Pf), prod Ps the tie-break, unrounded.
   bool legs_by_rounded_product = false;
+  /// york2022: of several orders with the maximum product, the mission plan is the first in
+  /// itertools.permutations order (Mission.py's brute force), found by a pruned search in that order; paper:
+  /// Held–Karp's own tie rule (documented in mission.hpp).
+  bool first_maximum_in_permutation_order = false;
   int leg_success_digits = 6;
   int leg_distance_digits = 2;
   ProbabilitySearch probability_search = ProbabilitySearch::kDijkstra;
@@ -62,6 +66,7 @@ struct ProfileRules {
     r.shorter_path_on_ties = false;
     r.later_leg_write_wins = true;
     r.legs_by_rounded_product = true;
+    r.first_maximum_in_permutation_order = true;
     r.probability_search = ProbabilitySearch::kLabelCorrecting;
   }
   return r;
