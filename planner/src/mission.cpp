@@ -138,6 +138,17 @@ MissionPlan MissionPlanner::plan(core::NodeId start, std::span<const core::NodeI
     return result;
   }
   constexpr std::uint8_t kNone = 0xFF;
+  // An order's product of leg successes, or its distance, over list positions (start, tasks..., end), left to
+  // right, legs between equal nodes skipped.
+  auto measure = [&](const std::vector<std::size_t>& positions, bool product) {
+    double value = product ? 1.0 : 0.0;
+    for (std::size_t i = 0; i + 1 < positions.size(); ++i) {
+      const Leg& l = leg_of(positions[i], positions[i + 1]);
+      if (l.skip) continue;
+      value = product ? value * l.success : value + l.distance;
+    }
+    return value;
+  };
   auto solve = [&](bool by_distance, std::vector<core::NodeId>& order, double& objective, double& other) {
     value_.assign(states, 0.0);
     tie_.assign(states, 0.0);
@@ -208,7 +219,6 @@ MissionPlan MissionPlanner::plan(core::NodeId start, std::span<const core::NodeI
     if (end) order.push_back(*end);
     objective = best;
     // The other measure of the chosen order, in the same left-to-right order.
-    other = by_distance ? 1.0 : 0.0;
     std::vector<std::size_t> positions{0};
     for (std::size_t i = 0, mask = 0; i + 1 < order.size() - (end ? 1 : 0); ++i) {
       for (std::size_t t = 0; t < m; ++t) {
@@ -220,30 +230,24 @@ MissionPlan MissionPlanner::plan(core::NodeId start, std::span<const core::NodeI
       }
     }
     if (end) positions.push_back(end_pos);
-    for (std::size_t i = 0; i + 1 < positions.size(); ++i) {
-      const Leg& l = leg_of(positions[i], positions[i + 1]);
-      if (l.skip) continue;
-      other = by_distance ? other * l.success : other + l.distance;
-    }
+    other = measure(positions, by_distance);
   };
   solve(false, result.order, result.success_product, result.distance);
   if (rules_.first_maximum_in_permutation_order) {
     // Mission.py keeps the first permutation (itertools order) whose product equals the maximum exactly.
     // Held–Karp's value is that maximum (left-to-right products, and rounding is monotone), but not that
     // permutation: search the permutations in order, pruned by the best real-valued completion of a prefix.
-    std::vector<std::size_t> first = first_maximiser(m, k, end.has_value(), result.success_product, leg);
-    std::vector<core::NodeId> order{start};
-    for (std::size_t t : first) order.push_back(tasks[t]);
-    if (end) order.push_back(*end);
-    double distance = 0.0;
-    for (std::size_t i = 0, from = 0; i < first.size() + (end ? 1 : 0); ++i) {
-      const std::size_t to = i < first.size() ? first[i] + 1 : k - 1;
-      const Leg& l = leg_of(from, to);
-      if (!l.skip) distance += l.distance;
-      from = to;
+    std::vector<std::size_t> positions{0};
+    result.order.assign(1, start);
+    for (std::size_t t : first_maximiser(m, k, end.has_value(), result.success_product, leg)) {
+      positions.push_back(t + 1);
+      result.order.push_back(tasks[t]);
     }
-    result.order = std::move(order);
-    result.distance = distance;
+    if (end) {
+      positions.push_back(end_pos);
+      result.order.push_back(*end);
+    }
+    result.distance = measure(positions, false);
   }
   double ignored = 0.0;
   solve(true, result.shortest_order, result.shortest_distance, ignored);
