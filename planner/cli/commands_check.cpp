@@ -240,8 +240,9 @@ int run_check_prism(const CheckOptions& o) {
   return timed_out ? kExitTimedOut : 0;
 }
 
-/// Refuses a PRISM-language file given where an explicit one is expected (--tra, --drn), saying how to give it:
-/// its first word (comments skipped) is a model type or a declaration keyword of PRISM's language.
+/// Throws, saying how to give it, when a file given where an explicit one is expected (--tra, --drn) is
+/// PRISM-language text: its first word (comments skipped) is a model type or a declaration keyword of PRISM's
+/// language. Called only after the explicit reader refused the file.
 void refuse_prism_language(const std::string& file, const char* option, const char* expected) {
   if (file.size() > 3 && file.compare(file.size() - 3, 3, ".gz") == 0) return;
   std::ifstream in(file, std::ios::binary);
@@ -308,23 +309,29 @@ int run_check(const CheckOptions& o) {
         throw std::invalid_argument("--const: '" + constant.first + "' is given twice");
     }
   }
-  if (!o.tra.empty()) refuse_prism_language(o.tra, "--tra", "PRISM's explicit transitions (.tra)");
-  if (!o.drn.empty()) refuse_prism_language(o.drn, "--drn", "Storm's DRN");
-  if (!o.drn.empty()) {
-    model = mdp::read_drn(o.drn);
-  } else if (!explicit_dir.empty()) {
-    model = mdp::read_prism_explicit(mdp::find_prism_export(explicit_dir));
-  } else {
-    if (o.tra.empty())
-      throw std::invalid_argument(
-          "give the model: MODEL.prism [PROPS], --tra FILE [--lab FILE], --drn FILE or --explicit DIR");
-    mdp::PrismExplicitFiles files;
-    files.tra = o.tra;
-    files.lab = o.lab;
-    files.sta = o.sta;
-    files.srew.assign(o.srew.begin(), o.srew.end());
-    files.trew.assign(o.trew.begin(), o.trew.end());
-    model = mdp::read_prism_explicit(files);
+  try {
+    if (!o.drn.empty()) {
+      model = mdp::read_drn(o.drn);
+    } else if (!explicit_dir.empty()) {
+      model = mdp::read_prism_explicit(mdp::find_prism_export(explicit_dir));
+    } else {
+      if (o.tra.empty())
+        throw std::invalid_argument(
+            "give the model: MODEL.prism [PROPS], --tra FILE [--lab FILE], --drn FILE or --explicit DIR");
+      mdp::PrismExplicitFiles files;
+      files.tra = o.tra;
+      files.lab = o.lab;
+      files.sta = o.sta;
+      files.srew.assign(o.srew.begin(), o.srew.end());
+      files.trew.assign(o.trew.begin(), o.trew.end());
+      model = mdp::read_prism_explicit(files);
+    }
+  } catch (const std::exception&) {
+    // A reader's error on a PRISM-language file says little ("expected the number of states, found '//'"): say
+    // what the file is and how to give it; any other error stands.
+    if (!o.tra.empty()) refuse_prism_language(o.tra, "--tra", "PRISM's explicit transitions (.tra)");
+    if (!o.drn.empty()) refuse_prism_language(o.drn, "--drn", "Storm's DRN");
+    throw;
   }
   const double parse_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   const mdp::SolverOptions options = solver_options(o);

@@ -69,8 +69,7 @@ struct Action {
 };
 
 Action action_of(const core::Environment& env, const core::HeatOverlay* map, const planner::Plan& plan,
-                 core::NodeId from, core::NodeId to) {
-  const double threshold = planner::ExecutiveOptions{}.move_threshold;
+                 core::NodeId from, core::NodeId to, double threshold) {
   if (from == to) return {false, "already at the goal", std::nullopt};
   const planner::Candidate& c = plan.chosen();
   if (!c.path.found) return {true, "no safe path: hold (no path avoids the blocked moves)", std::nullopt};
@@ -115,7 +114,7 @@ int run_plan(const PlanOptions& o) {
   planner::Planner planner(env, options);
   const planner::Plan& plan = planner.plan(o.from, o.to, map);
   const core::HeatOverlay* validation_map = options.rules.validate_on_base_map ? nullptr : map;
-  const Action action = action_of(env, map, plan, o.from, o.to);
+  const Action action = action_of(env, map, plan, o.from, o.to, planner::executive_options(profile).move_threshold);
 
   if (o.json) {
     nlohmann::ordered_json out;
