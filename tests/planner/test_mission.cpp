@@ -136,14 +136,34 @@ namespace {
 /// positions in itertools.permutations order (lexicographic in positions); the product left to right, legs
 /// between equal nodes skipped; the first permutation with the maximum product kept (only a strictly greater
 /// product replaces it).
-std::vector<NodeId> mission_py_order(const core::Environment& env, NodeId start, const std::vector<NodeId>& tasks,
-                                     NodeId end) {
+/// Every leg of a home as Mission.py sees it: success[a * (n + 1) + b] = round(prod Ps, 6) of the york2022
+/// max-probability path from a to b on the base map (computed once per home, so the enumeration below is cheap
+/// enough for ten thousand task sets).
+std::vector<double> york_leg_table(const core::Environment& env) {
+  const std::size_t n = env.node_count();
+  std::vector<double> success((n + 1) * (n + 1), 0.0);
+  planner::PathFinder finder(env);
+  planner::Path p;
+  for (NodeId a = 1; a <= n; ++a) {
+    for (NodeId b = 1; b <= n; ++b) {
+      if (a == b) continue;
+      finder.max_probability(a, b, nullptr, planner::Profile::kYork2022, p);
+      success[a * (n + 1) + b] = planner::numpy_round(p.success_product, 6);
+    }
+  }
+  return success;
+}
+
+/// Mission.py's brute force with its own arithmetic: every permutation of the tasks' list positions in
+/// itertools.permutations order (lexicographic in positions), the legs' rounded successes multiplied left to
+/// right (a leg between equal nodes skipped; a pair's value computed from the later-listed node towards the
+/// earlier-listed one), and the first permutation with the maximum kept (a strict > keeps the first).
+std::vector<NodeId> mission_py_order(const core::Environment& env, const std::vector<double>& leg_table, NodeId start,
+                                     const std::vector<NodeId>& tasks, NodeId end) {
   std::vector<NodeId> list{start};
   list.insert(list.end(), tasks.begin(), tasks.end());
   list.push_back(end);
-  const std::size_t k = list.size(), m = tasks.size();
-  planner::PathFinder finder(env);
-  planner::Path p;
+  const std::size_t k = list.size(), m = tasks.size(), stride = env.node_count() + 1;
   std::vector<double> success(k * k, 0.0);
   std::vector<bool> skip(k * k, false);
   for (std::size_t i = 0; i < k; ++i) {
@@ -152,8 +172,7 @@ std::vector<NodeId> mission_py_order(const core::Environment& env, NodeId start,
         skip[i * k + j] = true;
         continue;
       }
-      finder.max_probability(list[std::max(i, j)], list[std::min(i, j)], nullptr, planner::Profile::kYork2022, p);
-      success[i * k + j] = planner::numpy_round(p.success_product, 6);
+      success[i * k + j] = leg_table[list[std::max(i, j)] * stride + list[std::min(i, j)]];
     }
   }
   std::vector<std::size_t> positions(m);
@@ -188,7 +207,8 @@ TEST(Mission, York2022OrderIsTheOriginalsFirstMaximiser) {
   // 20 23 29 26 7 1 15 11 10, the same product to the last digit shown).
   const std::vector<NodeId> tasks{1, 7, 15, 23, 26, 29, 11};
   EXPECT_EQ(planner.plan(20, tasks, NodeId{10}).order, (std::vector<NodeId>{20, 23, 29, 26, 1, 7, 15, 11, 10}));
-  EXPECT_EQ(mission_py_order(env, 20, tasks, 10), (std::vector<NodeId>{20, 23, 29, 26, 1, 7, 15, 11, 10}));
+  EXPECT_EQ(mission_py_order(env, york_leg_table(env), 20, tasks, 10),
+            (std::vector<NodeId>{20, 23, 29, 26, 1, 7, 15, 11, 10}));
 }
 
 TEST(Mission, York2022OrderAgreesWithMissionPyOnRandomTaskSets) {
@@ -200,9 +220,10 @@ TEST(Mission, York2022OrderAgreesWithMissionPyOnRandomTaskSets) {
     planner::ProfileRules held_karp_only = planner::profile_rules(planner::Profile::kYork2022);
     held_karp_only.first_maximum_in_permutation_order = false;
     planner::MissionPlanner plain(env, held_karp_only);
+    const std::vector<double> legs = york_leg_table(env);
     std::mt19937 rng(2021);
     std::uniform_int_distribution<NodeId> node(1, n);
-    for (int trial = 0; trial < 60; ++trial) {
+    for (int trial = 0; trial < 3334; ++trial) {
       const std::size_t size = 1 + static_cast<std::size_t>(trial % 8);  // 1..8 tasks (8! permutations)
       std::vector<NodeId> tasks;
       while (tasks.size() < size) {
@@ -212,13 +233,13 @@ TEST(Mission, York2022OrderAgreesWithMissionPyOnRandomTaskSets) {
       }
       const NodeId start = trial % 5 == 0 ? tasks.front() : node(rng);
       const NodeId end = trial % 7 == 0 ? tasks.back() : node(rng);
-      const auto expected = mission_py_order(env, start, tasks, end);
+      const auto expected = mission_py_order(env, legs, start, tasks, end);
       EXPECT_EQ(planner.plan(start, tasks, end).order, expected) << file << " trial " << trial;
       differed_from_first_guess += plain.plan(start, tasks, end).order != expected ? 1u : 0u;
       ++cases;
     }
   }
-  EXPECT_EQ(cases, 180u);
+  EXPECT_EQ(cases, 10002u);  // issue 21: at least 10,000 (task set, start) cases of up to 8 tasks
   // Not asserted (it depends on the homes), but reported: how often Held–Karp's own tie rule was not the
   // original's order.
   std::printf("Held–Karp's order differed from Mission.py's in %zu of %zu cases\n", differed_from_first_guess, cases);
