@@ -18,7 +18,7 @@ const core::Environment& bungalow() {
 
 planner::MissionSpec mission_one() {
   const auto* m = bungalow().find_mission("code_mission_one");
-  return planner::MissionSpec{m->name, m->unordered_tasks, *m->end};
+  return planner::mission_spec(*m);
 }
 
 planner::ExecutiveOptions options_for(std::int64_t variant) {
@@ -64,7 +64,7 @@ void BM_Table1Campaign(benchmark::State& state) {
   o.threads = static_cast<unsigned>(state.range(2));
   o.executive = options_for(state.range(0));
   const auto* m = bungalow().find_mission(state.range(0) == 0 ? "paper_evaluation" : "code_mission_one");
-  const planner::MissionSpec mission{m->name, m->unordered_tasks, *m->end};
+  const planner::MissionSpec mission = planner::mission_spec(*m);
   planner::CampaignResult r;
   for (auto _ : state) {
     r = planner::run_campaign(bungalow(), mission, o);

@@ -201,10 +201,28 @@ EnvironmentBuilder& EnvironmentBuilder::add_safe_node(NodeId id) {
   return *this;
 }
 
+std::vector<MissionPhase> mission_phases(const Mission& mission) {
+  if (!mission.phases.empty()) return mission.phases;
+  if (!mission.end) return {};
+  return {MissionPhase{mission.unordered_tasks, {}, *mission.end, WaitAt::kStart}};
+}
+
 EnvironmentBuilder& EnvironmentBuilder::add_mission(Mission mission) {
   if (mission.name.empty()) throw problem("mission has no name");
   if (env_.find_mission(mission.name)) throw problem("duplicate mission '" + mission.name + "'");
   for (NodeId t : mission.unordered_tasks) require_node(t, "task");
+  for (const MissionPhase& phase : mission.phases) {
+    for (NodeId t : phase.unordered) require_node(t, "task");
+    for (NodeId t : phase.human) require_node(t, "human task");
+    require_node(phase.end, "phase end");
+    if (!phase.human.empty() && !mission.human_present) throw problem("a human task in a mission without a human");
+  }
+  for (const TaskEvent& event : mission.events) {
+    require_node(event.task, "event task");
+    if (event.trigger == TaskEvent::Trigger::kPhaseStart && event.at >= mission.phases.size())
+      throw problem("an event at phase " + std::to_string(event.at) + " of a mission with " +
+                    std::to_string(mission.phases.size()) + " phases");
+  }
   for (const auto* opt : {&mission.end, &mission.start, &mission.agent_start, &mission.agent_goal, &mission.human_start,
                           &mission.human_goal}) {
     if (*opt) require_node(**opt, "mission node");

@@ -137,14 +137,145 @@ std::optional<NodeId> optional_node(const Reader& r, const json& object, const s
   return r.node_id_at(*it, pointer + "/" + key);
 }
 
-Mission read_mission(const Reader& r, const json& value, const std::string& p) {
+/// A node id that must name one of the environment's `node_count` nodes (ids are contiguous from 1).
+NodeId existing_node_at(const Reader& r, const json& value, const std::string& pointer, std::size_t node_count,
+                        std::string_view role) {
+  const NodeId id = r.node_id_at(value, pointer);
+  if (id > node_count) {
+    r.fail(pointer, std::string(role) + " " + std::to_string(id) + " is not a node (the environment has nodes 1.." +
+                        std::to_string(node_count) + ")");
+  }
+  return id;
+}
+
+std::uint32_t count_at(const Reader& r, const json& value, const std::string& pointer, std::string_view what) {
+  if (!value.is_number_integer()) {
+    r.fail(pointer, std::string("expected an integer ") + std::string(what) + ", found " + value.type_name());
+  }
+  const auto v = value.get<std::int64_t>();
+  if (v < 0) {
+    r.fail(pointer, std::string(what) + " " + std::to_string(v) +
+                        (what == "step" ? " is before step 0 (the mission's start)" : " is negative"));
+  }
+  if (v > std::numeric_limits<std::uint32_t>::max())
+    r.fail(pointer, std::string(what) + " " + std::to_string(v) + " is out of range");
+  return static_cast<std::uint32_t>(v);
+}
+
+/// carepath-mission/1: `phases` and `events` (docs/formats.md).
+void read_phases_and_events(const Reader& r, const json& m, const std::string& p, std::size_t node_count,
+                            Mission& mission) {
+  auto hp = m.find("human_present");
+  if (hp != m.end()) {
+    if (!hp->is_boolean())
+      r.fail(p + "/human_present", std::string("expected true or false, found ") + hp->type_name());
+    mission.human_present = hp->get<bool>();
+  }
+  if (auto it = m.find("phases"); it != m.end()) {
+    if (m.contains("unordered_tasks") || (m.contains("end") && !m["end"].is_null())) {
+      r.fail(p + "/phases", "give either 'phases' or 'unordered_tasks' and 'end', not both");
+    }
+    const json& phases = r.array_at(*it, p + "/phases");
+    if (phases.empty()) r.fail(p + "/phases", "no phases: a mission with 'phases' needs at least one");
+    for (std::size_t i = 0; i < phases.size(); ++i) {
+      const std::string q = p + "/phases/" + std::to_string(i);
+      const json& ph = r.object_at(phases[i], q);
+      MissionPhase phase;
+      for (auto [key, list, role] :
+           {std::tuple{"unordered", &phase.unordered, "task"}, std::tuple{"human", &phase.human, "human task"}}) {
+        if (auto l = ph.find(key); l != ph.end()) {
+          const json& nodes = r.array_at(*l, q + "/" + key);
+          for (std::size_t j = 0; j < nodes.size(); ++j) {
+            list->push_back(existing_node_at(r, nodes[j], q + "/" + key + "/" + std::to_string(j), node_count, role));
+          }
+        }
+      }
+      auto end = ph.find("end");
+      if (end == ph.end() || end->is_null())
+        r.fail(q + "/end", "the phase has no end (the ordered node that closes it)");
+      phase.end = existing_node_at(r, *end, q + "/end", node_count, "phase end");
+      if (!phase.human.empty() && !mission.human_present) {
+        r.fail(q + "/human", "human tasks in a mission with \"human_present\": false (no human to do them)");
+      }
+      if (auto w = ph.find("wait_at"); w != ph.end()) {
+        const std::string where = r.string_at(*w, q + "/wait_at");
+        if (where == "start")
+          phase.wait_at = WaitAt::kStart;
+        else if (where == "end")
+          phase.wait_at = WaitAt::kEnd;
+        else
+          r.fail(q + "/wait_at", "unknown wait_at '" + where + "' (expected \"start\" or \"end\")");
+      }
+      mission.phases.push_back(std::move(phase));
+    }
+  }
+  if (auto it = m.find("events"); it != m.end()) {
+    const json& events = r.array_at(*it, p + "/events");
+    for (std::size_t i = 0; i < events.size(); ++i) {
+      const std::string q = p + "/events/" + std::to_string(i);
+      const json& ev = r.object_at(events[i], q);
+      TaskEvent event;
+      const bool at_step = ev.contains("at_step"), at_phase = ev.contains("at_phase");
+      if (at_step == at_phase) r.fail(q, "give exactly one of 'at_step' (a step, 0 = before the first) and 'at_phase'");
+      if (at_step) {
+        event.trigger = TaskEvent::Trigger::kStep;
+        event.at = count_at(r, ev["at_step"], q + "/at_step", "step");
+      } else {
+        event.trigger = TaskEvent::Trigger::kPhaseStart;
+        event.at = count_at(r, ev["at_phase"], q + "/at_phase", "phase");
+        const std::size_t phases = mission_phases(mission).size();
+        if (event.at >= phases) {
+          r.fail(q + "/at_phase", "phase " + std::to_string(event.at) + " does not exist (the mission has " +
+                                      std::to_string(phases) + " phase" + (phases == 1 ? "" : "s") +
+                                      ", numbered from 0)");
+        }
+      }
+      int changes = 0;
+      for (auto [key, change] :
+           {std::pair{"add", TaskEvent::Change::kAdd}, std::pair{"cancel", TaskEvent::Change::kCancel},
+            std::pair{"prioritise", TaskEvent::Change::kPrioritise}}) {
+        if (auto c = ev.find(key); c != ev.end()) {
+          ++changes;
+          event.change = change;
+          event.task = existing_node_at(r, *c, q + "/" + key, node_count, "task");
+        }
+      }
+      if (changes != 1) r.fail(q, "give exactly one of 'add', 'cancel' and 'prioritise' (the task node)");
+      if (auto ph = ev.find("phase"); ph != ev.end()) {
+        if (event.change != TaskEvent::Change::kAdd) r.fail(q + "/phase", "'phase' is for 'add' events only");
+        event.phase = count_at(r, *ph, q + "/phase", "phase");
+        const std::size_t phases = mission_phases(mission).size();
+        if (*event.phase >= phases) {
+          r.fail(q + "/phase", "phase " + std::to_string(*event.phase) + " does not exist (the mission has " +
+                                   std::to_string(phases) + ", numbered from 0)");
+        }
+      }
+      mission.events.push_back(event);
+    }
+  }
+}
+
+Mission read_mission(const Reader& r, const json& value, const std::string& p, std::size_t node_count) {
   const json& m = r.object_at(value, p);
   Mission mission;
   mission.name = r.string_at(r.member(m, p, "name"), p + "/name");
+  const bool extended = m.contains("phases") || m.contains("events") || m.contains("human_present");
+  if (auto f = m.find("format"); f != m.end() || extended) {
+    if (f == m.end()) {
+      r.fail(p, "'phases', 'events' and 'human_present' are carepath's extension: add \"format\": \"" +
+                    std::string(kMissionFormat) + "\" to the mission");
+    }
+    const std::string format = r.string_at(*f, p + "/format");
+    if (format != kMissionFormat) {
+      r.fail(p + "/format",
+             "unknown mission format '" + format + "' (this reader knows '" + std::string(kMissionFormat) + "')");
+    }
+  }
   if (auto it = m.find("unordered_tasks"); it != m.end()) {
     const json& tasks = r.array_at(*it, p + "/unordered_tasks");
     for (std::size_t i = 0; i < tasks.size(); ++i) {
-      mission.unordered_tasks.push_back(r.node_id_at(tasks[i], p + "/unordered_tasks/" + std::to_string(i)));
+      mission.unordered_tasks.push_back(
+          existing_node_at(r, tasks[i], p + "/unordered_tasks/" + std::to_string(i), node_count, "task"));
     }
   }
   mission.end = optional_node(r, m, p, "end");
@@ -166,6 +297,7 @@ Mission read_mission(const Reader& r, const json& value, const std::string& p) {
   }
   if (auto it = m.find("source"); it != m.end()) mission.source = r.string_at(*it, p + "/source");
   if (auto it = m.find("note"); it != m.end()) mission.note = r.string_at(*it, p + "/note");
+  if (extended) read_phases_and_events(r, m, p, node_count, mission);
   return mission;
 }
 
@@ -272,7 +404,7 @@ LoadedEnvironment parse_environment(std::string_view json_text, const std::strin
     const json& missions = r.array_at(*it, "/missions");
     for (std::size_t i = 0; i < missions.size(); ++i) {
       const std::string p = "/missions/" + std::to_string(i);
-      Mission mission = read_mission(r, missions[i], p);
+      Mission mission = read_mission(r, missions[i], p, nodes.size());
       r.at(p, [&] { builder.add_mission(std::move(mission)); });
     }
   }
@@ -370,6 +502,35 @@ std::string environment_to_json(const Environment& env) {
       mission["human"] = json{{"start", node_ref(m.human_start)}, {"goal", node_ref(m.human_goal)}};
     if (!m.source.empty()) mission["source"] = m.source;
     if (!m.note.empty()) mission["note"] = m.note;
+    if (!m.phases.empty() || !m.events.empty() || !m.human_present) {
+      mission["format"] = kMissionFormat;
+      if (!m.human_present) mission["human_present"] = false;
+      if (!m.phases.empty()) {
+        mission.erase("unordered_tasks");
+        mission.erase("end");
+        json phases = json::array();
+        for (const auto& ph : m.phases) {
+          json phase{{"unordered", ph.unordered}, {"human", ph.human}, {"end", ph.end}};
+          phase["wait_at"] = ph.wait_at == WaitAt::kStart ? "start" : "end";
+          phases.push_back(std::move(phase));
+        }
+        mission["phases"] = std::move(phases);
+      }
+      json events = json::array();
+      for (const auto& ev : m.events) {
+        json event;
+        if (ev.trigger == TaskEvent::Trigger::kStep)
+          event["at_step"] = ev.at;
+        else
+          event["at_phase"] = ev.at;
+        event[ev.change == TaskEvent::Change::kAdd      ? "add"
+              : ev.change == TaskEvent::Change::kCancel ? "cancel"
+                                                        : "prioritise"] = ev.task;
+        if (ev.phase) event["phase"] = *ev.phase;
+        events.push_back(std::move(event));
+      }
+      if (!events.empty()) mission["events"] = std::move(events);
+    }
     missions.push_back(std::move(mission));
   }
   root["missions"] = std::move(missions);

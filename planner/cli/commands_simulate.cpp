@@ -103,15 +103,16 @@ planner::MissionSpec choose_mission(const core::Environment& env, const std::str
     m = env.find_mission(profile == planner::Profile::kYork2022 ? "code_mission_one" : "paper_evaluation");
     for (const auto& candidate : env.missions()) {
       if (m != nullptr) break;
-      if (!candidate.unordered_tasks.empty() && candidate.end) m = &candidate;
+      if ((!candidate.unordered_tasks.empty() && candidate.end) || !candidate.phases.empty()) m = &candidate;
     }
     if (m == nullptr)
       throw std::invalid_argument(fmt::format("{}: no mission with tasks and an end; give --mission", file));
   }
-  if (m->unordered_tasks.empty() || !m->end) {
-    throw std::invalid_argument(fmt::format("{}: mission '{}' needs unordered tasks and an end node", file, m->name));
+  if (m->phases.empty() && (m->unordered_tasks.empty() || !m->end)) {
+    throw std::invalid_argument(
+        fmt::format("{}: mission '{}' needs unordered tasks and an end node, or phases", file, m->name));
   }
-  return planner::MissionSpec{m->name, m->unordered_tasks, *m->end};
+  return planner::mission_spec(*m);
 }
 
 /// "shard 3 of 4", "shards 1, 3 of 4": the command line's 1-based numbers.
@@ -124,16 +125,30 @@ std::string shards_text(const planner::CampaignResult& r) {
 void print_table(const planner::CampaignResult& r) {
   const auto& o = r.executive;
   const bool table1 = planner::reproduces_table1(r);
-  fmt::print("{} · mission '{}' ({} tasks, end {}) · profile {} · validation {} · seed {} · {} episodes per level{}\n",
-             r.environment, r.mission.name, r.mission.tasks.size(), r.mission.end, planner::profile_name(o.profile),
-             o.validate ? "on" : "off", r.seed, r.episodes, r.shard_count > 1 ? " · " + shards_text(r) : std::string());
+  std::string shape = fmt::format("{} tasks, end {}", r.mission.tasks.size(), r.mission.end);
+  if (!r.mission.single_phase()) {
+    const auto phases = r.mission.all_phases();
+    std::size_t tasks = 0, human = 0;
+    for (const auto& p : phases) {
+      tasks += p.unordered.size();
+      human += p.human.size();
+    }
+    shape = fmt::format("{} phases, {} robot tasks, {} human tasks, {} events", phases.size(), tasks, human,
+                        r.mission.events.size());
+  }
+  fmt::print("{} · mission '{}' ({}) · profile {} · validation {} · strategy {} · seed {} · {} episodes per level{}\n",
+             r.environment, r.mission.name, shape, planner::profile_name(o.profile), o.validate ? "on" : "off",
+             planner::hold_strategy_name(o.strategy), r.seed, r.episodes,
+             r.shard_count > 1 ? " · " + shards_text(r) : std::string());
   if (!table1) {
     fmt::print(
         "(not compared with the paper's Table 1: only profile york2022 with validation off, on the bungalow with "
         "Table 1's mission code_mission_one, reproduces it)\n");
   }
-  fmt::print("{:>5} {:>8} {:>7} {:>6} {:>11} {:>9} {:>8} {:>4} {:>6} {:>11}{}\n", "unc.", "success%", "success",
+  const bool extra = o.strategy != planner::HoldStrategy::kRedirect || !r.mission.single_phase();
+  fmt::print("{:>5} {:>8} {:>7} {:>6} {:>11} {:>9} {:>8} {:>4} {:>6} {:>11}{}{}\n", "unc.", "success%", "success",
              "failed", "catas+stuck", "redirect", "redir%", "max", "steps", "validations",
+             extra ? fmt::format(" {:>8} {:>8} {:>6}", "replans", "waits", "events") : std::string(),
              table1 ? fmt::format(" | {:>8} {:>8} {:>5} {:>6} {:>7}", "paper%", "paper", "max", "z", "redir%")
                     : std::string());
   for (const auto& l : r.levels) {
@@ -147,10 +162,11 @@ void print_table(const planner::CampaignResult& r) {
       right = fmt::format(" | {:>8.2f} {:>8} {:>5} {:>+6.2f}{} {:>6.2f}", paper->success_percent, original->success,
                           original->max_redirects, z, std::abs(z) < planner::kZ99 ? ' ' : '*', paper->redirect_percent);
     }
-    fmt::print("{:>5.2f} {:>8.2f} {:>7} {:>6} {:>11} {:>9} {:>8.2f} {:>4} {:>6.1f} {:>11}{}\n", l.uncertainty,
+    fmt::print("{:>5.2f} {:>8.2f} {:>7} {:>6} {:>11} {:>9} {:>8.2f} {:>4} {:>6.1f} {:>11}{}{}\n", l.uncertainty,
                l.success_percent(), l.success, l.failed(),
-               fmt::format("{}+{}", l.catastrophic, l.stuck + l.returns + l.step_limit), l.episodes_with_redirect,
-               l.redirect_percent(), l.max_redirects, l.mean_steps(), l.validations, right);
+               fmt::format("{}+{}", l.catastrophic, l.stuck + l.returns + l.step_limit + l.wait_limit),
+               l.episodes_with_redirect, l.redirect_percent(), l.max_redirects, l.mean_steps(), l.validations,
+               extra ? fmt::format(" {:>8} {:>8} {:>6}", l.replans, l.waits, l.events) : std::string(), right);
   }
   if (table1) {
     fmt::print(
@@ -178,13 +194,13 @@ void write_outputs(const planner::CampaignResult& r, const std::string& dir) {
 std::string trace_to_csv(const std::vector<planner::TraceStep>& trace) {
   std::string out =
       "step,robot_from,robot_target,next_node,success,retry,fail,path_success,selected,action,robot_to,"
-      "consecutive_holds,human_from,human_move,human_to,human_task,waypoint_index\n";
+      "consecutive_holds,human_from,human_move,human_to,human_task,waypoint_index,phase\n";
   for (const auto& t : trace) {
-    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", t.step, t.robot_from, t.robot_target,
+    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", t.step, t.robot_from, t.robot_target,
                        t.next_node, t.move.success, t.move.retry, t.move.fail, t.path_success,
                        planner::selection_name(t.selected), planner::robot_action_name(t.action), t.robot_to,
                        t.consecutive_holds, t.human_from, planner::human_move_name(t.human_move), t.human_to,
-                       t.human_task ? fmt::format("{}", *t.human_task) : std::string(), t.waypoint);
+                       t.human_task ? fmt::format("{}", *t.human_task) : std::string(), t.waypoint, t.phase);
   }
   return out;
 }
@@ -221,6 +237,14 @@ void narrate(const planner::EpisodeResult& e, const std::vector<planner::TraceSt
         robot = fmt::format("robot holds at {} ({} in a row) and asks the human to go to {}", t.robot_from,
                             t.consecutive_holds, t.human_task ? *t.human_task : 0);
         break;
+      case planner::RobotAction::kReplan:
+        robot = fmt::format("robot holds at {} ({} in a row) and re-orders its tasks around the human", t.robot_from,
+                            t.consecutive_holds);
+        break;
+      case planner::RobotAction::kWait:
+        robot = fmt::format("robot waits at {} for the human's task {} (phase {})", t.robot_from,
+                            t.human_task ? *t.human_task : 0, t.phase);
+        break;
     }
     const std::string human =
         t.human_from == t.human_to
@@ -235,9 +259,13 @@ void narrate(const planner::EpisodeResult& e, const std::vector<planner::TraceSt
   auto count = [](std::uint64_t n, const char* one, const char* many) {
     return fmt::format("{} {}", n, n == 1 ? one : many);
   };
-  fmt::print("  => {} after {}, {}, {}, {}\n", planner::episode_outcome_name(e.outcome),
+  fmt::print("  => {} after {}, {}, {}, {}{}\n", planner::episode_outcome_name(e.outcome),
              count(e.steps, "step", "steps"), count(e.holds, "hold", "holds"),
-             count(e.redirects, "redirect", "redirects"), count(e.validations, "validation", "validations"));
+             count(e.redirects, "redirect", "redirects"), count(e.validations, "validation", "validations"),
+             e.replans + e.waits + e.events > 0
+                 ? fmt::format(", {}, {}, {}", count(e.replans, "replan", "replans"), count(e.waits, "wait", "waits"),
+                               count(e.events, "task event", "task events"))
+                 : std::string());
 }
 
 class ProgressBar {
@@ -276,6 +304,7 @@ struct SimulateOptions {
   std::optional<double> threshold;
   std::optional<std::uint32_t> hold_limit;
   std::string redirect_targets;
+  std::string strategy;
   std::vector<std::string> settings;
   bool quiet = false;
 };
@@ -296,6 +325,7 @@ int run_simulate(const SimulateOptions& o) {
   if (o.threshold) c.executive.move_threshold = *o.threshold;
   if (o.hold_limit) c.executive.hold_limit = *o.hold_limit;
   if (!o.redirect_targets.empty()) c.executive.redirect_targets = *planner::parse_redirect_targets(o.redirect_targets);
+  if (!o.strategy.empty()) c.executive.strategy = *planner::parse_hold_strategy(o.strategy);
   for (const auto& setting : o.settings) {
     const auto eq = setting.find('=');
     if (eq == std::string::npos) throw std::invalid_argument(fmt::format("--set '{}': expected NAME=VALUE", setting));
@@ -308,7 +338,7 @@ int run_simulate(const SimulateOptions& o) {
         fmt::format("--trace {}: the run's episodes are 0..{} (--episodes {})", *o.trace, o.episodes - 1, o.episodes));
   }
   if (o.trace) {
-    planner::Executive executive(env, mission.tasks, mission.end, c.executive);
+    planner::Executive executive(env, mission, c.executive);
     for (double u : c.uncertainties) {
       std::vector<planner::TraceStep> trace;
       const auto e = planner::replay_episode(env, mission, c.executive, c.seed, u, *o.trace, &trace);
@@ -412,6 +442,10 @@ Command register_simulate(CLI::App& app) {
                   "safe-nodes-not-in-plan (before 2022-05-17) | safe-list-exhausted | safe-list-per-episode")
       ->check(CLI::IsMember({"safe-nodes", "table1-as-run", "safe-list-per-run", "safe-nodes-not-in-plan",
                              "safe-list-exhausted", "safe-list-per-episode"}));
+  sub->add_option("--strategy", o->strategy,
+                  "When the human's heat holds the robot: redirect (the paper: ask the human to move) | replan "
+                  "(re-order the remaining tasks instead) | replan-then-redirect (ask only when no re-ordering helps)")
+      ->check(CLI::IsMember({"redirect", "replan", "replan-then-redirect"}));
   sub->add_option("--set", o->settings,
                   "Set any behaviour option by its JSON name, e.g. plan_before_human_moves=true "
                   "(repeatable; applied last)");

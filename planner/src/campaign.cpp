@@ -27,6 +27,10 @@ void LevelResult::add(const LevelResult& o) {
   stuck += o.stuck;
   returns += o.returns;
   step_limit += o.step_limit;
+  wait_limit += o.wait_limit;
+  replans += o.replans;
+  waits += o.waits;
+  events += o.events;
   episodes_with_redirect += o.episodes_with_redirect;
   redirects += o.redirects;
   max_redirects = std::max(max_redirects, o.max_redirects);
@@ -64,7 +68,13 @@ void record(LevelResult& level, const EpisodeResult& e) {
     case EpisodeOutcome::kStepLimit:
       ++level.step_limit;
       break;
+    case EpisodeOutcome::kWaitLimit:
+      ++level.wait_limit;
+      break;
   }
+  level.replans += e.replans;
+  level.waits += e.waits;
+  level.events += e.events;
   if (e.redirects > 0) ++level.episodes_with_redirect;
   level.redirects += e.redirects;
   level.max_redirects = std::max<std::uint64_t>(level.max_redirects, e.redirects);
@@ -120,7 +130,7 @@ std::uint64_t CampaignResult::total_validations() const noexcept {
 EpisodeResult replay_episode(const core::Environment& env, const MissionSpec& mission, const ExecutiveOptions& options,
                              std::uint64_t seed, double uncertainty, std::uint64_t episode,
                              std::vector<TraceStep>* trace) {
-  Executive executive(env, mission.tasks, mission.end, options);
+  Executive executive(env, mission, options);
   if (redirect_targets_at(options.redirect_targets, uncertainty) == RedirectTargets::kSafeListPerRun) {
     // The run's shared safe list as the earlier episodes left it (they matter only until it is empty).
     executive.reset_safe_list();
@@ -183,7 +193,7 @@ CampaignResult run_campaign(const core::Environment& env, const MissionSpec& mis
   // Executives are built here, so that bad input throws on the calling thread.
   std::vector<Executive> executives;
   executives.reserve(threads);
-  for (unsigned t = 0; t < threads; ++t) executives.emplace_back(env, mission.tasks, mission.end, o.executive);
+  for (unsigned t = 0; t < threads; ++t) executives.emplace_back(env, mission, o.executive);
 
   std::vector<std::vector<LevelResult>> partial(threads, std::vector<LevelResult>(level_count));
   std::atomic<std::uint64_t> done{0};
@@ -300,6 +310,8 @@ Json options_to_json(const ExecutiveOptions& o) {
               {"consecutive_return_limit", o.consecutive_return_limit},
               {"round_draw", o.round_draw},
               {"max_steps", o.max_steps},
+              {"strategy", hold_strategy_name(o.strategy)},
+              {"wait_limit", o.wait_limit},
               {"validate_on_base_map", o.rules.validate_on_base_map},
               {"selection_rounding_digits", o.rules.selection_rounding_digits},
               {"keep_distance_on_ties", o.rules.keep_distance_on_ties},
@@ -312,10 +324,41 @@ Json options_to_json(const ExecutiveOptions& o) {
               {"probability_search", probability_search_name(o.rules.probability_search)}};
 }
 
+Json phases_to_json(const std::vector<core::MissionPhase>& phases) {
+  Json out = Json::array();
+  for (const auto& p : phases) {
+    out.push_back(Json{{"unordered", p.unordered},
+                       {"human", p.human},
+                       {"end", p.end},
+                       {"wait_at", p.wait_at == core::WaitAt::kStart ? "start" : "end"}});
+  }
+  return out;
+}
+
+Json events_to_json(const std::vector<core::TaskEvent>& events) {
+  Json out = Json::array();
+  for (const auto& e : events) {
+    Json j;
+    j[e.trigger == core::TaskEvent::Trigger::kStep ? "at_step" : "at_phase"] = e.at;
+    j[e.change == core::TaskEvent::Change::kAdd      ? "add"
+      : e.change == core::TaskEvent::Change::kCancel ? "cancel"
+                                                     : "prioritise"] = e.task;
+    if (e.phase) j["phase"] = *e.phase;
+    out.push_back(std::move(j));
+  }
+  return out;
+}
+
+/// One phase without events keeps the form of earlier results ({name, tasks, end}) so they still merge.
+Json mission_to_json(const MissionSpec& m) {
+  if (m.single_phase()) return Json{{"name", m.name}, {"tasks", m.tasks}, {"end", m.end}};
+  return Json{{"name", m.name}, {"phases", phases_to_json(m.all_phases())}, {"events", events_to_json(m.events)}};
+}
+
 Json configuration_to_json(const CampaignResult& r) {
   return Json{{"environment", Json{{"name", r.environment}, {"content_sha256", r.environment_hash}}},
               {"carepath", Json{{"version", r.version}, {"commit", r.commit}}},
-              {"mission", Json{{"name", r.mission.name}, {"tasks", r.mission.tasks}, {"end", r.mission.end}}},
+              {"mission", mission_to_json(r.mission)},
               {"options", options_to_json(r.executive)},
               {"seed", r.seed},
               {"episodes_per_level", r.episodes},
@@ -341,6 +384,7 @@ Json level_to_json(const LevelResult& l) {
               {"stuck", l.stuck},
               {"returns", l.returns},
               {"step_limit", l.step_limit},
+              {"wait_limit", l.wait_limit},
               {"episodes_with_redirect", l.episodes_with_redirect},
               {"redirect_percent", l.redirect_percent()},
               {"max_redirects", l.max_redirects},
@@ -350,6 +394,9 @@ Json level_to_json(const LevelResult& l) {
               {"holds", l.holds},
               {"validations", l.validations},
               {"distance_chosen", l.distance_chosen},
+              {"replans", l.replans},
+              {"waits", l.waits},
+              {"events", l.events},
               {"episodes_by_redirects", l.episodes_by_redirects},
               {"success_by_redirects", l.success_by_redirects},
               {"safe_list_episodes", l.safe_list_episodes},
@@ -427,6 +474,13 @@ ExecutiveOptions options_from_json(const Reader& in, const Json& j, const std::s
   o.consecutive_return_limit = in.get<std::uint32_t>(j, at, "consecutive_return_limit");
   o.round_draw = in.get<bool>(j, at, "round_draw");
   o.max_steps = in.get<std::uint32_t>(j, at, "max_steps");
+  auto present = [&](const char* key) { return j.is_object() && j.contains(key); };
+  if (present("strategy")) {  // results written before the strategies were options have none: redirect
+    const auto strategy = parse_hold_strategy(in.get<std::string>(j, at, "strategy"));
+    if (!strategy) in.fail(at + ".strategy", "not redirect, replan or replan-then-redirect");
+    o.strategy = *strategy;
+  }
+  if (present("wait_limit")) o.wait_limit = in.get<std::uint32_t>(j, at, "wait_limit");
   // The profile rules: files written before they were options have none, and get the profile's.
   o.rules = profile_rules(o.profile);
   auto optional = [&](const char* key) { return j.is_object() && j.contains(key); };
@@ -529,8 +583,42 @@ CampaignResult campaign_from_json(std::string_view text, std::string_view source
   r.environment_file_sha256 = in.get<std::string>(provenance, "provenance", "environment_file_sha256");
   const Json& m = in.field(c, "configuration", "mission");
   r.mission.name = in.get<std::string>(m, "configuration.mission", "name");
-  for (auto t : in.counts(m, "configuration.mission", "tasks")) r.mission.tasks.push_back(static_cast<core::NodeId>(t));
-  r.mission.end = in.get<core::NodeId>(m, "configuration.mission", "end");
+  if (m.is_object() && m.contains("phases")) {
+    const Json& phases = in.field(m, "configuration.mission", "phases");
+    if (!phases.is_array() || phases.empty()) in.fail("configuration.mission.phases", "not a non-empty list");
+    for (std::size_t i = 0; i < phases.size(); ++i) {
+      const std::string at = fmt::format("configuration.mission.phases[{}]", i);
+      core::MissionPhase p;
+      for (auto t : in.counts(phases[i], at, "unordered")) p.unordered.push_back(static_cast<core::NodeId>(t));
+      for (auto t : in.counts(phases[i], at, "human")) p.human.push_back(static_cast<core::NodeId>(t));
+      p.end = in.get<core::NodeId>(phases[i], at, "end");
+      const std::string wait = in.get<std::string>(phases[i], at, "wait_at");
+      if (wait != "start" && wait != "end") in.fail(at + ".wait_at", "not start or end");
+      p.wait_at = wait == "start" ? core::WaitAt::kStart : core::WaitAt::kEnd;
+      r.mission.phases.push_back(std::move(p));
+    }
+    const Json& events = in.field(m, "configuration.mission", "events");
+    if (!events.is_array()) in.fail("configuration.mission.events", "not a list");
+    for (std::size_t i = 0; i < events.size(); ++i) {
+      const std::string at = fmt::format("configuration.mission.events[{}]", i);
+      const Json& e = events[i];
+      core::TaskEvent ev;
+      const bool by_step = e.is_object() && e.contains("at_step");
+      ev.trigger = by_step ? core::TaskEvent::Trigger::kStep : core::TaskEvent::Trigger::kPhaseStart;
+      ev.at = in.get<std::uint32_t>(e, at, by_step ? "at_step" : "at_phase");
+      const char* change = e.contains("add") ? "add" : e.contains("cancel") ? "cancel" : "prioritise";
+      ev.change = e.contains("add")      ? core::TaskEvent::Change::kAdd
+                  : e.contains("cancel") ? core::TaskEvent::Change::kCancel
+                                         : core::TaskEvent::Change::kPrioritise;
+      ev.task = in.get<core::NodeId>(e, at, change);
+      if (e.contains("phase")) ev.phase = in.get<std::uint32_t>(e, at, "phase");
+      r.mission.events.push_back(ev);
+    }
+  } else {
+    for (auto t : in.counts(m, "configuration.mission", "tasks"))
+      r.mission.tasks.push_back(static_cast<core::NodeId>(t));
+    r.mission.end = in.get<core::NodeId>(m, "configuration.mission", "end");
+  }
   r.executive = options_from_json(in, in.field(c, "configuration", "options"), "configuration.options");
   r.seed = in.get<std::uint64_t>(c, "configuration", "seed");
   r.episodes = in.get<std::uint64_t>(c, "configuration", "episodes_per_level");
@@ -567,7 +655,12 @@ CampaignResult campaign_from_json(std::string_view text, std::string_view source
     l.success_by_redirects = in.counts(lj, at, "success_by_redirects");
     l.seconds = in.get<double>(lj, at, "seconds");
     l.safe_list_episodes = in.get<std::uint64_t>(lj, at, "safe_list_episodes");
-    if (l.success + l.catastrophic + l.stuck + l.returns + l.step_limit != l.episodes) {
+    // Counts added with the strategies and phases (issue 21); earlier results have none, so 0.
+    for (auto [key, field] : {std::pair{"wait_limit", &l.wait_limit}, std::pair{"replans", &l.replans},
+                              std::pair{"waits", &l.waits}, std::pair{"events", &l.events}}) {
+      if (lj.is_object() && lj.contains(key)) *field = in.get<std::uint64_t>(lj, at, key);
+    }
+    if (l.success + l.catastrophic + l.stuck + l.returns + l.step_limit + l.wait_limit != l.episodes) {
       in.fail(at, "success and the causes of failure do not add up to episodes");
     }
     if (in.get<std::uint64_t>(lj, at, "failed") != l.failed()) in.fail(at + ".failed", "is not episodes - success");
@@ -642,7 +735,8 @@ CampaignResult merge_campaigns(const std::vector<CampaignResult>& parts, const s
 bool reproduces_table1(const CampaignResult& r) {
   std::vector<core::NodeId> tasks = r.mission.tasks;
   std::sort(tasks.begin(), tasks.end());
-  return r.executive.profile == Profile::kYork2022 && !r.executive.validate && r.environment == kTable1Environment &&
+  return r.mission.single_phase() && r.executive.strategy == HoldStrategy::kRedirect &&
+         r.executive.profile == Profile::kYork2022 && !r.executive.validate && r.environment == kTable1Environment &&
          r.mission.end == kTable1Mission.end &&
          std::equal(tasks.begin(), tasks.end(), kTable1Mission.tasks.begin(), kTable1Mission.tasks.end());
 }
@@ -653,7 +747,8 @@ std::string campaign_to_csv(const CampaignResult& r) {
       "returns,"
       "step_limit,"
       "episodes_with_redirect,redirect_percent,max_redirects,redirects,mean_steps,holds,validations,"
-      "failure_percent,success_ci99_low,success_ci99_high,failure_ci99_low,failure_ci99_high,seconds\n";
+      "failure_percent,success_ci99_low,success_ci99_high,failure_ci99_low,failure_ci99_high,wait_limit,replans,"
+      "waits,events,seconds\n";
   for (const auto& l : r.levels) {
     const auto [low, high] = wilson_interval(static_cast<double>(l.success), static_cast<double>(l.episodes));
     const double n = static_cast<double>(l.episodes);
@@ -661,12 +756,12 @@ std::string campaign_to_csv(const CampaignResult& r) {
     const auto [fail_low99, fail_high99] = wilson_interval(static_cast<double>(l.failed()), n, kZ99);
     out += fmt::format(
         "{},{},{},{},{:.4f},{:.4f},{:.4f},{},{},{},{},{},{:.4f},{},{},{:.4f},{},{},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},"
-        "{:.6f}\n",
+        "{},{},{},{},{:.6f}\n",
         l.uncertainty, l.episodes, l.success, l.failed(), l.success_percent(), 100.0 * low, 100.0 * high,
         l.catastrophic, l.stuck, l.returns, l.step_limit, l.episodes_with_redirect, l.redirect_percent(),
         l.max_redirects, l.redirects, l.mean_steps(), l.holds, l.validations,
         n > 0 ? 100.0 * static_cast<double>(l.failed()) / n : 0.0, 100.0 * low99, 100.0 * high99, 100.0 * fail_low99,
-        100.0 * fail_high99, l.seconds);
+        100.0 * fail_high99, l.wait_limit, l.replans, l.waits, l.events, l.seconds);
   }
   return out;
 }

@@ -75,8 +75,35 @@ std::vector<std::size_t> first_maximiser(std::size_t m, std::size_t k, bool has_
 MissionPlanner::MissionPlanner(const core::Environment& environment, const ProfileRules& rules)
     : env_(&environment), rules_(rules), finder_(environment) {}
 
+std::vector<core::MissionPhase> MissionSpec::all_phases() const {
+  if (!phases.empty()) return phases;
+  return {core::MissionPhase{tasks, {}, end, core::WaitAt::kStart}};
+}
+
+MissionSpec mission_spec(const core::Mission& mission) {
+  if (mission.phases.empty() && !mission.end) {
+    throw std::invalid_argument("mission '" + mission.name + "' has neither phases nor an end node");
+  }
+  MissionSpec spec;
+  spec.name = mission.name;
+  if (mission.phases.empty()) {
+    spec.tasks = mission.unordered_tasks;
+    spec.end = *mission.end;
+  } else {
+    spec.phases = mission.phases;
+  }
+  spec.events = mission.events;
+  return spec;
+}
+
+double MissionPlanner::leg_success(const Path& path) const noexcept {
+  if (!path.found) return 0.0;
+  return rules_.legs_by_rounded_product ? numpy_round(path.success_product, rules_.leg_success_digits)
+                                        : path.reach_probability;
+}
+
 MissionPlan MissionPlanner::plan(core::NodeId start, std::span<const core::NodeId> tasks,
-                                 std::optional<core::NodeId> end) {
+                                 std::optional<core::NodeId> end, const core::HeatOverlay* heat) {
   const std::size_t m = tasks.size();
   if (m > kMaxTasks)
     throw std::invalid_argument("mission: " + std::to_string(m) + " tasks; at most " + std::to_string(kMaxTasks));
@@ -105,7 +132,7 @@ MissionPlan MissionPlanner::plan(core::NodeId start, std::span<const core::NodeI
       // york2022: the later write wins, so a pair carries the values of the later-listed node's search.
       const bool later_wins = rules_.later_leg_write_wins;
       const std::size_t a = later_wins ? std::max(i, j) : i, b = later_wins ? std::min(i, j) : j;
-      finder_.max_probability(list[a], list[b], nullptr, rules_.probability_search, path);
+      finder_.max_probability(list[a], list[b], heat, rules_.probability_search, path);
       if (rules_.legs_by_rounded_product) {
         l.success = numpy_round(path.success_product, rules_.leg_success_digits);
         l.distance = numpy_round(path.length, rules_.leg_distance_digits);

@@ -152,7 +152,7 @@ add_test(NAME cli_mission_without_end_says_so COMMAND ${CMAKE_COMMAND} -DCOMMAND
 add_test(NAME cli_simulate_trace_counts_in_words COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
          "-DARGS=simulate;${EXAMPLES}/bungalow.json;--uncertainty;0.3;--episodes;0;--trace;0;--out;${CMAKE_CURRENT_BINARY_DIR}/trace_words"
          -DEXIT=0 "-DSTDOUT_REGEX==> [a-z]+ after [0-9]+ steps, (1 hold|([02-9]|[1-9][0-9]+) holds), (1 redirect|([02-9]|[1-9][0-9]+) redirects), "
-         -DFILE=${CMAKE_CURRENT_BINARY_DIR}/trace_words/trace_u0.3_e0.csv "-DFILE_REGEX=^step,robot_from,robot_target,.*,human_task,waypoint_index\n"
+         -DFILE=${CMAKE_CURRENT_BINARY_DIR}/trace_words/trace_u0.3_e0.csv "-DFILE_REGEX=^step,robot_from,robot_target,.*,human_task,waypoint_index,phase\n"
          -P ${EXPECT})
 # Issue 20: only what reproduces Table 1 is compared with it.
 add_test(NAME cli_simulate_paper_is_not_compared_with_table1 COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}

@@ -17,7 +17,7 @@ namespace {
 
 MissionSpec mission_one(const core::Environment& env) {
   const auto* m = env.find_mission("code_mission_one");
-  return MissionSpec{m->name, m->unordered_tasks, *m->end};
+  return planner::mission_spec(*m);
 }
 
 /// Everything of a level except the time spent.
@@ -244,7 +244,8 @@ TEST(Campaign, CsvAndSvgHaveARowAndAPointPerLevel) {
   const auto york = run_campaign(env, mission_one(env), small(Profile::kYork2022, 20));
   EXPECT_TRUE(reproduces_table1(york));
   EXPECT_NE(campaign_to_svg(york).find("success % (paper)"), std::string::npos);
-  EXPECT_NE(csv.find("failure_percent,success_ci99_low,success_ci99_high,failure_ci99_low,failure_ci99_high,seconds"),
+  EXPECT_NE(csv.find("failure_percent,success_ci99_low,success_ci99_high,failure_ci99_low,failure_ci99_high,wait_limit,"
+                     "replans,waits,events,seconds"),
             std::string::npos);
 }
 
@@ -258,7 +259,7 @@ TEST(Campaign, RejectsBadOptions) {
   o.uncertainties = {0.5};
   o.shard = Shard{3, 3};
   EXPECT_THROW((void)run_campaign(env, mission_one(env), o), std::invalid_argument);
-  MissionSpec bad{"bad", {3, 99}, 22};
+  MissionSpec bad{"bad", {3, 99}, 22, {}, {}};
   o.shard = Shard{};
   EXPECT_THROW((void)run_campaign(env, bad, o), std::invalid_argument);
 }

@@ -60,18 +60,57 @@ struct DirectedEdge {
   friend bool operator==(const DirectedEdge&, const DirectedEdge&) = default;
 };
 
-/// A named mission: unordered tasks, an optional end, and the optional agent/human examples of the file.
+/// Where the robot waits while the human does a phase's human (H) tasks.
+enum class WaitAt : std::uint8_t {
+  kStart,  ///< at the phase's start, before its own tasks (the original's rule: the agent waits for the human)
+  kEnd,    ///< at the phase's end, after its own tasks; the next phase starts when both are done
+};
+
+/// One phase of a multi-phase mission (framework-spec §6, completed): the robot's unordered (U) tasks in any
+/// order, the human's (H) tasks in the listed order, and the ordered (O) node that closes the phase. The next
+/// phase starts where this one ends.
+struct MissionPhase {
+  std::vector<NodeId> unordered;
+  std::vector<NodeId> human;
+  NodeId end = 0;
+  WaitAt wait_at = WaitAt::kStart;
+  friend bool operator==(const MissionPhase&, const MissionPhase&) = default;
+};
+
+/// A change of the tasks during a mission: at the start of a step (k >= 0; 0 is before the first step) or
+/// when a phase starts, a robot task is added (to the current phase, or to `phase`), cancelled (wherever it
+/// is still to do), or prioritised (visited next, before the re-ordered rest).
+struct TaskEvent {
+  enum class Trigger : std::uint8_t { kStep, kPhaseStart };
+  enum class Change : std::uint8_t { kAdd, kCancel, kPrioritise };
+  Trigger trigger = Trigger::kStep;
+  std::uint32_t at = 0;  ///< the step (kStep) or the phase index, 0-based (kPhaseStart)
+  Change change = Change::kAdd;
+  NodeId task = 0;
+  std::optional<std::uint32_t> phase;  ///< kAdd only: the phase (0-based) that gets the task; default the current
+  friend bool operator==(const TaskEvent&, const TaskEvent&) = default;
+};
+
+/// A named mission: unordered tasks, an optional end, and the optional agent/human examples of the file —
+/// or, as carepath's extension (format carepath-mission/1), phases and timed task events.
 struct Mission {
   std::string name;
   std::vector<NodeId> unordered_tasks;
   std::optional<NodeId> end;
-  std::optional<NodeId> start;  ///< A fixed start node, when the file names one.
-  std::string start_rule;       ///< Free-text start rule ("random node ..."), when start is not a node.
+  std::vector<MissionPhase> phases;  ///< carepath-mission/1; when given, unordered_tasks and end are empty
+  std::vector<TaskEvent> events;     ///< carepath-mission/1
+  bool human_present = true;         ///< carepath-mission/1: false when no human shares the home (no H tasks)
+  std::optional<NodeId> start;       ///< A fixed start node, when the file names one.
+  std::string start_rule;            ///< Free-text start rule ("random node ..."), when start is not a node.
   std::optional<NodeId> agent_start, agent_goal, human_start, human_goal;
   std::string source;
   std::string note;
   friend bool operator==(const Mission&, const Mission&) = default;
 };
+
+/// The mission's phases: its own (carepath-mission/1), else one phase of its unordered tasks closed by its end;
+/// empty when it has neither phases nor an end.
+[[nodiscard]] std::vector<MissionPhase> mission_phases(const Mission& mission);
 
 /// An immutable, validated home graph. Build one with EnvironmentBuilder or read_environment().
 class Environment {

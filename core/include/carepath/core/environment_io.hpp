@@ -14,6 +14,8 @@
 namespace carepath::core {
 
 inline constexpr std::string_view kEnvironmentFormat = "york-env/1";
+/// The version of carepath's mission extension (phases, events, human_present) inside a york-env/1 mission.
+inline constexpr std::string_view kMissionFormat = "carepath-mission/1";
 
 struct LoadedEnvironment {
   Environment environment;

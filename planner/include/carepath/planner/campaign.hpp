@@ -5,6 +5,7 @@
 
 #include <carepath/core/environment.hpp>
 #include <carepath/planner/executive.hpp>
+#include <carepath/planner/mission.hpp>
 
 #include <cstdint>
 #include <functional>
@@ -13,13 +14,6 @@
 #include <vector>
 
 namespace carepath::planner {
-
-/// The mission a campaign runs: unordered tasks and the end node.
-struct MissionSpec {
-  std::string name;
-  std::vector<core::NodeId> tasks;
-  core::NodeId end = 0;
-};
 
 /// Slice `index` (0-based) of `count`: level by level, episodes [E*index/count, E*(index+1)/count).
 struct Shard {
@@ -48,9 +42,11 @@ struct LevelResult {
   std::uint64_t episodes = 0;
   std::uint64_t success = 0;
   std::uint64_t catastrophic = 0, stuck = 0, returns = 0, step_limit = 0;  ///< causes of failure
-  std::uint64_t episodes_with_redirect = 0;                                ///< Table 1's "Total Redirects"
-  std::uint64_t redirects = 0;                                             ///< redirect requests in all episodes
-  std::uint64_t max_redirects = 0;                                         ///< Table 1's "Max Redirect Requests"
+  std::uint64_t wait_limit = 0;  ///< cause of failure: waited wait_limit steps for the human's phase tasks
+  std::uint64_t replans = 0, waits = 0, events = 0;  ///< re-orderings around the human, wait steps, task events
+  std::uint64_t episodes_with_redirect = 0;          ///< Table 1's "Total Redirects"
+  std::uint64_t redirects = 0;                       ///< redirect requests in all episodes
+  std::uint64_t max_redirects = 0;                   ///< Table 1's "Max Redirect Requests"
   std::uint64_t steps = 0, holds = 0, validations = 0, distance_chosen = 0;
   /// Episodes and successes by number of redirects (index = redirects in the episode).
   std::vector<std::uint64_t> episodes_by_redirects, success_by_redirects;
@@ -61,6 +57,7 @@ struct LevelResult {
   [[nodiscard]] std::uint64_t failed() const noexcept { return episodes - success; }
   [[nodiscard]] double success_percent() const noexcept { return percent(success); }
   [[nodiscard]] double redirect_percent() const noexcept { return percent(episodes_with_redirect); }
+  [[nodiscard]] double failure_percent() const noexcept { return percent(failed()); }
   [[nodiscard]] double mean_steps() const noexcept {
     return episodes == 0 ? 0.0 : static_cast<double>(steps) / static_cast<double>(episodes);
   }

@@ -50,6 +50,20 @@ enum class RedirectTargets {
 [[nodiscard]] std::string_view redirect_targets_name(RedirectTargets r) noexcept;
 [[nodiscard]] std::optional<RedirectTargets> parse_redirect_targets(std::string_view name) noexcept;
 
+/// What the robot does when the human's heat holds it (issue 21; the paper's future work). The decision is
+/// taken where the paper redirects: after `redirect_after_holds` consecutive holds.
+enum class HoldStrategy : std::uint8_t {
+  /// The paper's: ask an idle human to move to a safe location (a redirect); the robot keeps its order.
+  kRedirect,
+  /// Re-plan instead: go to another remaining unordered task of the phase first (Executive::replan has the exact
+  /// rule); never asks the human. When no re-ordering helps the robot keeps holding.
+  kReplan,
+  /// Re-plan when a re-ordering helps, otherwise redirect as the paper does.
+  kReplanThenRedirect,
+};
+[[nodiscard]] std::string_view hold_strategy_name(HoldStrategy s) noexcept;
+[[nodiscard]] std::optional<HoldStrategy> parse_hold_strategy(std::string_view name) noexcept;
+
 /// Everything that defines the behaviour of an episode. Defaults are the paper's; executive_options(kYork2022)
 /// gives the original code's. All plain values: copy freely, one per planner.
 struct ExecutiveOptions {
@@ -78,13 +92,18 @@ struct ExecutiveOptions {
   /// Not in the original (it has no limit): an episode that has not ended after this many steps stops as
   /// failed with cause kStepLimit, so a pathological input cannot loop for ever.
   std::uint32_t max_steps = 10000;
+  /// Held by the human's heat: redirect the human (the paper), or re-order the remaining tasks (HoldStrategy).
+  HoldStrategy strategy = HoldStrategy::kRedirect;
+  /// Multi-phase missions: a robot that has waited this many consecutive steps for the human's tasks of a
+  /// phase fails the episode (cause kWaitLimit); the human may never finish (york2022 at uncertainty 1).
+  std::uint32_t wait_limit = 200;
 };
 
 /// The options of a profile: paper (validate on, symmetric heat, any arrival completes a task, ...) or
 /// york2022 (validate off, numpy rounding, pre-move heat map, predicted steps only, one safe list per run).
 [[nodiscard]] ExecutiveOptions executive_options(Profile profile);
 
-enum class EpisodeOutcome : std::uint8_t { kSuccess, kCatastrophic, kStuck, kReturns, kStepLimit };
+enum class EpisodeOutcome : std::uint8_t { kSuccess, kCatastrophic, kStuck, kReturns, kStepLimit, kWaitLimit };
 [[nodiscard]] std::string_view episode_outcome_name(EpisodeOutcome o) noexcept;
 
 /// What happened in one episode.
@@ -98,9 +117,13 @@ struct EpisodeResult {
   std::uint32_t redirects = 0;
   std::uint32_t validations = 0;      ///< validation models built and solved (2 per step with validation on)
   std::uint32_t distance_chosen = 0;  ///< steps on which Algorithm 1 kept the distance path
+  std::uint32_t replans = 0;          ///< re-orderings around the human (HoldStrategy kReplan*)
+  std::uint32_t waits = 0;            ///< steps the robot waited for the human's tasks of a phase
+  std::uint32_t events = 0;           ///< task events that changed the mission (added, cancelled, prioritised)
+  std::uint32_t phases_done = 0;      ///< phases completed (all of them on success)
 };
 
-enum class RobotAction : std::uint8_t { kMove, kStay, kFail, kHold, kRedirect, kArrive };
+enum class RobotAction : std::uint8_t { kMove, kStay, kFail, kHold, kRedirect, kArrive, kWait, kReplan };
 [[nodiscard]] std::string_view robot_action_name(RobotAction a) noexcept;
 
 /// One step of a traced episode.
@@ -116,6 +139,7 @@ struct TraceStep {
   HumanMoveKind human_move = HumanMoveKind::kHold;
   std::optional<core::NodeId> human_task;  ///< the human's task after this step (a redirect target)
   std::uint32_t waypoint = 0;              ///< index of the robot's current waypoint in the plan after the step
+  std::uint32_t phase = 0;                 ///< the mission phase after the step (0-based)
 };
 
 /// Runs episodes of one mission on one environment. One per thread: it owns the planner, the path finders,
@@ -128,6 +152,10 @@ class Executive {
   /// tasks, a threshold outside [0, 1] or a hold limit of 0.
   Executive(const core::Environment& environment, std::vector<core::NodeId> tasks, core::NodeId end,
             ExecutiveOptions options = {});
+  /// A mission of phases (each: unordered robot tasks, human tasks done in the listed order, the end that
+  /// closes it, where the robot waits for the human) and timed task events. Throws as above, also for an
+  /// event naming a phase the mission does not have.
+  Executive(const core::Environment& environment, const MissionSpec& mission, ExecutiveOptions options = {});
 
   /// One episode at `uncertainty` from given starts, drawing from `random` in the original's order: per step
   /// the human's U[0,1) [and neighbour], the robot's outcome draw (not on a hold) [and a redirect target].
@@ -143,8 +171,9 @@ class Executive {
   [[nodiscard]] bool safe_list_empty() const noexcept { return safe_list_size() == 0; }
   [[nodiscard]] std::size_t safe_list_size() const noexcept;
 
-  /// The mission plan from a start node (cached): start, tasks in order, end.
+  /// The first phase's plan from a start node (cached): start, tasks in order, end.
   const MissionPlan& mission_plan(core::NodeId start);
+  [[nodiscard]] std::size_t phase_count() const noexcept { return phases_.size(); }
 
   [[nodiscard]] const ExecutiveOptions& options() const noexcept { return options_; }
   [[nodiscard]] const core::Environment& environment() const noexcept { return *env_; }
@@ -153,9 +182,15 @@ class Executive {
   core::NodeId redirect_target(std::span<const core::NodeId> plan, std::size_t waypoint,
                                std::span<const core::NodeId> robot_path, core::NodeId human, UniformSource& random);
 
+  struct EpisodeState;
+  void start_phase(std::size_t phase, core::NodeId robot, EpisodeState& state, EpisodeResult& result);
+  void apply_event(const core::TaskEvent& event, core::NodeId robot, EpisodeState& state, EpisodeResult& result);
+  void reorder(core::NodeId robot, EpisodeState& state);
+  bool replan(core::NodeId robot, EpisodeState& state);
+
   const core::Environment* env_;
-  std::vector<core::NodeId> tasks_;
-  core::NodeId end_;
+  std::vector<core::MissionPhase> phases_;
+  std::vector<core::TaskEvent> events_;
   ExecutiveOptions options_;
   Planner planner_;
   PathFinder finder_;
@@ -163,7 +198,16 @@ class Executive {
   MissionPlanner mission_planner_;
   core::HeatOverlay heat_;
   Path path_;
-  std::vector<std::optional<MissionPlan>> plans_;       // by start node
+  std::vector<std::optional<MissionPlan>> plans_;        // the first phase's, by start node
+  std::vector<std::optional<MissionPlan>> later_plans_;  // phase p >= 1 from the previous end, unchanged tasks
+  // Per episode (capacity kept between episodes):
+  std::vector<core::NodeId> order_;                     // the current phase's waypoints: start, tasks, end
+  std::vector<std::vector<core::NodeId>> phase_tasks_;  // each phase's unordered tasks after events
+  std::vector<std::uint8_t> phase_changed_;             // by phase: an event changed its tasks
+  std::vector<std::uint8_t> event_fired_;               // by event
+  std::vector<core::NodeId> priority_;                  // prioritised tasks of the current phase, first = next
+  std::vector<core::NodeId> remaining_, best_order_;    // scratch
+  Path replan_path_;                                    // scratch of replan()
   std::vector<std::uint8_t> forbidden_;                 // by node, scratch
   std::vector<std::uint8_t> safe_left_;                 // by node: still in the episode's safe list
   std::vector<core::NodeId> candidates_;                // scratch

@@ -9,6 +9,7 @@
 
 #include <optional>
 #include <span>
+#include <string>
 #include <vector>
 
 namespace carepath::planner {
@@ -30,15 +31,37 @@ struct MissionPlan {
 /// - paper: success = the leg's reach probability prod Ps/(Ps+Pf), with prod Ps as a tie-break; no rounding;
 ///   among equal orders Held–Karp keeps, state by state, the predecessor task of the smallest position.
 /// At most 20 tasks (2^20 x 20 subset states).
+/// The mission an executive or a campaign runs: one phase (unordered `tasks`, then `end`: the paper's and
+/// Table 1's form), or carepath-mission/1's phases with human tasks, plus timed task events.
+struct MissionSpec {
+  std::string name;
+  std::vector<core::NodeId> tasks;  ///< one-phase form: the unordered tasks ...
+  core::NodeId end = 0;             ///< ... and the end (both unused when `phases` is given)
+  std::vector<core::MissionPhase> phases;
+  std::vector<core::TaskEvent> events;
+  /// `phases`, or the one phase {tasks, no human tasks, end}.
+  [[nodiscard]] std::vector<core::MissionPhase> all_phases() const;
+  /// True for the one-phase form without events (what Table 1 and the paper run).
+  [[nodiscard]] bool single_phase() const noexcept { return phases.empty() && events.empty(); }
+};
+
+/// The MissionSpec of an environment's mission (its phases and events, or its tasks and end). Throws
+/// std::invalid_argument when it has neither phases nor an end.
+[[nodiscard]] MissionSpec mission_spec(const core::Mission& mission);
+
 class MissionPlanner {
  public:
   static constexpr std::size_t kMaxTasks = 20;
   MissionPlanner(const core::Environment& environment, const ProfileRules& rules);
   MissionPlanner(const core::Environment& environment, Profile profile)
       : MissionPlanner(environment, profile_rules(profile)) {}
-  /// Throws std::invalid_argument for an unknown node or more than kMaxTasks tasks.
+  /// Throws std::invalid_argument for an unknown node or more than kMaxTasks tasks. With `heat`, the legs are
+  /// the max-probability paths on that map instead of the base map (re-planning around a human).
   [[nodiscard]] MissionPlan plan(core::NodeId start, std::span<const core::NodeId> tasks,
-                                 std::optional<core::NodeId> end);
+                                 std::optional<core::NodeId> end, const core::HeatOverlay* heat = nullptr);
+  /// The value a leg of `path` has in this profile's product (york2022: round(prod Ps, 6); paper: the reach
+  /// probability prod Ps/(Ps+Pf)), 0 when no path was found.
+  [[nodiscard]] double leg_success(const Path& path) const noexcept;
 
  private:
   const core::Environment* env_;
