@@ -45,6 +45,7 @@ carepath_add_test(test_planner
   planner/test_render.cpp
   planner/test_human.cpp
   planner/test_executive.cpp
+  planner/test_phases.cpp
   planner/test_campaign.cpp)
 
 add_subdirectory(cli)

@@ -319,3 +319,88 @@ TEST(HostileEnvironment, AFolderIsNamedAsOne) {
     EXPECT_NE(std::string(e.what()).find("is a folder, not a file"), std::string::npos) << e.what();
   }
 }
+
+// Issue 21: carepath-mission/1 — phases (unordered robot tasks, human tasks, an end, where the robot waits) and
+// timed task events, inside a york-env/1 mission.
+namespace {
+json phased_mission() {
+  return json::parse(R"({"name": "two_rooms", "format": "carepath-mission/1",
+    "phases": [{"unordered": [1, 2], "human": [3], "end": 3, "wait_at": "end"},
+               {"unordered": [], "end": 1}],
+    "events": [{"at_step": 4, "add": 2, "phase": 1}, {"at_phase": 1, "cancel": 2}, {"at_step": 0, "prioritise": 2}]})");
+}
+}  // namespace
+
+TEST(MissionFile, PhasesAndEventsReadAndWriteBack) {
+  json doc = minimal();
+  doc["missions"] = json::array({phased_mission()});
+  const Environment env = parse_environment(doc.dump(), "case.json").environment;
+  const Mission* m = env.find_mission("two_rooms");
+  ASSERT_NE(m, nullptr);
+  ASSERT_EQ(m->phases.size(), 2u);
+  EXPECT_EQ(m->phases[0].unordered, (std::vector<NodeId>{1, 2}));
+  EXPECT_EQ(m->phases[0].human, (std::vector<NodeId>{3}));
+  EXPECT_EQ(m->phases[0].end, 3u);
+  EXPECT_EQ(m->phases[0].wait_at, WaitAt::kEnd);
+  EXPECT_EQ(m->phases[1].wait_at, WaitAt::kStart);  // the default: the original's agent waits for the human
+  ASSERT_EQ(m->events.size(), 3u);
+  EXPECT_EQ(m->events[0].trigger, TaskEvent::Trigger::kStep);
+  EXPECT_EQ(m->events[0].at, 4u);
+  EXPECT_EQ(m->events[0].change, TaskEvent::Change::kAdd);
+  EXPECT_EQ(m->events[0].phase, std::optional<std::uint32_t>{1});
+  EXPECT_EQ(m->events[1].trigger, TaskEvent::Trigger::kPhaseStart);
+  EXPECT_EQ(m->events[1].change, TaskEvent::Change::kCancel);
+  EXPECT_EQ(m->events[2].change, TaskEvent::Change::kPrioritise);
+  EXPECT_EQ(m->events[2].at, 0u);
+  EXPECT_EQ(mission_phases(*m), m->phases);
+  // Written and read again: the same environment (the writer keeps the extension and its format tag).
+  const Environment back = parse_environment(environment_to_json(env), "back.json").environment;
+  EXPECT_EQ(back, env);
+  // A mission of the original form is one phase of its tasks closed by its end.
+  doc["missions"] = json::array({json{{"name", "m"}, {"unordered_tasks", {1, 2}}, {"end", 3}}});
+  const Environment plain = parse_environment(doc.dump(), "case.json").environment;
+  const auto phases = mission_phases(plain.missions()[0]);
+  ASSERT_EQ(phases.size(), 1u);
+  EXPECT_EQ(phases[0].unordered, (std::vector<NodeId>{1, 2}));
+  EXPECT_TRUE(phases[0].human.empty());
+  EXPECT_EQ(phases[0].end, 3u);
+}
+
+TEST(MalformedMission, EachInconsistencyNamesItsField) {
+  auto with = [](auto edit) {
+    json doc = minimal();
+    json m = phased_mission();
+    edit(m);
+    doc["missions"] = json::array({m});
+    return doc;
+  };
+  expect_error(with([](json& m) { m["phases"][0]["unordered"][1] = 9; }), "/missions/0/phases/0/unordered/1",
+               "task 9 is not a node (the environment has nodes 1..3)");
+  expect_error(with([](json& m) { m["phases"][0]["human"][0] = 4; }), "/missions/0/phases/0/human/0",
+               "human task 4 is not a node");
+  expect_error(with([](json& m) { m["human_present"] = false; }), "/missions/0/phases/0/human",
+               "human tasks in a mission with \"human_present\": false");
+  expect_error(with([](json& m) { m["events"][0]["at_step"] = -1; }), "/missions/0/events/0/at_step",
+               "step -1 is before step 0");
+  expect_error(with([](json& m) { m["phases"][1].erase("end"); }), "/missions/0/phases/1/end", "the phase has no end");
+  expect_error(with([](json& m) { m["phases"][1]["end"] = nullptr; }), "/missions/0/phases/1/end",
+               "the phase has no end");
+  expect_error(with([](json& m) { m["events"][1]["at_phase"] = 2; }), "/missions/0/events/1/at_phase",
+               "phase 2 does not exist (the mission has 2 phases, numbered from 0)");
+  expect_error(with([](json& m) { m["events"][0]["phase"] = 5; }), "/missions/0/events/0/phase",
+               "phase 5 does not exist");
+  expect_error(with([](json& m) { m["events"][2]["add"] = 1; }), "/missions/0/events/2",
+               "give exactly one of 'add', 'cancel' and 'prioritise'");
+  expect_error(with([](json& m) { m["events"][2].erase("at_step"); }), "/missions/0/events/2",
+               "give exactly one of 'at_step'");
+  expect_error(with([](json& m) { m["events"][1]["phase"] = 0; }), "/missions/0/events/1/phase",
+               "'phase' is for 'add' events only");
+  expect_error(with([](json& m) { m["phases"][0]["wait_at"] = "middle"; }), "/missions/0/phases/0/wait_at",
+               "unknown wait_at 'middle'");
+  expect_error(with([](json& m) { m["phases"] = json::array(); }), "/missions/0/phases", "no phases");
+  expect_error(with([](json& m) { m["end"] = 2; }), "/missions/0/phases", "give either 'phases' or 'unordered_tasks'");
+  expect_error(with([](json& m) { m.erase("format"); }), "/missions/0",
+               "add \"format\": \"carepath-mission/1\" to the mission");
+  expect_error(with([](json& m) { m["format"] = "carepath-mission/9"; }), "/missions/0/format",
+               "unknown mission format 'carepath-mission/9'");
+}

@@ -40,6 +40,10 @@ void expect_same_counts(const CampaignResult& a, const CampaignResult& b) {
     EXPECT_EQ(x.episodes_by_redirects, y.episodes_by_redirects);
     EXPECT_EQ(x.success_by_redirects, y.success_by_redirects);
     EXPECT_EQ(x.safe_list_episodes, y.safe_list_episodes);
+    EXPECT_EQ(x.wait_limit, y.wait_limit);
+    EXPECT_EQ(x.replans, y.replans);
+    EXPECT_EQ(x.waits, y.waits);
+    EXPECT_EQ(x.events, y.events);
   }
 }
 
@@ -343,5 +347,48 @@ TEST(Campaign, EpisodesPastTheLimitAreRefused) {
   }
 }
 
+}  // namespace
+}  // namespace carepath::planner
+
+namespace carepath::planner {
+namespace {
+// Issue 21: a multi-phase mission with events under the re-planning strategy round-trips through the JSON,
+// shards of it merge into the single run, and it is never compared with Table 1.
+TEST(Campaign, PhasedMissionsWithStrategiesRoundTripAndMerge) {
+  const auto env = test::example_environment();
+  MissionSpec m;
+  m.name = "two_phases";
+  m.phases = {core::MissionPhase{{3, 6, 9}, {20}, 12, core::WaitAt::kStart},
+              core::MissionPhase{{16, 24}, {13}, 22, core::WaitAt::kEnd}};
+  core::TaskEvent add;
+  add.trigger = core::TaskEvent::Trigger::kStep;
+  add.at = 5;
+  add.change = core::TaskEvent::Change::kAdd;
+  add.task = 29;
+  add.phase = 1;
+  m.events = {add};
+  CampaignOptions o = small(Profile::kYork2022, 40);
+  o.executive.strategy = HoldStrategy::kReplanThenRedirect;
+  const auto r = run_campaign(env, m, o);
+  const auto back = campaign_from_json(campaign_to_json(r), "r.json");
+  expect_same_counts(r, back);
+  ASSERT_EQ(back.mission.phases.size(), 2u);
+  EXPECT_EQ(back.mission.phases, m.phases);
+  EXPECT_EQ(back.mission.events, m.events);
+  EXPECT_EQ(back.executive.strategy, HoldStrategy::kReplanThenRedirect);
+  EXPECT_FALSE(reproduces_table1(back));
+  std::uint64_t phases_seen = 0;
+  for (const auto& l : r.levels) {
+    EXPECT_EQ(l.success + l.catastrophic + l.stuck + l.returns + l.step_limit + l.wait_limit, l.episodes);
+    phases_seen += l.waits;
+  }
+  EXPECT_GT(phases_seen, 0u);  // the human's tasks made the robot wait somewhere
+  CampaignOptions half = o;
+  half.shard = Shard{0, 2};
+  const auto a = run_campaign(env, m, half);
+  half.shard = Shard{1, 2};
+  const auto b = run_campaign(env, m, half);
+  expect_same_counts(r, merge_campaigns({a, b}, {"a", "b"}));
+}
 }  // namespace
 }  // namespace carepath::planner
