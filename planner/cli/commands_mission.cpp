@@ -25,9 +25,56 @@ struct MissionOptions {
   bool json = false;
 };
 
+/// A carepath-mission/1 mission: each phase ordered from where the previous one ended (the robot's plan before
+/// any task event; events are listed, and applied only when the mission runs).
+int run_phased_mission(const MissionOptions& o, const core::Environment& env, const core::Mission& m) {
+  if (o.end) throw std::invalid_argument(fmt::format("--end: mission '{}' has phases, each with its end", m.name));
+  planner::MissionPlanner planner(env, profile_option(o.profile));
+  core::NodeId from = o.start;
+  nlohmann::ordered_json phases = nlohmann::ordered_json::array();
+  if (!o.json) fmt::print("mission '{}' from {} ({} phases, profile {})\n", m.name, o.start, m.phases.size(), o.profile);
+  double product = 1.0, distance = 0.0;
+  for (std::size_t i = 0; i < m.phases.size(); ++i) {
+    const core::MissionPhase& phase = m.phases[i];
+    const auto plan = planner.plan(from, phase.unordered, phase.end);
+    product *= plan.success_product;
+    distance += plan.distance;
+    const char* wait = phase.wait_at == core::WaitAt::kStart ? "start" : "end";
+    if (o.json) {
+      phases.push_back(nlohmann::ordered_json{{"phase", i},
+                                              {"plan", plan.order},
+                                              {"success_product", plan.success_product},
+                                              {"distance", plan.distance},
+                                              {"human_tasks", phase.human},
+                                              {"wait_at", wait}});
+    } else {
+      fmt::print("  phase {}: {}  product {:.16g}  distance {:.2f}{}\n", i, fmt::join(plan.order, " "),
+                 plan.success_product, plan.distance,
+                 phase.human.empty() ? std::string()
+                                     : fmt::format("; the human does {} while the robot waits at the {}",
+                                                   fmt::join(phase.human, " then "), wait));
+    }
+    from = phase.end;
+  }
+  if (o.json) {
+    nlohmann::ordered_json out{{"environment", o.environment}, {"profile", o.profile}, {"mission", m.name},
+                               {"start", o.start},             {"phases", phases},     {"success_product", product},
+                               {"distance", distance},         {"events", m.events.size()}};
+    fmt::print("{}\n", out.dump(2));
+    return 0;
+  }
+  fmt::print("  whole mission: product {:.16g}  distance {:.2f}\n", product, distance);
+  if (!m.events.empty()) {
+    fmt::print("  ({} task event{} change this plan while the mission runs: carepath simulate --mission {})\n",
+               m.events.size(), m.events.size() == 1 ? "" : "s", m.name);
+  }
+  return 0;
+}
+
 int run_mission(const MissionOptions& o) {
   const auto loaded = load_environment(o.environment);
   const core::Environment& env = loaded.environment;
+  require_node(env, o.environment, "--start", o.start);
   std::vector<core::NodeId> tasks = o.tasks;
   std::optional<core::NodeId> end = o.end;
   std::string source = "--tasks";
@@ -39,7 +86,7 @@ int run_mission(const MissionOptions& o) {
       if (m == nullptr) throw std::invalid_argument(fmt::format("{}: no mission '{}'", o.environment, o.mission));
     } else {
       for (const auto& candidate : env.missions()) {
-        if (!candidate.unordered_tasks.empty()) {
+        if (!candidate.unordered_tasks.empty() || !candidate.phases.empty()) {
           m = &candidate;
           break;
         }
@@ -47,6 +94,7 @@ int run_mission(const MissionOptions& o) {
       if (m == nullptr)
         throw std::invalid_argument(fmt::format("{}: no mission with tasks; give --tasks", o.environment));
     }
+    if (!m->phases.empty()) return run_phased_mission(o, env, *m);
     tasks = m->unordered_tasks;
     if (!end) end = m->end;
     source = "mission '" + m->name + "'";
