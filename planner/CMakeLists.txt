@@ -10,6 +10,7 @@ add_custom_target(carepath_source_commit
 
 add_library(carepath_planner
   src/campaign.cpp
+  src/comparison.cpp
   src/executive.cpp
   src/heat_map.cpp
   src/human.cpp

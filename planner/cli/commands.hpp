@@ -22,6 +22,7 @@ Command register_export(CLI::App& app);
 Command register_render(CLI::App& app);
 Command register_simulate(CLI::App& app);
 Command register_merge(CLI::App& app);
+Command register_compare(CLI::App& app);
 Command register_prism(CLI::App& app);
 Command register_test(CLI::App& app);
 Command register_convert(CLI::App& app);

@@ -32,7 +32,8 @@ int run_phased_mission(const MissionOptions& o, const core::Environment& env, co
   planner::MissionPlanner planner(env, profile_option(o.profile));
   core::NodeId from = o.start;
   nlohmann::ordered_json phases = nlohmann::ordered_json::array();
-  if (!o.json) fmt::print("mission '{}' from {} ({} phases, profile {})\n", m.name, o.start, m.phases.size(), o.profile);
+  if (!o.json)
+    fmt::print("mission '{}' from {} ({} phases, profile {})\n", m.name, o.start, m.phases.size(), o.profile);
   double product = 1.0, distance = 0.0;
   for (std::size_t i = 0; i < m.phases.size(); ++i) {
     const core::MissionPhase& phase = m.phases[i];
@@ -57,9 +58,14 @@ int run_phased_mission(const MissionOptions& o, const core::Environment& env, co
     from = phase.end;
   }
   if (o.json) {
-    nlohmann::ordered_json out{{"environment", o.environment}, {"profile", o.profile}, {"mission", m.name},
-                               {"start", o.start},             {"phases", phases},     {"success_product", product},
-                               {"distance", distance},         {"events", m.events.size()}};
+    nlohmann::ordered_json out{{"environment", o.environment},
+                               {"profile", o.profile},
+                               {"mission", m.name},
+                               {"start", o.start},
+                               {"phases", phases},
+                               {"success_product", product},
+                               {"distance", distance},
+                               {"events", m.events.size()}};
     fmt::print("{}\n", out.dump(2));
     return 0;
   }

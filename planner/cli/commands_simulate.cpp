@@ -6,6 +6,7 @@
 #include <carepath/core/content_hash.hpp>
 #include <carepath/core/environment_io.hpp>
 #include <carepath/planner/campaign.hpp>
+#include <carepath/planner/comparison.hpp>
 #include <carepath/planner/table1.hpp>
 
 #include <fmt/core.h>
@@ -375,10 +376,11 @@ struct MergeOptions {
   bool json = false;
 };
 
-int run_merge(const MergeOptions& o) {
+/// Reads each input (a directory of carepath simulate --out, or its results.json); `sources` gets the files.
+std::vector<planner::CampaignResult> read_results(const std::vector<std::string>& inputs,
+                                                  std::vector<std::string>& sources) {
   std::vector<planner::CampaignResult> parts;
-  std::vector<std::string> sources;
-  for (const auto& input : o.inputs) {
+  for (const auto& input : inputs) {
     const fs::path file = fs::is_directory(input) ? fs::path(input) / "results.json" : fs::path(input);
     if (!fs::exists(file))
       throw std::invalid_argument(
@@ -386,6 +388,12 @@ int run_merge(const MergeOptions& o) {
     sources.push_back(file.string());
     parts.push_back(planner::campaign_from_json(core::read_file(file), file.string()));
   }
+  return parts;
+}
+
+int run_merge(const MergeOptions& o) {
+  std::vector<std::string> sources;
+  const std::vector<planner::CampaignResult> parts = read_results(o.inputs, sources);
   const planner::CampaignResult r = planner::merge_campaigns(parts, sources);
   if (!r.complete()) {
     std::vector<std::uint32_t> missing;
@@ -404,7 +412,51 @@ int run_merge(const MergeOptions& o) {
   return 0;
 }
 
+struct CompareOptions {
+  std::vector<std::string> inputs;
+  std::vector<std::string> labels;
+  std::string out;
+};
+
+int run_compare(const CompareOptions& o) {
+  std::vector<std::string> sources;
+  std::vector<planner::CampaignResult> results = read_results(o.inputs, sources);
+  if (!o.labels.empty() && o.labels.size() != results.size()) {
+    throw std::invalid_argument(fmt::format("--labels: {} labels for {} results", o.labels.size(), results.size()));
+  }
+  const std::vector<std::string> labels = o.labels.empty() ? planner::distinguishing_labels(results) : o.labels;
+  std::vector<planner::ComparedRun> runs;
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    if (!results[i].complete()) {
+      throw std::invalid_argument(fmt::format("{}: holds shards {} of {} only: merge the shards first", sources[i],
+                                              results[i].shards.size(), results[i].shard_count));
+    }
+    runs.push_back(planner::ComparedRun{labels[i], std::move(results[i])});
+  }
+  planner::check_comparable(runs);
+  const std::string markdown = planner::comparison_to_markdown(runs);
+  fmt::print("{}", markdown);
+  if (!o.out.empty()) {
+    fs::create_directories(o.out);
+    core::write_file_atomically(fs::path(o.out) / "comparison.md", markdown);
+    core::write_file_atomically(fs::path(o.out) / "comparison.csv", planner::comparison_to_csv(runs));
+    core::write_file_atomically(fs::path(o.out) / "comparison.svg", planner::comparison_to_svg(runs));
+    fmt::print("wrote {}/comparison.md, comparison.csv, comparison.svg\n", o.out);
+  }
+  return 0;
+}
+
 }  // namespace
+
+Command register_compare(CLI::App& app) {
+  auto o = std::make_shared<CompareOptions>();
+  auto* sub = app.add_subcommand("compare",
+                                 "Compare campaigns of one home and mission level by level (e.g. the hold strategies)");
+  sub->add_option("inputs", o->inputs, "Outputs of carepath simulate --out (directories or results.json)")->required();
+  sub->add_option("--labels", o->labels, "A label per input (default: the options that differ)")->delimiter(',');
+  sub->add_option("--out", o->out, "Write comparison.md, comparison.csv and comparison.svg here");
+  return {sub, [o] { return run_compare(*o); }};
+}
 
 Command register_simulate(CLI::App& app) {
   auto o = std::make_shared<SimulateOptions>();

@@ -133,6 +133,22 @@ add_test(NAME cli_merge_equals_single_run COMMAND ${CMAKE_COMMAND} -DCLI=${CLI} 
          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/merge_check -P ${CMAKE_CURRENT_SOURCE_DIR}/merge_check.cmake)
 add_test(NAME cli_merge_refuses_another_home COMMAND ${CMAKE_COMMAND} -DCLI=${CLI} -DENV=${EXAMPLES}/bungalow.json
          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/merge_mismatch -P ${CMAKE_CURRENT_SOURCE_DIR}/merge_mismatch.cmake)
+# Issue 21: strategies, comparisons, phased missions.
+add_test(NAME cli_compare_strategies COMMAND ${CMAKE_COMMAND} -DCLI=${CLI} -DENV=${EXAMPLES}/bungalow.json
+         -DOTHER_ENV=${EXAMPLES}/living_area.json -DWORK=${CMAKE_CURRENT_BINARY_DIR}/compare_check
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_check.cmake)
+add_test(NAME cli_mission_phases COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=mission;${EXAMPLES}/bungalow.json;--start;1;--mission;future_work_phases;--profile;york2022"
+         -DEXIT=0 "-DSTDOUT_REGEX=phase 0: 1 [0-9 ]+ 22  product.*the human does 1 while the robot waits at the start.*phase 1: 22 [0-9 ]+ 22  product.*2 task events"
+         -P ${EXPECT})
+add_test(NAME cli_simulate_phases COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=simulate;${EXAMPLES}/csi_cobot.json;--mission;future_work_phases;--episodes;100;--uncertainty;0,1;--quiet;--threads;2"
+         -DEXIT=0 "-DSTDOUT_REGEX=mission 'future_work_phases' \\(2 phases, 9 robot tasks, 2 human tasks, 2 events\\)"
+         -P ${EXPECT})
+add_test(NAME cli_mission_human_task_without_human COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=info;${CMAKE_CURRENT_SOURCE_DIR}/data/human_task_without_human.json" -DEXIT=1 -DONE_LINE_STDERR=ON
+         "-DSTDERR_REGEX=human_task_without_human.json: /missions/0/phases/0/human: human tasks in a mission with"
+         -P ${EXPECT})
 # Issue 20: no command prints the help and fails; an unknown one is named; short messages; PRISM text as --tra.
 add_test(NAME cli_no_command COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI} "-DARGS=" -DEXIT=2
          "-DSTDERR_REGEX=Usage: carepath.*Subcommands:" -P ${EXPECT})

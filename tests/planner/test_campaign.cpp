@@ -392,3 +392,43 @@ TEST(Campaign, PhasedMissionsWithStrategiesRoundTripAndMerge) {
 }
 }  // namespace
 }  // namespace carepath::planner
+
+#include <carepath/planner/comparison.hpp>
+
+namespace carepath::planner {
+namespace {
+TEST(Comparison, RunsOfOneHomeAndMissionCompareLevelByLevel) {
+  const auto env = test::example_environment();
+  CampaignOptions o = small(Profile::kPaper, 30);
+  std::vector<ComparedRun> runs;
+  std::vector<CampaignResult> results;
+  for (auto s : {HoldStrategy::kRedirect, HoldStrategy::kReplan}) {
+    o.executive.strategy = s;
+    results.push_back(run_campaign(env, mission_one(env), o));
+  }
+  const auto labels = distinguishing_labels(results);
+  EXPECT_EQ(labels, (std::vector<std::string>{"redirect", "replan"}));
+  for (std::size_t i = 0; i < results.size(); ++i) runs.push_back(ComparedRun{labels[i], results[i]});
+  check_comparable(runs);
+  const std::string csv = comparison_to_csv(runs);
+  EXPECT_EQ(static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')), 1 + 3 * 2);  // header + level x run
+  const std::string md = comparison_to_markdown(runs);
+  EXPECT_NE(md.find("| 0.5 | 95.92 |"), std::string::npos) << md;  // the paper's Table 1 beside the bungalow's rows
+  const std::string svg = comparison_to_svg(runs);
+  EXPECT_EQ(svg.rfind("<svg", 0), 0u);
+  EXPECT_NE(svg.find(">replan</text>"), std::string::npos);
+  // Another mission, or other episodes per level, cannot be compared level by level.
+  CampaignResult other = results[1];
+  other.mission.end = 21;
+  EXPECT_THROW(check_comparable({runs[0], ComparedRun{"other", other}}), std::invalid_argument);
+  other = results[1];
+  other.episodes = 31;
+  try {
+    check_comparable({runs[0], ComparedRun{"other", other}});
+    FAIL() << "accepted other episodes per level";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("other: episodes per level (31 against 30)"), std::string::npos) << e.what();
+  }
+}
+}  // namespace
+}  // namespace carepath::planner

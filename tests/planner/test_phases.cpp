@@ -230,10 +230,10 @@ TEST(HoldStrategy, ReplanThenRedirectAsksOnlyWhenNoReorderingHelps) {
   EXPECT_GE(r.replans, 1u);
   EXPECT_GE(r.redirects, 1u);
   EXPECT_TRUE(r.success());
-  const auto first_redirect = std::find_if(trace.begin(), trace.end(),
-                                           [](const TraceStep& t) { return t.action == RobotAction::kRedirect; });
-  const auto first_replan = std::find_if(trace.begin(), trace.end(),
-                                         [](const TraceStep& t) { return t.action == RobotAction::kReplan; });
+  const auto first_redirect =
+      std::find_if(trace.begin(), trace.end(), [](const TraceStep& t) { return t.action == RobotAction::kRedirect; });
+  const auto first_replan =
+      std::find_if(trace.begin(), trace.end(), [](const TraceStep& t) { return t.action == RobotAction::kReplan; });
   ASSERT_NE(first_redirect, trace.end());
   EXPECT_LT(first_replan, first_redirect);
   // When it asks, the robot has no other task left: 3 was done (waypoint index past it).
