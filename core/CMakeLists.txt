@@ -4,7 +4,8 @@ add_library(carepath_core
   src/content_hash.cpp
   src/environment_io.cpp
   src/error.cpp
-  src/heat_overlay.cpp)
+  src/heat_overlay.cpp
+  src/home_generator.cpp)
 add_library(carepath::core ALIAS carepath_core)
 set_target_properties(carepath_core PROPERTIES EXPORT_NAME core OUTPUT_NAME carepath_core POSITION_INDEPENDENT_CODE ON
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})

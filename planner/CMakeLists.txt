@@ -15,6 +15,7 @@ add_library(carepath_planner
   src/heat_map.cpp
   src/human.cpp
   src/mission.cpp
+  src/mission_generator.cpp
   src/path_finding.cpp
   src/planner.cpp
   src/prism_export.cpp
@@ -41,7 +42,7 @@ add_library(carepath_allocator_setup OBJECT cli/allocator_setup.cpp)
 target_link_libraries(carepath_allocator_setup PRIVATE $<BUILD_INTERFACE:carepath_warnings>)
 
 if(CAREPATH_BUILD_CLI)
-  add_executable(carepath_cli $<TARGET_OBJECTS:carepath_allocator_setup> cli/main.cpp cli/common.cpp cli/commands_info.cpp cli/commands_check.cpp cli/prism_runner.cpp cli/prism_cli.cpp cli/commands_prism.cpp cli/commands_test.cpp cli/commands_convert.cpp cli/commands_plan.cpp cli/commands_mission.cpp cli/commands_export.cpp cli/commands_render.cpp cli/commands_simulate.cpp)
+  add_executable(carepath_cli $<TARGET_OBJECTS:carepath_allocator_setup> cli/main.cpp cli/common.cpp cli/commands_info.cpp cli/commands_check.cpp cli/prism_runner.cpp cli/prism_cli.cpp cli/commands_prism.cpp cli/commands_test.cpp cli/commands_convert.cpp cli/commands_plan.cpp cli/commands_mission.cpp cli/commands_export.cpp cli/commands_render.cpp cli/commands_simulate.cpp cli/commands_generate.cpp)
   set_target_properties(carepath_cli PROPERTIES OUTPUT_NAME carepath)
   target_link_libraries(carepath_cli PRIVATE carepath::planner CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
                                              $<BUILD_INTERFACE:carepath_warnings>)

@@ -192,6 +192,18 @@ EnvironmentBuilder& EnvironmentBuilder::add_edge(NodeId from, NodeId to, double 
   return *this;
 }
 
+EnvironmentBuilder::EnvironmentBuilder(const Environment& base) : env_(base), node_seen_(base.node_count() + 1, true) {
+  node_seen_[0] = false;
+  for (const DirectedEdge& e : base.edges()) {
+    const NodeId lo = base.directed() ? e.from : std::min(e.from, e.to);
+    const NodeId hi = base.directed() ? e.to : std::max(e.from, e.to);
+    pairs_seen_.emplace(pair_key(lo, hi), true);
+  }
+  // build() indexes the edges again, from the edge list alone.
+  env_.dense_lookup_.clear();
+  env_.sparse_lookup_.clear();
+}
+
 EnvironmentBuilder& EnvironmentBuilder::add_safe_node(NodeId id) {
   require_node(id, "safe node");
   if (std::find(env_.safe_nodes_.begin(), env_.safe_nodes_.end(), id) != env_.safe_nodes_.end()) {

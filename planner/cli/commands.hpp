@@ -23,6 +23,8 @@ Command register_render(CLI::App& app);
 Command register_simulate(CLI::App& app);
 Command register_merge(CLI::App& app);
 Command register_compare(CLI::App& app);
+Command register_generate_home(CLI::App& app);
+Command register_generate_missions(CLI::App& app);
 Command register_prism(CLI::App& app);
 Command register_test(CLI::App& app);
 Command register_convert(CLI::App& app);

@@ -19,10 +19,13 @@ int main(int argc, char** argv) {
   app.require_subcommand(0, 1);
 
   const std::vector<carepath::cli::Command> commands{
-      carepath::cli::register_info(app),     carepath::cli::register_check(app),  carepath::cli::register_plan(app),
-      carepath::cli::register_mission(app),  carepath::cli::register_export(app), carepath::cli::register_render(app),
-      carepath::cli::register_simulate(app), carepath::cli::register_merge(app),  carepath::cli::register_compare(app),
-      carepath::cli::register_prism(app),    carepath::cli::register_test(app),   carepath::cli::register_convert(app),
+      carepath::cli::register_info(app),          carepath::cli::register_check(app),
+      carepath::cli::register_plan(app),          carepath::cli::register_mission(app),
+      carepath::cli::register_export(app),        carepath::cli::register_render(app),
+      carepath::cli::register_simulate(app),      carepath::cli::register_merge(app),
+      carepath::cli::register_compare(app),       carepath::cli::register_prism(app),
+      carepath::cli::register_test(app),          carepath::cli::register_convert(app),
+      carepath::cli::register_generate_home(app), carepath::cli::register_generate_missions(app),
   };
 
   auto command_names = [&app] {

@@ -19,8 +19,7 @@ double per_episode(std::uint64_t count, const LevelResult& l) {
 }
 
 std::pair<double, double> success_ci99(const LevelResult& l) {
-  const auto [low, high] =
-      wilson_interval(static_cast<double>(l.success), static_cast<double>(l.episodes), kZ99);
+  const auto [low, high] = wilson_interval(static_cast<double>(l.success), static_cast<double>(l.episodes), kZ99);
   return {100.0 * low, 100.0 * high};
 }
 
@@ -49,7 +48,8 @@ void check_comparable(const std::vector<ComparedRun>& runs) {
     };
     if (r.environment_hash != first.environment_hash) refuse("the environment's content (content_sha256)");
     if (mission_text(r.mission) != mission_text(first.mission)) refuse("the mission");
-    if (r.episodes != first.episodes) refuse(fmt::format("episodes per level ({} against {})", r.episodes, first.episodes));
+    if (r.episodes != first.episodes)
+      refuse(fmt::format("episodes per level ({} against {})", r.episodes, first.episodes));
     if (r.levels.size() != first.levels.size()) refuse("the number of levels");
     for (std::size_t l = 0; l < r.levels.size(); ++l) {
       if (r.levels[l].uncertainty != first.levels[l].uncertainty) refuse(fmt::format("level {}'s uncertainty", l));
@@ -65,9 +65,11 @@ std::vector<std::string> distinguishing_labels(const std::vector<CampaignResult>
   }
   // The option values (by their JSON names) that are not the same in every run.
   std::vector<nlohmann::ordered_json> options;
-  for (const auto& r : runs) options.push_back(nlohmann::ordered_json::parse(campaign_to_json(r))["configuration"]["options"]);
+  for (const auto& r : runs)
+    options.push_back(nlohmann::ordered_json::parse(campaign_to_json(r))["configuration"]["options"]);
   for (auto it = options[0].begin(); it != options[0].end(); ++it) {
-    const bool same = std::all_of(options.begin(), options.end(), [&](const auto& o) { return o[it.key()] == it.value(); });
+    const bool same =
+        std::all_of(options.begin(), options.end(), [&](const auto& o) { return o[it.key()] == it.value(); });
     if (same) continue;
     for (std::size_t i = 0; i < runs.size(); ++i) {
       const auto& v = options[i][it.key()];
@@ -93,10 +95,9 @@ std::string comparison_to_csv(const std::vector<ComparedRun>& runs) {
       const LevelResult& x = run.result.levels[l];
       const auto [low, high] = success_ci99(x);
       out += fmt::format("{},{},{},{:.4f},{:.4f},{:.4f},{},{},{},{},{:.4f},{:.6f},{:.4f},{:.6f},{:.6f},{:.6f}\n",
-                         x.uncertainty, run.label, x.episodes, x.success_percent(), low, high, x.catastrophic,
-                         x.stuck, x.wait_limit, x.step_limit, x.mean_steps(), per_episode(x.redirects, x),
-                         x.redirect_percent(), per_episode(x.replans, x), per_episode(x.holds, x),
-                         per_episode(x.waits, x));
+                         x.uncertainty, run.label, x.episodes, x.success_percent(), low, high, x.catastrophic, x.stuck,
+                         x.wait_limit, x.step_limit, x.mean_steps(), per_episode(x.redirects, x), x.redirect_percent(),
+                         per_episode(x.replans, x), per_episode(x.holds, x), per_episode(x.waits, x));
     }
   }
   return out;
@@ -129,8 +130,9 @@ std::string comparison_to_markdown(const std::vector<ComparedRun>& runs) {
     }
     out += "\n";
   }
-  out += "\nPer episode: mean steps · redirects (human disturbed) · replans · holds; failures: stuck + catastrophic"
-         " + waited out.\n\n| uncertainty |";
+  out +=
+      "\nPer episode: mean steps · redirects (human disturbed) · replans · holds; failures: stuck + catastrophic"
+      " + waited out.\n\n| uncertainty |";
   for (const auto& run : runs) out += fmt::format(" {} |", run.label);
   out += "\n| ---: |";
   for (std::size_t i = 0; i < runs.size(); ++i) out += " :--- |";
@@ -159,7 +161,8 @@ std::string comparison_to_svg(const std::vector<ComparedRun>& runs) {
   if (runs.empty()) return s + "</svg>\n";
   const CampaignResult& first = runs.front().result;
   s += fmt::format(
-      "<text x=\"{}\" y=\"20\" font-size=\"14\">{} — mission {}, {} episodes a level: hold strategies compared</text>\n",
+      "<text x=\"{}\" y=\"20\" font-size=\"14\">{} — mission {}, {} episodes a level: hold strategies "
+      "compared</text>\n",
       kLeft, first.environment, first.mission.name, first.episodes);
   // Left panel: success %, from a floor below every run's lowest 99% bound (rounded down to 10) to 100.
   double floor_pct = 100.0, top_rate = 0.0;
@@ -180,8 +183,8 @@ std::string comparison_to_svg(const std::vector<ComparedRun>& runs) {
     const double pct = floor_pct + (100.0 - floor_pct) * k / 5.0, rate = rate_top * k / 5.0;
     s += fmt::format("<line x1=\"{}\" y1=\"{:.1f}\" x2=\"{}\" y2=\"{:.1f}\" stroke=\"#ddd\"/>\n", kLeft, y_pct(pct),
                      kLeft + kPanel, y_pct(pct));
-    s += fmt::format("<text x=\"{}\" y=\"{:.1f}\" text-anchor=\"end\">{:.0f}%</text>\n", kLeft - 6, y_pct(pct) + 4,
-                     pct);
+    s +=
+        fmt::format("<text x=\"{}\" y=\"{:.1f}\" text-anchor=\"end\">{:.0f}%</text>\n", kLeft - 6, y_pct(pct) + 4, pct);
     s += fmt::format("<line x1=\"{}\" y1=\"{:.1f}\" x2=\"{}\" y2=\"{:.1f}\" stroke=\"#ddd\"/>\n", right_left,
                      y_rate(rate), right_left + kPanel, y_rate(rate));
     s += fmt::format("<text x=\"{}\" y=\"{:.1f}\" text-anchor=\"end\">{:.2f}</text>\n", right_left - 6,
@@ -192,8 +195,8 @@ std::string comparison_to_svg(const std::vector<ComparedRun>& runs) {
       s += fmt::format("<text x=\"{:.1f}\" y=\"{}\" text-anchor=\"middle\">{:.1f}</text>\n", x_of(left, tenth / 10.0),
                        kTop + plot_h + 18, tenth / 10.0);
     }
-    s += fmt::format("<text x=\"{:.1f}\" y=\"{}\" text-anchor=\"middle\">human uncertainty</text>\n",
-                     left + kPanel / 2, kTop + plot_h + 38);
+    s += fmt::format("<text x=\"{:.1f}\" y=\"{}\" text-anchor=\"middle\">human uncertainty</text>\n", left + kPanel / 2,
+                     kTop + plot_h + 38);
     s += fmt::format("<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"#888\"/>\n", left, kTop,
                      kPanel, plot_h);
   }
@@ -218,14 +221,16 @@ std::string comparison_to_svg(const std::vector<ComparedRun>& runs) {
                      colour);
     s += fmt::format("<polyline points=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"2\"/>\n", line, colour);
     s += fmt::format("<polyline points=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"2\"/>\n", redirects, colour);
-    s += fmt::format("<polyline points=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"2\" "
-                     "stroke-dasharray=\"6 4\"/>\n",
-                     replans, colour);
+    s += fmt::format(
+        "<polyline points=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"2\" "
+        "stroke-dasharray=\"6 4\"/>\n",
+        replans, colour);
     const double ly = kTop + 12 + 20.0 * static_cast<double>(i);
     const double lx = right_left + kPanel + 14;
-    s += fmt::format("<line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"{}\" stroke-width=\"3\"/>"
-                     "<text x=\"{:.1f}\" y=\"{:.1f}\">{}</text>\n",
-                     lx, ly, lx + 22, ly, colour, lx + 28, ly + 4, runs[i].label);
+    s += fmt::format(
+        "<line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"{}\" stroke-width=\"3\"/>"
+        "<text x=\"{:.1f}\" y=\"{:.1f}\">{}</text>\n",
+        lx, ly, lx + 22, ly, colour, lx + 28, ly + 4, runs[i].label);
   }
   s += "</svg>\n";
   return s;

@@ -60,6 +60,9 @@ void PathFinder::shortest_distance(core::NodeId from, core::NodeId to, Path& out
     std::pop_heap(heap_.begin(), heap_.end(), greater);
     const auto [d, u] = heap_.back();
     heap_.pop_back();
+    // The first pop of the goal carries its final label, and its chain of predecessors is final too: a later
+    // pop has a distance at least as large, and only a strictly smaller candidate replaces a predecessor.
+    if (u == to) break;
     for (const auto& e : env_->out_edges(u)) {
       const double candidate = d + e.distance;
       if (candidate < label_[e.to]) {

@@ -186,6 +186,9 @@ class Environment {
 /// Each method throws EnvironmentError (problem only; readers add file and field) on invalid input.
 class EnvironmentBuilder {
  public:
+  EnvironmentBuilder() = default;
+  /// Starts from a copy of `base`, to add nodes, edges, safe nodes or missions to it.
+  explicit EnvironmentBuilder(const Environment& base);
   EnvironmentBuilder& set_name(std::string name);
   EnvironmentBuilder& set_description(std::string description);
   EnvironmentBuilder& set_directed(bool directed);
