@@ -132,7 +132,8 @@ void BM_SimulatedStepHome(benchmark::State& state) {
     benchmark::DoNotOptimize(&r);
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(steps));
-  state.counters["steps/episode"] = static_cast<double>(steps) / static_cast<double>(std::max<std::uint64_t>(1, episode));
+  state.counters["steps/episode"] =
+      static_cast<double>(steps) / static_cast<double>(std::max<std::uint64_t>(1, episode));
   state.counters["seconds_per_step"] =
       benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.SetLabel(label(state.range(1), env));

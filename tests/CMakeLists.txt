@@ -14,6 +14,7 @@ carepath_add_test(test_core
   core/test_content_hash.cpp
   core/test_environment.cpp
   core/test_environment_io.cpp
+  core/test_home_generator.cpp
   core/test_heat_overlay.cpp
   core/test_mutated_environment.cpp)
 file(SHA256 ${PROJECT_SOURCE_DIR}/examples/environments/bungalow.json CAREPATH_BUNGALOW_SHA256)
@@ -46,6 +47,7 @@ carepath_add_test(test_planner
   planner/test_human.cpp
   planner/test_executive.cpp
   planner/test_phases.cpp
+  planner/test_mission_generator.cpp
   planner/test_campaign.cpp)
 
 add_subdirectory(cli)

@@ -84,7 +84,9 @@ Command register_generate_missions(CLI::App& app) {
   auto* sub = app.add_subcommand("generate-missions",
                                  "Add seeded random multi-phase missions (random_SEED_I) to a copy of a home's file");
   sub->add_option("environment", o->environment, "Environment JSON file")->required();
-  sub->add_option("--count", o->count, "Missions to add (default 1)")->check(whole_number())->check(CLI::Range(1u, 100000u));
+  sub->add_option("--count", o->count, "Missions to add (default 1)")
+      ->check(whole_number())
+      ->check(CLI::Range(1u, 100000u));
   sub->add_option("--seed", o->seed, "Seed (default 1)")->check(whole_number());
   sub->add_option("--tasks", o->mission.tasks, "Tasks drawn per mission, the last closing it (default 8)")
       ->check(whole_number())

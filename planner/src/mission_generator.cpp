@@ -15,8 +15,8 @@ core::Mission random_mission(const core::Environment& env, const RandomMissionOp
   const std::size_t n = env.node_count();
   if (o.tasks == 0) throw std::invalid_argument("a random mission needs at least one task");
   if (o.distinct && o.tasks + 1 > n) {
-    throw std::invalid_argument(fmt::format("{} distinct tasks and a start need {} nodes; the environment has {}",
-                                            o.tasks, o.tasks + 1, n));
+    throw std::invalid_argument(
+        fmt::format("{} distinct tasks and a start need {} nodes; the environment has {}", o.tasks, o.tasks + 1, n));
   }
   for (auto [name, rate] : {std::pair{"unordered_rate", o.unordered_rate}, std::pair{"human_rate", o.human_rate}}) {
     if (!(rate >= 0.0 && rate <= 1.0)) throw std::invalid_argument(fmt::format("{} {} is outside [0, 1]", name, rate));

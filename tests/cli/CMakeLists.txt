@@ -149,6 +149,16 @@ add_test(NAME cli_mission_human_task_without_human COMMAND ${CMAKE_COMMAND} -DCO
          "-DARGS=info;${CMAKE_CURRENT_SOURCE_DIR}/data/human_task_without_human.json" -DEXIT=1 -DONE_LINE_STDERR=ON
          "-DSTDERR_REGEX=human_task_without_human.json: /missions/0/phases/0/human: human tasks in a mission with"
          -P ${EXPECT})
+add_test(NAME cli_generate_home COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=generate-home;--layout;corridor-rooms;--nodes;1000;--seed;3;--out;${CMAKE_CURRENT_BINARY_DIR}/generated_1000.json"
+         -DEXIT=0 "-DSTDOUT_REGEX=generated_corridor-rooms_1000_s3 \\(1000 nodes" -P ${EXPECT})
+add_test(NAME cli_generate_missions COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=generate-missions;${EXAMPLES}/bungalow.json;--count;5;--seed;4;--human-rate;0.2;--out;${CMAKE_CURRENT_BINARY_DIR}/bungalow_random.json"
+         -DEXIT=0 "-DSTDOUT_REGEX=bungalow with 5 random missions \\(random_4_0 .. random_4_4\\)" -P ${EXPECT})
+add_test(NAME cli_generate_missions_too_many COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=generate-missions;${EXAMPLES}/living_area.json;--tasks;25;--out;${CMAKE_CURRENT_BINARY_DIR}/x.json"
+         -DEXIT=1 -DONE_LINE_STDERR=ON "-DSTDERR_REGEX=25 distinct tasks and a start need 26 nodes; the environment has 20"
+         -P ${EXPECT})
 # Issue 20: no command prints the help and fails; an unknown one is named; short messages; PRISM text as --tra.
 add_test(NAME cli_no_command COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI} "-DARGS=" -DEXIT=2
          "-DSTDERR_REGEX=Usage: carepath.*Subcommands:" -P ${EXPECT})

@@ -26,11 +26,11 @@ struct HomeOptions {
 };
 
 /// A connected home of exactly options.nodes nodes with positions (metres), distances drawn per move within ±50%
-/// of the spacing (1 m between cells, 3 m between corridor nodes, 1.5 m through a door), the paper's nine risk levels (L 0.999 .. VH 0.92, Pr = 1 - Ps, Pf = 0)
-/// drawn per move with the bungalow's frequencies (ML 16, MH 14, HL 11, HM 11, M 3, HH 3, VH 2 of 60), safe
-/// nodes (grid: the four corners and every 50th node; corridor: each room's far corner) and one mission
-/// "generated" of 7 distinct random tasks and a random end. Deterministic in (layout, nodes, seed). Throws
-/// std::invalid_argument for fewer than 4 nodes or more than kMaxNodeId.
+/// of the spacing (1 m between cells, 3 m between corridor nodes, 1.5 m through a door), the paper's nine risk levels
+/// (L 0.999 .. VH 0.92, Pr = 1 - Ps, Pf = 0) drawn per move with the bungalow's frequencies (ML 16, MH 14, HL 11, HM
+/// 11, M 3, HH 3, VH 2 of 60), safe nodes (grid: the four corners and every 50th node; corridor: each room's far
+/// corner) and one mission "generated" of 7 distinct random tasks and a random end. Deterministic in (layout, nodes,
+/// seed). Throws std::invalid_argument for fewer than 4 nodes or more than kMaxNodeId.
 [[nodiscard]] Environment generate_home(const HomeOptions& options);
 
 }  // namespace carepath::core
