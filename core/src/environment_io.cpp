@@ -448,6 +448,55 @@ json node_ref(const std::optional<NodeId>& id) {
 }
 }  // namespace
 
+namespace {
+
+json phases_json(const std::vector<MissionPhase>& phases) {
+  json out = json::array();
+  for (const auto& ph : phases) {
+    json phase{{"unordered", ph.unordered}, {"human", ph.human}, {"end", ph.end}};
+    phase["wait_at"] = ph.wait_at == WaitAt::kStart ? "start" : "end";
+    out.push_back(std::move(phase));
+  }
+  return out;
+}
+
+json events_json(const std::vector<TaskEvent>& events) {
+  json out = json::array();
+  for (const auto& ev : events) {
+    json event;
+    event[ev.trigger == TaskEvent::Trigger::kStep ? "at_step" : "at_phase"] = ev.at;
+    event[ev.change == TaskEvent::Change::kAdd      ? "add"
+          : ev.change == TaskEvent::Change::kCancel ? "cancel"
+                                                    : "prioritise"] = ev.task;
+    if (ev.phase) event["phase"] = *ev.phase;
+    out.push_back(std::move(event));
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string mission_phases_to_json(const std::vector<MissionPhase>& phases, const std::vector<TaskEvent>& events) {
+  return json{{"phases", phases_json(phases)}, {"events", events_json(events)}}.dump();
+}
+
+void mission_phases_from_json(std::string_view text, const std::string& source, std::vector<MissionPhase>& phases,
+                              std::vector<TaskEvent>& events) {
+  const Reader r(source);
+  json value;
+  try {
+    value = json::parse(text.begin(), text.end());
+  } catch (const json::exception& e) {
+    r.fail("", std::string("invalid JSON: ") + e.what());
+  }
+  r.object_at(value, "");
+  Mission mission;
+  read_phases_and_events(r, value, "", kMaxNodeId, mission);
+  if (mission.phases.empty()) r.fail("/phases", "missing: a mission of phases needs at least one");
+  phases = std::move(mission.phases);
+  events = std::move(mission.events);
+}
+
 std::string environment_to_json(const Environment& env) {
   json root = json::object();
   root["format"] = kEnvironmentFormat;
@@ -508,28 +557,9 @@ std::string environment_to_json(const Environment& env) {
       if (!m.phases.empty()) {
         mission.erase("unordered_tasks");
         mission.erase("end");
-        json phases = json::array();
-        for (const auto& ph : m.phases) {
-          json phase{{"unordered", ph.unordered}, {"human", ph.human}, {"end", ph.end}};
-          phase["wait_at"] = ph.wait_at == WaitAt::kStart ? "start" : "end";
-          phases.push_back(std::move(phase));
-        }
-        mission["phases"] = std::move(phases);
+        mission["phases"] = phases_json(m.phases);
       }
-      json events = json::array();
-      for (const auto& ev : m.events) {
-        json event;
-        if (ev.trigger == TaskEvent::Trigger::kStep)
-          event["at_step"] = ev.at;
-        else
-          event["at_phase"] = ev.at;
-        event[ev.change == TaskEvent::Change::kAdd      ? "add"
-              : ev.change == TaskEvent::Change::kCancel ? "cancel"
-                                                        : "prioritise"] = ev.task;
-        if (ev.phase) event["phase"] = *ev.phase;
-        events.push_back(std::move(event));
-      }
-      if (!events.empty()) mission["events"] = std::move(events);
+      if (!m.events.empty()) mission["events"] = events_json(m.events);
     }
     missions.push_back(std::move(mission));
   }

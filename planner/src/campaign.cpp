@@ -1,5 +1,6 @@
 // run_campaign (threads over chunks of episodes), merge_campaigns, and the JSON / CSV / SVG forms of a result.
 #include <carepath/core/content_hash.hpp>
+#include <carepath/core/environment_io.hpp>
 #include <carepath/planner/campaign.hpp>
 #include <carepath/planner/table1.hpp>
 #include <carepath/version.hpp>
@@ -324,35 +325,12 @@ Json options_to_json(const ExecutiveOptions& o) {
               {"probability_search", probability_search_name(o.rules.probability_search)}};
 }
 
-Json phases_to_json(const std::vector<core::MissionPhase>& phases) {
-  Json out = Json::array();
-  for (const auto& p : phases) {
-    out.push_back(Json{{"unordered", p.unordered},
-                       {"human", p.human},
-                       {"end", p.end},
-                       {"wait_at", p.wait_at == core::WaitAt::kStart ? "start" : "end"}});
-  }
-  return out;
-}
-
-Json events_to_json(const std::vector<core::TaskEvent>& events) {
-  Json out = Json::array();
-  for (const auto& e : events) {
-    Json j;
-    j[e.trigger == core::TaskEvent::Trigger::kStep ? "at_step" : "at_phase"] = e.at;
-    j[e.change == core::TaskEvent::Change::kAdd      ? "add"
-      : e.change == core::TaskEvent::Change::kCancel ? "cancel"
-                                                     : "prioritise"] = e.task;
-    if (e.phase) j["phase"] = *e.phase;
-    out.push_back(std::move(j));
-  }
-  return out;
-}
-
 /// One phase without events keeps the form of earlier results ({name, tasks, end}) so they still merge.
 Json mission_to_json(const MissionSpec& m) {
   if (m.single_phase()) return Json{{"name", m.name}, {"tasks", m.tasks}, {"end", m.end}};
-  return Json{{"name", m.name}, {"phases", phases_to_json(m.all_phases())}, {"events", events_to_json(m.events)}};
+  Json j = Json::parse(core::mission_phases_to_json(m.all_phases(), m.events));
+  j["name"] = m.name;
+  return j;
 }
 
 Json configuration_to_json(const CampaignResult& r) {
@@ -584,35 +562,12 @@ CampaignResult campaign_from_json(std::string_view text, std::string_view source
   const Json& m = in.field(c, "configuration", "mission");
   r.mission.name = in.get<std::string>(m, "configuration.mission", "name");
   if (m.is_object() && m.contains("phases")) {
-    const Json& phases = in.field(m, "configuration.mission", "phases");
-    if (!phases.is_array() || phases.empty()) in.fail("configuration.mission.phases", "not a non-empty list");
-    for (std::size_t i = 0; i < phases.size(); ++i) {
-      const std::string at = fmt::format("configuration.mission.phases[{}]", i);
-      core::MissionPhase p;
-      for (auto t : in.counts(phases[i], at, "unordered")) p.unordered.push_back(static_cast<core::NodeId>(t));
-      for (auto t : in.counts(phases[i], at, "human")) p.human.push_back(static_cast<core::NodeId>(t));
-      p.end = in.get<core::NodeId>(phases[i], at, "end");
-      const std::string wait = in.get<std::string>(phases[i], at, "wait_at");
-      if (wait != "start" && wait != "end") in.fail(at + ".wait_at", "not start or end");
-      p.wait_at = wait == "start" ? core::WaitAt::kStart : core::WaitAt::kEnd;
-      r.mission.phases.push_back(std::move(p));
-    }
-    const Json& events = in.field(m, "configuration.mission", "events");
-    if (!events.is_array()) in.fail("configuration.mission.events", "not a list");
-    for (std::size_t i = 0; i < events.size(); ++i) {
-      const std::string at = fmt::format("configuration.mission.events[{}]", i);
-      const Json& e = events[i];
-      core::TaskEvent ev;
-      const bool by_step = e.is_object() && e.contains("at_step");
-      ev.trigger = by_step ? core::TaskEvent::Trigger::kStep : core::TaskEvent::Trigger::kPhaseStart;
-      ev.at = in.get<std::uint32_t>(e, at, by_step ? "at_step" : "at_phase");
-      const char* change = e.contains("add") ? "add" : e.contains("cancel") ? "cancel" : "prioritise";
-      ev.change = e.contains("add")      ? core::TaskEvent::Change::kAdd
-                  : e.contains("cancel") ? core::TaskEvent::Change::kCancel
-                                         : core::TaskEvent::Change::kPrioritise;
-      ev.task = in.get<core::NodeId>(e, at, change);
-      if (e.contains("phase")) ev.phase = in.get<std::uint32_t>(e, at, "phase");
-      r.mission.events.push_back(ev);
+    Json phases_and_events{{"phases", m["phases"]}, {"events", m.contains("events") ? m["events"] : Json::array()}};
+    try {
+      core::mission_phases_from_json(phases_and_events.dump(), std::string(source) + ": configuration.mission",
+                                     r.mission.phases, r.mission.events);
+    } catch (const core::EnvironmentError& e) {
+      throw std::invalid_argument(e.what());
     }
   } else {
     for (auto t : in.counts(m, "configuration.mission", "tasks"))

@@ -377,6 +377,19 @@ TEST(Campaign, PhasedMissionsWithStrategiesRoundTripAndMerge) {
   EXPECT_EQ(back.mission.events, m.events);
   EXPECT_EQ(back.executive.strategy, HoldStrategy::kReplanThenRedirect);
   EXPECT_FALSE(reproduces_table1(back));
+  // The phases are read by the environment reader's own code, so a bad one is named as in an environment file.
+  std::string bad = campaign_to_json(r);
+  const auto at = bad.find("\"at_step\": 5");
+  ASSERT_NE(at, std::string::npos) << bad;
+  bad.replace(at, std::string("\"at_step\": 5").size(), "\"at_step\": -5");
+  try {
+    (void)campaign_from_json(bad, "r.json");
+    FAIL() << "accepted an event before step 0";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("r.json: configuration.mission: /events/0/at_step: step -5 is before step 0"),
+              std::string::npos)
+        << e.what();
+  }
   std::uint64_t phases_seen = 0;
   for (const auto& l : r.levels) {
     EXPECT_EQ(l.success + l.catastrophic + l.stuck + l.returns + l.step_limit + l.wait_limit, l.episodes);

@@ -33,6 +33,14 @@ struct LoadedEnvironment {
 void write_environment(std::ostream& out, const Environment& environment);
 [[nodiscard]] std::string environment_to_json(const Environment& environment);
 
+/// A mission's phases and events as carepath-mission/1 JSON text (`{"phases": [...], "events": [...]}`), for
+/// formats that embed a mission (campaign results), and back; the reader is the environment reader's own, so
+/// its errors name `source` and the JSON pointer (node ids are checked against kMaxNodeId only).
+[[nodiscard]] std::string mission_phases_to_json(const std::vector<MissionPhase>& phases,
+                                                 const std::vector<TaskEvent>& events);
+void mission_phases_from_json(std::string_view text, const std::string& source, std::vector<MissionPhase>& phases,
+                              std::vector<TaskEvent>& events);
+
 /// Writes the file atomically (a temporary beside it, then rename). Throws EnvironmentError on failure.
 void save_environment(const std::filesystem::path& path, const Environment& environment);
 
