@@ -6,6 +6,7 @@
 
 #include <carepath/planner/executive.hpp>
 #include <carepath/planner/heat_map.hpp>
+#include <carepath/planner/mission.hpp>
 #include <carepath/planner/planner.hpp>
 
 #include <gtest/gtest.h>
@@ -37,6 +38,31 @@ TEST(Allocation, ReplayedEpisodesAllocateNothing) {
     EXPECT_EQ(first, second);  // the same episodes
     EXPECT_GT(second, 60u * 10u);
   }
+}
+
+// Issue 21: a multi-phase mission with human tasks and waits (no task events, the paper's redirects) allocates
+// nothing after warm-up either; events and re-planning re-order through the mission planner, which allocates.
+TEST(Allocation, PhasedEpisodesWithoutEventsAllocateNothing) {
+  const auto env = test::example_environment();
+  planner::MissionSpec mission;
+  mission.phases = {core::MissionPhase{{3, 6, 9}, {20}, 12, core::WaitAt::kStart},
+                    core::MissionPhase{{16, 24}, {13}, 22, core::WaitAt::kEnd}};
+  planner::Executive executive(env, mission, planner::executive_options(planner::Profile::kPaper));
+  auto pass = [&] {
+    std::uint64_t waits = 0;
+    for (std::uint64_t e = 0; e < 60; ++e) {
+      planner::PhiloxStream stream(4, 0.5, e);
+      waits += executive.run(0.5, stream).waits;
+    }
+    return waits;
+  };
+  const std::uint64_t first = pass();
+  (void)pass();
+  const std::size_t before = test::allocations();
+  const std::uint64_t second = pass();
+  EXPECT_EQ(test::allocations() - before, 0u);
+  EXPECT_EQ(first, second);
+  EXPECT_GT(second, 0u);  // the episodes did wait for the human
 }
 
 TEST(Allocation, PlannerAndValidatorAllocateNothingAfterWarmUp) {
