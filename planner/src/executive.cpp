@@ -161,6 +161,7 @@ Executive::Executive(const core::Environment& environment, const MissionSpec& mi
     throw std::invalid_argument("the move threshold must be in [0, 1]");
   }
   if (options_.hold_limit == 0) throw std::invalid_argument("the hold limit must be at least 1");
+  if (options_.wait_limit == 0) throw std::invalid_argument("the wait limit must be at least 1");
   candidates_.reserve(env_->node_count());
   later_plans_.resize(phases_.size());
   phase_tasks_.resize(phases_.size());

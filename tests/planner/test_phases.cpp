@@ -253,6 +253,9 @@ TEST(Phases, AnEventNamingAMissingPhaseIsRefused) {
   e.phase = 3;
   EXPECT_THROW(Executive(env, phased({{{}, {}, 4, WaitAt::kStart}}, {e})), std::invalid_argument);
   EXPECT_THROW(Executive(env, phased({{{9}, {}, 4, WaitAt::kStart}})), std::invalid_argument);
+  ExecutiveOptions no_waiting = executive_options(Profile::kPaper);
+  no_waiting.wait_limit = 0;
+  EXPECT_THROW(Executive(env, phased({{{2}, {3}, 4, WaitAt::kStart}}), no_waiting), std::invalid_argument);
 }
 
 }  // namespace

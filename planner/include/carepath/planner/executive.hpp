@@ -144,12 +144,13 @@ struct TraceStep {
 
 /// Runs episodes of one mission on one environment. One per thread: it owns the planner, the path finders,
 /// the human model, the heat overlay and a per-start cache of mission plans; after the first episode from
-/// each start node a step allocates nothing (the trace, when asked for, grows).
+/// each start node a step allocates nothing (the trace, when asked for, grows) — except a step that applies a
+/// task event or re-plans around the human, which re-orders through the mission planner.
 class Executive {
  public:
   /// `tasks` are the unordered task nodes, `end` the final node (framework-spec §6: one phase, start fixed).
   /// Throws std::invalid_argument for a task or end that is not a node, more than MissionPlanner::kMaxTasks
-  /// tasks, a threshold outside [0, 1] or a hold limit of 0.
+  /// tasks, a threshold outside [0, 1], or a hold or wait limit of 0.
   Executive(const core::Environment& environment, std::vector<core::NodeId> tasks, core::NodeId end,
             ExecutiveOptions options = {});
   /// A mission of phases (each: unordered robot tasks, human tasks done in the listed order, the end that
