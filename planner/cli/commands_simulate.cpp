@@ -7,6 +7,7 @@
 #include <carepath/core/environment_io.hpp>
 #include <carepath/planner/campaign.hpp>
 #include <carepath/planner/comparison.hpp>
+#include <carepath/planner/mission_generator.hpp>
 #include <carepath/planner/table1.hpp>
 
 #include <fmt/core.h>
@@ -127,6 +128,7 @@ void print_table(const planner::CampaignResult& r) {
   const auto& o = r.executive;
   const bool table1 = planner::reproduces_table1(r);
   std::string shape = fmt::format("{} tasks, end {}", r.mission.tasks.size(), r.mission.end);
+  if (r.mission.single_phase() && r.mission.end == 0) shape = "pooled: episodes per level per mission";
   if (!r.mission.single_phase()) {
     const auto phases = r.mission.all_phases();
     std::size_t tasks = 0, human = 0;
@@ -146,7 +148,7 @@ void print_table(const planner::CampaignResult& r) {
         "(not compared with the paper's Table 1: only profile york2022 with validation off, on the bungalow with "
         "Table 1's mission code_mission_one, reproduces it)\n");
   }
-  const bool extra = o.strategy != planner::HoldStrategy::kRedirect || !r.mission.single_phase();
+  const bool extra = o.strategy != planner::HoldStrategy::kRedirect || !r.mission.single_phase() || r.mission.end == 0;
   fmt::print("{:>5} {:>8} {:>7} {:>6} {:>11} {:>9} {:>8} {:>4} {:>6} {:>11}{}{}\n", "unc.", "success%", "success",
              "failed", "catas+stuck", "redirect", "redir%", "max", "steps", "validations",
              extra ? fmt::format(" {:>8} {:>8} {:>6}", "replans", "waits", "events") : std::string(),
@@ -306,6 +308,9 @@ struct SimulateOptions {
   std::optional<std::uint32_t> hold_limit;
   std::string redirect_targets;
   std::string strategy;
+  std::uint32_t random_missions = 0;
+  std::uint64_t mission_seed = 1;
+  planner::RandomMissionOptions random;
   std::vector<std::string> settings;
   bool quiet = false;
 };
@@ -331,6 +336,28 @@ int run_simulate(const SimulateOptions& o) {
     const auto eq = setting.find('=');
     if (eq == std::string::npos) throw std::invalid_argument(fmt::format("--set '{}': expected NAME=VALUE", setting));
     c.executive = planner::with_option(c.executive, setting.substr(0, eq), setting.substr(eq + 1));
+  }
+  if (o.random_missions > 0) {
+    if (!o.mission.empty()) throw std::invalid_argument("--random-missions and --mission: give one of them");
+    if (o.trace) {
+      throw std::invalid_argument(
+          "--trace with --random-missions: write the missions with carepath generate-missions and trace one");
+    }
+    if (o.episodes == 0) throw std::invalid_argument("--episodes must be at least 1");
+    ProgressBar bar(!o.quiet && isatty(fileno(stderr)) != 0);
+    c.progress = [&bar](std::uint64_t done, std::uint64_t total) { bar(done, total); };
+    planner::CampaignResult r =
+        planner::run_random_mission_campaign(env, o.random, o.mission_seed, o.random_missions, c);
+    r.environment_file = o.environment;
+    r.environment_file_sha256 = core::sha256_hex(core::read_file(o.environment));
+    if (!o.out.empty()) write_outputs(r, o.out);
+    if (o.json) {
+      fmt::print("{}", planner::campaign_to_json(r));
+    } else {
+      print_table(r);
+      if (!o.out.empty()) fmt::print("wrote {}/results.json, results.csv, success.svg\n", o.out);
+    }
+    return 0;
   }
   const planner::MissionSpec mission = choose_mission(env, o.environment, o.mission, profile);
 
@@ -498,6 +525,19 @@ Command register_simulate(CLI::App& app) {
                   "When the human's heat holds the robot: redirect (the paper: ask the human to move) | replan "
                   "(re-order the remaining tasks instead) | replan-then-redirect (ask only when no re-ordering helps)")
       ->check(CLI::IsMember({"redirect", "replan", "replan-then-redirect"}));
+  sub->add_option("--random-missions", o->random_missions,
+                  "Pool a campaign over K random multi-phase missions (carepath generate-missions' rule) instead of "
+                  "one mission")
+      ->check(whole_number())
+      ->check(CLI::Range(1u, 100000u));
+  sub->add_option("--mission-seed", o->mission_seed, "Seed of the random missions (default 1)")->check(whole_number());
+  sub->add_option("--mission-tasks", o->random.tasks, "Tasks drawn per random mission (default 8)")
+      ->check(whole_number())
+      ->check(CLI::Range(1u, 1000u));
+  sub->add_option("--mission-human-rate", o->random.human_rate,
+                  "Probability that a random mission's task is the human's (default 0)")
+      ->check(finite_number())
+      ->check(CLI::Range(0.0, 1.0));
   sub->add_option("--set", o->settings,
                   "Set any behaviour option by its JSON name, e.g. plan_before_human_moves=true "
                   "(repeatable; applied last)");

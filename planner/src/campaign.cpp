@@ -289,6 +289,41 @@ CampaignResult run_campaign(const core::Environment& env, const MissionSpec& mis
   return r;
 }
 
+CampaignResult run_random_mission_campaign(const core::Environment& env, const RandomMissionOptions& missions,
+                                           std::uint64_t mission_seed, std::uint32_t count, const CampaignOptions& o) {
+  if (count == 0) throw std::invalid_argument("a campaign over random missions needs at least one mission");
+  std::vector<MissionSpec> specs;
+  specs.reserve(count);
+  for (std::uint32_t i = 0; i < count; ++i)
+    specs.push_back(mission_spec(random_mission(env, missions, mission_seed, i)));
+  const auto start = std::chrono::steady_clock::now();
+  CampaignResult pooled;
+  for (std::uint32_t i = 0; i < count; ++i) {
+    CampaignOptions one = o;
+    one.seed = o.seed + i;
+    if (o.progress) {
+      one.progress = [&, i](std::uint64_t done, std::uint64_t total) {
+        o.progress(static_cast<std::uint64_t>(i) * total + done, static_cast<std::uint64_t>(count) * total);
+      };
+    }
+    CampaignResult r = run_campaign(env, specs[i], one);
+    if (i == 0) {
+      pooled = std::move(r);
+      continue;
+    }
+    for (std::size_t l = 0; l < pooled.levels.size(); ++l) pooled.levels[l].add(r.levels[l]);
+  }
+  pooled.seed = o.seed;
+  pooled.mission = MissionSpec{};
+  pooled.mission.name = fmt::format(
+      "random missions {}..{} (random_mission seed {}: tasks {}, unordered_rate {}, max_unordered {}, human_rate "
+      "{}, max_human {}, {}; campaign seed {} + i)",
+      0, count - 1, mission_seed, missions.tasks, missions.unordered_rate, missions.max_unordered, missions.human_rate,
+      missions.max_human, missions.distinct ? "distinct" : "with replacement", o.seed);
+  pooled.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return pooled;
+}
+
 // ---------------------------------------------------------------------------------------------- JSON
 
 namespace {

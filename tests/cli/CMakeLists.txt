@@ -159,6 +159,13 @@ add_test(NAME cli_generate_missions_too_many COMMAND ${CMAKE_COMMAND} -DCOMMAND=
          "-DARGS=generate-missions;${EXAMPLES}/living_area.json;--tasks;25;--out;${CMAKE_CURRENT_BINARY_DIR}/x.json"
          -DEXIT=1 -DONE_LINE_STDERR=ON "-DSTDERR_REGEX=25 distinct tasks and a start need 26 nodes; the environment has 20"
          -P ${EXPECT})
+add_test(NAME cli_simulate_random_missions COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=simulate;${EXAMPLES}/living_area.json;--random-missions;3;--mission-tasks;5;--mission-human-rate;0.3;--episodes;50;--uncertainty;0,1;--quiet;--threads;2"
+         -DEXIT=0 "-DSTDOUT_REGEX=random missions 0..2 \\(random_mission seed 1: tasks 5.*pooled.*replans"
+         -P ${EXPECT})
+add_test(NAME cli_simulate_random_missions_and_mission COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=simulate;${EXAMPLES}/living_area.json;--random-missions;3;--mission;future_work_phases;--episodes;5"
+         -DEXIT=1 -DONE_LINE_STDERR=ON "-DSTDERR_REGEX=--random-missions and --mission: give one of them" -P ${EXPECT})
 # Issue 20: no command prints the help and fails; an unknown one is named; short messages; PRISM text as --tra.
 add_test(NAME cli_no_command COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI} "-DARGS=" -DEXIT=2
          "-DSTDERR_REGEX=Usage: carepath.*Subcommands:" -P ${EXPECT})

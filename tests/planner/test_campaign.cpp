@@ -445,3 +445,37 @@ TEST(Comparison, RunsOfOneHomeAndMissionCompareLevelByLevel) {
 }
 }  // namespace
 }  // namespace carepath::planner
+
+namespace carepath::planner {
+namespace {
+// A campaign over random missions is the sum of each mission's campaign (mission i with campaign seed + i).
+TEST(Campaign, RandomMissionCampaignsPoolTheMissionsCampaigns) {
+  const auto env = test::example_environment();
+  RandomMissionOptions m;
+  m.tasks = 6;
+  m.human_rate = 0.3;
+  CampaignOptions o = small(Profile::kPaper, 25);
+  const CampaignResult pooled = run_random_mission_campaign(env, m, 5, 3, o);
+  std::vector<LevelResult> sum(o.uncertainties.size());
+  for (std::uint32_t i = 0; i < 3; ++i) {
+    CampaignOptions one = o;
+    one.seed = o.seed + i;
+    const auto r = run_campaign(env, mission_spec(random_mission(env, m, 5, i)), one);
+    for (std::size_t l = 0; l < sum.size(); ++l) sum[l].add(r.levels[l]);
+  }
+  ASSERT_EQ(pooled.levels.size(), sum.size());
+  for (std::size_t l = 0; l < sum.size(); ++l) {
+    EXPECT_EQ(pooled.levels[l].episodes, 75u);
+    EXPECT_EQ(pooled.levels[l].success, sum[l].success);
+    EXPECT_EQ(pooled.levels[l].steps, sum[l].steps);
+    EXPECT_EQ(pooled.levels[l].waits, sum[l].waits);
+    EXPECT_EQ(pooled.levels[l].redirects, sum[l].redirects);
+  }
+  EXPECT_NE(pooled.mission.name.find("random_mission seed 5: tasks 6"), std::string::npos) << pooled.mission.name;
+  const auto back = campaign_from_json(campaign_to_json(pooled), "pooled.json");
+  expect_same_counts(pooled, back);
+  EXPECT_EQ(back.mission.name, pooled.mission.name);
+  EXPECT_THROW((void)run_random_mission_campaign(env, m, 5, 0, o), std::invalid_argument);
+}
+}  // namespace
+}  // namespace carepath::planner

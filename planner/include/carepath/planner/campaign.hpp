@@ -6,6 +6,7 @@
 #include <carepath/core/environment.hpp>
 #include <carepath/planner/executive.hpp>
 #include <carepath/planner/mission.hpp>
+#include <carepath/planner/mission_generator.hpp>
 
 #include <cstdint>
 #include <functional>
@@ -98,6 +99,17 @@ struct CampaignResult {
 /// outside [0, 1], a bad shard, unknown mission nodes).
 [[nodiscard]] CampaignResult run_campaign(const core::Environment& environment, const MissionSpec& mission,
                                           const CampaignOptions& options);
+
+/// A campaign over `count` random missions (planner::random_mission(environment, missions, mission_seed, i) for
+/// i = 0..count-1): each mission runs options.episodes episodes per level with the campaign seed options.seed + i,
+/// and the levels' counts are pooled (summed, maxima taken), so a level's success rate is over missions and
+/// episodes alike. The result's mission is named after the generator and its options (merge and compare treat two
+/// such results as one campaign only when every generator option is the same); `episodes` is per mission.
+/// Throws std::invalid_argument as run_campaign and random_mission do, or for count 0.
+[[nodiscard]] CampaignResult run_random_mission_campaign(const core::Environment& environment,
+                                                         const RandomMissionOptions& missions,
+                                                         std::uint64_t mission_seed, std::uint32_t count,
+                                                         const CampaignOptions& options);
 
 /// Episode `episode` of level `uncertainty` exactly as the campaign with `seed` runs it, with its trace.
 EpisodeResult replay_episode(const core::Environment& environment, const MissionSpec& mission,
