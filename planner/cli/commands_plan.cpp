@@ -73,10 +73,13 @@ Action action_of(const core::Environment& env, const core::HeatOverlay* map, con
   if (from == to) return {false, "already at the goal", std::nullopt};
   const planner::Candidate& c = plan.chosen();
   if (!c.path.found) return {true, "no safe path: hold (no path avoids the blocked moves)", std::nullopt};
-  if (c.validation.success_probability <= 0.0) {
-    return {true, "no safe path: hold (the selected path's validated P(success) is 0)", std::nullopt};
-  }
   const core::NodeId next = c.path.nodes[1];
+  // The executive's rule looks at the first move only: a path validated to 0 (a later move blocked) is still
+  // started when its first move clears the threshold, and re-planned at the next step.
+  const std::string doomed = c.validation.success_probability <= 0.0
+                                 ? "; the selected path's validated P(success) is 0 (a later move is blocked; the "
+                                   "executive re-plans at every step)"
+                                 : "";
   const double success = core::outcome_of(env, map, env.find_edge(from, next)).success;
   if (success < threshold) {
     return {true,
@@ -84,7 +87,7 @@ Action action_of(const core::Environment& env, const core::HeatOverlay* map, con
                         success, threshold),
             next};
   }
-  return {false, fmt::format("move {} -> {} (Ps {:.6g})", from, next, success), next};
+  return {false, fmt::format("move {} -> {} (Ps {:.6g}){}", from, next, success, doomed), next};
 }
 
 int run_plan(const PlanOptions& o) {

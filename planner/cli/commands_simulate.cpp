@@ -209,10 +209,18 @@ std::string trace_to_csv(const std::vector<planner::TraceStep>& trace) {
 }
 
 void narrate(const planner::EpisodeResult& e, const std::vector<planner::TraceStep>& trace,
-             const std::vector<core::NodeId>& plan, double uncertainty, std::uint64_t episode, bool validated) {
-  fmt::print("episode {} at uncertainty {}: robot starts at {}, human at {}; plan {}\n", episode, uncertainty,
-             e.robot_start, e.human_start, fmt::join(plan, " "));
+             const std::vector<core::NodeId>& plan, std::size_t phases, double uncertainty, std::uint64_t episode,
+             bool validated) {
+  fmt::print("episode {} at uncertainty {}: robot starts at {}, human at {}; plan {}{}\n", episode, uncertainty,
+             e.robot_start, e.human_start, fmt::join(plan, " "),
+             phases > 1 ? fmt::format(" (phase 0 of {}; each later phase is planned where the last ended)", phases)
+                        : std::string());
+  std::uint32_t phase = 0;
   for (const auto& t : trace) {
+    if (t.phase != phase) {
+      phase = t.phase;
+      fmt::print("  -- phase {} begins\n", phase);
+    }
     std::string robot;
     const std::string triple = fmt::format("(S {:.4g}, R {:.4g}, F {:.4g})", t.move.success, t.move.retry, t.move.fail);
     switch (t.action) {
@@ -245,15 +253,17 @@ void narrate(const planner::EpisodeResult& e, const std::vector<planner::TraceSt
                             t.consecutive_holds);
         break;
       case planner::RobotAction::kWait:
-        robot = fmt::format("robot waits at {} for the human's task {} (phase {})", t.robot_from,
-                            t.human_task ? *t.human_task : 0, t.phase);
+        robot = t.human_task ? fmt::format("robot waits at {} for the human's task {} (phase {})", t.robot_from,
+                                           *t.human_task, t.phase)
+                             : fmt::format("robot waits at {} while the human finishes its tasks (phase {})",
+                                           t.robot_from, t.phase);
         break;
     }
     const std::string human =
         t.human_from == t.human_to
             ? fmt::format("human stays at {} ({})", t.human_from, planner::human_move_name(t.human_move))
             : fmt::format("human {} -> {} ({})", t.human_from, t.human_to, planner::human_move_name(t.human_move));
-    if (validated && t.robot_from != t.robot_target) {
+    if (validated && t.robot_from != t.robot_target && t.action != planner::RobotAction::kWait) {
       robot += fmt::format(" [{} path to {}, Pmax {:.4f}]", planner::selection_name(t.selected), t.robot_target,
                            t.path_success);
     }
@@ -370,7 +380,10 @@ int run_simulate(const SimulateOptions& o) {
     for (double u : c.uncertainties) {
       std::vector<planner::TraceStep> trace;
       const auto e = planner::replay_episode(env, mission, c.executive, c.seed, u, *o.trace, &trace);
-      if (!o.json) narrate(e, trace, executive.mission_plan(e.robot_start).order, u, *o.trace, c.executive.validate);
+      if (!o.json) {
+        narrate(e, trace, executive.mission_plan(e.robot_start).order, executive.phase_count(), u, *o.trace,
+                c.executive.validate);
+      }
       if (!o.out.empty()) {
         fs::create_directories(o.out);
         core::write_file_atomically(fs::path(o.out) / fmt::format("trace_u{}_e{}.csv", u, *o.trace),

@@ -39,7 +39,12 @@ add_test(NAME cli_plan_unknown_node COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
 # Issue 20: the executive's answer when no candidate is safe, and refused non-walks.
 add_test(NAME cli_plan_no_safe_path COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
          "-DARGS=plan;${EXAMPLES}/bungalow.json;--from;25;--to;17;--human;25"
-         -DEXIT=0 "-DSTDOUT_REGEX=action       no safe path: hold" -P ${EXPECT})
+         -DEXIT=0 "-DSTDOUT_REGEX=action       hold: the first move 25 -> 10 has Ps 0, below the executive's threshold 0.9\n" -P ${EXPECT})
+# Issue 21's re-read: the action follows the executive's first-move rule, also when the path validates to 0.
+add_test(NAME cli_plan_action_follows_the_first_move COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=plan;${EXAMPLES}/bungalow.json;--from;25;--to;17;--human;17"
+         -DEXIT=0 "-DSTDOUT_REGEX=action       move 25 -> 10 \\(Ps 0.97\\); the selected path's validated P.success. is 0"
+         -P ${EXPECT})
 add_test(NAME cli_plan_product_on_validated_map COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
          "-DARGS=plan;${EXAMPLES}/bungalow.json;--from;25;--to;17;--human;15;--human-to;6"
          -DEXIT=0 "-DSTDOUT_REGEX=distance     25 10 11 14 17  length 3.100  prod Ps 0.000000  validated P.success. 0.0000000000"
@@ -166,6 +171,10 @@ add_test(NAME cli_simulate_random_missions COMMAND ${CMAKE_COMMAND} -DCOMMAND=${
 add_test(NAME cli_simulate_random_missions_and_mission COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
          "-DARGS=simulate;${EXAMPLES}/living_area.json;--random-missions;3;--mission;future_work_phases;--episodes;5"
          -DEXIT=1 -DONE_LINE_STDERR=ON "-DSTDERR_REGEX=--random-missions and --mission: give one of them" -P ${EXPECT})
+add_test(NAME cli_simulate_trace_phases COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=simulate;${EXAMPLES}/bungalow.json;--mission;future_work_phases;--trace;0;--episodes;0;--uncertainty;0.2"
+         -DEXIT=0 "-DSTDOUT_REGEX=\\(phase 0 of 2;.*robot waits at [0-9]+ .*-- phase 1 begins"
+         -P ${EXPECT})
 # Issue 20: no command prints the help and fails; an unknown one is named; short messages; PRISM text as --tra.
 add_test(NAME cli_no_command COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI} "-DARGS=" -DEXIT=2
          "-DSTDERR_REGEX=Usage: carepath.*Subcommands:" -P ${EXPECT})
