@@ -23,12 +23,10 @@ std::pair<double, double> success_ci99(const LevelResult& l) {
   return {100.0 * low, 100.0 * high};
 }
 
-std::string mission_text(const MissionSpec& m) {
-  std::string text = m.name;
-  for (const auto& p : m.all_phases()) {
-    text += fmt::format("|{}/{}/{}", fmt::join(p.unordered, ","), fmt::join(p.human, ","), p.end);
-  }
-  return text + fmt::format("|{} events", m.events.size());
+/// A part of a result's configuration as campaign_to_json writes it (the one serialisation of missions and
+/// options, so comparing it compares what merge compares).
+nlohmann::ordered_json configuration_part(const CampaignResult& r, const char* key) {
+  return nlohmann::ordered_json::parse(campaign_to_json(r))["configuration"][key];
 }
 
 // Okabe–Ito: distinguishable with the common colour-vision deficiencies.
@@ -47,7 +45,7 @@ void check_comparable(const std::vector<ComparedRun>& runs) {
           fmt::format("{}: {} differs from {}'s: not comparable level by level", runs[i].label, what, runs[0].label));
     };
     if (r.environment_hash != first.environment_hash) refuse("the environment's content (content_sha256)");
-    if (mission_text(r.mission) != mission_text(first.mission)) refuse("the mission");
+    if (configuration_part(r, "mission") != configuration_part(first, "mission")) refuse("the mission");
     if (r.episodes != first.episodes)
       refuse(fmt::format("episodes per level ({} against {})", r.episodes, first.episodes));
     if (r.levels.size() != first.levels.size()) refuse("the number of levels");
@@ -65,8 +63,7 @@ std::vector<std::string> distinguishing_labels(const std::vector<CampaignResult>
   }
   // The option values (by their JSON names) that are not the same in every run.
   std::vector<nlohmann::ordered_json> options;
-  for (const auto& r : runs)
-    options.push_back(nlohmann::ordered_json::parse(campaign_to_json(r))["configuration"]["options"]);
+  for (const auto& r : runs) options.push_back(configuration_part(r, "options"));
   for (auto it = options[0].begin(); it != options[0].end(); ++it) {
     const bool same =
         std::all_of(options.begin(), options.end(), [&](const auto& o) { return o[it.key()] == it.value(); });
