@@ -318,13 +318,7 @@ int run_check(const CheckOptions& o) {
       if (o.tra.empty())
         throw std::invalid_argument(
             "give the model: MODEL.prism [PROPS], --tra FILE [--lab FILE], --drn FILE or --explicit DIR");
-      mdp::PrismExplicitFiles files;
-      files.tra = o.tra;
-      files.lab = o.lab;
-      files.sta = o.sta;
-      files.srew.assign(o.srew.begin(), o.srew.end());
-      files.trew.assign(o.trew.begin(), o.trew.end());
-      model = mdp::read_prism_explicit(files);
+      model = mdp::read_prism_explicit(explicit_files(o));
     }
   } catch (const std::exception&) {
     // A reader's error on a PRISM-language file says little ("expected the number of states, found '//'"): say

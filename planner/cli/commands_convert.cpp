@@ -46,13 +46,7 @@ mdp::Model read_input(const ConvertOptions& o) {
   }
   if (!o.drn.empty()) return mdp::read_drn(o.drn);
   if (!o.explicit_dir.empty()) return mdp::read_prism_explicit(mdp::find_prism_export(o.explicit_dir));
-  mdp::PrismExplicitFiles files;
-  files.tra = o.tra;
-  files.lab = o.lab;
-  files.sta = o.sta;
-  files.srew.assign(o.srew.begin(), o.srew.end());
-  files.trew.assign(o.trew.begin(), o.trew.end());
-  return mdp::read_prism_explicit(files);
+  return mdp::read_prism_explicit(explicit_files(o));
 }
 
 template <class Write>

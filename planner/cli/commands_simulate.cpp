@@ -325,6 +325,25 @@ struct SimulateOptions {
   bool quiet = false;
 };
 
+/// Runs the campaign (`run` with `c` and a progress bar), records the environment file it read, and prints
+/// and writes the result as --json and --out ask.
+template <class Run>
+int run_and_report(const SimulateOptions& o, planner::CampaignOptions c, const Run& run) {
+  ProgressBar bar(!o.quiet && isatty(fileno(stderr)) != 0);
+  c.progress = [&bar](std::uint64_t done, std::uint64_t total) { bar(done, total); };
+  planner::CampaignResult r = run(c);
+  r.environment_file = o.environment;
+  r.environment_file_sha256 = core::sha256_hex(core::read_file(o.environment));
+  if (!o.out.empty()) write_outputs(r, o.out);
+  if (o.json) {
+    fmt::print("{}", planner::campaign_to_json(r));
+  } else {
+    print_table(r);
+    if (!o.out.empty()) fmt::print("wrote {}/results.json, results.csv, success.svg\n", o.out);
+  }
+  return 0;
+}
+
 int run_simulate(const SimulateOptions& o) {
   const auto loaded = load_environment(o.environment);
   const core::Environment& env = loaded.environment;
@@ -354,20 +373,9 @@ int run_simulate(const SimulateOptions& o) {
           "--trace with --random-missions: write the missions with carepath generate-missions and trace one");
     }
     if (o.episodes == 0) throw std::invalid_argument("--episodes must be at least 1");
-    ProgressBar bar(!o.quiet && isatty(fileno(stderr)) != 0);
-    c.progress = [&bar](std::uint64_t done, std::uint64_t total) { bar(done, total); };
-    planner::CampaignResult r =
-        planner::run_random_mission_campaign(env, o.random, o.mission_seed, o.random_missions, c);
-    r.environment_file = o.environment;
-    r.environment_file_sha256 = core::sha256_hex(core::read_file(o.environment));
-    if (!o.out.empty()) write_outputs(r, o.out);
-    if (o.json) {
-      fmt::print("{}", planner::campaign_to_json(r));
-    } else {
-      print_table(r);
-      if (!o.out.empty()) fmt::print("wrote {}/results.json, results.csv, success.svg\n", o.out);
-    }
-    return 0;
+    return run_and_report(o, c, [&](const planner::CampaignOptions& options) {
+      return planner::run_random_mission_campaign(env, o.random, o.mission_seed, o.random_missions, options);
+    });
   }
   const planner::MissionSpec mission = choose_mission(env, o.environment, o.mission, profile);
 
@@ -394,20 +402,8 @@ int run_simulate(const SimulateOptions& o) {
     if (!o.json) fmt::print("\n");
   }
   if (o.episodes == 0) throw std::invalid_argument("--episodes must be at least 1 (or 0 with --trace)");
-
-  ProgressBar bar(!o.quiet && isatty(fileno(stderr)) != 0);
-  c.progress = [&bar](std::uint64_t done, std::uint64_t total) { bar(done, total); };
-  planner::CampaignResult r = planner::run_campaign(env, mission, c);
-  r.environment_file = o.environment;
-  r.environment_file_sha256 = core::sha256_hex(core::read_file(o.environment));
-  if (!o.out.empty()) write_outputs(r, o.out);
-  if (o.json) {
-    fmt::print("{}", planner::campaign_to_json(r));
-  } else {
-    print_table(r);
-    if (!o.out.empty()) fmt::print("wrote {}/results.json, results.csv, success.svg\n", o.out);
-  }
-  return 0;
+  return run_and_report(
+      o, c, [&](const planner::CampaignOptions& options) { return planner::run_campaign(env, mission, options); });
 }
 
 struct MergeOptions {

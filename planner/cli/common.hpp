@@ -5,6 +5,7 @@
 
 #include <carepath/core/environment.hpp>
 #include <carepath/core/environment_io.hpp>
+#include <carepath/mdp/explicit_io.hpp>
 #include <carepath/planner/profile.hpp>
 
 #include <CLI/CLI.hpp>
@@ -48,5 +49,17 @@ void require_node(const core::Environment& environment, const std::string& file,
 /// nodes without an edge ("--path: no edge 25 -> 17 in FILE ...").
 void require_walk(const core::Environment& environment, const std::string& file, const char* option,
                   const std::vector<core::NodeId>& path);
+
+/// The PRISM explicit files a command's --tra, --lab, --sta, --srew and --trew options name (check, convert).
+template <class Options>
+[[nodiscard]] mdp::PrismExplicitFiles explicit_files(const Options& o) {
+  mdp::PrismExplicitFiles files;
+  files.tra = o.tra;
+  files.lab = o.lab;
+  files.sta = o.sta;
+  files.srew.assign(o.srew.begin(), o.srew.end());
+  files.trew.assign(o.trew.begin(), o.trew.end());
+  return files;
+}
 
 }  // namespace carepath::cli

@@ -487,16 +487,16 @@ ExecutiveOptions options_from_json(const Reader& in, const Json& j, const std::s
   o.consecutive_return_limit = in.get<std::uint32_t>(j, at, "consecutive_return_limit");
   o.round_draw = in.get<bool>(j, at, "round_draw");
   o.max_steps = in.get<std::uint32_t>(j, at, "max_steps");
-  auto present = [&](const char* key) { return j.is_object() && j.contains(key); };
-  if (present("strategy")) {  // results written before the strategies were options have none: redirect
+  // Options added after the format: files written before them have none, and get the defaults.
+  auto optional = [&](const char* key) { return j.is_object() && j.contains(key); };
+  if (optional("strategy")) {  // results written before the strategies were options have none: redirect
     const auto strategy = parse_hold_strategy(in.get<std::string>(j, at, "strategy"));
     if (!strategy) in.fail(at + ".strategy", "not redirect, replan or replan-then-redirect");
     o.strategy = *strategy;
   }
-  if (present("wait_limit")) o.wait_limit = in.get<std::uint32_t>(j, at, "wait_limit");
+  if (optional("wait_limit")) o.wait_limit = in.get<std::uint32_t>(j, at, "wait_limit");
   // The profile rules: files written before they were options have none, and get the profile's.
   o.rules = profile_rules(o.profile);
-  auto optional = [&](const char* key) { return j.is_object() && j.contains(key); };
   if (optional("validate_on_base_map")) o.rules.validate_on_base_map = in.get<bool>(j, at, "validate_on_base_map");
   if (optional("selection_rounding_digits"))
     o.rules.selection_rounding_digits = in.get<int>(j, at, "selection_rounding_digits");

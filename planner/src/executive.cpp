@@ -284,9 +284,16 @@ void Executive::start_phase(std::size_t phase, core::NodeId robot, EpisodeState&
   } else {
     reorder(robot, state);
   }
+  fire_events(core::TaskEvent::Trigger::kPhaseStart, static_cast<std::uint32_t>(phase), robot, state, result);
+}
+
+void Executive::fire_events(core::TaskEvent::Trigger trigger, std::uint32_t now, core::NodeId robot,
+                            EpisodeState& state, EpisodeResult& result) {
+  // Each event once, at the first step (or phase start) at or after its own; phases start in order, so for
+  // phase-start events "at or after" is "at".
   for (std::size_t e = 0; e < events_.size(); ++e) {
     const core::TaskEvent& event = events_[e];
-    if (event_fired_[e] == 0 && event.trigger == core::TaskEvent::Trigger::kPhaseStart && event.at == phase) {
+    if (event_fired_[e] == 0 && event.trigger == trigger && event.at <= now) {
       event_fired_[e] = 1;
       apply_event(event, robot, state, result);
     }
@@ -461,13 +468,7 @@ EpisodeResult Executive::run(core::NodeId robot_start, core::NodeId human_start,
       break;
     }
     result.steps = step;
-    for (std::size_t e = 0; e < events_.size(); ++e) {
-      const core::TaskEvent& event = events_[e];
-      if (event_fired_[e] == 0 && event.trigger == core::TaskEvent::Trigger::kStep && event.at <= step) {
-        event_fired_[e] = 1;
-        apply_event(event, robot, state, result);
-      }
-    }
+    fire_events(core::TaskEvent::Trigger::kStep, step, robot, state, result);
     TraceStep t;
     t.step = step;
 

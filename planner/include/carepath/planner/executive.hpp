@@ -185,6 +185,8 @@ class Executive {
 
   struct EpisodeState;
   void start_phase(std::size_t phase, core::NodeId robot, EpisodeState& state, EpisodeResult& result);
+  void fire_events(core::TaskEvent::Trigger trigger, std::uint32_t now, core::NodeId robot, EpisodeState& state,
+                   EpisodeResult& result);
   void apply_event(const core::TaskEvent& event, core::NodeId robot, EpisodeState& state, EpisodeResult& result);
   void reorder(core::NodeId robot, EpisodeState& state);
   bool replan(core::NodeId robot, EpisodeState& state);
