@@ -89,34 +89,6 @@ planner::Shard parse_shard(const std::string& text) {
   return planner::Shard{k - 1, n};
 }
 
-planner::MissionSpec choose_mission(const core::Environment& env, const std::string& file, const std::string& name,
-                                    planner::Profile profile) {
-  const core::Mission* m = nullptr;
-  if (!name.empty()) {
-    m = env.find_mission(name);
-    if (m == nullptr) {
-      std::vector<std::string> names;
-      for (const auto& x : env.missions()) names.push_back(x.name);
-      throw std::invalid_argument(
-          fmt::format("{}: no mission '{}' (missions: {})", file, name, fmt::join(names, ", ")));
-    }
-  } else {
-    // The profile's own mission when the file has it (the bungalow's), else the first with tasks and an end.
-    m = env.find_mission(profile == planner::Profile::kYork2022 ? "code_mission_one" : "paper_evaluation");
-    for (const auto& candidate : env.missions()) {
-      if (m != nullptr) break;
-      if ((!candidate.unordered_tasks.empty() && candidate.end) || !candidate.phases.empty()) m = &candidate;
-    }
-    if (m == nullptr)
-      throw std::invalid_argument(fmt::format("{}: no mission with tasks and an end; give --mission", file));
-  }
-  if (m->phases.empty() && (m->unordered_tasks.empty() || !m->end)) {
-    throw std::invalid_argument(
-        fmt::format("{}: mission '{}' needs unordered tasks and an end node, or phases", file, m->name));
-  }
-  return planner::mission_spec(*m);
-}
-
 /// "shard 3 of 4", "shards 1, 3 of 4": the command line's 1-based numbers.
 std::string shards_text(const planner::CampaignResult& r) {
   std::vector<std::uint32_t> numbers;
@@ -377,7 +349,7 @@ int run_simulate(const SimulateOptions& o) {
       return planner::run_random_mission_campaign(env, o.random, o.mission_seed, o.random_missions, options);
     });
   }
-  const planner::MissionSpec mission = choose_mission(env, o.environment, o.mission, profile);
+  const planner::MissionSpec mission = planner::choose_mission(env, o.environment, o.mission, profile);
 
   if (o.trace && o.episodes > 0 && *o.trace >= o.episodes) {
     throw std::invalid_argument(

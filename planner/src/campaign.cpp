@@ -147,7 +147,9 @@ EpisodeResult replay_episode(const core::Environment& env, const MissionSpec& mi
 namespace {
 
 /// Runs work(thread, item) for items 0..count-1 on `threads` threads (the calling thread reporting progress
-/// while `progress` is set); rethrows the first exception.
+/// while `progress` is set); rethrows the first exception. A progress call that throws cancels the run: no
+/// thread starts another item, and its exception is the one rethrown (how a Python callback or Ctrl-C stops
+/// a campaign).
 void parallel_items(unsigned threads, std::uint64_t count, const std::function<void(unsigned, std::uint64_t)>& work,
                     const std::function<void()>& progress) {
   std::atomic<std::uint64_t> next{0};
@@ -159,14 +161,22 @@ void parallel_items(unsigned threads, std::uint64_t count, const std::function<v
   };
   std::vector<std::future<void>> running;
   for (unsigned t = 1; t < threads; ++t) running.push_back(std::async(std::launch::async, loop, t));
+  std::exception_ptr error;
   if (progress) {
     auto own = std::async(std::launch::async, loop, 0u);
-    while (own.wait_for(std::chrono::milliseconds(200)) != std::future_status::ready) progress();
+    while (own.wait_for(std::chrono::milliseconds(200)) != std::future_status::ready) {
+      try {
+        progress();
+      } catch (...) {
+        error = std::current_exception();
+        next.store(count, std::memory_order_relaxed);  // no further items; the running ones finish
+        break;
+      }
+    }
     running.push_back(std::move(own));
   } else {
     loop(0);
   }
-  std::exception_ptr error;
   for (auto& f : running) {
     try {
       f.get();

@@ -3,6 +3,9 @@
 // shortest order.
 #include <carepath/planner/mission.hpp>
 
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -94,6 +97,35 @@ MissionSpec mission_spec(const core::Mission& mission) {
   }
   spec.events = mission.events;
   return spec;
+}
+
+MissionSpec choose_mission(const core::Environment& env, std::string_view file, std::string_view name,
+                           Profile profile) {
+  const core::Mission* m = nullptr;
+  if (!name.empty()) {
+    m = env.find_mission(name);
+    if (m == nullptr) {
+      std::vector<std::string> names;
+      for (const auto& x : env.missions()) names.push_back(x.name);
+      throw std::invalid_argument(
+          fmt::format("{}: no mission '{}' (missions: {})", file, name, fmt::join(names, ", ")));
+    }
+  } else {
+    // The profile's own mission when the file has it (the bungalow's), else the first with tasks and an end.
+    m = env.find_mission(profile == Profile::kYork2022 ? "code_mission_one" : "paper_evaluation");
+    for (const auto& candidate : env.missions()) {
+      if (m != nullptr) break;
+      if ((!candidate.unordered_tasks.empty() && candidate.end) || !candidate.phases.empty()) m = &candidate;
+    }
+    if (m == nullptr)
+      throw std::invalid_argument(
+          fmt::format("{}: no mission with tasks and an end; name one (the CLI's --mission)", file));
+  }
+  if (m->phases.empty() && (m->unordered_tasks.empty() || !m->end)) {
+    throw std::invalid_argument(
+        fmt::format("{}: mission '{}' needs unordered tasks and an end node, or phases", file, m->name));
+  }
+  return mission_spec(*m);
 }
 
 double MissionPlanner::leg_success(const Path& path) const noexcept {

@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include <stdexcept>
 #include <string>
 
 namespace carepath::planner {
@@ -478,4 +479,41 @@ TEST(Campaign, RandomMissionCampaignsPoolTheMissionsCampaigns) {
   EXPECT_THROW((void)run_random_mission_campaign(env, m, 5, 0, o), std::invalid_argument);
 }
 }  // namespace
+
+TEST(Campaign, AProgressCallbackThatThrowsCancelsTheCampaign) {
+  // 10^9 episodes a level would run for hours: the campaign returning at all shows the workers stopped.
+  const auto env = test::example_environment();
+  CampaignOptions o;
+  o.uncertainties = {0.5};
+  o.episodes = 1'000'000'000;
+  o.threads = 2;
+  std::uint64_t calls = 0, done_when_cancelled = 0;
+  o.progress = [&](std::uint64_t done, std::uint64_t total) {
+    EXPECT_EQ(total, o.episodes);
+    done_when_cancelled = done;
+    if (++calls == 2) throw std::runtime_error("stop here");
+  };
+  try {
+    (void)run_campaign(env, mission_one(env), o);
+    ADD_FAILURE() << "the campaign ran to its end";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "stop here");
+  }
+  EXPECT_EQ(calls, 2u);
+  EXPECT_LT(done_when_cancelled, o.episodes);
+}
+
+TEST(Campaign, ChooseMissionNamesTheFileAndTheMissions) {
+  const auto env = test::example_environment();
+  EXPECT_EQ(choose_mission(env, "b.json", "", Profile::kYork2022).name, "code_mission_one");
+  EXPECT_EQ(choose_mission(env, "b.json", "", Profile::kPaper).name, "paper_evaluation");
+  try {
+    (void)choose_mission(env, "b.json", "tidy_up", Profile::kPaper);
+    ADD_FAILURE();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("b.json: no mission 'tidy_up' (missions: paper_evaluation"), std::string::npos)
+        << e.what();
+  }
+}
+
 }  // namespace carepath::planner

@@ -10,6 +10,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace carepath::planner {
@@ -48,6 +49,13 @@ struct MissionSpec {
 /// The MissionSpec of an environment's mission (its phases and events, or its tasks and end). Throws
 /// std::invalid_argument when it has neither phases nor an end.
 [[nodiscard]] MissionSpec mission_spec(const core::Mission& mission);
+
+/// The mission a campaign runs (what `carepath simulate --mission NAME` and the Python `simulate` pick): the
+/// environment's mission `name`, or without a name the profile's own (the bungalow's `code_mission_one` for
+/// york2022, `paper_evaluation` for paper), else the first with tasks and an end or with phases. Throws
+/// std::invalid_argument naming `source` (the file) for an unknown name or a mission it cannot run.
+[[nodiscard]] MissionSpec choose_mission(const core::Environment& environment, std::string_view source,
+                                         std::string_view name, Profile profile);
 
 class MissionPlanner {
  public:
