@@ -10,6 +10,7 @@ packages=(
   libfmt-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libbenchmark-dev
   librandom123-dev librsvg2-bin libgmp-dev
+  pybind11-dev python3-dev python3-numpy python3-pytest
 )
 # --sanitizers: also clang and its runtimes, for the fuzz and tsan presets (.ci/run, docs/reliability.md).
 if [ "${1:-}" = "--sanitizers" ]; then

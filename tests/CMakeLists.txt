@@ -51,6 +51,9 @@ carepath_add_test(test_planner
   planner/test_campaign.cpp)
 
 add_subdirectory(cli)
+if(CAREPATH_PYTHON_BUILT AND CAREPATH_BUILD_CLI)
+  add_subdirectory(python)
+endif()
 # carepath-prism's command line, in process.
 if(CAREPATH_BUILD_CLI)
   carepath_add_test(test_prism_cli cli/test_prism_cli.cpp ${PROJECT_SOURCE_DIR}/planner/cli/prism_cli.cpp

@@ -51,8 +51,8 @@ bool as_integer(PyObject* value, long long& out) {
 }
 
 [[noreturn]] void not_a_node(const core::Environment& env, const std::string& what, long long id) {
-  throw py::value_error(fmt::format("{}: node {} is not in the environment '{}' (nodes 1..{})", what, id, env.name(),
-                                    env.node_count()));
+  throw py::value_error(
+      fmt::format("{}: node {} is not in the environment '{}' (nodes 1..{})", what, id, env.name(), env.node_count()));
 }
 
 core::NodeId checked_node(const core::Environment& env, long long id, const std::string& what) {
@@ -84,8 +84,8 @@ py::array as_numpy(const py::handle& value, const char* what, const char* expect
 void require_1d_contiguous(const py::array& a, const std::string& what) {
   if (a.ndim() != 1) throw py::value_error(fmt::format("{}: a 1-D array expected, got {} dimensions", what, a.ndim()));
   if ((a.flags() & py::array::c_style) == 0) {
-    throw py::value_error(fmt::format(
-        "{}: the array is not contiguous (a strided view); pass numpy.ascontiguousarray({})", what, what));
+    throw py::value_error(
+        fmt::format("{}: the array is not contiguous (a strided view); pass numpy.ascontiguousarray({})", what, what));
   }
 }
 
@@ -121,7 +121,8 @@ void integer_array(const py::array& a, const std::string& what, std::uint64_t li
   }
   switch (a.itemsize()) {
     case 1:
-      return kind == 'i' ? copy_indices<std::int8_t>(a, what, limit, out) : copy_indices<std::uint8_t>(a, what, limit, out);
+      return kind == 'i' ? copy_indices<std::int8_t>(a, what, limit, out)
+                         : copy_indices<std::uint8_t>(a, what, limit, out);
     case 2:
       return kind == 'i' ? copy_indices<std::int16_t>(a, what, limit, out)
                          : copy_indices<std::uint16_t>(a, what, limit, out);
@@ -175,7 +176,8 @@ void path_arg(const core::Environment& env, const py::handle& value, const char*
       throw py::type_error(fmt::format("{}[{}]: a node id (int) expected, got {}", what, i,
                                        py::str(py::type::handle_of(items[i]).attr("__name__")).cast<std::string>()));
     }
-    if (id < 1 || static_cast<unsigned long long>(id) > env.node_count()) not_a_node(env, fmt::format("{}[{}]", what, i), id);
+    if (id < 1 || static_cast<unsigned long long>(id) > env.node_count())
+      not_a_node(env, fmt::format("{}[{}]", what, i), id);
     out.push_back(static_cast<core::NodeId>(id));
   }
 }
@@ -204,13 +206,14 @@ py::array_t<double, py::array::c_style> double_array_arg(const py::handle& value
   const py::array a = as_numpy(value, what, "a float64 array", as_double);
   require_1d_contiguous(a, what);
   if (a.dtype().kind() != 'f' || a.itemsize() != 8) {
-    throw py::value_error(fmt::format("{}: dtype {}, expected float64 (probabilities and rewards are doubles)", what,
-                                      dtype_name(a)));
+    throw py::value_error(
+        fmt::format("{}: dtype {}, expected float64 (probabilities and rewards are doubles)", what, dtype_name(a)));
   }
   return py::array_t<double, py::array::c_style>(py::reinterpret_borrow<py::object>(a));
 }
 
-void selection_arg(const py::handle& value, const std::string& what, std::size_t size, std::vector<std::uint32_t>& out) {
+void selection_arg(const py::handle& value, const std::string& what, std::size_t size,
+                   std::vector<std::uint32_t>& out) {
   const py::array a = as_numpy(value, what.c_str(), "a boolean mask or an array of state indices");
   out.clear();
   if (a.dtype().kind() == 'b') {

@@ -79,8 +79,8 @@ core::EdgeId edge_arg(const core::Environment& env, const py::handle& edge) {
     throw py::type_error("edge: an edge id (int) or a (u, v) pair expected");
   }
   if (id < 0 || static_cast<std::size_t>(id) >= env.directed_edge_count()) {
-    throw py::value_error(fmt::format("edge {}: not an edge id of '{}' (0..{})", id, env.name(),
-                                      env.directed_edge_count() - 1));
+    throw py::value_error(
+        fmt::format("edge {}: not an edge id of '{}' (0..{})", id, env.name(), env.directed_edge_count() - 1));
   }
   return static_cast<core::EdgeId>(id);
 }
@@ -97,7 +97,7 @@ void bind_core(py::module_& m) {
              const core::OutcomeTriple t{success, retry, fail};
              if (!core::is_valid_outcome(t)) {
                throw py::value_error(
-                   fmt::format("{}: each in [0, 1] and summing to 1 (within 1e-12) expected", triple_repr(t)));
+                   fmt::format("{} is not a distribution (each in [0, 1], summing to 1 within 1e-12)", triple_repr(t)));
              }
              return t;
            }),
@@ -105,7 +105,8 @@ void bind_core(py::module_& m) {
       .def_readonly("success", &core::OutcomeTriple::success)
       .def_readonly("retry", &core::OutcomeTriple::retry)
       .def_readonly("fail", &core::OutcomeTriple::fail)
-      .def("__iter__", [](const core::OutcomeTriple& t) { return py::iter(py::make_tuple(t.success, t.retry, t.fail)); })
+      .def("__iter__",
+           [](const core::OutcomeTriple& t) { return py::iter(py::make_tuple(t.success, t.retry, t.fail)); })
       .def("__eq__", [](const core::OutcomeTriple& a, const core::OutcomeTriple& b) { return a == b; })
       .def("__repr__", &triple_repr);
 
@@ -114,15 +115,15 @@ void bind_core(py::module_& m) {
       .def_readonly("outcome", &core::RiskLevel::outcome)
       .def_readonly("explicit_triple", &core::RiskLevel::explicit_triple,
                     "True when the file gave the whole triple; False when Pr = 1 - Ps, Pf = 0 was derived")
-      .def("__repr__", [](const core::RiskLevel& r) { return fmt::format("RiskLevel('{}', {})", r.name, triple_repr(r.outcome)); });
+      .def("__repr__",
+           [](const core::RiskLevel& r) { return fmt::format("RiskLevel('{}', {})", r.name, triple_repr(r.outcome)); });
 
   py::class_<core::MissionPhase>(m, "MissionPhase", "One phase of a carepath-mission/1 mission.")
       .def_readonly("unordered", &core::MissionPhase::unordered, "the robot's tasks, in any order")
       .def_readonly("human", &core::MissionPhase::human, "the human's tasks, in the listed order")
       .def_readonly("end", &core::MissionPhase::end, "the node that closes the phase")
-      .def_property_readonly("wait_at", [](const core::MissionPhase& p) {
-        return p.wait_at == core::WaitAt::kStart ? "start" : "end";
-      });
+      .def_property_readonly(
+          "wait_at", [](const core::MissionPhase& p) { return p.wait_at == core::WaitAt::kStart ? "start" : "end"; });
 
   py::class_<core::TaskEvent>(m, "TaskEvent", "A change of the tasks during a mission (carepath-mission/1).")
       .def_property_readonly("trigger",
@@ -190,7 +191,8 @@ void bind_core(py::module_& m) {
            })
       .def("to_json", [](const Environment& e) { return core::environment_to_json(e.environment); })
       .def(
-          "save", [](const Environment& e, const std::filesystem::path& path) { core::save_environment(path, e.environment); },
+          "save",
+          [](const Environment& e, const std::filesystem::path& path) { core::save_environment(path, e.environment); },
           "path"_a, "Writes the environment as york-env/1 JSON, atomically.")
       .def_readonly("source", &Environment::source, "the file it was read from, or the source name given")
       .def_readonly("warnings", &Environment::warnings)
@@ -198,8 +200,9 @@ void bind_core(py::module_& m) {
       .def_property_readonly("description", [](const Environment& e) { return e.environment.description(); })
       .def_property_readonly("directed", [](const Environment& e) { return e.environment.directed(); })
       .def_property_readonly("node_count", [](const Environment& e) { return e.environment.node_count(); })
-      .def_property_readonly("edge_count", [](const Environment& e) { return e.environment.edge_count(); },
-                             "edges as the file lists them (each undirected pair once)")
+      .def_property_readonly(
+          "edge_count", [](const Environment& e) { return e.environment.edge_count(); },
+          "edges as the file lists them (each undirected pair once)")
       .def_property_readonly("directed_edge_count",
                              [](const Environment& e) { return e.environment.directed_edge_count(); })
       .def_property_readonly("nodes",
@@ -231,11 +234,13 @@ void bind_core(py::module_& m) {
             return py::dict("id"_a = id, "source"_a = d.from, "target"_a = d.to, "distance"_a = d.distance,
                             "risk"_a = e.environment.risk_levels()[d.risk].name, "outcome"_a = d.outcome);
           },
-          "edge"_a, "One directed edge (an id or a (u, v) pair) as a dict: id, source, target, distance, risk, outcome.")
+          "edge"_a,
+          "One directed edge (an id or a (u, v) pair) as a dict: id, source, target, distance, risk, outcome.")
       .def(
           "find_edge",
           [](const Environment& e, const py::handle& u, const py::handle& v) -> py::object {
-            const core::EdgeId id = e.environment.find_edge(node_arg(e.environment, u, "u"), node_arg(e.environment, v, "v"));
+            const core::EdgeId id =
+                e.environment.find_edge(node_arg(e.environment, u, "u"), node_arg(e.environment, v, "v"));
             return id == core::kNoEdge ? py::none() : py::object(py::int_(id));
           },
           "u"_a, "v"_a, "The id of the directed edge u -> v, or None.")
@@ -282,7 +287,10 @@ void bind_core(py::module_& m) {
           },
           "node"_a, "The node's (x, y) position, or None.")
       .def(
-          "label", [](const Environment& e, const py::handle& v) { return e.environment.label(node_arg(e.environment, v, "node")); },
+          "label",
+          [](const Environment& e, const py::handle& v) {
+            return e.environment.label(node_arg(e.environment, v, "node"));
+          },
           "node"_a)
       .def_property_readonly("safe_nodes",
                              [](const Environment& e) {
@@ -301,16 +309,17 @@ void bind_core(py::module_& m) {
             if (x == nullptr) {
               std::vector<std::string> names;
               for (const auto& y : e.environment.missions()) names.push_back(y.name);
-              throw py::key_error(fmt::format("{}: no mission '{}' (missions: {})", e.source, name, fmt::join(names, ", ")));
+              throw py::key_error(
+                  fmt::format("{}: no mission '{}' (missions: {})", e.source, name, fmt::join(names, ", ")));
             }
             return *x;
           },
           "name"_a)
       .def_property_readonly("connected_components",
                              [](const Environment& e) { return e.environment.connected_component_count(); })
-      .def_property_readonly("content_hash",
-                             [](const Environment& e) { return core::environment_content_hash(e.environment); },
-                             "SHA-256 of the canonical text (what campaign results record)")
+      .def_property_readonly(
+          "content_hash", [](const Environment& e) { return core::environment_content_hash(e.environment); },
+          "SHA-256 of the canonical text (what campaign results record)")
       .def("__eq__", [](const Environment& a, const Environment& b) { return a.environment == b.environment; })
       .def("__repr__", [](const Environment& e) {
         return fmt::format("Environment('{}', {} nodes, {} edges, source='{}')", e.environment.name(),
@@ -327,17 +336,23 @@ void bind_core(py::module_& m) {
             const core::EdgeId id = edge_arg(h.environment->environment, edge);
             const core::OutcomeTriple t{success, retry, fail};
             if (!h.overlay.set(id, t)) {
-              throw py::value_error(fmt::format("edge {}: {} is not a distribution (each in [0, 1], summing to 1)", id,
-                                                triple_repr(t)));
+              throw py::value_error(
+                  fmt::format("edge {}: {} is not a distribution (each in [0, 1], summing to 1)", id, triple_repr(t)));
             }
           },
           "edge"_a, "success"_a, "retry"_a, "fail"_a = 0.0, "Overrides one directed edge's triple (id or (u, v)).")
       .def("clear", [](HeatOverlay& h) { h.overlay.clear(); })
       .def(
-          "outcome", [](const HeatOverlay& h, const py::handle& edge) { return h.overlay.outcome(edge_arg(h.environment->environment, edge)); },
+          "outcome",
+          [](const HeatOverlay& h, const py::handle& edge) {
+            return h.overlay.outcome(edge_arg(h.environment->environment, edge));
+          },
           "edge"_a)
       .def(
-          "is_heated", [](const HeatOverlay& h, const py::handle& edge) { return h.overlay.is_heated(edge_arg(h.environment->environment, edge)); },
+          "is_heated",
+          [](const HeatOverlay& h, const py::handle& edge) {
+            return h.overlay.is_heated(edge_arg(h.environment->environment, edge));
+          },
           "edge"_a)
       .def_property_readonly("heated_edges",
                              [](const HeatOverlay& h) {

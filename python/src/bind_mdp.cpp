@@ -51,7 +51,8 @@ mdp::SolverOptions solver_options(bool sound, const std::string& method, double 
     throw py::value_error(
         fmt::format("method '{}': expected auto, exact, value-iteration or interval-iteration", method));
   }
-  if (!(epsilon > 0.0 && epsilon < 1.0)) throw py::value_error(fmt::format("epsilon {}: expected 0 < epsilon < 1", epsilon));
+  if (!(epsilon > 0.0 && epsilon < 1.0))
+    throw py::value_error(fmt::format("epsilon {}: expected 0 < epsilon < 1", epsilon));
   if (max_iterations == 0) throw py::value_error("max_iterations: at least 1");
   o.sound = sound;
   o.epsilon = epsilon;
@@ -81,8 +82,8 @@ std::string constants_text(const py::handle& constants) {
 }
 
 /// One setting of `needed` from `constants` (a single value each; ranges are refused).
-mdp::prism::ConstantValues one_setting(const py::handle& constants, const std::vector<mdp::prism::UndefinedConstant>& needed,
-                                       bool allow_extra) {
+mdp::prism::ConstantValues one_setting(const py::handle& constants,
+                                       const std::vector<mdp::prism::UndefinedConstant>& needed, bool allow_extra) {
   const auto settings = mdp::prism::parse_constant_settings(constants_text(constants));
   const auto all = mdp::prism::expand_constant_settings(settings, needed, allow_extra);
   if (all.size() != 1) throw py::value_error("constants: give each constant one value (not a range)");
@@ -197,22 +198,25 @@ Model from_arrays(const py::handle& group_start, const py::handle& row_start, co
   if (groups.size() < 2) throw py::value_error("group_start: at least 2 entries (states + 1, the last = choices)");
   if (matrix.is_none()) states = groups.size() - 1;
   if (groups.size() - 1 != states) {
-    throw py::value_error(fmt::format("group_start: {} entries for a matrix of {} states (expected states + 1)",
-                                      groups.size(), states));
+    throw py::value_error(
+        fmt::format("group_start: {} entries for a matrix of {} states (expected states + 1)", groups.size(), states));
   }
   const std::size_t choices = rows.empty() ? 0 : rows.size() - 1;
   if (rows.size() < 2) throw py::value_error("row_start: at least 2 entries (choices + 1, the last = transitions)");
   if (groups.front() != 0 || groups.back() != choices) {
-    throw py::value_error(fmt::format("group_start: starts at {} and ends at {}; expected 0 and the number of choices, {}",
-                                      groups.front(), groups.back(), choices));
+    throw py::value_error(
+        fmt::format("group_start: starts at {} and ends at {}; expected 0 and the number of choices, {}",
+                    groups.front(), groups.back(), choices));
   }
   const std::size_t transitions = cols.size();
   if (static_cast<std::size_t>(probabilities.size()) != transitions) {
-    throw py::value_error(fmt::format("columns and values: lengths {} and {} differ", transitions, probabilities.size()));
+    throw py::value_error(
+        fmt::format("columns and values: lengths {} and {} differ", transitions, probabilities.size()));
   }
   if (rows.front() != 0 || rows.back() != transitions) {
-    throw py::value_error(fmt::format("row_start: starts at {} and ends at {}; expected 0 and the number of transitions, {}",
-                                      rows.front(), rows.back(), transitions));
+    throw py::value_error(
+        fmt::format("row_start: starts at {} and ends at {}; expected 0 and the number of transitions, {}",
+                    rows.front(), rows.back(), transitions));
   }
   if (initial_state >= states) {
     throw py::value_error(fmt::format("initial_state {}: not a state (0..{})", initial_state, states - 1));
@@ -260,13 +264,13 @@ Model from_arrays(const py::handle& group_start, const py::handle& row_start, co
           for (std::uint32_t c = groups[s]; c < groups[s + 1]; ++c) structure.choice_reward[c] = r.data()[s];
         }
       } else {
-        throw py::value_error(fmt::format("{}: {} entries; expected one per choice ({}) or per state ({})", what, n,
-                                          choices, states));
+        throw py::value_error(
+            fmt::format("{}: {} entries; expected one per choice ({}) or per state ({})", what, n, choices, states));
       }
       for (std::size_t c = 0; c < choices; ++c) {
         if (!std::isfinite(structure.choice_reward[c]) || structure.choice_reward[c] < 0.0) {
-          throw py::value_error(
-              fmt::format("{}: reward {} of choice {} is not a finite non-negative number", what, structure.choice_reward[c], c));
+          throw py::value_error(fmt::format("{}: reward {} of choice {} is not a finite non-negative number", what,
+                                            structure.choice_reward[c], c));
         }
       }
       model.add_reward(std::move(structure));
@@ -313,18 +317,15 @@ void bind_mdp(py::module_& m) {
       .def_property_readonly("transition_count", [](const Model& x) { return x.model->transition_count(); })
       .def_property_readonly("type", [](const Model& x) { return mdp::model_type_name(x.model->type()); })
       .def_property_readonly("initial_state", [](const Model& x) { return x.model->initial_state(); })
-      .def_property_readonly("group_start", [](const py::object& self) {
-        return view(self.cast<const Model&>().model->group_start(), self);
-      })
-      .def_property_readonly("row_start", [](const py::object& self) {
-        return view(self.cast<const Model&>().model->row_start(), self);
-      })
-      .def_property_readonly("columns", [](const py::object& self) {
-        return view(self.cast<const Model&>().model->columns(), self);
-      })
-      .def_property_readonly("values", [](const py::object& self) {
-        return view(self.cast<const Model&>().model->values(), self);
-      })
+      .def_property_readonly(
+          "group_start",
+          [](const py::object& self) { return view(self.cast<const Model&>().model->group_start(), self); })
+      .def_property_readonly(
+          "row_start", [](const py::object& self) { return view(self.cast<const Model&>().model->row_start(), self); })
+      .def_property_readonly(
+          "columns", [](const py::object& self) { return view(self.cast<const Model&>().model->columns(), self); })
+      .def_property_readonly(
+          "values", [](const py::object& self) { return view(self.cast<const Model&>().model->values(), self); })
       .def_property_readonly("labels",
                              [](const Model& x) {
                                return std::vector<std::string>(x.model->label_names().begin(),
@@ -436,20 +437,18 @@ void bind_mdp(py::module_& m) {
             return view(std::span<const double>(r.result.values), self);
           },
           "every state's value (the midpoint of the bounds when sound); None for a PRISM expression without one")
-      .def_property_readonly(
-          "lower_values",
-          [](const py::object& self) -> py::object {
-            const auto& r = self.cast<const CheckResult&>();
-            if (r.result.lower_values.empty()) return py::none();
-            return view(std::span<const double>(r.result.lower_values), self);
-          })
-      .def_property_readonly(
-          "upper_values",
-          [](const py::object& self) -> py::object {
-            const auto& r = self.cast<const CheckResult&>();
-            if (r.result.upper_values.empty()) return py::none();
-            return view(std::span<const double>(r.result.upper_values), self);
-          })
+      .def_property_readonly("lower_values",
+                             [](const py::object& self) -> py::object {
+                               const auto& r = self.cast<const CheckResult&>();
+                               if (r.result.lower_values.empty()) return py::none();
+                               return view(std::span<const double>(r.result.lower_values), self);
+                             })
+      .def_property_readonly("upper_values",
+                             [](const py::object& self) -> py::object {
+                               const auto& r = self.cast<const CheckResult&>();
+                               if (r.result.upper_values.empty()) return py::none();
+                               return view(std::span<const double>(r.result.upper_values), self);
+                             })
       .def_property_readonly(
           "policy",
           [](const py::object& self) -> py::object {

@@ -99,18 +99,17 @@ struct Campaign {
 struct CampaignCancelled {};
 
 py::dict level_record(const planner::LevelResult& l) {
-  const auto interval = planner::wilson_interval(static_cast<double>(l.success), static_cast<double>(l.episodes),
-                                                 planner::kZ99);
-  return py::dict("uncertainty"_a = l.uncertainty, "episodes"_a = l.episodes, "success"_a = l.success,
-                  "failed"_a = l.failed(), "success_percent"_a = l.success_percent(),
-                  "success_low99"_a = 100.0 * interval.first, "success_high99"_a = 100.0 * interval.second,
-                  "catastrophic"_a = l.catastrophic, "stuck"_a = l.stuck, "returns"_a = l.returns,
-                  "step_limit"_a = l.step_limit, "wait_limit"_a = l.wait_limit,
-                  "episodes_with_redirect"_a = l.episodes_with_redirect, "redirect_percent"_a = l.redirect_percent(),
-                  "redirects"_a = l.redirects, "max_redirects"_a = l.max_redirects, "replans"_a = l.replans,
-                  "waits"_a = l.waits, "events"_a = l.events, "steps"_a = l.steps, "mean_steps"_a = l.mean_steps(),
-                  "holds"_a = l.holds, "validations"_a = l.validations, "distance_chosen"_a = l.distance_chosen,
-                  "seconds"_a = l.seconds);
+  const auto interval =
+      planner::wilson_interval(static_cast<double>(l.success), static_cast<double>(l.episodes), planner::kZ99);
+  return py::dict(
+      "uncertainty"_a = l.uncertainty, "episodes"_a = l.episodes, "success"_a = l.success, "failed"_a = l.failed(),
+      "success_percent"_a = l.success_percent(), "success_low99"_a = 100.0 * interval.first,
+      "success_high99"_a = 100.0 * interval.second, "catastrophic"_a = l.catastrophic, "stuck"_a = l.stuck,
+      "returns"_a = l.returns, "step_limit"_a = l.step_limit, "wait_limit"_a = l.wait_limit,
+      "episodes_with_redirect"_a = l.episodes_with_redirect, "redirect_percent"_a = l.redirect_percent(),
+      "redirects"_a = l.redirects, "max_redirects"_a = l.max_redirects, "replans"_a = l.replans, "waits"_a = l.waits,
+      "events"_a = l.events, "steps"_a = l.steps, "mean_steps"_a = l.mean_steps(), "holds"_a = l.holds,
+      "validations"_a = l.validations, "distance_chosen"_a = l.distance_chosen, "seconds"_a = l.seconds);
 }
 
 std::string setting_text(const py::handle& value) {
@@ -134,11 +133,13 @@ planner::MissionSpec mission_arg(const Environment& env, const py::handle& missi
       }
     }
     if (!d.contains("tasks") || !d.contains("end")) throw py::value_error("mission: a dict needs 'tasks' and 'end'");
-    planner::MissionSpec spec = planner::mission_spec(core::Mission{});
-    spec.name = d.contains("name") ? d["name"].cast<std::string>() : std::string("python");
-    path_arg(env.environment, d["tasks"], "mission['tasks']", spec.tasks);
-    spec.end = node_arg(env.environment, d["end"], "mission['end']");
-    return spec;
+    std::vector<core::NodeId> tasks;
+    path_arg(env.environment, d["tasks"], "mission['tasks']", tasks);
+    return planner::MissionSpec{d.contains("name") ? d["name"].cast<std::string>() : std::string("python"),
+                                std::move(tasks),
+                                node_arg(env.environment, d["end"], "mission['end']"),
+                                {},
+                                {}};
   }
   throw py::type_error("mission: None, a mission name, a carepath.core.Mission or a dict {'tasks': [...], 'end': n}");
 }
@@ -181,7 +182,8 @@ Campaign simulate(const EnvironmentPtr& env, const py::handle& mission, const st
       c.executive = planner::with_option(c.executive, py::str(name).cast<std::string>(), setting_text(value));
     }
   }
-  if (!progress.is_none() && PyCallable_Check(progress.ptr()) == 0) throw py::type_error("progress: a callable (done, total)");
+  if (!progress.is_none() && PyCallable_Check(progress.ptr()) == 0)
+    throw py::type_error("progress: a callable (done, total)");
   std::optional<planner::MissionSpec> spec;
   planner::RandomMissionOptions random;
   if (random_missions > 0) {
@@ -206,8 +208,9 @@ Campaign simulate(const EnvironmentPtr& env, const py::handle& mission, const st
   Campaign out;
   try {
     py::gil_scoped_release release;
-    out.result = spec ? planner::run_campaign(env->environment, *spec, c)
-                      : planner::run_random_mission_campaign(env->environment, random, mission_seed, random_missions, c);
+    out.result = spec
+                     ? planner::run_campaign(env->environment, *spec, c)
+                     : planner::run_random_mission_campaign(env->environment, random, mission_seed, random_missions, c);
   } catch (const CampaignCancelled&) {
     if (pending) throw *pending;
     throw std::runtime_error("the campaign was cancelled");
@@ -241,11 +244,12 @@ void bind_planner(py::module_& m) {
                                   "distance R{\"distance\"}min=? [F end] of its fixed-policy MDP.")
       .def_readonly("success_probability", &planner::Validation::success_probability)
       .def_readonly("expected_distance", &planner::Validation::expected_distance)
-      .def_property_readonly("status",
-                             [](const planner::Validation& v) { return planner::validation_status_name(v.status); },
-                             "converged, iteration-cap, cancelled; or why it was refused (no-path, ...)")
-      .def_property_readonly("guarantee", [](const planner::Validation& v) { return guarantee_text(v.guarantee); },
-                             "direct (exact but for rounding), sound-bounds or estimate")
+      .def_property_readonly(
+          "status", [](const planner::Validation& v) { return planner::validation_status_name(v.status); },
+          "converged, iteration-cap, cancelled; or why it was refused (no-path, ...)")
+      .def_property_readonly(
+          "guarantee", [](const planner::Validation& v) { return guarantee_text(v.guarantee); },
+          "direct (exact but for rounding), sound-bounds or estimate")
       .def_property_readonly("valid", &planner::Validation::valid, "validated (solved), not refused")
       .def_readonly("states", &planner::Validation::states, "states of the validation model")
       .def("__repr__", [](const planner::Validation& v) {
@@ -259,16 +263,21 @@ void bind_planner(py::module_& m) {
 
   py::class_<PlanRecord>(m, "Plan", "Algorithm 1's result: the candidates, their validations and the selection.")
       .def_property_readonly("status", [](const PlanRecord& p) { return planner::plan_status_name(p.plan.status); })
-      .def_property_readonly("distance", [](const PlanRecord& p) { return p.plan.distance; },
-                             "the shortest-distance path (Dijkstra) and its validation")
-      .def_property_readonly("probability", [](const PlanRecord& p) { return p.plan.probability; },
-                             "the highest-probability path and its validation")
-      .def_property_readonly("optimal", [](const PlanRecord& p) { return p.plan.optimal; },
-                             "the optimal policy's path (when the planner synthesises), else None")
+      .def_property_readonly(
+          "distance", [](const PlanRecord& p) { return p.plan.distance; },
+          "the shortest-distance path (Dijkstra) and its validation")
+      .def_property_readonly(
+          "probability", [](const PlanRecord& p) { return p.plan.probability; },
+          "the highest-probability path and its validation")
+      .def_property_readonly(
+          "optimal", [](const PlanRecord& p) { return p.plan.optimal; },
+          "the optimal policy's path (when the planner synthesises), else None")
       .def_property_readonly("optimal_value", [](const PlanRecord& p) { return p.plan.optimal_value; })
-      .def_property_readonly("selected", [](const PlanRecord& p) { return planner::selection_name(p.plan.selected); },
-                             "'distance', 'probability' or 'optimal'")
-      .def_property_readonly("chosen", [](const PlanRecord& p) { return p.plan.chosen(); }, "the selected candidate")
+      .def_property_readonly(
+          "selected", [](const PlanRecord& p) { return planner::selection_name(p.plan.selected); },
+          "'distance', 'probability' or 'optimal'")
+      .def_property_readonly(
+          "chosen", [](const PlanRecord& p) { return p.plan.chosen(); }, "the selected candidate")
       .def_property_readonly("has_path", [](const PlanRecord& p) { return p.plan.has_path(); })
       .def_readonly("human_prediction", &PlanRecord::human_prediction,
                     "the human's predicted path, when plan() heated the map from a human")
@@ -334,15 +343,16 @@ void bind_planner(py::module_& m) {
       .def_readonly("status", &ValidationBatch::status)
       .def_readonly("states", &ValidationBatch::states)
       .def_readonly("invalid_at", &ValidationBatch::invalid_at, "refused paths: the offending node's index")
-      .def_property_readonly_static("status_names",
-                                    [](const py::object&) {
-                                      py::tuple names(7);
-                                      for (std::size_t s = 0; s < 7; ++s) {
-                                        names[s] = py::str(std::string(planner::validation_status_name(
-                                            static_cast<planner::ValidationStatus>(s))));
-                                      }
-                                      return names;
-                                    })
+      .def_property_readonly_static(
+          "status_names",
+          [](const py::object&) {
+            py::tuple names(7);
+            for (std::size_t s = 0; s < 7; ++s) {
+              names[s] =
+                  py::str(std::string(planner::validation_status_name(static_cast<planner::ValidationStatus>(s))));
+            }
+            return names;
+          })
       .def("__len__", [](const ValidationBatch& b) { return b.valid.size(); });
 
   py::class_<Validator>(m, "Validator",
@@ -395,18 +405,19 @@ void bind_planner(py::module_& m) {
               path_arg(e, nodes, "nodes", flat);
               index_array_arg(offsets, "offsets", starts);
               if (starts.empty() || starts.front() != 0 || starts.back() != flat.size()) {
-                throw py::value_error(fmt::format(
-                    "offsets: {} paths need offsets[0] == 0 and offsets[-1] == len(nodes) ({})",
-                    starts.empty() ? 0 : starts.size() - 1, flat.size()));
+                throw py::value_error(
+                    fmt::format("offsets: {} paths need offsets[0] == 0 and offsets[-1] == len(nodes) ({})",
+                                starts.empty() ? 0 : starts.size() - 1, flat.size()));
               }
               for (std::size_t i = 1; i < starts.size(); ++i) {
-                if (starts[i] < starts[i - 1]) throw py::value_error(fmt::format("offsets[{}]: below offsets[{}]", i, i - 1));
+                if (starts[i] < starts[i - 1])
+                  throw py::value_error(fmt::format("offsets[{}]: below offsets[{}]", i, i - 1));
               }
             }
             const auto count = static_cast<py::ssize_t>(starts.size() - 1);
-            ValidationBatch b{py::array_t<double>(count), py::array_t<double>(count), py::array_t<bool>(count),
-                              py::array_t<std::uint8_t>(count), py::array_t<std::uint32_t>(count),
-                              py::array_t<std::uint32_t>(count)};
+            ValidationBatch b{py::array_t<double>(count),        py::array_t<double>(count),
+                              py::array_t<bool>(count),          py::array_t<std::uint8_t>(count),
+                              py::array_t<std::uint32_t>(count), py::array_t<std::uint32_t>(count)};
             double* success = b.success_probability.mutable_data();
             double* distance = b.expected_distance.mutable_data();
             bool* valid = b.valid.mutable_data();
@@ -417,9 +428,9 @@ void bind_planner(py::module_& m) {
             {
               py::gil_scoped_release release;
               for (py::ssize_t i = 0; i < count; ++i) {
-                const std::span<const core::NodeId> path(flat.data() + starts[static_cast<std::size_t>(i)],
-                                                         starts[static_cast<std::size_t>(i) + 1] -
-                                                             starts[static_cast<std::size_t>(i)]);
+                const std::span<const core::NodeId> path(
+                    flat.data() + starts[static_cast<std::size_t>(i)],
+                    starts[static_cast<std::size_t>(i) + 1] - starts[static_cast<std::size_t>(i)]);
                 const planner::Validation v = self.validator.validate(e, map, path);
                 success[i] = v.success_probability;
                 distance[i] = v.expected_distance;
@@ -464,12 +475,14 @@ void bind_planner(py::module_& m) {
             for (std::size_t i = 0; i < n; ++i) {
               const core::OutcomeTriple t{s.at(i), r.at(i), f.at(i)};
               if (!core::is_valid_outcome(t)) {
-                throw py::value_error(fmt::format("move {}: ({}, {}, {}) is not a distribution (each in [0, 1], summing "
-                                                  "to 1 within 1e-12)",
-                                                  i, t.success, t.retry, t.fail));
+                throw py::value_error(
+                    fmt::format("move {}: ({}, {}, {}) is not a distribution (each in [0, 1], summing "
+                                "to 1 within 1e-12)",
+                                i, t.success, t.retry, t.fail));
               }
               if (!core::is_valid_distance(d.at(i))) {
-                throw py::value_error(fmt::format("distances[{}]: {} is not a distance (positive, finite)", i, d.at(i)));
+                throw py::value_error(
+                    fmt::format("distances[{}]: {} is not a distance (positive, finite)", i, d.at(i)));
               }
               self.moves[i] = planner::Move{d.at(i), t};
             }
@@ -488,8 +501,7 @@ void bind_planner(py::module_& m) {
       .def_readonly("success_probability", &planner::Synthesis::success_probability)
       .def_readonly("path", &planner::Synthesis::path, "the path the optimal policy follows")
       .def_property_readonly(
-          "policy",
-          [](const planner::Synthesis& s) { return copy_array(std::span<const core::NodeId>(s.policy)); },
+          "policy", [](const planner::Synthesis& s) { return copy_array(std::span<const core::NodeId>(s.policy)); },
           "per node (index = node id, [0] unused): the neighbour it moves to; 0 at the goal")
       .def_property_readonly("guarantee", [](const planner::Synthesis& s) { return guarantee_text(s.guarantee); })
       .def_property_readonly("status", [](const planner::Synthesis& s) { return mdp::status_name(s.status); });
@@ -574,17 +586,20 @@ void bind_planner(py::module_& m) {
       .def_property_readonly("environment", [](const Campaign& c) { return c.result.environment; })
       .def_property_readonly("environment_hash", [](const Campaign& c) { return c.result.environment_hash; })
       .def_property_readonly("mission", [](const Campaign& c) { return c.result.mission.name; })
-      .def_property_readonly("profile", [](const Campaign& c) { return planner::profile_name(c.result.executive.profile); })
+      .def_property_readonly("profile",
+                             [](const Campaign& c) { return planner::profile_name(c.result.executive.profile); })
       .def_property_readonly("validate", [](const Campaign& c) { return c.result.executive.validate; })
       .def_property_readonly("strategy",
                              [](const Campaign& c) { return planner::hold_strategy_name(c.result.executive.strategy); })
       .def_property_readonly("seed", [](const Campaign& c) { return c.result.seed; })
-      .def_property_readonly("episodes", [](const Campaign& c) { return c.result.episodes; }, "per level")
+      .def_property_readonly(
+          "episodes", [](const Campaign& c) { return c.result.episodes; }, "per level")
       .def_property_readonly("threads", [](const Campaign& c) { return c.result.threads; })
       .def_property_readonly("wall_seconds", [](const Campaign& c) { return c.result.wall_seconds; })
       .def_property_readonly("version", [](const Campaign& c) { return c.result.version; })
       .def_property_readonly("commit", [](const Campaign& c) { return c.result.commit; })
-      .def_property_readonly("reproduces_table1", [](const Campaign& c) { return planner::reproduces_table1(c.result); })
+      .def_property_readonly("reproduces_table1",
+                             [](const Campaign& c) { return planner::reproduces_table1(c.result); })
       .def(
           "records",
           [](const Campaign& c) {
@@ -600,8 +615,9 @@ void bind_planner(py::module_& m) {
             try {
               pandas = py::module_::import("pandas");
             } catch (const py::error_already_set&) {
-              throw py::import_error("to_dataframe needs pandas (Debian: apt install python3-pandas); records() "
-                                     "gives the same rows as dicts");
+              throw py::import_error(
+                  "to_dataframe needs pandas (Debian: apt install python3-pandas); records() "
+                  "gives the same rows as dicts");
             }
             return pandas.attr("DataFrame")(self.attr("records")());
           },
@@ -619,8 +635,9 @@ void bind_planner(py::module_& m) {
           },
           "directory"_a, "Writes results.json, results.csv and success.svg (atomically), as carepath simulate --out.")
       .def("__repr__", [](const Campaign& c) {
-        return fmt::format("CampaignResult('{}', mission '{}', profile {}, {} levels x {} episodes)", c.result.environment,
-                           c.result.mission.name, planner::profile_name(c.result.executive.profile), c.result.levels.size(),
+        return fmt::format("CampaignResult('{}', mission '{}', profile {}, {} levels x {} episodes)",
+                           c.result.environment, c.result.mission.name,
+                           planner::profile_name(c.result.executive.profile), c.result.levels.size(),
                            c.result.episodes);
       });
 

@@ -6,6 +6,9 @@ foreach(kind static shared)
     set(mode -DSHARED=ON -DSOURCE_DIR=${PROJECT_SOURCE_DIR})
   else()
     set(mode -DBUILD_DIR=${PROJECT_BINARY_DIR})
+    if(CAREPATH_PYTHON_BUILT)
+      list(APPEND mode -DPYTHON=${CAREPATH_PYTHON_EXECUTABLE})  # the static build's module, installed and moved
+    endif()
   endif()
   add_test(NAME consumer_${kind}
     COMMAND ${CMAKE_COMMAND} ${mode}

@@ -16,7 +16,7 @@ if(NOT CONFIG)
 endif()
 if(SHARED)
   run(${CMAKE_COMMAND} -S ${SOURCE_DIR} -B ${WORK_DIR}/carepath -DCMAKE_BUILD_TYPE=${CONFIG} -DBUILD_SHARED_LIBS=ON
-      -DCAREPATH_BUILD_TESTS=OFF -DCAREPATH_BUILD_BENCH=OFF -DCAREPATH_BUILD_CLI=OFF
+      -DCAREPATH_BUILD_TESTS=OFF -DCAREPATH_BUILD_BENCH=OFF -DCAREPATH_BUILD_CLI=OFF -DCAREPATH_BUILD_PYTHON=OFF
       -DCMAKE_CXX_COMPILER=${CXX_COMPILER} "-DCMAKE_CXX_FLAGS=${CXX_FLAGS}"
       "-DCMAKE_SHARED_LINKER_FLAGS=${LINKER_FLAGS}")
   run(${CMAKE_COMMAND} --build ${WORK_DIR}/carepath --config ${CONFIG} --parallel 2)
@@ -62,3 +62,20 @@ separate_arguments(linker_flags UNIX_COMMAND "${LINKER_FLAGS}")
 run(${CXX_COMPILER} -std=c++20 ${cxx_flags} ${PROJECT_DIR}/main.cpp -o ${WORK_DIR}/pc_consumer ${pc_flags} ${linker_flags})
 run(${CMAKE_COMMAND} -E env LD_LIBRARY_PATH=${lib_dir} ${WORK_DIR}/pc_consumer ${ENVIRONMENT})
 check_output("pkg-config consumer (${pc_flags})")
+
+# 3. Python (when this build has the module): the installed package, moved, imported from its site-packages.
+if(PYTHON)
+  file(GLOB_RECURSE python_init ${prefix}/*__init__.py)
+  list(FILTER python_init INCLUDE REGEX "/carepath/__init__.py$")
+  list(LENGTH python_init n)
+  if(NOT n EQUAL 1)
+    message(FATAL_ERROR "expected one installed carepath Python package, found: ${python_init}")
+  endif()
+  get_filename_component(package_dir ${python_init} DIRECTORY)
+  get_filename_component(site_dir ${package_dir} DIRECTORY)
+  run(${CMAKE_COMMAND} -E env PYTHONPATH=${site_dir} ${PYTHON} ${PROJECT_DIR}/consumer.py ${ENVIRONMENT})
+  if(NOT LAST_OUTPUT MATCHES "python plan=25,10,11,14,17 version=[0-9.]+")
+    message(FATAL_ERROR "Python consumer: unexpected output: ${LAST_OUTPUT}")
+  endif()
+  message(STATUS "Python consumer (${site_dir}): ${LAST_OUTPUT}")
+endif()
