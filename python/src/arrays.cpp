@@ -152,7 +152,9 @@ void path_arg(const core::Environment& env, const py::handle& value, const char*
   out.clear();
   if (const auto a = numpy_array(value)) {
     integer_array(*a, what, std::numeric_limits<std::uint32_t>::max(), out);
-    for (std::size_t i = 0; i < out.size(); ++i) checked_node(env, out[i], fmt::format("{}[{}]", what, i));
+    for (std::size_t i = 0; i < out.size(); ++i) {
+      if (out[i] < 1 || out[i] > env.node_count()) not_a_node(env, fmt::format("{}[{}]", what, i), out[i]);
+    }
     return;
   }
   PyObject* seq = value.ptr();

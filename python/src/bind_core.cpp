@@ -89,7 +89,10 @@ core::EdgeId edge_arg(const core::Environment& env, const py::handle& edge) {
 
 void bind_core(py::module_& m) {
   m.doc() = "The home graph: environments (york-env/1), nodes, edges, risk levels, missions, heat overlays.";
-  py::register_exception<core::EnvironmentError>(m, "InvalidEnvironment", PyExc_ValueError);
+  auto invalid = py::register_exception<core::EnvironmentError>(m, "InvalidEnvironment", PyExc_ValueError);
+  invalid.attr("__doc__") =
+      "An environment that cannot be read or built (a ValueError): the message names the file, the JSON pointer\n"
+      "and what is wrong, as the CLI prints it after 'carepath: error: '.";
 
   py::class_<core::OutcomeTriple>(m, "OutcomeTriple",
                                   "A move's outcome probabilities: success (Ps), stay and retry (Pr), failure (Pf).")
@@ -102,17 +105,18 @@ void bind_core(py::module_& m) {
              return t;
            }),
            "success"_a, "retry"_a, "fail"_a = 0.0)
-      .def_readonly("success", &core::OutcomeTriple::success)
-      .def_readonly("retry", &core::OutcomeTriple::retry)
-      .def_readonly("fail", &core::OutcomeTriple::fail)
+      .def_readonly("success", &core::OutcomeTriple::success, "Ps: the robot arrives at the edge's head")
+      .def_readonly("retry", &core::OutcomeTriple::retry, "Pr: the robot stays where it is and may try again")
+      .def_readonly("fail", &core::OutcomeTriple::fail,
+                    "Pf: catastrophic failure (the validation models' failure state)")
       .def("__iter__",
            [](const core::OutcomeTriple& t) { return py::iter(py::make_tuple(t.success, t.retry, t.fail)); })
       .def("__eq__", [](const core::OutcomeTriple& a, const core::OutcomeTriple& b) { return a == b; })
       .def("__repr__", &triple_repr);
 
   py::class_<core::RiskLevel>(m, "RiskLevel", "A named risk level and the outcome triple of every move at it.")
-      .def_readonly("name", &core::RiskLevel::name)
-      .def_readonly("outcome", &core::RiskLevel::outcome)
+      .def_readonly("name", &core::RiskLevel::name, "the level's name as the file gives it (L, ML, ..., VH)")
+      .def_readonly("outcome", &core::RiskLevel::outcome, "the OutcomeTriple of every move at this level")
       .def_readonly("explicit_triple", &core::RiskLevel::explicit_triple,
                     "True when the file gave the whole triple; False when Pr = 1 - Ps, Pf = 0 was derived")
       .def("__repr__",
@@ -123,31 +127,42 @@ void bind_core(py::module_& m) {
       .def_readonly("human", &core::MissionPhase::human, "the human's tasks, in the listed order")
       .def_readonly("end", &core::MissionPhase::end, "the node that closes the phase")
       .def_property_readonly(
-          "wait_at", [](const core::MissionPhase& p) { return p.wait_at == core::WaitAt::kStart ? "start" : "end"; });
+          "wait_at", [](const core::MissionPhase& p) { return p.wait_at == core::WaitAt::kStart ? "start" : "end"; },
+          "where the robot waits for the human's tasks: 'start' or 'end' of the phase");
 
   py::class_<core::TaskEvent>(m, "TaskEvent", "A change of the tasks during a mission (carepath-mission/1).")
-      .def_property_readonly("trigger",
-                             [](const core::TaskEvent& e) {
-                               return e.trigger == core::TaskEvent::Trigger::kStep ? "at_step" : "at_phase";
-                             })
-      .def_readonly("at", &core::TaskEvent::at)
-      .def_property_readonly("change",
-                             [](const core::TaskEvent& e) {
-                               return e.change == core::TaskEvent::Change::kAdd      ? "add"
-                                      : e.change == core::TaskEvent::Change::kCancel ? "cancel"
-                                                                                     : "prioritise";
-                             })
-      .def_readonly("task", &core::TaskEvent::task)
-      .def_readonly("phase", &core::TaskEvent::phase);
+      .def_property_readonly(
+          "trigger",
+          [](const core::TaskEvent& e) {
+            return e.trigger == core::TaskEvent::Trigger::kStep ? "at_step" : "at_phase";
+          },
+          "'at_step' (the start of step `at`) or 'at_phase' (when phase `at` starts)")
+      .def_readonly("at", &core::TaskEvent::at, "the step (0 is before the first) or the phase index (0-based)")
+      .def_property_readonly(
+          "change",
+          [](const core::TaskEvent& e) {
+            return e.change == core::TaskEvent::Change::kAdd      ? "add"
+                   : e.change == core::TaskEvent::Change::kCancel ? "cancel"
+                                                                  : "prioritise";
+          },
+          "'add', 'cancel' or 'prioritise'")
+      .def_readonly("task", &core::TaskEvent::task, "the robot task the event changes")
+      .def_readonly("phase", &core::TaskEvent::phase,
+                    "add only: the phase (0-based) that gets the task; None for the current one");
 
   py::class_<core::Mission>(m, "Mission", "A named mission of an environment file.")
-      .def_readonly("name", &core::Mission::name)
-      .def_readonly("unordered_tasks", &core::Mission::unordered_tasks)
-      .def_property_readonly("end", [](const core::Mission& x) { return node_or_none(x.end); })
+      .def_readonly("name", &core::Mission::name, "the mission's name in the file")
+      .def_readonly("unordered_tasks", &core::Mission::unordered_tasks,
+                    "the robot's tasks, in any order (the one-phase form)")
+      .def_property_readonly(
+          "end", [](const core::Mission& x) { return node_or_none(x.end); },
+          "the node that ends the mission (the one-phase form), or None")
       .def_readonly("phases", &core::Mission::phases, "carepath-mission/1 phases (empty for the one-phase form)")
-      .def_readonly("events", &core::Mission::events)
-      .def_readonly("human_present", &core::Mission::human_present)
-      .def_property_readonly("start", [](const core::Mission& x) { return node_or_none(x.start); })
+      .def_readonly("events", &core::Mission::events, "timed task changes (carepath-mission/1)")
+      .def_readonly("human_present", &core::Mission::human_present, "False when no human shares the home")
+      .def_property_readonly(
+          "start", [](const core::Mission& x) { return node_or_none(x.start); },
+          "a fixed start node when the file names one, else None")
       .def_property_readonly("all_phases", &core::mission_phases,
                              "its phases, or the one phase of its unordered tasks closed by its end")
       .def("__repr__", [](const core::Mission& x) {
@@ -185,36 +200,51 @@ void bind_core(py::module_& m) {
           },
           "layout"_a = "grid", "nodes"_a = 100, "seed"_a = 1,
           "A generated home (carepath generate-home): 'grid' or 'corridor-rooms', exactly `nodes` nodes.")
-      .def("to_dict",
-           [](const Environment& e) {
-             return py::module_::import("json").attr("loads")(core::environment_to_json(e.environment));
-           })
-      .def("to_json", [](const Environment& e) { return core::environment_to_json(e.environment); })
+      .def(
+          "to_dict",
+          [](const Environment& e) {
+            return py::module_::import("json").attr("loads")(core::environment_to_json(e.environment));
+          },
+          "The environment as a york-env/1 dict (what json.load of the file written by save gives).")
+      .def(
+          "to_json", [](const Environment& e) { return core::environment_to_json(e.environment); },
+          "The environment as york-env/1 JSON text.")
       .def(
           "save",
           [](const Environment& e, const std::filesystem::path& path) { core::save_environment(path, e.environment); },
           "path"_a, "Writes the environment as york-env/1 JSON, atomically.")
       .def_readonly("source", &Environment::source, "the file it was read from, or the source name given")
-      .def_readonly("warnings", &Environment::warnings)
-      .def_property_readonly("name", [](const Environment& e) { return e.environment.name(); })
-      .def_property_readonly("description", [](const Environment& e) { return e.environment.description(); })
-      .def_property_readonly("directed", [](const Environment& e) { return e.environment.directed(); })
-      .def_property_readonly("node_count", [](const Environment& e) { return e.environment.node_count(); })
+      .def_readonly("warnings", &Environment::warnings,
+                    "the reader's warnings, one line each (also issued as UserWarning)")
+      .def_property_readonly(
+          "name", [](const Environment& e) { return e.environment.name(); }, "the environment's name")
+      .def_property_readonly(
+          "description", [](const Environment& e) { return e.environment.description(); }, "the file's description")
+      .def_property_readonly(
+          "directed", [](const Environment& e) { return e.environment.directed(); },
+          "True when edges are one-way; undirected edges are stored both ways")
+      .def_property_readonly(
+          "node_count", [](const Environment& e) { return e.environment.node_count(); }, "N: the nodes are 1..N")
       .def_property_readonly(
           "edge_count", [](const Environment& e) { return e.environment.edge_count(); },
           "edges as the file lists them (each undirected pair once)")
-      .def_property_readonly("directed_edge_count",
-                             [](const Environment& e) { return e.environment.directed_edge_count(); })
-      .def_property_readonly("nodes",
-                             [](const Environment& e) {
-                               py::list out;
-                               for (core::NodeId v = 1; v <= e.environment.node_count(); ++v) out.append(v);
-                               return out;
-                             })
-      .def("has_node",
-           [](const Environment& e, long long id) {
-             return id >= 1 && static_cast<std::size_t>(id) <= e.environment.node_count();
-           })
+      .def_property_readonly(
+          "directed_edge_count", [](const Environment& e) { return e.environment.directed_edge_count(); },
+          "directed edge records (edge ids are 0..this-1)")
+      .def_property_readonly(
+          "nodes",
+          [](const Environment& e) {
+            py::list out;
+            for (core::NodeId v = 1; v <= e.environment.node_count(); ++v) out.append(v);
+            return out;
+          },
+          "the node ids, 1..N")
+      .def(
+          "has_node",
+          [](const Environment& e, long long id) {
+            return id >= 1 && static_cast<std::size_t>(id) <= e.environment.node_count();
+          },
+          "node"_a, "True when `node` is a node id (1..N).")
       .def_property_readonly(
           "edges",
           [](const Environment& e) {
@@ -274,11 +304,12 @@ void bind_core(py::module_& m) {
           },
           "Every directed edge as numpy columns (index = edge id): source, target, distance, risk (a risk-level\n"
           "index), success, retry, fail.")
-      .def_property_readonly("risk_levels",
-                             [](const Environment& e) {
-                               return std::vector<core::RiskLevel>(e.environment.risk_levels().begin(),
-                                                                   e.environment.risk_levels().end());
-                             })
+      .def_property_readonly(
+          "risk_levels",
+          [](const Environment& e) {
+            return std::vector<core::RiskLevel>(e.environment.risk_levels().begin(), e.environment.risk_levels().end());
+          },
+          "the RiskLevels, in file order (an edge's 'risk' names one)")
       .def(
           "position",
           [](const Environment& e, const py::handle& v) -> py::object {
@@ -291,17 +322,19 @@ void bind_core(py::module_& m) {
           [](const Environment& e, const py::handle& v) {
             return e.environment.label(node_arg(e.environment, v, "node"));
           },
-          "node"_a)
-      .def_property_readonly("safe_nodes",
-                             [](const Environment& e) {
-                               return std::vector<core::NodeId>(e.environment.safe_nodes().begin(),
-                                                                e.environment.safe_nodes().end());
-                             })
-      .def_property_readonly("missions",
-                             [](const Environment& e) {
-                               return std::vector<core::Mission>(e.environment.missions().begin(),
-                                                                 e.environment.missions().end());
-                             })
+          "node"_a, "The node's label in the file ('' when it has none).")
+      .def_property_readonly(
+          "safe_nodes",
+          [](const Environment& e) {
+            return std::vector<core::NodeId>(e.environment.safe_nodes().begin(), e.environment.safe_nodes().end());
+          },
+          "where the human may be asked to go (a redirect), ascending")
+      .def_property_readonly(
+          "missions",
+          [](const Environment& e) {
+            return std::vector<core::Mission>(e.environment.missions().begin(), e.environment.missions().end());
+          },
+          "the file's Missions")
       .def(
           "mission",
           [](const Environment& e, const std::string& name) {
@@ -314,9 +347,10 @@ void bind_core(py::module_& m) {
             }
             return *x;
           },
-          "name"_a)
-      .def_property_readonly("connected_components",
-                             [](const Environment& e) { return e.environment.connected_component_count(); })
+          "name"_a, "The mission named `name`; KeyError (naming the missions there are) otherwise.")
+      .def_property_readonly(
+          "connected_components", [](const Environment& e) { return e.environment.connected_component_count(); },
+          "weakly connected components (1 for a connected home)")
       .def_property_readonly(
           "content_hash", [](const Environment& e) { return core::environment_content_hash(e.environment); },
           "SHA-256 of the canonical text (what campaign results record)")
@@ -341,25 +375,28 @@ void bind_core(py::module_& m) {
             }
           },
           "edge"_a, "success"_a, "retry"_a, "fail"_a = 0.0, "Overrides one directed edge's triple (id or (u, v)).")
-      .def("clear", [](HeatOverlay& h) { h.overlay.clear(); })
+      .def(
+          "clear", [](HeatOverlay& h) { h.overlay.clear(); }, "Restores the base triple of every heated edge.")
       .def(
           "outcome",
           [](const HeatOverlay& h, const py::handle& edge) {
             return h.overlay.outcome(edge_arg(h.environment->environment, edge));
           },
-          "edge"_a)
+          "edge"_a, "The triple of one directed edge (an id or a (u, v) pair) as the robot sees it.")
       .def(
           "is_heated",
           [](const HeatOverlay& h, const py::handle& edge) {
             return h.overlay.is_heated(edge_arg(h.environment->environment, edge));
           },
-          "edge"_a)
-      .def_property_readonly("heated_edges",
-                             [](const HeatOverlay& h) {
-                               return std::vector<core::EdgeId>(h.overlay.heated_edges().begin(),
-                                                                h.overlay.heated_edges().end());
-                             })
-      .def_property_readonly("environment", [](const HeatOverlay& h) { return h.environment; });
+          "edge"_a, "True when the overlay overrides the edge's triple.")
+      .def_property_readonly(
+          "heated_edges",
+          [](const HeatOverlay& h) {
+            return std::vector<core::EdgeId>(h.overlay.heated_edges().begin(), h.overlay.heated_edges().end());
+          },
+          "the ids of the edges whose triples are overridden, in the order set")
+      .def_property_readonly(
+          "environment", [](const HeatOverlay& h) { return h.environment; }, "the Environment the overlay is over");
 }
 
 }  // namespace carepath::python

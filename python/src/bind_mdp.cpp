@@ -298,7 +298,12 @@ void bind_mdp(py::module_& m) {
   m.doc() = "The generic MDP engine: models from files or numpy arrays, and check() with PRISM's semantics.";
   auto model_error = py::register_exception<mdp::ModelError>(m, "ModelError", PyExc_ValueError);
   auto language_error = py::register_exception<mdp::prism::LanguageError>(m, "LanguageError", model_error.ptr());
-  py::register_exception<mdp::prism::Unsupported>(m, "Unsupported", language_error.ptr());
+  auto unsupported = py::register_exception<mdp::prism::Unsupported>(m, "Unsupported", language_error.ptr());
+  model_error.attr("__doc__") =
+      "An invalid model (a ValueError): the message names the state and choice, and for files file:line.";
+  language_error.attr("__doc__") = "An error in PRISM-language text: 'file:line:column: problem' (a ModelError).";
+  unsupported.attr("__doc__") =
+      "A PRISM construct carepath does not build or check (a LanguageError); PRISM may accept it.";
 
   py::class_<Model>(m, "Model",
                     "An immutable DTMC or MDP in row-grouped CSR (Storm's layout): a row group per state, a row per\n"
@@ -312,25 +317,36 @@ void bind_mdp(py::module_& m) {
                   "per state) with group_start (default: one row per state, a DTMC). labels: {name: bool mask or\n"
                   "state indices}; rewards: {name: per-choice or per-state float64 array}. Each choice must sum to 1\n"
                   "(within 1e-12): ModelError names the state and choice otherwise.")
-      .def_property_readonly("state_count", [](const Model& x) { return x.model->state_count(); })
-      .def_property_readonly("choice_count", [](const Model& x) { return x.model->choice_count(); })
-      .def_property_readonly("transition_count", [](const Model& x) { return x.model->transition_count(); })
-      .def_property_readonly("type", [](const Model& x) { return mdp::model_type_name(x.model->type()); })
-      .def_property_readonly("initial_state", [](const Model& x) { return x.model->initial_state(); })
+      .def_property_readonly(
+          "state_count", [](const Model& x) { return x.model->state_count(); }, "states (row groups)")
+      .def_property_readonly(
+          "choice_count", [](const Model& x) { return x.model->choice_count(); }, "choices (rows) over all states")
+      .def_property_readonly(
+          "transition_count", [](const Model& x) { return x.model->transition_count(); }, "non-zero transitions")
+      .def_property_readonly(
+          "type", [](const Model& x) { return mdp::model_type_name(x.model->type()); },
+          "'dtmc', 'ctmc', 'mdp' or 'lts'")
+      .def_property_readonly(
+          "initial_state", [](const Model& x) { return x.model->initial_state(); }, "the initial state's index")
       .def_property_readonly(
           "group_start",
-          [](const py::object& self) { return view(self.cast<const Model&>().model->group_start(), self); })
+          [](const py::object& self) { return view(self.cast<const Model&>().model->group_start(), self); },
+          "uint32, states + 1 entries: the choices of state s are group_start[s] .. group_start[s+1]-1")
       .def_property_readonly(
-          "row_start", [](const py::object& self) { return view(self.cast<const Model&>().model->row_start(), self); })
+          "row_start", [](const py::object& self) { return view(self.cast<const Model&>().model->row_start(), self); },
+          "uint32, choices + 1 entries: the transitions of choice c are row_start[c] .. row_start[c+1]-1")
       .def_property_readonly(
-          "columns", [](const py::object& self) { return view(self.cast<const Model&>().model->columns(), self); })
+          "columns", [](const py::object& self) { return view(self.cast<const Model&>().model->columns(), self); },
+          "uint32 per transition: its target state")
       .def_property_readonly(
-          "values", [](const py::object& self) { return view(self.cast<const Model&>().model->values(), self); })
-      .def_property_readonly("labels",
-                             [](const Model& x) {
-                               return std::vector<std::string>(x.model->label_names().begin(),
-                                                               x.model->label_names().end());
-                             })
+          "values", [](const py::object& self) { return view(self.cast<const Model&>().model->values(), self); },
+          "float64 per transition: its probability")
+      .def_property_readonly(
+          "labels",
+          [](const Model& x) {
+            return std::vector<std::string>(x.model->label_names().begin(), x.model->label_names().end());
+          },
+          "the label names")
       .def(
           "label",
           [](const Model& x, const std::string& name) {
@@ -342,12 +358,14 @@ void bind_mdp(py::module_& m) {
             return out;
           },
           "name"_a, "The states carrying the label, as a boolean mask.")
-      .def_property_readonly("rewards",
-                             [](const Model& x) {
-                               std::vector<std::string> names;
-                               for (const auto& r : x.model->rewards()) names.push_back(r.name);
-                               return names;
-                             })
+      .def_property_readonly(
+          "rewards",
+          [](const Model& x) {
+            std::vector<std::string> names;
+            for (const auto& r : x.model->rewards()) names.push_back(r.name);
+            return names;
+          },
+          "the reward structures' names")
       .def(
           "reward",
           [](const py::object& self, const std::string& name) {
@@ -356,7 +374,9 @@ void bind_mdp(py::module_& m) {
             return view(std::span<const double>(r->choice_reward), self);
           },
           "name"_a = "", "A reward structure's per-choice rewards (the first structure for '').")
-      .def_property_readonly("is_prism_language", [](const Model& x) { return x.built != nullptr; })
+      .def_property_readonly(
+          "is_prism_language", [](const Model& x) { return x.built != nullptr; },
+          "True for a model read by read_prism (check() reads full PRISM properties over it)")
       .def_property_readonly(
           "constants",
           [](const Model& x) {
@@ -420,15 +440,28 @@ void bind_mdp(py::module_& m) {
                           "A property's value and what it is worth: guarantee 'direct' (exact but for rounding),\n"
                           "'sound-bounds' (lower <= true value <= upper) or 'estimate'; with the solver's status and\n"
                           "iterations. values / policy are numpy views of this result's own memory.")
-      .def_readonly("value", &CheckResult::value)
-      .def_property_readonly("lower", [](const CheckResult& r) { return r.result.lower; })
-      .def_property_readonly("upper", [](const CheckResult& r) { return r.result.upper; })
-      .def_property_readonly("guarantee", [](const CheckResult& r) { return mdp::guarantee_name(r.result.guarantee); })
-      .def_property_readonly("status", [](const CheckResult& r) { return mdp::status_name(r.result.status); })
-      .def_property_readonly("iterations", [](const CheckResult& r) { return r.result.iterations; })
-      .def_property_readonly("methods", [](const CheckResult& r) { return mdp::method_names(r.result.methods); })
+      .def_readonly("value", &CheckResult::value,
+                    "the value at the initial state: a float (an int or bool for such PRISM expressions)")
+      .def_property_readonly(
+          "lower", [](const CheckResult& r) { return r.result.lower; },
+          "with sound=True a lower bound (guarantee 'sound-bounds'); otherwise equal to value")
+      .def_property_readonly(
+          "upper", [](const CheckResult& r) { return r.result.upper; },
+          "with sound=True an upper bound (may be inf); otherwise equal to value")
+      .def_property_readonly(
+          "guarantee", [](const CheckResult& r) { return mdp::guarantee_name(r.result.guarantee); },
+          "'direct' (exact but for rounding), 'sound-bounds' or 'estimate'")
+      .def_property_readonly(
+          "status", [](const CheckResult& r) { return mdp::status_name(r.result.status); },
+          "'converged', 'iteration-cap' or 'cancelled'")
+      .def_property_readonly(
+          "iterations", [](const CheckResult& r) { return r.result.iterations; },
+          "sweeps of iterative methods plus policy-iteration rounds")
+      .def_property_readonly(
+          "methods", [](const CheckResult& r) { return mdp::method_names(r.result.methods); },
+          "the algorithms used, e.g. 'graph+closed-form+lu'")
       .def_readonly("range", &CheckResult::range, "(min, max) over several initial states, else None")
-      .def_readonly("property", &CheckResult::property)
+      .def_readonly("property", &CheckResult::property, "the property as given")
       .def_property_readonly(
           "values",
           [](const py::object& self) -> py::object {
@@ -437,18 +470,22 @@ void bind_mdp(py::module_& m) {
             return view(std::span<const double>(r.result.values), self);
           },
           "every state's value (the midpoint of the bounds when sound); None for a PRISM expression without one")
-      .def_property_readonly("lower_values",
-                             [](const py::object& self) -> py::object {
-                               const auto& r = self.cast<const CheckResult&>();
-                               if (r.result.lower_values.empty()) return py::none();
-                               return view(std::span<const double>(r.result.lower_values), self);
-                             })
-      .def_property_readonly("upper_values",
-                             [](const py::object& self) -> py::object {
-                               const auto& r = self.cast<const CheckResult&>();
-                               if (r.result.upper_values.empty()) return py::none();
-                               return view(std::span<const double>(r.result.upper_values), self);
-                             })
+      .def_property_readonly(
+          "lower_values",
+          [](const py::object& self) -> py::object {
+            const auto& r = self.cast<const CheckResult&>();
+            if (r.result.lower_values.empty()) return py::none();
+            return view(std::span<const double>(r.result.lower_values), self);
+          },
+          "with sound=True: every state's lower bound, else None")
+      .def_property_readonly(
+          "upper_values",
+          [](const py::object& self) -> py::object {
+            const auto& r = self.cast<const CheckResult&>();
+            if (r.result.upper_values.empty()) return py::none();
+            return view(std::span<const double>(r.result.upper_values), self);
+          },
+          "with sound=True: every state's upper bound, else None")
       .def_property_readonly(
           "policy",
           [](const py::object& self) -> py::object {
@@ -457,8 +494,12 @@ void bind_mdp(py::module_& m) {
             return view(std::span<const std::uint32_t>(r.result.policy), self);
           },
           "with policy=True: an optimal choice per state (its index within the state), else None")
-      .def_property_readonly("precompute_seconds", [](const CheckResult& r) { return r.result.precompute_seconds; })
-      .def_property_readonly("solve_seconds", [](const CheckResult& r) { return r.result.solve_seconds; })
+      .def_property_readonly(
+          "precompute_seconds", [](const CheckResult& r) { return r.result.precompute_seconds; },
+          "time of the graph precomputation")
+      .def_property_readonly(
+          "solve_seconds", [](const CheckResult& r) { return r.result.solve_seconds; },
+          "time of the numerical solution")
       .def("__float__", [](const CheckResult& r) { return r.result.value; })
       .def("__repr__", [](const CheckResult& r) {
         return fmt::format("CheckResult({}, guarantee='{}', status='{}', iterations={})",

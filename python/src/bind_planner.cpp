@@ -229,7 +229,7 @@ void bind_planner(py::module_& m) {
 
   py::class_<planner::Path>(m, "Path", "A path and what it is worth on the map it was found on.")
       .def_readonly("nodes", &planner::Path::nodes, "start to goal; [start] when start == goal")
-      .def_readonly("found", &planner::Path::found)
+      .def_readonly("found", &planner::Path::found, "False when no path joins the two nodes (on this map)")
       .def_readonly("length", &planner::Path::length, "sum of the distances")
       .def_readonly("success_product", &planner::Path::success_product, "prod Ps over the edges")
       .def_readonly("reach_probability", &planner::Path::reach_probability,
@@ -242,8 +242,10 @@ void bind_planner(py::module_& m) {
   py::class_<planner::Validation>(m, "Validation",
                                   "What validation says of a path: Pmax=? [F (end & s=final)] and the expected\n"
                                   "distance R{\"distance\"}min=? [F end] of its fixed-policy MDP.")
-      .def_readonly("success_probability", &planner::Validation::success_probability)
-      .def_readonly("expected_distance", &planner::Validation::expected_distance)
+      .def_readonly("success_probability", &planner::Validation::success_probability,
+                    "Pmax=? [F (end & s=final)]: the chance of reaching the goal")
+      .def_readonly("expected_distance", &planner::Validation::expected_distance,
+                    "R{\"distance\"}min=? [F end]: the distance walked, retries included")
       .def_property_readonly(
           "status", [](const planner::Validation& v) { return planner::validation_status_name(v.status); },
           "converged, iteration-cap, cancelled; or why it was refused (no-path, ...)")
@@ -258,11 +260,14 @@ void bind_planner(py::module_& m) {
       });
 
   py::class_<planner::Candidate>(m, "Candidate", "One of Algorithm 1's paths and its validation.")
-      .def_readonly("path", &planner::Candidate::path)
-      .def_readonly("validation", &planner::Candidate::validation);
+      .def_readonly("path", &planner::Candidate::path, "the Path")
+      .def_readonly("validation", &planner::Candidate::validation,
+                    "its Validation (on the map the profile validates on)");
 
   py::class_<PlanRecord>(m, "Plan", "Algorithm 1's result: the candidates, their validations and the selection.")
-      .def_property_readonly("status", [](const PlanRecord& p) { return planner::plan_status_name(p.plan.status); })
+      .def_property_readonly(
+          "status", [](const PlanRecord& p) { return planner::plan_status_name(p.plan.status); },
+          "'planned' (the two searches ran; a candidate may still be unreachable)")
       .def_property_readonly(
           "distance", [](const PlanRecord& p) { return p.plan.distance; },
           "the shortest-distance path (Dijkstra) and its validation")
@@ -272,17 +277,23 @@ void bind_planner(py::module_& m) {
       .def_property_readonly(
           "optimal", [](const PlanRecord& p) { return p.plan.optimal; },
           "the optimal policy's path (when the planner synthesises), else None")
-      .def_property_readonly("optimal_value", [](const PlanRecord& p) { return p.plan.optimal_value; })
+      .def_property_readonly(
+          "optimal_value", [](const PlanRecord& p) { return p.plan.optimal_value; },
+          "Pmax over all policies, when the planner synthesises")
       .def_property_readonly(
           "selected", [](const PlanRecord& p) { return planner::selection_name(p.plan.selected); },
           "'distance', 'probability' or 'optimal'")
       .def_property_readonly(
           "chosen", [](const PlanRecord& p) { return p.plan.chosen(); }, "the selected candidate")
-      .def_property_readonly("has_path", [](const PlanRecord& p) { return p.plan.has_path(); })
+      .def_property_readonly(
+          "has_path", [](const PlanRecord& p) { return p.plan.has_path(); },
+          "True when the chosen candidate was found and validated: a path to follow")
       .def_readonly("human_prediction", &PlanRecord::human_prediction,
                     "the human's predicted path, when plan() heated the map from a human")
-      .def_readonly("heated_edges", &PlanRecord::heated_edges)
-      .def_readonly("validated_on_heated_map", &PlanRecord::validated_on_heated_map)
+      .def_readonly("heated_edges", &PlanRecord::heated_edges, "edges the map heated (0 on the base map)")
+      .def_readonly("validated_on_heated_map", &PlanRecord::validated_on_heated_map,
+                    "True when the candidates were validated on a heated map (paper), False on the base map (york2022, "
+                    "or no heat)")
       .def("__repr__", [](const PlanRecord& p) {
         return fmt::format("Plan(selected='{}', chosen=[{}], P={:.6g})", planner::selection_name(p.plan.selected),
                            fmt::join(p.plan.chosen().path.nodes, ", "), p.plan.chosen().validation.success_probability);
@@ -300,7 +311,8 @@ void bind_planner(py::module_& m) {
              return std::make_unique<Planner>(env, o, p);
            }),
            "environment"_a, "profile"_a = "paper", "synthesise"_a = false, "select_optimal"_a = false)
-      .def_property_readonly("profile", [](const Planner& p) { return planner::profile_name(p.profile); })
+      .def_property_readonly(
+          "profile", [](const Planner& p) { return planner::profile_name(p.profile); }, "'paper' or 'york2022'")
       .def(
           "plan",
           [](Planner& self, const py::handle& from, const py::handle& to, const py::handle& human,
@@ -334,26 +346,29 @@ void bind_planner(py::module_& m) {
           "and the better kept. `human` (a node; `human_task` its goal) heats the map from the human's predicted\n"
           "path as the profile does (`touch_scale` overrides rule 2's factor); or pass a HeatOverlay as `heat`.");
 
-  py::class_<ValidationBatch>(m, "ValidationBatch",
-                              "validate_many's answer, one entry per path, as numpy arrays. status codes index\n"
-                              "ValidationBatch.status_names.")
-      .def_readonly("success_probability", &ValidationBatch::success_probability)
-      .def_readonly("expected_distance", &ValidationBatch::expected_distance)
-      .def_readonly("valid", &ValidationBatch::valid)
-      .def_readonly("status", &ValidationBatch::status)
-      .def_readonly("states", &ValidationBatch::states)
+  py::class_<ValidationBatch> batch(m, "ValidationBatch",
+                                    "validate_many's answer, one entry per path, as numpy arrays. status codes index\n"
+                                    "ValidationBatch.status_names.");
+  batch
+      .def_readonly("success_probability", &ValidationBatch::success_probability,
+                    "float64 per path: Pmax=? [F (end & s=final)] (0 for a refused path)")
+      .def_readonly("expected_distance", &ValidationBatch::expected_distance,
+                    "float64 per path: R{\"distance\"}min=? [F end] (inf for a refused path)")
+      .def_readonly("valid", &ValidationBatch::valid, "bool per path: validated (True) or refused (False)")
+      .def_readonly("status", &ValidationBatch::status, "uint8 per path: an index into status_names")
+      .def_readonly("states", &ValidationBatch::states,
+                    "uint32 per path: states of its validation model (0 when refused)")
       .def_readonly("invalid_at", &ValidationBatch::invalid_at, "refused paths: the offending node's index")
-      .def_property_readonly_static(
-          "status_names",
-          [](const py::object&) {
-            py::tuple names(7);
-            for (std::size_t s = 0; s < 7; ++s) {
-              names[s] =
-                  py::str(std::string(planner::validation_status_name(static_cast<planner::ValidationStatus>(s))));
-            }
-            return names;
-          })
       .def("__len__", [](const ValidationBatch& b) { return b.valid.size(); });
+  {
+    // The names of the status codes (converged, iteration-cap, cancelled, empty-path, unknown-node, not-a-walk,
+    // no-path): a tuple on the class.
+    py::tuple names(7);
+    for (std::size_t s = 0; s < 7; ++s) {
+      names[s] = py::str(std::string(planner::validation_status_name(static_cast<planner::ValidationStatus>(s))));
+    }
+    batch.attr("status_names") = names;
+  }
 
   py::class_<Validator>(m, "Validator",
                         "Validates paths in process: each path becomes a fixed-policy MDP solved for\n"
@@ -387,8 +402,14 @@ void bind_planner(py::module_& m) {
               if (py::isinstance<py::array>(paths) && py::reinterpret_borrow<py::array>(paths).ndim() == 2) {
                 const auto a = py::reinterpret_borrow<py::array>(paths);
                 const auto rows = static_cast<std::size_t>(a.shape(0)), cols = static_cast<std::size_t>(a.shape(1));
-                py::array flat_view = a.attr("reshape")(-1);
-                path_arg(e, flat_view, "paths", flat);
+                index_array_arg(a.attr("reshape")(-1), "paths.reshape(-1)", flat);
+                for (std::size_t i = 0; i < flat.size(); ++i) {
+                  if (flat[i] < 1 || flat[i] > e.node_count()) {
+                    throw py::value_error(
+                        fmt::format("paths[{}][{}]: node {} is not in the environment '{}' (nodes 1..{})", i / cols,
+                                    i % cols, flat[i], e.name(), e.node_count()));
+                  }
+                }
                 starts.resize(rows + 1);
                 for (std::size_t r = 0; r <= rows; ++r) starts[r] = static_cast<std::uint32_t>(r * cols);
               } else {
@@ -498,13 +519,18 @@ void bind_planner(py::module_& m) {
           "a copy of the last validation model (a carepath.mdp.Model), for inspection and export");
 
   py::class_<planner::Synthesis>(m, "Synthesis", "Pmax of reaching the goal over all policies, and the policy.")
-      .def_readonly("success_probability", &planner::Synthesis::success_probability)
+      .def_readonly("success_probability", &planner::Synthesis::success_probability,
+                    "Pmax=? [F s=goal] from the start, over all policies")
       .def_readonly("path", &planner::Synthesis::path, "the path the optimal policy follows")
       .def_property_readonly(
           "policy", [](const planner::Synthesis& s) { return copy_array(std::span<const core::NodeId>(s.policy)); },
           "per node (index = node id, [0] unused): the neighbour it moves to; 0 at the goal")
-      .def_property_readonly("guarantee", [](const planner::Synthesis& s) { return guarantee_text(s.guarantee); })
-      .def_property_readonly("status", [](const planner::Synthesis& s) { return mdp::status_name(s.status); });
+      .def_property_readonly(
+          "guarantee", [](const planner::Synthesis& s) { return guarantee_text(s.guarantee); },
+          "what success_probability is worth: 'direct', 'sound-bounds' or 'estimate'")
+      .def_property_readonly(
+          "status", [](const planner::Synthesis& s) { return mdp::status_name(s.status); },
+          "the solver's status: 'converged', 'iteration-cap' or 'cancelled'");
 
   py::class_<Synthesiser>(m, "Synthesiser", "Optimal path synthesis over the home's full MDP. One per thread.")
       .def(py::init([](const EnvironmentPtr& env) { return std::make_unique<Synthesiser>(env); }), "environment"_a)
@@ -519,15 +545,18 @@ void bind_planner(py::module_& m) {
             py::gil_scoped_release release;
             return self.synthesiser.synthesise(source, goal, map);
           },
-          "from_node"_a, "to_node"_a, "heat"_a = py::none());
+          "from_node"_a, "to_node"_a, "heat"_a = py::none(),
+          "Pmax of reaching `to_node` from `from_node` over all policies (through the overlay when given), its optimal "
+          "policy and the path it follows.");
 
   py::class_<planner::MissionPlan>(m, "MissionPlan", "A mission's order and its worth.")
       .def_readonly("order", &planner::MissionPlan::order, "start, the tasks in visiting order, end (when given)")
       .def_readonly("success_product", &planner::MissionPlan::success_product,
                     "product of the legs' success values (york2022: rounded prod Ps; paper: reach probabilities)")
-      .def_readonly("distance", &planner::MissionPlan::distance)
-      .def_readonly("shortest_order", &planner::MissionPlan::shortest_order)
-      .def_readonly("shortest_distance", &planner::MissionPlan::shortest_distance)
+      .def_readonly("distance", &planner::MissionPlan::distance, "sum of the legs' lengths")
+      .def_readonly("shortest_order", &planner::MissionPlan::shortest_order,
+                    "the minimum-distance order (same form as order)")
+      .def_readonly("shortest_distance", &planner::MissionPlan::shortest_distance, "its distance")
       .def("__repr__", [](const planner::MissionPlan& p) {
         return fmt::format("MissionPlan([{}], success_product={:.17g})", fmt::join(p.order, ", "), p.success_product);
       });
@@ -583,23 +612,38 @@ void bind_planner(py::module_& m) {
             return Campaign{planner::campaign_from_json(core::read_file(path), path.string())};
           },
           "path"_a, "Reads a results.json written by carepath simulate --out or CampaignResult.save.")
-      .def_property_readonly("environment", [](const Campaign& c) { return c.result.environment; })
-      .def_property_readonly("environment_hash", [](const Campaign& c) { return c.result.environment_hash; })
-      .def_property_readonly("mission", [](const Campaign& c) { return c.result.mission.name; })
-      .def_property_readonly("profile",
-                             [](const Campaign& c) { return planner::profile_name(c.result.executive.profile); })
-      .def_property_readonly("validate", [](const Campaign& c) { return c.result.executive.validate; })
-      .def_property_readonly("strategy",
-                             [](const Campaign& c) { return planner::hold_strategy_name(c.result.executive.strategy); })
-      .def_property_readonly("seed", [](const Campaign& c) { return c.result.seed; })
+      .def_property_readonly(
+          "environment", [](const Campaign& c) { return c.result.environment; }, "the environment's name")
+      .def_property_readonly(
+          "environment_hash", [](const Campaign& c) { return c.result.environment_hash; },
+          "SHA-256 of the environment's canonical text")
+      .def_property_readonly(
+          "mission", [](const Campaign& c) { return c.result.mission.name; }, "the mission's name")
+      .def_property_readonly(
+          "profile", [](const Campaign& c) { return planner::profile_name(c.result.executive.profile); },
+          "'paper' or 'york2022'")
+      .def_property_readonly(
+          "validate", [](const Campaign& c) { return c.result.executive.validate; },
+          "whether Algorithm 1's validation ran at every step")
+      .def_property_readonly(
+          "strategy", [](const Campaign& c) { return planner::hold_strategy_name(c.result.executive.strategy); },
+          "what a hold near the human does: 'redirect', 'replan' or 'replan-then-redirect'")
+      .def_property_readonly(
+          "seed", [](const Campaign& c) { return c.result.seed; }, "the seed of the episodes' streams")
       .def_property_readonly(
           "episodes", [](const Campaign& c) { return c.result.episodes; }, "per level")
-      .def_property_readonly("threads", [](const Campaign& c) { return c.result.threads; })
-      .def_property_readonly("wall_seconds", [](const Campaign& c) { return c.result.wall_seconds; })
-      .def_property_readonly("version", [](const Campaign& c) { return c.result.version; })
-      .def_property_readonly("commit", [](const Campaign& c) { return c.result.commit; })
-      .def_property_readonly("reproduces_table1",
-                             [](const Campaign& c) { return planner::reproduces_table1(c.result); })
+      .def_property_readonly(
+          "threads", [](const Campaign& c) { return c.result.threads; }, "worker threads used")
+      .def_property_readonly(
+          "wall_seconds", [](const Campaign& c) { return c.result.wall_seconds; }, "the campaign's wall-clock time")
+      .def_property_readonly(
+          "version", [](const Campaign& c) { return c.result.version; }, "the carepath version that ran it")
+      .def_property_readonly(
+          "commit", [](const Campaign& c) { return c.result.commit; }, "the source commit that ran it")
+      .def_property_readonly(
+          "reproduces_table1", [](const Campaign& c) { return planner::reproduces_table1(c.result); },
+          "True when the campaign is what the paper's Table 1 was (york2022, validation off, the bungalow, its "
+          "mission)")
       .def(
           "records",
           [](const Campaign& c) {
@@ -622,9 +666,16 @@ void bind_planner(py::module_& m) {
             return pandas.attr("DataFrame")(self.attr("records")());
           },
           "The records as a pandas DataFrame (when pandas is importable).")
-      .def("to_json", [](const Campaign& c) { return planner::campaign_to_json(c.result); })
-      .def("to_csv", [](const Campaign& c) { return planner::campaign_to_csv(c.result); })
-      .def("to_svg", [](const Campaign& c) { return planner::campaign_to_svg(c.result); })
+      .def(
+          "to_json", [](const Campaign& c) { return planner::campaign_to_json(c.result); },
+          "The result as carepath-campaign/2 JSON (what carepath simulate --out writes as results.json).")
+      .def(
+          "to_csv", [](const Campaign& c) { return planner::campaign_to_csv(c.result); },
+          "One row per level: Table 1's columns, causes of failure, 99% Wilson intervals.")
+      .def(
+          "to_svg", [](const Campaign& c) { return planner::campaign_to_svg(c.result); },
+          "Success, failure and redirect % against uncertainty with 99% bands (with Table 1 beside them when it "
+          "reproduces it).")
       .def(
           "save",
           [](const Campaign& c, const std::filesystem::path& dir) {

@@ -180,6 +180,8 @@ def test_validate_many_equals_one_by_one_in_every_form(bungalow):
     assert [names[s] for s in loose.status] == ["converged", "not-a-walk", "empty-path"]
     with pytest.raises(ValueError, match=r"paths\[1\]\[0\]: node 0 is not in the environment"):
         v.validate_many(bungalow, [[25], [0]])
+    with pytest.raises(ValueError, match=r"paths\[1\]\[2\]: node 31 is not in the environment"):
+        v.validate_many(bungalow, np.array([[1, 2, 4], [1, 2, 31]]))
     with pytest.raises(ValueError, match="offsets"):
         v.validate_many(bungalow, nodes=nodes, offsets=offsets[:-1])
 
