@@ -150,6 +150,13 @@ class MissionPlanner:
 def heat_from_human(environment: Environment, human: int, task: int | None = None, profile: Profile = "paper",
                     touch_scale: float | None = None) -> tuple[HeatOverlay, list[int]]: ...
 
+class HeatMap:
+    """The human's heat map, reused step after step. One per thread."""
+    def __init__(self, environment: Environment, profile: Profile = "paper", touch_scale: float | None = None) -> None: ...
+    def update(self, human: int, task: int | None = None) -> list[int]: ...
+    @property
+    def overlay(self) -> HeatOverlay: ...
+
 class CampaignResult:
     """A campaign's per-level counts and times."""
     @staticmethod

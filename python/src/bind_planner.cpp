@@ -94,6 +94,18 @@ struct Campaign {
   planner::CampaignResult result;
 };
 
+/// carepath.planner.HeatMap: the human model and one overlay, refilled at every update() (no allocation per
+/// step once the prediction's storage has grown).
+struct HeatMap {
+  HeatMap(EnvironmentPtr env, const planner::HeatOptions& o)
+      : environment(env), options(o), human(env->environment), overlay(py::cast(std::make_unique<HeatOverlay>(env))) {}
+  EnvironmentPtr environment;
+  planner::HeatOptions options;
+  planner::HumanModel human;
+  py::object overlay;  ///< a carepath.core.HeatOverlay
+  ExclusiveUse use;
+};
+
 /// Thrown through the campaign's threads when the progress callback raised (or Ctrl-C); the Python error is
 /// kept beside it and raised once the campaign has stopped.
 struct CampaignCancelled {};
@@ -603,6 +615,32 @@ void bind_planner(py::module_& m) {
       "environment"_a, "human"_a, "task"_a = py::none(), "profile"_a = "paper", "touch_scale"_a = py::none(),
       "The heat map of a human at `human` going to `task` (the paper's Section 2.2 rules, as the profile\n"
       "applies them): (HeatOverlay, the human's predicted path).");
+
+  py::class_<HeatMap>(m, "HeatMap",
+                      "The human's heat map, reused step after step: update(human, task) predicts the human's path\n"
+                      "and refills `overlay` by the profile's rules (paper Section 2.2). One per thread.")
+      .def(py::init([](const EnvironmentPtr& env, const std::string& profile, std::optional<double> touch_scale) {
+             planner::HeatOptions options = planner::heat_options(profile_arg(profile));
+             if (touch_scale) options.touch_scale = *touch_scale;
+             return std::make_unique<HeatMap>(env, options);
+           }),
+           "environment"_a, "profile"_a = "paper", "touch_scale"_a = py::none())
+      .def(
+          "update",
+          [](HeatMap& self, const py::handle& human, const py::handle& task) {
+            const core::Environment& env = self.environment->environment;
+            const core::NodeId at = node_arg(env, human, "human");
+            std::optional<core::NodeId> goal;
+            if (!task.is_none()) goal = node_arg(env, task, "task");
+            ExclusiveUse::Scope scope(self.use, "HeatMap");
+            return planner::heat_from_human(env, self.human, at, goal, self.options,
+                                            self.overlay.cast<HeatOverlay&>().overlay)
+                .nodes;
+          },
+          "human"_a, "task"_a = py::none(),
+          "Predicts the human's path from `human` to `task` (shortest distance; [human, human] without a task),\n"
+          "refills `overlay` from it and returns the prediction.")
+      .def_readonly("overlay", &HeatMap::overlay, "the carepath.core.HeatOverlay that update() refills");
 
   py::class_<Campaign>(m, "CampaignResult",
                        "A campaign's per-level counts (integers, the same for any thread count) and times.")

@@ -3,7 +3,7 @@ execute_process(COMMAND ${CAREPATH_PYTHON_EXECUTABLE} -c "import numpy, pytest" 
                 OUTPUT_QUIET ERROR_QUIET)
 set(python_env "PYTHONPATH=${CAREPATH_PYTHON_DIR}" "CAREPATH_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
     "CAREPATH_CLI=$<TARGET_FILE:carepath_cli>" "PYTHONDONTWRITEBYTECODE=1" "MPLBACKEND=Agg")
-foreach(name core planner mdp stubs)
+foreach(name core planner mdp stubs examples)
   if(python_test_deps EQUAL 0)
     add_test(NAME python_${name}
              COMMAND ${CAREPATH_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.py)

@@ -309,3 +309,17 @@ def test_a_campaign_releases_the_gil(bungalow):
     done.set()
     t.join()
     assert len(ticks) > 20
+
+
+def test_a_heat_map_refilled_per_step_equals_a_fresh_one(bungalow):
+    hm = planner.HeatMap(bungalow)
+    overlay = hm.overlay
+    for human, task in [(15, 6), (3, None), (22, 1), (15, 6)]:
+        predicted = hm.update(human, task)
+        fresh, fresh_predicted = planner.heat_from_human(bungalow, human, task)
+        assert predicted == fresh_predicted
+        assert hm.overlay is overlay  # the same overlay, refilled
+        assert sorted(overlay.heated_edges) == sorted(fresh.heated_edges)
+        for e in fresh.heated_edges:
+            assert overlay.outcome(e) == fresh.outcome(e)
+    assert hm.update(3) == [3, 3]
