@@ -148,9 +148,15 @@ core::NodeId node_arg(const core::Environment& env, const py::handle& value, con
   return checked_node(env, id, what);
 }
 
-void path_arg(const core::Environment& env, const py::handle& value, const char* what, std::vector<core::NodeId>& out) {
+std::string ArgName::str() const {
+  return index < 0 ? std::string(base) : fmt::format("{}[{}]", base, index);
+}
+
+void path_arg(const core::Environment& env, const py::handle& value, const ArgName& name,
+              std::vector<core::NodeId>& out) {
   out.clear();
   if (const auto a = numpy_array(value)) {
+    const std::string what = name.str();  // arrays: one string a call is fine (a batch passes one flat array)
     integer_array(*a, what, std::numeric_limits<std::uint32_t>::max(), out);
     for (std::size_t i = 0; i < out.size(); ++i) {
       if (out[i] < 1 || out[i] > env.node_count()) not_a_node(env, fmt::format("{}[{}]", what, i), out[i]);
@@ -160,7 +166,7 @@ void path_arg(const core::Environment& env, const py::handle& value, const char*
   PyObject* seq = value.ptr();
   const bool fast = PyList_Check(seq) != 0 || PyTuple_Check(seq) != 0;
   if (!fast && PySequence_Check(seq) == 0) {
-    throw py::type_error(fmt::format("{}: a sequence of node ids expected, got {}", what,
+    throw py::type_error(fmt::format("{}: a sequence of node ids expected, got {}", name.str(),
                                      py::str(py::type::handle_of(value).attr("__name__")).cast<std::string>()));
   }
   py::object owned;
@@ -175,11 +181,11 @@ void path_arg(const core::Environment& env, const py::handle& value, const char*
   for (Py_ssize_t i = 0; i < n; ++i) {
     long long id = 0;
     if (!as_integer(items[i], id)) {
-      throw py::type_error(fmt::format("{}[{}]: a node id (int) expected, got {}", what, i,
+      throw py::type_error(fmt::format("{}[{}]: a node id (int) expected, got {}", name.str(), i,
                                        py::str(py::type::handle_of(items[i]).attr("__name__")).cast<std::string>()));
     }
     if (id < 1 || static_cast<unsigned long long>(id) > env.node_count())
-      not_a_node(env, fmt::format("{}[{}]", what, i), id);
+      not_a_node(env, fmt::format("{}[{}]", name.str(), i), id);
     out.push_back(static_cast<core::NodeId>(id));
   }
 }

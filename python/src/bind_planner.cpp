@@ -428,7 +428,7 @@ void bind_planner(py::module_& m) {
                 starts.push_back(0);
                 std::size_t i = 0;
                 for (const py::handle p : paths) {
-                  path_arg(e, p, fmt::format("paths[{}]", i++).c_str(), self.path);
+                  path_arg(e, p, ArgName("paths", i++), self.path);
                   flat.insert(flat.end(), self.path.begin(), self.path.end());
                   starts.push_back(static_cast<std::uint32_t>(flat.size()));
                 }

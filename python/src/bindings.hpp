@@ -73,9 +73,20 @@ class ExclusiveUse {
 /// A node id argument: a Python int that is a node of the environment; ValueError naming `what` otherwise.
 [[nodiscard]] core::NodeId node_arg(const core::Environment& env, const py::handle& value, const char* what);
 
+/// An argument's name for messages, "paths" or "paths[3]": formatted only when an error is raised (a batch of
+/// paths must not pay a string per path).
+struct ArgName {
+  ArgName(const char* base_name) : base(base_name) {}  // NOLINT(google-explicit-constructor): a name is a name
+  ArgName(const char* base_name, std::size_t i) : base(base_name), index(static_cast<std::ptrdiff_t>(i)) {}
+  [[nodiscard]] std::string str() const;
+  const char* base;
+  std::ptrdiff_t index = -1;
+};
+
 /// A path argument (a sequence of ints or a 1-D integer numpy array) into `out` (cleared first; its capacity
 /// reused). Every id must be a node of the environment: ValueError "<what>[i]: node 99 is not in ..." otherwise.
-void path_arg(const core::Environment& env, const py::handle& value, const char* what, std::vector<core::NodeId>& out);
+void path_arg(const core::Environment& env, const py::handle& value, const ArgName& what,
+              std::vector<core::NodeId>& out);
 
 /// The overlay of a `heat` argument (None or a HeatOverlay of the same environment), else ValueError.
 [[nodiscard]] const core::HeatOverlay* heat_arg(const Environment& env, const py::handle& heat);
