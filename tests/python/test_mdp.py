@@ -242,3 +242,90 @@ def test_a_solver_shared_between_threads_refuses_instead_of_racing():
     for t in threads:
         t.join()
     assert len(refused) + len(done) == 8000  # every call either ran alone or was refused; none crashed
+
+
+def test_reader_errors_carry_the_cli_message(cli, tmp_path):
+    import subprocess
+
+    bad = tmp_path / "bad.tra"
+    bad.write_text("1 2 1\n0 0 1.5\n")
+    with pytest.raises(mdp.ModelError) as raised:
+        mdp.read_prism_explicit(tra=str(bad))
+    assert str(raised.value) == f"{bad}:2: expected a non-negative integer for the target state, found '1.5'"
+    run = subprocess.run([cli, "check", "--tra", str(bad), "-p", 'P=? [F "x"]'], capture_output=True, text=True)
+    assert run.returncode == 1 and run.stderr == f"carepath: error: {raised.value}\n"
+
+
+def test_drn_files_read_as_the_same_model(cli, tmp_path):
+    import subprocess
+
+    f = york_rows()[0]["model_file"]
+    stem = str(YORK / "explicit" / f[: -len(".prism")])
+    drn = tmp_path / "m.drn"
+    subprocess.run([cli, "convert", "--tra", stem + ".tra", "--lab", stem + ".lab", "--srew", stem + ".srew",
+                    "--trew", stem + ".trew", "--to", "drn", "-o", str(drn)], check=True, capture_output=True)
+    a, b = mdp.read_drn(str(drn)), explicit(f)
+    np.testing.assert_array_equal(a.group_start, b.group_start)
+    np.testing.assert_array_equal(a.columns, b.columns)
+    np.testing.assert_array_equal(a.values, b.values)
+    for prop in ('Pmax=? [F "goal"]', 'R{"distance"}min=? [F "end"]'):
+        assert mdp.check(a, prop).value == mdp.check(b, prop).value
+
+
+def random_model_arrays(rng):
+    """A valid random MDP: 1..5 states, 1..3 choices each, 1..3 transitions a choice with probabilities summing to 1."""
+    states = int(rng.integers(1, 6))
+    group_start, row_start, columns, values = [0], [0], [], []
+    for _ in range(states):
+        for _ in range(int(rng.integers(1, 4))):
+            k = int(rng.integers(1, 4))
+            targets = rng.choice(states, size=min(k, states), replace=False)
+            weights = rng.integers(1, 5, size=len(targets)).astype(float)
+            columns += targets.tolist()
+            values += (weights / weights.sum()).tolist()
+            row_start.append(len(columns))
+        group_start.append(len(row_start) - 1)
+    return dict(group_start=np.array(group_start), row_start=np.array(row_start), columns=np.array(columns),
+                values=np.array(values), labels={"a": [int(rng.integers(0, states))]})
+
+
+def corrupt(rng, args):
+    """One random fault (or none) in a valid model's arrays."""
+    key = rng.choice(["group_start", "row_start", "columns", "values", "labels", "none", "none"])
+    if key == "none":
+        return args
+    if key == "labels":
+        args["labels"] = {"a": [int(rng.integers(-3, 9))]}
+        return args
+    a = args[key].copy()
+    fault = int(rng.integers(0, 5))
+    i = int(rng.integers(0, len(a)))
+    if fault == 0:
+        a[i] = rng.choice([-1, 0, 1, 7, 2**32, -2**40]) if key != "values" else rng.choice([-0.5, 0.0, 2.0, np.nan, np.inf])
+    elif fault == 1:
+        a = a[:-1]
+    elif fault == 2:
+        a = np.append(a, a[-1])
+    elif fault == 3:
+        a = a.astype(np.float32 if key != "values" else np.int64)
+    else:
+        a = np.repeat(a, 2)[::2]  # a strided view
+    args[key] = a
+    return args
+
+
+def test_random_garbage_arrays_raise_and_never_crash():
+    rng = np.random.default_rng(7)
+    built = refused = 0
+    for trial in range(3000):
+        args = corrupt(rng, random_model_arrays(rng))
+        try:
+            m = mdp.Model.from_arrays(**args)
+        except (ValueError, TypeError, OverflowError):
+            refused += 1
+            continue
+        built += 1
+        r = mdp.check(m, 'Pmax=? [F "a"]', sound=bool(trial % 2))
+        assert r.lower <= r.value <= r.upper and 0.0 <= r.value <= 1.0
+    print(f"built {built}, refused {refused}")
+    assert refused > 0 and built > 0

@@ -323,3 +323,12 @@ def test_a_heat_map_refilled_per_step_equals_a_fresh_one(bungalow):
         for e in fresh.heated_edges:
             assert overlay.outcome(e) == fresh.outcome(e)
     assert hm.update(3) == [3, 3]
+
+
+def test_records_become_a_dataframe(bungalow):
+    pandas = pytest.importorskip("pandas")
+    r = planner.simulate(bungalow, episodes=30, uncertainties=[0.0, 0.5])
+    frame = r.to_dataframe()
+    assert isinstance(frame, pandas.DataFrame)
+    assert list(frame["uncertainty"]) == [0.0, 0.5] and list(frame["episodes"]) == [30, 30]
+    assert frame.loc[0, "success"] == r.records()[0]["success"]
