@@ -117,7 +117,7 @@ void integer_array(const py::array& a, const std::string& what, std::uint64_t li
   }
   if (kind != 'i' && kind != 'u') {
     throw py::value_error(
-        fmt::format("{}: dtype {}, expected an integer array (uint32 is used as it is)", what, dtype_name(a)));
+        fmt::format("{}: dtype {}, expected an integer array (any integer dtype)", what, dtype_name(a)));
   }
   switch (a.itemsize()) {
     case 1:

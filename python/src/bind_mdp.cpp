@@ -287,6 +287,22 @@ std::vector<std::filesystem::path> paths_arg(const py::handle& value) {
   return value.cast<std::vector<std::filesystem::path>>();
 }
 
+/// A property getter viewing one of a CheckResult's vectors (None when empty: not computed) without a copy.
+template <class T>
+auto result_vector(std::vector<T> mdp::Result::*member) {
+  return [member](const py::object& self) -> py::object {
+    const std::vector<T>& v = self.cast<const CheckResult&>().result.*member;
+    if (v.empty()) return py::none();
+    return view(std::span<const T>(v), self);
+  };
+}
+
+/// A property getter viewing one of a Model's arrays without a copy.
+template <class T>
+auto model_array(std::span<const T> (mdp::Model::*member)() const noexcept) {
+  return [member](const py::object& self) { return view((*self.cast<const Model&>().model.*member)(), self); };
+}
+
 Solver& thread_solver() {
   thread_local Solver solver;
   return solver;
@@ -329,18 +345,15 @@ void bind_mdp(py::module_& m) {
       .def_property_readonly(
           "initial_state", [](const Model& x) { return x.model->initial_state(); }, "the initial state's index")
       .def_property_readonly(
-          "group_start",
-          [](const py::object& self) { return view(self.cast<const Model&>().model->group_start(), self); },
+          "group_start", model_array<std::uint32_t>(&mdp::Model::group_start),
           "uint32, states + 1 entries: the choices of state s are group_start[s] .. group_start[s+1]-1")
       .def_property_readonly(
-          "row_start", [](const py::object& self) { return view(self.cast<const Model&>().model->row_start(), self); },
+          "row_start", model_array<std::uint32_t>(&mdp::Model::row_start),
           "uint32, choices + 1 entries: the transitions of choice c are row_start[c] .. row_start[c+1]-1")
-      .def_property_readonly(
-          "columns", [](const py::object& self) { return view(self.cast<const Model&>().model->columns(), self); },
-          "uint32 per transition: its target state")
-      .def_property_readonly(
-          "values", [](const py::object& self) { return view(self.cast<const Model&>().model->values(), self); },
-          "float64 per transition: its probability")
+      .def_property_readonly("columns", model_array<mdp::StateIndex>(&mdp::Model::columns),
+                             "uint32 per transition: its target state")
+      .def_property_readonly("values", model_array<double>(&mdp::Model::values),
+                             "float64 per transition: its probability")
       .def_property_readonly(
           "labels",
           [](const Model& x) {
@@ -463,37 +476,14 @@ void bind_mdp(py::module_& m) {
       .def_readonly("range", &CheckResult::range, "(min, max) over several initial states, else None")
       .def_readonly("property", &CheckResult::property, "the property as given")
       .def_property_readonly(
-          "values",
-          [](const py::object& self) -> py::object {
-            const auto& r = self.cast<const CheckResult&>();
-            if (!r.has_solve) return py::none();
-            return view(std::span<const double>(r.result.values), self);
-          },
+          "values", result_vector<double>(&mdp::Result::values),
           "every state's value (the midpoint of the bounds when sound); None for a PRISM expression without one")
-      .def_property_readonly(
-          "lower_values",
-          [](const py::object& self) -> py::object {
-            const auto& r = self.cast<const CheckResult&>();
-            if (r.result.lower_values.empty()) return py::none();
-            return view(std::span<const double>(r.result.lower_values), self);
-          },
-          "with sound=True: every state's lower bound, else None")
-      .def_property_readonly(
-          "upper_values",
-          [](const py::object& self) -> py::object {
-            const auto& r = self.cast<const CheckResult&>();
-            if (r.result.upper_values.empty()) return py::none();
-            return view(std::span<const double>(r.result.upper_values), self);
-          },
-          "with sound=True: every state's upper bound, else None")
-      .def_property_readonly(
-          "policy",
-          [](const py::object& self) -> py::object {
-            const auto& r = self.cast<const CheckResult&>();
-            if (r.result.policy.empty()) return py::none();
-            return view(std::span<const std::uint32_t>(r.result.policy), self);
-          },
-          "with policy=True: an optimal choice per state (its index within the state), else None")
+      .def_property_readonly("lower_values", result_vector<double>(&mdp::Result::lower_values),
+                             "with sound=True: every state's lower bound, else None")
+      .def_property_readonly("upper_values", result_vector<double>(&mdp::Result::upper_values),
+                             "with sound=True: every state's upper bound, else None")
+      .def_property_readonly("policy", result_vector<std::uint32_t>(&mdp::Result::policy),
+                             "with policy=True: an optimal choice per state (its index within the state), else None")
       .def_property_readonly(
           "precompute_seconds", [](const CheckResult& r) { return r.result.precompute_seconds; },
           "time of the graph precomputation")
