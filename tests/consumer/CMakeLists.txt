@@ -6,7 +6,7 @@ foreach(kind static shared)
     set(mode -DSHARED=ON -DSOURCE_DIR=${PROJECT_SOURCE_DIR})
   else()
     set(mode -DBUILD_DIR=${PROJECT_BINARY_DIR})
-    if(CAREPATH_PYTHON_BUILT)
+    if(CAREPATH_PYTHON_BUILT AND NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize")  # a sanitized module needs preloads
       list(APPEND mode -DPYTHON=${CAREPATH_PYTHON_EXECUTABLE})  # the static build's module, installed and moved
     endif()
   endif()
