@@ -471,6 +471,18 @@ BitSet compare(const Model& model, const StateFormula& f) {
 
 }  // namespace
 
+bool uses_variables(const StateFormula& f) noexcept {
+  if (f.kind == StateFormula::Kind::kVariable || f.kind == StateFormula::Kind::kCompare) return true;
+  for (const StateFormula& operand : f.operands) {
+    if (uses_variables(operand)) return true;
+  }
+  return false;
+}
+
+bool uses_variables(const Property& p) noexcept {
+  return uses_variables(p.target) || (p.left && uses_variables(*p.left));
+}
+
 BitSet evaluate(const Model& model, const StateFormula& f) {
   const std::size_t n = model.state_count();
   switch (f.kind) {

@@ -277,6 +277,29 @@ void refuse_prism_language(const std::string& file, const char* option, const ch
 }
 
 // An explicit model: PRISM's exported files, a folder of them, or Storm DRN.
+/// Whether any property (--prop, or the --props file's, with its labels) reads a model variable; true also when
+/// one does not parse, so that the check itself reports it as before, with the model read in full.
+bool properties_use_variables(const CheckOptions& o, const mdp::PropertyConstants& given) {
+  try {
+    mdp::PropertyConstants constants = given;
+    std::vector<std::string> texts = o.properties;
+    if (!o.props_file.empty()) {
+      const mdp::PropertiesFile file = mdp::read_properties(o.props_file);
+      constants.insert(file.constants.begin(), file.constants.end());
+      for (const auto& label : file.labels) {
+        if (mdp::uses_variables(mdp::parse_state_formula(label.second, constants))) return true;
+      }
+      texts.insert(texts.end(), file.properties.begin(), file.properties.end());
+    }
+    for (const auto& text : texts) {
+      if (mdp::uses_variables(mdp::parse_property(text, constants))) return true;
+    }
+    return false;
+  } catch (const std::exception&) {
+    return true;
+  }
+}
+
 int run_check(const CheckOptions& o) {
   if (!o.model.empty()) return run_check_prism(o);
   if (!o.model_props.empty()) throw std::invalid_argument("a properties file given without a PRISM-language model");
@@ -313,7 +336,11 @@ int run_check(const CheckOptions& o) {
     if (!o.drn.empty()) {
       model = mdp::read_drn(o.drn);
     } else if (!explicit_dir.empty()) {
-      model = mdp::read_prism_explicit(mdp::find_prism_export(explicit_dir));
+      mdp::PrismExplicitFiles files = mdp::find_prism_export(explicit_dir);
+      // The folder's .sta (every state's variables) is read only when a property or label reads a variable:
+      // for label-only properties it was a fifth of the whole call and half its memory (leader_async6).
+      if (!properties_use_variables(o, constants)) files.sta.clear();
+      model = mdp::read_prism_explicit(files);
     } else {
       if (o.tra.empty())
         throw std::invalid_argument(

@@ -66,6 +66,14 @@ add_test(NAME cli_export_refuses_a_non_walk COMMAND ${CMAKE_COMMAND} -DCOMMAND=$
 add_test(NAME cli_check_york_exact COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
          "-DARGS=check;--tra;${PROJECT_SOURCE_DIR}/tests/data/york/explicit/york_fixed_000_dist_s8_f24.tra;--lab;${PROJECT_SOURCE_DIR}/tests/data/york/explicit/york_fixed_000_dist_s8_f24.lab;-p;Pmax=? [F \"goal\"];--json"
          -DEXIT=0 "-DSTDOUT_REGEX=\"value\": 0.98182528026715" -P ${EXPECT})
+# --explicit DIR reads the folder's .sta only for a property that reads a variable: a broken .sta does not stop a
+# label-only check, and is named when a property needs it.
+add_test(NAME cli_check_explicit_skips_an_unneeded_sta COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=check;--explicit;${CMAKE_CURRENT_SOURCE_DIR}/data/explicit_bad_sta;-p;Pmax=? [F \"goal\"];--json"
+         -DEXIT=0 "-DSTDOUT_REGEX=\"value\": 0.98182528026715" -P ${EXPECT})
+add_test(NAME cli_check_explicit_reads_the_sta_a_property_needs COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=check;--explicit;${CMAKE_CURRENT_SOURCE_DIR}/data/explicit_bad_sta;--const;final=24;-p;Pmax=? [ F (end & s=final) ]"
+         -DEXIT=1 -DONE_LINE_STDERR=ON "-DSTDERR_REGEX=explicit_bad_sta/m.sta:3: expected the state's values" -P ${EXPECT})
 # Gauss–Seidel without fused multiply-adds on a York model that iterates: PRISM's -exact value
 # 376507015625000000/379725214634944101 = 0.99152492674725859... within the absolute epsilon 1e-12.
 add_test(NAME cli_check_york_vi_no_fma COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}

@@ -505,3 +505,13 @@ TEST(Property, RefusesNegativeRewards) {
                  "negative reward, -1 on choice 0 of state 0");
   }
 }
+
+TEST(Property, UsesVariablesOnlyWithAVariableOrAComparison) {
+  EXPECT_FALSE(uses_variables(parse_property("Pmax=? [ F \"goal\" ]")));
+  EXPECT_FALSE(uses_variables(parse_property("Pmin=? [ !\"a\" U (\"b\" | true) ]")));
+  EXPECT_FALSE(uses_variables(parse_property("R{\"r\"}min=? [ F !(\"a\" & false) ]")));
+  EXPECT_TRUE(uses_variables(parse_property("Pmax=? [ F (end & s=final) ]", {{"final", 24}})));
+  EXPECT_TRUE(uses_variables(parse_property("Pmax=? [ end U \"goal\" ]")));  // a boolean variable on the left
+  EXPECT_TRUE(uses_variables(parse_property("P=? [ F<=3 !(\"a\" | x>=2) ]")));
+  EXPECT_TRUE(uses_variables(parse_state_formula("\"a\" & (y=1)")));
+}

@@ -89,6 +89,11 @@ struct PropertiesFile {
 /// the label's name.
 void define_labels(Model& model, const PropertiesFile& file, const PropertyConstants& constants);
 
+/// Whether a formula (or a property's formulas) reads the model's variables — a boolean variable or a
+/// comparison — and so needs its state valuations (.sta); labels, true and false do not.
+[[nodiscard]] bool uses_variables(const StateFormula& formula) noexcept;
+[[nodiscard]] bool uses_variables(const Property& property) noexcept;
+
 /// The states satisfying a formula; throws ModelError for an unknown label or variable, a variable without
 /// state valuations, or a comparison of a boolean with an integer.
 [[nodiscard]] BitSet evaluate(const Model& model, const StateFormula& formula);
