@@ -30,6 +30,19 @@ std::string guarantee_text(mdp::Guarantee g) {
   return std::string(mdp::guarantee_name(g));
 }
 
+/// The profile's heat-map rules, with rule 2's factor overridden when `touch_scale` is given.
+planner::HeatOptions heat_options_arg(planner::Profile profile, std::optional<double> touch_scale) {
+  planner::HeatOptions options = planner::heat_options(profile);
+  if (touch_scale) options.touch_scale = *touch_scale;
+  return options;
+}
+
+/// An optional node argument: None, or a node of the environment.
+std::optional<core::NodeId> optional_node_arg(const core::Environment& env, const py::handle& value, const char* what) {
+  if (value.is_none()) return std::nullopt;
+  return node_arg(env, value, what);
+}
+
 /// A plan as Python keeps it: the planner's result copied out (the C++ planner overwrites its own at the next
 /// call), and the human's predicted path when the call heated the map from a human.
 struct PlanRecord {
@@ -338,11 +351,10 @@ void bind_planner(py::module_& m) {
             if (!human.is_none()) {
               if (map != nullptr) throw py::value_error("give either human (to heat the map from) or heat, not both");
               const core::NodeId at = node_arg(env, human, "human");
-              std::optional<core::NodeId> task;
-              if (!human_task.is_none()) task = node_arg(env, human_task, "human_task");
-              planner::HeatOptions options = planner::heat_options(self.profile);
-              if (touch_scale) options.touch_scale = *touch_scale;
-              record.human_prediction = planner::heat_from_human(env, self.human, at, task, options, self.heat).nodes;
+              record.human_prediction =
+                  planner::heat_from_human(env, self.human, at, optional_node_arg(env, human_task, "human_task"),
+                                           heat_options_arg(self.profile, touch_scale), self.heat)
+                      .nodes;
               map = &self.heat;
             } else if (!human_task.is_none()) {
               throw py::value_error("human_task needs human");
@@ -586,8 +598,7 @@ void bind_planner(py::module_& m) {
              const py::handle& heat) {
             const core::Environment& env = self.environment->environment;
             const core::NodeId from = node_arg(env, start, "start");
-            std::optional<core::NodeId> last;
-            if (!end.is_none()) last = node_arg(env, end, "end");
+            const std::optional<core::NodeId> last = optional_node_arg(env, end, "end");
             const core::HeatOverlay* map = heat_arg(*self.environment, heat);
             ExclusiveUse::Scope scope(self.use, "MissionPlanner");
             path_arg(env, tasks, "tasks", self.tasks);
@@ -602,10 +613,8 @@ void bind_planner(py::module_& m) {
       [](const EnvironmentPtr& env, const py::handle& human, const py::handle& task, const std::string& profile,
          std::optional<double> touch_scale) {
         const core::NodeId at = node_arg(env->environment, human, "human");
-        std::optional<core::NodeId> goal;
-        if (!task.is_none()) goal = node_arg(env->environment, task, "task");
-        planner::HeatOptions options = planner::heat_options(profile_arg(profile));
-        if (touch_scale) options.touch_scale = *touch_scale;
+        const std::optional<core::NodeId> goal = optional_node_arg(env->environment, task, "task");
+        const planner::HeatOptions options = heat_options_arg(profile_arg(profile), touch_scale);
         auto overlay = std::make_unique<HeatOverlay>(env);
         planner::HumanModel model(env->environment);
         std::vector<core::NodeId> predicted =
@@ -620,9 +629,7 @@ void bind_planner(py::module_& m) {
                       "The human's heat map, reused step after step: update(human, task) predicts the human's path\n"
                       "and refills `overlay` by the profile's rules (paper Section 2.2). One per thread.")
       .def(py::init([](const EnvironmentPtr& env, const std::string& profile, std::optional<double> touch_scale) {
-             planner::HeatOptions options = planner::heat_options(profile_arg(profile));
-             if (touch_scale) options.touch_scale = *touch_scale;
-             return std::make_unique<HeatMap>(env, options);
+             return std::make_unique<HeatMap>(env, heat_options_arg(profile_arg(profile), touch_scale));
            }),
            "environment"_a, "profile"_a = "paper", "touch_scale"_a = py::none())
       .def(
@@ -630,8 +637,7 @@ void bind_planner(py::module_& m) {
           [](HeatMap& self, const py::handle& human, const py::handle& task) {
             const core::Environment& env = self.environment->environment;
             const core::NodeId at = node_arg(env, human, "human");
-            std::optional<core::NodeId> goal;
-            if (!task.is_none()) goal = node_arg(env, task, "task");
+            const std::optional<core::NodeId> goal = optional_node_arg(env, task, "task");
             ExclusiveUse::Scope scope(self.use, "HeatMap");
             return planner::heat_from_human(env, self.human, at, goal, self.options,
                                             self.overlay.cast<HeatOverlay&>().overlay)
