@@ -60,6 +60,11 @@ core::NodeId checked_node(const core::Environment& env, long long id, const std:
   return static_cast<core::NodeId>(id);
 }
 
+/// The Python type name of a value, for messages ("float", "str").
+std::string type_name(const py::handle& value) {
+  return py::str(py::type::handle_of(value).attr("__name__")).cast<std::string>();
+}
+
 std::string dtype_name(const py::array& a) {
   return py::str(a.dtype()).cast<std::string>();
 }
@@ -116,8 +121,7 @@ void integer_array(const py::array& a, const std::string& what, std::uint64_t li
     return;
   }
   if (kind != 'i' && kind != 'u') {
-    throw py::value_error(
-        fmt::format("{}: dtype {}, expected an integer array (any integer dtype)", what, dtype_name(a)));
+    throw py::value_error(fmt::format("{}: dtype {}, expected an integer array", what, dtype_name(a)));
   }
   switch (a.itemsize()) {
     case 1:
@@ -142,8 +146,7 @@ void integer_array(const py::array& a, const std::string& what, std::uint64_t li
 core::NodeId node_arg(const core::Environment& env, const py::handle& value, const char* what) {
   long long id = 0;
   if (!as_integer(value.ptr(), id)) {
-    throw py::type_error(fmt::format("{}: a node id (int) expected, got {}", what,
-                                     py::str(py::type::handle_of(value).attr("__name__")).cast<std::string>()));
+    throw py::type_error(fmt::format("{}: a node id (int) expected, got {}", what, type_name(value)));
   }
   return checked_node(env, id, what);
 }
@@ -166,8 +169,7 @@ void path_arg(const core::Environment& env, const py::handle& value, const ArgNa
   PyObject* seq = value.ptr();
   const bool fast = PyList_Check(seq) != 0 || PyTuple_Check(seq) != 0;
   if (!fast && PySequence_Check(seq) == 0) {
-    throw py::type_error(fmt::format("{}: a sequence of node ids expected, got {}", name.str(),
-                                     py::str(py::type::handle_of(value).attr("__name__")).cast<std::string>()));
+    throw py::type_error(fmt::format("{}: a sequence of node ids expected, got {}", name.str(), type_name(value)));
   }
   py::object owned;
   if (!fast) {
@@ -181,8 +183,7 @@ void path_arg(const core::Environment& env, const py::handle& value, const ArgNa
   for (Py_ssize_t i = 0; i < n; ++i) {
     long long id = 0;
     if (!as_integer(items[i], id)) {
-      throw py::type_error(fmt::format("{}[{}]: a node id (int) expected, got {}", name.str(), i,
-                                       py::str(py::type::handle_of(items[i]).attr("__name__")).cast<std::string>()));
+      throw py::type_error(fmt::format("{}[{}]: a node id (int) expected, got {}", name.str(), i, type_name(items[i])));
     }
     if (id < 1 || static_cast<unsigned long long>(id) > env.node_count())
       not_a_node(env, fmt::format("{}[{}]", name.str(), i), id);
@@ -193,8 +194,7 @@ void path_arg(const core::Environment& env, const py::handle& value, const ArgNa
 const core::HeatOverlay* heat_arg(const Environment& env, const py::handle& heat) {
   if (heat.is_none()) return nullptr;
   if (!py::isinstance<HeatOverlay>(heat)) {
-    throw py::type_error(fmt::format("heat: a carepath.core.HeatOverlay or None expected, got {}",
-                                     py::str(py::type::handle_of(heat).attr("__name__")).cast<std::string>()));
+    throw py::type_error(fmt::format("heat: a carepath.core.HeatOverlay or None expected, got {}", type_name(heat)));
   }
   const auto& h = heat.cast<const HeatOverlay&>();
   if (h.environment.get() != &env) {
