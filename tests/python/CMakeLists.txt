@@ -18,7 +18,7 @@ if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=[^ ]*address")
   string(STRIP "${preload}" preload)
   list(APPEND python_env "LD_PRELOAD=${preload}" "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
 endif()
-foreach(name core planner mdp stubs examples)
+foreach(name core planner mdp stubs examples side_by_side)
   if(python_test_deps EQUAL 0)
     add_test(NAME python_${name}
              COMMAND ${CAREPATH_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.py)

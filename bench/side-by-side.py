@@ -1,0 +1,179 @@
+#!/usr/bin/env python3
+"""carepath beside PRISM on the benchmark corpus, per property and per whole call (issue 24's measure).
+
+For each case study (a folder of ../shared/reference/benchmarks: PRISM's explicit export, its .props and the
+PRISM-language source), one properties file per process:
+- carepath: `carepath check --explicit DIR --props NAME.props --json [--sound]`; a property's check time is
+  its precompute + solve (the `times` of the JSON), the whole call the process's wall time (read + check);
+- PRISM, when --prism is given: `prism NAME.nm -const C NAME.props -explicit [-ii]`, run in the same invocation,
+  alternating with carepath pair by pair, each run with the load average read before it; a property's check
+  time is PRISM's "Time for model checking", the whole call the process's wall time (build + check).
+  Without --prism, PRISM's figures are the recorded ones (quiet_times.json: a quiet machine, one run).
+Prints a row per property (medians over the pairs) with the ratio PRISM / carepath, the whole calls, and the
+worst ratios against the targets (check >= 50x in each mode, whole call >= 25x); --json writes every run.
+
+usage: bench/side-by-side.py [--prism PATH] [--carepath build/bin/carepath] [--corpus DIR] [--filter REGEX]
+                             [--mode default|sound|both] [--pairs N] [--json OUT]
+"""
+
+import argparse
+import json
+import os
+import pathlib
+import re
+import statistics
+import subprocess
+import sys
+import time
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+PRISM_CHECK = re.compile(r"^Model checking: (.*)$")
+PRISM_TIME = re.compile(r"^Time for model checking: ([0-9.eE+-]+) seconds\.")
+PRISM_RESULT = re.compile(r"^Result: (\S+)")
+PRISM_ERROR = re.compile(r"^Error: (.*)$")
+
+
+def normalise(prop):
+    """A property's text without spaces, so PRISM's echo and the .props line compare equal."""
+    return re.sub(r"\s+", "", prop)
+
+
+def run(cmd, timeout):
+    load = os.getloadavg()[0]
+    t0 = time.perf_counter()
+    out = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
+    return out, time.perf_counter() - t0, load
+
+
+def carepath_run(exe, folder, name, sound, timeout):
+    cmd = [exe, "check", "--explicit", str(folder), "--props", str(folder / f"{name}.props"), "--json"]
+    if sound:
+        cmd.append("--sound")
+    out, wall, load = run(cmd, timeout)
+    if out.returncode not in (0, 3):
+        raise RuntimeError(f"carepath failed on {name}: {out.stderr.strip()}")
+    rows = json.loads(out.stdout)
+    rows = rows if isinstance(rows, list) else [rows]
+    checks = {}
+    for r in rows:
+        t = r.get("times", {})
+        checks[normalise(r["property"])] = (t.get("precompute", 0.0) + t.get("solve", 0.0), r.get("value"))
+    return checks, wall, load
+
+
+def prism_run(exe, folder, name, source, constants, sound, timeout):
+    cmd = [exe, str(source)]
+    if constants:
+        cmd += ["-const", constants]
+    cmd += [str(folder / f"{name}.props"), "-explicit", "-javamaxmem", "12g"]
+    if sound:
+        cmd.append("-ii")
+    out, wall, load = run(cmd, timeout)
+    checks, current = {}, None
+    for line in out.stdout.splitlines():
+        if m := PRISM_CHECK.match(line):
+            current = normalise(m.group(1))
+        elif (m := PRISM_TIME.match(line)) and current is not None:
+            checks[current] = [float(m.group(1)), None]
+        elif (m := PRISM_RESULT.match(line)) and current in checks:
+            checks[current][1] = m.group(1)
+        elif (m := PRISM_ERROR.match(line)) and current is not None:
+            checks.setdefault(current, [None, "error: " + m.group(1)])
+    if out.returncode != 0 and not checks:
+        raise RuntimeError(f"PRISM failed on {name}: {(out.stdout + out.stderr).strip()[-400:]}")
+    return {k: tuple(v) for k, v in checks.items()}, wall, load
+
+
+def median(xs):
+    xs = [x for x in xs if x is not None]
+    return statistics.median(xs) if xs else None
+
+
+def ratio(a, b):
+    return a / b if a is not None and b not in (None, 0) else None
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--prism", help="a PRISM binary (prism/bin/prism) to run side by side")
+    parser.add_argument("--carepath", default=str(ROOT / "build" / "bin" / "carepath"))
+    parser.add_argument("--corpus", default=os.environ.get("CAREPATH_BENCHMARK_CORPUS",
+                                                           str(ROOT.parent / "shared" / "reference" / "benchmarks")))
+    parser.add_argument("--filter", default=".*", help="a regex on the case studies' names")
+    parser.add_argument("--mode", choices=["default", "sound", "both"], default="both")
+    parser.add_argument("--pairs", type=int, default=3, help="alternating runs of each (default 3)")
+    parser.add_argument("--timeout", type=float, default=1800)
+    parser.add_argument("--json", help="write every run here")
+    args = parser.parse_args()
+
+    corpus = pathlib.Path(args.corpus)
+    if not (corpus / "results.json").exists() or not (corpus / "quiet_times.json").exists():
+        sys.exit(f"side-by-side: no benchmark corpus at {corpus} (results.json, quiet_times.json); give --corpus")
+    if not pathlib.Path(args.carepath).exists():
+        sys.exit(f"side-by-side: no carepath binary at {args.carepath}; build first (make build)")
+    if args.prism and not pathlib.Path(args.prism).exists():
+        sys.exit(f"side-by-side: no PRISM binary at {args.prism}")
+    results = {b["name"]: b for b in json.load(open(corpus / "results.json"))["benchmarks"]}
+    quiet = json.load(open(corpus / "quiet_times.json"))["benchmarks"]
+    modes = ["default", "sound"] if args.mode == "both" else [args.mode]
+    names = [n for n in sorted(quiet) if re.search(args.filter, n) and (corpus / n).is_dir()]
+    print(f"side-by-side: {len(names)} case studies, modes {', '.join(modes)}, {args.pairs} pairs, PRISM "
+          f"{args.prism or '(recorded quiet times)'}; load {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
+    rows, runs = [], []
+    for name in names:
+        folder = corpus / name
+        sources = sorted(folder.glob("*.nm")) + sorted(folder.glob("*.pm"))
+        for mode in modes:
+            sound = mode == "sound"
+            ours, theirs = [], []
+            for _ in range(args.pairs):
+                ours.append(carepath_run(args.carepath, folder, name, sound, args.timeout))
+                if args.prism:
+                    theirs.append(prism_run(args.prism, folder, name, sources[0], results[name].get("constants", ""),
+                                            sound, args.timeout))
+            runs.append({"name": name, "mode": mode, "carepath": [(c, w, l) for c, w, l in ours],
+                         "prism": [(c, w, l) for c, w, l in theirs]})
+            key = "explicit_ii_check_s" if sound else "explicit_default_check_s"
+            recorded = {normalise(p["property"]): p.get(key) for p in quiet[name]["properties"]}
+            for prop in (normalise(p["property"]) for p in quiet[name]["properties"]):
+                mine = median(r[0].get(prop, (None,))[0] for r in ours)
+                if args.prism:
+                    prism = median(r[0].get(prop, (None,))[0] for r in theirs)
+                else:
+                    prism = recorded.get(prop)
+                rows.append(dict(name=name, mode=mode, property=prop, carepath=mine, prism=prism,
+                                 ratio=ratio(prism, mine), loads=[r[2] for r in ours] + [r[2] for r in theirs]))
+            wall_mine = median(r[1] for r in ours)
+            wall_prism = median(r[1] for r in theirs) if args.prism else quiet[name]["wall_s"].get(
+                "explicit_ii" if sound else "explicit_default")
+            rows.append(dict(name=name, mode=mode, property="(whole call)", carepath=wall_mine, prism=wall_prism,
+                             ratio=ratio(wall_prism, wall_mine), loads=[r[2] for r in ours] + [r[2] for r in theirs]))
+
+    print(f"{'case study':34} {'mode':7} {'property':44} {'PRISM s':>9} {'carepath s':>11} {'ratio':>8}  load")
+    for r in rows:
+        fmt = lambda x: f"{x:.4f}" if x is not None else "-"  # noqa: E731
+        loads = "-".join(f"{x:.1f}" for x in (min(r["loads"]), max(r["loads"]))) if r["loads"] else ""
+        times = f"{r['ratio']:.1f}x" if r["ratio"] else "-"
+        print(f"{r['name']:34} {r['mode']:7} {r['property'][:44]:44} {fmt(r['prism']):>9} {fmt(r['carepath']):>11} "
+              f"{times:>8}  {loads}")
+    for mode in modes:
+        checks = [r for r in rows if r["mode"] == mode and r["property"] != "(whole call)" and r["ratio"]]
+        calls = [r for r in rows if r["mode"] == mode and r["property"] == "(whole call)" and r["ratio"]]
+        if checks:
+            worst = min(checks, key=lambda r: r["ratio"])
+            print(f"{mode}: check time, worst {worst['ratio']:.1f}x ({worst['name']} {worst['property']}), median "
+                  f"{statistics.median(r['ratio'] for r in checks):.1f}x over {len(checks)} properties; target >= 50x: "
+                  f"{'met' if worst['ratio'] >= 50 else 'not met'}")
+        if calls:
+            worst = min(calls, key=lambda r: r["ratio"])
+            print(f"{mode}: whole call, worst {worst['ratio']:.1f}x ({worst['name']}), median "
+                  f"{statistics.median(r['ratio'] for r in calls):.1f}x; target >= 25x: "
+                  f"{'met' if worst['ratio'] >= 25 else 'not met'}")
+    if args.json:
+        tmp = pathlib.Path(args.json + ".tmp")
+        tmp.write_text(json.dumps({"rows": rows, "runs": runs}, indent=1))
+        tmp.replace(args.json)
+
+
+if __name__ == "__main__":
+    main()

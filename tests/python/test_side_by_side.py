@@ -1,0 +1,72 @@
+"""bench/side-by-side.py: carepath beside PRISM per property and per whole call, on a one-model corpus made here,
+with a stand-in PRISM that prints PRISM's lines (so the parsing, pairing and ratios are tested without a JVM)."""
+
+import json
+import os
+import shutil
+import stat
+import subprocess
+import sys
+
+from conftest import SOURCE
+
+SCRIPT = SOURCE / "bench" / "side-by-side.py"
+NAME = "consensus_coin2_K4"
+FAKE_PRISM = r'''#!/usr/bin/env python3
+import re, sys, time
+props = [a for a in sys.argv[1:] if a.endswith(".props")][0]
+sound = "-ii" in sys.argv
+for line in open(props):
+    line = line.strip().rstrip(";")
+    if not line or line.startswith("//") or line.startswith("label") or line.startswith("const"):
+        continue
+    print("Model checking: " + line)
+    print("Time for model checking: " + ("2.5" if sound else "1.5") + " seconds.")
+    print()
+    print("Result: 0.5")
+time.sleep(0.05)
+'''
+
+
+def corpus(tmp_path):
+    root = tmp_path / "corpus"
+    shutil.copytree(SOURCE / "tests" / "data" / "benchmarks" / NAME, root / NAME)
+    props = [line.strip().rstrip(";") for line in (root / NAME / f"{NAME}.props").read_text().splitlines()
+             if line.strip().startswith(("P", "R"))]
+    (root / "results.json").write_text(json.dumps({"benchmarks": [{"name": NAME, "constants": "K=4"}]}))
+    (root / "quiet_times.json").write_text(json.dumps({"benchmarks": {NAME: {
+        "properties": [{"property": p, "explicit_default_check_s": 0.08, "explicit_ii_check_s": 0.16} for p in props],
+        "wall_s": {"explicit_default": 1.9, "explicit_ii": 2.1}}}}))
+    return root, props
+
+
+def test_recorded_times_and_a_prism_run_side_by_side(tmp_path, cli):
+    root, props = corpus(tmp_path)
+    prism = tmp_path / "prism"
+    prism.write_text(FAKE_PRISM)
+    prism.chmod(prism.stat().st_mode | stat.S_IEXEC)
+    out_json = tmp_path / "runs.json"
+    run = subprocess.run([sys.executable, str(SCRIPT), "--corpus", str(root), "--carepath", cli, "--prism", str(prism),
+                          "--pairs", "2", "--json", str(out_json)], capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stderr
+    data = json.loads(out_json.read_text())
+    rows = [r for r in data["rows"] if r["property"] != "(whole call)"]
+    assert len(rows) == 2 * len(props) == 8  # four properties, default and sound
+    for r in rows:
+        assert r["prism"] == (2.5 if r["mode"] == "sound" else 1.5)  # the stand-in's "Time for model checking"
+        assert 0 < r["carepath"] < 0.1 and abs(r["ratio"] - r["prism"] / r["carepath"]) < 1e-9
+        assert len(r["loads"]) == 4  # two pairs: each run's load average
+    calls = [r for r in data["rows"] if r["property"] == "(whole call)"]
+    assert len(calls) == 2 and all(r["prism"] >= 0.05 for r in calls)
+    assert "default: check time, worst" in run.stdout and "target >= 50x" in run.stdout
+    # Without --prism: the recorded quiet times stand in for PRISM.
+    run = subprocess.run([sys.executable, str(SCRIPT), "--corpus", str(root), "--carepath", cli, "--pairs", "1",
+                          "--mode", "default"], capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stderr
+    assert "(recorded quiet times)" in run.stdout and "whole call, worst" in run.stdout
+
+
+def test_a_missing_corpus_is_named(tmp_path, cli):
+    run = subprocess.run([sys.executable, str(SCRIPT), "--corpus", str(tmp_path / "none"), "--carepath", cli],
+                         capture_output=True, text=True)
+    assert run.returncode != 0 and "no benchmark corpus at" in run.stderr
