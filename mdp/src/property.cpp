@@ -304,6 +304,16 @@ std::pair<std::string, std::int64_t> parse_constant(std::string_view definition)
   return {std::string(definition.substr(0, eq)), value};
 }
 
+void add_constants(std::string_view list, PropertyConstants& constants) {
+  std::size_t start = 0;
+  while (start <= list.size()) {
+    const std::size_t comma = std::min(list.find(',', start), list.size());
+    const auto constant = parse_constant(list.substr(start, comma - start));
+    start = comma + 1;
+    if (!constants.insert(constant).second) throw std::invalid_argument("'" + constant.first + "' is given twice");
+  }
+}
+
 PropertiesFile read_properties(const std::string& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw ModelError(path + ": is a folder, not a file");

@@ -317,19 +317,10 @@ int run_check(const CheckOptions& o) {
   mdp::PropertyConstants constants;
   for (const std::string& list : o.constants) {
     // NAME=VALUE, several separated by commas; integers only for explicit models.
-    std::size_t start = 0;
-    while (start <= list.size()) {
-      const std::size_t comma = std::min(list.find(',', start), list.size());
-      const std::string definition = list.substr(start, comma - start);
-      start = comma + 1;
-      std::pair<std::string, std::int64_t> constant;
-      try {
-        constant = mdp::parse_constant(definition);
-      } catch (const std::invalid_argument& e) {
-        throw std::invalid_argument(std::string("--const ") + e.what());
-      }
-      if (!constants.insert(constant).second)
-        throw std::invalid_argument("--const: '" + constant.first + "' is given twice");
+    try {
+      mdp::add_constants(list, constants);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string("--const ") + e.what());
     }
   }
   try {

@@ -94,12 +94,7 @@ mdp::prism::ConstantValues one_setting(const py::handle& constants,
 mdp::PropertyConstants integer_constants(const py::handle& constants) {
   mdp::PropertyConstants out;
   const std::string text = constants_text(constants);
-  std::size_t start = 0;
-  while (!text.empty() && start <= text.size()) {
-    const std::size_t comma = std::min(text.find(',', start), text.size());
-    out.insert(mdp::parse_constant(text.substr(start, comma - start)));
-    start = comma + 1;
-  }
+  if (!text.empty()) mdp::add_constants(text, out);
   return out;
 }
 

@@ -515,3 +515,12 @@ TEST(Property, UsesVariablesOnlyWithAVariableOrAComparison) {
   EXPECT_TRUE(uses_variables(parse_property("P=? [ F<=3 !(\"a\" | x>=2) ]")));
   EXPECT_TRUE(uses_variables(parse_state_formula("\"a\" & (y=1)")));
 }
+
+TEST(Property, AddConstantsReadsAListAndRefusesANameTwice) {
+  PropertyConstants c{{"start", 8}};
+  add_constants("final=24,k=-3", c);
+  EXPECT_EQ(c, (PropertyConstants{{"final", 24}, {"k", -3}, {"start", 8}}));
+  EXPECT_THROW(add_constants("start=9", c), std::invalid_argument);
+  EXPECT_THROW(add_constants("a=1,a=2", c), std::invalid_argument);
+  EXPECT_THROW(add_constants("x=1,", c), std::invalid_argument);  // an empty entry
+}

@@ -187,6 +187,8 @@ def test_property_and_file_errors_are_exceptions():
         mdp.check(m, 'Pmax=? [F "nowhere"]')
     with pytest.raises(ValueError):
         mdp.check(m, "Pmax=? [F ")
+    with pytest.raises(ValueError, match="'final' is given twice"):
+        mdp.check(m, 'Pmax=? [F "goal"]', constants="final=24,final=8")
     with pytest.raises(ValueError, match="method 'fast'"):
         mdp.check(m, 'Pmax=? [F "goal"]', method="fast")
     with pytest.raises(mdp.ModelError, match="cannot|No such|open"):

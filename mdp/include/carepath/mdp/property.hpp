@@ -61,6 +61,9 @@ inline constexpr int kMaxPropertyNesting = 1000;
 /// One constant given as "NAME=VALUE" (carepath check --const final=24); throws std::invalid_argument
 /// unless NAME is an identifier and VALUE a 64-bit integer.
 [[nodiscard]] std::pair<std::string, std::int64_t> parse_constant(std::string_view definition);
+/// A comma-separated list of them ("final=24,start=8") added to `constants`; throws std::invalid_argument for
+/// an entry parse_constant refuses or a name already in `constants` ("'final' is given twice").
+void add_constants(std::string_view list, PropertyConstants& constants);
 
 /// Parses one property; throws std::invalid_argument naming the position and what was expected. Names in
 /// `constants` stand for their values wherever they appear in a comparison.
