@@ -280,7 +280,7 @@ void split_commas(std::string_view text, std::vector<std::string_view>& parts) {
 
 enum class StaKind : std::uint8_t { kUnknown, kInteger, kBoolean };
 
-// One state's values into v.values, each an integer or true/false, of the kind the variable had before.
+// One state's values into v.columns, each an integer or true/false, of the kind the variable had before.
 void read_sta_values(LineReader& in, const std::vector<std::string_view>& values, StateValuations& v,
                      std::vector<StaKind>& kinds) {
   const std::size_t width = v.variables.size();
@@ -304,7 +304,7 @@ void read_sta_values(LineReader& in, const std::vector<std::string_view>& values
               " in the states before, found '" + std::string(text) + "'");
     }
     kinds[i] = kind;
-    v.values.push_back(value);
+    v.columns[i].push_back(value);
   }
 }
 
@@ -321,7 +321,8 @@ void read_sta(const std::filesystem::path& path, Model& m) {
     v.variables.emplace_back(name);
   }
   std::vector<StaKind> kinds(v.variables.size(), StaKind::kUnknown);
-  v.values.reserve(v.variables.size() * m.state_count());
+  v.columns.resize(v.variables.size());
+  for (IntegerColumn& column : v.columns) column.reserve(m.state_count());
   std::uint64_t expected = 0;
   std::string_view line;
   while (in.next(line)) {

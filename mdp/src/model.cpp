@@ -97,9 +97,12 @@ std::size_t StateValuations::variable_index(std::string_view name) const noexcep
 
 void Model::set_state_valuations(StateValuations valuations) {
   const std::size_t width = valuations.variables.size();
-  if (valuations.is_boolean.size() != width || valuations.values.size() != width * state_count()) {
-    throw ModelError("state valuations: " + std::to_string(valuations.values.size()) + " values of " +
-                     std::to_string(width) + " variables for " + std::to_string(state_count()) + " states");
+  const bool sized = std::all_of(valuations.columns.begin(), valuations.columns.end(),
+                                 [&](const IntegerColumn& c) { return c.size() == state_count(); });
+  if (valuations.is_boolean.size() != width || valuations.columns.size() != width || !sized) {
+    throw ModelError("state valuations: " + std::to_string(valuations.columns.size()) + " columns of values (" +
+                     std::to_string(width) + " variables) do not each give the " + std::to_string(state_count()) +
+                     " states a value");
   }
   valuations_ = std::move(valuations);
 }
@@ -424,7 +427,7 @@ void ModelBuilder::finish_into(Model& m) {
   m.rewards_.clear();
   m.valuations_.variables.clear();
   m.valuations_.is_boolean.clear();
-  m.valuations_.values.clear();
+  m.valuations_.columns.clear();
 
   const std::size_t choices = m.row_start_.size() - 1;
   m.choice_state_.resize(choices);

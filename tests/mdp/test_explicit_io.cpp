@@ -317,14 +317,17 @@ TEST(PrismExplicit, ReadsStateValuationsAndWritesThemBack) {
   ASSERT_NE(v, nullptr);
   EXPECT_EQ(v->variables, (std::vector<std::string>{"done", "x", "y"}));
   EXPECT_EQ(v->is_boolean, (std::vector<std::uint8_t>{1, 0, 0}));
-  EXPECT_EQ(v->values, (std::vector<std::int64_t>{0, 0, 0, 0, -2, -2, 1, 5, 7}));
+  const std::vector<std::int64_t> expected{0, 0, 0, 0, -2, -2, 1, 5, 7};  // state by state, as the file lists them
+  for (std::size_t s = 0; s < 3; ++s) {
+    for (std::size_t i = 0; i < 3; ++i) EXPECT_EQ(v->value(s, i), expected[s * 3 + i]) << s << ", " << i;
+  }
   std::ostringstream sta;
   write_prism_sta(sta, m);
   EXPECT_EQ(sta.str(), kSta);
   EXPECT_EQ(read_tra_lab(dir.write("a.tra", kTra), dir.write("a.lab", kLab), dir.write("a.sta", sta.str()))
                 .state_valuations()
-                ->values,
-            v->values);
+                ->columns,
+            v->columns);
   // Without a .sta file there are none, and writing them is an error; an export folder's .sta is found.
   EXPECT_EQ(read_tra_lab(dir.write("b.tra", kTra)).state_valuations(), nullptr);
   EXPECT_THROW(write_prism_sta(sta, read_tra_lab(dir.write("b.tra", kTra))), ModelError);

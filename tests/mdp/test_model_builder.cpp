@@ -218,3 +218,42 @@ TEST(ModelBuilderFill, RejectsEachMalformedEntryNamingStateAndChoice) {
     expect_model_error([&] { (void)b.finish(); }, c.message);
   }
 }
+
+// State valuations keep each variable in the narrowest width holding its values, widening as values come.
+TEST(IntegerColumn, WidensToHoldEveryValueAndKeepsThoseBefore) {
+  IntegerColumn c;
+  const std::vector<std::int64_t> values{0,         1,         -128,  127,           -129,         300,
+                                         32767,     -32768,    32768, -2147483648LL, 2147483647LL, 2147483648LL,
+                                         INT64_MIN, INT64_MAX, 5};
+  const std::vector<unsigned> widths{1, 1, 1, 1, 2, 2, 2, 2, 4, 4, 4, 8, 8, 8, 8};
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    c.push_back(values[i]);
+    EXPECT_EQ(c.width(), widths[i]) << "after " << values[i];
+    for (std::size_t j = 0; j <= i; ++j) ASSERT_EQ(c[j], values[j]) << "value " << j << " after " << i;
+  }
+  EXPECT_EQ(c.size(), values.size());
+  IntegerColumn small;
+  for (const std::int64_t v : values) small.push_back(v);
+  EXPECT_EQ(small, c);
+  small.push_back(0);
+  EXPECT_FALSE(small == c);
+}
+
+TEST(IntegerColumn, ModelRefusesColumnsOfTheWrongLength) {
+  ModelBuilder b;
+  for (int s = 0; s < 2; ++s) {
+    b.add_state();
+    b.add_choice();
+    b.add_transition(static_cast<StateIndex>(s), 1.0);
+  }
+  Model m = b.finish();
+  StateValuations v;
+  v.variables = {"x"};
+  v.is_boolean = {0};
+  v.columns.resize(1);
+  v.columns[0].push_back(3);
+  expect_model_error([&] { m.set_state_valuations(v); }, "do not each give the 2 states a value");
+  v.columns[0].push_back(-4);
+  m.set_state_valuations(v);
+  EXPECT_EQ(m.state_valuations()->value(1, 0), -4);
+}

@@ -289,9 +289,10 @@ StateValuations state_valuations(const BuiltModel& built) {
     v.variables.push_back(info.name);
     v.is_boolean.push_back(info.type == ValueType::kBool ? 1 : 0);
   }
-  v.values.resize(n * vars);
-  for (std::size_t s = 0; s < n; ++s) {
-    for (std::size_t i = 0; i < vars; ++i) v.values[s * vars + i] = built.states.value(s, i);
+  v.columns.resize(vars);
+  for (std::size_t i = 0; i < vars; ++i) {
+    v.columns[i].reserve(n);
+    for (std::size_t s = 0; s < n; ++s) v.columns[i].push_back(built.states.value(s, i));
   }
   return v;
 }

@@ -4,9 +4,11 @@
 
 #include <carepath/mdp/bit_set.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <optional>
 #include <span>
 #include <stdexcept>
@@ -45,17 +47,108 @@ struct RewardStructure {
   std::vector<double> transition_reward{};
 };
 
+/// One variable's values in every state, each stored in the narrowest of 1, 2, 4 or 8 bytes that holds
+/// every value appended so far (the column widens itself when a value does not fit): a .sta file's small
+/// integers and booleans take a byte each, not eight (zeroconf_N1000_K6: 22 variables, 17.6 MB, not 140 MB).
+class IntegerColumn {
+ public:
+  void reserve(std::size_t count) { bytes_.reserve(count * width_); }
+  void push_back(std::int64_t value) {
+    if (!fits(value, width_)) widen(value);
+    // bytes_ is kept as long as its capacity (size_ values used): one resize per reallocation, not per value.
+    const std::size_t need = (size_ + 1) * width_;
+    if (need > bytes_.size()) bytes_.resize(std::max(need, bytes_.capacity()));
+    store(size_, value);
+    ++size_;
+  }
+  [[nodiscard]] std::int64_t operator[](std::size_t i) const noexcept {
+    const unsigned char* p = bytes_.data() + i * width_;
+    switch (width_) {
+      case 1:
+        return static_cast<std::int8_t>(*p);
+      case 2:
+        return load<std::int16_t>(p);
+      case 4:
+        return load<std::int32_t>(p);
+      default:
+        return load<std::int64_t>(p);
+    }
+  }
+  [[nodiscard]] std::size_t size() const noexcept { return size_; }
+  [[nodiscard]] unsigned width() const noexcept { return width_; }  ///< bytes per value
+  void clear() noexcept {
+    bytes_.clear();
+    width_ = 1;
+    size_ = 0;
+  }
+  friend bool operator==(const IntegerColumn& a, const IntegerColumn& b) noexcept {
+    if (a.size_ != b.size_) return false;
+    for (std::size_t i = 0; i < a.size_; ++i) {
+      if (a[i] != b[i]) return false;
+    }
+    return true;
+  }
+
+ private:
+  static bool fits(std::int64_t value, unsigned width) noexcept {
+    if (width >= 8) return true;
+    const std::int64_t limit = std::int64_t{1} << (8 * width - 1);
+    return value >= -limit && value < limit;
+  }
+  template <class T>
+  static std::int64_t load(const unsigned char* p) noexcept {
+    T v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+  }
+  void store(std::size_t i, std::int64_t value) noexcept {
+    unsigned char* p = bytes_.data() + i * width_;
+    switch (width_) {
+      case 1: {
+        const auto v = static_cast<std::int8_t>(value);
+        std::memcpy(p, &v, 1);
+        break;
+      }
+      case 2: {
+        const auto v = static_cast<std::int16_t>(value);
+        std::memcpy(p, &v, 2);
+        break;
+      }
+      case 4: {
+        const auto v = static_cast<std::int32_t>(value);
+        std::memcpy(p, &v, 4);
+        break;
+      }
+      default:
+        std::memcpy(p, &value, 8);
+    }
+  }
+  // Re-stores every value at the narrowest width that also holds `value` (at most three times a column).
+  void widen(std::int64_t value) {
+    unsigned width = width_;
+    while (!fits(value, width)) width *= 2;
+    IntegerColumn wider;
+    wider.width_ = static_cast<std::uint8_t>(width);
+    wider.bytes_.reserve(std::max(bytes_.capacity() / width_, size_ + 1) * width);
+    for (std::size_t i = 0; i < size_; ++i) wider.push_back((*this)[i]);
+    *this = std::move(wider);
+  }
+  std::vector<unsigned char> bytes_;
+  std::uint8_t width_ = 1;
+  std::size_t size_ = 0;
+};
+
 /// The values of the model's variables in each state, as PRISM's .sta file gives them (for properties
 /// such as `F (end & s=3)`). Integers as they are; booleans as 0 (false) and 1 (true).
 struct StateValuations {
   std::vector<std::string> variables;
   std::vector<std::uint8_t> is_boolean;  ///< per variable
-  std::vector<std::int64_t> values;      ///< state by state: values[s * variables.size() + v]
+  std::vector<IntegerColumn> columns;    ///< per variable: its value in each state, columns[v][s]
   static constexpr std::size_t kNoVariable = static_cast<std::size_t>(-1);
   /// The index of a variable, or kNoVariable.
   [[nodiscard]] std::size_t variable_index(std::string_view name) const noexcept;
   [[nodiscard]] std::int64_t value(std::size_t state, std::size_t variable) const noexcept {
-    return values[state * variables.size() + variable];
+    return columns[variable][state];
   }
 };
 
