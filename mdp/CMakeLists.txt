@@ -10,6 +10,7 @@ add_library(carepath_mdp
   src/solver/end_components.cpp
   src/solver/iteration.cpp
   src/solver/local_systems.cpp
+  src/solver/model_analysis.cpp
   src/solver/normalize.cpp
   src/solver/policy_iteration.cpp
   src/solver/precomputation.cpp

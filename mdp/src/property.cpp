@@ -558,7 +558,11 @@ Result check(const Model& model, const Property& p, const SolverOptions& options
   return r;
 }
 
-void check(const Model& model, const Property& p, const SolverOptions& options, Solver& solver, Result& result) {
+namespace {
+
+// Both check()s: `analysis` (of `model`) kept across calls, or nullptr.
+void check_property(const Model& model, ModelAnalysis* analysis, const Property& p, const SolverOptions& options,
+                    Solver& solver, Result& result) {
   Objective objective = Objective::kMaximize;
   const ModelType type = model.type();
   if (p.objective) {
@@ -604,7 +608,10 @@ void check(const Model& model, const Property& p, const SolverOptions& options, 
                        std::to_string(choice - gs[state]) + " of state " + std::to_string(state) +
                        ": expected total rewards need rewards >= 0");
     }
-    solver.total_reward(model, *reward, target, objective, options, result);
+    if (analysis != nullptr)
+      solver.total_reward(*analysis, *reward, target, objective, options, result);
+    else
+      solver.total_reward(model, *reward, target, objective, options, result);
     return;
   }
   BitSet avoid;
@@ -617,7 +624,26 @@ void check(const Model& model, const Property& p, const SolverOptions& options, 
     solver.bounded_reachability(model, avoid_ptr, target, *p.step_bound, objective, options, result);
     return;
   }
-  solver.reachability(model, avoid_ptr, target, objective, options, result);
+  if (analysis != nullptr)
+    solver.reachability(*analysis, avoid_ptr, target, objective, options, result);
+  else
+    solver.reachability(model, avoid_ptr, target, objective, options, result);
+}
+
+}  // namespace
+
+void check(const Model& model, const Property& p, const SolverOptions& options, Solver& solver, Result& result) {
+  check_property(model, nullptr, p, options, solver, result);
+}
+
+void check(ModelAnalysis& analysis, const Property& p, const SolverOptions& options, Solver& solver, Result& result) {
+  check_property(analysis.model(), &analysis, p, options, solver, result);
+}
+
+Result check(ModelAnalysis& analysis, const Property& p, const SolverOptions& options, Solver& solver) {
+  Result r;
+  check(analysis, p, options, solver, r);
+  return r;
 }
 
 }  // namespace carepath::mdp

@@ -371,6 +371,7 @@ int run_check(const CheckOptions& o) {
   if (properties.empty()) throw std::invalid_argument("give at least one property: --prop TEXT or --props FILE");
 
   mdp::Solver solver;
+  mdp::ModelAnalysis analysis(model);  // what every property's check reuses on this model
   bool timed_out = false;
   nlohmann::ordered_json results = nlohmann::ordered_json::array();
   for (std::size_t i = 0; i < properties.size(); ++i) {
@@ -381,7 +382,7 @@ int run_check(const CheckOptions& o) {
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument(origins[i] + e.what());
     }
-    const mdp::Result r = mdp::check(model, property, options, solver);
+    const mdp::Result r = mdp::check(analysis, property, options, solver);
     if (r.status == mdp::SolveStatus::kCancelled) timed_out = true;
     if (o.json) {
       nlohmann::ordered_json j;

@@ -82,6 +82,7 @@ std::vector<PrismCheck> check_all(const PrismSources& sources, const PrismReques
   std::vector<PrismCheck> out;
   if (!sources.properties) return out;
   const auto settings = property_settings(sources, request);
+  mdp::ModelAnalysis analysis(built.model);  // what every property's check reuses on this model
   // The file's labels join the model once per setting (they may read the properties' constants).
   for (const std::size_t i : sources.selected) {
     for (const auto& setting : settings) {
@@ -92,7 +93,7 @@ std::vector<PrismCheck> check_all(const PrismSources& sources, const PrismReques
       const auto t0 = Clock::now();
       try {
         check.outcome = request.exact ? sources.properties->check_exact(i, built, setting, request.solver, solver)
-                                      : sources.properties->check(i, built, setting, request.solver, solver);
+                                      : sources.properties->check(i, built, setting, request.solver, solver, &analysis);
         const mdp::prism::PropertyResult& o = *check.outcome;
         if (o.solve) {
           check.result = o.solve;

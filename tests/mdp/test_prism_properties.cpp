@@ -263,3 +263,32 @@ TEST(PrismRegression, PrismsWholeSuitePassesEveryResultInScope) {
   EXPECT_EQ(c.unnamed_skips, "");
   std::printf("PRISM's suite: %zu passed, %zu failed, %zu skipped\n", c.passed, c.failed, c.skipped);
 }
+
+// A properties file's properties on one ModelAnalysis: PRISM's values as without it, the graph sets of the
+// repeated target reused; an analysis of another model is refused, not answered from. States 0 and 2 form a
+// cycle: Pmax by a, x0 = 1/2 + 1/2 * 1/2 x0 = 2/3; Pmin 0 (b forever never reaches s=1).
+TEST(PrismProperties, OneModelAnalysisServesEveryPropertyOfTheModel) {
+  const std::string cycle = R"(mdp
+module m s : [0..3] init 0;
+[a] s=0 -> 0.5:(s'=1) + 0.5:(s'=2); [b] s=0 -> 0.2:(s'=3) + 0.8:(s'=2);
+[] s=2 -> 0.5:(s'=0) + 0.5:(s'=3); [] s=1 | s=3 -> (s'=s); endmodule
+)";
+  const auto source = prism::ModelSource::parse(cycle, "t.prism");
+  const auto built = prism::build(source, {});
+  const auto props =
+      prism::PropertySource::parse("Pmax=? [F s=1];\nPmin=? [F s=1];\nPmax=? [F s=1];\n", source, "t.props");
+  Solver solver;
+  ModelAnalysis analysis(built.model);
+  const double expected[] = {2.0 / 3.0, 0.0, 2.0 / 3.0};
+  for (std::size_t i = 0; i < 3; ++i) {
+    const auto with = props.check(i, built, {}, {}, solver, &analysis);
+    const auto without = props.check(i, built, {}, {}, solver);
+    EXPECT_NEAR(with.value.real, expected[i], 1e-12) << i;
+    EXPECT_EQ(with.value.real, without.value.real) << i;
+    EXPECT_EQ(with.iterations, without.iterations) << i;
+  }
+  EXPECT_GT(analysis.counters().graph_hits, 0u);
+  EXPECT_GT(analysis.counters().decomposition_hits, 0u);
+  const auto other = prism::build(source, {});
+  EXPECT_THROW((void)props.check(0, other, {}, {}, solver, &analysis), std::invalid_argument);
+}

@@ -750,3 +750,96 @@ TEST(Solver, StepBoundedReachabilityStopsAtAFixpointOfTheStep) {
   EXPECT_EQ(r.value, 0.0);
   EXPECT_EQ(r.iterations, 1u);
 }
+
+// A ModelAnalysis kept across queries gives exactly what each query gives alone (values, bounds, policies,
+// iterations, methods), reuses its entries when a query repeats one (hits), and builds the predecessor
+// lists of a model without its own once.
+TEST(ModelAnalysis, GivesExactlyTheResultsOfQueriesWithoutIt) {
+  std::mt19937 rng(2412);
+  ModelBuilder builder;
+  builder.set_backward_graph(false);
+  std::uint64_t hits = 0, decomposition_hits = 0;
+  for (int i = 0; i < 30; ++i) {
+    const RandomMdp r = random_mdp(rng, 5 + static_cast<std::uint32_t>(i) * 11);
+    // Half the models without predecessor lists of their own (as the PRISM-language builder makes them).
+    Model copy;
+    if (i % 2 == 1) {
+      builder.clear();
+      const Model& m = r.model;
+      for (std::uint32_t st = 0; st < m.state_count(); ++st) {
+        builder.add_state();
+        for (std::uint32_t c = m.group_start()[st]; c < m.group_start()[st + 1]; ++c) {
+          builder.add_choice();
+          for (std::uint32_t j = m.row_start()[c]; j < m.row_start()[c + 1]; ++j)
+            builder.add_transition(m.columns()[j], m.values()[j]);
+        }
+      }
+      builder.set_initial_state(m.initial_state());
+      builder.finish_into(copy);
+    }
+    const Model& m = i % 2 == 1 ? copy : r.model;
+    BitSet avoid(m.state_count());
+    for (std::uint32_t s = 1; s < m.state_count(); s += 5) avoid.set(s);
+    const RewardStructure reward{"r", r.reward};
+    ModelAnalysis analysis(m);
+    Solver alone, kept;
+    std::vector<SolverOptions> modes(4);
+    modes[1].sound = true;
+    modes[2].produce_policy = true;
+    modes[3].method = Method::kValueIteration;
+    modes[3].exact_scc_limit = 0;
+    // Every query twice: the second time every graph set and decomposition is there to be reused.
+    for (int round = 0; round < 2; ++round) {
+      for (const SolverOptions& options : modes) {
+        for (const auto objective : {Objective::kMaximize, Objective::kMinimize}) {
+          for (int kind = 0; kind < 3; ++kind) {
+            Result a, b;
+            if (kind == 2) {
+              alone.total_reward(m, reward, r.target, objective, options, a);
+              kept.total_reward(analysis, reward, r.target, objective, options, b);
+            } else {
+              const BitSet* av = kind == 1 ? &avoid : nullptr;
+              alone.reachability(m, av, r.target, objective, options, a);
+              kept.reachability(analysis, av, r.target, objective, options, b);
+            }
+            const std::string where = "model " + std::to_string(i) + " kind " + std::to_string(kind);
+            EXPECT_EQ(a.values, b.values) << where;
+            EXPECT_EQ(a.lower_values, b.lower_values) << where;
+            EXPECT_EQ(a.upper_values, b.upper_values) << where;
+            EXPECT_EQ(a.policy, b.policy) << where;
+            EXPECT_EQ(a.iterations, b.iterations) << where;
+            EXPECT_EQ(a.methods, b.methods) << where;
+            EXPECT_EQ(a.guarantee, b.guarantee) << where;
+          }
+        }
+      }
+    }
+    hits += analysis.counters().graph_hits;
+    decomposition_hits += analysis.counters().decomposition_hits;
+    EXPECT_GT(analysis.counters().graph_misses, 0u);
+    analysis.clear();
+    Result after;
+    kept.reachability(analysis, nullptr, r.target, Objective::kMaximize, {}, after);
+    EXPECT_EQ(after.values, alone.reachability(m, nullptr, r.target, Objective::kMaximize, {}).values);
+  }
+  EXPECT_GT(hits, 0u);
+  EXPECT_GT(decomposition_hits, 0u);
+}
+
+// The same query again on an analysis: every graph set and decomposition computed the first time is reused.
+TEST(ModelAnalysis, CountsEachReuse) {
+  const Model m = haddad_monmege(8);
+  ModelAnalysis analysis(m);
+  Solver solver;
+  Result r;
+  const BitSet target = single(m.state_count(), 0);
+  solver.reachability(analysis, nullptr, target, Objective::kMaximize, {}, r);
+  EXPECT_NEAR(r.value, 0.7, 1e-9);
+  const ModelAnalysis::Counters first = analysis.counters();
+  EXPECT_EQ(first.graph_hits, 0u);
+  solver.reachability(analysis, nullptr, target, Objective::kMaximize, {}, r);
+  EXPECT_NEAR(r.value, 0.7, 1e-9);
+  EXPECT_EQ(analysis.counters().graph_hits, first.graph_misses);  // every set computed the first time is reused
+  EXPECT_EQ(analysis.counters().decomposition_hits, first.decomposition_misses);
+  EXPECT_EQ(&analysis.model(), &m);
+}

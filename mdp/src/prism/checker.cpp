@@ -99,8 +99,29 @@ std::vector<double> rates_of(const BuiltModel& built, const RewardStructure& rew
 }  // namespace
 
 Checker::Checker(const PropertyFile& file, const BuiltModel& built, std::vector<Value> constants,
-                 const SolverOptions* options, Solver* solver)
-    : file_(file), built_(built), constants_(std::move(constants)), options_(options), solver_(solver) {}
+                 const SolverOptions* options, Solver* solver, ModelAnalysis* analysis)
+    : file_(file),
+      built_(built),
+      constants_(std::move(constants)),
+      options_(options),
+      solver_(solver),
+      analysis_(analysis) {}
+
+void Checker::reachability(const BitSet* avoid, const BitSet& target, Objective objective, const SolverOptions& options,
+                           Result& r) {
+  if (analysis_ != nullptr)
+    solver_->reachability(*analysis_, avoid, target, objective, options, r);
+  else
+    solver_->reachability(built_.model, avoid, target, objective, options, r);
+}
+
+void Checker::total_reward(const RewardStructure& reward, const BitSet& target, Objective objective,
+                           const SolverOptions& options, Result& r) {
+  if (analysis_ != nullptr)
+    solver_->total_reward(*analysis_, reward, target, objective, options, r);
+  else
+    solver_->total_reward(built_.model, reward, target, objective, options, r);
+}
 
 void Checker::fail(Position at, const std::string& problem) const {
   throw LanguageError(file_.name, at.line, at.column, problem);
@@ -310,7 +331,7 @@ std::vector<double> Checker::until(const BitSet* phi, const BitSet& psi, const B
   const BitSet* avoid = phi != nullptr ? &not_phi : nullptr;
   Result r;
   auto unbounded = [&]() {
-    solver_->reachability(m, avoid, psi, objective, *options_, r);
+    reachability(avoid, psi, objective, *options_, r);
     record(r, top && !bounds.has_lower);
     return r.values;
   };
@@ -433,7 +454,7 @@ std::vector<double> Checker::total_rewards(const RewardStructure& reward_structu
       for (const auto& ec : maximal_end_components(m, free)) {
         for (const StateIndex s : ec.states) stop.set(s);
       }
-      solver_->total_reward(m, *reward, stop, objective, *options_, r);
+      total_reward(*reward, stop, objective, *options_, r);
       record(r, top);
       return r.values;
     }
@@ -468,7 +489,7 @@ std::vector<double> Checker::total_rewards(const RewardStructure& reward_structu
       for (const StateIndex s : b) zero.set(s);
     }
   }
-  solver_->total_reward(m, *reward, zero, objective, *options_, r);
+  total_reward(*reward, zero, objective, *options_, r);
   record(r, top);
   return r.values;
 }
@@ -500,7 +521,7 @@ std::vector<double> Checker::rewards(const OperatorNode& n, const Expression& e,
   Result r;
   switch (n.path) {
     case PathKind::kReachReward:
-      solver_->total_reward(m, *reward, states(e.operands[static_cast<std::size_t>(n.right)]), objective, *options_, r);
+      total_reward(*reward, states(e.operands[static_cast<std::size_t>(n.right)]), objective, *options_, r);
       record(r, top);
       return r.values;
     case PathKind::kCumulative: {
@@ -931,9 +952,9 @@ PropertyResult Checker::check_property_exact(const Expression& e) {
   const RewardStructure* structure = nullptr;
   if (reward) {
     structure = &reward_structure(n, e);
-    solver_->total_reward(m, *structure, target, objective, floating, r);
+    total_reward(*structure, target, objective, floating, r);
   } else {
-    solver_->reachability(m, not_phi ? &*not_phi : nullptr, target, objective, floating, r);
+    reachability(not_phi ? &*not_phi : nullptr, target, objective, floating, r);
   }
   if (nondeterministic) exact.initial_policy = r.policy;
   const ExactResult x = reward ? exact_total_reward(m, *structure, target, objective, exact)

@@ -42,8 +42,9 @@ struct StateValues {
 class Checker {
  public:
   /// `options` and `solver` may be null when only model expressions and labels are evaluated.
+  /// `analysis`, when given, is of built.model and kept across properties (ModelAnalysis).
   Checker(const PropertyFile& file, const BuiltModel& built, std::vector<Value> constants, const SolverOptions* options,
-          Solver* solver);
+          Solver* solver, ModelAnalysis* analysis = nullptr);
 
   [[nodiscard]] StateValues values(const Expression& e);
   [[nodiscard]] BitSet states(const Expression& e);
@@ -82,6 +83,12 @@ class Checker {
   std::vector<Value> constants_;
   const SolverOptions* options_;
   Solver* solver_;
+  ModelAnalysis* analysis_;
+  // The solver's two entry points on built_.model, through analysis_ when there is one.
+  void reachability(const BitSet* avoid, const BitSet& target, Objective objective, const SolverOptions& options,
+                    Result& r);
+  void total_reward(const RewardStructure& reward, const BitSet& target, Objective objective,
+                    const SolverOptions& options, Result& r);
   std::map<std::string, std::shared_ptr<BitSet>, std::less<>> file_labels_;
   std::vector<std::string> labels_in_progress_;
   int depth_ = 0;  ///< nesting of operators being checked (0: the property's own)

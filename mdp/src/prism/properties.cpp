@@ -412,20 +412,23 @@ namespace {
 std::pair<const detail::Expression*, detail::Checker> checker_for(const detail::PropertyFile& f, std::size_t i,
                                                                   const BuiltModel& built,
                                                                   const ConstantValues& constants,
-                                                                  const SolverOptions& options, Solver& solver) {
+                                                                  const SolverOptions& options, Solver& solver,
+                                                                  ModelAnalysis* analysis = nullptr) {
   const detail::ParsedProperty& p = f.properties.at(i);
   if (!p.refused.empty()) throw Unsupported(f.name, p.refused_at.line, p.refused_at.column, p.refused);
   std::vector<bool> missing;
   auto values = detail::all_constants(f, built, constants, &missing);
   detail::require_constants(f, p.expression, missing);
-  return {&p.expression, detail::Checker(f, built, std::move(values), &options, &solver)};
+  if (analysis != nullptr && &analysis->model() != &built.model)
+    throw std::invalid_argument("PropertySource::check: the analysis is of another model");
+  return {&p.expression, detail::Checker(f, built, std::move(values), &options, &solver, analysis)};
 }
 
 }  // namespace
 
 PropertyResult PropertySource::check(std::size_t i, const BuiltModel& built, const ConstantValues& constants,
-                                     const SolverOptions& options, Solver& solver) const {
-  auto [expression, checker] = checker_for(*file_, i, built, constants, options, solver);
+                                     const SolverOptions& options, Solver& solver, ModelAnalysis* analysis) const {
+  auto [expression, checker] = checker_for(*file_, i, built, constants, options, solver, analysis);
   return checker.check_property(*expression);
 }
 

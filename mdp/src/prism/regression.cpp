@@ -666,6 +666,7 @@ class CaseRun {
       Built b;
       try {
         b.model = build(*model_, model_setting, build_options);
+        b.analysis.emplace(b.model->model);
       } catch (const Unsupported& e) {
         b.error = e.what();
         b.unsupported = true;
@@ -681,6 +682,7 @@ class CaseRun {
  private:
   struct Built {
     std::optional<BuiltModel> model;
+    std::optional<ModelAnalysis> analysis;  // of model: what its properties' checks reuse
     std::string error;
     bool unsupported = false;
   };
@@ -785,8 +787,7 @@ class CaseRun {
     return all;
   }
 
-  void check(std::size_t i, const Built& b, const ConstantValues& model_setting,
-             const ConstantValues& property_setting) {
+  void check(std::size_t i, Built& b, const ConstantValues& model_setting, const ConstantValues& property_setting) {
     const ConstantValues all = all_constants(b, model_setting, property_setting);
     bool any = false;
     std::optional<std::string> expected;
@@ -822,8 +823,9 @@ class CaseRun {
       unsupported = b.unsupported;
     } else {
       try {
-        result = config_.exact ? properties_->check_exact(i, *b.model, property_setting, config_.solver, solver_)
-                               : properties_->check(i, *b.model, property_setting, config_.solver, solver_);
+        result = config_.exact
+                     ? properties_->check_exact(i, *b.model, property_setting, config_.solver, solver_)
+                     : properties_->check(i, *b.model, property_setting, config_.solver, solver_, &*b.analysis);
       } catch (const Unsupported& e) {
         error = e.what();
         unsupported = true;

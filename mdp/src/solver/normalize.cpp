@@ -59,7 +59,7 @@ void Solver::Workspace::order_from_exits(std::uint32_t* states, std::uint32_t co
   const std::uint32_t* gs = m.group_start().data();
   const std::uint32_t* rs = m.row_start().data();
   const StateIndex* cols = m.columns().data();
-  const BackwardGraph& backward = backward_graph(m, pre.graph);
+  const BackwardGraph& backward = backward_graph(m, graph());
   const std::uint32_t* ps = backward.start.data();
   const StateIndex* pred = backward.sources.data();
   std::vector<std::uint32_t>& ordered = exits_first.ordered;

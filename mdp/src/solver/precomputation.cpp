@@ -5,10 +5,14 @@
 namespace carepath::mdp {
 
 void Solver::Workspace::compute_one(const BitSet* avoid, const BitSet& target) {
-  if (query.maximize())
-    prob1e(*query.model, avoid, target, pre.one, pre.graph);
-  else
-    prob1a(*query.model, avoid, target, pre.zero, pre.one, pre.graph);
+  const Model& m = *query.model;
+  if (query.maximize()) {
+    graph_set(GraphAlgorithm::kProb1E, avoid, target, nullptr, pre.one,
+              [&] { prob1e(m, avoid, target, pre.one, graph()); });
+  } else {
+    graph_set(GraphAlgorithm::kProb1A, avoid, target, nullptr, pre.one,
+              [&] { prob1a(m, avoid, target, pre.zero, pre.one, graph()); });
+  }
 }
 
 void Solver::Workspace::precompute_reachability(const BitSet* avoid, const BitSet& target) {
@@ -16,10 +20,13 @@ void Solver::Workspace::precompute_reachability(const BitSet* avoid, const BitSe
   // Prob0 makes the solution unique and is always needed. Prob1E (max) is put off (see run()): where every
   // SCC of the rest is a single state, the closed form gives the probability-1 states exactly 1 anyway.
   // Prob1A (min) is one backward search, cheaper than the SCC search it can make unnecessary.
-  if (query.maximize())
-    prob0a(m, avoid, target, pre.zero, pre.graph);
-  else
-    prob0e(m, avoid, target, pre.zero, pre.graph);
+  if (query.maximize()) {
+    graph_set(GraphAlgorithm::kProb0A, avoid, target, nullptr, pre.zero,
+              [&] { prob0a(m, avoid, target, pre.zero, graph()); });
+  } else {
+    graph_set(GraphAlgorithm::kProb0E, avoid, target, nullptr, pre.zero,
+              [&] { prob0e(m, avoid, target, pre.zero, graph()); });
+  }
   pre.one_computed = query.options.produce_policy || query.sound || !query.maximize();
   if (pre.one_computed)
     compute_one(avoid, target);
@@ -100,7 +107,7 @@ bool passable(const BitSet* avoid, const BitSet& target, std::size_t s) {
 
 // Pmax's policy on Prob1E: an attractor towards the target using choices that stay inside `one`.
 void attractor_to_target(const Model& m, const BitSet* avoid, const BitSet& target, const BitSet& one,
-                         std::vector<std::uint32_t>& chosen, Precomputation& pre) {
+                         std::vector<std::uint32_t>& chosen, Precomputation& pre, GraphScratch& graph) {
   const auto gs = m.group_start();
   const auto rs = m.row_start();
   const auto cols = m.columns();
@@ -109,7 +116,7 @@ void attractor_to_target(const Model& m, const BitSet* avoid, const BitSet& targ
   BitSet& reached = pre.reached;
   reached = target;
   target.for_each([&](std::size_t s) { queue.push_back(static_cast<std::uint32_t>(s)); });
-  const BackwardGraph& backward = backward_graph(m, pre.graph);
+  const BackwardGraph& backward = backward_graph(m, graph);
   const std::uint32_t* ps = backward.start.data();
   const StateIndex* pred = backward.sources.data();
   for (std::size_t head = 0; head < queue.size(); ++head) {
@@ -159,10 +166,13 @@ void Solver::Workspace::precompute_reward(const BitSet& target) {
   const Model& m = *query.model;
   // Finite exactly where the target is reached almost surely: under every scheduler (max) or some (min).
   if (query.maximize()) {
-    prob0e(m, nullptr, target, pre.zero, pre.graph);
-    prob1a(m, nullptr, target, pre.zero, pre.one, pre.graph);
+    graph_set(GraphAlgorithm::kProb0E, nullptr, target, nullptr, pre.zero,
+              [&] { prob0e(m, nullptr, target, pre.zero, graph()); });
+    graph_set(GraphAlgorithm::kProb1A, nullptr, target, nullptr, pre.one,
+              [&] { prob1a(m, nullptr, target, pre.zero, pre.one, graph()); });
   } else {
-    prob1e(m, nullptr, target, pre.one, pre.graph);
+    graph_set(GraphAlgorithm::kProb1E, nullptr, target, nullptr, pre.one,
+              [&] { prob1e(m, nullptr, target, pre.one, graph()); });
   }
   const std::size_t n = m.state_count();
   pre.infinite = pre.one;
@@ -171,14 +181,15 @@ void Solver::Workspace::precompute_reward(const BitSet& target) {
   // positive reward can be collected before the target.
   BitSet& zero_reward = pre.zero_reward;
   if (query.maximize()) {
-    states_without_reward_ahead(m, *query.reward, target, zero_reward, pre.graph);
+    states_without_reward_ahead(m, *query.reward, target, zero_reward, graph());
   } else {
     BitSet& free_choice = pre.free_choice;
     free_choice.assign(m.choice_count(), false);
     for (std::size_t c = 0; c < m.choice_count(); ++c) {
       if ((*query.reward)[c] == 0.0) free_choice.set(c);
     }
-    prob1e(m, nullptr, target, zero_reward, pre.graph, &free_choice);
+    graph_set(GraphAlgorithm::kProb1E, nullptr, target, &free_choice, zero_reward,
+              [&] { prob1e(m, nullptr, target, zero_reward, graph(), &free_choice); });
   }
   pre.maybe.assign(n, false);
   for (std::size_t s = 0; s < n; ++s) {
@@ -203,7 +214,7 @@ void Solver::Workspace::precompute_reward(const BitSet& target) {
 void Solver::Workspace::graph_policy(const BitSet* avoid, const BitSet& target) {
   if (query.has_reward()) return;
   if (query.maximize())
-    attractor_to_target(*query.model, avoid, target, pre.one, chosen, pre);
+    attractor_to_target(*query.model, avoid, target, pre.one, chosen, pre, graph());
   else
     stay_in_zero(*query.model, avoid, target, pre.zero, chosen);
 }

@@ -128,11 +128,26 @@ void Solver::Workspace::decompose() {
     }
     Iter end() const { return Iter{set, n, n}; }
   };
+  // The same undecided states decomposed before on this model: the analysis's copy (solve_sccs reorders
+  // the SCCs' states in place, so the kept one is copied, not lent).
+  if (analysis != nullptr) {
+    if (const detail::DecompositionEntry* e = analysis->find_decomposition(pre.maybe)) {
+      ++analysis->counters.decomposition_hits;
+      scc.tarjan.start.assign(e->start.begin(), e->start.end());
+      scc.tarjan.nodes.assign(e->nodes.begin(), e->nodes.end());
+      return;
+    }
+    ++analysis->counters.decomposition_misses;
+  }
   // A state's transitions straight from one array: the search's step into a newly found state is then one
-  // load it can prefetch, not the two dependent ones through the choice offsets.
-  scc.state_row_start.resize(std::size_t{n} + 1);
-  std::uint32_t* srs = scc.state_row_start.data();
-  for (std::uint32_t v = 0; v <= n; ++v) srs[v] = rs[gs[v]];
+  // load it can prefetch, not the two dependent ones through the choice offsets. Built once per model when
+  // there is an analysis.
+  std::vector<std::uint32_t>& row_start = analysis != nullptr ? analysis->state_row_start : scc.state_row_start;
+  if (analysis == nullptr || row_start.size() != std::size_t{n} + 1) {
+    row_start.resize(std::size_t{n} + 1);
+    for (std::uint32_t v = 0; v <= n; ++v) row_start[v] = rs[gs[v]];
+  }
+  const std::uint32_t* srs = row_start.data();
   detail::tarjan(
       n, m.columns().data(),
       [srs](std::uint32_t v) {
@@ -140,6 +155,11 @@ void Solver::Workspace::decompose() {
       },
       [&](std::uint32_t v) { return pre.maybe.test(v); }, Roots{&pre.maybe, n}, scc.tarjan,
       [srs](std::uint32_t w) { __builtin_prefetch(srs + w); });
+  if (analysis != nullptr) {
+    detail::DecompositionEntry& e = analysis->new_decomposition(pre.maybe);
+    e.start.assign(scc.tarjan.start.begin(), scc.tarjan.start.end());
+    e.nodes.assign(scc.tarjan.nodes.begin(), scc.tarjan.nodes.end());
+  }
 }
 
 // Every query but the step-bounded: the ordered pass where the model's numbering allows it, else the
@@ -151,7 +171,8 @@ void Solver::Workspace::run(const BitSet* avoid, const BitSet& target) {
   r.nonzero_sweeps = 0;
   r.sweep_seconds = 0.0;
   r.methods = kUsedGraph;
-  pre.graph.forget();  // predecessor lists built for an earlier model are not this one's
+  // Predecessor lists built for an earlier model are not this one's; an analysis keeps its model's.
+  if (analysis == nullptr) pre.graph.forget();
   const bool timed = query.options.measure_time;
   const auto t0 = timed ? Clock::now() : Clock::time_point{};
   // Sound mode takes the general path, whose closed forms bound their rounding (widen_closed_form).

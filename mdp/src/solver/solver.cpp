@@ -146,6 +146,18 @@ void Solver::total_reward(const Model& model, const RewardStructure& reward, con
   ws_->run(nullptr, target);
 }
 
+void Solver::reachability(ModelAnalysis& analysis, const BitSet* avoid, const BitSet& target, Objective objective,
+                          const SolverOptions& options, Result& result) {
+  ws_->start(analysis.model(), nullptr, objective, options, result, &analysis.state());
+  ws_->run(avoid, target);
+}
+
+void Solver::total_reward(ModelAnalysis& analysis, const RewardStructure& reward, const BitSet& target,
+                          Objective objective, const SolverOptions& options, Result& result) {
+  ws_->start(analysis.model(), &reward.choice_reward, objective, options, result, &analysis.state());
+  ws_->run(nullptr, target);
+}
+
 Result Solver::reachability(const Model& model, const BitSet* avoid, const BitSet& target, Objective objective,
                             const SolverOptions& options) {
   Result r;

@@ -7,6 +7,7 @@
 
 #include "../linear.hpp"
 #include "../tarjan.hpp"
+#include "analysis_state.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -309,9 +310,12 @@ struct BoundedScratch {
 
 }  // namespace detail
 
+using detail::AnalysisState;
 using detail::BoundedScratch;
 using detail::EndComponentScratch;
 using detail::ExitsFirstScratch;
+using detail::GraphAlgorithm;
+using detail::GraphEntry;
 using detail::IterationScratch;
 using detail::PolicyScratch;
 using detail::Precomputation;
@@ -336,10 +340,14 @@ struct Solver::Workspace {
 
   Query query;                         // the query being solved (start() sets it)
   const bool cpu_fma = cpu_has_fma();  // read once per solver
+  // The caller's per-model analysis, or nullptr: then the predecessor lists live in pre.graph and are
+  // forgotten at each query, and nothing is kept (start() sets it).
+  AnalysisState* analysis = nullptr;
 
   // Sets the query for the stages to read: the entry points call it first.
   void start(const Model& model, const std::vector<double>* reward, Objective objective, const SolverOptions& options,
-             Result& result) {
+             Result& result, AnalysisState* model_analysis = nullptr) {
+    analysis = model_analysis;
     query.model = &model;
     query.reward = reward;
     query.objective = objective;
@@ -350,6 +358,26 @@ struct Solver::Workspace {
   }
 
   void run(const BitSet* avoid, const BitSet& target);
+  // The graph algorithms' scratch: the analysis's (its predecessor lists kept) or the workspace's own.
+  GraphScratch& graph() { return analysis != nullptr ? analysis->graph : pre.graph; }
+  // out = algorithm(avoid, target, choices), from the analysis when it has it, else by compute() (and kept
+  // there when there is an analysis).
+  template <class Compute>
+  void graph_set(GraphAlgorithm algorithm, const BitSet* avoid, const BitSet& target, const BitSet* choices,
+                 BitSet& out, Compute&& compute) {
+    if (analysis == nullptr) {
+      compute();
+      return;
+    }
+    if (const GraphEntry* e = analysis->find_graph(algorithm, avoid, target, choices)) {
+      ++analysis->counters.graph_hits;
+      out = e->result;
+      return;
+    }
+    ++analysis->counters.graph_misses;
+    compute();
+    analysis->keep_graph(algorithm, avoid, target, choices, out);
+  }
   // The SCC driver's steps (scc_driver.cpp).
   void precompute(const BitSet* avoid, const BitSet& target);
   void complete_prob1(const BitSet* avoid, const BitSet& target);

@@ -72,8 +72,10 @@ class PropertySource {
 
   /// Checks property i on the built model (every operator, filters, PRISM's default filter). Throws
   /// LanguageError or ModelError for a fault (an unknown label, P=? on an MDP, a constant missing, ...).
+  /// `analysis`, when given, is of built.model: what it kept from the properties checked before is reused.
   [[nodiscard]] PropertyResult check(std::size_t i, const BuiltModel& built, const ConstantValues& constants,
-                                     const SolverOptions& options, Solver& solver) const;
+                                     const SolverOptions& options, Solver& solver,
+                                     ModelAnalysis* analysis = nullptr) const;
   /// The same in exact rational arithmetic (PRISM's -exact): P and R operators of F and U, unbounded, alone
   /// and over state formulas without operators, on DTMCs and MDPs; anything else is Unsupported.
   [[nodiscard]] PropertyResult check_exact(std::size_t i, const BuiltModel& built, const ConstantValues& constants,

@@ -106,5 +106,11 @@ void define_labels(Model& model, const PropertiesFile& file, const PropertyConst
 [[nodiscard]] Result check(const Model& model, const Property& property, const SolverOptions& options, Solver& solver);
 /// The same into `result`, whose vectors are reused (no allocation when it held a result for this model).
 void check(const Model& model, const Property& property, const SolverOptions& options, Solver& solver, Result& result);
+/// The same on analysis.model(), reusing what the analysis kept from earlier checks on that model (and
+/// keeping what this one computes): for a properties file's properties, one analysis for all of them.
+[[nodiscard]] Result check(ModelAnalysis& analysis, const Property& property, const SolverOptions& options,
+                           Solver& solver);
+void check(ModelAnalysis& analysis, const Property& property, const SolverOptions& options, Solver& solver,
+           Result& result);
 
 }  // namespace carepath::mdp

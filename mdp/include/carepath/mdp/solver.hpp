@@ -4,6 +4,7 @@
 
 #include <carepath/mdp/bit_set.hpp>
 #include <carepath/mdp/model.hpp>
+#include <carepath/mdp/model_analysis.hpp>
 
 #include <atomic>
 #include <chrono>
@@ -133,6 +134,14 @@ class Solver {
   /// target is missed with positive probability, as PRISM defines it). Rewards must be >= 0 (check() refuses
   /// a structure with a negative one; here, on the hot path, it is the caller's precondition).
   void total_reward(const Model& model, const RewardStructure& reward, const BitSet& target, Objective objective,
+                    const SolverOptions& options, Result& result);
+
+  /// The same two on analysis.model(), reusing what `analysis` kept from earlier queries on it (predecessor
+  /// lists, Prob0/Prob1 sets, SCC decompositions) and keeping what this one computes: the same values and
+  /// iteration counts as without it, less work for a properties file's later properties.
+  void reachability(ModelAnalysis& analysis, const BitSet* avoid, const BitSet& target, Objective objective,
+                    const SolverOptions& options, Result& result);
+  void total_reward(ModelAnalysis& analysis, const RewardStructure& reward, const BitSet& target, Objective objective,
                     const SolverOptions& options, Result& result);
 
   /// P{max,min} of (!avoid U<=k target): reached within k steps (k Jacobi steps from the target's indicator;
