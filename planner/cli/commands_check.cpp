@@ -277,9 +277,15 @@ void refuse_prism_language(const std::string& file, const char* option, const ch
 }
 
 // An explicit model: PRISM's exported files, a folder of them, or Storm DRN.
-/// Whether any property (--prop, or the --props file's, with its labels) reads a model variable; true also when
-/// one does not parse, so that the check itself reports it as before, with the model read in full.
-bool properties_use_variables(const CheckOptions& o, const mdp::PropertyConstants& given) {
+/// What the properties (--prop, or the --props file's, with its labels) read of an explicit model beside its
+/// transitions and labels: its variables (the .sta) and its rewards (.srew, .trew). Both when one does not
+/// parse, so that the check itself reports it as before, with the model read in full.
+struct PropertiesNeed {
+  bool variables = false;
+  bool rewards = false;
+};
+PropertiesNeed properties_need(const CheckOptions& o, const mdp::PropertyConstants& given) {
+  PropertiesNeed need;
   try {
     mdp::PropertyConstants constants = given;
     std::vector<std::string> texts = o.properties;
@@ -287,16 +293,18 @@ bool properties_use_variables(const CheckOptions& o, const mdp::PropertyConstant
       const mdp::PropertiesFile file = mdp::read_properties(o.props_file);
       constants.insert(file.constants.begin(), file.constants.end());
       for (const auto& label : file.labels) {
-        if (mdp::uses_variables(mdp::parse_state_formula(label.second, constants))) return true;
+        need.variables = need.variables || mdp::uses_variables(mdp::parse_state_formula(label.second, constants));
       }
       texts.insert(texts.end(), file.properties.begin(), file.properties.end());
     }
     for (const auto& text : texts) {
-      if (mdp::uses_variables(mdp::parse_property(text, constants))) return true;
+      const mdp::Property property = mdp::parse_property(text, constants);
+      need.variables = need.variables || mdp::uses_variables(property);
+      need.rewards = need.rewards || property.kind == mdp::Property::Kind::kReward;
     }
-    return false;
+    return need;
   } catch (const std::exception&) {
-    return true;
+    return {true, true};
   }
 }
 
@@ -329,8 +337,14 @@ int run_check(const CheckOptions& o) {
     } else if (!explicit_dir.empty()) {
       mdp::PrismExplicitFiles files = mdp::find_prism_export(explicit_dir);
       // The folder's .sta (every state's variables) is read only when a property or label reads a variable:
-      // for label-only properties it was a fifth of the whole call and half its memory (leader_async6).
-      if (!properties_use_variables(o, constants)) files.sta.clear();
+      // for label-only properties it was a fifth of the whole call and half its memory (leader_async6). Its
+      // reward files likewise only for a reward property (wlan5_TTM10_k2's P properties: two .trew.gz).
+      const PropertiesNeed need = properties_need(o, constants);
+      if (!need.variables) files.sta.clear();
+      if (!need.rewards) {
+        files.srew.clear();
+        files.trew.clear();
+      }
       model = mdp::read_prism_explicit(files);
     } else {
       if (o.tra.empty())

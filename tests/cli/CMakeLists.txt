@@ -74,6 +74,14 @@ add_test(NAME cli_check_explicit_skips_an_unneeded_sta COMMAND ${CMAKE_COMMAND} 
 add_test(NAME cli_check_explicit_reads_the_sta_a_property_needs COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
          "-DARGS=check;--explicit;${CMAKE_CURRENT_SOURCE_DIR}/data/explicit_bad_sta;--const;final=24;-p;Pmax=? [ F (end & s=final) ]"
          -DEXIT=1 -DONE_LINE_STDERR=ON "-DSTDERR_REGEX=explicit_bad_sta/m.sta:3: expected the state's values" -P ${EXPECT})
+# ... and its reward files only for a reward property: a broken .trew does not stop a P property, and is named
+# when an R property needs it.
+add_test(NAME cli_check_explicit_skips_unneeded_rewards COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=check;--explicit;${CMAKE_CURRENT_SOURCE_DIR}/data/explicit_bad_rewards;-p;Pmax=? [F \"goal\"];--json"
+         -DEXIT=0 "-DSTDOUT_REGEX=\"value\": 0.98182528026715" -P ${EXPECT})
+add_test(NAME cli_check_explicit_reads_the_rewards_a_property_needs COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=check;--explicit;${CMAKE_CURRENT_SOURCE_DIR}/data/explicit_bad_rewards;-p;Pmax=? [F \"goal\"];-p;Rmax=? [F \"goal\"]"
+         -DEXIT=1 -DONE_LINE_STDERR=ON "-DSTDERR_REGEX=explicit_bad_rewards/m.trew:1: the header says 3 states, the model has 9" -P ${EXPECT})
 # Gauss–Seidel without fused multiply-adds on a York model that iterates: PRISM's -exact value
 # 376507015625000000/379725214634944101 = 0.99152492674725859... within the absolute epsilon 1e-12.
 add_test(NAME cli_check_york_vi_no_fma COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}

@@ -42,7 +42,8 @@ struct AnalysisState {
     for (GraphEntry& e : graph_sets) {
       if (e.algorithm != algorithm || e.has_avoid != (avoid != nullptr) || e.has_choices != (choices != nullptr))
         continue;
-      if (e.target != target || (avoid != nullptr && e.avoid != *avoid) || (choices != nullptr && e.choices != *choices))
+      if (e.target != target || (avoid != nullptr && e.avoid != *avoid) ||
+          (choices != nullptr && e.choices != *choices))
         continue;
       e.last_used = ++clock;
       return &e;
