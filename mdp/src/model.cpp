@@ -88,6 +88,22 @@ void Model::set_initial_state(StateIndex s) {
   initial_ = s;
 }
 
+void IntegerColumn::grow_and_push(std::int64_t value) {
+  if (!fits(value, width_)) {
+    unsigned width = width_;
+    while (!fits(value, width)) width *= 2;
+    IntegerColumn wider;
+    wider.width_ = static_cast<std::uint8_t>(width);
+    wider.bytes_.resize(std::max(bytes_.size() / width_, size_ + 1) * width);
+    for (std::size_t i = 0; i < size_; ++i) wider.store(i, (*this)[i]);
+    wider.size_ = size_;
+    *this = std::move(wider);
+  }
+  const std::size_t need = (size_ + 1) * width_;
+  if (need > bytes_.size()) bytes_.resize(std::max(need, std::max(bytes_.capacity(), 2 * bytes_.size())));
+  store(size_++, value);
+}
+
 std::size_t StateValuations::variable_index(std::string_view name) const noexcept {
   for (std::size_t v = 0; v < variables.size(); ++v) {
     if (variables[v] == name) return v;

@@ -60,6 +60,10 @@ void tarjan(std::uint32_t n, const std::uint32_t* targets, Offsets&& offsets, In
   for (std::uint32_t v = 0; v < n; ++v) rindex[v] = in_domain(v) ? kUnvisited : kDone;
   t.stack.clear();
   t.frames.clear();
+  // Room for the deepest search up front: growing by doubling would copy (and fault in) twice what the
+  // search uses; reserved pages are touched only as deep as it goes.
+  t.stack.reserve(n);
+  t.frames.reserve(n);
   t.start.clear();
   t.finished.resize(n);
   t.nodes.resize(n);

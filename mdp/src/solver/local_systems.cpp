@@ -180,7 +180,7 @@ void Solver::Workspace::build_normalized(const std::uint32_t* states, std::uint3
 void Solver::Workspace::write_back(const std::uint32_t* states, std::uint32_t count) {
   for (std::uint32_t i = 0; i < count; ++i) {
     lo[states[i]] = sol.xl[eq.quotient_of[i]];
-    hi[states[i]] = query.sound ? sol.xu[eq.quotient_of[i]] : sol.xl[eq.quotient_of[i]];
+    if (query.sound) hi[states[i]] = sol.xu[eq.quotient_of[i]];
   }
 }
 

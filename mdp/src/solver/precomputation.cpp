@@ -37,10 +37,10 @@ void Solver::Workspace::precompute_reachability(const BitSet* avoid, const BitSe
   for (std::size_t s = 0; s < n; ++s) {
     if (pre.zero.test(s)) {
       pre.maybe.reset(s);
-      lo[s] = hi[s] = 0.0;
+      decide(s, 0.0);
     } else if (pre.one.test(s)) {
       pre.maybe.reset(s);
-      lo[s] = hi[s] = 1.0;
+      decide(s, 1.0);
     }
   }
   pre.choice_ok.assign(m.choice_count(), true);
@@ -194,11 +194,11 @@ void Solver::Workspace::precompute_reward(const BitSet& target) {
   pre.maybe.assign(n, false);
   for (std::size_t s = 0; s < n; ++s) {
     if (target.test(s)) {
-      lo[s] = hi[s] = 0.0;
+      decide(s, 0.0);
     } else if (pre.infinite.test(s)) {
-      lo[s] = hi[s] = kInfinity;
+      decide(s, kInfinity);
     } else if (zero_reward.test(s)) {
-      lo[s] = hi[s] = 0.0;
+      decide(s, 0.0);
     } else {
       pre.maybe.set(s);
     }

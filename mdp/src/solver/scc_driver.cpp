@@ -49,7 +49,7 @@ inline void Solver::Workspace::solve_single(StateIndex s) {
     best_c = gs[s];
   }
   lo[s] = best_lo;
-  hi[s] = query.sound ? best_hi : best_lo;
+  if (query.sound) hi[s] = best_hi;
   chosen[s] = best_c;
   if (query.sound) widen_closed_form(s, widest);
 }
@@ -199,7 +199,7 @@ void Solver::Workspace::run(const BitSet* avoid, const BitSet& target) {
 void Solver::Workspace::precompute(const BitSet* avoid, const BitSet& target) {
   const auto n = static_cast<std::uint32_t>(query.model->state_count());
   lo.assign(n, 0.0);
-  hi.assign(n, 0.0);
+  hi.assign(query.sound ? n : 0, 0.0);
   chosen.assign(n, kNone);
   scc.local.resize(n);
   if (!query.has_reward())
@@ -221,7 +221,7 @@ void Solver::Workspace::complete_prob1(const BitSet* avoid, const BitSet& target
     pre.maybe.for_each([&](std::size_t s) {
       if (pre.one.test(s)) {
         pre.maybe.reset(s);
-        lo[s] = hi[s] = 1.0;
+        decide(s, 1.0);
       }
     });
   }
@@ -318,7 +318,7 @@ void Solver::Workspace::solve_scc(std::uint32_t* states, std::uint32_t count) {
       iterate_values();
     for (std::uint32_t i = 0; i < count; ++i) {
       lo[states[i]] = sol.xl[i];
-      hi[states[i]] = query.sound ? sol.xu[i] : sol.xl[i];
+      if (query.sound) hi[states[i]] = sol.xu[i];
       chosen[states[i]] = eq.norm.choice_global[sol.policy[i]];
     }
   } else {

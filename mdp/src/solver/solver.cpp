@@ -99,7 +99,7 @@ void Solver::Workspace::fill_result(Clock::time_point t0, Clock::time_point t1, 
   if (!query.has_reward()) {
     for (std::uint32_t s = 0; s < n; ++s) {
       lo[s] = std::clamp(lo[s], 0.0, 1.0);
-      hi[s] = std::clamp(hi[s], 0.0, 1.0);
+      if (query.sound) hi[s] = std::clamp(hi[s], 0.0, 1.0);
     }
   }
   if (query.sound) {

@@ -326,7 +326,7 @@ using detail::SccSolution;
 // The solver's workspace: the query, the per-state solution every stage reads and writes, and each stage's
 // own scratch. Everything grows to the largest model seen and is then reused: no allocation after warm-up.
 struct Solver::Workspace {
-  std::vector<double> lo, hi;         // per state: value (lo) and upper bound (hi, sound mode only)
+  std::vector<double> lo, hi;         // per state: value (lo) and upper bound (hi: sound mode only, else empty)
   std::vector<std::uint32_t> chosen;  // per state: chosen model choice (policy), kNone if unset
   Precomputation pre;
   SccDecomposition scc;
@@ -358,6 +358,12 @@ struct Solver::Workspace {
   }
 
   void run(const BitSet* avoid, const BitSet& target);
+  // State s's value decided: lo, and in sound mode hi too (outside it hi is never read, and left empty: on a
+  // large model one array fewer to fault in).
+  void decide(std::size_t s, double value) {
+    lo[s] = value;
+    if (query.sound) hi[s] = value;
+  }
   // The graph algorithms' scratch: the analysis's (its predecessor lists kept) or the workspace's own.
   GraphScratch& graph() { return analysis != nullptr ? analysis->graph : pre.graph; }
   // out = algorithm(avoid, target, choices), from the analysis when it has it, else by compute() (and kept

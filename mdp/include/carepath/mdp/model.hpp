@@ -54,12 +54,12 @@ class IntegerColumn {
  public:
   void reserve(std::size_t count) { bytes_.reserve(count * width_); }
   void push_back(std::int64_t value) {
-    if (!fits(value, width_)) widen(value);
     // bytes_ is kept as long as its capacity (size_ values used): one resize per reallocation, not per value.
-    const std::size_t need = (size_ + 1) * width_;
-    if (need > bytes_.size()) bytes_.resize(std::max(need, bytes_.capacity()));
-    store(size_, value);
-    ++size_;
+    if (fits(value, width_) && (size_ + 1) * width_ <= bytes_.size()) [[likely]] {
+      store(size_++, value);
+      return;
+    }
+    grow_and_push(value);
   }
   [[nodiscard]] std::int64_t operator[](std::size_t i) const noexcept {
     const unsigned char* p = bytes_.data() + i * width_;
@@ -123,16 +123,9 @@ class IntegerColumn {
         std::memcpy(p, &value, 8);
     }
   }
-  // Re-stores every value at the narrowest width that also holds `value` (at most three times a column).
-  void widen(std::int64_t value) {
-    unsigned width = width_;
-    while (!fits(value, width)) width *= 2;
-    IntegerColumn wider;
-    wider.width_ = static_cast<std::uint8_t>(width);
-    wider.bytes_.reserve(std::max(bytes_.capacity() / width_, size_ + 1) * width);
-    for (std::size_t i = 0; i < size_; ++i) wider.push_back((*this)[i]);
-    *this = std::move(wider);
-  }
+  // push_back's slow path: the column widened (every value re-stored at the narrowest width that also holds
+  // `value`; at most three times a column) or its storage grown, then the value appended.
+  void grow_and_push(std::int64_t value);
   std::vector<unsigned char> bytes_;
   std::uint8_t width_ = 1;
   std::size_t size_ = 0;
