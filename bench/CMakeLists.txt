@@ -28,3 +28,8 @@ if(TARGET CLI11::CLI11)
   set_target_properties(carepath_solver_gate PROPERTIES OUTPUT_NAME carepath-solver-gate)
   target_link_libraries(carepath_solver_gate PRIVATE carepath::mdp CLI11::CLI11 $<BUILD_INTERFACE:carepath_warnings>)
 endif()
+
+# carepath-prob1e-routes: Prob1E's algorithms side by side on a corpus model (docs/semantics.md).
+add_executable(carepath_prob1e_routes prob1e_routes.cpp)
+set_target_properties(carepath_prob1e_routes PROPERTIES OUTPUT_NAME carepath-prob1e-routes)
+target_link_libraries(carepath_prob1e_routes PRIVATE carepath::mdp $<BUILD_INTERFACE:carepath_warnings>)
