@@ -114,6 +114,14 @@ CheckResult run_check(const Model& m, const std::string& text, const mdp::Solver
                       const py::handle& constants, mdp::Solver& solver) {
   CheckResult out;
   out.property = text;
+  // The model's kept analysis, unless another thread is using it.
+  std::unique_lock<std::mutex> kept(m.kept->in_use, std::try_to_lock);
+  mdp::ModelAnalysis* analysis = nullptr;
+  if (kept.owns_lock()) {
+    const mdp::Model& checked = m.built ? m.built->model : *m.model;
+    if (!m.kept->analysis) m.kept->analysis = std::make_unique<mdp::ModelAnalysis>(checked);
+    analysis = m.kept->analysis.get();
+  }
   if (m.built) {
     // PRISM-language model: the whole property language, with the model's constants and any given here.
     auto properties = mdp::prism::PropertySource::parse(text, *m.source, "<property>");
@@ -122,7 +130,7 @@ CheckResult run_check(const Model& m, const std::string& text, const mdp::Solver
     mdp::prism::PropertyResult r;
     {
       py::gil_scoped_release release;
-      r = properties.check(0, *m.built, values, options, solver);
+      r = properties.check(0, *m.built, values, options, solver, analysis);
     }
     out.value = prism_value(r.value);
     out.range = r.range;
@@ -142,7 +150,10 @@ CheckResult run_check(const Model& m, const std::string& text, const mdp::Solver
   const mdp::Property property = mdp::parse_property(text, integer_constants(constants));
   {
     py::gil_scoped_release release;
-    mdp::check(*m.model, property, options, solver, out.result);
+    if (analysis != nullptr)
+      mdp::check(*analysis, property, options, solver, out.result);
+    else
+      mdp::check(*m.model, property, options, solver, out.result);
   }
   out.has_solve = true;
   out.value = py::float_(out.result.value);
@@ -150,7 +161,8 @@ CheckResult run_check(const Model& m, const std::string& text, const mdp::Solver
 }
 
 Model wrap(mdp::Model model) {
-  return Model{std::make_shared<const mdp::Model>(std::move(model)), nullptr, nullptr, {}};
+  return Model{
+      std::make_shared<const mdp::Model>(std::move(model)), nullptr, nullptr, {}, std::make_shared<KeptAnalysis>()};
 }
 
 Model from_arrays(const py::handle& group_start, const py::handle& row_start, const py::handle& columns,
@@ -438,7 +450,7 @@ void bind_mdp(py::module_& m) {
           built = std::make_shared<const mdp::prism::BuiltModel>(mdp::prism::build(*source, values, options));
         }
         std::shared_ptr<const mdp::Model> model(built, &built->model);  // aliases the built model
-        return Model{model, source, built, built->constants};
+        return Model{model, source, built, built->constants, std::make_shared<KeptAnalysis>()};
       },
       "path"_a, "constants"_a = py::none(), "threads"_a = 0,
       "Reads and builds a PRISM-language model (.prism, .pm, .nm, .sm); `constants` gives its undefined\n"

@@ -538,7 +538,11 @@ void bind_planner(py::module_& m) {
       .def_property_readonly(
           "model",
           [](const Validator& self) {
-            return Model{std::make_shared<const mdp::Model>(self.validator.model()), nullptr, nullptr, {}};
+            return Model{std::make_shared<const mdp::Model>(self.validator.model()),
+                         nullptr,
+                         nullptr,
+                         {},
+                         std::make_shared<KeptAnalysis>()};
           },
           "a copy of the last validation model (a carepath.mdp.Model), for inspection and export");
 

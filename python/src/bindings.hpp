@@ -5,6 +5,7 @@
 #include <carepath/core/environment.hpp>
 #include <carepath/core/heat_overlay.hpp>
 #include <carepath/mdp/model.hpp>
+#include <carepath/mdp/model_analysis.hpp>
 #include <carepath/mdp/prism_language.hpp>
 #include <carepath/planner/profile.hpp>
 
@@ -14,6 +15,7 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <span>
 #include <string>
 #include <vector>
@@ -40,11 +42,19 @@ struct HeatOverlay {
 
 /// carepath.mdp.Model: an immutable model; for a PRISM-language model also what it was built from, so that
 /// check() can read full PRISM properties over it (with the model's constants).
+/// What check() keeps of a model between calls (mdp::ModelAnalysis), made at the first check. One thread
+/// uses it at a time: a check that finds it in use by another thread runs without it (same answer).
+struct KeptAnalysis {
+  std::mutex in_use;
+  std::unique_ptr<mdp::ModelAnalysis> analysis;
+};
+
 struct Model {
   std::shared_ptr<const mdp::Model> model;
-  std::shared_ptr<const mdp::prism::ModelSource> source;  ///< PRISM-language models only
-  std::shared_ptr<const mdp::prism::BuiltModel> built;    ///< PRISM-language models only
-  mdp::prism::ConstantValues constants;                   ///< the constants it was built with
+  std::shared_ptr<const mdp::prism::ModelSource> source;                  ///< PRISM-language models only
+  std::shared_ptr<const mdp::prism::BuiltModel> built;                    ///< PRISM-language models only
+  mdp::prism::ConstantValues constants;                                   ///< the constants it was built with
+  std::shared_ptr<KeptAnalysis> kept = std::make_shared<KeptAnalysis>();  ///< shared by copies (same model)
 };
 
 /// Objects with a mutable workspace (Validator, Planner, Solver, ...) are one-per-thread, as in C++. Their

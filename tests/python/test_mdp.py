@@ -223,6 +223,42 @@ def test_one_solver_per_thread_gives_the_same_results():
     assert not errors and len(out) == 1600 and set(out) == {expected.value}
 
 
+def test_checks_of_one_model_reuse_its_analysis_and_agree_with_the_closed_form():
+    # States 0 and 2 form a cycle: Pmax by choice a, x0 = 1/2 + 1/4 x0 = 2/3; Pmin 0 (b forever). Repeated
+    # checks of a model keep its graph sets and SCC decompositions (mdp::ModelAnalysis), the same answers as
+    # a fresh copy's; threads that find the kept analysis busy check without it.
+    def cycle():
+        return mdp.Model.from_arrays(
+            group_start=np.array([0, 2, 3, 4, 5], dtype=np.uint32),
+            row_start=np.array([0, 2, 4, 5, 7, 8], dtype=np.uint32),
+            columns=np.array([1, 2, 3, 2, 1, 0, 3, 3], dtype=np.uint32),
+            values=np.array([0.5, 0.5, 0.2, 0.8, 1.0, 0.5, 0.5, 1.0]),
+            labels={"goal": np.array([False, True, False, False])})
+
+    m = cycle()
+    expected = {'Pmax=? [F "goal"]': 2.0 / 3.0, 'Pmin=? [F "goal"]': 0.0}
+    for _ in range(3):
+        for prop, value in expected.items():
+            kept, fresh = mdp.check(m, prop), mdp.check(cycle(), prop)
+            assert kept.value == pytest.approx(value, abs=1e-12)
+            assert (kept.value, kept.iterations) == (fresh.value, fresh.iterations)
+    out, errors = [], []
+
+    def work():
+        try:
+            for _ in range(300):
+                out.append(mdp.check(m, 'Pmax=? [F "goal"]').value)
+        except Exception as e:  # noqa: BLE001 - reported below
+            errors.append(e)
+
+    threads = [threading.Thread(target=work) for _ in range(4)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert not errors and len(out) == 1200 and set(out) == {mdp.check(cycle(), 'Pmax=? [F "goal"]').value}
+
+
 def test_a_solver_shared_between_threads_refuses_instead_of_racing():
     f = york_rows()[0]["model_file"]
     m = explicit(f)
