@@ -33,3 +33,14 @@ endif()
 add_executable(carepath_prob1e_routes prob1e_routes.cpp)
 set_target_properties(carepath_prob1e_routes PROPERTIES OUTPUT_NAME carepath-prob1e-routes)
 target_link_libraries(carepath_prob1e_routes PRIVATE carepath::mdp $<BUILD_INTERFACE:carepath_warnings>)
+
+# carepath-parallel-sweeps: one thread's Gauss–Seidel against two threads' block-Jacobi (docs/benchmarks.md).
+find_package(Threads REQUIRED)
+add_executable(carepath_parallel_sweeps parallel_sweeps.cpp)
+set_target_properties(carepath_parallel_sweeps PROPERTIES OUTPUT_NAME carepath-parallel-sweeps)
+target_link_libraries(carepath_parallel_sweeps PRIVATE carepath::mdp Threads::Threads $<BUILD_INTERFACE:carepath_warnings>)
+
+# carepath-first-touch: the cost of faulting in fresh memory on this machine (docs/benchmarks.md).
+add_executable(carepath_first_touch first_touch.cpp)
+set_target_properties(carepath_first_touch PROPERTIES OUTPUT_NAME carepath-first-touch)
+target_link_libraries(carepath_first_touch PRIVATE $<BUILD_INTERFACE:carepath_warnings>)
