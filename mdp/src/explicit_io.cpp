@@ -8,6 +8,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 #include <map>
 #include <ostream>
@@ -308,6 +309,50 @@ void read_sta_values(LineReader& in, const std::vector<std::string_view>& values
   }
 }
 
+// The common line "s:(v,...,v)" — state `expected`, no spaces, each value an integer or true/false of the kind
+// its variable had before — parsed in one pass into `values` and `kinds`. False for anything else, having
+// changed nothing: the general path then reads the line and names what is wrong. (wlan5_TTM10_k2's .sta,
+// 1,295,218 lines: split into fields first, it took a fifth of the whole check call.)
+bool read_sta_line_fast(std::string_view line, std::uint64_t expected, std::vector<std::int64_t>& values,
+                        std::vector<StaKind>& kinds, std::vector<StaKind>& line_kinds) {
+  const char* p = line.data();
+  const char* const end = p + line.size();
+  std::uint64_t s = 0;
+  const auto [after_state, state_error] = std::from_chars(p, end, s);
+  if (state_error != std::errc() || after_state == p || s != expected || end - after_state < 2 ||
+      after_state[0] != ':' || after_state[1] != '(')
+    return false;
+  p = after_state + 2;
+  const std::size_t width = kinds.size();
+  for (std::size_t i = 0; i < width; ++i) {
+    std::int64_t value = 0;
+    StaKind kind = StaKind::kInteger;
+    if (p < end && (*p == 't' || *p == 'f')) {
+      kind = StaKind::kBoolean;
+      if (end - p >= 4 && std::memcmp(p, "true", 4) == 0) {
+        value = 1;
+        p += 4;
+      } else if (end - p >= 5 && std::memcmp(p, "false", 5) == 0) {
+        p += 5;
+      } else {
+        return false;
+      }
+    } else {
+      const auto [after, error] = std::from_chars(p, end, value);
+      if (error != std::errc() || after == p) return false;
+      p = after;
+    }
+    if (kinds[i] != StaKind::kUnknown && kinds[i] != kind) return false;
+    if (p == end || *p != (i + 1 < width ? ',' : ')')) return false;
+    ++p;
+    values[i] = value;
+    line_kinds[i] = kind;
+  }
+  if (p != end || width == 0) return false;
+  std::copy(line_kinds.begin(), line_kinds.end(), kinds.begin());
+  return true;
+}
+
 void read_sta(const std::filesystem::path& path, Model& m) {
   LineReader in(path);
   const std::string_view head = header_line(in, nullptr);
@@ -325,7 +370,14 @@ void read_sta(const std::filesystem::path& path, Model& m) {
   for (IntegerColumn& column : v.columns) column.reserve(m.state_count());
   std::uint64_t expected = 0;
   std::string_view line;
+  std::vector<std::int64_t> values(v.variables.size());
+  std::vector<StaKind> line_kinds(v.variables.size());
   while (in.next(line)) {
+    if (expected < m.state_count() && read_sta_line_fast(line, expected, values, kinds, line_kinds)) {
+      for (std::size_t i = 0; i < values.size(); ++i) v.columns[i].push_back(values[i]);
+      ++expected;
+      continue;
+    }
     if (is_blank(line) || is_comment(line)) continue;
     const auto colon = line.find(':');
     std::uint64_t s = 0;

@@ -310,6 +310,29 @@ TEST(MalformedDrn, StatesOutOfOrder) {
   expect_error([&] { (void)read_drn(p); }, "m.drn:5:", "states must be listed in order");
 }
 
+// A .sta line as PRISM writes it is read in one pass; any other spelling (spaces, CRLF, blank lines)
+// by the general path: the same values either way, and the same errors for lines that are wrong.
+TEST(PrismExplicit, StateValuationsReadTheSameWhicheverWayALineIsWritten) {
+  TempDir dir;
+  const Model clean = read_tra_lab(dir.write("c.tra", kTra), {}, dir.write("c.sta", kSta));
+  const std::string spelled = "# States\n(done,x,y)\n0:( false , 0,0 )\r\n\n1:(false,-2,-2)\n2: (true,5,7)  \n";
+  const Model loose = read_tra_lab(dir.write("l.tra", kTra), {}, dir.write("l.sta", spelled));
+  EXPECT_EQ(loose.state_valuations()->columns, clean.state_valuations()->columns);
+  EXPECT_EQ(loose.state_valuations()->is_boolean, clean.state_valuations()->is_boolean);
+  const auto bad = [&](const std::string& name, const std::string& text) {
+    return
+        [&dir, name, text] { (void)read_tra_lab(dir.write(name + ".tra", kTra), {}, dir.write(name + ".sta", text)); };
+  };
+  expect_error(bad("kind", "# States\n(done,x,y)\n0:(false,0,0)\n1:(3,-2,-2)\n2:(true,5,7)\n"),
+               "kind.sta:4:", "variable 'done' is boolean in the states before, found '3'");
+  expect_error(bad("count", "# States\n(done,x,y)\n0:(false,0,0)\n1:(false,-2)\n2:(true,5,7)\n"),
+               "count.sta:4:", "expected 3 values, found 2");
+  expect_error(bad("order", "# States\n(done,x,y)\n0:(false,0,0)\n2:(true,5,7)\n"),
+               "order.sta:4:", "expected 1, found 2");
+  expect_error(bad("big", "# States\n(done,x,y)\n0:(false,0,0)\n1:(false,99999999999999999999,0)\n2:(true,5,7)\n"),
+               "big.sta:4:", "expected an integer, true or false for variable 'x'");
+}
+
 TEST(PrismExplicit, ReadsStateValuationsAndWritesThemBack) {
   TempDir dir;
   const Model m = read_tra_lab(dir.write("m.tra", kTra), dir.write("m.lab", kLab), dir.write("m.sta", kSta));
