@@ -1,9 +1,9 @@
 // carepath-parallel-sweeps: whether two threads help Gauss–Seidel on a large model here (issue 24). Pmin of
 // F LABEL on a corpus model: one thread's Gauss–Seidel against block-Jacobi over two fixed halves of the
 // same order, run by one thread and by two (the same iterates either way: deterministic for any thread count).
-#include <carepath/mdp/explicit_io.hpp>
 #include <carepath/mdp/graph.hpp>
-#include <carepath/mdp/property.hpp>
+
+#include "corpus_case.hpp"
 
 #include <algorithm>
 #include <barrier>
@@ -11,7 +11,6 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
-#include <filesystem>
 #include <string>
 #include <thread>
 #include <vector>
@@ -181,18 +180,9 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    if (!std::filesystem::is_directory(argv[1])) {
-      std::fprintf(stderr, "carepath-parallel-sweeps: %s: no such folder (the corpus lives in ../shared)\n", argv[1]);
-      return 2;
-    }
-    Model m = read_prism_explicit(find_prism_export(argv[1]));
-    const PropertiesFile file = read_properties(argv[2]);
-    define_labels(m, file, file.constants);
-    const BitSet* label = m.label(argv[3]);
-    if (label == nullptr) {
-      std::fprintf(stderr, "carepath-parallel-sweeps: no label \"%s\"\n", argv[3]);
-      return 2;
-    }
+    const carepath::bench::CorpusCase corpus = carepath::bench::read_corpus_case(argv[1], argv[2], argv[3]);
+    const Model& m = corpus.model;
+    const BitSet* label = &corpus.target;
     GraphScratch g;
     BitSet zero, one;
     prob0e(m, nullptr, *label, zero, g);

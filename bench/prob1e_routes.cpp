@@ -1,14 +1,13 @@
 // carepath-prob1e-routes: Prob1E (Pmax = 1) on a corpus model by the decremental nested fixpoint, by plain
 // rounds, and the maximal-end-component decomposition the MEC route would start from (docs/semantics.md).
 #include <carepath/mdp/analysis.hpp>
-#include <carepath/mdp/explicit_io.hpp>
 #include <carepath/mdp/graph.hpp>
-#include <carepath/mdp/property.hpp>
+
+#include "corpus_case.hpp"
 
 #include <chrono>
 #include <cstdio>
 #include <exception>
-#include <filesystem>
 #include <limits>
 #include <string>
 
@@ -31,19 +30,9 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    if (!std::filesystem::is_directory(argv[1])) {
-      std::fprintf(stderr, "carepath-prob1e-routes: %s: no such folder (the corpus lives in ../shared)\n", argv[1]);
-      return 2;
-    }
-    Model m = read_prism_explicit(find_prism_export(argv[1]));
-    const PropertiesFile file = read_properties(argv[2]);
-    define_labels(m, file, file.constants);
-    const BitSet* label = m.label(argv[3]);
-    if (label == nullptr) {
-      std::fprintf(stderr, "carepath-prob1e-routes: no label \"%s\" in the model or %s\n", argv[3], argv[2]);
-      return 2;
-    }
-    const BitSet target = *label;
+    const carepath::bench::CorpusCase corpus = carepath::bench::read_corpus_case(argv[1], argv[2], argv[3]);
+    const Model& m = corpus.model;
+    const BitSet& target = corpus.target;
     const int repetitions = argc == 5 ? std::stoi(argv[4]) : 3;
     std::printf("%zu states, %zu choices, %zu transitions; target %zu states\n", m.state_count(), m.choice_count(),
                 m.transition_count(), target.count());

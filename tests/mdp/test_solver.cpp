@@ -843,3 +843,60 @@ TEST(ModelAnalysis, CountsEachReuse) {
   EXPECT_EQ(analysis.counters().decomposition_hits, first.decomposition_misses);
   EXPECT_EQ(&analysis.model(), &m);
 }
+
+// Sound mode puts Prob1E off like default mode: with every undecided SCC a single state, the closed forms find
+// the states of Pmax exactly 1 in SCC order and give them [1, 1] (not 1 widened by rounding); with a cycle
+// left, Prob1E runs and the rest is decomposed again. State 0 retries (0.5 self-loop) towards 1, which goes to
+// the target 3 or, by its second choice, 0.3 to the trap 2: Pmax = 1 at 0 and 1. States 4 and 5 form a cycle
+// with exits to the target and the trap: Pmax(4) = x, x = 0.5 * 1 + 0.25 * 0 + 0.25 * x5, x5 = 0.5 x + 0.5.
+TEST(Solver, SoundModeGivesStatesOfPmaxOneExactlyOne) {
+  auto build = [](bool with_cycle) {
+    ModelBuilder b;
+    b.add_state();  // 0
+    b.add_choice();
+    b.add_transition(0, 0.5);
+    b.add_transition(1, 0.5);
+    b.add_state();  // 1
+    b.add_choice();
+    b.add_transition(3, 1.0);
+    b.add_choice();
+    b.add_transition(2, 0.3);
+    b.add_transition(3, 0.7);
+    for (int s = 2; s <= 3; ++s) {  // trap, target
+      b.add_state();
+      b.add_choice();
+      b.add_transition(static_cast<StateIndex>(s), 1.0);
+    }
+    if (with_cycle) {
+      b.add_state();  // 4
+      b.add_choice();
+      b.add_transition(3, 0.5);
+      b.add_transition(2, 0.25);
+      b.add_transition(5, 0.25);
+      b.add_state();  // 5
+      b.add_choice();
+      b.add_transition(4, 0.5);
+      b.add_transition(3, 0.5);
+    }
+    return b.finish();
+  };
+  SolverOptions sound;
+  sound.sound = true;
+  Solver solver;
+  for (const bool with_cycle : {false, true}) {
+    const Model m = build(with_cycle);
+    const Result r = solver.reachability(m, nullptr, single(m.state_count(), 3), Objective::kMaximize, sound);
+    EXPECT_EQ(r.guarantee, Guarantee::kSoundBounds);
+    for (const std::size_t s : {std::size_t{0}, std::size_t{1}, std::size_t{3}}) {
+      EXPECT_EQ(r.lower_values[s], 1.0) << s << (with_cycle ? " with the cycle" : "");
+      EXPECT_EQ(r.upper_values[s], 1.0) << s << (with_cycle ? " with the cycle" : "");
+    }
+    EXPECT_EQ(r.values[2], 0.0);
+    if (!with_cycle) continue;
+    // x = 0.5 + 0.25 (0.5 x + 0.5) = 0.625 + 0.125 x: x = 5/7; x5 = 6/7.
+    EXPECT_LE(r.lower_values[4], 5.0 / 7.0);
+    EXPECT_GE(r.upper_values[4], 5.0 / 7.0);
+    EXPECT_NEAR(r.values[4], 5.0 / 7.0, 1e-6);
+    EXPECT_NEAR(r.values[5], 6.0 / 7.0, 1e-6);
+  }
+}

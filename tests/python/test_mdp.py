@@ -30,6 +30,26 @@ def label_form(prop):
     return prop.replace("(end & s=final)", '"goal"').replace("F end ]", 'F "end" ]')
 
 
+def in_threads(work, count):
+    """work() on `count` threads at once: the lists they return, joined; the first exception raised again."""
+    results, errors = [], []
+
+    def run():
+        try:
+            results.extend(work())
+        except Exception as e:  # noqa: BLE001 - raised again below
+            errors.append(e)
+
+    threads = [threading.Thread(target=run) for _ in range(count)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    if errors:
+        raise errors[0]
+    return results
+
+
 def close(value, expected):
     if expected == float("inf"):
         return value == float("inf")
@@ -203,24 +223,14 @@ def test_one_solver_per_thread_gives_the_same_results():
     m = explicit(f)
     prop = 'R{"distance"}max=? [F "end"]'
     expected = mdp.check(m, prop, policy=True)
-    out, errors = [], []
 
     def work():
-        try:
-            solver = mdp.Solver()
-            for _ in range(200):
-                out.append(solver.check(m, prop).value)
-            for _ in range(200):
-                out.append(mdp.check(m, prop).value)  # the module's per-thread solver
-        except Exception as e:  # noqa: BLE001 - reported below
-            errors.append(e)
+        solver = mdp.Solver()
+        values = [solver.check(m, prop).value for _ in range(200)]
+        return values + [mdp.check(m, prop).value for _ in range(200)]  # the module's per-thread solver
 
-    threads = [threading.Thread(target=work) for _ in range(4)]
-    for t in threads:
-        t.start()
-    for t in threads:
-        t.join()
-    assert not errors and len(out) == 1600 and set(out) == {expected.value}
+    out = in_threads(work, 4)
+    assert len(out) == 1600 and set(out) == {expected.value}
 
 
 def test_checks_of_one_model_reuse_its_analysis_and_agree_with_the_closed_form():
@@ -242,21 +252,8 @@ def test_checks_of_one_model_reuse_its_analysis_and_agree_with_the_closed_form()
             kept, fresh = mdp.check(m, prop), mdp.check(cycle(), prop)
             assert kept.value == pytest.approx(value, abs=1e-12)
             assert (kept.value, kept.iterations) == (fresh.value, fresh.iterations)
-    out, errors = [], []
-
-    def work():
-        try:
-            for _ in range(300):
-                out.append(mdp.check(m, 'Pmax=? [F "goal"]').value)
-        except Exception as e:  # noqa: BLE001 - reported below
-            errors.append(e)
-
-    threads = [threading.Thread(target=work) for _ in range(4)]
-    for t in threads:
-        t.start()
-    for t in threads:
-        t.join()
-    assert not errors and len(out) == 1200 and set(out) == {mdp.check(cycle(), 'Pmax=? [F "goal"]').value}
+    out = in_threads(lambda: [mdp.check(m, 'Pmax=? [F "goal"]').value for _ in range(300)], 4)
+    assert len(out) == 1200 and set(out) == {mdp.check(cycle(), 'Pmax=? [F "goal"]').value}
 
 
 def test_a_solver_shared_between_threads_refuses_instead_of_racing():

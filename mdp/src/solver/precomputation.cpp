@@ -27,7 +27,7 @@ void Solver::Workspace::precompute_reachability(const BitSet* avoid, const BitSe
     graph_set(GraphAlgorithm::kProb0E, avoid, target, nullptr, pre.zero,
               [&] { prob0e(m, avoid, target, pre.zero, graph()); });
   }
-  pre.one_computed = query.options.produce_policy || query.sound || !query.maximize();
+  pre.one_computed = query.options.produce_policy || !query.maximize();
   if (pre.one_computed)
     compute_one(avoid, target);
   else

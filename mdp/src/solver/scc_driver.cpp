@@ -21,19 +21,27 @@ inline void Solver::Workspace::solve_single(StateIndex s) {
   double best_lo = query.worst(), best_hi = query.worst();
   std::uint32_t best_c = kNone;
   std::uint32_t widest = 0;  // the most transitions of a choice (sound mode's rounding bound)
+  // Sound mode, Pmax with Prob1E put off: this state's Pmax is exactly 1 when a choice leaves it (retrying
+  // its self-loop) only for states of Pmax exactly 1 — found here in the SCC order, as Prob1E would, so
+  // the state gets [1, 1] rather than 1 widened by the closed form's rounding.
+  const bool track_one = pre.one_in_closed_forms;
+  bool surely_one = false;
   for (std::uint32_t c = gs[s]; c < gs[s + 1]; ++c) {
     if (!pre.choice_ok.test(c)) continue;
     widest = std::max(widest, rs[c + 1] - rs[c]);
     double other = 0.0;
     double acc_lo = rew != nullptr ? rew[c] : 0.0;
     double acc_hi = acc_lo;
+    bool only_to_one = track_one;
     for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) {
       const StateIndex t = cols[j];
       if (t == s) continue;
       other += vals[j];
       acc_lo += vals[j] * xlo[t];
       if (query.sound) acc_hi += vals[j] * xhi[t];
+      if (only_to_one && !pre.one.test(t)) only_to_one = false;
     }
+    surely_one = surely_one || (only_to_one && other > 0.0);
     const double v_lo = other > 0.0 ? acc_lo / other : loop_value;  // a choice that only loops never arrives
     if (best_c == kNone || (max ? v_lo > best_lo : v_lo < best_lo)) {
       best_lo = v_lo;
@@ -48,9 +56,14 @@ inline void Solver::Workspace::solve_single(StateIndex s) {
     best_lo = best_hi = loop_value;
     best_c = gs[s];
   }
+  chosen[s] = best_c;
+  if (surely_one) {
+    pre.one.set(s);
+    decide(s, 1.0);
+    return;
+  }
   lo[s] = best_lo;
   if (query.sound) hi[s] = best_hi;
-  chosen[s] = best_c;
   if (query.sound) widen_closed_form(s, widest);
 }
 
@@ -198,6 +211,7 @@ void Solver::Workspace::run(const BitSet* avoid, const BitSet& target) {
 // The general path's start: every state's value and choice reset, then the graph precomputation.
 void Solver::Workspace::precompute(const BitSet* avoid, const BitSet& target) {
   const auto n = static_cast<std::uint32_t>(query.model->state_count());
+  pre.one_in_closed_forms = false;
   lo.assign(n, 0.0);
   hi.assign(query.sound ? n : 0, 0.0);
   chosen.assign(n, kNone);
@@ -224,6 +238,12 @@ void Solver::Workspace::complete_prob1(const BitSet* avoid, const BitSet& target
         decide(s, 1.0);
       }
     });
+    // Sound mode decomposes again without the states just decided: interval iteration in what is left of
+    // an SCC that lost states, no longer strongly connected, needed 5443 sweeps where the SCCs of the rest
+    // need 2294 (consensus_coin4_K2's Pmax) — the same SCCs and sweeps as with Prob1E computed first.
+    if (query.sound) decompose();
+  } else {
+    pre.one_in_closed_forms = query.sound;
   }
   pre.one_computed = true;
 }

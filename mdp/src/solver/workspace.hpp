@@ -230,6 +230,9 @@ struct Precomputation {
   BitSet infinite;   // rewards: states with infinite value
   BitSet choice_ok;  // per choice: a candidate for the optimum (rewards: cannot leave the almost-sure region)
   bool one_computed = true;  // Prob1E put off (see precompute_reachability)
+  // Sound mode, every undecided SCC a single state: Prob1E left to solve_single, which finds its states in
+  // the SCC order (complete_prob1)
+  bool one_in_closed_forms = false;
   GraphScratch graph;
   BitSet zero_reward;  // rewards: states whose value is 0
   BitSet free_choice;  // Rmin: choices collecting no reward
