@@ -4,15 +4,30 @@
 
 namespace carepath::mdp {
 
+// The four graph algorithms (graph.hpp) through the analysis's kept sets (graph_set).
+void Solver::Workspace::kept_prob0a(const BitSet* avoid, const BitSet& target, BitSet& out) {
+  graph_set(GraphAlgorithm::kProb0A, avoid, target, nullptr, out,
+            [&] { prob0a(*query.model, avoid, target, out, graph()); });
+}
+void Solver::Workspace::kept_prob0e(const BitSet* avoid, const BitSet& target, BitSet& out) {
+  graph_set(GraphAlgorithm::kProb0E, avoid, target, nullptr, out,
+            [&] { prob0e(*query.model, avoid, target, out, graph()); });
+}
+void Solver::Workspace::kept_prob1e(const BitSet* avoid, const BitSet& target, const BitSet* choices, BitSet& out) {
+  graph_set(GraphAlgorithm::kProb1E, avoid, target, choices, out,
+            [&] { prob1e(*query.model, avoid, target, out, graph(), choices); });
+}
+void Solver::Workspace::kept_prob1a(const BitSet* avoid, const BitSet& target, const BitSet& prob0e_states,
+                                    BitSet& out) {
+  graph_set(GraphAlgorithm::kProb1A, avoid, target, nullptr, out,
+            [&] { prob1a(*query.model, avoid, target, prob0e_states, out, graph()); });
+}
+
 void Solver::Workspace::compute_one(const BitSet* avoid, const BitSet& target) {
-  const Model& m = *query.model;
-  if (query.maximize()) {
-    graph_set(GraphAlgorithm::kProb1E, avoid, target, nullptr, pre.one,
-              [&] { prob1e(m, avoid, target, pre.one, graph()); });
-  } else {
-    graph_set(GraphAlgorithm::kProb1A, avoid, target, nullptr, pre.one,
-              [&] { prob1a(m, avoid, target, pre.zero, pre.one, graph()); });
-  }
+  if (query.maximize())
+    kept_prob1e(avoid, target, nullptr, pre.one);
+  else
+    kept_prob1a(avoid, target, pre.zero, pre.one);
 }
 
 void Solver::Workspace::precompute_reachability(const BitSet* avoid, const BitSet& target) {
@@ -20,13 +35,10 @@ void Solver::Workspace::precompute_reachability(const BitSet* avoid, const BitSe
   // Prob0 makes the solution unique and is always needed. Prob1E (max) is put off (see run()): where every
   // SCC of the rest is a single state, the closed form gives the probability-1 states exactly 1 anyway.
   // Prob1A (min) is one backward search, cheaper than the SCC search it can make unnecessary.
-  if (query.maximize()) {
-    graph_set(GraphAlgorithm::kProb0A, avoid, target, nullptr, pre.zero,
-              [&] { prob0a(m, avoid, target, pre.zero, graph()); });
-  } else {
-    graph_set(GraphAlgorithm::kProb0E, avoid, target, nullptr, pre.zero,
-              [&] { prob0e(m, avoid, target, pre.zero, graph()); });
-  }
+  if (query.maximize())
+    kept_prob0a(avoid, target, pre.zero);
+  else
+    kept_prob0e(avoid, target, pre.zero);
   pre.one_computed = query.options.produce_policy || !query.maximize();
   if (pre.one_computed)
     compute_one(avoid, target);
@@ -166,13 +178,10 @@ void Solver::Workspace::precompute_reward(const BitSet& target) {
   const Model& m = *query.model;
   // Finite exactly where the target is reached almost surely: under every scheduler (max) or some (min).
   if (query.maximize()) {
-    graph_set(GraphAlgorithm::kProb0E, nullptr, target, nullptr, pre.zero,
-              [&] { prob0e(m, nullptr, target, pre.zero, graph()); });
-    graph_set(GraphAlgorithm::kProb1A, nullptr, target, nullptr, pre.one,
-              [&] { prob1a(m, nullptr, target, pre.zero, pre.one, graph()); });
+    kept_prob0e(nullptr, target, pre.zero);
+    kept_prob1a(nullptr, target, pre.zero, pre.one);
   } else {
-    graph_set(GraphAlgorithm::kProb1E, nullptr, target, nullptr, pre.one,
-              [&] { prob1e(m, nullptr, target, pre.one, graph()); });
+    kept_prob1e(nullptr, target, nullptr, pre.one);
   }
   const std::size_t n = m.state_count();
   pre.infinite = pre.one;
@@ -188,8 +197,7 @@ void Solver::Workspace::precompute_reward(const BitSet& target) {
     for (std::size_t c = 0; c < m.choice_count(); ++c) {
       if ((*query.reward)[c] == 0.0) free_choice.set(c);
     }
-    graph_set(GraphAlgorithm::kProb1E, nullptr, target, &free_choice, zero_reward,
-              [&] { prob1e(m, nullptr, target, zero_reward, graph(), &free_choice); });
+    kept_prob1e(nullptr, target, &free_choice, zero_reward);
   }
   pre.maybe.assign(n, false);
   for (std::size_t s = 0; s < n; ++s) {

@@ -397,6 +397,10 @@ struct Solver::Workspace {
   void precompute_reachability(const BitSet* avoid, const BitSet& target);
   void precompute_reward(const BitSet& target);
   void compute_one(const BitSet* avoid, const BitSet& target);
+  void kept_prob0a(const BitSet* avoid, const BitSet& target, BitSet& out);
+  void kept_prob0e(const BitSet* avoid, const BitSet& target, BitSet& out);
+  void kept_prob1e(const BitSet* avoid, const BitSet& target, const BitSet* choices, BitSet& out);
+  void kept_prob1a(const BitSet* avoid, const BitSet& target, const BitSet& prob0e_states, BitSet& out);
   void decompose();
   // HasAvoid: an avoid set is given (probabilities only); without one, its tests are compiled out (the
   // validation path, `F target`: 12% fewer instructions per solve of the 61-state York model, callgrind).
