@@ -29,7 +29,6 @@ struct DecompositionEntry {
 
 struct AnalysisState {
   static constexpr std::size_t kGraphEntries = 8, kDecompositionEntries = 4;
-  const Model* model = nullptr;
   GraphScratch graph;                          // predecessor lists built once (a model without its own)
   std::vector<std::uint32_t> state_row_start;  // n + 1 once built: state v's transitions, for the SCC search
   std::vector<GraphEntry> graph_sets;

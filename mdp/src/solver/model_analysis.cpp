@@ -5,9 +5,7 @@
 
 namespace carepath::mdp {
 
-ModelAnalysis::ModelAnalysis(const Model& model) : model_(&model), state_(std::make_unique<detail::AnalysisState>()) {
-  state_->model = &model;
-}
+ModelAnalysis::ModelAnalysis(const Model& model) : model_(&model), state_(std::make_unique<detail::AnalysisState>()) {}
 ModelAnalysis::~ModelAnalysis() = default;
 ModelAnalysis::ModelAnalysis(ModelAnalysis&&) noexcept = default;
 ModelAnalysis& ModelAnalysis::operator=(ModelAnalysis&&) noexcept = default;

@@ -76,11 +76,6 @@ class IntegerColumn {
   }
   [[nodiscard]] std::size_t size() const noexcept { return size_; }
   [[nodiscard]] unsigned width() const noexcept { return width_; }  ///< bytes per value
-  void clear() noexcept {
-    bytes_.clear();
-    width_ = 1;
-    size_ = 0;
-  }
   friend bool operator==(const IntegerColumn& a, const IntegerColumn& b) noexcept {
     if (a.size_ != b.size_) return false;
     for (std::size_t i = 0; i < a.size_; ++i) {
