@@ -33,6 +33,9 @@ struct TarjanScratch {
 /// true are visited and followed. `roots` lists the nodes to start from (in order). `prefetch(w)` is
 /// called for the next edge's target while the current one is handled, to start loading what
 /// offsets(w) reads (on large models each newly discovered node is a chain of cache misses).
+/// `emitted_before` SCCs of one node each are already at the front of t.nodes (t.nodes sized n, t.start
+/// holding 0, 1, ..., emitted_before - 1): they stay there, and the SCCs found follow them. in_domain is read for
+/// every node once, before the search, to set that node's word of t.rindex.
 /// The roots 0, 1, ..., count - 1 in order (std::views::iota's job; clang 14 cannot compile iota_view with
 /// GCC 12's library, and the fuzzing and ThreadSanitizer builds use clang).
 struct AllNodes {
@@ -52,7 +55,7 @@ struct AllNodes {
 
 template <class Offsets, class InDomain, class Roots, class Prefetch>
 void tarjan(std::uint32_t n, const std::uint32_t* targets, Offsets&& offsets, InDomain&& in_domain, Roots&& roots,
-            TarjanScratch& t, Prefetch&& prefetch) {
+            TarjanScratch& t, Prefetch&& prefetch, std::uint32_t emitted_before = 0) {
   constexpr std::uint32_t kUnvisited = TarjanScratch::kUnvisited;
   constexpr std::uint32_t kDone = TarjanScratch::kDone;
   t.rindex.resize(n);
@@ -64,12 +67,12 @@ void tarjan(std::uint32_t n, const std::uint32_t* targets, Offsets&& offsets, In
   // search uses; reserved pages are touched only as deep as it goes.
   t.stack.reserve(n);
   t.frames.reserve(n);
-  t.start.clear();
+  t.start.resize(emitted_before);
   t.finished.resize(n);
   t.nodes.resize(n);
   std::uint32_t* finished = t.finished.data();
   std::uint32_t* nodes = t.nodes.data();
-  std::uint32_t finished_count = 0, emitted = 0;
+  std::uint32_t finished_count = 0, emitted = emitted_before;
   std::uint32_t counter = 0;
   for (std::uint32_t root : roots) {
     if (rindex[root] != kUnvisited) continue;

@@ -900,3 +900,64 @@ TEST(Solver, SoundModeGivesStatesOfPmaxOneExactlyOne) {
     EXPECT_NEAR(r.values[5], 6.0 / 7.0, 1e-6);
   }
 }
+
+// The states below every cycle (solved one by one, found from the bottom) numbered against their order,
+// in a model large enough for that search (scc_driver.cpp's kPeelFromStates), with a self-loop, one
+// successor reached by two choices and a diamond; above them a cycle (solved by Tarjan's search after
+// them), or none. Hand values: x5 = 0.9, x6 = 0.3 + 0.7 x5 = 0.93, x4 = (x5 + x6) / 2 = 0.915,
+// x3 = 0.4 x5 + 0.6 x6 = 0.918, x2 = max/min(x4, x4, 0.2 x5 + 0.8 x6 = 0.924); the cycle
+// x0 = (x1 + x2) / 2, x1 = (x0 + x3) / 2 gives x0 = (x3 + 2 x2) / 3, x1 = (x0 + x3) / 2.
+TEST(Solver, StatesBelowTheCyclesComeAfterTheirSuccessors) {
+  auto build = [](bool with_cycle) {
+    ModelBuilder b;
+    auto state = [&](std::initializer_list<std::initializer_list<std::pair<StateIndex, double>>> choices) {
+      b.add_state();
+      for (const auto& choice : choices) {
+        b.add_choice();
+        for (const auto& [to, p] : choice) b.add_transition(to, p);
+      }
+    };
+    if (with_cycle) {
+      state({{{1, 0.5}, {2, 0.5}}});  // 0
+      state({{{0, 0.5}, {3, 0.5}}});  // 1
+    } else {
+      state({{{2, 1.0}}});  // 0
+      state({{{3, 1.0}}});  // 1
+    }
+    state({{{4, 0.5}, {2, 0.5}}, {{4, 1.0}}, {{5, 0.2}, {6, 0.8}}});  // 2
+    state({{{5, 0.4}, {6, 0.6}}});                                    // 3
+    state({{{5, 0.5}, {6, 0.5}}});                                    // 4
+    state({{{7, 0.9}, {8, 0.1}}});                                    // 5
+    state({{{7, 0.3}, {5, 0.7}}});                                    // 6
+    state({{{7, 1.0}}});                                              // 7: target
+    state({{{8, 1.0}}});                                              // 8: trap
+    // Absorbing states, decided by Prob0, to the size from which the states below the cycles are found
+    // from the bottom (a smaller model's Tarjan search walks them all).
+    for (StateIndex s = 9; s < 4096 + 9; ++s) state({{{s, 1.0}}});
+    return b.finish();
+  };
+  Solver solver;
+  for (const bool with_cycle : {false, true}) {
+    const Model m = build(with_cycle);
+    for (const Objective objective : {Objective::kMaximize, Objective::kMinimize}) {
+      const double x2 = objective == Objective::kMaximize ? 0.924 : 0.915;
+      const double x3 = 0.918;
+      const double x0 = with_cycle ? (x3 + 2 * x2) / 3 : x2;
+      const double x1 = with_cycle ? (x0 + x3) / 2 : x3;
+      const std::vector<double> expected{x0, x1, x2, x3, 0.915, 0.9, 0.93, 1.0, 0.0};
+      for (const bool sound : {false, true}) {
+        SolverOptions options;
+        options.sound = sound;
+        const Result r = solver.reachability(m, nullptr, single(m.state_count(), 7), objective, options);
+        const std::string what = std::string(with_cycle ? "with" : "without") + " the cycle, " +
+                                 (objective == Objective::kMaximize ? "max" : "min") + (sound ? ", sound" : "");
+        for (std::size_t s = 0; s < expected.size(); ++s) {
+          EXPECT_NEAR(r.values[s], expected[s], 1e-12) << "state " << s << ", " << what;
+          if (!sound) continue;
+          EXPECT_LE(r.lower_values[s], expected[s] + 1e-15) << "state " << s << ", " << what;
+          EXPECT_GE(r.upper_values[s], expected[s] - 1e-15) << "state " << s << ", " << what;
+        }
+      }
+    }
+  }
+}

@@ -114,6 +114,61 @@ void Solver::Workspace::solve_mdp_scc(const std::uint32_t* states, std::uint32_t
   if (!collapse || !eq.collapsed) std::swap(eq.quotient, eq.sys);
 }
 
+// The undecided states that reach no cycle, found from the bottom (Kahn's algorithm over the predecessor
+// lists): a state whose undecided successors (itself aside) are all found is found next. Each is an SCC
+// of its own, and in this order every state comes after its successors. Into scc.tarjan: the states at
+// the front of `nodes`, start[k] = k for each, and per undecided state in `rindex` its successors not
+// found (0 for the states found); returns how many, and sets `undecided` to the number of undecided
+// states. Tarjan's search then walks only the rest, whose SCCs, their order and the order within each
+// are what one search of every undecided state finds (no state found here leads to them). On
+// firewire_impl_deadline800_delay3's Pmax, 1.56 million states and no cycle: the queue can load the next
+// states' predecessor lists ahead, which a depth-first search, one state at a time, cannot.
+std::uint32_t Solver::Workspace::peel_from_bottom(const std::uint32_t* srs, std::uint32_t& undecided) {
+  const Model& m = *query.model;
+  const auto n = static_cast<std::uint32_t>(m.state_count());
+  const StateIndex* cols = m.columns().data();
+  detail::TarjanScratch& t = scc.tarjan;
+  t.rindex.resize(n);
+  t.finished.resize(n);
+  t.nodes.resize(n);
+  std::uint32_t* pending = t.rindex.data();
+  std::uint32_t* counted_by = t.finished.data();  // a successor's last counter, so that each counts once
+  std::uint32_t* order = t.nodes.data();
+  std::fill(counted_by, counted_by + n, kNone);
+  std::uint32_t found = 0;
+  undecided = 0;
+  pre.maybe.for_each([&](std::size_t state) {
+    ++undecided;
+    const auto s = static_cast<std::uint32_t>(state);
+    std::uint32_t successors = 0;
+    for (std::uint32_t j = srs[s]; j < srs[s + 1]; ++j) {
+      const StateIndex w = cols[j];
+      if (w == s || counted_by[w] == s || !pre.maybe.test(w)) continue;
+      counted_by[w] = s;
+      ++successors;
+    }
+    pending[s] = successors;
+    if (successors == 0) order[found++] = s;
+  });
+  const BackwardGraph& backward = backward_graph(m, graph());
+  const std::uint32_t* ps = backward.start.data();
+  const StateIndex* pred = backward.sources.data();
+  constexpr std::uint32_t kAhead = 8;  // states between the prefetch of a list's offsets and of the list
+  for (std::uint32_t head = 0; head < found; ++head) {
+    if (head + 2 * kAhead < found) __builtin_prefetch(ps + order[head + 2 * kAhead]);
+    if (head + kAhead < found) __builtin_prefetch(pred + ps[order[head + kAhead]]);
+    const StateIndex v = order[head];
+    for (std::uint32_t i = ps[v]; i < ps[v + 1]; ++i) {
+      const StateIndex s = pred[i];
+      if (s == v || !pre.maybe.test(s)) continue;
+      if (--pending[s] == 0) order[found++] = s;
+    }
+  }
+  t.start.resize(found);
+  for (std::uint32_t k = 0; k < found; ++k) t.start[k] = k;
+  return found;
+}
+
 // SCCs of the undecided states, over all their transitions, in reverse topological order.
 void Solver::Workspace::decompose() {
   const Model& m = *query.model;
@@ -161,13 +216,28 @@ void Solver::Workspace::decompose() {
     for (std::uint32_t v = 0; v <= n; ++v) row_start[v] = rs[gs[v]];
   }
   const std::uint32_t* srs = row_start.data();
-  detail::tarjan(
-      n, m.columns().data(),
-      [srs](std::uint32_t v) {
-        return std::pair{srs[v], srs[v + 1]};
-      },
-      [&](std::uint32_t v) { return pre.maybe.test(v); }, Roots{&pre.maybe, n}, scc.tarjan,
-      [srs](std::uint32_t w) { __builtin_prefetch(srs + w); });
+  // Small models' searches run in cache, where the peeling's own pass costs more than it saves (the
+  // 57-move York model's general path: 10% more instructions a query); their search walks every state.
+  constexpr std::uint32_t kPeelFromStates = 4096;
+  const bool peel = n >= kPeelFromStates;
+  std::uint32_t undecided = 0;
+  const std::uint32_t peeled = peel ? peel_from_bottom(srs, undecided) : 0;
+  if (peel && peeled == undecided) {  // no cycle: no search needed
+    scc.tarjan.start.push_back(peeled);
+    scc.tarjan.nodes.resize(peeled);
+  } else {
+    // The rest by Tarjan's search: the undecided states peel_from_bottom left, whose pending count (in
+    // tarjan.rindex, read once per state before the search sets that state's word) is not 0; without the
+    // peeling, every undecided state.
+    const std::uint32_t* pending = peel ? scc.tarjan.rindex.data() : nullptr;
+    detail::tarjan(
+        n, m.columns().data(),
+        [srs](std::uint32_t v) {
+          return std::pair{srs[v], srs[v + 1]};
+        },
+        [&](std::uint32_t v) { return pre.maybe.test(v) && (!peel || pending[v] != 0); }, Roots{&pre.maybe, n},
+        scc.tarjan, [srs](std::uint32_t w) { __builtin_prefetch(srs + w); }, peeled);
+  }
   if (analysis != nullptr) {
     detail::DecompositionEntry& e = analysis->new_decomposition(pre.maybe);
     e.start.assign(scc.tarjan.start.begin(), scc.tarjan.start.end());

@@ -402,6 +402,7 @@ struct Solver::Workspace {
   void kept_prob1e(const BitSet* avoid, const BitSet& target, const BitSet* choices, BitSet& out);
   void kept_prob1a(const BitSet* avoid, const BitSet& target, const BitSet& prob0e_states, BitSet& out);
   void decompose();
+  std::uint32_t peel_from_bottom(const std::uint32_t* srs, std::uint32_t& undecided);
   // HasAvoid: an avoid set is given (probabilities only); without one, its tests are compiled out (the
   // validation path, `F target`: 12% fewer instructions per solve of the 61-state York model, callgrind).
   template <bool HasReward, bool Policy, bool Maximize, bool HasAvoid = false>
