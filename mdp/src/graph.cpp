@@ -13,24 +13,56 @@ bool passable(const BitSet* avoid, const BitSet& target, StateIndex s) {
   return !target.test(s) && (avoid == nullptr || !avoid->test(s));
 }
 
+// The searches' worklist, first in first out: the states to be handled next are known, so their
+// predecessor lists (offsets, then the lists) are prefetched while the current one is handled — on large
+// models each is a cache miss, which a last-in-first-out stack discovers one at a time. The handled prefix
+// is dropped once it is half the list, so the list holds at most twice the states waiting. Which states a
+// search reaches does not depend on the order.
+class Worklist {
+ public:
+  explicit Worklist(std::vector<StateIndex>& items) : items_(items) { items_.clear(); }
+  void push(StateIndex s) { items_.push_back(s); }
+  [[nodiscard]] bool empty() const { return head_ == items_.size(); }
+  // The next state; `ahead(k)` is the one k places later, or kNone.
+  StateIndex pop() {
+    if (head_ >= kCompactFrom && 2 * head_ >= items_.size()) {
+      items_.erase(items_.begin(), items_.begin() + static_cast<std::ptrdiff_t>(head_));
+      head_ = 0;
+    }
+    return items_[head_++];
+  }
+  [[nodiscard]] StateIndex ahead(std::size_t k) const {
+    return head_ + k - 1 < items_.size() ? items_[head_ + k - 1] : kNone;
+  }
+  static constexpr StateIndex kNone = std::numeric_limits<StateIndex>::max();
+
+ private:
+  static constexpr std::size_t kCompactFrom = 4096;
+  std::vector<StateIndex>& items_;
+  std::size_t head_ = 0;
+};
+
+constexpr std::size_t kListsAhead = 8;  // states between the prefetch of a list's offsets and of the list
+
 // Backward worklist search from the states already in `reached`: a passable predecessor s of a newly
 // reached state t joins when joins(s, t) holds. With joins = true: existential backward reachability.
 template <class Joins>
 void backward_reach(const Model& m, const BitSet* avoid, const BitSet& target, BitSet& reached, GraphScratch& g,
                     Joins&& joins) {
-  g.stack.clear();
-  reached.for_each([&](std::size_t s) { g.stack.push_back(static_cast<StateIndex>(s)); });
+  Worklist work(g.stack);
+  reached.for_each([&](std::size_t s) { work.push(static_cast<StateIndex>(s)); });
   const BackwardGraph& b = backward_graph(m, g);
   const std::uint32_t* ps = b.start.data();
   const StateIndex* pred = b.sources.data();
-  while (!g.stack.empty()) {
-    const StateIndex t = g.stack.back();
-    g.stack.pop_back();
+  while (!work.empty()) {
+    const StateIndex t = work.pop();
+    if (const StateIndex later = work.ahead(2 * kListsAhead); later != Worklist::kNone) __builtin_prefetch(ps + later);
+    if (const StateIndex next = work.ahead(kListsAhead); next != Worklist::kNone) __builtin_prefetch(pred + ps[next]);
     for (std::uint32_t i = ps[t]; i < ps[t + 1]; ++i) {
       const StateIndex s = pred[i];
       if (!reached.test(s) && passable(avoid, target, s) && joins(s, t)) {
         reached.set(s);
-        g.stack.push_back(s);
+        work.push(s);
       }
     }
   }
@@ -41,20 +73,24 @@ void backward_reach(const Model& m, const BitSet* avoid, const BitSet& target, B
 template <class Joins>
 void backward_reach_choices(const BitSet* avoid, const BitSet& target, const BackwardGraph& b, BitSet& reached,
                             GraphScratch& g, Joins&& joins) {
-  g.stack.clear();
-  reached.for_each([&](std::size_t s) { g.stack.push_back(static_cast<StateIndex>(s)); });
+  Worklist work(g.stack);
+  reached.for_each([&](std::size_t s) { work.push(static_cast<StateIndex>(s)); });
   const std::uint32_t* cps = b.choice_start.data();
   const ChoiceIndex* cpred = b.choice_sources.data();
   const StateIndex* cpred_state = b.choice_source_states.data();
-  while (!g.stack.empty()) {
-    const StateIndex t = g.stack.back();
-    g.stack.pop_back();
+  while (!work.empty()) {
+    const StateIndex t = work.pop();
+    if (const StateIndex later = work.ahead(2 * kListsAhead); later != Worklist::kNone) __builtin_prefetch(cps + later);
+    if (const StateIndex next = work.ahead(kListsAhead); next != Worklist::kNone) {
+      __builtin_prefetch(cpred + cps[next]);
+      __builtin_prefetch(cpred_state + cps[next]);
+    }
     for (std::uint32_t i = cps[t]; i < cps[t + 1]; ++i) {
       const ChoiceIndex c = cpred[i];
       const StateIndex s = cpred_state[i];
       if (!reached.test(s) && passable(avoid, target, s) && joins(c, s)) {
         reached.set(s);
-        g.stack.push_back(s);
+        work.push(s);
       }
     }
   }
