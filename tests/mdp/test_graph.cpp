@@ -186,3 +186,31 @@ INSTANTIATE_TEST_SUITE_P(Prob1E, GraphAnalysis,
                          [](const auto& param_info) {
                            return param_info.param == 0 ? std::string("decremental") : std::string("rounds");
                          });
+
+// Models of 12,000 states: the searches' worklists pass the size from which their handled prefix is
+// dropped (graph.cpp's Worklist), many times over; the sets are still the fixpoints'.
+TEST(GraphAnalysis, LargeModelsAgreeWithTheFixpointDefinitions) {
+  std::mt19937 rng(20261224);
+  GraphScratch scratch;
+  scratch.decremental_prob1e_from = std::numeric_limits<std::size_t>::max();  // Prob1E's rounds: backward_reach
+  for (int round = 0; round < 2; ++round) {
+    const std::uint32_t n = 12000;
+    const Model m = random_model(rng, n);
+    const BitSet target = random_set(rng, n, 0.002);
+    const BitSet avoid_set = random_set(rng, n, 0.01);
+    const BitSet* avoid = round == 0 ? nullptr : &avoid_set;
+    const Naive naive{m, avoid, target};
+    scratch.forget();
+    auto flip = [](std::vector<bool> v) {
+      v.flip();
+      return v;
+    };
+    BitSet out, zero_min;
+    prob0a(m, avoid, target, out, scratch);
+    expect_same(out, flip(naive.positive_max()), "prob0a", round);
+    prob0e(m, avoid, target, zero_min, scratch);
+    expect_same(zero_min, flip(naive.positive_min()), "prob0e", round);
+    prob1e(m, avoid, target, out, scratch);
+    expect_same(out, naive.one_max(nullptr), "prob1e", round);
+  }
+}
