@@ -1,6 +1,7 @@
 // Solver: closed forms, Haddad–Monmege, end components, rewards against hand-computed values, random
 // MDPs against brute force over all memoryless policies, sound bounds against exact values, policies.
 #include <carepath/mdp/graph.hpp>
+#include <carepath/mdp/prism_language.hpp>
 #include <carepath/mdp/solver.hpp>
 
 #include <gtest/gtest.h>
@@ -960,4 +961,44 @@ TEST(Solver, StatesBelowTheCyclesComeAfterTheirSuccessors) {
       }
     }
   }
+}
+
+// Sound mode's certificate after policy iteration where choices tie with the policy's towards states of a
+// longer stay: consensus coin4 with K = 2 (PRISM's example, tests/data/prism-models), whose 3767-state SCC
+// took interval iteration's 1290 sweeps for Pmin while the guess below the policy's values was not a
+// post-fixpoint at 36 states; swept on, it settles (36, 3, then no state moving the wrong way). The bounds
+// must contain PRISM's -ii -epsilon 1e-12 value, within 1e-6 relative, without interval iteration.
+TEST(Solver, SoundBoundsAfterPolicyIterationSettleWhereChoicesTie) {
+  const auto source =
+      prism::ModelSource::read(std::string(CAREPATH_SOURCE_DIR) + "/tests/data/prism-models/consensus_coin4.nm");
+  prism::ConstantValues constants;
+  constants.emplace("K", prism::Value::of_int(2));
+  const prism::BuiltModel built = prism::build(source, constants);
+  ASSERT_EQ(built.model.state_count(), 22656u);
+  // "bm_fin_all1" = every process finished (pc = 3) with coin = 1.
+  BitSet target(built.model.state_count());
+  std::vector<std::size_t> pc, coin;
+  for (std::size_t v = 0; v < built.variables.size(); ++v) {
+    const std::string& name = built.variables[v].name;
+    if (name.rfind("pc", 0) == 0) pc.push_back(v);
+    if (name.rfind("coin", 0) == 0) coin.push_back(v);
+  }
+  ASSERT_EQ(pc.size(), 4u);
+  ASSERT_EQ(coin.size(), 4u);
+  for (std::size_t s = 0; s < built.model.state_count(); ++s) {
+    bool all = true;
+    for (std::size_t k = 0; k < 4; ++k)
+      all = all && built.states.value(s, pc[k]) == 3 && built.states.value(s, coin[k]) == 1;
+    if (all) target.set(s);
+  }
+  SolverOptions sound;
+  sound.sound = true;
+  Solver solver;
+  const Result r = solver.reachability(built.model, nullptr, target, Objective::kMinimize, sound);
+  ASSERT_EQ(r.guarantee, Guarantee::kSoundBounds);
+  constexpr double kPrism = 0.3173828124999976, kPrismError = 3.2e-13;
+  EXPECT_LE(r.lower, kPrism + kPrismError);
+  EXPECT_GE(r.upper, kPrism - kPrismError);
+  EXPECT_LE(r.upper - r.lower, 1e-6 * r.lower);
+  EXPECT_EQ(r.methods & kUsedIntervalIteration, 0u) << method_names(r.methods) << ", " << r.iterations << " iterations";
 }

@@ -30,11 +30,14 @@ double largest_residual(const LocalSystem& q, const std::vector<std::uint32_t>& 
 
 // One Gauss–Seidel sweep of the normalized equations from x, in place, each state's new value rounded
 // outward: up (Upper) by a bound on the sum's rounding — (2m + 8) u for m products of non-negative terms,
-// their normalized coefficients' own rounding, and the multiplication's — or down. True when no state moved
-// the wrong way (up for Upper, down otherwise). Then, in exact arithmetic, the result x' is a pre-fixpoint
-// B(x') <= x' (Upper: each x'_i is at least B_i of a vector above x') or a post-fixpoint B(x') >= x'.
+// their normalized coefficients' own rounding, and the multiplication's — or down. Every state takes its
+// new value; returns how many moved the wrong way (up for Upper, down otherwise). None: then, in exact
+// arithmetic, the result x' is a pre-fixpoint B(x') <= x' (Upper: the sweep only lowered values, so each
+// x'_i is at least B_i of the vector it was computed from, which is above x') or a post-fixpoint
+// B(x') >= x' — whatever x the sweep started from.
 template <bool Upper, bool Maximize>
-bool rounded_sweep_keeps(const Normalized& norm, const std::vector<double>& b, std::vector<double>& x) {
+std::uint32_t rounded_sweep_wrong_way(const Normalized& norm, const std::vector<double>& b, std::vector<double>& x) {
+  std::uint32_t wrong_way = 0;
   for (std::uint32_t i = 0; i < norm.n; ++i) {
     double best = Maximize ? -kInfinity : kInfinity;
     for (std::uint32_t c = norm.state_start[i]; c < norm.state_start[i + 1]; ++c) {
@@ -47,10 +50,10 @@ bool rounded_sweep_keeps(const Normalized& norm, const std::vector<double>& b, s
       best = Maximize ? std::max(best, v) : std::min(best, v);
     }
     if (norm.state_start[i] == norm.state_start[i + 1]) continue;
-    if (Upper ? best > x[i] : best < x[i]) return false;
+    if (Upper ? best > x[i] : best < x[i]) ++wrong_way;
     x[i] = best;
   }
-  return true;
+  return wrong_way;
 }
 
 }  // namespace
@@ -98,11 +101,13 @@ bool Solver::Workspace::widen_direct_solution(const LocalSystem& q, const std::v
 // choices). The policy's side is rigorous from its chain: its value bounds the optimum (from below for max,
 // above for min), and the computed values are within 2 T_i rho of its value (widen_direct_solution's bound,
 // rho the residual, T the expected steps before leaving). The other side is a guess x + delta s (T + 1)
-// (s = max |x| + 1: under the policy it falls by delta s a step), kept when a sweep rounded outward shows it
-// a pre-fixpoint (max: then above the least fixpoint, Knaster–Tarski) or a post-fixpoint (min: then below
-// the fixpoint, unique once Prob0E and the end-component collapse have run). False where no delta up to the
-// stopping threshold gives bounds within it: interval iteration runs instead.
+// (s = max |x| + 1: under the policy it falls by delta s a step), swept rounded outward until a sweep moves
+// no state the wrong way (below): its result is then a pre-fixpoint (max: above the least fixpoint,
+// Knaster–Tarski) or a post-fixpoint (min: below the fixpoint, unique once Prob0E and the end-component
+// collapse have run). False where no delta up to the stopping threshold gives bounds within it: interval
+// iteration runs instead.
 bool Solver::Workspace::bound_policy_values(const LocalSystem& q) {
+  constexpr std::uint32_t kSettlingSweeps = 8;  // per guess, at most
   const std::uint32_t n = q.n;
   std::vector<double>& x_lo = pi.policy_lo;
   std::vector<double>& x_hi = pi.policy_hi;
@@ -121,6 +126,17 @@ bool Solver::Workspace::bound_policy_values(const LocalSystem& q) {
   auto clamp_upper = [&](double v) { return query.has_reward() ? v : std::min(v, 1.0); };
   // Two shapes of the guess: delta s (T + 1), which falls along the policy's steps, and delta (|x| + 1),
   // which rewards and exits keep apart from the fixpoint where the policy's steps do not.
+  // A guess is swept until a sweep moves no state the wrong way — its certificate — while each sweep moves
+  // fewer states the wrong way than the one before, at most kSettlingSweeps times: a state whose other
+  // choice ties with the policy's, towards states of a longer stay, needs its neighbours' guesses moved
+  // first (consensus_coin4_K2's Pmin: 36 states of a 3767-state SCC, then 3, then none, where interval
+  // iteration took 1290 sweeps).
+  auto sweep = [&] {
+    ++r.iterations;
+    r.nonzero_sweeps += eq.norm.nonzeros();
+    return max ? rounded_sweep_wrong_way<true, true>(eq.norm, eq.norm.b_hi, sol.xu)
+               : rounded_sweep_wrong_way<false, false>(eq.norm, eq.norm.b_lo, sol.xl);
+  };
   for (double delta = 1e-14; delta <= std::max(query.options.epsilon, 1e-14); delta *= 10.0) {
     for (const bool by_steps : {true, false}) {
       for (std::uint32_t i = 0; i < n; ++i) {
@@ -133,11 +149,14 @@ bool Solver::Workspace::bound_policy_values(const LocalSystem& q) {
           sol.xu[i] = clamp_upper(x_hi[i] + 2.0 * pi.steps[i] * residual_hi);
         }
       }
-      ++r.iterations;
-      r.nonzero_sweeps += eq.norm.nonzeros();
-      const bool kept = max ? rounded_sweep_keeps<true, true>(eq.norm, eq.norm.b_hi, sol.xu)
-                            : rounded_sweep_keeps<false, false>(eq.norm, eq.norm.b_lo, sol.xl);
-      if (kept) return gaps_within();
+      std::uint32_t wrong_way = sweep();
+      for (std::uint32_t k = 1; wrong_way > 0 && k < kSettlingSweeps; ++k) {
+        const std::uint32_t next = sweep();
+        const bool fewer = next < wrong_way;
+        wrong_way = next;
+        if (!fewer) break;
+      }
+      if (wrong_way == 0) return gaps_within();
     }
   }
   return false;
