@@ -67,6 +67,53 @@ std::uint32_t refine_components(const LocalSystem& sys, EndComponentScratch& ec)
   return static_cast<std::uint32_t>(ec.tarjan.start.size() - 1);
 }
 
+// Whether sys surely holds no end component of its candidate choices (no exit, no constant part), in
+// linear time: a state without a candidate choice all of whose successors remain is in none, so it goes,
+// and with it the candidate choices into it, until nothing goes. An end component's states all remain
+// (their choices stay among them), so where none remains there is none. Where some remain,
+// refine_components decides. consensus_coin4_K2's Pmax: its SCCs of 235, 941 and 4206 states took
+// refine_components 8–10 rounds of SCC search each to find only singletons.
+bool surely_no_end_component(const LocalSystem& sys, EndComponentScratch& ec) {
+  const std::uint32_t n = sys.n;
+  std::vector<std::uint8_t>& candidate = ec.active;
+  std::vector<std::uint32_t>& kept = ec.has_active;  // per state: its candidate choices still kept
+  candidate.assign(sys.choices(), 0);
+  kept.assign(n, 0);
+  ec.adj_start.assign(std::size_t{n} + 1, 0);  // per state: the candidate choices with a transition into it
+  for (std::uint32_t c = 0; c < sys.choices(); ++c) {
+    if (sys.exits[c] || sys.b_lo[c] != 0.0) continue;
+    candidate[c] = 1;
+    ++kept[sys.choice_owner[c]];
+    for (std::uint32_t j = sys.trans_start[c]; j < sys.trans_start[c + 1]; ++j) ++ec.adj_start[sys.trans_target[j] + 1];
+  }
+  std::partial_sum(ec.adj_start.begin(), ec.adj_start.end(), ec.adj_start.begin());
+  ec.cursor.assign(ec.adj_start.begin(), ec.adj_start.end() - 1);
+  ec.adj_target.resize(ec.adj_start[n]);
+  for (std::uint32_t c = 0; c < sys.choices(); ++c) {
+    if (!candidate[c]) continue;
+    for (std::uint32_t j = sys.trans_start[c]; j < sys.trans_start[c + 1]; ++j)
+      ec.adj_target[ec.cursor[sys.trans_target[j]]++] = c;
+  }
+  std::vector<std::uint32_t>& gone = ec.order;  // the states gone whose choices in are still to drop
+  gone.clear();
+  std::uint32_t remaining = n;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    if (kept[i] == 0) gone.push_back(i);
+  }
+  while (!gone.empty()) {
+    const std::uint32_t t = gone.back();
+    gone.pop_back();
+    --remaining;
+    for (std::uint32_t k = ec.adj_start[t]; k < ec.adj_start[t + 1]; ++k) {
+      const std::uint32_t c = ec.adj_target[k];
+      if (!candidate[c]) continue;
+      candidate[c] = 0;
+      if (--kept[sys.choice_owner[c]] == 0) gone.push_back(sys.choice_owner[c]);
+    }
+  }
+  return remaining == 0;
+}
+
 // A component is an end component if each member keeps an active choice (singletons: a pure loop). Fills
 // ec.is_ec; returns whether there is one.
 bool mark_end_components(const LocalSystem& sys, std::uint32_t comps, EndComponentScratch& ec) {
@@ -170,8 +217,12 @@ void build_quotient(const LocalSystem& sys, std::uint32_t q_count, const EndComp
 // sys itself: taken over instead of copied (half the memory written on large SCCs).
 void Solver::Workspace::collapse_end_components() {
   const std::uint32_t n = eq.sys.n;
-  const std::uint32_t comps = refine_components(eq.sys, ec);
-  eq.collapsed = mark_end_components(eq.sys, comps, ec) || has_loop_only_choice(eq.sys);
+  // Without an end component the refinement's rounds would only find that (and its components' numbers go
+  // unused): the linear test first.
+  const bool loop_only = has_loop_only_choice(eq.sys);
+  const std::uint32_t comps = loop_only || !surely_no_end_component(eq.sys, ec) ? refine_components(eq.sys, ec) : 0;
+  const bool any_end_component = comps > 0 && mark_end_components(eq.sys, comps, ec);  // (fills ec.is_ec)
+  eq.collapsed = any_end_component || loop_only;
   if (!eq.collapsed) {
     eq.quotient_of.resize(n);
     for (std::uint32_t i = 0; i < n; ++i) eq.quotient_of[i] = i;
