@@ -1002,3 +1002,48 @@ TEST(Solver, SoundBoundsAfterPolicyIterationSettleWhereChoicesTie) {
   EXPECT_LE(r.upper - r.lower, 1e-6 * r.lower);
   EXPECT_EQ(r.methods & kUsedIntervalIteration, 0u) << method_names(r.methods) << ", " << r.iterations << " iterations";
 }
+
+// Interval iteration's upper bound for rewards, guessed above the lower iterate once that settles: on
+// zeroconf (N = 1000, K = 2, PRISM's example, tests/data/prism-models) the lower iterate still climbed at
+// states whose moves collect nothing, where a guess has no slack, and every guess failed for rounds (57
+// sweeps for Rmin, 32 for Rmax); swept on while fewer states rise, a guess holds (39 and 18). The bounds
+// must contain PRISM's -ii -epsilon 1e-12 values, within 1e-6 relative.
+TEST(Solver, IntervalIterationsUpperGuessSettlesWhereMovesCollectNothing) {
+  const auto source =
+      prism::ModelSource::read(std::string(CAREPATH_SOURCE_DIR) + "/tests/data/prism-models/zeroconf.nm");
+  prism::ConstantValues constants;
+  constants.emplace("N", prism::Value::of_int(1000));
+  constants.emplace("K", prism::Value::of_int(2));
+  constants.emplace("reset", prism::Value::of_bool(false));
+  constants.emplace("err", prism::Value::of_double(0.0));
+  const prism::BuiltModel built = prism::build(source, constants);
+  ASSERT_EQ(built.model.state_count(), 89586u);
+  std::size_t l = built.variables.size();
+  for (std::size_t v = 0; v < built.variables.size(); ++v) {
+    if (built.variables[v].name == "l") l = v;
+  }
+  ASSERT_LT(l, built.variables.size());
+  BitSet configured(built.model.state_count());  // "bm_configured" = l=4
+  for (std::size_t s = 0; s < built.model.state_count(); ++s) {
+    if (built.states.value(s, l) == 4) configured.set(s);
+  }
+  ASSERT_FALSE(built.model.rewards().empty());
+  SolverOptions sound;
+  sound.sound = true;
+  Solver solver;
+  struct Case {
+    Objective objective;
+    double prism, prism_error;
+    std::uint64_t most_iterations;
+  };
+  for (const Case& c : {Case{Objective::kMinimize, 9.019851670540632, 8.8e-12, 45},
+                        Case{Objective::kMaximize, 9.059488910787653, 9.1e-12, 25}}) {
+    const Result r = solver.total_reward(built.model, built.model.rewards()[0], configured, c.objective, sound);
+    const char* what = c.objective == Objective::kMinimize ? "Rmin" : "Rmax";
+    ASSERT_EQ(r.guarantee, Guarantee::kSoundBounds) << what;
+    EXPECT_LE(r.lower, c.prism + c.prism_error) << what;
+    EXPECT_GE(r.upper, c.prism - c.prism_error) << what;
+    EXPECT_LE(r.upper - r.lower, 1e-6 * r.lower) << what;
+    EXPECT_LE(r.iterations, c.most_iterations) << what << ": " << method_names(r.methods);
+  }
+}

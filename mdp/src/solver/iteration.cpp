@@ -100,22 +100,39 @@ void Solver::Workspace::sweep_both_bounds(std::uint64_t& sweeps) {
   r.nonzero_sweeps += 2 * (sweeps - first) * eq.norm.nonzeros();
 }
 
-// Guesses an upper bound a little above the lower iterate, from tight to loose, and keeps the first that one
+// Guesses an upper bound a little above the lower iterate, from tight to loose, and keeps the first that a
 // Gauss–Seidel sweep does not raise (then it is above the unique fixpoint): into sol.xu, returning true.
+// A guess one sweep raises is swept on while each sweep raises fewer states than the one before (at most
+// kSettlingSweeps): where the lower iterate still climbs at a state whose moves collect nothing (so the
+// guess has no slack there), its neighbours' guesses come down first. zeroconf_N1000_K6's Rmin in sound mode
+// failed 13 rounds of five guesses (65 sweeps) while the lower iterate crept to machine precision.
 bool Solver::Workspace::guess_upper_bound(std::uint64_t& single_sweeps) {
+  constexpr int kSettlingSweeps = 8;
   const std::uint32_t n = eq.norm.n;
+  // Zero-reward moves make the inequality tight (B(u) = u exactly in real arithmetic): allow the rounding of
+  // one sweep, 4 ulps. The states `after` is above `before` by more.
+  auto raised = [&](const std::vector<double>& after, const std::vector<double>& before) {
+    std::uint32_t count = 0;
+    for (std::uint32_t i = 0; i < n; ++i) count += after[i] > before[i] + 4 * kUlp * std::abs(before[i]) ? 1u : 0u;
+    return count;
+  };
   for (double delta = std::max(query.options.epsilon, 1e-14); delta <= 1e-2; delta *= 10.0) {
     // u = l + delta (l + 1): for non-negative rewards one sweep from u raises no state when l is exact.
     for (std::uint32_t i = 0; i < n; ++i) sol.xu[i] = sol.xl[i] + delta * (std::abs(sol.xl[i]) + 1.0);
     std::copy(sol.xu.begin(), sol.xu.end(), it.guess.begin());
     sweep_any(it.guess, eq.norm.b_hi);
     ++single_sweeps;
-    bool inductive = true;
-    // Zero-reward moves make the inequality tight (B(u) = u exactly in real arithmetic): allow the
-    // rounding of one sweep, 4 ulps.
-    for (std::uint32_t i = 0; i < n && inductive; ++i)
-      inductive = it.guess[i] <= sol.xu[i] + 4 * kUlp * std::abs(sol.xu[i]);
-    if (inductive) {
+    std::uint32_t up = raised(it.guess, sol.xu);
+    for (int k = 1; up > 0 && k < kSettlingSweeps; ++k) {
+      std::copy(it.guess.begin(), it.guess.end(), sol.xu.begin());  // the sweep's start, to compare with
+      sweep_any(it.guess, eq.norm.b_hi);
+      ++single_sweeps;
+      const std::uint32_t next = raised(it.guess, sol.xu);
+      const bool fewer = next < up;
+      up = next;
+      if (!fewer) break;
+    }
+    if (up == 0) {
       sol.xu.swap(it.guess);
       return true;
     }
