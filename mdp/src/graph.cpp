@@ -16,20 +16,27 @@ bool passable(const BitSet* avoid, const BitSet& target, StateIndex s) {
 // The searches' worklist, first in first out: the states to be handled next are known, so their
 // predecessor lists (offsets, then the lists) are prefetched while the current one is handled — on large
 // models each is a cache miss, which a last-in-first-out stack discovers one at a time. The handled prefix
-// is dropped once it is half the list, so the list holds at most twice the states waiting. Which states a
-// search reaches does not depend on the order.
+// is dropped once it is half the list, so the list holds at most twice the states waiting. Small models
+// take it as a stack (pop_last; kPrefetchFromStates). Which states a search reaches does not depend on the
+// order.
 class Worklist {
  public:
   explicit Worklist(std::vector<StateIndex>& items) : items_(items) { items_.clear(); }
   void push(StateIndex s) { items_.push_back(s); }
   [[nodiscard]] bool empty() const { return head_ == items_.size(); }
-  // The next state; `ahead(k)` is the one k places later, or kNone.
+  // The next state, first in first out; `ahead(k)` is the one k places later, or kNone.
   StateIndex pop() {
     if (head_ >= kCompactFrom && 2 * head_ >= items_.size()) {
       items_.erase(items_.begin(), items_.begin() + static_cast<std::ptrdiff_t>(head_));
       head_ = 0;
     }
     return items_[head_++];
+  }
+  // Or the last pushed (last in first out: no prefix to drop), where nothing is prefetched.
+  StateIndex pop_last() {
+    const StateIndex s = items_.back();
+    items_.pop_back();
+    return s;
   }
   [[nodiscard]] StateIndex ahead(std::size_t k) const {
     return head_ + k - 1 < items_.size() ? items_[head_ + k - 1] : kNone;
@@ -43,21 +50,24 @@ class Worklist {
 };
 
 constexpr std::size_t kListsAhead = 8;  // states between the prefetch of a list's offsets and of the list
+// Below this many states the lists are in cache and the queue and its prefetches only cost their
+// instructions (the 57-move York model's general path: 10% more a query): there the list is a stack.
+constexpr std::size_t kPrefetchFromStates = 4096;
 
 // Backward worklist search from the states already in `reached`: a passable predecessor s of a newly
 // reached state t joins when joins(s, t) holds. With joins = true: existential backward reachability.
-template <class Joins>
-void backward_reach(const Model& m, const BitSet* avoid, const BitSet& target, BitSet& reached, GraphScratch& g,
-                    Joins&& joins) {
-  Worklist work(g.stack);
-  reached.for_each([&](std::size_t s) { work.push(static_cast<StateIndex>(s)); });
-  const BackwardGraph& b = backward_graph(m, g);
+template <bool Prefetch, class Joins>
+void backward_reach_from(const BackwardGraph& b, const BitSet* avoid, const BitSet& target, BitSet& reached,
+                         Worklist& work, Joins&& joins) {
   const std::uint32_t* ps = b.start.data();
   const StateIndex* pred = b.sources.data();
   while (!work.empty()) {
-    const StateIndex t = work.pop();
-    if (const StateIndex later = work.ahead(2 * kListsAhead); later != Worklist::kNone) __builtin_prefetch(ps + later);
-    if (const StateIndex next = work.ahead(kListsAhead); next != Worklist::kNone) __builtin_prefetch(pred + ps[next]);
+    const StateIndex t = Prefetch ? work.pop() : work.pop_last();
+    if constexpr (Prefetch) {
+      if (const StateIndex later = work.ahead(2 * kListsAhead); later != Worklist::kNone)
+        __builtin_prefetch(ps + later);
+      if (const StateIndex next = work.ahead(kListsAhead); next != Worklist::kNone) __builtin_prefetch(pred + ps[next]);
+    }
     for (std::uint32_t i = ps[t]; i < ps[t + 1]; ++i) {
       const StateIndex s = pred[i];
       if (!reached.test(s) && passable(avoid, target, s) && joins(s, t)) {
@@ -68,22 +78,35 @@ void backward_reach(const Model& m, const BitSet* avoid, const BitSet& target, B
   }
 }
 
-// The same over choice-level predecessor lists: a passable state s owning a choice c into a newly reached
-// state joins when joins(c, s) holds.
 template <class Joins>
-void backward_reach_choices(const BitSet* avoid, const BitSet& target, const BackwardGraph& b, BitSet& reached,
-                            GraphScratch& g, Joins&& joins) {
+void backward_reach(const Model& m, const BitSet* avoid, const BitSet& target, BitSet& reached, GraphScratch& g,
+                    Joins&& joins) {
   Worklist work(g.stack);
   reached.for_each([&](std::size_t s) { work.push(static_cast<StateIndex>(s)); });
+  const BackwardGraph& b = backward_graph(m, g);
+  if (m.state_count() >= kPrefetchFromStates)
+    backward_reach_from<true>(b, avoid, target, reached, work, joins);
+  else
+    backward_reach_from<false>(b, avoid, target, reached, work, joins);
+}
+
+// The same over choice-level predecessor lists: a passable state s owning a choice c into a newly reached
+// state joins when joins(c, s) holds.
+template <bool Prefetch, class Joins>
+void backward_reach_choices_from(const BackwardGraph& b, const BitSet* avoid, const BitSet& target, BitSet& reached,
+                                 Worklist& work, Joins&& joins) {
   const std::uint32_t* cps = b.choice_start.data();
   const ChoiceIndex* cpred = b.choice_sources.data();
   const StateIndex* cpred_state = b.choice_source_states.data();
   while (!work.empty()) {
-    const StateIndex t = work.pop();
-    if (const StateIndex later = work.ahead(2 * kListsAhead); later != Worklist::kNone) __builtin_prefetch(cps + later);
-    if (const StateIndex next = work.ahead(kListsAhead); next != Worklist::kNone) {
-      __builtin_prefetch(cpred + cps[next]);
-      __builtin_prefetch(cpred_state + cps[next]);
+    const StateIndex t = Prefetch ? work.pop() : work.pop_last();
+    if constexpr (Prefetch) {
+      if (const StateIndex later = work.ahead(2 * kListsAhead); later != Worklist::kNone)
+        __builtin_prefetch(cps + later);
+      if (const StateIndex next = work.ahead(kListsAhead); next != Worklist::kNone) {
+        __builtin_prefetch(cpred + cps[next]);
+        __builtin_prefetch(cpred_state + cps[next]);
+      }
     }
     for (std::uint32_t i = cps[t]; i < cps[t + 1]; ++i) {
       const ChoiceIndex c = cpred[i];
@@ -94,6 +117,17 @@ void backward_reach_choices(const BitSet* avoid, const BitSet& target, const Bac
       }
     }
   }
+}
+
+template <class Joins>
+void backward_reach_choices(const BitSet* avoid, const BitSet& target, const BackwardGraph& b, BitSet& reached,
+                            GraphScratch& g, Joins&& joins) {
+  Worklist work(g.stack);
+  reached.for_each([&](std::size_t s) { work.push(static_cast<StateIndex>(s)); });
+  if (b.choice_start.size() > kPrefetchFromStates)
+    backward_reach_choices_from<true>(b, avoid, target, reached, work, joins);
+  else
+    backward_reach_choices_from<false>(b, avoid, target, reached, work, joins);
 }
 
 // Prob1E's nested fixpoint as plain rounds: each round one backward search that checks a predecessor's
