@@ -13,18 +13,16 @@ bool passable(const BitSet* avoid, const BitSet& target, StateIndex s) {
   return !target.test(s) && (avoid == nullptr || !avoid->test(s));
 }
 
-// The searches' worklist, first in first out: the states to be handled next are known, so their
-// predecessor lists (offsets, then the lists) are prefetched while the current one is handled — on large
-// models each is a cache miss, which a last-in-first-out stack discovers one at a time. The handled prefix
-// is dropped once it is half the list, so the list holds at most twice the states waiting. Small models
-// take it as a stack (pop_last; kPrefetchFromStates). Which states a search reaches does not depend on the
-// order.
+// The searches' worklist, first in first out, so that the next states' predecessor lists can be
+// prefetched (prefetch_lists_ahead). The handled prefix is dropped once it is half the list, so the list
+// holds at most twice the states waiting. Small models take it as a stack (pop_last; kPrefetchFromStates).
+// Which states a search reaches does not depend on the order.
 class Worklist {
  public:
   explicit Worklist(std::vector<StateIndex>& items) : items_(items) { items_.clear(); }
   void push(StateIndex s) { items_.push_back(s); }
   [[nodiscard]] bool empty() const { return head_ == items_.size(); }
-  // The next state, first in first out; `ahead(k)` is the one k places later, or kNone.
+  // The next state, first in first out.
   StateIndex pop() {
     if (head_ >= kCompactFrom && 2 * head_ >= items_.size()) {
       items_.erase(items_.begin(), items_.begin() + static_cast<std::ptrdiff_t>(head_));
@@ -38,10 +36,11 @@ class Worklist {
     items_.pop_back();
     return s;
   }
-  [[nodiscard]] StateIndex ahead(std::size_t k) const {
-    return head_ + k - 1 < items_.size() ? items_[head_ + k - 1] : kNone;
+  // After pop(): the predecessor lists of the states that follow the one popped, prefetched.
+  template <class... Lists>
+  void prefetch_ahead(const std::uint32_t* start, const Lists*... lists) const {
+    detail::prefetch_lists_ahead(items_.data(), head_ - 1, items_.size(), start, lists...);
   }
-  static constexpr StateIndex kNone = std::numeric_limits<StateIndex>::max();
 
  private:
   static constexpr std::size_t kCompactFrom = 4096;
@@ -49,7 +48,6 @@ class Worklist {
   std::size_t head_ = 0;
 };
 
-constexpr std::size_t kListsAhead = 8;  // states between the prefetch of a list's offsets and of the list
 // Below this many states the lists are in cache and the queue and its prefetches only cost their
 // instructions (the 57-move York model's general path: 10% more a query): there the list is a stack.
 constexpr std::size_t kPrefetchFromStates = 4096;
@@ -63,11 +61,7 @@ void backward_reach_from(const BackwardGraph& b, const BitSet* avoid, const BitS
   const StateIndex* pred = b.sources.data();
   while (!work.empty()) {
     const StateIndex t = Prefetch ? work.pop() : work.pop_last();
-    if constexpr (Prefetch) {
-      if (const StateIndex later = work.ahead(2 * kListsAhead); later != Worklist::kNone)
-        __builtin_prefetch(ps + later);
-      if (const StateIndex next = work.ahead(kListsAhead); next != Worklist::kNone) __builtin_prefetch(pred + ps[next]);
-    }
+    if constexpr (Prefetch) work.prefetch_ahead(ps, pred);
     for (std::uint32_t i = ps[t]; i < ps[t + 1]; ++i) {
       const StateIndex s = pred[i];
       if (!reached.test(s) && passable(avoid, target, s) && joins(s, t)) {
@@ -100,14 +94,7 @@ void backward_reach_choices_from(const BackwardGraph& b, const BitSet* avoid, co
   const StateIndex* cpred_state = b.choice_source_states.data();
   while (!work.empty()) {
     const StateIndex t = Prefetch ? work.pop() : work.pop_last();
-    if constexpr (Prefetch) {
-      if (const StateIndex later = work.ahead(2 * kListsAhead); later != Worklist::kNone)
-        __builtin_prefetch(cps + later);
-      if (const StateIndex next = work.ahead(kListsAhead); next != Worklist::kNone) {
-        __builtin_prefetch(cpred + cps[next]);
-        __builtin_prefetch(cpred_state + cps[next]);
-      }
-    }
+    if constexpr (Prefetch) work.prefetch_ahead(cps, cpred, cpred_state);
     for (std::uint32_t i = cps[t]; i < cps[t + 1]; ++i) {
       const ChoiceIndex c = cpred[i];
       const StateIndex s = cpred_state[i];

@@ -4,10 +4,28 @@
 
 #include <carepath/mdp/graph.hpp>
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
 namespace carepath::mdp::detail {
+
+// A breadth-first queue reads its states' predecessor lists in turn, and which states come next is known:
+// with queue[current] being handled, the offsets of the state 2 kListsAhead places on and the lists (one or
+// more arrays indexed by the offsets) of the one kListsAhead places on are prefetched. On large models each
+// is a cache miss, which a depth-first search or a stack discovers one at a time (graph.cpp's searches, the
+// SCC decomposition's peeling from the bottom, the exits-first Gauss–Seidel order).
+inline constexpr std::size_t kListsAhead = 8;
+template <class... Lists>
+[[gnu::always_inline]] inline void prefetch_lists_ahead(const std::uint32_t* queue, std::size_t current,
+                                                        std::size_t size, const std::uint32_t* start,
+                                                        const Lists*... lists) {
+  if (current + 2 * kListsAhead < size) __builtin_prefetch(start + queue[current + 2 * kListsAhead]);
+  if (current + kListsAhead < size) {
+    const std::uint32_t at = start[queue[current + kListsAhead]];
+    (__builtin_prefetch(lists + at), ...);
+  }
+}
 
 // What building predecessor lists reuses: per state the last source seen (to count each once) and the
 // fill cursors. ModelBuilder keeps its own two vectors; GraphScratch keeps one of these.

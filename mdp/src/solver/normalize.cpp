@@ -81,12 +81,8 @@ void Solver::Workspace::order_from_exits(std::uint32_t* states, std::uint32_t co
     }
   }
   if (ordered.empty()) return;  // nothing to spread (every value is 0): keep Tarjan's ordered
-  // The queue's next states are known: their predecessor lists (offsets, then the lists) are prefetched
-  // while the current one is handled, as in the graph searches (graph.cpp).
-  constexpr std::size_t kAhead = 8;
   for (std::size_t head = 0; head < ordered.size(); ++head) {
-    if (head + 2 * kAhead < ordered.size()) __builtin_prefetch(ps + ordered[head + 2 * kAhead]);
-    if (head + kAhead < ordered.size()) __builtin_prefetch(pred + ps[ordered[head + kAhead]]);
+    detail::prefetch_lists_ahead(ordered.data(), head, ordered.size(), ps, pred);
     const StateIndex t = ordered[head];
     for (std::uint32_t i = ps[t]; i < ps[t + 1]; ++i) {
       const StateIndex s = pred[i];

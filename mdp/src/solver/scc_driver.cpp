@@ -153,10 +153,8 @@ std::uint32_t Solver::Workspace::peel_from_bottom(const std::uint32_t* srs, std:
   const BackwardGraph& backward = backward_graph(m, graph());
   const std::uint32_t* ps = backward.start.data();
   const StateIndex* pred = backward.sources.data();
-  constexpr std::uint32_t kAhead = 8;  // states between the prefetch of a list's offsets and of the list
   for (std::uint32_t head = 0; head < found; ++head) {
-    if (head + 2 * kAhead < found) __builtin_prefetch(ps + order[head + 2 * kAhead]);
-    if (head + kAhead < found) __builtin_prefetch(pred + ps[order[head + kAhead]]);
+    detail::prefetch_lists_ahead(order, head, found, ps, pred);
     const StateIndex v = order[head];
     for (std::uint32_t i = ps[v]; i < ps[v + 1]; ++i) {
       const StateIndex s = pred[i];

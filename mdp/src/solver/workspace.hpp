@@ -5,6 +5,7 @@
 #include <carepath/mdp/graph.hpp>
 #include <carepath/mdp/solver.hpp>
 
+#include "../graph_internals.hpp"
 #include "../linear.hpp"
 #include "../tarjan.hpp"
 #include "analysis_state.hpp"
