@@ -103,11 +103,14 @@ void Solver::Workspace::sweep_both_bounds(std::uint64_t& sweeps) {
 // Guesses an upper bound a little above the lower iterate, from tight to loose, and keeps the first that a
 // Gauss–Seidel sweep does not raise (then it is above the unique fixpoint): into sol.xu, returning true.
 // A guess one sweep raises is swept on while each sweep raises fewer states than the one before (at most
-// kSettlingSweeps): where the lower iterate still climbs at a state whose moves collect nothing (so the
-// guess has no slack there), its neighbours' guesses come down first. zeroconf_N1000_K6's Rmin in sound mode
-// failed 13 rounds of five guesses (65 sweeps) while the lower iterate crept to machine precision.
+// kSettlingSweeps, and twice that over all the guesses of a call, which interval iteration repeats after
+// every sweep of the lower iterate until one holds): where the lower iterate still climbs at a state whose
+// moves collect nothing (so the guess has no slack there), its neighbours' guesses come down first.
+// zeroconf_N1000_K6's Rmin in sound mode failed 13 rounds of five guesses (65 sweeps) while the lower
+// iterate crept to machine precision.
 bool Solver::Workspace::guess_upper_bound(std::uint64_t& single_sweeps) {
   constexpr int kSettlingSweeps = 8;
+  int settling_left = 2 * kSettlingSweeps;  // over all the guesses: at most this many sweeps more than one each
   const std::uint32_t n = eq.norm.n;
   // Zero-reward moves make the inequality tight (B(u) = u exactly in real arithmetic): allow the rounding of
   // one sweep, 4 ulps. The states `after` is above `before` by more.
@@ -123,7 +126,7 @@ bool Solver::Workspace::guess_upper_bound(std::uint64_t& single_sweeps) {
     sweep_any(it.guess, eq.norm.b_hi);
     ++single_sweeps;
     std::uint32_t up = raised(it.guess, sol.xu);
-    for (int k = 1; up > 0 && k < kSettlingSweeps; ++k) {
+    for (int k = 1; up > 0 && k < kSettlingSweeps && settling_left > 0; ++k, --settling_left) {
       std::copy(it.guess.begin(), it.guess.end(), sol.xu.begin());  // the sweep's start, to compare with
       sweep_any(it.guess, eq.norm.b_hi);
       ++single_sweeps;
