@@ -113,10 +113,10 @@ bool Solver::Workspace::guess_upper_bound(std::uint64_t& single_sweeps) {
   int settling_left = 2 * kSettlingSweeps;  // over all the guesses: at most this many sweeps more than one each
   const std::uint32_t n = eq.norm.n;
   // Zero-reward moves make the inequality tight (B(u) = u exactly in real arithmetic): allow the rounding of
-  // one sweep, 4 ulps. The states `after` is above `before` by more.
+  // one sweep, 4 ulps. The states `after` is above `before` by more (or not comparable: a NaN counts).
   auto raised = [&](const std::vector<double>& after, const std::vector<double>& before) {
     std::uint32_t count = 0;
-    for (std::uint32_t i = 0; i < n; ++i) count += after[i] > before[i] + 4 * kUlp * std::abs(before[i]) ? 1u : 0u;
+    for (std::uint32_t i = 0; i < n; ++i) count += after[i] <= before[i] + 4 * kUlp * std::abs(before[i]) ? 0u : 1u;
     return count;
   };
   for (double delta = std::max(query.options.epsilon, 1e-14); delta <= 1e-2; delta *= 10.0) {
