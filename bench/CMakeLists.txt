@@ -44,3 +44,9 @@ target_link_libraries(carepath_parallel_sweeps PRIVATE carepath::mdp Threads::Th
 add_executable(carepath_first_touch first_touch.cpp)
 set_target_properties(carepath_first_touch PROPERTIES OUTPUT_NAME carepath-first-touch)
 target_link_libraries(carepath_first_touch PRIVATE $<BUILD_INTERFACE:carepath_warnings>)
+
+# carepath-warm-solves: one query solved repeatedly by one Solver, the first solve's fresh memory apart
+# (docs/benchmarks.md).
+add_executable(carepath_warm_solves warm_solves.cpp)
+set_target_properties(carepath_warm_solves PROPERTIES OUTPUT_NAME carepath-warm-solves)
+target_link_libraries(carepath_warm_solves PRIVATE carepath::mdp $<BUILD_INTERFACE:carepath_warnings>)
