@@ -5,6 +5,7 @@
 #include <carepath/mdp/graph.hpp>
 #include <carepath/mdp/solver.hpp>
 
+#include "../cancellation.hpp"
 #include "../graph_internals.hpp"
 #include "../linear.hpp"
 #include "../tarjan.hpp"
@@ -47,13 +48,6 @@ struct Closeness {
 };
 
 // Whether the CPU has fused multiply-add (then the sweeps' FMA build runs; see multiply_add).
-// Whether a solve should stop now: the cancel flag raised, or the deadline (when one is set) passed.
-inline bool past_deadline_or_cancelled(const SolverOptions& options) {
-  if (options.cancel != nullptr && options.cancel->load(std::memory_order_relaxed)) return true;
-  return options.deadline != std::chrono::steady_clock::time_point::max() &&
-         std::chrono::steady_clock::now() >= options.deadline;
-}
-
 inline bool cpu_has_fma() {
 #if CAREPATH_FMA_CLONES
   __builtin_cpu_init();
