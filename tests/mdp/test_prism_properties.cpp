@@ -8,9 +8,13 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <string>
+#include <utility>
+#include <vector>
 
 using namespace carepath::mdp;
 namespace fs = std::filesystem;
@@ -198,6 +202,98 @@ TEST(PrismProperties, PoissonWeightsSumToOneAndUniformisationConverges) {
   // The mode's weight from the closed form e^-l l^m / m!.
   const auto w = poisson_weights(3.0, 1e-12);
   EXPECT_NEAR(w.weights[3 - w.left], std::exp(-3.0) * 27.0 / 6.0, 1e-15);
+}
+
+// ---- cancel flag and deadline in the step-bounded and transient analyses -------------------------------
+
+namespace {
+
+// A DTMC flipping between s=0 and s=1 every step: its step-bounded values never settle.
+const std::string kFlip = R"(dtmc
+module m s : [0..1] init 0; [] true -> (s'=1-s); endmodule
+rewards "at0" s=0 : 1; endrewards
+)";
+// A ring of 1000 states at rate 1: uniformised, a near-rotation (staying put with 1 - 1/1.02) that takes
+// ~10^7 steps to spread round the ring, so its transient sums do not settle early.
+std::string ctmc_ring() {
+  return "ctmc\nmodule m s : [0..999] init 0; [] true -> 1:(s'=mod(s+1,1000)); endmodule\n"
+         "rewards \"home\" s=0 : 1; endrewards\n";
+}
+
+SolverOptions with_deadline_in(std::chrono::milliseconds wait) {
+  SolverOptions o;
+  o.deadline = std::chrono::steady_clock::now() + wait;
+  return o;
+}
+
+}  // namespace
+
+TEST(PrismProperties, HugeStepBoundsStopAtTheDeadlineWithTheStepsTaken) {
+  using std::chrono::milliseconds;
+  // Reward "done" (s=1) accumulates for ever; after j steps the expected reward is sum_{i<j} (1 - 2^-i) =
+  // j - 2 (1 - 2^-j). A deadline cuts the 2^31 - 1 steps short: the value is that of the steps taken.
+  const auto cumulative = check_text(kGeometric, "R{\"done\"}=? [ C<=2147483647 ]", with_deadline_in(milliseconds(30)));
+  EXPECT_EQ(cumulative.status, SolveStatus::kCancelled);
+  EXPECT_EQ(cumulative.guarantee, Guarantee::kEstimate);
+  ASSERT_GT(cumulative.iterations, 100u);
+  ASSERT_LT(cumulative.iterations, 2147483647u);
+  const double j = static_cast<double>(cumulative.iterations);
+  EXPECT_NEAR(cumulative.value.real, j - 2.0, 1e-9 * j);
+  // Instantaneous reward on the flip chain: 1 at even steps, 0 at odd ones.
+  const auto instant = check_text(kFlip, "R=? [ I=2147483647 ]", with_deadline_in(milliseconds(30)));
+  EXPECT_EQ(instant.status, SolveStatus::kCancelled);
+  ASSERT_GT(instant.iterations, 0u);
+  EXPECT_EQ(instant.value.real, instant.iterations % 2 == 0 ? 1.0 : 0.0);
+  // F[k,k]: the interval's lower bound stepped; at s=1 after an odd number of steps.
+  const auto interval = check_text(kFlip, "P=? [ F[2147483647,2147483647] s=1 ]", with_deadline_in(milliseconds(30)));
+  EXPECT_EQ(interval.status, SolveStatus::kCancelled);
+  ASSERT_GT(interval.iterations, 0u);
+  EXPECT_EQ(interval.value.real, interval.iterations % 2 == 1 ? 1.0 : 0.0);
+  // Without a deadline: back at s=0 after an even number of steps.
+  EXPECT_EQ(value(kFlip, "R=? [ I=1000 ]"), 1.0);
+  EXPECT_EQ(check_text(kFlip, "R=? [ I=1000 ]").iterations, 1000u);
+}
+
+TEST(PrismProperties, ARaisedCancelFlagStopsEveryAnalysisBeforeItsFirstStep) {
+  std::atomic<bool> cancel{true};
+  SolverOptions o;
+  o.cancel = &cancel;
+  for (const auto& [model, property] :
+       std::vector<std::pair<std::string, std::string>>{{kGeometric, "R{\"done\"}=? [ C<=50 ]"},
+                                                        {kFlip, "R=? [ I=50 ]"},
+                                                        {kFlip, "P=? [ F[50,60] s=1 ]"},
+                                                        {kExponential, "P=? [ F<=0.7 s=1 ]"},
+                                                        {kExponential, "R=? [ C<=0.7 ]"},
+                                                        {kChoice, "Pmax=? [ F[3,5] s=1 ]"}}) {
+    const auto r = check_text(model, property, o);
+    EXPECT_EQ(r.status, SolveStatus::kCancelled) << property;
+    EXPECT_EQ(r.guarantee, Guarantee::kEstimate) << property;
+    EXPECT_EQ(r.iterations, 0u) << property;
+  }
+  // Rmax of total reward (value iteration from 0) stops too, with no sweep.
+  const std::string rewarded = kChoice + "rewards [a] true : 1; endrewards\n";
+  const auto total = check_text(rewarded, "Rmax=? [ C ]", o);
+  EXPECT_EQ(total.status, SolveStatus::kCancelled);
+  EXPECT_EQ(total.iterations, 0u);
+  // A cancelled uniformisation sum says what it left out: (almost) all the weight of the Poisson window.
+  const auto transient = check_text(kExponential, "P=? [ F<=0.7 s=1 ]", o);
+  EXPECT_GT(transient.error_bound, 0.5);
+}
+
+TEST(PrismProperties, ALongTransientSumStopsAtTheDeadlineAndAHopelessOneIsRefused) {
+  const auto r = check_text(ctmc_ring(), "R=? [ I=100000000.0 ]", with_deadline_in(std::chrono::milliseconds(300)));
+  EXPECT_EQ(r.status, SolveStatus::kCancelled);
+  EXPECT_GT(r.iterations, 0u);
+  EXPECT_LT(r.iterations, 100000000u);
+  EXPECT_GT(r.error_bound, 0.5);  // the window's weight starts near q t = 1.02e8: none of it was added
+  // q t = 2.04e13 steps: refused, naming the bound and the rate.
+  try {
+    (void)check_text(kExponential, "P=? [ F<=10000000000000.0 s=1 ]");
+    ADD_FAILURE() << "a time bound of 1e13 was not refused";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("the time bound 1e+13 needs about q*t = 2.04e+13"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(PrismRegression, ExpectedResultsAreComparedAsPrismsTestMode) {

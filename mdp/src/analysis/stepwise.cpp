@@ -2,6 +2,8 @@
 // computeBoundedUntilProbs, computeNextProbs, computeCumulativeRewards, computeInstantaneousRewards).
 #include <carepath/mdp/analysis.hpp>
 
+#include "../cancellation.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -27,11 +29,16 @@ double choice_optimum(const Model& model, StateIndex s, const std::vector<double
 
 }  // namespace
 
-void bounded_steps(const Model& model, std::vector<double>& x, std::uint64_t steps, const BitSet* keep,
-                   const BitSet* one, Objective objective) {
+StepsTaken bounded_steps(const Model& model, std::vector<double>& x, std::uint64_t steps, const BitSet* keep,
+                         const BitSet* one, Objective objective, const SolverOptions& options) {
   const std::size_t n = model.state_count();
   std::vector<double> next(n);
-  for (std::uint64_t k = 0; k < steps; ++k) {
+  StepsTaken taken;
+  while (taken.steps < steps) {
+    if (detail::past_deadline_or_cancelled(options)) {
+      taken.status = SolveStatus::kCancelled;
+      break;
+    }
     for (StateIndex s = 0; s < n; ++s) {
       if (one != nullptr && one->test(s))
         next[s] = 1.0;
@@ -42,8 +49,10 @@ void bounded_steps(const Model& model, std::vector<double>& x, std::uint64_t ste
     }
     const bool fixed_point = next == x;  // every later step gives the same vector: the rest are done
     x.swap(next);
+    ++taken.steps;
     if (fixed_point) break;
   }
+  return taken;
 }
 
 std::vector<double> next_probabilities(const Model& model, const BitSet& target, Objective objective) {
@@ -55,19 +64,26 @@ std::vector<double> next_probabilities(const Model& model, const BitSet& target,
   return out;
 }
 
-std::vector<double> cumulative_reward(const Model& model, const RewardStructure& reward, std::uint64_t steps,
-                                      Objective objective) {
+StepResult cumulative_reward(const Model& model, const RewardStructure& reward, std::uint64_t steps,
+                             Objective objective, const SolverOptions& options) {
   const std::size_t n = model.state_count();
-  std::vector<double> x(n, 0.0), next(n);
+  StepResult out;
+  out.values.assign(n, 0.0);
+  std::vector<double> next(n);
   const auto& r = reward.choice_reward;
-  for (std::uint64_t k = 0; k < steps; ++k) {
+  while (out.taken.steps < steps) {
+    if (detail::past_deadline_or_cancelled(options)) {
+      out.taken.status = SolveStatus::kCancelled;
+      break;
+    }
     for (StateIndex s = 0; s < n; ++s)
-      next[s] = choice_optimum(model, s, x, objective, [&](std::uint32_t c) { return r[c]; });
-    const bool fixed_point = next == x;  // only where no reward is earned any more
-    x.swap(next);
+      next[s] = choice_optimum(model, s, out.values, objective, [&](std::uint32_t c) { return r[c]; });
+    const bool fixed_point = next == out.values;  // only where no reward is earned any more
+    out.values.swap(next);
+    ++out.taken.steps;
     if (fixed_point) break;
   }
-  return x;
+  return out;
 }
 
 IterationResult max_total_reward(const Model& model, const RewardStructure& reward, const BitSet& infinite,
@@ -75,10 +91,15 @@ IterationResult max_total_reward(const Model& model, const RewardStructure& rewa
   const std::size_t n = model.state_count();
   IterationResult out;
   out.values.assign(n, 0.0);
+  out.taken.status = SolveStatus::kIterationCap;
   infinite.for_each([&](std::size_t s) { out.values[s] = kInfinity; });
   const auto& r = reward.choice_reward;
-  while (out.iterations < options.max_iterations) {
-    ++out.iterations;
+  while (out.taken.steps < options.max_iterations) {
+    if (detail::past_deadline_or_cancelled(options)) {
+      out.taken.status = SolveStatus::kCancelled;
+      break;
+    }
+    ++out.taken.steps;
     double change = 0.0;
     for (StateIndex s = 0; s < n; ++s) {
       if (infinite.test(s)) continue;
@@ -89,18 +110,19 @@ IterationResult max_total_reward(const Model& model, const RewardStructure& rewa
       out.values[s] = v;  // Gauss–Seidel: later states see this sweep's values
     }
     if (change <= options.epsilon) {
-      out.converged = true;
+      out.taken.status = SolveStatus::kConverged;
       break;
     }
   }
   return out;
 }
 
-std::vector<double> instantaneous_reward(const Model& model, std::span<const double> state_reward, std::uint64_t steps,
-                                         Objective objective) {
-  std::vector<double> x(state_reward.begin(), state_reward.end());
-  bounded_steps(model, x, steps, nullptr, nullptr, objective);
-  return x;
+StepResult instantaneous_reward(const Model& model, std::span<const double> state_reward, std::uint64_t steps,
+                                Objective objective, const SolverOptions& options) {
+  StepResult out;
+  out.values.assign(state_reward.begin(), state_reward.end());
+  out.taken = bounded_steps(model, out.values, steps, nullptr, nullptr, objective, options);
+  return out;
 }
 
 }  // namespace carepath::mdp

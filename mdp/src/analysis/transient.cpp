@@ -3,15 +3,31 @@
 // each step.
 #include <carepath/mdp/analysis.hpp>
 
+#include "../cancellation.hpp"
+
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
+#include <string>
 
 namespace carepath::mdp {
+
+namespace {
+
+std::string shown(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.6g", v);
+  return text;
+}
+
+}  // namespace
 
 PoissonWeights poisson_weights(double lambda, double accuracy) {
   PoissonWeights w;
   if (!(lambda >= 0.0) || !std::isfinite(lambda)) throw std::invalid_argument("Poisson rate must be finite and >= 0");
+  if (lambda > kMaxUniformisationSteps)
+    throw std::invalid_argument("Poisson rate " + shown(lambda) + " is above the 1e12 carepath sums over");
   if (lambda == 0.0) {
     w.weights = {1.0};
     return w;
@@ -91,23 +107,38 @@ struct Uniformised {
   }
 };
 
+// A time bound that needs more than kMaxUniformisationSteps matrix-vector products, refused with q and t.
+void check_step_count(double q, double time) {
+  if (q * time <= kMaxUniformisationSteps) return;
+  throw std::invalid_argument("the time bound " + shown(time) + " needs about q*t = " + shown(q * time) +
+                              " uniformisation steps (q = " + shown(q) +
+                              ", 1.02 x the largest exit rate): more than the 1e12 carepath takes on");
+}
+
 }  // namespace
 
 TransientResult ctmc_transient(const Model& model, std::vector<double> x, double time, const BitSet* absorbing,
-                               double accuracy) {
+                               const SolverOptions& options, double accuracy) {
   if (!(time >= 0.0)) throw std::invalid_argument("a time bound must be >= 0");
   const Uniformised u(model, absorbing);
+  check_step_count(u.q, time);
   const PoissonWeights w = poisson_weights(u.q * time, accuracy);
   const std::size_t n = model.state_count();
   TransientResult out;
   out.values.assign(n, 0.0);
   std::vector<double> y(n);
+  double left_out = 0.0;  // the weights of the terms a cancelled sum never added
   for (std::uint64_t i = 0;; ++i) {
     if (i >= w.left) {
       const double weight = w.weights[i - w.left];
       for (std::size_t s = 0; s < n; ++s) out.values[s] += weight * x[s];
     }
     if (i == w.right) break;
+    if (detail::past_deadline_or_cancelled(options)) {
+      for (std::uint64_t j = std::max(i + 1, w.left); j <= w.right; ++j) left_out += w.weights[j - w.left];
+      out.status = SolveStatus::kCancelled;
+      break;
+    }
     u.step(x, y);
     const bool steady = x == y;  // the chain has settled (in floating point): later terms all weigh this vector
     x.swap(y);
@@ -121,13 +152,15 @@ TransientResult ctmc_transient(const Model& model, std::vector<double> x, double
   }
   double largest = 0.0;
   for (const double v : x) largest = std::max(largest, std::abs(v));
-  out.error_bound = w.truncated * std::max(largest, 1.0);
+  out.error_bound = (w.truncated + left_out) * std::max(largest, 1.0);
   return out;
 }
 
-TransientResult ctmc_cumulative(const Model& model, std::span<const double> rate, double time, double accuracy) {
+TransientResult ctmc_cumulative(const Model& model, std::span<const double> rate, double time,
+                                const SolverOptions& options, double accuracy) {
   if (!(time >= 0.0)) throw std::invalid_argument("a time bound must be >= 0");
   const Uniformised u(model, nullptr);
+  check_step_count(u.q, time);
   const PoissonWeights w = poisson_weights(u.q * time, accuracy);
   const std::size_t n = model.state_count();
   TransientResult out;
@@ -137,20 +170,30 @@ TransientResult ctmc_cumulative(const Model& model, std::span<const double> rate
   double cumulative = 0.0;
   double largest = 0.0;
   for (const double r : rate) largest = std::max(largest, std::abs(r));
+  double left_out = 0.0;  // the factors of the terms a cancelled sum never added
   for (std::uint64_t i = 0;; ++i) {
     if (i >= w.left) cumulative += w.weights[i - w.left];
     const double factor = std::max(0.0, 1.0 - cumulative) / u.q;
     for (std::size_t s = 0; s < n; ++s) out.values[s] += factor * x[s];
     if (i == w.right) break;
-    u.step(x, y);
-    const bool steady = x == y;
-    x.swap(y);
-    ++out.iterations;
-    if (steady) {  // the rest of the sum weighs this vector: add up its factors without stepping
+    const bool cancelled = detail::past_deadline_or_cancelled(options);
+    bool steady = false;
+    if (!cancelled) {
+      u.step(x, y);
+      steady = x == y;
+      x.swap(y);
+      ++out.iterations;
+    }
+    if (steady || cancelled) {  // the rest of the sum weighs this vector: add up its factors without stepping
       double rest = 0.0;
       for (std::uint64_t j = i + 1; j <= w.right; ++j) {
         if (j >= w.left) cumulative += w.weights[j - w.left];
         rest += std::max(0.0, 1.0 - cumulative) / u.q;
+      }
+      if (cancelled) {
+        left_out = rest;
+        out.status = SolveStatus::kCancelled;
+        break;
       }
       for (std::size_t s = 0; s < n; ++s) out.values[s] += rest * x[s];
       break;
@@ -158,7 +201,7 @@ TransientResult ctmc_cumulative(const Model& model, std::span<const double> rate
   }
   // Beyond the window, P(N_t > i) sums to at most the truncated mass times the mean's tail: bound it by
   // t * truncated * max rate.
-  out.error_bound = (w.truncated * time + 1e-15 * static_cast<double>(w.weights.size()) / u.q) * largest;
+  out.error_bound = (w.truncated * time + 1e-15 * static_cast<double>(w.weights.size()) / u.q + left_out) * largest;
   return out;
 }
 

@@ -164,6 +164,22 @@ const BitSet& Checker::initial_states() {
   return label(init);
 }
 
+void Checker::record(const StepsTaken& taken, MethodUsed method) {
+  report_.iterations += taken.steps;
+  report_.methods |= method;
+  if (taken.status == SolveStatus::kConverged) return;
+  report_.status = taken.status;
+  report_.guarantee = weaker(report_.guarantee, Guarantee::kEstimate);
+}
+
+void Checker::record(const TransientResult& t) {
+  report_.error_bound += t.error_bound;
+  report_.iterations += t.iterations;
+  report_.methods |= kUsedUniformisation;
+  report_.guarantee = weaker(report_.guarantee, Guarantee::kEstimate);
+  if (t.status != SolveStatus::kConverged) report_.status = t.status;
+}
+
 void Checker::record(const Result& r, bool top) {
   Guarantee g = r.guarantee;
   if (g == Guarantee::kSoundBounds && !top) g = Guarantee::kEstimate;  // bounds not carried through expressions
@@ -350,11 +366,9 @@ std::vector<double> Checker::until(const BitSet* phi, const BitSet& psi, const B
     } else {
       x.assign(n, 0.0);
       psi.for_each([&](std::size_t s) { x[s] = 1.0; });
-      bounded_steps(m, x, k2, phi, &psi, objective);
-      report_.methods |= kUsedStepBounded;
+      record(bounded_steps(m, x, k2, phi, &psi, objective, *options_), kUsedStepBounded);
     }
-    bounded_steps(m, x, step_count(bounds.lower), phi, nullptr, objective);
-    report_.methods |= kUsedStepBounded;
+    record(bounded_steps(m, x, step_count(bounds.lower), phi, nullptr, objective, *options_), kUsedStepBounded);
     return x;
   }
   // CTMC: uniformisation.
@@ -366,11 +380,8 @@ std::vector<double> Checker::until(const BitSet* phi, const BitSet& psi, const B
     absorbing |= not_phi;
     std::vector<double> start(n, 0.0);
     psi.for_each([&](std::size_t s) { start[s] = 1.0; });
-    const TransientResult tr = ctmc_transient(m, std::move(start), t, &absorbing);
-    report_.error_bound += tr.error_bound;
-    report_.iterations += tr.iterations;
-    report_.methods |= kUsedUniformisation;
-    report_.guarantee = weaker(report_.guarantee, Guarantee::kEstimate);
+    const TransientResult tr = ctmc_transient(m, std::move(start), t, &absorbing, *options_);
+    record(tr);
     x = tr.values;
     if (!bounds.has_lower || bounds.lower == 0.0) return x;
   }
@@ -378,11 +389,9 @@ std::vector<double> Checker::until(const BitSet* phi, const BitSet& psi, const B
   for (std::size_t s = 0; s < n; ++s) {
     if (phi != nullptr && !phi->test(s)) x[s] = 0.0;
   }
-  const TransientResult tr = ctmc_transient(m, std::move(x), bounds.lower, phi != nullptr ? &not_phi : nullptr);
-  report_.error_bound += tr.error_bound;
-  report_.iterations += tr.iterations;
-  report_.methods |= kUsedUniformisation;
-  report_.guarantee = weaker(report_.guarantee, Guarantee::kEstimate);
+  const TransientResult tr =
+      ctmc_transient(m, std::move(x), bounds.lower, phi != nullptr ? &not_phi : nullptr, *options_);
+  record(tr);
   return tr.values;
 }
 
@@ -473,12 +482,10 @@ std::vector<double> Checker::total_rewards(const RewardStructure& reward_structu
       prob0a(m, nullptr, rewarding, cannot, g);  // the states that cannot reach one
       infinite = complement(cannot);
     }
-    const IterationResult it = max_total_reward(m, *reward, infinite, *options_);
-    report_.iterations += it.iterations;
-    report_.methods |= kUsedGaussSeidel;
+    IterationResult it = max_total_reward(m, *reward, infinite, *options_);
+    record(it.taken, kUsedGaussSeidel);
     report_.guarantee = weaker(report_.guarantee, Guarantee::kEstimate);
-    if (!it.converged) report_.status = SolveStatus::kIterationCap;
-    return it.values;
+    return std::move(it.values);
   }
   // Total reward is finite exactly where the chain ends, almost surely, in BSCCs earning nothing:
   // R[C] = R[F Z] with Z their union (infinite where Z is missed with positive probability).
@@ -526,14 +533,12 @@ std::vector<double> Checker::rewards(const OperatorNode& n, const Expression& e,
       return r.values;
     case PathKind::kCumulative: {
       if (!continuous) {
-        report_.methods |= kUsedStepBounded;
-        return cumulative_reward(m, *reward, step_count(bounds.upper), objective);
+        StepResult steps = cumulative_reward(m, *reward, step_count(bounds.upper), objective, *options_);
+        record(steps.taken, kUsedStepBounded);
+        return std::move(steps.values);
       }
-      const TransientResult tr = ctmc_cumulative(m, reward_rates(), bounds.upper);
-      report_.error_bound += tr.error_bound;
-      report_.iterations += tr.iterations;
-      report_.methods |= kUsedUniformisation;
-      report_.guarantee = weaker(report_.guarantee, Guarantee::kEstimate);
+      const TransientResult tr = ctmc_cumulative(m, reward_rates(), bounds.upper, *options_);
+      record(tr);
       return tr.values;
     }
     case PathKind::kInstantaneous: {
@@ -541,14 +546,12 @@ std::vector<double> Checker::rewards(const OperatorNode& n, const Expression& e,
         fail(n.position, "instantaneous rewards (I=t) need the structure's state rewards");
       std::vector<double> state_reward = reward->state_reward;
       if (!continuous) {
-        report_.methods |= kUsedStepBounded;
-        return instantaneous_reward(m, state_reward, step_count(bounds.upper), objective);
+        StepResult steps = instantaneous_reward(m, state_reward, step_count(bounds.upper), objective, *options_);
+        record(steps.taken, kUsedStepBounded);
+        return std::move(steps.values);
       }
-      const TransientResult tr = ctmc_transient(m, std::move(state_reward), bounds.upper, nullptr);
-      report_.error_bound += tr.error_bound;
-      report_.iterations += tr.iterations;
-      report_.methods |= kUsedUniformisation;
-      report_.guarantee = weaker(report_.guarantee, Guarantee::kEstimate);
+      const TransientResult tr = ctmc_transient(m, std::move(state_reward), bounds.upper, nullptr, *options_);
+      record(tr);
       return tr.values;
     }
     case PathKind::kTotal:

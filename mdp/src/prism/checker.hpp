@@ -3,6 +3,7 @@
 // sets, property operators by the engine (probabilistic, reward and steady-state operators, filters).
 #pragma once
 
+#include <carepath/mdp/analysis.hpp>
 #include <carepath/mdp/prism_properties.hpp>
 
 #include "property_file.hpp"
@@ -75,6 +76,10 @@ class Checker {
   const BitSet& label(const Expression& e);
   const BitSet& initial_states();
   void record(const Result& r, bool top);
+  // A step-bounded or iterative analysis (its steps, `method`, and a status that is not kConverged) and a
+  // transient one (also its error bound): both estimates when cut short.
+  void record(const StepsTaken& taken, MethodUsed method);
+  void record(const TransientResult& t);
   [[noreturn]] void fail(Position at, const std::string& problem) const;
   [[noreturn]] void refuse(Position at, const std::string& problem) const;  ///< throws Unsupported
 
