@@ -7,6 +7,8 @@
 #include <carepath/mdp/property.hpp>
 #include <carepath/mdp/solver.hpp>
 
+#include <chrono>
+
 namespace {
 
 const carepath::mdp::Model& small_mdp() {
@@ -41,12 +43,16 @@ const char* kModel =
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace carepath;
   const std::string text(reinterpret_cast<const char*>(data), size);
+  // A property may ask for 10^9 steps (C<=21*51*811*118*11 once did, for 15 s): each check stops at a
+  // deadline, as `carepath check --timeout` does (a check cut short is a result, not a finding).
+  const auto deadline = [] { return std::chrono::steady_clock::now() + std::chrono::milliseconds(500); };
   fuzz::expecting_input_errors([&] {
     const mdp::Property p = mdp::parse_property(text);
     mdp::Solver solver;
     mdp::SolverOptions o;
     o.sound = true;
     o.max_iterations = 10000;
+    o.deadline = deadline();
     const mdp::Result r = mdp::check(small_mdp(), p, o, solver);
     if (!(r.lower <= r.upper)) __builtin_trap();
   });
@@ -57,6 +63,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     mdp::Solver solver;
     mdp::SolverOptions o;
     o.max_iterations = 10000;
+    o.deadline = deadline();
     for (std::size_t i = 0; i < props.size(); ++i) {
       if (!props.refusal(i).empty() || !props.undefined_constants().empty()) continue;
       fuzz::expecting_input_errors([&] { (void)props.check(i, built, {}, o, solver); });
