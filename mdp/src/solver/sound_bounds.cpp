@@ -28,34 +28,6 @@ double largest_residual(const LocalSystem& q, const std::vector<std::uint32_t>& 
   return largest;
 }
 
-// One Gauss–Seidel sweep of the normalized equations from x, in place, each state's new value rounded
-// outward: up (Upper) by a bound on the sum's rounding — (2m + 8) u for m products of non-negative terms,
-// their normalized coefficients' own rounding, and the multiplication's — or down. Every state takes its
-// new value; returns how many moved the wrong way (up for Upper, down otherwise). None: then, in exact
-// arithmetic, the result x' is a pre-fixpoint B(x') <= x' (Upper: the sweep only lowered values, so each
-// x'_i is at least B_i of the vector it was computed from, which is above x') or a post-fixpoint
-// B(x') >= x' — whatever x the sweep started from.
-template <bool Upper, bool Maximize>
-std::uint32_t rounded_sweep_wrong_way(const Normalized& norm, const std::vector<double>& b, std::vector<double>& x) {
-  std::uint32_t wrong_way = 0;
-  for (std::uint32_t i = 0; i < norm.n; ++i) {
-    double best = Maximize ? -kInfinity : kInfinity;
-    for (std::uint32_t c = norm.state_start[i]; c < norm.state_start[i + 1]; ++c) {
-      double v = b[c];
-      for (std::uint32_t j = norm.choice_start[c]; j < norm.choice_start[c + 1]; ++j)
-        v += norm.p[j] * x[norm.target[j]];
-      const double terms = norm.choice_start[c + 1] - norm.choice_start[c];
-      const double rounding = (2.0 * terms + 8.0) * kUnitRoundoff;
-      if (std::isfinite(v)) v *= Upper ? 1.0 + rounding : 1.0 - rounding;
-      best = Maximize ? std::max(best, v) : std::min(best, v);
-    }
-    if (norm.state_start[i] == norm.state_start[i + 1]) continue;
-    if (Upper ? best > x[i] : best < x[i]) ++wrong_way;
-    x[i] = best;
-  }
-  return wrong_way;
-}
-
 }  // namespace
 
 // Sound mode: the closed form's rounding, bounded. Every term is non-negative, so the computed sums of m
