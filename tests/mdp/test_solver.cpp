@@ -221,6 +221,41 @@ TEST_P(HaddadMonmege, SoundModeBoundsContainPointSeven) {
 }
 INSTANTIATE_TEST_SUITE_P(N, HaddadMonmege, ::testing::Values(20u, 100u));
 
+// Expected total reward on Haddad–Monmege's chain with reward r on the middle state's move only: each visit
+// to the middle leaves for good with 2^-(N-1) (N - 1 steps in a row away from it), so the value there is
+// r 2^(N-1). With r = 1e-23 every iterate moves by less than its rounding in a sweep: an upper guess a
+// little above the lower iterate (about 1e-6) passes a sweep that raises no state by more than 4 ulps, and
+// sound mode returns [2e-19, 1e-6] for 6.3e6. A KNOWN BUG, disabled until it is mended (docs/semantics.md,
+// "Known limitation"): checking the guess with outward rounding instead (rounded_sweep_wrong_way, no
+// allowance) makes this pass but never verifies zeroconf_N1000_K6's Rmax, whose chains of zero-reward
+// moves copy a value up by the rounding allowance sweep after sweep. Run it with
+// --gtest_also_run_disabled_tests.
+TEST(HaddadMonmegeIteration, DISABLED_SoundRewardBoundsHoldWhereIteratesMoveBelowTheirRounding) {
+  const std::uint32_t n = 100;
+  Model m = haddad_monmege(n);
+  BitSet ends(m.state_count());
+  ends.set(0);
+  ends.set(2 * n);
+  for (const double r : {1e-23, 1e-3, 1.0}) {
+    std::vector<double> reward(m.choice_count(), 0.0);
+    reward[n] = r;
+    const RewardStructure structure{"r", reward};
+    const double exact = r * std::ldexp(1.0, static_cast<int>(n) - 1);
+    Solver solver;
+    SolverOptions options;
+    options.sound = true;
+    options.max_iterations = 20000;
+    for (const Objective objective : {Objective::kMinimize, Objective::kMaximize}) {
+      const Result bounds = solver.total_reward(m, structure, ends, objective, options);
+      EXPECT_EQ(bounds.guarantee, Guarantee::kSoundBounds) << r;
+      EXPECT_LE(bounds.lower, exact) << r;
+      EXPECT_GE(bounds.upper, exact) << r << ": " << method_names(bounds.methods);
+    }
+    // Outside sound mode LU's value stands.
+    EXPECT_NEAR(solver.total_reward(m, structure, ends, Objective::kMinimize).value, exact, 1e-9 * exact) << r;
+  }
+}
+
 TEST(HaddadMonmegeIteration, IntervalIterationAloneCannotFinishAndSaysSo) {
   // Forced interval iteration with a small cap: both bounds move by about 2^-N a sweep.
   const Model m = haddad_monmege(100);
