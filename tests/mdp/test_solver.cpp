@@ -225,12 +225,9 @@ INSTANTIATE_TEST_SUITE_P(N, HaddadMonmege, ::testing::Values(20u, 100u));
 // to the middle leaves for good with 2^-(N-1) (N - 1 steps in a row away from it), so the value there is
 // r 2^(N-1). With r = 1e-23 every iterate moves by less than its rounding in a sweep: an upper guess a
 // little above the lower iterate (about 1e-6) passes a sweep that raises no state by more than 4 ulps, and
-// sound mode returns [2e-19, 1e-6] for 6.3e6. A KNOWN BUG, disabled until it is mended (docs/semantics.md,
-// "Known limitation"): checking the guess with outward rounding instead (rounded_sweep_wrong_way, no
-// allowance) makes this pass but never verifies zeroconf_N1000_K6's Rmax, whose chains of zero-reward
-// moves copy a value up by the rounding allowance sweep after sweep. Run it with
-// --gtest_also_run_disabled_tests.
-TEST(HaddadMonmegeIteration, DISABLED_SoundRewardBoundsHoldWhereIteratesMoveBelowTheirRounding) {
+// sound mode returned [2e-19, 1e-6] for 6.3e6 until guesses were certified by outward-rounded sweeps
+// (certify_upper_guess), which never settle on this chain.
+TEST(HaddadMonmegeIteration, SoundRewardBoundsHoldWhereIteratesMoveBelowTheirRounding) {
   const std::uint32_t n = 100;
   Model m = haddad_monmege(n);
   BitSet ends(m.state_count());

@@ -40,6 +40,7 @@ void Solver::Workspace::iterate_intervals() {
   it.guess.resize(n);
   std::uint64_t sweeps = 0;
   bool upper_known = !query.has_reward();
+  int certifications_left = 4;      // failed ones, after which no more guesses are made
   std::uint64_t single_sweeps = 0;  // of one iterate: the lower bound's before an upper one is known, and the guesses'
   const auto t0 = query.options.measure_time ? Clock::now() : Clock::time_point{};
   bool stop = false;
@@ -55,8 +56,12 @@ void Solver::Workspace::iterate_intervals() {
     ++sweeps;
     ++single_sweeps;
     const bool lower_settled = sweep_any(sol.xl, eq.norm.b_lo);
-    if (lower_settled || sweeps % 64 == 0) {
+    if (certifications_left > 0 && (lower_settled || sweeps % 64 == 0)) {
       upper_known = guess_upper_bound(single_sweeps);
+      if (upper_known && !certify_upper_guess(single_sweeps)) {
+        upper_known = false;  // the allowance did not settle: a guess may be below the value here
+        --certifications_left;
+      }
       if (!upper_known)
         sol.xu.assign(n, kInfinity);
       else
@@ -139,6 +144,45 @@ bool Solver::Workspace::guess_upper_bound(std::uint64_t& single_sweeps) {
       sol.xu.swap(it.guess);
       return true;
     }
+  }
+  return false;
+}
+
+// Sound mode: the guess in sol.xu, accepted by guess_upper_bound's sweeps with an allowance for rounding,
+// made a bound that holds in exact arithmetic: swept with outward rounding (each new value rounded up by a
+// bound on its rounding, as rounded_sweep_wrong_way), a state taking its new value only where it rises,
+// until a sweep raises none. Such a sweep evaluated B at the final vector w, rounded up, and found
+// B(w) <= w: w is above the least fixpoint, the value. A state the allowance let through rises by its
+// rounding only, and the rise runs back along moves that collect nothing until it meets a state with slack
+// (zeroconf_N1000_K6: 6 sweeps for Rmin, 4 for Rmax; the first raises most states, by their rounding).
+// Where it never stops within kCertifyingSweeps, the SCC leaves too slowly for the allowance to be a bound —
+// Haddad–Monmege's chain, about 2^99 steps, where a reward of 1e-23 made [2e-19, 1e-6] of a value of 6.3e6
+// before this check — and false is returned (sol.xu is then the caller's to reset).
+bool Solver::Workspace::certify_upper_guess(std::uint64_t& single_sweeps) {
+  constexpr int kCertifyingSweeps = 32;
+  const Normalized& norm = eq.norm;
+  const bool max = query.maximize();
+  std::vector<double>& w = sol.xu;
+  for (int k = 0; k < kCertifyingSweeps; ++k) {
+    ++single_sweeps;
+    std::uint32_t rose = 0;
+    for (std::uint32_t i = 0; i < norm.n; ++i) {
+      double best = max ? -kInfinity : kInfinity;
+      for (std::uint32_t c = norm.state_start[i]; c < norm.state_start[i + 1]; ++c) {
+        double v = norm.b_hi[c];
+        for (std::uint32_t j = norm.choice_start[c]; j < norm.choice_start[c + 1]; ++j)
+          v += norm.p[j] * w[norm.target[j]];
+        const double terms = norm.choice_start[c + 1] - norm.choice_start[c];
+        if (std::isfinite(v)) v *= 1.0 + (2.0 * terms + 8.0) * kUnitRoundoff;
+        if (std::isnan(v)) v = kInfinity;  // no bound on this choice
+        best = max ? std::max(best, v) : std::min(best, v);
+      }
+      if (best <= w[i]) continue;
+      w[i] = best;
+      ++rose;
+    }
+    if (rose == 0) return true;
+    if (query.cancelled()) return false;
   }
   return false;
 }

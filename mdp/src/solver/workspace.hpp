@@ -490,6 +490,7 @@ struct Solver::Workspace {
   void iterate_intervals();
   void sweep_both_bounds(std::uint64_t& sweeps);
   bool guess_upper_bound(std::uint64_t& single_sweeps);
+  bool certify_upper_guess(std::uint64_t& single_sweeps);
   [[nodiscard]] bool gaps_within() const;
   template <bool Maximize>
   bool sweep(std::vector<double>& x, const std::vector<double>& b) const;
