@@ -1035,41 +1035,6 @@ TEST(Solver, SoundBoundsAfterPolicyIterationSettleWhereChoicesTie) {
   EXPECT_EQ(r.methods & kUsedIntervalIteration, 0u) << method_names(r.methods) << ", " << r.iterations << " iterations";
 }
 
-// Interval iteration for probabilities runs the lower iterate alone, then guesses and certifies an upper
-// bound, instead of sweeping an upper iterate from 1 beside it from the start: so fewer transition updates
-// than two per transition and iteration. Two states in one SCC: from 0, goal 1/4, fail 1/4, state 1 1/2; from
-// 1, goal 1/10, state 0 9/10; P(goal) from 0 is 0.3 / 0.55 = 6/11. Every iteration of both bounds counts 2
-// updates per transition of the SCC (2 of them).
-TEST(Solver, IntervalIterationForProbabilitiesGuessesItsUpperBound) {
-  ModelBuilder b;
-  b.add_state();
-  b.add_choice();
-  b.add_transition(1, 0.5);
-  b.add_transition(2, 0.25);
-  b.add_transition(3, 0.25);
-  b.add_state();
-  b.add_choice();
-  b.add_transition(0, 0.9);
-  b.add_transition(2, 0.1);
-  for (StateIndex s = 2; s < 4; ++s) {
-    b.add_state();
-    b.add_choice();
-    b.add_transition(s, 1.0);
-  }
-  const Model m = b.finish();
-  SolverOptions options;
-  options.method = Method::kIntervalIteration;
-  options.epsilon = 1e-9;
-  Solver solver;
-  const Result r = solver.reachability(m, nullptr, single(4, 2), Objective::kMaximize, options);
-  ASSERT_EQ(r.guarantee, Guarantee::kSoundBounds);
-  EXPECT_EQ(r.status, SolveStatus::kConverged);
-  EXPECT_LE(r.lower, 6.0 / 11.0);
-  EXPECT_GE(r.upper, 6.0 / 11.0);
-  EXPECT_LE(r.upper - r.lower, 1e-9 * r.lower);
-  EXPECT_LT(r.nonzero_sweeps, 2 * 2 * r.iterations) << r.iterations << " iterations";
-}
-
 // Interval iteration's upper bound for rewards, guessed above the lower iterate once that settles: on
 // zeroconf (N = 1000, K = 2, PRISM's example, tests/data/prism-models) the lower iterate still climbed at
 // states whose moves collect nothing, where a guess has no slack, and every guess failed for rounds (57

@@ -29,23 +29,17 @@ void Solver::Workspace::iterate_values() {
 }
 
 // Interval iteration (Haddad & Monmege 2018; Baier et al. CAV 2017): Gauss–Seidel from a lower and an
-// upper bound until they meet within epsilon. The lower iterate runs alone from 0 first, and an upper bound
-// is guessed above it and certified (optimistic value iteration, Hartmanns & Kaminski 2020; guess_upper_bound,
-// certify_upper_guess). Probabilities have 1 to fall back on: where no guess is certified when the lower
-// iterate first settles, or within kProbabilityGuessSweeps, both bounds sweep from [lower iterate, 1] as they
-// did from [0, 1] before guesses were made for them (zeroconf_N1000_K6's sound Pmin: 79 sweeps of both).
+// upper bound until they meet within epsilon. Probabilities start from [0, 1]; rewards from 0 and an
+// upper bound guessed and verified inductively (optimistic value iteration, Hartmanns & Kaminski 2020).
 void Solver::Workspace::iterate_intervals() {
-  constexpr std::uint64_t kProbabilityGuessSweeps = 256;
   Result& r = *query.result;
   r.methods |= kUsedIntervalIteration;
   const std::uint32_t n = eq.norm.n;
-  const bool reward = query.has_reward();
-  const double top = reward ? kInfinity : 1.0;  // an upper bound known without iterating
   sol.xl.assign(n, 0.0);
-  sol.xu.assign(n, top);
+  sol.xu.assign(n, query.has_reward() ? kInfinity : 1.0);
   it.guess.resize(n);
   std::uint64_t sweeps = 0;
-  bool upper_known = false;
+  bool upper_known = !query.has_reward();
   int certifications_left = 4;      // failed ones, after which no more guesses are made
   std::uint64_t single_sweeps = 0;  // of one iterate: the lower bound's before an upper one is known, and the guesses'
   const auto t0 = query.options.measure_time ? Clock::now() : Clock::time_point{};
@@ -62,21 +56,16 @@ void Solver::Workspace::iterate_intervals() {
     ++sweeps;
     ++single_sweeps;
     const bool lower_settled = sweep_any(sol.xl, eq.norm.b_lo);
-    const bool attempt = reward ? lower_settled || sweeps % 64 == 0 : lower_settled;
-    if (certifications_left > 0 && attempt) {
-      upper_known = guess_upper_bound(top, single_sweeps);
+    if (certifications_left > 0 && (lower_settled || sweeps % 64 == 0)) {
+      upper_known = guess_upper_bound(single_sweeps);
       if (upper_known && !certify_upper_guess(single_sweeps)) {
         upper_known = false;  // the allowance did not settle: a guess may be below the value here
         --certifications_left;
       }
-      if (!upper_known) {
-        sol.xu.assign(n, top);
-        upper_known = !reward;  // probabilities: one attempt, then both bounds from [lower, 1]
-      } else {
+      if (!upper_known)
+        sol.xu.assign(n, kInfinity);
+      else
         stop = gaps_within();
-      }
-    } else if (!reward && sweeps >= kProbabilityGuessSweeps) {
-      upper_known = true;  // the lower iterate settles slowly: sweep the upper one from 1 beside it
     }
     if (!stop && sweeps >= query.options.max_iterations) {
       r.status = SolveStatus::kIterationCap;
@@ -116,16 +105,15 @@ void Solver::Workspace::sweep_both_bounds(std::uint64_t& sweeps) {
   r.nonzero_sweeps += 2 * (sweeps - first) * eq.norm.nonzeros();
 }
 
-// Guesses an upper bound a little above the lower iterate (at most `top`), from tight to loose, and keeps the
-// first that a Gauss–Seidel sweep does not raise by more than rounding: into sol.xu, returning true (to be
-// certified: certify_upper_guess).
+// Guesses an upper bound a little above the lower iterate, from tight to loose, and keeps the first that a
+// Gauss–Seidel sweep does not raise (then it is above the unique fixpoint): into sol.xu, returning true.
 // A guess one sweep raises is swept on while each sweep raises fewer states than the one before (at most
 // kSettlingSweeps, and twice that over all the guesses of a call, which interval iteration repeats after
 // every sweep of the lower iterate until one holds): where the lower iterate still climbs at a state whose
 // moves collect nothing (so the guess has no slack there), its neighbours' guesses come down first.
 // zeroconf_N1000_K6's Rmin in sound mode failed 13 rounds of five guesses (65 sweeps) while the lower
 // iterate crept to machine precision.
-bool Solver::Workspace::guess_upper_bound(double top, std::uint64_t& single_sweeps) {
+bool Solver::Workspace::guess_upper_bound(std::uint64_t& single_sweeps) {
   constexpr int kSettlingSweeps = 8;
   int settling_left = 2 * kSettlingSweeps;  // over all the guesses: at most this many sweeps more than one each
   const std::uint32_t n = eq.norm.n;
@@ -137,9 +125,8 @@ bool Solver::Workspace::guess_upper_bound(double top, std::uint64_t& single_swee
     return count;
   };
   for (double delta = std::max(query.options.epsilon, 1e-14); delta <= 1e-2; delta *= 10.0) {
-    // u = l + delta (l + 1), at most `top`: one sweep from u raises no state when l is exact (for non-negative
-    // rewards; probabilities are at most 1).
-    for (std::uint32_t i = 0; i < n; ++i) sol.xu[i] = std::min(top, sol.xl[i] + delta * (std::abs(sol.xl[i]) + 1.0));
+    // u = l + delta (l + 1): for non-negative rewards one sweep from u raises no state when l is exact.
+    for (std::uint32_t i = 0; i < n; ++i) sol.xu[i] = sol.xl[i] + delta * (std::abs(sol.xl[i]) + 1.0);
     std::copy(sol.xu.begin(), sol.xu.end(), it.guess.begin());
     sweep_any(it.guess, eq.norm.b_hi);
     ++single_sweeps;

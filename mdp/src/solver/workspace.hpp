@@ -489,7 +489,7 @@ struct Solver::Workspace {
   void iterate_values();
   void iterate_intervals();
   void sweep_both_bounds(std::uint64_t& sweeps);
-  bool guess_upper_bound(double top, std::uint64_t& single_sweeps);
+  bool guess_upper_bound(std::uint64_t& single_sweeps);
   bool certify_upper_guess(std::uint64_t& single_sweeps);
   [[nodiscard]] bool gaps_within() const;
   template <bool Maximize>
