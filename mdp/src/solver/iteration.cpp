@@ -160,27 +160,11 @@ bool Solver::Workspace::guess_upper_bound(std::uint64_t& single_sweeps) {
 // before this check — and false is returned (sol.xu is then the caller's to reset).
 bool Solver::Workspace::certify_upper_guess(std::uint64_t& single_sweeps) {
   constexpr int kCertifyingSweeps = 32;
-  const Normalized& norm = eq.norm;
-  const bool max = query.maximize();
-  std::vector<double>& w = sol.xu;
   for (int k = 0; k < kCertifyingSweeps; ++k) {
     ++single_sweeps;
-    std::uint32_t rose = 0;
-    for (std::uint32_t i = 0; i < norm.n; ++i) {
-      double best = max ? -kInfinity : kInfinity;
-      for (std::uint32_t c = norm.state_start[i]; c < norm.state_start[i + 1]; ++c) {
-        double v = norm.b_hi[c];
-        for (std::uint32_t j = norm.choice_start[c]; j < norm.choice_start[c + 1]; ++j)
-          v += norm.p[j] * w[norm.target[j]];
-        const double terms = norm.choice_start[c + 1] - norm.choice_start[c];
-        if (std::isfinite(v)) v *= 1.0 + (2.0 * terms + 8.0) * kUnitRoundoff;
-        if (std::isnan(v)) v = kInfinity;  // no bound on this choice
-        best = max ? std::max(best, v) : std::min(best, v);
-      }
-      if (best <= w[i]) continue;
-      w[i] = best;
-      ++rose;
-    }
+    const std::uint32_t rose = query.maximize()
+                                   ? rounded_sweep_wrong_way<true, true, true>(eq.norm, eq.norm.b_hi, sol.xu)
+                                   : rounded_sweep_wrong_way<true, false, true>(eq.norm, eq.norm.b_hi, sol.xu);
     if (rose == 0) return true;
     if (query.cancelled()) return false;
   }

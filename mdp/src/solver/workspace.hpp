@@ -163,8 +163,11 @@ struct Normalized {
 // new value; returns how many moved the wrong way (up for Upper, down otherwise). None: then, in exact
 // arithmetic, the result x' is a pre-fixpoint B(x') <= x' (Upper: the sweep only lowered values, so each
 // x'_i is at least B_i of the vector it was computed from, which is above x') or a post-fixpoint
-// B(x') >= x' — whatever x the sweep started from.
-template <bool Upper, bool Maximize>
+// B(x') >= x' — whatever x the sweep started from. With OnlyWrongWay, a state takes its new value only where
+// it moves the wrong way (certify_upper_guess): a sweep that moves none has then evaluated B at x, rounded
+// outward. A choice whose sum is not a number bounds nothing: infinity for an upper bound, -infinity for a
+// lower one.
+template <bool Upper, bool Maximize, bool OnlyWrongWay = false>
 std::uint32_t rounded_sweep_wrong_way(const Normalized& norm, const std::vector<double>& b, std::vector<double>& x) {
   std::uint32_t wrong_way = 0;
   for (std::uint32_t i = 0; i < norm.n; ++i) {
@@ -176,11 +179,13 @@ std::uint32_t rounded_sweep_wrong_way(const Normalized& norm, const std::vector<
       const double terms = norm.choice_start[c + 1] - norm.choice_start[c];
       const double rounding = (2.0 * terms + 8.0) * kUnitRoundoff;
       if (std::isfinite(v)) v *= Upper ? 1.0 + rounding : 1.0 - rounding;
+      if (std::isnan(v)) v = Upper ? kInfinity : -kInfinity;
       best = Maximize ? std::max(best, v) : std::min(best, v);
     }
     if (norm.state_start[i] == norm.state_start[i + 1]) continue;
-    if (Upper ? best > x[i] : best < x[i]) ++wrong_way;
-    x[i] = best;
+    const bool wrong = Upper ? best > x[i] : best < x[i];
+    if (wrong) ++wrong_way;
+    if (!OnlyWrongWay || wrong) x[i] = best;
   }
   return wrong_way;
 }
