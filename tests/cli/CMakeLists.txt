@@ -307,6 +307,11 @@ add_test(NAME cli_hostile_deep_props COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
 add_test(NAME cli_check_timeout COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
          "-DARGS=check;--tra;${CMAKE_CURRENT_SOURCE_DIR}/data/slow.tra;--lab;${CMAKE_CURRENT_SOURCE_DIR}/data/slow.lab;-p;P=? [F \"goal\"];--method;ii;--max-iterations;100000000000;--timeout;0.3;--json"
          -DEXIT=3 "-DSTDOUT_REGEX=\"guarantee\": \"sound-bounds\".*\"status\": \"cancelled\"" -P ${EXPECT})
+# A PRISM-language step bound of 2^31 - 1 steps (R=? [ C<=k ], whose values never settle) stops at --timeout
+# too: status cancelled, an estimate, the steps taken as iterations, exit 3.
+add_test(NAME cli_check_timeout_step_bound COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
+         "-DARGS=check;${CMAKE_CURRENT_SOURCE_DIR}/data/flip.pm;-p;R=? [ C<=2147483647 ];--timeout;0.3;--json"
+         -DEXIT=3 "-DSTDOUT_REGEX=\"guarantee\": \"estimate\".*\"status\": \"cancelled\".*\"method\": \"bounded-steps\"" -P ${EXPECT})
 # carepath convert: the York model to DRN and back to PRISM's files; both read back to PRISM's value.
 add_test(NAME cli_convert_to_drn COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
          "-DARGS=convert;--tra;${YORK_EXPLICIT}.tra;--lab;${YORK_EXPLICIT}.lab;--to;drn;-o;${CMAKE_CURRENT_BINARY_DIR}/converted/york.drn"
