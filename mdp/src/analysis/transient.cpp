@@ -184,20 +184,21 @@ TransientResult ctmc_cumulative(const Model& model, std::span<const double> rate
       x.swap(y);
       ++out.iterations;
     }
-    if (steady || cancelled) {  // the rest of the sum weighs this vector: add up its factors without stepping
-      double rest = 0.0;
-      for (std::uint64_t j = i + 1; j <= w.right; ++j) {
-        if (j >= w.left) cumulative += w.weights[j - w.left];
-        rest += std::max(0.0, 1.0 - cumulative) / u.q;
-      }
-      if (cancelled) {
-        left_out = rest;
-        out.status = SolveStatus::kCancelled;
-        break;
-      }
-      for (std::size_t s = 0; s < n; ++s) out.values[s] += rest * x[s];
-      break;
+    if (!steady && !cancelled) continue;
+    // The factors of the rest of the sum: settled, they weigh this vector (added without stepping);
+    // cancelled, they are what the sum left out.
+    double rest = 0.0;
+    for (std::uint64_t j = i + 1; j <= w.right; ++j) {
+      if (j >= w.left) cumulative += w.weights[j - w.left];
+      rest += std::max(0.0, 1.0 - cumulative) / u.q;
     }
+    if (cancelled) {
+      left_out = rest;
+      out.status = SolveStatus::kCancelled;
+    } else {
+      for (std::size_t s = 0; s < n; ++s) out.values[s] += rest * x[s];
+    }
+    break;
   }
   // Beyond the window, P(N_t > i) sums to at most the truncated mass times the mean's tail: bound it by
   // t * truncated * max rate.
