@@ -7,6 +7,8 @@
 #include <carepath/mdp/model.hpp>
 #include <carepath/mdp/solver.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
@@ -121,6 +123,24 @@ inline std::string solver_invariant_violation(const FuzzedMdp& f) {
       if (r.guarantee == Guarantee::kDirect && (v < bounds.lower_values[s] - 1e-9 || v > bounds.upper_values[s] + 1e-9))
         return describe("direct value", static_cast<int>(method), s, v, bounds.lower_values[s], bounds.upper_values[s]);
     }
+  }
+  // Total reward to the target (rewards 0, 0.5, 1, 1.5 by choice, so that zero-reward end components occur):
+  // interval iteration's bounds, its upper guess certified, contain policy iteration's exact answer (up to
+  // its rounding), and are infinite where it is.
+  std::vector<double> per_choice(m.choice_count());
+  for (std::size_t c = 0; c < per_choice.size(); ++c) per_choice[c] = 0.5 * static_cast<double>(c % 4);
+  const RewardStructure reward{"fuzz", per_choice};
+  SolverOptions exact;
+  exact.method = Method::kExact;
+  const Result reward_exact = solver.total_reward(m, reward, target, objective, exact);
+  const Result reward_bounds = solver.total_reward(m, reward, target, objective, sound);
+  for (std::uint32_t s = 0; s < n; ++s) {
+    const double v = reward_exact.values[s];
+    const double lo = reward_bounds.lower_values[s], hi = reward_bounds.upper_values[s];
+    if (!(lo <= hi)) return describe("reward bounds", -1, s, lo, lo, hi);
+    const double slack = 1e-9 * std::max(1.0, std::abs(v));
+    if (std::isinf(v) ? hi != v : (lo > v + slack || hi < v - slack))
+      return describe("exact reward", static_cast<int>(Method::kExact), s, v, lo, hi);
   }
   return {};
 }
