@@ -106,7 +106,8 @@ void Solver::Workspace::sweep_both_bounds(std::uint64_t& sweeps) {
 }
 
 // Guesses an upper bound a little above the lower iterate, from tight to loose, and keeps the first that a
-// Gauss–Seidel sweep does not raise (then it is above the unique fixpoint): into sol.xu, returning true.
+// Gauss–Seidel sweep raises at no state by more than 4 ulps: into sol.xu, returning true. That allowance
+// makes it a candidate only; certify_upper_guess makes it a bound.
 // A guess one sweep raises is swept on while each sweep raises fewer states than the one before (at most
 // kSettlingSweeps, and twice that over all the guesses of a call, which interval iteration repeats after
 // every sweep of the lower iterate until one holds): where the lower iterate still climbs at a state whose
