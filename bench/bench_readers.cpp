@@ -91,12 +91,13 @@ const GeneratedFiles& generated_files() {
   return files;
 }
 
-void read_tra_file(benchmark::State& state, const fs::path& path, std::uintmax_t bytes) {
+void read_tra_file(benchmark::State& state, const fs::path& path, std::uintmax_t bytes,
+                   mdp::ExplicitReadOptions options = {}) {
   mdp::PrismExplicitFiles files;
   files.tra = path;
   std::size_t transitions = 0;
   for (auto _ : state) {
-    const mdp::Model m = mdp::read_prism_explicit(files);
+    const mdp::Model m = mdp::read_prism_explicit(files, options);
     transitions = m.transition_count();
     benchmark::DoNotOptimize(transitions);
   }
@@ -113,12 +114,16 @@ void BM_ReadTraPlain(benchmark::State& state) {
 BENCHMARK(BM_ReadTraPlain)->Unit(benchmark::kMillisecond);
 
 // The same text gzip-compressed: bytes per second of the uncompressed text, beside zlib's own
-// decompression of it (BM_GunzipOnly), which bounds it.
+// decompression of it (BM_GunzipOnly), which bounds it on one thread. Argument 1: inflated on a second
+// thread while this one parses (ExplicitReadOptions::inflate_ahead, the default); 0: one thread.
 void BM_ReadTraGzip(benchmark::State& state) {
   const GeneratedFiles& f = generated_files();
-  read_tra_file(state, f.compressed, f.plain_bytes);
+  mdp::ExplicitReadOptions options;
+  options.inflate_ahead = state.range(0) != 0;
+  read_tra_file(state, f.compressed, f.plain_bytes, options);
+  state.counters["compressed_MB"] = static_cast<double>(f.compressed_bytes) / 1e6;
 }
-BENCHMARK(BM_ReadTraGzip)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ReadTraGzip)->ArgName("inflate_ahead")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_GunzipOnly(benchmark::State& state) {
   const GeneratedFiles& f = generated_files();

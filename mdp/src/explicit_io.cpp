@@ -17,8 +17,8 @@
 namespace carepath::mdp {
 namespace {
 
-Model read_tra(const std::filesystem::path& path) {
-  LineReader in(path);
+Model read_tra(const std::filesystem::path& path, bool inflate_ahead) {
+  LineReader in(path, inflate_ahead);
   std::string_view line = header_line(in, nullptr);
   Fields head(line);
   const std::uint64_t states = field_uint(in, head, "the number of states");
@@ -103,8 +103,8 @@ Model read_tra(const std::filesystem::path& path) {
   return m;
 }
 
-void read_lab(const std::filesystem::path& path, Model& m, StateIndex& initial) {
-  LineReader in(path);
+void read_lab(const std::filesystem::path& path, Model& m, StateIndex& initial, bool inflate_ahead) {
+  LineReader in(path, inflate_ahead);
   std::string_view line = header_line(in, nullptr);
   std::vector<std::string> names;
   Fields head(line);
@@ -160,8 +160,8 @@ void read_lab(const std::filesystem::path& path, Model& m, StateIndex& initial) 
 }
 
 void read_srew(const std::filesystem::path& path, const Model& m, std::map<std::string, std::vector<double>>& rewards,
-               std::vector<std::string>& order) {
-  LineReader in(path);
+               std::vector<std::string>& order, bool inflate_ahead) {
+  LineReader in(path, inflate_ahead);
   std::string name;
   Fields head(header_line(in, &name));
   const std::uint64_t states = field_uint(in, head, "the number of states");
@@ -191,8 +191,8 @@ void read_srew(const std::filesystem::path& path, const Model& m, std::map<std::
 }
 
 void read_trew(const std::filesystem::path& path, const Model& m, std::map<std::string, std::vector<double>>& rewards,
-               std::vector<std::string>& order) {
-  LineReader in(path);
+               std::vector<std::string>& order, bool inflate_ahead) {
+  LineReader in(path, inflate_ahead);
   std::string name;
   std::string_view line = header_line(in, &name);
   Fields head(line);
@@ -353,8 +353,8 @@ bool read_sta_line_fast(std::string_view line, std::uint64_t expected, std::vect
   return true;
 }
 
-void read_sta(const std::filesystem::path& path, Model& m) {
-  LineReader in(path);
+void read_sta(const std::filesystem::path& path, Model& m, bool inflate_ahead) {
+  LineReader in(path, inflate_ahead);
   const std::string_view head = header_line(in, nullptr);
   StateValuations v;
   std::vector<std::string_view> parts;
@@ -400,22 +400,23 @@ void read_sta(const std::filesystem::path& path, Model& m) {
 
 }  // namespace
 
-Model read_prism_explicit(const PrismExplicitFiles& files) {
-  Model m = read_tra(files.tra);
+Model read_prism_explicit(const PrismExplicitFiles& files, const ExplicitReadOptions& options) {
+  const bool ahead = options.inflate_ahead;
+  Model m = read_tra(files.tra, ahead);
   StateIndex initial = 0;
   if (!files.lab.empty()) {
-    read_lab(files.lab, m, initial);
+    read_lab(files.lab, m, initial, ahead);
   } else {
     BitSet init(m.state_count());
     init.set(0);
     m.set_label("init", std::move(init));
   }
   m.set_initial_state(initial);
-  if (!files.sta.empty()) read_sta(files.sta, m);
+  if (!files.sta.empty()) read_sta(files.sta, m, ahead);
   std::map<std::string, std::vector<double>> rewards;
   std::vector<std::string> order;
-  for (const auto& p : files.srew) read_srew(p, m, rewards, order);
-  for (const auto& p : files.trew) read_trew(p, m, rewards, order);
+  for (const auto& p : files.srew) read_srew(p, m, rewards, order, ahead);
+  for (const auto& p : files.trew) read_trew(p, m, rewards, order, ahead);
   // The unnamed structure, if any, comes first (R=? with no name means the first structure).
   std::stable_sort(order.begin(), order.end(),
                    [](const std::string& a, const std::string& b) { return a.empty() && !b.empty(); });

@@ -4,6 +4,8 @@
 
 #include <carepath/mdp/model.hpp>
 
+#include "inflate_ahead.hpp"
+
 #include <zlib.h>
 
 #include <algorithm>
@@ -14,6 +16,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <system_error>
@@ -31,15 +34,28 @@ inline constexpr std::size_t kMaxLineBytes = std::size_t{1} << 24;
 /// naming the line and column, with the byte written escaped, since it would change what the line says.
 class LineReader {
  public:
-  explicit LineReader(const std::filesystem::path& path) : name_(path.string()) {
+  /// With `inflate_ahead`, a gzip file of kInflateAheadBytes or more is inflated on a second thread
+  /// (InflateAhead) while this one parses; the lines, and any error, are the same.
+  explicit LineReader(const std::filesystem::path& path, bool inflate_ahead = false) : name_(path.string()) {
     std::error_code ec;
     if (std::filesystem::is_directory(path, ec)) throw ModelError(name_ + ": is a folder, not a file");
     file_ = gzopen(name_.c_str(), "rb");
     if (file_ == nullptr) throw ModelError(name_ + ": cannot open the file for reading");
     gzbuffer(file_, 1u << 16);
     buffer_.resize(kFirstBlock);  // small files stay small; a large one grows the buffer to 2 kBlock
+    if (inflate_ahead) {
+      const auto size = std::filesystem::file_size(path, ec);
+      // gzdirect reads the file's first bytes to tell gzip from plain text (which needs no second thread).
+      if (!ec && size >= kInflateAheadBytes && gzdirect(file_) == 0) {
+        try {
+          ahead_ = std::make_unique<InflateAhead>(file_);
+        } catch (const std::system_error&) {  // no thread to be had: read on this one
+        }
+      }
+    }
   }
   ~LineReader() {
+    ahead_.reset();  // the worker stops before its file closes
     if (file_ != nullptr) gzclose(file_);
   }
   LineReader(const LineReader&) = delete;
@@ -87,8 +103,9 @@ class LineReader {
   [[nodiscard]] std::size_t line_number() const { return line_number_; }
 
  private:
-  static constexpr unsigned kBlock = 1u << 18;       // the most read at once
-  static constexpr unsigned kFirstBlock = 1u << 14;  // the buffer's first size
+  static constexpr unsigned kBlock = 1u << 18;                    // the most read at once
+  static constexpr std::uintmax_t kInflateAheadBytes = 1u << 20;  // gzip files from this size, when asked
+  static constexpr unsigned kFirstBlock = 1u << 14;               // the buffer's first size
 
   // The line [begin_, stop), the next one starting at `after`; checks its bytes.
   std::string_view take(std::size_t stop, std::size_t after) {
@@ -137,18 +154,15 @@ class LineReader {
     // 2 kBlock) or when the pending line leaves less than kFirstBlock free (a long line, up to kMaxLineBytes).
     if ((grow_ && buffer_.size() < 2 * std::size_t{kBlock}) || buffer_.size() - end_ < kFirstBlock)
       buffer_.resize(2 * buffer_.size());
-    const std::size_t room = std::min<std::size_t>(buffer_.size() - end_, kBlock);
-    const int got = gzread(file_, buffer_.data() + end_, static_cast<unsigned>(room));
-    grow_ = got > 0 && static_cast<std::size_t>(got) == room;
-    if (got < 0) {
-      int code = 0;
-      const char* message = gzerror(file_, &code);
-      fail(std::string("read error: ") + message);
-    }
+    const auto room = static_cast<unsigned>(std::min<std::size_t>(buffer_.size() - end_, kBlock));
+    const BlockRead read = ahead_ != nullptr ? ahead_->read(buffer_.data() + end_, room)
+                                             : read_gz_block(file_, buffer_.data() + end_, room);
+    const int got = read.got;
+    grow_ = got > 0 && static_cast<unsigned>(got) == room;
+    if (got < 0) fail("read error: " + read.message);
     if (got == 0) {
-      int code = 0;
-      const char* message = gzerror(file_, &code);
-      if (code != Z_OK && code != Z_STREAM_END && code != Z_BUF_ERROR) fail(std::string("read error: ") + message);
+      if (read.code != Z_OK && read.code != Z_STREAM_END && read.code != Z_BUF_ERROR)
+        fail("read error: " + read.message);
       eof_ = true;
     }
     end_ += static_cast<std::size_t>(got);
@@ -172,6 +186,7 @@ class LineReader {
 
   std::string name_;
   gzFile file_ = nullptr;
+  std::unique_ptr<InflateAhead> ahead_;  // the reads of file_, when a second thread inflates it
   std::vector<char> buffer_;
   std::size_t begin_ = 0, end_ = 0;  // the unread bytes of buffer_
   std::size_t shifted_ = 0;          // how far the last fill() moved the unread bytes down

@@ -345,12 +345,12 @@ int run_check(const CheckOptions& o) {
         files.srew.clear();
         files.trew.clear();
       }
-      model = mdp::read_prism_explicit(files);
+      model = mdp::read_prism_explicit(files, read_options(o.threads));
     } else {
       if (o.tra.empty())
         throw std::invalid_argument(
             "give the model: MODEL.prism [PROPS], --tra FILE [--lab FILE], --drn FILE or --explicit DIR");
-      model = mdp::read_prism_explicit(explicit_files(o));
+      model = mdp::read_prism_explicit(explicit_files(o), read_options(o.threads));
     }
   } catch (const std::exception&) {
     // A reader's error on a PRISM-language file says little ("expected the number of states, found '//'"): say
@@ -458,7 +458,9 @@ Command register_check(CLI::App& app) {
                   "PRISM-language models: the most reachable states to explore before stopping with an error")
       ->check(whole_number())
       ->check(positive_number());
-  sub->add_option("--threads", o->threads, "PRISM-language models: threads building the model (0: one per core)")
+  sub->add_option("--threads", o->threads,
+                  "Threads building a PRISM-language model, or reading a large .gz explicit file "
+                  "(inflating on a second thread; 0: one per core, 1: no second thread)")
       ->check(whole_number());
   sub->add_option("--method", o->method, "auto | exact (LU, policy iteration) | vi (Gauss-Seidel) | ii (interval)")
       ->check(CLI::IsMember({"auto", "exact", "vi", "gs", "ii"}));

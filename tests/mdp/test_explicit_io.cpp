@@ -550,3 +550,95 @@ TEST(Property, AddConstantsReadsAListAndRefusesANameTwice) {
   EXPECT_THROW(add_constants("a=1,a=2", c), std::invalid_argument);
   EXPECT_THROW(add_constants("x=1,", c), std::invalid_argument);  // an empty entry
 }
+
+namespace {
+
+// A DTMC .tra of `states` states, two transitions each with ten random digits, which compresses to more than
+// the 1 MiB from which a second thread inflates a .gz file (ExplicitReadOptions::inflate_ahead).
+std::string large_tra(std::uint32_t states) {
+  std::string text = "# Transitions (DTMC)\n" + std::to_string(states) + " " + std::to_string(2 * states) + "\n";
+  std::uint64_t lcg = 12345;
+  for (std::uint32_t s = 0; s < states; ++s) {
+    lcg = lcg * 6364136223846793005ull + 1442695040888963407ull;
+    const std::uint64_t digits = 1 + (lcg >> 20) % 9999999998ull;  // p in (0, 1), ten decimals, and 1 - p too
+    char p[16], q[16];
+    std::snprintf(p, sizeof p, "0.%010llu", static_cast<unsigned long long>(digits));
+    std::snprintf(q, sizeof q, "0.%010llu", static_cast<unsigned long long>(10000000000ull - digits));
+    const std::uint32_t t = static_cast<std::uint32_t>((lcg >> 33) % states);
+    text += std::to_string(s) + " " + std::to_string(t) + " " + p + "\n";
+    text += std::to_string(s) + " " + std::to_string((s + 1) % states) + " " + q + "\n";
+  }
+  return text;
+}
+
+Model read_tra_only(const fs::path& tra, bool inflate_ahead) {
+  PrismExplicitFiles files;
+  files.tra = tra;
+  return read_prism_explicit(files, ExplicitReadOptions{inflate_ahead});
+}
+
+std::string read_error(const fs::path& tra, bool inflate_ahead) {
+  try {
+    (void)read_tra_only(tra, inflate_ahead);
+  } catch (const ModelError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+}  // namespace
+
+TEST(PrismExplicit, InflatingAheadReadsTheSameModelAsOneThread) {
+  TempDir dir;
+  const fs::path tra = dir.write_gz("large.tra.gz", large_tra(60000));
+  ASSERT_GE(fs::file_size(tra), std::uintmax_t{1} << 20) << "too small to be inflated on a second thread";
+  const Model ahead = read_tra_only(tra, true);
+  const Model alone = read_tra_only(tra, false);
+  ASSERT_EQ(ahead.state_count(), 60000u);
+  ASSERT_EQ(ahead.transition_count(), 120000u);
+  EXPECT_TRUE(
+      std::equal(ahead.columns().begin(), ahead.columns().end(), alone.columns().begin(), alone.columns().end()));
+  EXPECT_TRUE(std::equal(ahead.values().begin(), ahead.values().end(), alone.values().begin(), alone.values().end()));
+  EXPECT_TRUE(std::equal(ahead.row_start().begin(), ahead.row_start().end(), alone.row_start().begin(),
+                         alone.row_start().end()));
+  EXPECT_EQ(ahead.values()[0] + ahead.values()[1], 1.0);  // p and 1 - p, as written
+}
+
+TEST(PrismExplicit, InflatingAheadReportsWhatOneThreadReports) {
+  TempDir dir;
+  const std::string text = large_tra(60000);
+  // An error on the third line: the reader stops while the second thread is still inflating.
+  std::string early = text;
+  early.insert(early.find('\n', early.find('\n') + 1) + 1, "0 x 1\n");
+  const fs::path bad_line = dir.write_gz("early.tra.gz", early);
+  EXPECT_EQ(read_error(bad_line, true), read_error(bad_line, false));
+  EXPECT_NE(read_error(bad_line, true).find("early.tra.gz:3: "), std::string::npos) << read_error(bad_line, true);
+  // Cut off half-way: zlib's "unexpected end of file" ends the text at the same byte on either path.
+  const fs::path whole = dir.write_gz("whole.tra.gz", text);
+  std::string bytes = carepath::test::read_text(whole);  // (read back to check the test's own file)
+  ASSERT_EQ(bytes, text);
+  std::ifstream in(whole, std::ios::binary);
+  std::string compressed((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const fs::path cut = dir.write("cut.tra.gz", compressed.substr(0, compressed.size() / 2));
+  EXPECT_EQ(read_error(cut, true), read_error(cut, false));
+  EXPECT_NE(read_error(cut, true).find("cut.tra.gz:"), std::string::npos) << read_error(cut, true);
+  // Corrupted in the middle: an error naming the file on either path (a parse error where the garbled text
+  // fails first, else zlib's; the line it is reported at is where the last whole block of inflated text
+  // ended, which the two paths need not share).
+  std::string corrupt = compressed;
+  for (std::size_t i = corrupt.size() / 2; i < corrupt.size() / 2 + 64; ++i)
+    corrupt[i] = static_cast<char>(corrupt[i] ^ 0x5a);
+  const fs::path broken = dir.write("broken.tra.gz", corrupt);
+  for (const bool ahead : {true, false}) EXPECT_NE(read_error(broken, ahead).find("broken.tra.gz:"), std::string::npos);
+  // A wrong checksum in the gzip trailer: zlib's error at the end, on either path (at a line near the end:
+  // zlib drops the text of the read that finds the error, whose size differs).
+  std::string wrong_sum = compressed;
+  wrong_sum[wrong_sum.size() - 8] = static_cast<char>(wrong_sum[wrong_sum.size() - 8] ^ 1);
+  const fs::path checked = dir.write("checked.tra.gz", wrong_sum);
+  for (const bool ahead : {true, false}) {
+    const std::string e = read_error(checked, ahead);
+    EXPECT_NE(e.find("checked.tra.gz:"), std::string::npos) << e;
+    EXPECT_NE(e.find("read error: "), std::string::npos) << e;
+    EXPECT_NE(e.find("incorrect data check"), std::string::npos) << e;
+  }
+}

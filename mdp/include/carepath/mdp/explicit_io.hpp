@@ -26,9 +26,16 @@ struct PrismExplicitFiles {
   std::filesystem::path sta{};
 };
 
+/// How the explicit readers may use a second thread; the model read, and any error, are the same either way.
+struct ExplicitReadOptions {
+  /// A gzip file of 1 MiB or more is inflated on a second thread, a few blocks ahead of the parsing
+  /// (docs/benchmarks.md: wlan5_TTM10_k2's 11.7 MB .tra.gz). False: everything on the calling thread.
+  bool inflate_ahead = true;
+};
+
 /// Reads PRISM explicit files. A reward file without a name header belongs to the unnamed structure;
 /// files naming the same structure are summed into one. Throws ModelError("file:line: ...").
-[[nodiscard]] Model read_prism_explicit(const PrismExplicitFiles& files);
+[[nodiscard]] Model read_prism_explicit(const PrismExplicitFiles& files, const ExplicitReadOptions& options = {});
 
 /// The files of one `prism -exportmodel DIR/NAME.all` folder: the one NAME.tra[.gz] in `dir`, its .lab and .sta, and
 /// every .srew/.trew beside it (in name order). Throws ModelError naming the folder when there is no .tra.
