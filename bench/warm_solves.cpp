@@ -14,12 +14,13 @@ using namespace carepath::mdp;
 
 int main(int argc, char** argv) {
   if (argc < 5) {
-    std::fprintf(stderr,
-                 "usage: carepath-warm-solves EXPORT_DIR PROPS LABEL min|max [--avoid LABEL] [--reward] [--sound] "
-                 "[--repeat N]\n"
-                 "  P{min,max} of [!AVOID U] LABEL, or with --reward R{min,max} of F LABEL (the model's first reward\n"
-                 "  structure); e.g. ../shared/reference/benchmarks/zeroconf_N1000_K6 .../zeroconf_N1000_K6.props "
-                 "bm_used min\n");
+    std::fprintf(
+        stderr,
+        "usage: carepath-warm-solves EXPORT_DIR PROPS LABEL min|max [--avoid LABEL] [--reward] [--exact] [--sound] "
+        "[--repeat N]\n"
+        "  P{min,max} of [!AVOID U] LABEL, or with --reward R{min,max} of F LABEL (the model's first reward\n"
+        "  structure); e.g. ../shared/reference/benchmarks/zeroconf_N1000_K6 .../zeroconf_N1000_K6.props "
+        "bm_used min\n");
     return 2;
   }
   try {
@@ -38,6 +39,8 @@ int main(int argc, char** argv) {
         if (avoid == nullptr) throw std::runtime_error(std::string("--avoid: no label \"") + argv[i] + "\"");
       } else if (arg == "--reward") {
         reward = true;
+      } else if (arg == "--exact") {
+        options.method = carepath::mdp::Method::kExact;
       } else if (arg == "--sound") {
         options.sound = true;
       } else if (arg == "--repeat" && i + 1 < argc) {
