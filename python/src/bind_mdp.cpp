@@ -13,6 +13,7 @@
 
 #include <filesystem>
 #include <optional>
+#include <thread>
 
 namespace carepath::python {
 
@@ -413,19 +414,24 @@ void bind_mdp(py::module_& m) {
   m.def(
       "read_prism_explicit",
       [](const std::filesystem::path& tra, const py::handle& lab, const py::handle& srew, const py::handle& trew,
-         const py::handle& sta) {
+         const py::handle& sta, unsigned threads) {
         mdp::PrismExplicitFiles files;
         files.tra = tra;
         if (!lab.is_none()) files.lab = lab.cast<std::filesystem::path>();
         files.srew = paths_arg(srew);
         files.trew = paths_arg(trew);
         if (!sta.is_none()) files.sta = sta.cast<std::filesystem::path>();
+        mdp::ExplicitReadOptions options;
+        options.inflate_ahead = threads == 0 ? std::thread::hardware_concurrency() > 1 : threads > 1;
         py::gil_scoped_release release;
-        return wrap(mdp::read_prism_explicit(files));
+        return wrap(mdp::read_prism_explicit(files, options));
       },
       "tra"_a, "lab"_a = py::none(), "srew"_a = py::none(), "trew"_a = py::none(), "sta"_a = py::none(),
+      "threads"_a = 0,
       "Reads PRISM's -exportmodel files (.tra, .lab, .srew, .trew, .sta; each may be .gz). ModelError is\n"
-      "'file:line: what is wrong'.");
+      "'file:line: what is wrong'. threads: 1 reads on the calling thread alone; otherwise (0: one per core,\n"
+      "on a machine of more than one) a .gz file of 1 MiB or more is inflated on a second thread. The model\n"
+      "is the same either way.");
   m.def(
       "read_drn",
       [](const std::filesystem::path& path) {

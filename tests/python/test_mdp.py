@@ -291,6 +291,34 @@ def test_reader_errors_carry_the_cli_message(cli, tmp_path):
     assert run.returncode == 1 and run.stderr == f"carepath: error: {raised.value}\n"
 
 
+def test_a_large_gz_file_reads_the_same_on_one_thread_and_two(tmp_path):
+    import gzip
+    import random
+
+    rng = random.Random(7)
+    states = 60000
+    lines = [f"{states} {2 * states}"]
+    for s in range(states):
+        digits = rng.randrange(1, 10**10 - 1)
+        lines.append(f"{s} {rng.randrange(states)} 0.{digits:010d}")
+        lines.append(f"{s} {(s + 1) % states} 0.{10**10 - digits:010d}")
+    tra = tmp_path / "large.tra.gz"
+    tra.write_bytes(gzip.compress(("\n".join(lines) + "\n").encode(), 6))
+    assert tra.stat().st_size >= 1 << 20  # large enough to be inflated on a second thread
+    two, one = mdp.read_prism_explicit(tra=str(tra)), mdp.read_prism_explicit(tra=str(tra), threads=1)
+    assert (two.state_count, two.transition_count) == (states, 2 * states)
+    assert (two.columns == one.columns).all() and (two.values == one.values).all()
+    assert (two.row_start == one.row_start).all()
+    broken = tmp_path / "broken.tra.gz"
+    broken.write_bytes(gzip.compress(("\n".join(lines[:3] + ["0 x 1"] + lines[3:]) + "\n").encode(), 6))
+    messages = []
+    for threads in (0, 1):
+        with pytest.raises(mdp.ModelError) as raised:
+            mdp.read_prism_explicit(tra=str(broken), threads=threads)
+        messages.append(str(raised.value))
+    assert messages[0] == messages[1] == f"{broken}:4: expected a non-negative integer for the target state, found 'x'"
+
+
 def test_drn_files_read_as_the_same_model(cli, tmp_path):
     import subprocess
 
