@@ -9,34 +9,36 @@
 #include <condition_variable>
 #include <cstring>
 #include <mutex>
-#include <string>
 #include <thread>
 #include <vector>
 
 namespace carepath::mdp::detail {
 
 /// What one read gave: `got` bytes (0 at the end, -1 on an error), and zlib's code and message when
-/// `got` <= 0 (as gzerror reports them).
+/// `got` <= 0 (as gzerror reports them; the message lives while the file is open and not read again).
 struct BlockRead {
   int got = 0;
   int code = Z_OK;
-  std::string message;
+  const char* message = "";
 };
 
 /// Reads `room` bytes (or what is left) of `file` as gzread does, with gzerror's code and message at the end.
-inline BlockRead read_gz_block(gzFile file, char* into, unsigned room) {
+/// Allocates nothing, so that the worker thread below cannot throw.
+inline BlockRead read_gz_block(gzFile file, char* into, unsigned room) noexcept {
   BlockRead r;
   r.got = gzread(file, into, room);
   if (r.got <= 0) {
     const char* message = gzerror(file, &r.code);
-    r.message = message != nullptr ? message : "";
+    if (message != nullptr) r.message = message;
   }
   return r;
 }
 
 /// Owns the reads of an open gzFile from construction on: a worker thread gzreads it into a ring of
 /// kSlots blocks of kBlockBytes, and read() hands the bytes on in order. The worker stops at the end, at
-/// an error (handed on by read() after every byte before it) or when the object is destroyed.
+/// an error (handed on by read() after every byte before it) or when the object is destroyed, which must
+/// be before the file is closed. The bytes are gzread's; where zlib finds an error, the text it drops
+/// with it is the one read's, whose size differs from a caller's own gzread calls.
 class InflateAhead {
  public:
   static constexpr unsigned kBlockBytes = 1u << 18;
@@ -84,7 +86,7 @@ class InflateAhead {
         slot_freed_.notify_one();
       }
     }
-    return BlockRead{static_cast<int>(copied), Z_OK, {}};
+    return BlockRead{static_cast<int>(copied), Z_OK, ""};
   }
 
  private:

@@ -35,7 +35,8 @@ inline constexpr std::size_t kMaxLineBytes = std::size_t{1} << 24;
 class LineReader {
  public:
   /// With `inflate_ahead`, a gzip file of kInflateAheadBytes or more is inflated on a second thread
-  /// (InflateAhead) while this one parses; the lines, and any error, are the same.
+  /// (InflateAhead) while this one parses: the same lines, and the same errors but for the line at which
+  /// zlib's error on a corrupt file is reported.
   explicit LineReader(const std::filesystem::path& path, bool inflate_ahead = false) : name_(path.string()) {
     std::error_code ec;
     if (std::filesystem::is_directory(path, ec)) throw ModelError(name_ + ": is a folder, not a file");
@@ -49,7 +50,7 @@ class LineReader {
       if (!ec && size >= kInflateAheadBytes && gzdirect(file_) == 0) {
         try {
           ahead_ = std::make_unique<InflateAhead>(file_);
-        } catch (const std::system_error&) {  // no thread to be had: read on this one
+        } catch (const std::exception&) {  // no thread (or no memory for its blocks) to be had: read on this one
         }
       }
     }
@@ -159,10 +160,10 @@ class LineReader {
                                              : read_gz_block(file_, buffer_.data() + end_, room);
     const int got = read.got;
     grow_ = got > 0 && static_cast<unsigned>(got) == room;
-    if (got < 0) fail("read error: " + read.message);
+    if (got < 0) fail(std::string("read error: ") + read.message);
     if (got == 0) {
       if (read.code != Z_OK && read.code != Z_STREAM_END && read.code != Z_BUF_ERROR)
-        fail("read error: " + read.message);
+        fail(std::string("read error: ") + read.message);
       eof_ = true;
     }
     end_ += static_cast<std::size_t>(got);

@@ -26,7 +26,8 @@ struct PrismExplicitFiles {
   std::filesystem::path sta{};
 };
 
-/// How the explicit readers may use a second thread; the model read, and any error, are the same either way.
+/// How the explicit readers may use a second thread. The model read is the same either way, and so is any
+/// error but the line at which zlib's error on a corrupt .gz file is reported.
 struct ExplicitReadOptions {
   /// A gzip file of 1 MiB or more is inflated on a second thread, a few blocks ahead of the parsing
   /// (docs/benchmarks.md: wlan5_TTM10_k2's 11.7 MB .tra.gz). False: everything on the calling thread.
