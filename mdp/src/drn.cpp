@@ -286,8 +286,8 @@ class DrnBody {
 
 }  // namespace
 
-Model read_drn(const std::filesystem::path& path) {
-  LineReader in(path);
+Model read_drn(const std::filesystem::path& path, const ExplicitReadOptions& options) {
+  LineReader in(path, options.inflate_ahead);
   const DrnHeader header = read_drn_header(in);
   DrnBody body(in, header);
   body.read();

@@ -13,6 +13,7 @@
 #include <map>
 #include <ostream>
 #include <sstream>
+#include <thread>
 
 namespace carepath::mdp {
 namespace {
@@ -399,6 +400,12 @@ void read_sta(const std::filesystem::path& path, Model& m, bool inflate_ahead) {
 }
 
 }  // namespace
+
+ExplicitReadOptions ExplicitReadOptions::for_threads(unsigned threads) {
+  ExplicitReadOptions options;
+  options.inflate_ahead = threads == 0 ? std::thread::hardware_concurrency() > 1 : threads > 1;
+  return options;
+}
 
 Model read_prism_explicit(const PrismExplicitFiles& files, const ExplicitReadOptions& options) {
   const bool ahead = options.inflate_ahead;

@@ -333,7 +333,7 @@ int run_check(const CheckOptions& o) {
   }
   try {
     if (!o.drn.empty()) {
-      model = mdp::read_drn(o.drn);
+      model = mdp::read_drn(o.drn, mdp::ExplicitReadOptions::for_threads(o.threads));
     } else if (!explicit_dir.empty()) {
       mdp::PrismExplicitFiles files = mdp::find_prism_export(explicit_dir);
       // The folder's .sta (every state's variables) is read only when a property or label reads a variable:
@@ -345,12 +345,12 @@ int run_check(const CheckOptions& o) {
         files.srew.clear();
         files.trew.clear();
       }
-      model = mdp::read_prism_explicit(files, read_options(o.threads));
+      model = mdp::read_prism_explicit(files, mdp::ExplicitReadOptions::for_threads(o.threads));
     } else {
       if (o.tra.empty())
         throw std::invalid_argument(
             "give the model: MODEL.prism [PROPS], --tra FILE [--lab FILE], --drn FILE or --explicit DIR");
-      model = mdp::read_prism_explicit(explicit_files(o), read_options(o.threads));
+      model = mdp::read_prism_explicit(explicit_files(o), mdp::ExplicitReadOptions::for_threads(o.threads));
     }
   } catch (const std::exception&) {
     // A reader's error on a PRISM-language file says little ("expected the number of states, found '//'"): say

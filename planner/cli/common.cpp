@@ -7,7 +7,6 @@
 #include <charconv>
 #include <cmath>
 #include <stdexcept>
-#include <thread>
 
 namespace carepath::cli {
 
@@ -92,12 +91,6 @@ void require_walk(const core::Environment& env, const std::string& file, const c
                                               option, path[i], path[i + 1], file));
     }
   }
-}
-
-mdp::ExplicitReadOptions read_options(unsigned threads) {
-  mdp::ExplicitReadOptions options;
-  options.inflate_ahead = threads == 0 ? std::thread::hardware_concurrency() > 1 : threads > 1;
-  return options;
 }
 
 }  // namespace carepath::cli

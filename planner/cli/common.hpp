@@ -62,8 +62,4 @@ template <class Options>
   return files;
 }
 
-/// The explicit readers' options for --threads N: a second thread to inflate a large .gz file, unless N is 1
-/// (or N is 0, one per core, on a machine of one core).
-[[nodiscard]] mdp::ExplicitReadOptions read_options(unsigned threads);
-
 }  // namespace carepath::cli

@@ -13,7 +13,6 @@
 
 #include <filesystem>
 #include <optional>
-#include <thread>
 
 namespace carepath::python {
 
@@ -421,8 +420,7 @@ void bind_mdp(py::module_& m) {
         files.srew = paths_arg(srew);
         files.trew = paths_arg(trew);
         if (!sta.is_none()) files.sta = sta.cast<std::filesystem::path>();
-        mdp::ExplicitReadOptions options;
-        options.inflate_ahead = threads == 0 ? std::thread::hardware_concurrency() > 1 : threads > 1;
+        const mdp::ExplicitReadOptions options = mdp::ExplicitReadOptions::for_threads(threads);
         py::gil_scoped_release release;
         return wrap(mdp::read_prism_explicit(files, options));
       },
@@ -434,11 +432,12 @@ void bind_mdp(py::module_& m) {
       "is the same either way.");
   m.def(
       "read_drn",
-      [](const std::filesystem::path& path) {
+      [](const std::filesystem::path& path, unsigned threads) {
+        const mdp::ExplicitReadOptions options = mdp::ExplicitReadOptions::for_threads(threads);
         py::gil_scoped_release release;
-        return wrap(mdp::read_drn(path));
+        return wrap(mdp::read_drn(path, options));
       },
-      "path"_a, "Reads Storm's DRN text format.");
+      "path"_a, "threads"_a = 0, "Reads Storm's DRN text format (plain or .gz; threads as for read_prism_explicit).");
   m.def(
       "read_prism",
       [](const std::filesystem::path& path, const py::handle& constants, unsigned threads) {

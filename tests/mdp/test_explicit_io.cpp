@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <thread>
 #include <vector>
 
 using namespace carepath::mdp;
@@ -641,4 +642,27 @@ TEST(PrismExplicit, InflatingAheadReportsWhatOneThreadReports) {
     EXPECT_NE(e.find("read error: "), std::string::npos) << e;
     EXPECT_NE(e.find("incorrect data check"), std::string::npos) << e;
   }
+}
+
+TEST(PrismExplicit, InflatingAheadReadsDrnAsOneThreadDoes) {
+  TempDir dir;
+  const Model model = read_tra_only(dir.write_gz("large.tra.gz", large_tra(60000)), false);
+  std::ostringstream drn;
+  write_drn(drn, model);
+  const fs::path path = dir.write_gz("large.drn.gz", drn.str());
+  ASSERT_GE(fs::file_size(path), std::uintmax_t{1} << 20) << "too small to be inflated on a second thread";
+  const Model ahead = read_drn(path, ExplicitReadOptions{true});
+  const Model alone = read_drn(path, ExplicitReadOptions{false});
+  ASSERT_EQ(ahead.transition_count(), model.transition_count());
+  EXPECT_TRUE(
+      std::equal(ahead.columns().begin(), ahead.columns().end(), alone.columns().begin(), alone.columns().end()));
+  EXPECT_TRUE(std::equal(ahead.values().begin(), ahead.values().end(), alone.values().begin(), alone.values().end()));
+  EXPECT_TRUE(std::equal(ahead.values().begin(), ahead.values().end(), model.values().begin(), model.values().end()));
+}
+
+TEST(PrismExplicit, ReadOptionsForAThreadCount) {
+  EXPECT_FALSE(ExplicitReadOptions::for_threads(1).inflate_ahead);
+  EXPECT_TRUE(ExplicitReadOptions::for_threads(2).inflate_ahead);
+  EXPECT_EQ(ExplicitReadOptions::for_threads(0).inflate_ahead, std::thread::hardware_concurrency() > 1);
+  EXPECT_TRUE(ExplicitReadOptions{}.inflate_ahead);  // the library's default
 }

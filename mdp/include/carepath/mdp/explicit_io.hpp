@@ -32,6 +32,9 @@ struct ExplicitReadOptions {
   /// A gzip file of 1 MiB or more is inflated on a second thread, a few blocks ahead of the parsing
   /// (docs/benchmarks.md: wlan5_TTM10_k2's 11.7 MB .tra.gz). False: everything on the calling thread.
   bool inflate_ahead = true;
+  /// For a thread count as `carepath check --threads` and Python's `threads` give it: 1 keeps one thread;
+  /// 0 (one per core) inflates ahead on a machine of more than one core, 2 or more always.
+  [[nodiscard]] static ExplicitReadOptions for_threads(unsigned threads);
 };
 
 /// Reads PRISM explicit files. A reward file without a name header belongs to the unnamed structure;
@@ -57,7 +60,7 @@ void write_prism_srew(std::ostream& out, const Model& model, const RewardStructu
 
 /// Storm's DRN ("@type: DTMC" or "MDP", "@nr_states", "@model", "state s [rewards] labels", "action a
 /// [rewards]", "t : p"). Choice rewards come from "action" lines, state rewards are folded in.
-[[nodiscard]] Model read_drn(const std::filesystem::path& path);
+[[nodiscard]] Model read_drn(const std::filesystem::path& path, const ExplicitReadOptions& options = {});
 void write_drn(std::ostream& out, const Model& model);
 
 }  // namespace carepath::mdp
