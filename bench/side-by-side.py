@@ -21,6 +21,7 @@ import json
 import os
 import pathlib
 import re
+import resource
 import statistics
 import subprocess
 import sys
@@ -39,17 +40,21 @@ def normalise(prop):
 
 
 def run(cmd, timeout):
+    """The process's output, wall time, the load average before it, and its system time (the kernel's share:
+    on a VM, fresh memory the host has to back shows there — docs/benchmarks.md)."""
     load = os.getloadavg()[0]
+    before = resource.getrusage(resource.RUSAGE_CHILDREN).ru_stime
     t0 = time.perf_counter()
     out = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
-    return out, time.perf_counter() - t0, load
+    wall = time.perf_counter() - t0
+    return out, wall, load, resource.getrusage(resource.RUSAGE_CHILDREN).ru_stime - before
 
 
 def carepath_run(exe, folder, name, sound, timeout):
     cmd = [exe, "check", "--explicit", str(folder), "--props", str(folder / f"{name}.props"), "--json"]
     if sound:
         cmd.append("--sound")
-    out, wall, load = run(cmd, timeout)
+    out, wall, load, system = run(cmd, timeout)
     if out.returncode not in (0, 3):
         raise RuntimeError(f"carepath failed on {name}: {out.stderr.strip()}")
     rows = json.loads(out.stdout)
@@ -58,7 +63,7 @@ def carepath_run(exe, folder, name, sound, timeout):
     for r in rows:
         t = r.get("times", {})
         checks[normalise(r["property"])] = (t.get("precompute", 0.0) + t.get("solve", 0.0), r.get("value"))
-    return checks, wall, load
+    return checks, wall, load, system
 
 
 def prism_run(exe, folder, name, source, constants, sound, timeout):
@@ -68,7 +73,7 @@ def prism_run(exe, folder, name, source, constants, sound, timeout):
     cmd += [str(folder / f"{name}.props"), "-explicit", "-javamaxmem", "12g"]
     if sound:
         cmd.append("-ii")
-    out, wall, load = run(cmd, timeout)
+    out, wall, load, system = run(cmd, timeout)
     checks, current = {}, None
     for line in out.stdout.splitlines():
         if m := PRISM_CHECK.match(line):
@@ -81,7 +86,7 @@ def prism_run(exe, folder, name, source, constants, sound, timeout):
             checks.setdefault(current, [None, "error: " + m.group(1)])
     if out.returncode != 0 and not checks:
         raise RuntimeError(f"PRISM failed on {name}: {(out.stdout + out.stderr).strip()[-400:]}")
-    return {k: tuple(v) for k, v in checks.items()}, wall, load
+    return {k: tuple(v) for k, v in checks.items()}, wall, load, system
 
 
 def median(xs):
@@ -131,8 +136,7 @@ def main():
                 if args.prism:
                     theirs.append(prism_run(args.prism, folder, name, sources[0], results[name].get("constants", ""),
                                             sound, args.timeout))
-            runs.append({"name": name, "mode": mode, "carepath": [(c, w, l) for c, w, l in ours],
-                         "prism": [(c, w, l) for c, w, l in theirs]})
+            runs.append({"name": name, "mode": mode, "carepath": ours, "prism": theirs})
             key = "explicit_ii_check_s" if sound else "explicit_default_check_s"
             recorded = {normalise(p["property"]): p.get(key) for p in quiet[name]["properties"]}
             for prop in (normalise(p["property"]) for p in quiet[name]["properties"]):
@@ -147,15 +151,18 @@ def main():
             wall_prism = median(r[1] for r in theirs) if args.prism else quiet[name]["wall_s"].get(
                 "explicit_ii" if sound else "explicit_default")
             rows.append(dict(name=name, mode=mode, property="(whole call)", carepath=wall_mine, prism=wall_prism,
-                             ratio=ratio(wall_prism, wall_mine), loads=[r[2] for r in ours] + [r[2] for r in theirs]))
+                             ratio=ratio(wall_prism, wall_mine), loads=[r[2] for r in ours] + [r[2] for r in theirs],
+                             carepath_system=median(r[3] for r in ours)))
 
-    print(f"{'case study':34} {'mode':7} {'property':44} {'PRISM s':>9} {'carepath s':>11} {'ratio':>8}  load")
+    print(f"{'case study':34} {'mode':7} {'property':44} {'PRISM s':>9} {'carepath s':>11} {'ratio':>8}  load"
+          "  (whole calls: carepath's system time)")
     for r in rows:
         fmt = lambda x: f"{x:.4f}" if x is not None else "-"  # noqa: E731
         loads = "-".join(f"{x:.1f}" for x in (min(r["loads"]), max(r["loads"]))) if r["loads"] else ""
         times = f"{r['ratio']:.1f}x" if r["ratio"] else "-"
+        system = f"  sys {r['carepath_system']:.3f} s" if r.get("carepath_system") is not None else ""
         print(f"{r['name']:34} {r['mode']:7} {r['property'][:44]:44} {fmt(r['prism']):>9} {fmt(r['carepath']):>11} "
-              f"{times:>8}  {loads}")
+              f"{times:>8}  {loads}{system}")
     for mode in modes:
         checks = [r for r in rows if r["mode"] == mode and r["property"] != "(whole call)" and r["ratio"]]
         calls = [r for r in rows if r["mode"] == mode and r["property"] == "(whole call)" and r["ratio"]]

@@ -58,6 +58,8 @@ def test_recorded_times_and_a_prism_run_side_by_side(tmp_path, cli):
         assert len(r["loads"]) == 4  # two pairs: each run's load average
     calls = [r for r in data["rows"] if r["property"] == "(whole call)"]
     assert len(calls) == 2 and all(r["prism"] >= 0.05 for r in calls)
+    assert all(0 <= r["carepath_system"] < 30 for r in calls)  # each carepath process's system time, median
+    assert all(len(one) == 4 for entry in data["runs"] for one in entry["carepath"])  # checks, wall, load, sys
     assert "default: check time, worst" in run.stdout and "target >= 50x" in run.stdout
     # Without --prism: the recorded quiet times stand in for PRISM.
     run = subprocess.run([sys.executable, str(SCRIPT), "--corpus", str(root), "--carepath", cli, "--pairs", "1",
