@@ -101,6 +101,8 @@ class LineReader {
     throw ModelError(name_ + ":" + std::to_string(line_number_) + ": " + what);
   }
   [[nodiscard]] const std::string& name() const { return name_; }
+  /// Whether a second thread inflates the file (the constructor's choice).
+  [[nodiscard]] bool inflating_ahead() const { return ahead_ != nullptr; }
   [[nodiscard]] std::size_t line_number() const { return line_number_; }
 
  private:

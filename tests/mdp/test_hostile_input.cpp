@@ -157,6 +157,43 @@ TEST(HostileLines, LinesAcrossBlockBoundariesReadAsWritten) {
   EXPECT_EQ(n, lines.size());
 }
 
+TEST(HostileLines, ASecondThreadInflatesLargeGzipFilesOnlyAndReadsTheirLinesAsWritten) {
+  // Lines of random letters (so that the gzip file stays above 1 MiB), every length from 1 to 700 bytes,
+  // CRLF on every other, over many of the inflating thread's 256 KiB blocks.
+  TempDir dir;
+  std::string text;
+  std::vector<std::string> lines;
+  std::uint64_t x = 88172645463325252ull;
+  for (int i = 0; text.size() < (3u << 20); ++i) {
+    std::string line(static_cast<std::size_t>(1 + i % 700), 'a');
+    for (char& c : line) {
+      x ^= x << 13;
+      x ^= x >> 7;
+      x ^= x << 17;
+      c = static_cast<char>('a' + x % 26);
+    }
+    lines.push_back(line);
+    text += line + (i % 2 == 0 ? "\r\n" : "\n");
+  }
+  const auto gz = dir.write_gz("blocks.txt.gz", text);
+  ASSERT_GE(std::filesystem::file_size(gz), std::uintmax_t{1} << 20);
+  detail::LineReader ahead(gz, true);
+  EXPECT_TRUE(ahead.inflating_ahead());
+  std::string_view line;
+  std::size_t n = 0;
+  while (ahead.next(line)) {
+    ASSERT_LT(n, lines.size());
+    ASSERT_EQ(line, lines[n]) << "line " << n + 1;
+    ++n;
+  }
+  EXPECT_EQ(n, lines.size());
+  EXPECT_FALSE(ahead.next(line));  // the end stays the end
+  // Not asked, plain text, or a small gzip file: one thread.
+  EXPECT_FALSE(detail::LineReader(gz, false).inflating_ahead());
+  EXPECT_FALSE(detail::LineReader(dir.write("blocks.txt", text), true).inflating_ahead());
+  EXPECT_FALSE(detail::LineReader(dir.write_gz("small.txt.gz", lines[0] + "\n"), true).inflating_ahead());
+}
+
 TEST(HostileLines, AFolderIsNamedAsOne) {
   TempDir dir;
   PrismExplicitFiles f;
