@@ -135,18 +135,22 @@ TEST(HostileLines, ALineLongerThanTheLimitInAGzipFileIsAnError) {
   EXPECT_NE(e.find("long.tra.gz:2: line longer than 16777216 bytes"), std::string::npos) << e.substr(0, 200);
 }
 
-TEST(HostileLines, LinesAcrossBlockBoundariesReadAsWritten) {
-  // Lines of every length from 1 to 700 bytes, CRLF on every other, over several 256 KiB blocks.
-  TempDir dir;
+// Lines of every length from 1 to 700 bytes, CRLF on every other, up to 3 MiB of text over many of the
+// readers' 256 KiB blocks: the lines into `lines`, the text returned; `fill(i, line)` writes line i's bytes.
+template <class Fill>
+std::string lines_of_every_length(std::vector<std::string>& lines, Fill fill) {
   std::string text;
-  std::vector<std::string> lines;
   for (int i = 0; text.size() < (3u << 20); ++i) {
-    std::string line(static_cast<std::size_t>(1 + i % 700), static_cast<char>('a' + i % 26));
+    std::string line(static_cast<std::size_t>(1 + i % 700), ' ');
+    fill(i, line);
     lines.push_back(line);
     text += line + (i % 2 == 0 ? "\r\n" : "\n");
   }
-  const auto p = dir.write("blocks.txt", text);
-  detail::LineReader in(p);
+  return text;
+}
+
+// Reads `in` to its end, line by line against `lines`.
+void expect_lines(detail::LineReader& in, const std::vector<std::string>& lines) {
   std::string_view line;
   std::size_t n = 0;
   while (in.next(line)) {
@@ -155,39 +159,36 @@ TEST(HostileLines, LinesAcrossBlockBoundariesReadAsWritten) {
     ++n;
   }
   EXPECT_EQ(n, lines.size());
+  EXPECT_FALSE(in.next(line));  // the end stays the end
+}
+
+TEST(HostileLines, LinesAcrossBlockBoundariesReadAsWritten) {
+  TempDir dir;
+  std::vector<std::string> lines;
+  const std::string text = lines_of_every_length(
+      lines, [](int i, std::string& line) { std::fill(line.begin(), line.end(), static_cast<char>('a' + i % 26)); });
+  detail::LineReader in(dir.write("blocks.txt", text));
+  ASSERT_NO_FATAL_FAILURE(expect_lines(in, lines));
 }
 
 TEST(HostileLines, ASecondThreadInflatesLargeGzipFilesOnlyAndReadsTheirLinesAsWritten) {
-  // Lines of random letters (so that the gzip file stays above 1 MiB), every length from 1 to 700 bytes,
-  // CRLF on every other, over many of the inflating thread's 256 KiB blocks.
+  // Random letters, so that the gzip file stays above 1 MiB.
   TempDir dir;
-  std::string text;
   std::vector<std::string> lines;
   std::uint64_t x = 88172645463325252ull;
-  for (int i = 0; text.size() < (3u << 20); ++i) {
-    std::string line(static_cast<std::size_t>(1 + i % 700), 'a');
+  const std::string text = lines_of_every_length(lines, [&x](int, std::string& line) {
     for (char& c : line) {
       x ^= x << 13;
       x ^= x >> 7;
       x ^= x << 17;
       c = static_cast<char>('a' + x % 26);
     }
-    lines.push_back(line);
-    text += line + (i % 2 == 0 ? "\r\n" : "\n");
-  }
+  });
   const auto gz = dir.write_gz("blocks.txt.gz", text);
   ASSERT_GE(std::filesystem::file_size(gz), std::uintmax_t{1} << 20);
   detail::LineReader ahead(gz, true);
   EXPECT_TRUE(ahead.inflating_ahead());
-  std::string_view line;
-  std::size_t n = 0;
-  while (ahead.next(line)) {
-    ASSERT_LT(n, lines.size());
-    ASSERT_EQ(line, lines[n]) << "line " << n + 1;
-    ++n;
-  }
-  EXPECT_EQ(n, lines.size());
-  EXPECT_FALSE(ahead.next(line));  // the end stays the end
+  ASSERT_NO_FATAL_FAILURE(expect_lines(ahead, lines));
   // Not asked, plain text, or a small gzip file: one thread.
   EXPECT_FALSE(detail::LineReader(gz, false).inflating_ahead());
   EXPECT_FALSE(detail::LineReader(dir.write("blocks.txt", text), true).inflating_ahead());
