@@ -494,6 +494,74 @@ TEST(RandomMdps, IterativeMethodsReachTheOptimumAndTheirPoliciesAchieveIt) {
   }
 }
 
+// Under kAuto, a minimizing SCC above exact_scc_limit (0 here: every SCC of more than one state) is iterated
+// from the values of the policy greedy after one sweep; the sweeps must still reach the optimum (against
+// every memoryless policy) and return a policy that achieves it. Maximizing SCCs never take that start.
+TEST(RandomMdps, GaussSeidelFromAGreedyPolicysValuesReachesTheMinimum) {
+  std::mt19937 rng(20261224);
+  Solver solver;
+  int started_from_a_policy = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const std::uint32_t n = 3 + static_cast<std::uint32_t>(trial % 6);
+    const RandomMdp r = random_mdp(rng, n, 3);
+    const Model& m = r.model;
+    const auto [best_max, best_min] = brute_force_optimum(m, r.target);
+    SolverOptions options;
+    options.exact_scc_limit = 0;
+    options.epsilon = 1e-10;
+    options.produce_policy = true;
+    const Result rmin = solver.reachability(m, nullptr, r.target, Objective::kMinimize, options);
+    const Result rmax = solver.reachability(m, nullptr, r.target, Objective::kMaximize, options);
+    ASSERT_EQ(rmin.status, SolveStatus::kConverged) << trial;
+    EXPECT_EQ(rmax.methods & kUsedPolicyEvaluation, 0u) << trial << ": " << method_names(rmax.methods);
+    if ((rmin.methods & kUsedPolicyEvaluation) != 0) ++started_from_a_policy;
+    const auto achieved_min = dtmc_reachability(m, rmin.policy, r.target);
+    for (std::uint32_t s = 0; s < n; ++s) {
+      EXPECT_NEAR(rmin.values[s], best_min[s], 1e-8) << "trial " << trial << " state " << s;
+      EXPECT_NEAR(achieved_min[s], best_min[s], 1e-8) << "trial " << trial << " state " << s;
+      EXPECT_NEAR(rmax.values[s], best_max[s], 1e-8) << "trial " << trial << " state " << s;
+    }
+  }
+  EXPECT_GE(started_from_a_policy, 5) << "too few trials had a minimizing SCC to iterate";
+}
+
+// A ring of three states, each with a move on (0.99, else target 0.005 and trap 0.005) and a worse one
+// (0.98, target 0.015): Pmin = x with x = 0.005 + 0.99 x, so 1/2. From 0, Gauss–Seidel closes the gap by
+// about 0.99^3 a sweep (hundreds of sweeps to 1e-10); the policy greedy after one sweep is the optimal one, whose
+// exact values leave one sweep to confirm them. The same with rewards (no trap; reward 1 on the move on with
+// target 0.01, 5 on the other with 0.02): Rmin = 1 / 0.01 = 100.
+TEST(Solver, GaussSeidelStartsFromTheGreedyPolicysValuesInMinimizingSccs) {
+  const Model ring = model_of({{{{1, 0.99}, {3, 0.005}, {4, 0.005}}, {{1, 0.98}, {3, 0.015}, {4, 0.005}}},
+                               {{{2, 0.99}, {3, 0.005}, {4, 0.005}}, {{2, 0.98}, {3, 0.015}, {4, 0.005}}},
+                               {{{0, 0.99}, {3, 0.005}, {4, 0.005}}, {{0, 0.98}, {3, 0.015}, {4, 0.005}}},
+                               {{{3, 1.0}}},
+                               {{{4, 1.0}}}});
+  const Model paid = model_of({{{{1, 0.99}, {3, 0.01}}, {{1, 0.98}, {3, 0.02}}},
+                               {{{2, 0.99}, {3, 0.01}}, {{2, 0.98}, {3, 0.02}}},
+                               {{{0, 0.99}, {3, 0.01}}, {{0, 0.98}, {3, 0.02}}},
+                               {{{3, 1.0}}}});
+  const RewardStructure reward{"r", {1.0, 5.0, 1.0, 5.0, 1.0, 5.0, 0.0}};
+  Solver solver;
+  SolverOptions from_policy;
+  from_policy.exact_scc_limit = 0;
+  from_policy.epsilon = 1e-10;
+  SolverOptions plain = from_policy;
+  plain.method = Method::kValueIteration;
+  const Result p = solver.reachability(ring, nullptr, single(5, 3), Objective::kMinimize, from_policy);
+  EXPECT_NEAR(p.value, 0.5, 1e-12);
+  EXPECT_NE(p.methods & kUsedPolicyEvaluation, 0u) << method_names(p.methods);
+  EXPECT_LE(p.iterations, 3u);  // a sweep, the evaluation, a sweep
+  const Result r = solver.total_reward(paid, reward, single(4, 3), Objective::kMinimize, from_policy);
+  EXPECT_NEAR(r.value, 100.0, 1e-10);
+  EXPECT_NE(r.methods & kUsedPolicyEvaluation, 0u) << method_names(r.methods);
+  EXPECT_LE(r.iterations, 3u);
+  // Asked for value iteration, the sweeps start from 0 and take their time.
+  const Result slow = solver.reachability(ring, nullptr, single(5, 3), Objective::kMinimize, plain);
+  EXPECT_NEAR(slow.value, 0.5, 1e-8);
+  EXPECT_EQ(slow.methods & kUsedPolicyEvaluation, 0u) << method_names(slow.methods);
+  EXPECT_GT(slow.iterations, 100u);
+}
+
 // A negative epsilon counts as 0: Gauss–Seidel stops at the first sweep that changes nothing. The chain
 // 0 -> 1 (0.5) | target (0.25) | trap; 1 -> 0 (0.5) | target (0.5): x0 = 0.5 x1 + 0.25, x1 = 0.5 x0 + 0.5
 // give x0 = 2/3, x1 = 5/6.

@@ -4,11 +4,15 @@
 
 namespace carepath::mdp {
 
-void Solver::Workspace::iterate_values() {
+// Gauss–Seidel from 0 until no state moves by more than epsilon (PRISM's stopping test). With policy_start
+// (SccPlan), after the first sweep the policy greedy for its iterate is evaluated exactly and the sweeps
+// go on from its values; the stopping test is the same.
+void Solver::Workspace::iterate_values(bool policy_start) {
   query.result->methods |= kUsedGaussSeidel;
   sol.xl.assign(eq.norm.n, 0.0);
   std::uint64_t sweeps = 0;
-  const auto t0 = query.options.measure_time ? Clock::now() : Clock::time_point{};
+  double sweep_seconds = 0.0;
+  auto t0 = query.options.measure_time ? Clock::now() : Clock::time_point{};
   for (;;) {
     if (query.cancelled()) {
       query.result->status = SolveStatus::kCancelled;
@@ -20,11 +24,19 @@ void Solver::Workspace::iterate_values() {
       query.result->status = SolveStatus::kIterationCap;
       break;
     }
+    if (policy_start && sweeps == 1) {
+      if (query.options.measure_time) sweep_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+      if (start_from_greedy_policy()) {
+        query.result->methods |= kUsedPolicyEvaluation;
+        ++query.result->iterations;  // a policy-iteration round, as iterations counts them
+      }
+      if (query.options.measure_time) t0 = Clock::now();
+    }
   }
   query.result->iterations += sweeps;
   query.result->nonzero_sweeps += sweeps * eq.norm.nonzeros();
   if (query.options.measure_time)
-    query.result->sweep_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+    query.result->sweep_seconds += sweep_seconds + std::chrono::duration<double>(Clock::now() - t0).count();
   greedy_policy(sol.xl);  // (value iteration runs outside sound mode only, where xu is never read)
 }
 

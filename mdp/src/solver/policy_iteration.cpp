@@ -2,6 +2,8 @@
 // each policy and Gauss–Seidel sweeps ahead when the policy keeps switching.
 #include "workspace.hpp"
 
+#include <cmath>
+
 namespace carepath::mdp {
 
 // Solves x = Q x + b for one fixed choice per local state (a DTMC SCC, or a policy's chain).
@@ -125,6 +127,49 @@ void Solver::Workspace::greedy_policy(const std::vector<double>& x) {
       }
     }
   }
+}
+
+// Gauss–Seidel's start for a minimizing SCC (SccPlan::policy_start): the policy greedy for the iterate in
+// sol.xl, evaluated exactly — its chain solved block by block, its rows taken in order straight from the
+// normalized equations (each row's mass out of the SCC is 1 minus its coefficients) — and its values put
+// in sol.xl. Every policy of
+// such an SCC leaves it (no end components there), so the fixpoint is unique and the sweeps reach it from
+// any start; this one is a policy's own value, at or above the minimum, and mostly far nearer than 0: on
+// zeroconf_N1000_K6 the policy greedy after one sweep is optimal but for near-ties, and its chain almost
+// acyclic (549,448 blocks of 550,097 states), where the sweeps from 0 spent 73 passes carrying the values
+// round the model's retry loops (Pmin: 73 sweeps → 1 + 7 after the evaluation, Rmin 53 → 1 + 12). False,
+// leaving sol.xl as it was, where the chain is singular in floating point or a value is not finite.
+bool Solver::Workspace::start_from_greedy_policy() {
+  greedy_policy(sol.xl);
+  const Normalized& norm = eq.norm;
+  detail::AbsorbingSystem& chain = pi.absorbing;
+  detail::BlockScratch& rows = pi.blocks;
+  chain.clear(norm.n);
+  rows.start.resize(std::size_t{norm.n} + 1);
+  rows.target.clear();
+  rows.probability.clear();
+  rows.start[0] = 0;
+  for (std::uint32_t i = 0; i < norm.n; ++i) {
+    const std::uint32_t c = sol.policy[i];
+    double inside = 0.0;
+    for (std::uint32_t j = norm.choice_start[c]; j < norm.choice_start[c + 1]; ++j) {
+      if (norm.p[j] == 0.0 || norm.target[j] == i) continue;  // the padding transition
+      rows.target.push_back(norm.target[j]);
+      rows.probability.push_back(norm.p[j]);
+      inside += norm.p[j];
+    }
+    rows.start[i + 1] = static_cast<std::uint32_t>(rows.target.size());
+    chain.exit[i] = std::max(0.0, 1.0 - inside);
+    chain.rhs[i] = norm.b_lo[c];
+  }
+  pi.linear.forget_ordering();
+  if (!detail::solve_grouped_by_blocks(chain, pi.linear, pi.dense, rows)) return false;
+  const double top = query.has_reward() ? kInfinity : 1.0;
+  for (std::uint32_t i = 0; i < norm.n; ++i) {
+    if (!std::isfinite(chain.rhs[i])) return false;
+  }
+  for (std::uint32_t i = 0; i < norm.n; ++i) sol.xl[i] = std::clamp(chain.rhs[i], 0.0, top);  // rounding aside
+  return true;
 }
 
 // When policy iteration is still switching after eight rounds, Gauss–Seidel sweeps from the current

@@ -403,7 +403,7 @@ void Solver::Workspace::solve_scc(std::uint32_t* states, std::uint32_t count) {
     if (plan.method == SccMethod::kIntervalIteration)
       iterate_intervals();
     else
-      iterate_values();
+      iterate_values(plan.policy_start);
     for (std::uint32_t i = 0; i < count; ++i) {
       lo[states[i]] = sol.xl[i];
       if (query.sound) hi[states[i]] = sol.xu[i];

@@ -52,7 +52,13 @@ SccPlan Solver::Workspace::plan_scc(const std::uint32_t* states, std::uint32_t c
   } else {
     plan.method = method == Method::kIntervalIteration ? SccMethod::kIntervalIteration : SccMethod::kGaussSeidel;
   }
-  plan.exits_first = !query.maximize() && (plan.in_place || iterated);
+  // Minimizing SCCs that kAuto iterates in place (above exact_scc_limit states; every policy there leaves
+  // the SCC, so the fixpoint is unique) start from a greedy policy's values and keep Tarjan's order, in
+  // which those sweeps converge fastest (docs/semantics.md); other iterated minimizing SCCs get the
+  // exits-first order.
+  plan.policy_start = plan.in_place && plan.method == SccMethod::kGaussSeidel && !query.maximize() &&
+                      !plan.shape.dtmc && query.options.method == Method::kAuto;
+  plan.exits_first = !query.maximize() && (plan.in_place || iterated) && !plan.policy_start;
   return plan;
 }
 

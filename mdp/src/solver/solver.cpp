@@ -17,7 +17,8 @@ std::string method_names(std::uint32_t methods) {
                                                                      {kUsedIntervalIteration, "interval-iteration"},
                                                                      {kUsedStepBounded, "bounded-steps"},
                                                                      {kUsedUniformisation, "uniformisation"},
-                                                                     {kUsedSteadyState, "steady-state"}};
+                                                                     {kUsedSteadyState, "steady-state"},
+                                                                     {kUsedPolicyEvaluation, "policy-evaluation"}};
   std::string out;
   for (const auto& [bit, name] : kNames) {
     if ((methods & bit) != 0) {

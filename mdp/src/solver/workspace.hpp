@@ -205,6 +205,8 @@ struct SccPlan {
   bool in_place = false;     // normalized equations straight from the model (build_normalized), no LocalSystem
   bool collapse = false;     // end components collapsed into a quotient first (LocalSystem only)
   bool exits_first = false;  // Gauss–Seidel order from the exits (order_from_exits) before building
+  // Gauss–Seidel goes on from the exact values of the policy greedy after its first sweep (in place only)
+  bool policy_start = false;
 };
 
 // The query being solved — model, rewards, objective, options, where the result goes — which every stage
@@ -468,7 +470,7 @@ struct Solver::Workspace {
     if (method == SccMethod::kIntervalIteration)
       iterate_intervals();
     else
-      iterate_values();
+      iterate_values(false);
   }
   void normalize(const LocalSystem& q);
   // ec_candidates: also gather the choices collapsing would consider, for may_have_end_component().
@@ -491,7 +493,8 @@ struct Solver::Workspace {
   bool may_have_end_component(std::uint32_t count);
   void build_normalized(const std::uint32_t* states, std::uint32_t count, const LocalShape& shape);
   void order_from_exits(std::uint32_t* states, std::uint32_t count);
-  void iterate_values();
+  void iterate_values(bool policy_start);
+  bool start_from_greedy_policy();
   void iterate_intervals();
   void sweep_both_bounds(std::uint64_t& sweeps);
   bool guess_upper_bound(std::uint64_t& single_sweeps);

@@ -22,7 +22,9 @@ enum class Objective { kMaximize, kMinimize };
 /// always solved in closed form (the self-loop divided out); the graph precomputation is always run.
 enum class Method {
   kAuto,              ///< SCCs with one choice per state: sparse LU; MDP SCCs: policy iteration with LU
-                      ///< up to `exact_scc_limit` states, Gauss–Seidel (or interval, when sound) above.
+                      ///< up to `exact_scc_limit` states, Gauss–Seidel (or interval, when sound) above —
+                      ///< for minimizing SCCs, Gauss–Seidel from the values of the policy greedy after one
+                      ///< sweep (kUsedPolicyEvaluation; docs/semantics.md).
   kExact,             ///< Every SCC by LU (DTMC SCCs) or policy iteration with LU evaluation (MDP SCCs).
   kValueIteration,    ///< Gauss–Seidel value iteration in every SCC of more than one state.
   kIntervalIteration  ///< Interval iteration in every SCC of more than one state (implies sound).
@@ -44,7 +46,8 @@ enum MethodUsed : std::uint32_t {
   kUsedIntervalIteration = 1u << 5,  ///< interval iteration (sound bounds)
   kUsedStepBounded = 1u << 6,        ///< k Jacobi steps of a step-bounded property (exact in floating point)
   kUsedUniformisation = 1u << 7,     ///< CTMC transient analysis (a truncated Poisson sum: its error bound)
-  kUsedSteadyState = 1u << 8         ///< stationary distributions of BSCCs (GTH or LU)
+  kUsedSteadyState = 1u << 8,        ///< stationary distributions of BSCCs (GTH or LU)
+  kUsedPolicyEvaluation = 1u << 9    ///< Gauss–Seidel continued from a greedy policy's values (by LU, block by block)
 };
 
 /// Plain options with in-code defaults. No global state.
