@@ -151,25 +151,13 @@ bool solve_absorbing(AbsorbingSystem& s, LinearSystem& scratch, std::vector<doub
   return true;
 }
 
-namespace {
-
-// The triplets of a system given by source only (solve_grouped_by_blocks), for the whole-system solve.
-void triplets_from_groups(AbsorbingSystem& s, const BlockScratch& w) {
-  if (!s.from.empty()) return;
-  for (std::uint32_t i = 0; i < s.size; ++i) {
-    for (std::uint32_t j = w.start[i]; j < w.start[i + 1]; ++j) s.add(i, w.target[j], w.probability[j]);
-  }
-}
-
-}  // namespace
-
 bool solve_absorbing_by_blocks(AbsorbingSystem& s, LinearSystem& scratch, std::vector<double>& dense, BlockScratch& w) {
   // Small systems are eliminated whole: the search would cost more than it saves, and the elimination's
   // order is what gets the York models' expected rewards (~2400) within 1e-12 of PRISM's rationals — a few
   // units in the last place that block order can miss.
   const std::uint32_t n = s.size;
   if (n <= kBlockEliminationLimit) return solve_absorbing(s, scratch, dense);
-  // Q by source (a counting sort), then the blocks.
+  // Q by source (a counting sort), then its SCCs.
   const std::size_t m = s.from.size();
   w.start.assign(std::size_t{n} + 1, 0);
   for (const std::uint32_t i : s.from) ++w.start[i + 1];
@@ -182,15 +170,6 @@ bool solve_absorbing_by_blocks(AbsorbingSystem& s, LinearSystem& scratch, std::v
     w.target[at] = s.to[k];
     w.probability[at] = s.probability[k];
   }
-  return solve_grouped_by_blocks(s, scratch, dense, w);
-}
-
-bool solve_grouped_by_blocks(AbsorbingSystem& s, LinearSystem& scratch, std::vector<double>& dense, BlockScratch& w) {
-  const std::uint32_t n = s.size;
-  if (n <= kBlockEliminationLimit) {
-    triplets_from_groups(s, w);
-    return solve_absorbing(s, scratch, dense);
-  }
   const std::uint32_t* start = w.start.data();
   tarjan(
       n, w.target.data(),
@@ -199,10 +178,7 @@ bool solve_grouped_by_blocks(AbsorbingSystem& s, LinearSystem& scratch, std::vec
       },
       [](std::uint32_t) { return true; }, AllNodes{n}, w.tarjan);
   const std::size_t blocks = w.tarjan.start.size() - 1;
-  if (blocks == 1) {
-    triplets_from_groups(s, w);
-    return solve_absorbing(s, scratch, dense, kBlockEliminationLimit);
-  }
+  if (blocks == 1) return solve_absorbing(s, scratch, dense, kBlockEliminationLimit);
   // Blocks come successors first, so every transition out of a block leads to solved unknowns, whose
   // solution has replaced their right-hand side.
   double* x = s.rhs.data();

@@ -95,10 +95,5 @@ struct BlockScratch {
 /// kBlockEliminationLimit unknowns go to solve_absorbing whole.
 bool solve_absorbing_by_blocks(AbsorbingSystem& system, LinearSystem& scratch, std::vector<double>& dense,
                                BlockScratch& blocks);
-/// The same for a system whose Q is given by source already, in blocks.start (size + 1), blocks.target and
-/// blocks.probability, with system.exit and system.rhs (and no triplets, which are made from the groups
-/// where the system is solved whole): a builder that has the rows in order skips the triplets and their sort.
-bool solve_grouped_by_blocks(AbsorbingSystem& system, LinearSystem& scratch, std::vector<double>& dense,
-                             BlockScratch& blocks);
 
 }  // namespace carepath::mdp::detail

@@ -130,46 +130,92 @@ void Solver::Workspace::greedy_policy(const std::vector<double>& x) {
 }
 
 // Gauss–Seidel's start for a minimizing SCC (SccPlan::policy_start): the policy greedy for the iterate in
-// sol.xl, evaluated exactly — its chain solved block by block, its rows taken in order straight from the
-// normalized equations (each row's mass out of the SCC is 1 minus its coefficients) — and its values put
-// in sol.xl. Every policy of
-// such an SCC leaves it (no end components there), so the fixpoint is unique and the sweeps reach it from
-// any start; this one is a policy's own value, at or above the minimum, and mostly far nearer than 0: on
-// zeroconf_N1000_K6 the policy greedy after one sweep is optimal but for near-ties, and its chain almost
-// acyclic (549,448 blocks of 550,097 states), where the sweeps from 0 spent 73 passes carrying the values
-// round the model's retry loops (Pmin: 73 sweeps → 1 + 7 after the evaluation, Rmin 53 → 1 + 12). False,
-// leaving sol.xl as it was, where the chain is singular in floating point or a value is not finite.
+// sol.xl, evaluated exactly and its values put in sol.xl. Every policy of such an SCC leaves it (no end
+// components there), so the fixpoint is unique and the sweeps reach it from any start; this one is a
+// policy's own value, at or above the minimum, and mostly far nearer than 0: on zeroconf_N1000_K6 the policy
+// greedy after one sweep is optimal but for near-ties, and its chain almost acyclic (549,448 blocks of
+// 550,097 states), where the sweeps from 0 spent 73 passes carrying the values round the model's retry loops
+// (Pmin: 73 sweeps -> 1 + 7 after the evaluation, Rmin 53 -> 1 + 12).
+// The chain is read where it lies, the policy's rows of the normalized equations (self-loops divided out,
+// so a row's mass out of the SCC is 1 minus its coefficients), and solved block by block, successors
+// first, into sol.xl: a state alone in its block is b + sum p x over solved states, a block of more by
+// solve_absorbing. Its search borrows the decomposition's search arrays, free once the SCCs are known (on
+// zeroconf_N1000_K6 a copy of the chain and its own arrays were 35 MB of fresh memory, which this VM
+// faults in at up to 1.8 ms per MB). False where the chain is singular in floating point or a value is not
+// finite: sol.xl is then 0 again (the sweeps start over from there).
 bool Solver::Workspace::start_from_greedy_policy() {
   greedy_policy(sol.xl);
   const Normalized& norm = eq.norm;
-  detail::AbsorbingSystem& chain = pi.absorbing;
-  detail::BlockScratch& rows = pi.blocks;
-  chain.clear(norm.n);
-  rows.start.resize(std::size_t{norm.n} + 1);
-  rows.target.clear();
-  rows.probability.clear();
-  rows.start[0] = 0;
-  for (std::uint32_t i = 0; i < norm.n; ++i) {
-    const std::uint32_t c = sol.policy[i];
-    double inside = 0.0;
-    for (std::uint32_t j = norm.choice_start[c]; j < norm.choice_start[c + 1]; ++j) {
-      if (norm.p[j] == 0.0 || norm.target[j] == i) continue;  // the padding transition
-      rows.target.push_back(norm.target[j]);
-      rows.probability.push_back(norm.p[j]);
-      inside += norm.p[j];
-    }
-    rows.start[i + 1] = static_cast<std::uint32_t>(rows.target.size());
-    chain.exit[i] = std::max(0.0, 1.0 - inside);
-    chain.rhs[i] = norm.b_lo[c];
-  }
-  pi.linear.forget_ordering();
-  if (!detail::solve_grouped_by_blocks(chain, pi.linear, pi.dense, rows)) return false;
+  const std::uint32_t n = norm.n;
+  const std::uint32_t* choice_start = norm.choice_start.data();
+  const std::uint32_t* target = norm.target.data();
+  const double* p = norm.p.data();
+  const double* b = norm.b_lo.data();
+  const std::uint32_t* policy = sol.policy.data();
+  detail::TarjanScratch& search = pi.blocks.tarjan;
+  auto borrow = [&] {
+    std::swap(search.rindex, scc.tarjan.rindex);
+    std::swap(search.finished, scc.tarjan.finished);
+    std::swap(search.stack, scc.tarjan.stack);
+    std::swap(search.frames, scc.tarjan.frames);
+  };
+  borrow();
+  detail::tarjan(
+      n, target,
+      [choice_start, policy](std::uint32_t i) {
+        return std::pair{choice_start[policy[i]], choice_start[policy[i] + 1]};
+      },
+      [](std::uint32_t) { return true; }, detail::AllNodes{n}, search);
+  // After the search every word of rindex is kDone: from here it maps a state to its index in its block.
+  std::uint32_t* in_block = search.rindex.data();
+  double* x = sol.xl.data();
   const double top = query.has_reward() ? kInfinity : 1.0;
-  for (std::uint32_t i = 0; i < norm.n; ++i) {
-    if (!std::isfinite(chain.rhs[i])) return false;
+  bool ok = true;
+  const std::size_t blocks = search.start.size() - 1;
+  for (std::size_t k = 0; k < blocks && ok; ++k) {
+    const std::uint32_t* nodes = search.nodes.data() + search.start[k];
+    const std::uint32_t size = search.start[k + 1] - search.start[k];
+    if (size == 1) {
+      const std::uint32_t i = nodes[0];
+      const std::uint32_t c = policy[i];
+      double v = b[c];
+      for (std::uint32_t j = choice_start[c]; j < choice_start[c + 1]; ++j) {
+        if (target[j] != i) v += p[j] * x[target[j]];  // (a row's only entry for its own state is its padding)
+      }
+      ok = std::isfinite(v);
+      x[i] = std::clamp(v, 0.0, top);
+      continue;
+    }
+    for (std::uint32_t l = 0; l < size; ++l) in_block[nodes[l]] = l;
+    detail::AbsorbingSystem& block = pi.blocks.block;
+    block.clear(size);
+    for (std::uint32_t l = 0; l < size; ++l) {
+      const std::uint32_t i = nodes[l];
+      const std::uint32_t c = policy[i];
+      double inside = 0.0, acc = b[c];
+      for (std::uint32_t j = choice_start[c]; j < choice_start[c + 1]; ++j) {
+        const std::uint32_t t = target[j];
+        if (t == i) continue;
+        if (in_block[t] < size && nodes[in_block[t]] == t) {  // inside the block (in_block may be stale elsewhere)
+          block.add(l, in_block[t], p[j]);
+          inside += p[j];
+        } else {
+          acc += p[j] * x[t];
+        }
+      }
+      block.exit[l] = std::max(0.0, 1.0 - inside);
+      block.rhs[l] = acc;
+    }
+    pi.linear.forget_ordering();
+    ok = detail::solve_absorbing(block, pi.linear, pi.dense, detail::kBlockEliminationLimit);
+    for (std::uint32_t l = 0; l < size && ok; ++l) {
+      ok = std::isfinite(block.rhs[l]);
+      x[nodes[l]] = std::clamp(block.rhs[l], 0.0, top);
+    }
   }
-  for (std::uint32_t i = 0; i < norm.n; ++i) sol.xl[i] = std::clamp(chain.rhs[i], 0.0, top);  // rounding aside
-  return true;
+  borrow();  // handed back
+  if (!ok) std::fill(sol.xl.begin(), sol.xl.end(), 0.0);
+  return ok;
 }
 
 // When policy iteration is still switching after eight rounds, Gauss–Seidel sweeps from the current
