@@ -11,9 +11,13 @@ PRISM-language source), one properties file per process:
   Without --prism, PRISM's figures are the recorded ones (quiet_times.json: a quiet machine, one run).
 Prints a row per property (medians over the pairs) with the ratio PRISM / carepath, the whole calls, and the
 worst ratios against the targets (check >= 50x in each mode, whole call >= 25x); --json writes every run.
+--warmup N runs each tool N times more before each of its measured runs, the same call, and drops them (as
+hyperfine's --warmup): without it every carepath run follows a PRISM run, and on a VM whose host takes back
+the memory a large process frees (PRISM's JVM), carepath's first property pays for faulting fresh memory in
+(the `sys` column); with it, the measured run finds the memory its warm-up freed.
 
 usage: bench/side-by-side.py [--prism PATH] [--carepath build/bin/carepath] [--corpus DIR] [--filter REGEX]
-                             [--mode default|sound|both] [--pairs N] [--json OUT]
+                             [--mode default|sound|both] [--pairs N] [--warmup N] [--json OUT]
 """
 
 import argparse
@@ -107,6 +111,8 @@ def main():
     parser.add_argument("--filter", default=".*", help="a regex on the case studies' names")
     parser.add_argument("--mode", choices=["default", "sound", "both"], default="both")
     parser.add_argument("--pairs", type=int, default=3, help="alternating runs of each (default 3)")
+    parser.add_argument("--warmup", type=int, default=0,
+                        help="runs of each tool dropped before each of its measured runs (default 0)")
     parser.add_argument("--timeout", type=float, default=1800)
     parser.add_argument("--json", help="write every run here")
     args = parser.parse_args()
@@ -122,7 +128,10 @@ def main():
     quiet = json.load(open(corpus / "quiet_times.json"))["benchmarks"]
     modes = ["default", "sound"] if args.mode == "both" else [args.mode]
     names = [n for n in sorted(quiet) if re.search(args.filter, n) and (corpus / n).is_dir()]
-    print(f"side-by-side: {len(names)} case studies, modes {', '.join(modes)}, {args.pairs} pairs, PRISM "
+    if args.warmup < 0:
+        sys.exit("side-by-side: --warmup must be 0 or more")
+    print(f"side-by-side: {len(names)} case studies, modes {', '.join(modes)}, {args.pairs} pairs, "
+          f"{args.warmup} warm-up runs before each, PRISM "
           f"{args.prism or '(recorded quiet times)'}; load {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
     rows, runs = [], []
     for name in names:
@@ -131,12 +140,16 @@ def main():
         for mode in modes:
             sound = mode == "sound"
             ours, theirs = [], []
+            constants = results[name].get("constants", "")
             for _ in range(args.pairs):
+                for _ in range(args.warmup):
+                    carepath_run(args.carepath, folder, name, sound, args.timeout)
                 ours.append(carepath_run(args.carepath, folder, name, sound, args.timeout))
                 if args.prism:
-                    theirs.append(prism_run(args.prism, folder, name, sources[0], results[name].get("constants", ""),
-                                            sound, args.timeout))
-            runs.append({"name": name, "mode": mode, "carepath": ours, "prism": theirs})
+                    for _ in range(args.warmup):
+                        prism_run(args.prism, folder, name, sources[0], constants, sound, args.timeout)
+                    theirs.append(prism_run(args.prism, folder, name, sources[0], constants, sound, args.timeout))
+            runs.append({"name": name, "mode": mode, "warmup": args.warmup, "carepath": ours, "prism": theirs})
             key = "explicit_ii_check_s" if sound else "explicit_default_check_s"
             recorded = {normalise(p["property"]): p.get(key) for p in quiet[name]["properties"]}
             for prop in (normalise(p["property"]) for p in quiet[name]["properties"]):

@@ -13,8 +13,11 @@ from conftest import SOURCE
 SCRIPT = SOURCE / "bench" / "side-by-side.py"
 NAME = "consensus_coin2_K4"
 FAKE_PRISM = r'''#!/usr/bin/env python3
-import re, sys, time
+import os, re, sys, time
 props = [a for a in sys.argv[1:] if a.endswith(".props")][0]
+if os.environ.get("FAKE_PRISM_LOG"):
+    with open(os.environ["FAKE_PRISM_LOG"], "a") as log:
+        log.write("run\n")
 sound = "-ii" in sys.argv
 for line in open(props):
     line = line.strip().rstrip(";")
@@ -66,6 +69,27 @@ def test_recorded_times_and_a_prism_run_side_by_side(tmp_path, cli):
                           "--mode", "default"], capture_output=True, text=True, timeout=300)
     assert run.returncode == 0, run.stderr
     assert "(recorded quiet times)" in run.stdout and "whole call, worst" in run.stdout
+
+
+def test_warm_up_runs_are_made_and_dropped(tmp_path, cli):
+    root, props = corpus(tmp_path)
+    prism = tmp_path / "prism"
+    prism.write_text(FAKE_PRISM)
+    prism.chmod(prism.stat().st_mode | stat.S_IEXEC)
+    log = tmp_path / "prism.log"
+    out_json = tmp_path / "runs.json"
+    run = subprocess.run([sys.executable, str(SCRIPT), "--corpus", str(root), "--carepath", cli, "--prism", str(prism),
+                          "--pairs", "2", "--warmup", "2", "--mode", "default", "--json", str(out_json)],
+                         capture_output=True, text=True, timeout=300, env={**os.environ, "FAKE_PRISM_LOG": str(log)})
+    assert run.returncode == 0, run.stderr
+    assert "2 warm-up runs before each" in run.stdout
+    assert len(log.read_text().splitlines()) == 2 * (1 + 2)  # each measured PRISM run after two dropped ones
+    data = json.loads(out_json.read_text())
+    (entry,) = data["runs"]
+    assert entry["warmup"] == 2 and len(entry["carepath"]) == 2 and len(entry["prism"]) == 2  # only the measured
+    run = subprocess.run([sys.executable, str(SCRIPT), "--corpus", str(root), "--carepath", cli, "--warmup", "-1"],
+                         capture_output=True, text=True, timeout=60)
+    assert run.returncode != 0 and "--warmup must be 0 or more" in run.stderr
 
 
 def test_a_missing_corpus_is_named(tmp_path, cli):
