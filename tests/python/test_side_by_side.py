@@ -43,11 +43,16 @@ def corpus(tmp_path):
     return root, props
 
 
-def test_recorded_times_and_a_prism_run_side_by_side(tmp_path, cli):
-    root, props = corpus(tmp_path)
+def fake_prism(tmp_path):
     prism = tmp_path / "prism"
     prism.write_text(FAKE_PRISM)
     prism.chmod(prism.stat().st_mode | stat.S_IEXEC)
+    return prism
+
+
+def test_recorded_times_and_a_prism_run_side_by_side(tmp_path, cli):
+    root, props = corpus(tmp_path)
+    prism = fake_prism(tmp_path)
     out_json = tmp_path / "runs.json"
     run = subprocess.run([sys.executable, str(SCRIPT), "--corpus", str(root), "--carepath", cli, "--prism", str(prism),
                           "--pairs", "2", "--json", str(out_json)], capture_output=True, text=True, timeout=300)
@@ -72,10 +77,8 @@ def test_recorded_times_and_a_prism_run_side_by_side(tmp_path, cli):
 
 
 def test_warm_up_runs_are_made_and_dropped(tmp_path, cli):
-    root, props = corpus(tmp_path)
-    prism = tmp_path / "prism"
-    prism.write_text(FAKE_PRISM)
-    prism.chmod(prism.stat().st_mode | stat.S_IEXEC)
+    root, _ = corpus(tmp_path)
+    prism = fake_prism(tmp_path)
     log = tmp_path / "prism.log"
     out_json = tmp_path / "runs.json"
     run = subprocess.run([sys.executable, str(SCRIPT), "--corpus", str(root), "--carepath", cli, "--prism", str(prism),
