@@ -177,53 +177,16 @@ bool solve_absorbing_by_blocks(AbsorbingSystem& s, LinearSystem& scratch, std::v
         return std::pair{start[v], start[v + 1]};
       },
       [](std::uint32_t) { return true; }, AllNodes{n}, w.tarjan);
-  const std::size_t blocks = w.tarjan.start.size() - 1;
-  if (blocks == 1) return solve_absorbing(s, scratch, dense, kBlockEliminationLimit);
-  // Blocks come successors first, so every transition out of a block leads to solved unknowns, whose
-  // solution has replaced their right-hand side.
-  double* x = s.rhs.data();
-  const std::uint32_t* target = w.target.data();
-  const double* probability = w.probability.data();
+  if (w.tarjan.start.size() == 2) return solve_absorbing(s, scratch, dense, kBlockEliminationLimit);  // one block
   w.local.resize(n);
-  for (std::size_t k = 0; k < blocks; ++k) {
-    const std::uint32_t* nodes = w.tarjan.nodes.data() + w.tarjan.start[k];
-    const std::uint32_t size = w.tarjan.start[k + 1] - w.tarjan.start[k];
-    if (size == 1) {
-      const std::uint32_t i = nodes[0];
-      double outflow = s.exit[i], acc = x[i];
-      for (std::uint32_t j = start[i]; j < start[i + 1]; ++j) {
-        outflow += probability[j];
-        acc += probability[j] * x[target[j]];
-      }
-      if (!(outflow > 0.0)) return false;
-      x[i] = acc / outflow;
-      if (!std::isfinite(x[i])) return false;
-      continue;
-    }
-    for (std::uint32_t l = 0; l < size; ++l) w.local[nodes[l]] = l;
-    AbsorbingSystem& b = w.block;
-    b.clear(size);
-    for (std::uint32_t l = 0; l < size; ++l) {
-      const std::uint32_t i = nodes[l];
-      double exit = s.exit[i], acc = x[i];
-      for (std::uint32_t j = start[i]; j < start[i + 1]; ++j) {
-        const std::uint32_t t = target[j];
-        if (w.local[t] < size && nodes[w.local[t]] == t) {  // inside the block (local may be stale elsewhere)
-          b.add(l, w.local[t], probability[j]);
-        } else {
-          exit += probability[j];
-          acc += probability[j] * x[t];
-        }
-      }
-      b.exit[l] = exit;
-      b.rhs[l] = acc;
-    }
-    scratch.forget_ordering();  // the ordering kept for policy iteration's rounds belongs to whole systems
-    if (!solve_absorbing(b, scratch, dense, kBlockEliminationLimit)) return false;
-    for (std::uint32_t l = 0; l < size; ++l) x[nodes[l]] = b.rhs[l];
-  }
+  const bool solved = solve_found_blocks(
+      w.tarjan, w.target.data(), w.probability.data(),
+      [start](std::uint32_t i) {
+        return std::pair{start[i], start[i + 1]};
+      },
+      [&s](std::uint32_t i) { return s.exit[i]; }, s.rhs.data(), w.local.data(), w.block, scratch, dense);
   scratch.forget_ordering();
-  return true;
+  return solved;
 }
 
 }  // namespace carepath::mdp::detail

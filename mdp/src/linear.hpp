@@ -4,6 +4,7 @@
 
 #include "tarjan.hpp"
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -95,5 +96,59 @@ struct BlockScratch {
 /// kBlockEliminationLimit unknowns go to solve_absorbing whole.
 bool solve_absorbing_by_blocks(AbsorbingSystem& system, LinearSystem& scratch, std::vector<double>& dense,
                                BlockScratch& blocks);
+/// The step both block-by-block solves share, once the blocks are found (`found`, successors first, as
+/// tarjan() gives them): x = Q x + rhs solved block by block into x, which holds each unknown's right-hand
+/// side on entry. rows(i) is unknown i's range of `target` and `probability` (an entry for i itself is
+/// skipped: a normalized row's padding), exit(i) its mass leaving the system. An unknown alone in its block
+/// is (rhs + sum p x) / (exit + sum p) over solved unknowns; a larger block goes to solve_absorbing with the
+/// mass into solved blocks as its exit. `local` (one word per unknown, any contents) maps an unknown to its
+/// place in its block. False where an unknown cannot leave or a value is not finite.
+template <class Rows, class Exit>
+bool solve_found_blocks(const TarjanScratch& found, const std::uint32_t* target, const double* probability, Rows&& rows,
+                        Exit&& exit, double* x, std::uint32_t* local, AbsorbingSystem& block, LinearSystem& scratch,
+                        std::vector<double>& dense) {
+  const std::size_t blocks = found.start.size() - 1;
+  for (std::size_t k = 0; k < blocks; ++k) {
+    const std::uint32_t* nodes = found.nodes.data() + found.start[k];
+    const std::uint32_t size = found.start[k + 1] - found.start[k];
+    if (size == 1) {
+      const std::uint32_t i = nodes[0];
+      double outflow = exit(i), acc = x[i];
+      const auto [first, last] = rows(i);
+      for (std::uint32_t j = first; j < last; ++j) {
+        if (target[j] == i) continue;
+        outflow += probability[j];
+        acc += probability[j] * x[target[j]];
+      }
+      if (!(outflow > 0.0)) return false;
+      x[i] = acc / outflow;
+      if (!std::isfinite(x[i])) return false;
+      continue;
+    }
+    for (std::uint32_t l = 0; l < size; ++l) local[nodes[l]] = l;
+    block.clear(size);
+    for (std::uint32_t l = 0; l < size; ++l) {
+      const std::uint32_t i = nodes[l];
+      double out = exit(i), acc = x[i];
+      const auto [first, last] = rows(i);
+      for (std::uint32_t j = first; j < last; ++j) {
+        const std::uint32_t t = target[j];
+        if (t == i) continue;
+        if (local[t] < size && nodes[local[t]] == t) {  // inside the block (local may be stale elsewhere)
+          block.add(l, local[t], probability[j]);
+        } else {
+          out += probability[j];
+          acc += probability[j] * x[t];
+        }
+      }
+      block.exit[l] = out;
+      block.rhs[l] = acc;
+    }
+    scratch.forget_ordering();  // the ordering kept for policy iteration's rounds belongs to whole systems
+    if (!solve_absorbing(block, scratch, dense, kBlockEliminationLimit)) return false;
+    for (std::uint32_t l = 0; l < size; ++l) x[nodes[l]] = block.rhs[l];
+  }
+  return true;
+}
 
 }  // namespace carepath::mdp::detail

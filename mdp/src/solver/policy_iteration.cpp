@@ -138,11 +138,10 @@ void Solver::Workspace::greedy_policy(const std::vector<double>& x) {
 // (Pmin: 73 sweeps -> 1 + 7 after the evaluation, Rmin 53 -> 1 + 12).
 // The chain is read where it lies, the policy's rows of the normalized equations (self-loops divided out,
 // so a row's mass out of the SCC is 1 minus its coefficients), and solved block by block, successors
-// first, into sol.xl: a state alone in its block is b + sum p x over solved states, a block of more by
-// solve_absorbing. Its search borrows the decomposition's search arrays, free once the SCCs are known (on
-// zeroconf_N1000_K6 a copy of the chain and its own arrays were 35 MB of fresh memory, which this VM
-// faults in at up to 1.8 ms per MB). False where the chain is singular in floating point or a value is not
-// finite: sol.xl is then 0 again (the sweeps start over from there).
+// first, into sol.xl by the step policy iteration's evaluations take (detail::solve_found_blocks). Its search borrows
+// the decomposition's search arrays, free once the SCCs are known (on zeroconf_N1000_K6 a copy of the chain and its own
+// arrays were 35 MB of fresh memory, which this VM faults in at up to 1.8 ms per MB). False where the chain is singular
+// in floating point or a value is not finite: sol.xl is then 0 again (the sweeps start over from there).
 bool Solver::Workspace::start_from_greedy_policy() {
   greedy_policy(sol.xl);
   const Normalized& norm = eq.norm;
@@ -159,61 +158,29 @@ bool Solver::Workspace::start_from_greedy_policy() {
     std::swap(search.stack, scc.tarjan.stack);
     std::swap(search.frames, scc.tarjan.frames);
   };
+  const auto row = [choice_start, policy](std::uint32_t i) {
+    return std::pair{choice_start[policy[i]], choice_start[policy[i] + 1]};
+  };
   borrow();
   detail::tarjan(
-      n, target,
-      [choice_start, policy](std::uint32_t i) {
-        return std::pair{choice_start[policy[i]], choice_start[policy[i] + 1]};
-      },
-      [](std::uint32_t) { return true; }, detail::AllNodes{n}, search);
-  // After the search every word of rindex is kDone: from here it maps a state to its index in its block.
-  std::uint32_t* in_block = search.rindex.data();
+      n, target, row, [](std::uint32_t) { return true; }, detail::AllNodes{n}, search);
+  // The right-hand sides into the iterate (read only by greedy_policy), and each row's exit: its mass out
+  // of the SCC, 1 minus its coefficients. After the search every word of rindex is kDone: free to be the
+  // map of states to their places in their blocks.
   double* x = sol.xl.data();
+  for (std::uint32_t i = 0; i < n; ++i) x[i] = b[policy[i]];
+  const auto exit = [&](std::uint32_t i) {
+    double inside = 0.0;
+    const auto [first, last] = row(i);
+    for (std::uint32_t j = first; j < last; ++j) inside += target[j] == i ? 0.0 : p[j];
+    return std::max(0.0, 1.0 - inside);
+  };
+  const bool ok = detail::solve_found_blocks(search, target, p, row, exit, x, search.rindex.data(), pi.blocks.block,
+                                             pi.linear, pi.dense);
+  pi.linear.forget_ordering();
   const double top = query.has_reward() ? kInfinity : 1.0;
-  bool ok = true;
-  const std::size_t blocks = search.start.size() - 1;
-  for (std::size_t k = 0; k < blocks && ok; ++k) {
-    const std::uint32_t* nodes = search.nodes.data() + search.start[k];
-    const std::uint32_t size = search.start[k + 1] - search.start[k];
-    if (size == 1) {
-      const std::uint32_t i = nodes[0];
-      const std::uint32_t c = policy[i];
-      double v = b[c];
-      for (std::uint32_t j = choice_start[c]; j < choice_start[c + 1]; ++j) {
-        if (target[j] != i) v += p[j] * x[target[j]];  // (a row's only entry for its own state is its padding)
-      }
-      ok = std::isfinite(v);
-      x[i] = std::clamp(v, 0.0, top);
-      continue;
-    }
-    for (std::uint32_t l = 0; l < size; ++l) in_block[nodes[l]] = l;
-    detail::AbsorbingSystem& block = pi.blocks.block;
-    block.clear(size);
-    for (std::uint32_t l = 0; l < size; ++l) {
-      const std::uint32_t i = nodes[l];
-      const std::uint32_t c = policy[i];
-      double inside = 0.0, acc = b[c];
-      for (std::uint32_t j = choice_start[c]; j < choice_start[c + 1]; ++j) {
-        const std::uint32_t t = target[j];
-        if (t == i) continue;
-        if (in_block[t] < size && nodes[in_block[t]] == t) {  // inside the block (in_block may be stale elsewhere)
-          block.add(l, in_block[t], p[j]);
-          inside += p[j];
-        } else {
-          acc += p[j] * x[t];
-        }
-      }
-      block.exit[l] = std::max(0.0, 1.0 - inside);
-      block.rhs[l] = acc;
-    }
-    pi.linear.forget_ordering();
-    ok = detail::solve_absorbing(block, pi.linear, pi.dense, detail::kBlockEliminationLimit);
-    for (std::uint32_t l = 0; l < size && ok; ++l) {
-      ok = std::isfinite(block.rhs[l]);
-      x[nodes[l]] = std::clamp(block.rhs[l], 0.0, top);
-    }
-  }
-  borrow();  // handed back
+  for (std::uint32_t i = 0; i < n && ok; ++i) x[i] = std::clamp(x[i], 0.0, top);  // rounding aside
+  borrow();                                                                       // handed back
   if (!ok) std::fill(sol.xl.begin(), sol.xl.end(), 0.0);
   return ok;
 }
