@@ -70,6 +70,13 @@ if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize=thread")
   carepath_add_test(test_planner_allocation planner/test_allocation.cpp)
 endif()
 
+# The executables' heap warming, with their allocator setup linked in; not under a sanitizer, whose runtime
+# brings its own malloc (and ThreadSanitizer its own operator new).
+if(CAREPATH_BUILD_CLI AND NOT CMAKE_CXX_FLAGS MATCHES "sanitize=(thread|address)")
+  carepath_add_test(test_heap_warmer $<TARGET_OBJECTS:carepath_allocator_setup> cli/test_heap_warmer.cpp)
+  target_include_directories(test_heap_warmer PRIVATE ${PROJECT_SOURCE_DIR}/planner/cli)
+endif()
+
 # carepath-bench-report's summary (built with the benchmarks).
 if(TARGET carepath_bench_report)
   carepath_add_test(test_bench bench/test_corpus_report.cpp)

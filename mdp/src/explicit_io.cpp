@@ -18,23 +18,32 @@
 namespace carepath::mdp {
 namespace {
 
-Model read_tra(const std::filesystem::path& path, bool inflate_ahead) {
-  LineReader in(path, inflate_ahead);
-  std::string_view line = header_line(in, nullptr);
-  Fields head(line);
-  const std::uint64_t states = field_uint(in, head, "the number of states");
+// A .tra's header: "STATES TRANSITIONS" (DTMC, CTMC) or "STATES CHOICES TRANSITIONS" (MDP); mdp says which.
+TraHeader parse_tra_header(LineReader& in, bool& mdp) {
+  Fields head(header_line(in, nullptr));
+  TraHeader h;
+  h.states = field_uint(in, head, "the number of states");
   const std::uint64_t second = field_uint(in, head, "the number of transitions");
   std::string_view third_s;
-  const bool mdp = head.next(third_s);
-  std::uint64_t choices = states, transitions = second;
+  mdp = head.next(third_s);
+  h.choices = h.states;
+  h.transitions = second;
   if (mdp) {
-    choices = second;
-    if (!parse_uint(third_s, transitions))
+    h.choices = second;
+    if (!parse_uint(third_s, h.transitions))
       in.fail("expected the number of transitions, found '" + std::string(third_s) + "'");
     no_more(in, head);
   }
-  if (states == 0) in.fail("the model has no states");
-  if (states > kMaxEntries || transitions > kMaxEntries) in.fail("model too large for 32-bit indices");
+  if (h.states == 0) in.fail("the model has no states");
+  if (h.states > kMaxEntries || h.transitions > kMaxEntries) in.fail("model too large for 32-bit indices");
+  return h;
+}
+
+Model read_tra(const std::filesystem::path& path, bool inflate_ahead) {
+  LineReader in(path, inflate_ahead);
+  bool mdp = false;
+  const auto [states, choices, transitions] = parse_tra_header(in, mdp);
+  std::string_view line;
 
   ModelBuilder b;
   // The header's counts size the arrays only up to kReserveCap: a header of 4e9 states on a two-line file
@@ -405,6 +414,12 @@ ExplicitReadOptions ExplicitReadOptions::for_threads(unsigned threads) {
   ExplicitReadOptions options;
   options.inflate_ahead = threads == 0 ? std::thread::hardware_concurrency() > 1 : threads > 1;
   return options;
+}
+
+TraHeader read_tra_header(const std::filesystem::path& tra) {
+  LineReader in(tra, false);
+  bool mdp = false;
+  return parse_tra_header(in, mdp);
 }
 
 Model read_prism_explicit(const PrismExplicitFiles& files, const ExplicitReadOptions& options) {

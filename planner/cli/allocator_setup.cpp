@@ -19,10 +19,13 @@
 #include <cstdint>
 #include <cstdlib>
 #include <new>
+#include <vector>
 
 #include <malloc.h>
 #include <sys/mman.h>
 #include <unistd.h>
+
+#include "allocator_setup.hpp"
 
 namespace {
 
@@ -126,3 +129,41 @@ void operator delete[](void* p, const std::nothrow_t&) noexcept {
   std::free(p);
 }
 #endif
+
+namespace carepath::cli {
+
+HeapWarmer::HeapWarmer(std::size_t bytes) {
+  // Blocks well below malloc's mmap threshold (set above), so that they come from the heap and freed stay
+  // there; only where that setup is on (CAREPATH_HUGE_PAGES unset or not 0), for without it a freed block at
+  // the top of the heap may go back to the kernel.
+  constexpr std::size_t kBlock = std::size_t{8} << 20;
+  if (bytes < kBlock || !enabled()) return;
+  std::vector<void*> blocks;
+  try {
+    blocks.reserve(bytes / kBlock + 1);
+    for (std::size_t done = 0; done < bytes; done += kBlock) {
+      void* p = allocate_or_null(kBlock);
+      if (p == nullptr) break;
+      blocks.push_back(p);
+    }
+    worker_ = std::thread([this, blocks] {
+      const auto page = static_cast<std::size_t>(sysconf(_SC_PAGESIZE));
+      for (void* block : blocks) {
+        if (!stop_.load(std::memory_order_relaxed)) {
+          auto* byte = static_cast<volatile char*>(block);
+          for (std::size_t i = 0; i < kBlock; i += page) byte[i] = 0;
+        }
+        std::free(block);
+      }
+    });
+  } catch (...) {  // no memory for the list or no thread: nothing warmed, nothing lost
+    for (void* block : blocks) std::free(block);
+  }
+}
+
+HeapWarmer::~HeapWarmer() {
+  stop_.store(true, std::memory_order_relaxed);
+  if (worker_.joinable()) worker_.join();
+}
+
+}  // namespace carepath::cli

@@ -1,11 +1,13 @@
 // `carepath check`: model-check a PRISM-language model (read natively) or an explicit one (PRISM's exported
 // files or Storm DRN) with the native engine.
+#include "allocator_setup.hpp"
 #include "commands.hpp"
 #include "common.hpp"
 #include "prism_runner.hpp"
 
 #include <carepath/mdp/explicit_io.hpp>
 #include <carepath/mdp/property.hpp>
+#include <carepath/mdp/solver.hpp>
 
 #include <fmt/core.h>
 #include <nlohmann/json.hpp>
@@ -19,6 +21,8 @@
 #include <fstream>
 #include <map>
 #include <memory>
+#include <optional>
+#include <thread>
 
 namespace carepath::cli {
 namespace {
@@ -308,12 +312,27 @@ PropertiesNeed properties_need(const CheckOptions& o, const mdp::PropertyConstan
   }
 }
 
+// The memory the checks will work in, faulted in on a second thread while the model is read, sized by the
+// .tra's header (HeapWarmer, mdp::Solver::workspace_bytes_hint): a large model's first check otherwise pays
+// for it (zeroconf_N1000_K6's Pmin: docs/benchmarks.md). Not with one thread (--threads 1, or one core); a
+// header the reader will refuse warms nothing, and the reading then says what is wrong.
+void warm_heap_for(const std::filesystem::path& tra, const CheckOptions& o, std::optional<HeapWarmer>& warmer) {
+  const bool second_thread = o.threads == 0 ? std::thread::hardware_concurrency() > 1 : o.threads > 1;
+  if (!second_thread) return;
+  try {
+    const mdp::TraHeader h = mdp::read_tra_header(tra);
+    warmer.emplace(mdp::Solver::workspace_bytes_hint(h.states, h.choices, h.transitions, o.sound));
+  } catch (const std::exception&) {
+  }
+}
+
 int run_check(const CheckOptions& o) {
   if (!o.model.empty()) return run_check_prism(o);
   if (!o.model_props.empty()) throw std::invalid_argument("a properties file given without a PRISM-language model");
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
   mdp::Model model;
+  std::optional<HeapWarmer> warmer;
   // --export DIR without a PRISM-language model is the folder of an export to read (its older name).
   if (!o.explicit_dir.empty() && !o.export_dir.empty())
     throw std::invalid_argument("give the folder to read once (--explicit DIR)");
@@ -345,12 +364,15 @@ int run_check(const CheckOptions& o) {
         files.srew.clear();
         files.trew.clear();
       }
+      warm_heap_for(files.tra, o, warmer);
       model = mdp::read_prism_explicit(files, mdp::ExplicitReadOptions::for_threads(o.threads));
     } else {
       if (o.tra.empty())
         throw std::invalid_argument(
             "give the model: MODEL.prism [PROPS], --tra FILE [--lab FILE], --drn FILE or --explicit DIR");
-      model = mdp::read_prism_explicit(explicit_files(o), mdp::ExplicitReadOptions::for_threads(o.threads));
+      const mdp::PrismExplicitFiles files = explicit_files(o);
+      warm_heap_for(files.tra, o, warmer);
+      model = mdp::read_prism_explicit(files, mdp::ExplicitReadOptions::for_threads(o.threads));
     }
   } catch (const std::exception&) {
     // A reader's error on a PRISM-language file says little ("expected the number of states, found '//'"): say
@@ -459,8 +481,9 @@ Command register_check(CLI::App& app) {
       ->check(whole_number())
       ->check(positive_number());
   sub->add_option("--threads", o->threads,
-                  "Threads building a PRISM-language model, or reading a large .gz explicit file "
-                  "(inflating on a second thread; 0: one per core, 1: no second thread)")
+                  "Threads building a PRISM-language model, or reading an explicit model (a large .gz file "
+                  "inflated on a second thread, the checks' memory faulted in on another; 0: one per core, "
+                  "1: no second thread)")
       ->check(whole_number());
   sub->add_option("--method", o->method, "auto | exact (LU, policy iteration) | vi (Gauss-Seidel) | ii (interval)")
       ->check(CLI::IsMember({"auto", "exact", "vi", "gs", "ii"}));

@@ -91,6 +91,26 @@ TEST(PrismExplicit, ReadsGzipTransparently) {
   EXPECT_EQ(gz.transition_count(), 5u);
 }
 
+// The header alone, as the CLI reads it to size memory before the whole file: an MDP's three counts, a
+// DTMC's two (its choices are its states), gzip or not, and the reader's own error on a header it refuses.
+TEST(PrismExplicit, ReadsTheTraHeaderAlone) {
+  TempDir dir;
+  for (const fs::path& p : {dir.write("m.tra", kTra), dir.write_gz("m.tra.gz", kTra)}) {
+    const TraHeader h = read_tra_header(p);
+    EXPECT_EQ(h.states, 3u) << p;
+    EXPECT_EQ(h.choices, 4u) << p;
+    EXPECT_EQ(h.transitions, 5u) << p;
+  }
+  const TraHeader dtmc = read_tra_header(dir.write("d.tra", "# Transitions (DTMC)\n2 3\n0 0 0.25\n"));
+  EXPECT_EQ(dtmc.states, 2u);
+  EXPECT_EQ(dtmc.choices, 2u);
+  EXPECT_EQ(dtmc.transitions, 3u);
+  const auto bad = dir.write("h.tra", "3 x 5\n");
+  expect_error([&] { (void)read_tra_header(bad); }, "h.tra:1:", "expected a non-negative integer");
+  const auto none = dir.write("z.tra", "0 0 0\n");
+  expect_error([&] { (void)read_tra_header(none); }, "z.tra:1:", "the model has no states");
+}
+
 TEST(PrismExplicit, DtmcFilesAndTransitionRewardsAsExpectations) {
   TempDir dir;
   const std::string tra = "# Transitions (DTMC)\n2 3\n0 0 0.25\n0 1 0.75\n1 1 1\n";

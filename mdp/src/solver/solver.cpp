@@ -130,6 +130,18 @@ void Solver::Workspace::fill_result(Clock::time_point t0, Clock::time_point t1, 
   r.solve_seconds = std::chrono::duration<double>(t2 - t1).count();
 }
 
+std::size_t Solver::workspace_bytes_hint(std::uint64_t states, std::uint64_t choices, std::uint64_t transitions,
+                                         bool sound) {
+  // Per state: lo, the result's copy, the iterate (8 bytes each); chosen, the local numbering, the three
+  // arrays Tarjan's search and the peeling share, the per-state row starts, the SCC starts, the normalized
+  // equations' state starts, the iterate's policy and the greedy policy's evaluation (4 each, the last 12).
+  // Per choice: the normalized constants (8), choice starts and model choices (4 each). Per transition:
+  // the normalized targets and probabilities. Sound mode: hi and the upper iterate, the upper constants.
+  const std::uint64_t per_state = 72 + (sound ? 16 : 0), per_choice = 16 + (sound ? 8 : 0), per_transition = 12;
+  const std::uint64_t bytes = states * per_state + choices * per_choice + transitions * per_transition;
+  return static_cast<std::size_t>(std::min<std::uint64_t>(bytes, std::numeric_limits<std::size_t>::max()));
+}
+
 Solver::Solver() : ws_(std::make_unique<Workspace>()) {}
 Solver::~Solver() = default;
 Solver::Solver(Solver&&) noexcept = default;

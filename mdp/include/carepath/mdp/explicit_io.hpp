@@ -37,6 +37,15 @@ struct ExplicitReadOptions {
   [[nodiscard]] static ExplicitReadOptions for_threads(unsigned threads);
 };
 
+/// The counts a .tra file's first line announces: a DTMC's or CTMC's choices are its states.
+struct TraHeader {
+  std::uint64_t states = 0, choices = 0, transitions = 0;
+};
+
+/// Reads only a .tra[.gz] file's header line, as read_prism_explicit checks it (so as to size memory before
+/// the whole file is read). Throws ModelError("file:line: ...") on a header read_prism_explicit refuses.
+[[nodiscard]] TraHeader read_tra_header(const std::filesystem::path& tra);
+
 /// Reads PRISM explicit files. A reward file without a name header belongs to the unnamed structure;
 /// files naming the same structure are summed into one. Throws ModelError("file:line: ...").
 [[nodiscard]] Model read_prism_explicit(const PrismExplicitFiles& files, const ExplicitReadOptions& options = {});

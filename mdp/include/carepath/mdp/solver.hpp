@@ -129,6 +129,13 @@ class Solver {
   Solver(Solver&&) noexcept;
   Solver& operator=(Solver&&) noexcept;
 
+  /// About how many bytes a query's workspace and result take on a model of this size, when its undecided
+  /// states are iterated in place (the largest common case): 72 per state, 16 per choice, 12 per transition,
+  /// and in sound mode 16 per state and 8 per choice more. A guide for faulting memory in ahead (the CLI
+  /// does, while it reads the model), not a bound: an SCC solved through its local equations takes more.
+  [[nodiscard]] static std::size_t workspace_bytes_hint(std::uint64_t states, std::uint64_t choices,
+                                                        std::uint64_t transitions, bool sound);
+
   /// P{max,min} of (!avoid U target); avoid may be nullptr for F target. `result` is overwritten;
   /// passing the same Result again reuses its vectors.
   void reachability(const Model& model, const BitSet* avoid, const BitSet& target, Objective objective,

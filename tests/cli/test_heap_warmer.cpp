@@ -1,0 +1,37 @@
+// The executables' heap warming (planner/cli/allocator_setup.cpp): the memory it faults in goes back to
+// malloc's heap, and later allocations are served from it rather than from fresh memory.
+#include "allocator_setup.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstddef>
+#include <cstdlib>
+#include <vector>
+
+#include <malloc.h>
+
+namespace {
+
+constexpr std::size_t kMiB = std::size_t{1} << 20;
+
+TEST(HeapWarmer, WarmedMemoryIsKeptInTheHeapAndReused) {
+  const char* setup = std::getenv("CAREPATH_HUGE_PAGES");
+  if (setup != nullptr && setup[0] == '0') GTEST_SKIP() << "CAREPATH_HUGE_PAGES=0 turns the allocator setup off";
+  const std::size_t heap_before = mallinfo2().arena;
+  { const carepath::cli::HeapWarmer warmer(64 * kMiB); }  // joins: every block faulted in and freed
+  const struct mallinfo2 after = mallinfo2();
+  EXPECT_GE(after.arena, heap_before + 64 * kMiB) << "the blocks came from the heap (below the mmap threshold)";
+  EXPECT_GE(after.fordblks, 64 * kMiB) << "freed, they stayed in the heap (not trimmed back to the kernel)";
+  // A phase's arrays after the warming: served from the warmed memory, the heap does not grow.
+  std::vector<std::vector<double>> arrays;
+  for (int i = 0; i < 6; ++i) arrays.emplace_back(kMiB, 1.0);  // 6 x 8 MiB
+  EXPECT_EQ(mallinfo2().arena, after.arena);
+}
+
+TEST(HeapWarmer, LessThanABlockWarmsNothing) {
+  const std::size_t heap_before = mallinfo2().arena;
+  { const carepath::cli::HeapWarmer warmer(4 * kMiB); }
+  EXPECT_EQ(mallinfo2().arena, heap_before);
+}
+
+}  // namespace
