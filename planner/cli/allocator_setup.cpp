@@ -131,32 +131,37 @@ void operator delete[](void* p, const std::nothrow_t&) noexcept {
 #endif
 
 namespace carepath::cli {
+namespace {
+constexpr std::size_t kBlock = std::size_t{8} << 20;  // HeapWarmer's blocks
+}  // namespace
 
 HeapWarmer::HeapWarmer(std::size_t bytes) {
   // Blocks well below malloc's mmap threshold (set above), so that they come from the heap and freed stay
   // there; only where that setup is on (CAREPATH_HUGE_PAGES unset or not 0), for without it a freed block at
   // the top of the heap may go back to the kernel.
-  constexpr std::size_t kBlock = std::size_t{8} << 20;
-  if (bytes < kBlock || !enabled()) return;
+  if (bytes == 0 || !enabled()) return;
   std::vector<void*> blocks;
   try {
     blocks.reserve(bytes / kBlock + 1);
-    for (std::size_t done = 0; done < bytes; done += kBlock) {
+    for (std::size_t done = 0; done < bytes; done += kBlock) {  // whole blocks: at least one
       void* p = allocate_or_null(kBlock);
       if (p == nullptr) break;
       blocks.push_back(p);
     }
+    bytes_ = blocks.size() * kBlock;
     worker_ = std::thread([this, blocks] {
       const auto page = static_cast<std::size_t>(sysconf(_SC_PAGESIZE));
       for (void* block : blocks) {
-        if (!stop_.load(std::memory_order_relaxed)) {
-          auto* byte = static_cast<volatile char*>(block);
-          for (std::size_t i = 0; i < kBlock; i += page) byte[i] = 0;
+        // The stop is looked at every 64 pages, so that the destructor does not wait for a whole block.
+        auto* byte = static_cast<volatile char*>(block);
+        for (std::size_t i = 0; i < kBlock && !stop_.load(std::memory_order_relaxed); i += 64 * page) {
+          for (std::size_t k = i; k < std::min(kBlock, i + 64 * page); k += page) byte[k] = 0;
         }
         std::free(block);
       }
     });
   } catch (...) {  // no memory for the list or no thread: nothing warmed, nothing lost
+    bytes_ = 0;
     for (void* block : blocks) std::free(block);
   }
 }

@@ -17,21 +17,25 @@ constexpr std::size_t kMiB = std::size_t{1} << 20;
 TEST(HeapWarmer, WarmedMemoryIsKeptInTheHeapAndReused) {
   const char* setup = std::getenv("CAREPATH_HUGE_PAGES");
   if (setup != nullptr && setup[0] == '0') GTEST_SKIP() << "CAREPATH_HUGE_PAGES=0 turns the allocator setup off";
-  const std::size_t heap_before = mallinfo2().arena;
-  { const carepath::cli::HeapWarmer warmer(64 * kMiB); }  // joins: every block faulted in and freed
+  {
+    const carepath::cli::HeapWarmer warmer(64 * kMiB);
+    EXPECT_EQ(warmer.bytes(), 64 * kMiB);
+  }  // joins: every block faulted in and freed
   const struct mallinfo2 after = mallinfo2();
-  EXPECT_GE(after.arena, heap_before + 64 * kMiB) << "the blocks came from the heap (below the mmap threshold)";
-  EXPECT_GE(after.fordblks, 64 * kMiB) << "freed, they stayed in the heap (not trimmed back to the kernel)";
+  // Counted free in the heap: taken from it (below the mmap threshold) and not trimmed back to the kernel.
+  EXPECT_GE(after.fordblks, 64 * kMiB);
   // A phase's arrays after the warming: served from the warmed memory, the heap does not grow.
   std::vector<std::vector<double>> arrays;
   for (int i = 0; i < 6; ++i) arrays.emplace_back(kMiB, 1.0);  // 6 x 8 MiB
   EXPECT_EQ(mallinfo2().arena, after.arena);
 }
 
-TEST(HeapWarmer, LessThanABlockWarmsNothing) {
-  const std::size_t heap_before = mallinfo2().arena;
-  { const carepath::cli::HeapWarmer warmer(4 * kMiB); }
-  EXPECT_EQ(mallinfo2().arena, heap_before);
+TEST(HeapWarmer, TakesWholeBlocks) {
+  const char* setup = std::getenv("CAREPATH_HUGE_PAGES");
+  if (setup != nullptr && setup[0] == '0') GTEST_SKIP() << "CAREPATH_HUGE_PAGES=0 turns the allocator setup off";
+  EXPECT_EQ(carepath::cli::HeapWarmer(0).bytes(), 0u);
+  EXPECT_EQ(carepath::cli::HeapWarmer(kMiB).bytes(), 8 * kMiB);
+  EXPECT_EQ(carepath::cli::HeapWarmer(8 * kMiB + 1).bytes(), 16 * kMiB);
 }
 
 }  // namespace
