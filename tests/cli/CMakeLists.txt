@@ -98,6 +98,14 @@ add_test(NAME cli_check_props_constant_and_label COMMAND ${CMAKE_COMMAND} -DCOMM
 add_test(NAME cli_check_bad_const COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
          "-DARGS=check;--tra;${PROJECT_SOURCE_DIR}/tests/data/york/explicit/york_fixed_000_dist_s8_f24.tra;--const;final;-p;Pmax=? [F \"goal\"]"
          -DEXIT=1 -DONE_LINE_STDERR=ON "-DSTDERR_REGEX=--const 'final': expected NAME=INTEGER" -P ${EXPECT})
+# A .tra from a pipe: read once, by the reader (check's memory warming reads only a regular file's header).
+find_program(BASH bash)
+if(BASH)
+  set(YORK_EXPLICIT ${PROJECT_SOURCE_DIR}/tests/data/york/explicit/york_fixed_000_dist_s8_f24)
+  add_test(NAME cli_check_tra_from_a_pipe COMMAND ${BASH} -c
+           "\"$1\" check --tra <(cat \"$2.tra\") --lab \"$2.lab\" -p 'Pmax=? [F \"goal\"]'" -- ${CLI} ${YORK_EXPLICIT})
+  set_tests_properties(cli_check_tra_from_a_pipe PROPERTIES PASS_REGULAR_EXPRESSION "value 0\\.9818252802671")
+endif()
 add_test(NAME cli_check_malformed_tra COMMAND ${CMAKE_COMMAND} -DCOMMAND=${CLI}
          "-DARGS=check;--tra;${CMAKE_CURRENT_SOURCE_DIR}/data/bad.tra;-p;Pmax=? [F \"goal\"]" -DEXIT=1 -DONE_LINE_STDERR=ON
          "-DSTDERR_REGEX=bad.tra:4: state 0, choice 0: probabilities sum to 0.9" -P ${EXPECT})
