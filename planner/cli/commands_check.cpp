@@ -22,7 +22,6 @@
 #include <map>
 #include <memory>
 #include <optional>
-#include <thread>
 
 namespace carepath::cli {
 namespace {
@@ -317,12 +316,13 @@ PropertiesNeed properties_need(const CheckOptions& o, const mdp::PropertyConstan
 // for it (zeroconf_N1000_K6's Pmin: docs/benchmarks.md). From a hint of 2 MiB, and then at least HeapWarmer's
 // one block of 8 MiB, which the reading's later arrays and policy iteration's systems also take from
 // (consensus_coin4_K2, hint 3.3 MiB: Pmin check 0.016 -> 0.010 s); below it a thread and a block cost more than
-// they save (a York model's whole call 7.3 -> 8.3 ms). Not with one thread (--threads 1, or one core), and only
-// from a regular file: a pipe (`--tra <(zcat m.tra.gz)`) read for its header would lose it for the reading. A
-// header the reader will refuse warms nothing, and the reading then says what is wrong.
+// they save (a York model's whole call 7.3 -> 8.3 ms). Not without a second thread (the reader's rule for one:
+// --threads 1, or one core), and only from a regular file: a pipe (`--tra <(zcat m.tra.gz)`) read for its header
+// would lose it for the reading. A header the reader will refuse warms nothing, and the reading then says what
+// is wrong.
 constexpr std::size_t kWarmFrom = std::size_t{2} << 20;
 void warm_heap_for(const std::filesystem::path& tra, const CheckOptions& o, std::optional<HeapWarmer>& warmer) {
-  const bool second_thread = o.threads == 0 ? std::thread::hardware_concurrency() > 1 : o.threads > 1;
+  const bool second_thread = mdp::ExplicitReadOptions::for_threads(o.threads).inflate_ahead;
   std::error_code error;
   if (!second_thread || !std::filesystem::is_regular_file(tra, error)) return;
   try {

@@ -14,9 +14,14 @@ namespace {
 
 constexpr std::size_t kMiB = std::size_t{1} << 20;
 
-TEST(HeapWarmer, WarmedMemoryIsKeptInTheHeapAndReused) {
+// CAREPATH_HUGE_PAGES=0 turns the allocator setup, and with it the warming, off.
+bool allocator_setup_on() {
   const char* setup = std::getenv("CAREPATH_HUGE_PAGES");
-  if (setup != nullptr && setup[0] == '0') GTEST_SKIP() << "CAREPATH_HUGE_PAGES=0 turns the allocator setup off";
+  return setup == nullptr || setup[0] != '0';
+}
+
+TEST(HeapWarmer, WarmedMemoryIsKeptInTheHeapAndReused) {
+  if (!allocator_setup_on()) GTEST_SKIP() << "CAREPATH_HUGE_PAGES=0";
   {
     const carepath::cli::HeapWarmer warmer(64 * kMiB);
     EXPECT_EQ(warmer.bytes(), 64 * kMiB);
@@ -31,8 +36,7 @@ TEST(HeapWarmer, WarmedMemoryIsKeptInTheHeapAndReused) {
 }
 
 TEST(HeapWarmer, TakesWholeBlocks) {
-  const char* setup = std::getenv("CAREPATH_HUGE_PAGES");
-  if (setup != nullptr && setup[0] == '0') GTEST_SKIP() << "CAREPATH_HUGE_PAGES=0 turns the allocator setup off";
+  if (!allocator_setup_on()) GTEST_SKIP() << "CAREPATH_HUGE_PAGES=0";
   EXPECT_EQ(carepath::cli::HeapWarmer(0).bytes(), 0u);
   EXPECT_EQ(carepath::cli::HeapWarmer(kMiB).bytes(), 8 * kMiB);
   EXPECT_EQ(carepath::cli::HeapWarmer(8 * kMiB + 1).bytes(), 16 * kMiB);
