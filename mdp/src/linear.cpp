@@ -184,7 +184,7 @@ bool solve_absorbing_by_blocks(AbsorbingSystem& s, LinearSystem& scratch, std::v
       [start](std::uint32_t i) {
         return std::pair{start[i], start[i + 1]};
       },
-      [&s](std::uint32_t i) { return s.exit[i]; }, s.rhs.data(), w.local.data(), w.block, scratch, dense);
+      [&s](std::uint32_t i) { return s.exit[i]; }, s.rhs.data(), w.local.data(), w.block, scratch, dense, true);
   scratch.forget_ordering();
   return solved;
 }

@@ -15,6 +15,16 @@ inline constexpr std::uint32_t kEliminationLimit = 400;
 /// elimination's n^2 matrix and column scans were half of consensus_coin4_K2's Pmax with blocks of
 /// 240-514 at 400 (0.050 s; 0.025 s at 96, 0.030 s at 128, 0.046 s at 64: small KLU calls cost more).
 inline constexpr std::uint32_t kBlockEliminationLimit = 96;
+/// Policy iteration's evaluations by blocks (solve_absorbing_by_blocks) give blocks above
+/// kBlockEliminationLimit and up to this many unknowns to KLU in their own order (the search's: each block's
+/// unknowns in the order Tarjan's search finished them), without a fill-reducing ordering: on
+/// consensus_coin4_K2's Pmax (one block of 110-514 unknowns a round, a new pattern each) AMD was 15% of the
+/// solve and its fill saved less (0.0197 -> 0.016 s, docs/benchmarks.md). Larger blocks are ordered (AMD):
+/// their own order filled more than AMD saved on consensus_coin2_K16's Pmin from 600 (0.0036 -> 0.0040 s at
+/// 1024), and a block's LU could fill towards dense (at 600 unknowns, 2.9 MB and 72 Mflop at most). The
+/// greedy policy's evaluation (start_from_greedy_policy) keeps AMD: csma3_4's Pmin, 0.072 -> 0.080 s in the
+/// blocks' own order.
+inline constexpr std::uint32_t kBlockNaturalOrderLimit = 600;
 
 /// A square system given as triplets of the matrix A = I - P (row, column, value), assembled by the caller.
 struct LinearSystem {
@@ -102,11 +112,12 @@ bool solve_absorbing_by_blocks(AbsorbingSystem& system, LinearSystem& scratch, s
 /// skipped: a normalized row's padding), exit(i) its mass leaving the system. An unknown alone in its block
 /// is (rhs + sum p x) / (exit + sum p) over solved unknowns; a larger block goes to solve_absorbing with the
 /// mass into solved blocks as its exit. `local` (one word per unknown, any contents) maps an unknown to its
-/// place in its block. False where an unknown cannot leave or a value is not finite.
+/// place in its block. `own_order`: blocks of up to kBlockNaturalOrderLimit unknowns are factorized in their
+/// own order, not AMD's. False where an unknown cannot leave or a value is not finite.
 template <class Rows, class Exit>
 bool solve_found_blocks(const TarjanScratch& found, const std::uint32_t* target, const double* probability, Rows&& rows,
                         Exit&& exit, double* x, std::uint32_t* local, AbsorbingSystem& block, LinearSystem& scratch,
-                        std::vector<double>& dense) {
+                        std::vector<double>& dense, bool own_order) {
   const std::size_t blocks = found.start.size() - 1;
   for (std::size_t k = 0; k < blocks; ++k) {
     const std::uint32_t* nodes = found.nodes.data() + found.start[k];
@@ -144,7 +155,14 @@ bool solve_found_blocks(const TarjanScratch& found, const std::uint32_t* target,
       block.exit[l] = out;
       block.rhs[l] = acc;
     }
-    scratch.forget_ordering();  // the ordering kept for policy iteration's rounds belongs to whole systems
+    // The ordering kept for policy iteration's rounds belongs to whole systems; a block's is AMD's, or its
+    // own order (own_order, up to kBlockNaturalOrderLimit unknowns).
+    scratch.forget_ordering();
+    if (own_order && size <= kBlockNaturalOrderLimit) {
+      scratch.row_order.resize(size);
+      for (std::uint32_t l = 0; l < size; ++l) scratch.row_order[l] = static_cast<int>(l);
+      scratch.column_order.assign(scratch.row_order.begin(), scratch.row_order.end());
+    }
     if (!solve_absorbing(block, scratch, dense, kBlockEliminationLimit)) return false;
     for (std::uint32_t l = 0; l < size; ++l) x[nodes[l]] = block.rhs[l];
   }

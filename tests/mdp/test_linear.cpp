@@ -106,6 +106,37 @@ TEST(BlockSolve, RandomChainsAgreeWithTheWholeSystem) {
   }
 }
 
+// Blocks KLU factorizes: one of 400 unknowns in its own order (above kBlockEliminationLimit, up to
+// kBlockNaturalOrderLimit) and one of 900 in AMD's, each a cycle i -> i+1 with a way back to its start and
+// chords, chained (the second block's exits lead into the first), against KLU on the whole system.
+TEST(BlockSolve, KluBlocksInTheirOwnOrderAndInAmdsAgreeWithTheWhole) {
+  static_assert(400 > kBlockEliminationLimit && 400 <= kBlockNaturalOrderLimit && 900 > kBlockNaturalOrderLimit);
+  constexpr std::uint32_t kSmall = 400, kLarge = 900, n = kSmall + kLarge;
+  AbsorbingSystem s;
+  s.clear(n);
+  constexpr std::uint32_t kOut = ~0u;  // exit_to: out of the system
+  auto block = [&](std::uint32_t first, std::uint32_t size, std::uint32_t exit_to) {
+    for (std::uint32_t l = 0; l < size; ++l) {
+      const std::uint32_t i = first + l;
+      s.rhs[i] = 1.0 + 0.001 * l;
+      s.add(i, first + (l + 1) % size, 0.5);        // round the cycle
+      s.add(i, first + (l * 37 + 11) % size, 0.2);  // a chord
+      if (exit_to == kOut)
+        s.exit[i] = 0.3;
+      else
+        s.add(i, exit_to + l % kSmall, 0.3);  // into the block solved first
+    }
+  };
+  block(0, kSmall, kOut);
+  block(kSmall, kLarge, 0);
+  AbsorbingSystem reference = s;
+  Solvers a, b;
+  ASSERT_TRUE(solve_absorbing_by_blocks(s, a.linear, a.dense, a.blocks));
+  ASSERT_EQ(a.blocks.tarjan.start.size(), 3u);  // the two blocks
+  ASSERT_TRUE(solve_absorbing(reference, b.linear, b.dense));
+  for (std::uint32_t i = 0; i < n; ++i) EXPECT_NEAR(s.rhs[i], reference.rhs[i], 1e-12 * reference.rhs[i]) << i;
+}
+
 TEST(BlockSolve, SaysSingularWhereSomeUnknownCannotLeave) {
   Solvers w;
   {

@@ -176,7 +176,7 @@ bool Solver::Workspace::start_from_greedy_policy() {
     return std::max(0.0, 1.0 - inside);
   };
   const bool ok = detail::solve_found_blocks(search, target, p, row, exit, x, search.rindex.data(), pi.blocks.block,
-                                             pi.linear, pi.dense);
+                                             pi.linear, pi.dense, false);
   pi.linear.forget_ordering();
   const double top = query.has_reward() ? kInfinity : 1.0;
   for (std::uint32_t i = 0; i < n && ok; ++i) x[i] = std::clamp(x[i], 0.0, top);  // rounding aside
