@@ -13,24 +13,28 @@ bool passable(const BitSet* avoid, const BitSet& target, StateIndex s) {
   return !target.test(s) && (avoid == nullptr || !avoid->test(s));
 }
 
-// The searches' worklist, first in first out, so that the next states' predecessor lists can be
-// prefetched (prefetch_lists_ahead). The handled prefix is dropped once it is half the list, so the list
-// holds at most twice the states waiting. Small models take it as a stack (pop_last; kPrefetchFromStates).
-// Which states a search reaches does not depend on the order.
+// The searches' worklist. Large models (by_levels) take it first in first out, which goes breadth first,
+// level by level; where a level is dense enough that a scan of a bit set of all states costs less than
+// its states (one state or more per 8 words) and not nearly in order already, its states are taken in
+// index order instead of the order found: a model's
+// neighbouring states' predecessor lists lie together, so such a level streams through them where the order
+// found jumps (leader_async6's Prob0E, 62 levels: 7.6 -> 4.8 ms). The next states' lists are prefetched
+// (prefetch_lists_ahead). Small models take it as a stack (pop_last; kPrefetchFromStates). Which states a
+// search reaches does not depend on the order.
 class Worklist {
  public:
-  explicit Worklist(std::vector<StateIndex>& items) : items_(items) { items_.clear(); }
+  Worklist(std::vector<StateIndex>& items, BitSet& level, std::size_t states, bool by_levels)
+      : items_(items), level_(level), states_(states), by_levels_(by_levels) {
+    items_.clear();
+  }
   void push(StateIndex s) { items_.push_back(s); }
   [[nodiscard]] bool empty() const { return head_ == items_.size(); }
-  // The next state, first in first out.
+  // The next state, first in first out (by_levels).
   StateIndex pop() {
-    if (head_ >= kCompactFrom && 2 * head_ >= items_.size()) {
-      items_.erase(items_.begin(), items_.begin() + static_cast<std::ptrdiff_t>(head_));
-      head_ = 0;
-    }
+    if (head_ == level_end_) next_level();
     return items_[head_++];
   }
-  // Or the last pushed (last in first out: no prefix to drop), where nothing is prefetched.
+  // Or the last pushed (a stack), where nothing is prefetched.
   StateIndex pop_last() {
     const StateIndex s = items_.back();
     items_.pop_back();
@@ -43,9 +47,35 @@ class Worklist {
   }
 
  private:
+  // The states waiting are the next level: where dense and not nearly in index order already, they are put
+  // in index order through a bit set.
+  void next_level() {
+    if (head_ >= kCompactFrom && 2 * head_ >= items_.size()) {  // drop the handled prefix
+      items_.erase(items_.begin(), items_.begin() + static_cast<std::ptrdiff_t>(head_));
+      head_ = 0;
+    }
+    level_end_ = items_.size();
+    const std::size_t waiting = level_end_ - head_;
+    if (!by_levels_ || waiting * 512 < states_ || nearly_ascending(head_)) return;
+    if (level_.size() != states_) level_.assign(states_, false);
+    for (std::size_t i = head_; i < level_end_; ++i) level_.set(items_[i]);
+    std::size_t at = head_;
+    level_.for_each([&](std::size_t s) { items_[at++] = static_cast<StateIndex>(s); });
+    level_.fill(false);
+  }
+  // Whether the states from `from` on are in index order but for one step in 16 (brp_N4096_MAX5's levels,
+  // found nearly in order: putting them in order again cost its precomputation 1.2 -> 1.8 ms).
+  [[nodiscard]] bool nearly_ascending(std::size_t from) const {
+    std::size_t descents = 0;
+    for (std::size_t i = from + 1; i < items_.size(); ++i) descents += items_[i] < items_[i - 1] ? 1u : 0u;
+    return descents * 16 <= items_.size() - from;
+  }
   static constexpr std::size_t kCompactFrom = 4096;
   std::vector<StateIndex>& items_;
-  std::size_t head_ = 0;
+  BitSet& level_;  // by_levels: a level's states as a set, to put them in order (empty between levels)
+  std::size_t states_;
+  std::size_t head_ = 0, level_end_ = 0;
+  bool by_levels_;
 };
 
 // Below this many states the lists are in cache and the queue and its prefetches only cost their
@@ -75,10 +105,11 @@ void backward_reach_from(const BackwardGraph& b, const BitSet* avoid, const BitS
 template <class Joins>
 void backward_reach(const Model& m, const BitSet* avoid, const BitSet& target, BitSet& reached, GraphScratch& g,
                     Joins&& joins) {
-  Worklist work(g.stack);
+  const bool large = m.state_count() >= kPrefetchFromStates;
+  Worklist work(g.stack, g.internals->level, m.state_count(), large);
   reached.for_each([&](std::size_t s) { work.push(static_cast<StateIndex>(s)); });
   const BackwardGraph& b = backward_graph(m, g);
-  if (m.state_count() >= kPrefetchFromStates)
+  if (large)
     backward_reach_from<true>(b, avoid, target, reached, work, joins);
   else
     backward_reach_from<false>(b, avoid, target, reached, work, joins);
@@ -109,9 +140,10 @@ void backward_reach_choices_from(const BackwardGraph& b, const BitSet* avoid, co
 template <class Joins>
 void backward_reach_choices(const BitSet* avoid, const BitSet& target, const BackwardGraph& b, BitSet& reached,
                             GraphScratch& g, Joins&& joins) {
-  Worklist work(g.stack);
+  const bool large = b.choice_start.size() > kPrefetchFromStates;
+  Worklist work(g.stack, g.internals->level, b.choice_start.size() - 1, large);
   reached.for_each([&](std::size_t s) { work.push(static_cast<StateIndex>(s)); });
-  if (b.choice_start.size() > kPrefetchFromStates)
+  if (large)
     backward_reach_choices_from<true>(b, avoid, target, reached, work, joins);
   else
     backward_reach_choices_from<false>(b, avoid, target, reached, work, joins);

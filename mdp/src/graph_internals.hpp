@@ -57,6 +57,7 @@ struct Prob1eSearch {
 };
 
 struct GraphInternals {
+  BitSet level;  // a backward search's level, put in index order (graph.cpp's Worklist)
   Prob1eSearch prob1e;
   BackwardBuildScratch build;
 };

@@ -188,7 +188,8 @@ INSTANTIATE_TEST_SUITE_P(Prob1E, GraphAnalysis,
                          });
 
 // Models of 12,000 states: the searches' worklists pass the size from which their handled prefix is
-// dropped (graph.cpp's Worklist), many times over; the sets are still the fixpoints'.
+// dropped (graph.cpp's Worklist), many times over, and put their dense levels in index order (a level that
+// lost its states there fails this test); the sets are still the fixpoints'.
 TEST(GraphAnalysis, LargeModelsAgreeWithTheFixpointDefinitions) {
   std::mt19937 rng(20261224);
   GraphScratch scratch;
