@@ -14,13 +14,9 @@ bool passable(const BitSet* avoid, const BitSet& target, StateIndex s) {
 }
 
 // The searches' worklist. Large models (by_levels) take it first in first out, which goes breadth first,
-// level by level; where a level is dense enough that a scan of a bit set of all states costs less than
-// its states (one state or more per 8 words) and not nearly in order already, its states are taken in
-// index order instead of the order found: a model's
-// neighbouring states' predecessor lists lie together, so such a level streams through them where the order
-// found jumps (leader_async6's Prob0E, 62 levels: 7.6 -> 4.8 ms). The next states' lists are prefetched
-// (prefetch_lists_ahead). Small models take it as a stack (pop_last; kPrefetchFromStates). Which states a
-// search reaches does not depend on the order.
+// level by level, each level put in index order where that pays (detail::order_level), and the next states'
+// lists are prefetched (prefetch_lists_ahead). Small models take it as a stack (pop_last;
+// kPrefetchFromStates). Which states a search reaches does not depend on the order.
 class Worklist {
  public:
   Worklist(std::vector<StateIndex>& items, BitSet& level, std::size_t states, bool by_levels)
@@ -47,28 +43,14 @@ class Worklist {
   }
 
  private:
-  // The states waiting are the next level: where dense and not nearly in index order already, they are put
-  // in index order through a bit set.
+  // The states waiting are the next level, put in index order where that pays (detail::order_level).
   void next_level() {
     if (head_ >= kCompactFrom && 2 * head_ >= items_.size()) {  // drop the handled prefix
       items_.erase(items_.begin(), items_.begin() + static_cast<std::ptrdiff_t>(head_));
       head_ = 0;
     }
     level_end_ = items_.size();
-    const std::size_t waiting = level_end_ - head_;
-    if (!by_levels_ || waiting * 512 < states_ || nearly_ascending(head_)) return;
-    if (level_.size() != states_) level_.assign(states_, false);
-    for (std::size_t i = head_; i < level_end_; ++i) level_.set(items_[i]);
-    std::size_t at = head_;
-    level_.for_each([&](std::size_t s) { items_[at++] = static_cast<StateIndex>(s); });
-    level_.fill(false);
-  }
-  // Whether the states from `from` on are in index order but for one step in 16 (brp_N4096_MAX5's levels,
-  // found nearly in order: putting them in order again cost its precomputation 1.2 -> 1.8 ms).
-  [[nodiscard]] bool nearly_ascending(std::size_t from) const {
-    std::size_t descents = 0;
-    for (std::size_t i = from + 1; i < items_.size(); ++i) descents += items_[i] < items_[i - 1] ? 1u : 0u;
-    return descents * 16 <= items_.size() - from;
+    if (by_levels_) detail::order_level(items_.data() + head_, level_end_ - head_, states_, level_);
   }
   static constexpr std::size_t kCompactFrom = 4096;
   std::vector<StateIndex>& items_;

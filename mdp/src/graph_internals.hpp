@@ -27,6 +27,25 @@ template <class... Lists>
   }
 }
 
+// A breadth-first search's next level, states[0, count) of a model of `states` states, put in index order
+// where that is likely to pay: where the level is dense enough that a scan of a bit set of all states costs
+// less than its states (one state or more per 8 words) and not nearly in order already (a descent at most
+// one step in 16: brp_N4096_MAX5's levels, for which putting them in order again cost its precomputation
+// 1.2 -> 1.8 ms). A model's neighbouring states' predecessor lists lie together, so a level in index order
+// streams through them where the order found jumps (leader_async6's Prob0E, 62 levels: 7.6 -> 4.8 ms).
+// `scratch` is all clear on entry and on return. The level's states are distinct.
+inline void order_level(StateIndex* level, std::size_t count, std::size_t states, BitSet& scratch) {
+  if (count * 512 < states) return;
+  std::size_t descents = 0;
+  for (std::size_t i = 1; i < count; ++i) descents += level[i] < level[i - 1] ? 1u : 0u;
+  if (descents * 16 <= count) return;
+  if (scratch.size() != states) scratch.assign(states, false);
+  for (std::size_t i = 0; i < count; ++i) scratch.set(level[i]);
+  std::size_t at = 0;
+  scratch.for_each([&](std::size_t s) { level[at++] = static_cast<StateIndex>(s); });
+  scratch.fill(false);
+}
+
 // What building predecessor lists reuses: per state the last source seen (to count each once) and the
 // fill cursors. ModelBuilder keeps its own two vectors; GraphScratch keeps one of these.
 struct BackwardBuildScratch {
