@@ -30,9 +30,10 @@ template <class... Lists>
 // A breadth-first search's next level, states[0, count) of a model of `states` states, put in index order
 // where that is likely to pay: where the level is dense enough that a scan of a bit set of all states costs
 // less than its states (one state or more per 8 words) and not nearly in order already (a descent at most
-// one step in 16: brp_N4096_MAX5's levels, for which putting them in order again cost its precomputation
-// 1.2 -> 1.8 ms). A model's neighbouring states' predecessor lists lie together, so a level in index order
-// streams through them where the order found jumps (leader_async6's Prob0E, 62 levels: 7.6 -> 4.8 ms).
+// one step in 16, where the order would gain nothing). A model's neighbouring states' predecessor lists lie
+// together, so a level in index order streams through them where the order found jumps (leader_async6's
+// Prob0E, 62 levels: 7.6 -> 4.8 ms). Not every model gains: brp_N4096_MAX5's levels, found in an order as
+// good, lose the reordering's cost (its precomputation 1.2 -> 1.6 ms).
 // `scratch` is all clear on entry and on return. The level's states are distinct.
 inline void order_level(StateIndex* level, std::size_t count, std::size_t states, BitSet& scratch) {
   if (count * 512 < states) return;

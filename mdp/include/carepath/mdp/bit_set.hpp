@@ -22,7 +22,6 @@ class BitSet {
   [[nodiscard]] bool operator[](std::size_t i) const noexcept { return test(i); }
   /// The packed words (bit i of the set is bit i % 64 of word i / 64), for loops that test bits in bulk.
   [[nodiscard]] const std::uint64_t* word_data() const noexcept { return words_.data(); }
-  [[nodiscard]] std::size_t word_count() const noexcept { return words_.size(); }
   void set(std::size_t i, bool value = true) noexcept {
     const std::uint64_t mask = std::uint64_t{1} << (i & 63);
     if (value)
