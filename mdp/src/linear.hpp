@@ -21,9 +21,9 @@ inline constexpr std::uint32_t kBlockEliminationLimit = 96;
 /// consensus_coin4_K2's Pmax (one block of 110-514 unknowns a round, a new pattern each) AMD was 15% of the
 /// solve and its fill saved less (0.0197 -> 0.016 s, docs/benchmarks.md). Larger blocks are ordered (AMD):
 /// their own order filled more than AMD saved on consensus_coin2_K16's Pmin from 600 (0.0036 -> 0.0040 s at
-/// 1024), and a block's LU could fill towards dense (at 600 unknowns, 2.9 MB and 72 million multiply-adds at most). The
-/// greedy policy's evaluation (start_from_greedy_policy) keeps AMD: csma3_4's Pmin, 0.072 -> 0.080 s in the
-/// blocks' own order.
+/// 1024), and a block's LU could fill towards dense (at 600 unknowns, 2.9 MB and 72 million multiply-adds at
+/// most). The greedy policy's evaluation (start_from_greedy_policy) keeps AMD: csma3_4's Pmin, 0.072 -> 0.080 s
+/// in the blocks' own order.
 inline constexpr std::uint32_t kBlockNaturalOrderLimit = 600;
 
 /// A square system given as triplets of the matrix A = I - P (row, column, value), assembled by the caller.
