@@ -405,11 +405,17 @@ void prob1e(const Model& m, const BitSet* avoid, const BitSet& target, BitSet& o
   // Kept decrementally (DecrementalProb1e): a round then costs what it changes, not O(transitions of U)
   // again (zeroconf's 30 rounds were 90% of its Prob1E).
   DecrementalProb1e search(m, target, g);
+  // U from the state-level lists where every choice counts (one entry per predecessor, not per choice: on
+  // zeroconf_N1000_K6 2.7 ms less). Where U is every state no choice can leave it, so U is the answer
+  // without looking at the choices (zeroconf_N1000_K6's Rmin: 4 ms).
   BitSet& u = g.other;
   u = target;
-  backward_reach_choices(avoid, target, backward_choice_graph(m, g), u, g,
-                         [&](ChoiceIndex c, StateIndex) { return choices == nullptr || choices->test(c); });
-  if (search.usable_choices(u, choices, m.choice_count())) {
+  if (choices == nullptr)
+    backward_reach(m, avoid, target, u, g, [](StateIndex, StateIndex) { return true; });
+  else
+    backward_reach_choices(avoid, target, backward_choice_graph(m, g), u, g,
+                           [&](ChoiceIndex c, StateIndex) { return choices->test(c); });
+  if (u.count() == m.state_count() || search.usable_choices(u, choices, m.choice_count())) {
     out = u;
     return;
   }

@@ -215,3 +215,35 @@ TEST(GraphAnalysis, LargeModelsAgreeWithTheFixpointDefinitions) {
     expect_same(out, naive.one_max(nullptr), "prob1e", round);
   }
 }
+
+// Where every state reaches the target, Prob1E is every state whatever the choices (none can leave); the
+// decremental search stops there. Here a choice of s1 only loops, and s0 reaches the target only half the
+// time without passing s1: with s1's way back to s0 refused (an allowed-choices set), only the target is
+// left, found by the search itself.
+TEST(GraphAnalysis, Prob1eOfAModelWhoseStatesAllReachTheTarget) {
+  ModelBuilder b;
+  b.add_state();  // s0 -> s1 or the target, half each
+  b.add_choice();
+  b.add_transition(1, 0.5);
+  b.add_transition(2, 0.5);
+  b.add_state();  // s1: back to s0, or loop
+  b.add_choice();
+  b.add_transition(0, 1.0);
+  b.add_choice();
+  b.add_transition(1, 1.0);
+  b.add_state();  // s2: the target
+  b.add_choice();
+  b.add_transition(2, 1.0);
+  const Model m = b.finish();
+  BitSet target(3);
+  target.set(2);
+  GraphScratch scratch;
+  scratch.decremental_prob1e_from = 0;
+  BitSet out;
+  prob1e(m, nullptr, target, out, scratch);
+  EXPECT_EQ(out.count(), 3u);
+  BitSet allowed(m.choice_count(), true);
+  allowed.reset(1);  // s1 may only loop
+  prob1e(m, nullptr, target, out, scratch, &allowed);
+  EXPECT_TRUE(!out.test(0) && !out.test(1) && out.test(2));
+}
