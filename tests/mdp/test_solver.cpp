@@ -323,6 +323,16 @@ TEST(Solver, RminCollapsesZeroRewardEndComponents) {
     EXPECT_NEAR(solver.total_reward(m, reward, single(3, 2), Objective::kMinimize, options).value, 4.0, 1e-6)
         << static_cast<int>(method);
   }
+  // Iterated under kAuto (above exact_scc_limit): planned in place with a greedy policy's start, the end
+  // component found while its equations are built, then planned again, collapsed and in exits-first order.
+  SolverOptions iterated;
+  iterated.exact_scc_limit = 0;
+  for (bool sound : {false, true}) {
+    iterated.sound = sound;
+    const Result r = solver.total_reward(m, reward, single(3, 2), Objective::kMinimize, iterated);
+    EXPECT_NEAR(r.value, 4.0, 1e-6) << "sound " << sound;
+    EXPECT_NEAR(r.values[1], 4.0, 1e-6) << "sound " << sound;
+  }
 }
 
 TEST(RandomMdps, ExactEqualsBruteForceOverMemorylessPolicies) {

@@ -239,10 +239,12 @@ void Solver::Workspace::collapse_end_components() {
 // from the model by scan_local(..., true), so that an SCC with none — zeroconf's Pmax and Rmin SCCs of
 // 450,000 and 520,000 states — is iterated on equations built straight from the model, without the
 // LocalSystem the collapse works on (60 MB there).
-bool Solver::Workspace::may_have_end_component(std::uint32_t count) {
+bool Solver::Workspace::may_have_end_component(std::uint32_t count, bool targets_local) {
   if (eq.candidate_loops_only) return true;
   if (eq.candidate_target.empty()) return false;
-  for (std::uint32_t& t : eq.candidate_target) t = scc.local[t];
+  if (!targets_local) {
+    for (std::uint32_t& t : eq.candidate_target) t = scc.local[t];
+  }
   const std::uint32_t* start = eq.candidate_start.data();
   detail::tarjan(
       count, eq.candidate_target.data(),

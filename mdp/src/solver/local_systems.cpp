@@ -114,7 +114,10 @@ void Solver::Workspace::build_local(const std::uint32_t* states, std::uint32_t c
 
 // The normalized equations of the SCC, from the model: per candidate choice b' = (reward + mass to solved
 // states x their values) / non_self and p' = p / non_self for the transitions to other states of the SCC.
-void Solver::Workspace::build_normalized(const std::uint32_t* states, std::uint32_t count, const LocalShape& shape) {
+// With ec_candidates, also what scan_local(..., true) gathers for may_have_end_component — the choices that
+// never leave the SCC and, for Rmin, collect nothing — from the transitions this walk reads anyway.
+void Solver::Workspace::build_normalized(const std::uint32_t* states, std::uint32_t count, const LocalShape& shape,
+                                         bool ec_candidates) {
   const Model& m = *query.model;
   const std::uint32_t* rs = m.row_start().data();
   const StateIndex* cols = m.columns().data();
@@ -138,12 +141,23 @@ void Solver::Workspace::build_normalized(const std::uint32_t* states, std::uint3
   double* p = eq.norm.p.data();
   std::uint32_t k = 0, kept = 0;
   eq.norm.choice_start[0] = 0;
+  if (ec_candidates) {
+    eq.candidate_start.resize(std::size_t{count} + 1);
+    eq.candidate_target.clear();
+    eq.candidate_target.reserve(shape.transitions);  // grown by doubling, it was copied and faulted in again
+    eq.candidate_loops_only = false;
+  }
   for_each_candidate(
-      states, count, [&](std::uint32_t i, StateIndex) { eq.norm.state_start[i] = k; },
+      states, count,
+      [&](std::uint32_t i, StateIndex) {
+        eq.norm.state_start[i] = k;
+        if (ec_candidates) eq.candidate_start[i] = static_cast<std::uint32_t>(eq.candidate_target.size());
+      },
       [&](std::uint32_t i, StateIndex s, std::uint32_t c) {
         double b_lo = rew != nullptr ? rew[c] : 0.0;
         double b_hi = b_lo, non_self = 0.0;
         const std::uint32_t first = kept;
+        bool exits = false;
         for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) {
           const StateIndex t = cols[j];
           if (t == s) continue;
@@ -153,9 +167,14 @@ void Solver::Workspace::build_normalized(const std::uint32_t* states, std::uint3
             p[kept] = vals[j];
             ++kept;
           } else {
+            exits = true;
             b_lo += vals[j] * xlo[t];
             if (query.sound) b_hi += vals[j] * xhi[t];
           }
+        }
+        if (ec_candidates && !exits && (rew == nullptr || rew[c] == 0.0)) {
+          eq.candidate_loops_only = eq.candidate_loops_only || kept == first;
+          eq.candidate_target.insert(eq.candidate_target.end(), target + first, target + kept);
         }
         eq.norm.choice_global[k] = c;
         if (non_self <= 0.0) {  // only loops: no value from iteration
@@ -171,6 +190,7 @@ void Solver::Workspace::build_normalized(const std::uint32_t* states, std::uint3
         eq.norm.choice_start[++k] = kept;
       });
   eq.norm.state_start[count] = k;
+  if (ec_candidates) eq.candidate_start[count] = static_cast<std::uint32_t>(eq.candidate_target.size());
   eq.norm.p.resize(kept);
   std::fill(eq.norm.target.begin() + kept, eq.norm.target.begin() + kept + Normalized::kPrefetchDistance, 0u);
   eq.norm.target.resize(kept + Normalized::kPrefetchDistance);

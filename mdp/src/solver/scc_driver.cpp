@@ -396,10 +396,19 @@ std::uint32_t Solver::Workspace::undecided_states(std::uint32_t* states, std::ui
 // sweeps for zeroconf_N1000_K6's four properties where this one takes 155.
 void Solver::Workspace::solve_scc(std::uint32_t* states, std::uint32_t count) {
   for (std::uint32_t i = 0; i < count; ++i) scc.in_scc.set(states[i]);
-  const SccPlan plan = plan_scc(states, count);
+  SccPlan plan = plan_scc(states, count, false);
   if (plan.exits_first) order_from_exits(states, count);
   if (plan.in_place) {
-    build_normalized(states, count, plan.shape);
+    build_normalized(states, count, plan.shape, plan.end_components_after_build);
+    if (plan.end_components_after_build && may_have_end_component(count, true)) {
+      // Not in place after all: the LocalSystem, its end components collapsed (the states are in the
+      // exits-first order already where the first plan put them so).
+      const bool ordered = plan.exits_first;
+      plan = plan_scc(states, count, true);
+      if (plan.exits_first && !ordered) order_from_exits(states, count);
+    }
+  }
+  if (plan.in_place) {
     if (plan.method == SccMethod::kIntervalIteration)
       iterate_intervals();
     else

@@ -24,10 +24,13 @@ Method resolved_method(const Query& query, std::uint32_t count) {
 // components where the fixpoint needs it). An SCC to be iterated is iterated in place — its normalized
 // equations built straight from the model, without the LocalSystem: half the memory written on large SCCs —
 // unless the fixpoint needs end components collapsed and the model shows it may hold one
-// (may_have_end_component: a cycle of candidate choices, or one that only loops). A DTMC SCC under
-// kValueIteration is iterated in place (its only end component would be the whole SCC, decided by Prob0).
-// Minimizing SCCs that will be iterated get the exits-first Gauss–Seidel order.
-SccPlan Solver::Workspace::plan_scc(const std::uint32_t* states, std::uint32_t count) {
+// (may_have_end_component: a cycle of candidate choices, or one that only loops). For Rmin that look is put
+// off to build_normalized, which walks the same transitions anyway (zeroconf_N1000_K6's 522,121-state SCC:
+// the scan's look was 11 of its 17 ms), and the SCC is planned again, with end_component_found, where it
+// may hold one; for Pmax, whose iterated SCCs often do (consensus, csma), the scan looks first. A DTMC SCC
+// under kValueIteration is iterated in place (its only end component would be the whole SCC, decided by
+// Prob0). Minimizing SCCs that will be iterated get the exits-first Gauss–Seidel order.
+SccPlan Solver::Workspace::plan_scc(const std::uint32_t* states, std::uint32_t count, bool end_component_found) {
   const Method method = resolved_method(query, count);
   const bool iterated = method != Method::kExact;
   const SccMethod iteration = query.sound ? SccMethod::kIntervalIteration : SccMethod::kGaussSeidel;
@@ -35,15 +38,19 @@ SccPlan Solver::Workspace::plan_scc(const std::uint32_t* states, std::uint32_t c
   plan.fallback = iteration;
   // An SCC to be iterated whose fixpoint may need collapsing: look for end components on the way.
   const bool look_for_end_components = query.needs_collapse() && iterated;
-  plan.shape = scan_local(states, count, look_for_end_components);
+  const bool look_after_build = look_for_end_components && !query.maximize() && !end_component_found;
+  plan.shape = scan_local(states, count, look_for_end_components && !look_after_build && !end_component_found);
   const bool lu = plan.shape.dtmc && (query.options.method == Method::kAuto || query.options.method == Method::kExact);
   if (lu) {
     plan.method = SccMethod::kLinear;
     return plan;
   }
   const bool dtmc_value_iteration = plan.shape.dtmc && query.options.method == Method::kValueIteration && !query.sound;
+  const bool may_hold_end_component =
+      end_component_found || (!look_after_build && look_for_end_components && may_have_end_component(count, false));
   plan.in_place = dtmc_value_iteration || (!query.needs_collapse() && iterated) ||
-                  (look_for_end_components && !may_have_end_component(count));
+                  (look_for_end_components && !may_hold_end_component);
+  plan.end_components_after_build = look_after_build && !dtmc_value_iteration;
   plan.collapse = !plan.in_place && query.needs_collapse();
   if (plan.in_place) {
     plan.method = iteration;

@@ -207,6 +207,10 @@ struct SccPlan {
   bool exits_first = false;  // Gauss–Seidel order from the exits (order_from_exits) before building
   // Gauss–Seidel goes on from the exact values of the policy greedy after its first sweep (in place only)
   bool policy_start = false;
+  // In place on the condition that the SCC holds no end component collapsing would consider, which
+  // build_normalized gathers the choices for and may_have_end_component decides (Rmin); if it may hold
+  // one, the SCC is planned again with end_component_found.
+  bool end_components_after_build = false;
 };
 
 // The query being solved — model, rewards, objective, options, where the result goes — which every stage
@@ -287,7 +291,8 @@ struct SccEquations {
   bool collapsed = false;                  // collapse_end_components built a quotient (else it took sys over)
   Normalized norm;                         // the iteration form (normalize, build_normalized)
   // scan_local with ec_candidates: the choices collapsing would consider, as adjacency over model states
-  // (local indices once may_have_end_component has read them), and whether one of them only loops.
+  // (local indices once may_have_end_component has read them), and whether one of them only loops;
+  // build_normalized with ec_candidates: the same, over local indices from the start.
   std::vector<std::uint32_t> candidate_start, candidate_target;
   bool candidate_loops_only = false;
 };
@@ -450,8 +455,9 @@ struct Solver::Workspace {
   bool widen_direct_solution(const LocalSystem& q, const std::vector<std::uint32_t>& choice_of);
   bool bound_policy_values(const LocalSystem& q);
   void build_local(const std::uint32_t* states, std::uint32_t count, const LocalShape& shape);
-  // The plan of the SCC (scc_plan.cpp): scans its states (scan_local) to decide.
-  SccPlan plan_scc(const std::uint32_t* states, std::uint32_t count);
+  // The plan of the SCC (scc_plan.cpp): scans its states (scan_local) to decide. end_component_found: a
+  // look put off to build_normalized (SccPlan::end_components_after_build) found the SCC may hold one.
+  SccPlan plan_scc(const std::uint32_t* states, std::uint32_t count, bool end_component_found);
   void solve_dtmc_scc(const std::uint32_t* states, std::uint32_t count, const SccPlan& plan);
   void solve_mdp_scc(const std::uint32_t* states, std::uint32_t count, const SccPlan& plan);
   void collapse_end_components();
@@ -490,8 +496,9 @@ struct Solver::Workspace {
       }
     }
   }
-  bool may_have_end_component(std::uint32_t count);
-  void build_normalized(const std::uint32_t* states, std::uint32_t count, const LocalShape& shape);
+  // targets_local: gathered by build_normalized (local indices), not scan_local (model states).
+  bool may_have_end_component(std::uint32_t count, bool targets_local);
+  void build_normalized(const std::uint32_t* states, std::uint32_t count, const LocalShape& shape, bool ec_candidates);
   void order_from_exits(std::uint32_t* states, std::uint32_t count);
   void iterate_values(bool policy_start);
   bool start_from_greedy_policy();
