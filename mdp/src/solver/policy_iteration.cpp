@@ -144,44 +144,65 @@ void Solver::Workspace::greedy_policy(const std::vector<double>& x) {
 // in floating point or a value is not finite: sol.xl is then 0 again (the sweeps start over from there).
 bool Solver::Workspace::start_from_greedy_policy() {
   greedy_policy(sol.xl);
-  const Normalized& norm = eq.norm;
-  const std::uint32_t n = norm.n;
-  const std::uint32_t* choice_start = norm.choice_start.data();
-  const std::uint32_t* target = norm.target.data();
-  const double* p = norm.p.data();
-  const double* b = norm.b_lo.data();
+  const std::uint32_t n = eq.norm.n;
+  const double* b = eq.norm.b_lo.data();
   const std::uint32_t* policy = sol.policy.data();
-  detail::TarjanScratch& search = pi.blocks.tarjan;
-  auto borrow = [&] {
-    std::swap(search.rindex, scc.tarjan.rindex);
-    std::swap(search.finished, scc.tarjan.finished);
-    std::swap(search.stack, scc.tarjan.stack);
-    std::swap(search.frames, scc.tarjan.frames);
-  };
+  find_policy_chain(policy);
+  double* x = sol.xl.data();  // the right-hand sides into the iterate (read only by greedy_policy)
+  for (std::uint32_t i = 0; i < n; ++i) x[i] = b[policy[i]];
+  const bool ok = solve_policy_chain(policy, x);
+  const double top = query.has_reward() ? kInfinity : 1.0;
+  for (std::uint32_t i = 0; i < n && ok; ++i) x[i] = std::clamp(x[i], 0.0, top);  // rounding aside
+  swap_chain_search_arrays();                                                     // handed back
+  if (!ok) std::fill(sol.xl.begin(), sol.xl.end(), 0.0);
+  return ok;
+}
+
+// The blocks of the chain of `policy` (a choice of the normalized equations per state), found into
+// pi.blocks.tarjan with the decomposition's search arrays (free once the SCCs are known), borrowed until
+// the caller hands them back by swap_chain_search_arrays().
+void Solver::Workspace::find_policy_chain(const std::uint32_t* policy) {
+  const std::uint32_t* choice_start = eq.norm.choice_start.data();
   const auto row = [choice_start, policy](std::uint32_t i) {
     return std::pair{choice_start[policy[i]], choice_start[policy[i] + 1]};
   };
-  borrow();
+  swap_chain_search_arrays();  // borrowed
   detail::tarjan(
-      n, target, row, [](std::uint32_t) { return true; }, detail::AllNodes{n}, search);
-  // The right-hand sides into the iterate (read only by greedy_policy), and each row's exit: its mass out
-  // of the SCC, 1 minus its coefficients. After the search every word of rindex is kDone: free to be the
-  // map of states to their places in their blocks.
-  double* x = sol.xl.data();
-  for (std::uint32_t i = 0; i < n; ++i) x[i] = b[policy[i]];
+      eq.norm.n, eq.norm.target.data(), row, [](std::uint32_t) { return true; }, detail::AllNodes{eq.norm.n},
+      pi.blocks.tarjan);
+}
+
+// The search arrays find_policy_chain borrows from the decomposition: one call lends them, the next hands
+// them back.
+void Solver::Workspace::swap_chain_search_arrays() {
+  detail::TarjanScratch& search = pi.blocks.tarjan;
+  std::swap(search.rindex, scc.tarjan.rindex);
+  std::swap(search.finished, scc.tarjan.finished);
+  std::swap(search.stack, scc.tarjan.stack);
+  std::swap(search.frames, scc.tarjan.frames);
+}
+
+// x = P x + x_in along the chain find_policy_chain found, block by block (x holds the right-hand sides on
+// entry); each row's exit is its mass out of the SCC, 1 minus its coefficients. After the search every word
+// of rindex is kDone, and after a solve any value: free to be the map of states to their places in their
+// blocks. False where the chain is singular in floating point or a value is not finite.
+bool Solver::Workspace::solve_policy_chain(const std::uint32_t* policy, double* x) {
+  const std::uint32_t* choice_start = eq.norm.choice_start.data();
+  const std::uint32_t* target = eq.norm.target.data();
+  const double* p = eq.norm.p.data();
+  const auto row = [choice_start, policy](std::uint32_t i) {
+    return std::pair{choice_start[policy[i]], choice_start[policy[i] + 1]};
+  };
   const auto exit = [&](std::uint32_t i) {
     double inside = 0.0;
     const auto [first, last] = row(i);
     for (std::uint32_t j = first; j < last; ++j) inside += target[j] == i ? 0.0 : p[j];
     return std::max(0.0, 1.0 - inside);
   };
+  detail::TarjanScratch& search = pi.blocks.tarjan;
   const bool ok = detail::solve_found_blocks(search, target, p, row, exit, x, search.rindex.data(), pi.blocks.block,
                                              pi.linear, pi.dense, false);
   pi.linear.forget_ordering();
-  const double top = query.has_reward() ? kInfinity : 1.0;
-  for (std::uint32_t i = 0; i < n && ok; ++i) x[i] = std::clamp(x[i], 0.0, top);  // rounding aside
-  borrow();                                                                       // handed back
-  if (!ok) std::fill(sol.xl.begin(), sol.xl.end(), 0.0);
   return ok;
 }
 

@@ -502,6 +502,9 @@ struct Solver::Workspace {
   void order_from_exits(std::uint32_t* states, std::uint32_t count);
   void iterate_values(bool policy_start);
   bool start_from_greedy_policy();
+  void find_policy_chain(const std::uint32_t* policy);
+  bool solve_policy_chain(const std::uint32_t* policy, double* x);
+  void swap_chain_search_arrays();
   void iterate_intervals();
   void sweep_both_bounds(std::uint64_t& sweeps);
   bool guess_upper_bound(std::uint64_t& single_sweeps);
