@@ -535,6 +535,40 @@ TEST(RandomMdps, GaussSeidelFromAGreedyPolicysValuesReachesTheMinimum) {
   EXPECT_GE(started_from_a_policy, 5) << "too few trials had a minimizing SCC to iterate";
 }
 
+// Sound mode, the same start: a minimizing SCC above exact_scc_limit gets Gauss–Seidel's estimate from a
+// greedy policy's values and bounds guessed around it, each certified by sweeps rounded outward; where that
+// fails (an epsilon of 1e-15 leaves the guesses no room above the rounding), interval iteration from [0, 1].
+// Either way the bounds must hold the minimum (against every memoryless policy) within the gap asked for.
+TEST(RandomMdps, SoundBoundsFromAGreedyPolicysEstimateHoldTheMinimum) {
+  std::mt19937 rng(20261225);
+  Solver solver;
+  int certified = 0, fell_back = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const std::uint32_t n = 3 + static_cast<std::uint32_t>(trial % 6);
+    const RandomMdp r = random_mdp(rng, n, 3);
+    const auto best_min = brute_force_optimum(r.model, r.target).second;
+    SolverOptions options;
+    options.exact_scc_limit = 0;
+    options.sound = true;
+    options.epsilon = trial % 4 == 3 ? 1e-15 : 1e-8;
+    const Result b = solver.reachability(r.model, nullptr, r.target, Objective::kMinimize, options);
+    ASSERT_EQ(b.status, SolveStatus::kConverged) << trial;
+    ASSERT_EQ(b.guarantee, Guarantee::kSoundBounds) << trial;
+    if ((b.methods & kUsedCertifiedBounds) != 0) ++certified;
+    if ((b.methods & kUsedPolicyEvaluation) != 0 && (b.methods & kUsedIntervalIteration) != 0) ++fell_back;
+    for (std::uint32_t s = 0; s < n; ++s) {
+      // The brute force's own rounding: up to 1.1e-14 below a Pmin of exactly 1 (Prob1A).
+      EXPECT_LE(b.lower_values[s], best_min[s] + 1e-12) << "trial " << trial << " state " << s;
+      EXPECT_GE(b.upper_values[s], best_min[s] - 1e-12) << "trial " << trial << " state " << s;
+      if (options.epsilon == 1e-8) {
+        EXPECT_LE(b.upper_values[s] - b.lower_values[s], 1e-8 * b.lower_values[s]) << "trial " << trial;
+      }
+    }
+  }
+  EXPECT_GE(certified, 5) << "too few trials had a minimizing SCC whose bounds were certified";
+  EXPECT_GE(fell_back, 1) << "no trial fell back to interval iteration";
+}
+
 // A ring of three states, each with a move on (0.99, else target 0.005 and trap 0.005) and a worse one
 // (0.98, target 0.015): Pmin = x with x = 0.005 + 0.99 x, so 1/2. From 0, Gauss–Seidel closes the gap by
 // about 0.99^3 a sweep (hundreds of sweeps to 1e-10); the policy greedy after one sweep is the optimal one, whose

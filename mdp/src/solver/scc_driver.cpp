@@ -409,10 +409,11 @@ void Solver::Workspace::solve_scc(std::uint32_t* states, std::uint32_t count) {
     }
   }
   if (plan.in_place) {
-    if (plan.method == SccMethod::kIntervalIteration)
-      iterate_intervals();
-    else
+    if (plan.method == SccMethod::kIntervalIteration) {
+      if (!plan.policy_start || !bound_estimate_in_place()) iterate_intervals();
+    } else {
       iterate_values(plan.policy_start);
+    }
     for (std::uint32_t i = 0; i < count; ++i) {
       lo[states[i]] = sol.xl[i];
       if (query.sound) hi[states[i]] = sol.xu[i];

@@ -61,10 +61,12 @@ SccPlan Solver::Workspace::plan_scc(const std::uint32_t* states, std::uint32_t c
   }
   // Minimizing SCCs that kAuto iterates in place (above exact_scc_limit states; every policy there leaves
   // the SCC, so the fixpoint is unique) start from a greedy policy's values and keep Tarjan's order, in
-  // which those sweeps converge fastest (docs/semantics.md); other iterated minimizing SCCs get the
-  // exits-first order.
-  plan.policy_start = plan.in_place && plan.method == SccMethod::kGaussSeidel && !query.maximize() &&
-                      !plan.shape.dtmc && query.options.method == Method::kAuto;
+  // which those sweeps converge fastest (docs/semantics.md) — in sound mode too for probabilities, whose
+  // estimate is then bounded (bound_estimate_in_place; interval iteration if that fails); other iterated
+  // minimizing SCCs get the exits-first order. (Sound Rmin keeps interval iteration with its guessed upper
+  // bound: from the estimate zeroconf_N1000_K6's took 0.224 s against 0.225.)
+  plan.policy_start = plan.in_place && plan.method == iteration && !query.maximize() && !plan.shape.dtmc &&
+                      query.options.method == Method::kAuto && (!query.sound || !query.has_reward());
   plan.exits_first = !query.maximize() && (plan.in_place || iterated) && !plan.policy_start;
   return plan;
 }

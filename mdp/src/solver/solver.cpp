@@ -18,7 +18,8 @@ std::string method_names(std::uint32_t methods) {
                                                                      {kUsedStepBounded, "bounded-steps"},
                                                                      {kUsedUniformisation, "uniformisation"},
                                                                      {kUsedSteadyState, "steady-state"},
-                                                                     {kUsedPolicyEvaluation, "policy-evaluation"}};
+                                                                     {kUsedPolicyEvaluation, "policy-evaluation"},
+                                                                     {kUsedCertifiedBounds, "certified-bounds"}};
   std::string out;
   for (const auto& [bit, name] : kNames) {
     if ((methods & bit) != 0) {

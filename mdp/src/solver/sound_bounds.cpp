@@ -1,6 +1,7 @@
-// Sound mode's bounds around the answers of direct methods (closed form, LU, policy iteration), each a
-// bound on their rounding error or a fixpoint inequality checked with outward rounding. Interval iteration
-// (iteration.cpp) is the fallback where none is tight enough.
+// Sound mode's bounds around the answers of direct methods (closed form, LU, policy iteration) and around
+// the estimate of a minimizing SCC iterated from a greedy policy's values, each a bound on their rounding
+// error or a fixpoint inequality checked with outward rounding. Interval iteration (iteration.cpp) is the
+// fallback where none is tight enough.
 #include "workspace.hpp"
 
 namespace carepath::mdp {
@@ -132,6 +133,132 @@ bool Solver::Workspace::bound_policy_values(const LocalSystem& q) {
     }
   }
   return false;
+}
+
+// Sound mode, a minimizing SCC iterated in place from a greedy policy's values (SccPlan::policy_start; every
+// policy there leaves the SCC, so the fixpoint is unique): Gauss–Seidel's estimate as outside sound mode
+// (iterate_values), then bounds around the values x of the policy greedy for it, x -+ delta z, where z = x +
+// P z along a chain of choices at least as good at x (below): in exact arithmetic every choice c raises the
+// lower guess by (B_c(x) - x_i) + delta (z_i - P_c z) >= delta x_i, and the policy's step lowers the upper
+// one by delta x_i. So guessed, each is swept rounded outward (rounded_sweep_wrong_way) until a sweep moves
+// no state the wrong way, which makes it a post-fixpoint (below the fixpoint) or a pre-fixpoint (above it).
+// delta = epsilon / (4 max z / x) keeps the gap within epsilon. z's chain starts as the policy's and takes,
+// for a few rounds, the choice of largest P_c z among those that would otherwise lower the lower guess —
+// near-ties: zeroconf_N1000_K6's Pmin has 448,081 choices tied with the policy's at x, and with the policy's
+// own chain 141 states went the wrong way after three sweeps (26 sweeps before none did). There interval
+// iteration from [0, 1] took 79 sweeps of both bounds, the lower one creeping up the model's retry loops.
+// False where the estimate stops short, a solve fails, a guess is not certified within kSettlingSweeps or
+// the bounds are not within epsilon: interval iteration then starts from [0, 1] (or [0, inf]).
+bool Solver::Workspace::bound_estimate_in_place() {
+  constexpr std::uint32_t kSettlingSweeps = 8;  // per side and guess, at most
+  constexpr int kFirstImprovements = 2;         // of z's chain, before the first guess (at most)
+  constexpr int kGuesses = 3;                   // at most; z's chain improved again after a failed one
+  Result& r = *query.result;
+  const SolveStatus status_before = r.status;
+  iterate_values(true);  // the estimate in sol.xl, the policy greedy for it in sol.policy
+  if (r.status != SolveStatus::kConverged) {
+    if (r.status == SolveStatus::kIterationCap) r.status = status_before;  // interval iteration's own cap
+    return false;
+  }
+  const Normalized& norm = eq.norm;
+  const std::uint32_t n = norm.n;
+  std::vector<double>& x = pi.policy_lo;
+  std::vector<double>& z = pi.steps;
+  std::vector<std::uint32_t>& along = pi.policy_chunk;  // z's chain
+  x.resize(n);
+  z.resize(n);
+  for (std::uint32_t i = 0; i < n; ++i) x[i] = norm.b_lo[sol.policy[i]];
+  find_policy_chain(sol.policy.data());
+  bool ok = solve_policy_chain(sol.policy.data(), x.data());
+  std::copy(x.begin(), x.end(), z.begin());
+  ok = ok && solve_policy_chain(sol.policy.data(), z.data());
+  swap_chain_search_arrays();  // handed back
+  along.assign(sol.policy.begin(), sol.policy.end());
+  const Closeness close = query.closeness();
+  const double top = query.has_reward() ? kInfinity : 1.0;
+  auto moved = [&](std::uint32_t c, const std::vector<double>& v) {  // P_c v
+    double sum = 0.0;
+    for (std::uint32_t j = norm.choice_start[c]; j < norm.choice_start[c + 1]; ++j)
+      sum += norm.p[j] * v[norm.target[j]];
+    return sum;
+  };
+  auto certify = [&](auto sweep) {
+    std::uint32_t wrong_way = sweep();
+    for (std::uint32_t k = 1; wrong_way > 0 && k < kSettlingSweeps; ++k) {
+      const std::uint32_t next = sweep();
+      const bool fewer = next < wrong_way;
+      wrong_way = next;
+      if (!fewer) break;
+    }
+    return wrong_way == 0;
+  };
+  double delta = 0.0;
+  auto find_delta = [&] {
+    double widest = 0.0;  // max z / x (relative) or max z (absolute)
+    for (std::uint32_t i = 0; i < n; ++i) {
+      if (!(x[i] > 0.0) || !std::isfinite(z[i])) return false;
+      widest = std::max(widest, close.relative ? z[i] / x[i] : z[i]);
+    }
+    delta = close.epsilon / (4.0 * widest);
+    return delta > 0.0 && std::isfinite(delta);
+  };
+  // z's chain improved: at each state, of the choices that would lower the lower guess, the one of
+  // largest P_c z; z solved again. False where no state switched or a solve failed.
+  auto improve_chain = [&] {
+    bool switched = false;
+    for (std::uint32_t i = 0; i < n; ++i) {
+      std::uint32_t best = along[i];
+      double best_moved = moved(best, z);
+      for (std::uint32_t c = norm.state_start[i]; c < norm.state_start[i + 1]; ++c) {
+        if (c == along[i]) continue;
+        const double moved_c = moved(c, z);
+        const double raise = (norm.choice_value(c, x) - x[i]) + delta * (z[i] - moved_c);
+        if (raise < 0.5 * delta * x[i] && moved_c > best_moved) {
+          best = c;
+          best_moved = moved_c;
+        }
+      }
+      switched = switched || best != along[i];
+      along[i] = best;
+    }
+    if (!switched) return false;
+    std::copy(x.begin(), x.end(), z.begin());
+    find_policy_chain(along.data());
+    ok = solve_policy_chain(along.data(), z.data());
+    swap_chain_search_arrays();  // handed back
+    return ok;
+  };
+  // The policy's own chain leaves near-ties that lower the lower guess (zeroconf_N1000_K6: 141 states after
+  // three sweeps, 26 sweeps before none did; after one improvement 43 after three, after two none after
+  // two): improved twice before the first guess, and again after a guess that fails.
+  ok = ok && find_delta();
+  for (int k = 0; ok && k < kFirstImprovements && improve_chain(); ++k) ok = find_delta();
+  std::uint64_t sweeps = 0;
+  bool certified = false;
+  sol.xu.resize(n);
+  const auto t0 = query.options.measure_time ? Clock::now() : Clock::time_point{};
+  for (int round = 0; ok; ++round) {
+    for (std::uint32_t i = 0; i < n; ++i) {
+      sol.xl[i] = std::max(0.0, x[i] - delta * z[i]);
+      sol.xu[i] = std::min(top, x[i] + delta * z[i]);
+    }
+    const bool lower = certify([&] {
+      ++sweeps;
+      return rounded_sweep_wrong_way<false, false>(norm, norm.b_lo, sol.xl);
+    });
+    const bool upper = lower && certify([&] {
+                         ++sweeps;
+                         return rounded_sweep_wrong_way<true, false>(norm, norm.b_hi, sol.xu);
+                       });
+    certified = upper && gaps_within();
+    if (certified || round + 1 >= kGuesses || !improve_chain()) break;
+    ok = find_delta();
+  }
+  r.iterations += sweeps;
+  r.nonzero_sweeps += sweeps * norm.nonzeros();
+  if (query.options.measure_time) r.sweep_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+  if (certified) r.methods |= kUsedCertifiedBounds;
+  return certified;
 }
 
 }  // namespace carepath::mdp

@@ -205,7 +205,8 @@ struct SccPlan {
   bool in_place = false;     // normalized equations straight from the model (build_normalized), no LocalSystem
   bool collapse = false;     // end components collapsed into a quotient first (LocalSystem only)
   bool exits_first = false;  // Gauss–Seidel order from the exits (order_from_exits) before building
-  // Gauss–Seidel goes on from the exact values of the policy greedy after its first sweep (in place only)
+  // Gauss–Seidel goes on from the exact values of the policy greedy after its first sweep (in place only;
+  // in sound mode the estimate is then bounded, bound_estimate_in_place)
   bool policy_start = false;
   // In place on the condition that the SCC holds no end component collapsing would consider, which
   // build_normalized gathers the choices for and may_have_end_component decides (Rmin); if it may hold
@@ -505,6 +506,7 @@ struct Solver::Workspace {
   void find_policy_chain(const std::uint32_t* policy);
   bool solve_policy_chain(const std::uint32_t* policy, double* x);
   void swap_chain_search_arrays();
+  bool bound_estimate_in_place();
   void iterate_intervals();
   void sweep_both_bounds(std::uint64_t& sweeps);
   bool guess_upper_bound(std::uint64_t& single_sweeps);

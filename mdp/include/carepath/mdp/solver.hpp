@@ -47,7 +47,9 @@ enum MethodUsed : std::uint32_t {
   kUsedStepBounded = 1u << 6,        ///< k Jacobi steps of a step-bounded property (exact in floating point)
   kUsedUniformisation = 1u << 7,     ///< CTMC transient analysis (a truncated Poisson sum: its error bound)
   kUsedSteadyState = 1u << 8,        ///< stationary distributions of BSCCs (GTH or LU)
-  kUsedPolicyEvaluation = 1u << 9    ///< Gauss–Seidel continued from a greedy policy's values (by LU, block by block)
+  kUsedPolicyEvaluation = 1u << 9,   ///< Gauss–Seidel continued from a greedy policy's values (by LU, block by block)
+  kUsedCertifiedBounds = 1u << 10    ///< sound mode: bounds guessed around such an estimate, each certified by sweeps
+                                     ///< rounded outward (a post- and a pre-fixpoint; docs/semantics.md)
 };
 
 /// Plain options with in-code defaults. No global state.
