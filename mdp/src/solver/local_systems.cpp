@@ -144,7 +144,6 @@ void Solver::Workspace::build_normalized(const std::uint32_t* states, std::uint3
   if (ec_candidates) {
     eq.candidate_start.resize(std::size_t{count} + 1);
     eq.candidate_target.clear();
-    eq.candidate_target.reserve(shape.transitions);  // grown by doubling, it was copied and faulted in again
     eq.candidate_loops_only = false;
   }
   for_each_candidate(
