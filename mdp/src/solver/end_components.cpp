@@ -236,9 +236,10 @@ void Solver::Workspace::collapse_end_components() {
 
 // Whether the SCC may hold an end component of the choices collapsing would consider (candidates that
 // never leave it and, for Rmin, collect no reward): a cycle of such choices, or one that only loops. Read
-// from the model by scan_local(..., true), so that an SCC with none — zeroconf's Pmax and Rmin SCCs of
-// 450,000 and 520,000 states — is iterated on equations built straight from the model, without the
-// LocalSystem the collapse works on (60 MB there).
+// from the model by scan_local(..., true) (targets_local false: model states, mapped here) or by
+// build_normalized(..., true) (Rmin; local indices already), so that an SCC with none — zeroconf's Pmax and
+// Rmin SCCs of 450,000 and 520,000 states — is iterated on equations built straight from the model, without
+// the LocalSystem the collapse works on (60 MB there).
 bool Solver::Workspace::may_have_end_component(std::uint32_t count, bool targets_local) {
   if (eq.candidate_loops_only) return true;
   if (eq.candidate_target.empty()) return false;

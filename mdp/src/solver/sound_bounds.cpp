@@ -29,6 +29,20 @@ double largest_residual(const LocalSystem& q, const std::vector<std::uint32_t>& 
   return largest;
 }
 
+// A guess swept (sweep() returns how many states it moved the wrong way) until a sweep moves none — its
+// certificate — while each moves fewer than the one before, `most` sweeps at most. True when certified.
+template <class Sweep>
+bool settle(Sweep&& sweep, std::uint32_t most) {
+  std::uint32_t wrong_way = sweep();
+  for (std::uint32_t k = 1; wrong_way > 0 && k < most; ++k) {
+    const std::uint32_t next = sweep();
+    const bool fewer = next < wrong_way;
+    wrong_way = next;
+    if (!fewer) break;
+  }
+  return wrong_way == 0;
+}
+
 }  // namespace
 
 // Sound mode: the closed form's rounding, bounded. Every term is non-negative, so the computed sums of m
@@ -122,14 +136,7 @@ bool Solver::Workspace::bound_policy_values(const LocalSystem& q) {
           sol.xu[i] = clamp_upper(x_hi[i] + 2.0 * pi.steps[i] * residual_hi);
         }
       }
-      std::uint32_t wrong_way = sweep();
-      for (std::uint32_t k = 1; wrong_way > 0 && k < kSettlingSweeps; ++k) {
-        const std::uint32_t next = sweep();
-        const bool fewer = next < wrong_way;
-        wrong_way = next;
-        if (!fewer) break;
-      }
-      if (wrong_way == 0) return gaps_within();
+      if (settle(sweep, kSettlingSweeps)) return gaps_within();
     }
   }
   return false;
@@ -182,16 +189,6 @@ bool Solver::Workspace::bound_estimate_in_place() {
       sum += norm.p[j] * v[norm.target[j]];
     return sum;
   };
-  auto certify = [&](auto sweep) {
-    std::uint32_t wrong_way = sweep();
-    for (std::uint32_t k = 1; wrong_way > 0 && k < kSettlingSweeps; ++k) {
-      const std::uint32_t next = sweep();
-      const bool fewer = next < wrong_way;
-      wrong_way = next;
-      if (!fewer) break;
-    }
-    return wrong_way == 0;
-  };
   double delta = 0.0;
   auto find_delta = [&] {
     double widest = 0.0;  // max z / x (relative) or max z (absolute)
@@ -242,15 +239,16 @@ bool Solver::Workspace::bound_estimate_in_place() {
       sol.xl[i] = std::max(0.0, x[i] - delta * z[i]);
       sol.xu[i] = std::min(top, x[i] + delta * z[i]);
     }
-    const bool lower = certify([&] {
+    auto lower_sweep = [&] {
       ++sweeps;
       return rounded_sweep_wrong_way<false, false>(norm, norm.b_lo, sol.xl);
-    });
-    const bool upper = lower && certify([&] {
-                         ++sweeps;
-                         return rounded_sweep_wrong_way<true, false>(norm, norm.b_hi, sol.xu);
-                       });
-    certified = upper && gaps_within();
+    };
+    auto upper_sweep = [&] {
+      ++sweeps;
+      return rounded_sweep_wrong_way<true, false>(norm, norm.b_hi, sol.xu);
+    };
+    const bool both = settle(lower_sweep, kSettlingSweeps) && settle(upper_sweep, kSettlingSweeps);
+    certified = both && gaps_within();
     if (certified || round + 1 >= kGuesses || !improve_chain()) break;
     ok = find_delta();
   }
