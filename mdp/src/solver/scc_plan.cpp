@@ -37,17 +37,18 @@ SccPlan Solver::Workspace::plan_scc(const std::uint32_t* states, std::uint32_t c
   SccPlan plan;
   plan.fallback = iteration;
   // An SCC to be iterated whose fixpoint may need collapsing: look for end components on the way.
+  // Pmax's look is on the scan; Rmin's after the build, unless a build has found one already.
   const bool look_for_end_components = query.needs_collapse() && iterated;
+  const bool look_in_scan = look_for_end_components && query.maximize();
   const bool look_after_build = look_for_end_components && !query.maximize() && !end_component_found;
-  plan.shape = scan_local(states, count, look_for_end_components && !look_after_build && !end_component_found);
+  plan.shape = scan_local(states, count, look_in_scan);
   const bool lu = plan.shape.dtmc && (query.options.method == Method::kAuto || query.options.method == Method::kExact);
   if (lu) {
     plan.method = SccMethod::kLinear;
     return plan;
   }
   const bool dtmc_value_iteration = plan.shape.dtmc && query.options.method == Method::kValueIteration && !query.sound;
-  const bool may_hold_end_component =
-      end_component_found || (!look_after_build && look_for_end_components && may_have_end_component(count, false));
+  const bool may_hold_end_component = end_component_found || (look_in_scan && may_have_end_component(count, false));
   plan.in_place = dtmc_value_iteration || (!query.needs_collapse() && iterated) ||
                   (look_for_end_components && !may_hold_end_component);
   plan.end_components_after_build = look_after_build && !dtmc_value_iteration;

@@ -321,10 +321,13 @@ struct PolicyScratch {
   std::vector<std::uint32_t> rev_start, rev_choice, reverse_cursor;  // reverse adjacency of a LocalSystem
   std::vector<std::uint32_t> frontier;                               // attractor_policy's search
   std::vector<std::uint32_t> policy_before;                          // sweep_ahead: the policy to return to
-  std::vector<std::uint32_t> policy_chunk;   // sweep_ahead: the improved policy after the last chunk
+  std::vector<std::uint32_t> policy_chunk;   // sweep_ahead: the improved policy after the last chunk;
+                                             // bound_estimate_in_place: z's chain
   std::vector<double> values_before;         // sweep_ahead: that policy's exact values
-  std::vector<double> steps;                 // widen_direct_solution: expected steps before leaving
-  std::vector<double> policy_lo, policy_hi;  // bound_policy_values: the policy's values for each constant
+  std::vector<double> steps;                 // widen_direct_solution: expected steps before leaving;
+                                             // bound_estimate_in_place: z
+  std::vector<double> policy_lo, policy_hi;  // bound_policy_values: the policy's values for each constant;
+                                             // bound_estimate_in_place: x (policy_lo)
   LinearSystem linear;
   AbsorbingSystem absorbing;
   std::vector<double> dense;
