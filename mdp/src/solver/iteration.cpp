@@ -7,7 +7,7 @@ namespace carepath::mdp {
 // Gauss–Seidel from 0 until no state moves by more than epsilon (PRISM's stopping test). With policy_start
 // (SccPlan), after the first sweep the policy greedy for its iterate is evaluated exactly and the sweeps
 // go on from its values; the stopping test is the same.
-void Solver::Workspace::iterate_values(bool policy_start) {
+void Solver::Workspace::iterate_values(bool policy_start, Closeness close, std::uint64_t max_sweeps) {
   query.result->methods |= kUsedGaussSeidel;
   sol.xl.assign(eq.norm.n, 0.0);
   std::uint64_t sweeps = 0;
@@ -19,8 +19,8 @@ void Solver::Workspace::iterate_values(bool policy_start) {
       break;
     }
     ++sweeps;
-    if (sweep_any(sol.xl, eq.norm.b_lo)) break;
-    if (sweeps >= query.options.max_iterations) {
+    if (sweep_any(sol.xl, eq.norm.b_lo, close)) break;
+    if (sweeps >= max_sweeps) {
       query.result->status = SolveStatus::kIterationCap;
       break;
     }

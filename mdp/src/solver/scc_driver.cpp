@@ -410,7 +410,13 @@ void Solver::Workspace::solve_scc(std::uint32_t* states, std::uint32_t count) {
   }
   if (plan.in_place) {
     if (plan.method == SccMethod::kIntervalIteration) {
-      if (!plan.policy_start || !bound_estimate_in_place()) iterate_intervals();
+      if (plan.policy_start && !bound_estimate_in_place()) {
+        // Interval iteration as planned without the estimate: in the exits-first order, built again.
+        order_from_exits(states, count);
+        build_normalized(states, count, plan.shape, false);
+        plan.policy_start = false;
+      }
+      if (!plan.policy_start) iterate_intervals();
     } else {
       iterate_values(plan.policy_start);
     }

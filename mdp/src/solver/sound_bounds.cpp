@@ -155,14 +155,23 @@ bool Solver::Workspace::bound_policy_values(const LocalSystem& q) {
 // own chain 141 states went the wrong way after three sweeps (26 sweeps before none did). There interval
 // iteration from [0, 1] took 79 sweeps of both bounds, the lower one creeping up the model's retry loops.
 // False where the estimate stops short, a solve fails, a guess is not certified within kSettlingSweeps or
-// the bounds are not within epsilon: interval iteration then starts from [0, 1] (or [0, inf]).
+// the bounds are not within epsilon: solve_scc then runs interval iteration from [0, 1] as planned without
+// the estimate (exits-first order, equations built again).
 bool Solver::Workspace::bound_estimate_in_place() {
   constexpr std::uint32_t kSettlingSweeps = 8;  // per side and guess, at most
   constexpr int kFirstImprovements = 2;         // of z's chain, before the first guess (at most)
   constexpr int kGuesses = 3;                   // at most; z's chain improved again after a failed one
+  // The estimate only picks the policy: to at most 1e-10 (below that the guesses fall within the sweeps'
+  // rounding anyway, and Gauss–Seidel may never meet the test: at 1e-15, zeroconf_N1000_K2's ran on towards
+  // the million-sweep cap), in at most 1000 sweeps.
+  constexpr double kEstimateEpsilon = 1e-10;
+  constexpr std::uint64_t kEstimateSweeps = 1000;
   Result& r = *query.result;
   const SolveStatus status_before = r.status;
-  iterate_values(true);  // the estimate in sol.xl, the policy greedy for it in sol.policy
+  const Closeness close = query.closeness();
+  // the estimate in sol.xl, the policy greedy for it in sol.policy
+  iterate_values(true, Closeness(std::max(close.epsilon, kEstimateEpsilon), close.relative),
+                 std::min(kEstimateSweeps, query.options.max_iterations));
   if (r.status != SolveStatus::kConverged) {
     if (r.status == SolveStatus::kIterationCap) r.status = status_before;  // interval iteration's own cap
     return false;
@@ -181,7 +190,6 @@ bool Solver::Workspace::bound_estimate_in_place() {
   ok = ok && solve_policy_chain(sol.policy.data(), z.data());
   swap_chain_search_arrays();  // handed back
   along.assign(sol.policy.begin(), sol.policy.end());
-  const Closeness close = query.closeness();
   const double top = query.has_reward() ? kInfinity : 1.0;
   auto moved = [&](std::uint32_t c, const std::vector<double>& v) {  // P_c v
     double sum = 0.0;

@@ -135,8 +135,7 @@ template <bool Maximize>
 }  // namespace
 
 template <bool Maximize>
-bool Solver::Workspace::sweep(std::vector<double>& x, const std::vector<double>& b) const {
-  const Closeness close = query.closeness();
+bool Solver::Workspace::sweep(std::vector<double>& x, const std::vector<double>& b, Closeness close) const {
 #if CAREPATH_FMA_CLONES
   if (query.fused()) return sweep_values_fused<Maximize>(eq.norm, x.data(), b.data(), close);
 #endif
@@ -152,8 +151,8 @@ bool Solver::Workspace::sweep_bounds(std::vector<Bounds>& x) const {
   return sweep_both_bounds_plain<Maximize>(eq.norm, x.data(), close);
 }
 
-template bool Solver::Workspace::sweep<true>(std::vector<double>&, const std::vector<double>&) const;
-template bool Solver::Workspace::sweep<false>(std::vector<double>&, const std::vector<double>&) const;
+template bool Solver::Workspace::sweep<true>(std::vector<double>&, const std::vector<double>&, Closeness) const;
+template bool Solver::Workspace::sweep<false>(std::vector<double>&, const std::vector<double>&, Closeness) const;
 template bool Solver::Workspace::sweep_bounds<true>(std::vector<Bounds>&) const;
 template bool Solver::Workspace::sweep_bounds<false>(std::vector<Bounds>&) const;
 

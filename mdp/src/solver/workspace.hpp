@@ -504,7 +504,11 @@ struct Solver::Workspace {
   bool may_have_end_component(std::uint32_t count, bool targets_local);
   void build_normalized(const std::uint32_t* states, std::uint32_t count, const LocalShape& shape, bool ec_candidates);
   void order_from_exits(std::uint32_t* states, std::uint32_t count);
-  void iterate_values(bool policy_start);
+  void iterate_values(bool policy_start) {
+    iterate_values(policy_start, query.closeness(), query.options.max_iterations);
+  }
+  // The same to another stopping test and sweep cap (bound_estimate_in_place's estimate).
+  void iterate_values(bool policy_start, Closeness close, std::uint64_t max_sweeps);
   bool start_from_greedy_policy();
   void find_policy_chain(const std::uint32_t* policy);
   bool solve_policy_chain(const std::uint32_t* policy, double* x);
@@ -516,11 +520,14 @@ struct Solver::Workspace {
   bool certify_upper_guess(std::uint64_t& single_sweeps);
   [[nodiscard]] bool gaps_within() const;
   template <bool Maximize>
-  bool sweep(std::vector<double>& x, const std::vector<double>& b) const;
+  bool sweep(std::vector<double>& x, const std::vector<double>& b, Closeness close) const;
   template <bool Maximize>
   bool sweep_bounds(std::vector<Bounds>& x) const;
+  bool sweep_any(std::vector<double>& x, const std::vector<double>& b, Closeness close) const {
+    return query.maximize() ? sweep<true>(x, b, close) : sweep<false>(x, b, close);
+  }
   bool sweep_any(std::vector<double>& x, const std::vector<double>& b) const {
-    return query.maximize() ? sweep<true>(x, b) : sweep<false>(x, b);
+    return sweep_any(x, b, query.closeness());
   }
   double choice_value(const LocalSystem& q, std::uint32_t c, const std::vector<double>& x,
                       const std::vector<double>& b) const;
