@@ -12,7 +12,11 @@ void Solver::Workspace::prefetch_ahead(const std::uint32_t* states, std::uint32_
   const std::uint32_t* gs = query.model->group_start().data();
   const std::uint32_t* rs = query.model->row_start().data();
   if (i + 12 < count) __builtin_prefetch(gs + states[i + 12]);
-  if (i + 8 < count) __builtin_prefetch(rs + gs[states[i + 8]]);
+  if (i + 8 < count) {
+    const std::uint32_t c = gs[states[i + 8]];
+    __builtin_prefetch(rs + c);
+    if (query.has_reward()) __builtin_prefetch(query.reward->data() + c);
+  }
   if (i + 4 < count) {
     const std::uint32_t j = rs[gs[states[i + 4]]];
     __builtin_prefetch(query.model->columns().data() + j);
