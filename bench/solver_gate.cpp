@@ -81,10 +81,11 @@ struct Configuration {
   SolverOptions options;
 };
 
-std::vector<Configuration> configurations(bool all) {
+std::vector<Configuration> configurations(bool all, unsigned threads) {
   std::vector<Configuration> out;
   auto add = [&](std::string name, Method method, bool sound, bool policy) {
     SolverOptions o;
+    o.threads = threads;
     o.method = method;
     o.sound = sound;
     o.produce_policy = policy;
@@ -123,10 +124,10 @@ void print(std::ostream& out, const std::string& model, const std::string& prope
 
 void check_all(std::ostream& out, const std::string& name, const Model& model,
                const std::vector<std::string>& properties, const PropertyConstants& constants, bool all_configurations,
-               Solver& solver) {
+               unsigned threads, Solver& solver) {
   for (const std::string& text : properties) {
     const Property property = parse_property(text, constants);
-    for (const Configuration& c : configurations(all_configurations)) {
+    for (const Configuration& c : configurations(all_configurations, threads)) {
       Result r;
       try {
         check(model, property, c.options, solver, r);
@@ -150,6 +151,9 @@ int main(int argc, char** argv) {
   app.add_option("--max-states", max_states, "skip benchmark models larger than this")->capture_default_str();
   app.add_option("--all-configurations-below", all_configurations_below,
                  "every configuration on models below this many states, default and sound above")
+      ->capture_default_str();
+  unsigned threads = 1;
+  app.add_option("--threads", threads, "SolverOptions::threads of every solve (the fingerprints do not depend on it)")
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   try {
@@ -175,7 +179,7 @@ int main(int argc, char** argv) {
                   {"Pmax=? [ F (end & s=final) ]", "Pmin=? [ F (end & s=final) ]", "R{\"distance\"}min=? [ F end ]",
                    "R{\"distance\"}max=? [ F end ]", "R{\"distance\"}min=? [ F (end & s=final) ]",
                    "Pmax=? [ F<=6 (end & s=final) ]", "Pmin=? [ !end U (end & s=final) ]"},
-                  constants, true, solver);
+                  constants, true, threads, solver);
       }
     }
     if (!benchmarks.empty()) {
@@ -192,7 +196,7 @@ int main(int argc, char** argv) {
       for (const std::string& name : order) {
         if (states[name] > max_states || !fs::is_directory(fs::path(benchmarks) / name)) continue;
         const Model model = read_prism_explicit(find_prism_export(fs::path(benchmarks) / name));
-        check_all(out, name, model, properties[name], {}, states[name] < all_configurations_below, solver);
+        check_all(out, name, model, properties[name], {}, states[name] < all_configurations_below, threads, solver);
       }
     }
     return 0;

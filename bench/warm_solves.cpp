@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
     std::fprintf(
         stderr,
         "usage: carepath-warm-solves EXPORT_DIR PROPS LABEL min|max [--avoid LABEL] [--reward] [--exact] [--sound] "
-        "[--repeat N]\n"
+        "[--threads N] [--repeat N]\n"
         "  P{min,max} of [!AVOID U] LABEL, or with --reward R{min,max} of F LABEL (the model's first reward\n"
         "  structure); e.g. ../shared/reference/benchmarks/zeroconf_N1000_K6 .../zeroconf_N1000_K6.props "
         "bm_used min\n");
@@ -43,6 +43,11 @@ int main(int argc, char** argv) {
         options.method = carepath::mdp::Method::kExact;
       } else if (arg == "--sound") {
         options.sound = true;
+      } else if (arg == "--threads" && i + 1 < argc) {
+        const std::string count = argv[++i];
+        if (count.empty() || count.size() > 3 || count.find_first_not_of("0123456789") != std::string::npos)
+          throw std::runtime_error("--threads: \"" + count + "\" is not a count from 0 to 999");
+        options.threads = static_cast<unsigned>(std::stoi(count));
       } else if (arg == "--repeat" && i + 1 < argc) {
         const std::string count = argv[++i];
         if (count.empty() || count.size() > 6 || count.find_first_not_of("0123456789") != std::string::npos ||

@@ -62,6 +62,7 @@ mdp::SolverOptions solver_options(const CheckOptions& o) {
   options.sound = o.sound;
   options.max_iterations = o.max_iterations;
   options.fused_multiply_add = !o.no_fma;
+  options.threads = o.threads;
   if (o.timeout_seconds > 0.0) {
     options.deadline = o.started + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                        std::chrono::duration<double>(o.timeout_seconds));
@@ -489,8 +490,9 @@ Command register_check(CLI::App& app) {
       ->check(positive_number());
   sub->add_option("--threads", o->threads,
                   "Threads building a PRISM-language model, or reading an explicit model (a large .gz file "
-                  "inflated on a second thread, the checks' memory faulted in on another; 0: one per core, "
-                  "1: no second thread)")
+                  "inflated on a second thread, the checks' memory faulted in on another), and building the "
+                  "equations of an SCC of 65,536 states or more (half on a second thread; the same values "
+                  "for any count); 0: one per core, 1: no second thread")
       ->check(whole_number());
   sub->add_option("--method", o->method, "auto | exact (LU, policy iteration) | vi (Gauss-Seidel) | ii (interval)")
       ->check(CLI::IsMember({"auto", "exact", "vi", "gs", "ii"}));

@@ -335,6 +335,111 @@ TEST(Solver, RminCollapsesZeroRewardEndComponents) {
   }
 }
 
+// A ring of 70,000 states, one SCC above the size where build_normalized splits the equations between two
+// threads (Workspace::kParallelBuildFrom): move on (0.9 on, 0.05 to the goal, 0.05 to a trap; reward 1) or
+// back (0.8 back, 0.16 goal, 0.04 trap; reward 3). Every fifth state has the move on twice and every third
+// splits its way back's trap mass between two traps: the states' counts of choices and transitions differ,
+// their values do not. By symmetry every ring state has the same value: Pmin = 0.05 / 0.1 = 0.5,
+// Pmax = 0.16 / 0.2 = 0.8, Rmin of the goal or a trap = 1 / 0.1 = 10, Rmax = 3 / 0.2 = 15. Two variants:
+// kFreeMove adds a move on at no reward (an end component of zero reward, the candidates the build gathers
+// for Rmin; Pmin 0 and Rmax infinite, decided by graph analysis; Pmax and Rmin as without it); kHallway makes
+// every fourth state a hallway with no way out and no reward (1.0 on, or 1.0 back), so that the exits-first
+// order of sound Rmin differs from the order the split was counted in — no closed form there. One thread and two
+// give the same equations, so the same values and iterations, bit for bit.
+TEST(Solver, TwoThreadsBuildTheSameEquationsOfALargeScc) {
+  constexpr StateIndex kRing = 70000, kGoal = kRing, kTrap = kRing + 1, kOtherTrap = kRing + 2;
+  enum Variant { kPlain, kFreeMove, kHallway };
+  for (Variant variant : {kPlain, kFreeMove, kHallway}) {
+    ModelBuilder b;
+    std::vector<double> per_choice;
+    for (StateIndex s = 0; s < kRing; ++s) {
+      b.add_state();
+      const StateIndex on = (s + 1) % kRing, back = (s + kRing - 1) % kRing;
+      if (variant == kHallway && s % 4 == 1) {
+        b.add_choice();
+        b.add_transition(on, 1.0);
+        b.add_choice();
+        b.add_transition(back, 1.0);
+        per_choice.insert(per_choice.end(), {0.0, 0.0});
+        continue;
+      }
+      for (int copy = 0; copy < (s % 5 == 0 ? 2 : 1); ++copy) {
+        b.add_choice();
+        b.add_transition(on, 0.9);
+        b.add_transition(kGoal, 0.05);
+        b.add_transition(kTrap, 0.05);
+        per_choice.push_back(1.0);
+      }
+      b.add_choice();
+      b.add_transition(back, 0.8);
+      b.add_transition(kGoal, 0.16);
+      if (s % 3 == 0) {
+        b.add_transition(kTrap, 0.02);
+        b.add_transition(kOtherTrap, 0.02);
+      } else {
+        b.add_transition(kTrap, 0.04);
+      }
+      per_choice.push_back(3.0);
+      if (variant == kFreeMove) {
+        b.add_choice();
+        b.add_transition(on, 1.0);
+        per_choice.push_back(0.0);
+      }
+    }
+    for (StateIndex s : {kGoal, kTrap, kOtherTrap}) {
+      b.add_state();
+      b.add_choice();
+      b.add_transition(s, 1.0);
+      per_choice.push_back(0.0);
+    }
+    b.set_initial_state(0);
+    const Model m = b.finish();
+    const RewardStructure reward{"r", per_choice};
+    BitSet goal(m.state_count(), false), absorbing(m.state_count(), false);
+    goal.set(kGoal);
+    for (StateIndex s : {kGoal, kTrap, kOtherTrap}) absorbing.set(s);
+    struct Query {
+      const char* name;
+      bool reward;
+      Objective objective;
+      double value;  // the closed form, where there is one
+    };
+    std::vector<Query> queries{{"Pmax", false, Objective::kMaximize, 0.8}, {"Rmin", true, Objective::kMinimize, 10.0}};
+    if (variant != kFreeMove) {
+      queries.push_back({"Pmin", false, Objective::kMinimize, 0.5});
+      queries.push_back({"Rmax", true, Objective::kMaximize, 15.0});
+    }
+    Solver one, two;
+    for (bool sound : {false, true}) {
+      for (const Query& q : queries) {
+        SolverOptions options;
+        options.sound = sound;
+        auto solve = [&](Solver& solver, unsigned threads) {
+          options.threads = threads;
+          return q.reward ? solver.total_reward(m, reward, absorbing, q.objective, options)
+                          : solver.reachability(m, nullptr, goal, q.objective, options);
+        };
+        const Result a = solve(one, 1), c = solve(two, 2);
+        const std::string what = std::string(q.name) + (sound ? " sound" : "") + " variant " + std::to_string(variant);
+        EXPECT_EQ(a.status, SolveStatus::kConverged) << what;
+        EXPECT_EQ(c.status, SolveStatus::kConverged) << what;
+        EXPECT_EQ(a.values, c.values) << what;
+        EXPECT_EQ(a.lower_values, c.lower_values) << what;
+        EXPECT_EQ(a.upper_values, c.upper_values) << what;
+        EXPECT_EQ(a.iterations, c.iterations) << what;
+        EXPECT_GT(c.iterations, 0u) << what;  // iterated, not decided by graph analysis
+        if (variant == kHallway) continue;
+        EXPECT_NEAR(c.value, q.value, 1e-4 * q.value) << what;
+        EXPECT_NEAR(c.values[kRing / 2], q.value, 1e-4 * q.value) << what;
+        if (sound) {
+          EXPECT_LE(c.lower, q.value * (1 + 1e-12)) << what;
+          EXPECT_GE(c.upper, q.value * (1 - 1e-12)) << what;
+        }
+      }
+    }
+  }
+}
+
 TEST(RandomMdps, ExactEqualsBruteForceOverMemorylessPolicies) {
   std::mt19937 rng(20221);
   Solver solver;

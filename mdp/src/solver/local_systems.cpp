@@ -2,6 +2,11 @@
 // normalized system in place (build_normalized), and the values written back to the model's states.
 #include "workspace.hpp"
 
+#include <exception>
+#include <optional>
+#include <system_error>
+#include <thread>
+
 namespace carepath::mdp {
 
 // Loops over an SCC's states (in Tarjan's order, which jumps around the model's arrays) call this at
@@ -32,6 +37,7 @@ LocalShape Solver::Workspace::scan_local(const std::uint32_t* states, std::uint3
   const StateIndex* cols = query.model->columns().data();
   const double* rew = query.has_reward() ? query.reward->data() : nullptr;
   LocalShape shape;
+  shape.split_state = build_split(count);
   std::uint32_t ok = 1;  // candidate choices of the state before
   if (ec_candidates) {
     eq.candidate_start.resize(std::size_t{count} + 1);
@@ -42,6 +48,10 @@ LocalShape Solver::Workspace::scan_local(const std::uint32_t* states, std::uint3
       states, count,
       [&](std::uint32_t i, StateIndex s) {
         scc.local[s] = i;
+        if (i == shape.split_state) {
+          shape.split_choices = shape.choices;
+          shape.split_transitions = shape.transitions;
+        }
         shape.dtmc = shape.dtmc && ok == 1;
         ok = 0;
         if (ec_candidates) eq.candidate_start[i] = static_cast<std::uint32_t>(eq.candidate_target.size());
@@ -116,20 +126,22 @@ void Solver::Workspace::build_local(const std::uint32_t* states, std::uint32_t c
   eq.sys.trim(k, kept);
 }
 
+std::uint32_t Solver::Workspace::build_split(std::uint32_t count) const {
+  if (count < kParallelBuildFrom) return 0;
+  const unsigned threads = query.options.threads == 0 ? std::thread::hardware_concurrency() : query.options.threads;
+  return threads > 1 ? count / 2 : 0;
+}
+
 // The normalized equations of the SCC, from the model: per candidate choice b' = (reward + mass to solved
 // states x their values) / non_self and p' = p / non_self for the transitions to other states of the SCC.
 // With ec_candidates, also what scan_local(..., true) gathers for may_have_end_component — the choices that
 // never leave the SCC and, for Rmin, collect nothing — from the transitions this walk reads anyway.
+// Where the shape marks a split (build_split), a second thread builds the states from there on: their
+// choices' place is known from scan_local's counts, their transitions go after the first half's bound and
+// move down to where the first half's end after both finish (zeroconf_N1000_K6's 522,121-state SCC:
+// docs/benchmarks.md). The arrays are those of the build on one thread, whatever the thread count.
 void Solver::Workspace::build_normalized(const std::uint32_t* states, std::uint32_t count, const LocalShape& shape,
                                          bool ec_candidates) {
-  const Model& m = *query.model;
-  const std::uint32_t* rs = m.row_start().data();
-  const StateIndex* cols = m.columns().data();
-  const double* vals = m.values().data();
-  const double* rew = query.has_reward() ? query.reward->data() : nullptr;
-  const double loop_value = query.loop_value();
-  const double* xlo = lo.data();
-  const double* xhi = hi.data();
   eq.norm.n = count;
   eq.norm.state_start.resize(count + 1);
   eq.norm.choice_start.resize(shape.choices + 1);
@@ -140,23 +152,95 @@ void Solver::Workspace::build_normalized(const std::uint32_t* states, std::uint3
   // transition stands in for at least one that leaves the SCC or loops.
   eq.norm.target.resize(shape.transitions + Normalized::kPrefetchDistance);
   eq.norm.p.resize(shape.transitions);
-  eq.norm.padding_transitions = 0;
-  std::uint32_t* target = eq.norm.target.data();
-  double* p = eq.norm.p.data();
-  std::uint32_t k = 0, kept = 0;
   eq.norm.choice_start[0] = 0;
   if (ec_candidates) {
     eq.candidate_start.resize(std::size_t{count} + 1);
     eq.candidate_target.clear();
-    eq.candidate_loops_only = false;
   }
+  detail::NormalizedPart head{0, count, 0, 0, &eq.candidate_target};
+  std::uint32_t kept = 0;
+  if (shape.split_state == 0) {
+    build_normalized_part(states, ec_candidates, head);
+    kept = head.kept;
+    eq.norm.padding_transitions = head.padding;
+    if (ec_candidates) eq.candidate_loops_only = head.candidate_loops_only;
+  } else {
+    head.to = shape.split_state;
+    // Room for the tail's candidates taken here: grown on its own thread, they came from a heap of that
+    // thread's own, fresh memory (zeroconf_N1000_K6's Rmin in a new process: the tail 24 ms, the head 12).
+    eq.tail_candidate_target.clear();
+    if (ec_candidates) eq.tail_candidate_target.reserve(shape.transitions - shape.split_transitions);
+    detail::NormalizedPart tail{shape.split_state, count, shape.split_choices, shape.split_transitions,
+                                &eq.tail_candidate_target};
+    std::exception_ptr tail_failed;
+    {
+      std::optional<std::jthread> second;
+      try {
+        second.emplace([&] {
+          try {
+            build_normalized_part(states, ec_candidates, tail);
+          } catch (...) {
+            tail_failed = std::current_exception();
+          }
+        });
+      } catch (const std::system_error&) {  // no thread to be had: this one builds both
+        build_normalized_part(states, ec_candidates, tail);
+      }
+      build_normalized_part(states, ec_candidates, head);
+    }
+    if (tail_failed) std::rethrow_exception(tail_failed);
+    // The tail's transitions down to the end of the head's, its choice offsets with them.
+    const std::uint32_t gap = tail.transition - head.kept;
+    const std::uint32_t tail_transitions = tail.kept - tail.transition;
+    std::copy(eq.norm.target.begin() + tail.transition, eq.norm.target.begin() + tail.kept,
+              eq.norm.target.begin() + head.kept);
+    std::copy(eq.norm.p.begin() + tail.transition, eq.norm.p.begin() + tail.kept, eq.norm.p.begin() + head.kept);
+    for (std::uint32_t c = tail.choice + 1; c <= shape.choices; ++c) eq.norm.choice_start[c] -= gap;
+    kept = head.kept + tail_transitions;
+    eq.norm.padding_transitions = head.padding + tail.padding;
+    if (ec_candidates) {
+      const auto offset = static_cast<std::uint32_t>(eq.candidate_target.size());
+      for (std::uint32_t i = tail.from; i < count; ++i) eq.candidate_start[i] += offset;
+      eq.candidate_target.insert(eq.candidate_target.end(), eq.tail_candidate_target.begin(),
+                                 eq.tail_candidate_target.end());
+      eq.candidate_loops_only = head.candidate_loops_only || tail.candidate_loops_only;
+    }
+  }
+  eq.norm.state_start[count] = shape.choices;
+  if (ec_candidates) eq.candidate_start[count] = static_cast<std::uint32_t>(eq.candidate_target.size());
+  eq.norm.p.resize(kept);
+  std::fill(eq.norm.target.begin() + kept, eq.norm.target.begin() + kept + Normalized::kPrefetchDistance, 0u);
+  eq.norm.target.resize(kept + Normalized::kPrefetchDistance);
+}
+
+// The rows of states [part.from, part.to): candidate choice k of the part at part.choice + k, its
+// transitions from part.transition on, each choice of state i with state i - 1's product last
+// (Normalized::previous_state_last).
+void Solver::Workspace::build_normalized_part(const std::uint32_t* states, bool ec_candidates,
+                                              detail::NormalizedPart& part) {
+  const Model& m = *query.model;
+  const std::uint32_t* rs = m.row_start().data();
+  const StateIndex* cols = m.columns().data();
+  const double* vals = m.values().data();
+  const double* rew = query.has_reward() ? query.reward->data() : nullptr;
+  const double loop_value = query.loop_value();
+  const double* xlo = lo.data();
+  const double* xhi = hi.data();
+  std::uint32_t* target = eq.norm.target.data();
+  double* p = eq.norm.p.data();
+  // Moved out for the build, and its counts kept here: two parts write no cache line in common.
+  std::vector<std::uint32_t> candidates = std::move(*part.candidate_target);
+  std::uint32_t k = part.choice, kept = part.transition, padding = 0;
+  bool loops_only = false;
   for_each_candidate(
-      states, count,
-      [&](std::uint32_t i, StateIndex) {
+      states + part.from, part.to - part.from,
+      [&](std::uint32_t local, StateIndex) {
+        const std::uint32_t i = part.from + local;
         eq.norm.state_start[i] = k;
-        if (ec_candidates) eq.candidate_start[i] = static_cast<std::uint32_t>(eq.candidate_target.size());
+        if (ec_candidates) eq.candidate_start[i] = static_cast<std::uint32_t>(candidates.size());
       },
-      [&](std::uint32_t i, StateIndex s, std::uint32_t c) {
+      [&](std::uint32_t local, StateIndex s, std::uint32_t c) {
+        const std::uint32_t i = part.from + local;
         double b_lo = rew != nullptr ? rew[c] : 0.0;
         double b_hi = b_lo, non_self = 0.0;
         const std::uint32_t first = kept;
@@ -176,8 +260,8 @@ void Solver::Workspace::build_normalized(const std::uint32_t* states, std::uint3
           }
         }
         if (ec_candidates && !exits && (rew == nullptr || rew[c] == 0.0)) {
-          eq.candidate_loops_only = eq.candidate_loops_only || kept == first;
-          eq.candidate_target.insert(eq.candidate_target.end(), target + first, target + kept);
+          loops_only = loops_only || kept == first;
+          candidates.insert(candidates.end(), target + first, target + kept);
         }
         eq.norm.choice_global[k] = c;
         if (non_self <= 0.0) {  // only loops: no value from iteration
@@ -189,15 +273,14 @@ void Solver::Workspace::build_normalized(const std::uint32_t* states, std::uint3
           if (query.sound) eq.norm.b_hi[k] = b_hi / non_self;
           for (std::uint32_t j = first; j < kept; ++j) p[j] /= non_self;
         }
-        eq.norm.pad_if_empty(first, kept, i);
+        eq.norm.pad_if_empty(first, kept, i, padding);
+        if (i > 0) eq.norm.previous_state_last(first, kept, i);
         eq.norm.choice_start[++k] = kept;
       });
-  eq.norm.state_start[count] = k;
-  if (ec_candidates) eq.candidate_start[count] = static_cast<std::uint32_t>(eq.candidate_target.size());
-  eq.norm.p.resize(kept);
-  std::fill(eq.norm.target.begin() + kept, eq.norm.target.begin() + kept + Normalized::kPrefetchDistance, 0u);
-  eq.norm.target.resize(kept + Normalized::kPrefetchDistance);
-  eq.norm.previous_state_last();
+  part.kept = kept;
+  part.padding = padding;
+  part.candidate_loops_only = loops_only;
+  *part.candidate_target = std::move(candidates);
 }
 
 void Solver::Workspace::write_back(const std::uint32_t* states, std::uint32_t count) {

@@ -40,7 +40,7 @@ void Solver::Workspace::normalize(const LocalSystem& q) {
         ++kept;
       }
     }
-    eq.norm.pad_if_empty(first, kept, owner);
+    eq.norm.pad_if_empty(first, kept, owner, eq.norm.padding_transitions);
     eq.norm.choice_start[c + 1] = kept;
   }
   eq.norm.target.resize(kept);

@@ -397,7 +397,12 @@ std::uint32_t Solver::Workspace::undecided_states(std::uint32_t* states, std::ui
 void Solver::Workspace::solve_scc(std::uint32_t* states, std::uint32_t count) {
   for (std::uint32_t i = 0; i < count; ++i) scc.in_scc.set(states[i]);
   SccPlan plan = plan_scc(states, count, false);
-  if (plan.exits_first) order_from_exits(states, count);
+  // The exits-first order, after which the scan's split for a second thread no longer holds: one builds.
+  auto order_exits_first = [&] {
+    order_from_exits(states, count);
+    plan.shape.split_state = 0;
+  };
+  if (plan.exits_first) order_exits_first();
   if (plan.in_place) {
     build_normalized(states, count, plan.shape, plan.end_components_after_build);
     if (plan.end_components_after_build && may_have_end_component(count, true)) {
@@ -405,14 +410,14 @@ void Solver::Workspace::solve_scc(std::uint32_t* states, std::uint32_t count) {
       // exits-first order already where the first plan put them so).
       const bool ordered = plan.exits_first;
       plan = plan_scc(states, count, true);
-      if (plan.exits_first && !ordered) order_from_exits(states, count);
+      if (plan.exits_first && !ordered) order_exits_first();
     }
   }
   if (plan.in_place) {
     if (plan.method == SccMethod::kIntervalIteration) {
       if (plan.policy_start && !bound_estimate_in_place()) {
         // Interval iteration as planned without the estimate: in the exits-first order, built again.
-        order_from_exits(states, count);
+        order_exits_first();
         build_normalized(states, count, plan.shape, false);
         plan.policy_start = false;
       }

@@ -97,6 +97,9 @@ struct LocalSystem {
 struct LocalShape {
   std::uint32_t choices = 0, transitions = 0;
   bool dtmc = true;
+  // Where build_normalized may split the SCC between two threads (SolverOptions::threads): the candidate
+  // choices and transitions of its states before `split_state`, which is 0 where it is not split.
+  std::uint32_t split_state = 0, split_choices = 0, split_transitions = 0;
 };
 
 // The iteration form of a LocalSystem: self-loops divided out once, so a choice's value is
@@ -123,13 +126,14 @@ struct Normalized {
   // are left out of Result::nonzero_sweeps.
   std::uint32_t padding_transitions = 0;
   [[nodiscard]] std::size_t nonzeros() const { return p.size() - padding_transitions; }
-  // Both builders, after a choice's transitions [first, kept): its padding transition where it has none.
-  void pad_if_empty(std::uint32_t first, std::uint32_t& kept, std::uint32_t state) {
+  // Both builders, after a choice's transitions [first, kept): its padding transition where it has none,
+  // counted in `padding` (padding_transitions, or a part's count where two threads build).
+  void pad_if_empty(std::uint32_t first, std::uint32_t& kept, std::uint32_t state, std::uint32_t& padding) {
     if (kept != first) return;
     target[kept] = state;
     p[kept] = 0.0;
     ++kept;
-    ++padding_transitions;
+    ++padding;
   }
 
   // In Gauss–Seidel order state i often reads state i - 1, written just before it. With that product summed
@@ -137,15 +141,18 @@ struct Normalized {
   // docs/benchmarks.md). Changes only each sum's order.
   void previous_state_last() {
     for (std::uint32_t i = 1; i < n; ++i) {
-      for (std::uint32_t c = state_start[i]; c < state_start[i + 1]; ++c) {
-        const std::uint32_t last = choice_start[c + 1] - 1;
-        for (std::uint32_t j = choice_start[c]; j < last; ++j) {
-          if (target[j] != i - 1) continue;
-          std::swap(target[j], target[last]);
-          std::swap(p[j], p[last]);
-          break;
-        }
-      }
+      for (std::uint32_t c = state_start[i]; c < state_start[i + 1]; ++c)
+        previous_state_last(choice_start[c], choice_start[c + 1], i);
+    }
+  }
+  // The same for one choice of state i > 0, its transitions [first, end).
+  void previous_state_last(std::uint32_t first, std::uint32_t end, std::uint32_t i) {
+    const std::uint32_t last = end - 1;
+    for (std::uint32_t j = first; j < last; ++j) {
+      if (target[j] != i - 1) continue;
+      std::swap(target[j], target[last]);
+      std::swap(p[j], p[last]);
+      return;
     }
   }
 
@@ -296,6 +303,17 @@ struct SccEquations {
   // build_normalized with ec_candidates: the same, over local indices from the start.
   std::vector<std::uint32_t> candidate_start, candidate_target;
   bool candidate_loops_only = false;
+  std::vector<std::uint32_t> tail_candidate_target;  // the second thread's candidates (build_normalized)
+};
+
+// One part of build_normalized's work: the SCC's states [from, to), their candidate choices numbered from
+// `choice` and their transitions written from `transition`; what the part leaves is filled in.
+struct NormalizedPart {
+  std::uint32_t from = 0, to = 0, choice = 0, transition = 0;
+  std::vector<std::uint32_t>* candidate_target = nullptr;  // where its end-component candidates go
+  std::uint32_t kept = 0;                                  // out: the end of its transitions
+  std::uint32_t padding = 0;                               // out: its padding transitions
+  bool candidate_loops_only = false;                       // out
 };
 
 // collapse_end_components's scratch (end_components.cpp).
@@ -503,6 +521,11 @@ struct Solver::Workspace {
   // targets_local: gathered by build_normalized (local indices), not scan_local (model states).
   bool may_have_end_component(std::uint32_t count, bool targets_local);
   void build_normalized(const std::uint32_t* states, std::uint32_t count, const LocalShape& shape, bool ec_candidates);
+  void build_normalized_part(const std::uint32_t* states, bool ec_candidates, detail::NormalizedPart& part);
+  // Where scan_local marks a split for build_normalized's two threads: count / 2 for an SCC of
+  // kParallelBuildFrom states or more when SolverOptions::threads allows a second, else 0.
+  static constexpr std::uint32_t kParallelBuildFrom = 1u << 16;
+  [[nodiscard]] std::uint32_t build_split(std::uint32_t count) const;
   void order_from_exits(std::uint32_t* states, std::uint32_t count);
   void iterate_values(bool policy_start) {
     iterate_values(policy_start, query.closeness(), query.options.max_iterations);
