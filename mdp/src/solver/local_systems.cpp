@@ -29,37 +29,110 @@ void Solver::Workspace::prefetch_ahead(const std::uint32_t* states, std::uint32_
   }
 }
 
+namespace {
+
+// Runs `tail` on a second thread while this one runs `head`, or both on this one where no thread is to be
+// had; an exception of the tail's passes on once both have ended.
+template <class Head, class Tail>
+void run_beside(Head&& head, Tail&& tail) {
+  std::exception_ptr tail_failed;
+  {
+    std::optional<std::jthread> second;
+    try {
+      second.emplace([&] {
+        try {
+          tail();
+        } catch (...) {
+          tail_failed = std::current_exception();
+        }
+      });
+    } catch (const std::system_error&) {
+      tail();
+    }
+    head();
+  }
+  if (tail_failed) std::rethrow_exception(tail_failed);
+}
+
+}  // namespace
+
+// After a split scan or build: the tail's end-component candidates after the head's, its states' offsets
+// with them.
+void Solver::Workspace::append_tail_candidates(std::uint32_t from, std::uint32_t count) {
+  const auto offset = static_cast<std::uint32_t>(eq.candidate_target.size());
+  for (std::uint32_t i = from; i < count; ++i) eq.candidate_start[i] += offset;
+  eq.candidate_target.insert(eq.candidate_target.end(), eq.tail_candidate_target.begin(),
+                             eq.tail_candidate_target.end());
+}
+
 // Numbers the SCC's states locally and counts their candidate choices and transitions, so that the
 // systems below are sized first and filled by index (growing them by push_back copied and faulted in each
-// array about twice over on large SCCs).
+// array about twice over on large SCCs). Where build_split marks a split, the two halves are scanned at
+// once, the second on a thread of its own, and the first half's counts are kept for build_normalized.
 LocalShape Solver::Workspace::scan_local(const std::uint32_t* states, std::uint32_t count, bool ec_candidates) {
-  const std::uint32_t* rs = query.model->row_start().data();
-  const StateIndex* cols = query.model->columns().data();
-  const double* rew = query.has_reward() ? query.reward->data() : nullptr;
-  LocalShape shape;
-  shape.split_state = build_split(count);
-  std::uint32_t ok = 1;  // candidate choices of the state before
   if (ec_candidates) {
     eq.candidate_start.resize(std::size_t{count} + 1);
     eq.candidate_target.clear();
-    eq.candidate_loops_only = false;
   }
+  LocalShape shape;
+  shape.split_state = build_split(count);
+  detail::ScanPart head{0, count, &eq.candidate_target};
+  if (shape.split_state == 0) {
+    scan_local_part(states, ec_candidates, head);
+    shape.choices = head.choices;
+    shape.transitions = head.transitions;
+    shape.dtmc = head.dtmc;
+  } else {
+    head.to = shape.split_state;
+    // Room for the tail's candidates taken here, as in build_normalized, at the model's mean transitions per
+    // state (a guess: the vector grows on where it is short).
+    eq.tail_candidate_target.clear();
+    if (ec_candidates) {
+      const Model& m = *query.model;
+      const std::size_t per_state = (m.transition_count() + m.state_count() - 1) / m.state_count();
+      eq.tail_candidate_target.reserve((count - shape.split_state) * per_state);
+    }
+    detail::ScanPart tail{shape.split_state, count, &eq.tail_candidate_target};
+    run_beside([&] { scan_local_part(states, ec_candidates, head); },
+               [&] { scan_local_part(states, ec_candidates, tail); });
+    shape.choices = head.choices + tail.choices;
+    shape.transitions = head.transitions + tail.transitions;
+    shape.dtmc = head.dtmc && tail.dtmc;
+    shape.split_choices = head.choices;
+    shape.split_transitions = head.transitions;
+    if (ec_candidates) append_tail_candidates(tail.from, count);
+    head.candidate_loops_only = head.candidate_loops_only || tail.candidate_loops_only;
+  }
+  if (ec_candidates) {
+    eq.candidate_loops_only = head.candidate_loops_only;
+    eq.candidate_start[count] = static_cast<std::uint32_t>(eq.candidate_target.size());
+  }
+  return shape;
+}
+
+// scan_local's work on states [part.from, part.to); their candidates' offsets into part.candidate_target.
+void Solver::Workspace::scan_local_part(const std::uint32_t* states, bool ec_candidates, detail::ScanPart& part) {
+  const std::uint32_t* rs = query.model->row_start().data();
+  const StateIndex* cols = query.model->columns().data();
+  const double* rew = query.has_reward() ? query.reward->data() : nullptr;
+  // Moved out for the scan, and its counts kept here: two parts write no cache line in common.
+  std::vector<std::uint32_t> candidates = std::move(*part.candidate_target);
+  std::uint32_t choices = 0, transitions = 0;
+  bool dtmc = true, loops_only = false;
+  std::uint32_t ok = 1;  // candidate choices of the state before
   for_each_candidate(
-      states, count,
-      [&](std::uint32_t i, StateIndex s) {
+      states + part.from, part.to - part.from,
+      [&](std::uint32_t local, StateIndex s) {
+        const std::uint32_t i = part.from + local;
         scc.local[s] = i;
-        if (i == shape.split_state) {
-          shape.split_choices = shape.choices;
-          shape.split_transitions = shape.transitions;
-        }
-        shape.dtmc = shape.dtmc && ok == 1;
+        dtmc = dtmc && ok == 1;
         ok = 0;
-        if (ec_candidates) eq.candidate_start[i] = static_cast<std::uint32_t>(eq.candidate_target.size());
+        if (ec_candidates) eq.candidate_start[i] = static_cast<std::uint32_t>(candidates.size());
       },
       [&](std::uint32_t, StateIndex s, std::uint32_t c) {
         ++ok;
-        ++shape.choices;
-        shape.transitions += rs[c + 1] - rs[c];
+        ++choices;
+        transitions += rs[c + 1] - rs[c];
         // The choices collapsing would consider: never leaving the SCC and, for Rmin, collecting nothing.
         // Their targets go in as model states (not all have a local index yet); see may_have_end_component.
         if (!ec_candidates || (rew != nullptr && rew[c] != 0.0)) return;
@@ -69,14 +142,16 @@ LocalShape Solver::Workspace::scan_local(const std::uint32_t* states, std::uint3
           loops = loops && cols[j] == s;
         }
         if (!inside) return;
-        eq.candidate_loops_only = eq.candidate_loops_only || loops;
+        loops_only = loops_only || loops;
         for (std::uint32_t j = rs[c]; j < rs[c + 1]; ++j) {
-          if (cols[j] != s) eq.candidate_target.push_back(cols[j]);
+          if (cols[j] != s) candidates.push_back(cols[j]);
         }
       });
-  shape.dtmc = shape.dtmc && ok == 1;
-  if (ec_candidates) eq.candidate_start[count] = static_cast<std::uint32_t>(eq.candidate_target.size());
-  return shape;
+  part.choices = choices;
+  part.transitions = transitions;
+  part.dtmc = dtmc && ok == 1;
+  part.candidate_loops_only = loops_only;
+  *part.candidate_target = std::move(candidates);
 }
 
 void Solver::Workspace::build_local(const std::uint32_t* states, std::uint32_t count, const LocalShape& shape) {
@@ -172,23 +247,8 @@ void Solver::Workspace::build_normalized(const std::uint32_t* states, std::uint3
     if (ec_candidates) eq.tail_candidate_target.reserve(shape.transitions - shape.split_transitions);
     detail::NormalizedPart tail{shape.split_state, count, shape.split_choices, shape.split_transitions,
                                 &eq.tail_candidate_target};
-    std::exception_ptr tail_failed;
-    {
-      std::optional<std::jthread> second;
-      try {
-        second.emplace([&] {
-          try {
-            build_normalized_part(states, ec_candidates, tail);
-          } catch (...) {
-            tail_failed = std::current_exception();
-          }
-        });
-      } catch (const std::system_error&) {  // no thread to be had: this one builds both
-        build_normalized_part(states, ec_candidates, tail);
-      }
-      build_normalized_part(states, ec_candidates, head);
-    }
-    if (tail_failed) std::rethrow_exception(tail_failed);
+    run_beside([&] { build_normalized_part(states, ec_candidates, head); },
+               [&] { build_normalized_part(states, ec_candidates, tail); });
     // The tail's transitions down to the end of the head's, its choice offsets with them.
     const std::uint32_t gap = tail.transition - head.kept;
     const std::uint32_t tail_transitions = tail.kept - tail.transition;
@@ -199,10 +259,7 @@ void Solver::Workspace::build_normalized(const std::uint32_t* states, std::uint3
     kept = head.kept + tail_transitions;
     eq.norm.padding_transitions = head.padding + tail.padding;
     if (ec_candidates) {
-      const auto offset = static_cast<std::uint32_t>(eq.candidate_target.size());
-      for (std::uint32_t i = tail.from; i < count; ++i) eq.candidate_start[i] += offset;
-      eq.candidate_target.insert(eq.candidate_target.end(), eq.tail_candidate_target.begin(),
-                                 eq.tail_candidate_target.end());
+      append_tail_candidates(tail.from, count);
       eq.candidate_loops_only = head.candidate_loops_only || tail.candidate_loops_only;
     }
   }

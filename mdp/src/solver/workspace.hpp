@@ -303,7 +303,16 @@ struct SccEquations {
   // build_normalized with ec_candidates: the same, over local indices from the start.
   std::vector<std::uint32_t> candidate_start, candidate_target;
   bool candidate_loops_only = false;
-  std::vector<std::uint32_t> tail_candidate_target;  // the second thread's candidates (build_normalized)
+  std::vector<std::uint32_t> tail_candidate_target;  // the second thread's candidates (scan_local, build_normalized)
+};
+
+// One part of scan_local's work: the SCC's states [from, to); what the part finds is filled in.
+struct ScanPart {
+  std::uint32_t from = 0, to = 0;
+  std::vector<std::uint32_t>* candidate_target = nullptr;  // where its end-component candidates go
+  std::uint32_t choices = 0, transitions = 0;              // out: its candidate choices and their transitions
+  bool dtmc = true;                                        // out: each of its states has one candidate choice
+  bool candidate_loops_only = false;                       // out
 };
 
 // One part of build_normalized's work: the SCC's states [from, to), their candidate choices numbered from
@@ -503,6 +512,8 @@ struct Solver::Workspace {
   void normalize(const LocalSystem& q);
   // ec_candidates: also gather the choices collapsing would consider, for may_have_end_component().
   LocalShape scan_local(const std::uint32_t* states, std::uint32_t count, bool ec_candidates);
+  void scan_local_part(const std::uint32_t* states, bool ec_candidates, detail::ScanPart& part);
+  void append_tail_candidates(std::uint32_t from, std::uint32_t count);
   void prefetch_ahead(const std::uint32_t* states, std::uint32_t count, std::uint32_t i) const;
   // The loop the systems of an SCC are built by: its states in order (prefetching ahead), on_state(i, s),
   // then on_choice(i, s, c) for each candidate choice (choice_ok) of the state.
