@@ -99,3 +99,28 @@ def test_a_missing_corpus_is_named(tmp_path, cli):
     run = subprocess.run([sys.executable, str(SCRIPT), "--corpus", str(tmp_path / "none"), "--carepath", cli],
                          capture_output=True, text=True)
     assert run.returncode != 0 and "no benchmark corpus at" in run.stderr
+
+
+ALTERNATE = SOURCE / "bench" / "alternate-checks.py"
+
+
+def test_alternate_checks_prints_a_median_per_property_and_variant(tmp_path, cli):
+    root, props = corpus(tmp_path)
+    run = subprocess.run([sys.executable, str(ALTERNATE), "--corpus", str(root), "--rounds", "2", NAME,
+                          f"{cli} --threads 1", cli], capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stderr
+    lines = run.stdout.splitlines()
+    assert lines[0].startswith(f"{NAME}: 2 rounds, load ")
+    assert lines[1].strip() == f"[0] {cli} --threads 1" and lines[2].strip() == f"[1] {cli}"
+    rows = lines[3:]
+    assert len(rows) == len(props)
+    for row in rows:
+        assert "[0] " in row and "[1] " in row and row.rstrip().endswith(" s")
+
+
+def test_alternate_checks_names_a_missing_case_study(tmp_path, cli):
+    root, _ = corpus(tmp_path)
+    run = subprocess.run([sys.executable, str(ALTERNATE), "--corpus", str(root), "no_such_model", cli],
+                         capture_output=True, text=True, timeout=60)
+    assert run.returncode != 0
+    assert "no_such_model.props" in run.stderr and "--corpus" in run.stderr

@@ -115,8 +115,10 @@ void Solver::Workspace::scan_local_part(const std::uint32_t* states, bool ec_can
   const std::uint32_t* rs = query.model->row_start().data();
   const StateIndex* cols = query.model->columns().data();
   const double* rew = query.has_reward() ? query.reward->data() : nullptr;
-  // Moved out for the scan, and its counts kept here: two parts write no cache line in common.
-  std::vector<std::uint32_t> candidates = std::move(*part.candidate_target);
+  // Moved out for the scan where it gathers any, and its counts kept here: two parts write no cache line
+  // in common.
+  std::vector<std::uint32_t> candidates;
+  if (ec_candidates) candidates = std::move(*part.candidate_target);
   std::uint32_t choices = 0, transitions = 0;
   bool dtmc = true, loops_only = false;
   std::uint32_t ok = 1;  // candidate choices of the state before
@@ -151,7 +153,7 @@ void Solver::Workspace::scan_local_part(const std::uint32_t* states, bool ec_can
   part.transitions = transitions;
   part.dtmc = dtmc && ok == 1;
   part.candidate_loops_only = loops_only;
-  *part.candidate_target = std::move(candidates);
+  if (ec_candidates) *part.candidate_target = std::move(candidates);
 }
 
 void Solver::Workspace::build_local(const std::uint32_t* states, std::uint32_t count, const LocalShape& shape) {
@@ -201,8 +203,7 @@ void Solver::Workspace::build_local(const std::uint32_t* states, std::uint32_t c
   eq.sys.trim(k, kept);
 }
 
-std::uint32_t Solver::Workspace::build_split(std::uint32_t count) const {
-  if (count < kParallelBuildFrom) return 0;
+std::uint32_t Solver::Workspace::split_for_second_thread(std::uint32_t count) const {
   const unsigned threads = query.options.threads == 0 ? std::thread::hardware_concurrency() : query.options.threads;
   return threads > 1 ? count / 2 : 0;
 }
@@ -285,8 +286,10 @@ void Solver::Workspace::build_normalized_part(const std::uint32_t* states, bool 
   const double* xhi = hi.data();
   std::uint32_t* target = eq.norm.target.data();
   double* p = eq.norm.p.data();
-  // Moved out for the build, and its counts kept here: two parts write no cache line in common.
-  std::vector<std::uint32_t> candidates = std::move(*part.candidate_target);
+  // Moved out for the build where it gathers any, and its counts kept here: two parts write no cache line
+  // in common.
+  std::vector<std::uint32_t> candidates;
+  if (ec_candidates) candidates = std::move(*part.candidate_target);
   std::uint32_t k = part.choice, kept = part.transition, padding = 0;
   bool loops_only = false;
   for_each_candidate(
@@ -337,7 +340,7 @@ void Solver::Workspace::build_normalized_part(const std::uint32_t* states, bool 
   part.kept = kept;
   part.padding = padding;
   part.candidate_loops_only = loops_only;
-  *part.candidate_target = std::move(candidates);
+  if (ec_candidates) *part.candidate_target = std::move(candidates);
 }
 
 void Solver::Workspace::write_back(const std::uint32_t* states, std::uint32_t count) {

@@ -536,7 +536,10 @@ struct Solver::Workspace {
   // Where scan_local marks a split for build_normalized's two threads: count / 2 for an SCC of
   // kParallelBuildFrom states or more when SolverOptions::threads allows a second, else 0.
   static constexpr std::uint32_t kParallelBuildFrom = 1u << 16;
-  [[nodiscard]] std::uint32_t build_split(std::uint32_t count) const;
+  [[nodiscard]] std::uint32_t build_split(std::uint32_t count) const {
+    return count < kParallelBuildFrom ? 0 : split_for_second_thread(count);
+  }
+  [[nodiscard]] std::uint32_t split_for_second_thread(std::uint32_t count) const;
   void order_from_exits(std::uint32_t* states, std::uint32_t count);
   void iterate_values(bool policy_start) {
     iterate_values(policy_start, query.closeness(), query.options.max_iterations);

@@ -74,9 +74,9 @@ struct SolverOptions {
   /// Gauss–Seidel's order makes a state wait on the one just updated (docs/benchmarks.md).
   /// Iterates then differ in the last bits from a machine without FMA; false gives the same iterates everywhere.
   bool fused_multiply_add = true;
-  /// Threads a solve may use: 1, the calling thread only; otherwise a second thread builds half of the
-  /// equations of each SCC of 65,536 states or more (the same equations, so the same values and iterations
-  /// for any count). 0: one per core (std::thread::hardware_concurrency), as 2 here.
+  /// Threads a solve may use: 1, the calling thread only; 2 or more (0: one per core, by
+  /// std::thread::hardware_concurrency), a second thread scans and builds half of the equations of each SCC
+  /// of 65,536 states or more — the same equations, so the same values, bounds and iterations for any count.
   unsigned threads = 1;
 };
 
