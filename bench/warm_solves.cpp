@@ -32,6 +32,16 @@ int main(int argc, char** argv) {
     bool reward = false;
     int repeat = 5;
     SolverOptions options;
+    // An option's count: digits only, from `least` to `most`.
+    auto count_of = [](const std::string& option, const std::string& text, int least, int most) {
+      const bool digits =
+          !text.empty() && text.size() <= 6 && text.find_first_not_of("0123456789") == std::string::npos;
+      const int value = digits ? std::stoi(text) : -1;
+      if (value < least || value > most)
+        throw std::runtime_error(option + ": \"" + text + "\" is not a count from " + std::to_string(least) + " to " +
+                                 std::to_string(most));
+      return value;
+    };
     for (int i = 5; i < argc; ++i) {
       const std::string arg = argv[i];
       if (arg == "--avoid" && i + 1 < argc) {
@@ -44,15 +54,9 @@ int main(int argc, char** argv) {
       } else if (arg == "--sound") {
         options.sound = true;
       } else if (arg == "--threads" && i + 1 < argc) {
-        const std::string count = argv[++i];
-        if (count.empty() || count.size() > 3 || count.find_first_not_of("0123456789") != std::string::npos)
-          throw std::runtime_error("--threads: \"" + count + "\" is not a count from 0 to 999");
-        options.threads = static_cast<unsigned>(std::stoi(count));
+        options.threads = static_cast<unsigned>(count_of(arg, argv[++i], 0, 999));
       } else if (arg == "--repeat" && i + 1 < argc) {
-        const std::string count = argv[++i];
-        if (count.empty() || count.size() > 6 || count.find_first_not_of("0123456789") != std::string::npos ||
-            (repeat = std::stoi(count)) < 1)
-          throw std::runtime_error("--repeat: \"" + count + "\" is not a count from 1 to 999999");
+        repeat = count_of(arg, argv[++i], 1, 999999);
       } else {
         throw std::runtime_error("unknown option " + arg);
       }
