@@ -128,14 +128,17 @@ bool solve_absorbing(AbsorbingSystem& s, LinearSystem& scratch, std::vector<doub
     for (std::uint32_t j = 0; j < k; ++j) pivot += q[std::size_t{k} * n + j];
     if (!(pivot > 0.0)) return false;
     d[k] = pivot;
+    const double* __restrict row_k = q.data() + std::size_t{k} * n;
     for (std::uint32_t i = 0; i < k; ++i) {
-      const double qik = q[std::size_t{i} * n + k];
+      double* __restrict row_i = q.data() + std::size_t{i} * n;
+      const double qik = row_i[k];
       if (qik == 0.0) continue;
       const double f = qik / pivot;
-      for (std::uint32_t j = 0; j < k; ++j) {
-        const double qkj = q[std::size_t{k} * n + j];
-        if (qkj != 0.0 && j != i) q[std::size_t{i} * n + j] += f * qkj;
-      }
+      // Every column j < k, without a test: adding f * 0 leaves an entry as it is, and the diagonal entry
+      // (j == i, a return to i through k) is never read — the pivots, the eliminations and the back
+      // substitution read entries off the diagonal only. So the loop vectorizes (leader_sync4_4's one SCC
+      // of 134 states: the tested loop was most of its expected-rounds check).
+      for (std::uint32_t j = 0; j < k; ++j) row_i[j] += f * row_k[j];
       // What returns to i through k is a self-loop (dropped); what leaves through k adds to i's exit.
       e[i] += f * e[k];
       b[i] += f * b[k];
