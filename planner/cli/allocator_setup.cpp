@@ -31,7 +31,6 @@ namespace {
 
 constexpr std::size_t kHugePage = std::size_t{2} << 20;
 constexpr std::size_t kThreshold = std::size_t{4} << 20;
-constexpr std::uintptr_t kSmallHeap = std::uintptr_t{8} << 20;
 
 void advise_huge(void* p, std::size_t size) noexcept {
   const auto begin = reinterpret_cast<std::uintptr_t>(p);
@@ -40,10 +39,34 @@ void advise_huge(void* p, std::size_t size) noexcept {
   if (last > first) (void)madvise(reinterpret_cast<void*>(first), last - first, MADV_HUGEPAGE);
 }
 
-// The end of the main heap advised so far: set past the first kSmallHeap at start (a small run's few
-// pages are cheaper as 4 KiB ones: a huge page is zeroed, and perhaps compacted for, whole). A thread's own
-// arena is not followed.
+// The end of the main heap advised so far. On the reference VM a 4 KiB page's first touch costs about 8 us
+// (2.1 ms per MB) and a 2 MiB huge page's 0.08-0.1 ms, so from about 48 KiB touched a huge page is the
+// cheaper, and the heap is advised from its start (its first 8 MiB were left on 4 KiB pages before). A thread's
+// own arena is not followed.
 std::atomic<std::uintptr_t> advised_end{0};
+
+// The stretch of the heap below its first huge-page boundary cannot be a huge page; a small run's allocations
+// all fell in it (leader_sync4_4: 310 page faults a run). One allocation takes that stretch for the process's
+// life, untouched past its header (address space, not memory), so that what follows starts on the boundary:
+// 200 faults, its whole call 6.9 -> 6.2 ms and its first check 0.4 -> 0.1 ms (docs/benchmarks.md).
+std::atomic<void*> below_first_huge_page{nullptr};
+
+void start_heap_on_a_huge_page() noexcept {
+  // Where the heap's top starts: past a small chunk taken from it (64 bytes and glibc's 16-byte header). Were
+  // it taken from a free list instead, the stretch is misjudged: at most 2 MiB of address space is lost.
+  void* probe = std::malloc(64);
+  if (probe == nullptr) return;
+  const std::uintptr_t top = reinterpret_cast<std::uintptr_t>(probe) + 64;
+  std::free(probe);
+  const std::uintptr_t boundary = (top + kHugePage - 1) & ~(kHugePage - 1);
+  constexpr std::uintptr_t kWorthSkipping = std::uintptr_t{64} << 10;
+  if (boundary - top >= kWorthSkipping) {
+    below_first_huge_page.store(std::malloc(boundary - top - 32), std::memory_order_relaxed);
+  }
+  const auto end = reinterpret_cast<std::uintptr_t>(sbrk(0));
+  if (end > boundary) advise_huge(reinterpret_cast<void*>(boundary), end - boundary);
+  advised_end.store(std::max(end, boundary), std::memory_order_relaxed);
+}
 
 bool enabled() noexcept {
   static const bool on = [] {
@@ -53,7 +76,7 @@ bool enabled() noexcept {
       (void)mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's largest
       (void)mallopt(M_TRIM_THRESHOLD, 1 << 30);
       (void)mallopt(M_TOP_PAD, 64 << 20);
-      advised_end.store(reinterpret_cast<std::uintptr_t>(sbrk(0)) + kSmallHeap, std::memory_order_relaxed);
+      start_heap_on_a_huge_page();
     }
     return yes;
   }();

@@ -1,11 +1,17 @@
-// The executables' heap warming (planner/cli/allocator_setup.cpp): the memory it faults in goes back to
-// malloc's heap, and later allocations are served from it rather than from fresh memory.
+// The executables' allocator setup (planner/cli/allocator_setup.cpp): the heap advised for huge pages from
+// its first boundary, and the heap warming, whose memory goes back to malloc's heap for later allocations.
 #include "allocator_setup.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cstddef>
+#include <cstdint>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
 #include <vector>
 
 #include <malloc.h>
@@ -18,6 +24,50 @@ constexpr std::size_t kMiB = std::size_t{1} << 20;
 bool allocator_setup_on() {
   const char* setup = std::getenv("CAREPATH_HUGE_PAGES");
   return setup == nullptr || setup[0] != '0';
+}
+
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kAddressSanitizer = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kAddressSanitizer = true;
+#else
+constexpr bool kAddressSanitizer = false;
+#endif
+#else
+constexpr bool kAddressSanitizer = false;
+#endif
+
+// The VmFlags of the mapping that holds `address`, from /proc/self/smaps ("" when none holds it).
+std::string vm_flags_of(const void* address) {
+  const auto at = reinterpret_cast<std::uintptr_t>(address);
+  std::ifstream smaps("/proc/self/smaps");
+  std::string line;
+  bool inside = false;
+  while (std::getline(smaps, line)) {
+    std::uintptr_t begin = 0, end = 0;
+    char dash = 0;
+    std::istringstream range(line);
+    if (range >> std::hex >> begin >> dash >> end && dash == '-' && line.find(':') > line.find(' ')) {
+      inside = begin <= at && at < end;
+    } else if (inside && line.rfind("VmFlags:", 0) == 0) {
+      return line;
+    }
+  }
+  return "";
+}
+
+// A small run's allocations start on a huge page (the heap's stretch below its first 2 MiB boundary is taken
+// once), in memory advised for huge pages ("hg"): before, the heap's first 8 MiB were not advised.
+TEST(AllocatorSetup, ASmallAllocationIsInMemoryAdvisedForHugePages) {
+  if (!allocator_setup_on()) GTEST_SKIP() << "CAREPATH_HUGE_PAGES=0";
+  if (kAddressSanitizer) GTEST_SKIP() << "AddressSanitizer's allocator is not malloc's heap";
+  if (!std::filesystem::exists("/sys/kernel/mm/transparent_hugepage/enabled"))
+    GTEST_SKIP() << "no transparent huge pages in this kernel";
+  const auto block = std::make_unique<char[]>(64 * 1024);
+  const std::string flags = vm_flags_of(block.get());
+  ASSERT_FALSE(flags.empty()) << "no mapping in /proc/self/smaps holds the block";
+  EXPECT_NE((flags + " ").find(" hg "), std::string::npos) << flags;
 }
 
 TEST(HeapWarmer, WarmedMemoryIsKeptInTheHeapAndReused) {
