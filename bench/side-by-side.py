@@ -17,7 +17,8 @@ the memory a large process frees (PRISM's JVM), carepath's first property pays f
 (the `sys` column); with it, the measured run finds the memory its warm-up freed.
 
 usage: bench/side-by-side.py [--prism PATH] [--carepath build/bin/carepath] [--corpus DIR] [--filter REGEX]
-                             [--mode default|sound|both] [--pairs N] [--warmup N] [--json OUT]
+                             [--mode default|sound|both] [--pairs N] [--warmup N] [--prism-maxiters N]
+                             [--json OUT]
 """
 
 import argparse
@@ -70,13 +71,15 @@ def carepath_run(exe, folder, name, sound, timeout):
     return checks, wall, load, system
 
 
-def prism_run(exe, folder, name, source, constants, sound, timeout):
+def prism_run(exe, folder, name, source, constants, sound, timeout, maxiters=None):
     cmd = [exe, str(source)]
     if constants:
         cmd += ["-const", constants]
     cmd += [str(folder / f"{name}.props"), "-explicit", "-javamaxmem", "12g"]
     if sound:
         cmd.append("-ii")
+    if maxiters is not None:
+        cmd += ["-maxiters", str(maxiters)]
     out, wall, load, system = run(cmd, timeout)
     checks, current = {}, None
     for line in out.stdout.splitlines():
@@ -113,6 +116,8 @@ def main():
     parser.add_argument("--pairs", type=int, default=3, help="alternating runs of each (default 3)")
     parser.add_argument("--warmup", type=int, default=0,
                         help="runs of each tool dropped before each of its measured runs (default 0)")
+    parser.add_argument("--prism-maxiters", type=int,
+                        help="PRISM's -maxiters (its default 10000 leaves consensus_coin2_K16 unconverged)")
     parser.add_argument("--timeout", type=float, default=1800)
     parser.add_argument("--json", help="write every run here")
     args = parser.parse_args()
@@ -147,18 +152,24 @@ def main():
                 ours.append(carepath_run(args.carepath, folder, name, sound, args.timeout))
                 if args.prism:
                     for _ in range(args.warmup):
-                        prism_run(args.prism, folder, name, sources[0], constants, sound, args.timeout)
-                    theirs.append(prism_run(args.prism, folder, name, sources[0], constants, sound, args.timeout))
+                        prism_run(args.prism, folder, name, sources[0], constants, sound, args.timeout,
+                                  args.prism_maxiters)
+                    theirs.append(prism_run(args.prism, folder, name, sources[0], constants, sound, args.timeout,
+                                            args.prism_maxiters))
             runs.append({"name": name, "mode": mode, "warmup": args.warmup, "carepath": ours, "prism": theirs})
             key = "explicit_ii_check_s" if sound else "explicit_default_check_s"
             recorded = {normalise(p["property"]): p.get(key) for p in quiet[name]["properties"]}
             for prop in (normalise(p["property"]) for p in quiet[name]["properties"]):
                 mine = median(r[0].get(prop, (None,))[0] for r in ours)
+                note = None
                 if args.prism:
                     prism = median(r[0].get(prop, (None,))[0] for r in theirs)
+                    # No time: what PRISM said instead (its error, e.g. not converged within -maxiters).
+                    said = [r[0][prop][1] for r in theirs if prop in r[0] and r[0][prop][0] is None]
+                    note = said[0] if prism is None and said else None
                 else:
                     prism = recorded.get(prop)
-                rows.append(dict(name=name, mode=mode, property=prop, carepath=mine, prism=prism,
+                rows.append(dict(name=name, mode=mode, property=prop, carepath=mine, prism=prism, prism_note=note,
                                  ratio=ratio(prism, mine), loads=[r[2] for r in ours] + [r[2] for r in theirs]))
             wall_mine = median(r[1] for r in ours)
             wall_prism = median(r[1] for r in theirs) if args.prism else quiet[name]["wall_s"].get(
@@ -174,8 +185,9 @@ def main():
         loads = "-".join(f"{x:.1f}" for x in (min(r["loads"]), max(r["loads"]))) if r["loads"] else ""
         times = f"{r['ratio']:.1f}x" if r["ratio"] else "-"
         system = f"  sys {r['carepath_system']:.3f} s" if r.get("carepath_system") is not None else ""
+        note = f"  PRISM {r['prism_note']}" if r.get("prism_note") else ""
         print(f"{r['name']:34} {r['mode']:7} {r['property'][:44]:44} {fmt(r['prism']):>9} {fmt(r['carepath']):>11} "
-              f"{times:>8}  {loads}{system}")
+              f"{times:>8}  {loads}{system}{note}")
     for mode in modes:
         checks = [r for r in rows if r["mode"] == mode and r["property"] != "(whole call)" and r["ratio"]]
         calls = [r for r in rows if r["mode"] == mode and r["property"] == "(whole call)" and r["ratio"]]
@@ -184,6 +196,11 @@ def main():
             print(f"{mode}: check time, worst {worst['ratio']:.1f}x ({worst['name']} {worst['property']}), median "
                   f"{statistics.median(r['ratio'] for r in checks):.1f}x over {len(checks)} properties; target >= 50x: "
                   f"{'met' if worst['ratio'] >= 50 else 'not met'}")
+        untimed = [r for r in rows if r["mode"] == mode and r["property"] != "(whole call)" and not r["ratio"]]
+        if untimed:
+            print(f"{mode}: {len(untimed)} properties without a ratio (no PRISM time): "
+                  + "; ".join(f"{r['name']} {r['property']}" + (f" ({r['prism_note']})" if r.get("prism_note") else "")
+                              for r in untimed))
         if calls:
             worst = min(calls, key=lambda r: r["ratio"])
             print(f"{mode}: whole call, worst {worst['ratio']:.1f}x ({worst['name']}), median "

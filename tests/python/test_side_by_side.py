@@ -19,11 +19,18 @@ if os.environ.get("FAKE_PRISM_LOG"):
     with open(os.environ["FAKE_PRISM_LOG"], "a") as log:
         log.write("run\n")
 sound = "-ii" in sys.argv
+# FAKE_PRISM_NEEDS=N: as PRISM on a model that needs more than N iterations (consensus_coin2_K16 at 10000).
+needs = int(os.environ.get("FAKE_PRISM_NEEDS", "0"))
+maxiters = int(sys.argv[sys.argv.index("-maxiters") + 1]) if "-maxiters" in sys.argv else 10000
 for line in open(props):
     line = line.strip().rstrip(";")
     if not line or line.startswith("//") or line.startswith("label") or line.startswith("const"):
         continue
     print("Model checking: " + line)
+    if needs > maxiters:
+        print()
+        print(f"Error: Iterative method did not converge within {maxiters} iterations.")
+        continue
     print("Time for model checking: " + ("2.5" if sound else "1.5") + " seconds.")
     print()
     print("Result: 0.5")
@@ -93,6 +100,22 @@ def test_warm_up_runs_are_made_and_dropped(tmp_path, cli):
     run = subprocess.run([sys.executable, str(SCRIPT), "--corpus", str(root), "--carepath", cli, "--warmup", "-1"],
                          capture_output=True, text=True, timeout=60)
     assert run.returncode != 0 and "--warmup must be 0 or more" in run.stderr
+
+
+def test_a_property_prism_leaves_unconverged_says_so_and_maxiters_reaches_prism(tmp_path, cli):
+    root, props = corpus(tmp_path)
+    prism = fake_prism(tmp_path)
+    env = {**os.environ, "FAKE_PRISM_NEEDS": "50000"}
+    base = [sys.executable, str(SCRIPT), "--corpus", str(root), "--carepath", cli, "--prism", str(prism),
+            "--pairs", "1", "--mode", "default"]
+    run = subprocess.run(base, capture_output=True, text=True, timeout=300, env=env)
+    assert run.returncode == 0, run.stderr
+    assert f"default: {len(props)} properties without a ratio (no PRISM time)" in run.stdout
+    assert "error: Iterative method did not converge within 10000 iterations." in run.stdout
+    assert "default: check time, worst" not in run.stdout  # no ratio to take the worst of
+    run = subprocess.run(base + ["--prism-maxiters", "100000"], capture_output=True, text=True, timeout=300, env=env)
+    assert run.returncode == 0, run.stderr
+    assert "without a ratio" not in run.stdout and "default: check time, worst" in run.stdout
 
 
 def test_a_missing_corpus_is_named(tmp_path, cli):
