@@ -18,7 +18,7 @@ the memory a large process frees (PRISM's JVM), carepath's first property pays f
 
 usage: bench/side-by-side.py [--prism PATH] [--carepath build/bin/carepath] [--corpus DIR] [--filter REGEX]
                              [--mode default|sound|both] [--pairs N] [--warmup N] [--prism-maxiters N]
-                             [--json OUT]
+                             [--json OUT] [--markdown OUT]
 """
 
 import argparse
@@ -105,6 +105,29 @@ def ratio(a, b):
     return a / b if a is not None and b not in (None, 0) else None
 
 
+def markdown_table(rows):
+    """The rows as one Markdown table: a line per case study and property, both modes side by side."""
+    def seconds(x):
+        return "-" if x is None else f"{x:.4g}"
+
+    def cells(r):  # two columns: the times and the ratio (or what PRISM said instead)
+        if r is None:
+            return " | |"
+        times = f"{seconds(r['prism'])} / {seconds(r['carepath'])} s"
+        ratio = f"{r['ratio']:.1f}×" if r["ratio"] else (r.get("prism_note") or "-")
+        return f" {times} | {ratio} |"
+
+    by_key = {(r["name"], r["property"], r["mode"]): r for r in rows}
+    keys = list(dict.fromkeys((r["name"], r["property"]) for r in rows))
+    lines = ["| case study | property | default: PRISM / carepath | ratio | sound: PRISM / carepath | ratio |",
+             "| --- | --- | ---: | ---: | ---: | ---: |"]
+    for name, prop in keys:
+        shown = prop if prop == "(whole call)" else f"`{prop}`"
+        lines.append(f"| {name} | {shown} |" + cells(by_key.get((name, prop, "default")))
+                     + cells(by_key.get((name, prop, "sound"))))
+    return "\n".join(lines) + "\n"
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--prism", help="a PRISM binary (prism/bin/prism) to run side by side")
@@ -120,6 +143,7 @@ def main():
                         help="PRISM's -maxiters (its default 10000 leaves consensus_coin2_K16 unconverged)")
     parser.add_argument("--timeout", type=float, default=1800)
     parser.add_argument("--json", help="write every run here")
+    parser.add_argument("--markdown", help="write the rows here as a Markdown table (docs/benchmarks.md's form)")
     args = parser.parse_args()
 
     corpus = pathlib.Path(args.corpus)
@@ -206,6 +230,10 @@ def main():
             print(f"{mode}: whole call, worst {worst['ratio']:.1f}x ({worst['name']}), median "
                   f"{statistics.median(r['ratio'] for r in calls):.1f}x; target >= 25x: "
                   f"{'met' if worst['ratio'] >= 25 else 'not met'}")
+    if args.markdown:
+        tmp = pathlib.Path(args.markdown + ".tmp")
+        tmp.write_text(markdown_table(rows))
+        tmp.replace(args.markdown)
     if args.json:
         tmp = pathlib.Path(args.json + ".tmp")
         tmp.write_text(json.dumps({"rows": rows, "runs": runs}, indent=1))

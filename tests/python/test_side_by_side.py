@@ -61,9 +61,18 @@ def test_recorded_times_and_a_prism_run_side_by_side(tmp_path, cli):
     root, props = corpus(tmp_path)
     prism = fake_prism(tmp_path)
     out_json = tmp_path / "runs.json"
+    out_md = tmp_path / "table.md"
     run = subprocess.run([sys.executable, str(SCRIPT), "--corpus", str(root), "--carepath", cli, "--prism", str(prism),
-                          "--pairs", "2", "--json", str(out_json)], capture_output=True, text=True, timeout=300)
+                          "--pairs", "2", "--json", str(out_json), "--markdown", str(out_md)],
+                         capture_output=True, text=True, timeout=300)
     assert run.returncode == 0, run.stderr
+    table = out_md.read_text().splitlines()
+    assert table[0].startswith("| case study | property | default: PRISM / carepath | ratio | sound:")
+    assert len(table) == 2 + len(props) + 1  # header, rule, a line per property, the whole call
+    for line in table[2:]:
+        assert line.startswith(f"| {NAME} | ") and line.count("|") == 7, line
+        assert line.count("×") == 2  # a ratio in each mode
+    assert " 1.5 / " in table[2] and " 2.5 / " in table[2]  # the stand-in's default and sound times
     data = json.loads(out_json.read_text())
     rows = [r for r in data["rows"] if r["property"] != "(whole call)"]
     assert len(rows) == 2 * len(props) == 8  # four properties, default and sound
