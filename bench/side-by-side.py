@@ -105,6 +105,13 @@ def ratio(a, b):
     return a / b if a is not None and b not in (None, 0) else None
 
 
+def write_atomically(path, text):
+    """The text written beside `path` and renamed onto it: a reader never sees half a file."""
+    tmp = pathlib.Path(path + ".tmp")
+    tmp.write_text(text)
+    tmp.replace(path)
+
+
 def markdown_table(rows):
     """The rows as one Markdown table: a line per case study and property, both modes side by side."""
     def seconds(x):
@@ -170,16 +177,21 @@ def main():
             sound = mode == "sound"
             ours, theirs = [], []
             constants = results[name].get("constants", "")
+            def ours_once():
+                return carepath_run(args.carepath, folder, name, sound, args.timeout)
+
+            def theirs_once():
+                return prism_run(args.prism, folder, name, sources[0], constants, sound, args.timeout,
+                                 args.prism_maxiters)
+
             for _ in range(args.pairs):
                 for _ in range(args.warmup):
-                    carepath_run(args.carepath, folder, name, sound, args.timeout)
-                ours.append(carepath_run(args.carepath, folder, name, sound, args.timeout))
+                    ours_once()
+                ours.append(ours_once())
                 if args.prism:
                     for _ in range(args.warmup):
-                        prism_run(args.prism, folder, name, sources[0], constants, sound, args.timeout,
-                                  args.prism_maxiters)
-                    theirs.append(prism_run(args.prism, folder, name, sources[0], constants, sound, args.timeout,
-                                            args.prism_maxiters))
+                        theirs_once()
+                    theirs.append(theirs_once())
             runs.append({"name": name, "mode": mode, "warmup": args.warmup, "carepath": ours, "prism": theirs})
             key = "explicit_ii_check_s" if sound else "explicit_default_check_s"
             recorded = {normalise(p["property"]): p.get(key) for p in quiet[name]["properties"]}
@@ -231,13 +243,9 @@ def main():
                   f"{statistics.median(r['ratio'] for r in calls):.1f}x; target >= 25x: "
                   f"{'met' if worst['ratio'] >= 25 else 'not met'}")
     if args.markdown:
-        tmp = pathlib.Path(args.markdown + ".tmp")
-        tmp.write_text(markdown_table(rows))
-        tmp.replace(args.markdown)
+        write_atomically(args.markdown, markdown_table(rows))
     if args.json:
-        tmp = pathlib.Path(args.json + ".tmp")
-        tmp.write_text(json.dumps({"rows": rows, "runs": runs}, indent=1))
-        tmp.replace(args.json)
+        write_atomically(args.json, json.dumps({"rows": rows, "runs": runs}, indent=1))
 
 
 if __name__ == "__main__":
