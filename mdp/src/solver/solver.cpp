@@ -137,8 +137,11 @@ std::size_t Solver::workspace_bytes_hint(std::uint64_t states, std::uint64_t cho
   // arrays Tarjan's search and the peeling share, the per-state row starts, the SCC starts, the normalized
   // equations' state starts, the iterate's policy and the greedy policy's evaluation (4 each, the last 12).
   // Per choice: the normalized constants (8), choice starts and model choices (4 each). Per transition:
-  // the normalized targets and probabilities. Sound mode: hi and the upper iterate, the upper constants.
-  const std::uint64_t per_state = 72 + (sound ? 16 : 0), per_choice = 16 + (sound ? 8 : 0), per_transition = 12;
+  // the normalized targets and probabilities. And the predecessor lists a model's first query builds (its
+  // ModelAnalysis's, by state and by choice: 8 per transition, 8 per state): left out, zeroconf_N1000_K6's
+  // first check (Pmin) faulted them in itself, 0.105 -> 0.100 s with them. Sound mode: hi and the upper
+  // iterate, the upper constants.
+  const std::uint64_t per_state = 80 + (sound ? 16 : 0), per_choice = 16 + (sound ? 8 : 0), per_transition = 20;
   const std::uint64_t bytes = states * per_state + choices * per_choice + transitions * per_transition;
   return static_cast<std::size_t>(std::min<std::uint64_t>(bytes, std::numeric_limits<std::size_t>::max()));
 }

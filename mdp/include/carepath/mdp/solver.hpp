@@ -136,8 +136,9 @@ class Solver {
   Solver& operator=(Solver&&) noexcept;
 
   /// About how many bytes a query's workspace and result take on a model of this size, when its undecided
-  /// states are iterated in place (the largest common case): 72 per state, 16 per choice, 12 per transition,
-  /// and in sound mode 16 per state and 8 per choice more. A guide for faulting memory in ahead (the CLI
+  /// states are iterated in place (the largest common case), with the predecessor lists a model's first
+  /// query builds: 80 per state, 16 per choice, 20 per transition, and in sound mode 16 per state and 8 per
+  /// choice more. A guide for faulting memory in ahead (the CLI
   /// does, while it reads the model), not a bound: an SCC solved through its local equations takes more.
   [[nodiscard]] static std::size_t workspace_bytes_hint(std::uint64_t states, std::uint64_t choices,
                                                         std::uint64_t transitions, bool sound);
