@@ -316,8 +316,9 @@ PropertiesNeed properties_need(const CheckOptions& o, const mdp::PropertyConstan
 // .tra's header (HeapWarmer, mdp::Solver::workspace_bytes_hint): a large model's first check otherwise pays
 // for it (zeroconf_N1000_K6's Pmin: docs/benchmarks.md). From a hint of 2 MiB, and then at least HeapWarmer's
 // one block of 8 MiB, which the reading's later arrays and policy iteration's systems also take from
-// (consensus_coin4_K2, hint 3.3 MiB: Pmin check 0.016 -> 0.010 s); below it a thread and a block cost more than
-// they save (a York model's whole call 7.3 -> 8.3 ms). Not without a second thread (the reader's rule for one:
+// (consensus_coin4_K2, hint 3.3 MiB before the predecessor lists were counted, 4.1 after: Pmin check 0.016 -> 0.010 s);
+// below it a thread and a block cost more than they save (a York model's whole call 7.3 -> 8.3 ms). Not without a
+// second thread (the reader's rule for one:
 // --threads 1, or one core), and only from a regular file: a pipe (`--tra <(zcat m.tra.gz)`) read for its header
 // would lose it for the reading. A header the reader will refuse warms nothing, and the reading then says what
 // is wrong.
